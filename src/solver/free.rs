@@ -1,0 +1,587 @@
+//! Free response from initial conditions: m·ẍ + c·ẋ + k·x = 0, x(0) = x₀, ẋ(0) = v₀.
+//!
+//! # Formula
+//!
+//! ```text
+//! x(t) = E(t)·x₀ + F(t)·(v₀ + a·x₀)
+//! v(t) = E(t)·v₀ − F(t)·(a·v₀ + ωn²·x₀)
+//! ẍ(t) = −2a·v(t) − ωn²·x(t)
+//!
+//! E(t) = e^(−at)·C(t),  F(t) = e^(−at)·S(t),  with Δ = ωn² − a² and
+//! C(t) = Σ (−Δt²)ⁿ/(2n)!      = cos(√Δ·t)        (Δ > 0),  cosh(√−Δ·t)        (Δ < 0)
+//! S(t) = t·Σ (−Δt²)ⁿ/(2n+1)!  = sin(√Δ·t)/√Δ     (Δ > 0),  sinh(√−Δ·t)/√−Δ    (Δ < 0)
+//! ```
+//!
+//! a = c/(2m) = ζωn, ωn² = k/m (both signed). C and S are entire functions of Δ, so this single
+//! form covers the undamped, under-, critically and overdamped regimes and the unstable ones
+//! (a < 0, or k < 0) with no branch that cancels near ζ = 1: at Δ = 0 it is exactly the critically
+//! damped solution x = e^(−at)·(x₀ + (v₀ + a·x₀)·t). (Rao, *Mechanical Vibrations*, eqs. 2.70–2.83,
+//! written in this uniform form.)
+//!
+//! When oscillatory, x(t) = A·e^(−at)·cos(ωd·t − φ) with ωd = √Δ,
+//! A = √(x₀² + ((v₀ + a·x₀)/ωd)²) and φ = atan2((v₀ + a·x₀)/ωd, x₀).
+//!
+//! The peak (largest |x| on [0, T]) is taken among t = 0, t = T and the zeros of v(t), which are
+//! found in closed form: t = (ψ + π/2 + nπ)/ωd when oscillatory (ψ the phase of v), and
+//! t = artanh(−β·v₀/q)/β with q = −(a·v₀ + ωn²·x₀) otherwise (at most one zero).
+
+use super::precision::{MAX_GROWTH_EXPONENT, SMALL_BETA_T};
+use super::{Sdof, SolverError, real_roots};
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+
+/// The free motion of a system from its initial state.
+#[derive(Debug, Clone)]
+pub struct FreeMotion {
+    a: f64,
+    wn2: f64,
+    x0: f64,
+    v0: f64,
+    kind: Kind,
+}
+
+#[derive(Debug, Clone, Copy)]
+enum Kind {
+    /// Δ > 0: ωd = √Δ.
+    Oscillatory { wd: f64 },
+    /// Δ ≤ 0: β = √(−Δ), roots s_hi = −a + β ≥ s_lo = −a − β.
+    Real { beta: f64, s_hi: f64, s_lo: f64 },
+}
+
+/// The position, velocity and acceleration at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct State {
+    /// Displacement x, m.
+    pub displacement: f64,
+    /// Velocity ẋ, m/s.
+    pub velocity: f64,
+    /// Acceleration ẍ, m/s².
+    pub acceleration: f64,
+}
+
+/// The largest |x| in a window, with its sign and time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Peak {
+    /// Signed displacement at the peak, m.
+    pub displacement: f64,
+    /// When it occurs, s.
+    pub time: f64,
+}
+
+/// Sampled series of the motion.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Series {
+    /// t, s.
+    pub time: Vec<f64>,
+    /// x(t), m.
+    pub displacement: Vec<f64>,
+    /// ẋ(t), m/s.
+    pub velocity: Vec<f64>,
+    /// ẍ(t), m/s².
+    pub acceleration: Vec<f64>,
+}
+
+impl Sdof {
+    /// The free motion from x(0) = `x0` (m) and ẋ(0) = `v0` (m/s).
+    ///
+    /// ```
+    /// use vibration_api::solver::{Damper, Sdof, Spring};
+    /// // Critically damped, ωn = 2 rad/s: x = (x0 + (v0 + 2·x0)·t)·e^(−2t).
+    /// let s = Sdof::new(None, Spring::NaturalFrequency(2.0), Damper::Ratio(1.0)).unwrap();
+    /// let m = s.free_motion(1.0, 0.0).unwrap();
+    /// let x = m.state(0.5).displacement;
+    /// assert!((x - 2.0 * (-1.0f64).exp()).abs() < 1e-15);
+    /// ```
+    pub fn free_motion(&self, x0: f64, v0: f64) -> Result<FreeMotion, SolverError> {
+        let x0 = super::finite("initial/displacement", x0)?;
+        let v0 = super::finite("initial/velocity", v0)?;
+        let a = self.decay_rate();
+        let wn2 = self.wn2();
+        let d = self.discriminant();
+        let kind = if d > 0.0 {
+            Kind::Oscillatory { wd: d.sqrt() }
+        } else {
+            let (s1, s2) = real_roots(a, -d, wn2);
+            Kind::Real {
+                beta: (-d).sqrt(),
+                s_hi: s1.max(s2),
+                s_lo: s1.min(s2),
+            }
+        };
+        Ok(FreeMotion {
+            a,
+            wn2,
+            x0,
+            v0,
+            kind,
+        })
+    }
+}
+
+impl FreeMotion {
+    /// E(t) = e^(−at)·C(t) and F(t) = e^(−at)·S(t) (see the module docs).
+    fn basis(&self, t: f64) -> (f64, f64) {
+        match self.kind {
+            Kind::Oscillatory { wd } => {
+                let env = (-self.a * t).exp();
+                let (s, c) = (wd * t).sin_cos();
+                (env * c, env * s / wd)
+            }
+            Kind::Real { beta, s_hi, s_lo } => {
+                let bt = beta * t;
+                if bt <= SMALL_BETA_T {
+                    let env = (-self.a * t).exp();
+                    let sinhc = if beta == 0.0 { t } else { bt.sinh() / beta };
+                    (env * bt.cosh(), env * sinhc)
+                } else {
+                    let hi = (s_hi * t).exp();
+                    let lo = (s_lo * t).exp();
+                    (0.5 * (hi + lo), 0.5 * (hi - lo) / beta)
+                }
+            }
+        }
+    }
+
+    /// The state at time `t`, s.
+    pub fn state(&self, t: f64) -> State {
+        let (e, f) = self.basis(t);
+        let x = e * self.x0 + f * (self.v0 + self.a * self.x0);
+        let v = e * self.v0 - f * (self.a * self.v0 + self.wn2 * self.x0);
+        State {
+            displacement: x,
+            velocity: v,
+            acceleration: -2.0 * self.a * v - self.wn2 * x,
+        }
+    }
+
+    /// Amplitude A and phase φ (rad) of x = A·e^(−at)·cos(ωd·t − φ); `None` unless oscillatory.
+    pub fn amplitude_phase(&self) -> Option<(f64, f64)> {
+        match self.kind {
+            Kind::Oscillatory { wd } => {
+                let b = (self.v0 + self.a * self.x0) / wd;
+                Some((self.x0.hypot(b), b.atan2(self.x0)))
+            }
+            Kind::Real { .. } => None,
+        }
+    }
+
+    /// The largest exponent the motion reaches in [0, T]: the growth rate times T.
+    fn growth_exponent(&self, duration: f64) -> f64 {
+        let rate = match self.kind {
+            Kind::Oscillatory { .. } => -self.a,
+            Kind::Real { s_hi, .. } => s_hi,
+        };
+        rate * duration
+    }
+
+    /// Refuses a window over which the motion would overflow a double.
+    pub fn check_window(&self, duration: f64) -> Result<(), SolverError> {
+        let g = self.growth_exponent(duration);
+        if g > MAX_GROWTH_EXPONENT {
+            return Err(SolverError::Overflow {
+                name: "samples/duration",
+                detail: format!(
+                    "the motion grows as e^({:.6e}·t) and exceeds the range of a double before \
+                     t = {duration} s; choose a duration below {:.6e} s",
+                    g / duration,
+                    MAX_GROWTH_EXPONENT * duration / g
+                ),
+            });
+        }
+        Ok(())
+    }
+
+    /// The largest |x| on [0, `duration`], located at a zero of the velocity or an end point.
+    pub fn peak(&self, duration: f64) -> Peak {
+        let mut best = Peak {
+            displacement: self.x0,
+            time: 0.0,
+        };
+        let mut consider = |t: f64| {
+            if t > 0.0 && t <= duration {
+                let x = self.state(t).displacement;
+                // Equal extremes (undamped motion) keep the earliest: a later one that is
+                // larger only by rounding does not displace it.
+                if x.abs() > best.displacement.abs() * (1.0 + 8.0 * f64::EPSILON) {
+                    best = Peak {
+                        displacement: x,
+                        time: t,
+                    };
+                }
+            }
+        };
+        match self.kind {
+            Kind::Oscillatory { wd } => {
+                let q = -(self.a * self.v0 + self.wn2 * self.x0);
+                let (p, r) = (q / wd, self.v0);
+                if p != 0.0 || r != 0.0 {
+                    // v ∝ cos(ωd·t − ψ): zeros at ωd·t = ψ + π/2 + nπ. Extremes of |x| at the
+                    // zeros change monotonically (by e^(−aπ/ωd) each), so the first and the
+                    // last zero in the window are the only interior candidates.
+                    let psi = p.atan2(r);
+                    let offset = psi + FRAC_PI_2;
+                    let n_first = (-offset / PI).floor() + 1.0;
+                    let n_last = ((wd * duration - offset) / PI).floor();
+                    if n_last >= n_first {
+                        consider((offset + n_first * PI) / wd);
+                        consider((offset + n_last * PI) / wd);
+                    }
+                }
+            }
+            Kind::Real { beta, .. } => {
+                let q = -(self.a * self.v0 + self.wn2 * self.x0);
+                if q != 0.0 {
+                    // v0·C(t) + q·S(t) = 0  ⇔  tanh(βt)/β = −v0/q.
+                    let y = -self.v0 / q;
+                    if beta == 0.0 {
+                        consider(y);
+                    } else {
+                        let u = beta * y;
+                        if u > 0.0 && u < 1.0 {
+                            consider(u.atanh() / beta);
+                        }
+                    }
+                }
+            }
+        }
+        consider(duration);
+        best
+    }
+
+    /// `points` samples evenly spaced on [0, `duration`], both ends included.
+    pub fn sample(&self, duration: f64, points: usize) -> Result<Series, SolverError> {
+        self.check_window(duration)?;
+        let mut s = Series {
+            time: Vec::with_capacity(points),
+            displacement: Vec::with_capacity(points),
+            velocity: Vec::with_capacity(points),
+            acceleration: Vec::with_capacity(points),
+        };
+        let last = points.saturating_sub(1).max(1) as f64;
+        for i in 0..points {
+            // i/last·T rather than i·h: the last sample lands exactly on T.
+            let t = if i + 1 == points {
+                duration
+            } else {
+                duration * (i as f64 / last)
+            };
+            let st = self.state(t);
+            s.time.push(t);
+            s.displacement.push(st.displacement);
+            s.velocity.push(st.velocity);
+            s.acceleration.push(st.acceleration);
+        }
+        let all_finite = s
+            .displacement
+            .iter()
+            .chain(&s.velocity)
+            .chain(&s.acceleration)
+            .all(|v| v.is_finite());
+        if !all_finite {
+            return Err(SolverError::Overflow {
+                name: "samples/duration",
+                detail: "the motion exceeds the range of a double within the window; \
+                         shorten samples.duration or reduce the initial conditions"
+                    .to_string(),
+            });
+        }
+        Ok(s)
+    }
+
+    /// A window that shows the motion: five damped periods, or five time constants of the
+    /// slowest decaying (or fastest growing) part, whichever is shorter; 1 s when the system
+    /// has no time scale at all (m·ẍ = 0).
+    pub fn default_duration(&self) -> f64 {
+        match self.kind {
+            Kind::Oscillatory { wd } => {
+                let periods = 5.0 * TAU / wd;
+                if self.a == 0.0 {
+                    periods
+                } else {
+                    periods.min(5.0 / self.a.abs())
+                }
+            }
+            Kind::Real { s_hi, s_lo, .. } => {
+                let rate = if s_hi > 0.0 {
+                    s_hi
+                } else if s_hi < 0.0 {
+                    -s_hi
+                } else {
+                    -s_lo
+                };
+                if rate > 0.0 { 5.0 / rate } else { 1.0 }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::precision::FREE_RESPONSE_REL_TOL;
+    use super::super::reference::{expm_state, rk4_state};
+    use super::super::{Damper, Regime, Sdof, Spring};
+    use super::*;
+    use proptest::prelude::*;
+
+    fn modal(wn: f64, zeta: f64) -> Sdof {
+        Sdof::new(None, Spring::NaturalFrequency(wn), Damper::Ratio(zeta)).unwrap()
+    }
+
+    fn physical(m: f64, k: f64, c: f64) -> Sdof {
+        Sdof::new(Some(m), Spring::Stiffness(k), Damper::Coefficient(c)).unwrap()
+    }
+
+    /// Largest |x − x_ref| and |v − v_ref| over the window, relative to the largest |x|
+    /// (and |v|) of the reference: the contract's "relative to the response's scale".
+    ///
+    /// The reference is the matrix exponential, except for stiff systems (root ratio over
+    /// 1e3), where scaling and squaring loses digits (seen: 5e-9 at ζ = 1000) and fine RK4
+    /// steps (h·|s_fast| ≤ 0.05) are used instead.
+    fn error_against_reference(sys: &Sdof, x0: f64, v0: f64, duration: f64) -> f64 {
+        let motion = sys.free_motion(x0, v0).unwrap();
+        let (a, wn2) = (sys.decay_rate(), sys.wn2());
+        let [r1, r2] = sys.roots();
+        let (m1, m2) = (r1.re.hypot(r1.im), r2.re.hypot(r2.im));
+        let (fast, slow) = (m1.max(m2), m1.min(m2));
+        let stiff = slow > 0.0 && fast / slow > 1e3;
+        let n = 400;
+        let steps = ((duration / n as f64) * fast / 0.05).ceil().max(1.0) as usize;
+        let (mut xr, mut vr) = (x0, v0);
+        let mut scale_x: f64 = 0.0;
+        let mut scale_v: f64 = 0.0;
+        let mut err_x: f64 = 0.0;
+        let mut err_v: f64 = 0.0;
+        for i in 0..=n {
+            let t = duration * i as f64 / n as f64;
+            if stiff {
+                if i > 0 {
+                    (xr, vr) = rk4_state(a, wn2, xr, vr, duration / n as f64, steps);
+                }
+            } else {
+                (xr, vr) = expm_state(a, wn2, x0, v0, t);
+            }
+            let st = motion.state(t);
+            scale_x = scale_x.max(xr.abs());
+            scale_v = scale_v.max(vr.abs());
+            err_x = err_x.max((st.displacement - xr).abs());
+            err_v = err_v.max((st.velocity - vr).abs());
+        }
+        (err_x / scale_x).max(err_v / scale_v)
+    }
+
+    #[test]
+    fn rao_example_2_14_shock_absorber_peak_of_250_mm() {
+        // m = 200 kg, ζ = 0.403713, ωn = 3.433863 rad/s; from x0 = 0 the least velocity for a
+        // 250 mm peak is 1.429263 m/s, reached at t = 0.367720 s (reference-cases.md).
+        let delta = 16f64.ln();
+        let zeta = delta / (4.0 * PI * PI + delta * delta).sqrt();
+        let wd = PI; // damped period 2 s
+        let wn = wd / (1.0 - zeta * zeta).sqrt();
+        let sys = Sdof::new(
+            Some(200.0),
+            Spring::NaturalFrequency(wn),
+            Damper::Ratio(zeta),
+        )
+        .unwrap();
+        assert!((sys.critical_damping().unwrap() - 1373.545).abs() < 1e-3);
+        assert!((sys.damping().unwrap() - 554.518).abs() < 1e-3);
+        assert!((sys.stiffness().unwrap() - 2358.283).abs() < 1e-3);
+        let peak = sys.free_motion(0.0, 1.429_263).unwrap().peak(2.0);
+        assert!((peak.displacement - 0.25).abs() < 1e-6, "{peak:?}");
+        assert!((peak.time - 0.367_720).abs() < 1e-6, "{peak:?}");
+    }
+
+    #[test]
+    fn closed_form_matches_an_independent_method_in_every_regime() {
+        let cases: &[(&str, Sdof, f64, f64)] = &[
+            ("undamped", modal(10.0, 0.0), 1e-3, 0.2),
+            ("underdamped ζ=0.05", modal(10.0, 0.05), 1e-3, -0.1),
+            ("underdamped ζ=0.5", physical(2.0, 800.0, 20.0), 0.01, 1.0),
+            (
+                "near-critical ζ=1-1e-13",
+                modal(10.0, 1.0 - 1e-13),
+                1e-3,
+                0.0,
+            ),
+            ("critical ζ=1", modal(10.0, 1.0), 1e-3, -0.05),
+            (
+                "near-critical ζ=1+1e-13",
+                modal(10.0, 1.0 + 1e-13),
+                0.0,
+                1.0,
+            ),
+            ("overdamped ζ=2", modal(10.0, 2.0), 1e-3, 0.3),
+            ("overdamped ζ=1000", modal(10.0, 1000.0), 1.0, 0.0),
+            ("negative damping", physical(1.0, 100.0, -1.0), 1e-3, 0.0),
+            ("negative stiffness", physical(1.0, -100.0, 5.0), 1e-3, 0.0),
+            ("zero stiffness", physical(1.0, 0.0, 3.0), 1e-3, 1.0),
+            ("free mass", physical(1.0, 0.0, 0.0), 1e-3, 1.0),
+        ];
+        for (name, sys, x0, v0) in cases {
+            let duration = sys.free_motion(*x0, *v0).unwrap().default_duration();
+            let err = error_against_reference(sys, *x0, *v0, duration);
+            println!("{name:28} max relative error {err:.2e}");
+            assert!(err < FREE_RESPONSE_REL_TOL, "{name}: {err:e}");
+        }
+    }
+
+    #[test]
+    fn closed_form_matches_fine_rk4_steps() {
+        let sys = modal(6.0, 0.2);
+        let motion = sys.free_motion(0.02, -0.3).unwrap();
+        let t = 3.0;
+        let (x, v) = rk4_state(sys.decay_rate(), sys.wn2(), 0.02, -0.3, t, 200_000);
+        let st = motion.state(t);
+        assert!(
+            (st.displacement - x).abs() < 1e-12,
+            "{} vs {x}",
+            st.displacement
+        );
+        assert!((st.velocity - v).abs() < 1e-11, "{} vs {v}", st.velocity);
+    }
+
+    #[test]
+    fn critically_damped_motion_is_the_textbook_formula() {
+        let (wn, x0, v0) = (4.0, 0.01, 0.5);
+        let motion = modal(wn, 1.0).free_motion(x0, v0).unwrap();
+        for &t in &[0.0, 0.1, 0.5, 2.0, 10.0] {
+            let want = (x0 + (v0 + wn * x0) * t) * (-wn * t).exp();
+            let got = motion.state(t).displacement;
+            assert!(
+                (got - want).abs() <= 1e-15 * (x0 + v0),
+                "t={t}: {got} vs {want}"
+            );
+        }
+    }
+
+    #[test]
+    fn regimes_and_roots_follow_the_signs_of_k_and_c() {
+        assert_eq!(modal(1.0, 0.0).regime(), Regime::Undamped);
+        assert_eq!(modal(1.0, 0.3).regime(), Regime::Underdamped);
+        assert_eq!(modal(1.0, 1.0).regime(), Regime::CriticallyDamped);
+        assert_eq!(modal(1.0, 3.0).regime(), Regime::Overdamped);
+        assert_eq!(physical(1.0, -1.0, 0.0).regime(), Regime::NonOscillatory);
+        let roots = modal(10.0, 2.0).roots();
+        // s = −ωn(ζ ∓ √(ζ²−1)); the product is ωn² and the sum −2ζωn.
+        assert!((roots[0].re * roots[1].re - 100.0).abs() < 1e-12);
+        assert!((roots[0].re + roots[1].re + 40.0).abs() < 1e-12);
+        // The slow root of a very overdamped system, without cancellation: ≈ −ωn/(2ζ).
+        let slow = modal(1.0, 1e8).roots()[0].re;
+        assert!((slow + 0.5e-8).abs() < 1e-22, "{slow}");
+    }
+
+    #[test]
+    fn peak_is_at_a_zero_of_the_velocity_and_beats_every_sample() {
+        for sys in [
+            modal(10.0, 0.1),
+            modal(10.0, 1.0),
+            modal(10.0, 3.0),
+            physical(1.0, 100.0, -2.0),
+        ] {
+            let motion = sys.free_motion(0.01, 0.4).unwrap();
+            let duration = motion.default_duration();
+            let peak = motion.peak(duration);
+            let series = motion.sample(duration, 20_001).unwrap();
+            let sampled = series
+                .displacement
+                .iter()
+                .fold(0.0_f64, |m, x| m.max(x.abs()));
+            assert!(
+                peak.displacement.abs() >= sampled * (1.0 - 1e-15),
+                "{sys:?}"
+            );
+            if peak.time > 0.0 && peak.time < duration {
+                let v = motion.state(peak.time).velocity;
+                assert!(v.abs() < 1e-9 * 0.4, "velocity at the peak {v}");
+            }
+        }
+    }
+
+    #[test]
+    fn an_undamped_peak_keeps_the_earliest_of_equal_extremes() {
+        let motion = modal(3.0, 0.0).free_motion(0.2, 0.0).unwrap();
+        let peak = motion.peak(10.0);
+        assert_eq!(peak.time, 0.0);
+        assert_eq!(peak.displacement, 0.2);
+    }
+
+    #[test]
+    fn a_growing_motion_peaks_at_the_end_of_the_window() {
+        let motion = physical(1.0, -4.0, 0.0).free_motion(1e-3, 0.0).unwrap();
+        let peak = motion.peak(2.0);
+        assert_eq!(peak.time, 2.0);
+        assert!((peak.displacement - 1e-3 * 4f64.cosh()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_window_that_overflows_is_refused_before_sampling() {
+        let motion = physical(1.0, -100.0, 0.0).free_motion(1.0, 0.0).unwrap();
+        let err = motion.sample(1000.0, 10).unwrap_err();
+        assert_eq!(err.name(), "samples/duration");
+    }
+
+    #[test]
+    fn samples_span_the_window_inclusively() {
+        let s = modal(1.0, 0.1)
+            .free_motion(1.0, 0.0)
+            .unwrap()
+            .sample(0.3, 4)
+            .unwrap();
+        assert_eq!(s.time.len(), 4);
+        assert_eq!((s.time[0], s.time[3]), (0.0, 0.3));
+        assert!((s.time[1] - 0.1).abs() < 1e-16 && (s.time[2] - 0.2).abs() < 1e-16);
+        assert_eq!(s.displacement[0], 1.0);
+    }
+
+    proptest! {
+        #[test]
+        fn response_is_continuous_across_critical_damping(
+            wn in 0.1f64..100.0,
+            eps in -1e-6f64..1e-6,
+            x0 in -1.0f64..1.0,
+            v0 in -10.0f64..10.0,
+            frac in 0.0f64..1.0,
+        ) {
+            let t = frac * 10.0 / wn;
+            let at = |z: f64| modal(wn, z).free_motion(x0, v0).unwrap().state(t);
+            let (near, crit) = (at(1.0 + eps), at(1.0));
+            let scale = x0.abs() + v0.abs() / wn + 1e-300;
+            // dx/dζ is bounded (≲ scale·ωn·t), so a change of ζ by eps moves x by O(eps).
+            prop_assert!((near.displacement - crit.displacement).abs() <= 20.0 * eps.abs() * scale + 1e-15 * scale,
+                "ζ=1{eps:+e}: {} vs {}", near.displacement, crit.displacement);
+        }
+
+        #[test]
+        fn energy_never_grows_without_forcing(
+            m in 0.1f64..100.0,
+            k in 1.0f64..1e5,
+            c in 0.0f64..1e3,
+            x0 in -1.0f64..1.0,
+            v0 in -10.0f64..10.0,
+        ) {
+            let sys = physical(m, k, c);
+            let motion = sys.free_motion(x0, v0).unwrap();
+            let energy = |st: State| 0.5 * m * st.velocity.powi(2) + 0.5 * k * st.displacement.powi(2);
+            let duration = motion.default_duration();
+            let mut previous = energy(motion.state(0.0));
+            let e0 = previous;
+            for i in 1..=200 {
+                let e = energy(motion.state(duration * i as f64 / 200.0));
+                prop_assert!(e <= previous + 1e-12 * e0, "energy rose from {previous} to {e}");
+                previous = e;
+            }
+        }
+
+        #[test]
+        fn closed_form_matches_the_reference_for_random_systems(
+            wn in 0.1f64..1e3,
+            zeta in -0.2f64..5.0,
+            x0 in -1.0f64..1.0,
+            v0 in -10.0f64..10.0,
+        ) {
+            let sys = modal(wn, zeta);
+            let duration = sys.free_motion(x0, v0).unwrap().default_duration();
+            let err = error_against_reference(&sys, x0, v0, duration);
+            prop_assert!(err < FREE_RESPONSE_REL_TOL, "ωn={wn} ζ={zeta}: {err:e}");
+        }
+    }
+}

@@ -1,0 +1,455 @@
+//! The single-degree-of-freedom model, free of any HTTP concern.
+//!
+//! ```text
+//! m·ẍ + c·ẋ + k·x = f(t)
+//!
+//! ωn² = k/m        (signed: k < 0 gives ωn² < 0)
+//! a   = c/(2m) = ζ·ωn      the decay rate of the envelope (signed)
+//! Δ   = ωn² − a² = ωn²·(1 − ζ²)
+//! roots s = −a ± √(−Δ)
+//! ```
+//!
+//! The dynamics depend on (ωn², a) only, which is why the modal form (natural frequency and
+//! damping ratio, no mass) is a complete description of the free response. Mass, stiffness and
+//! damping coefficient are kept when known, for the outputs that need them (forces, c_c).
+//!
+//! Conventions: SI units throughout, angular frequencies in rad/s; a phase is a lag.
+//! Sources: S. S. Rao, *Mechanical Vibrations*, ch. 2; D. Childs, lecture notes on dynamics,
+//! ch. 3 (see `shared/seeds`).
+
+pub mod damping;
+pub mod free;
+pub mod precision;
+
+#[cfg(test)]
+pub(crate) mod reference;
+
+use std::f64::consts::TAU;
+use std::fmt;
+
+/// Why the solver refused its input. Each variant says exactly what was rejected.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum SolverError {
+    /// A parameter was NaN or infinite.
+    NotFinite {
+        /// The parameter's name (as in the API).
+        name: &'static str,
+    },
+    /// A parameter that must be greater than zero was zero or negative.
+    NotPositive {
+        /// The parameter's name.
+        name: &'static str,
+        /// The value received.
+        value: f64,
+    },
+    /// A parameter that must not be negative was negative.
+    Negative {
+        /// The parameter's name.
+        name: &'static str,
+        /// The value received.
+        value: f64,
+    },
+    /// A value is out of the range in which the quantity exists.
+    OutOfRange {
+        /// The parameter's name.
+        name: &'static str,
+        /// The value received.
+        value: f64,
+        /// The range, as text (`"0 ≤ ψ < 1"`).
+        range: &'static str,
+    },
+    /// A parameter is required by the other inputs but missing.
+    Missing {
+        /// The missing parameter's name.
+        name: &'static str,
+        /// Why it is needed.
+        reason: &'static str,
+    },
+    /// The requested response does not fit in a double (grows past 1e308 in the window).
+    Overflow {
+        /// The parameter that sets the window, whose reduction would help.
+        name: &'static str,
+        /// What overflows and why.
+        detail: String,
+    },
+}
+
+impl fmt::Display for SolverError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SolverError::NotFinite { name } => write!(f, "{name} must be a finite number"),
+            SolverError::NotPositive { name, value } => {
+                write!(f, "{name} must be greater than 0, got {value}")
+            }
+            SolverError::Negative { name, value } => {
+                write!(f, "{name} must not be negative, got {value}")
+            }
+            SolverError::OutOfRange { name, value, range } => {
+                write!(f, "{name} must satisfy {range}, got {value}")
+            }
+            SolverError::Missing { name, reason } => write!(f, "{name} is required: {reason}"),
+            SolverError::Overflow { detail, .. } => f.write_str(detail),
+        }
+    }
+}
+
+impl std::error::Error for SolverError {}
+
+impl SolverError {
+    /// The name of the parameter the error is about.
+    pub fn name(&self) -> &'static str {
+        match self {
+            SolverError::NotFinite { name }
+            | SolverError::NotPositive { name, .. }
+            | SolverError::Negative { name, .. }
+            | SolverError::OutOfRange { name, .. }
+            | SolverError::Missing { name, .. }
+            | SolverError::Overflow { name, .. } => name,
+        }
+    }
+}
+
+pub(crate) fn finite(name: &'static str, value: f64) -> Result<f64, SolverError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(SolverError::NotFinite { name })
+    }
+}
+
+pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64, SolverError> {
+    if finite(name, value)? > 0.0 {
+        Ok(value)
+    } else {
+        Err(SolverError::NotPositive { name, value })
+    }
+}
+
+pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<f64, SolverError> {
+    if finite(name, value)? >= 0.0 {
+        Ok(value)
+    } else {
+        Err(SolverError::Negative { name, value })
+    }
+}
+
+/// How the spring is given.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Spring {
+    /// Stiffness k, N/m (any sign; needs the mass).
+    Stiffness(f64),
+    /// Undamped natural frequency ωn, rad/s (> 0).
+    NaturalFrequency(f64),
+    /// Static deflection under the weight δst, m (> 0): ωn = √(g/δst), k = m·g/δst.
+    StaticDeflection(f64),
+}
+
+/// How the damper is given.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Damper {
+    /// No damper.
+    None,
+    /// Viscous coefficient c, N·s/m (any sign; needs the mass).
+    Coefficient(f64),
+    /// Damping ratio ζ = c/c_c (any sign; needs k > 0).
+    Ratio(f64),
+}
+
+/// The damping regime, by ζ (or `NonOscillatory` when k ≤ 0).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Regime {
+    /// ζ = 0.
+    Undamped,
+    /// 0 < |ζ| < 1 (a negative ζ oscillates with a growing envelope).
+    Underdamped,
+    /// |ζ| = 1 (within [`precision::CRITICAL_ZETA`]).
+    CriticallyDamped,
+    /// |ζ| > 1.
+    Overdamped,
+    /// k ≤ 0: no restoring force, the motion never oscillates.
+    NonOscillatory,
+}
+
+impl Regime {
+    /// The API's name for the regime.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Regime::Undamped => "undamped",
+            Regime::Underdamped => "underdamped",
+            Regime::CriticallyDamped => "critically_damped",
+            Regime::Overdamped => "overdamped",
+            Regime::NonOscillatory => "non_oscillatory",
+        }
+    }
+
+    /// The regime of a damping ratio ζ ≥ 0 (or of |ζ|).
+    pub fn of_ratio(zeta: f64) -> Regime {
+        let z = zeta.abs();
+        if z == 0.0 {
+            Regime::Undamped
+        } else if (z - 1.0).abs() <= precision::CRITICAL_ZETA {
+            Regime::CriticallyDamped
+        } else if z < 1.0 {
+            Regime::Underdamped
+        } else {
+            Regime::Overdamped
+        }
+    }
+}
+
+/// Lyapunov stability of the equilibrium.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stability {
+    /// Every root has a negative real part: any motion decays to rest.
+    AsymptoticallyStable,
+    /// Bounded but not decaying (undamped, or k = 0 with c > 0: a simple root at 0).
+    MarginallyStable,
+    /// Some motion grows without bound (a root with positive real part, or a double root at 0).
+    Unstable,
+}
+
+impl Stability {
+    /// The API's name.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Stability::AsymptoticallyStable => "asymptotically_stable",
+            Stability::MarginallyStable => "marginally_stable",
+            Stability::Unstable => "unstable",
+        }
+    }
+}
+
+/// A complex number `re + i·im`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Complex {
+    /// Real part, 1/s.
+    pub re: f64,
+    /// Imaginary part, rad/s.
+    pub im: f64,
+}
+
+/// A single-degree-of-freedom mass–spring–damper, validated once.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sdof {
+    mass: Option<f64>,
+    stiffness: Option<f64>,
+    damping: Option<f64>,
+    /// ωn² = k/m, 1/s² (signed).
+    wn2: f64,
+    /// a = c/(2m) = ζ·ωn, 1/s (signed).
+    a: f64,
+    /// ζ when k > 0 (exactly as given when given).
+    zeta: Option<f64>,
+}
+
+impl Sdof {
+    /// Builds the system from its mass (optional in the modal form), spring and damper.
+    ///
+    /// Rules: m > 0 when given; a stiffness or a damping coefficient needs the mass;
+    /// ωn > 0 and δst > 0; a damping ratio needs a positive stiffness. Stiffness and damping
+    /// may have any sign (unstable systems are analysed, not refused, here).
+    ///
+    /// ```
+    /// use vibration_api::solver::{Damper, Sdof, Spring};
+    /// let s = Sdof::new(Some(200.0), Spring::Stiffness(2358.283), Damper::Coefficient(554.518)).unwrap();
+    /// assert!((s.damping_ratio().unwrap() - 0.403713).abs() < 1e-6);
+    /// ```
+    pub fn new(mass: Option<f64>, spring: Spring, damper: Damper) -> Result<Sdof, SolverError> {
+        let mass = mass.map(|m| positive("mass", m)).transpose()?;
+        let need_mass = |name, reason| mass.ok_or(SolverError::Missing { name, reason });
+        let (wn2, stiffness) = match spring {
+            Spring::Stiffness(k) => {
+                let k = finite("stiffness", k)?;
+                let m = need_mass("mass", "a stiffness needs the mass to give a frequency")?;
+                (k / m, Some(k))
+            }
+            Spring::NaturalFrequency(wn) => {
+                let wn = positive("natural_frequency", wn)?;
+                (wn * wn, mass.map(|m| m * wn * wn))
+            }
+            Spring::StaticDeflection(d) => {
+                let d = positive("static_deflection", d)?;
+                let g = crate::units::STANDARD_GRAVITY;
+                (g / d, mass.map(|m| m * g / d))
+            }
+        };
+        if !wn2.is_finite() {
+            return Err(SolverError::OutOfRange {
+                name: "stiffness",
+                value: stiffness.unwrap_or(wn2),
+                range: "k/m within the range of a double",
+            });
+        }
+        let (a, damping, zeta) = match damper {
+            Damper::None => (0.0, mass.map(|_| 0.0), (wn2 > 0.0).then_some(0.0)),
+            Damper::Coefficient(c) => {
+                let c = finite("damping", c)?;
+                let m = need_mass("mass", "a damping coefficient needs the mass")?;
+                let wn = (wn2 > 0.0).then(|| wn2.sqrt());
+                (c / (2.0 * m), Some(c), wn.map(|wn| c / (2.0 * m * wn)))
+            }
+            Damper::Ratio(z) => {
+                let z = finite("damping_ratio", z)?;
+                if wn2 <= 0.0 {
+                    return Err(SolverError::OutOfRange {
+                        name: "damping_ratio",
+                        value: z,
+                        range: "a positive stiffness (ζ is undefined for k ≤ 0; give damping)",
+                    });
+                }
+                let wn = wn2.sqrt();
+                (z * wn, mass.map(|m| 2.0 * z * m * wn), Some(z))
+            }
+        };
+        if !a.is_finite() {
+            return Err(SolverError::OutOfRange {
+                name: "damping",
+                value: damping.unwrap_or(a),
+                range: "c/m within the range of a double",
+            });
+        }
+        Ok(Sdof {
+            mass,
+            stiffness,
+            damping,
+            wn2,
+            a,
+            zeta,
+        })
+    }
+
+    /// Mass m, kg, when known.
+    pub fn mass(&self) -> Option<f64> {
+        self.mass
+    }
+
+    /// Stiffness k, N/m, when known.
+    pub fn stiffness(&self) -> Option<f64> {
+        self.stiffness
+    }
+
+    /// Viscous damping coefficient c, N·s/m, when known.
+    pub fn damping(&self) -> Option<f64> {
+        self.damping
+    }
+
+    /// ωn² = k/m, 1/s², signed.
+    pub fn wn2(&self) -> f64 {
+        self.wn2
+    }
+
+    /// Envelope decay rate a = c/(2m) = ζ·ωn, 1/s, signed.
+    pub fn decay_rate(&self) -> f64 {
+        self.a
+    }
+
+    /// Δ = ωn² − a²: positive when the free motion oscillates, at frequency √Δ.
+    ///
+    /// Computed as ωn²·(1−ζ)(1+ζ) when ζ is known, which keeps its relative accuracy as
+    /// ζ → 1, and as ωn² − a² otherwise.
+    pub fn discriminant(&self) -> f64 {
+        match self.zeta {
+            Some(z) => self.wn2 * ((1.0 - z) * (1.0 + z)),
+            None => self.wn2 - self.a * self.a,
+        }
+    }
+
+    /// Undamped natural frequency ωn = √(k/m), rad/s; `None` when k < 0.
+    pub fn natural_frequency(&self) -> Option<f64> {
+        (self.wn2 >= 0.0).then(|| self.wn2.sqrt())
+    }
+
+    /// Damping ratio ζ = c/(2√(km)); `None` when k ≤ 0.
+    pub fn damping_ratio(&self) -> Option<f64> {
+        self.zeta
+    }
+
+    /// Critical damping c_c = 2√(km) = 2mωn, N·s/m; needs the mass and k > 0.
+    pub fn critical_damping(&self) -> Option<f64> {
+        let m = self.mass?;
+        (self.wn2 > 0.0).then(|| 2.0 * m * self.wn2.sqrt())
+    }
+
+    /// Damped natural frequency ωd = √Δ = ωn√(1−ζ²), rad/s, when the motion oscillates.
+    pub fn damped_natural_frequency(&self) -> Option<f64> {
+        let d = self.discriminant();
+        (d > 0.0 && self.regime() != Regime::CriticallyDamped).then(|| d.sqrt())
+    }
+
+    /// Logarithmic decrement δ = ln(x_n/x_{n+1}) = 2πζ/√(1−ζ²) = 2π·a/ωd (negative for a
+    /// growing oscillation); `None` when the motion does not oscillate.
+    pub fn log_decrement(&self) -> Option<f64> {
+        self.damped_natural_frequency().map(|wd| TAU * self.a / wd)
+    }
+
+    /// Quality factor Q = 1/(2ζ); `None` for ζ ≤ 0 or k ≤ 0.
+    pub fn q_factor(&self) -> Option<f64> {
+        self.zeta.filter(|z| *z > 0.0).map(|z| 0.5 / z)
+    }
+
+    /// Time constant of the envelope τ = 1/(ζωn) = 2m/c, s; `None` when c ≤ 0.
+    pub fn time_constant(&self) -> Option<f64> {
+        (self.a > 0.0).then(|| 1.0 / self.a)
+    }
+
+    /// The damping regime.
+    pub fn regime(&self) -> Regime {
+        match self.zeta {
+            Some(z) => Regime::of_ratio(z),
+            None => Regime::NonOscillatory,
+        }
+    }
+
+    /// The two characteristic roots of m·s² + c·s + k = 0, computed without cancellation.
+    ///
+    /// ```text
+    /// Δ > 0:  s = −a ± i√Δ
+    /// Δ ≤ 0:  β = √(−Δ);  the root with no cancellation is s₁ = −a − sign(a)·β,
+    ///         the other s₂ = ωn²/s₁ (Vieta: s₁·s₂ = k/m)
+    /// ```
+    /// Ordered with the larger real part (or positive imaginary part) first.
+    pub fn roots(&self) -> [Complex; 2] {
+        let d = self.discriminant();
+        if d > 0.0 {
+            let w = d.sqrt();
+            return [
+                Complex { re: -self.a, im: w },
+                Complex {
+                    re: -self.a,
+                    im: -w,
+                },
+            ];
+        }
+        let (s1, s2) = real_roots(self.a, -d, self.wn2);
+        let (hi, lo) = if s1 >= s2 { (s1, s2) } else { (s2, s1) };
+        [Complex { re: hi, im: 0.0 }, Complex { re: lo, im: 0.0 }]
+    }
+
+    /// Stability of the equilibrium from the roots.
+    pub fn stability(&self) -> Stability {
+        let [r1, _] = self.roots();
+        let largest = r1.re;
+        if largest < 0.0 {
+            Stability::AsymptoticallyStable
+        } else if largest > 0.0 {
+            Stability::Unstable
+        } else if self.wn2 == 0.0 && self.a == 0.0 {
+            // s = 0 twice: x = x0 + v0·t drifts.
+            Stability::Unstable
+        } else {
+            Stability::MarginallyStable
+        }
+    }
+}
+
+/// The real roots −a ± β of s² + 2a·s + ωn² (β² = a² − ωn²), without cancellation.
+pub(crate) fn real_roots(a: f64, beta2: f64, wn2: f64) -> (f64, f64) {
+    let beta = beta2.sqrt();
+    if a == 0.0 {
+        return (beta, -beta);
+    }
+    let big = -a - a.signum() * beta;
+    // big ≠ 0 since |big| ≥ |a| > 0.
+    (big, wn2 / big)
+}

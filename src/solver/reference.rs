@@ -1,0 +1,85 @@
+//! Independent methods that the closed forms are checked against (tests only).
+//!
+//! - [`expm_state`]: the state-transition matrix e^(A·t) of ẋ = A·x with
+//!   A = [[0, 1], [−ωn², −2a]], by scaling and squaring of a 30-term Taylor series. It knows
+//!   nothing of regimes, roots or damping ratios, so it shares no formula with the solver.
+//! - [`rk4_state`]: classical fixed-step Runge–Kutta, for a second, cruder opinion.
+
+type Mat = [[f64; 2]; 2];
+
+fn mul(p: &Mat, q: &Mat) -> Mat {
+    [
+        [
+            p[0][0] * q[0][0] + p[0][1] * q[1][0],
+            p[0][0] * q[0][1] + p[0][1] * q[1][1],
+        ],
+        [
+            p[1][0] * q[0][0] + p[1][1] * q[1][0],
+            p[1][0] * q[0][1] + p[1][1] * q[1][1],
+        ],
+    ]
+}
+
+/// e^(M) by scaling and squaring: M/2^s has norm ≤ 1/2, then a Taylor series to 30 terms
+/// (truncation below 1e-40), then s squarings.
+pub(crate) fn expm(m: &Mat) -> Mat {
+    let norm = m
+        .iter()
+        .map(|row| row[0].abs() + row[1].abs())
+        .fold(0.0, f64::max);
+    let mut s = 0;
+    let mut scale = 1.0;
+    while norm * scale > 0.5 {
+        scale *= 0.5;
+        s += 1;
+    }
+    let a: Mat = [
+        [m[0][0] * scale, m[0][1] * scale],
+        [m[1][0] * scale, m[1][1] * scale],
+    ];
+    let mut result: Mat = [[1.0, 0.0], [0.0, 1.0]];
+    let mut term: Mat = [[1.0, 0.0], [0.0, 1.0]];
+    for k in 1..=30 {
+        term = mul(&term, &a);
+        let inv = 1.0 / k as f64;
+        for row in term.iter_mut() {
+            for v in row.iter_mut() {
+                *v *= inv;
+            }
+        }
+        for i in 0..2 {
+            for j in 0..2 {
+                result[i][j] += term[i][j];
+            }
+        }
+    }
+    for _ in 0..s {
+        result = mul(&result, &result);
+    }
+    result
+}
+
+/// (x, v) at time t from (x0, v0) for ẍ + 2a·ẋ + ωn²·x = 0, by the matrix exponential.
+pub(crate) fn expm_state(a: f64, wn2: f64, x0: f64, v0: f64, t: f64) -> (f64, f64) {
+    let phi = expm(&[[0.0, t], [-wn2 * t, -2.0 * a * t]]);
+    (
+        phi[0][0] * x0 + phi[0][1] * v0,
+        phi[1][0] * x0 + phi[1][1] * v0,
+    )
+}
+
+/// (x, v) at time t by `steps` fixed RK4 steps.
+pub(crate) fn rk4_state(a: f64, wn2: f64, x0: f64, v0: f64, t: f64, steps: usize) -> (f64, f64) {
+    let h = t / steps as f64;
+    let f = |x: f64, v: f64| (v, -2.0 * a * v - wn2 * x);
+    let (mut x, mut v) = (x0, v0);
+    for _ in 0..steps {
+        let (k1x, k1v) = f(x, v);
+        let (k2x, k2v) = f(x + 0.5 * h * k1x, v + 0.5 * h * k1v);
+        let (k3x, k3v) = f(x + 0.5 * h * k2x, v + 0.5 * h * k2v);
+        let (k4x, k4v) = f(x + h * k3x, v + h * k3v);
+        x += h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
+        v += h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+    }
+    (x, v)
+}

@@ -1,0 +1,690 @@
+//! Quantities with units: `10`, `"100 lbf/in"`, `"3600 rpm"`, `"0.25 g"`.
+//!
+//! Every dimensional input of the API is either a JSON number in SI coherent units (a bare
+//! number for a **frequency is in Hz**) or a string `"<number> <unit>"`. The unit is read
+//! against the [`Dimension`] the field expects, so `"0.25 g"` is standard gravity in an
+//! acceleration field and grams in a mass field.
+//!
+//! # Unit expressions
+//!
+//! A unit is a product of symbols, each with an optional integer power: `N*s/m`, `N·s/m`,
+//! `lbf*s^2/in`, `m/s²`, `g*mm`. A `/` divides by the one symbol that follows it
+//! (`m/s/s` is m·s⁻²). Every symbol carries an exact factor to SI and a dimension, so any
+//! combination of the symbols in [`SYMBOLS`] works, not only a fixed list of compound units.
+//!
+//! # Why a hand-made table and not `uom`
+//!
+//! `uom` types quantities at compile time; here the dimension is only known at run time (it
+//! depends on which JSON field a string sits in) and the unit arrives as text, which `uom`
+//! does not parse. It also costs a large amount of compile time for a few dozen factors. The
+//! factors below are the exact definitions (NIST SP 811): lb = 0.45359237 kg,
+//! in = 0.0254 m, lbf = 4.4482216152605 N, standard gravity = 9.80665 m/s².
+//!
+//! # Angles and frequencies
+//!
+//! Plane angle is its own base dimension so that `Hz` (cycles per second) and `rad/s` are
+//! told apart, and a torsional stiffness (N·m/rad) is not a torque. The factor of each unit is
+//! kept as `value · (2π)^p` with `p` counted separately, so that `"3600 rpm"` is exactly 60 Hz
+//! and `"62.8 rad/s"` is exactly 62.8 rad/s: no conversion goes through a rounded 2π twice.
+
+use std::f64::consts::TAU;
+use std::fmt;
+
+/// Exponents of mass, length, time and plane angle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Dimension {
+    mass: i8,
+    length: i8,
+    time: i8,
+    angle: i8,
+}
+
+impl Dimension {
+    const fn new(mass: i8, length: i8, time: i8, angle: i8) -> Self {
+        Dimension {
+            mass,
+            length,
+            time,
+            angle,
+        }
+    }
+
+    /// A pure number (ratios, counts).
+    pub const DIMENSIONLESS: Dimension = Dimension::new(0, 0, 0, 0);
+    /// kg
+    pub const MASS: Dimension = Dimension::new(1, 0, 0, 0);
+    /// m
+    pub const LENGTH: Dimension = Dimension::new(0, 1, 0, 0);
+    /// s
+    pub const TIME: Dimension = Dimension::new(0, 0, 1, 0);
+    /// rad/s (a bare number in a frequency field is in Hz)
+    pub const FREQUENCY: Dimension = Dimension::new(0, 0, -1, 1);
+    /// m/s
+    pub const VELOCITY: Dimension = Dimension::new(0, 1, -1, 0);
+    /// m/s²
+    pub const ACCELERATION: Dimension = Dimension::new(0, 1, -2, 0);
+    /// N
+    pub const FORCE: Dimension = Dimension::new(1, 1, -2, 0);
+    /// N/m
+    pub const STIFFNESS: Dimension = Dimension::new(1, 0, -2, 0);
+    /// N·s/m
+    pub const DAMPING: Dimension = Dimension::new(1, 0, -1, 0);
+    /// kg·m
+    pub const UNBALANCE: Dimension = Dimension::new(1, 1, 0, 0);
+    /// rad
+    pub const ANGLE: Dimension = Dimension::new(0, 0, 0, 1);
+
+    fn mul(self, other: Dimension, power: i8) -> Dimension {
+        Dimension {
+            mass: self.mass + other.mass * power,
+            length: self.length + other.length * power,
+            time: self.time + other.time * power,
+            angle: self.angle + other.angle * power,
+        }
+    }
+
+    /// The name used in messages (`"a stiffness"`) and examples of units for it.
+    fn describe(self) -> (&'static str, &'static str) {
+        match self {
+            Dimension::DIMENSIONLESS => ("a pure number", "no unit"),
+            Dimension::MASS => ("a mass", "kg, g, t, lb, slug"),
+            Dimension::LENGTH => ("a length", "m, mm, um, in, ft"),
+            Dimension::TIME => ("a time", "s, ms, min"),
+            Dimension::FREQUENCY => ("a frequency", "Hz, kHz, rpm, cpm, rad/s"),
+            Dimension::VELOCITY => ("a velocity", "m/s, mm/s, in/s, km/h, mph"),
+            Dimension::ACCELERATION => ("an acceleration", "m/s^2, g, in/s^2, ft/s^2"),
+            Dimension::FORCE => ("a force", "N, kN, lbf, kip"),
+            Dimension::STIFFNESS => ("a stiffness", "N/m, N/mm, kN/m, lbf/in"),
+            Dimension::DAMPING => ("a damping coefficient", "N*s/m, N*s/mm, lbf*s/in"),
+            Dimension::UNBALANCE => ("an unbalance", "kg*m, g*mm, g*cm, oz*in"),
+            Dimension::ANGLE => ("an angle", "rad, deg"),
+            _ => ("a compound quantity", "a product of SI units"),
+        }
+    }
+
+    /// The article-free name: `"stiffness"`.
+    pub fn name(self) -> &'static str {
+        let (name, _) = self.describe();
+        name.split_once(' ').map_or(name, |(_, rest)| rest)
+    }
+
+    /// Examples of units of this dimension, for messages and docs.
+    pub fn example_units(self) -> &'static str {
+        self.describe().1
+    }
+}
+
+/// One unit symbol: `value · (2π)^two_pi` SI units of `dimension`.
+struct Symbol {
+    name: &'static str,
+    value: f64,
+    two_pi: i8,
+    dimension: Dimension,
+}
+
+const fn sym(name: &'static str, value: f64, two_pi: i8, dimension: Dimension) -> Symbol {
+    Symbol {
+        name,
+        value,
+        two_pi,
+        dimension,
+    }
+}
+
+/// Exact definitions (NIST SP 811, appendix B).
+const LB: f64 = 0.453_592_37;
+const INCH: f64 = 0.0254;
+const FOOT: f64 = 0.3048;
+const LBF: f64 = 4.448_221_615_260_5;
+/// Standard acceleration of gravity, m/s² (CGPM 1901, exact).
+pub const STANDARD_GRAVITY: f64 = 9.806_65;
+
+const M: Dimension = Dimension::MASS;
+const L: Dimension = Dimension::LENGTH;
+const T: Dimension = Dimension::TIME;
+const A: Dimension = Dimension::ANGLE;
+const F: Dimension = Dimension::FORCE;
+const FREQ: Dimension = Dimension::FREQUENCY;
+const VEL: Dimension = Dimension::VELOCITY;
+
+/// Every unit symbol the parser knows. `g` is the gram here; in an acceleration field the
+/// expression `g` alone is standard gravity (see [`Quantity::parse`]).
+pub const SYMBOL_NAMES: &[&str] = &[
+    "kg", "g", "mg", "t", "lb", "lbm", "slug", "oz", "m", "km", "cm", "mm", "um", "µm", "μm", "nm",
+    "in", "ft", "yd", "mil", "mi", "s", "ms", "us", "µs", "min", "h", "rad", "deg", "rev", "Hz",
+    "kHz", "rpm", "cpm", "rps", "mph", "gn", "N", "kN", "mN", "MN", "lbf", "kip", "ozf",
+];
+
+static SYMBOLS: &[Symbol] = &[
+    // mass
+    sym("kg", 1.0, 0, M),
+    sym("g", 1e-3, 0, M),
+    sym("mg", 1e-6, 0, M),
+    sym("t", 1e3, 0, M),
+    sym("lb", LB, 0, M),
+    sym("lbm", LB, 0, M),
+    sym("slug", LBF / FOOT, 0, M),
+    sym("oz", LB / 16.0, 0, M),
+    // length
+    sym("m", 1.0, 0, L),
+    sym("km", 1e3, 0, L),
+    sym("cm", 1e-2, 0, L),
+    sym("mm", 1e-3, 0, L),
+    sym("um", 1e-6, 0, L),
+    sym("µm", 1e-6, 0, L),
+    sym("μm", 1e-6, 0, L),
+    sym("nm", 1e-9, 0, L),
+    sym("in", INCH, 0, L),
+    sym("ft", FOOT, 0, L),
+    sym("yd", 0.9144, 0, L),
+    sym("mil", INCH / 1000.0, 0, L),
+    sym("mi", 1609.344, 0, L),
+    // time
+    sym("s", 1.0, 0, T),
+    sym("ms", 1e-3, 0, T),
+    sym("us", 1e-6, 0, T),
+    sym("µs", 1e-6, 0, T),
+    sym("min", 60.0, 0, T),
+    sym("h", 3600.0, 0, T),
+    // angle and frequency (SI: rad, rad/s)
+    sym("rad", 1.0, 0, A),
+    sym("deg", 1.0 / 360.0, 1, A),
+    sym("rev", 1.0, 1, A),
+    sym("Hz", 1.0, 1, FREQ),
+    sym("kHz", 1e3, 1, FREQ),
+    sym("rpm", 1.0 / 60.0, 1, FREQ),
+    sym("cpm", 1.0 / 60.0, 1, FREQ),
+    sym("rps", 1.0, 1, FREQ),
+    // velocity
+    sym("mph", 0.447_04, 0, VEL),
+    // acceleration
+    sym("gn", STANDARD_GRAVITY, 0, Dimension::ACCELERATION),
+    // force
+    sym("N", 1.0, 0, F),
+    sym("kN", 1e3, 0, F),
+    sym("mN", 1e-3, 0, F),
+    sym("MN", 1e6, 0, F),
+    sym("lbf", LBF, 0, F),
+    sym("kip", LBF * 1000.0, 0, F),
+    sym("ozf", LBF / 16.0, 0, F),
+];
+
+/// Spellings accepted for a symbol besides its own (case variants people type).
+fn alias(name: &str) -> Option<&'static str> {
+    Some(match name {
+        "hz" | "HZ" => "Hz",
+        "khz" | "KHz" | "KHZ" => "kHz",
+        "RPM" | "r/min" => "rpm",
+        "CPM" => "cpm",
+        "sec" => "s",
+        "lbs" => "lb",
+        "kips" => "kip",
+        "inch" | "\"" => "in",
+        "°" | "degree" | "degrees" => "deg",
+        _ => return None,
+    })
+}
+
+fn lookup(name: &str) -> Option<&'static Symbol> {
+    let name = alias(name).unwrap_or(name);
+    SYMBOLS.iter().find(|s| s.name == name)
+}
+
+/// A parsed quantity: `value · (2π)^two_pi` in SI coherent units of `dimension`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Quantity {
+    value: f64,
+    two_pi: i8,
+    dimension: Dimension,
+}
+
+/// Why a quantity could not be read. The `Display` text is written for the API's `detail`.
+#[derive(Debug, Clone, PartialEq)]
+pub enum UnitError {
+    /// The text does not start with a number.
+    NoNumber { text: String },
+    /// The number is NaN or infinite (or overflows when converted).
+    NotFinite { text: String },
+    /// A unit symbol is not known.
+    UnknownUnit {
+        symbol: String,
+        expected: Dimension,
+        suggestion: Option<&'static str>,
+    },
+    /// The unit expression is malformed (`"N**m"`, `"m^x"`).
+    Malformed { text: String, reason: &'static str },
+    /// The unit is of another dimension than the field expects.
+    WrongDimension {
+        text: String,
+        got: Dimension,
+        expected: Dimension,
+    },
+}
+
+impl fmt::Display for UnitError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            UnitError::NoNumber { text } => write!(
+                f,
+                "expected a number or a string \"<number> <unit>\", got \"{text}\""
+            ),
+            UnitError::NotFinite { text } => {
+                write!(f, "must be a finite number, got {text}")
+            }
+            UnitError::UnknownUnit {
+                symbol,
+                expected,
+                suggestion,
+            } => {
+                write!(f, "unknown unit \"{symbol}\"")?;
+                if let Some(s) = suggestion {
+                    write!(f, " (did you mean \"{s}\"?)")?;
+                }
+                let (what, examples) = expected.describe();
+                write!(f, "; expected {what} such as {examples}")
+            }
+            UnitError::Malformed { text, reason } => {
+                write!(f, "cannot read the unit \"{text}\": {reason}")
+            }
+            UnitError::WrongDimension {
+                text,
+                got,
+                expected,
+            } => {
+                let (got_name, _) = got.describe();
+                let (want, examples) = expected.describe();
+                write!(
+                    f,
+                    "\"{text}\" is {got_name}, expected {want} (e.g. {examples})"
+                )
+            }
+        }
+    }
+}
+
+impl std::error::Error for UnitError {}
+
+impl Quantity {
+    /// A bare JSON number in a field of `dimension`: SI, except a frequency, which is in Hz.
+    pub fn from_number(value: f64, dimension: Dimension) -> Result<Quantity, UnitError> {
+        if !value.is_finite() {
+            return Err(UnitError::NotFinite {
+                text: value.to_string(),
+            });
+        }
+        let two_pi = if dimension == Dimension::FREQUENCY {
+            1
+        } else {
+            0
+        };
+        Ok(Quantity {
+            value,
+            two_pi,
+            dimension,
+        })
+    }
+
+    /// Reads `"<number> <unit>"` against the dimension the field expects.
+    ///
+    /// A string with a number and no unit is read as a bare number. In an acceleration field
+    /// the unit `g` alone is standard gravity (9.80665 m/s²); everywhere else `g` is the gram.
+    ///
+    /// ```
+    /// use vibration_api::units::{Dimension, Quantity};
+    /// let k = Quantity::parse("100 lbf/in", Dimension::STIFFNESS).unwrap();
+    /// assert!((k.si() - 17_512.683_524_647_64).abs() < 1e-9);
+    /// let f = Quantity::parse("3600 rpm", Dimension::FREQUENCY).unwrap();
+    /// assert_eq!(f.hz(), 60.0);
+    /// let a = Quantity::parse("0.25 g", Dimension::ACCELERATION).unwrap();
+    /// assert_eq!(a.si(), 0.25 * 9.80665);
+    /// ```
+    pub fn parse(text: &str, expected: Dimension) -> Result<Quantity, UnitError> {
+        let trimmed = text.trim();
+        let (number, unit) = split_number(trimmed).ok_or_else(|| UnitError::NoNumber {
+            text: text.to_string(),
+        })?;
+        let value: f64 = number.parse().map_err(|_| UnitError::NoNumber {
+            text: text.to_string(),
+        })?;
+        if !value.is_finite() {
+            return Err(UnitError::NotFinite {
+                text: text.to_string(),
+            });
+        }
+        let unit = unit.trim();
+        if unit.is_empty() {
+            return Quantity::from_number(value, expected);
+        }
+        if expected == Dimension::ACCELERATION && unit == "g" {
+            return Ok(Quantity {
+                value: value * STANDARD_GRAVITY,
+                two_pi: 0,
+                dimension: expected,
+            });
+        }
+        let (factor, two_pi, dimension) = parse_unit(unit, expected)?;
+        if dimension != expected {
+            return Err(UnitError::WrongDimension {
+                text: trimmed.to_string(),
+                got: dimension,
+                expected,
+            });
+        }
+        let value = value * factor;
+        if !value.is_finite() {
+            return Err(UnitError::NotFinite {
+                text: text.to_string(),
+            });
+        }
+        Ok(Quantity {
+            value,
+            two_pi,
+            dimension,
+        })
+    }
+
+    /// The value in SI coherent units (rad/s for a frequency, rad for an angle).
+    pub fn si(&self) -> f64 {
+        self.value * TAU.powi(i32::from(self.two_pi))
+    }
+
+    /// A frequency in Hz (cycles per second); for other dimensions, the SI value divided by 2π.
+    pub fn hz(&self) -> f64 {
+        self.value * TAU.powi(i32::from(self.two_pi) - 1)
+    }
+
+    /// The dimension of the quantity.
+    pub fn dimension(&self) -> Dimension {
+        self.dimension
+    }
+}
+
+/// Splits a leading decimal number (sign, digits, point, exponent) from the rest.
+fn split_number(text: &str) -> Option<(&str, &str)> {
+    let bytes = text.as_bytes();
+    let mut i = 0;
+    if i < bytes.len() && (bytes[i] == b'+' || bytes[i] == b'-') {
+        i += 1;
+    }
+    let digits_start = i;
+    while i < bytes.len() && bytes[i].is_ascii_digit() {
+        i += 1;
+    }
+    let mut digits = i - digits_start;
+    if i < bytes.len() && bytes[i] == b'.' {
+        i += 1;
+        let frac_start = i;
+        while i < bytes.len() && bytes[i].is_ascii_digit() {
+            i += 1;
+        }
+        digits += i - frac_start;
+    }
+    if digits == 0 {
+        return None;
+    }
+    // An exponent only when digits follow: "2e-3 m" is a number, "2 ms" is not "2e…".
+    if i < bytes.len() && (bytes[i] == b'e' || bytes[i] == b'E') {
+        let mut j = i + 1;
+        if j < bytes.len() && (bytes[j] == b'+' || bytes[j] == b'-') {
+            j += 1;
+        }
+        let exp_start = j;
+        while j < bytes.len() && bytes[j].is_ascii_digit() {
+            j += 1;
+        }
+        if j > exp_start {
+            i = j;
+        }
+    }
+    Some(text.split_at(i))
+}
+
+/// Parses a unit expression into (factor, power of 2π, dimension).
+fn parse_unit(unit: &str, expected: Dimension) -> Result<(f64, i8, Dimension), UnitError> {
+    let mut factor = 1.0;
+    let mut two_pi: i8 = 0;
+    let mut dimension = Dimension::DIMENSIONLESS;
+    let malformed = |reason| UnitError::Malformed {
+        text: unit.to_string(),
+        reason,
+    };
+    let mut sign: i8 = 1;
+    let mut expect_term = true;
+    let mut rest = unit;
+    while !rest.is_empty() {
+        let c = rest.chars().next().unwrap_or(' ');
+        if c == '*' || c == '·' || c == '⋅' || c == '/' || c == ' ' {
+            if c == ' ' {
+                rest = &rest[c.len_utf8()..];
+                continue;
+            }
+            if expect_term {
+                return Err(malformed("an operator must stand between two units"));
+            }
+            sign = if c == '/' { -1 } else { 1 };
+            expect_term = true;
+            rest = &rest[c.len_utf8()..];
+            continue;
+        }
+        if !expect_term {
+            // "N m": a space between two symbols multiplies them.
+            sign = 1;
+        }
+        let end = rest
+            .find(['*', '·', '⋅', '/', ' ', '^', '²', '³'])
+            .unwrap_or(rest.len());
+        let name = &rest[..end];
+        rest = &rest[end..];
+        let mut power: i8 = 1;
+        if let Some(after) = rest.strip_prefix('^') {
+            let digits_end = after
+                .find(|ch: char| !(ch.is_ascii_digit() || ch == '-'))
+                .unwrap_or(after.len());
+            power = after[..digits_end]
+                .parse()
+                .ok()
+                .filter(|p: &i8| (-4..=4).contains(p) && *p != 0)
+                .ok_or_else(|| malformed("a power must be a whole number from -4 to 4"))?;
+            rest = &after[digits_end..];
+        } else if let Some(after) = rest.strip_prefix('²') {
+            power = 2;
+            rest = after;
+        } else if let Some(after) = rest.strip_prefix('³') {
+            power = 3;
+            rest = after;
+        }
+        let symbol = lookup(name).ok_or_else(|| UnitError::UnknownUnit {
+            symbol: name.to_string(),
+            expected,
+            suggestion: suggest(name),
+        })?;
+        let p = sign * power;
+        factor *= symbol.value.powi(i32::from(p));
+        two_pi += symbol.two_pi * p;
+        dimension = dimension.mul(symbol.dimension, p);
+        expect_term = false;
+    }
+    if expect_term {
+        return Err(malformed("the unit ends with an operator"));
+    }
+    Ok((factor, two_pi, dimension))
+}
+
+/// The closest known symbol to a misspelt one, if it is close enough to be a typo.
+fn suggest(name: &str) -> Option<&'static str> {
+    closest(name, SYMBOL_NAMES.iter().copied())
+}
+
+/// The candidate closest to `word` by edit distance, if within a typo's reach (≤ 2 edits,
+/// and fewer than the word's length). Case differences count as half an edit.
+pub fn closest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    let limit = 2.min(word.chars().count().saturating_sub(1)).max(1);
+    candidates
+        .into_iter()
+        .map(|c| (edit_distance(word, c), c))
+        .filter(|(d, _)| *d <= limit * 2)
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, c)| c)
+}
+
+/// Levenshtein distance ×2, a case-only difference costing 1 instead of 2.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let a: Vec<char> = a.chars().collect();
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).map(|j| 2 * j).collect();
+    for (i, ca) in a.iter().enumerate() {
+        let mut cur = vec![2 * (i + 1); b.len() + 1];
+        for (j, cb) in b.iter().enumerate() {
+            let sub = if ca == cb {
+                0
+            } else if ca.eq_ignore_ascii_case(cb) {
+                1
+            } else {
+                2
+            };
+            cur[j + 1] = (prev[j] + sub).min(prev[j + 1] + 2).min(cur[j] + 2);
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn si(text: &str, dim: Dimension) -> f64 {
+        match Quantity::parse(text, dim) {
+            Ok(q) => q.si(),
+            Err(e) => panic!("{text}: {e}"),
+        }
+    }
+
+    #[test]
+    fn every_unit_of_the_contract_converts_exactly() {
+        use Dimension as D;
+        let cases: &[(&str, D, f64)] = &[
+            ("1 kg", D::MASS, 1.0),
+            ("1 g", D::MASS, 1e-3),
+            ("1 t", D::MASS, 1000.0),
+            ("1 lb", D::MASS, 0.453_592_37),
+            ("1 slug", D::MASS, 14.593_902_937_206_364),
+            ("1 lbf*s^2/in", D::MASS, 175.126_835_246_476_4),
+            ("1 m", D::LENGTH, 1.0),
+            ("1 cm", D::LENGTH, 0.01),
+            ("1 mm", D::LENGTH, 1e-3),
+            ("1 um", D::LENGTH, 1e-6),
+            ("1 in", D::LENGTH, 0.0254),
+            ("1 ft", D::LENGTH, 0.3048),
+            ("1 s", D::TIME, 1.0),
+            ("1 ms", D::TIME, 1e-3),
+            ("1 min", D::TIME, 60.0),
+            ("1 Hz", D::FREQUENCY, TAU),
+            ("1 kHz", D::FREQUENCY, 1000.0 * TAU),
+            ("60 rpm", D::FREQUENCY, TAU),
+            ("60 cpm", D::FREQUENCY, TAU),
+            ("62.8 rad/s", D::FREQUENCY, 62.8),
+            ("1 m/s", D::VELOCITY, 1.0),
+            ("1 mm/s", D::VELOCITY, 1e-3),
+            ("1 in/s", D::VELOCITY, 0.0254),
+            ("1 ft/s", D::VELOCITY, 0.3048),
+            ("36 km/h", D::VELOCITY, 10.0),
+            ("1 mph", D::VELOCITY, 0.447_04),
+            ("1 m/s^2", D::ACCELERATION, 1.0),
+            ("1 g", D::ACCELERATION, 9.806_65),
+            ("1 in/s^2", D::ACCELERATION, 0.0254),
+            ("1 ft/s^2", D::ACCELERATION, 0.3048),
+            ("1 N", D::FORCE, 1.0),
+            ("1 kN", D::FORCE, 1000.0),
+            ("1 mN", D::FORCE, 1e-3),
+            ("1 lbf", D::FORCE, 4.448_221_615_260_5),
+            ("1 kip", D::FORCE, 4_448.221_615_260_5),
+            ("1 N/m", D::STIFFNESS, 1.0),
+            ("1 N/mm", D::STIFFNESS, 1000.0),
+            ("1 kN/m", D::STIFFNESS, 1000.0),
+            ("1 lbf/in", D::STIFFNESS, 175.126_835_246_476_4),
+            ("1 lbf/ft", D::STIFFNESS, 14.593_902_937_206_364),
+            ("1 N*s/m", D::DAMPING, 1.0),
+            ("1 N*s/mm", D::DAMPING, 1000.0),
+            ("1 lbf*s/in", D::DAMPING, 175.126_835_246_476_4),
+            ("1 lbf*s/ft", D::DAMPING, 14.593_902_937_206_364),
+            ("1 kg*m", D::UNBALANCE, 1.0),
+            ("1 g*mm", D::UNBALANCE, 1e-6),
+            ("1 g*cm", D::UNBALANCE, 1e-5),
+            ("1 oz*in", D::UNBALANCE, 0.028_349_523_125 * 0.0254),
+            ("1 lb*in", D::UNBALANCE, 0.453_592_37 * 0.0254),
+        ];
+        for (text, dim, want) in cases {
+            let got = si(text, *dim);
+            let err = ((got - want) / want).abs();
+            assert!(err <= 4.0 * f64::EPSILON, "{text}: got {got}, want {want}");
+        }
+    }
+
+    #[test]
+    fn frequencies_in_cycles_are_exact_in_hz() {
+        let q = Quantity::parse("3600 rpm", Dimension::FREQUENCY).unwrap();
+        assert_eq!(q.hz(), 60.0);
+        let q = Quantity::from_number(12.5, Dimension::FREQUENCY).unwrap();
+        assert_eq!(q.hz(), 12.5);
+        let q = Quantity::parse("62.8 rad/s", Dimension::FREQUENCY).unwrap();
+        assert_eq!(q.si(), 62.8);
+    }
+
+    #[test]
+    fn g_is_gravity_only_in_an_acceleration_field() {
+        assert_eq!(si("2 g", Dimension::MASS), 2e-3);
+        assert_eq!(si("2 g", Dimension::ACCELERATION), 2.0 * STANDARD_GRAVITY);
+        assert_eq!(si("12 g*mm", Dimension::UNBALANCE), 12e-6);
+    }
+
+    #[test]
+    fn unit_spellings_people_type_are_accepted() {
+        assert_eq!(si("554 N·s/m", Dimension::DAMPING), 554.0);
+        assert_eq!(si("554 N s/m", Dimension::DAMPING), 554.0);
+        assert_eq!(si("3 m/s²", Dimension::ACCELERATION), 3.0);
+        assert_eq!(si("1.5e-3 m", Dimension::LENGTH), 1.5e-3);
+        assert_eq!(si("10kg", Dimension::MASS), 10.0);
+        assert_eq!(si(" 10 ", Dimension::MASS), 10.0);
+        assert_eq!(si("2 ms", Dimension::TIME), 2e-3);
+        assert_eq!(si("-3 N/m", Dimension::STIFFNESS), -3.0);
+        assert!((si("10 hz", Dimension::FREQUENCY) - 10.0 * TAU).abs() < 1e-12);
+    }
+
+    #[test]
+    fn wrong_dimension_names_both_dimensions() {
+        let err = Quantity::parse("100 lbf", Dimension::STIFFNESS).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "\"100 lbf\" is a force, expected a stiffness (e.g. N/m, N/mm, kN/m, lbf/in)"
+        );
+    }
+
+    #[test]
+    fn unknown_unit_suggests_the_closest_symbol() {
+        let err = Quantity::parse("10 kgg", Dimension::MASS).unwrap_err();
+        assert!(err.to_string().contains("did you mean \"kg\""), "{err}");
+        let err = Quantity::parse("10 furlong", Dimension::LENGTH).unwrap_err();
+        assert!(!err.to_string().contains("did you mean"), "{err}");
+    }
+
+    #[test]
+    fn malformed_text_is_an_error_not_a_number() {
+        for text in [
+            "", "kg", "abc", "1e999 kg", "NaN", "inf kg", "1 N**m", "1 m^x", "1 m/",
+        ] {
+            assert!(
+                Quantity::parse(text, Dimension::MASS).is_err(),
+                "{text:?} was accepted"
+            );
+        }
+    }
+
+    #[test]
+    fn closest_finds_typos_only() {
+        let fields = ["stiffness", "mass", "damping", "damping_ratio"];
+        assert_eq!(closest("stifness", fields), Some("stiffness"));
+        assert_eq!(closest("Mass", fields), Some("mass"));
+        assert_eq!(closest("zzz", fields), None);
+    }
+}
