@@ -383,6 +383,23 @@ impl Quantity {
         })
     }
 
+    /// Reads `"<number> <unit>"` of whatever dimension its unit has (a bare number is a pure
+    /// number; `g` alone is standard gravity). For ratios of two like quantities.
+    pub fn parse_any(text: &str) -> Result<Quantity, UnitError> {
+        let (_, unit) = split_number(text.trim()).ok_or_else(|| UnitError::NoNumber {
+            text: text.to_string(),
+        })?;
+        let unit = unit.trim();
+        let dimension = if unit.is_empty() {
+            Dimension::DIMENSIONLESS
+        } else if unit == "g" {
+            Dimension::ACCELERATION
+        } else {
+            parse_unit(unit, Dimension::DIMENSIONLESS)?.2
+        };
+        Quantity::parse(text, dimension)
+    }
+
     /// The value in SI coherent units (rad/s for a frequency, rad for an angle).
     pub fn si(&self) -> f64 {
         self.value * TAU.powi(i32::from(self.two_pi))

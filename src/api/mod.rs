@@ -1,1 +1,223 @@
-//! HTTP layer.
+//! The HTTP layer: routes, their OpenAPI description, layers, configuration.
+//!
+//! Routes are registered with their documentation through utoipa-axum's `OpenApiRouter`, so a
+//! route cannot exist undocumented; [`router`] is used by the server and by the tests alike.
+
+pub mod damping;
+pub mod error;
+pub mod free_response;
+pub mod input;
+pub mod system;
+
+use axum::extract::{DefaultBodyLimit, Request};
+use axum::http::{HeaderValue, StatusCode, header};
+use axum::middleware::{self, Next};
+use axum::response::{IntoResponse, Response};
+use axum::{Json, Router};
+use error::{ApiError, FieldError, Problem};
+use serde::Serialize;
+use std::sync::Arc;
+use std::time::Duration;
+use tower_http::catch_panic::CatchPanicLayer;
+use tower_http::compression::CompressionLayer;
+use tower_http::cors::CorsLayer;
+use tower_http::timeout::TimeoutLayer;
+use tower_http::trace::TraceLayer;
+use utoipa::openapi::OpenApi as OpenApiDoc;
+use utoipa::{OpenApi, ToSchema};
+use utoipa_axum::router::OpenApiRouter;
+use utoipa_axum::routes;
+use utoipa_swagger_ui::{Config as SwaggerConfig, SwaggerUi};
+
+/// Default limit on a request body: 1 MiB.
+pub const DEFAULT_MAX_BODY_BYTES: usize = 1024 * 1024;
+/// Default limit on the time to answer one request.
+pub const DEFAULT_REQUEST_TIMEOUT: Duration = Duration::from_secs(30);
+
+/// Server settings that shape the router.
+#[derive(Debug, Clone)]
+pub struct Config {
+    /// Largest accepted request body, bytes (`MAX_BODY_BYTES`).
+    pub max_body_bytes: usize,
+    /// Longest time to answer a request before a 503 (`REQUEST_TIMEOUT_SECS`).
+    pub request_timeout: Duration,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Config {
+            max_body_bytes: DEFAULT_MAX_BODY_BYTES,
+            request_timeout: DEFAULT_REQUEST_TIMEOUT,
+        }
+    }
+}
+
+#[derive(OpenApi)]
+#[openapi(
+    info(
+        title = "vibration-api",
+        description = "Single-degree-of-freedom vibration analysis: exact closed forms, units on \
+every input, RFC 9457 errors naming the field.\n\n\
+**Units.** Every dimensional input is a number in SI coherent units (kg, m, s, N, N/m, N·s/m, \
+kg·m; a bare number for a *frequency* is in Hz) or a string `\"<number> <unit>\"` read against \
+the field's dimension: `\"100 lbf/in\"`, `\"3600 rpm\"`, `\"0.25 g\"` (gravity in an acceleration \
+field, grams in a mass field), `\"554 N*s/m\"`. Outputs are SI; a name carries a unit suffix \
+(`_hz`, `_rad_s`, `_s`, `_deg`, ...) where the unit is not SI or is ambiguous. A value that does \
+not exist is `null`, never NaN.\n\n\
+**Errors** are `application/problem+json` with `type`, `title`, `status`, `detail`; a 422 has \
+`errors: [{pointer, detail}]`, one per invalid field, each a JSON Pointer into the request.\n\n\
+**Limits.** Request bodies up to 1 MiB (`MAX_BODY_BYTES`), series up to 1,000,000 points, \
+30 s per request (`REQUEST_TIMEOUT_SECS`).",
+        license(name = "MIT"),
+    ),
+    components(schemas(Problem, FieldError)),
+    tags(
+        (name = "analyses", description = "Vibration analyses: POST a JSON request, get SI results."),
+        (name = "service", description = "Health and documentation."),
+    )
+)]
+struct ApiDoc;
+
+/// The shared state of the routes.
+#[derive(Clone)]
+pub struct AppState {
+    openapi_json: Arc<String>,
+}
+
+/// The routes with their documentation, before state and layers.
+fn documented_routes() -> OpenApiRouter<AppState> {
+    OpenApiRouter::with_openapi(ApiDoc::openapi())
+        .routes(routes!(health))
+        .routes(routes!(openapi_document))
+        .routes(routes!(free_response::free_response))
+        .routes(routes!(damping::damping_conversions))
+}
+
+/// The OpenAPI document of the service, as JSON.
+pub fn openapi() -> serde_json::Value {
+    let (_, mut doc): (_, OpenApiDoc) = documented_routes().split_for_parts();
+    doc.info.version = env!("CARGO_PKG_VERSION").to_string();
+    let mut value = serde_json::to_value(&doc).unwrap_or_default();
+    input::finish_quantity_fields(&mut value);
+    value
+}
+
+/// The OpenAPI document as served at `/openapi.json` and committed in `openapi/openapi.json`.
+pub fn openapi_json() -> String {
+    let mut text = serde_json::to_string_pretty(&openapi()).unwrap_or_default();
+    text.push('\n');
+    text
+}
+
+/// The whole service: routes, docs, and layers (problem+json for every error, body limit,
+/// time limit, panics caught, gzip, CORS, request tracing).
+pub fn router(config: &Config) -> Router {
+    let state = AppState {
+        openapi_json: Arc::new(openapi_json()),
+    };
+    let (routes, _) = documented_routes().split_for_parts();
+    let limit = config.max_body_bytes;
+    let docs = SwaggerUi::new("/docs").config(
+        SwaggerConfig::new(["/openapi.json"])
+            .validator_url("none")
+            .try_it_out_enabled(true),
+    );
+    let app = routes
+        .merge(docs)
+        .fallback(not_found)
+        .with_state(state)
+        .layer(DefaultBodyLimit::max(limit))
+        .layer(middleware::from_fn(move |mut req: Request, next: Next| {
+            req.extensions_mut().insert(input::BodyLimit(limit));
+            next.run(req)
+        }))
+        .layer(CatchPanicLayer::custom(error::panic_response));
+    // `Router::layer` wraps each route inside its method router, before axum adds `Allow` to
+    // a 405: the layers that must see the final response wrap the whole app as one service.
+    Router::new()
+        .fallback_service(app)
+        .layer(TimeoutLayer::with_status_code(
+            StatusCode::SERVICE_UNAVAILABLE,
+            config.request_timeout,
+        ))
+        .layer(middleware::from_fn(error::problem_for_plain_errors))
+        .layer(CompressionLayer::new())
+        .layer(CorsLayer::permissive().max_age(Duration::from_secs(3600)))
+        .layer(TraceLayer::new_for_http())
+}
+
+async fn not_found(method: axum::http::Method, uri: axum::http::Uri) -> ApiError {
+    ApiError::not_found(&method, uri.path())
+}
+
+/// Serializes a response body as JSON (a value that is not finite would be written `null` by
+/// serde_json: the solver guarantees there is none, and the tests check it).
+pub fn json_response<T: Serialize>(value: &T) -> Result<Response, ApiError> {
+    let body = serde_json::to_vec(value).map_err(|e| {
+        tracing::error!(error = %e, "serializing a response failed");
+        ApiError::internal()
+    })?;
+    Ok((
+        [(
+            header::CONTENT_TYPE,
+            HeaderValue::from_static("application/json"),
+        )],
+        body,
+    )
+        .into_response())
+}
+
+/// Runs CPU-bound work (large series and their serialization) off the async workers, so the
+/// time limit can fire and other requests keep being served.
+pub async fn blocking<F>(work: F) -> Result<Response, ApiError>
+where
+    F: FnOnce() -> Result<Response, ApiError> + Send + 'static,
+{
+    tokio::task::spawn_blocking(work).await.unwrap_or_else(|e| {
+        tracing::error!(error = %e, "a blocking task failed");
+        Err(ApiError::internal())
+    })
+}
+
+/// Health of the service.
+#[derive(Serialize, ToSchema)]
+pub struct Health {
+    /// Always `ok` while the service answers.
+    #[schema(example = "ok")]
+    status: &'static str,
+    /// The crate version.
+    #[schema(example = "0.1.0")]
+    version: &'static str,
+}
+
+/// Liveness and readiness.
+#[utoipa::path(
+    get,
+    path = "/health",
+    tag = "service",
+    responses((status = 200, description = "The service is up.", body = Health))
+)]
+async fn health() -> Json<Health> {
+    Json(Health {
+        status: "ok",
+        version: env!("CARGO_PKG_VERSION"),
+    })
+}
+
+/// This OpenAPI 3.1 document (identical to `openapi/openapi.json` in the repository).
+#[utoipa::path(
+    get,
+    path = "/openapi.json",
+    tag = "service",
+    responses((status = 200, description = "The OpenAPI document.", content_type = "application/json"))
+)]
+async fn openapi_document(axum::extract::State(state): axum::extract::State<AppState>) -> Response {
+    (
+        [(
+            header::CONTENT_TYPE,
+            HeaderValue::from_static("application/json"),
+        )],
+        state.openapi_json.as_str().to_owned(),
+    )
+        .into_response()
+}

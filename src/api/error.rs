@@ -1,0 +1,382 @@
+//! Errors as RFC 9457 problem details (`application/problem+json`), from every route.
+//!
+//! - [`ApiError`] is what handlers and extractors return; `?` works on [`SolverError`].
+//! - [`problem_for_plain_errors`] is a middleware that turns every other error response (axum's
+//!   404 and 405, tower-http's 413 and time-out, anything with a plain body) into a problem too,
+//!   keeping its headers (`Allow`).
+//! - [`ErrorResponses`] documents the error responses of an analysis route in the spec.
+
+use crate::solver::SolverError;
+use axum::body::Body;
+use axum::extract::Request;
+use axum::http::{HeaderValue, Method, StatusCode, header};
+use axum::middleware::Next;
+use axum::response::{IntoResponse, Response};
+use serde::Serialize;
+use std::collections::BTreeMap;
+use utoipa::ToSchema;
+use utoipa::openapi::{ContentBuilder, RefOr, ResponseBuilder};
+
+/// The media type of every error body.
+pub const PROBLEM_JSON: &str = "application/problem+json";
+
+/// One invalid field of the request.
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+pub struct FieldError {
+    /// JSON Pointer (RFC 6901) to the offending value in the request body (`""` is the body
+    /// itself). For a missing field, the pointer names where it should be.
+    #[schema(example = "/system/mass")]
+    pub pointer: String,
+    /// What was expected and what was received.
+    #[schema(example = "must be greater than 0, got -1")]
+    pub detail: String,
+}
+
+/// An RFC 9457 problem details object.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+#[schema(example = json!({
+    "type": "/problems/validation-error",
+    "title": "Invalid request",
+    "status": 422,
+    "detail": "1 field of the request is invalid",
+    "instance": "/v1/free-response",
+    "errors": [{"pointer": "/system/mass", "detail": "must be greater than 0, got -1"}]
+}))]
+pub struct Problem {
+    /// A URI reference naming the kind of problem: `/problems/validation-error`,
+    /// `/problems/malformed-json`, `/problems/unsupported-media-type`,
+    /// `/problems/payload-too-large`, `/problems/not-found`, `/problems/method-not-allowed`,
+    /// `/problems/timeout`, `/problems/internal-error`, or `about:blank` for other HTTP statuses.
+    #[serde(rename = "type")]
+    #[schema(example = "/problems/validation-error")]
+    pub type_: String,
+    /// A short summary of the kind of problem, the same for every occurrence.
+    #[schema(example = "Invalid request")]
+    pub title: String,
+    /// The HTTP status code.
+    #[schema(example = 422)]
+    pub status: u16,
+    /// What went wrong in this request, for a person to act on.
+    #[schema(example = "1 field of the request is invalid")]
+    pub detail: String,
+    /// The request path.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(example = "/v1/free-response")]
+    pub instance: Option<String>,
+    /// Validation errors: one entry per invalid field, all of them (422 only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub errors: Option<Vec<FieldError>>,
+    /// Line of the request body where malformed JSON was found (400 only), from 1.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(example = 1)]
+    pub line: Option<usize>,
+    /// Column of that line (400 only), from 1.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(example = 17)]
+    pub column: Option<usize>,
+}
+
+/// An error answered as a problem+json response.
+#[derive(Debug, Clone)]
+pub struct ApiError {
+    status: StatusCode,
+    problem: Box<Problem>,
+}
+
+impl ApiError {
+    fn new(status: StatusCode, slug: &str, title: &str, detail: impl Into<String>) -> Self {
+        ApiError {
+            status,
+            problem: Box::new(Problem {
+                type_: format!("/problems/{slug}"),
+                title: title.to_string(),
+                status: status.as_u16(),
+                detail: detail.into(),
+                instance: None,
+                errors: None,
+                line: None,
+                column: None,
+            }),
+        }
+    }
+
+    /// 422 with one entry per invalid field.
+    pub fn validation(errors: Vec<FieldError>) -> Self {
+        let detail = match errors.as_slice() {
+            [one] => format!("{}: {}", display_pointer(&one.pointer), one.detail),
+            _ => format!("{} fields of the request are invalid", errors.len()),
+        };
+        let mut e = ApiError::new(
+            StatusCode::UNPROCESSABLE_ENTITY,
+            "validation-error",
+            "Invalid request",
+            detail,
+        );
+        e.problem.errors = Some(errors);
+        e
+    }
+
+    /// 422 for one field.
+    pub fn field(pointer: impl Into<String>, detail: impl Into<String>) -> Self {
+        ApiError::validation(vec![FieldError {
+            pointer: pointer.into(),
+            detail: detail.into(),
+        }])
+    }
+
+    /// 400: the body is not JSON. `line` and `column` from serde_json (1-based).
+    pub fn malformed_json(detail: impl Into<String>, line: usize, column: usize) -> Self {
+        let mut e = ApiError::new(
+            StatusCode::BAD_REQUEST,
+            "malformed-json",
+            "Malformed JSON",
+            detail,
+        );
+        e.problem.line = Some(line);
+        e.problem.column = Some(column);
+        e
+    }
+
+    /// 400 for a body that is empty or not JSON at all.
+    pub fn bad_request(detail: impl Into<String>) -> Self {
+        ApiError::new(
+            StatusCode::BAD_REQUEST,
+            "malformed-json",
+            "Malformed JSON",
+            detail,
+        )
+    }
+
+    /// 415: the body is not declared as JSON.
+    pub fn unsupported_media_type(detail: impl Into<String>) -> Self {
+        ApiError::new(
+            StatusCode::UNSUPPORTED_MEDIA_TYPE,
+            "unsupported-media-type",
+            "Unsupported media type",
+            detail,
+        )
+    }
+
+    /// 413: the body is over the limit.
+    pub fn payload_too_large(limit: usize) -> Self {
+        ApiError::new(
+            StatusCode::PAYLOAD_TOO_LARGE,
+            "payload-too-large",
+            "Request body too large",
+            format!("the request body exceeds the limit of {limit} bytes"),
+        )
+    }
+
+    /// 404 for a path with no route.
+    pub fn not_found(method: &Method, path: &str) -> Self {
+        ApiError::new(
+            StatusCode::NOT_FOUND,
+            "not-found",
+            "Not found",
+            format!(
+                "no route for {method} {path}; the routes are listed at /openapi.json and /docs"
+            ),
+        )
+    }
+
+    /// 500 with nothing internal in it; the cause is logged, not sent.
+    pub fn internal() -> Self {
+        ApiError::new(
+            StatusCode::INTERNAL_SERVER_ERROR,
+            "internal-error",
+            "Internal server error",
+            "the server failed to answer this request; the failure has been logged",
+        )
+    }
+
+    /// The HTTP status.
+    pub fn status(&self) -> StatusCode {
+        self.status
+    }
+
+    /// A solver refusal, with the pointer of the field it is about.
+    pub fn from_solver(err: &SolverError, pointer: impl Into<String>) -> Self {
+        ApiError::field(pointer, err.to_string())
+    }
+}
+
+/// `/system/mass` → `system.mass`, for a one-line `detail`.
+fn display_pointer(pointer: &str) -> String {
+    if pointer.is_empty() {
+        "body".to_string()
+    } else {
+        pointer
+            .trim_start_matches('/')
+            .replace('/', ".")
+            .replace("~1", "/")
+            .replace("~0", "~")
+    }
+}
+
+impl From<SolverError> for ApiError {
+    /// Solver errors name their parameter as the API does (`mass`, `samples/duration`); the
+    /// system's parameters live under `/system`.
+    fn from(err: SolverError) -> Self {
+        let name = err.name();
+        let pointer = if name.contains('/') {
+            format!("/{name}")
+        } else {
+            format!("/system/{name}")
+        };
+        ApiError::from_solver(&err, pointer)
+    }
+}
+
+fn problem_response(status: StatusCode, problem: &Problem) -> Response {
+    let body = serde_json::to_vec(problem).unwrap_or_else(|_| b"{}".to_vec());
+    (
+        status,
+        [(header::CONTENT_TYPE, HeaderValue::from_static(PROBLEM_JSON))],
+        body,
+    )
+        .into_response()
+}
+
+impl IntoResponse for ApiError {
+    fn into_response(self) -> Response {
+        problem_response(self.status, &self.problem)
+    }
+}
+
+/// Turns every error response that is not already a problem into one, keeping its headers.
+///
+/// axum answers an unknown method with an empty 405 (and an `Allow` header), tower-http's
+/// limits and time-outs with empty or plain-text bodies: clients get problem+json from all.
+pub async fn problem_for_plain_errors(req: Request, next: Next) -> Response {
+    let method = req.method().clone();
+    let path = req.uri().path().to_string();
+    let response = next.run(req).await;
+    let status = response.status();
+    let is_problem = response
+        .headers()
+        .get(header::CONTENT_TYPE)
+        .is_some_and(|v| v.as_bytes().starts_with(PROBLEM_JSON.as_bytes()));
+    if !(status.is_client_error() || status.is_server_error()) || is_problem {
+        return response;
+    }
+    let (mut parts, _) = response.into_parts();
+    let (slug, title, detail) = match status {
+        StatusCode::NOT_FOUND => (
+            "not-found",
+            "Not found",
+            format!("no route for {method} {path}; the routes are listed at /openapi.json"),
+        ),
+        StatusCode::METHOD_NOT_ALLOWED => {
+            let allow = parts
+                .headers
+                .get(header::ALLOW)
+                .and_then(|v| v.to_str().ok())
+                .unwrap_or("")
+                .to_string();
+            (
+                "method-not-allowed",
+                "Method not allowed",
+                format!("{method} is not allowed on {path}; allowed: {allow}"),
+            )
+        }
+        StatusCode::PAYLOAD_TOO_LARGE => (
+            "payload-too-large",
+            "Request body too large",
+            "the request body exceeds the server's limit".to_string(),
+        ),
+        StatusCode::SERVICE_UNAVAILABLE | StatusCode::REQUEST_TIMEOUT => (
+            "timeout",
+            "Request timed out",
+            "the request did not complete within the server's time limit".to_string(),
+        ),
+        _ => (
+            "about:blank",
+            status.canonical_reason().unwrap_or("Error"),
+            status.canonical_reason().unwrap_or("Error").to_string(),
+        ),
+    };
+    let problem = Problem {
+        type_: if slug == "about:blank" {
+            slug.to_string()
+        } else {
+            format!("/problems/{slug}")
+        },
+        title: title.to_string(),
+        status: status.as_u16(),
+        detail,
+        instance: Some(path),
+        errors: None,
+        line: None,
+        column: None,
+    };
+    let body = serde_json::to_vec(&problem).unwrap_or_default();
+    parts
+        .headers
+        .insert(header::CONTENT_TYPE, HeaderValue::from_static(PROBLEM_JSON));
+    parts.headers.remove(header::CONTENT_LENGTH);
+    Response::from_parts(parts, Body::from(body))
+}
+
+/// The answer to a panic inside a handler: a generic 500 (the panic is logged by the layer).
+pub fn panic_response(_panic: Box<dyn std::any::Any + Send + 'static>) -> Response {
+    tracing::error!("a request handler panicked");
+    ApiError::internal().into_response()
+}
+
+/// The error responses every analysis route can give, for the spec.
+pub struct ErrorResponses;
+
+impl utoipa::IntoResponses for ErrorResponses {
+    fn responses() -> BTreeMap<String, RefOr<utoipa::openapi::response::Response>> {
+        let cases: [(u16, &str); 7] = [
+            (
+                400,
+                "Malformed JSON, or an empty body: `detail`, `line` and `column` say where.",
+            ),
+            (
+                404,
+                "No such route (every unknown path answers with a problem).",
+            ),
+            (
+                413,
+                "The body is larger than the server's limit (1 MiB by default, `MAX_BODY_BYTES`).",
+            ),
+            (
+                415,
+                "The body is not declared as `Content-Type: application/json`.",
+            ),
+            (
+                422,
+                "Validation failed: `errors` has one entry per invalid field, each with a JSON \
+                 Pointer into the request; or the solver refused the case (no steady state, \
+                 overflow), with the field that causes it.",
+            ),
+            (
+                500,
+                "Internal error; nothing internal is disclosed, the cause is logged.",
+            ),
+            (
+                503,
+                "The request did not complete within the server's time limit \
+                 (30 s by default, `REQUEST_TIMEOUT_SECS`).",
+            ),
+        ];
+        cases
+            .into_iter()
+            .map(|(status, description)| {
+                let response = ResponseBuilder::new()
+                    .description(description)
+                    .content(
+                        PROBLEM_JSON,
+                        ContentBuilder::new()
+                            .schema(Some(RefOr::Ref(utoipa::openapi::Ref::from_schema_name(
+                                Problem::name(),
+                            ))))
+                            .build(),
+                    )
+                    .build();
+                (status.to_string(), RefOr::T(response))
+            })
+            .collect()
+    }
+}

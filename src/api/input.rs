@@ -1,0 +1,414 @@
+//! Reading requests: the JSON body extractor and a field reader that collects every error.
+//!
+//! Requests are read from a `serde_json::Value` rather than deserialized straight into
+//! structs, so that one request can report *all* its invalid fields (each with a JSON Pointer),
+//! name unknown fields with a suggestion, and read every quantity against the dimension of its
+//! field. The structs that document the requests in the spec are the single source of the
+//! known field names ([`schema_fields`]), so the docs and the unknown-field check cannot drift.
+
+use super::error::{ApiError, FieldError};
+use crate::units::{Dimension, Quantity, closest};
+use axum::body::Bytes;
+use axum::extract::{FromRequest, Request};
+use axum::http::header;
+use serde_json::{Map, Value};
+use utoipa::openapi::schema::{ObjectBuilder, Schema, Type};
+use utoipa::openapi::{RefOr, schema};
+use utoipa::{PartialSchema, ToSchema};
+
+/// The body of a JSON request, as a `Value`, with problem+json rejections.
+pub struct JsonBody(pub Value);
+
+impl<S: Send + Sync> FromRequest<S> for JsonBody {
+    type Rejection = ApiError;
+
+    async fn from_request(req: Request, state: &S) -> Result<Self, Self::Rejection> {
+        let content_type = req
+            .headers()
+            .get(header::CONTENT_TYPE)
+            .map(|v| String::from_utf8_lossy(v.as_bytes()).into_owned());
+        match content_type.as_deref() {
+            Some(ct) if is_json(ct) => {}
+            Some(ct) => {
+                return Err(ApiError::unsupported_media_type(format!(
+                    "expected Content-Type: application/json, got {ct} (with curl: -H 'Content-Type: application/json')"
+                )));
+            }
+            None => {
+                return Err(ApiError::unsupported_media_type(
+                    "expected Content-Type: application/json, got no Content-Type header",
+                ));
+            }
+        }
+        let limit = req
+            .extensions()
+            .get::<BodyLimit>()
+            .map_or(super::DEFAULT_MAX_BODY_BYTES, |l| l.0);
+        let bytes = Bytes::from_request(req, state).await.map_err(|rejection| {
+            if rejection.status() == axum::http::StatusCode::PAYLOAD_TOO_LARGE {
+                ApiError::payload_too_large(limit)
+            } else {
+                ApiError::bad_request(format!("could not read the request body: {rejection}"))
+            }
+        })?;
+        parse_json(&bytes).map(JsonBody)
+    }
+}
+
+/// The configured body limit, put in the request's extensions by the router, for messages.
+#[derive(Debug, Clone, Copy)]
+pub struct BodyLimit(pub usize);
+
+fn is_json(content_type: &str) -> bool {
+    let essence = content_type
+        .split(';')
+        .next()
+        .unwrap_or("")
+        .trim()
+        .to_ascii_lowercase();
+    essence == "application/json"
+        || (essence.starts_with("application/") && essence.ends_with("+json"))
+}
+
+/// Parses a body as JSON; a syntax error is a 400 with its line and column.
+pub fn parse_json(bytes: &[u8]) -> Result<Value, ApiError> {
+    if bytes.iter().all(u8::is_ascii_whitespace) {
+        return Err(ApiError::bad_request(
+            "the request body is empty; expected a JSON object",
+        ));
+    }
+    serde_json::from_slice(bytes).map_err(|e| {
+        let message = e.to_string();
+        // serde_json appends " at line L column C"; the fields carry it already.
+        let what = message
+            .rsplit_once(" at line ")
+            .map_or(message.as_str(), |(w, _)| w);
+        ApiError::malformed_json(
+            format!(
+                "the body is not valid JSON: {what} (line {}, column {})",
+                e.line(),
+                e.column()
+            ),
+            e.line(),
+            e.column(),
+        )
+    })
+}
+
+/// The property names of a documented object schema (the known fields of a request object).
+pub fn schema_fields<T: ToSchema>() -> Vec<String> {
+    match T::schema() {
+        RefOr::T(Schema::Object(object)) => object.properties.keys().cloned().collect(),
+        _ => Vec::new(),
+    }
+}
+
+/// Appends a key to a JSON Pointer, escaping `~` and `/` (RFC 6901).
+pub fn pointer(base: &str, key: &str) -> String {
+    format!("{base}/{}", key.replace('~', "~0").replace('/', "~1"))
+}
+
+/// The kind of a JSON value, for messages.
+pub fn kind(value: &Value) -> &'static str {
+    match value {
+        Value::Null => "null",
+        Value::Bool(_) => "a boolean",
+        Value::Number(_) => "a number",
+        Value::String(_) => "a string",
+        Value::Array(_) => "an array",
+        Value::Object(_) => "an object",
+    }
+}
+
+/// Reads fields out of a request, collecting one error per invalid field.
+#[derive(Debug, Default)]
+pub struct Reader {
+    errors: Vec<FieldError>,
+}
+
+impl Reader {
+    /// A reader with no errors yet.
+    pub fn new() -> Self {
+        Reader::default()
+    }
+
+    /// Records an error at `pointer`.
+    pub fn error(&mut self, pointer: impl Into<String>, detail: impl Into<String>) {
+        self.errors.push(FieldError {
+            pointer: pointer.into(),
+            detail: detail.into(),
+        });
+    }
+
+    /// Whether any error has been recorded.
+    pub fn has_errors(&self) -> bool {
+        !self.errors.is_empty()
+    }
+
+    /// `Ok` when every field was valid, else a 422 listing every invalid field.
+    pub fn finish(self) -> Result<(), ApiError> {
+        if self.errors.is_empty() {
+            Ok(())
+        } else {
+            Err(ApiError::validation(self.errors))
+        }
+    }
+
+    /// `value` as an object whose keys are all in `known`; unknown keys are errors, each with
+    /// the closest known name as a suggestion.
+    pub fn object<'v>(
+        &mut self,
+        value: &'v Value,
+        at: &str,
+        known: &[String],
+    ) -> Option<&'v Map<String, Value>> {
+        let Value::Object(map) = value else {
+            self.error(at, format!("expected a JSON object, got {}", kind(value)));
+            return None;
+        };
+        for key in map.keys() {
+            if !known.iter().any(|k| k == key) {
+                let mut detail = format!("unknown field \"{key}\"");
+                if let Some(s) = closest(key, known.iter().map(String::as_str)) {
+                    detail.push_str(&format!(" (did you mean \"{s}\"?)"));
+                }
+                detail.push_str(&format!("; expected one of: {}", known.join(", ")));
+                self.error(pointer(at, key), detail);
+            }
+        }
+        Some(map)
+    }
+
+    /// An optional nested object (absent or `null` is `None`).
+    pub fn child<'v>(
+        &mut self,
+        map: &'v Map<String, Value>,
+        at: &str,
+        key: &str,
+        known: &[String],
+    ) -> Option<&'v Map<String, Value>> {
+        match map.get(key) {
+            None | Some(Value::Null) => None,
+            Some(v) => self.object(v, &pointer(at, key), known),
+        }
+    }
+
+    /// An optional quantity of `dimension`: a number (SI; Hz for a frequency) or
+    /// `"<number> <unit>"`. Absent or `null` is `None`; an invalid one is recorded.
+    pub fn quantity(
+        &mut self,
+        map: &Map<String, Value>,
+        at: &str,
+        key: &str,
+        dimension: Dimension,
+    ) -> Option<Quantity> {
+        let value = map.get(key)?;
+        let here = pointer(at, key);
+        let parsed = match value {
+            Value::Null => return None,
+            Value::Number(n) => match n.as_f64() {
+                Some(x) => Quantity::from_number(x, dimension),
+                None => {
+                    self.error(here, format!("must be a finite number, got {n}"));
+                    return None;
+                }
+            },
+            Value::String(s) => Quantity::parse(s, dimension),
+            other => {
+                self.error(
+                    here,
+                    format!(
+                        "expected {} as a number or a string \"<number> <unit>\" ({}), got {}",
+                        dimension_phrase(dimension),
+                        dimension.example_units(),
+                        kind(other)
+                    ),
+                );
+                return None;
+            }
+        };
+        match parsed {
+            Ok(q) => Some(q),
+            Err(e) => {
+                self.error(here, e.to_string());
+                None
+            }
+        }
+    }
+
+    /// An optional whole number in `[min, max]`.
+    pub fn count(
+        &mut self,
+        map: &Map<String, Value>,
+        at: &str,
+        key: &str,
+        min: u64,
+        max: u64,
+    ) -> Option<u64> {
+        let value = map.get(key)?;
+        let here = pointer(at, key);
+        let n = match value {
+            Value::Null => return None,
+            Value::Number(n) => n.as_u64().or_else(|| {
+                n.as_f64()
+                    .filter(|f| f.fract() == 0.0 && *f >= 0.0 && *f <= 9e15)
+                    .map(|f| f as u64)
+            }),
+            Value::String(s) => s.trim().parse::<u64>().ok(),
+            _ => None,
+        };
+        match n {
+            Some(n) if (min..=max).contains(&n) => Some(n),
+            Some(n) => {
+                self.error(here, format!("must be from {min} to {max}, got {n}"));
+                None
+            }
+            None => {
+                self.error(
+                    here,
+                    format!(
+                        "expected a whole number from {min} to {max}, got {}",
+                        show(value)
+                    ),
+                );
+                None
+            }
+        }
+    }
+
+    /// Checks a rule on an already-read value, recording `detail` (with the value) if broken.
+    pub fn check(&mut self, at: &str, ok: bool, rule: &str, got: f64) -> bool {
+        if !ok {
+            self.error(at, format!("{rule}, got {got}"));
+        }
+        ok
+    }
+}
+
+/// A JSON value shown in a message: strings quoted, others as JSON.
+pub fn show(value: &Value) -> String {
+    let text = value.to_string();
+    if text.len() > 80 {
+        format!("{}…", &text[..text.floor_char_boundary(80)])
+    } else {
+        text
+    }
+}
+
+fn dimension_phrase(d: Dimension) -> String {
+    format!("{} {}", article(d.name()), d.name())
+}
+
+fn article(word: &str) -> &'static str {
+    if word.starts_with(['a', 'e', 'i', 'o', 'u']) {
+        "an"
+    } else {
+        "a"
+    }
+}
+
+/// The schema of a dimensional input: a number in SI units (Hz for a frequency) or a string
+/// `"<number> <unit>"`. Used by every such field, whose own description gives its unit.
+pub fn quantity_schema() -> RefOr<Schema> {
+    ObjectBuilder::new()
+        .schema_type(schema::SchemaType::from_iter([Type::Number, Type::String]))
+        .description(Some(QUANTITY_DESCRIPTION))
+        .into()
+}
+
+const QUANTITY_DESCRIPTION: &str = "A number in SI coherent units (a frequency in Hz), or a string \
+\"<number> <unit>\" read against the field's dimension.";
+
+/// Rewrites the quantity fields of a generated spec into their final form.
+///
+/// utoipa keeps an example only on primitive fields, so a quantity field carries its example
+/// in the last line of its doc comment (``Example: `"10 kg"`.``). This turns every property
+/// whose schema is [`Qty`] (alone, or `oneOf` with `null` when optional) into
+/// `{"type": ["number", "string"], "description": …, "examples": [...]}`, the example moved
+/// out of the description.
+pub fn finish_quantity_fields(node: &mut Value) {
+    match node {
+        Value::Object(map) => {
+            if let Some(Value::Object(props)) = map.get_mut("properties") {
+                for prop in props.values_mut() {
+                    rewrite_quantity_property(prop);
+                }
+            }
+            for child in map.values_mut() {
+                finish_quantity_fields(child);
+            }
+        }
+        Value::Array(items) => items.iter_mut().for_each(finish_quantity_fields),
+        _ => {}
+    }
+}
+
+fn is_quantity(schema: &Value) -> bool {
+    schema.get("description").and_then(Value::as_str) == Some(QUANTITY_DESCRIPTION)
+}
+
+fn rewrite_quantity_property(prop: &mut Value) {
+    // Optional: {"oneOf": [Qty, null], "description"}; required: {"allOf": [Qty, {"description"}]}.
+    let optional = if let Some(items) = prop.get("oneOf").and_then(Value::as_array) {
+        if !items.iter().any(is_quantity) {
+            return;
+        }
+        true
+    } else if let Some(items) = prop.get("allOf").and_then(Value::as_array) {
+        if !items.iter().any(is_quantity) {
+            return;
+        }
+        false
+    } else if is_quantity(prop) {
+        false
+    } else {
+        return;
+    };
+    let own = |v: &Value| {
+        v.get("description")
+            .and_then(Value::as_str)
+            .filter(|d| *d != QUANTITY_DESCRIPTION)
+            .map(str::to_string)
+    };
+    let description = own(prop)
+        .or_else(|| {
+            prop.get("allOf")
+                .and_then(Value::as_array)
+                .and_then(|items| items.iter().find_map(own))
+        })
+        .unwrap_or_default();
+    let (text, example) = match description.rsplit_once("\nExample: `") {
+        Some((text, rest)) => (
+            text.to_string(),
+            rest.strip_suffix("`.")
+                .and_then(|e| serde_json::from_str::<Value>(e).ok()),
+        ),
+        None => (description.clone(), None),
+    };
+    let mut types = vec![Value::from("number"), Value::from("string")];
+    if optional {
+        types.push(Value::from("null"));
+    }
+    let mut out = Map::new();
+    out.insert("type".into(), Value::Array(types));
+    out.insert(
+        "description".into(),
+        Value::from(format!("{text}\n\n{QUANTITY_DESCRIPTION}")),
+    );
+    if let Some(e) = example {
+        out.insert("examples".into(), Value::Array(vec![e]));
+    }
+    *prop = Value::Object(out);
+}
+
+/// A dimensional input in a documented request: a number (SI; a frequency in Hz) or
+/// `"<number> <unit>"`. Documentation only; requests are read by [`Reader::quantity`].
+pub struct Qty;
+
+impl PartialSchema for Qty {
+    fn schema() -> RefOr<Schema> {
+        quantity_schema()
+    }
+}
+
+impl ToSchema for Qty {}

@@ -1,0 +1,309 @@
+//! The `system` object every analysis takes, and the `properties` block every response has.
+
+use super::input::{Qty, Reader, pointer, schema_fields};
+use crate::solver::{Complex, Damper, Sdof, Spring};
+use crate::units::Dimension;
+use serde::Serialize;
+use serde_json::{Map, Value};
+use std::f64::consts::TAU;
+use std::sync::LazyLock;
+use utoipa::ToSchema;
+
+/// A single-degree-of-freedom mass–spring–damper. Give exactly one of `stiffness`,
+/// `natural_frequency`, `static_deflection`, and at most one of `damping`, `damping_ratio`
+/// (neither: undamped). `mass` may be left out in the modal form (`natural_frequency` or
+/// `static_deflection`, with `damping_ratio`) where the analysis needs no force or mass.
+#[derive(ToSchema)]
+#[schema(example = json!({"mass": "10 kg", "stiffness": "1000 N/m", "damping_ratio": 0.05}))]
+#[allow(dead_code)]
+pub struct SystemInput {
+    /// Mass m, kg; or a string with a unit: kg, g, t, lb, slug, lbf*s^2/in. Must be > 0.
+    /// Example: `"10 kg"`.
+    #[schema(inline)]
+    mass: Option<Qty>,
+    /// Stiffness k, N/m; or N/mm, kN/m, lbf/in, lbf/ft. Must be > 0 (free-response also
+    /// accepts k ≤ 0, an unstable or neutral system).
+    /// Example: `"1000 N/m"`.
+    #[schema(inline)]
+    stiffness: Option<Qty>,
+    /// Undamped natural frequency fn instead of the stiffness: a number is in Hz; or
+    /// "62.8 rad/s", "600 rpm", "1 kHz". Must be > 0.
+    /// Example: `1.5`.
+    #[schema(inline)]
+    natural_frequency: Option<Qty>,
+    /// Static deflection under the weight δst, m, instead of the stiffness: k = m·g/δst and
+    /// ωn = √(g/δst), g = 9.80665 m/s². Must be > 0.
+    /// Example: `"2 mm"`.
+    #[schema(inline)]
+    static_deflection: Option<Qty>,
+    /// Viscous damping coefficient c, N·s/m; or N*s/mm, lbf*s/in, lbf*s/ft. Must be ≥ 0
+    /// (free-response also accepts c < 0).
+    /// Example: `"554 N*s/m"`.
+    #[schema(inline)]
+    damping: Option<Qty>,
+    /// Damping ratio ζ = c/(2√(km)), dimensionless, instead of `damping`. Must be ≥ 0
+    /// (free-response also accepts ζ < 0).
+    #[schema(example = 0.05)]
+    damping_ratio: Option<f64>,
+}
+
+static SYSTEM_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<SystemInput>);
+
+/// Which systems an analysis accepts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Accept {
+    /// Any sign of k and c (free response: unstable systems are analysed).
+    AnySign,
+    /// k > 0 and c ≥ 0 (steady-state analyses).
+    Stable,
+}
+
+const SPRINGS: [&str; 3] = ["stiffness", "natural_frequency", "static_deflection"];
+const DAMPERS: [&str; 2] = ["damping", "damping_ratio"];
+
+/// Reads `body.system`; every problem is recorded in `r` with its pointer.
+pub fn read_system(r: &mut Reader, body: &Map<String, Value>, accept: Accept) -> Option<Sdof> {
+    let at = "/system";
+    let Some(value) = body.get("system").filter(|v| !v.is_null()) else {
+        r.error(
+            at,
+            "required: the system, e.g. {\"mass\": 10, \"stiffness\": 1000}",
+        );
+        return None;
+    };
+    let map = r.object(value, at, &SYSTEM_FIELDS)?;
+    let errors_before = r.has_errors();
+    let mut ok = true;
+
+    let mass = r.quantity(map, at, "mass", Dimension::MASS).map(|q| q.si());
+    if let Some(m) = mass {
+        ok &= r.check(&pointer(at, "mass"), m > 0.0, "must be greater than 0", m);
+    }
+
+    let given: Vec<&str> = SPRINGS.into_iter().filter(|k| present(map, k)).collect();
+    let spring = match given.as_slice() {
+        [] => {
+            r.error(
+                at,
+                "give one of stiffness, natural_frequency or static_deflection",
+            );
+            ok = false;
+            None
+        }
+        [first, rest @ ..] => {
+            for extra in rest {
+                r.error(
+                    pointer(at, extra),
+                    format!("give only one of stiffness, natural_frequency, static_deflection; {first} is given too"),
+                );
+                ok = false;
+            }
+            read_spring(r, map, first, accept, mass.is_some())
+        }
+    };
+    ok &= spring.is_some() || given.is_empty();
+
+    let dampers: Vec<&str> = DAMPERS.into_iter().filter(|k| present(map, k)).collect();
+    if let [_, second] = dampers.as_slice() {
+        r.error(
+            pointer(at, second),
+            "give only one of damping, damping_ratio; damping is given too",
+        );
+        ok = false;
+    }
+    let damper = match dampers.first().copied() {
+        None => Some(Damper::None),
+        Some("damping") => {
+            let c = r
+                .quantity(map, at, "damping", Dimension::DAMPING)
+                .map(|q| q.si());
+            if let Some(c) = c {
+                if accept == Accept::Stable {
+                    ok &= r.check(&pointer(at, "damping"), c >= 0.0, "must not be negative", c);
+                }
+                if mass.is_none() && !present(map, "mass") {
+                    r.error(
+                        pointer(at, "mass"),
+                        "required with damping: ζ = c/(2·m·ωn) needs the mass (or give damping_ratio)",
+                    );
+                    ok = false;
+                }
+            }
+            c.map(Damper::Coefficient)
+        }
+        Some(_) => {
+            let z = r
+                .quantity(map, at, "damping_ratio", Dimension::DIMENSIONLESS)
+                .map(|q| q.si());
+            if let Some(z) = z
+                && accept == Accept::Stable
+            {
+                ok &= r.check(
+                    &pointer(at, "damping_ratio"),
+                    z >= 0.0,
+                    "must not be negative",
+                    z,
+                );
+            }
+            z.map(Damper::Ratio)
+        }
+    };
+
+    if !ok || errors_before || r.has_errors() {
+        return None;
+    }
+    let (spring, damper) = (spring?, damper?);
+    match Sdof::new(mass, spring, damper) {
+        Ok(sys) => Some(sys),
+        Err(e) => {
+            r.error(pointer(at, e.name()), e.to_string());
+            None
+        }
+    }
+}
+
+fn present(map: &Map<String, Value>, key: &str) -> bool {
+    map.get(key).is_some_and(|v| !v.is_null())
+}
+
+fn read_spring(
+    r: &mut Reader,
+    map: &Map<String, Value>,
+    which: &str,
+    accept: Accept,
+    has_mass: bool,
+) -> Option<Spring> {
+    let at = "/system";
+    let here = pointer(at, which);
+    match which {
+        "stiffness" => {
+            let k = r.quantity(map, at, which, Dimension::STIFFNESS)?.si();
+            if accept == Accept::Stable && !r.check(&here, k > 0.0, "must be greater than 0", k) {
+                return None;
+            }
+            if !has_mass && !present(map, "mass") {
+                r.error(
+                    pointer(at, "mass"),
+                    "required with stiffness: ωn = √(k/m) needs the mass (or give natural_frequency)",
+                );
+                return None;
+            }
+            Some(Spring::Stiffness(k))
+        }
+        "natural_frequency" => {
+            let f = r.quantity(map, at, which, Dimension::FREQUENCY)?;
+            r.check(&here, f.si() > 0.0, "must be greater than 0", f.hz())
+                .then(|| Spring::NaturalFrequency(f.si()))
+        }
+        _ => {
+            let d = r.quantity(map, at, which, Dimension::LENGTH)?.si();
+            r.check(&here, d > 0.0, "must be greater than 0", d)
+                .then_some(Spring::StaticDeflection(d))
+        }
+    }
+}
+
+/// A characteristic root s = re + i·im.
+#[derive(Debug, Clone, Copy, Serialize, ToSchema)]
+pub struct Root {
+    /// Real part, 1/s (negative: decaying).
+    #[schema(example = -0.5)]
+    pub re: f64,
+    /// Imaginary part, rad/s (the damped natural frequency when oscillatory).
+    #[schema(example = 9.987)]
+    pub im: f64,
+}
+
+impl From<Complex> for Root {
+    fn from(c: Complex) -> Self {
+        Root { re: c.re, im: c.im }
+    }
+}
+
+/// Derived properties of the system. A value that does not exist is `null` (the damped
+/// frequency of an overdamped system, the Q of an undamped one, the mass in the modal form).
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct Properties {
+    /// Mass m, kg (`null` in the modal form).
+    #[schema(example = 10.0)]
+    pub mass: Option<f64>,
+    /// Stiffness k, N/m (`null` in the modal form).
+    #[schema(example = 1000.0)]
+    pub stiffness: Option<f64>,
+    /// Viscous damping coefficient c, N·s/m (`null` in the modal form).
+    #[schema(example = 10.0)]
+    pub damping: Option<f64>,
+    /// Undamped natural frequency ωn = √(k/m), rad/s (`null` when k < 0).
+    #[schema(example = 10.0)]
+    pub natural_frequency_rad_s: Option<f64>,
+    /// Undamped natural frequency fn = ωn/2π, Hz.
+    #[schema(example = 1.5915)]
+    pub natural_frequency_hz: Option<f64>,
+    /// Undamped natural period Tn = 1/fn, s (`null` when k ≤ 0).
+    #[schema(example = 0.6283)]
+    pub natural_period_s: Option<f64>,
+    /// Damping ratio ζ = c/(2√(km)) (`null` when k ≤ 0).
+    #[schema(example = 0.05)]
+    pub damping_ratio: Option<f64>,
+    /// Critical damping c_c = 2√(km), N·s/m (`null` without mass or when k ≤ 0).
+    #[schema(example = 200.0)]
+    pub critical_damping: Option<f64>,
+    /// Damped natural frequency ωd = ωn·√(1−ζ²), rad/s (`null` when the motion does not
+    /// oscillate: ζ ≥ 1 or k ≤ 0).
+    #[schema(example = 9.9875)]
+    pub damped_natural_frequency_rad_s: Option<f64>,
+    /// Damped natural frequency fd = ωd/2π, Hz.
+    #[schema(example = 1.5896)]
+    pub damped_natural_frequency_hz: Option<f64>,
+    /// Damped period Td = 2π/ωd, s.
+    #[schema(example = 0.6291)]
+    pub damped_period_s: Option<f64>,
+    /// Logarithmic decrement δ = 2πζ/√(1−ζ²) (`null` when the motion does not oscillate;
+    /// negative for a growing oscillation).
+    #[schema(example = 0.3146)]
+    pub log_decrement: Option<f64>,
+    /// Quality factor Q = 1/(2ζ) (`null` for ζ ≤ 0).
+    #[schema(example = 10.0)]
+    pub q_factor: Option<f64>,
+    /// Time constant of the decay τ = 1/(ζ·ωn) = 2m/c, s (`null` when c ≤ 0: nothing decays).
+    #[schema(example = 2.0)]
+    pub time_constant_s: Option<f64>,
+    /// `undamped`, `underdamped`, `critically_damped`, `overdamped` (by ζ), or
+    /// `non_oscillatory` when k ≤ 0.
+    #[schema(example = "underdamped")]
+    pub regime: &'static str,
+    /// `asymptotically_stable` (all roots in the left half plane), `marginally_stable`
+    /// (bounded, not decaying) or `unstable`.
+    #[schema(example = "asymptotically_stable")]
+    pub stability: &'static str,
+    /// The two roots of m·s² + c·s + k = 0, 1/s; the one with the larger real part (or the
+    /// positive imaginary part) first.
+    pub roots: [Root; 2],
+}
+
+impl From<&Sdof> for Properties {
+    fn from(s: &Sdof) -> Self {
+        let wn = s.natural_frequency();
+        let wd = s.damped_natural_frequency();
+        let [r1, r2] = s.roots();
+        Properties {
+            mass: s.mass(),
+            stiffness: s.stiffness(),
+            damping: s.damping(),
+            natural_frequency_rad_s: wn,
+            natural_frequency_hz: wn.map(|w| w / TAU),
+            natural_period_s: wn.filter(|w| *w > 0.0).map(|w| TAU / w),
+            damping_ratio: s.damping_ratio(),
+            critical_damping: s.critical_damping(),
+            damped_natural_frequency_rad_s: wd,
+            damped_natural_frequency_hz: wd.map(|w| w / TAU),
+            damped_period_s: wd.map(|w| TAU / w),
+            log_decrement: s.log_decrement(),
+            q_factor: s.q_factor(),
+            time_constant_s: s.time_constant(),
+            regime: s.regime().as_str(),
+            stability: s.stability().as_str(),
+            roots: [r1.into(), r2.into()],
+        }
+    }
+}
