@@ -1,0 +1,7 @@
+//! Integration tests: the real router on a real socket, through reqwest.
+
+mod damping;
+mod errors;
+mod free_response;
+mod helpers;
+mod service;

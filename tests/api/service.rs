@@ -1,0 +1,182 @@
+use crate::helpers::spawn_app;
+use serde_json::Value;
+
+const SPEC_PATH: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/openapi/openapi.json");
+
+#[tokio::test]
+async fn health_reports_ok_and_the_crate_version() {
+    let app = spawn_app().await;
+    let answer = app.get("/health").await;
+    assert_eq!(answer.status, 200);
+    assert_eq!(answer.body["status"], "ok");
+    assert_eq!(answer.body["version"], env!("CARGO_PKG_VERSION"));
+}
+
+/// Regenerate with `UPDATE_OPENAPI=1 cargo test --test api openapi`.
+#[test]
+fn committed_openapi_matches_the_generated_spec() {
+    let generated = vibration_api::api::openapi_json();
+    if std::env::var_os("UPDATE_OPENAPI").is_some() {
+        std::fs::write(SPEC_PATH, &generated).expect("write openapi/openapi.json");
+    }
+    let committed = std::fs::read_to_string(SPEC_PATH).expect("openapi/openapi.json exists");
+    assert!(
+        committed == generated,
+        "openapi/openapi.json is stale: run `UPDATE_OPENAPI=1 cargo test --test api openapi`"
+    );
+}
+
+#[tokio::test]
+async fn served_openapi_is_the_committed_file_byte_for_byte() {
+    let app = spawn_app().await;
+    let answer = app.get("/openapi.json").await;
+    assert_eq!(answer.status, 200);
+    assert_eq!(answer.content_type(), "application/json");
+    let committed = std::fs::read_to_string(SPEC_PATH).expect("openapi/openapi.json exists");
+    assert_eq!(answer.text, committed);
+    assert_eq!(
+        answer.body["openapi"].as_str().map(|v| &v[..3]),
+        Some("3.1")
+    );
+}
+
+/// Every property of every schema has a description; every scalar one an example.
+#[test]
+fn every_schema_field_has_a_description_and_an_example() {
+    let spec = vibration_api::api::openapi();
+    let schemas = spec["components"]["schemas"].as_object().expect("schemas");
+    let mut missing = Vec::new();
+    for (name, schema) in schemas {
+        let Some(props) = schema["properties"].as_object() else {
+            continue;
+        };
+        for (field, prop) in props {
+            let is_ref = prop.get("$ref").is_some()
+                || prop["oneOf"]
+                    .as_array()
+                    .is_some_and(|v| v.iter().any(|s| s.get("$ref").is_some()))
+                || prop["items"].get("$ref").is_some()
+                || prop["prefixItems"].is_array();
+            // utoipa puts the description of an optional `$ref` field beside the `$ref`.
+            let described = prop["description"].as_str().is_some_and(|d| !d.is_empty())
+                || prop["oneOf"].as_array().is_some_and(|v| {
+                    v.iter()
+                        .any(|s| s["description"].as_str().is_some_and(|d| !d.is_empty()))
+                });
+            if !described {
+                missing.push(format!("{name}.{field}: no description"));
+            }
+            if !is_ref && prop.get("example").is_none() && prop.get("examples").is_none() {
+                missing.push(format!("{name}.{field}: no example"));
+            }
+        }
+    }
+    assert!(
+        missing.is_empty(),
+        "undocumented fields:\n{}",
+        missing.join("\n")
+    );
+}
+
+#[test]
+fn every_analysis_route_documents_its_error_responses() {
+    let spec = vibration_api::api::openapi();
+    for (path, item) in spec["paths"].as_object().expect("paths") {
+        if !path.starts_with("/v1/") {
+            continue;
+        }
+        let responses = &item["post"]["responses"];
+        for status in ["200", "400", "404", "413", "415", "422", "500", "503"] {
+            assert!(responses.get(status).is_some(), "{path} lacks {status}");
+        }
+        assert!(
+            responses["422"]["content"]["application/problem+json"].is_object(),
+            "{path}: 422 is not problem+json"
+        );
+    }
+}
+
+#[tokio::test]
+async fn docs_page_is_served_and_points_at_the_local_spec() {
+    let app = spawn_app().await;
+    let page = app.get("/docs/").await;
+    assert_eq!(page.status, 200);
+    assert!(page.content_type().starts_with("text/html"));
+    assert!(page.text.contains("swagger-ui"), "not the Swagger UI page");
+    let init = app.get("/docs/swagger-initializer.js").await;
+    assert_eq!(init.status, 200);
+    assert!(init.text.contains("\"/openapi.json\""), "{}", init.text);
+    assert!(
+        init.text.contains("\"validatorUrl\": \"none\""),
+        "{}",
+        init.text
+    );
+    // Vendored assets: no CDN address anywhere in the page.
+    assert!(
+        !page.text.contains("https://"),
+        "the docs page loads something remote"
+    );
+    let bundle = app.get("/docs/swagger-ui-bundle.js").await;
+    assert_eq!(bundle.status, 200);
+}
+
+#[tokio::test]
+async fn cors_allows_any_origin_without_credentials() {
+    let app = spawn_app().await;
+    let preflight = app
+        .client
+        .request(
+            reqwest::Method::OPTIONS,
+            format!("{}/v1/free-response", app.base),
+        )
+        .header("origin", "https://lab.example")
+        .header("access-control-request-method", "POST")
+        .header("access-control-request-headers", "content-type")
+        .send()
+        .await
+        .expect("preflight");
+    assert!(preflight.status().is_success());
+    let headers = preflight.headers();
+    assert_eq!(headers["access-control-allow-origin"], "*");
+    assert!(headers.get("access-control-allow-credentials").is_none());
+}
+
+#[tokio::test]
+async fn responses_are_gzipped_when_the_client_accepts_it() {
+    let app = spawn_app().await;
+    let response = app
+        .client
+        .post(format!("{}/v1/free-response", app.base))
+        .header("accept-encoding", "gzip")
+        .json(
+            &serde_json::json!({"system": {"natural_frequency": 1, "damping_ratio": 0.1},
+                                  "initial": {"displacement": 1}}),
+        )
+        .send()
+        .await
+        .expect("request");
+    assert_eq!(response.status(), 200);
+    assert_eq!(response.headers()["content-encoding"], "gzip");
+    let bytes = response.bytes().await.expect("body");
+    assert_eq!(&bytes[..2], &[0x1f, 0x8b], "not a gzip stream");
+}
+
+#[tokio::test]
+async fn openapi_lists_every_route_the_server_answers() {
+    let app = spawn_app().await;
+    let spec: Value = app.get("/openapi.json").await.body;
+    let paths: Vec<&str> = spec["paths"]
+        .as_object()
+        .expect("paths")
+        .keys()
+        .map(String::as_str)
+        .collect();
+    for path in [
+        "/health",
+        "/openapi.json",
+        "/v1/free-response",
+        "/v1/damping-conversions",
+    ] {
+        assert!(paths.contains(&path), "{path} missing from the spec");
+    }
+}
