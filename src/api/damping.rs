@@ -1,7 +1,7 @@
 //! `POST /v1/damping-conversions`: every measure of viscous damping from any one of them.
 
 use super::error::{ApiError, ErrorResponses};
-use super::input::{JsonBody, Qty, Reader, pointer, schema_fields, show};
+use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields, show};
 use super::json_response;
 use super::system::{Accept, Properties, SystemInput, read_system};
 use crate::solver::damping::{Measure, damping_ratio, measures};
@@ -202,32 +202,7 @@ fn measure_pointer(e: &crate::solver::SolverError) -> String {
 type Parsed = (Measure, Option<(Option<f64>, Spring)>, Option<f64>);
 
 fn read_request(r: &mut Reader, map: &Map<String, Value>) -> Option<Parsed> {
-    let given: Vec<&str> = MEASURES
-        .into_iter()
-        .filter(|k| map.get(*k).is_some_and(|v| !v.is_null()))
-        .collect();
-    let which = match given.as_slice() {
-        [] => {
-            r.error(
-                "",
-                format!(
-                    "give exactly one measure of damping, one of: {}",
-                    MEASURES.join(", ")
-                ),
-            );
-            None
-        }
-        [one] => Some(*one),
-        [first, rest @ ..] => {
-            for extra in rest {
-                r.error(
-                    pointer("", extra),
-                    format!("give exactly one measure of damping; {first} is given too"),
-                );
-            }
-            None
-        }
-    };
+    let which = r.one_of(map, "", &MEASURES);
 
     let natural_frequency = r
         .quantity(map, "", "natural_frequency", Dimension::FREQUENCY)
@@ -236,7 +211,7 @@ fn read_request(r: &mut Reader, map: &Map<String, Value>) -> Option<Parsed> {
         r.check("/natural_frequency", f > 0.0, "must be greater than 0", f);
     }
 
-    let system = if map.get("system").is_some_and(|v| !v.is_null()) {
+    let system = if present(map, "system") {
         read_undamped_system(r, map)
     } else {
         None
@@ -313,7 +288,7 @@ fn read_request(r: &mut Reader, map: &Map<String, Value>) -> Option<Parsed> {
 fn read_undamped_system(r: &mut Reader, map: &Map<String, Value>) -> Option<(Option<f64>, Spring)> {
     if let Some(Value::Object(s)) = map.get("system") {
         for key in ["damping", "damping_ratio"] {
-            if s.get(key).is_some_and(|v| !v.is_null()) {
+            if present(s, key) {
                 r.error(
                     pointer("/system", key),
                     "the system of a conversion carries no damping: give the measure at the top level",

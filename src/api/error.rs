@@ -214,11 +214,13 @@ fn display_pointer(pointer: &str) -> String {
 }
 
 impl From<SolverError> for ApiError {
-    /// Solver errors name their parameter as the API does (`mass`, `samples/duration`); the
-    /// system's parameters live under `/system`.
+    /// Solver errors name their parameter as the API does (`mass`, `samples/duration`, or a
+    /// pointer such as `/frequency`); the system's parameters live under `/system`.
     fn from(err: SolverError) -> Self {
         let name = err.name();
-        let pointer = if name.contains('/') {
+        let pointer = if name.starts_with('/') {
+            name.to_string()
+        } else if name.contains('/') {
             format!("/{name}")
         } else {
             format!("/system/{name}")

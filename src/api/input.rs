@@ -108,6 +108,11 @@ pub fn pointer(base: &str, key: &str) -> String {
     format!("{base}/{}", key.replace('~', "~0").replace('/', "~1"))
 }
 
+/// Whether `key` is given: present and not `null` (a `null` field counts as left out).
+pub fn present(map: &Map<String, Value>, key: &str) -> bool {
+    map.get(key).is_some_and(|v| !v.is_null())
+}
+
 /// The kind of a JSON value, for messages.
 pub fn kind(value: &Value) -> &'static str {
     match value {
@@ -271,6 +276,33 @@ impl Reader {
                         show(value)
                     ),
                 );
+                None
+            }
+        }
+    }
+
+    /// Exactly one of `keys` given in `map`: its name. None given is an error at `at`; each
+    /// extra one is an error at its own pointer.
+    pub fn one_of<'k>(
+        &mut self,
+        map: &Map<String, Value>,
+        at: &str,
+        keys: &[&'k str],
+    ) -> Option<&'k str> {
+        let given: Vec<&str> = keys.iter().copied().filter(|k| present(map, k)).collect();
+        match given.as_slice() {
+            [] => {
+                self.error(at, format!("give one of: {}", keys.join(", ")));
+                None
+            }
+            [one] => Some(*one),
+            [first, rest @ ..] => {
+                for extra in rest {
+                    self.error(
+                        pointer(at, extra),
+                        format!("give only one of {}; {first} is given too", keys.join(", ")),
+                    );
+                }
                 None
             }
         }

@@ -3,10 +3,15 @@
 //! Routes are registered with their documentation through utoipa-axum's `OpenApiRouter`, so a
 //! route cannot exist undocumented; [`router`] is used by the server and by the tests alike.
 
+pub mod balancing;
+pub mod base_excitation;
 pub mod damping;
 pub mod error;
+pub mod forced_response;
 pub mod free_response;
 pub mod input;
+pub mod rotating_imbalance;
+pub mod sweep;
 pub mod system;
 
 use axum::extract::{DefaultBodyLimit, Request};
@@ -90,6 +95,10 @@ fn documented_routes() -> OpenApiRouter<AppState> {
         .routes(routes!(health))
         .routes(routes!(openapi_document))
         .routes(routes!(free_response::free_response))
+        .routes(routes!(forced_response::forced_response))
+        .routes(routes!(base_excitation::base_excitation))
+        .routes(routes!(rotating_imbalance::rotating_imbalance))
+        .routes(routes!(balancing::balancing_limit))
         .routes(routes!(damping::damping_conversions))
 }
 

@@ -1,6 +1,6 @@
 //! The `system` object every analysis takes, and the `properties` block every response has.
 
-use super::input::{Qty, Reader, pointer, schema_fields};
+use super::input::{Qty, Reader, pointer, present, schema_fields};
 use crate::solver::{Complex, Damper, Sdof, Spring};
 use crate::units::Dimension;
 use serde::Serialize;
@@ -80,28 +80,10 @@ pub fn read_system(r: &mut Reader, body: &Map<String, Value>, accept: Accept) ->
         ok &= r.check(&pointer(at, "mass"), m > 0.0, "must be greater than 0", m);
     }
 
-    let given: Vec<&str> = SPRINGS.into_iter().filter(|k| present(map, k)).collect();
-    let spring = match given.as_slice() {
-        [] => {
-            r.error(
-                at,
-                "give one of stiffness, natural_frequency or static_deflection",
-            );
-            ok = false;
-            None
-        }
-        [first, rest @ ..] => {
-            for extra in rest {
-                r.error(
-                    pointer(at, extra),
-                    format!("give only one of stiffness, natural_frequency, static_deflection; {first} is given too"),
-                );
-                ok = false;
-            }
-            read_spring(r, map, first, accept, mass.is_some())
-        }
-    };
-    ok &= spring.is_some() || given.is_empty();
+    let spring = r
+        .one_of(map, at, &SPRINGS)
+        .and_then(|which| read_spring(r, map, which, accept, mass.is_some()));
+    ok &= spring.is_some();
 
     let dampers: Vec<&str> = DAMPERS.into_iter().filter(|k| present(map, k)).collect();
     if let [_, second] = dampers.as_slice() {
@@ -160,10 +142,6 @@ pub fn read_system(r: &mut Reader, body: &Map<String, Value>, accept: Accept) ->
             None
         }
     }
-}
-
-fn present(map: &Map<String, Value>, key: &str) -> bool {
-    map.get(key).is_some_and(|v| !v.is_null())
 }
 
 fn read_spring(

@@ -17,8 +17,10 @@
 //! Sources: S. S. Rao, *Mechanical Vibrations*, ch. 2; D. Childs, lecture notes on dynamics,
 //! ch. 3 (see `shared/seeds`).
 
+pub mod balancing;
 pub mod damping;
 pub mod free;
+pub mod harmonic;
 pub mod precision;
 
 #[cfg(test)]
@@ -66,6 +68,11 @@ pub enum SolverError {
         /// Why it is needed.
         reason: &'static str,
     },
+    /// An undamped system driven exactly at its natural frequency: no steady state exists.
+    NoSteadyState {
+        /// The parameter that sets the driving frequency.
+        name: &'static str,
+    },
     /// The requested response does not fit in a double (grows past 1e308 in the window).
     Overflow {
         /// The parameter that sets the window, whose reduction would help.
@@ -90,6 +97,10 @@ impl fmt::Display for SolverError {
             }
             SolverError::Missing { name, reason } => write!(f, "{name} is required: {reason}"),
             SolverError::Overflow { detail, .. } => f.write_str(detail),
+            SolverError::NoSteadyState { .. } => f.write_str(
+                "an undamped system driven exactly at its natural frequency has no steady state \
+                 (the amplitude grows linearly with time); add damping or move the frequency",
+            ),
         }
     }
 }
@@ -105,7 +116,8 @@ impl SolverError {
             | SolverError::Negative { name, .. }
             | SolverError::OutOfRange { name, .. }
             | SolverError::Missing { name, .. }
-            | SolverError::Overflow { name, .. } => name,
+            | SolverError::Overflow { name, .. }
+            | SolverError::NoSteadyState { name } => name,
         }
     }
 }

@@ -83,3 +83,46 @@ pub(crate) fn rk4_state(a: f64, wn2: f64, x0: f64, v0: f64, t: f64, steps: usize
     }
     (x, v)
 }
+
+/// Steady-state amplitude and phase lag (rad) of x(t) at frequency Ω for
+/// ẍ = accel(t, x, ẋ), by RK4 from rest until the transient has died out (`settle` s), then a
+/// projection of one period onto cos Ωt and sin Ωt.
+pub(crate) fn rk4_steady_state(
+    accel: impl Fn(f64, f64, f64) -> f64,
+    omega: f64,
+    settle: f64,
+    steps_per_period: usize,
+) -> (f64, f64) {
+    let period = std::f64::consts::TAU / omega;
+    let periods = (settle / period).ceil();
+    let h = period / steps_per_period as f64;
+    let (mut t, mut x, mut v) = (0.0, 0.0, 0.0);
+    let f = |t: f64, x: f64, v: f64| (v, accel(t, x, v));
+    let step = |t: f64, x: f64, v: f64| {
+        let (k1x, k1v) = f(t, x, v);
+        let (k2x, k2v) = f(t + 0.5 * h, x + 0.5 * h * k1x, v + 0.5 * h * k1v);
+        let (k3x, k3v) = f(t + 0.5 * h, x + 0.5 * h * k2x, v + 0.5 * h * k2v);
+        let (k4x, k4v) = f(t + h, x + h * k3x, v + h * k3v);
+        (
+            x + h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x),
+            v + h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v),
+        )
+    };
+    let total = periods as usize * steps_per_period;
+    for i in 0..total {
+        (x, v) = step(t, x, v);
+        t = (i + 1) as f64 * h;
+    }
+    // x = X·cos(Ωt − ψ) = X·cos ψ·cos Ωt + X·sin ψ·sin Ωt: project over one more period.
+    let (mut c, mut s) = (0.0, 0.0);
+    for i in 0..steps_per_period {
+        let ti = t + i as f64 * h;
+        // Trapezoid = rectangle for a periodic integrand.
+        c += x * (omega * ti).cos();
+        s += x * (omega * ti).sin();
+        (x, v) = step(ti, x, v);
+    }
+    let n = steps_per_period as f64 / 2.0;
+    let (c, s) = (c / n, s / n);
+    (c.hypot(s), s.atan2(c))
+}

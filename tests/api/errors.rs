@@ -205,7 +205,7 @@ async fn ambiguous_or_incomplete_systems_say_what_is_missing() {
         (
             json!({"system": {"mass": 1}}),
             "/system",
-            "give one of stiffness",
+            "give one of: stiffness",
         ),
         (
             json!({"system": {"stiffness": 100}}),

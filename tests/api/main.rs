@@ -3,5 +3,6 @@
 mod damping;
 mod errors;
 mod free_response;
+mod harmonic;
 mod helpers;
 mod service;

@@ -1,0 +1,305 @@
+//! `POST /v1/balancing-limit`: how well must the rotor be balanced?
+
+use super::error::{ApiError, ErrorResponses};
+use super::input::{JsonBody, Qty, Reader, present, schema_fields, show};
+use super::json_response;
+use super::rotating_imbalance::require_mass;
+use super::sweep::{required_frequency, required_positive};
+use super::system::{Accept, Properties, SystemInput, read_system};
+use crate::solver::balancing::{
+    ISO_GRADES, api_tolerance, iso_permissible_unbalance, required_grade,
+};
+use crate::solver::harmonic::{amplification, require_steady_state};
+use crate::units::Dimension;
+use axum::response::Response;
+use serde::Serialize;
+use serde_json::Value;
+use std::f64::consts::TAU;
+use std::sync::LazyLock;
+use utoipa::ToSchema;
+
+/// The limit on the peak housing vibration at the operating speed: give exactly one.
+#[derive(ToSchema)]
+#[allow(dead_code)]
+pub struct VibrationLimitInput {
+    /// Peak displacement amplitude, m; or "25 um", "1 mil".
+    /// Example: `"25 um"`.
+    #[schema(inline)]
+    displacement: Option<Qty>,
+    /// Peak velocity amplitude, m/s; or "2.8 mm/s", "0.1 in/s".
+    /// Example: `"2.8 mm/s"`.
+    #[schema(inline)]
+    velocity: Option<Qty>,
+    /// Peak acceleration amplitude, m/s²; or "0.1 g".
+    /// Example: `"0.1 g"`.
+    #[schema(inline)]
+    acceleration: Option<Qty>,
+}
+
+/// Request of `POST /v1/balancing-limit`.
+#[derive(ToSchema)]
+#[schema(example = json!({
+    "system": {"mass": "181.92 kg", "natural_frequency": "10.4 Hz", "damping_ratio": 0.01},
+    "frequency": "500 rpm",
+    "limit": {"acceleration": "0.1 g"},
+    "rotor_mass": "114 kg",
+    "balance_grade": "G6.3"
+}))]
+#[allow(dead_code)]
+pub struct BalancingLimitRequest {
+    /// The system; `mass` is the total mass M, rotor included (required).
+    system: SystemInput,
+    /// Operating speed Ω; a number is in Hz (or "3600 rpm"). Must be > 0.
+    /// Example: `"3600 rpm"`.
+    #[schema(inline)]
+    frequency: Qty,
+    /// The vibration limit (peak amplitude of the housing).
+    limit: VibrationLimitInput,
+    /// Mass of the rotor m_r, kg (for the eccentricity, the ISO grade and the API tolerance).
+    /// Example: `"114 kg"`.
+    #[schema(inline)]
+    rotor_mass: Option<Qty>,
+    /// An ISO 21940-11 balance grade to check: G0.4, G1, G2.5, G6.3, G16, G40, G100, G250,
+    /// G630, G1600 or G4000 (needs `rotor_mass`).
+    #[schema(example = "G6.3")]
+    balance_grade: Option<String>,
+}
+
+static REQUEST_FIELDS: LazyLock<Vec<String>> =
+    LazyLock::new(schema_fields::<BalancingLimitRequest>);
+static LIMIT_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<VibrationLimitInput>);
+
+/// An unbalance checked against the vibration limit.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct UnbalanceCheck {
+    /// The permissible residual unbalance, kg·m.
+    #[schema(example = 1.14e-4)]
+    pub permissible_unbalance: f64,
+    /// The same, g·mm.
+    #[schema(example = 114.0)]
+    pub permissible_unbalance_g_mm: f64,
+    /// The housing vibration amplitude that unbalance causes at the operating speed, m.
+    #[schema(example = 2.1e-5)]
+    pub resulting_amplitude: f64,
+    /// Whether that amplitude is within the limit.
+    #[schema(example = true)]
+    pub meets_limit: bool,
+}
+
+/// An ISO 21940-11 grade checked against the limit.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct GradeCheck {
+    /// The grade, e.g. `G6.3` (e·Ω ≤ 6.3 mm/s).
+    #[schema(example = "G6.3")]
+    pub grade: String,
+    /// U_per = G·m_r/Ω (1000·G·m/Ω g·mm with G in mm/s, m in kg, Ω in rad/s), kg·m.
+    #[schema(example = 1.14e-4)]
+    pub permissible_unbalance: f64,
+    /// The same, g·mm.
+    #[schema(example = 114.0)]
+    pub permissible_unbalance_g_mm: f64,
+    /// The housing vibration amplitude that unbalance causes at the operating speed, m.
+    #[schema(example = 2.1e-5)]
+    pub resulting_amplitude: f64,
+    /// Whether that amplitude is within the limit.
+    #[schema(example = true)]
+    pub meets_limit: bool,
+}
+
+/// Response of `POST /v1/balancing-limit`.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct BalancingLimitResponse {
+    /// Properties of the system.
+    pub properties: Properties,
+    /// r = Ω/ωn at the operating speed.
+    #[schema(example = 0.8)]
+    pub frequency_ratio: f64,
+    /// r²·H(r): housing amplitude over U/M.
+    #[schema(example = 1.777)]
+    pub amplification: f64,
+    /// The limit as a displacement amplitude, m (velocity/Ω, acceleration/Ω²).
+    #[schema(example = 3.58e-4)]
+    pub allowed_amplitude: f64,
+    /// The largest unbalance U = X_allowed·M/(r²H) that keeps the vibration within the limit, kg·m.
+    #[schema(example = 0.0366)]
+    pub max_unbalance: f64,
+    /// The same, g·mm.
+    #[schema(example = 36_600.0)]
+    pub max_unbalance_g_mm: f64,
+    /// U_max/m_r, m (with `rotor_mass`).
+    #[schema(example = 3.2e-4)]
+    pub max_eccentricity: Option<f64>,
+    /// The same, µm.
+    #[schema(example = 321.0)]
+    pub max_eccentricity_um: Option<f64>,
+    /// Balance quality e·Ω, mm/s (with `rotor_mass`).
+    #[schema(example = 16.8)]
+    pub balance_quality_mm_s: Option<f64>,
+    /// The coarsest ISO 21940-11 grade whose e·Ω does not exceed the allowed one (with
+    /// `rotor_mass`); `null` when even G0.4 is too coarse.
+    #[schema(example = "G16")]
+    pub required_grade: Option<String>,
+    /// The `balance_grade` asked for, checked; `null` when none was given.
+    pub grade_check: Option<GradeCheck>,
+    /// The API 610/617 tolerance U = 6350·W/N g·mm (W = rotor mass, kg; N = speed, rpm), checked;
+    /// `null` without `rotor_mass`.
+    pub api_tolerance: Option<UnbalanceCheck>,
+}
+
+/// How well must the rotor be balanced to keep the housing vibration under a limit?
+///
+/// The largest unbalance for a displacement, velocity or acceleration limit at the operating
+/// speed (Childs, Lecture 12, the industrial blower), side by side with the ISO 21940-11 grade it
+/// takes and the API 610/617 tolerance.
+#[utoipa::path(
+    post,
+    path = "/v1/balancing-limit",
+    tag = "analyses",
+    request_body(content = BalancingLimitRequest, content_type = "application/json"),
+    responses(
+        (status = 200, description = "The largest unbalance, the ISO grade and the API tolerance.",
+         body = BalancingLimitResponse, content_type = "application/json"),
+        ErrorResponses
+    )
+)]
+pub async fn balancing_limit(JsonBody(body): JsonBody) -> Result<Response, ApiError> {
+    let mut r = Reader::new();
+    let mut parts = None;
+    if let Some(map) = r.object(&body, "", &REQUEST_FIELDS) {
+        let sys = read_system(&mut r, map, Accept::Stable);
+        if let Some(s) = &sys {
+            require_mass(&mut r, s);
+        }
+        let hz = required_frequency(&mut r, map, "", "frequency", false);
+        let limit = if present(map, "limit") {
+            r.child(map, "", "limit", &LIMIT_FIELDS).and_then(|l| {
+                let which = r.one_of(l, "/limit", &["displacement", "velocity", "acceleration"])?;
+                let dim = match which {
+                    "displacement" => Dimension::LENGTH,
+                    "velocity" => Dimension::VELOCITY,
+                    _ => Dimension::ACCELERATION,
+                };
+                required_positive(&mut r, l, "/limit", which, dim, "the limit").map(|v| (which, v))
+            })
+        } else {
+            r.error(
+                "/limit",
+                "required: {\"displacement\" | \"velocity\" | \"acceleration\": …}",
+            );
+            None
+        };
+        let rotor = r
+            .quantity(map, "", "rotor_mass", Dimension::MASS)
+            .map(|q| q.si());
+        if let Some(m) = rotor
+            && r.check("/rotor_mass", m > 0.0, "must be greater than 0", m)
+            && let Some(total) = sys.as_ref().and_then(|s| s.mass())
+            && m > total
+        {
+            r.error(
+                "/rotor_mass",
+                format!("must not exceed the total mass system.mass ({total} kg), got {m}"),
+            );
+        }
+        let grade = match map.get("balance_grade") {
+            None | Some(Value::Null) => None,
+            Some(Value::String(g)) => match parse_grade(g) {
+                Some(g) => Some(g),
+                None => {
+                    r.error(
+                        "/balance_grade",
+                        format!(
+                            "unknown ISO 21940-11 grade {g:?}; expected one of: {}",
+                            grade_list()
+                        ),
+                    );
+                    None
+                }
+            },
+            Some(other) => {
+                r.error(
+                    "/balance_grade",
+                    format!("expected a grade such as \"G6.3\", got {}", show(other)),
+                );
+                None
+            }
+        };
+        if grade.is_some() && !map.contains_key("rotor_mass") {
+            r.error(
+                "/rotor_mass",
+                "required with balance_grade: U_per = G·m_r/Ω needs the rotor mass",
+            );
+        }
+        parts = Some((sys, hz, limit, rotor, grade));
+    }
+    r.finish()?;
+    let Some((Some(sys), Some(hz), Some((kind, value)), rotor, grade)) = parts else {
+        return Err(ApiError::internal());
+    };
+
+    let wn = sys.natural_frequency().ok_or_else(ApiError::internal)?;
+    let total = sys.mass().ok_or_else(ApiError::internal)?;
+    let zeta = sys.damping_ratio().unwrap_or(0.0);
+    let w = TAU * hz;
+    let ratio = w / wn;
+    require_steady_state(ratio, zeta, "/frequency")?;
+    let gain = ratio * ratio * amplification(ratio, zeta).ok_or_else(ApiError::internal)?;
+    let allowed = match kind {
+        "displacement" => value,
+        "velocity" => value / w,
+        _ => value / (w * w),
+    };
+    let max_u = allowed * total / gain;
+    let amplitude_of = |u: f64| u / total * gain;
+    let check = |u: f64| UnbalanceCheck {
+        permissible_unbalance: u,
+        permissible_unbalance_g_mm: u * 1e6,
+        resulting_amplitude: amplitude_of(u),
+        meets_limit: u <= max_u,
+    };
+    let quality = rotor.map(|m| max_u / m * w * 1e3);
+    json_response(&BalancingLimitResponse {
+        properties: Properties::from(&sys),
+        frequency_ratio: ratio,
+        amplification: gain,
+        allowed_amplitude: allowed,
+        max_unbalance: max_u,
+        max_unbalance_g_mm: max_u * 1e6,
+        max_eccentricity: rotor.map(|m| max_u / m),
+        max_eccentricity_um: rotor.map(|m| max_u / m * 1e6),
+        balance_quality_mm_s: quality,
+        required_grade: quality.and_then(required_grade).map(grade_name),
+        grade_check: grade.zip(rotor).map(|(g, m)| {
+            let u = iso_permissible_unbalance(g, m, w);
+            let c = check(u);
+            GradeCheck {
+                grade: grade_name(g),
+                permissible_unbalance: c.permissible_unbalance,
+                permissible_unbalance_g_mm: c.permissible_unbalance_g_mm,
+                resulting_amplitude: c.resulting_amplitude,
+                meets_limit: c.meets_limit,
+            }
+        }),
+        api_tolerance: rotor.map(|m| check(api_tolerance(m, 60.0 * hz))),
+    })
+}
+
+/// `"G6.3"`, `"g 6.3"`, `"6.3"` → 6.3, when it is a standard grade.
+fn parse_grade(text: &str) -> Option<f64> {
+    let t = text.trim();
+    let t = t.strip_prefix(['G', 'g']).unwrap_or(t).trim();
+    let g: f64 = t.parse().ok()?;
+    ISO_GRADES.iter().copied().find(|s| *s == g)
+}
+
+fn grade_name(g: f64) -> String {
+    format!("G{g}")
+}
+
+fn grade_list() -> String {
+    ISO_GRADES
+        .iter()
+        .map(|g| grade_name(*g))
+        .collect::<Vec<_>>()
+        .join(", ")
+}

@@ -1,0 +1,422 @@
+//! `POST /v1/base-excitation`: steady state under harmonic base motion y = Y·cos(Ωt).
+
+use super::error::{ApiError, ErrorResponses};
+use super::input::{JsonBody, Qty, Reader, schema_fields};
+use super::json_response;
+use super::sweep::{Sweep, SweepInput, read_sweep, required_frequency, required_positive};
+use super::system::{Accept, Properties, SystemInput, read_system};
+use crate::solver::Sdof;
+use crate::solver::harmonic::{
+    amplification, base_phase_lag, base_resonance, damping_range_for_transmissibility,
+    least_damping_for_relative, require_steady_state, transmissibility,
+};
+use crate::units::Dimension;
+use axum::response::Response;
+use serde::Serialize;
+use serde_json::{Map, Value};
+use std::f64::consts::{SQRT_2, TAU};
+use std::sync::LazyLock;
+use utoipa::ToSchema;
+
+/// Harmonic base motion, by displacement or by acceleration amplitude.
+#[derive(ToSchema)]
+#[allow(dead_code)]
+pub struct BaseInput {
+    /// Base displacement amplitude Y, m; or "1 mm", "0.05 in". Give this or `acceleration`.
+    /// Example: `"1 mm"`.
+    #[schema(inline)]
+    amplitude: Option<Qty>,
+    /// Base acceleration amplitude Ω²·Y, m/s²; or "0.25 g", "100 in/s^2".
+    /// Example: `"0.25 g"`.
+    #[schema(inline)]
+    acceleration: Option<Qty>,
+    /// Frequency of the motion; a number is in Hz (or "3600 rpm"). Must be > 0.
+    /// Example: `"3600 rpm"`.
+    #[schema(inline)]
+    frequency: Qty,
+}
+
+/// A sinusoidal road profile driven over at constant speed: frequency = speed / wavelength.
+#[derive(ToSchema)]
+#[allow(dead_code)]
+pub struct RoadInput {
+    /// Amplitude of the profile Y, m; or "30 mm".
+    /// Example: `"30 mm"`.
+    #[schema(inline)]
+    amplitude: Qty,
+    /// Wavelength of the profile, m; or "6 m", "20 ft".
+    /// Example: `"6 m"`.
+    #[schema(inline)]
+    wavelength: Qty,
+    /// Vehicle speed, m/s; or "60 km/h", "40 mph".
+    /// Example: `"60 km/h"`.
+    #[schema(inline)]
+    speed: Qty,
+}
+
+/// A limit on the mass's motion at the driving frequency: give exactly one.
+#[derive(ToSchema)]
+#[allow(dead_code)]
+pub struct BaseLimitInput {
+    /// Largest absolute acceleration amplitude of the mass, m/s²; or "0.5 g".
+    /// Example: `"0.5 g"`.
+    #[schema(inline)]
+    acceleration: Option<Qty>,
+    /// Largest absolute displacement amplitude of the mass, m; or "2 mm".
+    /// Example: `"2 mm"`.
+    #[schema(inline)]
+    displacement: Option<Qty>,
+    /// Largest relative deflection amplitude |x − y| (across spring and damper), m.
+    /// Example: `"5 mm"`.
+    #[schema(inline)]
+    relative_displacement: Option<Qty>,
+}
+
+/// Request of `POST /v1/base-excitation`: give `base` or `road`.
+#[derive(ToSchema)]
+#[schema(example = json!({
+    "system": {"mass": "0.5 kg", "stiffness": "1e5 N/m"},
+    "base": {"acceleration": "0.25 g", "frequency": "3600 rpm"},
+    "limit": {"acceleration": "0.5 g"}
+}))]
+#[allow(dead_code)]
+pub struct BaseExcitationRequest {
+    /// The system (k > 0, c ≥ 0).
+    system: SystemInput,
+    /// Base motion by amplitude or acceleration, and frequency.
+    base: Option<BaseInput>,
+    /// Or a road profile.
+    road: Option<RoadInput>,
+    /// A sweep; it holds the base displacement amplitude Y constant.
+    sweep: Option<SweepInput>,
+    /// A limit on the mass's motion (optional).
+    limit: Option<BaseLimitInput>,
+}
+
+static REQUEST_FIELDS: LazyLock<Vec<String>> =
+    LazyLock::new(schema_fields::<BaseExcitationRequest>);
+static BASE_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<BaseInput>);
+static ROAD_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<RoadInput>);
+static LIMIT_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<BaseLimitInput>);
+
+/// The steady state at the driving frequency.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct BaseOutput {
+    /// Frequency, Hz.
+    #[schema(example = 60.0)]
+    pub frequency_hz: f64,
+    /// Frequency Ω, rad/s.
+    #[schema(example = 376.99)]
+    pub frequency_rad_s: f64,
+    /// r = Ω/ωn.
+    #[schema(example = 0.843)]
+    pub frequency_ratio: f64,
+    /// T = X/Y = √((1+(2ζr)²)/((1−r²)²+(2ζr)²)).
+    #[schema(example = 2.0)]
+    pub transmissibility: f64,
+    /// Lag of the mass behind the base, atan2(2ζr³, 1−r²+(2ζr)²), degrees, 0..180.
+    #[schema(example = 21.4)]
+    pub phase_lag_deg: f64,
+    /// Y, m.
+    #[schema(example = 1.725e-5)]
+    pub base_amplitude: f64,
+    /// Ω²·Y, m/s².
+    #[schema(example = 2.4517)]
+    pub base_acceleration: f64,
+    /// X = T·Y, m.
+    #[schema(example = 3.45e-5)]
+    pub absolute_amplitude: f64,
+    /// Ω²·X, m/s².
+    #[schema(example = 4.903)]
+    pub absolute_acceleration: f64,
+    /// Z = |x − y| amplitude = Y·r²·H, m.
+    #[schema(example = 2.6e-5)]
+    pub relative_amplitude: f64,
+    /// Z/Y = r²·H.
+    #[schema(example = 1.5)]
+    pub relative_ratio: f64,
+    /// Force through spring and damper, k·Z·√(1+(2ζr)²) = m·Ω²·X, N; `null` without the mass.
+    #[schema(example = 2.45)]
+    pub transmitted_force: Option<f64>,
+}
+
+/// The peak of the transmissibility.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct BaseResonance {
+    /// r = √(√(1+8ζ²) − 1)/(2ζ) (→ 1 as ζ → 0).
+    #[schema(example = 0.95)]
+    pub frequency_ratio: f64,
+    /// Frequency of the peak, Hz.
+    #[schema(example = 67.6)]
+    pub frequency_hz: f64,
+    /// T at the peak; `null` when undamped (unbounded).
+    #[schema(example = 2.1)]
+    pub transmissibility: Option<f64>,
+}
+
+/// The response over the sweep, at constant base displacement Y.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct BaseSweep {
+    /// Frequencies, Hz.
+    #[schema(example = json!([10.0, 50.0, 100.0]))]
+    pub frequency_hz: Vec<f64>,
+    /// r.
+    #[schema(example = json!([0.14, 0.7, 1.4]))]
+    pub frequency_ratio: Vec<f64>,
+    /// T; `null` where unbounded.
+    #[schema(example = json!([1.02, 1.96, 1.0]))]
+    pub transmissibility: Vec<Option<f64>>,
+    /// X = T·Y, m; `null` where unbounded.
+    #[schema(example = json!([1e-5, 2e-5, 1e-5]))]
+    pub absolute_amplitude: Vec<Option<f64>>,
+    /// Z = Y·r²·H, m; `null` where unbounded.
+    #[schema(example = json!([2e-7, 1e-5, 2e-5]))]
+    pub relative_amplitude: Vec<Option<f64>>,
+    /// Lag of the mass behind the base, degrees.
+    #[schema(example = json!([0.5, 10.0, 120.0]))]
+    pub phase_lag_deg: Vec<f64>,
+}
+
+/// The damping that meets the limit at the driving frequency.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct BaseLimit {
+    /// Whether some damping meets the limit at this frequency.
+    #[schema(example = true)]
+    pub achievable: bool,
+    /// Whether the system as given meets it.
+    #[schema(example = false)]
+    pub met: bool,
+    /// Least ζ that meets it (0 when any ζ up to the maximum does); `null` if not achievable.
+    #[schema(example = 0.2793)]
+    pub damping_ratio_min: Option<f64>,
+    /// Greatest ζ that meets it; `null` if unbounded (below r = √2) or not achievable.
+    #[schema(example = json!(null))]
+    pub damping_ratio_max: Option<f64>,
+    /// ζ_min·c_c, N·s/m; `null` without the mass.
+    #[schema(example = 124.9)]
+    pub damping_min: Option<f64>,
+    /// ζ_max·c_c, N·s/m; `null` if unbounded or without the mass.
+    #[schema(example = json!(null))]
+    pub damping_max: Option<f64>,
+}
+
+/// Response of `POST /v1/base-excitation`.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct BaseExcitationResponse {
+    /// Properties of the system.
+    pub properties: Properties,
+    /// The steady state at the driving frequency.
+    pub response: BaseOutput,
+    /// The peak of the transmissibility.
+    pub resonance: BaseResonance,
+    /// √2: above it, T < 1 (isolation) for every ζ, and damping raises T.
+    #[schema(example = json!(std::f64::consts::SQRT_2))]
+    pub isolation_frequency_ratio: f64,
+    /// The sweep; `null` when none was asked for.
+    pub sweep: Option<BaseSweep>,
+    /// The damping range for the limit; `null` when none was given.
+    pub limit: Option<BaseLimit>,
+}
+
+enum Limit {
+    Absolute(f64),
+    Relative(f64),
+}
+
+/// Steady-state response to harmonic base motion.
+///
+/// Transmissibility, phase, absolute and relative motion and the force transmitted, with the
+/// base given by displacement, by acceleration (`"0.25 g"`) or as a road profile; the peak; the
+/// isolation ratio √2; and for a limit on the mass's motion, the range of damping that meets it
+/// (Childs, Lecture 11, Example 3.10).
+#[utoipa::path(
+    post,
+    path = "/v1/base-excitation",
+    tag = "analyses",
+    request_body(content = BaseExcitationRequest, content_type = "application/json"),
+    responses(
+        (status = 200, description = "The steady state, resonance, sweep and damping range.",
+         body = BaseExcitationResponse, content_type = "application/json"),
+        ErrorResponses
+    )
+)]
+pub async fn base_excitation(JsonBody(body): JsonBody) -> Result<Response, ApiError> {
+    let mut r = Reader::new();
+    let mut parts = None;
+    if let Some(map) = r.object(&body, "", &REQUEST_FIELDS) {
+        let sys = read_system(&mut r, map, Accept::Stable);
+        let motion = read_motion(&mut r, map);
+        let sweep = read_sweep(&mut r, map);
+        let limit = read_limit(&mut r, map, motion.map(|(_, hz)| hz));
+        parts = Some((sys, motion, sweep, limit));
+    }
+    r.finish()?;
+    let Some((Some(sys), Some((y, hz)), sweep, limit)) = parts else {
+        return Err(ApiError::internal());
+    };
+    let frequency_field = if body.get("road").is_some() {
+        "road/speed"
+    } else {
+        "base/frequency"
+    };
+    json_response(&solve(&sys, y, hz, frequency_field, sweep, limit)?)
+}
+
+/// (Y in m, frequency in Hz) from `base` or `road`.
+fn read_motion(r: &mut Reader, map: &Map<String, Value>) -> Option<(f64, f64)> {
+    match r.one_of(map, "", &["base", "road"])? {
+        "base" => {
+            let base = r.child(map, "", "base", &BASE_FIELDS)?;
+            let hz = required_frequency(r, base, "/base", "frequency", false);
+            let which = r.one_of(base, "/base", &["amplitude", "acceleration"]);
+            let value = match which? {
+                "amplitude" => {
+                    required_positive(r, base, "/base", "amplitude", Dimension::LENGTH, "Y")
+                }
+                _ => required_positive(
+                    r,
+                    base,
+                    "/base",
+                    "acceleration",
+                    Dimension::ACCELERATION,
+                    "Ω²Y",
+                ),
+            };
+            let (value, hz) = (value?, hz?);
+            let w = TAU * hz;
+            Some((
+                if which == Some("amplitude") {
+                    value
+                } else {
+                    value / (w * w)
+                },
+                hz,
+            ))
+        }
+        _ => {
+            let road = r.child(map, "", "road", &ROAD_FIELDS)?;
+            let y = required_positive(
+                r,
+                road,
+                "/road",
+                "amplitude",
+                Dimension::LENGTH,
+                "the profile amplitude",
+            );
+            let wl = required_positive(
+                r,
+                road,
+                "/road",
+                "wavelength",
+                Dimension::LENGTH,
+                "the wavelength",
+            );
+            let v = required_positive(r, road, "/road", "speed", Dimension::VELOCITY, "the speed");
+            Some((y?, v? / wl?))
+        }
+    }
+}
+
+fn read_limit(r: &mut Reader, map: &Map<String, Value>, hz: Option<f64>) -> Option<Limit> {
+    let known = &LIMIT_FIELDS;
+    let limit = r.child(map, "", "limit", known)?;
+    let which = r.one_of(
+        limit,
+        "/limit",
+        &["acceleration", "displacement", "relative_displacement"],
+    )?;
+    let (dim, what) = match which {
+        "acceleration" => (Dimension::ACCELERATION, "the acceleration limit"),
+        _ => (Dimension::LENGTH, "the displacement limit"),
+    };
+    let value = required_positive(r, limit, "/limit", which, dim, what)?;
+    let w = TAU * hz?;
+    Some(match which {
+        "acceleration" => Limit::Absolute(value / (w * w)),
+        "displacement" => Limit::Absolute(value),
+        _ => Limit::Relative(value),
+    })
+}
+
+fn solve(
+    sys: &Sdof,
+    y: f64,
+    hz: f64,
+    frequency_field: &'static str,
+    sweep: Option<Sweep>,
+    limit: Option<Limit>,
+) -> Result<BaseExcitationResponse, ApiError> {
+    let wn = sys.natural_frequency().ok_or_else(ApiError::internal)?;
+    let zeta = sys.damping_ratio().unwrap_or(0.0);
+    let w = TAU * hz;
+    let r = w / wn;
+    require_steady_state(r, zeta, frequency_field)?;
+    let t = transmissibility(r, zeta).ok_or_else(ApiError::internal)?;
+    let rel = r * r * amplification(r, zeta).ok_or_else(ApiError::internal)?;
+    let x = t * y;
+    let response = BaseOutput {
+        frequency_hz: hz,
+        frequency_rad_s: w,
+        frequency_ratio: r,
+        transmissibility: t,
+        phase_lag_deg: base_phase_lag(r, zeta).to_degrees(),
+        base_amplitude: y,
+        base_acceleration: w * w * y,
+        absolute_amplitude: x,
+        absolute_acceleration: w * w * x,
+        relative_amplitude: rel * y,
+        relative_ratio: rel,
+        transmitted_force: sys.mass().map(|m| m * w * w * x),
+    };
+    let (rr, tr) = base_resonance(zeta);
+    let sweep = sweep.map(|s| {
+        let ratios: Vec<f64> = s.hz.iter().map(|f| TAU * f / wn).collect();
+        let ts: Vec<Option<f64>> = ratios.iter().map(|&q| transmissibility(q, zeta)).collect();
+        BaseSweep {
+            absolute_amplitude: ts.iter().map(|t| t.map(|t| t * y)).collect(),
+            relative_amplitude: ratios
+                .iter()
+                .map(|&q| amplification(q, zeta).map(|h| q * q * h * y))
+                .collect(),
+            phase_lag_deg: ratios
+                .iter()
+                .map(|&q| base_phase_lag(q, zeta).to_degrees())
+                .collect(),
+            transmissibility: ts,
+            frequency_ratio: ratios,
+            frequency_hz: s.hz,
+        }
+    });
+    let limit = limit.map(|l| {
+        let (range, met) = match l {
+            Limit::Absolute(x_lim) => {
+                (damping_range_for_transmissibility(r, x_lim / y), x <= x_lim)
+            }
+            Limit::Relative(z_lim) => (
+                Some((least_damping_for_relative(r, z_lim / y), None)),
+                rel * y <= z_lim,
+            ),
+        };
+        let cc = sys.critical_damping();
+        BaseLimit {
+            achievable: range.is_some(),
+            met,
+            damping_ratio_min: range.map(|(lo, _)| lo),
+            damping_ratio_max: range.and_then(|(_, hi)| hi),
+            damping_min: range.zip(cc).map(|((lo, _), cc)| lo * cc),
+            damping_max: range.and_then(|(_, hi)| hi).zip(cc).map(|(hi, cc)| hi * cc),
+        }
+    });
+    Ok(BaseExcitationResponse {
+        properties: Properties::from(sys),
+        response,
+        resonance: BaseResonance {
+            frequency_ratio: rr,
+            frequency_hz: rr * wn / TAU,
+            transmissibility: tr,
+        },
+        isolation_frequency_ratio: SQRT_2,
+        sweep,
+        limit,
+    })
+}

@@ -1,0 +1,326 @@
+//! `POST /v1/rotating-imbalance`: steady state of a machine with a rotating unbalance.
+
+use super::error::{ApiError, ErrorResponses};
+use super::input::{JsonBody, Qty, Reader, present, schema_fields};
+use super::json_response;
+use super::sweep::{Sweep, SweepInput, read_sweep, required_frequency, required_positive};
+use super::system::{Accept, Properties, SystemInput, read_system};
+use crate::solver::Sdof;
+use crate::solver::harmonic::{
+    amplification, imbalance_resonance, phase_lag, require_steady_state,
+};
+use crate::units::Dimension;
+use axum::response::Response;
+use serde::Serialize;
+use serde_json::{Map, Value};
+use std::f64::consts::TAU;
+use std::sync::LazyLock;
+use utoipa::ToSchema;
+
+/// The unbalance U = m_e·e: give `mass` and `eccentricity`, or `unbalance`.
+#[derive(ToSchema)]
+#[allow(dead_code)]
+pub struct ImbalanceInput {
+    /// Unbalanced mass m_e, kg; or "20 g". With `eccentricity`.
+    /// Example: `"20 g"`.
+    #[schema(inline)]
+    mass: Option<Qty>,
+    /// Its eccentricity e (distance from the axis), m; or "5 mm". With `mass`.
+    /// Example: `"5 mm"`.
+    #[schema(inline)]
+    eccentricity: Option<Qty>,
+    /// The unbalance U = m_e·e, kg·m; or "120 g*mm", "0.5 oz*in". Instead of mass and
+    /// eccentricity.
+    /// Example: `"120 g*mm"`.
+    #[schema(inline)]
+    unbalance: Option<Qty>,
+}
+
+/// Request of `POST /v1/rotating-imbalance`.
+#[derive(ToSchema)]
+#[schema(example = json!({
+    "system": {"mass": "50 kg", "stiffness": "2e6 N/m", "damping_ratio": 0.05},
+    "imbalance": {"unbalance": "500 g*mm"},
+    "frequency": "3000 rpm"
+}))]
+#[allow(dead_code)]
+pub struct RotatingImbalanceRequest {
+    /// The system; `mass` is the total mass M, rotor included (required).
+    system: SystemInput,
+    /// The unbalance.
+    imbalance: ImbalanceInput,
+    /// Rotor speed Ω; a number is in Hz (or "3600 rpm"). Optional when a `sweep` is given.
+    /// Example: `"3600 rpm"`.
+    #[schema(inline)]
+    frequency: Option<Qty>,
+    /// A sweep over rotor speed (optional).
+    sweep: Option<SweepInput>,
+}
+
+static REQUEST_FIELDS: LazyLock<Vec<String>> =
+    LazyLock::new(schema_fields::<RotatingImbalanceRequest>);
+static IMBALANCE_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<ImbalanceInput>);
+
+/// The steady state at the rotor speed: x = amplitude·cos(Ωt − phase_lag) for a centrifugal
+/// force U·Ω²·cos(Ωt).
+#[derive(Debug, Serialize, ToSchema)]
+pub struct ImbalanceOutput {
+    /// Rotor speed, Hz.
+    #[schema(example = 60.0)]
+    pub frequency_hz: f64,
+    /// Rotor speed Ω, rad/s.
+    #[schema(example = 376.99)]
+    pub frequency_rad_s: f64,
+    /// Rotor speed, rpm.
+    #[schema(example = 3600.0)]
+    pub frequency_rpm: f64,
+    /// r = Ω/ωn.
+    #[schema(example = 1.88)]
+    pub frequency_ratio: f64,
+    /// r²·H(r): the amplitude over U/M.
+    #[schema(example = 1.39)]
+    pub amplification: f64,
+    /// X = (U/M)·r²·H, m.
+    #[schema(example = 1.39e-5)]
+    pub amplitude: f64,
+    /// Lag behind the unbalance, atan2(2ζr, 1−r²), degrees, 0..180.
+    #[schema(example = 176.0)]
+    pub phase_lag_deg: f64,
+    /// Ω·X, m/s.
+    #[schema(example = 0.0052)]
+    pub velocity_amplitude: f64,
+    /// Ω²·X, m/s².
+    #[schema(example = 1.97)]
+    pub acceleration_amplitude: f64,
+    /// U·Ω², N: the rotating force the unbalance exerts.
+    #[schema(example = 71.1)]
+    pub centrifugal_force: f64,
+    /// Force through spring and damper to the ground, U·Ω²·H·√(1+(2ζr)²), N.
+    #[schema(example = 28.0)]
+    pub transmitted_force: f64,
+}
+
+/// The peak of r²·H.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct ImbalanceResonance {
+    /// r = 1/√(1 − 2ζ²).
+    #[schema(example = 1.0025)]
+    pub frequency_ratio: f64,
+    /// Speed of the peak, Hz.
+    #[schema(example = 31.9)]
+    pub frequency_hz: f64,
+    /// Speed of the peak, rpm.
+    #[schema(example = 1914.0)]
+    pub frequency_rpm: f64,
+    /// Peak r²·H = 1/(2ζ√(1−ζ²)); `null` when undamped (unbounded).
+    #[schema(example = 10.01)]
+    pub amplification: Option<f64>,
+    /// Peak amplitude (U/M)·r²·H, m; `null` when unbounded.
+    #[schema(example = 1.0e-4)]
+    pub amplitude: Option<f64>,
+}
+
+/// The response over the speed sweep; `null` where unbounded.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct ImbalanceSweep {
+    /// Speeds, Hz.
+    #[schema(example = json!([10.0, 30.0, 60.0]))]
+    pub frequency_hz: Vec<f64>,
+    /// Speeds, rpm.
+    #[schema(example = json!([600.0, 1800.0, 3600.0]))]
+    pub frequency_rpm: Vec<f64>,
+    /// r.
+    #[schema(example = json!([0.31, 0.94, 1.88]))]
+    pub frequency_ratio: Vec<f64>,
+    /// r²·H.
+    #[schema(example = json!([0.1, 6.6, 1.39]))]
+    pub amplification: Vec<Option<f64>>,
+    /// X, m.
+    #[schema(example = json!([1e-6, 6.6e-5, 1.39e-5]))]
+    pub amplitude: Vec<Option<f64>>,
+    /// Phase lag, degrees.
+    #[schema(example = json!([1.9, 43.0, 176.0]))]
+    pub phase_lag_deg: Vec<f64>,
+}
+
+/// Response of `POST /v1/rotating-imbalance`.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct RotatingImbalanceResponse {
+    /// Properties of the system.
+    pub properties: Properties,
+    /// The unbalance U, kg·m.
+    #[schema(example = 5.0e-4)]
+    pub unbalance: f64,
+    /// The steady state at the rotor speed; `null` when only a sweep was asked for.
+    pub response: Option<ImbalanceOutput>,
+    /// The peak of the amplitude over speed; `null` for ζ ≥ 1/√2 (the amplitude rises to U/M).
+    pub resonance: Option<ImbalanceResonance>,
+    /// U/M, m: the amplitude at speeds far above resonance.
+    #[schema(example = 1.0e-5)]
+    pub high_speed_amplitude: f64,
+    /// The sweep; `null` when none was asked for.
+    pub sweep: Option<ImbalanceSweep>,
+}
+
+/// Steady-state response to a rotating unbalance.
+///
+/// Amplitude (U/M)·r²·H(r), phase, velocity, acceleration, centrifugal and transmitted force at
+/// a rotor speed; the resonance at r = 1/√(1−2ζ²); the high-speed limit U/M; speed sweeps
+/// (Childs, Lecture 12).
+#[utoipa::path(
+    post,
+    path = "/v1/rotating-imbalance",
+    tag = "analyses",
+    request_body(content = RotatingImbalanceRequest, content_type = "application/json"),
+    responses(
+        (status = 200, description = "The steady state, resonance, high-speed limit and sweep.",
+         body = RotatingImbalanceResponse, content_type = "application/json"),
+        ErrorResponses
+    )
+)]
+pub async fn rotating_imbalance(JsonBody(body): JsonBody) -> Result<Response, ApiError> {
+    let mut r = Reader::new();
+    let mut parts = None;
+    if let Some(map) = r.object(&body, "", &REQUEST_FIELDS) {
+        let sys = read_system(&mut r, map, Accept::Stable);
+        if let Some(s) = &sys {
+            require_mass(&mut r, s);
+        }
+        let unbalance = read_unbalance(&mut r, map);
+        if let (Some(s), Some((_, Some(me)))) = (&sys, unbalance)
+            && s.mass().is_some_and(|m| me >= m)
+        {
+            r.error(
+                "/imbalance/mass",
+                "must be less than the total mass system.mass (which includes it)",
+            );
+        }
+        let sweep = read_sweep(&mut r, map);
+        let hz = if present(map, "frequency") || sweep.is_none() {
+            required_frequency(&mut r, map, "", "frequency", false)
+        } else {
+            None
+        };
+        parts = Some((sys, unbalance.map(|(u, _)| u), hz, sweep));
+    }
+    r.finish()?;
+    let Some((Some(sys), Some(u), hz, sweep)) = parts else {
+        return Err(ApiError::internal());
+    };
+    json_response(&solve(&sys, u, hz, sweep)?)
+}
+
+/// The total mass is required where the analysis divides by it.
+pub fn require_mass(r: &mut Reader, sys: &Sdof) {
+    if sys.mass().is_none() {
+        r.error(
+            "/system/mass",
+            "required: the total mass M (rotor included)",
+        );
+    }
+}
+
+/// (U in kg·m, the unbalanced mass when given).
+fn read_unbalance(r: &mut Reader, map: &Map<String, Value>) -> Option<(f64, Option<f64>)> {
+    if !present(map, "imbalance") {
+        r.error(
+            "/imbalance",
+            "required: {\"unbalance\": \"120 g*mm\"} or {\"mass\", \"eccentricity\"}",
+        );
+        return None;
+    }
+    let imb = r.child(map, "", "imbalance", &IMBALANCE_FIELDS)?;
+    let at = "/imbalance";
+    match r.one_of(imb, at, &["unbalance", "mass"])? {
+        "unbalance" => {
+            if present(imb, "eccentricity") {
+                r.error(
+                    "/imbalance/eccentricity",
+                    "give unbalance alone, or mass with eccentricity",
+                );
+                return None;
+            }
+            required_positive(r, imb, at, "unbalance", Dimension::UNBALANCE, "U").map(|u| (u, None))
+        }
+        _ => {
+            let m = required_positive(r, imb, at, "mass", Dimension::MASS, "the unbalanced mass");
+            let e = required_positive(
+                r,
+                imb,
+                at,
+                "eccentricity",
+                Dimension::LENGTH,
+                "its eccentricity",
+            );
+            let (m, e) = (m?, e?);
+            Some((m * e, Some(m)))
+        }
+    }
+}
+
+fn solve(
+    sys: &Sdof,
+    u: f64,
+    hz: Option<f64>,
+    sweep: Option<Sweep>,
+) -> Result<RotatingImbalanceResponse, ApiError> {
+    let wn = sys.natural_frequency().ok_or_else(ApiError::internal)?;
+    let mass = sys.mass().ok_or_else(ApiError::internal)?;
+    let zeta = sys.damping_ratio().unwrap_or(0.0);
+    let e = u / mass;
+    let response = hz
+        .map(|hz| {
+            let w = TAU * hz;
+            let r = w / wn;
+            require_steady_state(r, zeta, "/frequency")?;
+            let h = amplification(r, zeta).ok_or_else(ApiError::internal)?;
+            let x = e * r * r * h;
+            Ok::<_, ApiError>(ImbalanceOutput {
+                frequency_hz: hz,
+                frequency_rad_s: w,
+                frequency_rpm: 60.0 * hz,
+                frequency_ratio: r,
+                amplification: r * r * h,
+                amplitude: x,
+                phase_lag_deg: phase_lag(r, zeta).to_degrees(),
+                velocity_amplitude: w * x,
+                acceleration_amplitude: w * w * x,
+                centrifugal_force: u * w * w,
+                transmitted_force: u * w * w * h * (1.0 + (2.0 * zeta * r).powi(2)).sqrt(),
+            })
+        })
+        .transpose()?;
+    let resonance = imbalance_resonance(zeta).map(|(r, h)| ImbalanceResonance {
+        frequency_ratio: r,
+        frequency_hz: r * wn / TAU,
+        frequency_rpm: 60.0 * r * wn / TAU,
+        amplification: h,
+        amplitude: h.map(|h| h * e),
+    });
+    let sweep = sweep.map(|s| {
+        let ratios: Vec<f64> = s.hz.iter().map(|f| TAU * f / wn).collect();
+        let amps: Vec<Option<f64>> = ratios
+            .iter()
+            .map(|&r| amplification(r, zeta).map(|h| r * r * h))
+            .collect();
+        ImbalanceSweep {
+            frequency_rpm: s.hz.iter().map(|f| 60.0 * f).collect(),
+            amplitude: amps.iter().map(|a| a.map(|a| a * e)).collect(),
+            phase_lag_deg: ratios
+                .iter()
+                .map(|&r| phase_lag(r, zeta).to_degrees())
+                .collect(),
+            amplification: amps,
+            frequency_ratio: ratios,
+            frequency_hz: s.hz,
+        }
+    });
+    Ok(RotatingImbalanceResponse {
+        properties: Properties::from(sys),
+        unbalance: u,
+        response,
+        resonance,
+        high_speed_amplitude: e,
+        sweep,
+    })
+}

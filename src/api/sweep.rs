@@ -1,0 +1,147 @@
+//! The frequency sweep shared by the steady-state analyses, and reading a driving frequency.
+
+use super::input::{Qty, Reader, pointer, present, schema_fields, show};
+use crate::solver::harmonic::sweep_points;
+use crate::units::Dimension;
+use serde_json::{Map, Value};
+use std::sync::LazyLock;
+use utoipa::ToSchema;
+
+/// Largest number of frequencies in one sweep.
+pub const MAX_SWEEP_POINTS: u64 = 100_000;
+/// Frequencies when `sweep.points` is not given.
+pub const DEFAULT_SWEEP_POINTS: u64 = 200;
+
+/// A sweep over frequency: `points` frequencies from `from` to `to`, both included.
+#[derive(ToSchema)]
+#[allow(dead_code)]
+pub struct SweepInput {
+    /// First frequency; a number is in Hz (or "600 rpm", "10 rad/s"). ≥ 0 (> 0 for a log sweep).
+    /// Example: `0.1`.
+    #[schema(inline)]
+    from: Qty,
+    /// Last frequency, greater than `from`; a number is in Hz.
+    /// Example: `"10 Hz"`.
+    #[schema(inline)]
+    to: Qty,
+    /// Number of frequencies, 2 to 100,000. Default 200.
+    #[schema(example = 200, minimum = 2, maximum = 100_000)]
+    points: Option<u64>,
+    /// `linear` (default) or `log` (evenly spaced logarithms).
+    #[schema(example = "log")]
+    spacing: Option<String>,
+}
+
+static SWEEP_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<SweepInput>);
+
+/// A validated sweep: the frequencies, Hz.
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    /// The frequencies, Hz.
+    pub hz: Vec<f64>,
+}
+
+/// Reads `body.sweep` (optional).
+pub fn read_sweep(r: &mut Reader, body: &Map<String, Value>) -> Option<Sweep> {
+    let at = "/sweep";
+    let map = r.child(body, "", "sweep", &SWEEP_FIELDS)?;
+    let from = required_frequency(r, map, at, "from", true);
+    let to = required_frequency(r, map, at, "to", true);
+    let points = r
+        .count(map, at, "points", 2, MAX_SWEEP_POINTS)
+        .unwrap_or(DEFAULT_SWEEP_POINTS);
+    let log = match map.get("spacing") {
+        None | Some(Value::Null) => false,
+        Some(Value::String(s)) if s == "linear" => false,
+        Some(Value::String(s)) if s == "log" => true,
+        Some(other) => {
+            r.error(
+                pointer(at, "spacing"),
+                format!("expected \"linear\" or \"log\", got {}", show(other)),
+            );
+            return None;
+        }
+    };
+    let (from, to) = (from?, to?);
+    if log && from <= 0.0 {
+        r.error(
+            "/sweep/from",
+            format!("must be greater than 0 for a log sweep, got {from}"),
+        );
+        return None;
+    }
+    if to <= from {
+        r.error(
+            "/sweep/to",
+            format!("must be greater than from ({from} Hz), got {to} Hz"),
+        );
+        return None;
+    }
+    Some(Sweep {
+        hz: sweep_points(from, to, points as usize, log),
+    })
+}
+
+/// A frequency field, in Hz, that must be there (`zero_ok`: ≥ 0 rather than > 0).
+pub fn required_frequency(
+    r: &mut Reader,
+    map: &Map<String, Value>,
+    at: &str,
+    key: &str,
+    zero_ok: bool,
+) -> Option<f64> {
+    let here = pointer(at, key);
+    let Some(q) = r.quantity(map, at, key, Dimension::FREQUENCY) else {
+        if !present(map, key) {
+            r.error(
+                here,
+                "required: a frequency (a number is in Hz; or \"3600 rpm\")",
+            );
+        }
+        return None;
+    };
+    let hz = q.hz();
+    let ok = if zero_ok { hz >= 0.0 } else { hz > 0.0 };
+    let rule = if zero_ok {
+        "must not be negative"
+    } else {
+        "must be greater than 0"
+    };
+    r.check(&here, ok, rule, hz).then_some(hz)
+}
+
+/// A positive quantity that must be there.
+pub fn required_positive(
+    r: &mut Reader,
+    map: &Map<String, Value>,
+    at: &str,
+    key: &str,
+    dimension: Dimension,
+    what: &str,
+) -> Option<f64> {
+    let here = pointer(at, key);
+    let Some(q) = r.quantity(map, at, key, dimension) else {
+        if !present(map, key) {
+            r.error(here, format!("required: {what}"));
+        }
+        return None;
+    };
+    let v = q.si();
+    r.check(&here, v > 0.0, "must be greater than 0", v)
+        .then_some(v)
+}
+
+/// A required object.
+pub fn required_child<'v>(
+    r: &mut Reader,
+    map: &'v Map<String, Value>,
+    key: &str,
+    known: &[String],
+    what: &str,
+) -> Option<&'v Map<String, Value>> {
+    if !present(map, key) {
+        r.error(pointer("", key), format!("required: {what}"));
+        return None;
+    }
+    r.child(map, "", key, known)
+}

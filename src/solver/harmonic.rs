@@ -1,0 +1,356 @@
+//! Steady-state harmonic responses: forced, base-excited, rotating imbalance.
+//!
+//! ```text
+//! r = Ω/ωn,   D(r) = (1 − r²)² + (2ζr)²,   H(r) = 1/√D              (amplification)
+//!
+//! force  F0·cos Ωt:   x = (F0/k)·H·cos(Ωt − ψ),  ψ = atan2(2ζr, 1 − r²)       ∈ [0, π]
+//!                      transmitted force F_T = F0·H·√(1 + (2ζr)²)
+//! base   Y·cos Ωt:     X/Y = T = H·√(1 + (2ζr)²),  lag ψ_b = atan2(2ζr³, 1 − r² + (2ζr)²)
+//!                      relative Z/Y = r²·H,  force on the mass m·Ω²·X
+//! imbalance U = m_e·e: X = (U/M)·r²·H,  lag ψ,  F_T = U·Ω²·H·√(1 + (2ζr)²)
+//!
+//! peaks:  H  at r = √(1 − 2ζ²),          H_max = 1/(2ζ√(1 − ζ²))   (ζ < 1/√2)
+//!         r²H at r = 1/√(1 − 2ζ²),        same maximum             (ζ < 1/√2)
+//!         T  at r² = 2/(1 + √(1 + 8ζ²)),  every ζ; T(√2) = 1 for every ζ
+//! ```
+//!
+//! (1 − r²) is evaluated as (1 − r)(1 + r), exact near resonance. Sources: Childs, lectures 11
+//! and 12 (eqs. 3.36–3.49, Table 3.2); Rao, *Mechanical Vibrations*, §3.4–3.7.
+
+use super::SolverError;
+use std::f64::consts::FRAC_1_SQRT_2;
+
+/// 1 − r², without cancellation near r = 1.
+fn one_minus_r2(r: f64) -> f64 {
+    (1.0 - r) * (1.0 + r)
+}
+
+/// D(r) = (1 − r²)² + (2ζr)².
+fn denominator(r: f64, zeta: f64) -> f64 {
+    one_minus_r2(r).powi(2) + (2.0 * zeta * r).powi(2)
+}
+
+/// H(r) = 1/√((1 − r²)² + (2ζr)²); `None` where it is unbounded (ζ = 0, r = 1).
+///
+/// ```
+/// use vibration_api::solver::harmonic::amplification;
+/// assert_eq!(amplification(1.0, 0.1), Some(5.0)); // H(1) = 1/(2ζ)
+/// assert_eq!(amplification(1.0, 0.0), None);
+/// ```
+pub fn amplification(r: f64, zeta: f64) -> Option<f64> {
+    let d = denominator(r, zeta);
+    (d > 0.0).then(|| 1.0 / d.sqrt())
+}
+
+/// Phase lag ψ = atan2(2ζr, 1 − r²) of x behind a force (or imbalance), rad, in [0, π].
+pub fn phase_lag(r: f64, zeta: f64) -> f64 {
+    (2.0 * zeta * r).atan2(one_minus_r2(r))
+}
+
+/// Transmissibility T = √((1 + (2ζr)²)/D(r)) of base motion to absolute motion, also F_T/F0;
+/// `None` where unbounded.
+pub fn transmissibility(r: f64, zeta: f64) -> Option<f64> {
+    let d = denominator(r, zeta);
+    (d > 0.0).then(|| ((1.0 + (2.0 * zeta * r).powi(2)) / d).sqrt())
+}
+
+/// Phase lag of the absolute motion behind the base motion, atan2(2ζr³, 1 − r² + (2ζr)²), rad.
+pub fn base_phase_lag(r: f64, zeta: f64) -> f64 {
+    (2.0 * zeta * r.powi(3)).atan2(one_minus_r2(r) + (2.0 * zeta * r).powi(2))
+}
+
+/// The peak of H: (r, H_max) = (√(1 − 2ζ²), 1/(2ζ√(1 − ζ²))) for ζ < 1/√2; H_max is `None`
+/// (unbounded) for ζ = 0. `None` for ζ ≥ 1/√2, where H falls from 1 at r = 0.
+pub fn force_resonance(zeta: f64) -> Option<(f64, Option<f64>)> {
+    (zeta < FRAC_1_SQRT_2).then(|| {
+        let r = (1.0 - 2.0 * zeta * zeta).sqrt();
+        let h = (zeta > 0.0).then(|| 1.0 / (2.0 * zeta * ((1.0 - zeta) * (1.0 + zeta)).sqrt()));
+        (r, h)
+    })
+}
+
+/// The peak of r²·H (rotating imbalance): r = 1/√(1 − 2ζ²), same maximum as H.
+pub fn imbalance_resonance(zeta: f64) -> Option<(f64, Option<f64>)> {
+    force_resonance(zeta).map(|(r, h)| (1.0 / r, h))
+}
+
+/// The peak of T: r = √(2/(1 + √(1 + 8ζ²))) (= √(√(1+8ζ²) − 1)/(2ζ), written without
+/// cancellation), T there; T is `None` for ζ = 0.
+pub fn base_resonance(zeta: f64) -> (f64, Option<f64>) {
+    let r = (2.0 / (1.0 + (1.0 + 8.0 * zeta * zeta).sqrt())).sqrt();
+    (r, (zeta > 0.0).then(|| transmissibility(r, zeta)).flatten())
+}
+
+/// The band of frequency ratios where H(r) exceeds `h_limit`, from the quadratic in u = r²:
+///
+/// ```text
+/// H(r) > h  ⇔  u² − 2(1 − 2ζ²)·u + 1 − 1/h² < 0
+/// u₁,₂ = (1 − 2ζ²) ∓ √((1 − 2ζ²)² − 1 + 1/h²)        (u₁ from u₁·u₂ = 1 − 1/h²)
+/// ```
+/// `None` when H never exceeds it; a band starting at 0 when h < 1 (the static deflection
+/// already exceeds the limit).
+pub fn band_over(zeta: f64, h_limit: f64) -> Option<(f64, f64)> {
+    let b = 1.0 - 2.0 * zeta * zeta;
+    let c = 1.0 - 1.0 / (h_limit * h_limit);
+    let disc = b * b - c;
+    if disc <= 0.0 {
+        return None;
+    }
+    let u2 = b + disc.sqrt();
+    if u2 <= 0.0 {
+        return None;
+    }
+    let u1 = (c / u2).max(0.0);
+    Some((u1.sqrt(), u2.sqrt()))
+}
+
+/// The least ζ for which H(r) ≤ `h_limit` at every r: ζ² = (1 − √(1 − 1/h²))/2 for h > 1
+/// (from H_max = h), written as (1/h²)/(2(1 + √(1 − 1/h²))); 1/√2 for h = 1; `None` below 1
+/// (H(0) = 1 whatever the damping).
+pub fn least_damping_for_peak(h_limit: f64) -> Option<f64> {
+    if h_limit < 1.0 {
+        return None;
+    }
+    let x = 1.0 / (h_limit * h_limit);
+    Some((x / (2.0 * (1.0 + (1.0 - x).sqrt()))).sqrt())
+}
+
+/// The range of ζ that keeps T(r) ≤ `t_limit` at one frequency ratio r > 0, as
+/// `(ζ_min, ζ_max)` with `ζ_max = None` for unbounded; `None` when no damping does.
+///
+/// ```text
+/// T² ≤ L  ⇔  s·(1 − L) ≤ L·(1 − r²)² − 1,   s = (2ζr)² ≥ 0
+/// ```
+/// Below r = √2 damping helps (a least ζ), above it damping hurts (a greatest ζ).
+pub fn damping_range_for_transmissibility(r: f64, t_limit: f64) -> Option<(f64, Option<f64>)> {
+    let l = t_limit * t_limit;
+    let rhs = l * one_minus_r2(r).powi(2) - 1.0;
+    let zeta_of = |s: f64| s.max(0.0).sqrt() / (2.0 * r);
+    if l < 1.0 {
+        (rhs >= 0.0).then(|| (0.0, Some(zeta_of(rhs / (1.0 - l)))))
+    } else if l > 1.0 {
+        Some((zeta_of(-rhs / (l - 1.0)), None))
+    } else {
+        (rhs >= 0.0).then_some((0.0, None))
+    }
+}
+
+/// The least ζ that keeps r²·H(r) ≤ `ratio_limit` (relative deflection over base amplitude) at
+/// one r > 0: (2ζr)² ≥ r⁴/R² − (1 − r²)²; `None` never (large damping always suffices).
+pub fn least_damping_for_relative(r: f64, ratio_limit: f64) -> f64 {
+    let s = r.powi(4) / (ratio_limit * ratio_limit) - one_minus_r2(r).powi(2);
+    s.max(0.0).sqrt() / (2.0 * r)
+}
+
+/// Refuses an undamped system driven exactly at its natural frequency (no steady state: the
+/// amplitude grows as t·F0/(2mωn)).
+pub fn require_steady_state(r: f64, zeta: f64, name: &'static str) -> Result<(), SolverError> {
+    if denominator(r, zeta) > 0.0 {
+        Ok(())
+    } else {
+        Err(SolverError::NoSteadyState { name })
+    }
+}
+
+/// Frequencies of a sweep: `points` values from `from` to `to`, linear or logarithmic.
+pub fn sweep_points(from: f64, to: f64, points: usize, log: bool) -> Vec<f64> {
+    let last = points.saturating_sub(1).max(1) as f64;
+    (0..points)
+        .map(|i| {
+            if i + 1 == points {
+                return to;
+            }
+            let f = i as f64 / last;
+            if log {
+                from * (to / from).powf(f)
+            } else {
+                from + (to - from) * f
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn close(got: f64, want: f64, tol: f64, what: &str) {
+        assert!(
+            (got - want).abs() <= tol * want.abs().max(1e-300),
+            "{what}: got {got}, want {want}"
+        );
+    }
+
+    #[test]
+    fn identities_of_the_amplification_and_transmissibility() {
+        for &z in &[0.01, 0.1, 0.3, 0.7, 1.5] {
+            close(
+                amplification(1.0, z).unwrap(),
+                1.0 / (2.0 * z),
+                1e-15,
+                "H(1) = 1/(2ζ)",
+            );
+            close(
+                transmissibility(2f64.sqrt(), z).unwrap(),
+                1.0,
+                1e-14,
+                "T(√2) = 1",
+            );
+            close(
+                phase_lag(1.0, z),
+                std::f64::consts::FRAC_PI_2,
+                1e-15,
+                "ψ(1) = 90°",
+            );
+        }
+    }
+
+    #[test]
+    fn resonance_peaks_are_maxima_of_the_curves() {
+        for &z in &[0.02, 0.1, 0.3, 0.6] {
+            let (r, h) = force_resonance(z).unwrap();
+            let h = h.unwrap();
+            close(amplification(r, z).unwrap(), h, 1e-14, "H at the peak");
+            for dr in [-1e-3, 1e-3] {
+                assert!(amplification(r + dr, z).unwrap() < h);
+            }
+            let (ri, hi) = imbalance_resonance(z).unwrap();
+            close(
+                ri * ri * amplification(ri, z).unwrap(),
+                hi.unwrap(),
+                1e-14,
+                "r²H at its peak",
+            );
+            let (rb, tb) = base_resonance(z);
+            let tb = tb.unwrap();
+            let want = ((1.0 + 8.0 * z * z).sqrt() - 1.0).sqrt() / (2.0 * z);
+            close(rb, want, 1e-12, "base peak ratio");
+            for dr in [-1e-3, 1e-3] {
+                assert!(transmissibility(rb + dr, z).unwrap() < tb);
+            }
+        }
+        assert!(force_resonance(0.75).is_none());
+    }
+
+    #[test]
+    fn band_edges_give_exactly_the_limit() {
+        for &(z, h) in &[(0.05, 3.0), (0.1, 1.2), (0.0, 10.0), (0.2, 0.8)] {
+            let (r1, r2) = band_over(z, h).unwrap();
+            if r1 > 0.0 {
+                close(amplification(r1, z).unwrap(), h, 1e-12, "lower edge");
+            }
+            close(amplification(r2, z).unwrap(), h, 1e-12, "upper edge");
+            assert!(amplification(0.5 * (r1 + r2), z).unwrap() > h);
+        }
+        assert_eq!(band_over(0.3, 5.0), None);
+    }
+
+    #[test]
+    fn least_damping_gives_exactly_the_limit_at_the_peak() {
+        for &h in &[1.0001, 1.5, 5.0, 1e4] {
+            let z = least_damping_for_peak(h).unwrap();
+            let (_, peak) = force_resonance(z).unwrap();
+            close(peak.unwrap(), h, 1e-10, "peak = limit");
+        }
+        assert_eq!(least_damping_for_peak(0.9), None);
+    }
+
+    #[test]
+    fn childs_example_3_10_instrument_package_needs_zeta_0_279() {
+        // 3600 rpm, housing 0.25 g, package 0.5 g, m = 0.5 kg, k = 1e5 N/m → T ≤ 2 at r = 0.843.
+        let omega = 3600.0 / 60.0 * std::f64::consts::TAU;
+        let r = omega / (1e5f64 / 0.5).sqrt();
+        let (z_min, z_max) = damping_range_for_transmissibility(r, 2.0).unwrap();
+        assert_eq!(z_max, None);
+        close(
+            transmissibility(r, z_min).unwrap(),
+            2.0,
+            1e-12,
+            "T at ζ_min",
+        );
+        close(z_min, 0.279_26, 1e-4, "ζ_min");
+        close(2.0 * z_min * (1e5f64 * 0.5).sqrt(), 124.9, 1e-3, "c_min");
+    }
+
+    #[test]
+    fn above_root_two_damping_hurts() {
+        let (z_min, z_max) = damping_range_for_transmissibility(3.0, 0.2).unwrap();
+        assert_eq!(z_min, 0.0);
+        let z_max = z_max.unwrap();
+        close(
+            transmissibility(3.0, z_max).unwrap(),
+            0.2,
+            1e-12,
+            "T at ζ_max",
+        );
+        assert_eq!(damping_range_for_transmissibility(1.2, 0.5), None);
+    }
+
+    #[test]
+    fn least_damping_for_relative_deflection_meets_it() {
+        let r = 0.9;
+        let z = least_damping_for_relative(r, 2.0);
+        close(
+            r * r * amplification(r, z).unwrap(),
+            2.0,
+            1e-12,
+            "Z/Y at ζ_min",
+        );
+    }
+
+    #[test]
+    fn closed_forms_match_the_steady_state_of_time_stepping() {
+        use super::super::reference::rk4_steady_state;
+        let (wn, zeta): (f64, f64) = (10.0, 0.1);
+        let a = zeta * wn;
+        for &r in &[0.3, 0.95, 1.0, 1.7, 4.0] {
+            let w = r * wn;
+            let settle = 40.0 / a; // e^(−40): the transient is far below the tolerance
+            // Force F0/m = 1: x = H/ωn²·cos(Ωt − ψ).
+            let (x, lag) = rk4_steady_state(
+                |t, x, v| (w * t).cos() - 2.0 * a * v - wn * wn * x,
+                w,
+                settle,
+                2000,
+            );
+            close(
+                x,
+                amplification(r, zeta).unwrap() / (wn * wn),
+                1e-8,
+                &format!("forced X at r={r}"),
+            );
+            close(lag, phase_lag(r, zeta), 1e-8, &format!("forced ψ at r={r}"));
+            // Base y = cos Ωt: ẍ = −2a(ẋ − ẏ) − ωn²(x − y).
+            let (x, lag) = rk4_steady_state(
+                |t, x, v| {
+                    let (y, yd) = ((w * t).cos(), -w * (w * t).sin());
+                    -2.0 * a * (v - yd) - wn * wn * (x - y)
+                },
+                w,
+                settle,
+                2000,
+            );
+            close(
+                x,
+                transmissibility(r, zeta).unwrap(),
+                1e-8,
+                &format!("T at r={r}"),
+            );
+            close(
+                lag,
+                base_phase_lag(r, zeta),
+                1e-8,
+                &format!("base ψ at r={r}"),
+            );
+        }
+    }
+
+    #[test]
+    fn sweeps_hit_both_ends_exactly() {
+        let lin = sweep_points(1.0, 3.0, 5, false);
+        assert_eq!(lin, vec![1.0, 1.5, 2.0, 2.5, 3.0]);
+        let log = sweep_points(0.1, 1000.0, 5, true);
+        assert_eq!((log[0], log[4]), (0.1, 1000.0));
+        close(log[2], 10.0, 1e-14, "log midpoint");
+    }
+}
