@@ -7,6 +7,7 @@ pub mod balancing;
 pub mod base_excitation;
 pub mod damping;
 pub mod error;
+pub mod finite;
 pub mod forced_response;
 pub mod free_response;
 pub mod input;
@@ -159,9 +160,18 @@ async fn not_found(method: axum::http::Method, uri: axum::http::Uri) -> ApiError
     ApiError::not_found(&method, uri.path())
 }
 
-/// Serializes a response body as JSON (a value that is not finite would be written `null` by
-/// serde_json: the solver guarantees there is none, and the tests check it).
+/// Serializes a response body as JSON, refusing (422) an answer with a number that is not
+/// finite: serde_json would write it as `null`, passing an overflow off as "does not exist".
 pub fn json_response<T: Serialize>(value: &T) -> Result<Response, ApiError> {
+    if let Some(field) = finite::first_non_finite(value) {
+        return Err(ApiError::field(
+            "",
+            format!(
+                "the result {field} exceeds the range of a double (about 1.8e308) for these \
+                 inputs; check their magnitudes and units"
+            ),
+        ));
+    }
     let body = serde_json::to_vec(value).map_err(|e| {
         tracing::error!(error = %e, "serializing a response failed");
         ApiError::internal()

@@ -25,9 +25,9 @@ fn one_minus_r2(r: f64) -> f64 {
     (1.0 - r) * (1.0 + r)
 }
 
-/// D(r) = (1 − r²)² + (2ζr)².
-fn denominator(r: f64, zeta: f64) -> f64 {
-    one_minus_r2(r).powi(2) + (2.0 * zeta * r).powi(2)
+/// √D(r) = √((1 − r²)² + (2ζr)²), by `hypot`: no overflow of the squares for large r.
+fn root_denominator(r: f64, zeta: f64) -> f64 {
+    one_minus_r2(r).hypot(2.0 * zeta * r)
 }
 
 /// H(r) = 1/√((1 − r²)² + (2ζr)²); `None` where it is unbounded (ζ = 0, r = 1).
@@ -38,8 +38,8 @@ fn denominator(r: f64, zeta: f64) -> f64 {
 /// assert_eq!(amplification(1.0, 0.0), None);
 /// ```
 pub fn amplification(r: f64, zeta: f64) -> Option<f64> {
-    let d = denominator(r, zeta);
-    (d > 0.0).then(|| 1.0 / d.sqrt())
+    let d = root_denominator(r, zeta);
+    (d > 0.0).then(|| 1.0 / d)
 }
 
 /// Phase lag ψ = atan2(2ζr, 1 − r²) of x behind a force (or imbalance), rad, in [0, π].
@@ -50,13 +50,15 @@ pub fn phase_lag(r: f64, zeta: f64) -> f64 {
 /// Transmissibility T = √((1 + (2ζr)²)/D(r)) of base motion to absolute motion, also F_T/F0;
 /// `None` where unbounded.
 pub fn transmissibility(r: f64, zeta: f64) -> Option<f64> {
-    let d = denominator(r, zeta);
-    (d > 0.0).then(|| ((1.0 + (2.0 * zeta * r).powi(2)) / d).sqrt())
+    let d = root_denominator(r, zeta);
+    (d > 0.0).then(|| 1f64.hypot(2.0 * zeta * r) / d)
 }
 
 /// Phase lag of the absolute motion behind the base motion, atan2(2ζr³, 1 − r² + (2ζr)²), rad.
 pub fn base_phase_lag(r: f64, zeta: f64) -> f64 {
-    (2.0 * zeta * r.powi(3)).atan2(one_minus_r2(r) + (2.0 * zeta * r).powi(2))
+    // ((2ζr)·r)·r rather than 2ζ·r³: no 0·∞ when ζ = 0 and r³ overflows.
+    let two_zeta_r = 2.0 * zeta * r;
+    (two_zeta_r * r * r).atan2(one_minus_r2(r) + two_zeta_r * two_zeta_r)
 }
 
 /// The peak of H: (r, H_max) = (√(1 − 2ζ²), 1/(2ζ√(1 − ζ²))) for ζ < 1/√2; H_max is `None`
@@ -145,7 +147,7 @@ pub fn least_damping_for_relative(r: f64, ratio_limit: f64) -> f64 {
 /// Refuses an undamped system driven exactly at its natural frequency (no steady state: the
 /// amplitude grows as t·F0/(2mωn)).
 pub fn require_steady_state(r: f64, zeta: f64, name: &'static str) -> Result<(), SolverError> {
-    if denominator(r, zeta) > 0.0 {
+    if root_denominator(r, zeta) > 0.0 {
         Ok(())
     } else {
         Err(SolverError::NoSteadyState { name })

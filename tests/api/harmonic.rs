@@ -428,3 +428,39 @@ async fn balancing_limit_by_velocity_and_by_displacement_agree() {
         "{pointers:?}"
     );
 }
+
+#[tokio::test]
+async fn extreme_inputs_give_an_error_not_a_silent_null() {
+    let app = spawn_app().await;
+    // Ω² overflows: the base acceleration of 1 m at 1e300 Hz is not a double.
+    let a = app
+        .post(
+            "/v1/base-excitation",
+            json!({"system": {"mass": 1, "stiffness": 100},
+                                             "base": {"amplitude": 1, "frequency": 1e300}}),
+        )
+        .await;
+    a.assert_problem(422);
+    assert!(
+        a.text.contains("exceeds the range of a double"),
+        "{}",
+        a.text
+    );
+    assert!(a.text.contains("response.base_acceleration"), "{}", a.text);
+    // Far above resonance H is tiny but not zero: (1 − r²)² would overflow, √ of it does not.
+    let f = app
+        .post(
+            "/v1/forced-response",
+            json!({"system": {"mass": 1, "stiffness": 1e300},
+                                             "force": {"amplitude": 1e300, "frequency": 1e300}}),
+        )
+        .await;
+    assert_eq!(f.status, 200, "{}", f.text);
+    let r = TAU * 1e300 / 1e150;
+    assert_close(
+        &f.body["response"]["amplification"],
+        1.0 / ((r - 1.0) * (r + 1.0)),
+        1e-12,
+        "H far above",
+    );
+}
