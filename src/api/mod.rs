@@ -126,16 +126,23 @@ pub fn router(config: &Config) -> Router {
         openapi_json: Arc::new(openapi_json()),
     };
     let (routes, _) = documented_routes().split_for_parts();
-    let limit = config.max_body_bytes;
     let docs = SwaggerUi::new("/docs").config(
         SwaggerConfig::new(["/openapi.json"])
             .validator_url("none")
             .try_it_out_enabled(true),
     );
-    let app = routes
-        .merge(docs)
-        .fallback(not_found)
-        .with_state(state)
+    with_layers(
+        routes.merge(docs).fallback(not_found).with_state(state),
+        config,
+    )
+}
+
+/// Wraps routes in the service's layers: body limit, panics → 500 problem, time limit,
+/// problem+json for every plain error, gzip, CORS, tracing. Public so tests can put a route
+/// of their own (one that panics, one that sleeps) behind exactly the same stack.
+pub fn with_layers(app: Router, config: &Config) -> Router {
+    let limit = config.max_body_bytes;
+    let app = app
         .layer(DefaultBodyLimit::max(limit))
         .layer(middleware::from_fn(move |mut req: Request, next: Next| {
             req.extensions_mut().insert(input::BodyLimit(limit));

@@ -275,3 +275,36 @@ async fn deeply_nested_and_out_of_range_json_is_400_not_a_crash() {
     // The server is still there.
     assert_eq!(app.get("/health").await.status, 200);
 }
+
+#[tokio::test]
+async fn a_panic_in_a_handler_is_a_generic_500_and_the_server_keeps_serving() {
+    use axum::Router;
+    use axum::routing::get;
+    async fn boom() -> &'static str {
+        panic!("internal detail that must not leak")
+    }
+    let app = vibration_api::api::with_layers(
+        Router::new()
+            .route("/boom", get(boom))
+            .route("/ok", get(|| async { "ok" })),
+        &Config::default(),
+    );
+    let listener = tokio::net::TcpListener::bind("127.0.0.1:0")
+        .await
+        .expect("bind");
+    let base = format!("http://{}", listener.local_addr().expect("addr"));
+    tokio::spawn(async move { axum::serve(listener, app).await.expect("serve") });
+    let client = reqwest::Client::new();
+    let answer = crate::helpers::TestApp::read(
+        client
+            .get(format!("{base}/boom"))
+            .send()
+            .await
+            .expect("sent"),
+    )
+    .await;
+    answer.assert_problem(500);
+    assert!(!answer.text.contains("internal detail"), "{}", answer.text);
+    let ok = client.get(format!("{base}/ok")).send().await.expect("sent");
+    assert_eq!(ok.status(), 200);
+}
