@@ -92,18 +92,10 @@ pub struct GradeCheck {
     /// The grade, e.g. `G6.3` (e·Ω ≤ 6.3 mm/s).
     #[schema(example = "G6.3")]
     pub grade: String,
-    /// U_per = G·m_r/Ω (1000·G·m/Ω g·mm with G in mm/s, m in kg, Ω in rad/s), kg·m.
-    #[schema(example = 1.14e-4)]
-    pub permissible_unbalance: f64,
-    /// The same, g·mm.
-    #[schema(example = 114.0)]
-    pub permissible_unbalance_g_mm: f64,
-    /// The housing vibration amplitude that unbalance causes at the operating speed, m.
-    #[schema(example = 2.1e-5)]
-    pub resulting_amplitude: f64,
-    /// Whether that amplitude is within the limit.
-    #[schema(example = true)]
-    pub meets_limit: bool,
+    /// Its permissible residual unbalance U_per = G·m_r/Ω (1000·G·m/Ω g·mm with G in mm/s,
+    /// m in kg, Ω in rad/s), checked.
+    #[serde(flatten)]
+    pub check: UnbalanceCheck,
 }
 
 /// Response of `POST /v1/balancing-limit`.
@@ -269,16 +261,9 @@ pub async fn balancing_limit(JsonBody(body): JsonBody) -> Result<Response, ApiEr
         max_eccentricity_um: rotor.map(|m| max_u / m * 1e6),
         balance_quality_mm_s: quality,
         required_grade: quality.and_then(required_grade).map(grade_name),
-        grade_check: grade.zip(rotor).map(|(g, m)| {
-            let u = iso_permissible_unbalance(g, m, w);
-            let c = check(u);
-            GradeCheck {
-                grade: grade_name(g),
-                permissible_unbalance: c.permissible_unbalance,
-                permissible_unbalance_g_mm: c.permissible_unbalance_g_mm,
-                resulting_amplitude: c.resulting_amplitude,
-                meets_limit: c.meets_limit,
-            }
+        grade_check: grade.zip(rotor).map(|(g, m)| GradeCheck {
+            grade: grade_name(g),
+            check: check(iso_permissible_unbalance(g, m, w)),
         }),
         api_tolerance: rotor.map(|m| check(api_tolerance(m, 60.0 * hz))),
     })

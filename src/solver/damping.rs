@@ -230,15 +230,9 @@ pub fn measures(zeta: f64) -> Result<Measures, SolverError> {
 
 #[cfg(test)]
 mod tests {
+    use super::super::reference::close;
     use super::*;
     use std::f64::consts::PI;
-
-    fn close(got: f64, want: f64, tol: f64, what: &str) {
-        assert!(
-            (got - want).abs() <= tol * want.abs().max(1e-300),
-            "{what}: got {got}, want {want}"
-        );
-    }
 
     #[test]
     fn childs_table_3_1_ten_percent_of_critical() {

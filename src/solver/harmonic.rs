@@ -174,14 +174,8 @@ pub fn sweep_points(from: f64, to: f64, points: usize, log: bool) -> Vec<f64> {
 
 #[cfg(test)]
 mod tests {
+    use super::super::reference::close;
     use super::*;
-
-    fn close(got: f64, want: f64, tol: f64, what: &str) {
-        assert!(
-            (got - want).abs() <= tol * want.abs().max(1e-300),
-            "{what}: got {got}, want {want}"
-        );
-    }
 
     #[test]
     fn identities_of_the_amplification_and_transmissibility() {

@@ -7,6 +7,14 @@
 
 type Mat = [[f64; 2]; 2];
 
+/// Asserts |got − want| ≤ tol·|want|, naming the quantity.
+pub(crate) fn close(got: f64, want: f64, tol: f64, what: &str) {
+    assert!(
+        (got - want).abs() <= tol * want.abs().max(1e-300),
+        "{what}: got {got}, want {want}"
+    );
+}
+
 fn mul(p: &Mat, q: &Mat) -> Mat {
     [
         [
