@@ -12,6 +12,7 @@ pub mod forced_response;
 pub mod free_response;
 pub mod input;
 pub mod rotating_imbalance;
+pub mod stability;
 pub mod sweep;
 pub mod system;
 
@@ -101,6 +102,8 @@ fn documented_routes() -> OpenApiRouter<AppState> {
         .routes(routes!(rotating_imbalance::rotating_imbalance))
         .routes(routes!(balancing::balancing_limit))
         .routes(routes!(damping::damping_conversions))
+        .routes(routes!(stability::stability))
+        .routes(routes!(stability::root_locus))
 }
 
 /// The OpenAPI document of the service, as JSON.

@@ -22,6 +22,7 @@ pub mod damping;
 pub mod free;
 pub mod harmonic;
 pub mod precision;
+pub mod stability;
 
 #[cfg(test)]
 pub(crate) mod reference;
@@ -435,7 +436,16 @@ impl Sdof {
         }
         let (s1, s2) = real_roots(self.a, -d, self.wn2);
         let (hi, lo) = if s1 >= s2 { (s1, s2) } else { (s2, s1) };
-        [Complex { re: hi, im: 0.0 }, Complex { re: lo, im: 0.0 }]
+        [
+            Complex {
+                re: hi + 0.0,
+                im: 0.0,
+            },
+            Complex {
+                re: lo + 0.0,
+                im: 0.0,
+            },
+        ]
     }
 
     /// Stability of the equilibrium from the roots.

@@ -6,3 +6,4 @@ mod free_response;
 mod harmonic;
 mod helpers;
 mod service;
+mod stability;

@@ -1,0 +1,354 @@
+//! `POST /v1/stability` and `POST /v1/root-locus`: roots of m·s² + c·s + k for any signs.
+
+use super::error::{ApiError, ErrorResponses};
+use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields, show};
+use super::json_response;
+use super::sweep::DEFAULT_SWEEP_POINTS;
+use super::system::{Accept, Properties, Root, SystemInput, read_system};
+use crate::solver::Sdof;
+use crate::solver::harmonic::sweep_points;
+use crate::solver::stability::{Characteristic, Parameter, breakaway, characteristic};
+use crate::units::{Dimension, closest};
+use axum::response::Response;
+use serde::Serialize;
+use serde_json::{Map, Value};
+use std::sync::LazyLock;
+use utoipa::ToSchema;
+
+/// Largest number of parameter values in one root locus.
+pub const MAX_LOCUS_POINTS: u64 = 100_000;
+
+/// The coefficients of m·s² + c·s + k = 0 as plain numbers, any sign (m = 0: first order).
+#[derive(ToSchema)]
+#[allow(dead_code)]
+pub struct PolynomialInput {
+    /// Coefficient of s² (a mass or inertia, in any consistent units).
+    #[schema(example = 3.0)]
+    m: f64,
+    /// Coefficient of s (a damping).
+    #[schema(example = 0.0)]
+    c: f64,
+    /// Coefficient of s⁰ (a stiffness).
+    #[schema(example = 27.0)]
+    k: f64,
+}
+
+/// Request of `POST /v1/stability`: give `system` or `polynomial`.
+#[derive(ToSchema)]
+#[schema(example = json!({"polynomial": {"m": 1, "c": 0, "k": -4}}))]
+#[allow(dead_code)]
+pub struct StabilityRequest {
+    /// A system (any sign of stiffness and damping).
+    system: Option<SystemInput>,
+    /// Or the characteristic polynomial's coefficients.
+    polynomial: Option<PolynomialInput>,
+}
+
+/// One characteristic root s = re + i·im, 1/s.
+pub type RootOutput = Root;
+
+/// Response of `POST /v1/stability`.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct StabilityResponse {
+    /// The roots, the larger real part (or positive imaginary part) first; one root when m = 0.
+    pub roots: Vec<RootOutput>,
+    /// `asymptotically_stable`, `marginally_stable` or `unstable`.
+    #[schema(example = "unstable")]
+    pub stability: &'static str,
+    /// The free motion: `decaying_oscillation`, `steady_oscillation`, `growing_oscillation`,
+    /// `exponential_decay`, `settles_to_offset`, `linear_drift` or `exponential_growth`.
+    #[schema(example = "exponential_growth")]
+    pub motion: &'static str,
+    /// Largest real part of the roots, 1/s: the rate of decay (< 0) or growth (> 0).
+    #[schema(example = 2.0)]
+    pub growth_rate: f64,
+    /// Time for the motion to double, ln 2/growth_rate, s; `null` unless it grows exponentially.
+    #[schema(example = 0.3466)]
+    pub doubling_time_s: Option<f64>,
+    /// Oscillation frequency (imaginary part), rad/s; `null` when the roots are real.
+    #[schema(example = json!(null))]
+    pub oscillation_frequency_rad_s: Option<f64>,
+    /// Properties of the system; `null` when a polynomial was given.
+    pub properties: Option<Properties>,
+}
+
+/// Roots, stability and kind of motion of m·s² + c·s + k = 0, for any signs (Rao §2.11,
+/// Example 2.18: α² > 0 oscillation, α² = 0 linear drift, α² < 0 exponential growth).
+#[utoipa::path(
+    post,
+    path = "/v1/stability",
+    tag = "analyses",
+    request_body(content = StabilityRequest, content_type = "application/json"),
+    responses(
+        (status = 200, description = "Roots, stability and kind of motion.",
+         body = StabilityResponse, content_type = "application/json"),
+        ErrorResponses
+    )
+)]
+pub async fn stability(JsonBody(body): JsonBody) -> Result<Response, ApiError> {
+    let mut r = Reader::new();
+    let parsed = r
+        .object(&body, "", &STABILITY_FIELDS)
+        .and_then(|map| read_coefficients(&mut r, map));
+    r.finish()?;
+    let (m, c, k, sys) = parsed.ok_or_else(ApiError::internal)?;
+    let ch = characteristic(m, c, k).map_err(|e| ApiError::field("/polynomial", e.to_string()))?;
+    let top = ch.roots[0];
+    json_response(&StabilityResponse {
+        roots: ch.roots.iter().copied().map(Root::from).collect(),
+        stability: ch.stability.as_str(),
+        motion: ch.motion.as_str(),
+        growth_rate: top.re,
+        doubling_time_s: (top.re > 0.0 && top.im == 0.0).then(|| std::f64::consts::LN_2 / top.re),
+        oscillation_frequency_rad_s: (top.im != 0.0).then_some(top.im.abs()),
+        properties: sys.as_ref().map(Properties::from),
+    })
+}
+
+static STABILITY_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<StabilityRequest>);
+static POLYNOMIAL_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<PolynomialInput>);
+
+/// (m, c, k) from `system` (as 1, 2ζωn, ωn² when the mass is unknown) or `polynomial`.
+fn read_coefficients(
+    r: &mut Reader,
+    map: &Map<String, Value>,
+) -> Option<(f64, f64, f64, Option<Sdof>)> {
+    match r.one_of(map, "", &["system", "polynomial"])? {
+        "system" => {
+            let sys = read_system(r, map, Accept::AnySign)?;
+            let (m, c, k) = coefficients_of(&sys);
+            Some((m, c, k, Some(sys)))
+        }
+        _ => {
+            let p = r.child(map, "", "polynomial", &POLYNOMIAL_FIELDS)?;
+            let mut number = |key: &str| {
+                let here = pointer("/polynomial", key);
+                match p.get(key) {
+                    Some(Value::Number(n)) => n.as_f64(),
+                    None | Some(Value::Null) => {
+                        r.error(here, "required: a number");
+                        None
+                    }
+                    Some(other) => {
+                        r.error(here, format!("expected a number, got {}", show(other)));
+                        None
+                    }
+                }
+            };
+            let (m, c, k) = (number("m"), number("c"), number("k"));
+            let (m, c, k) = (m?, c?, k?);
+            if m == 0.0 && c == 0.0 {
+                r.error(
+                    "/polynomial",
+                    "m and c cannot both be 0: there is no equation of motion",
+                );
+                return None;
+            }
+            Some((m, c, k, None))
+        }
+    }
+}
+
+/// m, c, k of a system; in the modal form, the same polynomial divided by m.
+fn coefficients_of(sys: &Sdof) -> (f64, f64, f64) {
+    match (sys.mass(), sys.damping(), sys.stiffness()) {
+        (Some(m), Some(c), Some(k)) => (m, c, k),
+        _ => (1.0, 2.0 * sys.decay_rate(), sys.wn2()),
+    }
+}
+
+/// The parameter a root locus varies and its range.
+#[derive(ToSchema)]
+#[allow(dead_code)]
+pub struct VaryInput {
+    /// `mass`, `damping` or `stiffness` (m, c or k of the polynomial).
+    #[schema(example = "damping")]
+    parameter: String,
+    /// First value: with a `system`, a quantity of the parameter's dimension ("10 N*s/m");
+    /// with a `polynomial`, a number.
+    /// Example: `0`.
+    #[schema(inline)]
+    from: Qty,
+    /// Last value (greater than `from`).
+    /// Example: `40`.
+    #[schema(inline)]
+    to: Qty,
+    /// Number of values, 2 to 100,000. Default 200.
+    #[schema(example = 41, minimum = 2, maximum = 100_000)]
+    points: Option<u64>,
+}
+
+/// Request of `POST /v1/root-locus`: a base `system` or `polynomial`, and what to vary.
+#[derive(ToSchema)]
+#[schema(example = json!({"polynomial": {"m": 3, "c": 0, "k": 27},
+                          "vary": {"parameter": "damping", "from": 0, "to": 40, "points": 5}}))]
+#[allow(dead_code)]
+pub struct RootLocusRequest {
+    /// A system with mass and stiffness (the varied parameter's own value is ignored).
+    system: Option<SystemInput>,
+    /// Or the polynomial's coefficients.
+    polynomial: Option<PolynomialInput>,
+    /// The parameter to vary.
+    vary: VaryInput,
+}
+
+static LOCUS_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<RootLocusRequest>);
+static VARY_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<VaryInput>);
+
+/// The breakaway point, where the two roots meet on the real axis.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct Breakaway {
+    /// Value of the parameter there (SI).
+    #[schema(example = 18.0)]
+    pub value: f64,
+    /// The double root −c/(2m), 1/s.
+    #[schema(example = -3.0)]
+    pub root: f64,
+}
+
+/// Response of `POST /v1/root-locus`.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct RootLocusResponse {
+    /// The varied parameter.
+    #[schema(example = "damping")]
+    pub parameter: &'static str,
+    /// Its values (SI).
+    #[schema(example = json!([0.0, 10.0, 20.0]))]
+    pub values: Vec<f64>,
+    /// The roots at each value, the larger real part first.
+    #[schema(example = json!([[{"re": 0.0, "im": 3.0}, {"re": 0.0, "im": -3.0}],
+                              [{"re": -3.0, "im": 0.0}, {"re": -3.0, "im": 0.0}]]))]
+    pub roots: Vec<Vec<RootOutput>>,
+    /// Stability at each value.
+    #[schema(example = json!(["marginally_stable", "asymptotically_stable", "asymptotically_stable"]))]
+    pub stability: Vec<&'static str>,
+    /// Kind of motion at each value.
+    #[schema(example = json!(["steady_oscillation", "decaying_oscillation", "exponential_decay"]))]
+    pub motion: Vec<&'static str>,
+    /// The breakaway (critical) point, c² = 4mk; `null` when the roots never meet.
+    pub critical: Option<Breakaway>,
+}
+
+/// The roots as one of m, c, k sweeps a range, with the breakaway (critical) point
+/// (Rao §2.8, Example 2.13: 3s² + cs + 27 = 0 meets at c = 18, s = −3).
+#[utoipa::path(
+    post,
+    path = "/v1/root-locus",
+    tag = "analyses",
+    request_body(content = RootLocusRequest, content_type = "application/json"),
+    responses(
+        (status = 200, description = "The roots along the range and the breakaway point.",
+         body = RootLocusResponse, content_type = "application/json"),
+        ErrorResponses
+    )
+)]
+pub async fn root_locus(JsonBody(body): JsonBody) -> Result<Response, ApiError> {
+    let mut r = Reader::new();
+    let mut parts = None;
+    if let Some(map) = r.object(&body, "", &LOCUS_FIELDS) {
+        let base = read_coefficients(&mut r, map);
+        if let Some((_, _, _, Some(sys))) = &base
+            && (sys.mass().is_none() || sys.stiffness().is_none())
+        {
+            r.error(
+                "/system",
+                "a root locus needs the mass and the stiffness (not the modal form)",
+            );
+        }
+        let physical = present(map, "system");
+        let vary = read_vary(&mut r, map, physical);
+        parts = Some((base, vary));
+    }
+    r.finish()?;
+    let Some((Some((m, c, k, _)), Some((parameter, values)))) = parts else {
+        return Err(ApiError::internal());
+    };
+    let mut roots = Vec::with_capacity(values.len());
+    let mut stability = Vec::with_capacity(values.len());
+    let mut motion = Vec::with_capacity(values.len());
+    for &v in &values {
+        let (mm, cc, kk) = match parameter {
+            Parameter::Mass => (v, c, k),
+            Parameter::Damping => (m, v, k),
+            Parameter::Stiffness => (m, c, v),
+        };
+        let ch: Characteristic = characteristic(mm, cc, kk)
+            .map_err(|e| ApiError::field("/vary/from", format!("at {v}: {e}")))?;
+        roots.push(ch.roots.iter().copied().map(Root::from).collect());
+        stability.push(ch.stability.as_str());
+        motion.push(ch.motion.as_str());
+    }
+    json_response(&RootLocusResponse {
+        parameter: match parameter {
+            Parameter::Mass => "mass",
+            Parameter::Damping => "damping",
+            Parameter::Stiffness => "stiffness",
+        },
+        critical: breakaway(m, c, k, parameter).map(|(value, root)| Breakaway { value, root }),
+        values,
+        roots,
+        stability,
+        motion,
+    })
+}
+
+fn read_vary(
+    r: &mut Reader,
+    map: &Map<String, Value>,
+    physical: bool,
+) -> Option<(Parameter, Vec<f64>)> {
+    if !present(map, "vary") {
+        r.error(
+            "/vary",
+            "required: {\"parameter\": \"damping\", \"from\": …, \"to\": …}",
+        );
+        return None;
+    }
+    let vary = r.child(map, "", "vary", &VARY_FIELDS)?;
+    let parameter = match vary.get("parameter") {
+        Some(Value::String(s)) if s == "mass" => Some(Parameter::Mass),
+        Some(Value::String(s)) if s == "damping" => Some(Parameter::Damping),
+        Some(Value::String(s)) if s == "stiffness" => Some(Parameter::Stiffness),
+        other => {
+            let hint = other
+                .and_then(Value::as_str)
+                .and_then(|s| closest(s, ["mass", "damping", "stiffness"]))
+                .map(|s| format!(" (did you mean \"{s}\"?)"))
+                .unwrap_or_default();
+            r.error(
+                "/vary/parameter",
+                format!(
+                    "expected \"mass\", \"damping\" or \"stiffness\", got {}{hint}",
+                    other.map_or("nothing".to_string(), show)
+                ),
+            );
+            None
+        }
+    };
+    let dimension = match (physical, parameter) {
+        (false, _) => Dimension::DIMENSIONLESS,
+        (true, Some(Parameter::Mass)) => Dimension::MASS,
+        (true, Some(Parameter::Damping)) => Dimension::DAMPING,
+        (true, _) => Dimension::STIFFNESS,
+    };
+    let mut bound = |key: &str| {
+        let q = r.quantity(vary, "/vary", key, dimension);
+        if q.is_none() && !present(vary, key) {
+            r.error(pointer("/vary", key), "required");
+        }
+        q.map(|q| q.si())
+    };
+    let (from, to) = (bound("from"), bound("to"));
+    let points = r
+        .count(vary, "/vary", "points", 2, MAX_LOCUS_POINTS)
+        .unwrap_or(DEFAULT_SWEEP_POINTS);
+    let (parameter, from, to) = (parameter?, from?, to?);
+    if to <= from {
+        r.error(
+            "/vary/to",
+            format!("must be greater than from ({from}), got {to}"),
+        );
+        return None;
+    }
+    Some((parameter, sweep_points(from, to, points as usize, false)))
+}
