@@ -73,6 +73,8 @@ impl Dimension {
     pub const UNBALANCE: Dimension = Dimension::new(1, 1, 0, 0);
     /// rad
     pub const ANGLE: Dimension = Dimension::new(0, 0, 0, 1);
+    /// N/s
+    pub const FORCE_RATE: Dimension = Dimension::new(1, 1, -3, 0);
 
     fn mul(self, other: Dimension, power: i8) -> Dimension {
         Dimension {
@@ -98,6 +100,7 @@ impl Dimension {
             Dimension::DAMPING => ("a damping coefficient", "N*s/m, N*s/mm, lbf*s/in"),
             Dimension::UNBALANCE => ("an unbalance", "kg*m, g*mm, g*cm, oz*in"),
             Dimension::ANGLE => ("an angle", "rad, deg"),
+            Dimension::FORCE_RATE => ("a force rate", "N/s, kN/s, lbf/s"),
             _ => ("a compound quantity", "a product of SI units"),
         }
     }

@@ -15,6 +15,7 @@ pub mod rotating_imbalance;
 pub mod stability;
 pub mod sweep;
 pub mod system;
+pub mod transient;
 
 use axum::extract::{DefaultBodyLimit, Request};
 use axum::http::{HeaderValue, StatusCode, header};
@@ -32,7 +33,7 @@ use tower_http::timeout::TimeoutLayer;
 use tower_http::trace::TraceLayer;
 use utoipa::openapi::OpenApi as OpenApiDoc;
 use utoipa::{OpenApi, ToSchema};
-use utoipa_axum::router::OpenApiRouter;
+use utoipa_axum::router::{OpenApiRouter, UtoipaMethodRouterExt};
 use utoipa_axum::routes;
 use utoipa_swagger_ui::{Config as SwaggerConfig, SwaggerUi};
 
@@ -92,7 +93,11 @@ pub struct AppState {
 }
 
 /// The routes with their documentation, before state and layers.
-fn documented_routes() -> OpenApiRouter<AppState> {
+fn documented_routes(config: &Config) -> OpenApiRouter<AppState> {
+    // A 100,000-pair force table is about 2 MB of JSON: this route has a limit of its own.
+    let transient_limit = config
+        .max_body_bytes
+        .max(transient::TRANSIENT_MAX_BODY_BYTES);
     OpenApiRouter::with_openapi(ApiDoc::openapi())
         .routes(routes!(health))
         .routes(routes!(openapi_document))
@@ -104,11 +109,20 @@ fn documented_routes() -> OpenApiRouter<AppState> {
         .routes(routes!(damping::damping_conversions))
         .routes(routes!(stability::stability))
         .routes(routes!(stability::root_locus))
+        .routes(routes!(transient::transient_response).map(move |route| {
+            route
+                .layer(DefaultBodyLimit::max(transient_limit))
+                .layer(middleware::from_fn(move |mut req: Request, next: Next| {
+                    req.extensions_mut()
+                        .insert(input::BodyLimit(transient_limit));
+                    next.run(req)
+                }))
+        }))
 }
 
 /// The OpenAPI document of the service, as JSON.
 pub fn openapi() -> serde_json::Value {
-    let (_, mut doc): (_, OpenApiDoc) = documented_routes().split_for_parts();
+    let (_, mut doc): (_, OpenApiDoc) = documented_routes(&Config::default()).split_for_parts();
     doc.info.version = env!("CARGO_PKG_VERSION").to_string();
     let mut value = serde_json::to_value(&doc).unwrap_or_default();
     input::finish_quantity_fields(&mut value);
@@ -128,7 +142,7 @@ pub fn router(config: &Config) -> Router {
     let state = AppState {
         openapi_json: Arc::new(openapi_json()),
     };
-    let (routes, _) = documented_routes().split_for_parts();
+    let (routes, _) = documented_routes(config).split_for_parts();
     let docs = SwaggerUi::new("/docs").config(
         SwaggerConfig::new(["/openapi.json"])
             .validator_url("none")

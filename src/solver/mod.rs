@@ -23,6 +23,7 @@ pub mod free;
 pub mod harmonic;
 pub mod precision;
 pub mod stability;
+pub mod transient;
 
 #[cfg(test)]
 pub(crate) mod reference;

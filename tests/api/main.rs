@@ -7,3 +7,4 @@ mod harmonic;
 mod helpers;
 mod service;
 mod stability;
+mod transient;

@@ -1,0 +1,679 @@
+//! `POST /v1/transient-response`: the response to a force history, exact in every regime.
+
+use super::error::{ApiError, ErrorResponses};
+use super::free_response::{DEFAULT_POINTS, MAX_POINTS, PeakOutput};
+use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields, show};
+use super::system::{Accept, Properties, SystemInput, read_system};
+use super::{blocking, json_response};
+use crate::solver::Sdof;
+use crate::solver::transient::{Forcing, Segment, Transient};
+use crate::units::{Dimension, Quantity, closest};
+use axum::response::Response;
+use serde::Serialize;
+use serde_json::{Map, Value};
+use std::f64::consts::{PI, TAU};
+use std::sync::LazyLock;
+use utoipa::ToSchema;
+
+/// Largest number of (time, force) pairs in a tabulated history.
+pub const MAX_TABLE_PAIRS: usize = 100_000;
+/// Body limit of this route (a 100,000-pair table is about 2 MB of JSON), unless
+/// `MAX_BODY_BYTES` is larger.
+pub const TRANSIENT_MAX_BODY_BYTES: usize = 8 * 1024 * 1024;
+
+const TYPES: [&str; 9] = [
+    "step",
+    "ramp",
+    "ramp_hold",
+    "rectangular_pulse",
+    "half_sine_pulse",
+    "harmonic",
+    "base_acceleration",
+    "base_velocity",
+    "table",
+];
+
+/// The excitation: `type` and the fields that type takes.
+///
+/// | type | fields | force |
+/// | --- | --- | --- |
+/// | `step` | `force` | F0 from t = 0 (e.g. the weight) |
+/// | `ramp` | `rate` | rate·t |
+/// | `ramp_hold` | `force`, `rise_time` | F0·t/t1 until t1, then F0 |
+/// | `rectangular_pulse` | `force`, `duration` | F0 until td, then 0 |
+/// | `half_sine_pulse` | `force`, `duration` | F0·sin(πt/td) until td, then 0 |
+/// | `harmonic` | `force`, `frequency` | F0·cos(Ωt), transient included |
+/// | `base_acceleration` | `acceleration` | base moving with ÿ = a0 |
+/// | `base_velocity` | `velocity` | base moving at ẏ = v0 from t = 0 (a tow line that snags) |
+/// | `table` | `times`, `forces` | piecewise linear, held after the last time |
+#[derive(ToSchema)]
+#[allow(dead_code)]
+pub struct ExcitationInput {
+    /// One of `step`, `ramp`, `ramp_hold`, `rectangular_pulse`, `half_sine_pulse`, `harmonic`,
+    /// `base_acceleration`, `base_velocity`, `table`.
+    #[schema(example = "half_sine_pulse")]
+    r#type: String,
+    /// Force level or amplitude F0, N; or "2 kN", "50 lbf".
+    /// Example: `"100 N"`.
+    #[schema(inline)]
+    force: Option<Qty>,
+    /// Rate of a ramp, N/s; or "5 kN/s".
+    /// Example: `"500 N/s"`.
+    #[schema(inline)]
+    rate: Option<Qty>,
+    /// Rise time t1 of a ramp then hold, s; or "50 ms". Must be > 0.
+    /// Example: `"50 ms"`.
+    #[schema(inline)]
+    rise_time: Option<Qty>,
+    /// Duration td of a pulse, s; or "10 ms". Must be > 0.
+    /// Example: `"10 ms"`.
+    #[schema(inline)]
+    duration: Option<Qty>,
+    /// Frequency of a harmonic force; a number is in Hz. Must be ≥ 0.
+    /// Example: `"5 Hz"`.
+    #[schema(inline)]
+    frequency: Option<Qty>,
+    /// Constant acceleration a0 of the base, m/s²; or "0.5 g".
+    /// Example: `"0.5 g"`.
+    #[schema(inline)]
+    acceleration: Option<Qty>,
+    /// Constant velocity v0 of the base from t = 0, m/s; or "5 km/h".
+    /// Example: `"2 m/s"`.
+    #[schema(inline)]
+    velocity: Option<Qty>,
+    /// Times of a tabulated force, s (numbers, or strings with a unit); from 0, not decreasing
+    /// (a repeated time is a jump); up to 100,000.
+    #[schema(example = json!([0, 0.01, 0.02]))]
+    times: Option<Vec<f64>>,
+    /// Forces at those times, N (numbers, or strings with a unit).
+    #[schema(example = json!([0, 100, 0]))]
+    forces: Option<Vec<f64>>,
+}
+
+/// Request of `POST /v1/transient-response`.
+#[derive(ToSchema)]
+#[schema(example = json!({
+    "system": {"mass": "10 kg", "stiffness": "40 kN/m", "damping_ratio": 0.05},
+    "excitation": {"type": "half_sine_pulse", "force": "1 kN", "duration": "20 ms"},
+    "samples": {"points": 5}
+}))]
+#[allow(dead_code)]
+pub struct TransientRequest {
+    /// The system: mass and stiffness (k > 0) are required; c ≥ 0.
+    system: SystemInput,
+    /// Initial state (default rest). For base motion, relative to the base.
+    initial: Option<super::free_response::InitialInput>,
+    /// The excitation.
+    excitation: ExcitationInput,
+    /// Sampling (optional): default, the excitation's own length plus five damped periods
+    /// (or five time constants), 1001 points; up to 1,000,000.
+    samples: Option<super::free_response::SamplesInput>,
+}
+
+static REQUEST_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<TransientRequest>);
+static EXCITATION_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<ExcitationInput>);
+static INITIAL_FIELDS: LazyLock<Vec<String>> =
+    LazyLock::new(schema_fields::<super::free_response::InitialInput>);
+static SAMPLES_FIELDS: LazyLock<Vec<String>> =
+    LazyLock::new(schema_fields::<super::free_response::SamplesInput>);
+
+/// A largest force and when it occurs.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct ForcePeak {
+    /// The largest magnitude, N.
+    #[schema(example = 1250.0)]
+    pub force: f64,
+    /// When, s.
+    #[schema(example = 0.012)]
+    pub time_s: f64,
+}
+
+/// The state when a pulse (or a ramp) ends.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct PulseEnd {
+    /// End of the pulse, s.
+    #[schema(example = 0.02)]
+    pub time_s: f64,
+    /// x there, m.
+    #[schema(example = 0.021)]
+    pub displacement: f64,
+    /// ẋ there, m/s.
+    #[schema(example = -0.3)]
+    pub velocity: f64,
+}
+
+/// Summary of the transient.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct TransientSummary {
+    /// The largest |x| in the window, located exactly (a zero of the velocity, found by
+    /// bisection to the last bit, or a segment boundary).
+    pub peak: PeakOutput,
+    /// Largest |k·x|.
+    pub max_spring_force: ForcePeak,
+    /// Largest |c·ẋ| (0 when undamped).
+    pub max_damper_force: ForcePeak,
+    /// F0/k for the excitations with a force level (step, ramp_hold, pulses, harmonic), m.
+    #[schema(example = 0.025)]
+    pub static_deflection: Option<f64>,
+    /// |peak| / (F0/k): the dynamic load factor; `null` without a force level.
+    #[schema(example = 1.62)]
+    pub dynamic_load_factor: Option<f64>,
+    /// The state at the end of the pulse (rectangular, half-sine) or of the rise (ramp_hold).
+    pub pulse_end: Option<PulseEnd>,
+    /// Amplitude of the free vibration left after a pulse, m, measured at its end:
+    /// √(x² + ((ẋ + ζωn·x)/ωd)²) about the final rest position; `null` for other excitations
+    /// or when the system does not oscillate (ζ ≥ 1).
+    #[schema(example = 0.018)]
+    pub residual_amplitude: Option<f64>,
+}
+
+/// The sampled response; every array has `points` elements.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct TransientSeries {
+    /// t, s.
+    #[schema(example = json!([0.0, 0.01, 0.02]))]
+    pub time_s: Vec<f64>,
+    /// x(t), m (relative to the base for base motion).
+    #[schema(example = json!([0.0, 0.004, 0.02]))]
+    pub displacement: Vec<f64>,
+    /// ẋ(t), m/s.
+    #[schema(example = json!([0.0, 0.9, 0.6]))]
+    pub velocity: Vec<f64>,
+    /// ẍ(t), m/s².
+    #[schema(example = json!([0.0, 80.0, -70.0]))]
+    pub acceleration: Vec<f64>,
+    /// f(t), N (for base motion, the equivalent force −m·a0 on the relative coordinate).
+    #[schema(example = json!([0.0, 1000.0, 0.0]))]
+    pub force: Vec<f64>,
+}
+
+/// Response of `POST /v1/transient-response`.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct TransientResponse {
+    /// Properties of the system.
+    pub properties: Properties,
+    /// `absolute`, or `relative_to_base` for base motion (x is then the spring deflection).
+    #[schema(example = "absolute")]
+    pub coordinate: &'static str,
+    /// Peak, largest forces, pulse end and residual vibration.
+    pub response: TransientSummary,
+    /// The sampled response.
+    pub series: TransientSeries,
+}
+
+/// A validated excitation.
+struct Excitation {
+    segments: Vec<Segment>,
+    /// When the excitation's own shape ends (pulse, rise, table), s.
+    end: f64,
+    /// F0, when the excitation has a level.
+    level: Option<f64>,
+    /// The time of the pulse end to report.
+    pulse_end: Option<f64>,
+    /// A pulse: residual vibration is reported.
+    is_pulse: bool,
+    /// Base motion: relative coordinate, with this change of initial velocity.
+    base_velocity: Option<f64>,
+    relative: bool,
+}
+
+/// Transient response to a force history or base motion.
+///
+/// Exact solutions for every damping regime — superposed closed forms for harmonic pieces and
+/// the exact (ramp-invariant) solution for piecewise-linear force — not a step-by-step ODE
+/// integrator: a step, ramp, ramp then hold, rectangular or half-sine pulse, a harmonic force
+/// with its transient, base motion at constant acceleration or velocity, or a tabulated force.
+#[utoipa::path(
+    post,
+    path = "/v1/transient-response",
+    tag = "analyses",
+    request_body(content = TransientRequest, content_type = "application/json"),
+    responses(
+        (status = 200, description = "Peak, largest forces, pulse end, residual vibration, series.",
+         body = TransientResponse, content_type = "application/json"),
+        ErrorResponses
+    )
+)]
+pub async fn transient_response(JsonBody(body): JsonBody) -> Result<Response, ApiError> {
+    let mut r = Reader::new();
+    let mut parts = None;
+    if let Some(map) = r.object(&body, "", &REQUEST_FIELDS) {
+        let sys = read_system(&mut r, map, Accept::Stable);
+        if let Some(s) = &sys
+            && (s.mass().is_none() || s.stiffness().is_none())
+        {
+            r.error(
+                "/system/mass",
+                "required: a transient under a force needs the mass (and so the stiffness)",
+            );
+        }
+        let (x0, v0) = match r.child(map, "", "initial", &INITIAL_FIELDS) {
+            Some(i) => (
+                r.quantity(i, "/initial", "displacement", Dimension::LENGTH)
+                    .map(|q| q.si()),
+                r.quantity(i, "/initial", "velocity", Dimension::VELOCITY)
+                    .map(|q| q.si()),
+            ),
+            None => (None, None),
+        };
+        let excitation = read_excitation(&mut r, map, sys.as_ref().and_then(Sdof::mass));
+        let (duration, points) = match r.child(map, "", "samples", &SAMPLES_FIELDS) {
+            Some(s) => {
+                let d = r
+                    .quantity(s, "/samples", "duration", Dimension::TIME)
+                    .map(|q| q.si());
+                if let Some(d) = d {
+                    r.check("/samples/duration", d > 0.0, "must be greater than 0", d);
+                }
+                (d, r.count(s, "/samples", "points", 2, MAX_POINTS))
+            }
+            None => (None, None),
+        };
+        parts = Some((sys, x0, v0, excitation, duration, points));
+    }
+    r.finish()?;
+    let Some((Some(sys), x0, v0, Some(ex), duration, points)) = parts else {
+        return Err(ApiError::internal());
+    };
+    let (x0, v0) = (
+        x0.unwrap_or(0.0),
+        v0.unwrap_or(0.0) - ex.base_velocity.unwrap_or(0.0),
+    );
+    let points = points.unwrap_or(DEFAULT_POINTS) as usize;
+    blocking(move || solve(&sys, x0, v0, &ex, duration, points)).await
+}
+
+fn solve(
+    sys: &Sdof,
+    x0: f64,
+    v0: f64,
+    ex: &Excitation,
+    duration: Option<f64>,
+    points: usize,
+) -> Result<Response, ApiError> {
+    let tr = Transient::new(sys, x0, v0, &ex.segments)
+        .map_err(|e| ApiError::field("/excitation", e.to_string()))?;
+    let free_window = sys.free_motion(0.0, 0.0)?.default_duration();
+    let forcing_window = ex
+        .segments
+        .iter()
+        .filter_map(|s| match s.forcing {
+            Forcing::Cosine { omega, .. } if ex.pulse_end.is_none() && omega > 0.0 => {
+                Some(5.0 * TAU / omega)
+            }
+            _ => None,
+        })
+        .fold(0.0, f64::max);
+    let duration = duration.unwrap_or_else(|| ex.end + free_window.max(forcing_window));
+    let (_, c, k) = tr.coefficients();
+    let samples = tr.sample(duration, points);
+    let (peak, t_peak) = tr.extreme(duration, |s| s.displacement, |s| s.velocity);
+    let (v_max, t_v) = tr.extreme(duration, |s| s.velocity, |s| s.acceleration);
+    let static_deflection = ex.level.map(|f| f / k);
+    let pulse_end = ex.pulse_end.filter(|t| *t <= duration).map(|t| {
+        let s = tr.at(t);
+        PulseEnd {
+            time_s: t,
+            displacement: s.displacement,
+            velocity: s.velocity,
+        }
+    });
+    let residual_amplitude = if ex.is_pulse {
+        let a = sys.decay_rate();
+        sys.damped_natural_frequency()
+            .zip(ex.pulse_end)
+            .map(|(wd, t)| {
+                let s = tr.at(t);
+                s.displacement.hypot((s.velocity + a * s.displacement) / wd)
+            })
+    } else {
+        None
+    };
+    json_response(&TransientResponse {
+        properties: Properties::from(sys),
+        coordinate: if ex.relative {
+            "relative_to_base"
+        } else {
+            "absolute"
+        },
+        response: TransientSummary {
+            peak: PeakOutput {
+                displacement: peak,
+                time_s: t_peak,
+            },
+            max_spring_force: ForcePeak {
+                force: k * peak.abs(),
+                time_s: t_peak,
+            },
+            max_damper_force: ForcePeak {
+                force: c * v_max.abs(),
+                time_s: t_v,
+            },
+            static_deflection,
+            dynamic_load_factor: static_deflection
+                .filter(|d| *d != 0.0)
+                .map(|d| peak.abs() / d.abs()),
+            pulse_end,
+            residual_amplitude,
+        },
+        series: TransientSeries {
+            time_s: sample_times(duration, points),
+            displacement: samples.iter().map(|s| s.displacement).collect(),
+            velocity: samples.iter().map(|s| s.velocity).collect(),
+            acceleration: samples.iter().map(|s| s.acceleration).collect(),
+            force: samples.iter().map(|s| s.force).collect(),
+        },
+    })
+}
+
+fn sample_times(duration: f64, points: usize) -> Vec<f64> {
+    let last = points.saturating_sub(1).max(1) as f64;
+    (0..points)
+        .map(|j| {
+            if j + 1 == points {
+                duration
+            } else {
+                duration * (j as f64 / last)
+            }
+        })
+        .collect()
+}
+
+fn read_excitation(
+    r: &mut Reader,
+    map: &Map<String, Value>,
+    mass: Option<f64>,
+) -> Option<Excitation> {
+    if !present(map, "excitation") {
+        r.error(
+            "/excitation",
+            format!(
+                "required: {{\"type\": …}} with type one of {}",
+                TYPES.join(", ")
+            ),
+        );
+        return None;
+    }
+    let ex = r.child(map, "", "excitation", &EXCITATION_FIELDS)?;
+    let at = "/excitation";
+    let kind = match ex.get("type") {
+        Some(Value::String(s)) if TYPES.contains(&s.as_str()) => s.as_str(),
+        other => {
+            let hint = other
+                .and_then(Value::as_str)
+                .and_then(|s| closest(s, TYPES))
+                .map(|s| format!(" (did you mean \"{s}\"?)"))
+                .unwrap_or_default();
+            r.error(
+                "/excitation/type",
+                format!(
+                    "expected one of {}, got {}{hint}",
+                    TYPES.join(", "),
+                    other.map_or("nothing".into(), show)
+                ),
+            );
+            return None;
+        }
+    };
+    let wanted: &[&str] = match kind {
+        "step" => &["force"],
+        "ramp" => &["rate"],
+        "ramp_hold" => &["force", "rise_time"],
+        "rectangular_pulse" | "half_sine_pulse" => &["force", "duration"],
+        "harmonic" => &["force", "frequency"],
+        "base_acceleration" => &["acceleration"],
+        "base_velocity" => &["velocity"],
+        _ => &["times", "forces"],
+    };
+    for key in ex
+        .keys()
+        .filter(|k| *k != "type" && !wanted.contains(&k.as_str()))
+    {
+        if EXCITATION_FIELDS.iter().any(|f| f == key) {
+            r.error(
+                pointer(at, key),
+                format!(
+                    "does not apply to type {kind}, which takes: {}",
+                    wanted.join(", ")
+                ),
+            );
+        }
+    }
+    let mut need = |key: &str, dim: Dimension| -> Option<Quantity> {
+        let q = r.quantity(ex, at, key, dim);
+        if q.is_none() && !present(ex, key) {
+            r.error(pointer(at, key), format!("required for type {kind}"));
+        }
+        q
+    };
+    let positive = |r: &mut Reader, key: &str, v: f64| {
+        r.check(&pointer(at, key), v > 0.0, "must be greater than 0", v)
+    };
+    let lin = |start: f64, f0: f64, slope: f64| Segment {
+        start,
+        forcing: Forcing::Linear { f0, slope },
+    };
+    let base = Excitation {
+        segments: Vec::new(),
+        end: 0.0,
+        level: None,
+        pulse_end: None,
+        is_pulse: false,
+        base_velocity: None,
+        relative: false,
+    };
+    Some(match kind {
+        "step" => {
+            let f = need("force", Dimension::FORCE)?.si();
+            Excitation {
+                segments: vec![lin(0.0, f, 0.0)],
+                level: Some(f),
+                ..base
+            }
+        }
+        "ramp" => {
+            let rate = need("rate", Dimension::FORCE_RATE)?.si();
+            Excitation {
+                segments: vec![lin(0.0, 0.0, rate)],
+                ..base
+            }
+        }
+        "ramp_hold" => {
+            let (f, t1) = (
+                need("force", Dimension::FORCE),
+                need("rise_time", Dimension::TIME),
+            );
+            let (f, t1) = (f?.si(), t1?.si());
+            if !positive(r, "rise_time", t1) {
+                return None;
+            }
+            Excitation {
+                segments: vec![lin(0.0, 0.0, f / t1), lin(t1, f, 0.0)],
+                end: t1,
+                level: Some(f),
+                pulse_end: Some(t1),
+                ..base
+            }
+        }
+        "rectangular_pulse" | "half_sine_pulse" => {
+            let (f, td) = (
+                need("force", Dimension::FORCE),
+                need("duration", Dimension::TIME),
+            );
+            let (f, td) = (f?.si(), td?.si());
+            if !positive(r, "duration", td) {
+                return None;
+            }
+            let first = if kind == "rectangular_pulse" {
+                lin(0.0, f, 0.0)
+            } else {
+                Segment {
+                    start: 0.0,
+                    forcing: Forcing::Sine {
+                        amplitude: f,
+                        omega: PI / td,
+                    },
+                }
+            };
+            Excitation {
+                segments: vec![first, lin(td, 0.0, 0.0)],
+                end: td,
+                level: Some(f),
+                pulse_end: Some(td),
+                is_pulse: true,
+                ..base
+            }
+        }
+        "harmonic" => {
+            let (f, freq) = (
+                need("force", Dimension::FORCE),
+                need("frequency", Dimension::FREQUENCY),
+            );
+            let (f, freq) = (f?.si(), freq?);
+            if !r.check(
+                "/excitation/frequency",
+                freq.si() >= 0.0,
+                "must not be negative",
+                freq.hz(),
+            ) {
+                return None;
+            }
+            Excitation {
+                segments: vec![Segment {
+                    start: 0.0,
+                    forcing: Forcing::Cosine {
+                        amplitude: f,
+                        omega: freq.si(),
+                        phase: 0.0,
+                    },
+                }],
+                level: Some(f),
+                ..base
+            }
+        }
+        "base_acceleration" => {
+            let a0 = need("acceleration", Dimension::ACCELERATION)?.si();
+            let m = mass?;
+            Excitation {
+                segments: vec![lin(0.0, -m * a0, 0.0)],
+                relative: true,
+                ..base
+            }
+        }
+        "base_velocity" => {
+            let v = need("velocity", Dimension::VELOCITY)?.si();
+            Excitation {
+                segments: vec![lin(0.0, 0.0, 0.0)],
+                base_velocity: Some(v),
+                relative: true,
+                ..base
+            }
+        }
+        _ => read_table(r, ex, base)?,
+    })
+}
+
+fn read_table(r: &mut Reader, ex: &Map<String, Value>, base: Excitation) -> Option<Excitation> {
+    let mut column = |key: &str, dim: Dimension| -> Option<Vec<f64>> {
+        let here = pointer("/excitation", key);
+        let Some(Value::Array(items)) = ex.get(key) else {
+            r.error(
+                here,
+                "required for type table: an array of numbers (or strings with a unit)",
+            );
+            return None;
+        };
+        if items.is_empty() || items.len() > MAX_TABLE_PAIRS {
+            r.error(
+                here,
+                format!(
+                    "must have 1 to {MAX_TABLE_PAIRS} values, got {}",
+                    items.len()
+                ),
+            );
+            return None;
+        }
+        let mut out = Vec::with_capacity(items.len());
+        let mut bad = 0;
+        for (i, item) in items.iter().enumerate() {
+            let q = match item {
+                Value::Number(n) => n.as_f64().and_then(|x| Quantity::from_number(x, dim).ok()),
+                Value::String(s) => Quantity::parse(s, dim).ok(),
+                _ => None,
+            };
+            match q {
+                Some(q) => out.push(q.si()),
+                None => {
+                    r.error(
+                        pointer(&here, &i.to_string()),
+                        format!(
+                            "expected {} as a number or \"<number> <unit>\", got {}",
+                            dim.name(),
+                            show(item)
+                        ),
+                    );
+                    bad += 1;
+                    // Enough to see the pattern; a 100,000-entry list of errors helps nobody.
+                    if bad == 20 {
+                        break;
+                    }
+                }
+            }
+        }
+        (bad == 0).then_some(out)
+    };
+    let (times, forces) = (
+        column("times", Dimension::TIME),
+        column("forces", Dimension::FORCE),
+    );
+    let (times, forces) = (times?, forces?);
+    if times.len() != forces.len() {
+        r.error(
+            "/excitation/forces",
+            format!(
+                "must have as many values as times ({}), got {}",
+                times.len(),
+                forces.len()
+            ),
+        );
+        return None;
+    }
+    if times[0] != 0.0 {
+        r.error(
+            "/excitation/times/0",
+            format!("the table starts at t = 0, got {}", times[0]),
+        );
+        return None;
+    }
+    if let Some(i) = times.windows(2).position(|w| w[1] < w[0]) {
+        r.error(
+            pointer("/excitation/times", &(i + 1).to_string()),
+            format!(
+                "times must not decrease: {} after {}",
+                times[i + 1],
+                times[i]
+            ),
+        );
+        return None;
+    }
+    let mut segments = Vec::with_capacity(times.len());
+    for i in 0..times.len() {
+        let slope = match times.get(i + 1) {
+            Some(&t1) if t1 > times[i] => (forces[i + 1] - forces[i]) / (t1 - times[i]),
+            Some(_) => continue, // a jump: the next pair starts the next segment
+            None => 0.0,
+        };
+        segments.push(Segment {
+            start: times[i],
+            forcing: Forcing::Linear {
+                f0: forces[i],
+                slope,
+            },
+        });
+    }
+    Some(Excitation {
+        end: times[times.len() - 1],
+        segments,
+        ..base
+    })
+}

@@ -1,0 +1,591 @@
+//! Transient response to a force history, exact for every damping regime.
+//!
+//! The history is a sequence of segments, each starting at `start` and lasting until the next:
+//!
+//! ```text
+//! linear   f(τ) = f₀ + s·τ          particular x_p = A + B·τ,  B = s/k,  A = (f₀ − c·B)/k
+//! cosine   f(τ) = F·cos(Ωτ + θ)     particular x_p = (F/k)·H(r)·cos(Ωτ + θ − ψ)
+//!                                   (undamped at Ω = ωn: x_p = F·τ·sin(ωn·τ + θ)/(2m·ωn))
+//! ```
+//!
+//! with τ the time since the segment started. In each segment x = x_p + x_h, where x_h is the
+//! exact free motion ([`super::free`]) from the state left by the previous segment minus
+//! x_p(0): the response is the exact solution of m·ẍ + c·ẋ + k·x = f(t) for a piecewise-linear
+//! force (the ramp-invariant discretization, with no step-size error) and for harmonic pieces.
+//! A step, a ramp, a ramp then hold, a rectangular pulse and a tabulated history are linear
+//! segments; a half-sine pulse is a cosine segment then a zero one; base motion with constant
+//! acceleration a₀ is the force −m·a₀ on the relative coordinate z = x − y.
+//! Sources: Childs, lectures 9 and 10 (Examples L9.1, XP3.3, XP3.5, XP3.6); Rao, §4.
+
+use super::free::FreeMotion;
+use super::harmonic::{amplification, phase_lag};
+use super::{Sdof, SolverError};
+
+/// The force in one segment, τ measured from the segment's start.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Forcing {
+    /// f(τ) = f₀ + slope·τ (N, N/s).
+    Linear {
+        /// Value at the segment's start, N.
+        f0: f64,
+        /// Rate of change, N/s.
+        slope: f64,
+    },
+    /// f(τ) = amplitude·sin(ω·τ) (N, rad/s): a half-sine pulse, exact at τ = 0.
+    Sine {
+        /// Amplitude, N.
+        amplitude: f64,
+        /// Angular frequency, rad/s.
+        omega: f64,
+    },
+    /// f(τ) = amplitude·cos(ω·τ + phase) (N, rad/s, rad).
+    Cosine {
+        /// Amplitude, N.
+        amplitude: f64,
+        /// Angular frequency, rad/s.
+        omega: f64,
+        /// Phase at the segment's start, rad.
+        phase: f64,
+    },
+}
+
+impl Forcing {
+    /// f(τ), N.
+    pub fn at(&self, tau: f64) -> f64 {
+        match *self {
+            Forcing::Linear { f0, slope } => f0 + slope * tau,
+            Forcing::Sine { amplitude, omega } => amplitude * (omega * tau).sin(),
+            Forcing::Cosine {
+                amplitude,
+                omega,
+                phase,
+            } => amplitude * (omega * tau + phase).cos(),
+        }
+    }
+
+    /// As a cosine: (amplitude, ω, phase), sin(ωτ) being cos(ωτ − π/2); `None` when linear.
+    fn as_cosine(&self) -> Option<(f64, f64, f64)> {
+        match *self {
+            Forcing::Linear { .. } => None,
+            Forcing::Sine { amplitude, omega } => {
+                Some((amplitude, omega, -std::f64::consts::FRAC_PI_2))
+            }
+            Forcing::Cosine {
+                amplitude,
+                omega,
+                phase,
+            } => Some((amplitude, omega, phase)),
+        }
+    }
+}
+
+/// A segment of the force history.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Segment {
+    /// When it starts, s.
+    pub start: f64,
+    /// The force during it.
+    pub forcing: Forcing,
+}
+
+/// Only linear forcing has no cosine form, and it is matched first.
+fn unreachable_linear() -> Particular {
+    Particular::Linear { a: 0.0, b: 0.0 }
+}
+
+/// The state (x, ẋ, ẍ) and the force at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// x, m.
+    pub displacement: f64,
+    /// ẋ, m/s.
+    pub velocity: f64,
+    /// ẍ, m/s².
+    pub acceleration: f64,
+    /// f, N.
+    pub force: f64,
+}
+
+/// The solution in one segment: particular part and free part.
+#[derive(Debug, Clone)]
+struct Piece {
+    start: f64,
+    forcing: Forcing,
+    particular: Particular,
+    free: FreeMotion,
+}
+
+#[derive(Debug, Clone, Copy)]
+enum Particular {
+    Linear { a: f64, b: f64 },
+    Harmonic { x: f64, omega: f64, angle: f64 },
+    Resonant { gain: f64, omega: f64, phase: f64 },
+}
+
+impl Particular {
+    /// (x_p, ẋ_p) at τ.
+    fn at(&self, tau: f64) -> (f64, f64) {
+        match *self {
+            Particular::Linear { a, b } => (a + b * tau, b),
+            Particular::Harmonic { x, omega, angle } => {
+                let (s, c) = (omega * tau + angle).sin_cos();
+                (x * c, -x * omega * s)
+            }
+            Particular::Resonant { gain, omega, phase } => {
+                let (s, c) = (omega * tau + phase).sin_cos();
+                (gain * tau * s, gain * (s + omega * tau * c))
+            }
+        }
+    }
+}
+
+/// The exact response to a force history from an initial state.
+#[derive(Debug, Clone)]
+pub struct Transient {
+    mass: f64,
+    damping: f64,
+    stiffness: f64,
+    pieces: Vec<Piece>,
+    /// The shortest period in the motion (damped period, forcing periods), s; `None` when
+    /// nothing oscillates.
+    period: Option<f64>,
+}
+
+impl Transient {
+    /// Solves m·ẍ + c·ẋ + k·x = f(t) from x(0) = `x0`, ẋ(0) = `v0`. Needs m, k > 0 and
+    /// segments that start at 0 and do not go back in time.
+    pub fn new(
+        sys: &Sdof,
+        x0: f64,
+        v0: f64,
+        segments: &[Segment],
+    ) -> Result<Transient, SolverError> {
+        let m = sys.mass().ok_or(SolverError::Missing {
+            name: "mass",
+            reason: "a force needs the mass",
+        })?;
+        let k = sys.stiffness().ok_or(SolverError::Missing {
+            name: "stiffness",
+            reason: "a force needs the stiffness",
+        })?;
+        if k <= 0.0 {
+            return Err(SolverError::NotPositive {
+                name: "stiffness",
+                value: k,
+            });
+        }
+        let c = sys.damping().unwrap_or(0.0);
+        let zeta = sys.damping_ratio().unwrap_or(0.0);
+        let wn = (k / m).sqrt();
+        let mut pieces = Vec::with_capacity(segments.len());
+        let (mut x, mut v) = (x0, v0);
+        for (i, seg) in segments.iter().enumerate() {
+            if let Some(prev) = pieces.last() {
+                let prev: &Piece = prev;
+                let tau = seg.start - prev.start;
+                let (px, pv) = prev.particular.at(tau);
+                let h = prev.free.state(tau);
+                (x, v) = (px + h.displacement, pv + h.velocity);
+            } else if seg.start != 0.0 {
+                return Err(SolverError::OutOfRange {
+                    name: "excitation",
+                    value: seg.start,
+                    range: "a force history starting at t = 0",
+                });
+            }
+            if i > 0 && seg.start < segments[i - 1].start {
+                return Err(SolverError::OutOfRange {
+                    name: "excitation",
+                    value: seg.start,
+                    range: "times that do not decrease",
+                });
+            }
+            let particular = match (seg.forcing, seg.forcing.as_cosine()) {
+                (Forcing::Linear { f0, slope }, _) => {
+                    let b = slope / k;
+                    Particular::Linear {
+                        a: (f0 - c * b) / k,
+                        b,
+                    }
+                }
+                (_, None) => unreachable_linear(),
+                (_, Some((amplitude, omega, phase))) => {
+                    let r = omega / wn;
+                    match amplification(r, zeta) {
+                        Some(h) => Particular::Harmonic {
+                            x: amplitude / k * h,
+                            omega,
+                            angle: phase - phase_lag(r, zeta),
+                        },
+                        None => Particular::Resonant {
+                            gain: amplitude / (2.0 * m * wn),
+                            omega,
+                            phase,
+                        },
+                    }
+                }
+            };
+            let (px, pv) = particular.at(0.0);
+            pieces.push(Piece {
+                start: seg.start,
+                forcing: seg.forcing,
+                particular,
+                free: sys.free_motion(x - px, v - pv)?,
+            });
+        }
+        if pieces.is_empty() {
+            return Err(SolverError::Missing {
+                name: "excitation",
+                reason: "a force history has at least one segment",
+            });
+        }
+        let forcing_periods = segments
+            .iter()
+            .filter_map(|s| s.forcing.as_cosine())
+            .filter(|(_, omega, _)| *omega > 0.0)
+            .map(|(_, omega, _)| std::f64::consts::TAU / omega);
+        let period = sys
+            .damped_natural_frequency()
+            .map(|wd| std::f64::consts::TAU / wd)
+            .into_iter()
+            .chain(forcing_periods)
+            .reduce(f64::min);
+        Ok(Transient {
+            mass: m,
+            damping: c,
+            stiffness: k,
+            pieces,
+            period,
+        })
+    }
+
+    /// Index of the piece that holds time t (the last one starting at or before it).
+    fn piece_index(&self, t: f64) -> usize {
+        self.pieces
+            .partition_point(|p| p.start <= t)
+            .saturating_sub(1)
+    }
+
+    fn sample_in(&self, i: usize, t: f64) -> Sample {
+        let p = &self.pieces[i];
+        let tau = t - p.start;
+        let (px, pv) = p.particular.at(tau);
+        let h = p.free.state(tau);
+        let (x, v) = (px + h.displacement, pv + h.velocity);
+        let f = p.forcing.at(tau);
+        Sample {
+            displacement: x,
+            velocity: v,
+            acceleration: (f - self.damping * v - self.stiffness * x) / self.mass,
+            force: f,
+        }
+    }
+
+    /// The state at time t ≥ 0 (at a jump of the force, the value after it).
+    pub fn at(&self, t: f64) -> Sample {
+        self.sample_in(self.piece_index(t), t)
+    }
+
+    /// `points` samples on [0, duration], both ends included.
+    pub fn sample(&self, duration: f64, points: usize) -> Vec<Sample> {
+        let last = points.saturating_sub(1).max(1) as f64;
+        let mut i = 0;
+        (0..points)
+            .map(|j| {
+                let t = if j + 1 == points {
+                    duration
+                } else {
+                    duration * (j as f64 / last)
+                };
+                while i + 1 < self.pieces.len() && self.pieces[i + 1].start <= t {
+                    i += 1;
+                }
+                self.sample_in(i, t)
+            })
+            .collect()
+    }
+
+    /// The largest |g(t)| on [0, duration] with its time, where g is a component of the state
+    /// (`pick`) whose derivative is `slope`: the candidates are the ends, the segment
+    /// boundaries and the zeros of the derivative, bracketed on a grid fine enough to separate
+    /// them (1/16 of the shortest period, plus a geometric grid for fast transients) and then
+    /// bisected to the last bit.
+    pub fn extreme(
+        &self,
+        duration: f64,
+        pick: impl Fn(&Sample) -> f64,
+        slope: impl Fn(&Sample) -> f64,
+    ) -> (f64, f64) {
+        let mut best = (pick(&self.at(0.0)), 0.0);
+        let mut consider = |value: f64, t: f64| {
+            if value.abs() > best.0.abs() * (1.0 + 8.0 * f64::EPSILON) {
+                best = (value, t);
+            }
+        };
+        for (i, p) in self.pieces.iter().enumerate() {
+            if p.start > duration {
+                break;
+            }
+            let end = self
+                .pieces
+                .get(i + 1)
+                .map_or(duration, |n| n.start)
+                .min(duration);
+            // Just after the start (the value of this piece) and just before the end.
+            consider(pick(&self.sample_in(i, p.start)), p.start);
+            consider(pick(&self.sample_in(i, end)), end);
+            let len = end - p.start;
+            if len <= 0.0 {
+                continue;
+            }
+            let per_period = self.period.map_or(16.0, |p| (len / p) * 16.0);
+            let linear = per_period.ceil().clamp(16.0, 1e6) as usize;
+            let mut grid: Vec<f64> = (0..=linear)
+                .map(|j| len * j as f64 / linear as f64)
+                .collect();
+            grid.extend((0..48).map(|j| len * 1e-9f64.powf(j as f64 / 48.0)));
+            grid.sort_by(f64::total_cmp);
+            let d = |tau: f64| slope(&self.sample_in(i, p.start + tau));
+            let mut prev = (grid[0], d(grid[0]));
+            for &tau in &grid[1..] {
+                let cur = (tau, d(tau));
+                if prev.1 == 0.0 {
+                    consider(pick(&self.sample_in(i, p.start + prev.0)), p.start + prev.0);
+                } else if prev.1.signum() != cur.1.signum() && cur.1 != 0.0 {
+                    let (mut lo, mut hi) = (prev.0, cur.0);
+                    let lo_sign = prev.1.signum();
+                    loop {
+                        let mid = 0.5 * (lo + hi);
+                        if mid <= lo || mid >= hi {
+                            break;
+                        }
+                        if d(mid).signum() == lo_sign {
+                            lo = mid;
+                        } else {
+                            hi = mid;
+                        }
+                    }
+                    for tau in [lo, hi] {
+                        consider(pick(&self.sample_in(i, p.start + tau)), p.start + tau);
+                    }
+                }
+                prev = cur;
+            }
+        }
+        best
+    }
+
+    /// m, c, k.
+    pub fn coefficients(&self) -> (f64, f64, f64) {
+        (self.mass, self.damping, self.stiffness)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::reference::close;
+    use super::super::{Damper, Sdof, Spring};
+    use super::*;
+    use std::f64::consts::PI;
+
+    fn sys(m: f64, k: f64, zeta: f64) -> Sdof {
+        Sdof::new(Some(m), Spring::Stiffness(k), Damper::Ratio(zeta)).unwrap()
+    }
+
+    fn linear(start: f64, f0: f64, slope: f64) -> Segment {
+        Segment {
+            start,
+            forcing: Forcing::Linear { f0, slope },
+        }
+    }
+
+    /// A force that applies until `end` (s).
+    type Phase = (f64, Box<dyn Fn(f64) -> f64>);
+
+    /// RK4 with fine steps of m·ẍ + c·ẋ + k·x = f(t), as the independent reference. Each phase
+    /// is integrated on its own, so a jump of the force falls exactly on a step boundary.
+    fn rk4(m: f64, c: f64, k: f64, phases: &[Phase], steps_per_second: f64) -> (f64, f64) {
+        let (mut x, mut v, mut t0) = (0.0, 0.0, 0.0);
+        for (end, f) in phases {
+            let steps = ((end - t0) * steps_per_second).ceil() as usize;
+            let h = (end - t0) / steps as f64;
+            let acc = |t: f64, x: f64, v: f64| (f(t) - c * v - k * x) / m;
+            for i in 0..steps {
+                let t = t0 + i as f64 * h;
+                let (k1x, k1v) = (v, acc(t, x, v));
+                let (k2x, k2v) = (
+                    v + 0.5 * h * k1v,
+                    acc(t + 0.5 * h, x + 0.5 * h * k1x, v + 0.5 * h * k1v),
+                );
+                let (k3x, k3v) = (
+                    v + 0.5 * h * k2v,
+                    acc(t + 0.5 * h, x + 0.5 * h * k2x, v + 0.5 * h * k2v),
+                );
+                let (k4x, k4v) = (v + h * k3v, acc(t + h, x + h * k3x, v + h * k3v));
+                x += h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
+                v += h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+            }
+            t0 = *end;
+        }
+        (x, v)
+    }
+
+    #[test]
+    fn a_step_on_an_undamped_system_doubles_the_static_deflection() {
+        let s = sys(2.0, 800.0, 0.0);
+        let tr = Transient::new(&s, 0.0, 0.0, &[linear(0.0, 100.0, 0.0)]).unwrap();
+        let wn = 20.0;
+        for t in [0.0, 0.05, 0.1, 0.3] {
+            close(
+                tr.at(t).displacement + 1e-300,
+                0.125 * (1.0 - (wn * t).cos()) + 1e-300,
+                1e-12,
+                "x",
+            );
+        }
+        let (peak, at) = tr.extreme(1.0, |s| s.displacement, |s| s.velocity);
+        close(peak, 0.25, 1e-14, "2F0/k");
+        close(at, PI / wn, 1e-12, "at half a period");
+    }
+
+    #[test]
+    fn every_segment_kind_matches_fine_rk4_in_every_regime() {
+        let (m, k) = (1.5, 600.0);
+        for zeta in [0.0, 0.05, 0.7, 1.0, 2.5] {
+            let s = sys(m, k, zeta);
+            let c = s.damping().unwrap();
+            let td = 0.13;
+            // A ramp to 50 N in td, held; a pulse; a half-sine; a harmonic force.
+            let end = 0.5;
+            let cases: Vec<(&str, Vec<Segment>, Vec<Phase>)> = vec![
+                (
+                    "ramp-hold",
+                    vec![linear(0.0, 0.0, 50.0 / td), linear(td, 50.0, 0.0)],
+                    vec![
+                        (td, Box::new(move |t| 50.0 * t / td)),
+                        (end, Box::new(|_| 50.0)),
+                    ],
+                ),
+                (
+                    "rectangular",
+                    vec![linear(0.0, 30.0, 0.0), linear(td, 0.0, 0.0)],
+                    vec![(td, Box::new(|_| 30.0)), (end, Box::new(|_| 0.0))],
+                ),
+                (
+                    "half-sine",
+                    vec![
+                        Segment {
+                            start: 0.0,
+                            forcing: Forcing::Cosine {
+                                amplitude: 40.0,
+                                omega: PI / td,
+                                phase: -PI / 2.0,
+                            },
+                        },
+                        linear(td, 0.0, 0.0),
+                    ],
+                    vec![
+                        (td, Box::new(move |t| 40.0 * (PI * t / td).sin())),
+                        (end, Box::new(|_| 0.0)),
+                    ],
+                ),
+                (
+                    "harmonic",
+                    vec![Segment {
+                        start: 0.0,
+                        forcing: Forcing::Cosine {
+                            amplitude: 10.0,
+                            omega: 15.0,
+                            phase: 0.0,
+                        },
+                    }],
+                    vec![(end, Box::new(|t| 10.0 * (15.0 * t).cos()))],
+                ),
+            ];
+            for (name, segments, phases) in cases {
+                let tr = Transient::new(&s, 0.0, 0.0, &segments).unwrap();
+                let (x, v) = rk4(m, c, k, &phases, 1e6);
+                let st = tr.at(end);
+                let scale = 0.1;
+                assert!(
+                    (st.displacement - x).abs() < 1e-10 * scale,
+                    "{name} ζ={zeta}: {} vs {x}",
+                    st.displacement
+                );
+                assert!(
+                    (st.velocity - v).abs() < 1e-9 * scale * 20.0,
+                    "{name} ζ={zeta}: v {} vs {v}",
+                    st.velocity
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn undamped_resonant_forcing_grows_linearly() {
+        let s = sys(1.0, 100.0, 0.0);
+        let seg = Segment {
+            start: 0.0,
+            forcing: Forcing::Cosine {
+                amplitude: 2.0,
+                omega: 10.0,
+                phase: 0.0,
+            },
+        };
+        let tr = Transient::new(&s, 0.0, 0.0, &[seg]).unwrap();
+        for t in [0.1, 1.0, 7.3] {
+            close(
+                tr.at(t).displacement,
+                2.0 * t * (10.0 * t).sin() / 20.0,
+                1e-12,
+                "F0·t·sin(ωt)/(2mω)",
+            );
+        }
+    }
+
+    #[test]
+    fn rectangular_pulse_residual_is_twice_the_static_times_sin() {
+        // Undamped: after a pulse of length td the amplitude is 2(F0/k)|sin(ωn·td/2)|.
+        let s = sys(1.0, 100.0, 0.0);
+        let td = 0.2;
+        let tr = Transient::new(
+            &s,
+            0.0,
+            0.0,
+            &[linear(0.0, 10.0, 0.0), linear(td, 0.0, 0.0)],
+        )
+        .unwrap();
+        let end = tr.at(td);
+        let amplitude = end.displacement.hypot(end.velocity / 10.0);
+        close(
+            amplitude,
+            2.0 * 0.1 * (10.0 * td / 2.0f64).sin().abs(),
+            1e-13,
+            "residual",
+        );
+    }
+
+    #[test]
+    fn the_extreme_is_a_true_maximum() {
+        let s = sys(1.0, 400.0, 0.1);
+        let td = 0.05;
+        let tr = Transient::new(
+            &s,
+            0.0,
+            0.0,
+            &[linear(0.0, 0.0, 20.0 / td), linear(td, 20.0, 0.0)],
+        )
+        .unwrap();
+        let (peak, at) = tr.extreme(2.0, |s| s.displacement, |s| s.velocity);
+        let dense = tr.sample(2.0, 200_001);
+        let sampled = dense
+            .iter()
+            .map(|s| s.displacement.abs())
+            .fold(0.0, f64::max);
+        assert!(
+            peak.abs() >= sampled * (1.0 - 1e-15),
+            "{peak} vs sampled {sampled}"
+        );
+        assert!(tr.at(at).velocity.abs() < 1e-9, "velocity at the peak");
+    }
+}
