@@ -75,6 +75,14 @@ impl Dimension {
     pub const ANGLE: Dimension = Dimension::new(0, 0, 0, 1);
     /// N/s
     pub const FORCE_RATE: Dimension = Dimension::new(1, 1, -3, 0);
+    /// kg·m²
+    pub const INERTIA: Dimension = Dimension::new(1, 2, 0, 0);
+    /// N·m (a torque)
+    pub const TORQUE: Dimension = Dimension::new(1, 2, -2, 0);
+    /// N·m/rad
+    pub const TORSIONAL_STIFFNESS: Dimension = Dimension::new(1, 2, -2, -1);
+    /// N·m·s/rad
+    pub const TORSIONAL_DAMPING: Dimension = Dimension::new(1, 2, -1, -1);
 
     fn mul(self, other: Dimension, power: i8) -> Dimension {
         Dimension {
@@ -101,6 +109,12 @@ impl Dimension {
             Dimension::UNBALANCE => ("an unbalance", "kg*m, g*mm, g*cm, oz*in"),
             Dimension::ANGLE => ("an angle", "rad, deg"),
             Dimension::FORCE_RATE => ("a force rate", "N/s, kN/s, lbf/s"),
+            Dimension::INERTIA => ("a moment of inertia", "kg*m^2, g*cm^2, lb*in^2"),
+            Dimension::TORQUE => ("a torque", "N*m, kN*m, lbf*ft, lbf*in"),
+            Dimension::TORSIONAL_STIFFNESS => {
+                ("a torsional stiffness", "N*m/rad, kN*m/rad, lbf*ft/rad")
+            }
+            Dimension::TORSIONAL_DAMPING => ("a torsional damping", "N*m*s/rad, lbf*ft*s/rad"),
             _ => ("a compound quantity", "a product of SI units"),
         }
     }

@@ -5,7 +5,7 @@ use super::input::{JsonBody, Qty, Reader, present, schema_fields, show};
 use super::json_response;
 use super::rotating_imbalance::require_mass;
 use super::sweep::{required_frequency, required_positive};
-use super::system::{Accept, Properties, SystemInput, read_system};
+use super::system::{Accept, Properties, SystemInput, read_system, require_translational};
 use crate::solver::balancing::{
     ISO_GRADES, api_tolerance, iso_permissible_unbalance, required_grade,
 };
@@ -159,6 +159,9 @@ pub async fn balancing_limit(JsonBody(body): JsonBody) -> Result<Response, ApiEr
     let mut parts = None;
     if let Some(map) = r.object(&body, "", &REQUEST_FIELDS) {
         let sys = read_system(&mut r, map, Accept::Stable);
+        if let Some(s) = &sys {
+            require_translational(&mut r, s, "balancing-limit");
+        }
         if let Some(s) = &sys {
             require_mass(&mut r, s);
         }

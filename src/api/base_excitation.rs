@@ -4,7 +4,7 @@ use super::error::{ApiError, ErrorResponses};
 use super::input::{JsonBody, Qty, Reader, schema_fields};
 use super::json_response;
 use super::sweep::{Sweep, SweepInput, read_sweep, required_frequency, required_positive};
-use super::system::{Accept, Properties, SystemInput, read_system};
+use super::system::{Accept, Properties, SystemInput, read_system, require_translational};
 use crate::solver::Sdof;
 use crate::solver::harmonic::{
     amplification, base_phase_lag, base_resonance, damping_range_for_transmissibility,
@@ -245,6 +245,9 @@ pub async fn base_excitation(JsonBody(body): JsonBody) -> Result<Response, ApiEr
     let mut parts = None;
     if let Some(map) = r.object(&body, "", &REQUEST_FIELDS) {
         let sys = read_system(&mut r, map, Accept::Stable);
+        if let Some(s) = &sys {
+            require_translational(&mut r, s, "base-excitation");
+        }
         let motion = read_motion(&mut r, map);
         let sweep = read_sweep(&mut r, map);
         let limit = read_limit(&mut r, map, motion.map(|(_, hz)| hz));

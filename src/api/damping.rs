@@ -3,7 +3,7 @@
 use super::error::{ApiError, ErrorResponses};
 use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields, show};
 use super::json_response;
-use super::system::{Accept, Properties, SystemInput, read_system};
+use super::system::{Accept, Properties, SystemInput, read_system, require_translational};
 use crate::solver::damping::{Measure, damping_ratio, measures};
 use crate::solver::{Damper, Sdof, Spring};
 use crate::units::{Dimension, Quantity};
@@ -298,6 +298,7 @@ fn read_undamped_system(r: &mut Reader, map: &Map<String, Value>) -> Option<(Opt
         }
     }
     let sys = read_system(r, map, Accept::Stable)?;
+    require_translational(r, &sys, "damping-conversions");
     let spring = match (sys.stiffness(), sys.mass()) {
         (Some(k), Some(_)) => Spring::Stiffness(k),
         _ => Spring::NaturalFrequency(sys.natural_frequency()?),

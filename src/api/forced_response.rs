@@ -6,7 +6,7 @@ use super::json_response;
 use super::sweep::{
     Sweep, SweepInput, read_sweep, required_child, required_frequency, required_positive,
 };
-use super::system::{Accept, Properties, SystemInput, read_system};
+use super::system::{Accept, Properties, SystemInput, read_system, require_translational};
 use crate::solver::Sdof;
 use crate::solver::harmonic::{
     amplification, band_over, force_resonance, least_damping_for_peak, phase_lag,
@@ -214,6 +214,9 @@ pub async fn forced_response(JsonBody(body): JsonBody) -> Result<Response, ApiEr
     let mut parts = None;
     if let Some(map) = r.object(&body, "", &REQUEST_FIELDS) {
         let sys = read_system(&mut r, map, Accept::Stable);
+        if let Some(s) = &sys {
+            require_translational(&mut r, s, "forced-response");
+        }
         let sweep = read_sweep(&mut r, map);
         let force = required_child(
             &mut r,

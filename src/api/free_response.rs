@@ -1,9 +1,10 @@
 //! `POST /v1/free-response`: the motion from initial conditions, exact in every regime.
 
 use super::error::{ApiError, ErrorResponses};
-use super::input::{JsonBody, Qty, Reader, schema_fields};
+use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields};
 use super::json_response;
 use super::system::{Accept, Properties, SystemInput, read_system};
+use crate::solver::Sdof;
 use crate::solver::free::Series;
 use crate::units::Dimension;
 use axum::response::Response;
@@ -20,11 +21,13 @@ pub const DEFAULT_POINTS: u64 = 1001;
 #[derive(ToSchema)]
 #[allow(dead_code)]
 pub struct InitialInput {
-    /// Initial displacement x₀, m; or "5 mm", "0.2 in". Default 0.
+    /// Initial displacement x₀, m; or "5 mm", "0.2 in" (torsional: an angle θ₀, rad, or "6 deg").
+    /// Default 0.
     /// Example: `"5 mm"`.
     #[schema(inline)]
     displacement: Option<Qty>,
-    /// Initial velocity v₀, m/s; or "100 mm/s", "3 in/s". Default 0.
+    /// Initial velocity v₀, m/s; or "100 mm/s", "3 in/s" (torsional: θ̇₀, a number in rad/s, or
+    /// "3000 rpm"). Default 0.
     /// Example: `0.1`.
     #[schema(inline)]
     velocity: Option<Qty>,
@@ -60,11 +63,60 @@ pub struct FreeResponseRequest {
     initial: Option<InitialInput>,
     /// Sampling of the series (optional).
     samples: Option<SamplesInput>,
+    /// Dry (Coulomb) friction, optional: needs k > 0 and c ≥ 0 (and the mass, for F/k).
+    friction: Option<FrictionInput>,
+}
+
+/// Dry friction: give `force`, or `coefficient` with `normal_force` (F = μ·N); for a torsional
+/// system, `torque`.
+#[derive(ToSchema)]
+#[allow(dead_code)]
+pub struct FrictionInput {
+    /// Friction force F, N; or "2 lbf". Must be ≥ 0.
+    /// Example: `"5 N"`.
+    #[schema(inline)]
+    force: Option<Qty>,
+    /// Coefficient of friction μ (with `normal_force`), ≥ 0.
+    #[schema(example = 0.1)]
+    coefficient: Option<f64>,
+    /// Normal force N, N (with `coefficient`); or "98.1 N", "22 lbf".
+    /// Example: `"98.0665 N"`.
+    #[schema(inline)]
+    normal_force: Option<Qty>,
+    /// Friction torque of a torsional system, N·m; or "400 N*m", "300 lbf*ft". Must be ≥ 0.
+    /// Example: `"400 N*m"`.
+    #[schema(inline)]
+    torque: Option<Qty>,
+}
+
+/// How the dry friction stops the motion.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct FrictionOutput {
+    /// The friction force (N) or torque (N·m).
+    #[schema(example = 400.0)]
+    pub force: f64,
+    /// Amplitude lost per cycle without viscous damping, 4F/k, m (rad for torsion).
+    #[schema(example = 0.032_595)]
+    pub amplitude_loss_per_cycle: f64,
+    /// Half cycles (motion between two stops of the velocity) before the mass sticks; with
+    /// viscous damping too heavy to oscillate, those before it creeps to rest.
+    #[schema(example = 6)]
+    pub half_cycles: u64,
+    /// Whether the mass sticks in finite time (|k·x| ≤ F at a stop of the velocity).
+    #[schema(example = true)]
+    pub stops: bool,
+    /// When it sticks, s; `null` if it never does in finite time.
+    #[schema(example = 0.4485)]
+    pub stop_time_s: Option<f64>,
+    /// Where it sticks, m (rad for torsion); `null` if it never does in finite time.
+    #[schema(example = 0.006_935)]
+    pub rest_position: Option<f64>,
 }
 
 static REQUEST_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<FreeResponseRequest>);
 static INITIAL_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<InitialInput>);
 static SAMPLES_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<SamplesInput>);
+static FRICTION_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<FrictionInput>);
 
 /// The largest |x| in the window, located exactly (at a zero of the velocity or an end).
 #[derive(Debug, Serialize, ToSchema)]
@@ -88,6 +140,13 @@ pub struct FreeResponseSummary {
     pub phase_rad: Option<f64>,
     /// The largest |x| on [0, duration].
     pub peak: PeakOutput,
+    /// Time constant of the first-order part when there is no spring (k = 0, c ≠ 0): the
+    /// velocity decays as e^(−t·c/m) (a rotor in viscous bearings, J·ω̇ + ct·ω = 0: J/ct), s;
+    /// `null` otherwise.
+    #[schema(example = json!(null))]
+    pub first_order_time_constant_s: Option<f64>,
+    /// Dry friction: half cycles, stop and rest position; `null` without friction.
+    pub friction: Option<FrictionOutput>,
 }
 
 /// Sampled motion; all arrays have `points` elements.
@@ -148,11 +207,17 @@ pub struct FreeResponseResponse {
 pub async fn free_response(JsonBody(body): JsonBody) -> Result<Response, ApiError> {
     let mut r = Reader::new();
     let map = r.object(&body, "", &REQUEST_FIELDS);
-    let (sys, x0, v0, duration, points) = match map {
+    let (sys, x0, v0, duration, points, friction) = match map {
         Some(map) => {
             let sys = read_system(&mut r, map, Accept::AnySign);
             let initial = r.child(map, "", "initial", &INITIAL_FIELDS);
+            let torsional = sys.as_ref().is_some_and(Sdof::is_torsional);
             let (x0, v0) = match initial {
+                Some(i) if torsional => (
+                    r.quantity(i, "/initial", "displacement", Dimension::ANGLE)
+                        .map(|q| q.si()),
+                    r.angular_velocity(i, "/initial", "velocity"),
+                ),
                 Some(i) => (
                     r.quantity(i, "/initial", "displacement", Dimension::LENGTH)
                         .map(|q| q.si()),
@@ -174,17 +239,22 @@ pub async fn free_response(JsonBody(body): JsonBody) -> Result<Response, ApiErro
                 }
                 None => (None, None),
             };
-            (sys, x0, v0, duration, points)
+            let friction = read_friction(&mut r, map, sys.as_ref());
+            (sys, x0, v0, duration, points, friction)
         }
-        None => (None, None, None, None, None),
+        None => (None, None, None, None, None, None),
     };
     r.finish()?;
     let sys = sys.ok_or_else(ApiError::internal)?;
     let points = points.unwrap_or(DEFAULT_POINTS) as usize;
     let (x0, v0) = (x0.unwrap_or(0.0), v0.unwrap_or(0.0));
 
+    let first_order = (sys.wn2() == 0.0 && sys.decay_rate() != 0.0).then(|| 0.5 / sys.decay_rate());
     super::blocking(move || {
         let motion = sys.free_motion(x0, v0)?;
+        if let Some(f) = friction {
+            return with_friction(&sys, x0, v0, f, duration, points);
+        }
         let duration = duration.unwrap_or_else(|| motion.default_duration());
         let series = motion.sample(duration, points)?;
         let peak = motion.peak(duration);
@@ -198,9 +268,143 @@ pub async fn free_response(JsonBody(body): JsonBody) -> Result<Response, ApiErro
                     displacement: peak.displacement,
                     time_s: peak.time,
                 },
+                first_order_time_constant_s: first_order,
+                friction: None,
             },
             series: series.into(),
         })
     })
     .await
+}
+
+/// The friction force (N, or N·m for torsion), validated against the system.
+fn read_friction(
+    r: &mut Reader,
+    map: &serde_json::Map<String, serde_json::Value>,
+    sys: Option<&Sdof>,
+) -> Option<f64> {
+    let f = r.child(map, "", "friction", &FRICTION_FIELDS)?;
+    let at = "/friction";
+    if let Some(s) = sys {
+        if s.stiffness().is_none_or(|k| k <= 0.0) {
+            r.error(
+                "/system",
+                "dry friction needs a positive stiffness and the mass (F/k)",
+            );
+        }
+        if s.damping().is_some_and(|c| c < 0.0) {
+            r.error(
+                "/system",
+                "dry friction with negative viscous damping is not supported",
+            );
+        }
+    }
+
+    let torsional = sys.is_some_and(Sdof::is_torsional);
+    let keys: &[&str] = if torsional {
+        &["torque"]
+    } else {
+        &["force", "coefficient"]
+    };
+    let which = r.one_of(f, at, keys)?;
+    let value = match which {
+        "torque" => r.quantity(f, at, "torque", Dimension::TORQUE)?.si(),
+        "force" => r.quantity(f, at, "force", Dimension::FORCE)?.si(),
+        _ => {
+            let mu = r
+                .quantity(f, at, "coefficient", Dimension::DIMENSIONLESS)
+                .map(|q| q.si());
+            let n = r
+                .quantity(f, at, "normal_force", Dimension::FORCE)
+                .map(|q| q.si());
+            if n.is_none() && !present(f, "normal_force") {
+                r.error(
+                    "/friction/normal_force",
+                    "required with coefficient: F = μ·N",
+                );
+            }
+            if let Some(n) = n {
+                r.check(
+                    "/friction/normal_force",
+                    n >= 0.0,
+                    "must not be negative",
+                    n,
+                );
+            }
+            mu? * n?
+        }
+    };
+    if !r.check(
+        &pointer(at, which),
+        value >= 0.0,
+        "must not be negative",
+        value,
+    ) {
+        return None;
+    }
+    for key in ["torque", "force", "normal_force"] {
+        if present(f, key) && !keys.contains(&key) && key != "normal_force" {
+            let kind = if torsional {
+                "a torsional system takes torque"
+            } else {
+                "a translational system takes force or coefficient with normal_force"
+            };
+            r.error(pointer(at, key), kind);
+        }
+    }
+    Some(value)
+}
+
+fn with_friction(
+    sys: &Sdof,
+    x0: f64,
+    v0: f64,
+    friction: f64,
+    duration: Option<f64>,
+    points: usize,
+) -> Result<Response, ApiError> {
+    let motion = sys
+        .coulomb_motion(x0, v0, friction)
+        .map_err(|e| ApiError::field("/friction", e.to_string()))?;
+    let free_window = sys.free_motion(x0, v0)?.default_duration();
+    let duration = duration.unwrap_or_else(|| match motion.stop() {
+        Some((t, _)) if t > 0.0 => t * 1.1,
+        _ => free_window,
+    });
+    let last = points.saturating_sub(1).max(1) as f64;
+    let mut series = Series::default();
+    for i in 0..points {
+        let t = if i + 1 == points {
+            duration
+        } else {
+            duration * (i as f64 / last)
+        };
+        let (x, v, a) = motion.state(t);
+        series.time.push(t);
+        series.displacement.push(x);
+        series.velocity.push(v);
+        series.acceleration.push(a);
+    }
+    let (peak, t_peak) = motion.peak(duration);
+    json_response(&FreeResponseResponse {
+        properties: Properties::from(sys),
+        response: FreeResponseSummary {
+            amplitude: None,
+            phase_rad: None,
+            peak: PeakOutput {
+                displacement: peak,
+                time_s: t_peak,
+            },
+            first_order_time_constant_s: None,
+            friction: Some(FrictionOutput {
+                force: friction,
+                amplitude_loss_per_cycle: motion.loss_per_cycle(),
+                half_cycles: motion.half_cycle_count() as u64,
+                stops: motion.stop().is_some(),
+                stop_time_s: motion.stop().map(|(t, _)| t),
+                rest_position: motion.stop().map(|(_, x)| x),
+            }),
+        },
+        series: series.into(),
+    })
 }

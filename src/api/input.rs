@@ -125,6 +125,10 @@ pub fn kind(value: &Value) -> &'static str {
     }
 }
 
+/// An error that has been recorded in the [`Reader`] already.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Recorded;
+
 /// Reads fields out of a request, collecting one error per invalid field.
 #[derive(Debug, Default)]
 pub struct Reader {
@@ -241,6 +245,31 @@ impl Reader {
         }
     }
 
+    /// An optional angular velocity, rad/s: a number is rad/s (not Hz, unlike a frequency
+    /// field); a string takes any frequency unit ("3000 rpm", "2 rad/s", "10 deg/s").
+    pub fn angular_velocity(
+        &mut self,
+        map: &Map<String, Value>,
+        at: &str,
+        key: &str,
+    ) -> Option<f64> {
+        match map.get(key) {
+            Some(Value::Number(n)) => match n.as_f64() {
+                Some(x) => Some(x),
+                None => {
+                    self.error(
+                        pointer(at, key),
+                        format!("must be a finite number, got {n}"),
+                    );
+                    None
+                }
+            },
+            _ => self
+                .quantity(map, at, key, Dimension::FREQUENCY)
+                .map(|q| q.si()),
+        }
+    }
+
     /// An optional whole number in `[min, max]`.
     pub fn count(
         &mut self,
@@ -305,6 +334,21 @@ impl Reader {
                 }
                 None
             }
+        }
+    }
+
+    /// At most one of `keys` given: its name, `Ok(None)` for none; `Err` (recorded at each
+    /// extra one's pointer) for more.
+    pub fn at_most_one<'k>(
+        &mut self,
+        map: &Map<String, Value>,
+        at: &str,
+        keys: &[&'k str],
+    ) -> Result<Option<&'k str>, Recorded> {
+        if keys.iter().any(|k| present(map, k)) {
+            self.one_of(map, at, keys).map(Some).ok_or(Recorded)
+        } else {
+            Ok(None)
         }
     }
 

@@ -4,7 +4,7 @@ use super::error::{ApiError, ErrorResponses};
 use super::input::{JsonBody, Qty, Reader, present, schema_fields};
 use super::json_response;
 use super::sweep::{Sweep, SweepInput, read_sweep, required_frequency, required_positive};
-use super::system::{Accept, Properties, SystemInput, read_system};
+use super::system::{Accept, Properties, SystemInput, read_system, require_translational};
 use crate::solver::Sdof;
 use crate::solver::harmonic::{
     amplification, imbalance_resonance, phase_lag, require_steady_state,
@@ -183,6 +183,9 @@ pub async fn rotating_imbalance(JsonBody(body): JsonBody) -> Result<Response, Ap
     let mut parts = None;
     if let Some(map) = r.object(&body, "", &REQUEST_FIELDS) {
         let sys = read_system(&mut r, map, Accept::Stable);
+        if let Some(s) = &sys {
+            require_translational(&mut r, s, "rotating-imbalance");
+        }
         if let Some(s) = &sys {
             require_mass(&mut r, s);
         }

@@ -4,7 +4,7 @@ use super::error::{ApiError, ErrorResponses};
 use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields, show};
 use super::json_response;
 use super::sweep::DEFAULT_SWEEP_POINTS;
-use super::system::{Accept, Properties, Root, SystemInput, read_system};
+use super::system::{Accept, Properties, Root, SystemInput, read_system, require_translational};
 use crate::solver::Sdof;
 use crate::solver::harmonic::sweep_points;
 use crate::solver::stability::{Characteristic, Parameter, breakaway, characteristic};
@@ -247,13 +247,14 @@ pub async fn root_locus(JsonBody(body): JsonBody) -> Result<Response, ApiError> 
     let mut parts = None;
     if let Some(map) = r.object(&body, "", &LOCUS_FIELDS) {
         let base = read_coefficients(&mut r, map);
-        if let Some((_, _, _, Some(sys))) = &base
-            && (sys.mass().is_none() || sys.stiffness().is_none())
-        {
-            r.error(
-                "/system",
-                "a root locus needs the mass and the stiffness (not the modal form)",
-            );
+        if let Some((_, _, _, Some(sys))) = &base {
+            if sys.mass().is_none() || sys.stiffness().is_none() {
+                r.error(
+                    "/system",
+                    "a root locus needs the mass and the stiffness (not the modal form)",
+                );
+            }
+            require_translational(&mut r, sys, "root-locus");
         }
         let physical = present(map, "system");
         let vary = read_vary(&mut r, map, physical);

@@ -10,9 +10,11 @@ use std::sync::LazyLock;
 use utoipa::ToSchema;
 
 /// A single-degree-of-freedom mass–spring–damper. Give exactly one of `stiffness`,
-/// `natural_frequency`, `static_deflection`, and at most one of `damping`, `damping_ratio`
-/// (neither: undamped). `mass` may be left out in the modal form (`natural_frequency` or
-/// `static_deflection`, with `damping_ratio`) where the analysis needs no force or mass.
+/// `natural_frequency`, `static_deflection`, and at most one of `damping`, `damping_ratio`,
+/// `loss_factor` (none: undamped). `mass` may be left out in the modal form
+/// (`natural_frequency` or `static_deflection`, with `damping_ratio`) where the analysis needs
+/// no force or mass. A torsional system uses `moment_of_inertia`, `torsional_stiffness` (or
+/// `natural_frequency`) and `torsional_damping` instead (free-response and stability).
 #[derive(ToSchema)]
 #[schema(example = json!({"mass": "10 kg", "stiffness": "1000 N/m", "damping_ratio": 0.05}))]
 #[allow(dead_code)]
@@ -45,6 +47,25 @@ pub struct SystemInput {
     /// (free-response also accepts ζ < 0).
     #[schema(example = 0.05)]
     damping_ratio: Option<f64>,
+    /// Hysteretic (structural) damping: the loss factor β, instead of `damping`, modelled by
+    /// its equivalent viscous damping at resonance, ζ_eq = β/2, c_eq = β·√(km) (Rao §2.10).
+    /// Must be ≥ 0.
+    #[schema(example = 0.0125)]
+    loss_factor: Option<f64>,
+    /// Torsional system: mass moment of inertia J, kg·m² (or "25 kg*m^2", "3 lb*in^2"),
+    /// instead of `mass`. The coordinate is then an angle (rad).
+    /// Example: `"25 kg*m^2"`.
+    #[schema(inline)]
+    moment_of_inertia: Option<Qty>,
+    /// Torsional stiffness kt, N·m/rad (or "49 kN*m/rad", "100 lbf*ft/rad"), instead of
+    /// `stiffness`; 0 for a free rotor (the first-order J·ω̇ + ct·ω = 0).
+    /// Example: `"49087.4 N*m/rad"`.
+    #[schema(inline)]
+    torsional_stiffness: Option<Qty>,
+    /// Torsional viscous damping ct, N·m·s/rad, instead of `damping`.
+    /// Example: `"0.5 N*m*s/rad"`.
+    #[schema(inline)]
+    torsional_damping: Option<Qty>,
 }
 
 static SYSTEM_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<SystemInput>);
@@ -58,10 +79,40 @@ pub enum Accept {
     Stable,
 }
 
-const SPRINGS: [&str; 3] = ["stiffness", "natural_frequency", "static_deflection"];
-const DAMPERS: [&str; 2] = ["damping", "damping_ratio"];
+/// The names and dimensions of the fields of one kind of system.
+struct Names {
+    mass: (&'static str, Dimension),
+    stiffness: (&'static str, Dimension),
+    damping: (&'static str, Dimension),
+    springs: &'static [&'static str],
+}
+
+const TRANSLATIONAL: Names = Names {
+    mass: ("mass", Dimension::MASS),
+    stiffness: ("stiffness", Dimension::STIFFNESS),
+    damping: ("damping", Dimension::DAMPING),
+    springs: &["stiffness", "natural_frequency", "static_deflection"],
+};
+
+const TORSIONAL: Names = Names {
+    mass: ("moment_of_inertia", Dimension::INERTIA),
+    stiffness: ("torsional_stiffness", Dimension::TORSIONAL_STIFFNESS),
+    damping: ("torsional_damping", Dimension::TORSIONAL_DAMPING),
+    springs: &["torsional_stiffness", "natural_frequency"],
+};
+
+const TRANSLATIONAL_ONLY: [&str; 4] = ["mass", "stiffness", "damping", "static_deflection"];
+const TORSIONAL_ONLY: [&str; 3] = [
+    "moment_of_inertia",
+    "torsional_stiffness",
+    "torsional_damping",
+];
 
 /// Reads `body.system`; every problem is recorded in `r` with its pointer.
+///
+/// A system is translational (mass, stiffness, damping) or torsional (moment_of_inertia,
+/// torsional_stiffness, torsional_damping: the coordinate is then an angle); natural_frequency,
+/// damping_ratio and loss_factor serve both.
 pub fn read_system(r: &mut Reader, body: &Map<String, Value>, accept: Accept) -> Option<Sdof> {
     let at = "/system";
     let Some(value) = body.get("system").filter(|v| !v.is_null()) else {
@@ -73,61 +124,72 @@ pub fn read_system(r: &mut Reader, body: &Map<String, Value>, accept: Accept) ->
     };
     let map = r.object(value, at, &SYSTEM_FIELDS)?;
     let errors_before = r.has_errors();
+    let torsional = TORSIONAL_ONLY.iter().any(|k| present(map, k));
+    let names = if torsional {
+        &TORSIONAL
+    } else {
+        &TRANSLATIONAL
+    };
     let mut ok = true;
+    if torsional {
+        for key in TRANSLATIONAL_ONLY.iter().filter(|k| present(map, k)) {
+            r.error(
+                pointer(at, key),
+                "a torsional system (moment_of_inertia, torsional_stiffness, torsional_damping) \
+                 takes no translational field",
+            );
+            ok = false;
+        }
+    }
 
-    let mass = r.quantity(map, at, "mass", Dimension::MASS).map(|q| q.si());
+    let (mass_key, mass_dim) = names.mass;
+    let mass = r.quantity(map, at, mass_key, mass_dim).map(|q| q.si());
     if let Some(m) = mass {
-        ok &= r.check(&pointer(at, "mass"), m > 0.0, "must be greater than 0", m);
+        ok &= r.check(&pointer(at, mass_key), m > 0.0, "must be greater than 0", m);
     }
 
     let spring = r
-        .one_of(map, at, &SPRINGS)
-        .and_then(|which| read_spring(r, map, which, accept, mass.is_some()));
+        .one_of(map, at, names.springs)
+        .and_then(|which| read_spring(r, map, which, names, accept, mass.is_some()));
     ok &= spring.is_some();
 
-    let dampers: Vec<&str> = DAMPERS.into_iter().filter(|k| present(map, k)).collect();
-    if let [_, second] = dampers.as_slice() {
-        r.error(
-            pointer(at, second),
-            "give only one of damping, damping_ratio; damping is given too",
-        );
-        ok = false;
-    }
-    let damper = match dampers.first().copied() {
-        None => Some(Damper::None),
-        Some("damping") => {
-            let c = r
-                .quantity(map, at, "damping", Dimension::DAMPING)
-                .map(|q| q.si());
+    let damper = match r.at_most_one(map, at, &[names.damping.0, "damping_ratio", "loss_factor"]) {
+        Err(_) => {
+            ok = false;
+            None
+        }
+        Ok(None) => Some(Damper::None),
+        Ok(Some(key)) if key == names.damping.0 => {
+            let c = r.quantity(map, at, key, names.damping.1).map(|q| q.si());
             if let Some(c) = c {
                 if accept == Accept::Stable {
-                    ok &= r.check(&pointer(at, "damping"), c >= 0.0, "must not be negative", c);
+                    ok &= r.check(&pointer(at, key), c >= 0.0, "must not be negative", c);
                 }
-                if mass.is_none() && !present(map, "mass") {
+                if mass.is_none() && !present(map, mass_key) {
                     r.error(
-                        pointer(at, "mass"),
-                        "required with damping: ζ = c/(2·m·ωn) needs the mass (or give damping_ratio)",
+                        pointer(at, mass_key),
+                        format!(
+                            "required with {key}: ζ = c/(2·m·ωn) needs the {} (or give damping_ratio)",
+                            mass_key.replace('_', " ")
+                        ),
                     );
                     ok = false;
                 }
             }
             c.map(Damper::Coefficient)
         }
-        Some(_) => {
+        Ok(Some(key)) => {
+            // Hysteretic damping of loss factor β is the viscous ζ = β/2 at resonance (Rao §2.10).
+            let scale = if key == "loss_factor" { 0.5 } else { 1.0 };
             let z = r
-                .quantity(map, at, "damping_ratio", Dimension::DIMENSIONLESS)
+                .quantity(map, at, key, Dimension::DIMENSIONLESS)
                 .map(|q| q.si());
             if let Some(z) = z
-                && accept == Accept::Stable
+                && (accept == Accept::Stable || key == "loss_factor")
             {
-                ok &= r.check(
-                    &pointer(at, "damping_ratio"),
-                    z >= 0.0,
-                    "must not be negative",
-                    z,
-                );
+                ok &= r.check(&pointer(at, key), z >= 0.0, "must not be negative", z);
             }
-            z.map(Damper::Ratio)
+            z.map(|z| Damper::Ratio(scale * z))
         }
     };
 
@@ -136,7 +198,7 @@ pub fn read_system(r: &mut Reader, body: &Map<String, Value>, accept: Accept) ->
     }
     let (spring, damper) = (spring?, damper?);
     match Sdof::new(mass, spring, damper) {
-        Ok(sys) => Some(sys),
+        Ok(sys) => Some(if torsional { sys.torsional() } else { sys }),
         Err(e) => {
             r.error(pointer(at, e.name()), e.to_string());
             None
@@ -144,25 +206,40 @@ pub fn read_system(r: &mut Reader, body: &Map<String, Value>, accept: Accept) ->
     }
 }
 
+/// Records an error when the system is torsional and the analysis is not made for it.
+pub fn require_translational(r: &mut Reader, sys: &Sdof, analysis: &str) {
+    if sys.is_torsional() {
+        r.error(
+            "/system/moment_of_inertia",
+            format!("{analysis} is for translational systems (mass, stiffness, damping); torsional systems are analysed by free-response and stability"),
+        );
+    }
+}
+
 fn read_spring(
     r: &mut Reader,
     map: &Map<String, Value>,
     which: &str,
+    names: &Names,
     accept: Accept,
     has_mass: bool,
 ) -> Option<Spring> {
     let at = "/system";
     let here = pointer(at, which);
+    let (mass_key, _) = names.mass;
     match which {
-        "stiffness" => {
-            let k = r.quantity(map, at, which, Dimension::STIFFNESS)?.si();
+        "stiffness" | "torsional_stiffness" => {
+            let k = r.quantity(map, at, which, names.stiffness.1)?.si();
             if accept == Accept::Stable && !r.check(&here, k > 0.0, "must be greater than 0", k) {
                 return None;
             }
-            if !has_mass && !present(map, "mass") {
+            if !has_mass && !present(map, mass_key) {
                 r.error(
-                    pointer(at, "mass"),
-                    "required with stiffness: ωn = √(k/m) needs the mass (or give natural_frequency)",
+                    pointer(at, mass_key),
+                    format!(
+                        "required with {which}: ωn = √(k/m) needs the {} (or give natural_frequency)",
+                        mass_key.replace('_', " ")
+                    ),
                 );
                 return None;
             }
@@ -257,6 +334,10 @@ pub struct Properties {
     /// The two roots of m·s² + c·s + k = 0, 1/s; the one with the larger real part (or the
     /// positive imaginary part) first.
     pub roots: [Root; 2],
+    /// `translational`, or `torsional`: then mass, stiffness, damping and critical_damping are
+    /// J (kg·m²), kt (N·m/rad), ct and c_c (N·m·s/rad), and displacements are angles (rad).
+    #[schema(example = "translational")]
+    pub kind: &'static str,
 }
 
 impl From<&Sdof> for Properties {
@@ -282,6 +363,11 @@ impl From<&Sdof> for Properties {
             regime: s.regime().as_str(),
             stability: s.stability().as_str(),
             roots: [r1.into(), r2.into()],
+            kind: if s.is_torsional() {
+                "torsional"
+            } else {
+                "translational"
+            },
         }
     }
 }

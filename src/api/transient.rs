@@ -3,7 +3,7 @@
 use super::error::{ApiError, ErrorResponses};
 use super::free_response::{DEFAULT_POINTS, MAX_POINTS, PeakOutput};
 use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields, show};
-use super::system::{Accept, Properties, SystemInput, read_system};
+use super::system::{Accept, Properties, SystemInput, read_system, require_translational};
 use super::{blocking, json_response};
 use crate::solver::Sdof;
 use crate::solver::transient::{Forcing, Segment, Transient};
@@ -239,6 +239,9 @@ pub async fn transient_response(JsonBody(body): JsonBody) -> Result<Response, Ap
     let mut parts = None;
     if let Some(map) = r.object(&body, "", &REQUEST_FIELDS) {
         let sys = read_system(&mut r, map, Accept::Stable);
+        if let Some(s) = &sys {
+            require_translational(&mut r, s, "transient-response");
+        }
         if let Some(s) = &sys
             && (s.mass().is_none() || s.stiffness().is_none())
         {

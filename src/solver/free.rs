@@ -247,6 +247,37 @@ impl FreeMotion {
         best
     }
 
+    /// The first t > 0 at which the velocity vanishes (in closed form); `None` when it never
+    /// does again (non-oscillatory motion creeping to rest, or no motion at all).
+    pub fn next_velocity_zero(&self) -> Option<f64> {
+        let q = -(self.a * self.v0 + self.wn2 * self.x0);
+        match self.kind {
+            Kind::Oscillatory { wd } => {
+                if q == 0.0 && self.v0 == 0.0 {
+                    return None;
+                }
+                let offset = (q / wd).atan2(self.v0) + FRAC_PI_2;
+                let mut n = (-offset / PI).floor() + 1.0;
+                // Starting at a zero (v0 = 0): the next one, not the rounding of this one.
+                if offset + n * PI < 1e-9 * PI {
+                    n += 1.0;
+                }
+                Some((offset + n * PI) / wd)
+            }
+            Kind::Real { beta, .. } => {
+                if q == 0.0 {
+                    return None;
+                }
+                let y = -self.v0 / q;
+                if beta == 0.0 {
+                    return (y > 0.0).then_some(y);
+                }
+                let u = beta * y;
+                (u > 0.0 && u < 1.0).then(|| u.atanh() / beta)
+            }
+        }
+    }
+
     /// `points` samples evenly spaced on [0, `duration`], both ends included.
     pub fn sample(&self, duration: f64, points: usize) -> Result<Series, SolverError> {
         self.check_window(duration)?;

@@ -18,6 +18,7 @@
 //! ch. 3 (see `shared/seeds`).
 
 pub mod balancing;
+pub mod coulomb;
 pub mod damping;
 pub mod free;
 pub mod harmonic;
@@ -255,6 +256,8 @@ pub struct Sdof {
     a: f64,
     /// ζ when k > 0 (exactly as given when given).
     zeta: Option<f64>,
+    /// A torsional system: the coordinate is an angle and m, k, c are J, kt, ct.
+    torsional: bool,
 }
 
 impl Sdof {
@@ -330,7 +333,21 @@ impl Sdof {
             wn2,
             a,
             zeta,
+            torsional: false,
         })
+    }
+
+    /// The same system read as torsional: the coordinate is an angle θ (rad) and m, k, c are the
+    /// moment of inertia J (kg·m²), torsional stiffness kt (N·m/rad) and damping ct
+    /// (N·m·s/rad). The equations are the same: J·θ̈ + ct·θ̇ + kt·θ = M(t).
+    pub fn torsional(mut self) -> Sdof {
+        self.torsional = true;
+        self
+    }
+
+    /// Whether the system is torsional.
+    pub fn is_torsional(&self) -> bool {
+        self.torsional
     }
 
     /// Mass m, kg, when known.
