@@ -10,6 +10,7 @@ pub mod error;
 pub mod finite;
 pub mod forced_response;
 pub mod free_response;
+pub mod impact;
 pub mod input;
 pub mod rotating_imbalance;
 pub mod stability;
@@ -107,6 +108,7 @@ fn documented_routes(config: &Config) -> OpenApiRouter<AppState> {
         .routes(routes!(rotating_imbalance::rotating_imbalance))
         .routes(routes!(balancing::balancing_limit))
         .routes(routes!(damping::damping_conversions))
+        .routes(routes!(impact::impact))
         .routes(routes!(stability::stability))
         .routes(routes!(stability::root_locus))
         .routes(routes!(transient::transient_response).map(move |route| {

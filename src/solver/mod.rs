@@ -22,6 +22,7 @@ pub mod coulomb;
 pub mod damping;
 pub mod free;
 pub mod harmonic;
+pub mod impact;
 pub mod precision;
 pub mod stability;
 pub mod transient;

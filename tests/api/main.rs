@@ -5,6 +5,7 @@ mod errors;
 mod free_response;
 mod harmonic;
 mod helpers;
+mod impact;
 mod nonviscous;
 mod service;
 mod stability;
