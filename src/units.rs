@@ -83,6 +83,12 @@ impl Dimension {
     pub const TORSIONAL_STIFFNESS: Dimension = Dimension::new(1, 2, -2, -1);
     /// N·m·s/rad
     pub const TORSIONAL_DAMPING: Dimension = Dimension::new(1, 2, -1, -1);
+    /// Pa (a modulus of elasticity)
+    pub const PRESSURE: Dimension = Dimension::new(1, -1, -2, 0);
+    /// m²
+    pub const AREA: Dimension = Dimension::new(0, 2, 0, 0);
+    /// m⁴ (second moment of area)
+    pub const SECOND_MOMENT: Dimension = Dimension::new(0, 4, 0, 0);
 
     fn mul(self, other: Dimension, power: i8) -> Dimension {
         Dimension {
@@ -115,6 +121,9 @@ impl Dimension {
                 ("a torsional stiffness", "N*m/rad, kN*m/rad, lbf*ft/rad")
             }
             Dimension::TORSIONAL_DAMPING => ("a torsional damping", "N*m*s/rad, lbf*ft*s/rad"),
+            Dimension::PRESSURE => ("a modulus", "Pa, MPa, GPa, psi, ksi, N/mm^2"),
+            Dimension::AREA => ("an area", "m^2, mm^2, in^2"),
+            Dimension::SECOND_MOMENT => ("a second moment of area", "m^4, mm^4, cm^4, in^4"),
             _ => ("a compound quantity", "a product of SI units"),
         }
     }
@@ -166,12 +175,6 @@ const VEL: Dimension = Dimension::VELOCITY;
 
 /// Every unit symbol the parser knows. `g` is the gram here; in an acceleration field the
 /// expression `g` alone is standard gravity (see [`Quantity::parse`]).
-pub const SYMBOL_NAMES: &[&str] = &[
-    "kg", "g", "mg", "t", "lb", "lbm", "slug", "oz", "m", "km", "cm", "mm", "um", "µm", "μm", "nm",
-    "in", "ft", "yd", "mil", "mi", "s", "ms", "us", "µs", "min", "h", "rad", "deg", "rev", "Hz",
-    "kHz", "rpm", "cpm", "rps", "mph", "gn", "N", "kN", "mN", "MN", "lbf", "kip", "ozf",
-];
-
 static SYMBOLS: &[Symbol] = &[
     // mass
     sym("kg", 1.0, 0, M),
@@ -224,6 +227,13 @@ static SYMBOLS: &[Symbol] = &[
     sym("lbf", LBF, 0, F),
     sym("kip", LBF * 1000.0, 0, F),
     sym("ozf", LBF / 16.0, 0, F),
+    // pressure (moduli)
+    sym("Pa", 1.0, 0, Dimension::PRESSURE),
+    sym("kPa", 1e3, 0, Dimension::PRESSURE),
+    sym("MPa", 1e6, 0, Dimension::PRESSURE),
+    sym("GPa", 1e9, 0, Dimension::PRESSURE),
+    sym("psi", LBF / (INCH * INCH), 0, Dimension::PRESSURE),
+    sym("ksi", 1e3 * LBF / (INCH * INCH), 0, Dimension::PRESSURE),
 ];
 
 /// Spellings accepted for a symbol besides its own (case variants people type).
@@ -546,7 +556,7 @@ fn parse_unit(unit: &str, expected: Dimension) -> Result<(f64, i8, Dimension), U
 
 /// The closest known symbol to a misspelt one, if it is close enough to be a typo.
 fn suggest(name: &str) -> Option<&'static str> {
-    closest(name, SYMBOL_NAMES.iter().copied())
+    closest(name, SYMBOLS.iter().map(|s| s.name))
 }
 
 /// The candidate closest to `word` by edit distance, if within a typo's reach (≤ 2 edits,

@@ -6,6 +6,7 @@
 pub mod balancing;
 pub mod base_excitation;
 pub mod damping;
+pub mod equivalent;
 pub mod error;
 pub mod finite;
 pub mod forced_response;
@@ -109,6 +110,7 @@ fn documented_routes(config: &Config) -> OpenApiRouter<AppState> {
         .routes(routes!(balancing::balancing_limit))
         .routes(routes!(damping::damping_conversions))
         .routes(routes!(impact::impact))
+        .routes(routes!(equivalent::equivalent_system))
         .routes(routes!(stability::stability))
         .routes(routes!(stability::root_locus))
         .routes(routes!(transient::transient_response).map(move |route| {

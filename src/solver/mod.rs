@@ -20,6 +20,7 @@
 pub mod balancing;
 pub mod coulomb;
 pub mod damping;
+pub mod equivalent;
 pub mod free;
 pub mod harmonic;
 pub mod impact;
