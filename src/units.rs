@@ -79,6 +79,8 @@ impl Dimension {
     pub const INERTIA: Dimension = Dimension::new(1, 2, 0, 0);
     /// N·m (a torque)
     pub const TORQUE: Dimension = Dimension::new(1, 2, -2, 0);
+    /// N·m/s
+    pub const TORQUE_RATE: Dimension = Dimension::new(1, 2, -3, 0);
     /// N·m/rad
     pub const TORSIONAL_STIFFNESS: Dimension = Dimension::new(1, 2, -2, -1);
     /// N·m·s/rad
@@ -117,6 +119,7 @@ impl Dimension {
             Dimension::FORCE_RATE => ("a force rate", "N/s, kN/s, lbf/s"),
             Dimension::INERTIA => ("a moment of inertia", "kg*m^2, g*cm^2, lb*in^2"),
             Dimension::TORQUE => ("a torque", "N*m, kN*m, lbf*ft, lbf*in"),
+            Dimension::TORQUE_RATE => ("a torque rate", "N*m/s, lbf*ft/s"),
             Dimension::TORSIONAL_STIFFNESS => {
                 ("a torsional stiffness", "N*m/rad, kN*m/rad, lbf*ft/rad")
             }

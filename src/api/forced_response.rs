@@ -6,13 +6,12 @@ use super::json_response;
 use super::sweep::{
     Sweep, SweepInput, read_sweep, required_child, required_frequency, required_positive,
 };
-use super::system::{Accept, Properties, SystemInput, read_system, require_translational};
+use super::system::{Accept, Properties, SystemInput, load_dimensions, read_system};
 use crate::solver::Sdof;
 use crate::solver::harmonic::{
     amplification, band_over, force_resonance, least_damping_for_peak, phase_lag,
     require_steady_state,
 };
-use crate::units::Dimension;
 use axum::response::Response;
 use serde::Serialize;
 use std::f64::consts::TAU;
@@ -23,7 +22,8 @@ use utoipa::ToSchema;
 #[derive(ToSchema)]
 #[allow(dead_code)]
 pub struct ForceInput {
-    /// Force amplitude F0, N; or "2 kN", "50 lbf". Must be > 0.
+    /// Force amplitude F0, N; or "2 kN", "50 lbf" (a torque, N·m, for a torsional system).
+    /// Must be > 0.
     /// Example: `"10 N"`.
     #[schema(inline)]
     amplitude: Qty,
@@ -38,7 +38,8 @@ pub struct ForceInput {
 #[derive(ToSchema)]
 #[allow(dead_code)]
 pub struct AmplitudeLimitInput {
-    /// Largest acceptable displacement amplitude, m; or "76 mm", "3 in". Must be > 0.
+    /// Largest acceptable displacement amplitude, m; or "76 mm", "3 in" (an angle for a
+    /// torsional system). Must be > 0.
     /// Example: `"20 mm"`.
     #[schema(inline)]
     amplitude: Qty,
@@ -214,9 +215,8 @@ pub async fn forced_response(JsonBody(body): JsonBody) -> Result<Response, ApiEr
     let mut parts = None;
     if let Some(map) = r.object(&body, "", &REQUEST_FIELDS) {
         let sys = read_system(&mut r, map, Accept::Stable);
-        if let Some(s) = &sys {
-            require_translational(&mut r, s, "forced-response");
-        }
+        // A torsional system is driven by a torque and answers with angles.
+        let (displacement_dim, force_dim, _) = load_dimensions(sys.as_ref());
         let sweep = read_sweep(&mut r, map);
         let force = required_child(
             &mut r,
@@ -232,7 +232,7 @@ pub async fn forced_response(JsonBody(body): JsonBody) -> Result<Response, ApiEr
                     f,
                     "/force",
                     "amplitude",
-                    Dimension::FORCE,
+                    force_dim,
                     "the force amplitude",
                 );
                 let freq = if present(f, "frequency") || !present(map, "sweep") {
@@ -250,7 +250,7 @@ pub async fn forced_response(JsonBody(body): JsonBody) -> Result<Response, ApiEr
                 l,
                 "/limit",
                 "amplitude",
-                Dimension::LENGTH,
+                displacement_dim,
                 "the amplitude limit",
             )
         });

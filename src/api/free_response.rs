@@ -3,7 +3,7 @@
 use super::error::{ApiError, ErrorResponses};
 use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields};
 use super::json_response;
-use super::system::{Accept, Properties, SystemInput, read_system};
+use super::system::{Accept, Properties, SystemInput, read_initial, read_system};
 use crate::solver::Sdof;
 use crate::solver::free::Series;
 use crate::units::Dimension;
@@ -210,22 +210,7 @@ pub async fn free_response(JsonBody(body): JsonBody) -> Result<Response, ApiErro
     let (sys, x0, v0, duration, points, friction) = match map {
         Some(map) => {
             let sys = read_system(&mut r, map, Accept::AnySign);
-            let initial = r.child(map, "", "initial", &INITIAL_FIELDS);
-            let torsional = sys.as_ref().is_some_and(Sdof::is_torsional);
-            let (x0, v0) = match initial {
-                Some(i) if torsional => (
-                    r.quantity(i, "/initial", "displacement", Dimension::ANGLE)
-                        .map(|q| q.si()),
-                    r.angular_velocity(i, "/initial", "velocity"),
-                ),
-                Some(i) => (
-                    r.quantity(i, "/initial", "displacement", Dimension::LENGTH)
-                        .map(|q| q.si()),
-                    r.quantity(i, "/initial", "velocity", Dimension::VELOCITY)
-                        .map(|q| q.si()),
-                ),
-                None => (None, None),
-            };
+            let (x0, v0) = read_initial(&mut r, map, &INITIAL_FIELDS, sys.as_ref());
             let samples = r.child(map, "", "samples", &SAMPLES_FIELDS);
             let (duration, points) = match samples {
                 Some(s) => {

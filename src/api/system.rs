@@ -206,12 +206,46 @@ pub fn read_system(r: &mut Reader, body: &Map<String, Value>, accept: Accept) ->
     }
 }
 
+/// The dimensions of the coordinate and of the load of a system: (displacement, force, force
+/// rate) — (m, N, N/s), or (rad, N·m, N·m/s) for a torsional system.
+pub fn load_dimensions(sys: Option<&Sdof>) -> (Dimension, Dimension, Dimension) {
+    if sys.is_some_and(Sdof::is_torsional) {
+        (Dimension::ANGLE, Dimension::TORQUE, Dimension::TORQUE_RATE)
+    } else {
+        (Dimension::LENGTH, Dimension::FORCE, Dimension::FORCE_RATE)
+    }
+}
+
+/// Reads `body.initial` (x₀, v₀) for the kind of system: a length and a velocity, or an angle
+/// and an angular velocity (a number in rad/s).
+pub fn read_initial(
+    r: &mut Reader,
+    body: &Map<String, Value>,
+    known: &[String],
+    sys: Option<&Sdof>,
+) -> (Option<f64>, Option<f64>) {
+    let Some(i) = r.child(body, "", "initial", known) else {
+        return (None, None);
+    };
+    let (displacement, _, _) = load_dimensions(sys);
+    let x0 = r
+        .quantity(i, "/initial", "displacement", displacement)
+        .map(|q| q.si());
+    let v0 = if sys.is_some_and(Sdof::is_torsional) {
+        r.angular_velocity(i, "/initial", "velocity")
+    } else {
+        r.quantity(i, "/initial", "velocity", Dimension::VELOCITY)
+            .map(|q| q.si())
+    };
+    (x0, v0)
+}
+
 /// Records an error when the system is torsional and the analysis is not made for it.
 pub fn require_translational(r: &mut Reader, sys: &Sdof, analysis: &str) {
     if sys.is_torsional() {
         r.error(
             "/system/moment_of_inertia",
-            format!("{analysis} is for translational systems (mass, stiffness, damping); torsional systems are analysed by free-response and stability"),
+            format!("{analysis} is for translational systems (mass, stiffness, damping); torsional systems are analysed by free-response, transient-response, forced-response and stability"),
         );
     }
 }

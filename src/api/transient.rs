@@ -3,7 +3,7 @@
 use super::error::{ApiError, ErrorResponses};
 use super::free_response::{DEFAULT_POINTS, MAX_POINTS, PeakOutput};
 use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields, show};
-use super::system::{Accept, Properties, SystemInput, read_system, require_translational};
+use super::system::{Accept, Properties, SystemInput, load_dimensions, read_initial, read_system};
 use super::{blocking, json_response};
 use crate::solver::Sdof;
 use crate::solver::transient::{Forcing, Segment, Transient};
@@ -53,11 +53,12 @@ pub struct ExcitationInput {
     /// `base_acceleration`, `base_velocity`, `table`.
     #[schema(example = "half_sine_pulse")]
     r#type: String,
-    /// Force level or amplitude F0, N; or "2 kN", "50 lbf".
+    /// Force level or amplitude F0, N; or "2 kN", "50 lbf" (a torque, N·m, for a torsional
+    /// system).
     /// Example: `"100 N"`.
     #[schema(inline)]
     force: Option<Qty>,
-    /// Rate of a ramp, N/s; or "5 kN/s".
+    /// Rate of a ramp, N/s; or "5 kN/s" (N·m/s for a torsional system).
     /// Example: `"500 N/s"`.
     #[schema(inline)]
     rate: Option<Qty>,
@@ -239,9 +240,6 @@ pub async fn transient_response(JsonBody(body): JsonBody) -> Result<Response, Ap
     let mut parts = None;
     if let Some(map) = r.object(&body, "", &REQUEST_FIELDS) {
         let sys = read_system(&mut r, map, Accept::Stable);
-        if let Some(s) = &sys {
-            require_translational(&mut r, s, "transient-response");
-        }
         if let Some(s) = &sys
             && (s.mass().is_none() || s.stiffness().is_none())
         {
@@ -250,16 +248,8 @@ pub async fn transient_response(JsonBody(body): JsonBody) -> Result<Response, Ap
                 "required: a transient under a force needs the mass (and so the stiffness)",
             );
         }
-        let (x0, v0) = match r.child(map, "", "initial", &INITIAL_FIELDS) {
-            Some(i) => (
-                r.quantity(i, "/initial", "displacement", Dimension::LENGTH)
-                    .map(|q| q.si()),
-                r.quantity(i, "/initial", "velocity", Dimension::VELOCITY)
-                    .map(|q| q.si()),
-            ),
-            None => (None, None),
-        };
-        let excitation = read_excitation(&mut r, map, sys.as_ref().and_then(Sdof::mass));
+        let (x0, v0) = read_initial(&mut r, map, &INITIAL_FIELDS, sys.as_ref());
+        let excitation = read_excitation(&mut r, map, sys.as_ref());
         let (duration, points) = match r.child(map, "", "samples", &SAMPLES_FIELDS) {
             Some(s) => {
                 let d = r
@@ -385,8 +375,11 @@ fn sample_times(duration: f64, points: usize) -> Vec<f64> {
 fn read_excitation(
     r: &mut Reader,
     map: &Map<String, Value>,
-    mass: Option<f64>,
+    sys: Option<&Sdof>,
 ) -> Option<Excitation> {
+    let mass = sys.and_then(Sdof::mass);
+    let (_, force_dim, rate_dim) = load_dimensions(sys);
+    let torsional = sys.is_some_and(Sdof::is_torsional);
     if !present(map, "excitation") {
         r.error(
             "/excitation",
@@ -467,7 +460,7 @@ fn read_excitation(
     };
     Some(match kind {
         "step" => {
-            let f = need("force", Dimension::FORCE)?.si();
+            let f = need("force", force_dim)?.si();
             Excitation {
                 segments: vec![lin(0.0, f, 0.0)],
                 level: Some(f),
@@ -475,17 +468,14 @@ fn read_excitation(
             }
         }
         "ramp" => {
-            let rate = need("rate", Dimension::FORCE_RATE)?.si();
+            let rate = need("rate", rate_dim)?.si();
             Excitation {
                 segments: vec![lin(0.0, 0.0, rate)],
                 ..base
             }
         }
         "ramp_hold" => {
-            let (f, t1) = (
-                need("force", Dimension::FORCE),
-                need("rise_time", Dimension::TIME),
-            );
+            let (f, t1) = (need("force", force_dim), need("rise_time", Dimension::TIME));
             let (f, t1) = (f?.si(), t1?.si());
             if !positive(r, "rise_time", t1) {
                 return None;
@@ -499,10 +489,7 @@ fn read_excitation(
             }
         }
         "rectangular_pulse" | "half_sine_pulse" => {
-            let (f, td) = (
-                need("force", Dimension::FORCE),
-                need("duration", Dimension::TIME),
-            );
+            let (f, td) = (need("force", force_dim), need("duration", Dimension::TIME));
             let (f, td) = (f?.si(), td?.si());
             if !positive(r, "duration", td) {
                 return None;
@@ -529,7 +516,7 @@ fn read_excitation(
         }
         "harmonic" => {
             let (f, freq) = (
-                need("force", Dimension::FORCE),
+                need("force", force_dim),
                 need("frequency", Dimension::FREQUENCY),
             );
             let (f, freq) = (f?.si(), freq?);
@@ -554,6 +541,13 @@ fn read_excitation(
                 ..base
             }
         }
+        "base_acceleration" | "base_velocity" if torsional => {
+            r.error(
+                "/excitation/type",
+                format!("{kind} moves a base along a line: it applies to translational systems"),
+            );
+            return None;
+        }
         "base_acceleration" => {
             let a0 = need("acceleration", Dimension::ACCELERATION)?.si();
             let m = mass?;
@@ -572,11 +566,16 @@ fn read_excitation(
                 ..base
             }
         }
-        _ => read_table(r, ex, base)?,
+        _ => read_table(r, ex, base, force_dim)?,
     })
 }
 
-fn read_table(r: &mut Reader, ex: &Map<String, Value>, base: Excitation) -> Option<Excitation> {
+fn read_table(
+    r: &mut Reader,
+    ex: &Map<String, Value>,
+    base: Excitation,
+    force_dim: Dimension,
+) -> Option<Excitation> {
     let mut column = |key: &str, dim: Dimension| -> Option<Vec<f64>> {
         let here = pointer("/excitation", key);
         let Some(Value::Array(items)) = ex.get(key) else {
@@ -627,7 +626,7 @@ fn read_table(r: &mut Reader, ex: &Map<String, Value>, base: Excitation) -> Opti
     };
     let (times, forces) = (
         column("times", Dimension::TIME),
-        column("forces", Dimension::FORCE),
+        column("forces", force_dim),
     );
     let (times, forces) = (times?, forces?);
     if times.len() != forces.len() {

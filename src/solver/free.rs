@@ -146,10 +146,11 @@ impl FreeMotion {
         let (e, f) = self.basis(t);
         let x = e * self.x0 + f * (self.v0 + self.a * self.x0);
         let v = e * self.v0 - f * (self.a * self.v0 + self.wn2 * self.x0);
+        // + 0.0: a zero motion is 0.0, not −0.0 (0 times a negative basis value).
         State {
-            displacement: x,
-            velocity: v,
-            acceleration: -2.0 * self.a * v - self.wn2 * x,
+            displacement: x + 0.0,
+            velocity: v + 0.0,
+            acceleration: -2.0 * self.a * v - self.wn2 * x + 0.0,
         }
     }
 

@@ -446,13 +446,9 @@ impl Sdof {
         let d = self.discriminant();
         if d > 0.0 {
             let w = d.sqrt();
-            return [
-                Complex { re: -self.a, im: w },
-                Complex {
-                    re: -self.a,
-                    im: -w,
-                },
-            ];
+            // + 0.0 turns −0.0 (undamped) into 0.0.
+            let re = -self.a + 0.0;
+            return [Complex { re, im: w }, Complex { re, im: -w }];
         }
         let (s1, s2) = real_roots(self.a, -d, self.wn2);
         let (hi, lo) = if s1 >= s2 { (s1, s2) } else { (s2, s1) };

@@ -274,10 +274,10 @@ impl Transient {
         let (x, v) = (px + h.displacement, pv + h.velocity);
         let f = p.forcing.at(tau);
         Sample {
-            displacement: x,
-            velocity: v,
-            acceleration: (f - self.damping * v - self.stiffness * x) / self.mass,
-            force: f,
+            displacement: x + 0.0,
+            velocity: v + 0.0,
+            acceleration: (f - self.damping * v - self.stiffness * x) / self.mass + 0.0,
+            force: f + 0.0,
         }
     }
 

@@ -124,6 +124,11 @@ async fn quantities_that_do_not_exist_are_null() {
         .post(FREE, json!({"system": {"natural_frequency": 2}}))
         .await;
     assert!(undamped.body["properties"]["q_factor"].is_null());
+    assert!(
+        !undamped.text.contains("-0.0"),
+        "negative zero in {}",
+        undamped.text
+    );
     assert!(undamped.body["properties"]["time_constant_s"].is_null());
     assert_eq!(undamped.body["properties"]["log_decrement"], 0.0);
 }

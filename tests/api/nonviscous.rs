@@ -163,14 +163,70 @@ async fn torsional_and_translational_fields_do_not_mix() {
         "{}",
         a.text
     );
-    let forced = app
-        .post("/v1/forced-response", json!({"system": {"moment_of_inertia": 1, "torsional_stiffness": 100}, "force": {"amplitude": 1, "frequency": 1}}))
+    let base = app
+        .post("/v1/base-excitation", json!({"system": {"moment_of_inertia": 1, "torsional_stiffness": 100}, "base": {"amplitude": 1, "frequency": 1}}))
         .await;
-    forced.assert_problem(422);
-    assert_eq!(forced.field_errors()[0].0, "/system/moment_of_inertia");
+    base.assert_problem(422);
+    assert_eq!(base.field_errors()[0].0, "/system/moment_of_inertia");
     let angle = app
         .post(FREE, json!({"system": {"moment_of_inertia": 1, "torsional_stiffness": 100}, "initial": {"displacement": "5 mm"}}))
         .await;
     angle.assert_problem(422);
     assert!(angle.text.contains("expected an angle"), "{}", angle.text);
+}
+
+#[tokio::test]
+async fn torsional_systems_take_torques_and_answer_in_angles() {
+    let app = spawn_app().await;
+    let sys = json!({"moment_of_inertia": "2 kg*m^2", "torsional_stiffness": "800 N*m/rad", "damping_ratio": 0.05});
+    // A suddenly applied torque of 40 N·m: static twist 0.05 rad, peak ≈ 2× less the damping.
+    let step = app
+        .post(
+            "/v1/transient-response",
+            json!({"system": sys, "excitation": {"type": "step", "force": "40 N*m"}}),
+        )
+        .await;
+    assert_eq!(step.status, 200, "{}", step.text);
+    assert_close(
+        &step.body["response"]["static_deflection"],
+        0.05,
+        1e-15,
+        "T0/kt, rad",
+    );
+    let zeta: f64 = 0.05;
+    let overshoot = (-zeta * std::f64::consts::PI / (1.0 - zeta * zeta).sqrt()).exp();
+    assert_close(
+        &step.body["response"]["peak"]["displacement"],
+        0.05 * (1.0 + overshoot),
+        1e-12,
+        "peak twist",
+    );
+    let forced = app
+        .post("/v1/forced-response", json!({"system": sys, "force": {"amplitude": "40 N*m", "frequency": "20 rad/s"}, "limit": {"amplitude": "30 deg"}}))
+        .await;
+    assert_eq!(forced.status, 200, "{}", forced.text);
+    assert_close(
+        &forced.body["response"]["amplitude"],
+        0.05 / (2.0 * zeta),
+        1e-12,
+        "X at r = 1, rad",
+    );
+    assert_close(
+        &forced.body["limit"]["amplitude"],
+        30f64.to_radians(),
+        1e-15,
+        "limit in rad",
+    );
+    let force_on_rotor = app
+        .post(
+            "/v1/transient-response",
+            json!({"system": sys, "excitation": {"type": "step", "force": "40 N"}}),
+        )
+        .await;
+    force_on_rotor.assert_problem(422);
+    assert!(
+        force_on_rotor.text.contains("expected a torque"),
+        "{}",
+        force_on_rotor.text
+    );
 }
