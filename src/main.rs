@@ -16,6 +16,12 @@ Options (each also as an environment variable; a flag wins):
   --port <PORT>                 port to listen on         [PORT, default 8080]
   --max-body-bytes <N>          largest request body      [MAX_BODY_BYTES, default 1048576]
   --request-timeout-secs <S>    time limit per request    [REQUEST_TIMEOUT_SECS, default 30]
+  --max-series-points <N>       samples in a series       [MAX_SERIES_POINTS, default 1000000]
+  --max-sweep-points <N>        values in a sweep         [MAX_SWEEP_POINTS, default 100000]
+  --max-table-pairs <N>         pairs in a force table    [MAX_TABLE_PAIRS, default 100000]
+  --max-batch-items <N>         items in a batch          [MAX_BATCH_ITEMS, default 100]
+  --heavy-concurrency <N>       large requests at once    [HEAVY_CONCURRENCY, default: CPUs]
+  --heavy-threshold <N>         points that make a request large [HEAVY_THRESHOLD, default 20000]
   --openapi                     print the OpenAPI document and exit
   -h, --help                    print this help
   -V, --version                 print the version
@@ -35,6 +41,15 @@ fn parse_args() -> Result<Option<Settings>, String> {
     let mut port = env("PORT");
     let mut body = env("MAX_BODY_BYTES");
     let mut timeout = env("REQUEST_TIMEOUT_SECS");
+    const LIMITS: [(&str, &str); 6] = [
+        ("--max-series-points", "MAX_SERIES_POINTS"),
+        ("--max-sweep-points", "MAX_SWEEP_POINTS"),
+        ("--max-table-pairs", "MAX_TABLE_PAIRS"),
+        ("--max-batch-items", "MAX_BATCH_ITEMS"),
+        ("--heavy-concurrency", "HEAVY_CONCURRENCY"),
+        ("--heavy-threshold", "HEAVY_THRESHOLD"),
+    ];
+    let mut limits: Vec<Option<String>> = LIMITS.iter().map(|(_, var)| env(var)).collect();
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
         let (flag, inline) = match arg.split_once('=') {
@@ -52,6 +67,10 @@ fn parse_args() -> Result<Option<Settings>, String> {
             "--port" => port = Some(value()?),
             "--max-body-bytes" => body = Some(value()?),
             "--request-timeout-secs" => timeout = Some(value()?),
+            f if LIMITS.iter().any(|(flag, _)| *flag == f) => {
+                let i = LIMITS.iter().position(|(flag, _)| *flag == f).unwrap_or(0);
+                limits[i] = Some(value()?);
+            }
             "--openapi" => {
                 print!("{}", api::openapi_json());
                 return Ok(None);
@@ -84,6 +103,34 @@ fn parse_args() -> Result<Option<Settings>, String> {
         }
         config.request_timeout = Duration::from_secs_f64(secs);
     }
+    let mut numbers = [0u64; 6];
+    for (i, ((flag, var), given)) in LIMITS.iter().zip(&limits).enumerate() {
+        let default = match i {
+            0 => config.limits.max_series_points,
+            1 => config.limits.max_sweep_points,
+            2 => config.limits.max_table_pairs as u64,
+            3 => config.limits.max_batch_items as u64,
+            4 => config.limits.heavy_concurrency as u64,
+            _ => config.limits.heavy_threshold,
+        };
+        numbers[i] = match given {
+            Some(v) => v
+                .parse::<u64>()
+                .ok()
+                .filter(|n| *n > 0)
+                .ok_or(format!("invalid {flag} / {var} {v:?}: a whole number > 0"))?,
+            None => default,
+        };
+    }
+    let [series, sweep, table, batch, heavy, threshold] = numbers;
+    config.limits = vibration_api::api::Limits {
+        max_series_points: series,
+        max_sweep_points: sweep,
+        max_table_pairs: table as usize,
+        max_batch_items: batch as usize,
+        heavy_concurrency: heavy as usize,
+        heavy_threshold: threshold,
+    };
     Ok(Some(Settings { host, port, config }))
 }
 
@@ -144,6 +191,7 @@ async fn main() -> ExitCode {
         address = ?local,
         max_body_bytes = settings.config.max_body_bytes,
         request_timeout_s = settings.config.request_timeout.as_secs_f64(),
+        limits = ?settings.config.limits,
         "vibration-api {} listening", env!("CARGO_PKG_VERSION")
     );
     let app = api::router(&settings.config);

@@ -154,7 +154,7 @@ pub struct BalancingLimitResponse {
         ErrorResponses
     )
 )]
-pub async fn balancing_limit(JsonBody(body): JsonBody) -> Result<Response, ApiError> {
+pub async fn balancing_limit(JsonBody(body, _): JsonBody) -> Result<Response, ApiError> {
     let mut r = Reader::new();
     let mut parts = None;
     if let Some(map) = r.object(&body, "", &REQUEST_FIELDS) {

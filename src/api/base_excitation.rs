@@ -240,7 +240,7 @@ enum Limit {
         ErrorResponses
     )
 )]
-pub async fn base_excitation(JsonBody(body): JsonBody) -> Result<Response, ApiError> {
+pub async fn base_excitation(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiError> {
     let mut r = Reader::new();
     let mut parts = None;
     if let Some(map) = r.object(&body, "", &REQUEST_FIELDS) {
@@ -249,7 +249,7 @@ pub async fn base_excitation(JsonBody(body): JsonBody) -> Result<Response, ApiEr
             require_translational(&mut r, s, "base-excitation");
         }
         let motion = read_motion(&mut r, map);
-        let sweep = read_sweep(&mut r, map);
+        let sweep = read_sweep(&mut r, map, ctx.limits.max_sweep_points);
         let limit = read_limit(&mut r, map, motion.map(|(_, hz)| hz));
         parts = Some((sys, motion, sweep, limit));
     }

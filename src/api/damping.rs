@@ -152,7 +152,7 @@ pub struct DampingConversionResponse {
         ErrorResponses
     )
 )]
-pub async fn damping_conversions(JsonBody(body): JsonBody) -> Result<Response, ApiError> {
+pub async fn damping_conversions(JsonBody(body, _): JsonBody) -> Result<Response, ApiError> {
     let mut r = Reader::new();
     let parsed = r
         .object(&body, "", &REQUEST_FIELDS)

@@ -323,7 +323,7 @@ pub struct EquivalentResponse {
         ErrorResponses
     )
 )]
-pub async fn equivalent_system(JsonBody(body): JsonBody) -> Result<Response, ApiError> {
+pub async fn equivalent_system(JsonBody(body, _): JsonBody) -> Result<Response, ApiError> {
     let mut r = Reader::new();
     let parsed = r
         .object(&body, "", &REQUEST_FIELDS)

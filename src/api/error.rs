@@ -46,7 +46,8 @@ pub struct Problem {
     /// A URI reference naming the kind of problem: `/problems/validation-error`,
     /// `/problems/malformed-json`, `/problems/unsupported-media-type`,
     /// `/problems/payload-too-large`, `/problems/not-found`, `/problems/method-not-allowed`,
-    /// `/problems/timeout`, `/problems/internal-error`, or `about:blank` for other HTTP statuses.
+    /// `/problems/timeout`, `/problems/at-capacity`, `/problems/internal-error`, or
+    /// `about:blank` for other HTTP statuses.
     #[serde(rename = "type")]
     #[schema(example = "/problems/validation-error")]
     pub type_: String,
@@ -81,6 +82,8 @@ pub struct Problem {
 pub struct ApiError {
     status: StatusCode,
     problem: Box<Problem>,
+    /// Seconds for a `Retry-After` header (503 at capacity).
+    retry_after: Option<u64>,
 }
 
 impl ApiError {
@@ -97,7 +100,22 @@ impl ApiError {
                 line: None,
                 column: None,
             }),
+            retry_after: None,
         }
+    }
+
+    /// 503: every slot for heavy work is taken; try again shortly.
+    pub fn busy(slots: usize) -> Self {
+        let mut e = ApiError::new(
+            StatusCode::SERVICE_UNAVAILABLE,
+            "at-capacity",
+            "At capacity",
+            format!(
+                "the server is computing {slots} large requests already (the most it runs at once); retry in a second"
+            ),
+        );
+        e.retry_after = Some(1);
+        e
     }
 
     /// 422 with one entry per invalid field.
@@ -241,7 +259,13 @@ fn problem_response(status: StatusCode, problem: &Problem) -> Response {
 
 impl IntoResponse for ApiError {
     fn into_response(self) -> Response {
-        problem_response(self.status, &self.problem)
+        let mut response = problem_response(self.status, &self.problem);
+        if let Some(secs) = self.retry_after {
+            response
+                .headers_mut()
+                .insert(header::RETRY_AFTER, HeaderValue::from(secs));
+        }
+        response
     }
 }
 
@@ -360,7 +384,9 @@ impl utoipa::IntoResponses for ErrorResponses {
             (
                 503,
                 "The request did not complete within the server's time limit \
-                 (30 s by default, `REQUEST_TIMEOUT_SECS`).",
+                 (30 s by default, `REQUEST_TIMEOUT_SECS`), or the server is already computing \
+                 as many large requests as it runs at once (`HEAVY_CONCURRENCY`; with \
+                 `Retry-After`).",
             ),
         ];
         cases

@@ -210,14 +210,14 @@ pub struct ForcedResponseResponse {
         ErrorResponses
     )
 )]
-pub async fn forced_response(JsonBody(body): JsonBody) -> Result<Response, ApiError> {
+pub async fn forced_response(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiError> {
     let mut r = Reader::new();
     let mut parts = None;
     if let Some(map) = r.object(&body, "", &REQUEST_FIELDS) {
         let sys = read_system(&mut r, map, Accept::Stable);
         // A torsional system is driven by a torque and answers with angles.
         let (displacement_dim, force_dim, _) = load_dimensions(sys.as_ref());
-        let sweep = read_sweep(&mut r, map);
+        let sweep = read_sweep(&mut r, map, ctx.limits.max_sweep_points);
         let force = required_child(
             &mut r,
             map,

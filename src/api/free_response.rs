@@ -12,8 +12,6 @@ use serde::Serialize;
 use std::sync::LazyLock;
 use utoipa::ToSchema;
 
-/// Largest number of samples in one series.
-pub const MAX_POINTS: u64 = 1_000_000;
 /// Samples when `samples.points` is not given.
 pub const DEFAULT_POINTS: u64 = 1001;
 
@@ -204,7 +202,7 @@ pub struct FreeResponseResponse {
         ErrorResponses
     )
 )]
-pub async fn free_response(JsonBody(body): JsonBody) -> Result<Response, ApiError> {
+pub async fn free_response(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiError> {
     let mut r = Reader::new();
     let map = r.object(&body, "", &REQUEST_FIELDS);
     let (sys, x0, v0, duration, points, friction) = match map {
@@ -220,7 +218,10 @@ pub async fn free_response(JsonBody(body): JsonBody) -> Result<Response, ApiErro
                     if let Some(d) = d {
                         r.check("/samples/duration", d > 0.0, "must be greater than 0", d);
                     }
-                    (d, r.count(s, "/samples", "points", 2, MAX_POINTS))
+                    (
+                        d,
+                        r.count(s, "/samples", "points", 2, ctx.limits.max_series_points),
+                    )
                 }
                 None => (None, None),
             };
@@ -235,7 +236,7 @@ pub async fn free_response(JsonBody(body): JsonBody) -> Result<Response, ApiErro
     let (x0, v0) = (x0.unwrap_or(0.0), v0.unwrap_or(0.0));
 
     let first_order = (sys.wn2() == 0.0 && sys.decay_rate() != 0.0).then(|| 0.5 / sys.decay_rate());
-    super::blocking(move || {
+    ctx.run(points as u64, move || {
         let motion = sys.free_motion(x0, v0)?;
         if let Some(f) = friction {
             return with_friction(&sys, x0, v0, f, duration, points);

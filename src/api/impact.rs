@@ -3,7 +3,7 @@
 use super::error::{ApiError, ErrorResponses};
 use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields};
 use super::json_response;
-use super::sweep::{DEFAULT_SWEEP_POINTS, MAX_SWEEP_POINTS, required_positive};
+use super::sweep::{DEFAULT_SWEEP_POINTS, required_positive};
 use super::system::{Accept, Properties, SystemInput, read_system, require_translational};
 use crate::solver::harmonic::sweep_points;
 use crate::solver::{Damper, Sdof, Spring};
@@ -121,7 +121,7 @@ pub struct ImpactResponse {
         ErrorResponses
     )
 )]
-pub async fn impact(JsonBody(body): JsonBody) -> Result<Response, ApiError> {
+pub async fn impact(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiError> {
     let mut r = Reader::new();
     let mut parts = None;
     if let Some(map) = r.object(&body, "", &REQUEST_FIELDS) {
@@ -143,13 +143,18 @@ pub async fn impact(JsonBody(body): JsonBody) -> Result<Response, ApiError> {
             Dimension::VELOCITY,
             "the arrival speed",
         );
-        let sweep = read_damping_sweep(&mut r, map);
+        let sweep = read_damping_sweep(&mut r, map, ctx.limits.max_sweep_points);
         parts = Some((sys, speed, sweep));
     }
     r.finish()?;
     let Some((Some(sys), Some(speed), sweep)) = parts else {
         return Err(ApiError::internal());
     };
+    let weight = sweep.as_ref().map_or(1, |z| z.len() as u64);
+    ctx.run(weight, move || solve(&sys, speed, sweep)).await
+}
+
+fn solve(sys: &Sdof, speed: f64, sweep: Option<Vec<f64>>) -> Result<Response, ApiError> {
     let hit = sys.impact(speed)?;
     let damping_sweep = match sweep {
         Some(zetas) => {
@@ -180,7 +185,7 @@ pub async fn impact(JsonBody(body): JsonBody) -> Result<Response, ApiError> {
         None => None,
     };
     json_response(&ImpactResponse {
-        properties: Properties::from(&sys),
+        properties: Properties::from(sys),
         contact_duration_s: hit.contact_duration,
         max_compression: Timed {
             value: hit.max_compression.0,
@@ -196,7 +201,11 @@ pub async fn impact(JsonBody(body): JsonBody) -> Result<Response, ApiError> {
     })
 }
 
-fn read_damping_sweep(r: &mut Reader, map: &Map<String, Value>) -> Option<Vec<f64>> {
+fn read_damping_sweep(
+    r: &mut Reader,
+    map: &Map<String, Value>,
+    max_points: u64,
+) -> Option<Vec<f64>> {
     let s = r.child(map, "", "damping_sweep", &SWEEP_FIELDS)?;
     let at = "/damping_sweep";
     let mut bound = |key: &str| {
@@ -210,7 +219,7 @@ fn read_damping_sweep(r: &mut Reader, map: &Map<String, Value>) -> Option<Vec<f6
     };
     let (from, to) = (bound("from"), bound("to"));
     let points = r
-        .count(s, at, "points", 2, MAX_SWEEP_POINTS)
+        .count(s, at, "points", 2, max_points)
         .unwrap_or(DEFAULT_SWEEP_POINTS);
     let (from, to) = (from?, to?);
     if !r.check(

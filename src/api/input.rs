@@ -16,8 +16,9 @@ use utoipa::openapi::schema::{ObjectBuilder, Schema, Type};
 use utoipa::openapi::{RefOr, schema};
 use utoipa::{PartialSchema, ToSchema};
 
-/// The body of a JSON request, as a `Value`, with problem+json rejections.
-pub struct JsonBody(pub Value);
+/// The body of a JSON request, as a `Value`, with problem+json rejections, and the request's
+/// context (limits, heavy-work gate).
+pub struct JsonBody(pub Value, pub super::Ctx);
 
 impl<S: Send + Sync> FromRequest<S> for JsonBody {
     type Rejection = ApiError;
@@ -44,6 +45,11 @@ impl<S: Send + Sync> FromRequest<S> for JsonBody {
             .extensions()
             .get::<BodyLimit>()
             .map_or(super::DEFAULT_MAX_BODY_BYTES, |l| l.0);
+        let ctx = req
+            .extensions()
+            .get::<super::Ctx>()
+            .cloned()
+            .ok_or_else(ApiError::internal)?;
         let bytes = Bytes::from_request(req, state).await.map_err(|rejection| {
             if rejection.status() == axum::http::StatusCode::PAYLOAD_TOO_LARGE {
                 ApiError::payload_too_large(limit)
@@ -51,7 +57,7 @@ impl<S: Send + Sync> FromRequest<S> for JsonBody {
                 ApiError::bad_request(format!("could not read the request body: {rejection}"))
             }
         })?;
-        parse_json(&bytes).map(JsonBody)
+        parse_json(&bytes).map(|v| JsonBody(v, ctx))
     }
 }
 

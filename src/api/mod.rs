@@ -51,6 +51,8 @@ pub struct Config {
     pub max_body_bytes: usize,
     /// Longest time to answer a request before a 503 (`REQUEST_TIMEOUT_SECS`).
     pub request_timeout: Duration,
+    /// Sizes and concurrency of the work one request may ask for.
+    pub limits: Limits,
 }
 
 impl Default for Config {
@@ -58,7 +60,84 @@ impl Default for Config {
         Config {
             max_body_bytes: DEFAULT_MAX_BODY_BYTES,
             request_timeout: DEFAULT_REQUEST_TIMEOUT,
+            limits: Limits::default(),
         }
+    }
+}
+
+/// How much work one request may ask for, and how much heavy work runs at once.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Limits {
+    /// Most samples in a series (`MAX_SERIES_POINTS`, default 1,000,000).
+    pub max_series_points: u64,
+    /// Most frequencies in a sweep, values in a root locus or damping sweep
+    /// (`MAX_SWEEP_POINTS`, default 100,000).
+    pub max_sweep_points: u64,
+    /// Most (time, force) pairs in a tabulated force (`MAX_TABLE_PAIRS`, default 100,000).
+    pub max_table_pairs: usize,
+    /// Most items in one batch (`MAX_BATCH_ITEMS`, default 100).
+    pub max_batch_items: usize,
+    /// Heavy requests computed at once (`HEAVY_CONCURRENCY`, default: the number of CPUs);
+    /// beyond it a heavy request is answered 503 with `Retry-After`.
+    pub heavy_concurrency: usize,
+    /// Points (samples, sweep values, table pairs) from which a request is heavy
+    /// (`HEAVY_THRESHOLD`, default 20,000).
+    pub heavy_threshold: u64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits {
+            max_series_points: 1_000_000,
+            max_sweep_points: 100_000,
+            max_table_pairs: 100_000,
+            max_batch_items: 100,
+            heavy_concurrency: std::thread::available_parallelism().map_or(2, |n| n.get()),
+            heavy_threshold: 20_000,
+        }
+    }
+}
+
+/// What a handler needs besides the body: the limits and the gate for heavy work.
+#[derive(Debug, Clone)]
+pub struct Ctx {
+    /// The limits in force.
+    pub limits: Arc<Limits>,
+    heavy: Arc<tokio::sync::Semaphore>,
+}
+
+impl Ctx {
+    fn new(limits: &Limits) -> Ctx {
+        Ctx {
+            limits: Arc::new(limits.clone()),
+            heavy: Arc::new(tokio::sync::Semaphore::new(limits.heavy_concurrency.max(1))),
+        }
+    }
+
+    /// Runs CPU-bound work off the async workers; when it is heavy (`points` at or over the
+    /// threshold) only if one of the heavy slots is free, else 503 with `Retry-After`. This
+    /// bounds the memory a burst of large requests can take.
+    pub async fn run<F>(&self, points: u64, work: F) -> Result<Response, ApiError>
+    where
+        F: FnOnce() -> Result<Response, ApiError> + Send + 'static,
+    {
+        let permit = if points >= self.limits.heavy_threshold {
+            match self.heavy.clone().try_acquire_owned() {
+                Ok(p) => Some(p),
+                Err(_) => return Err(ApiError::busy(self.limits.heavy_concurrency)),
+            }
+        } else {
+            None
+        };
+        tokio::task::spawn_blocking(move || {
+            let _permit = permit;
+            work()
+        })
+        .await
+        .unwrap_or_else(|e| {
+            tracing::error!(error = %e, "a blocking task failed");
+            Err(ApiError::internal())
+        })
     }
 }
 
@@ -163,10 +242,12 @@ pub fn router(config: &Config) -> Router {
 /// of their own (one that panics, one that sleeps) behind exactly the same stack.
 pub fn with_layers(app: Router, config: &Config) -> Router {
     let limit = config.max_body_bytes;
+    let ctx = Ctx::new(&config.limits);
     let app = app
         .layer(DefaultBodyLimit::max(limit))
         .layer(middleware::from_fn(move |mut req: Request, next: Next| {
             req.extensions_mut().insert(input::BodyLimit(limit));
+            req.extensions_mut().insert(ctx.clone());
             next.run(req)
         }))
         .layer(CatchPanicLayer::custom(error::panic_response));
@@ -212,18 +293,6 @@ pub fn json_response<T: Serialize>(value: &T) -> Result<Response, ApiError> {
         body,
     )
         .into_response())
-}
-
-/// Runs CPU-bound work (large series and their serialization) off the async workers, so the
-/// time limit can fire and other requests keep being served.
-pub async fn blocking<F>(work: F) -> Result<Response, ApiError>
-where
-    F: FnOnce() -> Result<Response, ApiError> + Send + 'static,
-{
-    tokio::task::spawn_blocking(work).await.unwrap_or_else(|e| {
-        tracing::error!(error = %e, "a blocking task failed");
-        Err(ApiError::internal())
-    })
 }
 
 /// Health of the service.

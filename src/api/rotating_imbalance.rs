@@ -178,7 +178,7 @@ pub struct RotatingImbalanceResponse {
         ErrorResponses
     )
 )]
-pub async fn rotating_imbalance(JsonBody(body): JsonBody) -> Result<Response, ApiError> {
+pub async fn rotating_imbalance(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiError> {
     let mut r = Reader::new();
     let mut parts = None;
     if let Some(map) = r.object(&body, "", &REQUEST_FIELDS) {
@@ -198,7 +198,7 @@ pub async fn rotating_imbalance(JsonBody(body): JsonBody) -> Result<Response, Ap
                 "must be less than the total mass system.mass (which includes it)",
             );
         }
-        let sweep = read_sweep(&mut r, map);
+        let sweep = read_sweep(&mut r, map, ctx.limits.max_sweep_points);
         let hz = if present(map, "frequency") || sweep.is_none() {
             required_frequency(&mut r, map, "", "frequency", false)
         } else {

@@ -15,9 +15,6 @@ use serde_json::{Map, Value};
 use std::sync::LazyLock;
 use utoipa::ToSchema;
 
-/// Largest number of parameter values in one root locus.
-pub const MAX_LOCUS_POINTS: u64 = 100_000;
-
 /// The coefficients of m·s² + c·s + k = 0 as plain numbers, any sign (m = 0: first order).
 #[derive(ToSchema)]
 #[allow(dead_code)]
@@ -85,7 +82,7 @@ pub struct StabilityResponse {
         ErrorResponses
     )
 )]
-pub async fn stability(JsonBody(body): JsonBody) -> Result<Response, ApiError> {
+pub async fn stability(JsonBody(body, _): JsonBody) -> Result<Response, ApiError> {
     let mut r = Reader::new();
     let parsed = r
         .object(&body, "", &STABILITY_FIELDS)
@@ -242,7 +239,7 @@ pub struct RootLocusResponse {
         ErrorResponses
     )
 )]
-pub async fn root_locus(JsonBody(body): JsonBody) -> Result<Response, ApiError> {
+pub async fn root_locus(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiError> {
     let mut r = Reader::new();
     let mut parts = None;
     if let Some(map) = r.object(&body, "", &LOCUS_FIELDS) {
@@ -257,7 +254,7 @@ pub async fn root_locus(JsonBody(body): JsonBody) -> Result<Response, ApiError> 
             require_translational(&mut r, sys, "root-locus");
         }
         let physical = present(map, "system");
-        let vary = read_vary(&mut r, map, physical);
+        let vary = read_vary(&mut r, map, physical, ctx.limits.max_sweep_points);
         parts = Some((base, vary));
     }
     r.finish()?;
@@ -297,6 +294,7 @@ fn read_vary(
     r: &mut Reader,
     map: &Map<String, Value>,
     physical: bool,
+    max_points: u64,
 ) -> Option<(Parameter, Vec<f64>)> {
     if !present(map, "vary") {
         r.error(
@@ -341,7 +339,7 @@ fn read_vary(
     };
     let (from, to) = (bound("from"), bound("to"));
     let points = r
-        .count(vary, "/vary", "points", 2, MAX_LOCUS_POINTS)
+        .count(vary, "/vary", "points", 2, max_points)
         .unwrap_or(DEFAULT_SWEEP_POINTS);
     let (parameter, from, to) = (parameter?, from?, to?);
     if to <= from {

@@ -7,8 +7,6 @@ use serde_json::{Map, Value};
 use std::sync::LazyLock;
 use utoipa::ToSchema;
 
-/// Largest number of frequencies in one sweep.
-pub const MAX_SWEEP_POINTS: u64 = 100_000;
 /// Frequencies when `sweep.points` is not given.
 pub const DEFAULT_SWEEP_POINTS: u64 = 200;
 
@@ -42,13 +40,13 @@ pub struct Sweep {
 }
 
 /// Reads `body.sweep` (optional).
-pub fn read_sweep(r: &mut Reader, body: &Map<String, Value>) -> Option<Sweep> {
+pub fn read_sweep(r: &mut Reader, body: &Map<String, Value>, max_points: u64) -> Option<Sweep> {
     let at = "/sweep";
     let map = r.child(body, "", "sweep", &SWEEP_FIELDS)?;
     let from = required_frequency(r, map, at, "from", true);
     let to = required_frequency(r, map, at, "to", true);
     let points = r
-        .count(map, at, "points", 2, MAX_SWEEP_POINTS)
+        .count(map, at, "points", 2, max_points)
         .unwrap_or(DEFAULT_SWEEP_POINTS);
     let log = match map.get("spacing") {
         None | Some(Value::Null) => false,

@@ -1,10 +1,10 @@
 //! `POST /v1/transient-response`: the response to a force history, exact in every regime.
 
 use super::error::{ApiError, ErrorResponses};
-use super::free_response::{DEFAULT_POINTS, MAX_POINTS, PeakOutput};
+use super::free_response::{DEFAULT_POINTS, PeakOutput};
 use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields, show};
+use super::json_response;
 use super::system::{Accept, Properties, SystemInput, load_dimensions, read_initial, read_system};
-use super::{blocking, json_response};
 use crate::solver::Sdof;
 use crate::solver::transient::{Forcing, Segment, Transient};
 use crate::units::{Dimension, Quantity, closest};
@@ -15,8 +15,6 @@ use std::f64::consts::{PI, TAU};
 use std::sync::LazyLock;
 use utoipa::ToSchema;
 
-/// Largest number of (time, force) pairs in a tabulated history.
-pub const MAX_TABLE_PAIRS: usize = 100_000;
 /// Body limit of this route (a 100,000-pair table is about 2 MB of JSON), unless
 /// `MAX_BODY_BYTES` is larger.
 pub const TRANSIENT_MAX_BODY_BYTES: usize = 8 * 1024 * 1024;
@@ -235,7 +233,7 @@ struct Excitation {
         ErrorResponses
     )
 )]
-pub async fn transient_response(JsonBody(body): JsonBody) -> Result<Response, ApiError> {
+pub async fn transient_response(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiError> {
     let mut r = Reader::new();
     let mut parts = None;
     if let Some(map) = r.object(&body, "", &REQUEST_FIELDS) {
@@ -249,7 +247,7 @@ pub async fn transient_response(JsonBody(body): JsonBody) -> Result<Response, Ap
             );
         }
         let (x0, v0) = read_initial(&mut r, map, &INITIAL_FIELDS, sys.as_ref());
-        let excitation = read_excitation(&mut r, map, sys.as_ref());
+        let excitation = read_excitation(&mut r, map, sys.as_ref(), ctx.limits.max_table_pairs);
         let (duration, points) = match r.child(map, "", "samples", &SAMPLES_FIELDS) {
             Some(s) => {
                 let d = r
@@ -258,7 +256,10 @@ pub async fn transient_response(JsonBody(body): JsonBody) -> Result<Response, Ap
                 if let Some(d) = d {
                     r.check("/samples/duration", d > 0.0, "must be greater than 0", d);
                 }
-                (d, r.count(s, "/samples", "points", 2, MAX_POINTS))
+                (
+                    d,
+                    r.count(s, "/samples", "points", 2, ctx.limits.max_series_points),
+                )
             }
             None => (None, None),
         };
@@ -273,7 +274,9 @@ pub async fn transient_response(JsonBody(body): JsonBody) -> Result<Response, Ap
         v0.unwrap_or(0.0) - ex.base_velocity.unwrap_or(0.0),
     );
     let points = points.unwrap_or(DEFAULT_POINTS) as usize;
-    blocking(move || solve(&sys, x0, v0, &ex, duration, points)).await
+    let weight = (points as u64).max(ex.segments.len() as u64);
+    ctx.run(weight, move || solve(&sys, x0, v0, &ex, duration, points))
+        .await
 }
 
 fn solve(
@@ -376,6 +379,7 @@ fn read_excitation(
     r: &mut Reader,
     map: &Map<String, Value>,
     sys: Option<&Sdof>,
+    max_pairs: usize,
 ) -> Option<Excitation> {
     let mass = sys.and_then(Sdof::mass);
     let (_, force_dim, rate_dim) = load_dimensions(sys);
@@ -566,7 +570,7 @@ fn read_excitation(
                 ..base
             }
         }
-        _ => read_table(r, ex, base, force_dim)?,
+        _ => read_table(r, ex, base, force_dim, max_pairs)?,
     })
 }
 
@@ -575,6 +579,7 @@ fn read_table(
     ex: &Map<String, Value>,
     base: Excitation,
     force_dim: Dimension,
+    max_pairs: usize,
 ) -> Option<Excitation> {
     let mut column = |key: &str, dim: Dimension| -> Option<Vec<f64>> {
         let here = pointer("/excitation", key);
@@ -585,13 +590,10 @@ fn read_table(
             );
             return None;
         };
-        if items.is_empty() || items.len() > MAX_TABLE_PAIRS {
+        if items.is_empty() || items.len() > max_pairs {
             r.error(
                 here,
-                format!(
-                    "must have 1 to {MAX_TABLE_PAIRS} values, got {}",
-                    items.len()
-                ),
+                format!("must have 1 to {max_pairs} values, got {}", items.len()),
             );
             return None;
         }

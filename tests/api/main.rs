@@ -7,6 +7,7 @@ mod free_response;
 mod harmonic;
 mod helpers;
 mod impact;
+mod limits;
 mod nonviscous;
 mod service;
 mod stability;
