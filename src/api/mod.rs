@@ -13,6 +13,7 @@ pub mod forced_response;
 pub mod free_response;
 pub mod impact;
 pub mod input;
+pub mod observe;
 pub mod rotating_imbalance;
 pub mod stability;
 pub mod sweep;
@@ -32,7 +33,7 @@ use tower_http::catch_panic::CatchPanicLayer;
 use tower_http::compression::CompressionLayer;
 use tower_http::cors::CorsLayer;
 use tower_http::timeout::TimeoutLayer;
-use tower_http::trace::TraceLayer;
+use tower_http::trace::{DefaultOnResponse, TraceLayer};
 use utoipa::openapi::OpenApi as OpenApiDoc;
 use utoipa::{OpenApi, ToSchema};
 use utoipa_axum::router::{OpenApiRouter, UtoipaMethodRouterExt};
@@ -182,6 +183,7 @@ fn documented_routes(config: &Config) -> OpenApiRouter<AppState> {
     OpenApiRouter::with_openapi(ApiDoc::openapi())
         .routes(routes!(health))
         .routes(routes!(openapi_document))
+        .routes(routes!(metrics_text))
         .routes(routes!(free_response::free_response))
         .routes(routes!(forced_response::forced_response))
         .routes(routes!(base_excitation::base_excitation))
@@ -243,6 +245,8 @@ pub fn router(config: &Config) -> Router {
 pub fn with_layers(app: Router, config: &Config) -> Router {
     let limit = config.max_body_bytes;
     let ctx = Ctx::new(&config.limits);
+    let ids = Arc::new(observe::IdSource::new());
+    let metrics = Arc::new(observe::Metrics::default());
     let app = app
         .layer(DefaultBodyLimit::max(limit))
         .layer(middleware::from_fn(move |mut req: Request, next: Next| {
@@ -250,7 +254,8 @@ pub fn with_layers(app: Router, config: &Config) -> Router {
             req.extensions_mut().insert(ctx.clone());
             next.run(req)
         }))
-        .layer(CatchPanicLayer::custom(error::panic_response));
+        .layer(CatchPanicLayer::custom(error::panic_response))
+        .layer(middleware::from_fn(observe::mark_route));
     // `Router::layer` wraps each route inside its method router, before axum adds `Allow` to
     // a 405: the layers that must see the final response wrap the whole app as one service.
     Router::new()
@@ -262,7 +267,21 @@ pub fn with_layers(app: Router, config: &Config) -> Router {
         .layer(middleware::from_fn(error::problem_for_plain_errors))
         .layer(CompressionLayer::new())
         .layer(CorsLayer::permissive().max_age(Duration::from_secs(3600)))
-        .layer(TraceLayer::new_for_http())
+        .layer(
+            TraceLayer::new_for_http()
+                .make_span_with(|req: &Request| {
+                    let id = req
+                        .headers()
+                        .get(&observe::REQUEST_ID)
+                        .and_then(|v| v.to_str().ok())
+                        .unwrap_or("-");
+                    tracing::info_span!("request", method = %req.method(), uri = %req.uri(), request_id = %id)
+                })
+                .on_response(DefaultOnResponse::new().level(tracing::Level::INFO)),
+        )
+        .layer(middleware::from_fn(move |req: Request, next: Next| {
+            observe::observe(ids.clone(), metrics.clone(), req, next)
+        }))
 }
 
 async fn not_found(method: axum::http::Method, uri: axum::http::Uri) -> ApiError {
@@ -318,6 +337,28 @@ async fn health() -> Json<Health> {
         status: "ok",
         version: env!("CARGO_PKG_VERSION"),
     })
+}
+
+/// Request counts and latency histograms per route, method and status, in the Prometheus
+/// text format (`http_requests_total`, `http_request_duration_seconds`).
+#[utoipa::path(
+    get,
+    path = "/metrics",
+    tag = "service",
+    responses((status = 200, description = "Prometheus text exposition, version 0.0.4.",
+               content_type = "text/plain; version=0.0.4"))
+)]
+async fn metrics_text(
+    axum::extract::Extension(metrics): axum::extract::Extension<Arc<observe::Metrics>>,
+) -> Response {
+    (
+        [(
+            header::CONTENT_TYPE,
+            HeaderValue::from_static("text/plain; version=0.0.4; charset=utf-8"),
+        )],
+        metrics.render(),
+    )
+        .into_response()
 }
 
 /// This OpenAPI 3.1 document (identical to `openapi/openapi.json` in the repository).

@@ -10,5 +10,6 @@ mod impact;
 mod limits;
 mod nonviscous;
 mod service;
+mod shutdown;
 mod stability;
 mod transient;

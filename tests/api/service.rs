@@ -180,3 +180,49 @@ async fn openapi_lists_every_route_the_server_answers() {
         assert!(paths.contains(&path), "{path} missing from the spec");
     }
 }
+
+#[tokio::test]
+async fn every_answer_carries_a_request_id_kept_from_the_client_or_generated() {
+    let app = spawn_app().await;
+    let given = app
+        .client
+        .get(format!("{}/health", app.base))
+        .header("x-request-id", "portal-42")
+        .send()
+        .await
+        .expect("sent");
+    assert_eq!(given.headers()["x-request-id"], "portal-42");
+    let a = app.get("/nope").await;
+    let b = app.get("/health").await;
+    let (ida, idb) = (
+        a.headers["x-request-id"].to_str().unwrap(),
+        b.headers["x-request-id"].to_str().unwrap(),
+    );
+    assert!(!ida.is_empty() && ida != idb, "{ida} vs {idb}");
+}
+
+#[tokio::test]
+async fn metrics_count_requests_per_route_and_status() {
+    let app = spawn_app().await;
+    app.get("/health").await;
+    app.post(
+        "/v1/free-response",
+        serde_json::json!({"system": {"natural_frequency": 1}}),
+    )
+    .await;
+    app.post("/v1/free-response", serde_json::json!({"system": {}}))
+        .await;
+    app.get("/nope").await;
+    let m = app.get("/metrics").await;
+    assert_eq!(m.status, 200);
+    assert!(m.content_type().starts_with("text/plain; version=0.0.4"));
+    for line in [
+        r#"http_requests_total{route="/health",method="GET",status="200"} 1"#,
+        r#"http_requests_total{route="/v1/free-response",method="POST",status="200"} 1"#,
+        r#"http_requests_total{route="/v1/free-response",method="POST",status="422"} 1"#,
+        r#"http_requests_total{route="unmatched",method="GET",status="404"} 1"#,
+        r#"http_request_duration_seconds_count{route="/health",method="GET",status="200"} 1"#,
+    ] {
+        assert!(m.text.contains(line), "missing {line} in\n{}", m.text);
+    }
+}
