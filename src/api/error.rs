@@ -212,6 +212,11 @@ impl ApiError {
         self.status
     }
 
+    /// The problem details.
+    pub fn problem(&self) -> &Problem {
+        &self.problem
+    }
+
     /// A solver refusal, with the pointer of the field it is about.
     pub fn from_solver(err: &SolverError, pointer: impl Into<String>) -> Self {
         ApiError::field(pointer, err.to_string())

@@ -414,6 +414,7 @@ pub fn finish_quantity_fields(node: &mut Value) {
             if let Some(Value::Object(props)) = map.get_mut("properties") {
                 for prop in props.values_mut() {
                     rewrite_quantity_property(prop);
+                    lift_example(prop);
                 }
             }
             for child in map.values_mut() {
@@ -422,6 +423,27 @@ pub fn finish_quantity_fields(node: &mut Value) {
         }
         Value::Array(items) => items.iter_mut().for_each(finish_quantity_fields),
         _ => {}
+    }
+}
+
+/// Any other property whose description ends with ``Example: `…`.``: the example moves into
+/// `examples` (utoipa drops examples on object-valued fields too).
+fn lift_example(prop: &mut Value) {
+    let Some(Value::String(description)) = prop.get("description").cloned() else {
+        return;
+    };
+    let Some((text, rest)) = description.rsplit_once("\nExample: `") else {
+        return;
+    };
+    let Some(example) = rest
+        .strip_suffix("`.")
+        .and_then(|e| serde_json::from_str::<Value>(e).ok())
+    else {
+        return;
+    };
+    if let Value::Object(map) = prop {
+        map.insert("description".into(), Value::from(text));
+        map.insert("examples".into(), Value::Array(vec![example]));
     }
 }
 

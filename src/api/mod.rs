@@ -5,6 +5,7 @@
 
 pub mod balancing;
 pub mod base_excitation;
+pub mod batch;
 pub mod damping;
 pub mod equivalent;
 pub mod error;
@@ -172,6 +173,8 @@ struct ApiDoc;
 #[derive(Clone)]
 pub struct AppState {
     openapi_json: Arc<String>,
+    /// The routed app, for the batch route to dispatch its items to (set once built).
+    routes: Arc<std::sync::OnceLock<Router>>,
 }
 
 /// The routes with their documentation, before state and layers.
@@ -192,6 +195,7 @@ fn documented_routes(config: &Config) -> OpenApiRouter<AppState> {
         .routes(routes!(damping::damping_conversions))
         .routes(routes!(impact::impact))
         .routes(routes!(equivalent::equivalent_system))
+        .routes(routes!(batch::batch))
         .routes(routes!(stability::stability))
         .routes(routes!(stability::root_locus))
         .routes(routes!(transient::transient_response).map(move |route| {
@@ -226,17 +230,22 @@ pub fn openapi_json() -> String {
 pub fn router(config: &Config) -> Router {
     let state = AppState {
         openapi_json: Arc::new(openapi_json()),
+        routes: Arc::new(std::sync::OnceLock::new()),
     };
+    let slot = state.routes.clone();
     let (routes, _) = documented_routes(config).split_for_parts();
     let docs = SwaggerUi::new("/docs").config(
         SwaggerConfig::new(["/openapi.json"])
             .validator_url("none")
             .try_it_out_enabled(true),
     );
-    with_layers(
-        routes.merge(docs).fallback(not_found).with_state(state),
-        config,
-    )
+    let app = routes.merge(docs).fallback(not_found).with_state(state);
+    // Batch items are dispatched to the routes themselves (their own panics caught per item).
+    let _ = slot.set(
+        app.clone()
+            .layer(CatchPanicLayer::custom(error::panic_response)),
+    );
+    with_layers(app, config)
 }
 
 /// Wraps routes in the service's layers: body limit, panics → 500 problem, time limit,

@@ -1,5 +1,6 @@
 //! Integration tests: the real router on a real socket, through reqwest.
 
+mod batch;
 mod damping;
 mod equivalent;
 mod errors;
