@@ -727,6 +727,26 @@ mod tests {
         }
     }
 
+    proptest::proptest! {
+        #[test]
+        fn any_text_is_read_or_refused_never_a_panic_or_a_non_finite(text in ".{0,40}") {
+            for dim in [Dimension::MASS, Dimension::FREQUENCY, Dimension::ACCELERATION, Dimension::UNBALANCE, Dimension::TORSIONAL_STIFFNESS] {
+                if let Ok(q) = Quantity::parse(&text, dim) {
+                    proptest::prop_assert!(q.si().is_finite() && q.hz().is_finite(), "{text:?}");
+                }
+                let _ = Quantity::parse_any(&text);
+            }
+        }
+
+        #[test]
+        fn unit_like_text_is_read_or_refused(n in -1e6f64..1e6, unit in "[a-zA-Z*/^0-9 ·²]{0,12}") {
+            let text = format!("{n} {unit}");
+            if let Ok(q) = Quantity::parse(&text, Dimension::STIFFNESS) {
+                proptest::prop_assert!(q.si().is_finite());
+            }
+        }
+    }
+
     #[test]
     fn closest_finds_typos_only() {
         let fields = ["stiffness", "mass", "damping", "damping_ratio"];

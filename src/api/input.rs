@@ -83,8 +83,19 @@ pub fn parse_json(bytes: &[u8]) -> Result<Value, ApiError> {
             "the request body is empty; expected a JSON object",
         ));
     }
-    serde_json::from_slice(bytes).map_err(|e| {
+    let mut de = serde_json::Deserializer::from_slice(bytes);
+    let parsed = serde::de::DeserializeSeed::deserialize(Unique { at: String::new() }, &mut de)
+        .and_then(|v| de.end().map(|()| v));
+    parsed.map_err(|e| {
         let message = e.to_string();
+        if let Some(rest) = message.strip_prefix(DUPLICATE) {
+            let (key, at) = rest.split_once(DUPLICATE_AT).unwrap_or((rest, ""));
+            let at = at.rsplit_once(" at line ").map_or(at, |(a, _)| a);
+            return ApiError::field(
+                pointer(at, key),
+                format!("\"{key}\" is given twice in the same object; give it once"),
+            );
+        }
         // serde_json appends " at line L column C"; the fields carry it already.
         let what = message
             .rsplit_once(" at line ")
@@ -99,6 +110,84 @@ pub fn parse_json(bytes: &[u8]) -> Result<Value, ApiError> {
             e.column(),
         )
     })
+}
+
+const DUPLICATE: &str = "duplicate key ";
+const DUPLICATE_AT: &str = " in the object at ";
+
+/// Builds a `Value` like serde_json does, but refuses an object with a key given twice (which
+/// serde_json would resolve silently, keeping the last). The error names the object's pointer.
+struct Unique {
+    at: String,
+}
+
+impl<'de> serde::de::DeserializeSeed<'de> for Unique {
+    type Value = Value;
+
+    fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<Value, D::Error> {
+        d.deserialize_any(self)
+    }
+}
+
+impl<'de> serde::de::Visitor<'de> for Unique {
+    type Value = Value;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("a JSON value")
+    }
+
+    fn visit_bool<E>(self, v: bool) -> Result<Value, E> {
+        Ok(Value::Bool(v))
+    }
+    fn visit_i64<E>(self, v: i64) -> Result<Value, E> {
+        Ok(Value::from(v))
+    }
+    fn visit_u64<E>(self, v: u64) -> Result<Value, E> {
+        Ok(Value::from(v))
+    }
+    fn visit_f64<E>(self, v: f64) -> Result<Value, E> {
+        Ok(serde_json::Number::from_f64(v).map_or(Value::Null, Value::Number))
+    }
+    fn visit_str<E>(self, v: &str) -> Result<Value, E> {
+        Ok(Value::String(v.to_string()))
+    }
+    fn visit_string<E>(self, v: String) -> Result<Value, E> {
+        Ok(Value::String(v))
+    }
+    fn visit_unit<E>(self) -> Result<Value, E> {
+        Ok(Value::Null)
+    }
+    fn visit_none<E>(self) -> Result<Value, E> {
+        Ok(Value::Null)
+    }
+    fn visit_some<D: serde::Deserializer<'de>>(self, d: D) -> Result<Value, D::Error> {
+        d.deserialize_any(self)
+    }
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Value, A::Error> {
+        let mut out = Vec::new();
+        while let Some(v) = seq.next_element_seed(Unique {
+            at: pointer(&self.at, &out.len().to_string()),
+        })? {
+            out.push(v);
+        }
+        Ok(Value::Array(out))
+    }
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Value, A::Error> {
+        let mut out = Map::new();
+        while let Some(key) = map.next_key::<String>()? {
+            if out.contains_key(&key) {
+                return Err(serde::de::Error::custom(format!(
+                    "{DUPLICATE}{key}{DUPLICATE_AT}{}",
+                    self.at
+                )));
+            }
+            let value = map.next_value_seed(Unique {
+                at: pointer(&self.at, &key),
+            })?;
+            out.insert(key, value);
+        }
+        Ok(Value::Object(out))
+    }
 }
 
 /// The property names of a documented object schema (the known fields of a request object).

@@ -7,6 +7,7 @@ mod errors;
 mod free_response;
 mod harmonic;
 mod helpers;
+mod hostile;
 mod impact;
 mod limits;
 mod nonviscous;
