@@ -108,7 +108,19 @@ pub async fn batch(
                                 && !a.is_empty()
                                 && a.bytes().all(|b| b.is_ascii_lowercase() || b == b'-') =>
                         {
-                            items.push((a.clone(), obj.get("input").cloned().unwrap_or(Value::Null)));
+                            match obj.get("input") {
+                                Some(input @ Value::Object(_)) => {
+                                    items.push((a.clone(), input.clone()))
+                                }
+                                Some(other) => r.error(
+                                    pointer(&at, "input"),
+                                    format!("expected the analysis's request body, a JSON object, got {}", kind(other)),
+                                ),
+                                None => r.error(
+                                    pointer(&at, "input"),
+                                    "required: the analysis's request body",
+                                ),
+                            }
                         }
                         Some(Value::String(a)) if a == "batch" => {
                             r.error(pointer(&at, "analysis"), "a batch cannot contain a batch");

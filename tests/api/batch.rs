@@ -60,11 +60,16 @@ async fn a_bad_batch_is_rejected_whole_with_pointers() {
     big.assert_problem(422);
     assert!(big.text.contains("at most 100 items"), "{}", big.text);
     let nested = app
-        .post("/v1/batch", json!({"items": [{"analysis": "batch", "input": {}}, {"analysis": 3}, {"analyis": "x"}]}))
+        .post("/v1/batch", json!({"items": [{"analysis": "batch", "input": {}}, {"analysis": 3}, {"analyis": "x"}, {"analysis": "impact"}]}))
         .await;
     nested.assert_problem(422);
     let pointers: Vec<String> = nested.field_errors().into_iter().map(|(p, _)| p).collect();
-    for p in ["/items/0/analysis", "/items/1/analysis", "/items/2/analyis"] {
+    for p in [
+        "/items/0/analysis",
+        "/items/1/analysis",
+        "/items/2/analyis",
+        "/items/3/input",
+    ] {
         assert!(pointers.contains(&p.to_string()), "{p} in {pointers:?}");
     }
 }
