@@ -18,8 +18,17 @@ pub fn first_non_finite<T: Serialize>(value: &T) -> Option<String> {
     }
 }
 
+/// Where the walk is: struct fields by their static names, sequence indices, map values.
+/// Kept unformatted, so the common case (every number finite) allocates nothing per field.
+#[derive(Clone, Copy)]
+enum Part {
+    Field(&'static str),
+    Index(usize),
+    Value,
+}
+
 struct Finder {
-    path: Vec<String>,
+    path: Vec<Part>,
 }
 
 #[derive(Debug)]
@@ -40,16 +49,29 @@ impl ser::Error for Found {
 }
 
 impl Finder {
+    fn here(&self) -> String {
+        let parts: Vec<String> = self
+            .path
+            .iter()
+            .map(|p| match p {
+                Part::Field(name) => (*name).to_string(),
+                Part::Index(i) => i.to_string(),
+                Part::Value => "*".to_string(),
+            })
+            .collect();
+        parts.join(".")
+    }
+
     fn check(&self, v: f64) -> Result<(), Found> {
         if v.is_finite() {
             Ok(())
         } else {
-            Err(Found(self.path.join(".")))
+            Err(Found(self.here()))
         }
     }
 
-    fn nested<T: Serialize + ?Sized>(&mut self, key: String, value: &T) -> Result<(), Found> {
-        self.path.push(key);
+    fn nested<T: Serialize + ?Sized>(&mut self, part: Part, value: &T) -> Result<(), Found> {
+        self.path.push(part);
         value.serialize(&mut *self)?;
         self.path.pop();
         Ok(())
@@ -116,7 +138,7 @@ impl ser::Serializer for &mut Finder {
         v.serialize(self)
     }
     fn serialize_seq(self, _: Option<usize>) -> Result<Self, Found> {
-        self.path.push(String::new());
+        self.path.push(Part::Index(0));
         Ok(self)
     }
     fn serialize_tuple(self, len: usize) -> Result<Self, Found> {
@@ -147,7 +169,7 @@ impl ser::Serializer for &mut Finder {
         _: &'static str,
         _: usize,
     ) -> Result<Self::SerializeStructVariant, Found> {
-        Err(Found(self.path.join(".")))
+        Err(Found(self.here()))
     }
 }
 
@@ -157,9 +179,8 @@ impl ser::SerializeSeq for &mut Finder {
     type Error = Found;
     fn serialize_element<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Found> {
         value.serialize(&mut **self)?;
-        if let Some(last) = self.path.last_mut() {
-            let next = last.parse::<usize>().map_or(1, |i| i + 1);
-            *last = next.to_string();
+        if let Some(Part::Index(i)) = self.path.last_mut() {
+            *i += 1;
         }
         Ok(())
     }
@@ -197,7 +218,7 @@ impl ser::SerializeMap for &mut Finder {
         Ok(())
     }
     fn serialize_value<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Found> {
-        self.nested("*".to_string(), value)
+        self.nested(Part::Value, value)
     }
     fn end(self) -> Result<(), Found> {
         Ok(())
@@ -212,7 +233,7 @@ impl ser::SerializeStruct for &mut Finder {
         key: &'static str,
         value: &T,
     ) -> Result<(), Found> {
-        self.nested(key.to_string(), value)
+        self.nested(Part::Field(key), value)
     }
     fn end(self) -> Result<(), Found> {
         Ok(())

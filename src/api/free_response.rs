@@ -2,8 +2,8 @@
 
 use super::error::{ApiError, ErrorResponses};
 use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields};
-use super::json_response;
 use super::system::{Accept, Properties, SystemInput, read_initial, read_system};
+use super::{json_response, json_response_sized};
 use crate::solver::Sdof;
 use crate::solver::free::Series;
 use crate::units::Dimension;
@@ -245,20 +245,23 @@ pub async fn free_response(JsonBody(body, ctx): JsonBody) -> Result<Response, Ap
         let series = motion.sample(duration, points)?;
         let peak = motion.peak(duration);
         let (amplitude, phase) = motion.amplitude_phase().unzip();
-        json_response(&FreeResponseResponse {
-            properties: Properties::from(&sys),
-            response: FreeResponseSummary {
-                amplitude,
-                phase_rad: phase,
-                peak: PeakOutput {
-                    displacement: peak.displacement,
-                    time_s: peak.time,
+        json_response_sized(
+            &FreeResponseResponse {
+                properties: Properties::from(&sys),
+                response: FreeResponseSummary {
+                    amplitude,
+                    phase_rad: phase,
+                    peak: PeakOutput {
+                        displacement: peak.displacement,
+                        time_s: peak.time,
+                    },
+                    first_order_time_constant_s: first_order,
+                    friction: None,
                 },
-                first_order_time_constant_s: first_order,
-                friction: None,
+                series: series.into(),
             },
-            series: series.into(),
-        })
+            4 * points,
+        )
     })
     .await
 }

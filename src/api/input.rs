@@ -200,7 +200,15 @@ pub fn schema_fields<T: ToSchema>() -> Vec<String> {
 
 /// Appends a key to a JSON Pointer, escaping `~` and `/` (RFC 6901).
 pub fn pointer(base: &str, key: &str) -> String {
-    format!("{base}/{}", key.replace('~', "~0").replace('/', "~1"))
+    if key.contains(['~', '/']) {
+        format!("{base}/{}", key.replace('~', "~0").replace('/', "~1"))
+    } else {
+        let mut out = String::with_capacity(base.len() + key.len() + 1);
+        out.push_str(base);
+        out.push('/');
+        out.push_str(key);
+        out
+    }
 }
 
 /// Whether `key` is given: present and not `null` (a `null` field counts as left out).
@@ -307,20 +315,21 @@ impl Reader {
         dimension: Dimension,
     ) -> Option<Quantity> {
         let value = map.get(key)?;
-        let here = pointer(at, key);
+        // The pointer is built only when there is an error to report.
+        let here = || pointer(at, key);
         let parsed = match value {
             Value::Null => return None,
             Value::Number(n) => match n.as_f64() {
                 Some(x) => Quantity::from_number(x, dimension),
                 None => {
-                    self.error(here, format!("must be a finite number, got {n}"));
+                    self.error(here(), format!("must be a finite number, got {n}"));
                     return None;
                 }
             },
             Value::String(s) => Quantity::parse(s, dimension),
             other => {
                 self.error(
-                    here,
+                    here(),
                     format!(
                         "expected {} as a number or a string \"<number> <unit>\" ({}), got {}",
                         dimension_phrase(dimension),
@@ -334,7 +343,7 @@ impl Reader {
         match parsed {
             Ok(q) => Some(q),
             Err(e) => {
-                self.error(here, e.to_string());
+                self.error(here(), e.to_string());
                 None
             }
         }

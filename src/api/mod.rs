@@ -300,6 +300,12 @@ async fn not_found(method: axum::http::Method, uri: axum::http::Uri) -> ApiError
 /// Serializes a response body as JSON, refusing (422) an answer with a number that is not
 /// finite: serde_json would write it as `null`, passing an overflow off as "does not exist".
 pub fn json_response<T: Serialize>(value: &T) -> Result<Response, ApiError> {
+    json_response_sized(value, 0)
+}
+
+/// [`json_response`] into a buffer sized for about `floats` numbers (≈ 22 bytes each), so a
+/// large series is written without growing and copying its buffer again and again.
+pub fn json_response_sized<T: Serialize>(value: &T, floats: usize) -> Result<Response, ApiError> {
     if let Some(field) = finite::first_non_finite(value) {
         return Err(ApiError::field(
             "",
@@ -309,7 +315,8 @@ pub fn json_response<T: Serialize>(value: &T) -> Result<Response, ApiError> {
             ),
         ));
     }
-    let body = serde_json::to_vec(value).map_err(|e| {
+    let mut body = Vec::with_capacity(floats.saturating_mul(22).max(4096));
+    serde_json::to_writer(&mut body, value).map_err(|e| {
         tracing::error!(error = %e, "serializing a response failed");
         ApiError::internal()
     })?;

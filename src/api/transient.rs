@@ -3,7 +3,7 @@
 use super::error::{ApiError, ErrorResponses};
 use super::free_response::{DEFAULT_POINTS, PeakOutput};
 use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields, show};
-use super::json_response;
+use super::json_response_sized;
 use super::system::{Accept, Properties, SystemInput, load_dimensions, read_initial, read_system};
 use crate::solver::Sdof;
 use crate::solver::transient::{Forcing, Segment, Transient};
@@ -325,41 +325,44 @@ fn solve(
     } else {
         None
     };
-    json_response(&TransientResponse {
-        properties: Properties::from(sys),
-        coordinate: if ex.relative {
-            "relative_to_base"
-        } else {
-            "absolute"
-        },
-        response: TransientSummary {
-            peak: PeakOutput {
-                displacement: peak,
-                time_s: t_peak,
+    json_response_sized(
+        &TransientResponse {
+            properties: Properties::from(sys),
+            coordinate: if ex.relative {
+                "relative_to_base"
+            } else {
+                "absolute"
             },
-            max_spring_force: ForcePeak {
-                force: k * peak.abs(),
-                time_s: t_peak,
+            response: TransientSummary {
+                peak: PeakOutput {
+                    displacement: peak,
+                    time_s: t_peak,
+                },
+                max_spring_force: ForcePeak {
+                    force: k * peak.abs(),
+                    time_s: t_peak,
+                },
+                max_damper_force: ForcePeak {
+                    force: c * v_max.abs(),
+                    time_s: t_v,
+                },
+                static_deflection,
+                dynamic_load_factor: static_deflection
+                    .filter(|d| *d != 0.0)
+                    .map(|d| peak.abs() / d.abs()),
+                pulse_end,
+                residual_amplitude,
             },
-            max_damper_force: ForcePeak {
-                force: c * v_max.abs(),
-                time_s: t_v,
+            series: TransientSeries {
+                time_s: sample_times(duration, points),
+                displacement: samples.iter().map(|s| s.displacement).collect(),
+                velocity: samples.iter().map(|s| s.velocity).collect(),
+                acceleration: samples.iter().map(|s| s.acceleration).collect(),
+                force: samples.iter().map(|s| s.force).collect(),
             },
-            static_deflection,
-            dynamic_load_factor: static_deflection
-                .filter(|d| *d != 0.0)
-                .map(|d| peak.abs() / d.abs()),
-            pulse_end,
-            residual_amplitude,
         },
-        series: TransientSeries {
-            time_s: sample_times(duration, points),
-            displacement: samples.iter().map(|s| s.displacement).collect(),
-            velocity: samples.iter().map(|s| s.velocity).collect(),
-            acceleration: samples.iter().map(|s| s.acceleration).collect(),
-            force: samples.iter().map(|s| s.force).collect(),
-        },
-    })
+        5 * points,
+    )
 }
 
 fn sample_times(duration: f64, points: usize) -> Vec<f64> {
