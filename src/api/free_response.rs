@@ -1,14 +1,16 @@
 //! `POST /v1/free-response`: the motion from initial conditions, exact in every regime.
 
 use super::error::{ApiError, ErrorResponses};
+use super::finite::first_non_finite;
 use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields};
 use super::system::{Accept, Properties, SystemInput, read_initial, read_system};
-use super::{json_response, json_response_sized};
+use super::{Slot, json_response, stream_json, write_floats};
 use crate::solver::Sdof;
 use crate::solver::free::Series;
 use crate::units::Dimension;
 use axum::response::Response;
 use serde::Serialize;
+use std::io::Write;
 use std::sync::LazyLock;
 use utoipa::ToSchema;
 
@@ -236,34 +238,73 @@ pub async fn free_response(JsonBody(body, ctx): JsonBody) -> Result<Response, Ap
     let (x0, v0) = (x0.unwrap_or(0.0), v0.unwrap_or(0.0));
 
     let first_order = (sys.wn2() == 0.0 && sys.decay_rate() != 0.0).then(|| 0.5 / sys.decay_rate());
-    ctx.run(points as u64, move || {
+    let stream_from = ctx.limits.heavy_threshold as usize;
+    ctx.run(points as u64, move |slot| {
         let motion = sys.free_motion(x0, v0)?;
         if let Some(f) = friction {
             return with_friction(&sys, x0, v0, f, duration, points);
         }
         let duration = duration.unwrap_or_else(|| motion.default_duration());
+        // Sampled in full first: an overflow is a 422 before a byte of the answer is sent.
         let series = motion.sample(duration, points)?;
         let peak = motion.peak(duration);
         let (amplitude, phase) = motion.amplitude_phase().unzip();
-        json_response_sized(
-            &FreeResponseResponse {
-                properties: Properties::from(&sys),
-                response: FreeResponseSummary {
-                    amplitude,
-                    phase_rad: phase,
-                    peak: PeakOutput {
-                        displacement: peak.displacement,
-                        time_s: peak.time,
-                    },
-                    first_order_time_constant_s: first_order,
-                    friction: None,
-                },
-                series: series.into(),
+        let properties = Properties::from(&sys);
+        let response = FreeResponseSummary {
+            amplitude,
+            phase_rad: phase,
+            peak: PeakOutput {
+                displacement: peak.displacement,
+                time_s: peak.time,
             },
-            4 * points,
-        )
+            first_order_time_constant_s: first_order,
+            friction: None,
+        };
+        if points < stream_from {
+            return json_response(&FreeResponseResponse {
+                properties,
+                response,
+                series: series.into(),
+            });
+        }
+        stream_series(slot, &properties, &response, series)
     })
     .await
+}
+
+/// A large answer, streamed: the head (properties, response) is checked and serialized as
+/// usual; the series (finite by construction) is written in chunks as it is formatted.
+fn stream_series(
+    slot: Slot,
+    properties: &Properties,
+    response: &FreeResponseSummary,
+    series: Series,
+) -> Result<Response, ApiError> {
+    let head = (
+        serde_json::to_vec(properties).map_err(|_| ApiError::internal())?,
+        serde_json::to_vec(response).map_err(|_| ApiError::internal())?,
+    );
+    if let Some(field) = first_non_finite(&(properties, response)) {
+        return Err(ApiError::field(
+            "",
+            format!("the result {field} exceeds the range of a double for these inputs"),
+        ));
+    }
+    Ok(stream_json(slot, move |out| {
+        out.write_all(b"{\"properties\":")?;
+        out.write_all(&head.0)?;
+        out.write_all(b",\"response\":")?;
+        out.write_all(&head.1)?;
+        out.write_all(b",\"series\":{\"time_s\":")?;
+        write_floats(out, &series.time)?;
+        out.write_all(b",\"displacement\":")?;
+        write_floats(out, &series.displacement)?;
+        out.write_all(b",\"velocity\":")?;
+        write_floats(out, &series.velocity)?;
+        out.write_all(b",\"acceleration\":")?;
+        write_floats(out, &series.acceleration)?;
+        out.write_all(b"}}")
+    }))
 }
 
 /// The friction force (N, or N·m for torsion), validated against the system.

@@ -151,7 +151,7 @@ pub async fn impact(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiError>
         return Err(ApiError::internal());
     };
     let weight = sweep.as_ref().map_or(1, |z| z.len() as u64);
-    ctx.run(weight, move || solve(&sys, speed, sweep)).await
+    ctx.run(weight, move |_| solve(&sys, speed, sweep)).await
 }
 
 fn solve(sys: &Sdof, speed: f64, sweep: Option<Vec<f64>>) -> Result<Response, ApiError> {

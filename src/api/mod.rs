@@ -100,6 +100,11 @@ impl Default for Limits {
     }
 }
 
+/// A slot of heavy work, held while it lives: work that outlives its closure (a body streamed
+/// after the handler returns) takes it along.
+#[derive(Debug)]
+pub struct Slot(#[allow(dead_code)] Option<tokio::sync::OwnedSemaphorePermit>);
+
 /// What a handler needs besides the body: the limits and the gate for heavy work.
 #[derive(Debug, Clone)]
 pub struct Ctx {
@@ -121,7 +126,7 @@ impl Ctx {
     /// bounds the memory a burst of large requests can take.
     pub async fn run<F>(&self, points: u64, work: F) -> Result<Response, ApiError>
     where
-        F: FnOnce() -> Result<Response, ApiError> + Send + 'static,
+        F: FnOnce(Slot) -> Result<Response, ApiError> + Send + 'static,
     {
         let permit = if points >= self.limits.heavy_threshold {
             match self.heavy.clone().try_acquire_owned() {
@@ -131,15 +136,12 @@ impl Ctx {
         } else {
             None
         };
-        tokio::task::spawn_blocking(move || {
-            let _permit = permit;
-            work()
-        })
-        .await
-        .unwrap_or_else(|e| {
-            tracing::error!(error = %e, "a blocking task failed");
-            Err(ApiError::internal())
-        })
+        tokio::task::spawn_blocking(move || work(Slot(permit)))
+            .await
+            .unwrap_or_else(|e| {
+                tracing::error!(error = %e, "a blocking task failed");
+                Err(ApiError::internal())
+            })
     }
 }
 
@@ -328,6 +330,84 @@ pub fn json_response_sized<T: Serialize>(value: &T, floats: usize) -> Result<Res
         body,
     )
         .into_response())
+}
+
+/// Streams a JSON body produced on a blocking thread by `write`, in chunks of about 64 KiB
+/// through a bounded channel: the whole body never sits in memory, and sending overlaps
+/// formatting. `write` gets a sink; it returns early when the client has gone.
+pub fn stream_json<F>(slot: Slot, write: F) -> Response
+where
+    F: FnOnce(&mut ChunkSink) -> std::io::Result<()> + Send + 'static,
+{
+    let (tx, rx) = tokio::sync::mpsc::channel::<Result<axum::body::Bytes, std::io::Error>>(8);
+    tokio::task::spawn_blocking(move || {
+        let _slot = slot;
+        let mut sink = ChunkSink {
+            buf: Vec::with_capacity(CHUNK + 64),
+            tx,
+        };
+        let result = write(&mut sink).and_then(|()| sink.flush_chunk());
+        if let Err(e) = result {
+            tracing::debug!(error = %e, "streaming a response stopped");
+        }
+    });
+    let stream = futures_util::stream::unfold(rx, |mut rx| async move {
+        rx.recv().await.map(|item| (item, rx))
+    });
+    (
+        [(
+            header::CONTENT_TYPE,
+            HeaderValue::from_static("application/json"),
+        )],
+        axum::body::Body::from_stream(stream),
+    )
+        .into_response()
+}
+
+const CHUNK: usize = 64 * 1024;
+
+/// Where [`stream_json`] writes: bytes are sent in chunks as they fill.
+pub struct ChunkSink {
+    buf: Vec<u8>,
+    tx: tokio::sync::mpsc::Sender<Result<axum::body::Bytes, std::io::Error>>,
+}
+
+impl ChunkSink {
+    fn flush_chunk(&mut self) -> std::io::Result<()> {
+        if self.buf.is_empty() {
+            return Ok(());
+        }
+        let chunk = std::mem::replace(&mut self.buf, Vec::with_capacity(CHUNK + 64));
+        self.tx
+            .blocking_send(Ok(chunk.into()))
+            .map_err(|_| std::io::Error::new(std::io::ErrorKind::BrokenPipe, "client gone"))
+    }
+}
+
+impl std::io::Write for ChunkSink {
+    fn write(&mut self, data: &[u8]) -> std::io::Result<usize> {
+        self.buf.extend_from_slice(data);
+        if self.buf.len() >= CHUNK {
+            self.flush_chunk()?;
+        }
+        Ok(data.len())
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+/// Writes `[x0,x1,…]` with the same number format as serde_json.
+pub fn write_floats(out: &mut impl std::io::Write, values: &[f64]) -> std::io::Result<()> {
+    out.write_all(b"[")?;
+    for (i, v) in values.iter().enumerate() {
+        if i > 0 {
+            out.write_all(b",")?;
+        }
+        serde_json::to_writer(&mut *out, v).map_err(std::io::Error::other)?;
+    }
+    out.write_all(b"]")
 }
 
 /// Health of the service.

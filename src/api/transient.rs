@@ -275,7 +275,7 @@ pub async fn transient_response(JsonBody(body, ctx): JsonBody) -> Result<Respons
     );
     let points = points.unwrap_or(DEFAULT_POINTS) as usize;
     let weight = (points as u64).max(ex.segments.len() as u64);
-    ctx.run(weight, move || solve(&sys, x0, v0, &ex, duration, points))
+    ctx.run(weight, move |_| solve(&sys, x0, v0, &ex, duration, points))
         .await
 }
 

@@ -386,3 +386,41 @@ async fn static_deflection_gives_the_natural_frequency() {
         "k",
     );
 }
+
+#[tokio::test]
+async fn a_large_series_is_streamed_with_the_same_exact_values() {
+    let app = spawn_app().await;
+    let (wn, x0): (f64, f64) = (2.0 * std::f64::consts::PI * 3.0, 0.002);
+    let answer = app
+        .post(
+            FREE,
+            json!({"system": {"natural_frequency": 3}, "initial": {"displacement": x0},
+                           "samples": {"duration": 2, "points": 30_001}}),
+        )
+        .await;
+    assert_eq!(answer.status, 200);
+    assert!(
+        answer.headers.get("content-length").is_none(),
+        "expected a streamed (chunked) body"
+    );
+    let s = &answer.body["series"];
+    let (t, x) = (numbers(&s["time_s"]), numbers(&s["displacement"]));
+    assert_eq!(
+        (t.len(), x.len(), numbers(&s["acceleration"]).len()),
+        (30_001, 30_001, 30_001)
+    );
+    for i in [0, 1, 12_345, 30_000] {
+        assert!(
+            (x[i] - x0 * (wn * t[i]).cos()).abs() < 1e-15,
+            "t = {}",
+            t[i]
+        );
+    }
+    assert_eq!(answer.body["properties"]["regime"], "undamped");
+    assert_close(
+        &answer.body["response"]["amplitude"],
+        x0,
+        1e-15,
+        "amplitude",
+    );
+}
