@@ -57,7 +57,7 @@ awk 'NR==2 {base=$2} NR>1 {printf "| %s | %.0f | %.3f | %s | %s |\n", $1, $2, $2
 
 echo
 big='{"system":{"natural_frequency":50,"damping_ratio":0.02},"initial":{"displacement":0.001},"samples":{"duration":1,"points":1000000}}'
-# Server-side time (compute + serialize, before the body is sent) from the server's own
+# Server-side time to the response head (samples computed; the body streams after) from its own
 # latency histogram: the change of its sum and count over the runs below.
 server_time() {
   curl -fs "$base/metrics" | awk '/^http_request_duration_seconds_(sum|count)\{route="\/v1\/free-response",method="POST",status="200"\}/ {print $2}' | paste -sd' '
@@ -67,7 +67,7 @@ for i in 1 2 3 4 5 6 7; do
   curl -s -o /dev/null -w "%{time_total}\n" -XPOST "$base/v1/free-response" -H 'Content-Type: application/json' -d "$big"
 done | sort -n | awk '{t[NR]=$1} END {printf "1,000,000-point free response, end to end (7 runs): median %.0f ms, best %.0f ms\n", t[4]*1000, t[1]*1000}'
 read -r sum1 count1 <<<"$(server_time)"
-awk -v s0="$sum0" -v s1="$sum1" -v c0="$count0" -v c1="$count1" 'BEGIN {printf "  of which computed and serialized by the server (its histogram): mean %.0f ms over %d runs\n", (s1-s0)/(c1-c0)*1000, c1-c0}'
+awk -v s0="$sum0" -v s1="$sum1" -v c0="$count0" -v c1="$count1" 'BEGIN {printf "  server time to the first byte (the samples computed; the body is then streamed as it is formatted): mean %.0f ms over %d runs\n", (s1-s0)/(c1-c0)*1000, c1-c0}'
 
 rss_before=$(awk '/VmRSS/ {print $2}' "/proc/$server/status")
 for i in $(seq 1 16); do
