@@ -211,22 +211,7 @@ pub async fn free_response(JsonBody(body, ctx): JsonBody) -> Result<Response, Ap
         Some(map) => {
             let sys = read_system(&mut r, map, Accept::AnySign);
             let (x0, v0) = read_initial(&mut r, map, &INITIAL_FIELDS, sys.as_ref());
-            let samples = r.child(map, "", "samples", &SAMPLES_FIELDS);
-            let (duration, points) = match samples {
-                Some(s) => {
-                    let d = r
-                        .quantity(s, "/samples", "duration", Dimension::TIME)
-                        .map(|q| q.si());
-                    if let Some(d) = d {
-                        r.check("/samples/duration", d > 0.0, "must be greater than 0", d);
-                    }
-                    (
-                        d,
-                        r.count(s, "/samples", "points", 2, ctx.limits.max_series_points),
-                    )
-                }
-                None => (None, None),
-            };
+            let (duration, points) = read_samples(&mut r, map, ctx.limits.max_series_points);
             let friction = read_friction(&mut r, map, sys.as_ref());
             (sys, x0, v0, duration, points, friction)
         }
@@ -305,6 +290,24 @@ fn stream_series(
         write_floats(out, &series.acceleration)?;
         out.write_all(b"}}")
     }))
+}
+
+/// Reads `body.samples`: (duration > 0 in s, points in 2..=max), each `None` when not given.
+pub fn read_samples(
+    r: &mut Reader,
+    map: &serde_json::Map<String, serde_json::Value>,
+    max_points: u64,
+) -> (Option<f64>, Option<u64>) {
+    let Some(s) = r.child(map, "", "samples", &SAMPLES_FIELDS) else {
+        return (None, None);
+    };
+    let d = r
+        .quantity(s, "/samples", "duration", Dimension::TIME)
+        .map(|q| q.si());
+    if let Some(d) = d {
+        r.check("/samples/duration", d > 0.0, "must be greater than 0", d);
+    }
+    (d, r.count(s, "/samples", "points", 2, max_points))
 }
 
 /// The friction force (N, or N·m for torsion), validated against the system.

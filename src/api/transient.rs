@@ -113,8 +113,6 @@ static REQUEST_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<Tra
 static EXCITATION_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<ExcitationInput>);
 static INITIAL_FIELDS: LazyLock<Vec<String>> =
     LazyLock::new(schema_fields::<super::free_response::InitialInput>);
-static SAMPLES_FIELDS: LazyLock<Vec<String>> =
-    LazyLock::new(schema_fields::<super::free_response::SamplesInput>);
 
 /// A largest force and when it occurs.
 #[derive(Debug, Serialize, ToSchema)]
@@ -248,21 +246,8 @@ pub async fn transient_response(JsonBody(body, ctx): JsonBody) -> Result<Respons
         }
         let (x0, v0) = read_initial(&mut r, map, &INITIAL_FIELDS, sys.as_ref());
         let excitation = read_excitation(&mut r, map, sys.as_ref(), ctx.limits.max_table_pairs);
-        let (duration, points) = match r.child(map, "", "samples", &SAMPLES_FIELDS) {
-            Some(s) => {
-                let d = r
-                    .quantity(s, "/samples", "duration", Dimension::TIME)
-                    .map(|q| q.si());
-                if let Some(d) = d {
-                    r.check("/samples/duration", d > 0.0, "must be greater than 0", d);
-                }
-                (
-                    d,
-                    r.count(s, "/samples", "points", 2, ctx.limits.max_series_points),
-                )
-            }
-            None => (None, None),
-        };
+        let (duration, points) =
+            super::free_response::read_samples(&mut r, map, ctx.limits.max_series_points);
         parts = Some((sys, x0, v0, excitation, duration, points));
     }
     r.finish()?;

@@ -443,25 +443,7 @@ impl Sdof {
     /// ```
     /// Ordered with the larger real part (or positive imaginary part) first.
     pub fn roots(&self) -> [Complex; 2] {
-        let d = self.discriminant();
-        if d > 0.0 {
-            let w = d.sqrt();
-            // + 0.0 turns −0.0 (undamped) into 0.0.
-            let re = -self.a + 0.0;
-            return [Complex { re, im: w }, Complex { re, im: -w }];
-        }
-        let (s1, s2) = real_roots(self.a, -d, self.wn2);
-        let (hi, lo) = if s1 >= s2 { (s1, s2) } else { (s2, s1) };
-        [
-            Complex {
-                re: hi + 0.0,
-                im: 0.0,
-            },
-            Complex {
-                re: lo + 0.0,
-                im: 0.0,
-            },
-        ]
+        roots_of(self.a, self.discriminant(), self.wn2)
     }
 
     /// Stability of the equilibrium from the roots.
@@ -479,6 +461,29 @@ impl Sdof {
             Stability::MarginallyStable
         }
     }
+}
+
+/// The roots of s² + 2a·s + ωn² given Δ = ωn² − a²: −a ± i√Δ, or the real pair without
+/// cancellation; the larger real part (or the positive imaginary part) first, and no −0.0.
+pub(crate) fn roots_of(a: f64, delta: f64, wn2: f64) -> [Complex; 2] {
+    if delta > 0.0 {
+        let w = delta.sqrt();
+        // + 0.0 turns −0.0 (undamped) into 0.0.
+        let re = -a + 0.0;
+        return [Complex { re, im: w }, Complex { re, im: -w }];
+    }
+    let (s1, s2) = real_roots(a, -delta, wn2);
+    let (hi, lo) = if s1 >= s2 { (s1, s2) } else { (s2, s1) };
+    [
+        Complex {
+            re: hi + 0.0,
+            im: 0.0,
+        },
+        Complex {
+            re: lo + 0.0,
+            im: 0.0,
+        },
+    ]
 }
 
 /// The real roots −a ± β of s² + 2a·s + ωn² (β² = a² − ωn²), without cancellation.

@@ -95,25 +95,7 @@ pub fn characteristic(m: f64, c: f64, k: f64) -> Result<Characteristic, SolverEr
     }
     // Divide by m: s² + 2a·s + w2 with a = c/(2m), w2 = k/m.
     let (a, w2) = (c / (2.0 * m), k / m);
-    let disc = a * a - w2;
-    let roots = if disc < 0.0 {
-        let w = (-disc).sqrt();
-        let re = -a + 0.0;
-        vec![Complex { re, im: w }, Complex { re, im: -w }]
-    } else {
-        let (s1, s2) = super::real_roots(a, disc, w2);
-        let (hi, lo) = if s1 >= s2 { (s1, s2) } else { (s2, s1) };
-        vec![
-            Complex {
-                re: hi + 0.0,
-                im: 0.0,
-            },
-            Complex {
-                re: lo + 0.0,
-                im: 0.0,
-            },
-        ]
-    };
+    let roots = super::roots_of(a, w2 - a * a, w2).to_vec();
     let double_zero = roots.iter().all(|r| r.re == 0.0 && r.im == 0.0);
     let stability = classify_stability(&roots, double_zero);
     let top = roots[0];

@@ -1,17 +1,9 @@
 //! `POST /v1/free-response` through the socket: every regime, units, peaks, limits.
 
-use crate::helpers::{assert_close, spawn_app};
-use serde_json::{Value, json};
+use crate::helpers::{assert_close, numbers, spawn_app};
+use serde_json::json;
 
 const FREE: &str = "/v1/free-response";
-
-fn numbers(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .expect("an array")
-        .iter()
-        .map(|x| x.as_f64().expect("a number"))
-        .collect()
-}
 
 #[tokio::test]
 async fn every_regime_is_classified_with_its_roots_and_stability() {

@@ -137,3 +137,12 @@ pub fn assert_close(got: &Value, want: f64, tol: f64, what: &str) {
         "{what}: got {got}, want {want} (tolerance {tol})"
     );
 }
+
+/// A JSON array of numbers as a Vec.
+pub fn numbers(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .expect("an array")
+        .iter()
+        .map(|x| x.as_f64().expect("a number"))
+        .collect()
+}

@@ -1,18 +1,10 @@
 //! `POST /v1/transient-response` through the socket.
 
-use crate::helpers::{assert_close, spawn_app};
-use serde_json::{Value, json};
+use crate::helpers::{assert_close, numbers, spawn_app};
+use serde_json::json;
 use std::f64::consts::PI;
 
 const PATH: &str = "/v1/transient-response";
-
-fn numbers(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .expect("an array")
-        .iter()
-        .map(|x| x.as_f64().expect("a number"))
-        .collect()
-}
 
 #[tokio::test]
 async fn a_suddenly_applied_weight_doubles_the_static_deflection() {
