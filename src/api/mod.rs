@@ -351,9 +351,11 @@ where
             tracing::debug!(error = %e, "streaming a response stopped");
         }
     });
-    let stream = futures_util::stream::unfold(rx, |mut rx| async move {
-        rx.recv().await.map(|item| (item, rx))
-    });
+    // Fused: the compression layer may poll again after the end, which a bare `unfold` panics on.
+    let stream =
+        futures_util::StreamExt::fuse(futures_util::stream::unfold(rx, |mut rx| async move {
+            rx.recv().await.map(|item| (item, rx))
+        }));
     (
         [(
             header::CONTENT_TYPE,

@@ -226,3 +226,29 @@ async fn metrics_count_requests_per_route_and_status() {
         assert!(m.text.contains(line), "missing {line} in\n{}", m.text);
     }
 }
+
+#[tokio::test]
+async fn a_streamed_answer_is_gzipped_to_the_end() {
+    // Regression: the compression layer polls the streamed body after its end.
+    let app = spawn_app().await;
+    let response = app
+        .client
+        .post(format!("{}/v1/free-response", app.base))
+        .header("accept-encoding", "gzip")
+        .json(
+            &serde_json::json!({"system": {"natural_frequency": 3}, "initial": {"displacement": 1},
+                                  "samples": {"points": 50_000}}),
+        )
+        .send()
+        .await
+        .expect("sent");
+    assert_eq!(response.status(), 200);
+    assert_eq!(response.headers()["content-encoding"], "gzip");
+    let bytes = response
+        .bytes()
+        .await
+        .expect("the whole gzip stream arrives");
+    assert_eq!(&bytes[..2], &[0x1f, 0x8b]);
+    assert!(bytes.len() > 100_000, "{} bytes", bytes.len());
+    assert_eq!(app.get("/health").await.status, 200);
+}
