@@ -197,6 +197,12 @@ async fn main() -> ExitCode {
         "vibration-api {} listening", env!("CARGO_PKG_VERSION")
     );
     let app = api::router(&settings.config);
+    // Small answers go out at once rather than waiting on Nagle's algorithm.
+    let listener = axum::serve::ListenerExt::tap_io(listener, |tcp| {
+        if let Err(e) = tcp.set_nodelay(true) {
+            tracing::debug!(error = %e, "cannot set TCP_NODELAY");
+        }
+    });
     if let Err(e) = axum::serve(listener, app)
         .with_graceful_shutdown(shutdown_signal())
         .await
