@@ -1,5 +1,6 @@
 //! `POST /v1/base-excitation`: steady state under harmonic base motion y = Y·cos(Ωt).
 
+use super::csv::{Column, csv_response, nothing_to_tabulate};
 use super::error::{ApiError, ErrorResponses};
 use super::input::{JsonBody, Qty, Reader, schema_fields};
 use super::json_response;
@@ -235,8 +236,8 @@ enum Limit {
     tag = "analyses",
     request_body(content = BaseExcitationRequest, content_type = "application/json"),
     responses(
-        (status = 200, description = "The steady state, resonance, sweep and damping range.",
-         body = BaseExcitationResponse, content_type = "application/json"),
+        (status = 200, description = "The steady state, resonance, sweep and damping range. With `Accept: text/csv`: the sweep as CSV, one header row with units.",
+         content((BaseExcitationResponse = "application/json"), (String = "text/csv"))),
         ErrorResponses
     )
 )]
@@ -262,7 +263,31 @@ pub async fn base_excitation(JsonBody(body, ctx): JsonBody) -> Result<Response, 
     } else {
         "base/frequency"
     };
-    json_response(&solve(&sys, y, hz, frequency_field, sweep, limit)?)
+    let answer = solve(&sys, y, hz, frequency_field, sweep, limit)?;
+    if ctx.csv {
+        let Some(sw) = &answer.sweep else {
+            return Err(nothing_to_tabulate("this request has no sweep"));
+        };
+        return csv_response(
+            &[
+                "frequency_hz",
+                "frequency_ratio",
+                "transmissibility",
+                "absolute_amplitude_m",
+                "relative_amplitude_m",
+                "phase_lag_deg",
+            ],
+            &[
+                Column::Numbers(&sw.frequency_hz),
+                Column::Numbers(&sw.frequency_ratio),
+                Column::Optional(&sw.transmissibility),
+                Column::Optional(&sw.absolute_amplitude),
+                Column::Optional(&sw.relative_amplitude),
+                Column::Numbers(&sw.phase_lag_deg),
+            ],
+        );
+    }
+    json_response(&answer)
 }
 
 /// (Y in m, frequency in Hz) from `base` or `road`.

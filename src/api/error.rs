@@ -175,6 +175,16 @@ impl ApiError {
         )
     }
 
+    /// 406: the answer cannot be given in the media type asked for.
+    pub fn not_acceptable(detail: impl Into<String>) -> Self {
+        ApiError::new(
+            StatusCode::NOT_ACCEPTABLE,
+            "not-acceptable",
+            "Not acceptable",
+            detail,
+        )
+    }
+
     /// 413: the body is over the limit.
     pub fn payload_too_large(limit: usize) -> Self {
         ApiError::new(
@@ -359,7 +369,7 @@ pub struct ErrorResponses;
 
 impl utoipa::IntoResponses for ErrorResponses {
     fn responses() -> BTreeMap<String, RefOr<utoipa::openapi::response::Response>> {
-        let cases: [(u16, &str); 7] = [
+        let cases: [(u16, &str); 8] = [
             (
                 400,
                 "Malformed JSON, or an empty body: `detail`, `line` and `column` say where.",
@@ -367,6 +377,10 @@ impl utoipa::IntoResponses for ErrorResponses {
             (
                 404,
                 "No such route (every unknown path answers with a problem).",
+            ),
+            (
+                406,
+                "`Accept: text/csv` on an answer with no series or sweep to tabulate.",
             ),
             (
                 413,

@@ -1,5 +1,6 @@
 //! `POST /v1/forced-response`: steady state under a harmonic force F0·cos(Ωt).
 
+use super::csv::{Column, csv_response, nothing_to_tabulate};
 use super::error::{ApiError, ErrorResponses};
 use super::input::{JsonBody, Qty, Reader, present, schema_fields};
 use super::json_response;
@@ -205,8 +206,8 @@ pub struct ForcedResponseResponse {
     tag = "analyses",
     request_body(content = ForcedResponseRequest, content_type = "application/json"),
     responses(
-        (status = 200, description = "The steady state, resonance, sweep and limit check.",
-         body = ForcedResponseResponse, content_type = "application/json"),
+        (status = 200, description = "The steady state, resonance, sweep and limit check. With `Accept: text/csv`: the sweep as CSV, one header row with units.",
+         content((ForcedResponseResponse = "application/json"), (String = "text/csv"))),
         ErrorResponses
     )
 )]
@@ -267,7 +268,34 @@ pub async fn forced_response(JsonBody(body, ctx): JsonBody) -> Result<Response, 
         sys.ok_or_else(ApiError::internal)?,
         f0.ok_or_else(ApiError::internal)?,
     );
-    json_response(&solve(&sys, f0, freq, sweep, limit)?)
+    let answer = solve(&sys, f0, freq, sweep, limit)?;
+    if ctx.csv {
+        let Some(sw) = &answer.sweep else {
+            return Err(nothing_to_tabulate("this request has no sweep"));
+        };
+        let amplitude = if sys.is_torsional() {
+            "amplitude_rad"
+        } else {
+            "amplitude_m"
+        };
+        return csv_response(
+            &[
+                "frequency_hz",
+                "frequency_ratio",
+                "amplification",
+                amplitude,
+                "phase_lag_deg",
+            ],
+            &[
+                Column::Numbers(&sw.frequency_hz),
+                Column::Numbers(&sw.frequency_ratio),
+                Column::Optional(&sw.amplification),
+                Column::Optional(&sw.amplitude),
+                Column::Numbers(&sw.phase_lag_deg),
+            ],
+        );
+    }
+    json_response(&answer)
 }
 
 fn solve(

@@ -1,5 +1,6 @@
 //! `POST /v1/free-response`: the motion from initial conditions, exact in every regime.
 
+use super::csv::{Column, csv_response, csv_stream};
 use super::error::{ApiError, ErrorResponses};
 use super::finite::first_non_finite;
 use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields};
@@ -8,6 +9,7 @@ use super::{Slot, json_response, stream_json, write_floats};
 use crate::solver::Sdof;
 use crate::solver::free::Series;
 use crate::units::Dimension;
+use axum::response::IntoResponse;
 use axum::response::Response;
 use serde::Serialize;
 use std::io::Write;
@@ -199,8 +201,8 @@ pub struct FreeResponseResponse {
     tag = "analyses",
     request_body(content = FreeResponseRequest, content_type = "application/json"),
     responses(
-        (status = 200, description = "The motion: properties, closed form, exact peak, series.",
-         body = FreeResponseResponse, content_type = "application/json"),
+        (status = 200, description = "The motion: properties, closed form, exact peak, series. With `Accept: text/csv`: the series as CSV, one header row with units.",
+         content((FreeResponseResponse = "application/json"), (String = "text/csv"))),
         ErrorResponses
     )
 )]
@@ -224,14 +226,18 @@ pub async fn free_response(JsonBody(body, ctx): JsonBody) -> Result<Response, Ap
 
     let first_order = (sys.wn2() == 0.0 && sys.decay_rate() != 0.0).then(|| 0.5 / sys.decay_rate());
     let stream_from = ctx.limits.heavy_threshold as usize;
+    let csv = ctx.csv;
     ctx.run(points as u64, move |slot| {
         let motion = sys.free_motion(x0, v0)?;
         if let Some(f) = friction {
-            return with_friction(&sys, x0, v0, f, duration, points);
+            return with_friction(&sys, x0, v0, f, duration, points, csv);
         }
         let duration = duration.unwrap_or_else(|| motion.default_duration());
         // Sampled in full first: an overflow is a 422 before a byte of the answer is sent.
         let series = motion.sample(duration, points)?;
+        if csv {
+            return Ok(series_csv(slot, &sys, series, points >= stream_from));
+        }
         let peak = motion.peak(duration);
         let (amplitude, phase) = motion.amplitude_phase().unzip();
         let properties = Properties::from(&sys);
@@ -255,6 +261,44 @@ pub async fn free_response(JsonBody(body, ctx): JsonBody) -> Result<Response, Ap
         stream_series(slot, &properties, &response, series)
     })
     .await
+}
+
+/// The column names of a series, with their units (angles for a torsional system).
+fn series_header(sys: &Sdof) -> Vec<&'static str> {
+    if sys.is_torsional() {
+        vec![
+            "time_s",
+            "displacement_rad",
+            "velocity_rad_s",
+            "acceleration_rad_s2",
+        ]
+    } else {
+        vec![
+            "time_s",
+            "displacement_m",
+            "velocity_m_s",
+            "acceleration_m_s2",
+        ]
+    }
+}
+
+/// The series as CSV: one row per sample, streamed when large.
+fn series_csv(slot: Slot, sys: &Sdof, s: Series, stream: bool) -> Response {
+    let header = series_header(sys);
+    if stream {
+        return csv_stream(
+            slot,
+            header,
+            vec![s.time, s.displacement, s.velocity, s.acceleration],
+        );
+    }
+    let columns = [
+        Column::Numbers(&s.time),
+        Column::Numbers(&s.displacement),
+        Column::Numbers(&s.velocity),
+        Column::Numbers(&s.acceleration),
+    ];
+    csv_response(&header, &columns).unwrap_or_else(IntoResponse::into_response)
 }
 
 /// A large answer, streamed: the head (properties, response) is checked and serialized as
@@ -395,6 +439,7 @@ fn with_friction(
     friction: f64,
     duration: Option<f64>,
     points: usize,
+    csv: bool,
 ) -> Result<Response, ApiError> {
     let motion = sys
         .coulomb_motion(x0, v0, friction)
@@ -417,6 +462,15 @@ fn with_friction(
         series.displacement.push(x);
         series.velocity.push(v);
         series.acceleration.push(a);
+    }
+    if csv {
+        let columns = [
+            Column::Numbers(&series.time),
+            Column::Numbers(&series.displacement),
+            Column::Numbers(&series.velocity),
+            Column::Numbers(&series.acceleration),
+        ];
+        return csv_response(&series_header(sys), &columns);
     }
     let (peak, t_peak) = motion.peak(duration);
     json_response(&FreeResponseResponse {

@@ -45,11 +45,16 @@ impl<S: Send + Sync> FromRequest<S> for JsonBody {
             .extensions()
             .get::<BodyLimit>()
             .map_or(super::DEFAULT_MAX_BODY_BYTES, |l| l.0);
-        let ctx = req
+        let mut ctx = req
             .extensions()
             .get::<super::Ctx>()
             .cloned()
             .ok_or_else(ApiError::internal)?;
+        ctx.csv = req
+            .headers()
+            .get(header::ACCEPT)
+            .and_then(|v| v.to_str().ok())
+            .is_some_and(super::csv::prefers_csv);
         let bytes = Bytes::from_request(req, state).await.map_err(|rejection| {
             if rejection.status() == axum::http::StatusCode::PAYLOAD_TOO_LARGE {
                 ApiError::payload_too_large(limit)

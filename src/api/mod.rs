@@ -6,6 +6,7 @@
 pub mod balancing;
 pub mod base_excitation;
 pub mod batch;
+pub mod csv;
 pub mod damping;
 pub mod equivalent;
 pub mod error;
@@ -111,6 +112,8 @@ pub struct Ctx {
     /// The limits in force.
     pub limits: Arc<Limits>,
     heavy: Arc<tokio::sync::Semaphore>,
+    /// The client prefers `text/csv` to JSON (`Accept`): series and sweeps come as CSV.
+    pub csv: bool,
 }
 
 impl Ctx {
@@ -118,6 +121,7 @@ impl Ctx {
         Ctx {
             limits: Arc::new(limits.clone()),
             heavy: Arc::new(tokio::sync::Semaphore::new(limits.heavy_concurrency.max(1))),
+            csv: false,
         }
     }
 
@@ -339,6 +343,14 @@ pub fn stream_json<F>(slot: Slot, write: F) -> Response
 where
     F: FnOnce(&mut ChunkSink) -> std::io::Result<()> + Send + 'static,
 {
+    stream_body(slot, "application/json", write)
+}
+
+/// [`stream_json`] for any content type.
+pub fn stream_body<F>(slot: Slot, content_type: &'static str, write: F) -> Response
+where
+    F: FnOnce(&mut ChunkSink) -> std::io::Result<()> + Send + 'static,
+{
     let (tx, rx) = tokio::sync::mpsc::channel::<Result<axum::body::Bytes, std::io::Error>>(8);
     tokio::task::spawn_blocking(move || {
         let _slot = slot;
@@ -357,10 +369,7 @@ where
             rx.recv().await.map(|item| (item, rx))
         }));
     (
-        [(
-            header::CONTENT_TYPE,
-            HeaderValue::from_static("application/json"),
-        )],
+        [(header::CONTENT_TYPE, HeaderValue::from_static(content_type))],
         axum::body::Body::from_stream(stream),
     )
         .into_response()

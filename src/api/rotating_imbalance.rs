@@ -1,5 +1,6 @@
 //! `POST /v1/rotating-imbalance`: steady state of a machine with a rotating unbalance.
 
+use super::csv::{Column, csv_response, nothing_to_tabulate};
 use super::error::{ApiError, ErrorResponses};
 use super::input::{JsonBody, Qty, Reader, present, schema_fields};
 use super::json_response;
@@ -173,8 +174,8 @@ pub struct RotatingImbalanceResponse {
     tag = "analyses",
     request_body(content = RotatingImbalanceRequest, content_type = "application/json"),
     responses(
-        (status = 200, description = "The steady state, resonance, high-speed limit and sweep.",
-         body = RotatingImbalanceResponse, content_type = "application/json"),
+        (status = 200, description = "The steady state, resonance, high-speed limit and sweep. With `Accept: text/csv`: the sweep as CSV, one header row with units.",
+         content((RotatingImbalanceResponse = "application/json"), (String = "text/csv"))),
         ErrorResponses
     )
 )]
@@ -210,7 +211,31 @@ pub async fn rotating_imbalance(JsonBody(body, ctx): JsonBody) -> Result<Respons
     let Some((Some(sys), Some(u), hz, sweep)) = parts else {
         return Err(ApiError::internal());
     };
-    json_response(&solve(&sys, u, hz, sweep)?)
+    let answer = solve(&sys, u, hz, sweep)?;
+    if ctx.csv {
+        let Some(sw) = &answer.sweep else {
+            return Err(nothing_to_tabulate("this request has no sweep"));
+        };
+        return csv_response(
+            &[
+                "frequency_hz",
+                "frequency_rpm",
+                "frequency_ratio",
+                "amplification",
+                "amplitude_m",
+                "phase_lag_deg",
+            ],
+            &[
+                Column::Numbers(&sw.frequency_hz),
+                Column::Numbers(&sw.frequency_rpm),
+                Column::Numbers(&sw.frequency_ratio),
+                Column::Optional(&sw.amplification),
+                Column::Optional(&sw.amplitude),
+                Column::Numbers(&sw.phase_lag_deg),
+            ],
+        );
+    }
+    json_response(&answer)
 }
 
 /// The total mass is required where the analysis divides by it.

@@ -1,5 +1,6 @@
 //! `POST /v1/stability` and `POST /v1/root-locus`: roots of m·s² + c·s + k for any signs.
 
+use super::csv::{Column, csv_response};
 use super::error::{ApiError, ErrorResponses};
 use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields, show};
 use super::json_response;
@@ -234,8 +235,8 @@ pub struct RootLocusResponse {
     tag = "analyses",
     request_body(content = RootLocusRequest, content_type = "application/json"),
     responses(
-        (status = 200, description = "The roots along the range and the breakaway point.",
-         body = RootLocusResponse, content_type = "application/json"),
+        (status = 200, description = "The roots along the range and the breakaway point. With `Accept: text/csv`: the roots per value as CSV, one header row with units.",
+         content((RootLocusResponse = "application/json"), (String = "text/csv"))),
         ErrorResponses
     )
 )]
@@ -255,10 +256,10 @@ pub async fn root_locus(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiEr
         }
         let physical = present(map, "system");
         let vary = read_vary(&mut r, map, physical, ctx.limits.max_sweep_points);
-        parts = Some((base, vary));
+        parts = Some((base, vary, physical));
     }
     r.finish()?;
-    let Some((Some((m, c, k, _)), Some((parameter, values)))) = parts else {
+    let Some((Some((m, c, k, _)), Some((parameter, values)), physical_base)) = parts else {
         return Err(ApiError::internal());
     };
     let mut roots = Vec::with_capacity(values.len());
@@ -275,6 +276,44 @@ pub async fn root_locus(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiEr
         roots.push(ch.roots.iter().copied().map(Root::from).collect());
         stability.push(ch.stability.as_str());
         motion.push(ch.motion.as_str());
+    }
+    if ctx.csv {
+        let value = match (physical_base, parameter) {
+            (true, Parameter::Mass) => "mass_kg",
+            (true, Parameter::Damping) => "damping_n_s_m",
+            (true, Parameter::Stiffness) => "stiffness_n_m",
+            (false, Parameter::Mass) => "m",
+            (false, Parameter::Damping) => "c",
+            (false, Parameter::Stiffness) => "k",
+        };
+        let root = |i: usize, im: bool| -> Vec<Option<f64>> {
+            roots
+                .iter()
+                .map(|r: &Vec<Root>| r.get(i).map(|x| if im { x.im } else { x.re }))
+                .collect()
+        };
+        let (r1re, r1im, r2re, r2im) =
+            (root(0, false), root(0, true), root(1, false), root(1, true));
+        return csv_response(
+            &[
+                value,
+                "root1_re_1_s",
+                "root1_im_rad_s",
+                "root2_re_1_s",
+                "root2_im_rad_s",
+                "stability",
+                "motion",
+            ],
+            &[
+                Column::Numbers(&values),
+                Column::Optional(&r1re),
+                Column::Optional(&r1im),
+                Column::Optional(&r2re),
+                Column::Optional(&r2im),
+                Column::Words(&stability),
+                Column::Words(&motion),
+            ],
+        );
     }
     json_response(&RootLocusResponse {
         parameter: match parameter {

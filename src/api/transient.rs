@@ -1,10 +1,11 @@
 //! `POST /v1/transient-response`: the response to a force history, exact in every regime.
 
+use super::csv::csv_stream;
 use super::error::{ApiError, ErrorResponses};
 use super::free_response::{DEFAULT_POINTS, PeakOutput};
 use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields, show};
-use super::json_response_sized;
 use super::system::{Accept, Properties, SystemInput, load_dimensions, read_initial, read_system};
+use super::{Slot, json_response_sized};
 use crate::solver::Sdof;
 use crate::solver::transient::{Forcing, Segment, Transient};
 use crate::units::{Dimension, Quantity, closest};
@@ -226,8 +227,8 @@ struct Excitation {
     tag = "analyses",
     request_body(content = TransientRequest, content_type = "application/json"),
     responses(
-        (status = 200, description = "Peak, largest forces, pulse end, residual vibration, series.",
-         body = TransientResponse, content_type = "application/json"),
+        (status = 200, description = "Peak, largest forces, pulse end, residual vibration, series. With `Accept: text/csv`: the series as CSV, one header row with units.",
+         content((TransientResponse = "application/json"), (String = "text/csv"))),
         ErrorResponses
     )
 )]
@@ -260,8 +261,11 @@ pub async fn transient_response(JsonBody(body, ctx): JsonBody) -> Result<Respons
     );
     let points = points.unwrap_or(DEFAULT_POINTS) as usize;
     let weight = (points as u64).max(ex.segments.len() as u64);
-    ctx.run(weight, move |_| solve(&sys, x0, v0, &ex, duration, points))
-        .await
+    let csv = ctx.csv;
+    ctx.run(weight, move |slot| {
+        solve(&sys, x0, v0, &ex, duration, points, csv.then_some(slot))
+    })
+    .await
 }
 
 fn solve(
@@ -271,6 +275,7 @@ fn solve(
     ex: &Excitation,
     duration: Option<f64>,
     points: usize,
+    csv: Option<Slot>,
 ) -> Result<Response, ApiError> {
     let tr = Transient::new(sys, x0, v0, &ex.segments)
         .map_err(|e| ApiError::field("/excitation", e.to_string()))?;
@@ -288,6 +293,33 @@ fn solve(
     let duration = duration.unwrap_or_else(|| ex.end + free_window.max(forcing_window));
     let (_, c, k) = tr.coefficients();
     let samples = tr.sample(duration, points);
+    if let Some(slot) = csv {
+        let header = if sys.is_torsional() {
+            vec![
+                "time_s",
+                "displacement_rad",
+                "velocity_rad_s",
+                "acceleration_rad_s2",
+                "torque_n_m",
+            ]
+        } else {
+            vec![
+                "time_s",
+                "displacement_m",
+                "velocity_m_s",
+                "acceleration_m_s2",
+                "force_n",
+            ]
+        };
+        let columns = vec![
+            sample_times(duration, points),
+            samples.iter().map(|s| s.displacement).collect(),
+            samples.iter().map(|s| s.velocity).collect(),
+            samples.iter().map(|s| s.acceleration).collect(),
+            samples.iter().map(|s| s.force).collect(),
+        ];
+        return Ok(csv_stream(slot, header, columns));
+    }
     let (peak, t_peak) = tr.extreme(duration, |s| s.displacement, |s| s.velocity);
     let (v_max, t_v) = tr.extreme(duration, |s| s.velocity, |s| s.acceleration);
     let static_deflection = ex.level.map(|f| f / k);

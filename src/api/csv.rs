@@ -1,0 +1,144 @@
+//! CSV answers for the analyses that return a series or a sweep (`Accept: text/csv`).
+//!
+//! One header row whose names carry their units (`time_s,displacement_m,...`), then one row
+//! per sample; numbers in the same shortest round-trip form as the JSON answers, an empty cell
+//! where the JSON has `null`.
+
+use super::error::ApiError;
+use super::{Slot, stream_body};
+use axum::http::{HeaderValue, header};
+use axum::response::{IntoResponse, Response};
+use std::io::Write;
+
+/// The media type of CSV answers.
+pub const TEXT_CSV: &str = "text/csv; charset=utf-8";
+
+/// Whether an `Accept` header prefers `text/csv` to `application/json` (q-values honoured;
+/// JSON wins ties and wildcards).
+pub fn prefers_csv(accept: &str) -> bool {
+    let (mut csv, mut json) = (None::<f32>, None::<f32>);
+    for range in accept.split(',') {
+        let mut parts = range.split(';');
+        let media = parts.next().unwrap_or("").trim().to_ascii_lowercase();
+        let q = parts
+            .filter_map(|p| p.trim().strip_prefix("q="))
+            .find_map(|q| q.parse::<f32>().ok())
+            .unwrap_or(1.0);
+        match media.as_str() {
+            "text/csv" => csv = Some(csv.map_or(q, |c| c.max(q))),
+            "application/json" | "application/*" | "*/*" => {
+                json = Some(json.map_or(q, |j| j.max(q)))
+            }
+            _ => {}
+        }
+    }
+    match (csv, json) {
+        (Some(c), Some(j)) => c > j,
+        (Some(c), None) => c > 0.0,
+        _ => false,
+    }
+}
+
+/// A column of a CSV answer.
+pub enum Column<'a> {
+    /// Numbers.
+    Numbers(&'a [f64]),
+    /// Numbers that may be missing (empty cells).
+    Optional(&'a [Option<f64>]),
+    /// Words.
+    Words(&'a [&'static str]),
+}
+
+impl Column<'_> {
+    fn len(&self) -> usize {
+        match self {
+            Column::Numbers(v) => v.len(),
+            Column::Optional(v) => v.len(),
+            Column::Words(v) => v.len(),
+        }
+    }
+
+    fn write(&self, out: &mut impl Write, i: usize) -> std::io::Result<()> {
+        let number = |out: &mut dyn Write, x: f64| {
+            serde_json::to_writer(&mut *out, &x).map_err(std::io::Error::other)
+        };
+        match self {
+            Column::Numbers(v) => number(out, v[i]),
+            Column::Optional(v) => v[i].map_or(Ok(()), |x| number(out, x)),
+            Column::Words(v) => out.write_all(v[i].as_bytes()),
+        }
+    }
+}
+
+/// Writes the header and the rows.
+pub fn write_csv(out: &mut impl Write, header: &[&str], columns: &[Column]) -> std::io::Result<()> {
+    out.write_all(header.join(",").as_bytes())?;
+    out.write_all(b"\n")?;
+    let rows = columns.iter().map(Column::len).min().unwrap_or(0);
+    for i in 0..rows {
+        for (j, c) in columns.iter().enumerate() {
+            if j > 0 {
+                out.write_all(b",")?;
+            }
+            c.write(out, i)?;
+        }
+        out.write_all(b"\n")?;
+    }
+    Ok(())
+}
+
+/// A CSV answer, built in memory (small tables).
+pub fn csv_response(header: &[&str], columns: &[Column]) -> Result<Response, ApiError> {
+    let mut body = Vec::with_capacity(4096);
+    write_csv(&mut body, header, columns).map_err(|_| ApiError::internal())?;
+    Ok((
+        [(header::CONTENT_TYPE, HeaderValue::from_static(TEXT_CSV))],
+        body,
+    )
+        .into_response())
+}
+
+/// A CSV answer streamed from owned columns (large series).
+pub fn csv_stream(slot: Slot, header: Vec<&'static str>, columns: Vec<Vec<f64>>) -> Response {
+    stream_body(slot, TEXT_CSV, move |out| {
+        let cols: Vec<Column> = columns.iter().map(|c| Column::Numbers(c)).collect();
+        write_csv(out, &header, &cols)
+    })
+}
+
+/// 406: CSV was asked for, but this answer has no table.
+pub fn nothing_to_tabulate(what: &str) -> ApiError {
+    ApiError::not_acceptable(format!(
+        "text/csv was asked for, but {what}; ask for application/json"
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn accept_headers_choose_csv_only_when_preferred() {
+        assert!(prefers_csv("text/csv"));
+        assert!(prefers_csv("text/csv, application/json;q=0.5"));
+        assert!(!prefers_csv("application/json, text/csv"));
+        assert!(!prefers_csv("*/*"));
+        assert!(!prefers_csv("text/csv;q=0"));
+        assert!(prefers_csv("text/html, text/csv;q=0.9, */*;q=0.1"));
+    }
+
+    #[test]
+    fn missing_values_are_empty_cells() {
+        let mut out = Vec::new();
+        write_csv(
+            &mut out,
+            &["f_hz", "h"],
+            &[
+                Column::Numbers(&[1.0, 2.0]),
+                Column::Optional(&[Some(0.5), None]),
+            ],
+        )
+        .unwrap();
+        assert_eq!(String::from_utf8(out).unwrap(), "f_hz,h\n1.0,0.5\n2.0,\n");
+    }
+}

@@ -1,0 +1,147 @@
+//! CSV answers (`Accept: text/csv`) through the socket.
+
+use crate::helpers::{Answer, TestApp, spawn_app};
+use serde_json::{Value, json};
+
+async fn post_csv(app: &TestApp, path: &str, body: Value) -> Answer {
+    let response = app
+        .client
+        .post(format!("{}{path}", app.base))
+        .header("accept", "text/csv")
+        .json(&body)
+        .send()
+        .await
+        .expect("sent");
+    TestApp::read(response).await
+}
+
+fn rows(text: &str) -> Vec<Vec<String>> {
+    text.lines()
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect()
+}
+
+#[tokio::test]
+async fn a_free_response_series_comes_as_csv_with_units_in_the_header() {
+    let app = spawn_app().await;
+    for points in [11, 30_001] {
+        let a = post_csv(&app, "/v1/free-response", json!({"system": {"natural_frequency": 3},
+                          "initial": {"displacement": 0.002}, "samples": {"duration": 2, "points": points}})).await;
+        assert_eq!(a.status, 200);
+        assert_eq!(a.content_type(), "text/csv; charset=utf-8");
+        let r = rows(&a.text);
+        assert_eq!(
+            r[0],
+            [
+                "time_s",
+                "displacement_m",
+                "velocity_m_s",
+                "acceleration_m_s2"
+            ]
+        );
+        assert_eq!(r.len(), points + 1, "a header and one row per sample");
+        let (t, x): (f64, f64) = (r[points][0].parse().unwrap(), r[points][1].parse().unwrap());
+        assert_eq!(t, 2.0);
+        assert!((x - 0.002 * (6.0 * std::f64::consts::PI * 2.0).cos()).abs() < 1e-15);
+    }
+    // JSON stays the default, and wins when preferred.
+    let json = app
+        .post(
+            "/v1/free-response",
+            json!({"system": {"natural_frequency": 3}}),
+        )
+        .await;
+    assert_eq!(json.content_type(), "application/json");
+}
+
+#[tokio::test]
+async fn sweeps_and_root_loci_come_as_csv_with_empty_cells_for_null() {
+    let app = spawn_app().await;
+    let forced = post_csv(
+        &app,
+        "/v1/forced-response",
+        json!({"system": {"natural_frequency": 2},
+                          "force": {"amplitude": 1}, "sweep": {"from": 1, "to": 3, "points": 3}}),
+    )
+    .await;
+    let r = rows(&forced.text);
+    assert_eq!(
+        r[0],
+        [
+            "frequency_hz",
+            "frequency_ratio",
+            "amplification",
+            "amplitude_m",
+            "phase_lag_deg"
+        ]
+    );
+    assert_eq!(r.len(), 4);
+    assert_eq!(
+        r[2][2], "",
+        "undamped at r = 1: no steady state, an empty cell"
+    );
+    assert_eq!(r[1][3], "", "no stiffness: no amplitude");
+    let base = post_csv(&app, "/v1/base-excitation", json!({"system": {"natural_frequency": 2, "damping_ratio": 0.1},
+                        "base": {"amplitude": "1 mm", "frequency": 1}, "sweep": {"from": 1, "to": 3, "points": 5}})).await;
+    assert_eq!(rows(&base.text)[0][2], "transmissibility");
+    let imbalance = post_csv(&app, "/v1/rotating-imbalance", json!({"system": {"mass": 50, "stiffness": "2e6 N/m", "damping_ratio": 0.05},
+                             "imbalance": {"unbalance": "500 g*mm"}, "sweep": {"from": "600 rpm", "to": "6000 rpm", "points": 4}})).await;
+    assert_eq!(rows(&imbalance.text)[1][1], "600.0");
+    let locus = post_csv(
+        &app,
+        "/v1/root-locus",
+        json!({"polynomial": {"m": 3, "c": 0, "k": 27},
+                         "vary": {"parameter": "damping", "from": 0, "to": 36, "points": 3}}),
+    )
+    .await;
+    let r = rows(&locus.text);
+    assert_eq!(
+        r[0],
+        [
+            "c",
+            "root1_re_1_s",
+            "root1_im_rad_s",
+            "root2_re_1_s",
+            "root2_im_rad_s",
+            "stability",
+            "motion"
+        ]
+    );
+    assert_eq!(
+        r[1],
+        [
+            "0.0",
+            "0.0",
+            "3.0",
+            "0.0",
+            "-3.0",
+            "marginally_stable",
+            "steady_oscillation"
+        ]
+    );
+}
+
+#[tokio::test]
+async fn a_transient_comes_as_csv_with_its_force_column() {
+    let app = spawn_app().await;
+    let a = post_csv(&app, "/v1/transient-response", json!({"system": {"mass": 1, "stiffness": 100},
+                     "excitation": {"type": "step", "force": 5}, "samples": {"duration": 1, "points": 5}})).await;
+    let r = rows(&a.text);
+    assert_eq!(r[0].last().map(String::as_str), Some("force_n"));
+    assert_eq!(r.len(), 6);
+    assert_eq!(r[1][4], "5.0");
+}
+
+#[tokio::test]
+async fn csv_of_an_answer_without_a_table_is_406_problem() {
+    let app = spawn_app().await;
+    let a = post_csv(
+        &app,
+        "/v1/forced-response",
+        json!({"system": {"natural_frequency": 2},
+                     "force": {"amplitude": 1, "frequency": 1}}),
+    )
+    .await;
+    a.assert_problem(406);
+    assert!(a.text.contains("no sweep"), "{}", a.text);
+}
