@@ -163,8 +163,14 @@ field, grams in a mass field), `\"554 N*s/m\"`. Outputs are SI; a name carries a
 not exist is `null`, never NaN.\n\n\
 **Errors** are `application/problem+json` with `type`, `title`, `status`, `detail`; a 422 has \
 `errors: [{pointer, detail}]`, one per invalid field, each a JSON Pointer into the request.\n\n\
-**Limits.** Request bodies up to 1 MiB (`MAX_BODY_BYTES`), series up to 1,000,000 points, \
-30 s per request (`REQUEST_TIMEOUT_SECS`).",
+**Limits** (configurable, see the README): request bodies up to 1 MiB (`MAX_BODY_BYTES`; \
+8 MiB for the transient route), series up to 1,000,000 points, sweeps up to 100,000, tables up \
+to 100,000 pairs, batches up to 100 items, 30 s per request (`REQUEST_TIMEOUT_SECS`). Large \
+requests run in a bounded number of slots (`HEAVY_CONCURRENCY`): beyond them, 503 with \
+`Retry-After`.\n\n\
+**CSV.** Series and sweeps answer `text/csv` when asked with `Accept: text/csv`.\n\n\
+**Tracing.** Every answer carries `x-request-id` (the client's, or a generated one); \
+`GET /metrics` gives Prometheus counters and latency histograms.",
         license(name = "MIT"),
     ),
     components(schemas(Problem, FieldError)),
