@@ -2,8 +2,10 @@
 
 use super::csv::{Column, csv_response, nothing_to_tabulate};
 use super::error::{ApiError, ErrorResponses};
+use super::format::Format;
 use super::input::{JsonBody, Qty, Reader, schema_fields};
 use super::json_response;
+use super::plot::{Curves, Figure, Values, short, svg_response, system_caption};
 use super::sweep::{Sweep, SweepInput, read_sweep, required_frequency, required_positive};
 use super::system::{Accept, Properties, SystemInput, read_system, require_translational};
 use crate::solver::Sdof;
@@ -236,8 +238,8 @@ enum Limit {
     tag = "analyses",
     request_body(content = BaseExcitationRequest, content_type = "application/json"),
     responses(
-        (status = 200, description = "The steady state, resonance, sweep and damping range. With `Accept: text/csv`: the sweep as CSV, one header row with units.",
-         content((BaseExcitationResponse = "application/json"), (String = "text/csv"))),
+        (status = 200, description = "The steady state, resonance, sweep and damping range. With `Accept: text/csv` (or `format=csv`): the sweep as CSV, one header row with units; with `Accept: image/svg+xml` (or `format=svg`): transmissibility and phase against frequency as an SVG plot, the resonance and the start of isolation marked.",
+         content((BaseExcitationResponse = "application/json"), (String = "text/csv"), (String = "image/svg+xml"))),
         ErrorResponses
     )
 )]
@@ -264,30 +266,65 @@ pub async fn base_excitation(JsonBody(body, ctx): JsonBody) -> Result<Response, 
         "base/frequency"
     };
     let answer = solve(&sys, y, hz, frequency_field, sweep, limit)?;
-    if ctx.csv {
-        let Some(sw) = &answer.sweep else {
-            return Err(nothing_to_tabulate("this request has no sweep"));
-        };
-        return csv_response(
-            &[
-                "frequency_hz",
-                "frequency_ratio",
-                "transmissibility",
-                "absolute_amplitude_m",
-                "relative_amplitude_m",
-                "phase_lag_deg",
-            ],
-            &[
-                Column::Numbers(&sw.frequency_hz),
-                Column::Numbers(&sw.frequency_ratio),
-                Column::Optional(&sw.transmissibility),
-                Column::Optional(&sw.absolute_amplitude),
-                Column::Optional(&sw.relative_amplitude),
-                Column::Numbers(&sw.phase_lag_deg),
-            ],
-        );
+    match ctx.format {
+        Format::Json => json_response(&answer),
+        Format::Csv | Format::Svg => {
+            let Some(sw) = &answer.sweep else {
+                return Err(nothing_to_tabulate(ctx.format, "this request has no sweep"));
+            };
+            if ctx.format == Format::Svg {
+                return svg_response(&figure(&sys, &answer, sw));
+            }
+            csv_response(
+                &[
+                    "frequency_hz",
+                    "frequency_ratio",
+                    "transmissibility",
+                    "absolute_amplitude_m",
+                    "relative_amplitude_m",
+                    "phase_lag_deg",
+                ],
+                &[
+                    Column::Numbers(&sw.frequency_hz),
+                    Column::Numbers(&sw.frequency_ratio),
+                    Column::Optional(&sw.transmissibility),
+                    Column::Optional(&sw.absolute_amplitude),
+                    Column::Optional(&sw.relative_amplitude),
+                    Column::Numbers(&sw.phase_lag_deg),
+                ],
+            )
+        }
     }
-    json_response(&answer)
+}
+
+/// The sweep's plot: transmissibility and phase, with the resonance and the frequency above
+/// which the mount isolates (r = √2) marked.
+fn figure<'a>(sys: &Sdof, answer: &BaseExcitationResponse, sw: &'a BaseSweep) -> Figure<'a> {
+    let fn_hz = sys.natural_frequency().map(|w| w / TAU);
+    let mut figure = Curves {
+        title: format!(
+            "Base excitation ({})",
+            system_caption(sys.damping_ratio(), fn_hz)
+        ),
+        frequency_hz: &sw.frequency_hz,
+        magnitude: (
+            "transmissibility X/Y",
+            "transmissibility",
+            Values::Optional(&sw.transmissibility),
+        ),
+        phase_deg: &sw.phase_lag_deg,
+        resonance_hz: Some(answer.resonance.frequency_hz),
+        limit: None,
+    }
+    .figure();
+    if let Some(f) = fn_hz {
+        let isolation = answer.isolation_frequency_ratio * f;
+        figure.panels[0].verticals.push((
+            isolation,
+            format!("isolation above {} Hz", short(isolation)),
+        ));
+    }
+    figure
 }
 
 /// (Y in m, frequency in Hz) from `base` or `road`.

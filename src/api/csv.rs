@@ -13,32 +13,6 @@ use std::io::Write;
 /// The media type of CSV answers.
 pub const TEXT_CSV: &str = "text/csv; charset=utf-8";
 
-/// Whether an `Accept` header prefers `text/csv` to `application/json` (q-values honoured;
-/// JSON wins ties and wildcards).
-pub fn prefers_csv(accept: &str) -> bool {
-    let (mut csv, mut json) = (None::<f32>, None::<f32>);
-    for range in accept.split(',') {
-        let mut parts = range.split(';');
-        let media = parts.next().unwrap_or("").trim().to_ascii_lowercase();
-        let q = parts
-            .filter_map(|p| p.trim().strip_prefix("q="))
-            .find_map(|q| q.parse::<f32>().ok())
-            .unwrap_or(1.0);
-        match media.as_str() {
-            "text/csv" => csv = Some(csv.map_or(q, |c| c.max(q))),
-            "application/json" | "application/*" | "*/*" => {
-                json = Some(json.map_or(q, |j| j.max(q)))
-            }
-            _ => {}
-        }
-    }
-    match (csv, json) {
-        (Some(c), Some(j)) => c > j,
-        (Some(c), None) => c > 0.0,
-        _ => false,
-    }
-}
-
 /// A column of a CSV answer.
 pub enum Column<'a> {
     /// Numbers.
@@ -106,26 +80,17 @@ pub fn csv_stream(slot: Slot, header: Vec<&'static str>, columns: Vec<Vec<f64>>)
     })
 }
 
-/// 406: CSV was asked for, but this answer has no table.
-pub fn nothing_to_tabulate(what: &str) -> ApiError {
+/// 406: CSV or SVG was asked for, but this answer has no series or sweep.
+pub fn nothing_to_tabulate(format: super::format::Format, what: &str) -> ApiError {
     ApiError::not_acceptable(format!(
-        "text/csv was asked for, but {what}; ask for application/json"
+        "{} was asked for, but {what}; ask for application/json",
+        format.media_type()
     ))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn accept_headers_choose_csv_only_when_preferred() {
-        assert!(prefers_csv("text/csv"));
-        assert!(prefers_csv("text/csv, application/json;q=0.5"));
-        assert!(!prefers_csv("application/json, text/csv"));
-        assert!(!prefers_csv("*/*"));
-        assert!(!prefers_csv("text/csv;q=0"));
-        assert!(prefers_csv("text/html, text/csv;q=0.9, */*;q=0.1"));
-    }
 
     #[test]
     fn missing_values_are_empty_cells() {

@@ -12,7 +12,7 @@ use axum::extract::Request;
 use axum::http::{HeaderValue, Method, StatusCode, header};
 use axum::middleware::Next;
 use axum::response::{IntoResponse, Response};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use utoipa::ToSchema;
 use utoipa::openapi::{ContentBuilder, RefOr, ResponseBuilder};
@@ -21,7 +21,7 @@ use utoipa::openapi::{ContentBuilder, RefOr, ResponseBuilder};
 pub const PROBLEM_JSON: &str = "application/problem+json";
 
 /// One invalid field of the request.
-#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct FieldError {
     /// JSON Pointer (RFC 6901) to the offending value in the request body (`""` is the body
     /// itself). For a missing field, the pointer names where it should be.
@@ -30,10 +30,15 @@ pub struct FieldError {
     /// What was expected and what was received.
     #[schema(example = "must be greater than 0, got -1")]
     pub detail: String,
+    /// For a `GET` analysis, the query parameter that carries the value (the pointer's path
+    /// with dots: `/system/mass` is `system.mass`); absent for a `POST`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(example = "system.mass")]
+    pub parameter: Option<String>,
 }
 
 /// An RFC 9457 problem details object.
-#[derive(Debug, Clone, Serialize, ToSchema)]
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
 #[schema(example = json!({
     "type": "/problems/validation-error",
     "title": "Invalid request",
@@ -45,7 +50,8 @@ pub struct FieldError {
 pub struct Problem {
     /// A URI reference naming the kind of problem: `/problems/validation-error`,
     /// `/problems/malformed-json`, `/problems/unsupported-media-type`,
-    /// `/problems/payload-too-large`, `/problems/not-found`, `/problems/method-not-allowed`,
+    /// `/problems/payload-too-large`, `/problems/uri-too-long`, `/problems/not-acceptable`,
+    /// `/problems/not-found`, `/problems/method-not-allowed`,
     /// `/problems/timeout`, `/problems/at-capacity`, `/problems/internal-error`, or
     /// `about:blank` for other HTTP statuses.
     #[serde(rename = "type")]
@@ -139,6 +145,7 @@ impl ApiError {
         ApiError::validation(vec![FieldError {
             pointer: pointer.into(),
             detail: detail.into(),
+            parameter: None,
         }])
     }
 
@@ -175,7 +182,17 @@ impl ApiError {
         )
     }
 
-    /// 406: the answer cannot be given in the media type asked for.
+    /// 414: a `GET` query too long to read.
+    pub fn uri_too_long(detail: impl Into<String>) -> Self {
+        ApiError::new(
+            StatusCode::URI_TOO_LONG,
+            "uri-too-long",
+            "URI too long",
+            detail,
+        )
+    }
+
+    /// 406: the representation asked for (CSV, SVG) does not exist for this answer.
     pub fn not_acceptable(detail: impl Into<String>) -> Self {
         ApiError::new(
             StatusCode::NOT_ACCEPTABLE,
@@ -380,7 +397,7 @@ impl utoipa::IntoResponses for ErrorResponses {
             ),
             (
                 406,
-                "`Accept: text/csv` on an answer with no series or sweep to tabulate.",
+                "CSV or SVG asked for (`Accept: text/csv`, `Accept: image/svg+xml`, `format=csv|svg`) on an answer with no series or sweep to show.",
             ),
             (
                 413,

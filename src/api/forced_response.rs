@@ -2,8 +2,10 @@
 
 use super::csv::{Column, csv_response, nothing_to_tabulate};
 use super::error::{ApiError, ErrorResponses};
+use super::format::Format;
 use super::input::{JsonBody, Qty, Reader, present, schema_fields};
 use super::json_response;
+use super::plot::{Curves, Values, short, svg_response, system_caption};
 use super::sweep::{
     Sweep, SweepInput, read_sweep, required_child, required_frequency, required_positive,
 };
@@ -206,8 +208,8 @@ pub struct ForcedResponseResponse {
     tag = "analyses",
     request_body(content = ForcedResponseRequest, content_type = "application/json"),
     responses(
-        (status = 200, description = "The steady state, resonance, sweep and limit check. With `Accept: text/csv`: the sweep as CSV, one header row with units.",
-         content((ForcedResponseResponse = "application/json"), (String = "text/csv"))),
+        (status = 200, description = "The steady state, resonance, sweep and limit check. With `Accept: text/csv` (or `format=csv`): the sweep as CSV, one header row with units; with `Accept: image/svg+xml` (or `format=svg`): amplitude and phase against frequency as an SVG plot, the resonance marked and the limit drawn.",
+         content((ForcedResponseResponse = "application/json"), (String = "text/csv"), (String = "image/svg+xml"))),
         ErrorResponses
     )
 )]
@@ -269,33 +271,87 @@ pub async fn forced_response(JsonBody(body, ctx): JsonBody) -> Result<Response, 
         f0.ok_or_else(ApiError::internal)?,
     );
     let answer = solve(&sys, f0, freq, sweep, limit)?;
-    if ctx.csv {
-        let Some(sw) = &answer.sweep else {
-            return Err(nothing_to_tabulate("this request has no sweep"));
-        };
-        let amplitude = if sys.is_torsional() {
-            "amplitude_rad"
-        } else {
-            "amplitude_m"
-        };
-        return csv_response(
-            &[
-                "frequency_hz",
-                "frequency_ratio",
-                "amplification",
-                amplitude,
-                "phase_lag_deg",
-            ],
-            &[
-                Column::Numbers(&sw.frequency_hz),
-                Column::Numbers(&sw.frequency_ratio),
-                Column::Optional(&sw.amplification),
-                Column::Optional(&sw.amplitude),
-                Column::Numbers(&sw.phase_lag_deg),
-            ],
-        );
+    match ctx.format {
+        Format::Json => json_response(&answer),
+        Format::Csv | Format::Svg => {
+            let Some(sw) = &answer.sweep else {
+                return Err(nothing_to_tabulate(ctx.format, "this request has no sweep"));
+            };
+            let torsional = sys.is_torsional();
+            if ctx.format == Format::Svg {
+                return svg_response(&curves(&sys, &answer, sw).figure());
+            }
+            csv_response(
+                &[
+                    "frequency_hz",
+                    "frequency_ratio",
+                    "amplification",
+                    if torsional {
+                        "amplitude_rad"
+                    } else {
+                        "amplitude_m"
+                    },
+                    "phase_lag_deg",
+                ],
+                &[
+                    Column::Numbers(&sw.frequency_hz),
+                    Column::Numbers(&sw.frequency_ratio),
+                    Column::Optional(&sw.amplification),
+                    Column::Optional(&sw.amplitude),
+                    Column::Numbers(&sw.phase_lag_deg),
+                ],
+            )
+        }
     }
-    json_response(&answer)
+}
+
+/// The sweep's plot: the amplitude (the amplification without a stiffness) and the phase.
+fn curves<'a>(sys: &Sdof, answer: &ForcedResponseResponse, sw: &'a ForcedSweep) -> Curves<'a> {
+    let torsional = sys.is_torsional();
+    let magnitude = if answer.static_deflection.is_some() {
+        (
+            if torsional {
+                "amplitude [rad]"
+            } else {
+                "amplitude [m]"
+            },
+            "amplitude",
+            Values::Optional(&sw.amplitude),
+        )
+    } else {
+        (
+            "amplification X/(F0/k)",
+            "amplification",
+            Values::Optional(&sw.amplification),
+        )
+    };
+    Curves {
+        title: format!(
+            "Forced response ({})",
+            system_caption(
+                sys.damping_ratio(),
+                sys.natural_frequency().map(|w| w / TAU)
+            )
+        ),
+        frequency_hz: &sw.frequency_hz,
+        magnitude,
+        phase_deg: &sw.phase_lag_deg,
+        resonance_hz: answer.resonance.as_ref().map(|r| r.frequency_hz),
+        limit: answer
+            .limit
+            .as_ref()
+            .filter(|_| answer.static_deflection.is_some())
+            .map(|l| {
+                (
+                    l.amplitude,
+                    format!(
+                        "limit {} {}",
+                        short(l.amplitude),
+                        if torsional { "rad" } else { "m" }
+                    ),
+                )
+            }),
+    }
 }
 
 fn solve(

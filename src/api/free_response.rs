@@ -3,7 +3,9 @@
 use super::csv::{Column, csv_response, csv_stream};
 use super::error::{ApiError, ErrorResponses};
 use super::finite::first_non_finite;
+use super::format::Format;
 use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields};
+use super::plot::{Figure, short, svg_response, system_caption, time_history};
 use super::system::{Accept, Properties, SystemInput, read_initial, read_system};
 use super::{Slot, json_response, stream_json, write_floats};
 use crate::solver::Sdof;
@@ -12,6 +14,7 @@ use crate::units::Dimension;
 use axum::response::IntoResponse;
 use axum::response::Response;
 use serde::Serialize;
+use std::f64::consts::TAU;
 use std::io::Write;
 use std::sync::LazyLock;
 use utoipa::ToSchema;
@@ -201,8 +204,8 @@ pub struct FreeResponseResponse {
     tag = "analyses",
     request_body(content = FreeResponseRequest, content_type = "application/json"),
     responses(
-        (status = 200, description = "The motion: properties, closed form, exact peak, series. With `Accept: text/csv`: the series as CSV, one header row with units.",
-         content((FreeResponseResponse = "application/json"), (String = "text/csv"))),
+        (status = 200, description = "The motion: properties, closed form, exact peak, series. With `Accept: text/csv` (or `format=csv`): the series as CSV, one header row with units; with `Accept: image/svg+xml` (or `format=svg`): displacement and velocity against time as an SVG plot.",
+         content((FreeResponseResponse = "application/json"), (String = "text/csv"), (String = "image/svg+xml"))),
         ErrorResponses
     )
 )]
@@ -226,17 +229,19 @@ pub async fn free_response(JsonBody(body, ctx): JsonBody) -> Result<Response, Ap
 
     let first_order = (sys.wn2() == 0.0 && sys.decay_rate() != 0.0).then(|| 0.5 / sys.decay_rate());
     let stream_from = ctx.limits.heavy_threshold as usize;
-    let csv = ctx.csv;
+    let format = ctx.format;
     ctx.run(points as u64, move |slot| {
         let motion = sys.free_motion(x0, v0)?;
         if let Some(f) = friction {
-            return with_friction(&sys, x0, v0, f, duration, points, csv);
+            return with_friction(&sys, x0, v0, f, duration, points, format);
         }
         let duration = duration.unwrap_or_else(|| motion.default_duration());
         // Sampled in full first: an overflow is a 422 before a byte of the answer is sent.
         let series = motion.sample(duration, points)?;
-        if csv {
-            return Ok(series_csv(slot, &sys, series, points >= stream_from));
+        match format {
+            Format::Csv => return Ok(series_csv(slot, &sys, series, points >= stream_from)),
+            Format::Svg => return svg_response(&series_figure(&sys, &series, None)),
+            Format::Json => {}
         }
         let peak = motion.peak(duration);
         let (amplitude, phase) = motion.amplitude_phase().unzip();
@@ -299,6 +304,35 @@ fn series_csv(slot: Slot, sys: &Sdof, s: Series, stream: bool) -> Response {
         Column::Numbers(&s.acceleration),
     ];
     csv_response(&header, &columns).unwrap_or_else(IntoResponse::into_response)
+}
+
+/// The series' plot: displacement and velocity against time.
+fn series_figure<'a>(sys: &Sdof, s: &'a Series, friction: Option<f64>) -> Figure<'a> {
+    let (x, v) = if sys.is_torsional() {
+        ("angle [rad]", "angular velocity [rad/s]")
+    } else {
+        ("displacement [m]", "velocity [m/s]")
+    };
+    let mut caption = system_caption(
+        sys.damping_ratio(),
+        sys.natural_frequency().map(|w| w / TAU),
+    );
+    if let Some(f) = friction {
+        caption = format!("{caption}, friction {} N", short(f));
+    }
+    let title = if caption.is_empty() {
+        "Free response".to_string()
+    } else {
+        format!("Free response ({caption})")
+    };
+    time_history(
+        title,
+        &s.time,
+        vec![
+            (x, "displacement", &s.displacement),
+            (v, "velocity", &s.velocity),
+        ],
+    )
 }
 
 /// A large answer, streamed: the head (properties, response) is checked and serialized as
@@ -439,7 +473,7 @@ fn with_friction(
     friction: f64,
     duration: Option<f64>,
     points: usize,
-    csv: bool,
+    format: Format,
 ) -> Result<Response, ApiError> {
     let motion = sys
         .coulomb_motion(x0, v0, friction)
@@ -463,7 +497,10 @@ fn with_friction(
         series.velocity.push(v);
         series.acceleration.push(a);
     }
-    if csv {
+    if format == Format::Svg {
+        return svg_response(&series_figure(sys, &series, Some(friction)));
+    }
+    if format == Format::Csv {
         let columns = [
             Column::Numbers(&series.time),
             Column::Numbers(&series.displacement),

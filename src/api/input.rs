@@ -7,6 +7,7 @@
 //! known field names ([`schema_fields`]), so the docs and the unknown-field check cannot drift.
 
 use super::error::{ApiError, FieldError};
+use super::format::Format;
 use crate::units::{Dimension, Quantity, closest};
 use axum::body::Bytes;
 use axum::extract::{FromRequest, Request};
@@ -50,11 +51,7 @@ impl<S: Send + Sync> FromRequest<S> for JsonBody {
             .get::<super::Ctx>()
             .cloned()
             .ok_or_else(ApiError::internal)?;
-        ctx.csv = req
-            .headers()
-            .get(header::ACCEPT)
-            .and_then(|v| v.to_str().ok())
-            .is_some_and(super::csv::prefers_csv);
+        ctx.format = requested_format(&req)?;
         let bytes = Bytes::from_request(req, state).await.map_err(|rejection| {
             if rejection.status() == axum::http::StatusCode::PAYLOAD_TOO_LARGE {
                 ApiError::payload_too_large(limit)
@@ -64,6 +61,58 @@ impl<S: Send + Sync> FromRequest<S> for JsonBody {
         })?;
         parse_json(&bytes).map(|v| JsonBody(v, ctx))
     }
+}
+
+/// The representation a request asks for: `format=json|csv|svg` in the query, else `Accept`.
+pub fn requested_format(req: &Request) -> Result<Format, ApiError> {
+    let query = req.uri().query().unwrap_or("");
+    for (key, value) in form_urlencoded_pairs(query) {
+        if key == "format" {
+            return Format::from_name(&value).ok_or_else(|| {
+                ApiError::bad_request(format!(
+                    "the query parameter format must be one of json, csv, svg; got \"{value}\""
+                ))
+            });
+        }
+    }
+    Ok(req
+        .headers()
+        .get(header::ACCEPT)
+        .and_then(|v| v.to_str().ok())
+        .map_or(Format::Json, Format::from_accept))
+}
+
+/// The `key=value` pairs of a query string, percent- and `+`-decoded (invalid UTF-8 replaced).
+pub fn form_urlencoded_pairs(query: &str) -> impl Iterator<Item = (String, String)> + '_ {
+    query.split('&').filter(|p| !p.is_empty()).map(|pair| {
+        let (k, v) = pair.split_once('=').unwrap_or((pair, ""));
+        (percent_decode(k), percent_decode(v))
+    })
+}
+
+fn percent_decode(text: &str) -> String {
+    let hex = |b: u8| (b as char).to_digit(16).map(|d| d as u8);
+    let bytes = text.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        match bytes[i] {
+            b'+' => out.push(b' '),
+            b'%' => match (
+                bytes.get(i + 1).and_then(|&b| hex(b)),
+                bytes.get(i + 2).and_then(|&b| hex(b)),
+            ) {
+                (Some(h), Some(l)) => {
+                    out.push(h * 16 + l);
+                    i += 2;
+                }
+                _ => out.push(b'%'),
+            },
+            b => out.push(b),
+        }
+        i += 1;
+    }
+    String::from_utf8_lossy(&out).into_owned()
 }
 
 /// The configured body limit, put in the request's extensions by the router, for messages.
@@ -254,6 +303,7 @@ impl Reader {
         self.errors.push(FieldError {
             pointer: pointer.into(),
             detail: detail.into(),
+            parameter: None,
         });
     }
 

@@ -12,10 +12,13 @@ pub mod equivalent;
 pub mod error;
 pub mod finite;
 pub mod forced_response;
+pub mod format;
 pub mod free_response;
 pub mod impact;
 pub mod input;
 pub mod observe;
+pub mod plot;
+pub mod query;
 pub mod rotating_imbalance;
 pub mod stability;
 pub mod sweep;
@@ -113,7 +116,7 @@ pub struct Ctx {
     pub limits: Arc<Limits>,
     heavy: Arc<tokio::sync::Semaphore>,
     /// The client prefers `text/csv` to JSON (`Accept`): series and sweeps come as CSV.
-    pub csv: bool,
+    pub format: format::Format,
 }
 
 impl Ctx {
@@ -121,7 +124,7 @@ impl Ctx {
         Ctx {
             limits: Arc::new(limits.clone()),
             heavy: Arc::new(tokio::sync::Semaphore::new(limits.heavy_concurrency.max(1))),
-            csv: false,
+            format: format::Format::Json,
         }
     }
 
@@ -168,7 +171,12 @@ not exist is `null`, never NaN.\n\n\
 to 100,000 pairs, batches up to 100 items, 30 s per request (`REQUEST_TIMEOUT_SECS`). Large \
 requests run in a bounded number of slots (`HEAVY_CONCURRENCY`): beyond them, 503 with \
 `Retry-After`.\n\n\
-**CSV.** Series and sweeps answer `text/csv` when asked with `Accept: text/csv`.\n\n\
+**CSV and plots.** Series and sweeps answer CSV (`Accept: text/csv` or `format=csv`: one \
+header row whose names carry units) or an SVG plot (`Accept: image/svg+xml` or `format=svg`).\n\n\
+**GET.** Every analysis but the batch also answers `GET /v1/<analysis>?<query>`, its request \
+flattened with dots (`?system.mass=10&system.stiffness=1000&force.amplitude=10`), for \
+`<img src>` and links: same validation (each error names its `parameter`), `ETag` and \
+`Cache-Control: public, max-age=86400`.\n\n\
 **Tracing.** Every answer carries `x-request-id` (the client's, or a generated one); \
 `GET /metrics` gives Prometheus counters and latency histograms.",
         license(name = "MIT"),
@@ -227,6 +235,7 @@ pub fn openapi() -> serde_json::Value {
     doc.info.version = env!("CARGO_PKG_VERSION").to_string();
     let mut value = serde_json::to_value(&doc).unwrap_or_default();
     input::finish_quantity_fields(&mut value);
+    query::document_get(&mut value);
     value
 }
 
@@ -268,6 +277,7 @@ pub fn with_layers(app: Router, config: &Config) -> Router {
     let ctx = Ctx::new(&config.limits);
     let ids = Arc::new(observe::IdSource::new());
     let metrics = Arc::new(observe::Metrics::default());
+    let get_routes = query::GetRoutes::from_spec(&openapi());
     let app = app
         .layer(DefaultBodyLimit::max(limit))
         .layer(middleware::from_fn(move |mut req: Request, next: Next| {
@@ -281,6 +291,9 @@ pub fn with_layers(app: Router, config: &Config) -> Router {
     // a 405: the layers that must see the final response wrap the whole app as one service.
     Router::new()
         .fallback_service(app)
+        .layer(middleware::from_fn(move |req: Request, next: Next| {
+            query::get_as_post(get_routes.clone(), req, next)
+        }))
         .layer(TimeoutLayer::with_status_code(
             StatusCode::SERVICE_UNAVAILABLE,
             config.request_timeout,

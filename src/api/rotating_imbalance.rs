@@ -2,8 +2,10 @@
 
 use super::csv::{Column, csv_response, nothing_to_tabulate};
 use super::error::{ApiError, ErrorResponses};
+use super::format::Format;
 use super::input::{JsonBody, Qty, Reader, present, schema_fields};
 use super::json_response;
+use super::plot::{Curves, Figure, Values, short, svg_response, system_caption};
 use super::sweep::{Sweep, SweepInput, read_sweep, required_frequency, required_positive};
 use super::system::{Accept, Properties, SystemInput, read_system, require_translational};
 use crate::solver::Sdof;
@@ -174,8 +176,8 @@ pub struct RotatingImbalanceResponse {
     tag = "analyses",
     request_body(content = RotatingImbalanceRequest, content_type = "application/json"),
     responses(
-        (status = 200, description = "The steady state, resonance, high-speed limit and sweep. With `Accept: text/csv`: the sweep as CSV, one header row with units.",
-         content((RotatingImbalanceResponse = "application/json"), (String = "text/csv"))),
+        (status = 200, description = "The steady state, resonance, high-speed limit and sweep. With `Accept: text/csv` (or `format=csv`): the sweep as CSV, one header row with units; with `Accept: image/svg+xml` (or `format=svg`): amplitude and phase against rotor speed as an SVG plot, the resonance marked and U/M drawn.",
+         content((RotatingImbalanceResponse = "application/json"), (String = "text/csv"), (String = "image/svg+xml"))),
         ErrorResponses
     )
 )]
@@ -212,30 +214,69 @@ pub async fn rotating_imbalance(JsonBody(body, ctx): JsonBody) -> Result<Respons
         return Err(ApiError::internal());
     };
     let answer = solve(&sys, u, hz, sweep)?;
-    if ctx.csv {
-        let Some(sw) = &answer.sweep else {
-            return Err(nothing_to_tabulate("this request has no sweep"));
-        };
-        return csv_response(
-            &[
-                "frequency_hz",
-                "frequency_rpm",
-                "frequency_ratio",
-                "amplification",
-                "amplitude_m",
-                "phase_lag_deg",
-            ],
-            &[
-                Column::Numbers(&sw.frequency_hz),
-                Column::Numbers(&sw.frequency_rpm),
-                Column::Numbers(&sw.frequency_ratio),
-                Column::Optional(&sw.amplification),
-                Column::Optional(&sw.amplitude),
-                Column::Numbers(&sw.phase_lag_deg),
-            ],
-        );
+    match ctx.format {
+        Format::Json => json_response(&answer),
+        Format::Csv | Format::Svg => {
+            let Some(sw) = &answer.sweep else {
+                return Err(nothing_to_tabulate(ctx.format, "this request has no sweep"));
+            };
+            if ctx.format == Format::Svg {
+                return svg_response(&figure(&sys, &answer, sw));
+            }
+            csv_response(
+                &[
+                    "frequency_hz",
+                    "frequency_rpm",
+                    "frequency_ratio",
+                    "amplification",
+                    "amplitude_m",
+                    "phase_lag_deg",
+                ],
+                &[
+                    Column::Numbers(&sw.frequency_hz),
+                    Column::Numbers(&sw.frequency_rpm),
+                    Column::Numbers(&sw.frequency_ratio),
+                    Column::Optional(&sw.amplification),
+                    Column::Optional(&sw.amplitude),
+                    Column::Numbers(&sw.phase_lag_deg),
+                ],
+            )
+        }
     }
-    json_response(&answer)
+}
+
+/// The sweep's plot: amplitude and phase against rotor speed, the resonance marked and the
+/// high-speed amplitude U/M drawn.
+fn figure<'a>(
+    sys: &Sdof,
+    answer: &RotatingImbalanceResponse,
+    sw: &'a ImbalanceSweep,
+) -> Figure<'a> {
+    let mut figure = Curves {
+        title: format!(
+            "Rotating imbalance ({})",
+            system_caption(
+                sys.damping_ratio(),
+                sys.natural_frequency().map(|w| w / TAU)
+            )
+        ),
+        frequency_hz: &sw.frequency_hz,
+        magnitude: (
+            "amplitude [m]",
+            "amplitude",
+            Values::Optional(&sw.amplitude),
+        ),
+        phase_deg: &sw.phase_lag_deg,
+        resonance_hz: answer.resonance.as_ref().map(|r| r.frequency_hz),
+        limit: None,
+    }
+    .figure();
+    figure.x_label = "rotor speed [Hz]";
+    figure.panels[0].horizontals.push((
+        answer.high_speed_amplitude,
+        format!("U/M = {} m", short(answer.high_speed_amplitude)),
+    ));
+    figure
 }
 
 /// The total mass is required where the analysis divides by it.

@@ -2,8 +2,10 @@
 
 use super::csv::{Column, csv_response};
 use super::error::{ApiError, ErrorResponses};
+use super::format::Format;
 use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields, show};
 use super::json_response;
+use super::plot::{Figure, Line, Panel, Values, short, svg_response};
 use super::sweep::DEFAULT_SWEEP_POINTS;
 use super::system::{Accept, Properties, Root, SystemInput, read_system, require_translational};
 use crate::solver::Sdof;
@@ -235,8 +237,8 @@ pub struct RootLocusResponse {
     tag = "analyses",
     request_body(content = RootLocusRequest, content_type = "application/json"),
     responses(
-        (status = 200, description = "The roots along the range and the breakaway point. With `Accept: text/csv`: the roots per value as CSV, one header row with units.",
-         content((RootLocusResponse = "application/json"), (String = "text/csv"))),
+        (status = 200, description = "The roots along the range and the breakaway point. With `Accept: text/csv` (or `format=csv`): the roots per value as CSV, one header row with units; with `Accept: image/svg+xml` (or `format=svg`): the two branches in the complex plane as an SVG plot, the breakaway point and the stability boundary marked.",
+         content((RootLocusResponse = "application/json"), (String = "text/csv"), (String = "image/svg+xml"))),
         ErrorResponses
     )
 )]
@@ -277,7 +279,55 @@ pub async fn root_locus(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiEr
         stability.push(ch.stability.as_str());
         motion.push(ch.motion.as_str());
     }
-    if ctx.csv {
+    if ctx.format == Format::Svg {
+        let branch = |i: usize| -> (Vec<f64>, Vec<f64>) {
+            roots
+                .iter()
+                .filter_map(|r: &Vec<Root>| r.get(i).map(|x| (x.re, x.im)))
+                .unzip()
+        };
+        let ((re1, im1), (re2, im2)) = (branch(0), branch(1));
+        let name = match parameter {
+            Parameter::Mass => "mass",
+            Parameter::Damping => "damping",
+            Parameter::Stiffness => "stiffness",
+        };
+        let mut verticals = vec![(0.0, "stability boundary Re s = 0".to_string())];
+        if let Some((value, root)) = breakaway(m, c, k, parameter) {
+            verticals.push((
+                root,
+                format!("breakaway s = {} at {name} = {}", short(root), short(value)),
+            ));
+        }
+        return svg_response(&Figure {
+            title: format!(
+                "Root locus: {name} from {} to {}",
+                short(values.first().copied().unwrap_or(0.0)),
+                short(values.last().copied().unwrap_or(0.0))
+            ),
+            x_label: "real part [1/s]",
+            x_log: false,
+            panels: vec![Panel {
+                y_label: "imaginary part [rad/s]",
+                y_log: false,
+                lines: vec![
+                    Line {
+                        name: "root 1",
+                        x: &re1,
+                        y: Values::Numbers(&im1),
+                    },
+                    Line {
+                        name: "root 2",
+                        x: &re2,
+                        y: Values::Numbers(&im2),
+                    },
+                ],
+                verticals,
+                horizontals: Vec::new(),
+            }],
+        });
+    }
+    if ctx.format == Format::Csv {
         let value = match (physical_base, parameter) {
             (true, Parameter::Mass) => "mass_kg",
             (true, Parameter::Damping) => "damping_n_s_m",

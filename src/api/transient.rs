@@ -2,8 +2,10 @@
 
 use super::csv::csv_stream;
 use super::error::{ApiError, ErrorResponses};
+use super::format::Format;
 use super::free_response::{DEFAULT_POINTS, PeakOutput};
 use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields, show};
+use super::plot::{svg_response, system_caption, time_history};
 use super::system::{Accept, Properties, SystemInput, load_dimensions, read_initial, read_system};
 use super::{Slot, json_response_sized};
 use crate::solver::Sdof;
@@ -227,8 +229,8 @@ struct Excitation {
     tag = "analyses",
     request_body(content = TransientRequest, content_type = "application/json"),
     responses(
-        (status = 200, description = "Peak, largest forces, pulse end, residual vibration, series. With `Accept: text/csv`: the series as CSV, one header row with units.",
-         content((TransientResponse = "application/json"), (String = "text/csv"))),
+        (status = 200, description = "Peak, largest forces, pulse end, residual vibration, series. With `Accept: text/csv` (or `format=csv`): the series as CSV, one header row with units; with `Accept: image/svg+xml` (or `format=svg`): displacement and the applied force against time as an SVG plot.",
+         content((TransientResponse = "application/json"), (String = "text/csv"), (String = "image/svg+xml"))),
         ErrorResponses
     )
 )]
@@ -261,9 +263,9 @@ pub async fn transient_response(JsonBody(body, ctx): JsonBody) -> Result<Respons
     );
     let points = points.unwrap_or(DEFAULT_POINTS) as usize;
     let weight = (points as u64).max(ex.segments.len() as u64);
-    let csv = ctx.csv;
+    let format = ctx.format;
     ctx.run(weight, move |slot| {
-        solve(&sys, x0, v0, &ex, duration, points, csv.then_some(slot))
+        solve(&sys, x0, v0, &ex, duration, points, (format, slot))
     })
     .await
 }
@@ -275,7 +277,7 @@ fn solve(
     ex: &Excitation,
     duration: Option<f64>,
     points: usize,
-    csv: Option<Slot>,
+    (format, slot): (Format, Slot),
 ) -> Result<Response, ApiError> {
     let tr = Transient::new(sys, x0, v0, &ex.segments)
         .map_err(|e| ApiError::field("/excitation", e.to_string()))?;
@@ -293,7 +295,47 @@ fn solve(
     let duration = duration.unwrap_or_else(|| ex.end + free_window.max(forcing_window));
     let (_, c, k) = tr.coefficients();
     let samples = tr.sample(duration, points);
-    if let Some(slot) = csv {
+    if format == Format::Svg {
+        let columns = [
+            sample_times(duration, points),
+            samples.iter().map(|s| s.displacement).collect(),
+            samples.iter().map(|s| s.force).collect(),
+        ];
+        let torsional = sys.is_torsional();
+        let caption = system_caption(
+            sys.damping_ratio(),
+            sys.natural_frequency().map(|w| w / TAU),
+        );
+        return svg_response(&time_history(
+            format!("Transient response ({caption})"),
+            &columns[0],
+            vec![
+                (
+                    if torsional {
+                        "angle [rad]"
+                    } else {
+                        "displacement [m]"
+                    },
+                    "displacement",
+                    &columns[1],
+                ),
+                (
+                    if torsional {
+                        "torque [N·m]"
+                    } else {
+                        "force [N]"
+                    },
+                    if torsional {
+                        "applied torque"
+                    } else {
+                        "applied force"
+                    },
+                    &columns[2],
+                ),
+            ],
+        ));
+    }
+    if format == Format::Csv {
         let header = if sys.is_torsional() {
             vec![
                 "time_s",

@@ -1,6 +1,6 @@
 //! Every error class, from every layer, is problem+json naming what was wrong.
 
-use crate::helpers::{spawn_app, spawn_app_with};
+use crate::helpers::{TestApp, spawn_app, spawn_app_with};
 use serde_json::json;
 use std::time::Duration;
 use vibration_api::api::Config;
@@ -76,10 +76,26 @@ async fn an_unknown_path_is_404_problem() {
 #[tokio::test]
 async fn a_wrong_method_is_405_problem_that_keeps_allow() {
     let app = spawn_app().await;
-    let answer = app.get(FREE).await;
+    // The batch route takes POST only.
+    let answer = app.get("/v1/batch").await;
     answer.assert_problem(405);
     assert_eq!(answer.headers["allow"], "POST");
     assert!(answer.text.contains("allowed: POST"), "{}", answer.text);
+    // An analysis answers GET (its query) as well.
+    let response = app
+        .client
+        .delete(format!("{}{FREE}", app.base))
+        .send()
+        .await
+        .expect("request sent");
+    let answer = TestApp::read(response).await;
+    answer.assert_problem(405);
+    assert_eq!(answer.headers["allow"], "GET,HEAD,POST");
+    assert!(
+        answer.text.contains("allowed: GET,HEAD,POST"),
+        "{}",
+        answer.text
+    );
 }
 
 #[tokio::test]

@@ -1,0 +1,104 @@
+//! Content negotiation: which representation an analysis answers with.
+//!
+//! JSON is the default. `Accept: text/csv` asks for the series or sweep as CSV,
+//! `Accept: image/svg+xml` for an SVG plot of it; q-values are honoured and JSON wins ties and
+//! wildcards (`*/*`), so that a browser's `<img>` (which prefers images) gets SVG and everything
+//! else gets JSON. A `format=json|csv|svg` query parameter overrides `Accept`.
+
+/// A representation of an answer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Format {
+    /// `application/json` (the default).
+    #[default]
+    Json,
+    /// `text/csv`: the series or sweep, one header row with units.
+    Csv,
+    /// `image/svg+xml`: a plot of the series or sweep.
+    Svg,
+}
+
+impl Format {
+    /// The values of the `format` query parameter.
+    pub const NAMES: [&'static str; 3] = ["json", "csv", "svg"];
+
+    /// The format named by a `format` query parameter value.
+    pub fn from_name(name: &str) -> Option<Format> {
+        match name.trim().to_ascii_lowercase().as_str() {
+            "json" => Some(Format::Json),
+            "csv" => Some(Format::Csv),
+            "svg" => Some(Format::Svg),
+            _ => None,
+        }
+    }
+
+    /// The media type this format is asked for with.
+    pub fn media_type(self) -> &'static str {
+        match self {
+            Format::Json => "application/json",
+            Format::Csv => "text/csv",
+            Format::Svg => super::plot::IMAGE_SVG,
+        }
+    }
+
+    /// The format an `Accept` header prefers.
+    pub fn from_accept(accept: &str) -> Format {
+        let (mut csv, mut json, mut svg) = (None::<f32>, None::<f32>, None::<f32>);
+        let raise = |slot: &mut Option<f32>, q: f32| *slot = Some(slot.map_or(q, |s| s.max(q)));
+        for range in accept.split(',') {
+            let mut parts = range.split(';');
+            let media = parts.next().unwrap_or("").trim().to_ascii_lowercase();
+            let q = parts
+                .filter_map(|p| p.trim().strip_prefix("q="))
+                .find_map(|q| q.parse::<f32>().ok())
+                .unwrap_or(1.0);
+            match media.as_str() {
+                "text/csv" => raise(&mut csv, q),
+                "image/svg+xml" | "image/*" => raise(&mut svg, q),
+                "application/json" | "application/*" | "*/*" => raise(&mut json, q),
+                _ => {}
+            }
+        }
+        let json = json.unwrap_or(0.0);
+        let (csv, svg) = (csv.unwrap_or(0.0), svg.unwrap_or(0.0));
+        if csv > json && csv >= svg {
+            Format::Csv
+        } else if svg > json && svg > csv {
+            Format::Svg
+        } else {
+            Format::Json
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn accept_headers_choose_csv_or_svg_only_when_preferred() {
+        assert_eq!(Format::from_accept("text/csv"), Format::Csv);
+        assert_eq!(
+            Format::from_accept("text/csv, application/json;q=0.5"),
+            Format::Csv
+        );
+        assert_eq!(
+            Format::from_accept("application/json, text/csv"),
+            Format::Json
+        );
+        assert_eq!(Format::from_accept("*/*"), Format::Json);
+        assert_eq!(Format::from_accept("text/csv;q=0"), Format::Json);
+        assert_eq!(
+            Format::from_accept("text/html, text/csv;q=0.9, */*;q=0.1"),
+            Format::Csv
+        );
+        assert_eq!(Format::from_accept("image/svg+xml"), Format::Svg);
+        // What Chromium sends for an <img>.
+        assert_eq!(
+            Format::from_accept("image/avif,image/webp,image/apng,image/svg+xml,image/*,*/*;q=0.8"),
+            Format::Svg
+        );
+        assert_eq!(Format::from_accept("image/png"), Format::Json);
+        assert_eq!(Format::from_name(" SVG "), Some(Format::Svg));
+        assert_eq!(Format::from_name("png"), None);
+    }
+}

@@ -1,0 +1,676 @@
+//! `GET /v1/<analysis>?<query>`: every analysis as a URL, for `<img src>`, links and caches.
+//!
+//! The query is the request's fields flattened with dots
+//! (`?system.mass=10&system.stiffness=1000&force.amplitude=10&sweep.from=0.1`); a numeric
+//! segment is an array index (`excitation.segments.0.type=step`), and a value that is a JSON
+//! array (`excitation.times=[0,0.1,0.2]`) is taken as one. Values are read as JSON would
+//! have them: numbers, `true`/`false`, `null`, otherwise strings (`system.mass=10 kg`). The
+//! `format` parameter (`json`, `csv`, `svg`) overrides `Accept`.
+//!
+//! [`get_as_post`] turns such a request into the `POST` it stands for, so that it meets the
+//! same validation; its errors name the query parameter (`parameter`) beside the pointer.
+//! A successful answer is a pure function of the URL (and of the version of the service): it
+//! carries an `ETag` and `Cache-Control: public, max-age=86400`, and a matching
+//! `If-None-Match` is answered 304 without computing anything.
+
+use super::error::{ApiError, FieldError, PROBLEM_JSON, Problem};
+use super::format::Format;
+use super::input::form_urlencoded_pairs;
+use axum::body::{Body, to_bytes};
+use axum::extract::Request;
+use axum::http::{HeaderValue, Method, StatusCode, header};
+use axum::middleware::Next;
+use axum::response::{IntoResponse, Response};
+use serde_json::{Map, Value};
+use std::collections::{BTreeMap, HashMap};
+use std::sync::Arc;
+
+/// The longest query string read, bytes.
+pub const MAX_QUERY_BYTES: usize = 16 * 1024;
+
+/// How long caches may keep a successful answer, seconds.
+pub const MAX_AGE_S: u32 = 86_400;
+
+/// How a query parameter's text is read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    /// A list: `1,2,3` or a JSON array `[1,2,3]`.
+    List,
+    /// Text, even when it looks like a number (`balance_grade=6.3`).
+    Text,
+}
+
+/// The routes that answer `GET` as well as `POST`, with their parameters that are not read as
+/// JSON scalars.
+#[derive(Clone, Default)]
+pub struct GetRoutes(pub Arc<HashMap<String, HashMap<String, Kind>>>);
+
+impl GetRoutes {
+    /// The `GET` operations of a spec (see [`document_get`]).
+    pub fn from_spec(spec: &Value) -> GetRoutes {
+        let mut routes = HashMap::new();
+        for (path, ops) in spec["paths"].as_object().into_iter().flatten() {
+            let Some(params) = ops.pointer("/get/parameters").and_then(Value::as_array) else {
+                continue;
+            };
+            let kinds = params
+                .iter()
+                .filter_map(|p| {
+                    let name = p["name"].as_str()?.to_string();
+                    if p.get("content").is_some() || p["schema"]["type"] == "array" {
+                        Some((name, Kind::List))
+                    } else if p["schema"]["type"] == "string" {
+                        Some((name, Kind::Text))
+                    } else {
+                        None
+                    }
+                })
+                .collect();
+            routes.insert(path.clone(), kinds);
+        }
+        GetRoutes(Arc::new(routes))
+    }
+}
+
+/// A middleware: a `GET` (or `HEAD`) on an analysis route becomes the `POST` of its query.
+pub async fn get_as_post(routes: GetRoutes, req: Request, next: Next) -> Response {
+    let is_get = req.method() == Method::GET || req.method() == Method::HEAD;
+    let path = req.uri().path().to_string();
+    let Some(kinds) = routes.0.get(&path) else {
+        return next.run(req).await;
+    };
+    if !is_get {
+        // A 405 on these routes allows GET too.
+        let mut response = next.run(req).await;
+        if response.status() == StatusCode::METHOD_NOT_ALLOWED {
+            response
+                .headers_mut()
+                .insert(header::ALLOW, HeaderValue::from_static("GET,HEAD,POST"));
+        }
+        return response;
+    }
+    let head = req.method() == Method::HEAD;
+    match answer(req, &path, kinds, next).await {
+        Ok(mut response) if head => {
+            *response.body_mut() = Body::empty();
+            response
+        }
+        Ok(response) => response,
+        Err(e) => e.into_response(),
+    }
+}
+
+async fn answer(
+    req: Request,
+    path: &str,
+    kinds: &HashMap<String, Kind>,
+    next: Next,
+) -> Result<Response, ApiError> {
+    let query = req.uri().query().unwrap_or("").to_string();
+    if query.len() > MAX_QUERY_BYTES {
+        return Err(ApiError::uri_too_long(format!(
+            "the query string is {} bytes, more than the {MAX_QUERY_BYTES} a GET reads; \
+                 POST the request as JSON instead",
+            query.len()
+        )));
+    }
+    let (body, format) = parse_query(&query, kinds).map_err(ApiError::validation)?;
+    let format = format.unwrap_or_else(|| {
+        req.headers()
+            .get(header::ACCEPT)
+            .and_then(|v| v.to_str().ok())
+            .map_or(Format::Json, Format::from_accept)
+    });
+    let etag = etag(path, &query, format);
+    if req
+        .headers()
+        .get(header::IF_NONE_MATCH)
+        .and_then(|v| v.to_str().ok())
+        .is_some_and(|v| v.split(',').any(|t| t.trim() == etag || t.trim() == "*"))
+    {
+        let mut response = StatusCode::NOT_MODIFIED.into_response();
+        cache_headers(&mut response, &etag);
+        return Ok(response);
+    }
+    let (mut parts, _) = req.into_parts();
+    parts.method = Method::POST;
+    // The query is spent: the POST carries the format in Accept.
+    parts.uri = path.parse().map_err(|_| ApiError::internal())?;
+    parts.headers.insert(
+        header::CONTENT_TYPE,
+        HeaderValue::from_static("application/json"),
+    );
+    parts.headers.insert(
+        header::ACCEPT,
+        HeaderValue::from_static(format.media_type()),
+    );
+    parts.headers.remove(header::CONTENT_LENGTH);
+    let bytes = serde_json::to_vec(&body).map_err(|_| ApiError::internal())?;
+    let response = next
+        .run(Request::from_parts(parts, Body::from(bytes)))
+        .await;
+    let status = response.status();
+    if status.is_success() {
+        let mut response = response;
+        if format != Format::Json && is_json(&response) {
+            return Err(super::csv::nothing_to_tabulate(
+                format,
+                "this analysis answers with JSON only",
+            ));
+        }
+        cache_headers(&mut response, &etag);
+        return Ok(response);
+    }
+    if status == StatusCode::UNPROCESSABLE_ENTITY {
+        return Ok(name_parameters(response).await);
+    }
+    Ok(response)
+}
+
+fn is_json(response: &Response) -> bool {
+    response
+        .headers()
+        .get(header::CONTENT_TYPE)
+        .is_some_and(|v| v.as_bytes().starts_with(b"application/json"))
+}
+
+fn cache_headers(response: &mut Response, etag: &str) {
+    let headers = response.headers_mut();
+    if let Ok(v) = HeaderValue::from_str(etag) {
+        headers.insert(header::ETAG, v);
+    }
+    if let Ok(v) = HeaderValue::from_str(&format!("public, max-age={MAX_AGE_S}")) {
+        headers.insert(header::CACHE_CONTROL, v);
+    }
+    headers.insert(header::VARY, HeaderValue::from_static("Accept"));
+}
+
+/// A strong validator for the answer to this URL in this format from this version: FNV-1a
+/// over them (the answer is a pure function of them).
+fn etag(path: &str, query: &str, format: Format) -> String {
+    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    let parts = [env!("CARGO_PKG_VERSION"), path, query, format.media_type()];
+    for part in parts {
+        for &b in part.as_bytes().iter().chain(&[0u8]) {
+            hash ^= u64::from(b);
+            hash = hash.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    format!("\"{hash:016x}\"")
+}
+
+/// Adds to each field error of a 422 the query parameter it is about.
+async fn name_parameters(response: Response) -> Response {
+    let (parts, body) = response.into_parts();
+    let Ok(bytes) = to_bytes(body, 1 << 20).await else {
+        return ApiError::internal().into_response();
+    };
+    let mut problem: Problem = match serde_json::from_slice(&bytes) {
+        Ok(v) => v,
+        Err(_) => return Response::from_parts(parts, Body::from(bytes)),
+    };
+    for e in problem.errors.iter_mut().flatten() {
+        let dotted = parameter_of(&e.pointer);
+        if !dotted.is_empty() {
+            e.parameter = Some(dotted);
+        }
+    }
+    let Ok(text) = serde_json::to_vec(&problem) else {
+        return ApiError::internal().into_response();
+    };
+    let mut response = Response::from_parts(parts, Body::from(text));
+    response.headers_mut().remove(header::CONTENT_LENGTH);
+    response
+        .headers_mut()
+        .insert(header::CONTENT_TYPE, HeaderValue::from_static(PROBLEM_JSON));
+    response
+}
+
+/// `/system/mass` → `system.mass` (RFC 6901 escapes undone).
+pub fn parameter_of(pointer: &str) -> String {
+    pointer
+        .split('/')
+        .skip(1)
+        .map(|s| s.replace("~1", "/").replace("~0", "~"))
+        .collect::<Vec<_>>()
+        .join(".")
+}
+
+/// A query parameter's place in the tree being built.
+enum Node {
+    Leaf(String, Value),
+    Branch(String, BTreeMap<String, Node>),
+}
+
+/// The JSON request a query stands for, and the `format` it asks for; every bad parameter is
+/// reported.
+pub fn parse_query(
+    query: &str,
+    kinds: &HashMap<String, Kind>,
+) -> Result<(Value, Option<Format>), Vec<FieldError>> {
+    let mut errors = Vec::new();
+    let mut format = None;
+    let mut root: BTreeMap<String, Node> = BTreeMap::new();
+    let error = |name: &str, detail: String| FieldError {
+        pointer: format!(
+            "/{}",
+            name.replace('~', "~0").replace('/', "~1").replace('.', "/")
+        ),
+        detail,
+        parameter: Some(name.to_string()),
+    };
+    for (name, text) in form_urlencoded_pairs(query) {
+        if name == "format" {
+            match Format::from_name(&text) {
+                Some(f) if format.is_none() => format = Some(f),
+                Some(_) => errors.push(error(&name, "is given twice; give it once".into())),
+                None => errors.push(error(
+                    &name,
+                    format!(
+                        "expected one of {}, got \"{text}\"",
+                        Format::NAMES.join(", ")
+                    ),
+                )),
+            }
+            continue;
+        }
+        let segments: Vec<&str> = name.split('.').collect();
+        if segments.iter().any(|s| s.is_empty()) {
+            errors.push(error(
+                &name,
+                "is not a field path: give names joined by dots, such as system.mass".into(),
+            ));
+            continue;
+        }
+        let value = match kinds.get(&name) {
+            Some(Kind::Text) => Ok(Value::String(text)),
+            Some(Kind::List) if !text.trim_start().starts_with('[') => text
+                .split(',')
+                .filter(|t| !t.trim().is_empty())
+                .map(scalar)
+                .collect::<Result<Vec<_>, _>>()
+                .map(Value::Array),
+            _ => scalar(&text),
+        };
+        let value = match value {
+            Ok(v) => v,
+            Err(detail) => {
+                errors.push(error(&name, detail));
+                continue;
+            }
+        };
+        if let Err(detail) = insert(&mut root, &segments, &name, value) {
+            errors.push(error(&name, detail));
+        }
+    }
+    let value = match to_value(root) {
+        Ok(v) => v,
+        Err((name, detail)) => {
+            errors.push(error(&name, detail));
+            Value::Null
+        }
+    };
+    if errors.is_empty() {
+        Ok((value, format))
+    } else {
+        Err(errors)
+    }
+}
+
+/// A query value as JSON would have it.
+fn scalar(text: &str) -> Result<Value, String> {
+    let trimmed = text.trim();
+    match trimmed {
+        "true" => return Ok(Value::Bool(true)),
+        "false" => return Ok(Value::Bool(false)),
+        "null" => return Ok(Value::Null),
+        _ => {}
+    }
+    if trimmed.starts_with('[') || trimmed.starts_with('{') {
+        return super::input::parse_json(trimmed.as_bytes())
+            .map_err(|e| format!("is not valid JSON: {}", e.problem().detail));
+    }
+    if let Ok(n @ Value::Number(_)) = serde_json::from_str::<Value>(trimmed) {
+        return Ok(n);
+    }
+    Ok(Value::String(text.to_string()))
+}
+
+fn insert(
+    level: &mut BTreeMap<String, Node>,
+    segments: &[&str],
+    name: &str,
+    value: Value,
+) -> Result<(), String> {
+    let (first, rest) = segments.split_first().ok_or("is empty")?;
+    let here = segments_prefix(name, segments.len());
+    if rest.is_empty() {
+        return match level.get(*first) {
+            Some(Node::Leaf(..)) => Err("is given twice; give it once".into()),
+            Some(Node::Branch(other, _)) => Err(format!(
+                "is given both as a value and as an object (by {other}); give one"
+            )),
+            None => {
+                level.insert(first.to_string(), Node::Leaf(name.to_string(), value));
+                Ok(())
+            }
+        };
+    }
+    let child = level
+        .entry(first.to_string())
+        .or_insert_with(|| Node::Branch(name.to_string(), BTreeMap::new()));
+    match child {
+        Node::Branch(_, map) => insert(map, rest, name, value),
+        Node::Leaf(..) => Err(format!(
+            "cannot go inside {here}, which is given a value of its own"
+        )),
+    }
+}
+
+/// The first segment of a dotted name, for messages.
+fn segments_prefix(name: &str, remaining: usize) -> String {
+    let all: Vec<&str> = name.split('.').collect();
+    all[..all.len() + 1 - remaining].join(".")
+}
+
+/// The tree as JSON: a level whose keys are all numbers is an array, indexed from 0 without
+/// gaps.
+fn to_value(level: BTreeMap<String, Node>) -> Result<Value, (String, String)> {
+    let numeric = !level.is_empty() && level.keys().all(|k| k.bytes().all(|b| b.is_ascii_digit()));
+    let convert = |node: Node| match node {
+        Node::Leaf(_, v) => Ok(v),
+        Node::Branch(_, map) => to_value(map),
+    };
+    if numeric {
+        let mut items: Vec<(usize, Node)> = Vec::with_capacity(level.len());
+        for (k, node) in level {
+            let name = match &node {
+                Node::Leaf(n, _) | Node::Branch(n, _) => n.clone(),
+            };
+            let index = k.parse::<usize>().ok().filter(|i| *i < MAX_QUERY_BYTES);
+            let Some(index) = index else {
+                return Err((name, format!("index {k} is out of range")));
+            };
+            items.push((index, node));
+        }
+        items.sort_by_key(|(i, _)| *i);
+        let mut out = Vec::with_capacity(items.len());
+        for (expected, (index, node)) in items.into_iter().enumerate() {
+            if index != expected {
+                let name = match &node {
+                    Node::Leaf(n, _) | Node::Branch(n, _) => n.clone(),
+                };
+                return Err((
+                    name,
+                    format!(
+                        "array indices must run 0, 1, 2, … without gaps; {expected} is missing"
+                    ),
+                ));
+            }
+            out.push(convert(node)?);
+        }
+        return Ok(Value::Array(out));
+    }
+    let mut map = Map::new();
+    for (k, node) in level {
+        map.insert(k, convert(node)?);
+    }
+    Ok(Value::Object(map))
+}
+
+/// Adds to a spec the `GET` form of every `POST /v1/…` analysis (batches excepted): its
+/// request's fields as dotted query parameters (required where the field and all its parents
+/// are), `format`, and the `POST`'s responses with 304 and 414.
+pub fn document_get(spec: &mut Value) {
+    let schemas = spec
+        .pointer("/components/schemas")
+        .cloned()
+        .unwrap_or(Value::Null);
+    let Some(paths) = spec.get_mut("paths").and_then(Value::as_object_mut) else {
+        return;
+    };
+    for (path, ops) in paths.iter_mut() {
+        if !path.starts_with("/v1/") || path == "/v1/batch" {
+            continue;
+        }
+        let Some(post) = ops.get("post").cloned() else {
+            continue;
+        };
+        let Some(body) = post.pointer("/requestBody/content/application~1json/schema") else {
+            continue;
+        };
+        let mut parameters = Vec::new();
+        flatten(&schemas, body, "", true, &mut parameters, 0);
+        parameters.push(serde_json::json!({
+            "name": "format",
+            "in": "query",
+            "required": false,
+            "description": "The representation of the answer, instead of `Accept`: `json` (the \
+                default), `csv` (the series or sweep as CSV) or `svg` (a plot of it).",
+            "schema": {"type": "string", "enum": Format::NAMES},
+            "example": "svg",
+        }));
+        let mut responses = post["responses"].clone();
+        if let Some(map) = responses.as_object_mut() {
+            map.insert(
+                "304".into(),
+                serde_json::json!({"description": "Not modified: `If-None-Match` names the answer's `ETag`."}),
+            );
+            map.insert(
+                "414".into(),
+                serde_json::json!({
+                    "description": format!("The query string is longer than {MAX_QUERY_BYTES} bytes; POST the request instead."),
+                    "content": {PROBLEM_JSON: {"schema": {"$ref": "#/components/schemas/Problem"}}}
+                }),
+            );
+        }
+        let summary = post["summary"].as_str().unwrap_or("").to_string();
+        let description = format!(
+            "The analysis of `POST {path}` as a URL, for `<img src>`, links and caches: the \
+             request's fields flattened with dots into query parameters \
+             (`?system.mass=10&system.stiffness=1000`), a numeric segment being an array index; \
+             lists as `1,2,3`. Same validation: a 422 names each bad `parameter` beside its \
+             `pointer`. A successful answer carries an `ETag` and \
+             `Cache-Control: public, max-age={MAX_AGE_S}`.\n\n{}",
+            post["description"].as_str().unwrap_or("")
+        );
+        let get = serde_json::json!({
+            "tags": post["tags"],
+            "summary": format!("{summary} (GET)"),
+            "description": description,
+            "operationId": format!("{}_get", post["operationId"].as_str().unwrap_or("analysis")),
+            "parameters": parameters,
+            "responses": responses,
+        });
+        if let Some(ops) = ops.as_object_mut() {
+            ops.insert("get".into(), get);
+        }
+    }
+}
+
+/// The query parameters of a request schema: one per leaf field, dotted.
+fn flatten(
+    schemas: &Value,
+    schema: &Value,
+    prefix: &str,
+    required: bool,
+    out: &mut Vec<Value>,
+    depth: usize,
+) {
+    let description = schema.get("description").cloned();
+    let schema = resolve(schemas, schema);
+    // `Option<T>`: one alternative besides null.
+    if let Some(alternatives) = schema.get("oneOf").and_then(Value::as_array) {
+        let real: Vec<&Value> = alternatives
+            .iter()
+            .filter(|a| a.get("type") != Some(&Value::from("null")))
+            .collect();
+        if let [only] = real.as_slice() {
+            let mut only = (*only).clone();
+            if let (Some(d), Some(map)) = (description.clone(), only.as_object_mut()) {
+                map.entry("description").or_insert(d);
+            }
+            return flatten(schemas, &only, prefix, false, out, depth);
+        }
+    }
+    if let Some(props) = schema.get("properties").and_then(Value::as_object)
+        && depth < 6
+    {
+        let needed: Vec<&str> = schema
+            .get("required")
+            .and_then(Value::as_array)
+            .map(|r| r.iter().filter_map(Value::as_str).collect())
+            .unwrap_or_default();
+        for (name, prop) in props {
+            let dotted = if prefix.is_empty() {
+                name.clone()
+            } else {
+                format!("{prefix}.{name}")
+            };
+            let req = required && needed.contains(&name.as_str());
+            flatten(schemas, prop, &dotted, req, out, depth + 1);
+        }
+        return;
+    }
+    let mut leaf = schema.clone();
+    let description = leaf
+        .get("description")
+        .cloned()
+        .or(description)
+        .unwrap_or(Value::from(""));
+    let example = leaf
+        .get("example")
+        .cloned()
+        .or_else(|| leaf.pointer("/examples/0").cloned());
+    if let Some(map) = leaf.as_object_mut() {
+        for key in ["description", "example", "examples"] {
+            map.remove(key);
+        }
+        // A query value is never null: leaving it out is how it is not given.
+        if let Some(Value::Array(types)) = map.get_mut("type") {
+            types.retain(|t| t != "null");
+            if types.len() == 1 {
+                let only = types[0].clone();
+                map.insert("type".into(), only);
+            }
+        }
+    }
+    let list_of_objects = leaf["type"] == "array" && leaf["items"].get("$ref").is_some();
+    let mut parameter = serde_json::json!({
+        "name": prefix,
+        "in": "query",
+        "required": required,
+        "description": description,
+    });
+    if list_of_objects {
+        // Arrays of objects travel as JSON (or as indexed parameters: `name.0.field`).
+        parameter["content"] = serde_json::json!({"application/json": {"schema": leaf}});
+    } else {
+        if leaf["type"] == "array" {
+            parameter["style"] = Value::from("form");
+            parameter["explode"] = Value::from(false);
+        }
+        parameter["schema"] = leaf;
+    }
+    if let Some(example) = example {
+        parameter["example"] = example;
+    }
+    out.push(parameter);
+}
+
+fn resolve<'a>(schemas: &'a Value, schema: &'a Value) -> &'a Value {
+    match schema.get("$ref").and_then(Value::as_str) {
+        Some(r) => r
+            .strip_prefix("#/components/schemas/")
+            .and_then(|name| schemas.get(name))
+            .unwrap_or(schema),
+        None => schema,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    #[test]
+    fn a_query_is_the_request_it_flattens() {
+        let kinds = HashMap::from([
+            ("grade".to_string(), Kind::Text),
+            ("list".to_string(), Kind::List),
+        ]);
+        let (value, format) = parse_query(
+            "grade=6.3&list=1,2.5,3%20s&system.mass=10&system.stiffness=1000%20N%2Fm&force.amplitude=10&sweep.spacing=log\
+             &sweep.points=3&flag=true&format=svg&excitation.segments.1.type=step\
+             &excitation.segments.0.type=ramp&excitation.times=[0,0.1]&name=a+b",
+            &kinds,
+        )
+        .unwrap();
+        assert_eq!(format, Some(Format::Svg));
+        assert_eq!(
+            value,
+            json!({
+                "system": {"mass": 10, "stiffness": "1000 N/m"},
+                "force": {"amplitude": 10},
+                "sweep": {"spacing": "log", "points": 3},
+                "flag": true,
+                "excitation": {"segments": [{"type": "ramp"}, {"type": "step"}], "times": [0, 0.1]},
+                "name": "a b",
+                "grade": "6.3",
+                "list": [1, 2.5, "3 s"],
+            })
+        );
+        assert_eq!(parse_query("", &HashMap::new()).unwrap(), (json!({}), None));
+    }
+
+    #[test]
+    fn bad_parameters_are_each_named() {
+        let errors = parse_query(
+            "system.mass=1&system.mass=2&system=3&a..b=1&format=png&x.1=2&t=[1,&force.amplitude.x=1&force.amplitude=2",
+            &HashMap::new(),
+        )
+        .unwrap_err();
+        let named: Vec<(&str, &str)> = errors
+            .iter()
+            .map(|e| (e.parameter.as_deref().unwrap(), e.pointer.as_str()))
+            .collect();
+        assert_eq!(
+            named,
+            vec![
+                ("system.mass", "/system/mass"),
+                ("system", "/system"),
+                ("a..b", "/a//b"),
+                ("format", "/format"),
+                ("t", "/t"),
+                ("force.amplitude", "/force/amplitude"),
+                ("x.1", "/x/1"),
+            ],
+            "{errors:#?}"
+        );
+        assert!(errors[0].detail.contains("twice"));
+        assert!(
+            errors[6].detail.contains("0 is missing"),
+            "{}",
+            errors[6].detail
+        );
+    }
+
+    #[test]
+    fn pointers_become_parameters() {
+        assert_eq!(parameter_of("/system/mass"), "system.mass");
+        assert_eq!(
+            parameter_of("/excitation/segments/0/type"),
+            "excitation.segments.0.type"
+        );
+        assert_eq!(parameter_of(""), "");
+    }
+
+    #[test]
+    fn etags_differ_by_query_and_format() {
+        let a = etag("/v1/x", "a=1", Format::Json);
+        assert_eq!(a, etag("/v1/x", "a=1", Format::Json));
+        assert_ne!(a, etag("/v1/x", "a=2", Format::Json));
+        assert_ne!(a, etag("/v1/x", "a=1", Format::Svg));
+        assert!(a.starts_with('"') && a.ends_with('"') && a.len() == 18);
+    }
+}
