@@ -22,6 +22,8 @@ Options (each also as an environment variable; a flag wins):
   --max-batch-items <N>         items in a batch          [MAX_BATCH_ITEMS, default 100]
   --heavy-concurrency <N>       large requests at once    [HEAVY_CONCURRENCY, default: CPUs]
   --heavy-threshold <N>         points that make a request large [HEAVY_THRESHOLD, default 20000]
+  --cors-origins <LIST>         origins allowed to call from a browser, comma-separated
+                                [CORS_ALLOWED_ORIGINS, default * (any, without credentials)]
   --openapi                     print the OpenAPI document and exit
   -h, --help                    print this help
   -V, --version                 print the version
@@ -41,6 +43,7 @@ fn parse_args() -> Result<Option<Settings>, String> {
     let mut port = env("PORT");
     let mut body = env("MAX_BODY_BYTES");
     let mut timeout = env("REQUEST_TIMEOUT_SECS");
+    let mut cors = env("CORS_ALLOWED_ORIGINS");
     const LIMITS: [(&str, &str); 6] = [
         ("--max-series-points", "MAX_SERIES_POINTS"),
         ("--max-sweep-points", "MAX_SWEEP_POINTS"),
@@ -67,6 +70,7 @@ fn parse_args() -> Result<Option<Settings>, String> {
             "--port" => port = Some(value()?),
             "--max-body-bytes" => body = Some(value()?),
             "--request-timeout-secs" => timeout = Some(value()?),
+            "--cors-origins" => cors = Some(value()?),
             f if LIMITS.iter().any(|(flag, _)| *flag == f) => {
                 let i = LIMITS.iter().position(|(flag, _)| *flag == f).unwrap_or(0);
                 limits[i] = Some(value()?);
@@ -102,6 +106,10 @@ fn parse_args() -> Result<Option<Settings>, String> {
             ));
         }
         config.request_timeout = Duration::from_secs_f64(secs);
+    }
+    if let Some(c) = cors {
+        config.cors = vibration_api::api::CorsOrigins::parse(&c)
+            .map_err(|e| format!("--cors-origins / CORS_ALLOWED_ORIGINS: {e}"))?;
     }
     let mut numbers = [0u64; 6];
     for (i, ((flag, var), given)) in LIMITS.iter().zip(&limits).enumerate() {

@@ -59,6 +59,67 @@ pub struct Config {
     pub request_timeout: Duration,
     /// Sizes and concurrency of the work one request may ask for.
     pub limits: Limits,
+    /// The origins whose browser pages may call the service (CORS): any origin by default.
+    pub cors: CorsOrigins,
+}
+
+/// Which web origins may call the service from a browser (`CORS_ALLOWED_ORIGINS`). Never with
+/// credentials: the service has no cookies or authentication to share.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub enum CorsOrigins {
+    /// Any origin (`*`), the default.
+    #[default]
+    Any,
+    /// Only these, such as `https://lab.example.org`.
+    List(Vec<String>),
+}
+
+impl CorsOrigins {
+    /// Reads `*` or a comma-separated list of origins (`scheme://host[:port]`, no path).
+    pub fn parse(text: &str) -> Result<CorsOrigins, String> {
+        let text = text.trim();
+        if text == "*" {
+            return Ok(CorsOrigins::Any);
+        }
+        let mut origins = Vec::new();
+        for origin in text.split(',').map(str::trim).filter(|o| !o.is_empty()) {
+            let origin = origin.trim_end_matches('/');
+            let rest = origin
+                .strip_prefix("https://")
+                .or_else(|| origin.strip_prefix("http://"));
+            match rest {
+                Some(host) if !host.is_empty() && !host.contains(['/', ' ', '?', '#']) => {
+                    origins.push(origin.to_ascii_lowercase())
+                }
+                _ => {
+                    return Err(format!(
+                        "invalid origin {origin:?}: expected scheme://host[:port], such as \
+                         https://lab.example.org, or * for any origin"
+                    ));
+                }
+            }
+        }
+        if origins.is_empty() {
+            return Err("no origin given: a comma-separated list, or * for any origin".into());
+        }
+        Ok(CorsOrigins::List(origins))
+    }
+
+    fn layer(&self) -> CorsLayer {
+        use axum::http::Method;
+        use tower_http::cors::{AllowOrigin, Any};
+        let base = CorsLayer::new()
+            .allow_methods([Method::GET, Method::HEAD, Method::POST])
+            .allow_headers(Any)
+            .expose_headers(Any)
+            .max_age(Duration::from_secs(3600));
+        match self {
+            CorsOrigins::Any => base.allow_origin(Any),
+            CorsOrigins::List(list) => base.allow_origin(AllowOrigin::list(
+                list.iter().filter_map(|o| HeaderValue::from_str(o).ok()),
+            )),
+        }
+    }
 }
 
 impl Default for Config {
@@ -67,6 +128,7 @@ impl Default for Config {
             max_body_bytes: DEFAULT_MAX_BODY_BYTES,
             request_timeout: DEFAULT_REQUEST_TIMEOUT,
             limits: Limits::default(),
+            cors: CorsOrigins::Any,
         }
     }
 }
@@ -300,7 +362,7 @@ pub fn with_layers(app: Router, config: &Config) -> Router {
         ))
         .layer(middleware::from_fn(error::problem_for_plain_errors))
         .layer(CompressionLayer::new())
-        .layer(CorsLayer::permissive().max_age(Duration::from_secs(3600)))
+        .layer(config.cors.layer())
         .layer(
             TraceLayer::new_for_http()
                 .make_span_with(|req: &Request| {

@@ -1,17 +1,20 @@
 //! Integration tests: the real router on a real socket, through reqwest.
 
 mod batch;
+mod cors;
 mod csv;
 mod damping;
 mod equivalent;
 mod errors;
 mod free_response;
+mod get;
 mod harmonic;
 mod helpers;
 mod hostile;
 mod impact;
 mod limits;
 mod nonviscous;
+mod plots;
 mod service;
 mod shutdown;
 mod stability;

@@ -1,0 +1,255 @@
+//! SVG plots (`Accept: image/svg+xml`, `format=svg`): well-formed XML, with the title, the axis
+//! labels and units, and lines that are the answer's own series.
+
+use crate::helpers::{Answer, TestApp, spawn_app};
+use serde_json::{Value, json};
+
+const SVG: &str = "image/svg+xml";
+
+async fn post_svg(app: &TestApp, path: &str, body: Value) -> Answer {
+    let response = app
+        .client
+        .post(format!("{}{path}", app.base))
+        .header("accept", SVG)
+        .json(&body)
+        .send()
+        .await
+        .expect("request sent");
+    TestApp::read(response).await
+}
+
+/// What a test reads from an SVG: its texts and its polylines (as pixel points).
+struct Drawing {
+    texts: Vec<String>,
+    lines: Vec<Vec<(f64, f64)>>,
+}
+
+impl Drawing {
+    fn parse(answer: &Answer) -> Drawing {
+        assert_eq!(answer.status, 200, "{}", answer.text);
+        assert_eq!(answer.headers["content-type"], SVG);
+        let doc = roxmltree::Document::parse(&answer.text).expect("the SVG is well-formed XML");
+        let root = doc.root_element();
+        assert_eq!(root.tag_name().name(), "svg");
+        assert_eq!(
+            root.tag_name().namespace(),
+            Some("http://www.w3.org/2000/svg")
+        );
+        let texts = root
+            .descendants()
+            .filter(|n| n.has_tag_name("text"))
+            .map(|n| n.text().unwrap_or("").trim().to_string())
+            .collect();
+        let lines = root
+            .descendants()
+            .filter(|n| n.has_tag_name("polyline"))
+            .map(|n| {
+                n.attribute("points")
+                    .unwrap_or("")
+                    .split_whitespace()
+                    .map(|p| {
+                        let (x, y) = p.split_once(',').expect("x,y");
+                        (x.parse().expect("x"), y.parse().expect("y"))
+                    })
+                    .collect()
+            })
+            .collect();
+        Drawing { texts, lines }
+    }
+
+    fn has_text(&self, text: &str) -> bool {
+        self.texts.iter().any(|t| t == text)
+    }
+
+    fn assert_texts(&self, texts: &[&str]) {
+        for t in texts {
+            assert!(self.has_text(t), "no text {t:?} among {:?}", self.texts);
+        }
+    }
+
+    /// The polylines of `n` or more points: the data, not the legend's swatches or the marks.
+    fn data_lines(&self, n: usize) -> Vec<&Vec<(f64, f64)>> {
+        self.lines.iter().filter(|l| l.len() >= n).collect()
+    }
+}
+
+#[tokio::test]
+async fn a_forced_sweep_plots_amplitude_and_phase_with_resonance_and_limit() {
+    let app = spawn_app().await;
+    let request = json!({"system": {"mass": 10, "stiffness": 1000, "damping_ratio": 0.05},
+                         "force": {"amplitude": 10}, "limit": {"amplitude": "50 mm"},
+                         "sweep": {"from": 0.1, "to": 10, "points": 120, "spacing": "log"}});
+    let json = app.post("/v1/forced-response", request.clone()).await;
+    let fr = json.body["resonance"]["frequency_hz"].as_f64().unwrap();
+    let drawing = Drawing::parse(&post_svg(&app, "/v1/forced-response", request).await);
+    drawing.assert_texts(&[
+        "Forced response (ζ = 0.05, fn = 1.592 Hz)",
+        "frequency [Hz]",
+        "amplitude [m]",
+        "phase lag [deg]",
+        "amplitude",
+        "phase lag",
+        &format!("resonance {fr:.3} Hz"),
+        "limit 0.05 m",
+    ]);
+    // A log sweep on log axes: decade ticks.
+    drawing.assert_texts(&["0.1", "1", "10", "0.01", "0.001"]);
+    // Two curves of all 120 points: amplitude (top) and phase (bottom).
+    let curves = drawing.data_lines(120);
+    assert_eq!(curves.len(), 2, "{:?}", drawing.lines.len());
+    // The amplitude curve peaks (smallest pixel y) at the sweep's own peak sample.
+    let amplitude = &json.body["sweep"]["amplitude"];
+    let top = curves[0]
+        .iter()
+        .enumerate()
+        .min_by(|a, b| a.1.1.total_cmp(&b.1.1))
+        .map(|(i, _)| i)
+        .unwrap();
+    let peak = (0..120)
+        .max_by(|&a, &b| {
+            amplitude[a]
+                .as_f64()
+                .unwrap()
+                .total_cmp(&amplitude[b].as_f64().unwrap())
+        })
+        .unwrap();
+    assert_eq!(top, peak);
+    // Log spacing: equal pixel steps in x.
+    let steps: Vec<f64> = curves[0].windows(2).map(|w| w[1].0 - w[0].0).collect();
+    let (lo, hi) = steps
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(l, h), &s| (l.min(s), h.max(s)));
+    assert!(hi - lo <= 1.0, "pixel steps {lo}..{hi}");
+    // The phase rises from 0 toward 180 degrees: pixel y decreases.
+    let phase = curves[1];
+    assert!(phase.first().unwrap().1 > phase.last().unwrap().1);
+}
+
+#[tokio::test]
+async fn an_undamped_sweep_breaks_its_line_where_the_amplitude_is_unbounded() {
+    let app = spawn_app().await;
+    let request = json!({"system": {"mass": 1, "natural_frequency": 1},
+                         "force": {"amplitude": 1}, "sweep": {"from": 0, "to": 2, "points": 201}});
+    let json = app.post("/v1/forced-response", request.clone()).await;
+    assert_eq!(json.body["sweep"]["amplitude"][100], Value::Null);
+    let drawing = Drawing::parse(&post_svg(&app, "/v1/forced-response", request).await);
+    // Linear axes: 0 is a tick, and the amplitude line is in two pieces around 1 Hz.
+    assert!(drawing.has_text("0"));
+    let pieces = drawing.data_lines(50);
+    assert_eq!(pieces.len(), 3, "two amplitude pieces and the phase");
+    assert_eq!(pieces[0].len() + pieces[1].len(), 200);
+}
+
+#[tokio::test]
+async fn base_excitation_and_imbalance_sweeps_are_plotted() {
+    let app = spawn_app().await;
+    let base = post_svg(&app, "/v1/base-excitation", json!({"system": {"natural_frequency": 2, "damping_ratio": 0.1},
+        "base": {"amplitude": "1 mm", "frequency": 1}, "sweep": {"from": 0.1, "to": 10, "points": 60}})).await;
+    let drawing = Drawing::parse(&base);
+    drawing.assert_texts(&["transmissibility X/Y", "isolation above 2.828 Hz"]);
+    assert_eq!(drawing.data_lines(60).len(), 2);
+    let imbalance = post_svg(&app, "/v1/rotating-imbalance", json!({"system": {"mass": 50, "stiffness": "2e6 N/m", "damping_ratio": 0.05},
+        "imbalance": {"unbalance": "0.01 kg*m"}, "sweep": {"from": "600 rpm", "to": "6000 rpm", "points": 80}})).await;
+    let drawing = Drawing::parse(&imbalance);
+    drawing.assert_texts(&["rotor speed [Hz]", "amplitude [m]", "U/M = 2e-4 m"]);
+    assert_eq!(drawing.data_lines(80).len(), 2);
+}
+
+#[tokio::test]
+async fn time_histories_are_plotted_and_a_million_points_stay_small() {
+    let app = spawn_app().await;
+    let free = post_svg(
+        &app,
+        "/v1/free-response",
+        json!({"system": {"mass": 1, "stiffness": 100, "damping_ratio": 0.1},
+        "initial": {"displacement": 0.01}, "samples": {"points": 300}}),
+    )
+    .await;
+    let drawing = Drawing::parse(&free);
+    drawing.assert_texts(&["time [s]", "displacement [m]", "velocity [m/s]"]);
+    let curves = drawing.data_lines(300);
+    assert_eq!(curves.len(), 2);
+    // Starts at rest at 0.01 m: the displacement curve's first point is its highest.
+    let first = curves[0][0].1;
+    assert!(curves[0].iter().all(|p| p.1 >= first - 1e-9));
+
+    let big = post_svg(
+        &app,
+        "/v1/free-response",
+        json!({"system": {"mass": 1, "stiffness": 100, "damping_ratio": 0.01},
+        "initial": {"displacement": 0.01}, "samples": {"points": 1_000_000}}),
+    )
+    .await;
+    let drawing = Drawing::parse(&big);
+    assert!(big.text.len() < 400_000, "{} bytes", big.text.len());
+    let curves = drawing.data_lines(1000);
+    assert_eq!(curves.len(), 2);
+    assert!(
+        curves.iter().all(|c| c.len() <= 3000),
+        "reduced to bucket extremes"
+    );
+
+    let transient = post_svg(&app, "/v1/transient-response", json!({"system": {"mass": 1, "stiffness": 100, "damping_ratio": 0.05},
+        "excitation": {"type": "half_sine_pulse", "force": 10, "duration": 0.2}, "samples": {"points": 400}})).await;
+    let drawing = Drawing::parse(&transient);
+    drawing.assert_texts(&["displacement [m]", "force [N]", "applied force"]);
+    assert_eq!(drawing.data_lines(400).len(), 2);
+}
+
+#[tokio::test]
+async fn a_root_locus_is_plotted_in_the_complex_plane() {
+    let app = spawn_app().await;
+    let locus = post_svg(
+        &app,
+        "/v1/root-locus",
+        json!({"polynomial": {"m": 3, "c": 0, "k": 27},
+        "vary": {"parameter": "damping", "from": 0, "to": 40, "points": 81}}),
+    )
+    .await;
+    let drawing = Drawing::parse(&locus);
+    drawing.assert_texts(&[
+        "real part [1/s]",
+        "imaginary part [rad/s]",
+        "root 1",
+        "root 2",
+        "breakaway s = -3 at damping = 18",
+    ]);
+}
+
+#[tokio::test]
+async fn svg_of_an_answer_without_a_series_is_406_and_format_overrides_accept() {
+    let app = spawn_app().await;
+    let a = post_svg(
+        &app,
+        "/v1/forced-response",
+        json!({"system": {"mass": 1, "stiffness": 100},
+        "force": {"amplitude": 1, "frequency": 1}}),
+    )
+    .await;
+    a.assert_problem(406);
+    assert!(
+        a.body["detail"].as_str().unwrap().contains("image/svg+xml"),
+        "{}",
+        a.text
+    );
+    // format=svg on a POST, whatever Accept says.
+    let response = app
+        .client
+        .post(format!("{}/v1/free-response?format=svg", app.base))
+        .header("accept", "application/json")
+        .json(&json!({"system": {"mass": 1, "stiffness": 100}, "initial": {"displacement": 1}}))
+        .send()
+        .await
+        .unwrap();
+    Drawing::parse(&TestApp::read(response).await);
+    let response = app
+        .client
+        .post(format!("{}/v1/free-response?format=png", app.base))
+        .json(&json!({"system": {"mass": 1, "stiffness": 100}, "initial": {"displacement": 1}}))
+        .send()
+        .await
+        .unwrap();
+    let bad = TestApp::read(response).await;
+    bad.assert_problem(400);
+    assert!(bad.text.contains("json, csv, svg"), "{}", bad.text);
+}
