@@ -266,6 +266,7 @@ fn documented_routes(config: &Config) -> OpenApiRouter<AppState> {
         .max_body_bytes
         .max(transient::TRANSIENT_MAX_BODY_BYTES);
     OpenApiRouter::with_openapi(ApiDoc::openapi())
+        .routes(routes!(playground))
         .routes(routes!(health))
         .routes(routes!(openapi_document))
         .routes(routes!(metrics_text))
@@ -512,6 +513,39 @@ pub struct Health {
     #[schema(example = "0.1.0")]
     version: &'static str,
 }
+
+/// The playground: a page with a form per analysis, a live plot and the request to copy.
+///
+/// Served from the binary (no CDN, no network at run time); it reads `/openapi.json` and calls
+/// the analyses as `GET` URLs.
+#[utoipa::path(
+    get,
+    path = "/",
+    tag = "service",
+    responses((status = 200, description = "The playground page.", content_type = "text/html", body = String))
+)]
+async fn playground() -> Response {
+    (
+        [
+            (
+                header::CONTENT_TYPE,
+                HeaderValue::from_static("text/html; charset=utf-8"),
+            ),
+            (
+                header::CONTENT_SECURITY_POLICY,
+                HeaderValue::from_static(
+                    "default-src 'self'; img-src 'self' data:; style-src 'self' 'unsafe-inline'; \
+                     script-src 'self' 'unsafe-inline'; connect-src 'self'; frame-ancestors *",
+                ),
+            ),
+            (header::CACHE_CONTROL, HeaderValue::from_static("no-cache")),
+        ],
+        PLAYGROUND,
+    )
+        .into_response()
+}
+
+const PLAYGROUND: &str = include_str!("playground.html");
 
 /// Liveness and readiness.
 #[utoipa::path(

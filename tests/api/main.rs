@@ -1,6 +1,7 @@
 //! Integration tests: the real router on a real socket, through reqwest.
 
 mod batch;
+mod browser;
 mod cors;
 mod csv;
 mod damping;

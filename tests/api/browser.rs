@@ -1,0 +1,323 @@
+//! The playground page end to end in headless Chromium: load it, fill a form, submit, see the
+//! plot, and no console errors.
+//!
+//! Chromium is driven through its DevTools protocol over `--remote-debugging-pipe` (JSON
+//! messages ending in NUL on file descriptors 3 and 4), so no browser download, driver or
+//! WebSocket library is needed: only Debian's `chromium`, which `.ci/run` installs. Without
+//! a browser the test fails under CI (`CI` set) and says so loudly elsewhere.
+
+use crate::helpers::spawn_app;
+use serde_json::{Value, json};
+use std::io::{BufRead, BufReader, Write};
+use std::os::fd::AsRawFd;
+use std::os::unix::process::CommandExt;
+use std::process::{Child, Command, Stdio};
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+const WAIT: Duration = Duration::from_secs(60);
+
+fn find_browser() -> Option<String> {
+    if let Ok(path) = std::env::var("CHROMIUM") {
+        return Some(path);
+    }
+    let dirs = std::env::var("PATH").unwrap_or_default();
+    ["chromium", "chromium-browser", "google-chrome"]
+        .iter()
+        .flat_map(|name| dirs.split(':').map(move |d| format!("{d}/{name}")))
+        .find(|p| std::path::Path::new(p).is_file())
+}
+
+unsafe extern "C" {
+    fn dup2(old: i32, new: i32) -> i32;
+    fn fcntl(fd: i32, cmd: i32, ...) -> i32;
+}
+const F_DUPFD: i32 = 0;
+
+/// A browser and its DevTools session on one page.
+struct Browser {
+    child: Child,
+    to: std::io::PipeWriter,
+    from: mpsc::Receiver<Value>,
+    next_id: u64,
+    session: Option<String>,
+    /// Console errors, exceptions and error log entries, as text.
+    errors: Vec<String>,
+    profile: std::path::PathBuf,
+}
+
+impl Browser {
+    fn launch(path: &str) -> Browser {
+        let (command_read, command_write) = std::io::pipe().expect("pipe");
+        let (event_read, event_write) = std::io::pipe().expect("pipe");
+        let (cr, ew) = (command_read.as_raw_fd(), event_write.as_raw_fd());
+        let profile =
+            std::env::temp_dir().join(format!("vibration-api-chromium-{}", std::process::id()));
+        let mut command = Command::new(path);
+        command
+            .args([
+                "--headless",
+                "--no-sandbox",
+                "--disable-gpu",
+                "--disable-dev-shm-usage",
+                "--disable-background-networking",
+                "--disable-component-update",
+                "--disable-default-apps",
+                "--disable-extensions",
+                "--disable-sync",
+                "--no-first-run",
+                "--mute-audio",
+                "--remote-debugging-pipe",
+                "about:blank",
+            ])
+            .arg(format!("--user-data-dir={}", profile.display()))
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::null());
+        // SAFETY: between fork and exec only async-signal-safe calls: fcntl and dup2 put the
+        // pipe ends on the descriptors 3 (commands) and 4 (answers) where Chromium expects
+        // them, going through descriptors ≥ 10 so that neither end is overwritten.
+        unsafe {
+            command.pre_exec(move || {
+                let (a, b) = (fcntl(cr, F_DUPFD, 10), fcntl(ew, F_DUPFD, 10));
+                if a < 0 || b < 0 || dup2(a, 3) < 0 || dup2(b, 4) < 0 {
+                    return Err(std::io::Error::last_os_error());
+                }
+                Ok(())
+            });
+        }
+        let child = command.spawn().expect("chromium starts");
+        drop(command_read);
+        drop(event_write);
+        let (tx, rx) = mpsc::channel();
+        std::thread::spawn(move || {
+            let mut reader = BufReader::new(event_read);
+            let mut message = Vec::new();
+            while reader.read_until(0, &mut message).is_ok_and(|n| n > 0) {
+                message.pop();
+                if let Ok(v) = serde_json::from_slice::<Value>(&message)
+                    && tx.send(v).is_err()
+                {
+                    break;
+                }
+                message.clear();
+            }
+        });
+        Browser {
+            child,
+            to: command_write,
+            from: rx,
+            next_id: 0,
+            session: None,
+            errors: Vec::new(),
+            profile,
+        }
+    }
+
+    /// Sends a command and waits for its result, recording the events met on the way.
+    fn call(&mut self, method: &str, params: Value) -> Value {
+        self.next_id += 1;
+        let id = self.next_id;
+        let mut message = json!({"id": id, "method": method, "params": params});
+        if let Some(s) = &self.session {
+            message["sessionId"] = Value::from(s.clone());
+        }
+        let mut bytes = serde_json::to_vec(&message).expect("json");
+        bytes.push(0);
+        self.to.write_all(&bytes).expect("chromium reads commands");
+        let deadline = Instant::now() + WAIT;
+        loop {
+            let left = deadline.saturating_duration_since(Instant::now());
+            let msg = self
+                .from
+                .recv_timeout(left)
+                .unwrap_or_else(|_| panic!("no answer to {method} in {WAIT:?}"));
+            if msg["id"] == id {
+                assert!(msg.get("error").is_none(), "{method} failed: {msg}");
+                return msg["result"].clone();
+            }
+            self.record(&msg);
+        }
+    }
+
+    fn record(&mut self, msg: &Value) {
+        let p = &msg["params"];
+        match msg["method"].as_str() {
+            Some("Runtime.consoleAPICalled") if p["type"] == "error" => {
+                self.errors.push(format!("console.error: {}", p["args"]));
+            }
+            Some("Runtime.exceptionThrown") => {
+                self.errors
+                    .push(format!("exception: {}", p["exceptionDetails"]));
+            }
+            Some("Log.entryAdded") if p["entry"]["level"] == "error" => {
+                self.errors.push(format!(
+                    "log ({}): {}",
+                    p["entry"]["source"], p["entry"]["text"]
+                ));
+            }
+            _ => {}
+        }
+    }
+
+    /// Evaluates an expression in the page (awaiting a promise) and returns its value.
+    fn eval(&mut self, expression: &str) -> Value {
+        let r = self.call(
+            "Runtime.evaluate",
+            json!({"expression": expression, "returnByValue": true, "awaitPromise": true}),
+        );
+        assert!(
+            r.get("exceptionDetails").is_none(),
+            "{expression} threw: {}",
+            r["exceptionDetails"]
+        );
+        r["result"]["value"].clone()
+    }
+
+    /// Waits until an expression is true in the page.
+    fn wait_for(&mut self, expression: &str) {
+        let deadline = Instant::now() + WAIT;
+        while self.eval(expression) != Value::Bool(true) {
+            assert!(
+                Instant::now() < deadline,
+                "{expression} still false after {WAIT:?}; status: {}",
+                self.eval("document.getElementById('status')?.textContent")
+            );
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+}
+
+impl Drop for Browser {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+        let _ = std::fs::remove_dir_all(&self.profile);
+    }
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_playground_runs_an_analysis_and_shows_its_plot_in_chromium() {
+    let Some(path) = find_browser() else {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "no chromium on PATH: CI must install it (apt-get install chromium)"
+        );
+        eprintln!(
+            "\n*** NOT RUN: the playground test needs chromium (apt-get install chromium) ***\n"
+        );
+        return;
+    };
+    let app = spawn_app().await;
+    let base = app.base.clone();
+    tokio::task::spawn_blocking(move || drive(&path, &base))
+        .await
+        .expect("the browser test ran");
+}
+
+fn drive(path: &str, base: &str) {
+    let mut b = Browser::launch(path);
+    let target = b.call("Target.createTarget", json!({"url": "about:blank"}));
+    let attached = b.call(
+        "Target.attachToTarget",
+        json!({"targetId": target["targetId"], "flatten": true}),
+    );
+    b.session = attached["sessionId"].as_str().map(str::to_string);
+    for domain in ["Runtime.enable", "Log.enable", "Page.enable"] {
+        b.call(domain, json!({}));
+    }
+    b.call("Page.navigate", json!({"url": format!("{base}/")}));
+
+    // The page builds its forms from /openapi.json and runs the example at once.
+    b.wait_for("document.body?.dataset.ready === 'true'");
+    b.wait_for("document.getElementById('status').textContent === '200 OK'");
+    let options = b.eval("[...document.querySelectorAll('#analysis option')].map(o => o.value)");
+    let options: Vec<&str> = options
+        .as_array()
+        .expect("a list of analyses")
+        .iter()
+        .filter_map(Value::as_str)
+        .collect();
+    for route in [
+        "/v1/free-response",
+        "/v1/forced-response",
+        "/v1/base-excitation",
+        "/v1/transient-response",
+        "/v1/damping-conversions",
+    ] {
+        assert!(options.contains(&route), "{route} missing from {options:?}");
+    }
+
+    // Choose the free response, fill the form, submit.
+    b.eval(
+        "(() => { const s = document.getElementById('analysis'); s.value = '/v1/free-response'; \
+         s.dispatchEvent(new Event('change')); })()",
+    );
+    b.wait_for("document.querySelector('[name=\"system.mass\"]') !== null");
+    b.eval(
+        "(() => { const set = (n, v) => { document.querySelector(`[name=\"${n}\"]`).value = v; }; \
+         for (const i of document.querySelectorAll('#fields input')) i.value = ''; \
+         set('system.mass', '2 kg'); set('system.stiffness', '800 N/m'); \
+         set('system.damping_ratio', '0.1'); set('initial.displacement', '5 mm'); \
+         set('samples.points', '500'); document.getElementById('run').click(); })()",
+    );
+    b.wait_for(
+        "document.getElementById('plot').src.includes('system.mass=2+kg') && \
+         document.getElementById('plot').dataset.state === 'loaded'",
+    );
+    assert_eq!(
+        b.eval("document.getElementById('status').textContent"),
+        "200 OK"
+    );
+    // The plot is the SVG of this request, drawn (non-zero size), and the JSON is its answer.
+    assert_eq!(
+        b.eval("document.getElementById('plot').naturalWidth > 0"),
+        true
+    );
+    let answer: Value = serde_json::from_str(
+        b.eval("document.getElementById('answer').textContent")
+            .as_str()
+            .unwrap_or("null"),
+    )
+    .expect("the answer shown is JSON");
+    assert_eq!(answer["properties"]["mass"], 2.0);
+    assert_eq!(answer["properties"]["natural_frequency_rad_s"], 20.0);
+    assert_eq!(
+        answer["series"]["time_s"].as_array().map(Vec::len),
+        Some(500)
+    );
+    let embed = b.eval("document.getElementById('embed').textContent");
+    let embed = embed.as_str().unwrap_or("");
+    assert!(embed.starts_with("<img src=\""), "{embed}");
+    assert!(embed.contains("format=svg"), "{embed}");
+    let curl = b.eval("document.getElementById('curl').textContent");
+    assert!(
+        curl.as_str()
+            .unwrap_or("")
+            .contains(r#""system":{"damping_ratio":0.1,"mass":"2 kg","stiffness":"800 N/m"}"#),
+        "{curl}"
+    );
+    assert!(b.errors.is_empty(), "console errors: {:#?}", b.errors);
+
+    // A bad value: the field is marked with the service's message.
+    b.eval(
+        "(() => { document.querySelector('[name=\"system.mass\"]').value = '-2 kg'; \
+         document.getElementById('run').click(); })()",
+    );
+    b.wait_for("document.getElementById('status').textContent.startsWith('422')");
+    let message = b.eval(
+        "document.querySelector('.field.invalid[data-name=\"system.mass\"] .error').textContent",
+    );
+    assert!(
+        message.as_str().unwrap_or("").contains("greater than 0"),
+        "{message}"
+    );
+    // The only error logged is the 422 itself (Chromium logs failed responses).
+    b.eval("0");
+    let others: Vec<&String> = b
+        .errors
+        .iter()
+        .filter(|e| !(e.starts_with("log (\"network\")") && e.contains("422")))
+        .collect();
+    assert!(others.is_empty(), "console errors: {others:#?}");
+}
