@@ -42,24 +42,7 @@ impl Format {
 
     /// The format an `Accept` header prefers.
     pub fn from_accept(accept: &str) -> Format {
-        let (mut csv, mut json, mut svg) = (None::<f32>, None::<f32>, None::<f32>);
-        let raise = |slot: &mut Option<f32>, q: f32| *slot = Some(slot.map_or(q, |s| s.max(q)));
-        for range in accept.split(',') {
-            let mut parts = range.split(';');
-            let media = parts.next().unwrap_or("").trim().to_ascii_lowercase();
-            let q = parts
-                .filter_map(|p| p.trim().strip_prefix("q="))
-                .find_map(|q| q.parse::<f32>().ok())
-                .unwrap_or(1.0);
-            match media.as_str() {
-                "text/csv" => raise(&mut csv, q),
-                "image/svg+xml" | "image/*" => raise(&mut svg, q),
-                "application/json" | "application/*" | "*/*" => raise(&mut json, q),
-                _ => {}
-            }
-        }
-        let json = json.unwrap_or(0.0);
-        let (csv, svg) = (csv.unwrap_or(0.0), svg.unwrap_or(0.0));
+        let (json, csv, svg) = weights(accept);
         if csv > json && csv >= svg {
             Format::Csv
         } else if svg > json && svg > csv {
@@ -68,6 +51,33 @@ impl Format {
             Format::Json
         }
     }
+
+    /// Whether an `Accept` header takes JSON at all (`application/json`, `application/*` or
+    /// `*/*` with q > 0): if not, a JSON answer is refused with 406 rather than sent.
+    pub fn admits_json(accept: &str) -> bool {
+        weights(accept).0 > 0.0
+    }
+}
+
+/// The q-values of JSON, CSV and SVG in an `Accept` header (0 when absent).
+fn weights(accept: &str) -> (f32, f32, f32) {
+    let (mut csv, mut json, mut svg) = (None::<f32>, None::<f32>, None::<f32>);
+    let raise = |slot: &mut Option<f32>, q: f32| *slot = Some(slot.map_or(q, |s| s.max(q)));
+    for range in accept.split(',') {
+        let mut parts = range.split(';');
+        let media = parts.next().unwrap_or("").trim().to_ascii_lowercase();
+        let q = parts
+            .filter_map(|p| p.trim().strip_prefix("q="))
+            .find_map(|q| q.parse::<f32>().ok())
+            .unwrap_or(1.0);
+        match media.as_str() {
+            "text/csv" | "text/*" => raise(&mut csv, q),
+            "image/svg+xml" | "image/*" => raise(&mut svg, q),
+            "application/json" | "application/*" | "*/*" => raise(&mut json, q),
+            _ => {}
+        }
+    }
+    (json.unwrap_or(0.0), csv.unwrap_or(0.0), svg.unwrap_or(0.0))
 }
 
 #[cfg(test)]
@@ -99,6 +109,9 @@ mod tests {
         );
         assert_eq!(Format::from_accept("image/png"), Format::Json);
         assert_eq!(Format::from_name(" SVG "), Some(Format::Svg));
+        assert!(Format::admits_json("text/csv;q=0.5, */*;q=0.1"));
+        assert!(!Format::admits_json("text/csv"));
+        assert!(!Format::admits_json("application/json;q=0, image/svg+xml"));
         assert_eq!(Format::from_name("png"), None);
     }
 }

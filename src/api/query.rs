@@ -80,12 +80,19 @@ pub async fn get_as_post(routes: GetRoutes, req: Request, next: Next) -> Respons
         return next.run(req).await;
     };
     if !is_get {
-        // A 405 on these routes allows GET too.
+        let refused = refuses_json(&req);
         let mut response = next.run(req).await;
+        // A 405 on these routes allows GET too.
         if response.status() == StatusCode::METHOD_NOT_ALLOWED {
             response
                 .headers_mut()
                 .insert(header::ALLOW, HeaderValue::from_static("GET,HEAD,POST"));
+        }
+        if let Some(format) = refused
+            && response.status().is_success()
+            && is_json(&response)
+        {
+            return only_json(format).into_response();
         }
         return response;
     }
@@ -115,12 +122,14 @@ async fn answer(
         )));
     }
     let (body, format) = parse_query(&query, kinds).map_err(ApiError::validation)?;
-    let format = format.unwrap_or_else(|| {
-        req.headers()
-            .get(header::ACCEPT)
-            .and_then(|v| v.to_str().ok())
-            .map_or(Format::Json, Format::from_accept)
-    });
+    let accept = req
+        .headers()
+        .get(header::ACCEPT)
+        .and_then(|v| v.to_str().ok())
+        .unwrap_or("*/*");
+    // Asked for by name, or by an Accept that takes no JSON: then JSON is no answer.
+    let strict = format.is_some() || !Format::admits_json(accept);
+    let format = format.unwrap_or_else(|| Format::from_accept(accept));
     let etag = etag(path, &query, format);
     if req
         .headers()
@@ -152,11 +161,8 @@ async fn answer(
     let status = response.status();
     if status.is_success() {
         let mut response = response;
-        if format != Format::Json && is_json(&response) {
-            return Err(super::csv::nothing_to_tabulate(
-                format,
-                "this analysis answers with JSON only",
-            ));
+        if strict && format != Format::Json && is_json(&response) {
+            return Err(only_json(format));
         }
         cache_headers(&mut response, &etag);
         return Ok(response);
@@ -165,6 +171,26 @@ async fn answer(
         return Ok(name_parameters(response).await);
     }
     Ok(response)
+}
+
+/// The representation a POST insists on (by `format=`, or an `Accept` without JSON), if not
+/// JSON.
+fn refuses_json(req: &Request) -> Option<Format> {
+    let format = super::input::requested_format(req).ok()?;
+    let by_name = req
+        .uri()
+        .query()
+        .is_some_and(|q| form_urlencoded_pairs(q).any(|(k, _)| k == "format"));
+    let accept = req
+        .headers()
+        .get(header::ACCEPT)
+        .and_then(|v| v.to_str().ok())
+        .unwrap_or("*/*");
+    (format != Format::Json && (by_name || !Format::admits_json(accept))).then_some(format)
+}
+
+fn only_json(format: Format) -> ApiError {
+    super::csv::nothing_to_tabulate(format, "this analysis answers with JSON only")
 }
 
 fn is_json(response: &Response) -> bool {

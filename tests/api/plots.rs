@@ -253,3 +253,33 @@ async fn svg_of_an_answer_without_a_series_is_406_and_format_overrides_accept() 
     bad.assert_problem(400);
     assert!(bad.text.contains("json, csv, svg"), "{}", bad.text);
 }
+
+#[tokio::test]
+async fn a_json_only_analysis_refuses_a_format_it_cannot_give_unless_json_is_acceptable() {
+    let app = spawn_app().await;
+    let send = |accept: &'static str, query: &'static str| {
+        let app = &app;
+        async move {
+            let response = app
+                .client
+                .post(format!("{}/v1/damping-conversions{query}", app.base))
+                .header("accept", accept)
+                .json(&json!({"damping_ratio": 0.05}))
+                .send()
+                .await
+                .unwrap();
+            TestApp::read(response).await
+        }
+    };
+    let only_csv = send("text/csv", "").await;
+    only_csv.assert_problem(406);
+    assert!(only_csv.text.contains("JSON only"), "{}", only_csv.text);
+    send(SVG, "").await.assert_problem(406);
+    send("application/json", "?format=svg")
+        .await
+        .assert_problem(406);
+    // JSON is acceptable too: JSON it is.
+    let fallback = send("text/csv, */*;q=0.1", "").await;
+    assert_eq!(fallback.status, 200, "{}", fallback.text);
+    assert_eq!(fallback.body["q_factor"], 10.0);
+}
