@@ -248,6 +248,38 @@ fn drive(path: &str, base: &str) {
         assert!(options.contains(&route), "{route} missing from {options:?}");
     }
 
+    // Every analysis's example runs as filled in, and those with a plot show it.
+    for route in &options {
+        b.eval(&format!(
+            "(() => {{ const s = document.getElementById('analysis'); s.value = '{route}'; \
+             document.getElementById('status').textContent = ''; \
+             document.getElementById('plot').dataset.state = ''; \
+             s.dispatchEvent(new Event('change')); }})()"
+        ));
+        b.wait_for("document.getElementById('status').textContent !== '' && document.getElementById('status').textContent !== 'Running…'");
+        assert_eq!(
+            b.eval("document.getElementById('status').textContent"),
+            "200 OK",
+            "the example of {route} fails in the playground: {}",
+            b.eval("document.getElementById('answer').textContent")
+        );
+        if b.eval("!document.getElementById('plot-box').hidden") == true {
+            b.wait_for(
+                "['loaded', 'failed'].includes(document.getElementById('plot').dataset.state)",
+            );
+            assert_eq!(
+                b.eval("document.getElementById('plot').dataset.state"),
+                "loaded",
+                "the plot of {route}"
+            );
+        }
+    }
+    let plotted = b.eval("document.getElementById('plot').src");
+    assert!(
+        plotted.as_str().is_some_and(|s| s.contains("format=svg")),
+        "{plotted}"
+    );
+
     // Choose the free response, fill the form, submit.
     b.eval(
         "(() => { const s = document.getElementById('analysis'); s.value = '/v1/free-response'; \
