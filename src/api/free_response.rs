@@ -318,7 +318,8 @@ fn series_figure<'a>(sys: &Sdof, s: &'a Series, friction: Option<f64>) -> Figure
         sys.natural_frequency().map(|w| w / TAU),
     );
     if let Some(f) = friction {
-        caption = format!("{caption}, friction {} N", short(f));
+        let unit = if sys.is_torsional() { "N·m" } else { "N" };
+        caption = format!("{caption}, friction {} {unit}", short(f));
     }
     let title = if caption.is_empty() {
         "Free response".to_string()

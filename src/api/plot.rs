@@ -482,18 +482,25 @@ fn range(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
         return if log { (0.1, 10.0) } else { (-1.0, 1.0) };
     }
     if log {
-        if hi / lo < 1.0 + 1e-9 {
-            return (lo / 2.0, hi * 2.0);
-        }
-        let pad = (hi / lo).powf(0.03);
-        return (lo / pad, hi * pad);
+        // In decades, so that 1e-300..1e300 pads without overflow; at most 200 decades shown
+        // (plotters' ticks need hi/lo finite), keeping the top.
+        let (a, b) = (lo.log10(), hi.log10());
+        let a = a.max(b - 200.0);
+        let pad = if b - a < 1e-9 { 0.3 } else { 0.03 * (b - a) };
+        return (
+            10f64.powf(a - pad).max(f64::MIN_POSITIVE),
+            10f64.powf(b + pad).min(f64::MAX),
+        );
     }
+    // Beyond ±MAX/4 the span itself would overflow (and plotters' ticks with it): clipped.
+    let (lo, hi) = (lo.max(-f64::MAX / 4.0), hi.min(f64::MAX / 4.0));
     let span = hi - lo;
     if span <= f64::EPSILON * hi.abs().max(lo.abs()).max(f64::MIN_POSITIVE) {
         let half = if lo == 0.0 { 1.0 } else { lo.abs() * 0.1 };
         return (lo - half, hi + half);
     }
-    (lo - 0.05 * span, hi + 0.05 * span)
+    let pad = 0.05 * span;
+    (lo - pad, hi + pad)
 }
 
 /// A tick label: short, with an exponent for very small or large magnitudes.
@@ -637,9 +644,52 @@ mod tests {
         assert!(!is_log_spaced(&[1.0, 2.0, 3.0, 4.0]));
         assert!(!is_log_spaced(&[0.0, 1.0, 10.0]));
         assert_eq!(range([2.0, 2.0].into_iter(), false), (1.8, 2.2));
+        let (lo, hi) = range([-f64::MAX, f64::MAX].into_iter(), false);
+        assert!((hi - lo).is_finite());
+        // At most 200 decades (and a 3 % pad), the top kept.
+        let (lo, hi) = range([1e-300, 1e300].into_iter(), true);
+        assert!(
+            lo > 1e93 && lo < 1e100 && hi > 1e300 && hi.is_finite(),
+            "{lo} {hi}"
+        );
+        let (lo, hi) = range([1e-3, 1e3].into_iter(), true);
+        assert!((lo.log10() + 3.18).abs() < 1e-9 && (hi.log10() - 3.18).abs() < 1e-9);
         assert_eq!(range(std::iter::empty(), true), (0.1, 10.0));
         let (lo, hi) = range([0.0, 10.0].into_iter(), false);
         assert!((lo + 0.5).abs() < 1e-12 && (hi - 10.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn extreme_values_draw_without_failing() {
+        let extremes = [
+            0.0,
+            1e-308,
+            -1e-308,
+            5e-324,
+            1e-300,
+            1.0,
+            1.0 + f64::EPSILON,
+            1e300,
+            -1e300,
+            f64::MAX,
+            -f64::MAX,
+            f64::NAN,
+            f64::INFINITY,
+        ];
+        for (i, &a) in extremes.iter().enumerate() {
+            for &b in &extremes[i..] {
+                let x = [a.abs().max(1e-300), 2.0 * a.abs().max(1e-300), 1e300];
+                let y = [Some(a), Some(b), None];
+                for log in [false, true] {
+                    let svg = render(&figure(&x, Values::Optional(&y), log))
+                        .unwrap_or_else(|e| panic!("{a}, {b}, log {log}: {e}"));
+                    assert!(
+                        svg.ends_with("</svg>\n") || svg.ends_with("</svg>"),
+                        "{a} {b}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]
