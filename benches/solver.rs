@@ -3,13 +3,16 @@
 //! - a free-response state (the per-sample cost of a series),
 //! - a 1,000-point amplification sweep,
 //! - sampling and serializing a 100,000-point free response (what a large answer costs),
-//! - the exact transient of a half-sine pulse at 10,000 samples.
+//! - the exact transient of a half-sine pulse at 10,000 samples,
+//! - SVG plots: a 1,000-point sweep (amplitude and phase) and a 100,000-point time history
+//!   (reduced to bucket extremes before drawing).
 //!
 //! Results go in BENCHMARKS.md as ratios to a baseline measured in the same run (serializing
 //! the same number of floats with serde_json), since this machine is shared and noisy.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
+use vibration_api::api::plot::{Curves, Values, render, time_history};
 use vibration_api::solver::harmonic::{amplification, phase_lag};
 use vibration_api::solver::transient::{Forcing, Segment, Transient};
 use vibration_api::solver::{Damper, Sdof, Spring};
@@ -93,5 +96,51 @@ fn benches(c: &mut Criterion) {
     });
 }
 
-criterion_group!(solver, benches);
+fn plots(c: &mut Criterion) {
+    let sys =
+        Sdof::new(Some(10.0), Spring::Stiffness(1000.0), Damper::Ratio(0.05)).expect("system");
+    let motion = sys.free_motion(0.005, 0.1).expect("motion");
+    let series = motion.sample(2.0, 100_000).expect("series");
+    let hz: Vec<f64> = (0..1000)
+        .map(|i| 0.1 * 100f64.powf(i as f64 / 999.0))
+        .collect();
+    let wn = 10.0;
+    let amp: Vec<Option<f64>> = hz
+        .iter()
+        .map(|f| amplification(std::f64::consts::TAU * f / wn, 0.05).map(|h| 0.01 * h))
+        .collect();
+    let phase: Vec<f64> = hz
+        .iter()
+        .map(|f| phase_lag(std::f64::consts::TAU * f / wn, 0.05).to_degrees())
+        .collect();
+    c.bench_function("svg_sweep_1000_points", |b| {
+        b.iter(|| {
+            let figure = Curves {
+                title: "Forced response".into(),
+                frequency_hz: &hz,
+                magnitude: ("amplitude [m]", "amplitude", Values::Optional(&amp)),
+                phase_deg: &phase,
+                resonance_hz: Some(1.588),
+                limit: Some((0.05, "limit 0.05 m".into())),
+            }
+            .figure();
+            black_box(render(&figure).map(|s| s.len()))
+        })
+    });
+    c.bench_function("svg_time_history_100000_points", |b| {
+        b.iter(|| {
+            let figure = time_history(
+                "Free response".into(),
+                &series.time,
+                vec![
+                    ("displacement [m]", "displacement", &series.displacement),
+                    ("velocity [m/s]", "velocity", &series.velocity),
+                ],
+            );
+            black_box(render(&figure).map(|s| s.len()))
+        })
+    });
+}
+
+criterion_group!(solver, benches, plots);
 criterion_main!(solver);

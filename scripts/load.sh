@@ -4,7 +4,8 @@
 #   scripts/load.sh            # release build, 10 s per scenario
 #   DURATION=5 scripts/load.sh
 #
-# Each scenario is reported with req/s and p50/p99 latency and as a ratio to GET /health (a
+# Scenarios: POST and GET of one forced response; a 1,000-point sweep as JSON, CSV and SVG; a
+# 10,000-point free response. Each scenario is reported with req/s and p50/p99 latency and as a ratio to GET /health (a
 # trivial JSON answer of the same binary) measured in the same run. Then: a 1,000,000-point
 # free response timed end to end, and the peak RSS of the server under a burst of them.
 # Needs wrk (Debian: apt-get install wrk) and curl.
@@ -33,6 +34,10 @@ post_script single '{"system":{"mass":10,"stiffness":1000,"damping_ratio":0.05},
 post_script sweep '{"system":{"mass":10,"stiffness":1000,"damping_ratio":0.05},"force":{"amplitude":10},"sweep":{"from":0.1,"to":10,"points":1000,"spacing":"log"}}'
 post_script free10k '{"system":{"mass":10,"stiffness":1000,"damping_ratio":0.05},"initial":{"displacement":0.005},"samples":{"duration":2,"points":10000}}'
 
+# The same requests as GET URLs (what a portal's <img src> sends).
+single_query='system.mass=10&system.stiffness=1000&system.damping_ratio=0.05&force.amplitude=10&force.frequency=1.5'
+sweep_query='system.mass=10&system.stiffness=1000&system.damping_ratio=0.05&force.amplitude=10&sweep.from=0.1&sweep.to=10&sweep.points=1000&sweep.spacing=log'
+
 run() { # label path [script]
   local args=(-t2 -c16 -d"${duration}s" --latency)
   [ $# -ge 3 ] && args+=(-s "$work/$3.lua")
@@ -47,7 +52,10 @@ run() { # label path [script]
 echo "scenario req/s p50 p99" >"$work/results"
 run baseline_health /health >>"$work/results"
 run forced_single_point /v1/forced-response single >>"$work/results"
+run forced_single_point_get "/v1/forced-response?$single_query" >>"$work/results"
 run forced_sweep_1000 /v1/forced-response sweep >>"$work/results"
+run forced_sweep_1000_csv "/v1/forced-response?$sweep_query&format=csv" >>"$work/results"
+run forced_sweep_1000_svg "/v1/forced-response?$sweep_query&format=svg" >>"$work/results"
 run free_response_10000 /v1/free-response free10k >>"$work/results"
 
 echo

@@ -24,7 +24,16 @@ pub struct JsonBody(pub Value, pub super::Ctx);
 impl<S: Send + Sync> FromRequest<S> for JsonBody {
     type Rejection = ApiError;
 
-    async fn from_request(req: Request, state: &S) -> Result<Self, Self::Rejection> {
+    async fn from_request(mut req: Request, state: &S) -> Result<Self, Self::Rejection> {
+        let mut ctx = req
+            .extensions()
+            .get::<super::Ctx>()
+            .cloned()
+            .ok_or_else(ApiError::internal)?;
+        ctx.format = requested_format(&req)?;
+        if let Some(Parsed(value)) = req.extensions_mut().remove::<Parsed>() {
+            return Ok(JsonBody(value, ctx));
+        }
         let content_type = req
             .headers()
             .get(header::CONTENT_TYPE)
@@ -46,12 +55,6 @@ impl<S: Send + Sync> FromRequest<S> for JsonBody {
             .extensions()
             .get::<BodyLimit>()
             .map_or(super::DEFAULT_MAX_BODY_BYTES, |l| l.0);
-        let mut ctx = req
-            .extensions()
-            .get::<super::Ctx>()
-            .cloned()
-            .ok_or_else(ApiError::internal)?;
-        ctx.format = requested_format(&req)?;
         let bytes = Bytes::from_request(req, state).await.map_err(|rejection| {
             if rejection.status() == axum::http::StatusCode::PAYLOAD_TOO_LARGE {
                 ApiError::payload_too_large(limit)
@@ -114,6 +117,10 @@ fn percent_decode(text: &str) -> String {
     }
     String::from_utf8_lossy(&out).into_owned()
 }
+
+/// A request already read as JSON (a `GET` query, see `query.rs`): the body is not read again.
+#[derive(Debug, Clone)]
+pub struct Parsed(pub Value);
 
 /// The configured body limit, put in the request's extensions by the router, for messages.
 #[derive(Debug, Clone, Copy)]
