@@ -94,6 +94,9 @@ pub fn form_urlencoded_pairs(query: &str) -> impl Iterator<Item = (String, Strin
 }
 
 fn percent_decode(text: &str) -> String {
+    if !text.contains(['%', '+']) {
+        return text.to_string();
+    }
     let hex = |b: u8| (b as char).to_digit(16).map(|d| d as u8);
     let bytes = text.as_bytes();
     let mut out = Vec::with_capacity(bytes.len());

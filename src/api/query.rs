@@ -356,10 +356,49 @@ fn scalar(text: &str) -> Result<Value, String> {
         return super::input::parse_json(trimmed.as_bytes())
             .map_err(|e| format!("is not valid JSON: {}", e.problem().detail));
     }
-    if let Ok(n @ Value::Number(_)) = serde_json::from_str::<Value>(trimmed) {
+    // Only what JSON would read as a number (so `1e5` is, `0x10`, `.5` and `inf` are not).
+    if is_json_number(trimmed)
+        && let Ok(n @ Value::Number(_)) = serde_json::from_str::<Value>(trimmed)
+    {
         return Ok(n);
     }
     Ok(Value::String(text.to_string()))
+}
+
+/// The JSON number grammar: `-?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][+-]?[0-9]+)?`.
+fn is_json_number(text: &str) -> bool {
+    let b = text.as_bytes();
+    let mut i = usize::from(b.first() == Some(&b'-'));
+    let digits = |i: &mut usize| {
+        let start = *i;
+        while b.get(*i).is_some_and(u8::is_ascii_digit) {
+            *i += 1;
+        }
+        *i > start
+    };
+    match b.get(i) {
+        Some(b'0') => i += 1,
+        Some(b'1'..=b'9') => {
+            digits(&mut i);
+        }
+        _ => return false,
+    }
+    if b.get(i) == Some(&b'.') {
+        i += 1;
+        if !digits(&mut i) {
+            return false;
+        }
+    }
+    if matches!(b.get(i), Some(b'e' | b'E')) {
+        i += 1;
+        if matches!(b.get(i), Some(b'+' | b'-')) {
+            i += 1;
+        }
+        if !digits(&mut i) {
+            return false;
+        }
+    }
+    i == b.len()
 }
 
 fn insert(
@@ -369,7 +408,6 @@ fn insert(
     value: Value,
 ) -> Result<(), String> {
     let (first, rest) = segments.split_first().ok_or("is empty")?;
-    let here = segments_prefix(name, segments.len());
     if rest.is_empty() {
         return match level.get(*first) {
             Some(Node::Leaf(..)) => Err("is given twice; give it once".into()),
@@ -388,7 +426,8 @@ fn insert(
     match child {
         Node::Branch(_, map) => insert(map, rest, name, value),
         Node::Leaf(..) => Err(format!(
-            "cannot go inside {here}, which is given a value of its own"
+            "cannot go inside {}, which is given a value of its own",
+            segments_prefix(name, segments.len())
         )),
     }
 }
@@ -679,6 +718,21 @@ mod tests {
             "{}",
             errors[6].detail
         );
+    }
+
+    #[test]
+    fn numbers_are_what_json_reads_as_numbers() {
+        for n in ["0", "-0", "10", "-2.5", "1e5", "1.5E-3", "2e+2"] {
+            assert!(is_json_number(n), "{n}");
+            assert!(scalar(n).unwrap().is_number(), "{n}");
+        }
+        for t in [
+            "", "-", "01", ".5", "5.", "1e", "0x10", "inf", "NaN", "1 kg", "+1",
+        ] {
+            assert!(!is_json_number(t), "{t}");
+            assert_eq!(scalar(t).unwrap(), Value::String(t.into()), "{t}");
+        }
+        assert_eq!(scalar("10").unwrap(), json!(10));
     }
 
     #[test]

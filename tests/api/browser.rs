@@ -51,8 +51,11 @@ impl Browser {
         let (command_read, command_write) = std::io::pipe().expect("pipe");
         let (event_read, event_write) = std::io::pipe().expect("pipe");
         let (cr, ew) = (command_read.as_raw_fd(), event_write.as_raw_fd());
+        // A profile of its own per browser: Chromium refuses a profile already in use.
+        static LAUNCHED: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+        let n = LAUNCHED.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         let profile =
-            std::env::temp_dir().join(format!("vibration-api-chromium-{}", std::process::id()));
+            std::env::temp_dir().join(format!("vibration-api-chromium-{}-{n}", std::process::id()));
         let mut command = Command::new(path);
         command
             .args([
@@ -112,6 +115,22 @@ impl Browser {
             errors: Vec::new(),
             profile,
         }
+    }
+
+    /// A browser with one page open at `url`, its console and log watched.
+    fn open(path: &str, url: &str) -> Browser {
+        let mut b = Browser::launch(path);
+        let target = b.call("Target.createTarget", json!({"url": "about:blank"}));
+        let attached = b.call(
+            "Target.attachToTarget",
+            json!({"targetId": target["targetId"], "flatten": true}),
+        );
+        b.session = attached["sessionId"].as_str().map(str::to_string);
+        for domain in ["Runtime.enable", "Log.enable", "Page.enable"] {
+            b.call(domain, json!({}));
+        }
+        b.call("Page.navigate", json!({"url": url}));
+        b
     }
 
     /// Sends a command and waits for its result, recording the events met on the way.
@@ -196,16 +215,22 @@ impl Drop for Browser {
     }
 }
 
-#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
-async fn the_playground_runs_an_analysis_and_shows_its_plot_in_chromium() {
-    let Some(path) = find_browser() else {
+/// The browser, or `None` (with a loud message) where there is none and this is not CI.
+fn browser_or_skip(test: &str) -> Option<String> {
+    let found = find_browser();
+    if found.is_none() {
         assert!(
             std::env::var_os("CI").is_none(),
             "no chromium on PATH: CI must install it (apt-get install chromium)"
         );
-        eprintln!(
-            "\n*** NOT RUN: the playground test needs chromium (apt-get install chromium) ***\n"
-        );
+        eprintln!("\n*** NOT RUN: {test} needs chromium (apt-get install chromium) ***\n");
+    }
+    found
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_playground_runs_an_analysis_and_shows_its_plot_in_chromium() {
+    let Some(path) = browser_or_skip("the playground test") else {
         return;
     };
     let app = spawn_app().await;
@@ -215,18 +240,67 @@ async fn the_playground_runs_an_analysis_and_shows_its_plot_in_chromium() {
         .expect("the browser test ran");
 }
 
-fn drive(path: &str, base: &str) {
-    let mut b = Browser::launch(path);
-    let target = b.call("Target.createTarget", json!({"url": "about:blank"}));
-    let attached = b.call(
-        "Target.attachToTarget",
-        json!({"targetId": target["targetId"], "flatten": true}),
+/// The README's portal page, served from another origin, embeds a plot and reads an answer:
+/// CORS for real, preflight included (a JSON POST), and the README's example kept working.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_readme_portal_page_calls_the_service_from_another_origin() {
+    let Some(path) = browser_or_skip("the portal page test") else {
+        return;
+    };
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md"))
+        .expect("README.md");
+    let section = readme
+        .split_once("### From a portal page (CORS)")
+        .map(|(_, rest)| rest)
+        .expect("the README has a portal page section");
+    let html = section
+        .split_once("```html\n")
+        .and_then(|(_, rest)| rest.split_once("```"))
+        .map(|(html, _)| html)
+        .expect("the section has an html block");
+    let app = spawn_app().await;
+    let page = html.replace("http://vibration.internal:8080", &app.base);
+    assert_ne!(
+        page, html,
+        "the example names its service as http://vibration.internal:8080"
     );
-    b.session = attached["sessionId"].as_str().map(str::to_string);
-    for domain in ["Runtime.enable", "Log.enable", "Page.enable"] {
-        b.call(domain, json!({}));
-    }
-    b.call("Page.navigate", json!({"url": format!("{base}/")}));
+    // The portal: another server, so another origin (another port).
+    let portal = axum::Router::new()
+        .route(
+            "/",
+            axum::routing::get(move || {
+                let page = page.clone();
+                async move { axum::response::Html(page) }
+            }),
+        )
+        // The portal's own icon, so that its absence is not logged as an error.
+        .route(
+            "/favicon.ico",
+            axum::routing::get(|| async { axum::http::StatusCode::NO_CONTENT }),
+        );
+    let listener = tokio::net::TcpListener::bind("127.0.0.1:0")
+        .await
+        .expect("bind");
+    let portal_url = format!("http://{}/", listener.local_addr().expect("address"));
+    tokio::spawn(async move { axum::serve(listener, portal).await });
+    tokio::task::spawn_blocking(move || {
+        let mut b = Browser::open(&path, &portal_url);
+        b.wait_for("(document.getElementById('t')?.value ?? '') !== ''");
+        assert_eq!(b.eval("document.getElementById('t').value"), "0.212");
+        b.wait_for("document.querySelector('img').complete");
+        assert_eq!(
+            b.eval("document.querySelector('img').naturalWidth > 0"),
+            true
+        );
+        b.eval("0");
+        assert!(b.errors.is_empty(), "console errors: {:#?}", b.errors);
+    })
+    .await
+    .expect("the browser test ran");
+}
+
+fn drive(path: &str, base: &str) {
+    let mut b = Browser::open(path, &format!("{base}/"));
 
     // The page builds its forms from /openapi.json and runs the example at once.
     b.wait_for("document.body?.dataset.ready === 'true'");
