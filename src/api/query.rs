@@ -154,10 +154,9 @@ async fn answer(
         HeaderValue::from_static(format.media_type()),
     );
     parts.headers.remove(header::CONTENT_LENGTH);
-    let bytes = serde_json::to_vec(&body).map_err(|_| ApiError::internal())?;
-    let response = next
-        .run(Request::from_parts(parts, Body::from(bytes)))
-        .await;
+    // Handed over already parsed: the handler's extractor takes it as its body.
+    parts.extensions.insert(super::input::Parsed(body));
+    let response = next.run(Request::from_parts(parts, Body::empty())).await;
     let status = response.status();
     if status.is_success() {
         let mut response = response;
