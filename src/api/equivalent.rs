@@ -125,9 +125,11 @@ pub struct SpringInput {
     #[schema(inline)]
     torsional_stiffness: Option<Qty>,
     /// Springs end to end: 1/k = Σ 1/kᵢ.
+    /// Example: `[{"stiffness": "2 kN/m"}, {"stiffness": "3 kN/m"}]`.
     #[schema(no_recursion)]
     series: Option<Vec<SpringInput>>,
     /// Springs side by side: k = Σ kᵢ.
+    /// Example: `[{"stiffness": "2 kN/m"}, {"stiffness": "3 kN/m"}]`.
     #[schema(no_recursion)]
     parallel: Option<Vec<SpringInput>>,
     /// A cantilever loaded at its tip: 3EI/L³.

@@ -135,7 +135,7 @@ async fn answer(
         .headers()
         .get(header::IF_NONE_MATCH)
         .and_then(|v| v.to_str().ok())
-        .is_some_and(|v| v.split(',').any(|t| t.trim() == etag || t.trim() == "*"))
+        .is_some_and(|v| matches_etag(v, &etag))
     {
         let mut response = StatusCode::NOT_MODIFIED.into_response();
         cache_headers(&mut response, &etag);
@@ -204,14 +204,29 @@ fn cache_headers(response: &mut Response, etag: &str) {
     if let Ok(v) = HeaderValue::from_str(etag) {
         headers.insert(header::ETAG, v);
     }
-    if let Ok(v) = HeaderValue::from_str(&format!("public, max-age={MAX_AGE_S}")) {
-        headers.insert(header::CACHE_CONTROL, v);
-    }
+    headers.insert(
+        header::CACHE_CONTROL,
+        HeaderValue::from_static(CACHE_CONTROL),
+    );
     headers.insert(header::VARY, HeaderValue::from_static("Accept"));
 }
 
-/// A strong validator for the answer to this URL in this format from this version: FNV-1a
-/// over them (the answer is a pure function of them).
+const CACHE_CONTROL: &str = "public, max-age=86400";
+const _: () = assert!(MAX_AGE_S == 86_400, "CACHE_CONTROL says max-age=86400");
+
+/// Whether an `If-None-Match` value names this entity tag (weak comparison, RFC 9110 §13.1.2:
+/// `W/` ignored), or is `*`.
+fn matches_etag(header: &str, etag: &str) -> bool {
+    let opaque = |t: &str| t.trim().trim_start_matches("W/").to_string();
+    let ours = opaque(etag);
+    header
+        .split(',')
+        .any(|t| t.trim() == "*" || opaque(t) == ours)
+}
+
+/// A validator for the answer to this URL in this format from this version: FNV-1a over them
+/// (the answer is a pure function of them). Weak, because the same answer goes out gzipped or
+/// not (`Accept-Encoding`), which a strong tag would have to tell apart.
 fn etag(path: &str, query: &str, format: Format) -> String {
     let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
     let parts = [env!("CARGO_PKG_VERSION"), path, query, format.media_type()];
@@ -221,7 +236,7 @@ fn etag(path: &str, query: &str, format: Format) -> String {
             hash = hash.wrapping_mul(0x0100_0000_01b3);
         }
     }
-    format!("\"{hash:016x}\"")
+    format!("W/\"{hash:016x}\"")
 }
 
 /// Adds to each field error of a 422 the query parameter it is about.
@@ -750,6 +765,16 @@ mod tests {
         assert_eq!(a, etag("/v1/x", "a=1", Format::Json));
         assert_ne!(a, etag("/v1/x", "a=2", Format::Json));
         assert_ne!(a, etag("/v1/x", "a=1", Format::Svg));
-        assert!(a.starts_with('"') && a.ends_with('"') && a.len() == 18);
+        assert!(
+            a.starts_with("W/\"") && a.ends_with('"') && a.len() == 20,
+            "{a}"
+        );
+        assert!(matches_etag(&a, &a));
+        assert!(
+            matches_etag(&format!("\"x\", {}", &a[2..]), &a),
+            "the strong form matches"
+        );
+        assert!(matches_etag("*", &a));
+        assert!(!matches_etag("W/\"0000000000000000\"", &a));
     }
 }

@@ -405,6 +405,50 @@ fn drive(path: &str, base: &str) {
     );
     assert!(b.errors.is_empty(), "console errors: {:#?}", b.errors);
 
+    // The address keeps the form: opened again from it, the page comes back filled in.
+    let hash = b.eval("window.location.hash");
+    let hash = hash.as_str().unwrap_or("").to_string();
+    assert!(hash.starts_with("#analysis=free-response&"), "{hash}");
+    b.call("Page.navigate", json!({"url": "about:blank"}));
+    b.wait_for("window.location.href === 'about:blank'");
+    b.call("Page.navigate", json!({"url": format!("{base}/{hash}")}));
+    b.wait_for("document.body?.dataset.ready === 'true'");
+    b.wait_for("document.getElementById('status').textContent === '200 OK'");
+    assert_eq!(
+        b.eval("document.querySelector('[name=\"system.mass\"]').value"),
+        "2 kg"
+    );
+    assert_eq!(
+        b.eval("document.querySelector('[name=\"system.damping\"]').value"),
+        ""
+    );
+    assert_eq!(
+        b.eval("document.getElementById('analysis').value"),
+        "/v1/free-response"
+    );
+
+    // A plot the inputs do not allow (a forced response without a sweep): the service's reason.
+    b.eval(
+        "(() => { const s = document.getElementById('analysis'); s.value = '/v1/forced-response'; \
+         s.dispatchEvent(new Event('change')); })()",
+    );
+    b.wait_for("document.getElementById('plot').dataset.state === 'loaded'");
+    b.eval(
+        "(() => { for (const i of document.querySelectorAll('#fields input')) \
+         if (i.name.startsWith('sweep.')) i.value = ''; \
+         document.getElementById('run').click(); })()",
+    );
+    b.wait_for("document.getElementById('status').textContent.includes('no plot')");
+    let status = b.eval("document.getElementById('status').textContent");
+    assert!(
+        status.as_str().unwrap_or("").contains("no sweep"),
+        "{status}"
+    );
+    // (Chromium logs the 406 of the image and of the fetch that asks why.)
+    b.errors
+        .retain(|e| !(e.starts_with("log (\"network\")") && e.contains("406")));
+    assert!(b.errors.is_empty(), "console errors: {:#?}", b.errors);
+
     // A bad value: the field is marked with the service's message.
     b.eval(
         "(() => { document.querySelector('[name=\"system.mass\"]').value = '-2 kg'; \

@@ -161,7 +161,7 @@ async fn answers_carry_validators_and_a_matching_if_none_match_is_304() {
     let path = format!("/v1/forced-response?{FORCED}");
     let first = app.get(&path).await;
     let etag = first.headers["etag"].to_str().unwrap().to_string();
-    assert!(etag.starts_with('"') && etag.ends_with('"'), "{etag}");
+    assert!(etag.starts_with("W/\"") && etag.ends_with('"'), "{etag}");
     assert_eq!(first.headers["cache-control"], "public, max-age=86400");
     assert!(
         first

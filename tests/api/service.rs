@@ -78,6 +78,50 @@ fn every_schema_field_has_a_description_and_an_example() {
     );
 }
 
+/// Every analysis but the batch has a GET form whose every query parameter is described, has
+/// an example, and whose 200 lists the same content types as the POST's.
+#[test]
+fn every_get_parameter_has_a_description_and_an_example() {
+    let spec = vibration_api::api::openapi();
+    let mut missing = Vec::new();
+    for (path, ops) in spec["paths"].as_object().expect("paths") {
+        if !path.starts_with("/v1/") {
+            continue;
+        }
+        if path == "/v1/batch" {
+            assert!(ops.get("get").is_none());
+            continue;
+        }
+        let get = &ops["get"];
+        assert_eq!(
+            get["responses"]["200"]["content"], ops["post"]["responses"]["200"]["content"],
+            "{path}"
+        );
+        for code in ["304", "414", "422"] {
+            assert!(
+                get["responses"].get(code).is_some(),
+                "{path} GET: no {code}"
+            );
+        }
+        let params = get["parameters"].as_array().expect("parameters");
+        assert!(params.len() > 1, "{path}");
+        for p in params {
+            let name = p["name"].as_str().unwrap_or("?");
+            if p["description"].as_str().is_none_or(str::is_empty) {
+                missing.push(format!("{path} {name}: no description"));
+            }
+            if p.get("example").is_none() {
+                missing.push(format!("{path} {name}: no example"));
+            }
+        }
+    }
+    assert!(
+        missing.is_empty(),
+        "undocumented parameters:\n{}",
+        missing.join("\n")
+    );
+}
+
 #[test]
 fn every_analysis_route_documents_its_error_responses() {
     let spec = vibration_api::api::openapi();
