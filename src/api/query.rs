@@ -4,7 +4,8 @@
 //! (`?system.mass=10&system.stiffness=1000&force.amplitude=10&sweep.from=0.1`); a numeric
 //! segment is an array index (`excitation.segments.0.type=step`), and a value that is a JSON
 //! array (`excitation.times=[0,0.1,0.2]`) is taken as one. Values are read as JSON would
-//! have them: numbers, `true`/`false`, `null`, otherwise strings (`system.mass=10 kg`). The
+//! have them: numbers, `true`/`false`, otherwise strings (`system.mass=10 kg`); there is no
+//! `null`: a field is left out to be absent. The
 //! `format` parameter (`json`, `csv`, `svg`) overrides `Accept`.
 //!
 //! [`get_as_post`] turns such a request into the `POST` it stands for, so that it meets the
@@ -363,7 +364,7 @@ fn scalar(text: &str) -> Result<Value, String> {
     match trimmed {
         "true" => return Ok(Value::Bool(true)),
         "false" => return Ok(Value::Bool(false)),
-        "null" => return Ok(Value::Null),
+        // No `null`: a parameter is left out to be absent, and `null` is no number.
         _ => {}
     }
     if trimmed.starts_with('[') || trimmed.starts_with('{') {

@@ -115,6 +115,12 @@ async fn errors_name_the_query_parameter() {
         .collect();
     assert_eq!(params, ["system.mass", "force..amplitude", "format"]);
     assert!(b.text.contains("json, csv, svg"), "{}", b.text);
+    // `null` is no number (a field is left out to be absent).
+    let null = app
+        .get("/v1/damping-conversions?q_factor=null&log_decrement=0.1")
+        .await;
+    null.assert_problem(422);
+    assert_eq!(null.body["errors"][0]["parameter"], "q_factor");
     // Errors are not cached.
     assert!(b.headers.get("etag").is_none());
 }
