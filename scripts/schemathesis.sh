@@ -23,7 +23,7 @@ for _ in $(seq 1 100); do
   fi
   sleep 0.1
 done
-python3 -m schemathesis.cli run openapi/openapi.json \
+python3 -m schemathesis.cli --config-file scripts/schemathesis.toml run openapi/openapi.json \
   --url "http://127.0.0.1:$port" \
   --max-examples "$examples" \
   --checks all --exclude-checks positive_data_acceptance \

@@ -219,7 +219,7 @@ pub async fn balancing_limit(JsonBody(body, _): JsonBody) -> Result<Response, Ap
                 None
             }
         };
-        if grade.is_some() && !map.contains_key("rotor_mass") {
+        if grade.is_some() && !present(map, "rotor_mass") {
             r.error(
                 "/rotor_mass",
                 "required with balance_grade: U_per = G·m_r/Ω needs the rotor mass",

@@ -228,7 +228,7 @@ fn read_request(r: &mut Reader, map: &Map<String, Value>) -> Option<Parsed> {
                     .map(|w| w / TAU)
             });
             let Some(fn_hz) = fn_hz else {
-                if !map.contains_key("natural_frequency") {
+                if !present(map, "natural_frequency") {
                     r.error(
                         "/natural_frequency",
                         "required with half_power_bandwidth (or give a system)",
@@ -245,7 +245,7 @@ fn read_request(r: &mut Reader, map: &Map<String, Value>) -> Option<Parsed> {
         "damping" => {
             let c = r.quantity(map, "", "damping", Dimension::DAMPING)?.si();
             let Some((mass, spring)) = system else {
-                if !map.contains_key("system") {
+                if !present(map, "system") {
                     r.error(
                         "/system",
                         "required with damping: ζ = c/(2√(km)) needs the mass and the stiffness",

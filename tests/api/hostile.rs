@@ -211,3 +211,74 @@ fn fuzzed_bodies_never_crash_any_route() {
         "only {posts} requests reached the server"
     );
 }
+
+/// `null` is how JSON leaves a field out: each field of each analysis's example (and every
+/// other documented field) set to `null` in turn is answered or refused, never a 5xx. (Found
+/// by schemathesis: `"system": null` with `damping` was a 500, the check for a missing field
+/// having looked for the key rather than a value.)
+#[tokio::test]
+async fn any_field_set_to_null_is_answered_or_refused_never_a_5xx() {
+    let app = spawn_app().await;
+    let spec = vibration_api::api::openapi();
+    let mut tried = 0;
+    for (path, ops) in spec["paths"].as_object().expect("paths") {
+        let Some(get) = ops.get("get").filter(|_| path.starts_with("/v1/")) else {
+            continue;
+        };
+        let schema = &ops["post"]["requestBody"]["content"]["application/json"]["schema"];
+        let name = schema["$ref"].as_str().and_then(|r| r.rsplit('/').next());
+        let example = name
+            .map(|n| spec["components"]["schemas"][n]["example"].clone())
+            .filter(Value::is_object)
+            .expect("every request schema has an example");
+        let fields = get["parameters"].as_array().expect("parameters");
+        for field in fields.iter().filter_map(|p| p["name"].as_str()) {
+            if field == "format" {
+                continue;
+            }
+            // Each level of the dotted path in turn: `system`, then `system.mass`.
+            let parts: Vec<&str> = field.split('.').collect();
+            for depth in 1..=parts.len() {
+                let mut body = example.clone();
+                let mut node = &mut body;
+                for part in &parts[..depth - 1] {
+                    if !node[*part].is_object() {
+                        node[*part] = json!({});
+                    }
+                    node = &mut node[*part];
+                }
+                node[parts[depth - 1]] = Value::Null;
+                let answer = app.post(path, body.clone()).await;
+                tried += 1;
+                assert!(
+                    answer.status.as_u16() < 500,
+                    "{path} with {} = null: {}\n{body}",
+                    parts[..depth].join("."),
+                    answer.text
+                );
+            }
+        }
+    }
+    assert!(tried > 300, "{tried} requests");
+    // The cases that were 500s: a field that another one needs, given as null.
+    for (path, body) in [
+        (
+            "/v1/damping-conversions",
+            json!({"damping": 0.0, "system": null}),
+        ),
+        (
+            "/v1/damping-conversions",
+            json!({"half_power_bandwidth": 1, "natural_frequency": null}),
+        ),
+        (
+            "/v1/balancing-limit",
+            json!({"system": {"mass": 181.92, "natural_frequency": "10.4 Hz"},
+            "frequency": "500 rpm", "limit": {"acceleration": "0.1 g"},
+            "balance_grade": "G6.3", "rotor_mass": null}),
+        ),
+    ] {
+        let answer = app.post(path, body.clone()).await;
+        answer.assert_problem(422);
+        assert!(!answer.field_errors().is_empty(), "{body}: {}", answer.text);
+    }
+}
