@@ -5,7 +5,7 @@ use super::error::{ApiError, ErrorResponses};
 use super::format::Format;
 use super::free_response::{DEFAULT_POINTS, PeakOutput};
 use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields, show};
-use super::plot::{svg_response, system_caption, time_history};
+use super::plot::{short, svg_response, system_caption, time_history};
 use super::system::{Accept, Properties, SystemInput, load_dimensions, read_initial, read_system};
 use super::{Slot, json_response_sized};
 use crate::solver::Sdof;
@@ -306,7 +306,7 @@ fn solve(
             sys.damping_ratio(),
             sys.natural_frequency().map(|w| w / TAU),
         );
-        return svg_response(&time_history(
+        let mut figure = time_history(
             format!("Transient response ({caption})"),
             &columns[0],
             vec![
@@ -333,7 +333,15 @@ fn solve(
                     &columns[2],
                 ),
             ],
+        );
+        // The exact peak (not the largest sample), marked on the displacement.
+        let (peak, t_peak) = tr.extreme(duration, |s| s.displacement, |s| s.velocity);
+        let unit = if torsional { "rad" } else { "m" };
+        figure.panels[0].verticals.push((
+            t_peak,
+            format!("peak {} {unit} at {} s", short(peak), short(t_peak)),
         ));
+        return svg_response(&figure);
     }
     if format == Format::Csv {
         let header = if sys.is_torsional() {

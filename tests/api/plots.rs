@@ -4,6 +4,9 @@
 use crate::helpers::{Answer, TestApp, spawn_app};
 use serde_json::{Value, json};
 
+/// The 4-significant-digit form the plots print (`vibration_api::api::plot::short`).
+use vibration_api::api::plot::short;
+
 const SVG: &str = "image/svg+xml";
 
 async fn post_svg(app: &TestApp, path: &str, body: Value) -> Answer {
@@ -193,6 +196,21 @@ async fn time_histories_are_plotted_and_a_million_points_stay_small() {
         "excitation": {"type": "half_sine_pulse", "force": 10, "duration": 0.2}, "samples": {"points": 400}})).await;
     let drawing = Drawing::parse(&transient);
     drawing.assert_texts(&["displacement [m]", "force [N]", "applied force"]);
+    // The exact peak is marked, as the JSON gives it.
+    let json = app.post("/v1/transient-response", json!({"system": {"mass": 1, "stiffness": 100, "damping_ratio": 0.05},
+        "excitation": {"type": "half_sine_pulse", "force": 10, "duration": 0.2}, "samples": {"points": 400}})).await;
+    let (x, t) = (
+        json.body["response"]["peak"]["displacement"]
+            .as_f64()
+            .unwrap(),
+        json.body["response"]["peak"]["time_s"].as_f64().unwrap(),
+    );
+    let label = format!("peak {} m at {} s", short(x), short(t));
+    assert!(
+        drawing.has_text(&label),
+        "{label} not among {:?}",
+        drawing.texts
+    );
     assert_eq!(drawing.data_lines(400).len(), 2);
 }
 
