@@ -1,10 +1,9 @@
 //! `POST /v1/base-excitation`: steady state under harmonic base motion y = Y·cos(Ωt).
 
-use super::csv::{Column, csv_response, nothing_to_tabulate};
+use super::csv::{Column, csv_response};
 use super::error::{ApiError, ErrorResponses};
-use super::format::Format;
+use super::format::sweep_answer;
 use super::input::{JsonBody, Qty, Reader, schema_fields};
-use super::json_response;
 use super::plot::{Curves, Figure, Values, short, svg_response, system_caption};
 use super::sweep::{Sweep, SweepInput, read_sweep, required_frequency, required_positive};
 use super::system::{Accept, Properties, SystemInput, read_system, require_translational};
@@ -266,15 +265,12 @@ pub async fn base_excitation(JsonBody(body, ctx): JsonBody) -> Result<Response, 
         "base/frequency"
     };
     let answer = solve(&sys, y, hz, frequency_field, sweep, limit)?;
-    match ctx.format {
-        Format::Json => json_response(&answer),
-        Format::Csv | Format::Svg => {
-            let Some(sw) = &answer.sweep else {
-                return Err(nothing_to_tabulate(ctx.format, "this request has no sweep"));
-            };
-            if ctx.format == Format::Svg {
-                return svg_response(&figure(&sys, &answer, sw));
-            }
+    sweep_answer(
+        ctx.format,
+        &answer,
+        answer.sweep.as_ref(),
+        |sw| svg_response(&figure(&sys, &answer, sw)),
+        |sw| {
             csv_response(
                 &[
                     "frequency_hz",
@@ -293,8 +289,8 @@ pub async fn base_excitation(JsonBody(body, ctx): JsonBody) -> Result<Response, 
                     Column::Numbers(&sw.phase_lag_deg),
                 ],
             )
-        }
-    }
+        },
+    )
 }
 
 /// The sweep's plot: transmissibility and phase, with the resonance and the frequency above

@@ -1,10 +1,9 @@
 //! `POST /v1/forced-response`: steady state under a harmonic force F0·cos(Ωt).
 
-use super::csv::{Column, csv_response, nothing_to_tabulate};
+use super::csv::{Column, csv_response};
 use super::error::{ApiError, ErrorResponses};
-use super::format::Format;
+use super::format::sweep_answer;
 use super::input::{JsonBody, Qty, Reader, present, schema_fields};
-use super::json_response;
 use super::plot::{Curves, Values, short, svg_response, system_caption};
 use super::sweep::{
     Sweep, SweepInput, read_sweep, required_child, required_frequency, required_positive,
@@ -271,16 +270,13 @@ pub async fn forced_response(JsonBody(body, ctx): JsonBody) -> Result<Response, 
         f0.ok_or_else(ApiError::internal)?,
     );
     let answer = solve(&sys, f0, freq, sweep, limit)?;
-    match ctx.format {
-        Format::Json => json_response(&answer),
-        Format::Csv | Format::Svg => {
-            let Some(sw) = &answer.sweep else {
-                return Err(nothing_to_tabulate(ctx.format, "this request has no sweep"));
-            };
+    sweep_answer(
+        ctx.format,
+        &answer,
+        answer.sweep.as_ref(),
+        |sw| svg_response(&curves(&sys, &answer, sw).figure()),
+        |sw| {
             let torsional = sys.is_torsional();
-            if ctx.format == Format::Svg {
-                return svg_response(&curves(&sys, &answer, sw).figure());
-            }
             csv_response(
                 &[
                     "frequency_hz",
@@ -301,8 +297,8 @@ pub async fn forced_response(JsonBody(body, ctx): JsonBody) -> Result<Response, 
                     Column::Numbers(&sw.phase_lag_deg),
                 ],
             )
-        }
-    }
+        },
+    )
 }
 
 /// The sweep's plot: the amplitude (the amplification without a stiffness) and the phase.

@@ -1,10 +1,9 @@
 //! `POST /v1/rotating-imbalance`: steady state of a machine with a rotating unbalance.
 
-use super::csv::{Column, csv_response, nothing_to_tabulate};
+use super::csv::{Column, csv_response};
 use super::error::{ApiError, ErrorResponses};
-use super::format::Format;
+use super::format::sweep_answer;
 use super::input::{JsonBody, Qty, Reader, present, schema_fields};
-use super::json_response;
 use super::plot::{Curves, Figure, Values, short, svg_response, system_caption};
 use super::sweep::{Sweep, SweepInput, read_sweep, required_frequency, required_positive};
 use super::system::{Accept, Properties, SystemInput, read_system, require_translational};
@@ -214,15 +213,12 @@ pub async fn rotating_imbalance(JsonBody(body, ctx): JsonBody) -> Result<Respons
         return Err(ApiError::internal());
     };
     let answer = solve(&sys, u, hz, sweep)?;
-    match ctx.format {
-        Format::Json => json_response(&answer),
-        Format::Csv | Format::Svg => {
-            let Some(sw) = &answer.sweep else {
-                return Err(nothing_to_tabulate(ctx.format, "this request has no sweep"));
-            };
-            if ctx.format == Format::Svg {
-                return svg_response(&figure(&sys, &answer, sw));
-            }
+    sweep_answer(
+        ctx.format,
+        &answer,
+        answer.sweep.as_ref(),
+        |sw| svg_response(&figure(&sys, &answer, sw)),
+        |sw| {
             csv_response(
                 &[
                     "frequency_hz",
@@ -241,8 +237,8 @@ pub async fn rotating_imbalance(JsonBody(body, ctx): JsonBody) -> Result<Respons
                     Column::Numbers(&sw.phase_lag_deg),
                 ],
             )
-        }
-    }
+        },
+    )
 }
 
 /// The sweep's plot: amplitude and phase against rotor speed, the resonance marked and the
