@@ -81,7 +81,7 @@ pub fn csv_stream(slot: Slot, header: Vec<&'static str>, columns: Vec<Vec<f64>>)
 }
 
 /// 406: CSV or SVG was asked for, but this answer has no series or sweep.
-pub fn nothing_to_tabulate(format: super::format::Format, what: &str) -> ApiError {
+pub fn nothing_to_show(format: super::format::Format, what: &str) -> ApiError {
     ApiError::not_acceptable(format!(
         "{} was asked for, but {what}; ask for application/json",
         format.media_type()

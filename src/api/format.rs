@@ -52,6 +52,17 @@ impl Format {
         }
     }
 
+    /// The format to answer in, from a `format` named in the query (if any) and the `Accept`
+    /// header (if any), and whether it is insisted on: named, or asked for by an `Accept` that
+    /// takes no JSON. A JSON-only answer to an insisted-on CSV or SVG is a 406, not JSON.
+    pub fn negotiate(named: Option<Format>, accept: Option<&str>) -> (Format, bool) {
+        let accept = accept.unwrap_or("*/*");
+        match named {
+            Some(format) => (format, true),
+            None => (Format::from_accept(accept), !Format::admits_json(accept)),
+        }
+    }
+
     /// Whether an `Accept` header takes JSON at all (`application/json`, `application/*` or
     /// `*/*` with q > 0): if not, a JSON answer is refused with 406 rather than sent.
     pub fn admits_json(accept: &str) -> bool {
@@ -72,7 +83,7 @@ pub fn sweep_answer<T: serde::Serialize, S>(
         return super::json_response(answer);
     }
     let Some(sweep) = sweep else {
-        return Err(super::csv::nothing_to_tabulate(
+        return Err(super::csv::nothing_to_show(
             format,
             "this request has no sweep",
         ));
@@ -136,6 +147,19 @@ mod tests {
         assert!(Format::admits_json("text/csv;q=0.5, */*;q=0.1"));
         assert!(!Format::admits_json("text/csv"));
         assert!(!Format::admits_json("application/json;q=0, image/svg+xml"));
+        assert_eq!(Format::negotiate(None, None), (Format::Json, false));
+        assert_eq!(
+            Format::negotiate(None, Some("text/csv")),
+            (Format::Csv, true)
+        );
+        assert_eq!(
+            Format::negotiate(None, Some("text/csv, */*;q=0.1")),
+            (Format::Csv, false)
+        );
+        assert_eq!(
+            Format::negotiate(Some(Format::Svg), Some("application/json")),
+            (Format::Svg, true)
+        );
         assert_eq!(Format::from_name("png"), None);
     }
 }

@@ -30,7 +30,7 @@ impl<S: Send + Sync> FromRequest<S> for JsonBody {
             .get::<super::Ctx>()
             .cloned()
             .ok_or_else(ApiError::internal)?;
-        ctx.format = requested_format(&req)?;
+        ctx.format = requested_format(&req)?.0;
         if let Some(Parsed(value)) = req.extensions_mut().remove::<Parsed>() {
             return Ok(JsonBody(value, ctx));
         }
@@ -66,23 +66,28 @@ impl<S: Send + Sync> FromRequest<S> for JsonBody {
     }
 }
 
-/// The representation a request asks for: `format=json|csv|svg` in the query, else `Accept`.
-pub fn requested_format(req: &Request) -> Result<Format, ApiError> {
+/// The representation a request asks for, `format=json|csv|svg` in the query overriding
+/// `Accept`, and whether it insists on it (see [`Format::negotiate`]).
+pub fn requested_format(req: &Request) -> Result<(Format, bool), ApiError> {
     let query = req.uri().query().unwrap_or("");
-    for (key, value) in form_urlencoded_pairs(query) {
-        if key == "format" {
-            return Format::from_name(&value).ok_or_else(|| {
+    let named = form_urlencoded_pairs(query)
+        .find(|(key, _)| key == "format")
+        .map(|(_, value)| {
+            Format::from_name(&value).ok_or_else(|| {
                 ApiError::bad_request(format!(
                     "the query parameter format must be one of json, csv, svg; got \"{value}\""
                 ))
-            });
-        }
-    }
-    Ok(req
-        .headers()
+            })
+        })
+        .transpose()?;
+    Ok(Format::negotiate(named, accept_header(req)))
+}
+
+/// The `Accept` header, if any (and readable).
+pub fn accept_header(req: &Request) -> Option<&str> {
+    req.headers()
         .get(header::ACCEPT)
         .and_then(|v| v.to_str().ok())
-        .map_or(Format::Json, Format::from_accept))
 }
 
 /// The `key=value` pairs of a query string, percent- and `+`-decoded (invalid UTF-8 replaced).

@@ -177,7 +177,8 @@ pub struct Ctx {
     /// The limits in force.
     pub limits: Arc<Limits>,
     heavy: Arc<tokio::sync::Semaphore>,
-    /// The client prefers `text/csv` to JSON (`Accept`): series and sweeps come as CSV.
+    /// The representation asked for (`format=` or `Accept`): JSON, or a series or sweep as CSV
+    /// or SVG.
     pub format: format::Format,
 }
 
@@ -294,17 +295,25 @@ fn documented_routes(config: &Config) -> OpenApiRouter<AppState> {
 
 /// The OpenAPI document of the service, as JSON.
 pub fn openapi() -> serde_json::Value {
-    let (_, mut doc): (_, OpenApiDoc) = documented_routes(&Config::default()).split_for_parts();
-    doc.info.version = env!("CARGO_PKG_VERSION").to_string();
-    let mut value = serde_json::to_value(&doc).unwrap_or_default();
-    input::finish_quantity_fields(&mut value);
-    query::document_get(&mut value);
-    value
+    spec().clone()
+}
+
+/// The spec, built once: the router, its GET forms and the served document all read it.
+fn spec() -> &'static serde_json::Value {
+    static SPEC: std::sync::LazyLock<serde_json::Value> = std::sync::LazyLock::new(|| {
+        let (_, mut doc): (_, OpenApiDoc) = documented_routes(&Config::default()).split_for_parts();
+        doc.info.version = env!("CARGO_PKG_VERSION").to_string();
+        let mut value = serde_json::to_value(&doc).unwrap_or_default();
+        input::finish_quantity_fields(&mut value);
+        query::document_get(&mut value);
+        value
+    });
+    &SPEC
 }
 
 /// The OpenAPI document as served at `/openapi.json` and committed in `openapi/openapi.json`.
 pub fn openapi_json() -> String {
-    let mut text = serde_json::to_string_pretty(&openapi()).unwrap_or_default();
+    let mut text = serde_json::to_string_pretty(spec()).unwrap_or_default();
     text.push('\n');
     text
 }
@@ -340,7 +349,7 @@ pub fn with_layers(app: Router, config: &Config) -> Router {
     let ctx = Ctx::new(&config.limits);
     let ids = Arc::new(observe::IdSource::new());
     let metrics = Arc::new(observe::Metrics::default());
-    let get_routes = query::GetRoutes::from_spec(&openapi());
+    let get_routes = query::GetRoutes::from_spec(spec());
     let app = app
         .layer(DefaultBodyLimit::max(limit))
         .layer(middleware::from_fn(move |mut req: Request, next: Next| {

@@ -123,14 +123,8 @@ async fn answer(
         )));
     }
     let (body, format) = parse_query(&query, kinds).map_err(ApiError::validation)?;
-    let accept = req
-        .headers()
-        .get(header::ACCEPT)
-        .and_then(|v| v.to_str().ok())
-        .unwrap_or("*/*");
     // Asked for by name, or by an Accept that takes no JSON: then JSON is no answer.
-    let strict = format.is_some() || !Format::admits_json(accept);
-    let format = format.unwrap_or_else(|| Format::from_accept(accept));
+    let (format, strict) = Format::negotiate(format, super::input::accept_header(&req));
     let etag = etag(path, &query, format);
     if req
         .headers()
@@ -176,21 +170,14 @@ async fn answer(
 /// The representation a POST insists on (by `format=`, or an `Accept` without JSON), if not
 /// JSON.
 fn refuses_json(req: &Request) -> Option<Format> {
-    let format = super::input::requested_format(req).ok()?;
-    let by_name = req
-        .uri()
-        .query()
-        .is_some_and(|q| form_urlencoded_pairs(q).any(|(k, _)| k == "format"));
-    let accept = req
-        .headers()
-        .get(header::ACCEPT)
-        .and_then(|v| v.to_str().ok())
-        .unwrap_or("*/*");
-    (format != Format::Json && (by_name || !Format::admits_json(accept))).then_some(format)
+    match super::input::requested_format(req) {
+        Ok((format, true)) if format != Format::Json => Some(format),
+        _ => None,
+    }
 }
 
 fn only_json(format: Format) -> ApiError {
-    super::csv::nothing_to_tabulate(format, "this analysis answers with JSON only")
+    super::csv::nothing_to_show(format, "this analysis answers with JSON only")
 }
 
 fn is_json(response: &Response) -> bool {
@@ -281,6 +268,15 @@ pub fn parameter_of(pointer: &str) -> String {
 enum Node {
     Leaf(String, Value),
     Branch(String, BTreeMap<String, Node>),
+}
+
+impl Node {
+    /// The query parameter that made this node (the first one, for a branch).
+    fn name(&self) -> &str {
+        match self {
+            Node::Leaf(n, _) | Node::Branch(n, _) => n,
+        }
+    }
 }
 
 /// The JSON request a query stands for, and the `format` it asks for; every bad parameter is
@@ -464,12 +460,12 @@ fn to_value(level: BTreeMap<String, Node>) -> Result<Value, (String, String)> {
     if numeric {
         let mut items: Vec<(usize, Node)> = Vec::with_capacity(level.len());
         for (k, node) in level {
-            let name = match &node {
-                Node::Leaf(n, _) | Node::Branch(n, _) => n.clone(),
-            };
             let index = k.parse::<usize>().ok().filter(|i| *i < MAX_QUERY_BYTES);
             let Some(index) = index else {
-                return Err((name, format!("index {k} is out of range")));
+                return Err((
+                    node.name().to_string(),
+                    format!("index {k} is out of range"),
+                ));
             };
             items.push((index, node));
         }
@@ -477,11 +473,8 @@ fn to_value(level: BTreeMap<String, Node>) -> Result<Value, (String, String)> {
         let mut out = Vec::with_capacity(items.len());
         for (expected, (index, node)) in items.into_iter().enumerate() {
             if index != expected {
-                let name = match &node {
-                    Node::Leaf(n, _) | Node::Branch(n, _) => n.clone(),
-                };
                 return Err((
-                    name,
+                    node.name().to_string(),
                     format!(
                         "array indices must run 0, 1, 2, … without gaps; {expected} is missing"
                     ),
