@@ -43,6 +43,7 @@ fn benches(c: &mut Criterion) {
         b.iter(|| {
             black_box(answer(
                 Request::get("/health")
+                    .header("host", "localhost")
                     .body(Body::empty())
                     .expect("request"),
             ))
@@ -52,6 +53,7 @@ fn benches(c: &mut Criterion) {
         b.iter(|| {
             black_box(answer(
                 Request::post("/v1/forced-response")
+                    .header("host", "localhost")
                     .header("content-type", "application/json")
                     .body(Body::from(BODY))
                     .expect("request"),
@@ -61,7 +63,10 @@ fn benches(c: &mut Criterion) {
     c.bench_function("router_forced_single_point_get", |b| {
         b.iter(|| {
             black_box(answer(
-                Request::get(QUERY).body(Body::empty()).expect("request"),
+                Request::get(QUERY)
+                    .header("host", "localhost")
+                    .body(Body::empty())
+                    .expect("request"),
             ))
         })
     });

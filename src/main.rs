@@ -1,145 +1,132 @@
-//! The vibration-api server: configuration → telemetry → bind → serve, with graceful shutdown.
+//! The vibration-api server: configuration → telemetry → bind → serve, with a bounded drain.
 
+use clap::Parser;
 use std::net::SocketAddr;
 use std::process::ExitCode;
 use std::time::Duration;
 use tracing_subscriber::EnvFilter;
-use vibration_api::api::{self, Config};
+use vibration_api::api::serve::{self, ConnLimits};
+use vibration_api::api::{self, Config, CorsOrigins, FrameAncestors, Limits};
 
-const USAGE: &str = "\
-vibration-api: single-degree-of-freedom vibration analysis over HTTP/JSON
-
-Usage: vibration-api [OPTIONS]
-
-Options (each also as an environment variable; a flag wins):
-  --host <ADDR>                 address to listen on      [HOST, default 127.0.0.1]
-  --port <PORT>                 port to listen on         [PORT, default 8080]
-  --max-body-bytes <N>          largest request body      [MAX_BODY_BYTES, default 1048576]
-  --request-timeout-secs <S>    time limit per request    [REQUEST_TIMEOUT_SECS, default 30]
-  --max-series-points <N>       samples in a series       [MAX_SERIES_POINTS, default 1000000]
-  --max-sweep-points <N>        values in a sweep         [MAX_SWEEP_POINTS, default 100000]
-  --max-table-pairs <N>         pairs in a force table    [MAX_TABLE_PAIRS, default 100000]
-  --max-batch-items <N>         items in a batch          [MAX_BATCH_ITEMS, default 100]
-  --heavy-concurrency <N>       large requests at once    [HEAVY_CONCURRENCY, default: CPUs]
-  --heavy-threshold <N>         points that make a request large [HEAVY_THRESHOLD, default 20000]
-  --cors-origins <LIST>         origins allowed to call from a browser, comma-separated
-                                [CORS_ALLOWED_ORIGINS, default * (any, without credentials)]
-  --openapi                     print the OpenAPI document and exit
-  -h, --help                    print this help
-  -V, --version                 print the version
-
-Logging: RUST_LOG (e.g. RUST_LOG=debug), default info.
-";
-
-struct Settings {
+/// Single-degree-of-freedom vibration analysis over HTTP/JSON.
+///
+/// Every option can also be set by the environment variable shown; a flag wins. Logging:
+/// RUST_LOG (e.g. RUST_LOG=debug), default info.
+#[derive(Parser, Debug)]
+#[command(name = "vibration-api", version, about, long_about = None)]
+struct Args {
+    /// Address to listen on.
+    #[arg(long, env = "HOST", default_value = "127.0.0.1")]
     host: String,
+    /// Port to listen on.
+    #[arg(long, env = "PORT", default_value_t = 8080)]
     port: u16,
-    config: Config,
+    /// Largest request body, bytes (the transient route takes at least 8 MiB).
+    #[arg(long, env = "MAX_BODY_BYTES", default_value_t = api::DEFAULT_MAX_BODY_BYTES)]
+    max_body_bytes: usize,
+    /// Time limit to answer one request, s (then 503).
+    #[arg(long, env = "REQUEST_TIMEOUT_SECS", default_value = "30", value_parser = seconds)]
+    request_timeout_secs: Duration,
+    /// Samples in a series.
+    #[arg(long, env = "MAX_SERIES_POINTS", default_value_t = Limits::default().max_series_points, value_parser = positive::<u64>)]
+    max_series_points: u64,
+    /// Values in a sweep.
+    #[arg(long, env = "MAX_SWEEP_POINTS", default_value_t = Limits::default().max_sweep_points, value_parser = positive::<u64>)]
+    max_sweep_points: u64,
+    /// Pairs in a force table.
+    #[arg(long, env = "MAX_TABLE_PAIRS", default_value_t = Limits::default().max_table_pairs, value_parser = positive::<usize>)]
+    max_table_pairs: usize,
+    /// Items in a batch.
+    #[arg(long, env = "MAX_BATCH_ITEMS", default_value_t = Limits::default().max_batch_items, value_parser = positive::<usize>)]
+    max_batch_items: usize,
+    /// Large requests computed at once [default: the number of CPUs].
+    #[arg(long, env = "HEAVY_CONCURRENCY", value_parser = positive::<usize>)]
+    heavy_concurrency: Option<usize>,
+    /// Estimated points (samples, sweep values, evaluations) that make a request large.
+    #[arg(long, env = "HEAVY_THRESHOLD", default_value_t = Limits::default().heavy_threshold, value_parser = positive::<u64>)]
+    heavy_threshold: u64,
+    /// Origins allowed to call from a browser, comma-separated, or * for any (without
+    /// credentials).
+    #[arg(long, env = "CORS_ALLOWED_ORIGINS", default_value = "*", value_parser = CorsOrigins::parse)]
+    cors_origins: CorsOrigins,
+    /// Pages that may frame the playground (CSP frame-ancestors): 'self', *, or a
+    /// comma-separated list of origins.
+    #[arg(long, env = "FRAME_ANCESTORS", default_value = "'self'", value_parser = FrameAncestors::parse)]
+    frame_ancestors: FrameAncestors,
+    /// Time to receive a request's headers, s (from the connection's opening, or from the
+    /// first byte of a later request).
+    #[arg(long, env = "HEADER_READ_TIMEOUT_SECS", default_value = "10", value_parser = seconds)]
+    header_read_timeout_secs: Duration,
+    /// Time to receive a request's whole body, s (then 408).
+    #[arg(long, env = "BODY_READ_TIMEOUT_SECS", default_value = "20", value_parser = seconds)]
+    body_read_timeout_secs: Duration,
+    /// Time an idle connection is kept open for the next request, s.
+    #[arg(long, env = "KEEP_ALIVE_TIMEOUT_SECS", default_value = "75", value_parser = seconds)]
+    keep_alive_timeout_secs: Duration,
+    /// Time a client may take none of a pending answer before it is dropped, s.
+    #[arg(long, env = "WRITE_TIMEOUT_SECS", default_value = "30", value_parser = seconds)]
+    write_timeout_secs: Duration,
+    /// Connections open at once; at the cap the oldest idle one is closed for a new one.
+    #[arg(long, env = "MAX_CONNECTIONS", default_value_t = ConnLimits::default().max_connections, value_parser = positive::<usize>)]
+    max_connections: usize,
+    /// Time given to in-flight requests after SIGTERM or Ctrl-C, s; then the process exits.
+    #[arg(long, env = "DRAIN_TIMEOUT_SECS", default_value = "30", value_parser = seconds)]
+    drain_timeout_secs: Duration,
+    /// Print the OpenAPI document and exit.
+    #[arg(long)]
+    openapi: bool,
 }
 
-fn parse_args() -> Result<Option<Settings>, String> {
-    let env = |name: &str| std::env::var(name).ok().filter(|v| !v.is_empty());
-    let mut host = env("HOST").unwrap_or_else(|| "127.0.0.1".to_string());
-    let mut port = env("PORT");
-    let mut body = env("MAX_BODY_BYTES");
-    let mut timeout = env("REQUEST_TIMEOUT_SECS");
-    let mut cors = env("CORS_ALLOWED_ORIGINS");
-    const LIMITS: [(&str, &str); 6] = [
-        ("--max-series-points", "MAX_SERIES_POINTS"),
-        ("--max-sweep-points", "MAX_SWEEP_POINTS"),
-        ("--max-table-pairs", "MAX_TABLE_PAIRS"),
-        ("--max-batch-items", "MAX_BATCH_ITEMS"),
-        ("--heavy-concurrency", "HEAVY_CONCURRENCY"),
-        ("--heavy-threshold", "HEAVY_THRESHOLD"),
-    ];
-    let mut limits: Vec<Option<String>> = LIMITS.iter().map(|(_, var)| env(var)).collect();
-    let mut args = std::env::args().skip(1);
-    while let Some(arg) = args.next() {
-        let (flag, inline) = match arg.split_once('=') {
-            Some((f, v)) => (f.to_string(), Some(v.to_string())),
-            None => (arg.clone(), None),
-        };
-        let mut value = || {
-            inline
-                .clone()
-                .or_else(|| args.next())
-                .ok_or(format!("{flag} needs a value"))
-        };
-        match flag.as_str() {
-            "--host" => host = value()?,
-            "--port" => port = Some(value()?),
-            "--max-body-bytes" => body = Some(value()?),
-            "--request-timeout-secs" => timeout = Some(value()?),
-            "--cors-origins" => cors = Some(value()?),
-            f if LIMITS.iter().any(|(flag, _)| *flag == f) => {
-                let i = LIMITS.iter().position(|(flag, _)| *flag == f).unwrap_or(0);
-                limits[i] = Some(value()?);
-            }
-            "--openapi" => {
-                print!("{}", api::openapi_json());
-                return Ok(None);
-            }
-            "-h" | "--help" => {
-                print!("{USAGE}");
-                return Ok(None);
-            }
-            "-V" | "--version" => {
-                println!("vibration-api {}", env!("CARGO_PKG_VERSION"));
-                return Ok(None);
-            }
-            other => return Err(format!("unknown option {other}\n\n{USAGE}")),
+/// A positive, finite number of seconds.
+fn seconds(text: &str) -> Result<Duration, String> {
+    let secs: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("{text:?} is not a number of seconds"))?;
+    if secs.is_finite() && secs > 0.0 && secs < 1e9 {
+        Ok(Duration::from_secs_f64(secs))
+    } else {
+        Err(format!(
+            "{text:?}: must be a positive number of seconds (below 1e9)"
+        ))
+    }
+}
+
+/// A whole number greater than 0.
+fn positive<T: std::str::FromStr + PartialOrd + Default>(text: &str) -> Result<T, String> {
+    text.trim()
+        .parse::<T>()
+        .ok()
+        .filter(|n| *n > T::default())
+        .ok_or(format!("{text:?}: expected a whole number greater than 0"))
+}
+
+impl Args {
+    fn config(&self) -> Config {
+        let defaults = Limits::default();
+        Config {
+            max_body_bytes: self.max_body_bytes,
+            request_timeout: self.request_timeout_secs,
+            limits: Limits {
+                max_series_points: self.max_series_points,
+                max_sweep_points: self.max_sweep_points,
+                max_table_pairs: self.max_table_pairs,
+                max_batch_items: self.max_batch_items,
+                heavy_concurrency: self.heavy_concurrency.unwrap_or(defaults.heavy_concurrency),
+                heavy_threshold: self.heavy_threshold,
+            },
+            cors: self.cors_origins.clone(),
+            frame_ancestors: self.frame_ancestors.clone(),
+            connections: ConnLimits {
+                header_read_timeout: self.header_read_timeout_secs,
+                keep_alive_timeout: self.keep_alive_timeout_secs,
+                write_timeout: self.write_timeout_secs,
+                body_read_timeout: self.body_read_timeout_secs,
+                max_connections: self.max_connections,
+                drain_timeout: self.drain_timeout_secs,
+            },
         }
     }
-    let port = match port {
-        Some(p) => p.parse().map_err(|_| format!("invalid port {p:?}"))?,
-        None => 8080,
-    };
-    let mut config = Config::default();
-    if let Some(b) = body {
-        config.max_body_bytes = b.parse().map_err(|_| format!("invalid body limit {b:?}"))?;
-    }
-    if let Some(t) = timeout {
-        let secs: f64 = t.parse().map_err(|_| format!("invalid timeout {t:?}"))?;
-        if !(secs.is_finite() && secs > 0.0) {
-            return Err(format!(
-                "invalid timeout {t:?}: must be a positive number of seconds"
-            ));
-        }
-        config.request_timeout = Duration::from_secs_f64(secs);
-    }
-    if let Some(c) = cors {
-        config.cors = vibration_api::api::CorsOrigins::parse(&c)
-            .map_err(|e| format!("--cors-origins / CORS_ALLOWED_ORIGINS: {e}"))?;
-    }
-    let mut numbers = [0u64; 6];
-    for (i, ((flag, var), given)) in LIMITS.iter().zip(&limits).enumerate() {
-        let default = match i {
-            0 => config.limits.max_series_points,
-            1 => config.limits.max_sweep_points,
-            2 => config.limits.max_table_pairs as u64,
-            3 => config.limits.max_batch_items as u64,
-            4 => config.limits.heavy_concurrency as u64,
-            _ => config.limits.heavy_threshold,
-        };
-        numbers[i] = match given {
-            Some(v) => v
-                .parse::<u64>()
-                .ok()
-                .filter(|n| *n > 0)
-                .ok_or(format!("invalid {flag} / {var} {v:?}: a whole number > 0"))?,
-            None => default,
-        };
-    }
-    let [series, sweep, table, batch, heavy, threshold] = numbers;
-    config.limits = vibration_api::api::Limits {
-        max_series_points: series,
-        max_sweep_points: sweep,
-        max_table_pairs: table as usize,
-        max_batch_items: batch as usize,
-        heavy_concurrency: heavy as usize,
-        heavy_threshold: threshold,
-    };
-    Ok(Some(Settings { host, port, config }))
 }
 
 async fn shutdown_signal() {
@@ -170,25 +157,9 @@ async fn shutdown_signal() {
     tracing::info!("shutting down: finishing in-flight requests");
 }
 
-#[tokio::main]
-async fn main() -> ExitCode {
-    let settings = match parse_args() {
-        Ok(Some(s)) => s,
-        Ok(None) => return ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("vibration-api: {e}");
-            return ExitCode::from(2);
-        }
-    };
-    // Colours only on a terminal: log files and collectors get plain text.
-    tracing_subscriber::fmt()
-        .with_ansi(std::io::IsTerminal::is_terminal(&std::io::stdout()))
-        .with_env_filter(
-            EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("info")),
-        )
-        .init();
-
-    let addr = format!("{}:{}", settings.host, settings.port);
+async fn run(args: Args) -> ExitCode {
+    let config = args.config();
+    let addr = format!("{}:{}", args.host, args.port);
     let listener = match tokio::net::TcpListener::bind(&addr).await {
         Ok(l) => l,
         Err(e) => {
@@ -199,24 +170,44 @@ async fn main() -> ExitCode {
     let local: Option<SocketAddr> = listener.local_addr().ok();
     tracing::info!(
         address = ?local,
-        max_body_bytes = settings.config.max_body_bytes,
-        request_timeout_s = settings.config.request_timeout.as_secs_f64(),
-        limits = ?settings.config.limits,
+        max_body_bytes = config.max_body_bytes,
+        request_timeout_s = config.request_timeout.as_secs_f64(),
+        limits = ?config.limits,
+        connections = ?config.connections,
         "vibration-api {} listening", env!("CARGO_PKG_VERSION")
     );
-    let app = api::router(&settings.config);
-    // Small answers go out at once rather than waiting on Nagle's algorithm.
-    let listener = axum::serve::ListenerExt::tap_io(listener, |tcp| {
-        if let Err(e) = tcp.set_nodelay(true) {
-            tracing::debug!(error = %e, "cannot set TCP_NODELAY");
-        }
-    });
-    if let Err(e) = axum::serve(listener, app)
-        .with_graceful_shutdown(shutdown_signal())
-        .await
-    {
-        tracing::error!(error = %e, "server error");
-        return ExitCode::FAILURE;
-    }
+    let app = api::router(&config);
+    serve::serve(listener, app, config.connections, shutdown_signal()).await;
     ExitCode::SUCCESS
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    if args.openapi {
+        print!("{}", api::openapi_json());
+        return ExitCode::SUCCESS;
+    }
+    // Colours only on a terminal: log files and collectors get plain text.
+    tracing_subscriber::fmt()
+        .with_ansi(std::io::IsTerminal::is_terminal(&std::io::stdout()))
+        .with_env_filter(
+            EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("info")),
+        )
+        .init();
+    let runtime = match tokio::runtime::Builder::new_multi_thread()
+        .enable_all()
+        .build()
+    {
+        Ok(rt) => rt,
+        Err(e) => {
+            tracing::error!(error = %e, "cannot start the runtime");
+            return ExitCode::FAILURE;
+        }
+    };
+    let code = runtime.block_on(run(args));
+    // Computations still running past the drain deadline were told to stop when their
+    // requests were dropped; the process does not wait on them for long.
+    runtime.shutdown_timeout(Duration::from_secs(1));
+    tracing::info!("stopped");
+    code
 }

@@ -92,13 +92,16 @@ impl Dimension {
     /// m⁴ (second moment of area)
     pub const SECOND_MOMENT: Dimension = Dimension::new(0, 4, 0, 0);
 
-    fn mul(self, other: Dimension, power: i8) -> Dimension {
-        Dimension {
-            mass: self.mass + other.mass * power,
-            length: self.length + other.length * power,
-            time: self.time + other.time * power,
-            angle: self.angle + other.angle * power,
-        }
+    /// self · other^power, or `None` when an exponent leaves the range of `i8` (a unit such
+    /// as `kg^4*kg^4*…` sixty-four times: no real unit is near it).
+    fn mul(self, other: Dimension, power: i8) -> Option<Dimension> {
+        let add = |a: i8, b: i8| a.checked_add(b.checked_mul(power)?);
+        Some(Dimension {
+            mass: add(self.mass, other.mass)?,
+            length: add(self.length, other.length)?,
+            time: add(self.time, other.time)?,
+            angle: add(self.angle, other.angle)?,
+        })
     }
 
     /// The name used in messages (`"a stiffness"`) and examples of units for it.
@@ -486,6 +489,13 @@ fn split_number(text: &str) -> Option<(&str, &str)> {
     Some(text.split_at(i))
 }
 
+/// The most symbols in one unit expression (`lbf*s^2/in` has three).
+const MAX_UNIT_TERMS: usize = 16;
+
+/// Longest word for which a spelling is suggested: the edit distance costs the product of
+/// the lengths, and nothing that long is a typo of a unit.
+const MAX_SUGGESTED_LEN: usize = 24;
+
 /// Parses a unit expression into (factor, power of 2π, dimension).
 fn parse_unit(unit: &str, expected: Dimension) -> Result<(f64, i8, Dimension), UnitError> {
     let mut factor = 1.0;
@@ -497,6 +507,7 @@ fn parse_unit(unit: &str, expected: Dimension) -> Result<(f64, i8, Dimension), U
     };
     let mut sign: i8 = 1;
     let mut expect_term = true;
+    let mut terms = 0;
     let mut rest = unit;
     while !rest.is_empty() {
         let c = rest.chars().next().unwrap_or(' ');
@@ -547,8 +558,17 @@ fn parse_unit(unit: &str, expected: Dimension) -> Result<(f64, i8, Dimension), U
         })?;
         let p = sign * power;
         factor *= symbol.value.powi(i32::from(p));
-        two_pi += symbol.two_pi * p;
-        dimension = dimension.mul(symbol.dimension, p);
+        let too_large = || malformed("its powers add up beyond any real unit");
+        two_pi = symbol
+            .two_pi
+            .checked_mul(p)
+            .and_then(|t| two_pi.checked_add(t))
+            .ok_or_else(too_large)?;
+        dimension = dimension.mul(symbol.dimension, p).ok_or_else(too_large)?;
+        terms += 1;
+        if terms > MAX_UNIT_TERMS {
+            return Err(malformed("it has more than 16 symbols; no real unit has"));
+        }
         expect_term = false;
     }
     if expect_term {
@@ -565,6 +585,11 @@ fn suggest(name: &str) -> Option<&'static str> {
 /// The candidate closest to `word` by edit distance, if within a typo's reach (≤ 2 edits,
 /// and fewer than the word's length). Case differences count as half an edit.
 pub fn closest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    // The edit distance costs the product of the lengths: a long word (a hostile key of a
+    // megabyte) is no typo of anything and is not compared.
+    if word.len() > MAX_SUGGESTED_LEN {
+        return None;
+    }
     let limit = 2.min(word.chars().count().saturating_sub(1)).max(1);
     candidates
         .into_iter()

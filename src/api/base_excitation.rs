@@ -264,33 +264,39 @@ pub async fn base_excitation(JsonBody(body, ctx): JsonBody) -> Result<Response, 
     } else {
         "base/frequency"
     };
-    let answer = solve(&sys, y, hz, frequency_field, sweep, limit)?;
-    sweep_answer(
-        ctx.format,
-        &answer,
-        answer.sweep.as_ref(),
-        |sw| svg_response(&figure(&sys, &answer, sw)),
-        |sw| {
-            csv_response(
-                &[
-                    "frequency_hz",
-                    "frequency_ratio",
-                    "transmissibility",
-                    "absolute_amplitude_m",
-                    "relative_amplitude_m",
-                    "phase_lag_deg",
-                ],
-                &[
-                    Column::Numbers(&sw.frequency_hz),
-                    Column::Numbers(&sw.frequency_ratio),
-                    Column::Optional(&sw.transmissibility),
-                    Column::Optional(&sw.absolute_amplitude),
-                    Column::Optional(&sw.relative_amplitude),
-                    Column::Numbers(&sw.phase_lag_deg),
-                ],
-            )
-        },
-    )
+    // The cost: one evaluation and one row per frequency.
+    let weight = sweep.as_ref().map_or(1, |s| s.hz.len() as u64);
+    let format = ctx.format;
+    ctx.run(weight, move |_| {
+        let answer = solve(&sys, y, hz, frequency_field, sweep, limit)?;
+        sweep_answer(
+            format,
+            &answer,
+            answer.sweep.as_ref(),
+            |sw| svg_response(&figure(&sys, &answer, sw)),
+            |sw| {
+                csv_response(
+                    &[
+                        "frequency_hz",
+                        "frequency_ratio",
+                        "transmissibility",
+                        "absolute_amplitude_m",
+                        "relative_amplitude_m",
+                        "phase_lag_deg",
+                    ],
+                    &[
+                        Column::Numbers(&sw.frequency_hz),
+                        Column::Numbers(&sw.frequency_ratio),
+                        Column::Optional(&sw.transmissibility),
+                        Column::Optional(&sw.absolute_amplitude),
+                        Column::Optional(&sw.relative_amplitude),
+                        Column::Numbers(&sw.phase_lag_deg),
+                    ],
+                )
+            },
+        )
+    })
+    .await
 }
 
 /// The sweep's plot: transmissibility and phase, with the resonance and the frequency above

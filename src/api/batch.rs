@@ -1,15 +1,18 @@
 //! `POST /v1/batch`: many analyses in one request, each answered or failed on its own.
 
 use super::error::{ApiError, ErrorResponses};
-use super::input::{BodyLimit, JsonBody, Reader, kind, pointer, schema_fields};
-use super::{AppState, json_response};
+use super::input::{BodyLimit, JsonBody, Parsed, Reader, kind, pointer, schema_fields};
+use super::{AppState, BatchBudget, CancelOnDrop, Ctx};
+use crate::solver::cancel;
+use axum::Router;
 use axum::body::{Body, to_bytes};
 use axum::extract::{Request, State};
-use axum::http::{Method, header};
-use axum::response::Response;
+use axum::http::{HeaderValue, Method, header};
+use axum::response::{IntoResponse, Response};
 use serde::Serialize;
 use serde_json::Value;
 use std::sync::LazyLock;
+use std::sync::{Arc, Mutex};
 use tower::ServiceExt;
 use utoipa::ToSchema;
 
@@ -153,48 +156,133 @@ pub async fn batch(
         }
     }
     r.finish()?;
+    // One budget for the whole batch: what its items declare is checked before anything runs,
+    // and what they really cost is drawn from it as they run (see `BatchBudget`).
+    let limit = ctx.limits.max_series_points;
+    let declared: u64 = items
+        .iter()
+        .map(|(_, input)| declared_points(input))
+        .fold(0, u64::saturating_add);
+    if declared > limit {
+        return Err(ApiError::field(
+            "/items",
+            format!(
+                "the items ask for about {declared} points in all (samples, sweep values, \
+                 table pairs); one batch may compute {limit} (MAX_SERIES_POINTS, shared by its \
+                 items): split the batch"
+            ),
+        ));
+    }
     let router = state.routes.get().cloned().ok_or_else(ApiError::internal)?;
-    let mut results = Vec::with_capacity(items.len());
-    for (analysis, input) in items {
-        let bytes = serde_json::to_vec(&input).map_err(|_| ApiError::internal())?;
+    let mut item_ctx = ctx.clone();
+    item_ctx.batch = Some(Arc::new(Mutex::new(BatchBudget::new(limit))));
+    let token = cancel::Token::new();
+    let _on_drop = CancelOnDrop(token.clone());
+    let runtime = tokio::runtime::Handle::current();
+    // The items run one after another on one blocking thread, in one cancellation scope; their
+    // answers are copied into the batch's answer as they come, never parsed again.
+    let answered = tokio::task::spawn_blocking(move || {
+        cancel::scope(&token, || {
+            runtime.block_on(answer_items(router, item_ctx, items, &token))
+        })
+    })
+    .await
+    .map_err(|e| {
+        tracing::error!(error = %e, "a batch failed");
+        ApiError::internal()
+    })??;
+    Ok((
+        [(
+            header::CONTENT_TYPE,
+            HeaderValue::from_static("application/json"),
+        )],
+        answered,
+    )
+        .into_response())
+}
+
+/// The points an item's input asks for, about: every `points` it gives, and the length of
+/// every array in it (a force table, a list of springs), at least 1.
+fn declared_points(input: &Value) -> u64 {
+    match input {
+        Value::Object(map) => map
+            .iter()
+            .map(|(k, v)| match (k.as_str(), v) {
+                ("points", Value::Number(n)) => n.as_u64().unwrap_or(u64::MAX),
+                _ => declared_points(v),
+            })
+            .fold(1, u64::saturating_add),
+        Value::Array(list) => list
+            .iter()
+            .map(declared_points)
+            .fold(list.len() as u64, u64::saturating_add),
+        _ => 0,
+    }
+}
+
+/// Answers the items in order and writes the batch's JSON answer.
+async fn answer_items(
+    router: Router,
+    ctx: Ctx,
+    items: Vec<(String, Value)>,
+    token: &cancel::Token,
+) -> Result<Vec<u8>, ApiError> {
+    let mut out = Vec::with_capacity(256 * items.len());
+    out.extend_from_slice(b"{\"results\":[");
+    let (mut succeeded, mut failed) = (0usize, 0usize);
+    for (n, (analysis, input)) in items.into_iter().enumerate() {
+        if token.is_set() {
+            return Err(ApiError::cancelled());
+        }
         let mut request = Request::builder()
             .method(Method::POST)
             .uri(format!("/v1/{analysis}"))
             .header(header::CONTENT_TYPE, "application/json")
-            .body(Body::from(bytes))
+            .body(Body::empty())
             .map_err(|_| ApiError::internal())?;
+        // Handed over parsed: the item's body is not written out and read again.
+        request.extensions_mut().insert(Parsed(input));
         request.extensions_mut().insert(ctx.clone());
         request.extensions_mut().insert(BodyLimit(usize::MAX));
         let response = match router.clone().oneshot(request).await {
             Ok(r) => r,
             Err(never) => match never {},
         };
-        let status = response.status().as_u16();
+        let mut status = response.status().as_u16();
         let body = match to_bytes(response.into_body(), MAX_ITEM_RESPONSE_BYTES).await {
-            Ok(b) => serde_json::from_slice(&b).unwrap_or(Value::Null),
+            Ok(b) if is_json(&b) => b,
+            Ok(_) => {
+                status = 500;
+                problem_bytes(&ApiError::internal())
+            }
             Err(_) => {
-                serde_json::to_value(ApiError::payload_too_large(MAX_ITEM_RESPONSE_BYTES).problem())
-                    .unwrap_or(Value::Null)
+                status = 413;
+                problem_bytes(&ApiError::payload_too_large(MAX_ITEM_RESPONSE_BYTES))
             }
         };
-        let status = if body.is_null() && status == 200 {
-            413
+        if (200..300).contains(&status) {
+            succeeded += 1;
         } else {
-            status
-        };
-        results.push(BatchResult {
-            analysis,
-            status,
-            body,
-        });
+            failed += 1;
+        }
+        if n > 0 {
+            out.push(b',');
+        }
+        out.extend_from_slice(b"{\"analysis\":");
+        serde_json::to_writer(&mut out, &analysis).map_err(|_| ApiError::internal())?;
+        out.extend_from_slice(format!(",\"status\":{status},\"body\":").as_bytes());
+        out.extend_from_slice(&body);
+        out.push(b'}');
     }
-    let succeeded = results
-        .iter()
-        .filter(|r| (200..300).contains(&r.status))
-        .count();
-    json_response(&BatchResponse {
-        failed: results.len() - succeeded,
-        succeeded,
-        results,
-    })
+    out.extend_from_slice(format!("],\"succeeded\":{succeeded},\"failed\":{failed}}}").as_bytes());
+    Ok(out)
+}
+
+/// Whether bytes are one JSON value (checked without building it).
+fn is_json(bytes: &[u8]) -> bool {
+    serde_json::from_slice::<serde::de::IgnoredAny>(bytes).is_ok()
+}
+
+fn problem_bytes(e: &ApiError) -> axum::body::Bytes {
+    serde_json::to_vec(e.problem()).unwrap_or_default().into()
 }

@@ -83,6 +83,24 @@ pub struct Problem {
     pub column: Option<usize>,
 }
 
+/// Most field errors listed in one 422.
+pub const MAX_FIELD_ERRORS: usize = 50;
+
+/// Longest pointer, parameter or detail of a field error, characters; longer ones are cut with
+/// an ellipsis.
+pub const MAX_ECHO_CHARS: usize = 240;
+
+fn cut(text: &mut String) {
+    if text.chars().count() > MAX_ECHO_CHARS {
+        let end = text
+            .char_indices()
+            .nth(MAX_ECHO_CHARS)
+            .map_or(text.len(), |(i, _)| i);
+        text.truncate(end);
+        text.push('…');
+    }
+}
+
 /// An error answered as a problem+json response.
 #[derive(Debug, Clone)]
 pub struct ApiError {
@@ -124,11 +142,25 @@ impl ApiError {
         e
     }
 
-    /// 422 with one entry per invalid field.
-    pub fn validation(errors: Vec<FieldError>) -> Self {
+    /// 422 with one entry per invalid field: at most [`MAX_FIELD_ERRORS`] of them, each
+    /// pointer and detail cut to [`MAX_ECHO_CHARS`], so that a hostile request is not echoed
+    /// back at length.
+    pub fn validation(mut errors: Vec<FieldError>) -> Self {
+        let total = errors.len();
+        errors.truncate(MAX_FIELD_ERRORS);
+        for e in &mut errors {
+            cut(&mut e.pointer);
+            cut(&mut e.detail);
+            if let Some(p) = e.parameter.as_mut() {
+                cut(p);
+            }
+        }
         let detail = match errors.as_slice() {
-            [one] => format!("{}: {}", display_pointer(&one.pointer), one.detail),
-            _ => format!("{} fields of the request are invalid", errors.len()),
+            [one] if total == 1 => format!("{}: {}", display_pointer(&one.pointer), one.detail),
+            _ if total > MAX_FIELD_ERRORS => format!(
+                "{total} fields of the request are invalid (the first {MAX_FIELD_ERRORS} are listed)"
+            ),
+            _ => format!("{total} fields of the request are invalid"),
         };
         let mut e = ApiError::new(
             StatusCode::UNPROCESSABLE_ENTITY,
@@ -220,6 +252,30 @@ impl ApiError {
             "Not found",
             format!(
                 "no route for {method} {path}; the routes are listed at /openapi.json and /docs"
+            ),
+        )
+    }
+
+    /// 503 for a computation stopped because its request was dropped (the client has gone or
+    /// its time is up): nobody receives it, but it must not pass for an answer.
+    pub fn cancelled() -> Self {
+        ApiError::new(
+            StatusCode::SERVICE_UNAVAILABLE,
+            "cancelled",
+            "Cancelled",
+            "the computation was stopped: its request was cancelled or timed out",
+        )
+    }
+
+    /// 408: the body did not arrive in time.
+    pub fn request_timeout(seconds: f64) -> Self {
+        ApiError::new(
+            StatusCode::REQUEST_TIMEOUT,
+            "request-timeout",
+            "Request timeout",
+            format!(
+                "the request body did not arrive within {seconds} s (BODY_READ_TIMEOUT_SECS); \
+                 send it at once, or raise the limit"
             ),
         )
     }

@@ -269,36 +269,42 @@ pub async fn forced_response(JsonBody(body, ctx): JsonBody) -> Result<Response, 
         sys.ok_or_else(ApiError::internal)?,
         f0.ok_or_else(ApiError::internal)?,
     );
-    let answer = solve(&sys, f0, freq, sweep, limit)?;
-    sweep_answer(
-        ctx.format,
-        &answer,
-        answer.sweep.as_ref(),
-        |sw| svg_response(&curves(&sys, &answer, sw).figure()),
-        |sw| {
-            let torsional = sys.is_torsional();
-            csv_response(
-                &[
-                    "frequency_hz",
-                    "frequency_ratio",
-                    "amplification",
-                    if torsional {
-                        "amplitude_rad"
-                    } else {
-                        "amplitude_m"
-                    },
-                    "phase_lag_deg",
-                ],
-                &[
-                    Column::Numbers(&sw.frequency_hz),
-                    Column::Numbers(&sw.frequency_ratio),
-                    Column::Optional(&sw.amplification),
-                    Column::Optional(&sw.amplitude),
-                    Column::Numbers(&sw.phase_lag_deg),
-                ],
-            )
-        },
-    )
+    // The cost: one evaluation and one row per frequency.
+    let weight = sweep.as_ref().map_or(1, |s| s.hz.len() as u64);
+    let format = ctx.format;
+    ctx.run(weight, move |_| {
+        let answer = solve(&sys, f0, freq, sweep, limit)?;
+        sweep_answer(
+            format,
+            &answer,
+            answer.sweep.as_ref(),
+            |sw| svg_response(&curves(&sys, &answer, sw).figure()),
+            |sw| {
+                let torsional = sys.is_torsional();
+                csv_response(
+                    &[
+                        "frequency_hz",
+                        "frequency_ratio",
+                        "amplification",
+                        if torsional {
+                            "amplitude_rad"
+                        } else {
+                            "amplitude_m"
+                        },
+                        "phase_lag_deg",
+                    ],
+                    &[
+                        Column::Numbers(&sw.frequency_hz),
+                        Column::Numbers(&sw.frequency_ratio),
+                        Column::Optional(&sw.amplification),
+                        Column::Optional(&sw.amplitude),
+                        Column::Numbers(&sw.phase_lag_deg),
+                    ],
+                )
+            },
+        )
+    })
+    .await
 }
 
 /// The sweep's plot: the amplitude (the amplification without a stiffness) and the phase.

@@ -230,7 +230,10 @@ pub async fn free_response(JsonBody(body, ctx): JsonBody) -> Result<Response, Ap
     let first_order = (sys.wn2() == 0.0 && sys.decay_rate() != 0.0).then(|| 0.5 / sys.decay_rate());
     let stream_from = ctx.limits.heavy_threshold as usize;
     let format = ctx.format;
-    ctx.run(points as u64, move |slot| {
+    // The cost: the samples, and with friction the half cycles until the mass sticks.
+    let weight = (points as u64)
+        .saturating_add(friction.map_or(0, |f| 4 * friction_half_cycles(&sys, x0, v0, f)));
+    ctx.run(weight, move |slot| {
         let motion = sys.free_motion(x0, v0)?;
         if let Some(f) = friction {
             return with_friction(&sys, x0, v0, f, duration, points, format);
@@ -266,6 +269,23 @@ pub async fn free_response(JsonBody(body, ctx): JsonBody) -> Result<Response, Ap
         stream_series(slot, &properties, &response, series)
     })
     .await
+}
+
+/// About how many half cycles the motion with dry friction `f` takes to stop, at most: the
+/// amplitude (x0² + (v0/ωn)²)^½ falls by 2F/k each half cycle without viscous damping, faster
+/// with it. Capped at [`coulomb::MAX_HALF_CYCLES`], where the solver stops.
+fn friction_half_cycles(sys: &Sdof, x0: f64, v0: f64, f: f64) -> u64 {
+    let cap = crate::solver::coulomb::MAX_HALF_CYCLES as f64;
+    let (Some(k), Some(wn)) = (sys.stiffness(), sys.natural_frequency()) else {
+        return cap as u64;
+    };
+    let amplitude = x0.hypot(v0 / wn);
+    let n = amplitude * k / (2.0 * f.abs()) + 2.0;
+    if n.is_finite() {
+        n.min(cap) as u64
+    } else {
+        cap as u64
+    }
 }
 
 /// The column names of a series, with their units (angles for a torsional system).

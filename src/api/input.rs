@@ -39,7 +39,14 @@ impl<S: Send + Sync> FromRequest<S> for JsonBody {
             .get(header::CONTENT_TYPE)
             .map(|v| String::from_utf8_lossy(v.as_bytes()).into_owned());
         match content_type.as_deref() {
-            Some(ct) if is_json(ct) => {}
+            Some(ct) if is_json(ct) => {
+                if let Some(charset) = charset(ct).filter(|c| !c.eq_ignore_ascii_case("utf-8")) {
+                    return Err(ApiError::unsupported_media_type(format!(
+                        "expected JSON in UTF-8 (RFC 8259), got charset={charset}; send UTF-8, \
+                         with no charset parameter or charset=utf-8"
+                    )));
+                }
+            }
             Some(ct) => {
                 return Err(ApiError::unsupported_media_type(format!(
                     "expected Content-Type: application/json, got {ct} (with curl: -H 'Content-Type: application/json')"
@@ -55,15 +62,52 @@ impl<S: Send + Sync> FromRequest<S> for JsonBody {
             .extensions()
             .get::<BodyLimit>()
             .map_or(super::DEFAULT_MAX_BODY_BYTES, |l| l.0);
-        let bytes = Bytes::from_request(req, state).await.map_err(|rejection| {
-            if rejection.status() == axum::http::StatusCode::PAYLOAD_TOO_LARGE {
-                ApiError::payload_too_large(limit)
-            } else {
-                ApiError::bad_request(format!("could not read the request body: {rejection}"))
-            }
-        })?;
-        parse_json(&bytes).map(|v| JsonBody(v, ctx))
+        // A declared length over the limit is refused before a byte is read (and before hyper
+        // would send `100 Continue`).
+        let declared = req
+            .headers()
+            .get(header::CONTENT_LENGTH)
+            .and_then(|v| v.to_str().ok())
+            .and_then(|v| v.trim().parse::<u64>().ok());
+        if declared.is_some_and(|n| n > limit as u64) {
+            return Err(ApiError::payload_too_large(limit));
+        }
+        let timeout = ctx.body_read_timeout;
+        let read = Bytes::from_request(req, state);
+        let bytes = match tokio::time::timeout(timeout, read).await {
+            Err(_) => return Err(ApiError::request_timeout(timeout.as_secs_f64())),
+            Ok(read) => read.map_err(|rejection| {
+                if rejection.status() == axum::http::StatusCode::PAYLOAD_TOO_LARGE {
+                    ApiError::payload_too_large(limit)
+                } else {
+                    ApiError::bad_request(format!("could not read the request body: {rejection}"))
+                }
+            })?,
+        };
+        if bytes.len() < LARGE_BODY_BYTES || ctx.batch.is_some() {
+            return parse_json(&bytes).map(|v| JsonBody(v, ctx));
+        }
+        // A large body's parse tree takes about 20 times its size: parsed in a heavy slot, off
+        // the async workers.
+        let _slot = ctx.acquire_heavy()?;
+        let parsed = tokio::task::spawn_blocking(move || parse_json(&bytes))
+            .await
+            .map_err(|_| ApiError::internal())?;
+        parsed.map(|v| JsonBody(v, ctx))
     }
+}
+
+/// Bodies from this size are parsed in a heavy slot on the blocking pool.
+pub const LARGE_BODY_BYTES: usize = 256 * 1024;
+
+/// The `charset` parameter of a media type, if any.
+fn charset(content_type: &str) -> Option<&str> {
+    content_type.split(';').skip(1).find_map(|p| {
+        let (name, value) = p.split_once('=')?;
+        name.trim()
+            .eq_ignore_ascii_case("charset")
+            .then(|| value.trim().trim_matches('"'))
+    })
 }
 
 /// The representation a request asks for, `format=json|csv|svg` in the query overriding

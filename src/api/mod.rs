@@ -20,11 +20,13 @@ pub mod observe;
 pub mod plot;
 pub mod query;
 pub mod rotating_imbalance;
+pub mod serve;
 pub mod stability;
 pub mod sweep;
 pub mod system;
 pub mod transient;
 
+use crate::solver::cancel;
 use axum::extract::{DefaultBodyLimit, Request};
 use axum::http::{HeaderValue, StatusCode, header};
 use axum::middleware::{self, Next};
@@ -61,6 +63,10 @@ pub struct Config {
     pub limits: Limits,
     /// The origins whose browser pages may call the service (CORS): any origin by default.
     pub cors: CorsOrigins,
+    /// Connection limits and timeouts (see [`serve`]).
+    pub connections: serve::ConnLimits,
+    /// Which pages may frame the playground and `/docs`.
+    pub frame_ancestors: FrameAncestors,
 }
 
 /// Which web origins may call the service from a browser (`CORS_ALLOWED_ORIGINS`). Never with
@@ -122,6 +128,43 @@ impl CorsOrigins {
     }
 }
 
+/// Which pages may put the service's own pages (the playground, `/docs`) in a frame: the CSP
+/// `frame-ancestors` directive (`FRAME_ANCESTORS`). Plots embedded with `<img>` and answers
+/// fetched by a portal's script are not framing and need no entry here (they follow CORS).
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub enum FrameAncestors {
+    /// Only the service's own pages (`'self'`), the default.
+    #[default]
+    SelfOnly,
+    /// Any page (`*`).
+    Any,
+    /// The service's own pages and these origins.
+    List(Vec<String>),
+}
+
+impl FrameAncestors {
+    /// Reads `'self'` (or `self`), `*`, or a comma-separated list of origins.
+    pub fn parse(text: &str) -> Result<FrameAncestors, String> {
+        match text.trim() {
+            "'self'" | "self" => Ok(FrameAncestors::SelfOnly),
+            "*" => Ok(FrameAncestors::Any),
+            list => match CorsOrigins::parse(list)? {
+                CorsOrigins::List(origins) => Ok(FrameAncestors::List(origins)),
+                CorsOrigins::Any => Ok(FrameAncestors::Any),
+            },
+        }
+    }
+
+    /// The directive's sources.
+    fn sources(&self) -> String {
+        match self {
+            FrameAncestors::SelfOnly => "'self'".into(),
+            FrameAncestors::Any => "*".into(),
+            FrameAncestors::List(list) => format!("'self' {}", list.join(" ")),
+        }
+    }
+}
+
 impl Default for Config {
     fn default() -> Self {
         Config {
@@ -129,6 +172,8 @@ impl Default for Config {
             request_timeout: DEFAULT_REQUEST_TIMEOUT,
             limits: Limits::default(),
             cors: CorsOrigins::Any,
+            connections: serve::ConnLimits::default(),
+            frame_ancestors: FrameAncestors::default(),
         }
     }
 }
@@ -180,38 +225,138 @@ pub struct Ctx {
     /// The representation asked for (`format=` or `Accept`): JSON, or a series or sweep as CSV
     /// or SVG.
     pub format: format::Format,
+    /// The budget of the batch this request is an item of (computed in the batch's thread and
+    /// slot), if it is one.
+    pub batch: Option<Arc<std::sync::Mutex<BatchBudget>>>,
+    /// The time allowed to receive a request's body.
+    pub body_read_timeout: Duration,
 }
 
 impl Ctx {
-    fn new(limits: &Limits) -> Ctx {
+    fn new(limits: &Limits, body_read_timeout: Duration) -> Ctx {
         Ctx {
             limits: Arc::new(limits.clone()),
             heavy: Arc::new(tokio::sync::Semaphore::new(limits.heavy_concurrency.max(1))),
             format: format::Format::Json,
+            batch: None,
+            body_read_timeout,
         }
     }
 
-    /// Runs CPU-bound work off the async workers; when it is heavy (`points` at or over the
-    /// threshold) only if one of the heavy slots is free, else 503 with `Retry-After`. This
-    /// bounds the memory a burst of large requests can take.
+    /// Runs the work of one request, whose cost `points` (samples, sweep values, evaluations of
+    /// a closed form: see each analysis) was estimated from all its inputs before it starts:
+    ///
+    /// - below [`INLINE_POINTS`], at once on the async worker (microseconds);
+    /// - otherwise on the blocking pool, stopped (see [`crate::solver::cancel`]) when the
+    ///   request is dropped because its client has gone or its time is up;
+    /// - at or over the heavy threshold only in one of the heavy slots, else 503 with
+    ///   `Retry-After`; this bounds the memory and CPU a burst of large requests can take. A
+    ///   request inside a batch runs in the batch's slot.
     pub async fn run<F>(&self, points: u64, work: F) -> Result<Response, ApiError>
     where
         F: FnOnce(Slot) -> Result<Response, ApiError> + Send + 'static,
     {
+        if let Some(batch) = &self.batch {
+            // A batch item is already on a blocking thread, in the batch's scope; it draws on
+            // the batch's budget, and the batch takes a heavy slot once its work makes it heavy.
+            let mut budget = batch.lock().map_err(|_| ApiError::internal())?;
+            budget.charge(points, self)?;
+            drop(budget);
+            return work(Slot(None));
+        }
+        if points < INLINE_POINTS {
+            return work(Slot(None));
+        }
         let permit = if points >= self.limits.heavy_threshold {
-            match self.heavy.clone().try_acquire_owned() {
-                Ok(p) => Some(p),
-                Err(_) => return Err(ApiError::busy(self.limits.heavy_concurrency)),
-            }
+            Some(self.acquire_heavy()?)
         } else {
             None
         };
-        tokio::task::spawn_blocking(move || work(Slot(permit)))
-            .await
-            .unwrap_or_else(|e| {
-                tracing::error!(error = %e, "a blocking task failed");
-                Err(ApiError::internal())
-            })
+        let token = cancel::Token::new();
+        // Set when this future is dropped: by the time-out layer, or by hyper when the client
+        // has gone. A finished computation does not look at it any more.
+        let _on_drop = CancelOnDrop(token.clone());
+        let result = tokio::task::spawn_blocking(move || {
+            let result = cancel::scope(&token, || work(Slot(permit)));
+            if token.is_set() {
+                Err(ApiError::cancelled())
+            } else {
+                result
+            }
+        })
+        .await;
+        result.unwrap_or_else(|e| {
+            tracing::error!(error = %e, "a blocking task failed");
+            Err(ApiError::internal())
+        })
+    }
+
+    /// One of the heavy slots, or 503 at once.
+    pub fn acquire_heavy(&self) -> Result<tokio::sync::OwnedSemaphorePermit, ApiError> {
+        self.heavy
+            .clone()
+            .try_acquire_owned()
+            .map_err(|_| ApiError::busy(self.limits.heavy_concurrency))
+    }
+}
+
+/// The work one batch may do in all, shared by its items, and the heavy slot it holds once
+/// that work reaches the heavy threshold.
+#[derive(Debug)]
+pub struct BatchBudget {
+    limit: u64,
+    spent: u64,
+    slot: Option<tokio::sync::OwnedSemaphorePermit>,
+}
+
+impl BatchBudget {
+    /// A budget of `limit` points (see [`Ctx::run`] for what a point is).
+    pub fn new(limit: u64) -> BatchBudget {
+        BatchBudget {
+            limit,
+            spent: 0,
+            slot: None,
+        }
+    }
+
+    /// The work spent so far.
+    pub fn spent(&self) -> u64 {
+        self.spent
+    }
+
+    /// Draws `points` for one item: a 422 when the batch would go past its budget, a 503 when
+    /// its work makes it heavy and no heavy slot is free.
+    fn charge(&mut self, points: u64, ctx: &Ctx) -> Result<(), ApiError> {
+        let spent = self.spent.saturating_add(points);
+        if spent > self.limit {
+            return Err(ApiError::field(
+                "",
+                format!(
+                    "this item's work (about {points} points) would take the batch past the \
+                     {} points that one batch may compute in all (MAX_SERIES_POINTS, shared by \
+                     its items): send it alone, or split the batch",
+                    self.limit
+                ),
+            ));
+        }
+        if spent >= ctx.limits.heavy_threshold && self.slot.is_none() {
+            self.slot = Some(ctx.acquire_heavy()?);
+        }
+        self.spent = spent;
+        Ok(())
+    }
+}
+
+/// Work estimated below this many points runs on the async worker: handing it to a thread
+/// would cost more than doing it.
+pub const INLINE_POINTS: u64 = 1000;
+
+/// Sets a cancellation token when dropped.
+pub(crate) struct CancelOnDrop(pub(crate) cancel::Token);
+
+impl Drop for CancelOnDrop {
+    fn drop(&mut self) {
+        self.0.set();
     }
 }
 
@@ -346,10 +491,11 @@ pub fn router(config: &Config) -> Router {
 /// of their own (one that panics, one that sleeps) behind exactly the same stack.
 pub fn with_layers(app: Router, config: &Config) -> Router {
     let limit = config.max_body_bytes;
-    let ctx = Ctx::new(&config.limits);
+    let ctx = Ctx::new(&config.limits, config.connections.body_read_timeout);
     let ids = Arc::new(observe::IdSource::new());
     let metrics = Arc::new(observe::Metrics::default());
     let get_routes = query::GetRoutes::from_spec(spec());
+    let policy = page_policy(&config.frame_ancestors);
     let app = app
         .layer(DefaultBodyLimit::max(limit))
         .layer(middleware::from_fn(move |mut req: Request, next: Next| {
@@ -371,7 +517,11 @@ pub fn with_layers(app: Router, config: &Config) -> Router {
             config.request_timeout,
         ))
         .layer(middleware::from_fn(error::problem_for_plain_errors))
-        .layer(CompressionLayer::new())
+        .layer(middleware::from_fn(require_one_host))
+        .layer(middleware::from_fn(move |req: Request, next: Next| {
+            security_headers(policy.clone(), req, next)
+        }))
+        .layer(CompressionLayer::new().compress_when(SmallEnoughToCompress))
         .layer(config.cors.layer())
         .layer(
             TraceLayer::new_for_http()
@@ -388,6 +538,26 @@ pub fn with_layers(app: Router, config: &Config) -> Router {
         .layer(middleware::from_fn(move |req: Request, next: Next| {
             observe::observe(ids.clone(), metrics.clone(), req, next)
         }))
+}
+
+/// Largest answer compressed (gzip, on the async workers: about 3 ms at this size). Larger
+/// answers, and streamed ones, go out as they are: compressing 85 MB would hold a worker for
+/// seconds, and the large answers that services exchange are better asked as CSV or read
+/// whole over a fast link.
+pub const MAX_COMPRESSED_BYTES: u64 = 256 * 1024;
+
+/// tower-http's default rule (not tiny, not an image or event stream) for bodies of a known
+/// size up to [`MAX_COMPRESSED_BYTES`].
+#[derive(Clone, Copy, Debug, Default)]
+struct SmallEnoughToCompress;
+
+impl tower_http::compression::Predicate for SmallEnoughToCompress {
+    fn should_compress<B: http_body::Body>(&self, response: &axum::http::Response<B>) -> bool {
+        let small = http_body::Body::size_hint(response.body())
+            .exact()
+            .is_some_and(|n| n <= MAX_COMPRESSED_BYTES);
+        small && tower_http::compression::DefaultPredicate::new().should_compress(response)
+    }
 }
 
 async fn not_found(method: axum::http::Method, uri: axum::http::Uri) -> ApiError {
@@ -540,18 +710,59 @@ async fn playground() -> Response {
                 header::CONTENT_TYPE,
                 HeaderValue::from_static("text/html; charset=utf-8"),
             ),
-            (
-                header::CONTENT_SECURITY_POLICY,
-                HeaderValue::from_static(
-                    "default-src 'self'; img-src 'self' data:; style-src 'self' 'unsafe-inline'; \
-                     script-src 'self' 'unsafe-inline'; connect-src 'self'; frame-ancestors *",
-                ),
-            ),
             (header::CACHE_CONTROL, HeaderValue::from_static("no-cache")),
         ],
         PLAYGROUND,
     )
         .into_response()
+}
+
+/// The Content-Security-Policy of the service's pages (the playground, `/docs`): everything
+/// from the service itself, inline scripts and styles (both pages have them), no other origin;
+/// framed only by the pages [`FrameAncestors`] allows.
+fn page_policy(frame_ancestors: &FrameAncestors) -> HeaderValue {
+    let policy = format!(
+        "default-src 'self'; img-src 'self' data:; style-src 'self' 'unsafe-inline'; \
+         script-src 'self' 'unsafe-inline'; connect-src 'self'; frame-ancestors {}",
+        frame_ancestors.sources()
+    );
+    HeaderValue::from_str(&policy).unwrap_or(HeaderValue::from_static(
+        "default-src 'self'; frame-ancestors 'self'",
+    ))
+}
+
+/// RFC 9112 §3.2: an HTTP/1.1 request without a `Host` header, or any request with more than
+/// one, is answered 400.
+async fn require_one_host(req: Request, next: Next) -> Response {
+    let hosts = req.headers().get_all(header::HOST).iter().count();
+    let http11 = req.version() == axum::http::Version::HTTP_11;
+    if hosts > 1 || (hosts == 0 && http11) {
+        let detail = if hosts > 1 {
+            format!("the request has {hosts} Host headers; send exactly one (RFC 9112 §3.2)")
+        } else {
+            "an HTTP/1.1 request needs a Host header (RFC 9112 §3.2)".to_string()
+        };
+        return ApiError::bad_request(detail).into_response();
+    }
+    next.run(req).await
+}
+
+/// Headers on every answer: `X-Content-Type-Options: nosniff` (a CSV or JSON answer is never
+/// run as a script or page), and the pages' CSP on HTML.
+async fn security_headers(policy: HeaderValue, req: Request, next: Next) -> Response {
+    let mut response = next.run(req).await;
+    let headers = response.headers_mut();
+    headers.insert(
+        header::X_CONTENT_TYPE_OPTIONS,
+        HeaderValue::from_static("nosniff"),
+    );
+    let html = headers
+        .get(header::CONTENT_TYPE)
+        .is_some_and(|v| v.as_bytes().starts_with(b"text/html"));
+    if html {
+        headers.insert(header::CONTENT_SECURITY_POLICY, policy);
+    }
+    response
 }
 
 const PLAYGROUND: &str = include_str!("playground.html");
@@ -587,7 +798,7 @@ async fn metrics_text(
             header::CONTENT_TYPE,
             HeaderValue::from_static("text/plain; version=0.0.4; charset=utf-8"),
         )],
-        metrics.render(),
+        metrics.render() + &serve::render_metrics(),
     )
         .into_response()
 }

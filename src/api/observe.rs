@@ -163,6 +163,27 @@ pub async fn mark_route(req: Request, next: Next) -> Response {
     response
 }
 
+/// The method as a metrics label: the methods of RFC 9110 and PATCH by name, any other as
+/// `other`, so that invented methods cannot grow the label set.
+fn method_label(method: &axum::http::Method) -> &'static str {
+    use axum::http::Method;
+    const KNOWN: [(Method, &str); 9] = [
+        (Method::GET, "GET"),
+        (Method::HEAD, "HEAD"),
+        (Method::POST, "POST"),
+        (Method::PUT, "PUT"),
+        (Method::DELETE, "DELETE"),
+        (Method::CONNECT, "CONNECT"),
+        (Method::OPTIONS, "OPTIONS"),
+        (Method::TRACE, "TRACE"),
+        (Method::PATCH, "PATCH"),
+    ];
+    KNOWN
+        .iter()
+        .find(|(m, _)| m == method)
+        .map_or("other", |(_, name)| name)
+}
+
 /// Outer layer: the request id, and the metrics of every answer (including 404s and
 /// time-outs, as route `unmatched` when no route matched).
 pub async fn observe(
@@ -182,7 +203,7 @@ pub async fn observe(
     }
     req.extensions_mut().insert(RequestId(id.clone()));
     req.extensions_mut().insert(metrics.clone());
-    let method = req.method().to_string();
+    let method = method_label(req.method());
     let started = Instant::now();
     let mut response = next.run(req).await;
     let route = response
@@ -192,7 +213,7 @@ pub async fn observe(
         .to_string();
     metrics.record(
         &route,
-        &method,
+        method,
         response.status().as_u16(),
         started.elapsed().as_secs_f64(),
     );

@@ -29,6 +29,11 @@ use std::sync::Arc;
 /// The longest query string read, bytes.
 pub const MAX_QUERY_BYTES: usize = 16 * 1024;
 
+/// The most dot-separated segments in a parameter name: the deepest request field
+/// (`spring.series.0.parallel.1.stiffness`, springs nested to their limit) is well within it,
+/// and the tree built from a query, recursive, stays shallow.
+pub const MAX_QUERY_DEPTH: usize = 32;
+
 /// How long caches may keep a successful answer, seconds.
 pub const MAX_AGE_S: u32 = 86_400;
 
@@ -136,6 +141,11 @@ async fn answer(
         cache_headers(&mut response, &etag);
         return Ok(response);
     }
+    let any = req
+        .headers()
+        .get(header::IF_NONE_MATCH)
+        .and_then(|v| v.to_str().ok())
+        .is_some_and(is_any);
     let (mut parts, _) = req.into_parts();
     parts.method = Method::POST;
     // The query is spent: the POST carries the format in Accept.
@@ -157,6 +167,9 @@ async fn answer(
         let mut response = response;
         if strict && format != Format::Json && is_json(&response) {
             return Err(only_json(format));
+        }
+        if any {
+            response = StatusCode::NOT_MODIFIED.into_response();
         }
         cache_headers(&mut response, &etag);
         return Ok(response);
@@ -207,9 +220,13 @@ const _: () = assert!(MAX_AGE_S == 86_400, "CACHE_CONTROL says max-age=86400");
 fn matches_etag(header: &str, etag: &str) -> bool {
     let opaque = |t: &str| t.trim().trim_start_matches("W/").to_string();
     let ours = opaque(etag);
-    header
-        .split(',')
-        .any(|t| t.trim() == "*" || opaque(t) == ours)
+    header.split(',').any(|t| opaque(t) == ours)
+}
+
+/// Whether an `If-None-Match` value is `*`: true of any representation that exists, so it is
+/// answered 304 only once the request has been found valid and answered.
+fn is_any(header: &str) -> bool {
+    header.trim() == "*"
 }
 
 /// A validator for the answer to this URL in this format from this version: FNV-1a over them
@@ -312,6 +329,16 @@ pub fn parse_query(
             continue;
         }
         let segments: Vec<&str> = name.split('.').collect();
+        if segments.len() > MAX_QUERY_DEPTH {
+            errors.push(error(
+                &name,
+                format!(
+                    "is {} levels deep; no field of a request is deeper than {MAX_QUERY_DEPTH}",
+                    segments.len()
+                ),
+            ));
+            continue;
+        }
         if segments.iter().any(|s| s.is_empty()) {
             errors.push(error(
                 &name,
@@ -768,7 +795,8 @@ mod tests {
             matches_etag(&format!("\"x\", {}", &a[2..]), &a),
             "the strong form matches"
         );
-        assert!(matches_etag("*", &a));
+        assert!(!matches_etag("*", &a), "`*` is answered after validation");
+        assert!(is_any(" * "));
         assert!(!matches_etag("W/\"0000000000000000\"", &a));
     }
 }

@@ -212,33 +212,39 @@ pub async fn rotating_imbalance(JsonBody(body, ctx): JsonBody) -> Result<Respons
     let Some((Some(sys), Some(u), hz, sweep)) = parts else {
         return Err(ApiError::internal());
     };
-    let answer = solve(&sys, u, hz, sweep)?;
-    sweep_answer(
-        ctx.format,
-        &answer,
-        answer.sweep.as_ref(),
-        |sw| svg_response(&figure(&sys, &answer, sw)),
-        |sw| {
-            csv_response(
-                &[
-                    "frequency_hz",
-                    "frequency_rpm",
-                    "frequency_ratio",
-                    "amplification",
-                    "amplitude_m",
-                    "phase_lag_deg",
-                ],
-                &[
-                    Column::Numbers(&sw.frequency_hz),
-                    Column::Numbers(&sw.frequency_rpm),
-                    Column::Numbers(&sw.frequency_ratio),
-                    Column::Optional(&sw.amplification),
-                    Column::Optional(&sw.amplitude),
-                    Column::Numbers(&sw.phase_lag_deg),
-                ],
-            )
-        },
-    )
+    // The cost: one evaluation and one row per frequency.
+    let weight = sweep.as_ref().map_or(1, |s| s.hz.len() as u64);
+    let format = ctx.format;
+    ctx.run(weight, move |_| {
+        let answer = solve(&sys, u, hz, sweep)?;
+        sweep_answer(
+            format,
+            &answer,
+            answer.sweep.as_ref(),
+            |sw| svg_response(&figure(&sys, &answer, sw)),
+            |sw| {
+                csv_response(
+                    &[
+                        "frequency_hz",
+                        "frequency_rpm",
+                        "frequency_ratio",
+                        "amplification",
+                        "amplitude_m",
+                        "phase_lag_deg",
+                    ],
+                    &[
+                        Column::Numbers(&sw.frequency_hz),
+                        Column::Numbers(&sw.frequency_rpm),
+                        Column::Numbers(&sw.frequency_ratio),
+                        Column::Optional(&sw.amplification),
+                        Column::Optional(&sw.amplitude),
+                        Column::Numbers(&sw.phase_lag_deg),
+                    ],
+                )
+            },
+        )
+    })
+    .await
 }
 
 /// The sweep's plot: amplitude and phase against rotor speed, the resonance marked and the

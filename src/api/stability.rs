@@ -264,119 +264,125 @@ pub async fn root_locus(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiEr
     let Some((Some((m, c, k, _)), Some((parameter, values)), physical_base)) = parts else {
         return Err(ApiError::internal());
     };
-    let mut roots = Vec::with_capacity(values.len());
-    let mut stability = Vec::with_capacity(values.len());
-    let mut motion = Vec::with_capacity(values.len());
-    for &v in &values {
-        let (mm, cc, kk) = match parameter {
-            Parameter::Mass => (v, c, k),
-            Parameter::Damping => (m, v, k),
-            Parameter::Stiffness => (m, c, v),
-        };
-        let ch: Characteristic = characteristic(mm, cc, kk)
-            .map_err(|e| ApiError::field("/vary/from", format!("at {v}: {e}")))?;
-        roots.push(ch.roots.iter().copied().map(Root::from).collect());
-        stability.push(ch.stability.as_str());
-        motion.push(ch.motion.as_str());
-    }
-    if ctx.format == Format::Svg {
-        let branch = |i: usize| -> (Vec<f64>, Vec<f64>) {
-            roots
-                .iter()
-                .filter_map(|r: &Vec<Root>| r.get(i).map(|x| (x.re, x.im)))
-                .unzip()
-        };
-        let ((re1, im1), (re2, im2)) = (branch(0), branch(1));
-        let name = match parameter {
-            Parameter::Mass => "mass",
-            Parameter::Damping => "damping",
-            Parameter::Stiffness => "stiffness",
-        };
-        let mut verticals = vec![(0.0, "stability boundary Re s = 0".to_string())];
-        if let Some((value, root)) = breakaway(m, c, k, parameter) {
-            verticals.push((
-                root,
-                format!("breakaway s = {} at {name} = {}", short(root), short(value)),
-            ));
+    // The cost: one characteristic equation and one row per value.
+    let weight = values.len() as u64;
+    let format = ctx.format;
+    ctx.run(weight, move |_| {
+        let mut roots = Vec::with_capacity(values.len());
+        let mut stability = Vec::with_capacity(values.len());
+        let mut motion = Vec::with_capacity(values.len());
+        for &v in &values {
+            let (mm, cc, kk) = match parameter {
+                Parameter::Mass => (v, c, k),
+                Parameter::Damping => (m, v, k),
+                Parameter::Stiffness => (m, c, v),
+            };
+            let ch: Characteristic = characteristic(mm, cc, kk)
+                .map_err(|e| ApiError::field("/vary/from", format!("at {v}: {e}")))?;
+            roots.push(ch.roots.iter().copied().map(Root::from).collect());
+            stability.push(ch.stability.as_str());
+            motion.push(ch.motion.as_str());
         }
-        return svg_response(&Figure {
-            title: format!(
-                "Root locus: {name} from {} to {}",
-                short(values.first().copied().unwrap_or(0.0)),
-                short(values.last().copied().unwrap_or(0.0))
-            ),
-            x_label: "real part [1/s]",
-            x_log: false,
-            panels: vec![Panel {
-                y_label: "imaginary part [rad/s]",
-                y_log: false,
-                lines: vec![
-                    Line {
-                        name: "root 1",
-                        x: &re1,
-                        y: Values::Numbers(&im1),
-                    },
-                    Line {
-                        name: "root 2",
-                        x: &re2,
-                        y: Values::Numbers(&im2),
-                    },
+        if format == Format::Svg {
+            let branch = |i: usize| -> (Vec<f64>, Vec<f64>) {
+                roots
+                    .iter()
+                    .filter_map(|r: &Vec<Root>| r.get(i).map(|x| (x.re, x.im)))
+                    .unzip()
+            };
+            let ((re1, im1), (re2, im2)) = (branch(0), branch(1));
+            let name = match parameter {
+                Parameter::Mass => "mass",
+                Parameter::Damping => "damping",
+                Parameter::Stiffness => "stiffness",
+            };
+            let mut verticals = vec![(0.0, "stability boundary Re s = 0".to_string())];
+            if let Some((value, root)) = breakaway(m, c, k, parameter) {
+                verticals.push((
+                    root,
+                    format!("breakaway s = {} at {name} = {}", short(root), short(value)),
+                ));
+            }
+            return svg_response(&Figure {
+                title: format!(
+                    "Root locus: {name} from {} to {}",
+                    short(values.first().copied().unwrap_or(0.0)),
+                    short(values.last().copied().unwrap_or(0.0))
+                ),
+                x_label: "real part [1/s]",
+                x_log: false,
+                panels: vec![Panel {
+                    y_label: "imaginary part [rad/s]",
+                    y_log: false,
+                    lines: vec![
+                        Line {
+                            name: "root 1",
+                            x: &re1,
+                            y: Values::Numbers(&im1),
+                        },
+                        Line {
+                            name: "root 2",
+                            x: &re2,
+                            y: Values::Numbers(&im2),
+                        },
+                    ],
+                    verticals,
+                    horizontals: Vec::new(),
+                }],
+            });
+        }
+        if format == Format::Csv {
+            let value = match (physical_base, parameter) {
+                (true, Parameter::Mass) => "mass_kg",
+                (true, Parameter::Damping) => "damping_n_s_m",
+                (true, Parameter::Stiffness) => "stiffness_n_m",
+                (false, Parameter::Mass) => "m",
+                (false, Parameter::Damping) => "c",
+                (false, Parameter::Stiffness) => "k",
+            };
+            let root = |i: usize, im: bool| -> Vec<Option<f64>> {
+                roots
+                    .iter()
+                    .map(|r: &Vec<Root>| r.get(i).map(|x| if im { x.im } else { x.re }))
+                    .collect()
+            };
+            let (r1re, r1im, r2re, r2im) =
+                (root(0, false), root(0, true), root(1, false), root(1, true));
+            return csv_response(
+                &[
+                    value,
+                    "root1_re_1_s",
+                    "root1_im_rad_s",
+                    "root2_re_1_s",
+                    "root2_im_rad_s",
+                    "stability",
+                    "motion",
                 ],
-                verticals,
-                horizontals: Vec::new(),
-            }],
-        });
-    }
-    if ctx.format == Format::Csv {
-        let value = match (physical_base, parameter) {
-            (true, Parameter::Mass) => "mass_kg",
-            (true, Parameter::Damping) => "damping_n_s_m",
-            (true, Parameter::Stiffness) => "stiffness_n_m",
-            (false, Parameter::Mass) => "m",
-            (false, Parameter::Damping) => "c",
-            (false, Parameter::Stiffness) => "k",
-        };
-        let root = |i: usize, im: bool| -> Vec<Option<f64>> {
-            roots
-                .iter()
-                .map(|r: &Vec<Root>| r.get(i).map(|x| if im { x.im } else { x.re }))
-                .collect()
-        };
-        let (r1re, r1im, r2re, r2im) =
-            (root(0, false), root(0, true), root(1, false), root(1, true));
-        return csv_response(
-            &[
-                value,
-                "root1_re_1_s",
-                "root1_im_rad_s",
-                "root2_re_1_s",
-                "root2_im_rad_s",
-                "stability",
-                "motion",
-            ],
-            &[
-                Column::Numbers(&values),
-                Column::Optional(&r1re),
-                Column::Optional(&r1im),
-                Column::Optional(&r2re),
-                Column::Optional(&r2im),
-                Column::Words(&stability),
-                Column::Words(&motion),
-            ],
-        );
-    }
-    json_response(&RootLocusResponse {
-        parameter: match parameter {
-            Parameter::Mass => "mass",
-            Parameter::Damping => "damping",
-            Parameter::Stiffness => "stiffness",
-        },
-        critical: breakaway(m, c, k, parameter).map(|(value, root)| Breakaway { value, root }),
-        values,
-        roots,
-        stability,
-        motion,
+                &[
+                    Column::Numbers(&values),
+                    Column::Optional(&r1re),
+                    Column::Optional(&r1im),
+                    Column::Optional(&r2re),
+                    Column::Optional(&r2im),
+                    Column::Words(&stability),
+                    Column::Words(&motion),
+                ],
+            );
+        }
+        json_response(&RootLocusResponse {
+            parameter: match parameter {
+                Parameter::Mass => "mass",
+                Parameter::Damping => "damping",
+                Parameter::Stiffness => "stiffness",
+            },
+            critical: breakaway(m, c, k, parameter).map(|(value, root)| Breakaway { value, root }),
+            values,
+            roots,
+            stability,
+            motion,
+        })
     })
+    .await
 }
 
 fn read_vary(

@@ -9,7 +9,7 @@ use super::plot::{short, svg_response, system_caption, time_history};
 use super::system::{Accept, Properties, SystemInput, load_dimensions, read_initial, read_system};
 use super::{Slot, json_response_sized};
 use crate::solver::Sdof;
-use crate::solver::transient::{Forcing, Segment, Transient};
+use crate::solver::transient::{self, Forcing, Segment, Transient};
 use crate::units::{Dimension, Quantity, closest};
 use axum::response::Response;
 use serde::Serialize;
@@ -262,7 +262,20 @@ pub async fn transient_response(JsonBody(body, ctx): JsonBody) -> Result<Respons
         v0.unwrap_or(0.0) - ex.base_velocity.unwrap_or(0.0),
     );
     let points = points.unwrap_or(DEFAULT_POINTS) as usize;
-    let weight = (points as u64).max(ex.segments.len() as u64);
+    let given = duration.is_some();
+    let duration = match duration {
+        Some(d) => d,
+        None => ex.end + default_window(&sys, &ex)?,
+    };
+    // The cost, from all the inputs: the samples, and the exact peak search (twice: the
+    // displacement and the velocity), whose grid grows with the periods in the window.
+    let cost = transient::search_cost(&sys, &ex.segments, duration);
+    if !cost.feasible() {
+        return Err(too_long_to_search(&cost, duration, given));
+    }
+    let weight = (points as u64)
+        .saturating_add(2 * cost.evaluations as u64)
+        .max(ex.segments.len() as u64);
     let format = ctx.format;
     ctx.run(weight, move |slot| {
         solve(&sys, x0, v0, &ex, duration, points, (format, slot))
@@ -270,17 +283,9 @@ pub async fn transient_response(JsonBody(body, ctx): JsonBody) -> Result<Respons
     .await
 }
 
-fn solve(
-    sys: &Sdof,
-    x0: f64,
-    v0: f64,
-    ex: &Excitation,
-    duration: Option<f64>,
-    points: usize,
-    (format, slot): (Format, Slot),
-) -> Result<Response, ApiError> {
-    let tr = Transient::new(sys, x0, v0, &ex.segments)
-        .map_err(|e| ApiError::field("/excitation", e.to_string()))?;
+/// The window after the excitation when none is given: five damped periods or time constants
+/// of the system, or five periods of a harmonic force that lasts.
+fn default_window(sys: &Sdof, ex: &Excitation) -> Result<f64, ApiError> {
     let free_window = sys.free_motion(0.0, 0.0)?.default_duration();
     let forcing_window = ex
         .segments
@@ -292,7 +297,54 @@ fn solve(
             _ => None,
         })
         .fold(0.0, f64::max);
-    let duration = duration.unwrap_or_else(|| ex.end + free_window.max(forcing_window));
+    Ok(free_window.max(forcing_window))
+}
+
+/// The 422 for a window whose exact peak search would not resolve every extreme, or would
+/// take too long.
+fn too_long_to_search(cost: &transient::SearchCost, duration: f64, given: bool) -> ApiError {
+    let window = if given {
+        format!("the window of {duration:.6e} s")
+    } else {
+        format!(
+            "the default window ({duration:.6e} s: the excitation and five periods or time \
+             constants of the system)"
+        )
+    };
+    let period = cost
+        .period
+        .map_or(String::new(), |p| format!(" of {p:.6e} s"));
+    let detail = if cost.periods > transient::MAX_SEARCH_PERIODS {
+        format!(
+            "{window} spans {:.3e} periods of the fastest motion{period} in one piece of the \
+             force; the exact peak search resolves at most {} (16 points a period): give a \
+             shorter samples.duration, or check the magnitudes and units of the inputs",
+            cost.periods,
+            transient::MAX_SEARCH_PERIODS
+        )
+    } else {
+        format!(
+            "{window} needs about {:.3e} evaluations for the exact peak search, more than the \
+             {:.0e} one request may take: give a shorter samples.duration or fewer force \
+             segments",
+            cost.evaluations,
+            transient::MAX_SEARCH_EVALUATIONS
+        )
+    };
+    ApiError::field("/samples/duration", detail)
+}
+
+fn solve(
+    sys: &Sdof,
+    x0: f64,
+    v0: f64,
+    ex: &Excitation,
+    duration: f64,
+    points: usize,
+    (format, slot): (Format, Slot),
+) -> Result<Response, ApiError> {
+    let tr = Transient::new(sys, x0, v0, &ex.segments)
+        .map_err(|e| ApiError::field("/excitation", e.to_string()))?;
     let (_, c, k) = tr.coefficients();
     let samples = tr.sample(duration, points);
     if format == Format::Svg {

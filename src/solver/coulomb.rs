@@ -80,6 +80,9 @@ impl Sdof {
         let mut stop = None;
         let mut complete = false;
         while half_cycles.len() < MAX_HALF_CYCLES {
+            if super::cancel::requested_at(half_cycles.len()) {
+                break;
+            }
             let direction = if v != 0.0 {
                 v.signum()
             } else if (k * x).abs() <= friction {

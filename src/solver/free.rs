@@ -290,6 +290,9 @@ impl FreeMotion {
         };
         let last = points.saturating_sub(1).max(1) as f64;
         for i in 0..points {
+            if super::cancel::requested_at(i) {
+                break;
+            }
             // i/last·T rather than i·h: the last sample lands exactly on T.
             let t = if i + 1 == points {
                 duration

@@ -18,6 +18,7 @@
 //! ch. 3 (see `shared/seeds`).
 
 pub mod balancing;
+pub mod cancel;
 pub mod coulomb;
 pub mod damping;
 pub mod equivalent;

@@ -17,6 +17,7 @@
 //! acceleration a₀ is the force −m·a₀ on the relative coordinate z = x − y.
 //! Sources: Childs, lectures 9 and 10 (Examples L9.1, XP3.3, XP3.5, XP3.6); Rao, §4.
 
+use super::cancel;
 use super::free::FreeMotion;
 use super::harmonic::{amplification, phase_lag};
 use super::{Sdof, SolverError};
@@ -239,17 +240,7 @@ impl Transient {
                 reason: "a force history has at least one segment",
             });
         }
-        let forcing_periods = segments
-            .iter()
-            .filter_map(|s| s.forcing.as_cosine())
-            .filter(|(_, omega, _)| *omega > 0.0)
-            .map(|(_, omega, _)| std::f64::consts::TAU / omega);
-        let period = sys
-            .damped_natural_frequency()
-            .map(|wd| std::f64::consts::TAU / wd)
-            .into_iter()
-            .chain(forcing_periods)
-            .reduce(f64::min);
+        let period = shortest_period(sys, segments);
         Ok(Transient {
             mass: m,
             damping: c,
@@ -286,11 +277,13 @@ impl Transient {
         self.sample_in(self.piece_index(t), t)
     }
 
-    /// `points` samples on [0, duration], both ends included.
+    /// `points` samples on [0, duration], both ends included (fewer when the computation is
+    /// cancelled, see [`cancel`]).
     pub fn sample(&self, duration: f64, points: usize) -> Vec<Sample> {
         let last = points.saturating_sub(1).max(1) as f64;
         let mut i = 0;
         (0..points)
+            .take_while(|j| !cancel::requested_at(*j))
             .map(|j| {
                 let t = if j + 1 == points {
                     duration
@@ -338,8 +331,7 @@ impl Transient {
             if len <= 0.0 {
                 continue;
             }
-            let per_period = self.period.map_or(16.0, |p| (len / p) * 16.0);
-            let linear = per_period.ceil().clamp(16.0, 1e6) as usize;
+            let linear = search_intervals(self.period, len).min(MAX_SEARCH_INTERVALS) as usize;
             let mut grid: Vec<f64> = (0..=linear)
                 .map(|j| len * j as f64 / linear as f64)
                 .collect();
@@ -347,7 +339,10 @@ impl Transient {
             grid.sort_by(f64::total_cmp);
             let d = |tau: f64| slope(&self.sample_in(i, p.start + tau));
             let mut prev = (grid[0], d(grid[0]));
-            for &tau in &grid[1..] {
+            for (step, &tau) in grid[1..].iter().enumerate() {
+                if cancel::requested_at(step) {
+                    return best;
+                }
                 let cur = (tau, d(tau));
                 if prev.1 == 0.0 {
                     consider(pick(&self.sample_in(i, p.start + prev.0)), p.start + prev.0);
@@ -379,6 +374,84 @@ impl Transient {
     pub fn coefficients(&self) -> (f64, f64, f64) {
         (self.mass, self.damping, self.stiffness)
     }
+}
+
+/// Grid intervals the peak search lays over the largest piece at most: past
+/// [`MAX_SEARCH_PERIODS`] periods in one piece it could no longer separate every extreme.
+pub const MAX_SEARCH_INTERVALS: f64 = 1e6;
+
+/// Periods of the fastest motion in one piece that the peak search resolves (16 grid points
+/// each).
+pub const MAX_SEARCH_PERIODS: f64 = MAX_SEARCH_INTERVALS / 16.0;
+
+/// Evaluations of the closed form that one peak search may make in all (about 1 s of CPU).
+pub const MAX_SEARCH_EVALUATIONS: f64 = 2e7;
+
+/// What the exact peak search ([`Transient::extreme`]) over [0, duration] costs, known from
+/// the inputs before anything is solved: the gate for heavy work and the refusal of windows
+/// too long to search both read it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SearchCost {
+    /// Evaluations of the closed form, about: the grid, then about 64 bisection steps for each
+    /// of the two extremes per period.
+    pub evaluations: f64,
+    /// The most periods of the fastest motion in one piece.
+    pub periods: f64,
+    /// That fastest period, s (`None` when nothing oscillates).
+    pub period: Option<f64>,
+}
+
+impl SearchCost {
+    /// Whether the search resolves every extreme within the limits.
+    pub fn feasible(&self) -> bool {
+        self.periods <= MAX_SEARCH_PERIODS && self.evaluations <= MAX_SEARCH_EVALUATIONS
+    }
+}
+
+/// The cost of the peak search of the response of `sys` to `segments` over [0, duration].
+pub fn search_cost(sys: &Sdof, segments: &[Segment], duration: f64) -> SearchCost {
+    let period = shortest_period(sys, segments);
+    let mut cost = SearchCost {
+        evaluations: 1.0,
+        periods: 0.0,
+        period,
+    };
+    for (i, seg) in segments.iter().enumerate() {
+        if seg.start > duration {
+            break;
+        }
+        let end = segments
+            .get(i + 1)
+            .map_or(duration, |n| n.start)
+            .min(duration);
+        let len = end - seg.start;
+        if len.is_nan() || len <= 0.0 {
+            continue;
+        }
+        let periods = period.map_or(0.0, |p| len / p);
+        cost.periods = cost.periods.max(periods);
+        cost.evaluations += search_intervals(period, len) + 51.0 + (2.0 * periods + 1.0) * 64.0;
+    }
+    cost
+}
+
+/// Intervals of the search grid on a piece of length `len`: 16 per shortest period, at least 16.
+fn search_intervals(period: Option<f64>, len: f64) -> f64 {
+    period.map_or(16.0, |p| (len / p) * 16.0).ceil().max(16.0)
+}
+
+/// The shortest period in the motion: the damped period and the forcing periods, s.
+fn shortest_period(sys: &Sdof, segments: &[Segment]) -> Option<f64> {
+    let forcing_periods = segments
+        .iter()
+        .filter_map(|s| s.forcing.as_cosine())
+        .filter(|(_, omega, _)| *omega > 0.0)
+        .map(|(_, omega, _)| std::f64::consts::TAU / omega);
+    sys.damped_natural_frequency()
+        .map(|wd| std::f64::consts::TAU / wd)
+        .into_iter()
+        .chain(forcing_periods)
+        .reduce(f64::min)
 }
 
 #[cfg(test)]

@@ -73,9 +73,13 @@ pub async fn spawn_app_with(config: Config) -> TestApp {
         .expect("bind a port on loopback");
     let addr = listener.local_addr().expect("local address");
     let app = router(&config);
-    tokio::spawn(async move {
-        axum::serve(listener, app).await.expect("server runs");
-    });
+    // The server's own accept loop, with its connection limits and timeouts.
+    tokio::spawn(vibration_api::api::serve::serve(
+        listener,
+        app,
+        config.connections.clone(),
+        std::future::pending(),
+    ));
     TestApp {
         base: format!("http://{addr}"),
         client: reqwest::Client::new(),

@@ -272,27 +272,32 @@ async fn metrics_count_requests_per_route_and_status() {
 }
 
 #[tokio::test]
-async fn a_streamed_answer_is_gzipped_to_the_end() {
-    // Regression: the compression layer polls the streamed body after its end.
+async fn small_answers_are_gzipped_large_and_streamed_ones_are_sent_whole_uncompressed() {
+    // Compressing a streamed answer (up to 85 MB) would hold an async worker for seconds: it
+    // goes out as it is, complete, even to a client that takes gzip.
     let app = spawn_app().await;
-    let response = app
-        .client
-        .post(format!("{}/v1/free-response", app.base))
-        .header("accept-encoding", "gzip")
-        .json(
-            &serde_json::json!({"system": {"natural_frequency": 3}, "initial": {"displacement": 1},
-                                  "samples": {"points": 50_000}}),
-        )
-        .send()
-        .await
-        .expect("sent");
-    assert_eq!(response.status(), 200);
-    assert_eq!(response.headers()["content-encoding"], "gzip");
-    let bytes = response
-        .bytes()
-        .await
-        .expect("the whole gzip stream arrives");
-    assert_eq!(&bytes[..2], &[0x1f, 0x8b]);
-    assert!(bytes.len() > 100_000, "{} bytes", bytes.len());
+    let ask = |points: u32| {
+        app.client
+            .post(format!("{}/v1/free-response", app.base))
+            .header("accept-encoding", "gzip")
+            .json(&serde_json::json!({"system": {"natural_frequency": 3},
+                                      "initial": {"displacement": 1},
+                                      "samples": {"points": points}}))
+            .send()
+    };
+    let streamed = ask(50_000).await.expect("sent");
+    assert_eq!(streamed.status(), 200);
+    assert!(streamed.headers().get("content-encoding").is_none());
+    let bytes = streamed.bytes().await.expect("the whole stream arrives");
+    let body: serde_json::Value = serde_json::from_slice(&bytes).expect("complete JSON");
+    assert_eq!(
+        body["series"]["time_s"].as_array().map(Vec::len),
+        Some(50_000)
+    );
+    let small = ask(500).await.expect("sent");
+    assert_eq!(small.status(), 200);
+    assert_eq!(small.headers()["content-encoding"], "gzip");
+    let gz = small.bytes().await.expect("the gzip body arrives");
+    assert_eq!(&gz[..2], &[0x1f, 0x8b]);
     assert_eq!(app.get("/health").await.status, 200);
 }
