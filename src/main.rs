@@ -25,8 +25,8 @@ struct Args {
     #[arg(long, env = "MAX_BODY_BYTES", default_value_t = api::DEFAULT_MAX_BODY_BYTES)]
     max_body_bytes: usize,
     /// Time limit to answer one request, s (then 503).
-    #[arg(long, env = "REQUEST_TIMEOUT_SECS", default_value = "30", value_parser = seconds)]
-    request_timeout_secs: Duration,
+    #[arg(long, env = "REQUEST_TIMEOUT_SECS", default_value_t = api::DEFAULT_REQUEST_TIMEOUT.as_secs_f64(), value_parser = seconds)]
+    request_timeout_secs: f64,
     /// Samples in a series.
     #[arg(long, env = "MAX_SERIES_POINTS", default_value_t = Limits::default().max_series_points, value_parser = positive::<u64>)]
     max_series_points: u64,
@@ -55,36 +55,36 @@ struct Args {
     frame_ancestors: FrameAncestors,
     /// Time to receive a request's headers, s (from the connection's opening, or from the
     /// first byte of a later request).
-    #[arg(long, env = "HEADER_READ_TIMEOUT_SECS", default_value = "10", value_parser = seconds)]
-    header_read_timeout_secs: Duration,
+    #[arg(long, env = "HEADER_READ_TIMEOUT_SECS", default_value_t = ConnLimits::default().header_read_timeout.as_secs_f64(), value_parser = seconds)]
+    header_read_timeout_secs: f64,
     /// Time to receive a request's whole body, s (then 408).
-    #[arg(long, env = "BODY_READ_TIMEOUT_SECS", default_value = "20", value_parser = seconds)]
-    body_read_timeout_secs: Duration,
+    #[arg(long, env = "BODY_READ_TIMEOUT_SECS", default_value_t = ConnLimits::default().body_read_timeout.as_secs_f64(), value_parser = seconds)]
+    body_read_timeout_secs: f64,
     /// Time an idle connection is kept open for the next request, s.
-    #[arg(long, env = "KEEP_ALIVE_TIMEOUT_SECS", default_value = "75", value_parser = seconds)]
-    keep_alive_timeout_secs: Duration,
+    #[arg(long, env = "KEEP_ALIVE_TIMEOUT_SECS", default_value_t = ConnLimits::default().keep_alive_timeout.as_secs_f64(), value_parser = seconds)]
+    keep_alive_timeout_secs: f64,
     /// Time a client may take none of a pending answer before it is dropped, s.
-    #[arg(long, env = "WRITE_TIMEOUT_SECS", default_value = "30", value_parser = seconds)]
-    write_timeout_secs: Duration,
+    #[arg(long, env = "WRITE_TIMEOUT_SECS", default_value_t = ConnLimits::default().write_timeout.as_secs_f64(), value_parser = seconds)]
+    write_timeout_secs: f64,
     /// Connections open at once; at the cap the oldest idle one is closed for a new one.
     #[arg(long, env = "MAX_CONNECTIONS", default_value_t = ConnLimits::default().max_connections, value_parser = positive::<usize>)]
     max_connections: usize,
     /// Time given to in-flight requests after SIGTERM or Ctrl-C, s; then the process exits.
-    #[arg(long, env = "DRAIN_TIMEOUT_SECS", default_value = "30", value_parser = seconds)]
-    drain_timeout_secs: Duration,
+    #[arg(long, env = "DRAIN_TIMEOUT_SECS", default_value_t = ConnLimits::default().drain_timeout.as_secs_f64(), value_parser = seconds)]
+    drain_timeout_secs: f64,
     /// Print the OpenAPI document and exit.
     #[arg(long)]
     openapi: bool,
 }
 
 /// A positive, finite number of seconds.
-fn seconds(text: &str) -> Result<Duration, String> {
+fn seconds(text: &str) -> Result<f64, String> {
     let secs: f64 = text
         .trim()
         .parse()
         .map_err(|_| format!("{text:?} is not a number of seconds"))?;
     if secs.is_finite() && secs > 0.0 && secs < 1e9 {
-        Ok(Duration::from_secs_f64(secs))
+        Ok(secs)
     } else {
         Err(format!(
             "{text:?}: must be a positive number of seconds (below 1e9)"
@@ -106,7 +106,7 @@ impl Args {
         let defaults = Limits::default();
         Config {
             max_body_bytes: self.max_body_bytes,
-            request_timeout: self.request_timeout_secs,
+            request_timeout: Duration::from_secs_f64(self.request_timeout_secs),
             limits: Limits {
                 max_series_points: self.max_series_points,
                 max_sweep_points: self.max_sweep_points,
@@ -118,12 +118,12 @@ impl Args {
             cors: self.cors_origins.clone(),
             frame_ancestors: self.frame_ancestors.clone(),
             connections: ConnLimits {
-                header_read_timeout: self.header_read_timeout_secs,
-                keep_alive_timeout: self.keep_alive_timeout_secs,
-                write_timeout: self.write_timeout_secs,
-                body_read_timeout: self.body_read_timeout_secs,
+                header_read_timeout: Duration::from_secs_f64(self.header_read_timeout_secs),
+                keep_alive_timeout: Duration::from_secs_f64(self.keep_alive_timeout_secs),
+                write_timeout: Duration::from_secs_f64(self.write_timeout_secs),
+                body_read_timeout: Duration::from_secs_f64(self.body_read_timeout_secs),
                 max_connections: self.max_connections,
-                drain_timeout: self.drain_timeout_secs,
+                drain_timeout: Duration::from_secs_f64(self.drain_timeout_secs),
             },
         }
     }

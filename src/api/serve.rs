@@ -10,7 +10,7 @@
 //! - **a keep-alive timeout** ([`ConnLimits::keep_alive_timeout`], default 75 s, longer than
 //!   the 60 s idle timeout of the common load balancers, so that they close first): an idle
 //!   connection is closed after it;
-//! - **a write timeout** ([`ConnLimits::write_timeout`], default 30 s): a client that takes
+//! - **a write timeout** ([`ConnLimits::write_timeout`], default 10 s): a client that takes
 //!   none of a pending answer for this long is dropped, which ends the computation streaming
 //!   it and frees its heavy-work slot;
 //! - **a connection cap** ([`ConnLimits::max_connections`], default 4096): at the cap the oldest
@@ -50,7 +50,7 @@ pub struct ConnLimits {
     /// Time an idle connection is kept for the next request (`KEEP_ALIVE_TIMEOUT_SECS`,
     /// default 75 s).
     pub keep_alive_timeout: Duration,
-    /// Time a client may take none of a pending answer (`WRITE_TIMEOUT_SECS`, default 30 s).
+    /// Time a client may take none of a pending answer (`WRITE_TIMEOUT_SECS`, default 10 s).
     pub write_timeout: Duration,
     /// Time to receive a request's whole body (`BODY_READ_TIMEOUT_SECS`, default 20 s); past
     /// it, 408.
@@ -66,7 +66,7 @@ impl Default for ConnLimits {
         ConnLimits {
             header_read_timeout: Duration::from_secs(10),
             keep_alive_timeout: Duration::from_secs(75),
-            write_timeout: Duration::from_secs(30),
+            write_timeout: Duration::from_secs(10),
             body_read_timeout: Duration::from_secs(20),
             max_connections: 4096,
             drain_timeout: Duration::from_secs(30),

@@ -1,5 +1,6 @@
 //! Integration tests: the real router on a real socket, through reqwest.
 
+mod abuse;
 mod batch;
 mod browser;
 mod cors;

@@ -1,0 +1,289 @@
+#!/usr/bin/env python3
+"""Soak-and-abuse run against a release build, on 127.0.0.1 only, bounded in time.
+
+Starts the service (SERVICE_BIN, default target/release/vibration-api) on a free port, measures
+/health latency and the process's RSS while idle, then under each abuse in turn, and prints a
+table: /health p50 and p99 (ms) and the peak RSS (MB) under each, with their ratios to idle,
+and whether the process was still up. Last, it checks that SIGTERM with a slowloris connection
+open ends the process within the drain deadline.
+
+    cargo build --release && python3 scripts/abuse.py        # about two minutes
+
+Only the standard library; every loop is bounded in count and time and stops by itself.
+"""
+
+import asyncio
+import json
+import os
+import signal
+import socket
+import statistics
+import subprocess
+import sys
+import threading
+import time
+
+BIN = os.environ.get("SERVICE_BIN", "target/release/vibration-api")
+HOST = "127.0.0.1"
+SCENARIO_SECONDS = float(os.environ.get("SCENARIO_SECONDS", "8"))
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind((HOST, 0))
+        return s.getsockname()[1]
+
+
+class Rss:
+    """Samples the server's resident set every 20 ms in a thread."""
+
+    def __init__(self, pid):
+        self.pid, self.peak, self.running = pid, 0, False
+
+    def read(self):
+        try:
+            with open(f"/proc/{self.pid}/status") as f:
+                for line in f:
+                    if line.startswith("VmRSS:"):
+                        return int(line.split()[1]) / 1024
+        except OSError:
+            return 0
+        return 0
+
+    def __enter__(self):
+        self.peak, self.running = self.read(), True
+        self.thread = threading.Thread(target=self.loop, daemon=True)
+        self.thread.start()
+        return self
+
+    def loop(self):
+        while self.running:
+            self.peak = max(self.peak, self.read())
+            time.sleep(0.02)
+
+    def __exit__(self, *_):
+        self.running = False
+        self.thread.join()
+
+
+async def request(port, raw, read=True, timeout=10.0):
+    """Sends raw bytes on a new connection; returns (status, body bytes) or (0, b'')."""
+    try:
+        r, w = await asyncio.wait_for(asyncio.open_connection(HOST, port), timeout)
+        w.write(raw)
+        await w.drain()
+        if not read:
+            return w
+        data = await asyncio.wait_for(r.read(), timeout)
+        w.close()
+        head, _, body = data.partition(b"\r\n\r\n")
+        parts = head.split(b" ")
+        return (int(parts[1]) if len(parts) > 1 and parts[1].isdigit() else 0), body
+    except (OSError, asyncio.TimeoutError, ValueError):
+        return (0, b"")
+
+
+def post(path, body, extra=""):
+    data = json.dumps(body).encode()
+    return (
+        f"POST {path} HTTP/1.1\r\nHost: x\r\nConnection: close\r\n"
+        f"Content-Type: application/json\r\nContent-Length: {len(data)}\r\n{extra}\r\n"
+    ).encode() + data
+
+
+def get(path):
+    return f"GET {path} HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n".encode()
+
+
+async def health_probe(port, stop, samples):
+    """/health every 20 ms on a fresh connection, until stop is set."""
+    while not stop.is_set():
+        t = time.perf_counter()
+        status, _ = await request(port, get("/health"), timeout=5)
+        samples.append((time.perf_counter() - t) * 1000 if status == 200 else 5000.0)
+        await asyncio.sleep(0.02)
+
+
+# Each abuse runs for at most SCENARIO_SECONDS and returns a short note.
+
+
+async def deep_query(port, stop):
+    key = ".".join(["a"] * 3600)
+    statuses = [(await request(port, get(f"/v1/free-response?{key}=1")))[0] for _ in range(20)]
+    return f"statuses {sorted(set(statuses))}"
+
+
+async def cpu_bomb(port, stop):
+    body = {"system": {"mass": 1e300, "stiffness": 1},
+            "excitation": {"type": "harmonic", "force": 1, "frequency": 1000},
+            "samples": {"points": 5}}
+    got = await asyncio.gather(*[request(port, post("/v1/transient-response", body))
+                                 for _ in range(16)])
+    return f"statuses {sorted(set(s for s, _ in got))}"
+
+
+async def batch_amplification(port, stop):
+    item = {"analysis": "free-response",
+            "input": {"system": {"natural_frequency": 1}, "samples": {"points": 190000}}}
+    got = await asyncio.gather(*[request(port, post("/v1/batch", {"items": [item] * 100}))
+                                 for _ in range(4)])
+    return f"statuses {sorted(set(s for s, _ in got))}"
+
+
+async def never_read(port, stop):
+    body = {"system": {"natural_frequency": 50, "damping_ratio": 0.01},
+            "initial": {"displacement": 1}, "samples": {"points": 1000000}}
+    writers = [await request(port, post("/v1/free-response", body), read=False) for _ in range(2)]
+    # Another large request, until it is answered (the stalled ones are dropped by then).
+    small = {"system": {"natural_frequency": 5}, "samples": {"points": 30000}}
+    t0, status = time.time(), 0
+    while time.time() - t0 < 2 * SCENARIO_SECONDS and status != 200:
+        status, _ = await request(port, post("/v1/free-response", small))
+        await asyncio.sleep(0.2)
+    for w in writers:
+        if hasattr(w, "close"):
+            w.close()
+    return f"large request answered {status} after {time.time() - t0:.1f} s"
+
+
+async def half_sent(port, stop):
+    held = []
+    for _ in range(15000):
+        try:
+            r, w = await asyncio.open_connection(HOST, port)
+            w.write(b"POST /v1/free-response HTTP/1.1\r\nHost: x\r\nContent-")
+            held.append(w)
+        except OSError:
+            break
+    await asyncio.sleep(2)
+    for w in held:
+        w.close()
+    return f"{len(held)} half-sent connections opened"
+
+
+async def sweeps(port, stop):
+    body = {"system": {"mass": 1, "stiffness": 100}, "force": {"amplitude": 1},
+            "sweep": {"from": 0.1, "to": 10, "points": 100000}}
+    got = await asyncio.gather(*[request(port, post("/v1/forced-response", body), timeout=30)
+                                 for _ in range(32)])
+    statuses = [s for s, _ in got]
+    return f"{statuses.count(200)} answered, {statuses.count(503)} turned away (503)"
+
+
+async def methods(port, stop):
+    for i in range(3000):
+        await request(port, f"M{i}X /health HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n".encode())
+    _, body = await request(port, get("/metrics"))
+    return f"/metrics: {len(body.splitlines())} lines"
+
+
+async def big_declared_and_trickle(port, stop):
+    raw = (b"POST /v1/free-response HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+           b"Content-Length: 10000000000\r\nExpect: 100-continue\r\n\r\n")
+    t = time.perf_counter()
+    s413 = await request(port, raw)
+    took = time.perf_counter() - t
+    trickle = (b"POST /v1/free-response HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+               b"Content-Length: 100\r\nConnection: close\r\n\r\n{\"sys")
+    s408 = await request(port, trickle, timeout=30)
+    return f"declared 10 GB: {s413[0]} in {took * 1000:.0f} ms; trickled body: {s408[0]}"
+
+
+DRAIN_FLAGS = os.environ.get(
+    "DRAIN_FLAGS", "--drain-timeout-secs 2 --body-read-timeout-secs 600").split()
+
+SCENARIOS = [
+    ("deep query key (20 GETs)", deep_query),
+    ("16 tiny CPU bombs (mass 1e300)", cpu_bomb),
+    ("4 batches of 100 x 190,000 points", batch_amplification),
+    ("2 clients never reading 1M points", never_read),
+    ("15,000 half-sent requests", half_sent),
+    ("32 concurrent 100,000-point sweeps", sweeps),
+    ("3,000 invented methods", methods),
+    ("10 GB declared body; trickled body", big_declared_and_trickle),
+]
+
+
+async def measure(port, pid, abuse):
+    stop, samples = asyncio.Event(), []
+    with Rss(pid) as rss:
+        probe = asyncio.create_task(health_probe(port, stop, samples))
+        note = ""
+        if abuse:
+            try:
+                note = await asyncio.wait_for(abuse(port, stop), SCENARIO_SECONDS + 25)
+            except asyncio.TimeoutError:
+                note = "abuse did not finish in time"
+        else:
+            await asyncio.sleep(2)
+        await asyncio.sleep(0.5)
+        stop.set()
+        await probe
+    p50 = statistics.median(samples) if samples else float("nan")
+    p99 = sorted(samples)[int(0.99 * (len(samples) - 1))] if samples else float("nan")
+    return p50, p99, rss.peak, note
+
+
+def start(port, *flags):
+    env = dict(os.environ, RUST_LOG="warn")
+    proc = subprocess.Popen([BIN, "--port", str(port), *flags], env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    for _ in range(200):
+        try:
+            socket.create_connection((HOST, port), timeout=0.1).close()
+            return proc
+        except OSError:
+            time.sleep(0.05)
+    proc.kill()
+    sys.exit("the server did not start")
+
+
+async def main():
+    if not os.path.exists(BIN):
+        sys.exit(f"{BIN} not found: cargo build --release first")
+    port = free_port()
+    proc = start(port)
+    try:
+        idle = await measure(port, proc.pid, None)
+        print(f"idle: /health p50 {idle[0]:.2f} ms, p99 {idle[1]:.2f} ms, RSS {idle[2]:.0f} MB\n")
+        print("| abuse | /health p50 ms (× idle) | p99 ms | peak RSS MB (× idle) | up | what happened |")
+        print("| --- | --- | --- | --- | --- | --- |")
+        for name, abuse in SCENARIOS:
+            p50, p99, rss, note = await measure(port, proc.pid, abuse)
+            up = proc.poll() is None
+            print(f"| {name} | {p50:.2f} ({p50 / idle[0]:.1f}×) | {p99:.1f} | "
+                  f"{rss:.0f} ({rss / idle[2]:.1f}×) | {'yes' if up else 'NO: restarted'} "
+                  f"| {note} |", flush=True)
+            if not up:
+                port = free_port()
+                proc = start(port)
+            elif abuse is not SCENARIOS[-1][1]:
+                # A fresh process for the next abuse: peaks are not inherited.
+                proc.kill()
+                proc.wait()
+                port = free_port()
+                proc = start(port)
+    finally:
+        proc.kill()
+        proc.wait()
+    # SIGTERM with a slow request in flight (its body trickles): exits at the drain deadline.
+    port = free_port()
+    proc = start(port, *DRAIN_FLAGS)
+    s = socket.create_connection((HOST, port))
+    s.send(b"POST /v1/free-response HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+           b"Content-Length: 100\r\n\r\n{\"sys")
+    time.sleep(0.3)
+    t = time.time()
+    proc.send_signal(signal.SIGTERM)
+    try:
+        code = proc.wait(timeout=15)
+        print(f"\nSIGTERM with a slow request in flight: exited {code} after "
+              f"{time.time() - t:.2f} s (drain deadline 2 s)")
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        print("\nSIGTERM with a slow request in flight: still running after 15 s")
+    s.close()
+
+
+if __name__ == "__main__":
+    asyncio.run(main())
