@@ -194,8 +194,13 @@ fn main() -> ExitCode {
             EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("info")),
         )
         .init();
+    // Computations below the heavy threshold are not gated one by one; the blocking pool is
+    // what bounds how many run at once (the rest wait in its queue, holding only their inputs).
+    let cpus = std::thread::available_parallelism().map_or(2, |n| n.get());
+    let heavy = args.heavy_concurrency.unwrap_or(cpus);
     let runtime = match tokio::runtime::Builder::new_multi_thread()
         .enable_all()
+        .max_blocking_threads(4 * cpus + heavy)
         .build()
     {
         Ok(rt) => rt,

@@ -88,8 +88,9 @@ impl<S: Send + Sync> FromRequest<S> for JsonBody {
             return parse_json(&bytes).map(|v| JsonBody(v, ctx));
         }
         // A large body's parse tree takes about 20 times its size: parsed in a heavy slot, off
-        // the async workers.
-        let _slot = ctx.acquire_heavy()?;
+        // the async workers, and the slot is kept for the computation.
+        let mut ctx = ctx;
+        ctx.hold(ctx.acquire_heavy()?);
         let parsed = tokio::task::spawn_blocking(move || parse_json(&bytes))
             .await
             .map_err(|_| ApiError::internal())?;

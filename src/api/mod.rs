@@ -214,7 +214,22 @@ impl Default for Limits {
 /// A slot of heavy work, held while it lives: work that outlives its closure (a body streamed
 /// after the handler returns) takes it along.
 #[derive(Debug)]
-pub struct Slot(#[allow(dead_code)] Option<tokio::sync::OwnedSemaphorePermit>);
+pub struct Slot {
+    /// Released when the work (or the body it streams) is done.
+    _permit: Option<tokio::sync::OwnedSemaphorePermit>,
+    /// Write a streamed body in place, on this thread: a batch item, whose thread the batch
+    /// blocks on (a second blocking task could wait behind it in a full pool).
+    in_place: bool,
+}
+
+impl Slot {
+    fn new(permit: Option<tokio::sync::OwnedSemaphorePermit>) -> Slot {
+        Slot {
+            _permit: permit,
+            in_place: false,
+        }
+    }
+}
 
 /// What a handler needs besides the body: the limits and the gate for heavy work.
 #[derive(Debug, Clone)]
@@ -230,6 +245,8 @@ pub struct Ctx {
     pub batch: Option<Arc<std::sync::Mutex<BatchBudget>>>,
     /// The time allowed to receive a request's body.
     pub body_read_timeout: Duration,
+    /// A heavy slot taken to parse a large body, kept for the computation it leads to.
+    held: Option<Arc<std::sync::Mutex<Option<tokio::sync::OwnedSemaphorePermit>>>>,
 }
 
 impl Ctx {
@@ -240,6 +257,7 @@ impl Ctx {
             format: format::Format::Json,
             batch: None,
             body_read_timeout,
+            held: None,
         }
     }
 
@@ -262,13 +280,20 @@ impl Ctx {
             let mut budget = batch.lock().map_err(|_| ApiError::internal())?;
             budget.charge(points, self)?;
             drop(budget);
-            return work(Slot(None));
+            return work(Slot {
+                _permit: None,
+                in_place: true,
+            });
         }
-        if points < INLINE_POINTS {
-            return work(Slot(None));
+        if points < INLINE_POINTS.min(self.limits.heavy_threshold) {
+            return work(Slot::new(None));
         }
+        let held = self.held.as_ref().and_then(|h| h.lock().ok()?.take());
         let permit = if points >= self.limits.heavy_threshold {
-            Some(self.acquire_heavy()?)
+            Some(match held {
+                Some(p) => p,
+                None => self.acquire_heavy()?,
+            })
         } else {
             None
         };
@@ -277,7 +302,7 @@ impl Ctx {
         // has gone. A finished computation does not look at it any more.
         let _on_drop = CancelOnDrop(token.clone());
         let result = tokio::task::spawn_blocking(move || {
-            let result = cancel::scope(&token, || work(Slot(permit)));
+            let result = cancel::scope(&token, || work(Slot::new(permit)));
             if token.is_set() {
                 Err(ApiError::cancelled())
             } else {
@@ -289,6 +314,11 @@ impl Ctx {
             tracing::error!(error = %e, "a blocking task failed");
             Err(ApiError::internal())
         })
+    }
+
+    /// Keeps a heavy slot (taken to parse a large body) for this request's computation.
+    pub fn hold(&mut self, permit: tokio::sync::OwnedSemaphorePermit) {
+        self.held = Some(Arc::new(std::sync::Mutex::new(Some(permit))));
     }
 
     /// One of the heavy slots, or 503 at once.
@@ -612,12 +642,26 @@ pub fn stream_body<F>(slot: Slot, content_type: &'static str, write: F) -> Respo
 where
     F: FnOnce(&mut ChunkSink) -> std::io::Result<()> + Send + 'static,
 {
+    if slot.in_place {
+        let mut sink = ChunkSink {
+            buf: Vec::new(),
+            tx: None,
+        };
+        if let Err(e) = write(&mut sink) {
+            tracing::debug!(error = %e, "writing a response stopped");
+        }
+        return (
+            [(header::CONTENT_TYPE, HeaderValue::from_static(content_type))],
+            sink.buf,
+        )
+            .into_response();
+    }
     let (tx, rx) = tokio::sync::mpsc::channel::<Result<axum::body::Bytes, std::io::Error>>(8);
     tokio::task::spawn_blocking(move || {
         let _slot = slot;
         let mut sink = ChunkSink {
             buf: Vec::with_capacity(CHUNK + 64),
-            tx,
+            tx: Some(tx),
         };
         let result = write(&mut sink).and_then(|()| sink.flush_chunk());
         if let Err(e) = result {
@@ -638,20 +682,23 @@ where
 
 const CHUNK: usize = 64 * 1024;
 
-/// Where [`stream_json`] writes: bytes are sent in chunks as they fill.
+/// Where [`stream_json`] writes: bytes are sent in chunks as they fill (or, in place, kept
+/// whole).
 pub struct ChunkSink {
     buf: Vec<u8>,
-    tx: tokio::sync::mpsc::Sender<Result<axum::body::Bytes, std::io::Error>>,
+    tx: Option<tokio::sync::mpsc::Sender<Result<axum::body::Bytes, std::io::Error>>>,
 }
 
 impl ChunkSink {
     fn flush_chunk(&mut self) -> std::io::Result<()> {
+        let Some(tx) = &self.tx else {
+            return Ok(());
+        };
         if self.buf.is_empty() {
             return Ok(());
         }
         let chunk = std::mem::replace(&mut self.buf, Vec::with_capacity(CHUNK + 64));
-        self.tx
-            .blocking_send(Ok(chunk.into()))
+        tx.blocking_send(Ok(chunk.into()))
             .map_err(|_| std::io::Error::new(std::io::ErrorKind::BrokenPipe, "client gone"))
     }
 }

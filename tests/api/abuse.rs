@@ -243,6 +243,18 @@ async fn a_batch_has_one_budget_for_all_its_items() {
         "{}",
         a.text
     );
+    // An item large enough to be streamed alone is written in place, whole, in the batch.
+    let large = json!({"analysis": "free-response",
+                       "input": {"system": {"natural_frequency": 1}, "initial": {"displacement": 1},
+                                 "samples": {"points": 30_000}}});
+    let a = app.post("/v1/batch", json!({"items": [large]})).await;
+    assert_eq!(a.status, 200, "{}", &a.text[..a.text.len().min(300)]);
+    assert_eq!(
+        a.body["results"][0]["body"]["series"]["time_s"]
+            .as_array()
+            .map(Vec::len),
+        Some(30_000)
+    );
     // Work no item declares is drawn from the budget as it runs: searches of 60,000 periods
     // each (about 2e7 evaluations) exhaust it at the first item.
     let hidden = json!({"analysis": "transient-response", "input": long_search()});
