@@ -442,10 +442,12 @@ pub struct ErrorResponses;
 
 impl utoipa::IntoResponses for ErrorResponses {
     fn responses() -> BTreeMap<String, RefOr<utoipa::openapi::response::Response>> {
-        let cases: [(u16, &str); 8] = [
+        let cases: [(u16, &str); 9] = [
             (
                 400,
-                "Malformed JSON, or an empty body: `detail`, `line` and `column` say where.",
+                "Malformed JSON (or nested deeper than 128 levels), or an empty body: `detail`, \
+                 `line` and `column` say where; or an HTTP/1.1 request without exactly one \
+                 `Host` header.",
             ),
             (
                 404,
@@ -456,12 +458,19 @@ impl utoipa::IntoResponses for ErrorResponses {
                 "CSV or SVG asked for (`Accept: text/csv`, `Accept: image/svg+xml`, `format=csv|svg`) on an answer with no series or sweep to show.",
             ),
             (
+                408,
+                "The body did not arrive within the server's limit (20 s by default, \
+                 `BODY_READ_TIMEOUT_SECS`).",
+            ),
+            (
                 413,
-                "The body is larger than the server's limit (1 MiB by default, `MAX_BODY_BYTES`).",
+                "The body is larger than the server's limit (1 MiB by default, `MAX_BODY_BYTES`); \
+                 a declared `Content-Length` over it is refused before the body is read.",
             ),
             (
                 415,
-                "The body is not declared as `Content-Type: application/json`.",
+                "The body is not declared as `Content-Type: application/json`, or is declared \
+                 in a charset other than UTF-8.",
             ),
             (
                 422,

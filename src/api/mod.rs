@@ -405,10 +405,14 @@ not exist is `null`, never NaN.\n\n\
 **Errors** are `application/problem+json` with `type`, `title`, `status`, `detail`; a 422 has \
 `errors: [{pointer, detail}]`, one per invalid field, each a JSON Pointer into the request.\n\n\
 **Limits** (configurable, see the README): request bodies up to 1 MiB (`MAX_BODY_BYTES`; \
-8 MiB for the transient route), series up to 1,000,000 points, sweeps up to 100,000, tables up \
-to 100,000 pairs, batches up to 100 items, 30 s per request (`REQUEST_TIMEOUT_SECS`). Large \
-requests run in a bounded number of slots (`HEAVY_CONCURRENCY`): beyond them, 503 with \
-`Retry-After`.\n\n\
+8 MiB for the transient route; a declared length over it is a 413 at once), received within \
+20 s (then 408); series up to 1,000,000 points, sweeps up to 100,000, tables up to 100,000 \
+pairs, batches up to 100 items sharing one budget of 1,000,000 points; 30 s per request \
+(`REQUEST_TIMEOUT_SECS`). Each analysis estimates its cost from all its inputs before it runs \
+(a transient's exact peak search included: a window of more than 62,500 periods of its fastest \
+motion in one force segment is a 422); large requests run in a bounded number of slots \
+(`HEAVY_CONCURRENCY`): beyond them, 503 with `Retry-After`. A computation whose client has gone \
+is stopped.\n\n\
 **CSV and plots.** Series and sweeps answer CSV (`Accept: text/csv` or `format=csv`: one \
 header row whose names carry units) or an SVG plot (`Accept: image/svg+xml` or `format=svg`).\n\n\
 **GET.** Every analysis but the batch also answers `GET /v1/<analysis>?<query>`, its request \
