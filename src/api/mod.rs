@@ -377,9 +377,9 @@ impl BatchBudget {
     }
 }
 
-/// Work estimated below this many points runs on the async worker: handing it to a thread
-/// would cost more than doing it.
-pub const INLINE_POINTS: u64 = 1000;
+/// Work estimated below this many points runs on the async worker (a 4,000-point sweep takes
+/// about 0.2 ms): handing it to a thread would cost more than doing it.
+pub const INLINE_POINTS: u64 = 4096;
 
 /// Sets a cancellation token when dropped.
 pub(crate) struct CancelOnDrop(pub(crate) cancel::Token);
@@ -551,9 +551,8 @@ pub fn with_layers(app: Router, config: &Config) -> Router {
             config.request_timeout,
         ))
         .layer(middleware::from_fn(error::problem_for_plain_errors))
-        .layer(middleware::from_fn(require_one_host))
         .layer(middleware::from_fn(move |req: Request, next: Next| {
-            security_headers(policy.clone(), req, next)
+            edge(policy.clone(), req, next)
         }))
         .layer(CompressionLayer::new().compress_when(SmallEnoughToCompress))
         .layer(config.cors.layer())
@@ -782,26 +781,26 @@ fn page_policy(frame_ancestors: &FrameAncestors) -> HeaderValue {
     ))
 }
 
-/// RFC 9112 §3.2: an HTTP/1.1 request without a `Host` header, or any request with more than
-/// one, is answered 400.
-async fn require_one_host(req: Request, next: Next) -> Response {
+/// The protocol checks and headers of every exchange (one middleware: each costs a boxed
+/// future per request):
+///
+/// - RFC 9112 §3.2: an HTTP/1.1 request without a `Host` header, or any request with more than
+///   one, is answered 400;
+/// - `X-Content-Type-Options: nosniff` on every answer (a CSV or JSON answer is never run as a
+///   script or page), and the pages' CSP on HTML.
+async fn edge(policy: HeaderValue, req: Request, next: Next) -> Response {
     let hosts = req.headers().get_all(header::HOST).iter().count();
     let http11 = req.version() == axum::http::Version::HTTP_11;
-    if hosts > 1 || (hosts == 0 && http11) {
+    let mut response = if hosts > 1 || (hosts == 0 && http11) {
         let detail = if hosts > 1 {
             format!("the request has {hosts} Host headers; send exactly one (RFC 9112 §3.2)")
         } else {
             "an HTTP/1.1 request needs a Host header (RFC 9112 §3.2)".to_string()
         };
-        return ApiError::bad_request(detail).into_response();
-    }
-    next.run(req).await
-}
-
-/// Headers on every answer: `X-Content-Type-Options: nosniff` (a CSV or JSON answer is never
-/// run as a script or page), and the pages' CSP on HTML.
-async fn security_headers(policy: HeaderValue, req: Request, next: Next) -> Response {
-    let mut response = next.run(req).await;
+        ApiError::bad_request(detail).into_response()
+    } else {
+        next.run(req).await
+    };
     let headers = response.headers_mut();
     headers.insert(
         header::X_CONTENT_TYPE_OPTIONS,

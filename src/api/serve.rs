@@ -252,9 +252,10 @@ impl InFlight {
 
 impl Drop for InFlight {
     fn drop(&mut self) {
+        // No wake-up: the end of a request only moves the deadline later (to the keep-alive),
+        // and waking the watchdog would cost a timer per request.
         self.0.last_io.store(now_ms(), Ordering::Release);
         self.0.in_flight.fetch_sub(1, Ordering::AcqRel);
-        self.0.wake.notify_one();
     }
 }
 
@@ -298,13 +299,15 @@ impl Tracked {
                 self.conn.write_blocked_since.store(0, Ordering::Release);
             }
             Poll::Pending => {
-                let _ = self.conn.write_blocked_since.compare_exchange(
-                    0,
-                    now_ms(),
-                    Ordering::AcqRel,
-                    Ordering::Acquire,
-                );
-                self.conn.wake.notify_one();
+                // The watchdog may be asleep on a later deadline: woken once per stall.
+                let first = self
+                    .conn
+                    .write_blocked_since
+                    .compare_exchange(0, now_ms(), Ordering::AcqRel, Ordering::Acquire)
+                    .is_ok();
+                if first {
+                    self.conn.wake.notify_one();
+                }
             }
             _ => {}
         }
