@@ -94,7 +94,12 @@ impl CorsOrigins {
                 .strip_prefix("https://")
                 .or_else(|| origin.strip_prefix("http://"));
             match rest {
-                Some(host) if !host.is_empty() && !host.contains(['/', ' ', '?', '#']) => {
+                Some(host)
+                    if !host.is_empty()
+                        && host
+                            .chars()
+                            .all(|c| c.is_ascii_alphanumeric() || ".-:[]".contains(c)) =>
+                {
                     origins.push(origin.to_ascii_lowercase())
                 }
                 _ => {
@@ -869,4 +874,35 @@ async fn openapi_document(axum::extract::State(state): axum::extract::State<AppS
         state.openapi_json.as_str().to_owned(),
     )
         .into_response()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frame_ancestors_are_self_any_or_a_checked_list() {
+        assert_eq!(
+            FrameAncestors::parse("'self'"),
+            Ok(FrameAncestors::SelfOnly)
+        );
+        assert_eq!(
+            FrameAncestors::parse(" self "),
+            Ok(FrameAncestors::SelfOnly)
+        );
+        assert_eq!(FrameAncestors::parse("*"), Ok(FrameAncestors::Any));
+        let list = FrameAncestors::parse("https://lab.example.org, http://localhost:3000")
+            .expect("a list");
+        assert_eq!(
+            list.sources(),
+            "'self' https://lab.example.org http://localhost:3000"
+        );
+        assert!(FrameAncestors::parse("lab.example.org").is_err());
+        assert!(FrameAncestors::parse("https://a.org; script-src *").is_err());
+        assert!(FrameAncestors::parse("https://a.org;script-src").is_err());
+        let policy = page_policy(&list);
+        assert!(policy.to_str().is_ok_and(|p| {
+            p.ends_with("frame-ancestors 'self' https://lab.example.org http://localhost:3000")
+        }));
+    }
 }

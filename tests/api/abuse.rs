@@ -593,3 +593,43 @@ async fn concurrent_large_sweeps_go_through_the_gate() {
     }
     assert!(busy > 0, "no large sweep was ever turned away");
 }
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_large_body_is_parsed_only_in_a_heavy_slot() {
+    let app = spawn_app_with(Config {
+        limits: Limits {
+            heavy_concurrency: 1,
+            heavy_threshold: 1000,
+            ..Limits::default()
+        },
+        ..Config::default()
+    })
+    .await;
+    // A 100,000-pair force table: about 2 MB of JSON, whose parse tree is twenty times that.
+    let n = 100_000;
+    let times: Vec<f64> = (0..n).map(|i| i as f64 * 1e-5).collect();
+    let forces: Vec<f64> = (0..n).map(|i| (i % 7) as f64).collect();
+    let table = json!({"system": {"mass": 1, "stiffness": 1000, "damping_ratio": 0.05},
+                       "excitation": {"type": "table", "times": times, "forces": forces},
+                       "samples": {"points": 100}});
+    let hold = tokio::spawn({
+        let (client, url) = (
+            app.client.clone(),
+            format!("{}/v1/transient-response", app.base),
+        );
+        async move { client.post(url).json(&long_search()).send().await }
+    });
+    tokio::time::sleep(Duration::from_millis(200)).await;
+    let busy = app.post("/v1/transient-response", table.clone()).await;
+    busy.assert_problem(503);
+    assert_eq!(busy.body["type"], "/problems/at-capacity");
+    hold.abort();
+    let a = eventually_ok(
+        &app,
+        "/v1/transient-response",
+        &table,
+        Duration::from_secs(60),
+    )
+    .await;
+    assert_eq!(a.status, 200, "{}", &a.text[..a.text.len().min(300)]);
+}
