@@ -167,6 +167,31 @@ fn long_search() -> Value {
            "samples": {"points": 100, "duration": 60}})
 }
 
+/// One heavy slot, and a low threshold, so that a test can fill it.
+fn one_slot() -> Config {
+    Config {
+        limits: Limits {
+            heavy_concurrency: 1,
+            heavy_threshold: 1000,
+            ..Limits::default()
+        },
+        ..Config::default()
+    }
+}
+
+/// Takes the heavy slot with a long search (abort the handle to let it go).
+async fn take_the_slot(
+    app: &TestApp,
+) -> tokio::task::JoinHandle<reqwest::Result<reqwest::Response>> {
+    let (client, url) = (
+        app.client.clone(),
+        format!("{}/v1/transient-response", app.base),
+    );
+    let hold = tokio::spawn(async move { client.post(url).json(&long_search()).send().await });
+    tokio::time::sleep(Duration::from_millis(200)).await;
+    hold
+}
+
 /// Retries a request until it is answered 200, for at most `within`.
 async fn eventually_ok(app: &TestApp, path: &str, body: &Value, within: Duration) -> Answer {
     let started = Instant::now();
@@ -181,15 +206,7 @@ async fn eventually_ok(app: &TestApp, path: &str, body: &Value, within: Duration
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_computation_stops_when_its_client_leaves_and_frees_its_slot() {
-    let app = spawn_app_with(Config {
-        limits: Limits {
-            heavy_concurrency: 1,
-            heavy_threshold: 1000,
-            ..Limits::default()
-        },
-        ..Config::default()
-    })
-    .await;
+    let app = spawn_app_with(one_slot()).await;
     let impatient = reqwest::Client::builder()
         .timeout(Duration::from_millis(300))
         .build()
@@ -211,12 +228,7 @@ async fn a_computation_stops_when_its_client_leaves_and_frees_its_slot() {
 async fn a_computation_stops_when_its_request_times_out() {
     let app = spawn_app_with(Config {
         request_timeout: Duration::from_millis(300),
-        limits: Limits {
-            heavy_concurrency: 1,
-            heavy_threshold: 1000,
-            ..Limits::default()
-        },
-        ..Config::default()
+        ..one_slot()
     })
     .await;
     let a = app.post("/v1/transient-response", long_search()).await;
@@ -275,25 +287,10 @@ async fn a_batch_has_one_budget_for_all_its_items() {
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_heavy_batch_takes_a_heavy_slot() {
-    let app = spawn_app_with(Config {
-        limits: Limits {
-            heavy_concurrency: 1,
-            heavy_threshold: 1000,
-            ..Limits::default()
-        },
-        ..Config::default()
-    })
-    .await;
+    let app = spawn_app_with(one_slot()).await;
     // The slot is taken by a long search; a batch whose work is heavy is then refused 503 for
     // its items, as each would be alone.
-    let hold = tokio::spawn({
-        let (client, url) = (
-            app.client.clone(),
-            format!("{}/v1/transient-response", app.base),
-        );
-        async move { client.post(url).json(&long_search()).send().await }
-    });
-    tokio::time::sleep(Duration::from_millis(200)).await;
+    let hold = take_the_slot(&app).await;
     let item = json!({"analysis": "free-response",
                       "input": {"system": {"natural_frequency": 1}, "samples": {"points": 2000}}});
     let a = app.post("/v1/batch", json!({"items": [item]})).await;
@@ -596,15 +593,7 @@ async fn concurrent_large_sweeps_go_through_the_gate() {
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_large_body_is_parsed_only_in_a_heavy_slot() {
-    let app = spawn_app_with(Config {
-        limits: Limits {
-            heavy_concurrency: 1,
-            heavy_threshold: 1000,
-            ..Limits::default()
-        },
-        ..Config::default()
-    })
-    .await;
+    let app = spawn_app_with(one_slot()).await;
     // A 100,000-pair force table: about 2 MB of JSON, whose parse tree is twenty times that.
     let n = 100_000;
     let times: Vec<f64> = (0..n).map(|i| i as f64 * 1e-5).collect();
@@ -612,14 +601,7 @@ async fn a_large_body_is_parsed_only_in_a_heavy_slot() {
     let table = json!({"system": {"mass": 1, "stiffness": 1000, "damping_ratio": 0.05},
                        "excitation": {"type": "table", "times": times, "forces": forces},
                        "samples": {"points": 100}});
-    let hold = tokio::spawn({
-        let (client, url) = (
-            app.client.clone(),
-            format!("{}/v1/transient-response", app.base),
-        );
-        async move { client.post(url).json(&long_search()).send().await }
-    });
-    tokio::time::sleep(Duration::from_millis(200)).await;
+    let hold = take_the_slot(&app).await;
     let busy = app.post("/v1/transient-response", table.clone()).await;
     busy.assert_problem(503);
     assert_eq!(busy.body["type"], "/problems/at-capacity");
