@@ -21,6 +21,7 @@ pub mod balancing;
 pub mod cancel;
 pub mod coulomb;
 pub mod damping;
+pub mod divided;
 pub mod equivalent;
 pub mod free;
 pub mod harmonic;
@@ -31,6 +32,9 @@ pub mod transient;
 
 #[cfg(test)]
 pub(crate) mod reference;
+
+#[cfg(test)]
+pub(crate) mod precise;
 
 use std::f64::consts::TAU;
 use std::fmt;

@@ -4,13 +4,15 @@
 //!
 //! ```text
 //! linear   f(τ) = f₀ + s·τ          particular x_p = A + B·τ,  B = s/k,  A = (f₀ − c·B)/k
-//! cosine   f(τ) = F·cos(Ωτ + θ)     particular x_p = (F/k)·H(r)·cos(Ωτ + θ − ψ)
-//!                                   (undamped at Ω = ωn: x_p = F·τ·sin(ωn·τ + θ)/(2m·ωn))
+//! cosine   f(τ) = F·cos(Ωτ + θ)     x_p = the response from rest, (F/m)·Re[e^{iθ}·E[s₁, s₂, iΩ](τ)]
 //! ```
 //!
-//! with τ the time since the segment started. In each segment x = x_p + x_h, where x_h is the
-//! exact free motion ([`super::free`]) from the state left by the previous segment minus
-//! x_p(0): the response is the exact solution of m·ẍ + c·ẋ + k·x = f(t) for a piecewise-linear
+//! with τ the time since the segment started and E the divided difference of the exponential
+//! over the roots s₁, s₂ and iΩ ([`super::divided`]): the steady state (F/k)·H(r)·cos(Ωτ + θ − ψ)
+//! minus the free motion that cancels it at τ = 0, evaluated so that it stays exact as Ω → ωn
+//! for any damping (F·τ·sin(ωn·τ + θ)/(2m·ωn) at undamped resonance, as its limit). In each
+//! segment x = x_p + x_h, where x_h is the exact free motion ([`super::free`]) from the state
+//! left by the previous segment minus x_p(0): the response is the exact solution of m·ẍ + c·ẋ + k·x = f(t) for a piecewise-linear
 //! force (the ramp-invariant discretization, with no step-size error) and for harmonic pieces.
 //! A step, a ramp, a ramp then hold, a rectangular pulse and a tabulated history are linear
 //! segments; a half-sine pulse is a cosine segment then a zero one; base motion with constant
@@ -18,8 +20,8 @@
 //! Sources: Childs, lectures 9 and 10 (Examples L9.1, XP3.3, XP3.5, XP3.6); Rao, §4.
 
 use super::cancel;
+use super::divided::{self, C};
 use super::free::FreeMotion;
-use super::harmonic::{amplification, phase_lag};
 use super::{Sdof, SolverError};
 
 /// The force in one segment, τ measured from the segment's start.
@@ -118,23 +120,23 @@ struct Piece {
 
 #[derive(Debug, Clone, Copy)]
 enum Particular {
+    /// x_p = a + b·τ.
     Linear { a: f64, b: f64 },
-    Harmonic { x: f64, omega: f64, angle: f64 },
-    Resonant { gain: f64, omega: f64, phase: f64 },
+    /// The response from rest to Re[g·e^{iΩτ}]·m, g = (F/m)·e^{iθ}: divided differences of the
+    /// exponential over the roots and iΩ ([`divided`]), continuous through resonance.
+    Driven { g: C, omega: f64, s1: C, s2: C },
 }
 
 impl Particular {
-    /// (x_p, ẋ_p) at τ.
+    /// (x_p, ẋ_p) at τ; (0, 0) at τ = 0 for a driven piece.
     fn at(&self, tau: f64) -> (f64, f64) {
         match *self {
             Particular::Linear { a, b } => (a + b * tau, b),
-            Particular::Harmonic { x, omega, angle } => {
-                let (s, c) = (omega * tau + angle).sin_cos();
-                (x * c, -x * omega * s)
-            }
-            Particular::Resonant { gain, omega, phase } => {
-                let (s, c) = (omega * tau + phase).sin_cos();
-                (gain * tau * s, gain * (s + omega * tau * c))
+            Particular::Driven { g, omega, s1, s2 } => {
+                let w = C::new(0.0, omega);
+                let e2 = divided::second(s1, s2, w, tau);
+                let e1 = divided::first(s2, w, tau);
+                ((g * e2).re, (g * (s1 * e2 + e1)).re)
             }
         }
     }
@@ -176,8 +178,7 @@ impl Transient {
             });
         }
         let c = sys.damping().unwrap_or(0.0);
-        let zeta = sys.damping_ratio().unwrap_or(0.0);
-        let wn = (k / m).sqrt();
+        let [s1, s2] = sys.roots().map(|r| C::new(r.re, r.im));
         let mut pieces = Vec::with_capacity(segments.len());
         let (mut x, mut v) = (x0, v0);
         for (i, seg) in segments.iter().enumerate() {
@@ -210,19 +211,17 @@ impl Transient {
                     }
                 }
                 (_, None) => unreachable_linear(),
-                (_, Some((amplitude, omega, phase))) => {
-                    let r = omega / wn;
-                    match amplification(r, zeta) {
-                        Some(h) => Particular::Harmonic {
-                            x: amplitude / k * h,
-                            omega,
-                            angle: phase - phase_lag(r, zeta),
-                        },
-                        None => Particular::Resonant {
-                            gain: amplitude / (2.0 * m * wn),
-                            omega,
-                            phase,
-                        },
+                (forcing, Some((amplitude, omega, phase))) => {
+                    // e^{iθ}, exactly −i for a sine (cos(−π/2) would leave 6e−17).
+                    let turn = match forcing {
+                        Forcing::Sine { .. } => C::new(0.0, -1.0),
+                        _ => C::new(phase.cos(), phase.sin()),
+                    };
+                    Particular::Driven {
+                        g: turn.scale(amplitude / m),
+                        omega,
+                        s1,
+                        s2,
                     }
                 }
             };
@@ -660,5 +659,236 @@ mod tests {
             "{peak} vs sampled {sampled}"
         );
         assert!(tr.at(at).velocity.abs() < 1e-9, "velocity at the peak");
+    }
+}
+
+/// Forcing at and near resonance against the 320-bit reference ([`super::precise`]): every
+/// ratio Ω/ωn = 1 ± 10⁻ᵏ (k = 1..16) and exactly 1, half-sine pulses of Tn/2·(1 ± 10⁻ᵏ), four
+/// light dampings, and systems given by stiffness, natural frequency and static deflection.
+#[cfg(test)]
+mod near_resonance {
+    use super::super::precise::{B, Harmonic, Hp};
+    use super::super::{Damper, Sdof, Spring};
+    use super::*;
+    use std::f64::consts::{PI, TAU};
+
+    const TOL: f64 = 1e-12;
+    const ZETAS: [f64; 4] = [0.0, 1e-12, 1e-6, 1e-3];
+
+    /// The three ways a user gives a 15 Hz, 2 kg system.
+    fn systems(zeta: f64) -> Vec<(&'static str, Sdof)> {
+        let (m, wn) = (2.0, TAU * 15.0);
+        let damper = if zeta == 0.0 {
+            Damper::None
+        } else {
+            Damper::Ratio(zeta)
+        };
+        let g = 9.806_65;
+        [
+            ("stiffness", Spring::Stiffness(m * wn * wn)),
+            ("natural frequency", Spring::NaturalFrequency(wn)),
+            ("static deflection", Spring::StaticDeflection(g / (wn * wn))),
+        ]
+        .into_iter()
+        .map(|(how, spring)| (how, Sdof::new(Some(m), spring, damper).expect("a system")))
+        .collect()
+    }
+
+    /// The ratios 1 ± 10⁻ᵏ and 1.
+    fn ratios() -> Vec<f64> {
+        let mut r = vec![1.0];
+        for k in 1..=16 {
+            let e = 10f64.powi(-k);
+            r.extend([1.0 + e, 1.0 - e]);
+        }
+        r
+    }
+
+    /// The reference problem: the doubles the solver sees, in 320 bits.
+    fn reference(hp: &mut Hp, sys: &Sdof, force: f64, omega: f64, phase: B) -> Harmonic {
+        Harmonic {
+            m: hp.of(sys.mass().expect("m")),
+            c: hp.of(sys.damping().unwrap_or(0.0)),
+            k: hp.of(sys.stiffness().expect("k")),
+            force: hp.of(force),
+            omega: hp.of(omega),
+            phase,
+        }
+    }
+
+    struct Worst {
+        error: f64,
+        case: String,
+    }
+
+    impl Worst {
+        fn see(&mut self, error: f64, case: impl FnOnce() -> String) {
+            assert!(error.is_finite(), "{}", case());
+            if error > self.error {
+                self.error = error;
+                self.case = case();
+            }
+        }
+    }
+
+    /// Compares the solver's series, peak and states with the reference's at `times`; returns
+    /// the largest error relative to the response's scale (the largest |x| and |ẋ|).
+    fn compare(
+        tr: &Transient,
+        truth: &mut dyn FnMut(f64) -> (f64, f64),
+        duration: f64,
+        points: usize,
+    ) -> f64 {
+        let samples = tr.sample(duration, points);
+        let last = (points - 1) as f64;
+        let want: Vec<(f64, f64)> = (0..points)
+            .map(|j| truth(duration * j as f64 / last))
+            .collect();
+        let x_scale = want.iter().map(|w| w.0.abs()).fold(0.0, f64::max);
+        let v_scale = want.iter().map(|w| w.1.abs()).fold(0.0, f64::max);
+        let mut worst: f64 = 0.0;
+        for (s, w) in samples.iter().zip(&want) {
+            worst = worst
+                .max((s.displacement - w.0).abs() / x_scale)
+                .max((s.velocity - w.1).abs() / v_scale);
+        }
+        // The exact peak: the reference agrees at its time, and no sample exceeds it.
+        let (peak, t_peak) = tr.extreme(duration, |s| s.displacement, |s| s.velocity);
+        let at_peak = truth(t_peak).0;
+        worst = worst.max((peak - at_peak).abs() / x_scale);
+        let beyond = want
+            .iter()
+            .map(|w| (w.0.abs() - peak.abs()) / x_scale)
+            .fold(0.0, f64::max);
+        worst.max(beyond)
+    }
+
+    #[test]
+    fn harmonic_forcing_is_exact_at_and_near_resonance() {
+        let mut hp = Hp::new();
+        let mut worst = Worst {
+            error: 0.0,
+            case: String::new(),
+        };
+        let zero = hp.of(0.0);
+        for zeta in ZETAS {
+            for (how, sys) in systems(zeta) {
+                let wn = sys.natural_frequency().expect("ωn");
+                for r in ratios() {
+                    let omega = wn * r;
+                    for (x0, v0) in [(0.0, 0.0), (1e-3, 0.05)] {
+                        let seg = [Segment {
+                            start: 0.0,
+                            forcing: Forcing::Cosine {
+                                amplitude: 10.0,
+                                omega,
+                                phase: 0.0,
+                            },
+                        }];
+                        let tr = Transient::new(&sys, x0, v0, &seg).expect("solved");
+                        let h = reference(&mut hp, &sys, 10.0, omega, zero.clone());
+                        let (bx0, bv0) = (hp.of(x0), hp.of(v0));
+                        let mut truth = |t: f64| {
+                            let bt = hp.of(t);
+                            let (x, v) = h.state(&mut hp, &bx0, &bv0, &bt);
+                            (hp.f64(&x), hp.f64(&v))
+                        };
+                        let duration = 4.0 * TAU / wn;
+                        let e = compare(&tr, &mut truth, duration, 41);
+                        worst.see(e, || {
+                            format!("ζ {zeta}, {how}, Ω/ωn − 1 = {:e}, x0 {x0}", r - 1.0)
+                        });
+                    }
+                }
+            }
+        }
+        println!(
+            "harmonic near resonance: largest error {:.2e} of the response scale ({})",
+            worst.error, worst.case
+        );
+        assert!(worst.error <= TOL, "{:e} at {}", worst.error, worst.case);
+    }
+
+    #[test]
+    fn half_sine_pulses_of_half_the_natural_period_are_exact() {
+        let mut hp = Hp::new();
+        let mut worst = Worst {
+            error: 0.0,
+            case: String::new(),
+        };
+        let half_pi = hp.pi().div(&hp.of(2.0));
+        let (zero, minus_half_pi) = (hp.of(0.0), half_pi.neg());
+        for zeta in ZETAS {
+            for (how, sys) in systems(zeta) {
+                let wn = sys.natural_frequency().expect("ωn");
+                let k = sys.stiffness().expect("k");
+                for r in ratios() {
+                    let td = PI / wn * r;
+                    let omega = PI / td;
+                    let seg = [
+                        Segment {
+                            start: 0.0,
+                            forcing: Forcing::Sine {
+                                amplitude: 10.0,
+                                omega,
+                            },
+                        },
+                        Segment {
+                            start: td,
+                            forcing: Forcing::Linear {
+                                f0: 0.0,
+                                slope: 0.0,
+                            },
+                        },
+                    ];
+                    let tr = Transient::new(&sys, 0.0, 0.0, &seg).expect("solved");
+                    let pulse = reference(&mut hp, &sys, 10.0, omega, minus_half_pi.clone());
+                    let free = reference(&mut hp, &sys, 0.0, omega, zero.clone());
+                    let (btd, z) = (hp.of(td), hp.of(0.0));
+                    let (xe, ve) = pulse.state(&mut hp, &z, &z, &btd);
+                    let end = (hp.f64(&xe), hp.f64(&ve));
+                    let mut truth = |t: f64| {
+                        let bt = hp.of(t);
+                        let (x, v) = if t <= td {
+                            pulse.state(&mut hp, &z, &z, &bt)
+                        } else {
+                            free.state(&mut hp, &xe, &ve, &bt.sub(&btd))
+                        };
+                        (hp.f64(&x), hp.f64(&v))
+                    };
+                    let duration = td + 2.0 * TAU / wn;
+                    let mut e = compare(&tr, &mut truth, duration, 41);
+                    // The state at the pulse's end, the load factor and the residual amplitude.
+                    let s = tr.at(td);
+                    let scale = (10.0 / k) * 2.0;
+                    e = e.max((s.displacement - end.0).abs() / scale);
+                    e = e.max((s.velocity - end.1).abs() / (scale * wn));
+                    let a = sys.decay_rate();
+                    let wd = sys.damped_natural_frequency().expect("ωd");
+                    let residual = |x: f64, v: f64| x.hypot((v + a * x) / wd);
+                    e = e.max(
+                        (residual(s.displacement, s.velocity) - residual(end.0, end.1)).abs()
+                            / scale,
+                    );
+                    worst.see(e, || {
+                        format!("ζ {zeta}, {how}, td/(Tn/2) − 1 = {:e}", r - 1.0)
+                    });
+                    if r == 1.0 && zeta == 0.0 {
+                        // Undamped, td = Tn/2: the load factor is π/2 (Childs, L9).
+                        let (peak, _) = tr.extreme(duration, |s| s.displacement, |s| s.velocity);
+                        let factor = peak.abs() / (10.0 / k);
+                        assert!(
+                            (factor - PI / 2.0).abs() < 1e-12,
+                            "{how}: load factor {factor}"
+                        );
+                    }
+                }
+            }
+        }
+        println!(
+            "half-sine near td = Tn/2: largest error {:.2e} of the response scale ({})",
+            worst.error, worst.case
+        );
+        assert!(worst.error <= TOL, "{:e} at {}", worst.error, worst.case);
     }
 }
