@@ -113,7 +113,10 @@ pub struct FrictionOutput {
     /// When it sticks, s; `null` if it never does in finite time.
     #[schema(example = 0.4485)]
     pub stop_time_s: Option<f64>,
-    /// Where it sticks, m (rad for torsion); `null` if it never does in finite time.
+    /// Where it comes to rest, m (rad for torsion): where it sticks; or, with viscous damping
+    /// too heavy to oscillate, the edge ±F/k of the sticking band that it creeps towards,
+    /// reached only as t → ∞ (`stops` false, `stop_time_s` null); `null` when it was not
+    /// followed to rest.
     #[schema(example = 0.006_935)]
     pub rest_position: Option<f64>,
 }
@@ -468,8 +471,9 @@ fn read_friction(
     };
     if !r.check(
         &pointer(at, which),
-        value >= 0.0,
-        "must not be negative",
+        value > 0.0,
+        "must be greater than 0 (leave friction out for none: a zero friction force never \
+         stops the mass, so it has no half cycles to count)",
         value,
     ) {
         return None;
@@ -547,7 +551,7 @@ fn with_friction(
                 half_cycles: motion.half_cycle_count() as u64,
                 stops: motion.stop().is_some(),
                 stop_time_s: motion.stop().map(|(t, _)| t),
-                rest_position: motion.stop().map(|(_, x)| x),
+                rest_position: motion.rest_position(),
             }),
         },
         series: series.into(),

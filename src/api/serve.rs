@@ -191,14 +191,14 @@ impl Conn {
     }
 
     /// The time at which the connection is to be closed if nothing changes, and why.
-    fn deadline(&self, limits: &ConnLimits, now: u64) -> (u64, Closed) {
+    fn deadline(&self, limits: &ConnLimits) -> (u64, Closed) {
         let blocked = self.write_blocked_since.load(Ordering::Acquire);
         if blocked != 0 {
             return (blocked + millis(limits.write_timeout), Closed::WriteTimeout);
         }
         if self.busy() {
-            // Computing or sending: looked at again shortly, for a write that stalls.
-            return (now + 1000, Closed::WriteTimeout);
+            // Computing or sending: a stalled write wakes the watchdog.
+            return (u64::MAX / 2, Closed::WriteTimeout);
         }
         let partial = self.partial_since.load(Ordering::Acquire);
         if partial != 0 {
@@ -220,18 +220,25 @@ impl Conn {
     }
 
     /// Resolves when the connection is to be closed: a timeout, or shed at the cap.
+    ///
+    /// The state changes without waking it (a request starting or ending would cost a timer
+    /// per request): it looks again at least every quarter of the shorter of the header and
+    /// keep-alive timeouts, so that each is kept within a quarter of its length. A stalled
+    /// write and a shed wake it at once.
     async fn watchdog(&self, limits: &ConnLimits) -> Closed {
+        let every = (millis(limits.header_read_timeout.min(limits.keep_alive_timeout)) / 4).max(10);
         loop {
             let now = now_ms();
-            let (deadline, reason) = self.deadline(limits, now);
+            let (deadline, reason) = self.deadline(limits);
             if now >= deadline {
                 return reason;
             }
             if self.shed.load(Ordering::Acquire) && !self.busy() {
                 return Closed::Shed;
             }
+            let wait = (deadline - now).min(every);
             tokio::select! {
-                () = tokio::time::sleep(Duration::from_millis(deadline - now)) => {}
+                () = tokio::time::sleep(Duration::from_millis(wait)) => {}
                 () = self.wake.notified() => {}
             }
         }

@@ -62,7 +62,8 @@ pub struct StabilityResponse {
     /// Largest real part of the roots, 1/s: the rate of decay (< 0) or growth (> 0).
     #[schema(example = 2.0)]
     pub growth_rate: f64,
-    /// Time for the motion to double, ln 2/growth_rate, s; `null` unless it grows exponentially.
+    /// Time for the motion — or the envelope of a growing oscillation — to double,
+    /// ln 2/growth_rate, s; `null` unless it grows exponentially.
     #[schema(example = 0.3466)]
     pub doubling_time_s: Option<f64>,
     /// Oscillation frequency (imaginary part), rad/s; `null` when the roots are real.
@@ -99,7 +100,7 @@ pub async fn stability(JsonBody(body, _): JsonBody) -> Result<Response, ApiError
         stability: ch.stability.as_str(),
         motion: ch.motion.as_str(),
         growth_rate: top.re,
-        doubling_time_s: (top.re > 0.0 && top.im == 0.0).then(|| std::f64::consts::LN_2 / top.re),
+        doubling_time_s: (top.re > 0.0).then(|| std::f64::consts::LN_2 / top.re),
         oscillation_frequency_rad_s: (top.im != 0.0).then_some(top.im.abs()),
         properties: sys.as_ref().map(Properties::from),
     })
@@ -204,6 +205,10 @@ pub struct Breakaway {
     /// The double root −c/(2m), 1/s.
     #[schema(example = -3.0)]
     pub root: f64,
+    /// Whether `value` lies within the swept range (`vary.from` to `vary.to`); outside it, the
+    /// breakaway is where the locus would meet, not a point of the swept locus.
+    #[schema(example = true)]
+    pub in_range: bool,
 }
 
 /// Response of `POST /v1/root-locus`.
@@ -266,6 +271,12 @@ pub async fn root_locus(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiEr
     };
     // The cost: one characteristic equation and one row per value.
     let weight = values.len() as u64;
+    let (lo, hi) = values
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(*v), hi.max(*v))
+        });
+    let within = move |v: f64| lo <= v && v <= hi;
     let format = ctx.format;
     ctx.run(weight, move |_| {
         let mut roots = Vec::with_capacity(values.len());
@@ -297,7 +308,7 @@ pub async fn root_locus(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiEr
                 Parameter::Stiffness => "stiffness",
             };
             let mut verticals = vec![(0.0, "stability boundary Re s = 0".to_string())];
-            if let Some((value, root)) = breakaway(m, c, k, parameter) {
+            if let Some((value, root)) = breakaway(m, c, k, parameter).filter(|(v, _)| within(*v)) {
                 verticals.push((
                     root,
                     format!("breakaway s = {} at {name} = {}", short(root), short(value)),
@@ -375,7 +386,11 @@ pub async fn root_locus(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiEr
                 Parameter::Damping => "damping",
                 Parameter::Stiffness => "stiffness",
             },
-            critical: breakaway(m, c, k, parameter).map(|(value, root)| Breakaway { value, root }),
+            critical: breakaway(m, c, k, parameter).map(|(value, root)| Breakaway {
+                value,
+                root,
+                in_range: within(value),
+            }),
             values,
             roots,
             stability,

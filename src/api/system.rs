@@ -354,7 +354,9 @@ pub struct Properties {
     /// Quality factor Q = 1/(2ζ) (`null` for ζ ≤ 0).
     #[schema(example = 10.0)]
     pub q_factor: Option<f64>,
-    /// Time constant of the decay τ = 1/(ζ·ωn) = 2m/c, s (`null` when c ≤ 0: nothing decays).
+    /// Time constant of the envelope of the motion τ = 1/(ζ·ωn) = 2m/c, s (`null` when c ≤ 0:
+    /// nothing decays; and when k = 0: a free mass or rotor has no envelope, its velocity decays
+    /// with m/c, the free response's `first_order_time_constant_s`).
     #[schema(example = 2.0)]
     pub time_constant_s: Option<f64>,
     /// `undamped`, `underdamped`, `critically_damped`, `overdamped` (by ζ), or

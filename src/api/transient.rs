@@ -103,7 +103,9 @@ pub struct ExcitationInput {
 pub struct TransientRequest {
     /// The system: mass and stiffness (k > 0) are required; c ≥ 0.
     system: SystemInput,
-    /// Initial state (default rest). For base motion, relative to the base.
+    /// Initial state (default rest). For base motion, the state just before the base starts
+    /// to move, relative to the base (then at rest, so also absolute); for base_velocity the
+    /// relative velocity just after the snag is this velocity minus the base's.
     initial: Option<super::free_response::InitialInput>,
     /// The excitation.
     excitation: ExcitationInput,
@@ -123,9 +125,19 @@ pub struct ForcePeak {
     /// The largest magnitude, N.
     #[schema(example = 1250.0)]
     pub force: f64,
-    /// When, s.
+    /// When, s; `null` when the force is zero throughout (no damper, or no motion), so that
+    /// no instant is singled out.
     #[schema(example = 0.012)]
-    pub time_s: f64,
+    pub time_s: Option<f64>,
+}
+
+impl ForcePeak {
+    fn of(force: f64, time_s: f64) -> ForcePeak {
+        ForcePeak {
+            force,
+            time_s: (force != 0.0).then_some(time_s),
+        }
+    }
 }
 
 /// The state when a pulse (or a ramp) ends.
@@ -150,19 +162,22 @@ pub struct TransientSummary {
     pub peak: PeakOutput,
     /// Largest |k·x|.
     pub max_spring_force: ForcePeak,
-    /// Largest |c·ẋ| (0 when undamped).
+    /// Largest |c·ẋ| (0, at no time, when undamped).
     pub max_damper_force: ForcePeak,
-    /// F0/k for the excitations with a force level (step, ramp_hold, pulses, harmonic), m.
+    /// F0/k for the excitations with a force level (step, ramp_hold, pulses, harmonic), or
+    /// −m·a0/k (the relative deflection the base's acceleration would hold statically) for
+    /// base_acceleration, m; `null` for tables and base_velocity.
     #[schema(example = 0.025)]
     pub static_deflection: Option<f64>,
-    /// |peak| / (F0/k): the dynamic load factor; `null` without a force level.
+    /// |peak| / |static_deflection|: the dynamic load factor; `null` without a force level.
     #[schema(example = 1.62)]
     pub dynamic_load_factor: Option<f64>,
     /// The state at the end of the pulse (rectangular, half-sine) or of the rise (ramp_hold).
     pub pulse_end: Option<PulseEnd>,
-    /// Amplitude of the free vibration left after a pulse, m, measured at its end:
-    /// √(x² + ((ẋ + ζωn·x)/ωd)²) about the final rest position; `null` for other excitations
-    /// or when the system does not oscillate (ζ ≥ 1).
+    /// Amplitude of the free vibration left once a pulse or a ramp_hold's rise has ended, m,
+    /// measured there: √(u² + ((ẋ + ζωn·u)/ωd)²) with u = x − x_rest about the final rest
+    /// position x_rest (0 after a pulse, F0/k after the rise); `null` for other excitations or
+    /// when the system does not oscillate (ζ ≥ 1).
     #[schema(example = 0.018)]
     pub residual_amplitude: Option<f64>,
 }
@@ -210,8 +225,9 @@ struct Excitation {
     level: Option<f64>,
     /// The time of the pulse end to report.
     pulse_end: Option<f64>,
-    /// A pulse: residual vibration is reported.
-    is_pulse: bool,
+    /// The force that holds once the excitation's shape has ended (0 after a pulse, F0 after
+    /// a ramp_hold's rise): the residual vibration is reported about its rest position.
+    final_force: Option<f64>,
     /// Base motion: relative coordinate, with this change of initial velocity.
     base_velocity: Option<f64>,
     relative: bool,
@@ -433,17 +449,18 @@ fn solve(
             velocity: s.velocity,
         }
     });
-    let residual_amplitude = if ex.is_pulse {
+    // About the rest position the final force holds: 0 after a pulse, F0/k after a rise.
+    let residual_amplitude = ex.final_force.and_then(|f_end| {
         let a = sys.decay_rate();
+        let rest = f_end / k;
         sys.damped_natural_frequency()
             .zip(ex.pulse_end)
             .map(|(wd, t)| {
                 let s = tr.at(t);
-                s.displacement.hypot((s.velocity + a * s.displacement) / wd)
+                let x = s.displacement - rest;
+                x.hypot((s.velocity + a * x) / wd)
             })
-    } else {
-        None
-    };
+    });
     json_response_sized(
         &TransientResponse {
             properties: Properties::from(sys),
@@ -457,14 +474,8 @@ fn solve(
                     displacement: peak,
                     time_s: t_peak,
                 },
-                max_spring_force: ForcePeak {
-                    force: k * peak.abs(),
-                    time_s: t_peak,
-                },
-                max_damper_force: ForcePeak {
-                    force: c * v_max.abs(),
-                    time_s: t_v,
-                },
+                max_spring_force: ForcePeak::of(k * peak.abs(), t_peak),
+                max_damper_force: ForcePeak::of(c * v_max.abs(), t_v),
                 static_deflection,
                 dynamic_load_factor: static_deflection
                     .filter(|d| *d != 0.0)
@@ -580,7 +591,7 @@ fn read_excitation(
         end: 0.0,
         level: None,
         pulse_end: None,
-        is_pulse: false,
+        final_force: None,
         base_velocity: None,
         relative: false,
     };
@@ -611,6 +622,7 @@ fn read_excitation(
                 end: t1,
                 level: Some(f),
                 pulse_end: Some(t1),
+                final_force: Some(f),
                 ..base
             }
         }
@@ -636,7 +648,7 @@ fn read_excitation(
                 end: td,
                 level: Some(f),
                 pulse_end: Some(td),
-                is_pulse: true,
+                final_force: Some(0.0),
                 ..base
             }
         }
@@ -677,8 +689,11 @@ fn read_excitation(
         "base_acceleration" => {
             let a0 = need("acceleration", Dimension::ACCELERATION)?.si();
             let m = mass?;
+            // The equivalent force −m·a0 on the relative coordinate: its static deflection
+            // −m·a0/k is the reference of the load factor.
             Excitation {
                 segments: vec![lin(0.0, -m * a0, 0.0)],
+                level: Some(-m * a0),
                 relative: true,
                 ..base
             }

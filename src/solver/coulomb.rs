@@ -33,6 +33,8 @@ pub struct CoulombMotion {
     /// (time, position) where the mass sticks; `None` if it creeps to rest without stopping
     /// in finite time (overdamped), or if it has not stopped within [`MAX_HALF_CYCLES`].
     stop: Option<(f64, f64)>,
+    /// The equilibrium an overdamped motion creeps towards, when it does.
+    creeps_to: Option<f64>,
     /// Whether the motion was followed to its end.
     complete: bool,
     friction: f64,
@@ -78,6 +80,7 @@ impl Sdof {
         let (mut t, mut x, mut v) = (0.0, x0, v0);
         let mut half_cycles = Vec::new();
         let mut stop = None;
+        let mut creeps_to = None;
         let mut complete = false;
         while half_cycles.len() < MAX_HALF_CYCLES {
             if super::cancel::requested_at(half_cycles.len()) {
@@ -101,6 +104,9 @@ impl Sdof {
                 free,
             });
             let Some(dt) = next else {
+                // Overdamped (or critical): the velocity does not vanish again; the mass creeps
+                // towards this half cycle's equilibrium, the edge of the sticking band.
+                creeps_to = Some(offset);
                 complete = true;
                 break;
             };
@@ -112,6 +118,7 @@ impl Sdof {
         Ok(CoulombMotion {
             half_cycles,
             stop,
+            creeps_to,
             complete,
             friction,
             stiffness: k,
@@ -129,6 +136,13 @@ impl CoulombMotion {
     /// followed that far.
     pub fn stop(&self) -> Option<(f64, f64)> {
         self.stop
+    }
+
+    /// Where the mass comes to rest: where it sticks, or the equilibrium ±F/k that an
+    /// overdamped motion creeps towards without reaching it in finite time; `None` when the
+    /// motion was not followed that far.
+    pub fn rest_position(&self) -> Option<f64> {
+        self.stop.map(|(_, x)| x).or(self.creeps_to)
     }
 
     /// Whether the motion was followed to its end ([`MAX_HALF_CYCLES`] not reached).

@@ -426,9 +426,12 @@ impl Sdof {
         self.zeta.filter(|z| *z > 0.0).map(|z| 0.5 / z)
     }
 
-    /// Time constant of the envelope τ = 1/(ζωn) = 2m/c, s; `None` when c ≤ 0.
+    /// Time constant of the envelope e^(−ζωn·t) of the motion τ = 1/(ζωn) = 2m/c, s; `None`
+    /// when c ≤ 0 (nothing decays) or k = 0 (no spring: the only decaying mode is the
+    /// velocity's, e^(−t·c/m), whose time constant m/c is half of 2m/c and is reported on its
+    /// own, as the free response's `first_order_time_constant_s`).
     pub fn time_constant(&self) -> Option<f64> {
-        (self.a > 0.0).then(|| 1.0 / self.a)
+        (self.a > 0.0 && self.wn2 != 0.0).then(|| 1.0 / self.a)
     }
 
     /// The damping regime.
