@@ -15,6 +15,7 @@ mod helpers;
 mod hostile;
 mod impact;
 mod limits;
+mod meaning;
 mod nonviscous;
 mod plots;
 mod service;

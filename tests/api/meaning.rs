@@ -1,0 +1,233 @@
+//! Near resonance, and answers that say what they mean (issue: "exact near resonance"),
+//! through the socket.
+
+use crate::helpers::{assert_close, numbers, spawn_app};
+use serde_json::json;
+use std::f64::consts::{PI, TAU};
+
+const TRANSIENT: &str = "/v1/transient-response";
+const FREE: &str = "/v1/free-response";
+
+#[tokio::test]
+async fn a_half_sine_of_half_the_natural_period_as_a_user_types_it_has_load_factor_pi_over_2() {
+    let app = spawn_app().await;
+    // 1/30 s is Tn/2 of a 15 Hz system, within an ulp: it answered 1.0 (36 % low) before.
+    let a = app
+        .post(
+            TRANSIENT,
+            json!({"system": {"mass": 1, "natural_frequency": 15},
+                   "excitation": {"type": "half_sine_pulse", "force": 100, "duration": 0.03333333333333333}}),
+        )
+        .await;
+    assert_eq!(a.status, 200, "{}", a.text);
+    assert_close(
+        &a.body["response"]["dynamic_load_factor"],
+        PI / 2.0,
+        1e-12,
+        "DLF",
+    );
+}
+
+#[tokio::test]
+async fn harmonic_forcing_at_a_natural_frequency_computed_from_the_static_deflection_grows_linearly()
+ {
+    let app = spawn_app().await;
+    let (m, delta, f0) = (2.0, 0.001, 10.0);
+    let wn = (9.806_65f64 / delta).sqrt();
+    let a = app
+        .post(
+            TRANSIENT,
+            json!({"system": {"mass": m, "static_deflection": delta},
+                   "excitation": {"type": "harmonic", "force": f0, "frequency": wn / TAU},
+                   "samples": {"points": 201, "duration": 20.0 * TAU / wn}}),
+        )
+        .await;
+    assert_eq!(a.status, 200, "{}", a.text);
+    // From rest at resonance: x = F0·t·sin(ωn·t)/(2m·ωn) (Rao §3.3).
+    let t = numbers(&a.body["series"]["time_s"]);
+    let x = numbers(&a.body["series"]["displacement"]);
+    let scale = f0 * t[200] / (2.0 * m * wn);
+    for (ti, xi) in t.iter().zip(&x) {
+        let want = f0 * ti * (wn * ti).sin() / (2.0 * m * wn);
+        assert!(
+            (xi - want).abs() <= 1e-12 * scale,
+            "x({ti}) = {xi}, want {want}"
+        );
+    }
+    // The exact peak lies on the envelope F0·t/(2m·ωn), in the last period of the window.
+    let peak = a.body["response"]["peak"]["displacement"]
+        .as_f64()
+        .map_or(0.0, f64::abs);
+    assert!(
+        peak <= scale * (1.0 + 1e-12) && peak >= 0.95 * scale,
+        "{peak} vs {scale}"
+    );
+}
+
+#[tokio::test]
+async fn an_undamped_system_has_no_time_for_its_zero_damper_force() {
+    let app = spawn_app().await;
+    let a = app
+        .post(
+            TRANSIENT,
+            json!({"system": {"mass": 1, "stiffness": 100},
+                   "excitation": {"type": "step", "force": 1}}),
+        )
+        .await;
+    assert_eq!(a.status, 200, "{}", a.text);
+    let damper = &a.body["response"]["max_damper_force"];
+    assert_eq!(damper["force"], 0.0);
+    assert!(damper["time_s"].is_null(), "{damper}");
+    assert!(a.body["response"]["max_spring_force"]["time_s"].is_number());
+}
+
+#[tokio::test]
+async fn a_ramp_hold_reports_the_vibration_left_about_its_final_deflection() {
+    let app = spawn_app().await;
+    let (m, k, f0, t1): (f64, f64, f64, f64) = (1.0, 400.0, 10.0, 0.1);
+    let a = app
+        .post(
+            TRANSIENT,
+            json!({"system": {"mass": m, "stiffness": k},
+                   "excitation": {"type": "ramp_hold", "force": f0, "rise_time": t1}}),
+        )
+        .await;
+    assert_eq!(a.status, 200, "{}", a.text);
+    // Undamped: after the rise the residual amplitude about F0/k is
+    // (F0/k)·|2 sin(ωn·t1/2)|/(ωn·t1) (Rao §4.7, Childs L10).
+    let wn = (k / m).sqrt();
+    let want = f0 / k * (2.0 * (wn * t1 / 2.0).sin()).abs() / (wn * t1);
+    assert_close(
+        &a.body["response"]["residual_amplitude"],
+        want,
+        1e-12,
+        "residual",
+    );
+}
+
+#[tokio::test]
+async fn base_acceleration_has_a_static_deflection_and_a_load_factor() {
+    let app = spawn_app().await;
+    let (m, k, a0) = (2.0, 800.0, 9.806_65);
+    let a = app
+        .post(
+            TRANSIENT,
+            json!({"system": {"mass": m, "stiffness": k},
+                   "excitation": {"type": "base_acceleration", "acceleration": "1 g"}}),
+        )
+        .await;
+    assert_eq!(a.status, 200, "{}", a.text);
+    let r = &a.body["response"];
+    assert_close(&r["static_deflection"], -m * a0 / k, 1e-15, "−m·a0/k");
+    // A suddenly applied constant acceleration doubles the static deflection, undamped.
+    assert_close(&r["dynamic_load_factor"], 2.0, 1e-12, "DLF");
+}
+
+#[tokio::test]
+async fn a_snag_starts_from_the_state_before_the_base_moves() {
+    let app = spawn_app().await;
+    // The base jumps to 2 m/s; the mass moved at 0.5 m/s before: the relative velocity just
+    // after is 0.5 − 2 (as the spec says).
+    let a = app
+        .post(
+            TRANSIENT,
+            json!({"system": {"mass": 1, "stiffness": 100},
+                   "initial": {"velocity": 0.5},
+                   "excitation": {"type": "base_velocity", "velocity": 2},
+                   "samples": {"points": 3}}),
+        )
+        .await;
+    assert_eq!(a.status, 200, "{}", a.text);
+    assert_close(&a.body["series"]["velocity"][0], -1.5, 1e-15, "ż(0+)");
+    let spec = app.get("/openapi.json").await;
+    assert!(
+        spec.text.contains("minus the base's"),
+        "the spec documents what is computed"
+    );
+}
+
+#[tokio::test]
+async fn a_breakaway_outside_the_swept_range_says_so() {
+    let app = spawn_app().await;
+    // c² = 4mk at c = 18: outside 0..10, inside 0..40.
+    for (to, inside) in [(10.0, false), (40.0, true)] {
+        let a = app
+            .post(
+                "/v1/root-locus",
+                json!({"polynomial": {"m": 3, "c": 0, "k": 27},
+                       "vary": {"parameter": "damping", "from": 0, "to": to, "points": 5}}),
+            )
+            .await;
+        assert_eq!(a.status, 200, "{}", a.text);
+        assert_close(&a.body["critical"]["value"], 18.0, 1e-12, "c at breakaway");
+        assert_eq!(a.body["critical"]["in_range"], inside, "to {to}");
+    }
+}
+
+#[tokio::test]
+async fn a_growing_oscillation_has_a_doubling_time() {
+    let app = spawn_app().await;
+    let a = app
+        .post(
+            "/v1/stability",
+            json!({"polynomial": {"m": 1, "c": -0.2, "k": 100}}),
+        )
+        .await;
+    assert_eq!(a.status, 200, "{}", a.text);
+    assert_eq!(a.body["motion"], "growing_oscillation");
+    assert_close(
+        &a.body["doubling_time_s"],
+        2f64.ln() / 0.1,
+        1e-12,
+        "ln 2/0.1",
+    );
+}
+
+#[tokio::test]
+async fn a_free_rotor_has_one_time_constant() {
+    let app = spawn_app().await;
+    let a = app
+        .post(FREE, json!({"system": {"moment_of_inertia": 0.2, "torsional_stiffness": 0, "torsional_damping": 0.05},
+                           "initial": {"velocity": 10}, "samples": {"points": 3}}))
+        .await;
+    assert_eq!(a.status, 200, "{}", a.text);
+    assert_close(
+        &a.body["response"]["first_order_time_constant_s"],
+        4.0,
+        1e-15,
+        "J/ct",
+    );
+    assert!(
+        a.body["properties"]["time_constant_s"].is_null(),
+        "no envelope to give a second, different time constant for: {}",
+        a.body["properties"]
+    );
+}
+
+#[tokio::test]
+async fn zero_friction_is_refused_and_overdamped_friction_rests_at_its_edge() {
+    let app = spawn_app().await;
+    let zero = app
+        .post(
+            FREE,
+            json!({"system": {"mass": 1, "stiffness": 100, "damping_ratio": 0.05},
+                   "initial": {"displacement": 0.1}, "friction": {"force": 0}}),
+        )
+        .await;
+    zero.assert_problem(422);
+    assert_eq!(zero.field_errors()[0].0, "/friction/force");
+    assert!(zero.text.contains("leave friction out"), "{}", zero.text);
+    // ζ = 3 with friction 2 N on k = 100 N/m from 0.1 m: it creeps to F/k = 0.02 m.
+    let creep = app
+        .post(
+            FREE,
+            json!({"system": {"mass": 1, "stiffness": 100, "damping_ratio": 3},
+                   "initial": {"displacement": 0.1}, "friction": {"force": 2}}),
+        )
+        .await;
+    assert_eq!(creep.status, 200, "{}", creep.text);
+    let f = &creep.body["response"]["friction"];
+    assert_eq!(f["stops"], false, "{f}");
+    assert!(f["stop_time_s"].is_null(), "{f}");
+    assert_close(&f["rest_position"], 0.02, 1e-15, "F/k");
+}
