@@ -180,7 +180,7 @@ pub fn read_system(r: &mut Reader, body: &Map<String, Value>, accept: Accept) ->
         }
         Ok(Some(key)) => {
             // Hysteretic damping of loss factor β is the viscous ζ = β/2 at resonance (Rao §2.10).
-            let scale = if key == "loss_factor" { 0.5 } else { 1.0 };
+            let hysteretic = key == "loss_factor";
             let z = r
                 .quantity(map, at, key, Dimension::DIMENSIONLESS)
                 .map(|q| q.si());
@@ -189,7 +189,13 @@ pub fn read_system(r: &mut Reader, body: &Map<String, Value>, accept: Accept) ->
             {
                 ok &= r.check(&pointer(at, key), z >= 0.0, "must not be negative", z);
             }
-            z.map(|z| Damper::Ratio(scale * z))
+            z.map(|z| {
+                if hysteretic {
+                    Damper::LossFactor(z)
+                } else {
+                    Damper::Ratio(z)
+                }
+            })
         }
     };
 
@@ -374,7 +380,18 @@ pub struct Properties {
     /// J (kg·m²), kt (N·m/rad), ct and c_c (N·m·s/rad), and displacements are angles (rad).
     #[schema(example = "translational")]
     pub kind: &'static str,
+    /// What the answer assumes that its inputs do not say, in words (empty when nothing): with
+    /// a `loss_factor` β, that the hysteretic damping is modelled as the viscous ζ = β/2, which
+    /// dissipates as much only in harmonic motion at resonance.
+    #[schema(example = json!([]))]
+    pub notes: Vec<&'static str>,
 }
+
+/// The note of a system whose damping was given as a loss factor.
+pub const LOSS_FACTOR_NOTE: &str = "loss_factor β is modelled as viscous damping with ζ = β/2, \
+    which dissipates the same energy per cycle only in harmonic motion at the natural frequency; \
+    away from resonance and in transients it is an approximation (hysteretic damping has no \
+    time-domain model of its own)";
 
 impl From<&Sdof> for Properties {
     fn from(s: &Sdof) -> Self {
@@ -404,6 +421,9 @@ impl From<&Sdof> for Properties {
             } else {
                 "translational"
             },
+            notes: s
+                .loss_factor()
+                .map_or_else(Vec::new, |_| vec![LOSS_FACTOR_NOTE]),
         }
     }
 }

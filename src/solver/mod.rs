@@ -176,6 +176,9 @@ pub enum Damper {
     Coefficient(f64),
     /// Damping ratio ζ = c/c_c (any sign; needs k > 0).
     Ratio(f64),
+    /// Hysteretic damping of loss factor β, modelled as the viscous ζ = β/2 that dissipates as
+    /// much per cycle at resonance (Rao §2.10): exact for harmonic motion at r = 1 only.
+    LossFactor(f64),
 }
 
 /// The damping regime, by ζ (or `NonOscillatory` when k ≤ 0).
@@ -265,6 +268,8 @@ pub struct Sdof {
     zeta: Option<f64>,
     /// A torsional system: the coordinate is an angle and m, k, c are J, kt, ct.
     torsional: bool,
+    /// The loss factor β when the damping was given as one (ζ = β/2 then).
+    loss_factor: Option<f64>,
 }
 
 impl Sdof {
@@ -305,6 +310,14 @@ impl Sdof {
                 range: "k/m within the range of a double",
             });
         }
+        let loss_factor = match damper {
+            Damper::LossFactor(b) => Some(finite("loss_factor", b)?),
+            _ => None,
+        };
+        let damper = match damper {
+            Damper::LossFactor(b) => Damper::Ratio(0.5 * b),
+            other => other,
+        };
         let (a, damping, zeta) = match damper {
             Damper::None => (0.0, mass.map(|_| 0.0), (wn2 > 0.0).then_some(0.0)),
             Damper::Coefficient(c) => {
@@ -313,7 +326,7 @@ impl Sdof {
                 let wn = (wn2 > 0.0).then(|| wn2.sqrt());
                 (c / (2.0 * m), Some(c), wn.map(|wn| c / (2.0 * m * wn)))
             }
-            Damper::Ratio(z) => {
+            Damper::Ratio(z) | Damper::LossFactor(z) => {
                 let z = finite("damping_ratio", z)?;
                 if wn2 <= 0.0 {
                     return Err(SolverError::OutOfRange {
@@ -341,6 +354,7 @@ impl Sdof {
             a,
             zeta,
             torsional: false,
+            loss_factor,
         })
     }
 
@@ -424,6 +438,11 @@ impl Sdof {
     /// Quality factor Q = 1/(2ζ); `None` for ζ ≤ 0 or k ≤ 0.
     pub fn q_factor(&self) -> Option<f64> {
         self.zeta.filter(|z| *z > 0.0).map(|z| 0.5 / z)
+    }
+
+    /// The loss factor β, when the damping was given as hysteretic (see [`Damper::LossFactor`]).
+    pub fn loss_factor(&self) -> Option<f64> {
+        self.loss_factor
     }
 
     /// Time constant of the envelope e^(−ζωn·t) of the motion τ = 1/(ζωn) = 2m/c, s; `None`

@@ -231,3 +231,40 @@ async fn zero_friction_is_refused_and_overdamped_friction_rests_at_its_edge() {
     assert!(f["stop_time_s"].is_null(), "{f}");
     assert_close(&f["rest_position"], 0.02, 1e-15, "F/k");
 }
+
+#[tokio::test]
+async fn a_loss_factor_comes_with_a_note_of_what_it_approximates() {
+    let app = spawn_app().await;
+    let hysteretic = json!({"mass": 10, "stiffness": 1000, "loss_factor": 0.02});
+    let viscous = json!({"mass": 10, "stiffness": 1000, "damping_ratio": 0.01});
+    for (path, extra) in [
+        (FREE, json!({"initial": {"displacement": 0.01}, "samples": {"points": 3}})),
+        (
+            TRANSIENT,
+            json!({"excitation": {"type": "step", "force": 1}, "samples": {"points": 3}}),
+        ),
+        ("/v1/impact", json!({"speed": 1})),
+        (
+            "/v1/forced-response",
+            json!({"force": {"amplitude": 1, "frequency": 1}}),
+        ),
+    ] {
+        for (system, noted) in [(&hysteretic, true), (&viscous, false)] {
+            let mut body = extra.clone();
+            body["system"] = system.clone();
+            let a = app.post(path, body).await;
+            assert_eq!(a.status, 200, "{path}: {}", a.text);
+            let notes = a.body["properties"]["notes"]
+                .as_array()
+                .cloned()
+                .unwrap_or_else(|| panic!("{path}: no notes in {}", a.body["properties"]));
+            assert_eq!(notes.len(), usize::from(noted), "{path}: {notes:?}");
+            if noted {
+                assert!(
+                    notes[0].as_str().is_some_and(|n| n.contains("ζ = β/2")),
+                    "{notes:?}"
+                );
+            }
+        }
+    }
+}
