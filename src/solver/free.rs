@@ -27,7 +27,7 @@
 
 use super::precision::{MAX_GROWTH_EXPONENT, SMALL_BETA_T};
 use super::{Sdof, SolverError, real_roots};
-use std::f64::consts::{FRAC_PI_2, PI, TAU};
+use std::f64::consts::{PI, TAU};
 
 /// The free motion of a system from its initial state.
 #[derive(Debug, Clone)]
@@ -218,8 +218,8 @@ impl FreeMotion {
                     // v ∝ cos(ωd·t − ψ): zeros at ωd·t = ψ + π/2 + nπ. Extremes of |x| at the
                     // zeros change monotonically (by e^(−aπ/ωd) each), so the first and the
                     // last zero in the window are the only interior candidates.
-                    let psi = p.atan2(r);
-                    let offset = psi + FRAC_PI_2;
+                    // ψ + π/2 as the one angle atan2(r, −p) (see `next_velocity_zero`).
+                    let offset = r.atan2(-p);
                     let n_first = (-offset / PI).floor() + 1.0;
                     let n_last = ((wd * duration - offset) / PI).floor();
                     if n_last >= n_first {
@@ -257,7 +257,10 @@ impl FreeMotion {
                 if q == 0.0 && self.v0 == 0.0 {
                     return None;
                 }
-                let offset = (q / wd).atan2(self.v0) + FRAC_PI_2;
+                // atan2(q/ωd, v0) + π/2, written as the one angle atan2(v0, −q/ωd) (equal up to
+                // 2π, which the choice of n absorbs): near ζ = 1, where q/ωd → ∓∞, the sum
+                // would cancel to a small angle that this evaluates directly.
+                let offset = self.v0.atan2(-q / wd);
                 let mut n = (-offset / PI).floor() + 1.0;
                 // Starting at a zero (v0 = 0): the next one, not the rounding of this one.
                 if offset + n * PI < 1e-9 * PI {
@@ -618,5 +621,63 @@ mod tests {
             let err = error_against_reference(&sys, x0, v0, duration);
             prop_assert!(err < FREE_RESPONSE_REL_TOL, "ωn={wn} ζ={zeta}: {err:e}");
         }
+    }
+}
+
+/// The first zero of the velocity (the time of the peak) at and around critical damping,
+/// ζ = 1 ± 10⁻ᵏ, against a 320-bit evaluation of each regime's closed form.
+#[cfg(test)]
+mod near_critical {
+    use super::super::precise::Hp;
+    use super::super::{Damper, Sdof, Spring};
+
+    #[test]
+    fn the_first_stop_of_the_velocity_is_continuous_through_critical_damping() {
+        let mut hp = Hp::new();
+        let (m, k, x0, v0) = (2.0, 800.0, 0.01, 0.5);
+        let mut zetas = vec![1.0];
+        for e in 1..=16 {
+            let d = 10f64.powi(-e);
+            zetas.extend([1.0 - d, 1.0 + d]);
+        }
+        let mut worst: f64 = 0.0;
+        for zeta in zetas {
+            let sys = Sdof::new(Some(m), Spring::Stiffness(k), Damper::Ratio(zeta)).expect("sys");
+            let motion = sys.free_motion(x0, v0).expect("motion");
+            let got = motion.next_velocity_zero().expect("it stops once");
+            let peak = motion.peak(10.0);
+            let c = sys.damping().expect("c");
+            let (bm, bc, bk, bx, bv) = (hp.of(m), hp.of(c), hp.of(k), hp.of(x0), hp.of(v0));
+            let a = bc.div(&bm.mul(&hp.of(2.0)));
+            let wn2 = bk.div(&bm);
+            let disc = wn2.sub(&a.mul(&a));
+            let q = a.mul(&bv).add(&wn2.mul(&bx)).neg();
+            let t = if disc.is_positive() {
+                // v ∝ v0·cos(ωd·t) + (q/ωd)·sin(ωd·t): zero at tan(ωd·t) = −v0·ωd/q, here in
+                // (0, π/2) since q < 0 < v0.
+                let wd = disc.sqrt();
+                hp.atan(&bv.mul(&wd).div(&q.neg())).div(&wd)
+            } else if disc.is_zero() {
+                // v = e^(−at)·(v0 + q·t).
+                bv.div(&q.neg())
+            } else {
+                let beta = disc.neg().sqrt();
+                let (s1, s2) = (a.neg().add(&beta), a.neg().sub(&beta));
+                let big_a = bv.sub(&s2.mul(&bx));
+                let big_b = s1.mul(&bx).sub(&bv);
+                let ratio = big_b.mul(&s2).neg().div(&big_a.mul(&s1));
+                hp.ln(&ratio).div(&s1.sub(&s2))
+            };
+            let want = hp.f64(&t);
+            let e = (got - want).abs() / want;
+            assert!(e <= 1e-12, "ζ = {zeta}: {got} vs {want} ({e:e})");
+            assert!(
+                (peak.time - want).abs() <= 1e-12 * want,
+                "ζ = {zeta}: peak at {} vs {want}",
+                peak.time
+            );
+            worst = worst.max(e);
+        }
+        println!("velocity zero near ζ = 1: within {worst:.1e}");
     }
 }

@@ -4,7 +4,8 @@
 //! m·ẍ + c·ẋ + k·x = 0,  x(0) = 0,  ẋ(0) = v          (x: compression of the buffer)
 //! contact lasts while the buffer pushes: F = k·x + c·ẋ > 0
 //! underdamped: F = v·e^(−at)·R·sin(ωd·t + φ),  φ = atan2(c·ωd, k − c·a)
-//!              ⇒ contact ends at t_c = (π − φ)/ωd  (= π/ωn undamped)
+//!              ⇒ contact ends at t_c = (π − φ)/ωd = atan2(c·ωd, c·a − k)/ωd
+//!              (= π/ωn undamped; → 2/ωn as ζ → 1, continuously, without cancellation)
 //! ```
 //!
 //! The mass leaves the buffer at t_c with the rebound speed |ẋ(t_c)| (before the spring is back
@@ -14,7 +15,6 @@
 
 use super::free::FreeMotion;
 use super::{Sdof, SolverError, positive};
-use std::f64::consts::PI;
 
 /// What the impact does.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -72,7 +72,9 @@ impl Sdof {
         };
         let a = self.decay_rate();
         let t_c = match self.damped_natural_frequency() {
-            Some(wd) => (PI - (c * wd).atan2(k - c * a)) / wd,
+            // (π − φ)/ωd with π − atan2(y, x) = atan2(y, −x) for y ≥ 0: near ζ = 1, where
+            // φ → π and ωd → 0, the subtraction would cancel; this tends to c/(c·a − k).
+            Some(wd) => (c * wd).atan2(c * a - k) / wd,
             None => {
                 // F(0) = c·v > 0 and F < 0 once the slow mode dominates (k + c·s < 0): double a
                 // step from the fast time scale until F turns, then bisect.
@@ -190,5 +192,69 @@ mod tests {
             .map(|&z| buffer(z).impact(1.0).unwrap().rebound_speed)
             .collect();
         assert!(e.windows(2).all(|w| w[1] < w[0]), "{e:?}");
+    }
+}
+
+/// Contact time and rebound speed at and around critical damping, ζ = 1 ± 10⁻ᵏ, against a
+/// 320-bit evaluation of the closed forms of each regime ([`super::precise`]).
+#[cfg(test)]
+mod near_critical {
+    use super::super::precise::Hp;
+    use super::super::{Damper, Sdof, Spring};
+
+    #[test]
+    fn contact_time_and_rebound_are_continuous_through_critical_damping() {
+        let mut hp = Hp::new();
+        let (m, k, v) = (200.0, 5e4, 5.0);
+        let mut zetas = vec![1.0];
+        for e in 1..=16 {
+            let d = 10f64.powi(-e);
+            zetas.extend([1.0 - d, 1.0 + d]);
+        }
+        let mut worst: (f64, f64) = (0.0, 0.0);
+        for zeta in zetas {
+            let sys = Sdof::new(Some(m), Spring::Stiffness(k), Damper::Ratio(zeta)).expect("sys");
+            let hit = sys.impact(v).expect("impact");
+            // The reference, from the doubles m, c, k the solver holds.
+            let c = sys.damping().expect("c");
+            let (bm, bc, bk, bv) = (hp.of(m), hp.of(c), hp.of(k), hp.of(v));
+            let a = bc.div(&bm.mul(&hp.of(2.0)));
+            let disc = bk.div(&bm).sub(&a.mul(&a));
+            let (t, speed) = if disc.is_positive() {
+                let wd = disc.sqrt();
+                let t = hp.atan(&bc.mul(&wd).div(&bc.mul(&a).sub(&bk))).div(&wd);
+                let wt = wd.mul(&t);
+                let (s, co) = (hp.sin(&wt), hp.cos(&wt));
+                let decay = hp.exp(&a.mul(&t).neg());
+                let xdot = bv.mul(&decay).mul(&co.sub(&a.div(&wd).mul(&s)));
+                (t, xdot)
+            } else if disc.is_zero() {
+                let t = bc.div(&bc.mul(&a).sub(&bk));
+                let decay = hp.exp(&a.mul(&t).neg());
+                (t.clone(), bv.mul(&decay).mul(&hp.of(1.0).sub(&a.mul(&t))))
+            } else {
+                let beta = disc.neg().sqrt();
+                let (s1, s2) = (a.neg().add(&beta), a.neg().sub(&beta));
+                let ratio = bk.add(&bc.mul(&s2)).div(&bk.add(&bc.mul(&s1)));
+                let t = hp.ln(&ratio).div(&s1.sub(&s2));
+                let (e1, e2) = (hp.exp(&s1.mul(&t)), hp.exp(&s2.mul(&t)));
+                let xdot = bv.mul(&s1.mul(&e1).sub(&s2.mul(&e2))).div(&s1.sub(&s2));
+                (t, xdot)
+            };
+            let (t, speed) = (hp.f64(&t), hp.f64(&speed).abs());
+            let et = (hit.contact_duration - t).abs() / t;
+            let es = (hit.rebound_speed - speed).abs() / v;
+            assert!(
+                et <= 1e-12 && es <= 1e-12,
+                "ζ = {zeta}: contact {} vs {t} ({et:e}), rebound {} vs {speed} ({es:e})",
+                hit.contact_duration,
+                hit.rebound_speed
+            );
+            worst = (worst.0.max(et), worst.1.max(es));
+        }
+        println!(
+            "impact near ζ = 1: contact time within {:.1e}, rebound speed within {:.1e}",
+            worst.0, worst.1
+        );
     }
 }

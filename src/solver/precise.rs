@@ -47,6 +47,14 @@ impl Hp {
         B(x.0.exp(P, RM, &mut self.cc))
     }
 
+    pub(crate) fn ln(&mut self, x: &B) -> B {
+        B(x.0.ln(P, RM, &mut self.cc))
+    }
+
+    pub(crate) fn atan(&mut self, x: &B) -> B {
+        B(x.0.atan(P, RM, &mut self.cc))
+    }
+
     pub(crate) fn f64(&mut self, x: &B) -> f64 {
         let text = x.0.format(Radix::Dec, RM, &mut self.cc).expect("format");
         text.parse()
@@ -75,6 +83,9 @@ impl B {
     }
     pub(crate) fn is_zero(&self) -> bool {
         self.0.is_zero()
+    }
+    pub(crate) fn is_positive(&self) -> bool {
+        self.0.is_positive() && !self.0.is_zero()
     }
 }
 

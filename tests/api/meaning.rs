@@ -238,7 +238,10 @@ async fn a_loss_factor_comes_with_a_note_of_what_it_approximates() {
     let hysteretic = json!({"mass": 10, "stiffness": 1000, "loss_factor": 0.02});
     let viscous = json!({"mass": 10, "stiffness": 1000, "damping_ratio": 0.01});
     for (path, extra) in [
-        (FREE, json!({"initial": {"displacement": 0.01}, "samples": {"points": 3}})),
+        (
+            FREE,
+            json!({"initial": {"displacement": 0.01}, "samples": {"points": 3}}),
+        ),
         (
             TRANSIENT,
             json!({"excitation": {"type": "step", "force": 1}, "samples": {"points": 3}}),
