@@ -74,6 +74,9 @@ pub struct ImpactSweep {
     /// Largest compression, m.
     #[schema(example = json!([0.1, 0.07, 0.05]))]
     pub max_compression: Vec<f64>,
+    /// When the compression is largest (the mass stops), s: the stopping-time curve.
+    #[schema(example = json!([0.1, 0.08, 0.06]))]
+    pub max_compression_time_s: Vec<f64>,
     /// Largest buffer force, N.
     #[schema(example = json!([5000.0, 4600.0, 5600.0]))]
     pub max_force: Vec<f64>,
@@ -166,6 +169,7 @@ fn solve(sys: &Sdof, speed: f64, sweep: Option<Vec<f64>>) -> Result<Response, Ap
                 damping_ratio: Vec::new(),
                 contact_duration_s: Vec::new(),
                 max_compression: Vec::new(),
+                max_compression_time_s: Vec::new(),
                 max_force: Vec::new(),
                 rebound_speed: Vec::new(),
                 coefficient_of_restitution: Vec::new(),
@@ -176,6 +180,7 @@ fn solve(sys: &Sdof, speed: f64, sweep: Option<Vec<f64>>) -> Result<Response, Ap
                 out.damping_ratio.push(z);
                 out.contact_duration_s.push(h.contact_duration);
                 out.max_compression.push(h.max_compression.0);
+                out.max_compression_time_s.push(h.max_compression.1);
                 out.max_force.push(h.max_force.0);
                 out.rebound_speed.push(h.rebound_speed);
                 out.coefficient_of_restitution.push(h.rebound_speed / speed);

@@ -271,3 +271,36 @@ async fn a_loss_factor_comes_with_a_note_of_what_it_approximates() {
         }
     }
 }
+
+#[tokio::test]
+async fn the_impact_damping_sweep_gives_the_stopping_time() {
+    let app = spawn_app().await;
+    let (m, k) = (200.0f64, 5e4f64);
+    let a = app
+        .post(
+            "/v1/impact",
+            json!({"system": {"mass": m, "stiffness": k}, "speed": 5,
+                   "damping_sweep": {"from": 0, "to": 1, "points": 3}}),
+        )
+        .await;
+    assert_eq!(a.status, 200, "{}", a.text);
+    let times = numbers(&a.body["damping_sweep"]["max_compression_time_s"]);
+    assert_eq!(times.len(), 3);
+    // Undamped, the mass stops a quarter period after contact.
+    let wn = (k / m).sqrt();
+    assert!((times[0] - PI / (2.0 * wn)).abs() < 1e-15, "{}", times[0]);
+    // The same as a single impact at ζ = 0.5.
+    let single = app
+        .post(
+            "/v1/impact",
+            json!({"system": {"mass": m, "stiffness": k, "damping_ratio": 0.5}, "speed": 5}),
+        )
+        .await;
+    assert_close(
+        &single.body["max_compression"]["time_s"],
+        times[1],
+        1e-15,
+        "ζ = 0.5",
+    );
+    assert!(times[2] < times[1] && times[1] < times[0], "{times:?}");
+}
