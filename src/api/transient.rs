@@ -9,7 +9,7 @@ use super::plot::{short, svg_response, system_caption, time_history};
 use super::system::{Accept, Properties, SystemInput, load_dimensions, read_initial, read_system};
 use super::{Slot, json_response_sized};
 use crate::solver::Sdof;
-use crate::solver::transient::{self, Forcing, Segment, Transient};
+use crate::solver::transient::{self, BaseMotion, Forcing, Sample, Segment, Transient};
 use crate::units::{Dimension, Quantity, closest};
 use axum::response::Response;
 use serde::Serialize;
@@ -200,6 +200,23 @@ pub struct TransientSeries {
     /// f(t), N (for base motion, the equivalent force −m·a0 on the relative coordinate).
     #[schema(example = json!([0.0, 1000.0, 0.0]))]
     pub force: Vec<f64>,
+    /// For base motion, the absolute motion of the mass x = z + y (z the relative coordinate
+    /// above, y the base's motion from rest at t = 0); `null` otherwise.
+    pub absolute: Option<AbsoluteSeries>,
+}
+
+/// The absolute motion of the mass under base motion, sampled at `time_s`.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct AbsoluteSeries {
+    /// x(t) = z + y, m.
+    #[schema(example = json!([0.0, 0.02, 0.09]))]
+    pub displacement: Vec<f64>,
+    /// ẋ(t), m/s.
+    #[schema(example = json!([0.0, 2.1, 2.4]))]
+    pub velocity: Vec<f64>,
+    /// ẍ(t), m/s² (what an accelerometer on the mass reads).
+    #[schema(example = json!([0.0, 95.0, -40.0]))]
+    pub acceleration: Vec<f64>,
 }
 
 /// Response of `POST /v1/transient-response`.
@@ -230,6 +247,8 @@ struct Excitation {
     final_force: Option<f64>,
     /// Base motion: relative coordinate, with this change of initial velocity.
     base_velocity: Option<f64>,
+    /// The base's motion, for the absolute motion of the mass.
+    base: Option<BaseMotion>,
     relative: bool,
 }
 
@@ -429,13 +448,45 @@ fn solve(
                 "force_n",
             ]
         };
-        let columns = vec![
-            sample_times(duration, points),
+        let times = sample_times(duration, points);
+        let mut header = header;
+        let mut columns = vec![
+            times.clone(),
             samples.iter().map(|s| s.displacement).collect(),
             samples.iter().map(|s| s.velocity).collect(),
             samples.iter().map(|s| s.acceleration).collect(),
             samples.iter().map(|s| s.force).collect(),
         ];
+        if let Some(base) = ex.base {
+            // The absolute motion of the mass, beside the relative one.
+            header.extend([
+                "absolute_displacement_m",
+                "absolute_velocity_m_s",
+                "absolute_acceleration_m_s2",
+            ]);
+            let ys: Vec<(f64, f64, f64)> = times.iter().map(|t| base.at(*t)).collect();
+            columns.push(
+                samples
+                    .iter()
+                    .zip(&ys)
+                    .map(|(s, y)| s.displacement + y.0)
+                    .collect(),
+            );
+            columns.push(
+                samples
+                    .iter()
+                    .zip(&ys)
+                    .map(|(s, y)| s.velocity + y.1)
+                    .collect(),
+            );
+            columns.push(
+                samples
+                    .iter()
+                    .zip(&ys)
+                    .map(|(s, y)| s.acceleration + y.2)
+                    .collect(),
+            );
+        }
         return Ok(csv_stream(slot, header, columns));
     }
     let (peak, t_peak) = tr.extreme(duration, |s| s.displacement, |s| s.velocity);
@@ -450,6 +501,7 @@ fn solve(
         }
     });
     // About the rest position the final force holds: 0 after a pulse, F0/k after a rise.
+    let times = sample_times(duration, points);
     let residual_amplitude = ex.final_force.and_then(|f_end| {
         let a = sys.decay_rate();
         let rest = f_end / k;
@@ -484,14 +536,28 @@ fn solve(
                 residual_amplitude,
             },
             series: TransientSeries {
-                time_s: sample_times(duration, points),
+                time_s: times.clone(),
                 displacement: samples.iter().map(|s| s.displacement).collect(),
                 velocity: samples.iter().map(|s| s.velocity).collect(),
                 acceleration: samples.iter().map(|s| s.acceleration).collect(),
                 force: samples.iter().map(|s| s.force).collect(),
+                absolute: ex.base.map(|base| {
+                    let moved = |pick: fn(&Sample, (f64, f64, f64)) -> f64| -> Vec<f64> {
+                        samples
+                            .iter()
+                            .zip(&times)
+                            .map(|(s, t)| pick(s, base.at(*t)))
+                            .collect()
+                    };
+                    AbsoluteSeries {
+                        displacement: moved(|s, y| s.displacement + y.0),
+                        velocity: moved(|s, y| s.velocity + y.1),
+                        acceleration: moved(|s, y| s.acceleration + y.2),
+                    }
+                }),
             },
         },
-        5 * points,
+        if ex.base.is_some() { 8 } else { 5 } * points,
     )
 }
 
@@ -593,6 +659,7 @@ fn read_excitation(
         pulse_end: None,
         final_force: None,
         base_velocity: None,
+        base: None,
         relative: false,
     };
     Some(match kind {
@@ -694,6 +761,7 @@ fn read_excitation(
             Excitation {
                 segments: vec![lin(0.0, -m * a0, 0.0)],
                 level: Some(-m * a0),
+                base: Some(BaseMotion::Acceleration(a0)),
                 relative: true,
                 ..base
             }
@@ -703,6 +771,7 @@ fn read_excitation(
             Excitation {
                 segments: vec![lin(0.0, 0.0, 0.0)],
                 base_velocity: Some(v),
+                base: Some(BaseMotion::Velocity(v)),
                 relative: true,
                 ..base
             }

@@ -82,6 +82,26 @@ impl Forcing {
     }
 }
 
+/// The motion of the base under a base-motion excitation, from rest at t = 0: the absolute
+/// motion of the mass is x = z + y, z being the relative coordinate the transient solves for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum BaseMotion {
+    /// Constant acceleration a0 from rest: y = a0·t²/2, ẏ = a0·t, ÿ = a0 (m/s²).
+    Acceleration(f64),
+    /// A jump to the velocity V at t = 0 (a tow line that snags): y = V·t, ẏ = V, ÿ = 0 (m/s).
+    Velocity(f64),
+}
+
+impl BaseMotion {
+    /// (y, ẏ, ÿ) at t ≥ 0.
+    pub fn at(&self, t: f64) -> (f64, f64, f64) {
+        match *self {
+            BaseMotion::Acceleration(a0) => (0.5 * a0 * t * t, a0 * t, a0),
+            BaseMotion::Velocity(v) => (v * t, v, 0.0),
+        }
+    }
+}
+
 /// A segment of the force history.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Segment {

@@ -304,3 +304,73 @@ async fn the_impact_damping_sweep_gives_the_stopping_time() {
     );
     assert!(times[2] < times[1] && times[1] < times[0], "{times:?}");
 }
+
+#[tokio::test]
+async fn base_motion_gives_the_absolute_motion_of_the_mass_beside_the_relative_one() {
+    let app = spawn_app().await;
+    let (m, k, a0) = (1.0f64, 100.0f64, 2.0f64);
+    let a = app
+        .post(
+            TRANSIENT,
+            json!({"system": {"mass": m, "stiffness": k},
+                   "excitation": {"type": "base_acceleration", "acceleration": a0},
+                   "samples": {"points": 11, "duration": 1}}),
+        )
+        .await;
+    assert_eq!(a.status, 200, "{}", a.text);
+    let s = &a.body["series"];
+    let (t, z) = (numbers(&s["time_s"]), numbers(&s["displacement"]));
+    let abs = &s["absolute"];
+    let (x, xa) = (numbers(&abs["displacement"]), numbers(&abs["acceleration"]));
+    let wn = (k / m).sqrt();
+    for i in 0..t.len() {
+        // Undamped from rest: z = −(a0/ωn²)(1 − cos ωn·t), y = a0·t²/2, and the mass's
+        // acceleration is ẍ = a0·(1 − cos ωn·t).
+        let zt = -(a0 / (wn * wn)) * (1.0 - (wn * t[i]).cos());
+        assert!((z[i] - zt).abs() < 1e-15, "z({})", t[i]);
+        assert!(
+            (x[i] - (zt + 0.5 * a0 * t[i] * t[i])).abs() < 1e-14,
+            "x({})",
+            t[i]
+        );
+        assert!(
+            (xa[i] - a0 * (1.0 - (wn * t[i]).cos())).abs() < 1e-12,
+            "ẍ({})",
+            t[i]
+        );
+    }
+    // A force excitation has none; the CSV of base motion has the three columns.
+    let force = app
+        .post(
+            TRANSIENT,
+            json!({"system": {"mass": 1, "stiffness": 100},
+                   "excitation": {"type": "step", "force": 1}, "samples": {"points": 3}}),
+        )
+        .await;
+    assert!(force.body["series"]["absolute"].is_null());
+    let csv = app
+        .client
+        .post(format!("{}{TRANSIENT}", app.base))
+        .header("accept", "text/csv")
+        .json(&json!({"system": {"mass": 1, "stiffness": 100},
+                      "excitation": {"type": "base_velocity", "velocity": 2},
+                      "samples": {"points": 3}}))
+        .send()
+        .await
+        .expect("sent")
+        .text()
+        .await
+        .expect("body");
+    let header = csv.lines().next().unwrap_or_default();
+    assert!(
+        header.ends_with("absolute_velocity_m_s,absolute_acceleration_m_s2"),
+        "{header}"
+    );
+    // Just after the snag the mass is still at rest: absolute velocity 0.
+    let first: Vec<&str> = csv.lines().nth(1).unwrap_or_default().split(',').collect();
+    assert_eq!(
+        first[first.len() - 2].parse::<f64>().ok(),
+        Some(0.0),
+        "{csv}"
+    );
+}
