@@ -9,7 +9,7 @@ use super::plot::{short, svg_response, system_caption, time_history};
 use super::system::{Accept, Properties, SystemInput, load_dimensions, read_initial, read_system};
 use super::{Slot, json_response_sized};
 use crate::solver::Sdof;
-use crate::solver::transient::{self, BaseMotion, Forcing, Sample, Segment, Transient};
+use crate::solver::transient::{self, BaseMotion, BaseTable, Forcing, Sample, Segment, Transient};
 use crate::units::{Dimension, Quantity, closest};
 use axum::response::Response;
 use serde::Serialize;
@@ -22,7 +22,7 @@ use utoipa::ToSchema;
 /// `MAX_BODY_BYTES` is larger.
 pub const TRANSIENT_MAX_BODY_BYTES: usize = 8 * 1024 * 1024;
 
-const TYPES: [&str; 9] = [
+const TYPES: [&str; 11] = [
     "step",
     "ramp",
     "ramp_hold",
@@ -31,6 +31,8 @@ const TYPES: [&str; 9] = [
     "harmonic",
     "base_acceleration",
     "base_velocity",
+    "base_harmonic",
+    "base_table",
     "table",
 ];
 
@@ -46,12 +48,14 @@ const TYPES: [&str; 9] = [
 /// | `harmonic` | `force`, `frequency` | F0·cos(Ωt), transient included |
 /// | `base_acceleration` | `acceleration` | base moving with ÿ = a0 |
 /// | `base_velocity` | `velocity` | base moving at ẏ = v0 from t = 0 (a tow line that snags) |
+/// | `base_harmonic` | `amplitude` or `acceleration`, `frequency` | base moving as y = Y·sin(Ωt) from t = 0 (`acceleration`: the amplitude Y·Ω² of ÿ), transient included |
+/// | `base_table` | `times`, `accelerations` | base acceleration piecewise linear, held after the last time |
 /// | `table` | `times`, `forces` | piecewise linear, held after the last time |
 #[derive(ToSchema)]
 #[allow(dead_code)]
 pub struct ExcitationInput {
     /// One of `step`, `ramp`, `ramp_hold`, `rectangular_pulse`, `half_sine_pulse`, `harmonic`,
-    /// `base_acceleration`, `base_velocity`, `table`.
+    /// `base_acceleration`, `base_velocity`, `base_harmonic`, `base_table`, `table`.
     #[schema(example = "half_sine_pulse")]
     r#type: String,
     /// Force level or amplitude F0, N; or "2 kN", "50 lbf" (a torque, N·m, for a torsional
@@ -71,14 +75,19 @@ pub struct ExcitationInput {
     /// Example: `"10 ms"`.
     #[schema(inline)]
     duration: Option<Qty>,
-    /// Frequency of a harmonic force; a number is in Hz. Must be ≥ 0.
+    /// Frequency of a harmonic force (≥ 0) or base motion (> 0); a number is in Hz.
     /// Example: `"5 Hz"`.
     #[schema(inline)]
     frequency: Option<Qty>,
-    /// Constant acceleration a0 of the base, m/s²; or "0.5 g".
+    /// Constant acceleration a0 of the base (base_acceleration), or the amplitude Y·Ω² of the
+    /// base's acceleration (base_harmonic), m/s²; or "0.5 g".
     /// Example: `"0.5 g"`.
     #[schema(inline)]
     acceleration: Option<Qty>,
+    /// Displacement amplitude Y of harmonic base motion, m; or "2 mm".
+    /// Example: `"2 mm"`.
+    #[schema(inline)]
+    amplitude: Option<Qty>,
     /// Constant velocity v0 of the base from t = 0, m/s; or "5 km/h".
     /// Example: `"2 m/s"`.
     #[schema(inline)]
@@ -90,6 +99,10 @@ pub struct ExcitationInput {
     /// Forces at those times, N (numbers, or strings with a unit).
     #[schema(example = json!([0, 100, 0]))]
     forces: Option<Vec<f64>>,
+    /// Base accelerations at those times (base_table), m/s² (numbers, or strings with a unit
+    /// such as "2 g").
+    #[schema(example = json!([0, 50, 0]))]
+    accelerations: Option<Vec<f64>>,
 }
 
 /// Request of `POST /v1/transient-response`.
@@ -166,7 +179,8 @@ pub struct TransientSummary {
     pub max_damper_force: ForcePeak,
     /// F0/k for the excitations with a force level (step, ramp_hold, pulses, harmonic), or
     /// −m·a0/k (the relative deflection the base's acceleration would hold statically) for
-    /// base_acceleration, m; `null` for tables and base_velocity.
+    /// base_acceleration, m·Y·Ω²/k (that of the peak base acceleration) for base_harmonic, m;
+    /// `null` for tables and base_velocity.
     #[schema(example = 0.025)]
     pub static_deflection: Option<f64>,
     /// |peak| / |static_deflection|: the dynamic load factor; `null` without a force level.
@@ -200,23 +214,17 @@ pub struct TransientSeries {
     /// f(t), N (for base motion, the equivalent force −m·a0 on the relative coordinate).
     #[schema(example = json!([0.0, 1000.0, 0.0]))]
     pub force: Vec<f64>,
-    /// For base motion, the absolute motion of the mass x = z + y (z the relative coordinate
-    /// above, y the base's motion from rest at t = 0); `null` otherwise.
-    pub absolute: Option<AbsoluteSeries>,
-}
-
-/// The absolute motion of the mass under base motion, sampled at `time_s`.
-#[derive(Debug, Serialize, ToSchema)]
-pub struct AbsoluteSeries {
-    /// x(t) = z + y, m.
-    #[schema(example = json!([0.0, 0.02, 0.09]))]
-    pub displacement: Vec<f64>,
-    /// ẋ(t), m/s.
-    #[schema(example = json!([0.0, 2.1, 2.4]))]
-    pub velocity: Vec<f64>,
-    /// ẍ(t), m/s² (what an accelerometer on the mass reads).
-    #[schema(example = json!([0.0, 95.0, -40.0]))]
-    pub acceleration: Vec<f64>,
+    /// For base motion, the absolute displacement of the mass x = z + y, m (z the relative
+    /// `displacement`, y the base's motion from y = 0 at t = 0); `null` otherwise.
+    #[schema(example = json!(null))]
+    pub absolute_displacement: Option<Vec<f64>>,
+    /// For base motion, ẋ = ż + ẏ, m/s; `null` otherwise.
+    #[schema(example = json!(null))]
+    pub absolute_velocity: Option<Vec<f64>>,
+    /// For base motion, ẍ = z̈ + ÿ, m/s² (what an accelerometer on the mass reads); `null`
+    /// otherwise.
+    #[schema(example = json!(null))]
+    pub absolute_acceleration: Option<Vec<f64>>,
 }
 
 /// Response of `POST /v1/transient-response`.
@@ -326,7 +334,9 @@ fn default_window(sys: &Sdof, ex: &Excitation) -> Result<f64, ApiError> {
         .segments
         .iter()
         .filter_map(|s| match s.forcing {
-            Forcing::Cosine { omega, .. } if ex.pulse_end.is_none() && omega > 0.0 => {
+            Forcing::Cosine { omega, .. } | Forcing::Sine { omega, .. }
+                if ex.pulse_end.is_none() && omega > 0.0 =>
+            {
                 Some(5.0 * TAU / omega)
             }
             _ => None,
@@ -457,7 +467,7 @@ fn solve(
             samples.iter().map(|s| s.acceleration).collect(),
             samples.iter().map(|s| s.force).collect(),
         ];
-        if let Some(base) = ex.base {
+        if let Some(base) = &ex.base {
             // The absolute motion of the mass, beside the relative one.
             header.extend([
                 "absolute_displacement_m",
@@ -502,6 +512,15 @@ fn solve(
     });
     // About the rest position the final force holds: 0 after a pulse, F0/k after a rise.
     let times = sample_times(duration, points);
+    let base_at: Option<Vec<(f64, f64, f64)>> = ex
+        .base
+        .as_ref()
+        .map(|b| times.iter().map(|t| b.at(*t)).collect());
+    let absolute = |pick: fn(&Sample, (f64, f64, f64)) -> f64| -> Option<Vec<f64>> {
+        base_at
+            .as_ref()
+            .map(|ys| samples.iter().zip(ys).map(|(s, y)| pick(s, *y)).collect())
+    };
     let residual_amplitude = ex.final_force.and_then(|f_end| {
         let a = sys.decay_rate();
         let rest = f_end / k;
@@ -541,20 +560,9 @@ fn solve(
                 velocity: samples.iter().map(|s| s.velocity).collect(),
                 acceleration: samples.iter().map(|s| s.acceleration).collect(),
                 force: samples.iter().map(|s| s.force).collect(),
-                absolute: ex.base.map(|base| {
-                    let moved = |pick: fn(&Sample, (f64, f64, f64)) -> f64| -> Vec<f64> {
-                        samples
-                            .iter()
-                            .zip(&times)
-                            .map(|(s, t)| pick(s, base.at(*t)))
-                            .collect()
-                    };
-                    AbsoluteSeries {
-                        displacement: moved(|s, y| s.displacement + y.0),
-                        velocity: moved(|s, y| s.velocity + y.1),
-                        acceleration: moved(|s, y| s.acceleration + y.2),
-                    }
-                }),
+                absolute_displacement: absolute(|s, y| s.displacement + y.0),
+                absolute_velocity: absolute(|s, y| s.velocity + y.1),
+                absolute_acceleration: absolute(|s, y| s.acceleration + y.2),
             },
         },
         if ex.base.is_some() { 8 } else { 5 } * points,
@@ -622,6 +630,8 @@ fn read_excitation(
         "harmonic" => &["force", "frequency"],
         "base_acceleration" => &["acceleration"],
         "base_velocity" => &["velocity"],
+        "base_harmonic" => &["amplitude", "acceleration", "frequency"],
+        "base_table" => &["times", "accelerations"],
         _ => &["times", "forces"],
     };
     for key in ex
@@ -746,7 +756,7 @@ fn read_excitation(
                 ..base
             }
         }
-        "base_acceleration" | "base_velocity" if torsional => {
+        "base_acceleration" | "base_velocity" | "base_harmonic" | "base_table" if torsional => {
             r.error(
                 "/excitation/type",
                 format!("{kind} moves a base along a line: it applies to translational systems"),
@@ -776,23 +786,98 @@ fn read_excitation(
                 ..base
             }
         }
-        _ => read_table(r, ex, base, force_dim, max_pairs)?,
+        "base_harmonic" => {
+            let m = mass?;
+            let w = super::sweep::required_frequency(r, ex, at, "frequency", false)? * TAU;
+            let y = match r.one_of(ex, at, &["amplitude", "acceleration"])? {
+                "amplitude" => r.quantity(ex, at, "amplitude", Dimension::LENGTH)?.si(),
+                _ => {
+                    r.quantity(ex, at, "acceleration", Dimension::ACCELERATION)?
+                        .si()
+                        / (w * w)
+                }
+            };
+            // m·z̈ + c·ż + k·z = −m·ÿ = m·Y·Ω²·sin(Ωt), and ż(0) = ẋ(0) − Y·Ω.
+            let peak_force = m * y * w * w;
+            Excitation {
+                segments: vec![Segment {
+                    start: 0.0,
+                    forcing: Forcing::Sine {
+                        amplitude: peak_force,
+                        omega: w,
+                    },
+                }],
+                level: Some(peak_force),
+                base_velocity: Some(y * w),
+                base: Some(BaseMotion::Sine {
+                    amplitude: y,
+                    omega: w,
+                }),
+                relative: true,
+                ..base
+            }
+        }
+        "base_table" => {
+            let m = mass?;
+            let (times, acc) =
+                read_columns(r, ex, ("accelerations", Dimension::ACCELERATION), max_pairs)?;
+            let pieces = linear_pieces(&times, &acc);
+            let segments = pieces
+                .iter()
+                .map(|&(start, a0, s)| lin(start, -m * a0, -m * s))
+                .collect();
+            Excitation {
+                end: times[times.len() - 1],
+                segments,
+                base: Some(BaseMotion::Table(BaseTable::new(&pieces))),
+                relative: true,
+                ..base
+            }
+        }
+        _ => {
+            let (times, forces) = read_columns(r, ex, ("forces", force_dim), max_pairs)?;
+            let segments = linear_pieces(&times, &forces)
+                .into_iter()
+                .map(|(start, f0, slope)| lin(start, f0, slope))
+                .collect();
+            Excitation {
+                end: times[times.len() - 1],
+                segments,
+                ..base
+            }
+        }
     })
 }
 
-fn read_table(
+/// (start, value, slope) of each piece of a piecewise-linear table; a repeated time is a jump,
+/// and the last value is held.
+fn linear_pieces(times: &[f64], values: &[f64]) -> Vec<(f64, f64, f64)> {
+    let mut pieces = Vec::with_capacity(times.len());
+    for i in 0..times.len() {
+        let slope = match times.get(i + 1) {
+            Some(&t1) if t1 > times[i] => (values[i + 1] - values[i]) / (t1 - times[i]),
+            Some(_) => continue, // a jump: the next pair starts the next piece
+            None => 0.0,
+        };
+        pieces.push((times[i], values[i], slope));
+    }
+    pieces
+}
+
+/// The `times` of a table and its column of values (`forces` or `accelerations`), checked: as
+/// many as the times, from t = 0, not decreasing.
+fn read_columns(
     r: &mut Reader,
     ex: &Map<String, Value>,
-    base: Excitation,
-    force_dim: Dimension,
+    (name, dim): (&str, Dimension),
     max_pairs: usize,
-) -> Option<Excitation> {
+) -> Option<(Vec<f64>, Vec<f64>)> {
     let mut column = |key: &str, dim: Dimension| -> Option<Vec<f64>> {
         let here = pointer("/excitation", key);
         let Some(Value::Array(items)) = ex.get(key) else {
             r.error(
                 here,
-                "required for type table: an array of numbers (or strings with a unit)",
+                "required for a table: an array of numbers (or strings with a unit)",
             );
             return None;
         };
@@ -832,18 +917,15 @@ fn read_table(
         }
         (bad == 0).then_some(out)
     };
-    let (times, forces) = (
-        column("times", Dimension::TIME),
-        column("forces", force_dim),
-    );
-    let (times, forces) = (times?, forces?);
-    if times.len() != forces.len() {
+    let (times, values) = (column("times", Dimension::TIME), column(name, dim));
+    let (times, values) = (times?, values?);
+    if times.len() != values.len() {
         r.error(
-            "/excitation/forces",
+            pointer("/excitation", name),
             format!(
                 "must have as many values as times ({}), got {}",
                 times.len(),
-                forces.len()
+                values.len()
             ),
         );
         return None;
@@ -866,24 +948,5 @@ fn read_table(
         );
         return None;
     }
-    let mut segments = Vec::with_capacity(times.len());
-    for i in 0..times.len() {
-        let slope = match times.get(i + 1) {
-            Some(&t1) if t1 > times[i] => (forces[i + 1] - forces[i]) / (t1 - times[i]),
-            Some(_) => continue, // a jump: the next pair starts the next segment
-            None => 0.0,
-        };
-        segments.push(Segment {
-            start: times[i],
-            forcing: Forcing::Linear {
-                f0: forces[i],
-                slope,
-            },
-        });
-    }
-    Some(Excitation {
-        end: times[times.len() - 1],
-        segments,
-        ..base
-    })
+    Some((times, values))
 }

@@ -82,22 +82,100 @@ impl Forcing {
     }
 }
 
-/// The motion of the base under a base-motion excitation, from rest at t = 0: the absolute
-/// motion of the mass is x = z + y, z being the relative coordinate the transient solves for.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The motion of the base under a base-motion excitation, from y = 0 at t = 0: the absolute
+/// motion of the mass is x = z + y, z being the relative coordinate the transient solves for
+/// (m·z̈ + c·ż + k·z = −m·ÿ).
+#[derive(Debug, Clone, PartialEq)]
 pub enum BaseMotion {
     /// Constant acceleration a0 from rest: y = a0·t²/2, ẏ = a0·t, ÿ = a0 (m/s²).
     Acceleration(f64),
     /// A jump to the velocity V at t = 0 (a tow line that snags): y = V·t, ẏ = V, ÿ = 0 (m/s).
     Velocity(f64),
+    /// y = Y·sin(Ω·t) (m, rad/s): the base starts where the mass rests, at the velocity Y·Ω.
+    Sine {
+        /// Y, m.
+        amplitude: f64,
+        /// Ω, rad/s.
+        omega: f64,
+    },
+    /// A piecewise-linear acceleration from rest, integrated exactly.
+    Table(BaseTable),
+}
+
+/// A piecewise-linear base acceleration with the base's velocity and position at each
+/// breakpoint, so that the motion at any time is a cubic in the time since the last one.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BaseTable {
+    start: Vec<f64>,
+    acceleration: Vec<f64>,
+    slope: Vec<f64>,
+    velocity: Vec<f64>,
+    position: Vec<f64>,
+}
+
+impl BaseTable {
+    /// From the segments of a base acceleration a(τ) = a0 + s·τ (as [`Forcing::Linear`] of the
+    /// acceleration, not of the force), from rest at t = 0.
+    pub fn new(segments: &[(f64, f64, f64)]) -> BaseTable {
+        let mut table = BaseTable {
+            start: Vec::with_capacity(segments.len()),
+            acceleration: Vec::with_capacity(segments.len()),
+            slope: Vec::with_capacity(segments.len()),
+            velocity: Vec::with_capacity(segments.len()),
+            position: Vec::with_capacity(segments.len()),
+        };
+        let (mut v, mut y) = (0.0, 0.0);
+        for (i, &(t0, a0, s)) in segments.iter().enumerate() {
+            if i > 0 {
+                let (tp, ap, sp) = segments[i - 1];
+                let h = t0 - tp;
+                y += v * h + ap * h * h / 2.0 + sp * h * h * h / 6.0;
+                v += ap * h + sp * h * h / 2.0;
+            }
+            table.start.push(t0);
+            table.acceleration.push(a0);
+            table.slope.push(s);
+            table.velocity.push(v);
+            table.position.push(y);
+        }
+        table
+    }
+
+    fn at(&self, t: f64) -> (f64, f64, f64) {
+        let i = self.start.partition_point(|s| *s <= t).saturating_sub(1);
+        let Some(&t0) = self.start.get(i) else {
+            return (0.0, 0.0, 0.0);
+        };
+        let h = t - t0;
+        let (a, s, v, y) = (
+            self.acceleration[i],
+            self.slope[i],
+            self.velocity[i],
+            self.position[i],
+        );
+        (
+            y + v * h + a * h * h / 2.0 + s * h * h * h / 6.0,
+            v + a * h + s * h * h / 2.0,
+            a + s * h,
+        )
+    }
 }
 
 impl BaseMotion {
     /// (y, ẏ, ÿ) at t ≥ 0.
     pub fn at(&self, t: f64) -> (f64, f64, f64) {
-        match *self {
-            BaseMotion::Acceleration(a0) => (0.5 * a0 * t * t, a0 * t, a0),
-            BaseMotion::Velocity(v) => (v * t, v, 0.0),
+        match self {
+            BaseMotion::Acceleration(a0) => (0.5 * a0 * t * t, a0 * t, *a0),
+            BaseMotion::Velocity(v) => (v * t, *v, 0.0),
+            BaseMotion::Sine { amplitude, omega } => {
+                let (s, c) = (omega * t).sin_cos();
+                (
+                    amplitude * s,
+                    amplitude * omega * c,
+                    -amplitude * omega * omega * s,
+                )
+            }
+            BaseMotion::Table(table) => table.at(t),
         }
     }
 }

@@ -320,8 +320,10 @@ async fn base_motion_gives_the_absolute_motion_of_the_mass_beside_the_relative_o
     assert_eq!(a.status, 200, "{}", a.text);
     let s = &a.body["series"];
     let (t, z) = (numbers(&s["time_s"]), numbers(&s["displacement"]));
-    let abs = &s["absolute"];
-    let (x, xa) = (numbers(&abs["displacement"]), numbers(&abs["acceleration"]));
+    let (x, xa) = (
+        numbers(&s["absolute_displacement"]),
+        numbers(&s["absolute_acceleration"]),
+    );
     let wn = (k / m).sqrt();
     for i in 0..t.len() {
         // Undamped from rest: z = −(a0/ωn²)(1 − cos ωn·t), y = a0·t²/2, and the mass's
@@ -347,7 +349,7 @@ async fn base_motion_gives_the_absolute_motion_of_the_mass_beside_the_relative_o
                    "excitation": {"type": "step", "force": 1}, "samples": {"points": 3}}),
         )
         .await;
-    assert!(force.body["series"]["absolute"].is_null());
+    assert!(force.body["series"]["absolute_displacement"].is_null());
     let csv = app
         .client
         .post(format!("{}{TRANSIENT}", app.base))
@@ -373,4 +375,130 @@ async fn base_motion_gives_the_absolute_motion_of_the_mass_beside_the_relative_o
         Some(0.0),
         "{csv}"
     );
+}
+
+#[tokio::test]
+async fn harmonic_base_motion_from_rest_is_the_textbook_transient() {
+    let app = spawn_app().await;
+    let (m, k, y, f) = (1.0f64, 400.0f64, 0.002f64, 2.0f64);
+    let (wn, w) = ((k / m).sqrt(), TAU * f);
+    let r = w / wn;
+    let a = app
+        .post(
+            TRANSIENT,
+            json!({"system": {"mass": m, "stiffness": k},
+                   "excitation": {"type": "base_harmonic", "amplitude": "2 mm", "frequency": f},
+                   "samples": {"points": 41, "duration": 2}}),
+        )
+        .await;
+    assert_eq!(a.status, 200, "{}", a.text);
+    let s = &a.body["series"];
+    let t = numbers(&s["time_s"]);
+    let (z, x) = (
+        numbers(&s["displacement"]),
+        numbers(&s["absolute_displacement"]),
+    );
+    // Undamped from rest, y = Y·sin(Ωt): x = Y·(sin Ωt − r·sin ωn·t)/(1 − r²) (Rao §3.6 with
+    // the free motion that starts the mass at rest); z = x − y.
+    for i in 0..t.len() {
+        let xt = y * ((w * t[i]).sin() - r * (wn * t[i]).sin()) / (1.0 - r * r);
+        assert!((x[i] - xt).abs() < 1e-13, "x({}) = {} vs {xt}", t[i], x[i]);
+        assert!(
+            (z[i] - (xt - y * (w * t[i]).sin())).abs() < 1e-13,
+            "z({})",
+            t[i]
+        );
+    }
+    assert_close(
+        &s["absolute_velocity"][0],
+        0.0,
+        1e-15,
+        "the mass starts at rest",
+    );
+    // By the base's acceleration amplitude instead: the same motion.
+    let by_acc = app
+        .post(
+            TRANSIENT,
+            json!({"system": {"mass": m, "stiffness": k},
+                   "excitation": {"type": "base_harmonic", "acceleration": y * w * w, "frequency": f},
+                   "samples": {"points": 41, "duration": 2}}),
+        )
+        .await;
+    let x2 = numbers(&by_acc.body["series"]["absolute_displacement"]);
+    for (p, q) in x.iter().zip(&x2) {
+        assert!((p - q).abs() < 1e-15, "{p} vs {q}");
+    }
+}
+
+#[tokio::test]
+async fn a_tabulated_base_acceleration_is_integrated_exactly() {
+    let app = spawn_app().await;
+    let system = json!({"mass": 2, "stiffness": 800, "damping_ratio": 0.05});
+    let samples = json!({"points": 21, "duration": 1.5});
+    // A constant table is base_acceleration.
+    let table = app
+        .post(
+            TRANSIENT,
+            json!({"system": system, "samples": samples,
+                   "excitation": {"type": "base_table", "times": [0, 1], "accelerations": ["3 m/s^2", "3 m/s^2"]}}),
+        )
+        .await;
+    let constant = app
+        .post(
+            TRANSIENT,
+            json!({"system": system, "samples": samples,
+                   "excitation": {"type": "base_acceleration", "acceleration": 3}}),
+        )
+        .await;
+    assert_eq!(table.status, 200, "{}", table.text);
+    for key in [
+        "displacement",
+        "absolute_displacement",
+        "absolute_acceleration",
+    ] {
+        let (p, q) = (
+            numbers(&table.body["series"][key]),
+            numbers(&constant.body["series"][key]),
+        );
+        for (a, b) in p.iter().zip(&q) {
+            assert!(
+                (a - b).abs() <= 1e-14 * b.abs().max(1e-3),
+                "{key}: {a} vs {b}"
+            );
+        }
+    }
+    // A ramp then a drop to zero: the base's own motion, y = s·t³/6 up to 0.5 s, then the
+    // velocity it reached.
+    let ramp = app
+        .post(
+            TRANSIENT,
+            json!({"system": system, "samples": samples,
+                   "excitation": {"type": "base_table", "times": [0, 0.5, 0.5], "accelerations": [0, 10, 0]}}),
+        )
+        .await;
+    assert_eq!(ramp.status, 200, "{}", ramp.text);
+    let s = &ramp.body["series"];
+    let (t, z, x) = (
+        numbers(&s["time_s"]),
+        numbers(&s["displacement"]),
+        numbers(&s["absolute_displacement"]),
+    );
+    for i in 0..t.len() {
+        let ti = t[i];
+        let y = if ti <= 0.5 {
+            20.0 * ti.powi(3) / 6.0
+        } else {
+            20.0 * 0.125 / 6.0 + 2.5 * (ti - 0.5)
+        };
+        assert!((x[i] - z[i] - y).abs() < 1e-14, "y({ti})");
+    }
+    let bad = app
+        .post(
+            TRANSIENT,
+            json!({"system": system,
+                   "excitation": {"type": "base_table", "times": [0, 1], "accelerations": [0]}}),
+        )
+        .await;
+    bad.assert_problem(422);
+    assert_eq!(bad.field_errors()[0].0, "/excitation/accelerations");
 }
