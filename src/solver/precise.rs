@@ -133,21 +133,42 @@ impl Harmonic {
         let zero = hp.of(0.0);
         let (xp0, vp0) = particular(hp, &zero);
         let (xpt, vpt) = particular(hp, t);
-        let (xh0, vh0) = (x0.sub(&xp0), v0.sub(&vp0));
-        let big_a = xh0.clone();
-        let big_b = vh0.add(&a.mul(&xh0)).div(&wd);
-        let decay = hp.exp(&a.mul(t).neg());
-        let wt = wd.mul(t);
-        let (s, co) = (hp.sin(&wt), hp.cos(&wt));
-        let xh = decay.mul(&big_a.mul(&co).add(&big_b.mul(&s)));
-        let vh = decay.mul(
-            &wd.mul(&big_b)
-                .sub(&a.mul(&big_a))
-                .mul(&co)
-                .sub(&a.mul(&big_b).add(&wd.mul(&big_a)).mul(&s)),
-        );
+        let (xh, vh) = underdamped(hp, &a, &wd, &x0.sub(&xp0), &v0.sub(&vp0), t);
         (xpt.add(&xh), vpt.add(&vh))
     }
+}
+
+/// The free motion e^(−at)·(A·cos ωd·t + B·sin ωd·t) from (x0, v0), and its velocity.
+fn underdamped(hp: &mut Hp, a: &B, wd: &B, x0: &B, v0: &B, t: &B) -> (B, B) {
+    let big_a = x0.clone();
+    let big_b = v0.add(&a.mul(x0)).div(wd);
+    let decay = hp.exp(&a.mul(t).neg());
+    let wt = wd.mul(t);
+    let (s, co) = (hp.sin(&wt), hp.cos(&wt));
+    let x = decay.mul(&big_a.mul(&co).add(&big_b.mul(&s)));
+    let v = decay.mul(
+        &wd.mul(&big_b)
+            .sub(&a.mul(&big_a))
+            .mul(&co)
+            .sub(&a.mul(&big_b).add(&wd.mul(&big_a)).mul(&s)),
+    );
+    (x, v)
+}
+
+/// m·ẍ + c·ẋ + k·x = f0 + s·t with 0 ≤ ζ < 1, from (x0, v0): x_p = (f0 − c·s/k)/k + (s/k)·t.
+pub(crate) fn linear_state(
+    hp: &mut Hp,
+    (m, c, k): (&B, &B, &B),
+    (f0, slope): (&B, &B),
+    (x0, v0): (&B, &B),
+    t: &B,
+) -> (B, B) {
+    let a = c.div(&m.mul(&hp.of(2.0)));
+    let wd = k.div(m).sub(&a.mul(&a)).sqrt();
+    let b = slope.div(k);
+    let p0 = f0.sub(&c.mul(&b)).div(k);
+    let (xh, vh) = underdamped(hp, &a, &wd, &x0.sub(&p0), &v0.sub(&b), t);
+    (p0.add(&b.mul(t)).add(&xh), b.add(&vh))
 }
 
 #[cfg(test)]

@@ -157,11 +157,13 @@ pub enum Parameter {
 pub fn breakaway(m: f64, c: f64, k: f64, vary: Parameter) -> Option<(f64, f64)> {
     let (value, m_at, c_at) = match vary {
         Parameter::Damping => {
-            let mk = m * k;
-            if mk <= 0.0 {
+            // The roots meet only where m·k > 0 (of one sign, neither zero).
+            if m == 0.0 || k == 0.0 || m.signum() != k.signum() {
                 return None;
             }
-            (2.0 * mk.sqrt(), m, 2.0 * mk.sqrt())
+            // √|m|·√|k| rather than √(m·k): no overflow of the product for huge m and k.
+            let c = 2.0 * m.abs().sqrt() * k.abs().sqrt();
+            (c, m, c)
         }
         Parameter::Stiffness => {
             if m == 0.0 {

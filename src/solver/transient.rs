@@ -990,3 +990,72 @@ mod near_resonance {
         assert!(worst.error <= TOL, "{:e} at {}", worst.error, worst.case);
     }
 }
+
+/// A ramp then hold as the damping vanishes, c = 2ζ√(km) with ζ = 10⁻ᵏ, against the 320-bit
+/// closed form: no formula of the linear pieces divides by c.
+#[cfg(test)]
+mod vanishing_damping {
+    use super::super::precise::{Hp, linear_state};
+    use super::super::{Damper, Sdof, Spring};
+    use super::*;
+
+    #[test]
+    fn ramp_hold_is_exact_as_the_damping_vanishes() {
+        let mut hp = Hp::new();
+        let (m, k, f, t1) = (3.0, 1200.0, 50.0, 0.07);
+        let mut worst: f64 = 0.0;
+        for e in 0..=16 {
+            let zeta = if e == 0 { 0.0 } else { 10f64.powi(-e) };
+            let damper = if zeta == 0.0 {
+                Damper::None
+            } else {
+                Damper::Ratio(zeta)
+            };
+            let sys = Sdof::new(Some(m), Spring::Stiffness(k), damper).expect("sys");
+            let c = sys.damping().unwrap_or(0.0);
+            let seg = [
+                Segment {
+                    start: 0.0,
+                    forcing: Forcing::Linear {
+                        f0: 0.0,
+                        slope: f / t1,
+                    },
+                },
+                Segment {
+                    start: t1,
+                    forcing: Forcing::Linear { f0: f, slope: 0.0 },
+                },
+            ];
+            let tr = Transient::new(&sys, 0.0, 0.0, &seg).expect("solved");
+            let (bm, bc, bk) = (hp.of(m), hp.of(c), hp.of(k));
+            let (z, bt1) = (hp.of(0.0), hp.of(t1));
+            let rise = (hp.of(0.0), hp.of(f / t1));
+            let (x1, v1) =
+                linear_state(&mut hp, (&bm, &bc, &bk), (&rise.0, &rise.1), (&z, &z), &bt1);
+            let scale = 2.0 * f / k;
+            for j in 0..=40 {
+                let t = 0.5 * j as f64 / 40.0;
+                let bt = hp.of(t);
+                let (x, v) = if t <= t1 {
+                    linear_state(&mut hp, (&bm, &bc, &bk), (&rise.0, &rise.1), (&z, &z), &bt)
+                } else {
+                    let hold = (hp.of(f), hp.of(0.0));
+                    linear_state(
+                        &mut hp,
+                        (&bm, &bc, &bk),
+                        (&hold.0, &hold.1),
+                        (&x1, &v1),
+                        &bt.sub(&bt1),
+                    )
+                };
+                let s = tr.at(t);
+                let wn = (k / m).sqrt();
+                let err = ((s.displacement - hp.f64(&x)).abs() / scale)
+                    .max((s.velocity - hp.f64(&v)).abs() / (scale * wn));
+                assert!(err <= 1e-12, "ζ = {zeta}, t = {t}: {err:e}");
+                worst = worst.max(err);
+            }
+        }
+        println!("ramp_hold as ζ → 0: within {worst:.1e} of the response scale");
+    }
+}
