@@ -77,18 +77,18 @@ pub struct FreeResponseRequest {
 #[derive(ToSchema)]
 #[allow(dead_code)]
 pub struct FrictionInput {
-    /// Friction force F, N; or "2 lbf". Must be ≥ 0.
+    /// Friction force F, N; or "2 lbf". Must be > 0 (leave friction out for none).
     /// Example: `"5 N"`.
     #[schema(inline)]
     force: Option<Qty>,
-    /// Coefficient of friction μ (with `normal_force`), ≥ 0.
+    /// Coefficient of friction μ (with `normal_force`), > 0; μ·N must be > 0.
     #[schema(example = 0.1)]
     coefficient: Option<f64>,
     /// Normal force N, N (with `coefficient`); or "98.1 N", "22 lbf".
     /// Example: `"98.0665 N"`.
     #[schema(inline)]
     normal_force: Option<Qty>,
-    /// Friction torque of a torsional system, N·m; or "400 N*m", "300 lbf*ft". Must be ≥ 0.
+    /// Friction torque of a torsional system, N·m; or "400 N*m", "300 lbf*ft". Must be > 0.
     /// Example: `"400 N*m"`.
     #[schema(inline)]
     torque: Option<Qty>,
