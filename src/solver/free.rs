@@ -628,20 +628,15 @@ mod tests {
 /// ζ = 1 ± 10⁻ᵏ, against a 320-bit evaluation of each regime's closed form.
 #[cfg(test)]
 mod near_critical {
-    use super::super::precise::Hp;
+    use super::super::precise::{Hp, around_one};
     use super::super::{Damper, Sdof, Spring};
 
     #[test]
     fn the_first_stop_of_the_velocity_is_continuous_through_critical_damping() {
         let mut hp = Hp::new();
         let (m, k, x0, v0) = (2.0, 800.0, 0.01, 0.5);
-        let mut zetas = vec![1.0];
-        for e in 1..=16 {
-            let d = 10f64.powi(-e);
-            zetas.extend([1.0 - d, 1.0 + d]);
-        }
         let mut worst: f64 = 0.0;
-        for zeta in zetas {
+        for zeta in around_one() {
             let sys = Sdof::new(Some(m), Spring::Stiffness(k), Damper::Ratio(zeta)).expect("sys");
             let motion = sys.free_motion(x0, v0).expect("motion");
             let got = motion.next_velocity_zero().expect("it stops once");

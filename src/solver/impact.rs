@@ -199,20 +199,15 @@ mod tests {
 /// 320-bit evaluation of the closed forms of each regime ([`super::precise`]).
 #[cfg(test)]
 mod near_critical {
-    use super::super::precise::Hp;
+    use super::super::precise::{Hp, around_one};
     use super::super::{Damper, Sdof, Spring};
 
     #[test]
     fn contact_time_and_rebound_are_continuous_through_critical_damping() {
         let mut hp = Hp::new();
         let (m, k, v) = (200.0, 5e4, 5.0);
-        let mut zetas = vec![1.0];
-        for e in 1..=16 {
-            let d = 10f64.powi(-e);
-            zetas.extend([1.0 - d, 1.0 + d]);
-        }
         let mut worst: (f64, f64) = (0.0, 0.0);
-        for zeta in zetas {
+        for zeta in around_one() {
             let sys = Sdof::new(Some(m), Spring::Stiffness(k), Damper::Ratio(zeta)).expect("sys");
             let hit = sys.impact(v).expect("impact");
             // The reference, from the doubles m, c, k the solver holds.

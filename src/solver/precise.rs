@@ -11,6 +11,17 @@ use astro_float::{BigFloat, Consts, Radix, RoundingMode};
 const P: usize = 320;
 const RM: RoundingMode = RoundingMode::ToEven;
 
+/// 1, and 1 ± 10⁻ᵏ for k = 1..16: the neighbourhood of a removable singularity at 1 (a
+/// frequency or damping ratio), down to the last bits.
+pub(crate) fn around_one() -> Vec<f64> {
+    let mut r = vec![1.0];
+    for k in 1..=16 {
+        let e = 10f64.powi(-k);
+        r.extend([1.0 + e, 1.0 - e]);
+    }
+    r
+}
+
 /// A context of precision P.
 pub(crate) struct Hp {
     cc: Consts,

@@ -765,7 +765,7 @@ mod tests {
 /// light dampings, and systems given by stiffness, natural frequency and static deflection.
 #[cfg(test)]
 mod near_resonance {
-    use super::super::precise::{B, Harmonic, Hp};
+    use super::super::precise::{B, Harmonic, Hp, around_one};
     use super::super::{Damper, Sdof, Spring};
     use super::*;
     use std::f64::consts::{PI, TAU};
@@ -790,16 +790,6 @@ mod near_resonance {
         .into_iter()
         .map(|(how, spring)| (how, Sdof::new(Some(m), spring, damper).expect("a system")))
         .collect()
-    }
-
-    /// The ratios 1 ± 10⁻ᵏ and 1.
-    fn ratios() -> Vec<f64> {
-        let mut r = vec![1.0];
-        for k in 1..=16 {
-            let e = 10f64.powi(-k);
-            r.extend([1.0 + e, 1.0 - e]);
-        }
-        r
     }
 
     /// The reference problem: the doubles the solver sees, in 320 bits.
@@ -872,7 +862,7 @@ mod near_resonance {
         for zeta in ZETAS {
             for (how, sys) in systems(zeta) {
                 let wn = sys.natural_frequency().expect("ωn");
-                for r in ratios() {
+                for r in around_one() {
                     let omega = wn * r;
                     for (x0, v0) in [(0.0, 0.0), (1e-3, 0.05)] {
                         let seg = [Segment {
@@ -920,7 +910,7 @@ mod near_resonance {
             for (how, sys) in systems(zeta) {
                 let wn = sys.natural_frequency().expect("ωn");
                 let k = sys.stiffness().expect("k");
-                for r in ratios() {
+                for r in around_one() {
                     let td = PI / wn * r;
                     let omega = PI / td;
                     let seg = [
