@@ -331,7 +331,10 @@ async fn clients_that_never_read_are_dropped_and_free_the_heavy_slots() {
     let a = eventually_ok(&app, "/v1/free-response", &small, Duration::from_secs(8)).await;
     assert_eq!(a.status, 200, "heavy work starved: {}", a.text);
     // Each stalled connection that was being answered was closed by the server mid-answer
-    // (one may have been turned away with a 503 instead, under a loaded test machine).
+    // (one may have been turned away with a 503 instead, under a loaded test machine, and the
+    // large request above then answered before the other was dropped: reading it now would
+    // unstall it, so first give it its write timeout).
+    tokio::time::sleep(Duration::from_secs(3)).await;
     let mut dropped = 0;
     for mut tcp in stalled {
         let (got, closed) = read_for(&mut tcp, Duration::from_secs(10)).await;
