@@ -179,17 +179,36 @@ fn one_slot() -> Config {
     }
 }
 
-/// Takes the heavy slot with a long search (abort the handle to let it go).
+/// Takes the heavy slot with a long search (abort the handle to let it go), and returns once
+/// a heavy probe is turned away, so that the slot is known to be taken.
 async fn take_the_slot(
     app: &TestApp,
 ) -> tokio::task::JoinHandle<reqwest::Result<reqwest::Response>> {
-    let (client, url) = (
-        app.client.clone(),
-        format!("{}/v1/transient-response", app.base),
-    );
-    let hold = tokio::spawn(async move { client.post(url).json(&long_search()).send().await });
-    tokio::time::sleep(Duration::from_millis(200)).await;
-    hold
+    let spawn_hold = || {
+        let (client, url) = (
+            app.client.clone(),
+            format!("{}/v1/transient-response", app.base),
+        );
+        tokio::spawn(async move { client.post(url).json(&long_search()).send().await })
+    };
+    let mut hold = spawn_hold();
+    let probe = json!({"system": {"natural_frequency": 5}, "samples": {"points": 2000}});
+    let started = Instant::now();
+    loop {
+        tokio::time::sleep(Duration::from_millis(100)).await;
+        if hold.is_finished() {
+            // Turned away by a probe that held the slot at that moment: again.
+            hold = spawn_hold();
+            continue;
+        }
+        if app.post("/v1/free-response", probe.clone()).await.status == 503 {
+            return hold;
+        }
+        assert!(
+            started.elapsed() < Duration::from_secs(10),
+            "the long search never took the slot"
+        );
+    }
 }
 
 /// Retries a request until it is answered 200, for at most `within`.
