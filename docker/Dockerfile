@@ -9,7 +9,10 @@ FROM rust:1.95-slim-bookworm AS build
 WORKDIR /src
 # Dependencies first, so that a change of the sources alone reuses their layer.
 COPY Cargo.toml Cargo.lock ./
-RUN mkdir src && echo 'fn main() {}' > src/main.rs && touch src/lib.rs \
+# Stubs for every target the manifest declares (cargo checks that each exists): the binary,
+# the library and the two benchmarks. Only the benchmarks' stubs stay; release builds skip them.
+RUN mkdir src benches && echo 'fn main() {}' > src/main.rs && touch src/lib.rs \
+    && echo 'fn main() {}' > benches/solver.rs && echo 'fn main() {}' > benches/router.rs \
     && cargo build --release --locked \
     && rm -rf src
 COPY src ./src
@@ -17,7 +20,9 @@ COPY src ./src
 RUN touch src/main.rs src/lib.rs && cargo build --release --locked
 
 FROM debian:bookworm-slim AS runtime
-# curl only for the health check; no other packages.
+# curl only for the health check; no other packages. Not pinned to versions (DL3008): Debian
+# replaces them with security updates within the release the base image's tag fixes.
+# hadolint ignore=DL3008
 RUN apt-get update \
     && apt-get install -y --no-install-recommends curl ca-certificates \
     && rm -rf /var/lib/apt/lists/* \
@@ -28,6 +33,9 @@ ENV HOST=0.0.0.0 \
     PORT=8080 \
     RUST_LOG=info
 EXPOSE 8080
+# The shell form for `|| exit 1` (DL3025): Docker reads exit status 1 as unhealthy and reserves
+# the others, and curl fails with 7, 22, 28.
+# hadolint ignore=DL3025
 HEALTHCHECK --interval=10s --timeout=3s --start-period=5s --retries=3 \
     CMD curl -fsS http://127.0.0.1:8080/health || exit 1
 # SIGTERM (docker stop) drains in-flight requests before exiting.
