@@ -233,6 +233,9 @@ static SYMBOLS: &[Symbol] = &[
     sym("lbf", LBF, 0, F),
     sym("kip", LBF * 1000.0, 0, F),
     sym("ozf", LBF / 16.0, 0, F),
+    sym("kgf", STANDARD_GRAVITY, 0, F),
+    // percent, for ratios ("50 %" as a damping ratio is 0.5)
+    sym("%", 0.01, 0, Dimension::DIMENSIONLESS),
     // pressure (moduli)
     sym("Pa", 1.0, 0, Dimension::PRESSURE),
     sym("kPa", 1e3, 0, Dimension::PRESSURE),
@@ -247,8 +250,9 @@ fn alias(name: &str) -> Option<&'static str> {
     Some(match name {
         "hz" | "HZ" => "Hz",
         "khz" | "KHz" | "KHZ" => "kHz",
-        "RPM" | "r/min" => "rpm",
+        "RPM" => "rpm",
         "CPM" => "cpm",
+        "kp" => "kgf",
         "sec" => "s",
         "lbs" => "lb",
         "kips" => "kip",
@@ -258,9 +262,69 @@ fn alias(name: &str) -> Option<&'static str> {
     })
 }
 
+/// The case rule: a symbol as written; failing that, the one symbol that matches it ignoring
+/// case (`KG` is kg, `KN/m` kN/m); none when two do (`mn` could be mN or MN), which
+/// [`case_variants`] then names.
 fn lookup(name: &str) -> Option<&'static Symbol> {
     let name = alias(name).unwrap_or(name);
-    SYMBOLS.iter().find(|s| s.name == name)
+    if let Some(s) = SYMBOLS.iter().find(|s| s.name == name) {
+        return Some(s);
+    }
+    let mut folded = SYMBOLS.iter().filter(|s| s.name.eq_ignore_ascii_case(name));
+    match (folded.next(), folded.next()) {
+        (Some(one), None) => Some(one),
+        _ => None,
+    }
+}
+
+/// The symbols that match `name` ignoring case, when more than one does.
+fn case_variants(name: &str) -> Vec<&'static str> {
+    let found: Vec<&'static str> = SYMBOLS
+        .iter()
+        .filter(|s| s.name.eq_ignore_ascii_case(name))
+        .map(|s| s.name)
+        .collect();
+    if found.len() > 1 { found } else { Vec::new() }
+}
+
+/// Products written as one word, or with a point or hyphen (`Ns/m`, `N.s/m`, `N-s/m`,
+/// `lbf-s/in`), and `r/min`, rewritten to the parser's form.
+fn normalize(unit: &str) -> String {
+    let chars: Vec<char> = unit.chars().collect();
+    let mut out = String::with_capacity(unit.len());
+    for (i, &c) in chars.iter().enumerate() {
+        let between_letters = i > 0
+            && chars[i - 1].is_alphabetic()
+            && chars.get(i + 1).is_some_and(|n| n.is_alphabetic());
+        if (c == '.' || c == '-') && between_letters {
+            out.push('*');
+        } else {
+            out.push(c);
+        }
+    }
+    let out = out.replace("r/min", "rpm").replace("r/s", "rps");
+    out.split(' ')
+        .map(|word| {
+            word.split_inclusive(['*', '/', '·', '⋅'])
+                .map(|term| {
+                    let (name, op) = term
+                        .strip_suffix(['*', '/', '·', '⋅'])
+                        .map_or((term, ""), |n| (n, &term[n.len()..]));
+                    let expanded = match name {
+                        "Ns" => "N*s",
+                        "kNs" => "kN*s",
+                        "Nm" => "N*m",
+                        "kNm" => "kN*m",
+                        "Nms" => "N*m*s",
+                        "lbfs" => "lbf*s",
+                        other => other,
+                    };
+                    format!("{expanded}{op}")
+                })
+                .collect::<String>()
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 /// A parsed quantity: `value · (2π)^two_pi` in SI coherent units of `dimension`.
@@ -291,6 +355,9 @@ pub enum UnitError {
         text: String,
         got: Dimension,
         expected: Dimension,
+        /// A spelling of the right dimension, when a mass unit stands for its weight
+        /// (`lb/in` for lbf/in, `kg` for kgf).
+        suggestion: Option<String>,
     },
 }
 
@@ -323,13 +390,15 @@ impl fmt::Display for UnitError {
                 text,
                 got,
                 expected,
+                suggestion,
             } => {
                 let (got_name, _) = got.describe();
                 let (want, examples) = expected.describe();
-                write!(
-                    f,
-                    "\"{text}\" is {got_name}, expected {want} (e.g. {examples})"
-                )
+                write!(f, "\"{text}\" is {got_name}, expected {want}")?;
+                match suggestion {
+                    Some(s) => write!(f, ": did you mean \"{s}\"? (e.g. {examples})"),
+                    None => write!(f, " (e.g. {examples})"),
+                }
             }
         }
     }
@@ -388,7 +457,14 @@ impl Quantity {
         if unit.is_empty() {
             return Quantity::from_number(value, expected);
         }
-        if expected == Dimension::ACCELERATION && unit == "g" {
+        if unit.starts_with(',') && unit[1..].starts_with(|c: char| c.is_ascii_digit()) {
+            return Err(UnitError::Malformed {
+                text: trimmed.to_string(),
+                reason: "a comma inside the number: write 1000 or 1.5 (no thousands \
+                         separator, a point for decimals)",
+            });
+        }
+        if expected == Dimension::ACCELERATION && (unit == "g" || unit == "G") {
             return Ok(Quantity {
                 value: value * STANDARD_GRAVITY,
                 two_pi: 0,
@@ -401,6 +477,7 @@ impl Quantity {
                 text: trimmed.to_string(),
                 got: dimension,
                 expected,
+                suggestion: force_for_mass(unit, expected),
             });
         }
         let value = value * factor;
@@ -498,6 +575,8 @@ const MAX_SUGGESTED_LEN: usize = 24;
 
 /// Parses a unit expression into (factor, power of 2π, dimension).
 fn parse_unit(unit: &str, expected: Dimension) -> Result<(f64, i8, Dimension), UnitError> {
+    let normalized = normalize(unit);
+    let unit = normalized.as_str();
     let mut factor = 1.0;
     let mut two_pi: i8 = 0;
     let mut dimension = Dimension::DIMENSIONLESS;
@@ -551,10 +630,23 @@ fn parse_unit(unit: &str, expected: Dimension) -> Result<(f64, i8, Dimension), U
             power = 3;
             rest = after;
         }
+        // `m/s2`: a power written without `^` after a known symbol.
+        let (name, power) = match name.char_indices().last() {
+            Some((i, d @ '2'..='4'))
+                if power == 1
+                    && i > 0
+                    && lookup(name).is_none()
+                    && lookup(&name[..i]).is_some() =>
+            {
+                (&name[..i], (d as u8 - b'0') as i8)
+            }
+            _ => (name, power),
+        };
+        let single = unit.trim() == name;
         let symbol = lookup(name).ok_or_else(|| UnitError::UnknownUnit {
             symbol: name.to_string(),
             expected,
-            suggestion: suggest(name),
+            suggestion: suggest(name, single.then_some(expected)),
         })?;
         let p = sign * power;
         factor *= symbol.value.powi(i32::from(p));
@@ -578,8 +670,46 @@ fn parse_unit(unit: &str, expected: Dimension) -> Result<(f64, i8, Dimension), U
 }
 
 /// The closest known symbol to a misspelt one, if it is close enough to be a typo.
-fn suggest(name: &str) -> Option<&'static str> {
-    closest(name, SYMBOLS.iter().map(|s| s.name))
+/// A spelling for an unknown symbol: the case variants when its case is ambiguous (`mn`: mN or
+/// MN), else the closest symbol — of the field's dimension when the unit is that one symbol,
+/// so that a force field never hears "did you mean kg".
+fn suggest(name: &str, dimension: Option<Dimension>) -> Option<&'static str> {
+    let variants = case_variants(name);
+    if let Some(first) = variants.first() {
+        return Some(first);
+    }
+    closest(
+        name,
+        SYMBOLS
+            .iter()
+            .filter(|s| dimension.is_none_or(|d| s.dimension == d))
+            .map(|s| s.name),
+    )
+}
+
+/// A unit of the expected dimension made by reading a mass as its weight: `lb` as lbf, `kg` as
+/// kgf, `g` as gn (US shorthand `lb/in` for lbf/in).
+fn force_for_mass(unit: &str, expected: Dimension) -> Option<String> {
+    for (mass, force) in [("lb", "lbf"), ("lbs", "lbf"), ("kg", "kgf"), ("g", "gn")] {
+        let replaced: Vec<String> = unit
+            .split_inclusive(['*', '/', ' ', '·', '⋅', '^'])
+            .map(|term| {
+                let name = term.trim_end_matches(['*', '/', ' ', '·', '⋅', '^']);
+                if name == mass {
+                    format!("{force}{}", &term[name.len()..])
+                } else {
+                    term.to_string()
+                }
+            })
+            .collect();
+        let candidate = replaced.concat();
+        if candidate != unit
+            && parse_unit(&candidate, expected).is_ok_and(|(_, _, d)| d == expected)
+        {
+            return Some(candidate);
+        }
+    }
+    None
 }
 
 /// The candidate closest to `word` by edit distance, if within a typo's reach (≤ 2 edits,
@@ -730,6 +860,63 @@ mod tests {
             err.to_string(),
             "\"100 lbf\" is a force, expected a stiffness (e.g. N/m, N/mm, kN/m, lbf/in)"
         );
+    }
+
+    #[test]
+    fn what_lab_engineers_type_is_read_or_refused_with_the_right_spelling() {
+        let d = Dimension::DIMENSIONLESS;
+        assert_eq!(si("50 %", d), 0.5);
+        assert_eq!(si("2.5 %", d), 0.025);
+        assert_eq!(si("10 kgf", Dimension::FORCE), 10.0 * STANDARD_GRAVITY);
+        assert_eq!(si("10 kp", Dimension::FORCE), 10.0 * STANDARD_GRAVITY);
+        for damping in [
+            "200 Ns/m",
+            "200 N.s/m",
+            "200 N-s/m",
+            "200 N*s/m",
+            "200 N s/m",
+        ] {
+            assert_eq!(si(damping, Dimension::DAMPING), 200.0, "{damping}");
+        }
+        assert_eq!(si("2 kNs/m", Dimension::DAMPING), 2000.0);
+        assert_eq!(
+            si("1500 r/min", Dimension::FREQUENCY),
+            si("1500 rpm", Dimension::FREQUENCY)
+        );
+        assert_eq!(si("9.81 m/s2", Dimension::ACCELERATION), 9.81);
+        assert_eq!(
+            si("3 lbf-s/in", Dimension::DAMPING),
+            si("3 lbf*s/in", Dimension::DAMPING)
+        );
+        // Case: as written, else the one symbol it matches ignoring case.
+        assert_eq!(si("10 KG", Dimension::MASS), 10.0);
+        assert_eq!(si("2.5 KN/m", Dimension::STIFFNESS), 2500.0);
+        assert_eq!(si("3 HZ", Dimension::FREQUENCY), 3.0 * TAU);
+        assert_eq!(si("5 MN", Dimension::FORCE), 5e6);
+        assert_eq!(si("5 mN", Dimension::FORCE), 5e-3);
+        assert_eq!(si("2 G", Dimension::ACCELERATION), 2.0 * STANDARD_GRAVITY);
+        let err = Quantity::parse("5 mn", Dimension::FORCE)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("did you mean \"mN\""), "{err}");
+        // A mass for its weight: say which force unit would do.
+        let err = Quantity::parse("10 lb/in", Dimension::STIFFNESS)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("did you mean \"lbf/in\""), "{err}");
+        let err = Quantity::parse("10 kg", Dimension::FORCE)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("did you mean \"kgf\""), "{err}");
+        // Suggestions only of the field's dimension.
+        let err = Quantity::parse("10 kpp", Dimension::FORCE)
+            .unwrap_err()
+            .to_string();
+        assert!(!err.contains("\"kg\""), "{err}");
+        let err = Quantity::parse("1,000 N/m", Dimension::STIFFNESS)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("no thousands separator"), "{err}");
     }
 
     #[test]

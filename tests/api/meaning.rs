@@ -502,3 +502,34 @@ async fn a_tabulated_base_acceleration_is_integrated_exactly() {
     bad.assert_problem(422);
     assert_eq!(bad.field_errors()[0].0, "/excitation/accelerations");
 }
+
+#[tokio::test]
+async fn units_as_lab_engineers_type_them() {
+    let app = spawn_app().await;
+    let a = app
+        .post(
+            FREE,
+            json!({"system": {"mass": "10 KG", "stiffness": "2.5 KN/m", "damping_ratio": "5 %"},
+                   "initial": {"displacement": 0.01}, "samples": {"points": 2}}),
+        )
+        .await;
+    assert_eq!(a.status, 200, "{}", a.text);
+    assert_close(&a.body["properties"]["damping_ratio"], 0.05, 1e-15, "5 %");
+    assert_close(&a.body["properties"]["stiffness"], 2500.0, 1e-15, "KN/m");
+    let c = app
+        .post(
+            FREE,
+            json!({"system": {"mass": 10, "stiffness": 1000, "damping": "200 N-s/m"}}),
+        )
+        .await;
+    assert_close(&c.body["properties"]["damping"], 200.0, 1e-15, "N-s/m");
+    let wrong = app
+        .post(
+            FREE,
+            json!({"system": {"mass": 10, "stiffness": "10 lb/in"}}),
+        )
+        .await;
+    wrong.assert_problem(422);
+    assert_eq!(wrong.field_errors()[0].0, "/system/stiffness");
+    assert!(wrong.text.contains("lbf/in"), "{}", wrong.text);
+}
