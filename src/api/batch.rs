@@ -1,6 +1,6 @@
 //! `POST /v1/batch`: many analyses in one request, each answered or failed on its own.
 
-use super::error::{ApiError, ErrorResponses};
+use super::error::{self, ApiError, ErrorResponses};
 use super::input::{BodyLimit, JsonBody, Parsed, Reader, kind, pointer, schema_fields};
 use super::{AppState, BatchBudget, CancelOnDrop, Ctx};
 use crate::solver::cancel;
@@ -249,15 +249,17 @@ async fn answer_items(
             Err(never) => match never {},
         };
         let mut status = response.status().as_u16();
+        let path = format!("/v1/{analysis}");
         let body = match to_bytes(response.into_body(), MAX_ITEM_RESPONSE_BYTES).await {
+            Ok(b) if status >= 400 && is_json(&b) => error::with_instance(b, &path),
             Ok(b) if is_json(&b) => b,
             Ok(_) => {
                 status = 500;
-                problem_bytes(&ApiError::internal())
+                problem_bytes(&ApiError::internal(), &path)
             }
             Err(_) => {
                 status = 413;
-                problem_bytes(&ApiError::payload_too_large(MAX_ITEM_RESPONSE_BYTES))
+                problem_bytes(&ApiError::payload_too_large(MAX_ITEM_RESPONSE_BYTES), &path)
             }
         };
         if (200..300).contains(&status) {
@@ -283,6 +285,9 @@ fn is_json(bytes: &[u8]) -> bool {
     serde_json::from_slice::<serde::de::IgnoredAny>(bytes).is_ok()
 }
 
-fn problem_bytes(e: &ApiError) -> axum::body::Bytes {
-    serde_json::to_vec(e.problem()).unwrap_or_default().into()
+fn problem_bytes(e: &ApiError, path: &str) -> axum::body::Bytes {
+    error::with_instance(
+        serde_json::to_vec(e.problem()).unwrap_or_default().into(),
+        path,
+    )
 }

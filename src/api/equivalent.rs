@@ -296,6 +296,14 @@ pub struct EquivalentResponse {
     /// m_eq (kg) or J_eq (kg·m²); `null` for a simple pendulum.
     #[schema(example = 10.1)]
     pub mass: Option<f64>,
+    /// kt_eq, N·m/rad, of a torsional system; `null` for a translational one. (`stiffness`
+    /// holds kt_eq too, kept for the clients that read it there.)
+    #[schema(example = json!(null))]
+    pub torsional_stiffness: Option<f64>,
+    /// J_eq, kg·m², of a torsional system; `null` for a translational one. (`mass` holds J_eq
+    /// too.)
+    #[schema(example = json!(null))]
+    pub moment_of_inertia: Option<f64>,
     /// ωn = √(k_eq/m_eq), rad/s.
     #[schema(example = 12.59)]
     pub natural_frequency_rad_s: f64,
@@ -345,6 +353,8 @@ pub async fn equivalent_system(JsonBody(body, _): JsonBody) -> Result<Response, 
         },
         stiffness: k,
         mass: m,
+        torsional_stiffness: k.filter(|_| torsional),
+        moment_of_inertia: m.filter(|_| torsional),
         natural_frequency_rad_s: wn,
         natural_frequency_hz: wn / TAU,
         natural_period_s: TAU / wn,

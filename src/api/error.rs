@@ -66,7 +66,7 @@ pub struct Problem {
     /// What went wrong in this request, for a person to act on.
     #[schema(example = "1 field of the request is invalid")]
     pub detail: String,
-    /// The request path.
+    /// The request path (of the item's analysis, for a batch item), on every problem.
     #[serde(skip_serializing_if = "Option::is_none")]
     #[schema(example = "/v1/free-response")]
     pub instance: Option<String>,
@@ -370,8 +370,17 @@ pub async fn problem_for_plain_errors(req: Request, next: Next) -> Response {
         .headers()
         .get(header::CONTENT_TYPE)
         .is_some_and(|v| v.as_bytes().starts_with(PROBLEM_JSON.as_bytes()));
-    if !(status.is_client_error() || status.is_server_error()) || is_problem {
+    if !(status.is_client_error() || status.is_server_error()) {
         return response;
+    }
+    if is_problem {
+        let (mut parts, body) = response.into_parts();
+        let body = match axum::body::to_bytes(body, MAX_PROBLEM_BYTES).await {
+            Ok(bytes) => with_instance(bytes, &path),
+            Err(_) => axum::body::Bytes::new(),
+        };
+        parts.headers.remove(header::CONTENT_LENGTH);
+        return Response::from_parts(parts, Body::from(body));
     }
     let (mut parts, _) = response.into_parts();
     let (slug, title, detail) = match status {
@@ -429,6 +438,22 @@ pub async fn problem_for_plain_errors(req: Request, next: Next) -> Response {
         .insert(header::CONTENT_TYPE, HeaderValue::from_static(PROBLEM_JSON));
     parts.headers.remove(header::CONTENT_LENGTH);
     Response::from_parts(parts, Body::from(body))
+}
+
+/// Largest problem body the service writes: 50 field errors of three 240-character texts each
+/// stay well under it.
+const MAX_PROBLEM_BYTES: usize = 256 * 1024;
+
+/// A problem's JSON with `instance` set to the request path, if it had none (the routes build
+/// problems without knowing their path; every problem leaves with one).
+pub fn with_instance(body: axum::body::Bytes, path: &str) -> axum::body::Bytes {
+    match serde_json::from_slice::<Problem>(&body) {
+        Ok(mut problem) if problem.instance.is_none() => {
+            problem.instance = Some(path.to_string());
+            serde_json::to_vec(&problem).map_or(body, Into::into)
+        }
+        _ => body,
+    }
 }
 
 /// The answer to a panic inside a handler: a generic 500 (the panic is logged by the layer).

@@ -97,9 +97,13 @@ pub struct FrictionInput {
 /// How the dry friction stops the motion.
 #[derive(Debug, Serialize, ToSchema)]
 pub struct FrictionOutput {
-    /// The friction force (N) or torque (N·m).
+    /// The friction force, N; for a torsional system the friction torque, N·m (also in
+    /// `torque`; kept here for the clients that read it).
     #[schema(example = 400.0)]
     pub force: f64,
+    /// The friction torque of a torsional system, N·m; `null` for a translational one.
+    #[schema(example = 400.0)]
+    pub torque: Option<f64>,
     /// Amplitude lost per cycle without viscous damping, 4F/k, m (rad for torsion).
     #[schema(example = 0.032_595)]
     pub amplitude_loss_per_cycle: f64,
@@ -547,6 +551,7 @@ fn with_friction(
             first_order_time_constant_s: None,
             friction: Some(FrictionOutput {
                 force: friction,
+                torque: Some(friction).filter(|_| sys.is_torsional()),
                 amplitude_loss_per_cycle: motion.loss_per_cycle(),
                 half_cycles: motion.half_cycle_count() as u64,
                 stops: motion.stop().is_some(),

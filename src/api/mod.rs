@@ -555,10 +555,12 @@ pub fn with_layers(app: Router, config: &Config) -> Router {
             StatusCode::SERVICE_UNAVAILABLE,
             config.request_timeout,
         ))
-        .layer(middleware::from_fn(error::problem_for_plain_errors))
         .layer(middleware::from_fn(move |req: Request, next: Next| {
             edge(policy.clone(), req, next)
         }))
+        // Outside `edge`, so that its refusals (a missing Host, a declared body too large)
+        // get their `instance` too.
+        .layer(middleware::from_fn(error::problem_for_plain_errors))
         .layer(CompressionLayer::new().compress_when(SmallEnoughToCompress))
         .layer(config.cors.layer())
         .layer(
@@ -836,6 +838,9 @@ async fn health() -> Json<Health> {
     })
 }
 
+/// The media type of `/metrics`, as served and as documented.
+const METRICS_CONTENT_TYPE: &str = "text/plain; version=0.0.4; charset=utf-8";
+
 /// Request counts and latency histograms per route, method and status, in the Prometheus
 /// text format (`http_requests_total`, `http_request_duration_seconds`).
 #[utoipa::path(
@@ -843,7 +848,7 @@ async fn health() -> Json<Health> {
     path = "/metrics",
     tag = "service",
     responses((status = 200, description = "Prometheus text exposition, version 0.0.4.",
-               content_type = "text/plain; version=0.0.4"))
+               content_type = METRICS_CONTENT_TYPE))
 )]
 async fn metrics_text(
     axum::extract::Extension(metrics): axum::extract::Extension<Arc<observe::Metrics>>,
@@ -851,7 +856,7 @@ async fn metrics_text(
     (
         [(
             header::CONTENT_TYPE,
-            HeaderValue::from_static("text/plain; version=0.0.4; charset=utf-8"),
+            HeaderValue::from_static(METRICS_CONTENT_TYPE),
         )],
         metrics.render() + &serve::render_metrics(),
     )

@@ -328,6 +328,18 @@ pub struct Properties {
     /// Viscous damping coefficient c, N·s/m (`null` in the modal form).
     #[schema(example = 10.0)]
     pub damping: Option<f64>,
+    /// Moment of inertia J, kg·m², of a torsional system; `null` for a translational one.
+    /// (`mass` holds J too, kept for the clients that read it there.)
+    #[schema(example = json!(null))]
+    pub moment_of_inertia: Option<f64>,
+    /// Torsional stiffness kt, N·m/rad, of a torsional system; `null` for a translational one.
+    /// (`stiffness` holds kt too.)
+    #[schema(example = json!(null))]
+    pub torsional_stiffness: Option<f64>,
+    /// Torsional damping ct, N·m·s/rad, of a torsional system; `null` for a translational one
+    /// (and in the modal form). (`damping` holds ct too.)
+    #[schema(example = json!(null))]
+    pub torsional_damping: Option<f64>,
     /// Undamped natural frequency ωn = √(k/m), rad/s (`null` when k < 0).
     #[schema(example = 10.0)]
     pub natural_frequency_rad_s: Option<f64>,
@@ -398,10 +410,14 @@ impl From<&Sdof> for Properties {
         let wn = s.natural_frequency();
         let wd = s.damped_natural_frequency();
         let [r1, r2] = s.roots();
+        let torsional = |v: Option<f64>| v.filter(|_| s.is_torsional());
         Properties {
             mass: s.mass(),
             stiffness: s.stiffness(),
             damping: s.damping(),
+            moment_of_inertia: torsional(s.mass()),
+            torsional_stiffness: torsional(s.stiffness()),
+            torsional_damping: torsional(s.damping()),
             natural_frequency_rad_s: wn,
             natural_frequency_hz: wn.map(|w| w / TAU),
             natural_period_s: wn.filter(|w| *w > 0.0).map(|w| TAU / w),

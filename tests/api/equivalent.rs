@@ -53,6 +53,8 @@ async fn rao_examples_shaft_pulley_and_pendulums() {
                            "mass": {"moment_of_inertia": "25 kg*m^2"}}))
         .await;
     assert_eq!(shaft.body["kind"], "torsional");
+    assert_eq!(shaft.body["torsional_stiffness"], shaft.body["stiffness"]);
+    assert_eq!(shaft.body["moment_of_inertia"], 25.0);
     assert_close(
         &shaft.body["system"]["torsional_stiffness"],
         49_087.385,

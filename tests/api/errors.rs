@@ -324,3 +324,66 @@ async fn a_panic_in_a_handler_is_a_generic_500_and_the_server_keeps_serving() {
     let ok = client.get(format!("{base}/ok")).send().await.expect("sent");
     assert_eq!(ok.status(), 200);
 }
+
+/// Every problem names its occurrence: `instance` is the request path, on a 400, 404, 405, 406,
+/// 413, 414, 415 and 422 alike, by POST, GET and inside a batch.
+#[tokio::test]
+async fn every_problem_has_its_instance() {
+    let app = spawn_app().await;
+    let c = &app.client;
+    let url = |path: &str| format!("{}{path}", app.base);
+    let json = ("content-type", "application/json");
+    let cases = [
+        (
+            c.post(url("/v1/free-response"))
+                .header(json.0, json.1)
+                .body("{\"system\":"),
+            400,
+            "/v1/free-response",
+        ),
+        (c.get(url("/v1/nothing-here")), 404, "/v1/nothing-here"),
+        (c.delete(url("/v1/impact")), 405, "/v1/impact"),
+        (
+            c.post(url("/v1/damping-conversions?format=csv"))
+                .header(json.0, json.1)
+                .body("{\"q_factor\": 20}"),
+            406,
+            "/v1/damping-conversions",
+        ),
+        (
+            c.post(url("/v1/impact"))
+                .header(json.0, json.1)
+                .body(vec![b' '; 2 << 20]),
+            413,
+            "/v1/impact",
+        ),
+        (
+            c.get(url(&format!("/v1/impact?speed={}", "1".repeat(17 << 10)))),
+            414,
+            "/v1/impact",
+        ),
+        (c.post(url("/v1/impact")).body("{}"), 415, "/v1/impact"),
+        (
+            c.post(url("/v1/impact")).header(json.0, json.1).body("{}"),
+            422,
+            "/v1/impact",
+        ),
+        (c.get(url("/v1/impact?speed=-1")), 422, "/v1/impact"),
+    ];
+    for (request, status, instance) in cases {
+        let answer = crate::helpers::TestApp::read(request.send().await.expect("sent")).await;
+        answer.assert_problem(status);
+        assert_eq!(answer.body["instance"], instance, "{}", answer.text);
+    }
+    let batch = app
+        .post(
+            "/v1/batch",
+            json!({"items": [{"analysis": "impact", "input": {}}]}),
+        )
+        .await;
+    assert_eq!(
+        batch.body["results"][0]["body"]["instance"], "/v1/impact",
+        "{}",
+        batch.text
+    );
+}

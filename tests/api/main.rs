@@ -18,6 +18,7 @@ mod limits;
 mod meaning;
 mod nonviscous;
 mod plots;
+mod readme;
 mod service;
 mod shutdown;
 mod stability;

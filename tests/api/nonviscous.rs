@@ -34,6 +34,15 @@ async fn rao_example_2_15_pulley_with_a_band_brake() {
         "six half periods",
     );
     assert_eq!(a.body["properties"]["kind"], "torsional");
+    // The torsional names beside the translational ones kept for existing clients.
+    let p = &a.body["properties"];
+    assert_close(&p["moment_of_inertia"], 25.0, 0.0, "J");
+    assert_close(&p["torsional_stiffness"], kt, 1e-9, "kt");
+    assert_eq!(p["torsional_damping"], 0.0, "{}", a.text);
+    assert_eq!(p["moment_of_inertia"], p["mass"]);
+    assert_eq!(p["torsional_stiffness"], p["stiffness"]);
+    assert_close(&f["torque"], 400.0, 0.0, "friction torque");
+    assert_eq!(f["torque"], f["force"]);
     assert_close(
         &a.body["response"]["peak"]["displacement"],
         6f64.to_radians(),
@@ -53,7 +62,8 @@ async fn rao_example_2_15_pulley_with_a_band_brake() {
 #[tokio::test]
 async fn friction_by_coefficient_and_normal_force() {
     let app = spawn_app().await;
-    // μN = 0.1·98.0665 N; k = 1000 N/m: each half cycle loses 2μN/k.
+    // μN = 0.1·98.0665 N; k = 1000 N/m: each half cycle loses 2μN/k. A translational system
+    // has no torsional names.
     let a = app
         .post(
             FREE,
@@ -64,6 +74,18 @@ async fn friction_by_coefficient_and_normal_force() {
         .await;
     assert_eq!(a.status, 200, "{}", a.text);
     let f = &a.body["response"]["friction"];
+    assert_eq!(f["torque"], serde_json::Value::Null);
+    for name in [
+        "moment_of_inertia",
+        "torsional_stiffness",
+        "torsional_damping",
+    ] {
+        assert_eq!(
+            a.body["properties"][name],
+            serde_json::Value::Null,
+            "{name}"
+        );
+    }
     let drop = 2.0 * 9.806_65 / 1000.0;
     // 0.05 − n·drop ≤ F/k first at n = 3 (0.05 − 0.0588 < 0.0098).
     let n = f["half_cycles"].as_u64().unwrap();

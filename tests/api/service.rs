@@ -259,7 +259,15 @@ async fn metrics_count_requests_per_route_and_status() {
     app.get("/nope").await;
     let m = app.get("/metrics").await;
     assert_eq!(m.status, 200);
-    assert!(m.content_type().starts_with("text/plain; version=0.0.4"));
+    // Served exactly as the spec documents it.
+    let spec = app.get("/openapi.json").await;
+    let documented = spec.body["paths"]["/metrics"]["get"]["responses"]["200"]["content"]
+        .as_object()
+        .expect("the spec documents /metrics' content")
+        .keys()
+        .cloned()
+        .collect::<Vec<_>>();
+    assert_eq!(documented, [m.content_type()]);
     for line in [
         r#"http_requests_total{route="/health",method="GET",status="200"} 1"#,
         r#"http_requests_total{route="/v1/free-response",method="POST",status="200"} 1"#,

@@ -1,0 +1,326 @@
+//! Every example in the README, run against the real server and compared with the answer shown.
+//!
+//! An example is a ```` ```sh ```` block whose command is `curl … localhost:8080…`, followed by
+//! the block of its answer (```` ```json ```` or ```` ```text ````). The shown answer is compared
+//! with the served one:
+//!
+//! - numbers to 12 significant digits (relative 1e-12), everything else exactly;
+//! - an object lists every member of the answer, unless it has a member `"..."` (its value is
+//!   a comment for the reader): then the members not shown are elided;
+//! - the string `"..."` stands for any value;
+//! - arrays have the answer's length;
+//! - CSV text is compared line by line and cell by cell (numbers as above).
+//!
+//! So the README cannot drift from the service without this test failing.
+
+use crate::helpers::spawn_app;
+use serde_json::Value;
+use std::process::Command;
+
+const ELIDED: &str = "...";
+
+fn readme() -> String {
+    std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).expect("README.md")
+}
+
+/// The fenced blocks of a Markdown text as (info string, body), in order.
+fn fenced_blocks(markdown: &str) -> Vec<(String, String)> {
+    let mut blocks = Vec::new();
+    let mut open: Option<(String, String)> = None;
+    for line in markdown.lines() {
+        let trimmed = line.trim_start();
+        match open.as_mut() {
+            None if trimmed.starts_with("```") => {
+                open = Some((
+                    trimmed.trim_start_matches('`').trim().to_string(),
+                    String::new(),
+                ));
+            }
+            None => {}
+            Some(_) if trimmed.starts_with("```") => blocks.extend(open.take()),
+            Some((_, body)) => {
+                body.push_str(line);
+                body.push('\n');
+            }
+        }
+    }
+    blocks
+}
+
+/// A shell command's words: single and double quotes, backslash escapes, `\` + newline joins.
+fn shell_words(command: &str) -> Vec<String> {
+    let mut words = Vec::new();
+    let mut word: Option<String> = None;
+    let mut chars = command.chars().peekable();
+    while let Some(c) = chars.next() {
+        match c {
+            '\'' => {
+                let w = word.get_or_insert_with(String::new);
+                for c in chars.by_ref() {
+                    if c == '\'' {
+                        break;
+                    }
+                    w.push(c);
+                }
+            }
+            '"' => {
+                let w = word.get_or_insert_with(String::new);
+                while let Some(c) = chars.next() {
+                    match c {
+                        '"' => break,
+                        '\\' => w.extend(chars.next()),
+                        c => w.push(c),
+                    }
+                }
+            }
+            '\\' => match chars.next() {
+                Some('\n') | None => {}
+                Some(c) => word.get_or_insert_with(String::new).push(c),
+            },
+            c if c.is_whitespace() => words.extend(word.take()),
+            c => word.get_or_insert_with(String::new).push(c),
+        }
+    }
+    words.extend(word);
+    words
+}
+
+/// One README example: the request a curl command makes, and the answer shown after it.
+struct Example {
+    line: String,
+    url: String,
+    headers: Vec<(String, String)>,
+    body: Option<String>,
+    shown: String,
+    shown_kind: String,
+}
+
+fn examples(markdown: &str) -> Vec<Example> {
+    let blocks = fenced_blocks(markdown);
+    let mut examples = Vec::new();
+    for (i, (info, command)) in blocks.iter().enumerate() {
+        if info != "sh" || !command.trim_start().starts_with("curl ") {
+            continue;
+        }
+        let (kind, shown) = blocks
+            .get(i + 1)
+            .filter(|(kind, _)| kind == "json" || kind == "text")
+            .unwrap_or_else(|| panic!("the example `{command}` has no answer after it"));
+        let words = shell_words(command);
+        let mut url = None;
+        let mut headers = Vec::new();
+        let mut body = None;
+        let mut args = words.iter().skip(1);
+        while let Some(arg) = args.next() {
+            match arg.as_str() {
+                "-s" => {}
+                "-H" => {
+                    let header = args.next().expect("-H takes a header");
+                    let (name, value) = header.split_once(':').expect("a header is name: value");
+                    headers.push((name.trim().to_string(), value.trim().to_string()));
+                }
+                "-d" => body = Some(args.next().expect("-d takes a body").clone()),
+                other if other.starts_with("localhost:8080/") => url = Some(other.to_string()),
+                other => {
+                    panic!("the example `{command}` uses `{other}`, which this test cannot run")
+                }
+            }
+        }
+        examples.push(Example {
+            line: command.lines().next().unwrap_or_default().to_string(),
+            url: url.unwrap_or_else(|| panic!("the example `{command}` names no URL")),
+            headers,
+            body,
+            shown: shown.clone(),
+            shown_kind: kind.clone(),
+        });
+    }
+    examples
+}
+
+fn numbers_agree(shown: f64, served: f64) -> bool {
+    shown == served || (shown - served).abs() <= 1e-12 * shown.abs().max(served.abs())
+}
+
+/// Where the served JSON differs from the shown one, by JSON pointer.
+fn json_differences(shown: &Value, served: &Value, at: &str, out: &mut Vec<String>) {
+    match (shown, served) {
+        (Value::String(s), _) if s == ELIDED => {}
+        (Value::Object(shown), Value::Object(served)) => {
+            for (key, value) in shown {
+                if key == ELIDED {
+                    continue;
+                }
+                match served.get(key) {
+                    Some(got) => json_differences(value, got, &format!("{at}/{key}"), out),
+                    None => out.push(format!("{at}/{key}: shown, but not in the answer")),
+                }
+            }
+            if !shown.contains_key(ELIDED) {
+                for key in served.keys().filter(|k| !shown.contains_key(*k)) {
+                    out.push(format!(
+                        "{at}/{key}: in the answer ({}), not shown and no \"...\" member",
+                        served[key]
+                    ));
+                }
+            }
+        }
+        (Value::Array(shown), Value::Array(served)) => {
+            if shown.len() != served.len() {
+                out.push(format!(
+                    "{at}: {} items shown, {} served",
+                    shown.len(),
+                    served.len()
+                ));
+            }
+            for (i, (s, g)) in shown.iter().zip(served).enumerate() {
+                json_differences(s, g, &format!("{at}/{i}"), out);
+            }
+        }
+        (Value::Number(s), Value::Number(g)) => {
+            let (s, g) = (
+                s.as_f64().unwrap_or(f64::NAN),
+                g.as_f64().unwrap_or(f64::NAN),
+            );
+            if !numbers_agree(s, g) {
+                out.push(format!("{at}: shown {s}, served {g}"));
+            }
+        }
+        (s, g) if s == g => {}
+        (s, g) => out.push(format!("{at}: shown {s}, served {g}")),
+    }
+}
+
+fn text_differences(shown: &str, served: &str, out: &mut Vec<String>) {
+    let (shown, served): (Vec<_>, Vec<_>) = (shown.lines().collect(), served.lines().collect());
+    if shown.len() != served.len() {
+        out.push(format!(
+            "{} lines shown, {} served",
+            shown.len(),
+            served.len()
+        ));
+    }
+    for (n, (s, g)) in shown.iter().zip(&served).enumerate() {
+        let (s_cells, g_cells): (Vec<_>, Vec<_>) = (s.split(',').collect(), g.split(',').collect());
+        let agree = s_cells.len() == g_cells.len()
+            && s_cells.iter().zip(&g_cells).all(|(a, b)| {
+                match (a.parse::<f64>(), b.parse::<f64>()) {
+                    (Ok(a), Ok(b)) => numbers_agree(a, b),
+                    _ => a == b,
+                }
+            });
+        if !agree {
+            out.push(format!("line {}: shown `{s}`, served `{g}`", n + 1));
+        }
+    }
+}
+
+#[test]
+fn the_comparison_catches_what_it_must() {
+    let served: Value = serde_json::json!({"a": 1.0, "b": {"c": [1, 2], "d": "x"}, "e": null});
+    let differences = |shown: Value| {
+        let mut out = Vec::new();
+        json_differences(&shown, &served, "", &mut out);
+        out
+    };
+    assert!(
+        differences(serde_json::json!({"a": 1.0, "b": {"...": "", "c": [1, 2]}, "e": null}))
+            .is_empty()
+    );
+    assert!(differences(serde_json::json!({"a": "...", "b": "...", "e": null})).is_empty());
+    // A member left out without "...", a wrong number at the 11th digit, a short array.
+    assert_eq!(
+        differences(serde_json::json!({"a": 1.0, "b": "..."})).len(),
+        1
+    );
+    assert_eq!(
+        differences(serde_json::json!({"a": 1.00000000001, "b": "...", "e": null})).len(),
+        1
+    );
+    assert_eq!(
+        differences(serde_json::json!({"...": "", "b": {"...": "", "c": [1]}})).len(),
+        1
+    );
+    let mut out = Vec::new();
+    text_differences("t,x\n0.0,1.0\n", "t,x\n0.0,1.0000000000001\n", &mut out);
+    assert!(out.is_empty(), "{out:?}");
+    text_differences("t,x\n0.0,1.0\n", "t,x\n0.0,1.01\n", &mut out);
+    assert_eq!(out.len(), 1);
+}
+
+#[tokio::test]
+async fn every_readme_example_answers_as_shown() {
+    let readme = readme();
+    let examples = examples(&readme);
+    assert!(
+        examples.len() >= 17,
+        "found only {} curl examples in the README",
+        examples.len()
+    );
+    let app = spawn_app().await;
+    let mut failures = Vec::new();
+    for example in &examples {
+        let url = example.url.replacen("localhost:8080", &app.base, 1);
+        let mut request = match example.body {
+            Some(ref body) => app.client.post(&url).body(body.clone()),
+            None => app.client.get(&url),
+        };
+        for (name, value) in &example.headers {
+            request = request.header(name, value);
+        }
+        let response = request
+            .send()
+            .await
+            .expect("the example's request was sent");
+        let served = response.text().await.expect("the answer was read");
+        let mut out = Vec::new();
+        if example.shown_kind == "json" {
+            let shown: Value = serde_json::from_str(&example.shown).unwrap_or_else(|e| {
+                panic!("the answer shown for `{}` is not JSON: {e}", example.line)
+            });
+            match serde_json::from_str::<Value>(&served) {
+                Ok(served) => json_differences(&shown, &served, "", &mut out),
+                Err(_) => out.push(format!("the answer is not JSON: {served}")),
+            }
+        } else {
+            text_differences(&example.shown, &served, &mut out);
+        }
+        if !out.is_empty() {
+            failures.push(format!(
+                "`{}`:\n  {}\n  served: {served}",
+                example.line,
+                out.join("\n  ")
+            ));
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "README examples that no longer answer as shown:\n{}",
+        failures.join("\n")
+    );
+}
+
+/// The `--help` shown in the README is the binary's, word for word.
+#[test]
+fn the_readme_shows_the_binarys_help() {
+    let readme = readme();
+    let blocks = fenced_blocks(&readme);
+    let shown = blocks
+        .windows(2)
+        .find(|pair| pair[0].0 == "sh" && pair[0].1.trim() == "target/release/vibration-api --help")
+        .map(|pair| pair[1].1.clone())
+        .expect("the README shows `target/release/vibration-api --help` and its output");
+    // With no environment: a variable that is set (HOST, PORT) would show in the help.
+    let output = Command::new(env!("CARGO_BIN_EXE_vibration-api"))
+        .arg("--help")
+        .env_clear()
+        .output()
+        .expect("the binary runs");
+    assert!(output.status.success());
+    let help = String::from_utf8(output.stdout).expect("UTF-8 help");
+    assert_eq!(
+        shown.trim_end(),
+        help.trim_end(),
+        "the README's --help is out of date"
+    );
+}
