@@ -324,3 +324,277 @@ fn the_readme_shows_the_binarys_help() {
         "the README's --help is out of date"
     );
 }
+
+/// The field tables of each analysis, generated from the spec (so that they say what the spec
+/// says): in the README between `<!-- fields: <analysis> -->` and `<!-- /fields -->`.
+/// Regenerate with `UPDATE_README=1 cargo test --test api readme`.
+#[test]
+fn the_readme_field_tables_are_the_specs() {
+    let spec: Value = serde_json::from_str(
+        &std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/openapi/openapi.json"))
+            .expect("openapi/openapi.json"),
+    )
+    .expect("the spec is JSON");
+    let readme = readme();
+    let mut updated = String::new();
+    let mut rest = readme.as_str();
+    let mut seen = Vec::new();
+    while let Some((before, after)) = rest.split_once("<!-- fields: ") {
+        let (analysis, after) = after
+            .split_once(" -->")
+            .expect("a fields marker ends with -->");
+        let (_, after) = after
+            .split_once("<!-- /fields -->")
+            .expect("a fields marker is closed by <!-- /fields -->");
+        updated.push_str(before);
+        updated.push_str(&format!("<!-- fields: {analysis} -->\n"));
+        updated.push_str(&field_tables(&spec, analysis));
+        updated.push_str("<!-- /fields -->");
+        seen.push(analysis.to_string());
+        rest = after;
+    }
+    updated.push_str(rest);
+    // Every analysis has its tables.
+    let analyses: Vec<String> = spec["paths"]
+        .as_object()
+        .expect("paths")
+        .iter()
+        .filter(|(path, item)| path.starts_with("/v1/") && item.get("post").is_some())
+        .map(|(path, _)| path["/v1/".len()..].to_string())
+        .collect();
+    for analysis in &analyses {
+        assert!(
+            seen.contains(analysis),
+            "the README has no field tables for {analysis}: add `<!-- fields: {analysis} --><!-- /fields -->` to its section"
+        );
+    }
+    if std::env::var_os("UPDATE_README").is_some() {
+        std::fs::write(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md"), &updated)
+            .expect("README.md written");
+        return;
+    }
+    assert!(
+        updated == readme,
+        "the README's field tables differ from the spec: run `UPDATE_README=1 cargo test --test api readme`"
+    );
+}
+
+/// A schema with its `$ref` followed.
+fn resolved<'a>(spec: &'a Value, schema: &'a Value) -> &'a Value {
+    let mut schema = schema;
+    for _ in 0..8 {
+        match schema["$ref"].as_str() {
+            Some(r) => {
+                schema = spec
+                    .pointer(r.trim_start_matches('#'))
+                    .unwrap_or(&Value::Null)
+            }
+            None => break,
+        }
+    }
+    schema
+}
+
+/// The object schema among a schema and its `oneOf` alternatives.
+fn object_schema<'a>(spec: &'a Value, schema: &'a Value) -> Option<&'a Value> {
+    let schema = resolved(spec, schema);
+    if schema.get("properties").is_some() {
+        return Some(schema);
+    }
+    schema["oneOf"]
+        .as_array()?
+        .iter()
+        .map(|alt| resolved(spec, alt))
+        .find(|alt| alt.get("properties").is_some())
+}
+
+/// Rows (dotted name, required, description) of an object's fields, nested objects flattened
+/// to three levels; `skip` names the prefixes documented elsewhere (the system object, the
+/// properties block), whose own row is kept.
+fn field_rows(
+    spec: &Value,
+    schema: &Value,
+    prefix: &str,
+    skip: &[&str],
+    trail: &mut Vec<String>,
+    rows: &mut Vec<(String, bool, String)>,
+) {
+    let Some(object) = object_schema(spec, schema) else {
+        return;
+    };
+    let required: Vec<&str> = object["required"]
+        .as_array()
+        .map(|r| r.iter().filter_map(Value::as_str).collect())
+        .unwrap_or_default();
+    let Some(properties) = object["properties"].as_object() else {
+        return;
+    };
+    for (name, field) in properties {
+        let dotted = format!("{prefix}{name}");
+        let target = resolved(spec, field);
+        // utoipa writes the doc of an optional nested object beside the `$ref` in its `oneOf`.
+        let beside_ref = field["oneOf"]
+            .as_array()
+            .and_then(|alts| alts.iter().find_map(|alt| alt["description"].as_str()));
+        let description = field["description"]
+            .as_str()
+            .or(beside_ref)
+            .or(target["description"].as_str())
+            .or_else(|| object_schema(spec, field).and_then(|o| o["description"].as_str()))
+            .unwrap_or("");
+        // The first paragraph: the rest is the spec's note on units, said once in the README.
+        let description = description
+            .split("\n\n")
+            .next()
+            .unwrap_or("")
+            .replace('\n', " ")
+            .replace('|', "\\|");
+        rows.push((
+            dotted.clone(),
+            required.contains(&name.as_str()),
+            description,
+        ));
+        let reference = field["$ref"]
+            .as_str()
+            .map(str::to_string)
+            .unwrap_or_default();
+        if skip.contains(&dotted.as_str()) || trail.len() >= 2 || trail.contains(&reference) {
+            continue;
+        }
+        trail.push(reference);
+        let nested = if target["type"] == "array" || target["items"].is_object() {
+            &target["items"]
+        } else {
+            field
+        };
+        field_rows(spec, nested, &format!("{dotted}."), skip, trail, rows);
+        trail.pop();
+    }
+}
+
+fn field_tables(spec: &Value, analysis: &str) -> String {
+    if analysis == "properties" {
+        // The block every answer about a system carries, documented once.
+        let mut rows = Vec::new();
+        let schema = serde_json::json!({"$ref": "#/components/schemas/Properties"});
+        field_rows(
+            spec,
+            &schema,
+            "properties.",
+            &[],
+            &mut Vec::new(),
+            &mut rows,
+        );
+        let mut out = String::from("| field | meaning, unit |\n| --- | --- |\n");
+        for (name, _, description) in rows {
+            out.push_str(&format!("| `{name}` | {description} |\n"));
+        }
+        return out;
+    }
+    let post = &spec["paths"][format!("/v1/{analysis}")]["post"];
+    let request = &post["requestBody"]["content"]["application/json"]["schema"];
+    let answer = &post["responses"]["200"]["content"]["application/json"]["schema"];
+    let table = |schema: &Value, skip: &[&str], with_required: bool| {
+        let mut rows = Vec::new();
+        field_rows(spec, schema, "", skip, &mut Vec::new(), &mut rows);
+        let mut out = if with_required {
+            String::from(
+                "| field | required | meaning, unit, limits, default |\n| --- | --- | --- |\n",
+            )
+        } else {
+            String::from("| field | meaning, unit |\n| --- | --- |\n")
+        };
+        for (name, required, description) in rows {
+            if with_required {
+                let required = if required { "yes" } else { "" };
+                out.push_str(&format!("| `{name}` | {required} | {description} |\n"));
+            } else {
+                out.push_str(&format!("| `{name}` | {description} |\n"));
+            }
+        }
+        out
+    };
+    format!(
+        "<details><summary>Request and answer fields</summary>\n\n{}\n{}\n</details>\n",
+        table(request, &["system", "items.input"], true),
+        table(answer, &["properties", "results.body"], false)
+    )
+}
+
+/// The client examples (```` ```python ```` and ```` ```js ````), run against the server: each
+/// prints what the README shows under it.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_readme_client_examples_print_what_is_shown() {
+    let readme = readme();
+    let blocks = fenced_blocks(&readme);
+    let app = spawn_app().await;
+    let mut ran = 0;
+    for (language, program, args, needs) in [
+        (
+            "python",
+            "python3",
+            &["-"][..],
+            "python3 with requests (pip install requests)",
+        ),
+        (
+            "js",
+            "node",
+            &["--input-type=module", "-"][..],
+            "Node.js 18 or later",
+        ),
+    ] {
+        let (code, shown) = blocks
+            .windows(2)
+            .find(|pair| pair[0].0 == language && pair[1].0 == "text")
+            .map(|pair| (pair[0].1.clone(), pair[1].1.clone()))
+            .unwrap_or_else(|| panic!("the README has a {language} example with its output"));
+        let code = code.replace("http://localhost:8080", &app.base);
+        let run = tokio::task::spawn_blocking({
+            let args = args.to_vec();
+            move || {
+                use std::io::Write;
+                let mut child = Command::new(program)
+                    .args(&args)
+                    .stdin(std::process::Stdio::piped())
+                    .stdout(std::process::Stdio::piped())
+                    .stderr(std::process::Stdio::piped())
+                    .spawn()
+                    .ok()?;
+                child
+                    .stdin
+                    .take()
+                    .expect("stdin")
+                    .write_all(code.as_bytes())
+                    .expect("the example written to the interpreter");
+                child.wait_with_output().ok()
+            }
+        })
+        .await
+        .expect("the interpreter ran");
+        let usable = run.as_ref().filter(|out| {
+            // Missing interpreter or library: a skip outside CI, a failure under it.
+            let stderr = String::from_utf8_lossy(&out.stderr);
+            !stderr.contains("No module named 'requests'")
+        });
+        let Some(out) = usable else {
+            assert!(
+                std::env::var_os("CI").is_none(),
+                "the {language} example needs {needs}: CI must install it"
+            );
+            eprintln!("\n*** NOT RUN: the README's {language} example needs {needs} ***\n");
+            continue;
+        };
+        assert!(
+            out.status.success(),
+            "the README's {language} example failed:\n{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert_eq!(
+            String::from_utf8_lossy(&out.stdout),
+            shown,
+            "the README's {language} example printed something else"
+        );
+        ran += 1;
+    }
+    eprintln!("{ran} of 2 client examples run");
+}
