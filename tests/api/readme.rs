@@ -598,3 +598,58 @@ async fn the_readme_client_examples_print_what_is_shown() {
     }
     eprintln!("{ran} of 2 client examples run");
 }
+
+/// The plot in the README is the one its URL gives today (`UPDATE_README=1` redraws it), and
+/// every flag the README passes to the binary is one it has.
+#[tokio::test]
+async fn the_readme_plot_and_flags_are_current() {
+    let readme = readme();
+    let (_, after) = readme
+        .split_once("(`docs/forced-response.svg` is `…")
+        .expect("the README says which URL draws docs/forced-response.svg");
+    let (query, _) = after.split_once('`').expect("the URL ends with a backtick");
+    let app = spawn_app().await;
+    let drawn = app.get(query).await;
+    assert_eq!(drawn.status, 200, "{}", drawn.text);
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/forced-response.svg");
+    if std::env::var_os("UPDATE_README").is_some() {
+        std::fs::write(path, &drawn.text).expect("docs/forced-response.svg written");
+    }
+    let committed = std::fs::read_to_string(path).expect("docs/forced-response.svg");
+    assert!(
+        committed == drawn.text,
+        "docs/forced-response.svg is not what its URL draws: run `UPDATE_README=1 cargo test --test api readme`"
+    );
+
+    let help = Command::new(env!("CARGO_BIN_EXE_vibration-api"))
+        .arg("--help")
+        .env_clear()
+        .output()
+        .expect("the binary runs");
+    let help = String::from_utf8_lossy(&help.stdout);
+    // The flags of the configuration table, as `--flag`.
+    for flag in readme
+        .split("`--")
+        .skip(1)
+        .filter_map(|rest| rest.split_once('`'))
+    {
+        let flag = format!("--{}", flag.0);
+        assert!(
+            help.contains(&format!("{flag} ")),
+            "the README documents {flag}, which the binary does not have"
+        );
+    }
+    for (_, block) in fenced_blocks(&readme)
+        .iter()
+        .filter(|(kind, _)| kind == "sh")
+    {
+        for line in block.lines().filter(|l| l.contains("vibration-api --")) {
+            for flag in line.split_whitespace().filter(|w| w.starts_with("--")) {
+                assert!(
+                    help.contains(&format!("{flag} ")) || help.contains(&format!("{flag}\n")),
+                    "the README runs the binary with {flag}, which it does not have"
+                );
+            }
+        }
+    }
+}
