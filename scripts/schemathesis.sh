@@ -3,7 +3,9 @@
 # the committed openapi/openapi.json and sends them to a release server on loopback.
 #
 # Checked: no 5xx, status codes, content types, headers and bodies that conform to the spec,
-# schema-violating requests rejected. Not checked: `positive_data_acceptance`, because the
+# schema-violating requests rejected (every check, as scripts/schemathesis.toml configures them;
+# a check named on the command line would override that file). Not checked:
+# `positive_data_acceptance`, because the
 # spec cannot state the rules that make a schema-valid body meaningless ("exactly one of
 # stiffness, natural_frequency, static_deflection", "a torsional system takes no mass", a
 # sweep's `to` above its `from"): such bodies are rightly answered 422.
@@ -26,5 +28,4 @@ done
 python3 -m schemathesis.cli --config-file scripts/schemathesis.toml run openapi/openapi.json \
   --url "http://127.0.0.1:$port" \
   --max-examples "$examples" \
-  --checks all --exclude-checks positive_data_acceptance \
   --request-timeout 30

@@ -97,7 +97,12 @@ class Spec:
             for part in parts:
                 if "properties" in part or part.get("type") == "object":
                     any_object = True
-                    props.update(part.get("properties", {}))
+                    for name, schema in part.get("properties", {}).items():
+                        # A field of several alternatives may be any of theirs.
+                        if name in props:
+                            props[name] = {"oneOf": [props[name], schema]}
+                        else:
+                            props[name] = schema
                     req = set(part.get("required", []))
                     required = req if required is None else required & req
         return (props, required or set()) if any_object else None

@@ -90,7 +90,7 @@ pub struct UnbalanceCheck {
 #[derive(Debug, Serialize, ToSchema)]
 pub struct GradeCheck {
     /// The grade, e.g. `G6.3` (e·Ω ≤ 6.3 mm/s).
-    #[schema(example = "G6.3")]
+    #[schema(example = "G6.3", value_type = super::names::Grade)]
     pub grade: String,
     /// Its permissible residual unbalance U_per = G·m_r/Ω (1000·G·m/Ω g·mm with G in mm/s,
     /// m in kg, Ω in rad/s), checked.
@@ -129,7 +129,7 @@ pub struct BalancingLimitResponse {
     pub balance_quality_mm_s: Option<f64>,
     /// The coarsest ISO 21940-11 grade whose e·Ω does not exceed the allowed one (with
     /// `rotor_mass`); `null` when even G0.4 is too coarse.
-    #[schema(example = "G16")]
+    #[schema(example = "G16", value_type = Option<super::names::Grade>)]
     pub required_grade: Option<String>,
     /// The `balance_grade` asked for, checked; `null` when none was given.
     pub grade_check: Option<GradeCheck>,
@@ -280,7 +280,8 @@ fn parse_grade(text: &str) -> Option<f64> {
     ISO_GRADES.iter().copied().find(|s| *s == g)
 }
 
-fn grade_name(g: f64) -> String {
+/// The name of an ISO grade: `G6.3`.
+pub fn grade_name(g: f64) -> String {
     format!("G{g}")
 }
 

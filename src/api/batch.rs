@@ -26,7 +26,7 @@ pub struct BatchItem {
     /// The analysis, as in its route `/v1/<analysis>`: `free-response`, `forced-response`,
     /// `base-excitation`, `rotating-imbalance`, `balancing-limit`, `damping-conversions`,
     /// `transient-response`, `impact`, `equivalent-system`, `stability`, `root-locus`.
-    #[schema(example = "forced-response")]
+    #[schema(example = "forced-response", value_type = super::names::Analysis)]
     analysis: String,
     /// Its request body, exactly as that route takes it.
     /// Example: `{"system": {"mass": 10, "stiffness": 1000}, "force": {"amplitude": 10, "frequency": 1.5}}`.
@@ -53,7 +53,7 @@ static ITEM_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<BatchI
 #[derive(Debug, Serialize, ToSchema)]
 pub struct BatchResult {
     /// The analysis asked for.
-    #[schema(example = "damping-conversions")]
+    #[schema(example = "damping-conversions", value_type = super::names::Analysis)]
     pub analysis: String,
     /// The HTTP status its route gives (200, or the problem's status).
     #[schema(example = 200)]

@@ -157,9 +157,12 @@ pub struct BeamMassInput {
     #[schema(inline)]
     mass: Qty,
     /// `cantilever` (33/140 of it), `simply_supported` (17/35) or `fixed_fixed` (13/35).
-    #[schema(example = "cantilever")]
+    #[schema(example = "cantilever", value_type = super::names::Support)]
     support: String,
 }
+
+/// The supports of a beam whose mass is added.
+pub const SUPPORTS: [&str; 3] = ["cantilever", "simply_supported", "fixed_fixed"];
 
 /// A uniform disc on the shaft.
 #[derive(ToSchema)]
@@ -288,7 +291,7 @@ pub struct SystemOutput {
 #[derive(Debug, Serialize, ToSchema)]
 pub struct EquivalentResponse {
     /// `translational` or `torsional`.
-    #[schema(example = "translational")]
+    #[schema(example = "translational", value_type = super::names::Kind)]
     pub kind: &'static str,
     /// k_eq (N/m) or kt_eq (N·m/rad); `null` for a simple pendulum.
     #[schema(example = 1600.0)]
@@ -574,6 +577,7 @@ fn read_mass(r: &mut Reader, m: &Map<String, Value>) -> Option<(f64, bool)> {
             Dimension::MASS,
             "the beam's mass",
         );
+        // The names of SUPPORTS, in its order.
         let support = match b.get("support").and_then(Value::as_str) {
             Some("cantilever") => Some(Beam::Cantilever),
             Some("simply_supported") => Some(Beam::SimplySupported),

@@ -611,7 +611,7 @@ pub fn quantity_schema() -> RefOr<Schema> {
         .into()
 }
 
-const QUANTITY_DESCRIPTION: &str = "A number in SI coherent units (a frequency in Hz), or a string \
+const QUANTITY_DESCRIPTION: &str = "A number in the SI unit named above, or a string \
 \"<number> <unit>\" read against the field's dimension.";
 
 /// Rewrites the quantity fields of a generated spec into their final form.

@@ -16,11 +16,13 @@ pub mod format;
 pub mod free_response;
 pub mod impact;
 pub mod input;
+mod names;
 pub mod observe;
 pub mod plot;
 pub mod query;
 pub mod rotating_imbalance;
 pub mod serve;
+mod spec;
 pub mod stability;
 pub mod sweep;
 pub mod system;
@@ -426,7 +428,7 @@ flattened with dots (`?system.mass=10&system.stiffness=1000&force.amplitude=10`)
 `Cache-Control: public, max-age=86400`.\n\n\
 **Tracing.** Every answer carries `x-request-id` (the client's, or a generated one); \
 `GET /metrics` gives Prometheus counters and latency histograms.",
-        license(name = "MIT"),
+        license(name = "MIT", identifier = "MIT"),
     ),
     components(schemas(Problem, FieldError)),
     tags(
@@ -443,6 +445,22 @@ pub struct AppState {
     /// The routed app, for the batch route to dispatch its items to (set once built).
     routes: Arc<std::sync::OnceLock<Router>>,
 }
+
+/// The analyses, as their routes `/v1/<analysis>` and batch items name them (a test checks
+/// this list against the routes).
+pub const ANALYSES: [&str; 11] = [
+    "free-response",
+    "forced-response",
+    "base-excitation",
+    "rotating-imbalance",
+    "balancing-limit",
+    "damping-conversions",
+    "transient-response",
+    "impact",
+    "equivalent-system",
+    "stability",
+    "root-locus",
+];
 
 /// The routes with their documentation, before state and layers.
 fn documented_routes(config: &Config) -> OpenApiRouter<AppState> {
@@ -490,6 +508,7 @@ fn spec() -> &'static serde_json::Value {
         let mut value = serde_json::to_value(&doc).unwrap_or_default();
         input::finish_quantity_fields(&mut value);
         query::document_get(&mut value);
+        spec::finish(&mut value);
         value
     });
     &SPEC

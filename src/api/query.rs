@@ -663,8 +663,13 @@ fn flatten(
         "description": description,
     });
     if list_of_objects {
-        // Arrays of objects travel as JSON (or as indexed parameters: `name.0.field`).
-        parameter["content"] = serde_json::json!({"application/json": {"schema": leaf}});
+        // Arrays of objects travel as JSON (or as indexed parameters: `name.0.field`); a
+        // parameter with `content` has its example there (OpenAPI 3.1 allows none beside it).
+        let mut media = serde_json::json!({"schema": leaf});
+        if let Some(example) = example.clone() {
+            media["example"] = example;
+        }
+        parameter["content"] = serde_json::json!({"application/json": media});
     } else {
         if leaf["type"] == "array" {
             parameter["style"] = Value::from("form");
@@ -672,7 +677,7 @@ fn flatten(
         }
         parameter["schema"] = leaf;
     }
-    if let Some(example) = example {
+    if let Some(example) = example.filter(|_| !list_of_objects) {
         parameter["example"] = example;
     }
     out.push(parameter);

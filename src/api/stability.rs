@@ -53,11 +53,11 @@ pub struct StabilityResponse {
     /// The roots, the larger real part (or positive imaginary part) first; one root when m = 0.
     pub roots: Vec<RootOutput>,
     /// `asymptotically_stable`, `marginally_stable` or `unstable`.
-    #[schema(example = "unstable")]
+    #[schema(example = "unstable", value_type = super::names::Stability)]
     pub stability: &'static str,
     /// The free motion: `decaying_oscillation`, `steady_oscillation`, `growing_oscillation`,
     /// `exponential_decay`, `settles_to_offset`, `linear_drift` or `exponential_growth`.
-    #[schema(example = "exponential_growth")]
+    #[schema(example = "exponential_growth", value_type = super::names::Motion)]
     pub motion: &'static str,
     /// Largest real part of the roots, 1/s: the rate of decay (< 0) or growth (> 0).
     #[schema(example = 2.0)]
@@ -158,12 +158,15 @@ fn coefficients_of(sys: &Sdof) -> (f64, f64, f64) {
     }
 }
 
+/// The parameters a root locus may vary.
+pub const PARAMETERS: [&str; 3] = ["mass", "damping", "stiffness"];
+
 /// The parameter a root locus varies and its range.
 #[derive(ToSchema)]
 #[allow(dead_code)]
 pub struct VaryInput {
     /// `mass`, `damping` or `stiffness` (m, c or k of the polynomial).
-    #[schema(example = "damping")]
+    #[schema(example = "damping", value_type = super::names::Parameter)]
     parameter: String,
     /// First value: with a `system`, a quantity of the parameter's dimension ("10 N*s/m");
     /// with a `polynomial`, a number.
@@ -215,7 +218,7 @@ pub struct Breakaway {
 #[derive(Debug, Serialize, ToSchema)]
 pub struct RootLocusResponse {
     /// The varied parameter.
-    #[schema(example = "damping")]
+    #[schema(example = "damping", value_type = super::names::Parameter)]
     pub parameter: &'static str,
     /// Its values (SI).
     #[schema(example = json!([0.0, 10.0, 20.0]))]
@@ -225,10 +228,10 @@ pub struct RootLocusResponse {
                               [{"re": -3.0, "im": 0.0}, {"re": -3.0, "im": 0.0}]]))]
     pub roots: Vec<Vec<RootOutput>>,
     /// Stability at each value.
-    #[schema(example = json!(["marginally_stable", "asymptotically_stable", "asymptotically_stable"]))]
+    #[schema(example = json!(["marginally_stable", "asymptotically_stable", "asymptotically_stable"]), value_type = Vec<super::names::Stability>)]
     pub stability: Vec<&'static str>,
     /// Kind of motion at each value.
-    #[schema(example = json!(["steady_oscillation", "decaying_oscillation", "exponential_decay"]))]
+    #[schema(example = json!(["steady_oscillation", "decaying_oscillation", "exponential_decay"]), value_type = Vec<super::names::Motion>)]
     pub motion: Vec<&'static str>,
     /// The breakaway (critical) point, c² = 4mk; `null` when the roots never meet.
     pub critical: Option<Breakaway>,
@@ -421,7 +424,7 @@ fn read_vary(
         other => {
             let hint = other
                 .and_then(Value::as_str)
-                .and_then(|s| closest(s, ["mass", "damping", "stiffness"]))
+                .and_then(|s| closest(s, PARAMETERS))
                 .map(|s| format!(" (did you mean \"{s}\"?)"))
                 .unwrap_or_default();
             r.error(

@@ -26,7 +26,7 @@ pub struct SweepInput {
     #[schema(example = 200, minimum = 2, maximum = 100_000)]
     points: Option<u64>,
     /// `linear` (default) or `log` (evenly spaced logarithms).
-    #[schema(example = "log")]
+    #[schema(example = "log", value_type = Option<super::names::Spacing>)]
     spacing: Option<String>,
 }
 
@@ -40,6 +40,9 @@ pub struct Sweep {
 }
 
 /// Reads `body.sweep` (optional).
+/// The spacings of a sweep.
+pub const SPACINGS: [&str; 2] = ["linear", "log"];
+
 pub fn read_sweep(r: &mut Reader, body: &Map<String, Value>, max_points: u64) -> Option<Sweep> {
     let at = "/sweep";
     let map = r.child(body, "", "sweep", &SWEEP_FIELDS)?;
@@ -50,8 +53,8 @@ pub fn read_sweep(r: &mut Reader, body: &Map<String, Value>, max_points: u64) ->
         .unwrap_or(DEFAULT_SWEEP_POINTS);
     let log = match map.get("spacing") {
         None | Some(Value::Null) => false,
-        Some(Value::String(s)) if s == "linear" => false,
-        Some(Value::String(s)) if s == "log" => true,
+        Some(Value::String(s)) if s == SPACINGS[0] => false,
+        Some(Value::String(s)) if s == SPACINGS[1] => true,
         Some(other) => {
             r.error(
                 pointer(at, "spacing"),

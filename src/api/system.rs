@@ -379,18 +379,18 @@ pub struct Properties {
     pub time_constant_s: Option<f64>,
     /// `undamped`, `underdamped`, `critically_damped`, `overdamped` (by ζ), or
     /// `non_oscillatory` when k ≤ 0.
-    #[schema(example = "underdamped")]
+    #[schema(example = "underdamped", value_type = super::names::Regime)]
     pub regime: &'static str,
     /// `asymptotically_stable` (all roots in the left half plane), `marginally_stable`
     /// (bounded, not decaying) or `unstable`.
-    #[schema(example = "asymptotically_stable")]
+    #[schema(example = "asymptotically_stable", value_type = super::names::Stability)]
     pub stability: &'static str,
     /// The two roots of m·s² + c·s + k = 0, 1/s; the one with the larger real part (or the
     /// positive imaginary part) first.
     pub roots: [Root; 2],
     /// `translational`, or `torsional`: then mass, stiffness, damping and critical_damping are
     /// J (kg·m²), kt (N·m/rad), ct and c_c (N·m·s/rad), and displacements are angles (rad).
-    #[schema(example = "translational")]
+    #[schema(example = "translational", value_type = super::names::Kind)]
     pub kind: &'static str,
     /// What the answer assumes that its inputs do not say, in words (empty when nothing): with
     /// a `loss_factor` β, that the hysteretic damping is modelled as the viscous ζ = β/2, which

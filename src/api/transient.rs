@@ -22,7 +22,8 @@ use utoipa::ToSchema;
 /// `MAX_BODY_BYTES` is larger.
 pub const TRANSIENT_MAX_BODY_BYTES: usize = 8 * 1024 * 1024;
 
-const TYPES: [&str; 11] = [
+/// The excitation types, as `type` names them.
+pub const TYPES: [&str; 11] = [
     "step",
     "ramp",
     "ramp_hold",
@@ -56,7 +57,7 @@ const TYPES: [&str; 11] = [
 pub struct ExcitationInput {
     /// One of `step`, `ramp`, `ramp_hold`, `rectangular_pulse`, `half_sine_pulse`, `harmonic`,
     /// `base_acceleration`, `base_velocity`, `base_harmonic`, `base_table`, `table`.
-    #[schema(example = "half_sine_pulse")]
+    #[schema(example = "half_sine_pulse", value_type = super::names::ExcitationType)]
     r#type: String,
     /// Force level or amplitude F0, N; or "2 kN", "50 lbf" (a torque, N·m, for a torsional
     /// system).
@@ -94,15 +95,15 @@ pub struct ExcitationInput {
     velocity: Option<Qty>,
     /// Times of a tabulated force, s (numbers, or strings with a unit); from 0, not decreasing
     /// (a repeated time is a jump); up to 100,000.
-    #[schema(example = json!([0, 0.01, 0.02]))]
-    times: Option<Vec<f64>>,
+    #[schema(example = json!([0, "10 ms", 0.02]), inline)]
+    times: Option<Vec<Qty>>,
     /// Forces at those times, N (numbers, or strings with a unit).
-    #[schema(example = json!([0, 100, 0]))]
-    forces: Option<Vec<f64>>,
+    #[schema(example = json!([0, "100 N", 0]), inline)]
+    forces: Option<Vec<Qty>>,
     /// Base accelerations at those times (base_table), m/s² (numbers, or strings with a unit
     /// such as "2 g").
-    #[schema(example = json!([0, 50, 0]))]
-    accelerations: Option<Vec<f64>>,
+    #[schema(example = json!([0, "5 g", 0]), inline)]
+    accelerations: Option<Vec<Qty>>,
 }
 
 /// Request of `POST /v1/transient-response`.
@@ -233,7 +234,7 @@ pub struct TransientResponse {
     /// Properties of the system.
     pub properties: Properties,
     /// `absolute`, or `relative_to_base` for base motion (x is then the spring deflection).
-    #[schema(example = "absolute")]
+    #[schema(example = "absolute", value_type = super::names::Coordinate)]
     pub coordinate: &'static str,
     /// Peak, largest forces, pulse end and residual vibration.
     pub response: TransientSummary,

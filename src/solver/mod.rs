@@ -197,6 +197,15 @@ pub enum Regime {
 }
 
 impl Regime {
+    /// Every regime.
+    pub const ALL: [Regime; 5] = [
+        Regime::Undamped,
+        Regime::Underdamped,
+        Regime::CriticallyDamped,
+        Regime::Overdamped,
+        Regime::NonOscillatory,
+    ];
+
     /// The API's name for the regime.
     pub fn as_str(self) -> &'static str {
         match self {
@@ -235,6 +244,13 @@ pub enum Stability {
 }
 
 impl Stability {
+    /// Every kind of stability.
+    pub const ALL: [Stability; 3] = [
+        Stability::AsymptoticallyStable,
+        Stability::MarginallyStable,
+        Stability::Unstable,
+    ];
+
     /// The API's name.
     pub fn as_str(self) -> &'static str {
         match self {

@@ -34,6 +34,17 @@ pub enum Motion {
 }
 
 impl Motion {
+    /// Every kind of motion.
+    pub const ALL: [Motion; 7] = [
+        Motion::DecayingOscillation,
+        Motion::SteadyOscillation,
+        Motion::GrowingOscillation,
+        Motion::ExponentialDecay,
+        Motion::SettlesToOffset,
+        Motion::LinearDrift,
+        Motion::ExponentialGrowth,
+    ];
+
     /// The API's name.
     pub fn as_str(self) -> &'static str {
         match self {

@@ -110,7 +110,11 @@ fn every_get_parameter_has_a_description_and_an_example() {
             if p["description"].as_str().is_none_or(str::is_empty) {
                 missing.push(format!("{path} {name}: no description"));
             }
-            if p.get("example").is_none() {
+            // A parameter given as JSON (`content`) has its example in its media type.
+            let in_content = p["content"]
+                .as_object()
+                .is_some_and(|c| c.values().all(|m| m.get("example").is_some()));
+            if p.get("example").is_none() && !in_content {
                 missing.push(format!("{path} {name}: no example"));
             }
         }
