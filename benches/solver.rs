@@ -118,6 +118,7 @@ fn plots(c: &mut Criterion) {
             let figure = Curves {
                 title: "Forced response".into(),
                 frequency_hz: &hz,
+                x_log: true,
                 magnitude: ("amplitude [m]", "amplitude", Values::Optional(&amp)),
                 phase_deg: &phase,
                 resonance_hz: Some(1.588),

@@ -265,15 +265,17 @@ pub async fn base_excitation(JsonBody(body, ctx): JsonBody) -> Result<Response, 
         "base/frequency"
     };
     // The cost: one evaluation and one row per frequency.
-    let weight = sweep.as_ref().map_or(1, |s| s.hz.len() as u64);
+    let weight = sweep.as_ref().map_or(1, |s| s.values.len() as u64);
     let format = ctx.format;
+    // A log sweep is drawn on log axes.
+    let log = sweep.as_ref().is_some_and(Sweep::is_log);
     ctx.run(weight, move |_| {
         let answer = solve(&sys, y, hz, frequency_field, sweep, limit)?;
         sweep_answer(
             format,
             &answer,
             answer.sweep.as_ref(),
-            |sw| svg_response(&figure(&sys, &answer, sw)),
+            |sw| svg_response(&figure(&sys, &answer, sw, log)),
             |sw| {
                 csv_response(
                     &[
@@ -301,7 +303,12 @@ pub async fn base_excitation(JsonBody(body, ctx): JsonBody) -> Result<Response, 
 
 /// The sweep's plot: transmissibility and phase, with the resonance and the frequency above
 /// which the mount isolates (r = √2) marked.
-fn figure<'a>(sys: &Sdof, answer: &BaseExcitationResponse, sw: &'a BaseSweep) -> Figure<'a> {
+fn figure<'a>(
+    sys: &Sdof,
+    answer: &BaseExcitationResponse,
+    sw: &'a BaseSweep,
+    x_log: bool,
+) -> Figure<'a> {
     let fn_hz = sys.natural_frequency().map(|w| w / TAU);
     let mut figure = Curves {
         title: format!(
@@ -309,6 +316,7 @@ fn figure<'a>(sys: &Sdof, answer: &BaseExcitationResponse, sw: &'a BaseSweep) ->
             system_caption(sys.damping_ratio(), fn_hz)
         ),
         frequency_hz: &sw.frequency_hz,
+        x_log,
         magnitude: (
             "transmissibility X/Y",
             "transmissibility",
@@ -437,7 +445,7 @@ fn solve(
     };
     let (rr, tr) = base_resonance(zeta);
     let sweep = sweep.map(|s| {
-        let ratios: Vec<f64> = s.hz.iter().map(|f| TAU * f / wn).collect();
+        let ratios: Vec<f64> = s.values.iter().map(|f| TAU * f / wn).collect();
         let ts: Vec<Option<f64>> = ratios.iter().map(|&q| transmissibility(q, zeta)).collect();
         BaseSweep {
             absolute_amplitude: ts.iter().map(|t| t.map(|t| t * y)).collect(),
@@ -451,7 +459,7 @@ fn solve(
                 .collect(),
             transmissibility: ts,
             frequency_ratio: ratios,
-            frequency_hz: s.hz,
+            frequency_hz: s.values,
         }
     });
     let limit = limit.map(|l| {

@@ -12,7 +12,7 @@ use super::system::{Accept, Properties, SystemInput, load_dimensions, read_syste
 use crate::solver::Sdof;
 use crate::solver::harmonic::{
     amplification, band_over, force_resonance, least_damping_for_peak, phase_lag,
-    require_steady_state,
+    require_steady_state, transmissibility,
 };
 use axum::response::Response;
 use serde::Serialize;
@@ -270,15 +270,17 @@ pub async fn forced_response(JsonBody(body, ctx): JsonBody) -> Result<Response, 
         f0.ok_or_else(ApiError::internal)?,
     );
     // The cost: one evaluation and one row per frequency.
-    let weight = sweep.as_ref().map_or(1, |s| s.hz.len() as u64);
+    let weight = sweep.as_ref().map_or(1, |s| s.values.len() as u64);
     let format = ctx.format;
+    // A log sweep is drawn on log axes.
+    let log = sweep.as_ref().is_some_and(Sweep::is_log);
     ctx.run(weight, move |_| {
         let answer = solve(&sys, f0, freq, sweep, limit)?;
         sweep_answer(
             format,
             &answer,
             answer.sweep.as_ref(),
-            |sw| svg_response(&curves(&sys, &answer, sw).figure()),
+            |sw| svg_response(&curves(&sys, &answer, sw, log).figure()),
             |sw| {
                 let torsional = sys.is_torsional();
                 csv_response(
@@ -308,7 +310,12 @@ pub async fn forced_response(JsonBody(body, ctx): JsonBody) -> Result<Response, 
 }
 
 /// The sweep's plot: the amplitude (the amplification without a stiffness) and the phase.
-fn curves<'a>(sys: &Sdof, answer: &ForcedResponseResponse, sw: &'a ForcedSweep) -> Curves<'a> {
+fn curves<'a>(
+    sys: &Sdof,
+    answer: &ForcedResponseResponse,
+    sw: &'a ForcedSweep,
+    x_log: bool,
+) -> Curves<'a> {
     let torsional = sys.is_torsional();
     let magnitude = if answer.static_deflection.is_some() {
         (
@@ -336,6 +343,7 @@ fn curves<'a>(sys: &Sdof, answer: &ForcedResponseResponse, sw: &'a ForcedSweep) 
             )
         ),
         frequency_hz: &sw.frequency_hz,
+        x_log,
         magnitude,
         phase_deg: &sw.phase_lag_deg,
         resonance_hz: answer.resonance.as_ref().map(|r| r.frequency_hz),
@@ -381,7 +389,9 @@ fn solve(
                 amplitude: x_static.map(|x| x * h),
                 phase_lag_rad: psi,
                 phase_lag_deg: psi.to_degrees(),
-                transmitted_force: f0 * h * (1.0 + (2.0 * zeta * r).powi(2)).sqrt(),
+                // F_T = F0·H·√(1 + (2ζr)²) = F0·T(r): the solver's form, which does not
+                // overflow where (2ζr)² would.
+                transmitted_force: f0 * transmissibility(r, zeta).ok_or_else(ApiError::internal)?,
             })
         })
         .transpose()?;
@@ -393,7 +403,7 @@ fn solve(
         amplitude: h.zip(x_static).map(|(h, x)| h * x),
     });
     let sweep = sweep.map(|s| {
-        let ratios: Vec<f64> = s.hz.iter().map(|hz| TAU * hz / wn).collect();
+        let ratios: Vec<f64> = s.values.iter().map(|hz| TAU * hz / wn).collect();
         let amps: Vec<Option<f64>> = ratios.iter().map(|&r| amplification(r, zeta)).collect();
         ForcedSweep {
             amplitude: amps
@@ -406,7 +416,7 @@ fn solve(
                 .collect(),
             amplification: amps,
             frequency_ratio: ratios,
-            frequency_hz: s.hz,
+            frequency_hz: s.values,
         }
     });
     let limit = match (limit, x_static) {

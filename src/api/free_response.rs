@@ -512,14 +512,9 @@ fn with_friction(
         Some((t, _)) if t > 0.0 => t * 1.1,
         _ => free_window,
     });
-    let last = points.saturating_sub(1).max(1) as f64;
     let mut series = Series::default();
     for i in 0..points {
-        let t = if i + 1 == points {
-            duration
-        } else {
-            duration * (i as f64 / last)
-        };
+        let t = crate::solver::grid::time(duration, i, points);
         let (x, v, a) = motion.state(t);
         series.time.push(t);
         series.displacement.push(x);

@@ -115,6 +115,8 @@ pub struct Curves<'a> {
     pub title: String,
     /// The frequencies, Hz.
     pub frequency_hz: &'a [f64],
+    /// Whether the sweep is log-spaced: then both axes are logarithmic.
+    pub x_log: bool,
     /// The magnitude's axis label (with unit), legend name and values.
     pub magnitude: (&'static str, &'static str, Values<'a>),
     /// The phase lag, degrees.
@@ -128,7 +130,7 @@ pub struct Curves<'a> {
 impl<'a> Curves<'a> {
     /// The figure: magnitude over phase, log axes for a log-spaced sweep.
     pub fn figure(self) -> Figure<'a> {
-        let log = is_log_spaced(self.frequency_hz);
+        let log = self.x_log;
         let resonance: Vec<(f64, String)> = self
             .resonance_hz
             .map(|f| (f, format!("resonance {} Hz", short(f))))
@@ -204,16 +206,6 @@ pub fn system_caption(damping_ratio: Option<f64>, natural_frequency_hz: Option<f
         parts.push(format!("fn = {} Hz", short(f)));
     }
     parts.join(", ")
-}
-
-/// Whether frequencies are log-spaced (constant ratio), so that they plot on a log axis.
-pub fn is_log_spaced(x: &[f64]) -> bool {
-    if x.len() < 3 || x.iter().any(|&v| v <= 0.0) {
-        return false;
-    }
-    let first = x[1] / x[0];
-    let last = x[x.len() - 1] / x[x.len() - 2];
-    first > 1.0 && ((first - last) / first).abs() < 1e-6
 }
 
 /// An SVG answer.
@@ -639,10 +631,7 @@ mod tests {
     }
 
     #[test]
-    fn log_spacing_and_ranges() {
-        assert!(is_log_spaced(&[0.1, 1.0, 10.0, 100.0]));
-        assert!(!is_log_spaced(&[1.0, 2.0, 3.0, 4.0]));
-        assert!(!is_log_spaced(&[0.0, 1.0, 10.0]));
+    fn ranges() {
         assert_eq!(range([2.0, 2.0].into_iter(), false), (1.8, 2.2));
         let (lo, hi) = range([-f64::MAX, f64::MAX].into_iter(), false);
         assert!((hi - lo).is_finite());

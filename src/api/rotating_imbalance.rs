@@ -9,7 +9,7 @@ use super::sweep::{Sweep, SweepInput, read_sweep, required_frequency, required_p
 use super::system::{Accept, Properties, SystemInput, read_system, require_translational};
 use crate::solver::Sdof;
 use crate::solver::harmonic::{
-    amplification, imbalance_resonance, phase_lag, require_steady_state,
+    amplification, imbalance_resonance, phase_lag, require_steady_state, transmissibility,
 };
 use crate::units::Dimension;
 use axum::response::Response;
@@ -213,15 +213,17 @@ pub async fn rotating_imbalance(JsonBody(body, ctx): JsonBody) -> Result<Respons
         return Err(ApiError::internal());
     };
     // The cost: one evaluation and one row per frequency.
-    let weight = sweep.as_ref().map_or(1, |s| s.hz.len() as u64);
+    let weight = sweep.as_ref().map_or(1, |s| s.values.len() as u64);
     let format = ctx.format;
+    // A log sweep is drawn on log axes.
+    let log = sweep.as_ref().is_some_and(Sweep::is_log);
     ctx.run(weight, move |_| {
         let answer = solve(&sys, u, hz, sweep)?;
         sweep_answer(
             format,
             &answer,
             answer.sweep.as_ref(),
-            |sw| svg_response(&figure(&sys, &answer, sw)),
+            |sw| svg_response(&figure(&sys, &answer, sw, log)),
             |sw| {
                 csv_response(
                     &[
@@ -253,6 +255,7 @@ fn figure<'a>(
     sys: &Sdof,
     answer: &RotatingImbalanceResponse,
     sw: &'a ImbalanceSweep,
+    x_log: bool,
 ) -> Figure<'a> {
     let mut figure = Curves {
         title: format!(
@@ -263,6 +266,7 @@ fn figure<'a>(
             )
         ),
         frequency_hz: &sw.frequency_hz,
+        x_log,
         magnitude: (
             "amplitude [m]",
             "amplitude",
@@ -357,7 +361,11 @@ fn solve(
                 velocity_amplitude: w * x,
                 acceleration_amplitude: w * w * x,
                 centrifugal_force: u * w * w,
-                transmitted_force: u * w * w * h * (1.0 + (2.0 * zeta * r).powi(2)).sqrt(),
+                // U·Ω²·H·√(1 + (2ζr)²) = U·Ω²·T(r), in the solver's overflow-safe form.
+                transmitted_force: u
+                    * w
+                    * w
+                    * transmissibility(r, zeta).ok_or_else(ApiError::internal)?,
             })
         })
         .transpose()?;
@@ -369,13 +377,13 @@ fn solve(
         amplitude: h.map(|h| h * e),
     });
     let sweep = sweep.map(|s| {
-        let ratios: Vec<f64> = s.hz.iter().map(|f| TAU * f / wn).collect();
+        let ratios: Vec<f64> = s.values.iter().map(|f| TAU * f / wn).collect();
         let amps: Vec<Option<f64>> = ratios
             .iter()
             .map(|&r| amplification(r, zeta).map(|h| r * r * h))
             .collect();
         ImbalanceSweep {
-            frequency_rpm: s.hz.iter().map(|f| 60.0 * f).collect(),
+            frequency_rpm: s.values.iter().map(|f| 60.0 * f).collect(),
             amplitude: amps.iter().map(|a| a.map(|a| a * e)).collect(),
             phase_lag_deg: ratios
                 .iter()
@@ -383,7 +391,7 @@ fn solve(
                 .collect(),
             amplification: amps,
             frequency_ratio: ratios,
-            frequency_hz: s.hz,
+            frequency_hz: s.values,
         }
     });
     Ok(RotatingImbalanceResponse {

@@ -1,7 +1,7 @@
 //! The frequency sweep shared by the steady-state analyses, and reading a driving frequency.
 
 use super::input::{Qty, Reader, pointer, present, schema_fields, show};
-use crate::solver::harmonic::sweep_points;
+pub use crate::solver::grid::{Spacing, Sweep};
 use crate::units::Dimension;
 use serde_json::{Map, Value};
 use std::sync::LazyLock;
@@ -31,13 +31,6 @@ pub struct SweepInput {
 }
 
 static SWEEP_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<SweepInput>);
-
-/// A validated sweep: the frequencies, Hz.
-#[derive(Debug, Clone)]
-pub struct Sweep {
-    /// The frequencies, Hz.
-    pub hz: Vec<f64>,
-}
 
 /// Reads `body.sweep` (optional).
 /// The spacings of a sweep.
@@ -78,9 +71,8 @@ pub fn read_sweep(r: &mut Reader, body: &Map<String, Value>, max_points: u64) ->
         );
         return None;
     }
-    Some(Sweep {
-        hz: sweep_points(from, to, points as usize, log),
-    })
+    let spacing = if log { Spacing::Log } else { Spacing::Linear };
+    Some(Sweep::new(from, to, points as usize, spacing))
 }
 
 /// A frequency field, in Hz, that must be there (`zero_ok`: ≥ 0 rather than > 0).

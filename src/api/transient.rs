@@ -395,7 +395,7 @@ fn solve(
     let samples = tr.sample(duration, points);
     if format == Format::Svg {
         let columns = [
-            sample_times(duration, points),
+            crate::solver::grid::times(duration, points),
             samples.iter().map(|s| s.displacement).collect(),
             samples.iter().map(|s| s.force).collect(),
         ];
@@ -459,7 +459,7 @@ fn solve(
                 "force_n",
             ]
         };
-        let times = sample_times(duration, points);
+        let times = crate::solver::grid::times(duration, points);
         let mut header = header;
         let mut columns = vec![
             times.clone(),
@@ -512,7 +512,7 @@ fn solve(
         }
     });
     // About the rest position the final force holds: 0 after a pulse, F0/k after a rise.
-    let times = sample_times(duration, points);
+    let times = crate::solver::grid::times(duration, points);
     let base_at: Option<Vec<(f64, f64, f64)>> = ex
         .base
         .as_ref()
@@ -568,19 +568,6 @@ fn solve(
         },
         if ex.base.is_some() { 8 } else { 5 } * points,
     )
-}
-
-fn sample_times(duration: f64, points: usize) -> Vec<f64> {
-    let last = points.saturating_sub(1).max(1) as f64;
-    (0..points)
-        .map(|j| {
-            if j + 1 == points {
-                duration
-            } else {
-                duration * (j as f64 / last)
-            }
-        })
-        .collect()
 }
 
 fn read_excitation(

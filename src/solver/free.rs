@@ -291,17 +291,11 @@ impl FreeMotion {
             velocity: Vec::with_capacity(points),
             acceleration: Vec::with_capacity(points),
         };
-        let last = points.saturating_sub(1).max(1) as f64;
         for i in 0..points {
             if super::cancel::requested_at(i) {
                 break;
             }
-            // i/last·T rather than i·h: the last sample lands exactly on T.
-            let t = if i + 1 == points {
-                duration
-            } else {
-                duration * (i as f64 / last)
-            };
+            let t = super::grid::time(duration, i, points);
             let st = self.state(t);
             s.time.push(t);
             s.displacement.push(st.displacement);

@@ -156,20 +156,12 @@ pub fn require_steady_state(r: f64, zeta: f64, name: &'static str) -> Result<(),
 
 /// Frequencies of a sweep: `points` values from `from` to `to`, linear or logarithmic.
 pub fn sweep_points(from: f64, to: f64, points: usize, log: bool) -> Vec<f64> {
-    let last = points.saturating_sub(1).max(1) as f64;
-    (0..points)
-        .map(|i| {
-            if i + 1 == points {
-                return to;
-            }
-            let f = i as f64 / last;
-            if log {
-                from * (to / from).powf(f)
-            } else {
-                from + (to - from) * f
-            }
-        })
-        .collect()
+    let spacing = if log {
+        super::grid::Spacing::Log
+    } else {
+        super::grid::Spacing::Linear
+    };
+    super::grid::Sweep::new(from, to, points, spacing).values
 }
 
 #[cfg(test)]

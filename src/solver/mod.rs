@@ -24,6 +24,7 @@ pub mod damping;
 pub mod divided;
 pub mod equivalent;
 pub mod free;
+pub mod grid;
 pub mod harmonic;
 pub mod impact;
 pub mod precision;
@@ -486,6 +487,15 @@ impl Sdof {
     /// ```
     /// Ordered with the larger real part (or positive imaginary part) first.
     pub fn roots(&self) -> [Complex; 2] {
+        if let Some(z) = self.zeta.map(f64::abs)
+            && z > 1.0
+            && self.wn2 > 0.0
+        {
+            // Overdamped: β = ωn·√(ζ−1)·√(ζ+1), without forming ζ² (Δ = ωn²·(1−ζ²) overflows
+            // from |ζ| ≈ 1e154 on, while the roots, about −2ζωn and −ωn/(2ζ), do not).
+            let beta = self.wn2.sqrt() * ((z - 1.0).sqrt() * (z + 1.0).sqrt());
+            return ordered_real(real_roots_beta(self.a, beta, self.wn2));
+        }
         roots_of(self.a, self.discriminant(), self.wn2)
     }
 
@@ -515,7 +525,11 @@ pub(crate) fn roots_of(a: f64, delta: f64, wn2: f64) -> [Complex; 2] {
         let re = -a + 0.0;
         return [Complex { re, im: w }, Complex { re, im: -w }];
     }
-    let (s1, s2) = real_roots(a, -delta, wn2);
+    ordered_real(real_roots(a, -delta, wn2))
+}
+
+/// Two real roots as complex numbers, the larger first, and no −0.0.
+fn ordered_real((s1, s2): (f64, f64)) -> [Complex; 2] {
     let (hi, lo) = if s1 >= s2 { (s1, s2) } else { (s2, s1) };
     [
         Complex {
@@ -531,11 +545,57 @@ pub(crate) fn roots_of(a: f64, delta: f64, wn2: f64) -> [Complex; 2] {
 
 /// The real roots −a ± β of s² + 2a·s + ωn² (β² = a² − ωn²), without cancellation.
 pub(crate) fn real_roots(a: f64, beta2: f64, wn2: f64) -> (f64, f64) {
-    let beta = beta2.sqrt();
+    real_roots_beta(a, beta2.sqrt(), wn2)
+}
+
+/// [`real_roots`] given β itself.
+fn real_roots_beta(a: f64, beta: f64, wn2: f64) -> (f64, f64) {
     if a == 0.0 {
         return (beta, -beta);
     }
     let big = -a - a.signum() * beta;
     // big ≠ 0 since |big| ≥ |a| > 0.
     (big, wn2 / big)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The overdamped roots for any ζ a double holds: Vieta (s₁·s₂ = ωn², s₁ + s₂ = −2ζωn) to
+    /// the last bits, where Δ = ωn²·(1 − ζ²) overflows; and the same roots as the Δ form
+    /// where both work.
+    #[test]
+    fn overdamped_roots_do_not_overflow() {
+        for zeta in [1.5, 1e3, 1e100, 1e160, 1e300] {
+            let sys = Sdof::new(
+                Some(2.0),
+                Spring::NaturalFrequency(3.0),
+                Damper::Ratio(zeta),
+            )
+            .expect("a valid system");
+            let [s1, s2] = sys.roots();
+            assert!(
+                s1.re.is_finite() && s2.re.is_finite(),
+                "ζ = {zeta}: {s1:?} {s2:?}"
+            );
+            assert_eq!((s1.im, s2.im), (0.0, 0.0));
+            let product = s1.re * s2.re;
+            assert!(
+                (product - 9.0).abs() <= 1e-14 * 9.0,
+                "ζ = {zeta}: s₁s₂ = {product}"
+            );
+            let sum = s1.re + s2.re;
+            assert!(
+                (sum + 6.0 * zeta).abs() <= 1e-15 * 6.0 * zeta,
+                "ζ = {zeta}: s₁+s₂ = {sum}"
+            );
+        }
+        let sys = Sdof::new(Some(2.0), Spring::NaturalFrequency(3.0), Damper::Ratio(1.5))
+            .expect("a valid system");
+        let [s1, s2] = roots_of(sys.decay_rate(), sys.discriminant(), 9.0);
+        let [t1, t2] = sys.roots();
+        assert!((s1.re - t1.re).abs() <= 1e-15 * s1.re.abs());
+        assert!((s2.re - t2.re).abs() <= 1e-15 * s2.re.abs());
+    }
 }

@@ -377,16 +377,11 @@ impl Transient {
     /// `points` samples on [0, duration], both ends included (fewer when the computation is
     /// cancelled, see [`cancel`]).
     pub fn sample(&self, duration: f64, points: usize) -> Vec<Sample> {
-        let last = points.saturating_sub(1).max(1) as f64;
         let mut i = 0;
         (0..points)
             .take_while(|j| !cancel::requested_at(*j))
             .map(|j| {
-                let t = if j + 1 == points {
-                    duration
-                } else {
-                    duration * (j as f64 / last)
-                };
+                let t = super::grid::time(duration, j, points);
                 while i + 1 < self.pieces.len() && self.pieces[i + 1].start <= t {
                     i += 1;
                 }

@@ -464,3 +464,40 @@ async fn extreme_inputs_give_an_error_not_a_silent_null() {
         "H far above",
     );
 }
+
+/// The force through spring and damper, F0·H·√(1 + (2ζr)²) = F0·T(r), stays finite where
+/// (2ζr)² overflows: a damper so stiff that the mass barely moves passes the whole force on
+/// (T → 1 as ζ → ∞), for a harmonic force and for an imbalance alike.
+#[tokio::test]
+async fn the_transmitted_force_does_not_overflow_under_enormous_damping() {
+    let app = spawn_app().await;
+    let forced = app
+        .post(
+            "/v1/forced-response",
+            serde_json::json!({"system": {"mass": 1, "stiffness": 1, "damping_ratio": 1e160},
+                               "force": {"amplitude": 10, "frequency": 0.2}}),
+        )
+        .await;
+    assert_eq!(forced.status, 200, "{}", forced.text);
+    assert_close(
+        &forced.body["response"]["transmitted_force"],
+        10.0,
+        1e-12,
+        "F_T → F0",
+    );
+    let imbalance = app
+        .post(
+            "/v1/rotating-imbalance",
+            serde_json::json!({"system": {"mass": 1, "stiffness": 1, "damping_ratio": 1e160},
+                               "imbalance": {"unbalance": 0.001}, "frequency": 0.2}),
+        )
+        .await;
+    assert_eq!(imbalance.status, 200, "{}", imbalance.text);
+    let w = std::f64::consts::TAU * 0.2;
+    assert_close(
+        &imbalance.body["response"]["transmitted_force"],
+        0.001 * w * w,
+        1e-12,
+        "U·Ω²·T → U·Ω²",
+    );
+}
