@@ -6,6 +6,9 @@
 //! load run (`scripts/load.sh`) measures the same over loopback, where the kernel and wrk take
 //! most of the time; this separates what the service itself spends.
 
+// A benchmark stops at a broken setup rather than measuring it.
+#![allow(clippy::expect_used, clippy::unwrap_used, clippy::panic)]
+
 use axum::body::{Body, to_bytes};
 use axum::http::Request;
 use criterion::{Criterion, criterion_group, criterion_main};

@@ -10,6 +10,9 @@
 //! Results go in BENCHMARKS.md as ratios to a baseline measured in the same run (serializing
 //! the same number of floats with serde_json), since this machine is shared and noisy.
 
+// A benchmark stops at a broken setup rather than measuring it.
+#![allow(clippy::expect_used, clippy::unwrap_used, clippy::panic)]
+
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use vibration_api::api::plot::{Curves, Values, render, time_history};

@@ -5,10 +5,15 @@
 //!
 //! # Layout
 //!
-//! - [`solver`]: the pure model (no HTTP): [`solver::Sdof`], free response, damping measures.
+//! - [`solver`]: the pure model (no HTTP): [`solver::Sdof`], free, harmonic and transient
+//!   response, friction, impact, stability, damping measures, equivalent systems, balancing.
 //! - [`units`]: quantities with units (`"100 lbf/in"`), dimensions, exact factors.
-//! - [`api`]: the axum router, request reading and validation, problem+json errors, OpenAPI.
-//! - `main.rs`: configuration, telemetry, bind, serve with graceful shutdown.
+//! - [`api`]: the axum router and its layers, the accept loop, request reading and
+//!   validation, problem+json errors, the OpenAPI document, JSON, CSV and SVG answers.
+//! - `main.rs`: configuration (clap), telemetry, the runtime, bind, serve with graceful
+//!   shutdown.
+//!
+//! `ARCHITECTURE.md` draws a request's path through them.
 
 pub mod api;
 pub mod solver;

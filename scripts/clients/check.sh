@@ -5,7 +5,8 @@
 #   server, its answers parsed into typed models with nothing left over (check_python_client.py);
 # - TypeScript types (openapi-typescript) under which a batch type-checks, and wrong ones do not
 #   (batch.ts, tsc --strict).
-# Needs the debug binary (cargo build), python3 with pip, and Node.js with npm.
+# Needs the server binary ($SERVICE_BIN, by default the release build that scripts/schemathesis.sh
+# makes), python3 with pip, and Node.js with npm.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
@@ -31,7 +32,7 @@ mkdir -p "$here/generated"
 echo "-- Python: openapi-python-client, then every analysis through it"
 openapi-python-client generate --path "$spec" --output-path "$work/vibration_client" --meta none >/dev/null
 port=$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
-"$root/target/debug/vibration-api" --port "$port" >"$work/server.log" 2>&1 &
+"${SERVICE_BIN:-$root/target/release/vibration-api}" --port "$port" >"$work/server.log" 2>&1 &
 server_pid=$!
 python3 - "$port" <<'PY'
 import socket, sys, time

@@ -6,6 +6,10 @@
 //! WebSocket library is needed: only Debian's `chromium`, which `.ci/run` installs. Without
 //! a browser the test fails under CI (`CI` set) and says so loudly elsewhere.
 
+// Chromium's DevTools pipe is fds 3 and 4 of its process: set up with dup2 between fork and
+// exec, which std does not offer safely. Test code only.
+#![allow(unsafe_code)]
+
 use crate::helpers::spawn_app;
 use serde_json::{Value, json};
 use std::io::{BufRead, BufReader, Write};

@@ -1,5 +1,8 @@
 //! Integration tests: the real router on a real socket, through reqwest.
 
+// A test stops at its first broken expectation, with a message.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
 mod abuse;
 mod batch;
 mod browser;
