@@ -1,11 +1,15 @@
 //! `POST /v1/balancing-limit`: how well must the rotor be balanced?
 
+use super::analysis::{self, Analysis};
 use super::error::{ApiError, ErrorResponses};
+use super::format::Format;
 use super::input::{JsonBody, Qty, Reader, present, schema_fields, show};
 use super::json_response;
 use super::rotating_imbalance::require_mass;
 use super::sweep::{required_frequency, required_positive};
 use super::system::{Accept, Properties, SystemInput, read_system, require_translational};
+use super::{Ctx, Slot};
+use crate::solver::Sdof;
 use crate::solver::balancing::{
     ISO_GRADES, api_tolerance, iso_permissible_unbalance, required_grade,
 };
@@ -13,7 +17,7 @@ use crate::solver::harmonic::{amplification, require_steady_state};
 use crate::units::Dimension;
 use axum::response::Response;
 use serde::Serialize;
-use serde_json::Value;
+use serde_json::{Map, Value};
 use std::f64::consts::TAU;
 use std::sync::LazyLock;
 use utoipa::ToSchema;
@@ -154,18 +158,41 @@ pub struct BalancingLimitResponse {
         ErrorResponses
     )
 )]
-pub async fn balancing_limit(JsonBody(body, _): JsonBody) -> Result<Response, ApiError> {
-    let mut r = Reader::new();
-    let mut parts = None;
-    if let Some(map) = r.object(&body, "", &REQUEST_FIELDS) {
-        let sys = read_system(&mut r, map, Accept::Stable);
+pub async fn balancing_limit(body: JsonBody) -> Result<Response, ApiError> {
+    analysis::post::<BalancingLimit>(body).await
+}
+
+/// `/v1/balancing-limit`.
+pub struct BalancingLimit;
+
+/// The request of `/v1/balancing-limit`, read.
+pub struct ValidBalancingLimit {
+    sys: Sdof,
+    hz: f64,
+    kind: &'static str,
+    value: f64,
+    rotor: Option<f64>,
+    grade: Option<f64>,
+}
+
+impl Analysis for BalancingLimit {
+    const NAME: &'static str = "balancing-limit";
+    const TABLES: bool = false;
+    type Request = ValidBalancingLimit;
+
+    fn fields() -> &'static [String] {
+        &REQUEST_FIELDS
+    }
+
+    fn read(r: &mut Reader, map: &Map<String, Value>, _: &Ctx) -> Option<ValidBalancingLimit> {
+        let sys = read_system(r, map, Accept::Stable);
         if let Some(s) = &sys {
-            require_translational(&mut r, s, "balancing-limit");
+            require_translational(r, s, "balancing-limit");
         }
         if let Some(s) = &sys {
-            require_mass(&mut r, s);
+            require_mass(r, s);
         }
-        let hz = required_frequency(&mut r, map, "", "frequency", false);
+        let hz = required_frequency(r, map, "", "frequency", false);
         let limit = if present(map, "limit") {
             r.child(map, "", "limit", &LIMIT_FIELDS).and_then(|l| {
                 let which = r.one_of(l, "/limit", &["displacement", "velocity", "acceleration"])?;
@@ -174,7 +201,7 @@ pub async fn balancing_limit(JsonBody(body, _): JsonBody) -> Result<Response, Ap
                     "velocity" => Dimension::VELOCITY,
                     _ => Dimension::ACCELERATION,
                 };
-                required_positive(&mut r, l, "/limit", which, dim, "the limit").map(|v| (which, v))
+                required_positive(r, l, "/limit", which, dim, "the limit").map(|v| (which, v))
             })
         } else {
             r.error(
@@ -198,7 +225,8 @@ pub async fn balancing_limit(JsonBody(body, _): JsonBody) -> Result<Response, Ap
         }
         let grade = match map.get("balance_grade") {
             None | Some(Value::Null) => None,
-            Some(Value::String(g)) => match parse_grade(g) {
+            // A number is a grade too (`6.3`, as a query gives it).
+            Some(g @ (Value::String(_) | Value::Number(_))) => match parse_grade(&text_of(g)) {
                 Some(g) => Some(g),
                 None => {
                     r.error(
@@ -225,54 +253,80 @@ pub async fn balancing_limit(JsonBody(body, _): JsonBody) -> Result<Response, Ap
                 "required with balance_grade: U_per = G·m_r/Ω needs the rotor mass",
             );
         }
-        parts = Some((sys, hz, limit, rotor, grade));
+        let (kind, value) = limit?;
+        Some(ValidBalancingLimit {
+            sys: sys?,
+            hz: hz?,
+            kind,
+            value,
+            rotor,
+            grade,
+        })
     }
-    r.finish()?;
-    let Some((Some(sys), Some(hz), Some((kind, value)), rotor, grade)) = parts else {
-        return Err(ApiError::internal());
-    };
 
-    let wn = sys.natural_frequency().ok_or_else(ApiError::internal)?;
-    let total = sys.mass().ok_or_else(ApiError::internal)?;
-    let zeta = sys.damping_ratio().unwrap_or(0.0);
-    let w = TAU * hz;
-    let ratio = w / wn;
-    require_steady_state(ratio, zeta, "/frequency")?;
-    let gain = ratio * ratio * amplification(ratio, zeta).ok_or_else(ApiError::internal)?;
-    let allowed = match kind {
-        "displacement" => value,
-        "velocity" => value / w,
-        _ => value / (w * w),
-    };
-    let max_u = allowed * total / gain;
-    let amplitude_of = |u: f64| u / total * gain;
-    let check = |u: f64| UnbalanceCheck {
-        permissible_unbalance: u,
-        permissible_unbalance_g_mm: u * 1e6,
-        resulting_amplitude: amplitude_of(u),
-        meets_limit: u <= max_u,
-    };
-    let quality = rotor.map(|m| max_u / m * w * 1e3);
-    json_response(&BalancingLimitResponse {
-        properties: Properties::from(&sys),
-        frequency_ratio: ratio,
-        amplification: gain,
-        allowed_amplitude: allowed,
-        max_unbalance: max_u,
-        max_unbalance_g_mm: max_u * 1e6,
-        max_eccentricity: rotor.map(|m| max_u / m),
-        max_eccentricity_um: rotor.map(|m| max_u / m * 1e6),
-        balance_quality_mm_s: quality,
-        required_grade: quality.and_then(required_grade).map(grade_name),
-        grade_check: grade.zip(rotor).map(|(g, m)| GradeCheck {
-            grade: grade_name(g),
-            check: check(iso_permissible_unbalance(g, m, w)),
-        }),
-        api_tolerance: rotor.map(|m| check(api_tolerance(m, 60.0 * hz))),
-    })
+    fn cost(_: &ValidBalancingLimit) -> u64 {
+        1
+    }
+
+    fn answer(request: ValidBalancingLimit, _: Format, _: Slot) -> Result<Response, ApiError> {
+        let ValidBalancingLimit {
+            sys,
+            hz,
+            kind,
+            value,
+            rotor,
+            grade,
+        } = request;
+
+        let wn = sys.natural_frequency().ok_or_else(ApiError::internal)?;
+        let total = sys.mass().ok_or_else(ApiError::internal)?;
+        let zeta = sys.damping_ratio().unwrap_or(0.0);
+        let w = TAU * hz;
+        let ratio = w / wn;
+        require_steady_state(ratio, zeta, "/frequency")?;
+        let gain = ratio * ratio * amplification(ratio, zeta).ok_or_else(ApiError::internal)?;
+        let allowed = match kind {
+            "displacement" => value,
+            "velocity" => value / w,
+            _ => value / (w * w),
+        };
+        let max_u = allowed * total / gain;
+        let amplitude_of = |u: f64| u / total * gain;
+        let check = |u: f64| UnbalanceCheck {
+            permissible_unbalance: u,
+            permissible_unbalance_g_mm: u * 1e6,
+            resulting_amplitude: amplitude_of(u),
+            meets_limit: u <= max_u,
+        };
+        let quality = rotor.map(|m| max_u / m * w * 1e3);
+        json_response(&BalancingLimitResponse {
+            properties: Properties::from(&sys),
+            frequency_ratio: ratio,
+            amplification: gain,
+            allowed_amplitude: allowed,
+            max_unbalance: max_u,
+            max_unbalance_g_mm: max_u * 1e6,
+            max_eccentricity: rotor.map(|m| max_u / m),
+            max_eccentricity_um: rotor.map(|m| max_u / m * 1e6),
+            balance_quality_mm_s: quality,
+            required_grade: quality.and_then(required_grade).map(grade_name),
+            grade_check: grade.zip(rotor).map(|(g, m)| GradeCheck {
+                grade: grade_name(g),
+                check: check(iso_permissible_unbalance(g, m, w)),
+            }),
+            api_tolerance: rotor.map(|m| check(api_tolerance(m, 60.0 * hz))),
+        })
+    }
 }
 
 /// `"G6.3"`, `"g 6.3"`, `"6.3"` → 6.3, when it is a standard grade.
+fn text_of(value: &Value) -> String {
+    match value {
+        Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}
+
 fn parse_grade(text: &str) -> Option<f64> {
     let t = text.trim();
     let t = t.strip_prefix(['G', 'g']).unwrap_or(t).trim();

@@ -1,12 +1,15 @@
 //! `POST /v1/base-excitation`: steady state under harmonic base motion y = Y·cos(Ωt).
 
+use super::analysis::{self, Analysis};
 use super::csv::{Column, csv_response};
 use super::error::{ApiError, ErrorResponses};
+use super::format::Format;
 use super::format::sweep_answer;
 use super::input::{JsonBody, Qty, Reader, schema_fields};
 use super::plot::{Curves, Figure, Values, short, svg_response, system_caption};
 use super::sweep::{Sweep, SweepInput, read_sweep, required_frequency, required_positive};
 use super::system::{Accept, Properties, SystemInput, read_system, require_translational};
+use super::{Ctx, Slot};
 use crate::solver::Sdof;
 use crate::solver::harmonic::{
     amplification, base_phase_lag, base_resonance, damping_range_for_transmissibility,
@@ -242,34 +245,72 @@ enum Limit {
         ErrorResponses
     )
 )]
-pub async fn base_excitation(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiError> {
-    let mut r = Reader::new();
-    let mut parts = None;
-    if let Some(map) = r.object(&body, "", &REQUEST_FIELDS) {
-        let sys = read_system(&mut r, map, Accept::Stable);
-        if let Some(s) = &sys {
-            require_translational(&mut r, s, "base-excitation");
-        }
-        let motion = read_motion(&mut r, map);
-        let sweep = read_sweep(&mut r, map, ctx.limits.max_sweep_points);
-        let limit = read_limit(&mut r, map, motion.map(|(_, hz)| hz));
-        parts = Some((sys, motion, sweep, limit));
+pub async fn base_excitation(body: JsonBody) -> Result<Response, ApiError> {
+    analysis::post::<BaseExcitation>(body).await
+}
+
+/// `/v1/base-excitation`.
+pub struct BaseExcitation;
+
+/// A base-excitation request, read.
+pub struct Base {
+    sys: Sdof,
+    y: f64,
+    hz: f64,
+    frequency_field: &'static str,
+    sweep: Option<Sweep>,
+    limit: Option<Limit>,
+}
+
+impl Analysis for BaseExcitation {
+    const NAME: &'static str = "base-excitation";
+    const TABLES: bool = true;
+    type Request = Base;
+
+    fn fields() -> &'static [String] {
+        &REQUEST_FIELDS
     }
-    r.finish()?;
-    let Some((Some(sys), Some((y, hz)), sweep, limit)) = parts else {
-        return Err(ApiError::internal());
-    };
-    let frequency_field = if body.get("road").is_some() {
-        "road/speed"
-    } else {
-        "base/frequency"
-    };
-    // The cost: one evaluation and one row per frequency.
-    let weight = sweep.as_ref().map_or(1, |s| s.values.len() as u64);
-    let format = ctx.format;
-    // A log sweep is drawn on log axes.
-    let log = sweep.as_ref().is_some_and(Sweep::is_log);
-    ctx.run(weight, move |_| {
+
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Base> {
+        let sys = read_system(r, map, Accept::Stable);
+        if let Some(s) = &sys {
+            require_translational(r, s, "base-excitation");
+        }
+        let motion = read_motion(r, map);
+        let sweep = read_sweep(r, map, ctx.limits.max_sweep_points);
+        let limit = read_limit(r, map, motion.map(|(_, hz)| hz));
+        let (y, hz) = motion?;
+        let frequency_field = if map.get("road").is_some() {
+            "road/speed"
+        } else {
+            "base/frequency"
+        };
+        Some(Base {
+            sys: sys?,
+            y,
+            hz,
+            frequency_field,
+            sweep,
+            limit,
+        })
+    }
+
+    /// One evaluation and one row per frequency.
+    fn cost(request: &Base) -> u64 {
+        request.sweep.as_ref().map_or(1, |s| s.values.len() as u64)
+    }
+
+    fn answer(request: Base, format: Format, _: Slot) -> Result<Response, ApiError> {
+        // A log sweep is drawn on log axes.
+        let log = request.sweep.as_ref().is_some_and(Sweep::is_log);
+        let Base {
+            sys,
+            y,
+            hz,
+            frequency_field,
+            sweep,
+            limit,
+        } = request;
         let answer = solve(&sys, y, hz, frequency_field, sweep, limit)?;
         sweep_answer(
             format,
@@ -297,8 +338,7 @@ pub async fn base_excitation(JsonBody(body, ctx): JsonBody) -> Result<Response, 
                 )
             },
         )
-    })
-    .await
+    }
 }
 
 /// The sweep's plot: transmissibility and phase, with the resonance and the frequency above

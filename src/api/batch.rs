@@ -1,19 +1,17 @@
 //! `POST /v1/batch`: many analyses in one request, each answered or failed on its own.
 
 use super::error::{self, ApiError, ErrorResponses};
-use super::input::{BodyLimit, JsonBody, Parsed, Reader, kind, pointer, schema_fields};
-use super::{AppState, BatchBudget, CancelOnDrop, Ctx};
+use super::format::Format;
+use super::input::{JsonBody, Reader, kind, pointer, schema_fields};
+use super::{BatchBudget, CancelOnDrop, Ctx};
 use crate::solver::cancel;
-use axum::Router;
-use axum::body::{Body, to_bytes};
-use axum::extract::{Request, State};
+use axum::body::to_bytes;
 use axum::http::{HeaderValue, Method, header};
 use axum::response::{IntoResponse, Response};
 use serde::Serialize;
 use serde_json::Value;
 use std::sync::LazyLock;
 use std::sync::{Arc, Mutex};
-use tower::ServiceExt;
 use utoipa::ToSchema;
 
 /// Largest answer of one item, bytes: an item past it fails with 413 alone.
@@ -91,10 +89,7 @@ pub struct BatchResponse {
         ErrorResponses
     )
 )]
-pub async fn batch(
-    State(state): State<AppState>,
-    JsonBody(body, ctx): JsonBody,
-) -> Result<Response, ApiError> {
+pub async fn batch(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiError> {
     let mut r = Reader::new();
     let mut items = Vec::new();
     if let Some(map) = r.object(&body, "", &REQUEST_FIELDS) {
@@ -173,18 +168,17 @@ pub async fn batch(
             ),
         ));
     }
-    let router = state.routes.get().cloned().ok_or_else(ApiError::internal)?;
     let mut item_ctx = ctx.clone();
     item_ctx.batch = Some(Arc::new(Mutex::new(BatchBudget::new(limit))));
+    // Each item is answered in JSON, as if sent alone by POST.
+    (item_ctx.format, item_ctx.strict, item_ctx.query) = (Format::Json, false, false);
     let token = cancel::Token::new();
     let _on_drop = CancelOnDrop(token.clone());
     let runtime = tokio::runtime::Handle::current();
     // The items run one after another on one blocking thread, in one cancellation scope; their
     // answers are copied into the batch's answer as they come, never parsed again.
     let answered = tokio::task::spawn_blocking(move || {
-        cancel::scope(&token, || {
-            runtime.block_on(answer_items(router, item_ctx, items, &token))
-        })
+        cancel::scope(&token, || answer_items(&runtime, item_ctx, items, &token))
     })
     .await
     .map_err(|e| {
@@ -220,9 +214,10 @@ fn declared_points(input: &Value) -> u64 {
     }
 }
 
-/// Answers the items in order and writes the batch's JSON answer.
-async fn answer_items(
-    router: Router,
+/// Answers the items in order, each by its analysis (a panic in one is that item's 500), and
+/// writes the batch's JSON answer.
+fn answer_items(
+    runtime: &tokio::runtime::Handle,
     ctx: Ctx,
     items: Vec<(String, Value)>,
     token: &cancel::Token,
@@ -234,23 +229,29 @@ async fn answer_items(
         if token.is_set() {
             return Err(ApiError::cancelled());
         }
-        let mut request = Request::builder()
-            .method(Method::POST)
-            .uri(format!("/v1/{analysis}"))
-            .header(header::CONTENT_TYPE, "application/json")
-            .body(Body::empty())
-            .map_err(|_| ApiError::internal())?;
-        // Handed over parsed: the item's body is not written out and read again.
-        request.extensions_mut().insert(Parsed(input));
-        request.extensions_mut().insert(ctx.clone());
-        request.extensions_mut().insert(BodyLimit(usize::MAX));
-        let response = match router.clone().oneshot(request).await {
-            Ok(r) => r,
-            Err(never) => match never {},
-        };
-        let mut status = response.status().as_u16();
         let path = format!("/v1/{analysis}");
-        let body = match to_bytes(response.into_body(), MAX_ITEM_RESPONSE_BYTES).await {
+        let answered = match super::answer_item(&analysis, input, ctx.clone()) {
+            Some(answer) => std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                runtime.block_on(async {
+                    let response = answer.await.unwrap_or_else(IntoResponse::into_response);
+                    let status = response.status().as_u16();
+                    (
+                        status,
+                        to_bytes(response.into_body(), MAX_ITEM_RESPONSE_BYTES).await,
+                    )
+                })
+            }))
+            .unwrap_or_else(|_| {
+                tracing::error!(analysis, "a batch item panicked");
+                (500, Ok(problem_bytes(&ApiError::internal(), &path)))
+            }),
+            None => {
+                let e = ApiError::not_found(&Method::POST, &path);
+                (404, Ok(problem_bytes(&e, &path)))
+            }
+        };
+        let (mut status, body) = answered;
+        let body = match body {
             Ok(b) if status >= 400 && is_json(&b) => error::with_instance(b, &path),
             Ok(b) if is_json(&b) => b,
             Ok(_) => {

@@ -1,9 +1,12 @@
 //! `POST /v1/damping-conversions`: every measure of viscous damping from any one of them.
 
+use super::analysis::{self, Analysis};
 use super::error::{ApiError, ErrorResponses};
+use super::format::Format;
 use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields, show};
 use super::json_response;
 use super::system::{Accept, Properties, SystemInput, read_system, require_translational};
+use super::{Ctx, Slot};
 use crate::solver::damping::{Measure, damping_ratio, measures};
 use crate::solver::{Damper, Sdof, Spring};
 use crate::units::{Dimension, Quantity};
@@ -152,43 +155,63 @@ pub struct DampingConversionResponse {
         ErrorResponses
     )
 )]
-pub async fn damping_conversions(JsonBody(body, _): JsonBody) -> Result<Response, ApiError> {
-    let mut r = Reader::new();
-    let parsed = r
-        .object(&body, "", &REQUEST_FIELDS)
-        .and_then(|map| read_request(&mut r, map));
-    r.finish()?;
-    let (measure, system, natural_frequency) = parsed.ok_or_else(ApiError::internal)?;
+pub async fn damping_conversions(body: JsonBody) -> Result<Response, ApiError> {
+    analysis::post::<DampingConversions>(body).await
+}
 
-    let zeta =
-        damping_ratio(measure).map_err(|e| ApiError::from_solver(&e, measure_pointer(&e)))?;
-    let m = measures(zeta)?;
-    let system = system
-        .map(|(mass, spring)| Sdof::new(mass, spring, Damper::Ratio(zeta)))
-        .transpose()?;
-    let natural_frequency_hz = natural_frequency.or_else(|| {
-        system
-            .as_ref()
-            .and_then(|s| s.natural_frequency())
-            .map(|w| w / TAU)
-    });
-    json_response(&DampingConversionResponse {
-        damping_ratio: m.damping_ratio,
-        percent_critical: m.percent_critical,
-        log_decrement: m.log_decrement,
-        q_factor: m.q_factor,
-        loss_factor: m.loss_factor,
-        specific_damping_capacity: m.specific_damping_capacity,
-        regime: m.regime.as_str(),
-        half_power_bandwidth_ratio: m.half_power_bandwidth_ratio,
-        half_power_bandwidth_hz: m
-            .half_power_bandwidth_ratio
-            .zip(natural_frequency_hz)
-            .map(|(r, f)| r * f),
-        damping: system.as_ref().and_then(Sdof::damping),
-        critical_damping: system.as_ref().and_then(Sdof::critical_damping),
-        properties: system.as_ref().map(Properties::from),
-    })
+/// `/v1/damping-conversions`.
+pub struct DampingConversions;
+
+impl Analysis for DampingConversions {
+    const NAME: &'static str = "damping-conversions";
+    const TABLES: bool = false;
+    type Request = Parsed;
+
+    fn fields() -> &'static [String] {
+        &REQUEST_FIELDS
+    }
+
+    fn read(r: &mut Reader, map: &Map<String, Value>, _: &Ctx) -> Option<Parsed> {
+        read_request(r, map)
+    }
+
+    fn cost(_: &Parsed) -> u64 {
+        1
+    }
+
+    fn answer(request: Parsed, _: Format, _: Slot) -> Result<Response, ApiError> {
+        let (measure, system, natural_frequency) = request;
+
+        let zeta =
+            damping_ratio(measure).map_err(|e| ApiError::from_solver(&e, measure_pointer(&e)))?;
+        let m = measures(zeta)?;
+        let system = system
+            .map(|(mass, spring)| Sdof::new(mass, spring, Damper::Ratio(zeta)))
+            .transpose()?;
+        let natural_frequency_hz = natural_frequency.or_else(|| {
+            system
+                .as_ref()
+                .and_then(|s| s.natural_frequency())
+                .map(|w| w / TAU)
+        });
+        json_response(&DampingConversionResponse {
+            damping_ratio: m.damping_ratio,
+            percent_critical: m.percent_critical,
+            log_decrement: m.log_decrement,
+            q_factor: m.q_factor,
+            loss_factor: m.loss_factor,
+            specific_damping_capacity: m.specific_damping_capacity,
+            regime: m.regime.as_str(),
+            half_power_bandwidth_ratio: m.half_power_bandwidth_ratio,
+            half_power_bandwidth_hz: m
+                .half_power_bandwidth_ratio
+                .zip(natural_frequency_hz)
+                .map(|(r, f)| r * f),
+            damping: system.as_ref().and_then(Sdof::damping),
+            critical_damping: system.as_ref().and_then(Sdof::critical_damping),
+            properties: system.as_ref().map(Properties::from),
+        })
+    }
 }
 
 /// The pointer of the field a conversion error is about (`peaks/first` → `/peaks/first`).

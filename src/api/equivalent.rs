@@ -1,9 +1,12 @@
 //! `POST /v1/equivalent-system`: a system from its parts.
 
+use super::analysis::{self, Analysis};
 use super::error::{ApiError, ErrorResponses};
+use super::format::Format;
 use super::input::{JsonBody, Qty, Reader, kind, pointer, present, schema_fields};
 use super::json_response;
 use super::sweep::required_positive;
+use super::{Ctx, Slot};
 use crate::solver::equivalent::{
     Beam, beam_mass_fraction, beam_stiffness, compound_pendulum_stiffness, disc_inertia,
     helical_spring_stiffness, parallel, pendulum_frequency, pulley_stiffness, rod_stiffness,
@@ -336,39 +339,59 @@ pub struct EquivalentResponse {
         ErrorResponses
     )
 )]
-pub async fn equivalent_system(JsonBody(body, _): JsonBody) -> Result<Response, ApiError> {
-    let mut r = Reader::new();
-    let parsed = r
-        .object(&body, "", &REQUEST_FIELDS)
-        .and_then(|map| read_request(&mut r, map));
-    r.finish()?;
-    let (torsional, k, m, f_hz) = parsed.ok_or_else(ApiError::internal)?;
-    let wn = match (k, m, f_hz) {
-        (Some(k), Some(m), _) => (k / m).sqrt(),
-        (_, _, Some(f)) => TAU * f,
-        _ => return Err(ApiError::internal()),
-    };
-    json_response(&EquivalentResponse {
-        kind: if torsional {
-            "torsional"
-        } else {
-            "translational"
-        },
-        stiffness: k,
-        mass: m,
-        torsional_stiffness: k.filter(|_| torsional),
-        moment_of_inertia: m.filter(|_| torsional),
-        natural_frequency_rad_s: wn,
-        natural_frequency_hz: wn / TAU,
-        natural_period_s: TAU / wn,
-        system: SystemOutput {
-            mass: m.filter(|_| !torsional),
-            stiffness: k.filter(|_| !torsional),
-            moment_of_inertia: m.filter(|_| torsional),
+pub async fn equivalent_system(body: JsonBody) -> Result<Response, ApiError> {
+    analysis::post::<EquivalentSystem>(body).await
+}
+
+/// `/v1/equivalent-system`.
+pub struct EquivalentSystem;
+
+impl Analysis for EquivalentSystem {
+    const NAME: &'static str = "equivalent-system";
+    const TABLES: bool = false;
+    type Request = Parsed;
+
+    fn fields() -> &'static [String] {
+        &REQUEST_FIELDS
+    }
+
+    fn read(r: &mut Reader, map: &Map<String, Value>, _: &Ctx) -> Option<Parsed> {
+        read_request(r, map)
+    }
+
+    fn cost(_: &Parsed) -> u64 {
+        1
+    }
+
+    fn answer(request: Parsed, _: Format, _: Slot) -> Result<Response, ApiError> {
+        let (torsional, k, m, f_hz) = request;
+        let wn = match (k, m, f_hz) {
+            (Some(k), Some(m), _) => (k / m).sqrt(),
+            (_, _, Some(f)) => TAU * f,
+            _ => return Err(ApiError::internal()),
+        };
+        json_response(&EquivalentResponse {
+            kind: if torsional {
+                "torsional"
+            } else {
+                "translational"
+            },
+            stiffness: k,
+            mass: m,
             torsional_stiffness: k.filter(|_| torsional),
-            natural_frequency: f_hz,
-        },
-    })
+            moment_of_inertia: m.filter(|_| torsional),
+            natural_frequency_rad_s: wn,
+            natural_frequency_hz: wn / TAU,
+            natural_period_s: TAU / wn,
+            system: SystemOutput {
+                mass: m.filter(|_| !torsional),
+                stiffness: k.filter(|_| !torsional),
+                moment_of_inertia: m.filter(|_| torsional),
+                torsional_stiffness: k.filter(|_| torsional),
+                natural_frequency: f_hz,
+            },
+        })
+    }
 }
 
 type Parsed = (bool, Option<f64>, Option<f64>, Option<f64>);

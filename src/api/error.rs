@@ -300,6 +300,18 @@ impl ApiError {
         &self.problem
     }
 
+    /// For a request that came as a GET query: each field error names the query parameter of
+    /// its pointer (those the reader found name it already; a solver's refusal is named here).
+    pub fn with_parameters(mut self) -> Self {
+        for e in self.problem.errors.iter_mut().flatten() {
+            if e.parameter.is_none() {
+                let dotted = super::query::parameter_of(&e.pointer);
+                e.parameter = Some(dotted).filter(|p| !p.is_empty());
+            }
+        }
+        self
+    }
+
     /// A solver refusal, with the pointer of the field it is about.
     pub fn from_solver(err: &SolverError, pointer: impl Into<String>) -> Self {
         ApiError::field(pointer, err.to_string())

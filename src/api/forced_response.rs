@@ -1,7 +1,9 @@
 //! `POST /v1/forced-response`: steady state under a harmonic force F0·cos(Ωt).
 
+use super::analysis::{self, Analysis};
 use super::csv::{Column, csv_response};
 use super::error::{ApiError, ErrorResponses};
+use super::format::Format;
 use super::format::sweep_answer;
 use super::input::{JsonBody, Qty, Reader, present, schema_fields};
 use super::plot::{Curves, Values, short, svg_response, system_caption};
@@ -9,6 +11,7 @@ use super::sweep::{
     Sweep, SweepInput, read_sweep, required_child, required_frequency, required_positive,
 };
 use super::system::{Accept, Properties, SystemInput, load_dimensions, read_system};
+use super::{Ctx, Slot};
 use crate::solver::Sdof;
 use crate::solver::harmonic::{
     amplification, band_over, force_resonance, least_damping_for_peak, phase_lag,
@@ -16,6 +19,7 @@ use crate::solver::harmonic::{
 };
 use axum::response::Response;
 use serde::Serialize;
+use serde_json::{Map, Value};
 use std::f64::consts::TAU;
 use std::sync::LazyLock;
 use utoipa::ToSchema;
@@ -212,16 +216,38 @@ pub struct ForcedResponseResponse {
         ErrorResponses
     )
 )]
-pub async fn forced_response(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiError> {
-    let mut r = Reader::new();
-    let mut parts = None;
-    if let Some(map) = r.object(&body, "", &REQUEST_FIELDS) {
-        let sys = read_system(&mut r, map, Accept::Stable);
+pub async fn forced_response(body: JsonBody) -> Result<Response, ApiError> {
+    analysis::post::<ForcedResponse>(body).await
+}
+
+/// `/v1/forced-response`.
+pub struct ForcedResponse;
+
+/// A forced-response request, read.
+pub struct Forced {
+    sys: Sdof,
+    f0: f64,
+    freq: Option<f64>,
+    sweep: Option<Sweep>,
+    limit: Option<f64>,
+}
+
+impl Analysis for ForcedResponse {
+    const NAME: &'static str = "forced-response";
+    const TABLES: bool = true;
+    type Request = Forced;
+
+    fn fields() -> &'static [String] {
+        &REQUEST_FIELDS
+    }
+
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Forced> {
+        let sys = read_system(r, map, Accept::Stable);
         // A torsional system is driven by a torque and answers with angles.
         let (displacement_dim, force_dim, _) = load_dimensions(sys.as_ref());
-        let sweep = read_sweep(&mut r, map, ctx.limits.max_sweep_points);
+        let sweep = read_sweep(r, map, ctx.limits.max_sweep_points);
         let force = required_child(
-            &mut r,
+            r,
             map,
             "force",
             &FORCE_FIELDS,
@@ -230,7 +256,7 @@ pub async fn forced_response(JsonBody(body, ctx): JsonBody) -> Result<Response, 
         let (f0, freq) = match force {
             Some(f) => {
                 let f0 = required_positive(
-                    &mut r,
+                    r,
                     f,
                     "/force",
                     "amplitude",
@@ -238,7 +264,7 @@ pub async fn forced_response(JsonBody(body, ctx): JsonBody) -> Result<Response, 
                     "the force amplitude",
                 );
                 let freq = if present(f, "frequency") || !present(map, "sweep") {
-                    required_frequency(&mut r, f, "/force", "frequency", false)
+                    required_frequency(r, f, "/force", "frequency", false)
                 } else {
                     None
                 };
@@ -248,7 +274,7 @@ pub async fn forced_response(JsonBody(body, ctx): JsonBody) -> Result<Response, 
         };
         let limit = r.child(map, "", "limit", &LIMIT_FIELDS).and_then(|l| {
             required_positive(
-                &mut r,
+                r,
                 l,
                 "/limit",
                 "amplitude",
@@ -261,20 +287,30 @@ pub async fn forced_response(JsonBody(body, ctx): JsonBody) -> Result<Response, 
         {
             r.error("/system", "a limit on the amplitude needs the stiffness: give mass with natural_frequency, or stiffness");
         }
-        parts = Some((sys, f0, freq, sweep, limit));
+        Some(Forced {
+            sys: sys?,
+            f0: f0?,
+            freq,
+            sweep,
+            limit,
+        })
     }
-    r.finish()?;
-    let (sys, f0, freq, sweep, limit) = parts.ok_or_else(ApiError::internal)?;
-    let (sys, f0) = (
-        sys.ok_or_else(ApiError::internal)?,
-        f0.ok_or_else(ApiError::internal)?,
-    );
-    // The cost: one evaluation and one row per frequency.
-    let weight = sweep.as_ref().map_or(1, |s| s.values.len() as u64);
-    let format = ctx.format;
-    // A log sweep is drawn on log axes.
-    let log = sweep.as_ref().is_some_and(Sweep::is_log);
-    ctx.run(weight, move |_| {
+
+    /// One evaluation and one row per frequency.
+    fn cost(request: &Forced) -> u64 {
+        request.sweep.as_ref().map_or(1, |s| s.values.len() as u64)
+    }
+
+    fn answer(request: Forced, format: Format, _: Slot) -> Result<Response, ApiError> {
+        // A log sweep is drawn on log axes.
+        let log = request.sweep.as_ref().is_some_and(Sweep::is_log);
+        let Forced {
+            sys,
+            f0,
+            freq,
+            sweep,
+            limit,
+        } = request;
         let answer = solve(&sys, f0, freq, sweep, limit)?;
         sweep_answer(
             format,
@@ -305,8 +341,7 @@ pub async fn forced_response(JsonBody(body, ctx): JsonBody) -> Result<Response, 
                 )
             },
         )
-    })
-    .await
+    }
 }
 
 /// The sweep's plot: the amplitude (the amplification without a stiffness) and the phase.

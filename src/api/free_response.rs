@@ -1,5 +1,7 @@
 //! `POST /v1/free-response`: the motion from initial conditions, exact in every regime.
 
+use super::Ctx;
+use super::analysis::{self, Analysis};
 use super::csv::{Column, csv_response, csv_stream};
 use super::error::{ApiError, ErrorResponses};
 use super::finite::first_non_finite;
@@ -14,6 +16,7 @@ use crate::units::Dimension;
 use axum::response::IntoResponse;
 use axum::response::Response;
 use serde::Serialize;
+use serde_json::{Map, Value};
 use std::f64::consts::TAU;
 use std::io::Write;
 use std::sync::LazyLock;
@@ -216,31 +219,76 @@ pub struct FreeResponseResponse {
         ErrorResponses
     )
 )]
-pub async fn free_response(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiError> {
-    let mut r = Reader::new();
-    let map = r.object(&body, "", &REQUEST_FIELDS);
-    let (sys, x0, v0, duration, points, friction) = match map {
-        Some(map) => {
-            let sys = read_system(&mut r, map, Accept::AnySign);
-            let (x0, v0) = read_initial(&mut r, map, &INITIAL_FIELDS, sys.as_ref());
-            let (duration, points) = read_samples(&mut r, map, ctx.limits.max_series_points);
-            let friction = read_friction(&mut r, map, sys.as_ref());
-            (sys, x0, v0, duration, points, friction)
-        }
-        None => (None, None, None, None, None, None),
-    };
-    r.finish()?;
-    let sys = sys.ok_or_else(ApiError::internal)?;
-    let points = points.unwrap_or(DEFAULT_POINTS) as usize;
-    let (x0, v0) = (x0.unwrap_or(0.0), v0.unwrap_or(0.0));
+pub async fn free_response(body: JsonBody) -> Result<Response, ApiError> {
+    analysis::post::<FreeResponse>(body).await
+}
 
-    let first_order = (sys.wn2() == 0.0 && sys.decay_rate() != 0.0).then(|| 0.5 / sys.decay_rate());
-    let stream_from = ctx.limits.heavy_threshold as usize;
-    let format = ctx.format;
-    // The cost: the samples, and with friction the half cycles until the mass sticks.
-    let weight = (points as u64)
-        .saturating_add(friction.map_or(0, |f| 4 * friction_half_cycles(&sys, x0, v0, f)));
-    ctx.run(weight, move |slot| {
+/// `/v1/free-response`.
+pub struct FreeResponse;
+
+/// A free-response request, read.
+pub struct ValidFree {
+    sys: Sdof,
+    x0: f64,
+    v0: f64,
+    duration: Option<f64>,
+    points: usize,
+    friction: Option<f64>,
+    /// From how many points the answer is streamed.
+    stream_from: usize,
+}
+
+impl Analysis for FreeResponse {
+    const NAME: &'static str = "free-response";
+    const TABLES: bool = true;
+    type Request = ValidFree;
+
+    fn fields() -> &'static [String] {
+        &REQUEST_FIELDS
+    }
+
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<ValidFree> {
+        let sys = read_system(r, map, Accept::AnySign);
+        let (x0, v0) = read_initial(r, map, &INITIAL_FIELDS, sys.as_ref());
+        let (duration, points) = read_samples(r, map, ctx.limits.max_series_points);
+        let friction = read_friction(r, map, sys.as_ref());
+        Some(ValidFree {
+            sys: sys?,
+            x0: x0.unwrap_or(0.0),
+            v0: v0.unwrap_or(0.0),
+            duration,
+            points: points.unwrap_or(DEFAULT_POINTS) as usize,
+            friction,
+            stream_from: ctx.limits.heavy_threshold as usize,
+        })
+    }
+
+    /// The samples, and with friction the half cycles until the mass sticks.
+    fn cost(request: &ValidFree) -> u64 {
+        let ValidFree {
+            sys,
+            x0,
+            v0,
+            points,
+            friction,
+            ..
+        } = request;
+        (*points as u64)
+            .saturating_add(friction.map_or(0, |f| 4 * friction_half_cycles(sys, *x0, *v0, f)))
+    }
+
+    fn answer(request: ValidFree, format: Format, slot: Slot) -> Result<Response, ApiError> {
+        let ValidFree {
+            sys,
+            x0,
+            v0,
+            duration,
+            points,
+            friction,
+            stream_from,
+        } = request;
+        let first_order =
+            (sys.wn2() == 0.0 && sys.decay_rate() != 0.0).then(|| 0.5 / sys.decay_rate());
         let motion = sys.free_motion(x0, v0)?;
         if let Some(f) = friction {
             return with_friction(&sys, x0, v0, f, duration, points, format);
@@ -274,8 +322,7 @@ pub async fn free_response(JsonBody(body, ctx): JsonBody) -> Result<Response, Ap
             });
         }
         stream_series(slot, &properties, &response, series)
-    })
-    .await
+    }
 }
 
 /// About how many half cycles the motion with dry friction `f` takes to stop, at most: the

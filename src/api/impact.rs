@@ -1,10 +1,13 @@
 //! `POST /v1/impact`: a mass arriving at speed v against a spring–damper buffer.
 
+use super::analysis::{self, Analysis};
 use super::error::{ApiError, ErrorResponses};
+use super::format::Format;
 use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields};
 use super::json_response;
 use super::sweep::{DEFAULT_SWEEP_POINTS, required_positive};
 use super::system::{Accept, Properties, SystemInput, read_system, require_translational};
+use super::{Ctx, Slot};
 use crate::solver::harmonic::sweep_points;
 use crate::solver::{Damper, Sdof, Spring};
 use crate::units::Dimension;
@@ -124,13 +127,33 @@ pub struct ImpactResponse {
         ErrorResponses
     )
 )]
-pub async fn impact(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiError> {
-    let mut r = Reader::new();
-    let mut parts = None;
-    if let Some(map) = r.object(&body, "", &REQUEST_FIELDS) {
-        let sys = read_system(&mut r, map, Accept::Stable);
+pub async fn impact(body: JsonBody) -> Result<Response, ApiError> {
+    analysis::post::<Impact>(body).await
+}
+
+/// `/v1/impact`.
+pub struct Impact;
+
+/// The request of `/v1/impact`, read.
+pub struct ValidImpact {
+    sys: Sdof,
+    speed: f64,
+    sweep: Option<Vec<f64>>,
+}
+
+impl Analysis for Impact {
+    const NAME: &'static str = "impact";
+    const TABLES: bool = false;
+    type Request = ValidImpact;
+
+    fn fields() -> &'static [String] {
+        &REQUEST_FIELDS
+    }
+
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<ValidImpact> {
+        let sys = read_system(r, map, Accept::Stable);
         if let Some(s) = &sys {
-            require_translational(&mut r, s, "impact");
+            require_translational(r, s, "impact");
             if s.mass().is_none() || s.stiffness().is_none() {
                 r.error(
                     "/system/mass",
@@ -139,22 +162,29 @@ pub async fn impact(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiError>
             }
         }
         let speed = required_positive(
-            &mut r,
+            r,
             map,
             "",
             "speed",
             Dimension::VELOCITY,
             "the arrival speed",
         );
-        let sweep = read_damping_sweep(&mut r, map, ctx.limits.max_sweep_points);
-        parts = Some((sys, speed, sweep));
+        let sweep = read_damping_sweep(r, map, ctx.limits.max_sweep_points);
+        Some(ValidImpact {
+            sys: sys?,
+            speed: speed?,
+            sweep,
+        })
     }
-    r.finish()?;
-    let Some((Some(sys), Some(speed), sweep)) = parts else {
-        return Err(ApiError::internal());
-    };
-    let weight = sweep.as_ref().map_or(1, |z| z.len() as u64);
-    ctx.run(weight, move |_| solve(&sys, speed, sweep)).await
+
+    fn cost(request: &ValidImpact) -> u64 {
+        request.sweep.as_ref().map_or(1, |z| z.len() as u64)
+    }
+
+    fn answer(request: ValidImpact, _: Format, _: Slot) -> Result<Response, ApiError> {
+        let ValidImpact { sys, speed, sweep } = request;
+        solve(&sys, speed, sweep)
+    }
 }
 
 fn solve(sys: &Sdof, speed: f64, sweep: Option<Vec<f64>>) -> Result<Response, ApiError> {

@@ -24,16 +24,13 @@ pub struct JsonBody(pub Value, pub super::Ctx);
 impl<S: Send + Sync> FromRequest<S> for JsonBody {
     type Rejection = ApiError;
 
-    async fn from_request(mut req: Request, state: &S) -> Result<Self, Self::Rejection> {
+    async fn from_request(req: Request, state: &S) -> Result<Self, Self::Rejection> {
         let mut ctx = req
             .extensions()
             .get::<super::Ctx>()
             .cloned()
             .ok_or_else(ApiError::internal)?;
-        ctx.format = requested_format(&req)?.0;
-        if let Some(Parsed(value)) = req.extensions_mut().remove::<Parsed>() {
-            return Ok(JsonBody(value, ctx));
-        }
+        (ctx.format, ctx.strict) = requested_format(&req)?;
         let content_type = req
             .headers()
             .get(header::CONTENT_TYPE)
@@ -170,10 +167,6 @@ fn percent_decode(text: &str) -> String {
     }
     String::from_utf8_lossy(&out).into_owned()
 }
-
-/// A request already read as JSON (a `GET` query, see `query.rs`): the body is not read again.
-#[derive(Debug, Clone)]
-pub struct Parsed(pub Value);
 
 /// The configured body limit, put in the request's extensions by the router, for messages.
 #[derive(Debug, Clone, Copy)]
@@ -350,6 +343,9 @@ pub struct Recorded;
 #[derive(Debug, Default)]
 pub struct Reader {
     errors: Vec<FieldError>,
+    /// Reading a GET's query: each error names its query parameter too, and a list may be
+    /// given comma-separated.
+    query: bool,
 }
 
 impl Reader {
@@ -358,13 +354,55 @@ impl Reader {
         Reader::default()
     }
 
-    /// Records an error at `pointer`.
+    /// A reader of a request that came as a GET query (see [`super::query`]).
+    pub fn for_query() -> Self {
+        Reader {
+            errors: Vec::new(),
+            query: true,
+        }
+    }
+
+    /// Records an error at `pointer` (and, for a query, the parameter that carried it).
     pub fn error(&mut self, pointer: impl Into<String>, detail: impl Into<String>) {
+        let pointer = pointer.into();
+        let parameter =
+            Some(super::query::parameter_of(&pointer)).filter(|p| self.query && !p.is_empty());
         self.errors.push(FieldError {
-            pointer: pointer.into(),
+            pointer,
             detail: detail.into(),
-            parameter: None,
+            parameter,
         });
+    }
+
+    /// `map[key]` as a list: a JSON array, or in a query also `1,2 ms,3` (absent: `None`).
+    pub fn list<'v>(
+        &self,
+        map: &'v Map<String, Value>,
+        key: &str,
+    ) -> Option<std::borrow::Cow<'v, [Value]>> {
+        match map.get(key)? {
+            Value::Array(items) => Some(std::borrow::Cow::Borrowed(items.as_slice())),
+            Value::String(text) if self.query => Some(std::borrow::Cow::Owned(
+                text.split(',')
+                    .filter(|t| !t.trim().is_empty())
+                    .map(super::query::scalar_or_text)
+                    .collect(),
+            )),
+            _ => None,
+        }
+    }
+
+    /// Records the field errors of a refusal found while reading (a solver's, say).
+    pub fn refuse(&mut self, refusal: ApiError) {
+        let problem = refusal.problem();
+        match &problem.errors {
+            Some(errors) => {
+                for e in errors {
+                    self.error(e.pointer.clone(), e.detail.clone());
+                }
+            }
+            None => self.error("", problem.detail.clone()),
+        }
     }
 
     /// Whether any error has been recorded.

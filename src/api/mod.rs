@@ -3,6 +3,7 @@
 //! Routes are registered with their documentation through utoipa-axum's `OpenApiRouter`, so a
 //! route cannot exist undocumented; [`router`] is used by the server and by the tests alike.
 
+pub mod analysis;
 pub mod balancing;
 pub mod base_excitation;
 pub mod batch;
@@ -45,7 +46,7 @@ use tower_http::timeout::TimeoutLayer;
 use tower_http::trace::{DefaultOnResponse, TraceLayer};
 use utoipa::openapi::OpenApi as OpenApiDoc;
 use utoipa::{OpenApi, ToSchema};
-use utoipa_axum::router::{OpenApiRouter, UtoipaMethodRouterExt};
+use utoipa_axum::router::OpenApiRouter;
 use utoipa_axum::routes;
 use utoipa_swagger_ui::{Config as SwaggerConfig, SwaggerUi};
 
@@ -247,6 +248,11 @@ pub struct Ctx {
     /// The representation asked for (`format=` or `Accept`): JSON, or a series or sweep as CSV
     /// or SVG.
     pub format: format::Format,
+    /// Whether that representation is insisted on (named by `format=`, or an `Accept` that
+    /// takes no JSON): then an analysis with no such representation answers 406, not JSON.
+    pub strict: bool,
+    /// Whether the request came as a GET query (its errors then name their parameter).
+    pub query: bool,
     /// The budget of the batch this request is an item of (computed in the batch's thread and
     /// slot), if it is one.
     pub batch: Option<Arc<std::sync::Mutex<BatchBudget>>>,
@@ -262,6 +268,8 @@ impl Ctx {
             limits: Arc::new(limits.clone()),
             heavy: Arc::new(tokio::sync::Semaphore::new(limits.heavy_concurrency.max(1))),
             format: format::Format::Json,
+            strict: false,
+            query: false,
             batch: None,
             body_read_timeout,
             held: None,
@@ -442,57 +450,84 @@ struct ApiDoc;
 #[derive(Clone)]
 pub struct AppState {
     openapi_json: Arc<String>,
-    /// The routed app, for the batch route to dispatch its items to (set once built).
-    routes: Arc<std::sync::OnceLock<Router>>,
 }
 
-/// The analyses, as their routes `/v1/<analysis>` and batch items name them (a test checks
-/// this list against the routes).
-pub const ANALYSES: [&str; 11] = [
-    "free-response",
-    "forced-response",
-    "base-excitation",
-    "rotating-imbalance",
-    "balancing-limit",
-    "damping-conversions",
-    "transient-response",
-    "impact",
-    "equivalent-system",
-    "stability",
-    "root-locus",
+/// Every analysis, once: its type (see [`analysis::Analysis`]) and its documented POST
+/// handler. This one list makes its POST and GET routes, its body limit, its batch dispatch
+/// and [`ANALYSES`].
+macro_rules! analyses {
+    ($($module:ident :: $ty:ident => $handler:ident),* $(,)?) => {
+        /// The analyses, as their routes `/v1/<analysis>` and batch items name them.
+        pub const ANALYSES: [&str; [$(stringify!($ty)),*].len()] =
+            [$(<$module::$ty as analysis::Analysis>::NAME),*];
+
+        /// The analyses' routes, POST documented and GET beside it.
+        fn analysis_routes(
+            router: OpenApiRouter<AppState>,
+            config: &Config,
+        ) -> OpenApiRouter<AppState> {
+            router $(.merge(registered::<$module::$ty>(routes!($module::$handler), config)))*
+        }
+
+        /// The answer to a batch item naming `analysis`, or `None` when there is no such
+        /// analysis.
+        pub fn answer_item(
+            analysis: &str,
+            body: serde_json::Value,
+            ctx: Ctx,
+        ) -> Option<futures_util::future::BoxFuture<'static, Result<Response, ApiError>>> {
+            $(
+                if analysis == <$module::$ty as analysis::Analysis>::NAME {
+                    return Some(Box::pin(analysis::answer::<$module::$ty>(body, ctx)));
+                }
+            )*
+            None
+        }
+    };
+}
+
+analyses![
+    free_response::FreeResponse => free_response,
+    forced_response::ForcedResponse => forced_response,
+    base_excitation::BaseExcitation => base_excitation,
+    rotating_imbalance::RotatingImbalance => rotating_imbalance,
+    balancing::BalancingLimit => balancing_limit,
+    damping::DampingConversions => damping_conversions,
+    transient::TransientAnalysis => transient_response,
+    impact::Impact => impact,
+    equivalent::EquivalentSystem => equivalent_system,
+    stability::Stability => stability,
+    stability::RootLocus => root_locus,
 ];
+
+/// An analysis's routes: its documented POST and its GET, with its body limit (the
+/// service's, or the larger one the analysis needs, as a transient's tables do).
+fn registered<A: analysis::Analysis>(
+    post: utoipa_axum::router::UtoipaMethodRouter<AppState>,
+    config: &Config,
+) -> OpenApiRouter<AppState> {
+    let limit = config.max_body_bytes.max(A::MIN_BODY_BYTES);
+    let path = format!("/v1/{}", A::NAME);
+    // GET first: a 405's `Allow` lists the methods in the order they were added.
+    OpenApiRouter::new()
+        .route(&path, axum::routing::get(analysis::get::<A>))
+        .routes(post)
+        .layer(DefaultBodyLimit::max(limit))
+        .layer(middleware::from_fn(move |mut req: Request, next: Next| {
+            req.extensions_mut().insert(input::BodyLimit(limit));
+            next.run(req)
+        }))
+}
 
 /// The routes with their documentation, before state and layers.
 fn documented_routes(config: &Config) -> OpenApiRouter<AppState> {
-    // A 100,000-pair force table is about 2 MB of JSON: this route has a limit of its own.
-    let transient_limit = config
-        .max_body_bytes
-        .max(transient::TRANSIENT_MAX_BODY_BYTES);
-    OpenApiRouter::with_openapi(ApiDoc::openapi())
+    let router = OpenApiRouter::with_openapi(ApiDoc::openapi())
         .routes(routes!(playground))
         .routes(routes!(health))
         .routes(routes!(openapi_document))
         .routes(routes!(metrics_text))
-        .routes(routes!(free_response::free_response))
-        .routes(routes!(forced_response::forced_response))
-        .routes(routes!(base_excitation::base_excitation))
-        .routes(routes!(rotating_imbalance::rotating_imbalance))
-        .routes(routes!(balancing::balancing_limit))
-        .routes(routes!(damping::damping_conversions))
-        .routes(routes!(impact::impact))
-        .routes(routes!(equivalent::equivalent_system))
-        .routes(routes!(batch::batch))
-        .routes(routes!(stability::stability))
-        .routes(routes!(stability::root_locus))
-        .routes(routes!(transient::transient_response).map(move |route| {
-            route
-                .layer(DefaultBodyLimit::max(transient_limit))
-                .layer(middleware::from_fn(move |mut req: Request, next: Next| {
-                    req.extensions_mut()
-                        .insert(input::BodyLimit(transient_limit));
-                    next.run(req)
-                }))
-        }))
+        .routes(routes!(batch::batch));
+    analysis_routes(router, config)
 }
 
 /// The OpenAPI document of the service, as JSON.
@@ -526,9 +561,7 @@ pub fn openapi_json() -> String {
 pub fn router(config: &Config) -> Router {
     let state = AppState {
         openapi_json: Arc::new(openapi_json()),
-        routes: Arc::new(std::sync::OnceLock::new()),
     };
-    let slot = state.routes.clone();
     let (routes, _) = documented_routes(config).split_for_parts();
     let docs = SwaggerUi::new("/docs").config(
         SwaggerConfig::new(["/openapi.json"])
@@ -536,11 +569,6 @@ pub fn router(config: &Config) -> Router {
             .try_it_out_enabled(true),
     );
     let app = routes.merge(docs).fallback(not_found).with_state(state);
-    // Batch items are dispatched to the routes themselves (their own panics caught per item).
-    let _ = slot.set(
-        app.clone()
-            .layer(CatchPanicLayer::custom(error::panic_response)),
-    );
     with_layers(app, config)
 }
 
@@ -552,7 +580,6 @@ pub fn with_layers(app: Router, config: &Config) -> Router {
     let ctx = Ctx::new(&config.limits, config.connections.body_read_timeout);
     let ids = Arc::new(observe::IdSource::new());
     let metrics = Arc::new(observe::Metrics::default());
-    let get_routes = query::GetRoutes::from_spec(spec());
     let policy = page_policy(&config.frame_ancestors);
     let app = app
         .layer(DefaultBodyLimit::max(limit))
@@ -567,9 +594,6 @@ pub fn with_layers(app: Router, config: &Config) -> Router {
     // a 405: the layers that must see the final response wrap the whole app as one service.
     Router::new()
         .fallback_service(app)
-        .layer(middleware::from_fn(move |req: Request, next: Next| {
-            query::get_as_post(get_routes.clone(), req, next)
-        }))
         .layer(TimeoutLayer::with_status_code(
             StatusCode::SERVICE_UNAVAILABLE,
             config.request_timeout,

@@ -8,23 +8,20 @@
 //! `null`: a field is left out to be absent. The
 //! `format` parameter (`json`, `csv`, `svg`) overrides `Accept`.
 //!
-//! [`get_as_post`] turns such a request into the `POST` it stands for, so that it meets the
-//! same validation; its errors name the query parameter (`parameter`) beside the pointer.
+//! [`QueryRequest`] reads such a request into the JSON a `POST` would have sent, which the
+//! analysis then reads as it reads a POST (see [`super::analysis`]); its errors name the query
+//! parameter (`parameter`) beside the pointer, recorded where each error is found.
 //! A successful answer is a pure function of the URL (and of the version of the service): it
 //! carries an `ETag` and `Cache-Control: public, max-age=86400`, and a matching
 //! `If-None-Match` is answered 304 without computing anything.
 
-use super::error::{ApiError, FieldError, PROBLEM_JSON, Problem};
+use super::error::{ApiError, FieldError, PROBLEM_JSON};
 use super::format::Format;
 use super::input::form_urlencoded_pairs;
-use axum::body::{Body, to_bytes};
-use axum::extract::Request;
-use axum::http::{HeaderValue, Method, StatusCode, header};
-use axum::middleware::Next;
+use axum::http::{HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use serde_json::{Map, Value};
-use std::collections::{BTreeMap, HashMap};
-use std::sync::Arc;
+use std::collections::BTreeMap;
 
 /// The longest query string read, bytes.
 pub const MAX_QUERY_BYTES: usize = 16 * 1024;
@@ -37,167 +34,88 @@ pub const MAX_QUERY_DEPTH: usize = 32;
 /// How long caches may keep a successful answer, seconds.
 pub const MAX_AGE_S: u32 = 86_400;
 
-/// How a query parameter's text is read.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Kind {
-    /// A list: `1,2,3` or a JSON array `[1,2,3]`.
-    List,
-    /// Text, even when it looks like a number (`balance_grade=6.3`).
-    Text,
+/// The request a GET's query stands for, its format, and how to answer it from cache: the
+/// extractor of every analysis's GET route.
+pub struct QueryRequest {
+    /// The request, as the JSON a POST would have sent.
+    pub body: Value,
+    /// The request's context, its format negotiated from `format=` and `Accept`.
+    pub ctx: super::Ctx,
+    /// The answer's validator.
+    pub etag: String,
+    /// `If-None-Match` names this answer: 304 before computing anything.
+    pub not_modified: bool,
+    /// `If-None-Match: *`: 304 once the request is found valid and answered.
+    pub any: bool,
 }
 
-/// The routes that answer `GET` as well as `POST`, with their parameters that are not read as
-/// JSON scalars.
-#[derive(Clone, Default)]
-pub struct GetRoutes(pub Arc<HashMap<String, HashMap<String, Kind>>>);
+impl<S: Send + Sync> axum::extract::FromRequestParts<S> for QueryRequest {
+    type Rejection = ApiError;
 
-impl GetRoutes {
-    /// The `GET` operations of a spec (see [`document_get`]).
-    pub fn from_spec(spec: &Value) -> GetRoutes {
-        let mut routes = HashMap::new();
-        for (path, ops) in spec["paths"].as_object().into_iter().flatten() {
-            let Some(params) = ops.pointer("/get/parameters").and_then(Value::as_array) else {
-                continue;
-            };
-            let kinds = params
-                .iter()
-                .filter_map(|p| {
-                    let name = p["name"].as_str()?.to_string();
-                    if p.get("content").is_some() || p["schema"]["type"] == "array" {
-                        Some((name, Kind::List))
-                    } else if p["schema"]["type"] == "string" {
-                        Some((name, Kind::Text))
-                    } else {
-                        None
-                    }
-                })
-                .collect();
-            routes.insert(path.clone(), kinds);
-        }
-        GetRoutes(Arc::new(routes))
-    }
-}
-
-/// A middleware: a `GET` (or `HEAD`) on an analysis route becomes the `POST` of its query.
-pub async fn get_as_post(routes: GetRoutes, req: Request, next: Next) -> Response {
-    let is_get = req.method() == Method::GET || req.method() == Method::HEAD;
-    let path = req.uri().path().to_string();
-    let Some(kinds) = routes.0.get(&path) else {
-        return next.run(req).await;
-    };
-    if !is_get {
-        let refused = refuses_json(&req);
-        let mut response = next.run(req).await;
-        // A 405 on these routes allows GET too.
-        if response.status() == StatusCode::METHOD_NOT_ALLOWED {
-            response
-                .headers_mut()
-                .insert(header::ALLOW, HeaderValue::from_static("GET,HEAD,POST"));
-        }
-        if let Some(format) = refused
-            && response.status().is_success()
-            && is_json(&response)
-        {
-            return only_json(format).into_response();
-        }
-        return response;
-    }
-    let head = req.method() == Method::HEAD;
-    match answer(req, &path, kinds, next).await {
-        Ok(mut response) if head => {
-            *response.body_mut() = Body::empty();
-            response
-        }
-        Ok(response) => response,
-        Err(e) => e.into_response(),
-    }
-}
-
-async fn answer(
-    req: Request,
-    path: &str,
-    kinds: &HashMap<String, Kind>,
-    next: Next,
-) -> Result<Response, ApiError> {
-    let query = req.uri().query().unwrap_or("").to_string();
-    if query.len() > MAX_QUERY_BYTES {
-        return Err(ApiError::uri_too_long(format!(
-            "the query string is {} bytes, more than the {MAX_QUERY_BYTES} a GET reads; \
+    async fn from_request_parts(
+        parts: &mut axum::http::request::Parts,
+        _: &S,
+    ) -> Result<Self, Self::Rejection> {
+        let mut ctx = parts
+            .extensions
+            .get::<super::Ctx>()
+            .cloned()
+            .ok_or_else(ApiError::internal)?;
+        let query = parts.uri.query().unwrap_or("");
+        if query.len() > MAX_QUERY_BYTES {
+            return Err(ApiError::uri_too_long(format!(
+                "the query string is {} bytes, more than the {MAX_QUERY_BYTES} a GET reads; \
                  POST the request as JSON instead",
-            query.len()
-        )));
+                query.len()
+            )));
+        }
+        let (body, named) = parse_query(query).map_err(ApiError::validation)?;
+        let accept = parts
+            .headers
+            .get(header::ACCEPT)
+            .and_then(|v| v.to_str().ok());
+        let (format, strict) = Format::negotiate(named, accept);
+        ctx.format = format;
+        ctx.strict = strict;
+        ctx.query = true;
+        let etag = etag(parts.uri.path(), query, format);
+        let if_none_match = parts
+            .headers
+            .get(header::IF_NONE_MATCH)
+            .and_then(|v| v.to_str().ok());
+        Ok(QueryRequest {
+            body,
+            ctx,
+            not_modified: if_none_match.is_some_and(|v| matches_etag(v, &etag)),
+            any: if_none_match.is_some_and(is_any),
+            etag,
+        })
     }
-    let (body, format) = parse_query(&query, kinds).map_err(ApiError::validation)?;
-    // Asked for by name, or by an Accept that takes no JSON: then JSON is no answer.
-    let (format, strict) = Format::negotiate(format, super::input::accept_header(&req));
-    let etag = etag(path, &query, format);
-    if req
-        .headers()
-        .get(header::IF_NONE_MATCH)
-        .and_then(|v| v.to_str().ok())
-        .is_some_and(|v| matches_etag(v, &etag))
+}
+
+impl QueryRequest {
+    /// The answer to this GET, computed by `answer` unless the client's copy is current, with
+    /// the cache headers of a successful one.
+    pub async fn respond<F>(self, answer: impl FnOnce(Value, super::Ctx) -> F) -> Response
+    where
+        F: Future<Output = Result<Response, ApiError>>,
     {
-        let mut response = StatusCode::NOT_MODIFIED.into_response();
-        cache_headers(&mut response, &etag);
-        return Ok(response);
-    }
-    let any = req
-        .headers()
-        .get(header::IF_NONE_MATCH)
-        .and_then(|v| v.to_str().ok())
-        .is_some_and(is_any);
-    let (mut parts, _) = req.into_parts();
-    parts.method = Method::POST;
-    // The query is spent: the POST carries the format in Accept.
-    parts.uri = path.parse().map_err(|_| ApiError::internal())?;
-    parts.headers.insert(
-        header::CONTENT_TYPE,
-        HeaderValue::from_static("application/json"),
-    );
-    parts.headers.insert(
-        header::ACCEPT,
-        HeaderValue::from_static(format.media_type()),
-    );
-    parts.headers.remove(header::CONTENT_LENGTH);
-    // Handed over already parsed: the handler's extractor takes it as its body.
-    parts.extensions.insert(super::input::Parsed(body));
-    let response = next.run(Request::from_parts(parts, Body::empty())).await;
-    let status = response.status();
-    if status.is_success() {
-        let mut response = response;
-        if strict && format != Format::Json && is_json(&response) {
-            return Err(only_json(format));
+        if self.not_modified {
+            let mut response = StatusCode::NOT_MODIFIED.into_response();
+            cache_headers(&mut response, &self.etag);
+            return response;
         }
-        if any {
-            response = StatusCode::NOT_MODIFIED.into_response();
+        match answer(self.body, self.ctx).await {
+            Ok(mut response) => {
+                if self.any {
+                    response = StatusCode::NOT_MODIFIED.into_response();
+                }
+                cache_headers(&mut response, &self.etag);
+                response
+            }
+            Err(e) => e.into_response(),
         }
-        cache_headers(&mut response, &etag);
-        return Ok(response);
     }
-    if status == StatusCode::UNPROCESSABLE_ENTITY {
-        return Ok(name_parameters(response).await);
-    }
-    Ok(response)
-}
-
-/// The representation a POST insists on (by `format=`, or an `Accept` without JSON), if not
-/// JSON.
-fn refuses_json(req: &Request) -> Option<Format> {
-    match super::input::requested_format(req) {
-        Ok((format, true)) if format != Format::Json => Some(format),
-        _ => None,
-    }
-}
-
-fn only_json(format: Format) -> ApiError {
-    super::csv::nothing_to_show(format, "this analysis answers with JSON only")
-}
-
-fn is_json(response: &Response) -> bool {
-    response
-        .headers()
-        .get(header::CONTENT_TYPE)
-        .is_some_and(|v| v.as_bytes().starts_with(b"application/json"))
 }
 
 fn cache_headers(response: &mut Response, etag: &str) {
@@ -244,33 +162,6 @@ fn etag(path: &str, query: &str, format: Format) -> String {
     format!("W/\"{hash:016x}\"")
 }
 
-/// Adds to each field error of a 422 the query parameter it is about.
-async fn name_parameters(response: Response) -> Response {
-    let (parts, body) = response.into_parts();
-    let Ok(bytes) = to_bytes(body, 1 << 20).await else {
-        return ApiError::internal().into_response();
-    };
-    let mut problem: Problem = match serde_json::from_slice(&bytes) {
-        Ok(v) => v,
-        Err(_) => return Response::from_parts(parts, Body::from(bytes)),
-    };
-    for e in problem.errors.iter_mut().flatten() {
-        let dotted = parameter_of(&e.pointer);
-        if !dotted.is_empty() {
-            e.parameter = Some(dotted);
-        }
-    }
-    let Ok(text) = serde_json::to_vec(&problem) else {
-        return ApiError::internal().into_response();
-    };
-    let mut response = Response::from_parts(parts, Body::from(text));
-    response.headers_mut().remove(header::CONTENT_LENGTH);
-    response
-        .headers_mut()
-        .insert(header::CONTENT_TYPE, HeaderValue::from_static(PROBLEM_JSON));
-    response
-}
-
 /// `/system/mass` → `system.mass` (RFC 6901 escapes undone).
 pub fn parameter_of(pointer: &str) -> String {
     pointer
@@ -298,10 +189,7 @@ impl Node {
 
 /// The JSON request a query stands for, and the `format` it asks for; every bad parameter is
 /// reported.
-pub fn parse_query(
-    query: &str,
-    kinds: &HashMap<String, Kind>,
-) -> Result<(Value, Option<Format>), Vec<FieldError>> {
+pub fn parse_query(query: &str) -> Result<(Value, Option<Format>), Vec<FieldError>> {
     let mut errors = Vec::new();
     let mut format = None;
     let mut root: BTreeMap<String, Node> = BTreeMap::new();
@@ -346,16 +234,9 @@ pub fn parse_query(
             ));
             continue;
         }
-        let value = match kinds.get(&name) {
-            Some(Kind::Text) => Ok(Value::String(text)),
-            Some(Kind::List) if !text.trim_start().starts_with('[') => text
-                .split(',')
-                .filter(|t| !t.trim().is_empty())
-                .map(scalar)
-                .collect::<Result<Vec<_>, _>>()
-                .map(Value::Array),
-            _ => scalar(&text),
-        };
+        // Read as JSON would have it; a reader that wants a list takes `1,2,3` as one
+        // ([`super::input::Reader::list`]), one that wants text takes a number too.
+        let value = scalar(&text);
         let value = match value {
             Ok(v) => v,
             Err(detail) => {
@@ -379,6 +260,11 @@ pub fn parse_query(
     } else {
         Err(errors)
     }
+}
+
+/// One item of a comma-separated list, as JSON would have it (text when it is no JSON).
+pub fn scalar_or_text(text: &str) -> Value {
+    scalar(text).unwrap_or_else(|_| Value::String(text.to_string()))
 }
 
 /// A query value as JSON would have it.
@@ -700,15 +586,10 @@ mod tests {
 
     #[test]
     fn a_query_is_the_request_it_flattens() {
-        let kinds = HashMap::from([
-            ("grade".to_string(), Kind::Text),
-            ("list".to_string(), Kind::List),
-        ]);
         let (value, format) = parse_query(
             "grade=6.3&list=1,2.5,3%20s&system.mass=10&system.stiffness=1000%20N%2Fm&force.amplitude=10&sweep.spacing=log\
              &sweep.points=3&flag=true&format=svg&excitation.segments.1.type=step\
              &excitation.segments.0.type=ramp&excitation.times=[0,0.1]&name=a+b",
-            &kinds,
         )
         .unwrap();
         assert_eq!(format, Some(Format::Svg));
@@ -721,18 +602,19 @@ mod tests {
                 "flag": true,
                 "excitation": {"segments": [{"type": "ramp"}, {"type": "step"}], "times": [0, 0.1]},
                 "name": "a b",
-                "grade": "6.3",
-                "list": [1, 2.5, "3 s"],
+                "grade": 6.3,
+                "list": "1,2.5,3 s",
             })
         );
-        assert_eq!(parse_query("", &HashMap::new()).unwrap(), (json!({}), None));
+        assert_eq!(parse_query("").unwrap(), (json!({}), None));
+        assert_eq!(scalar_or_text("3 s"), json!("3 s"));
+        assert_eq!(scalar_or_text("2.5"), json!(2.5));
     }
 
     #[test]
     fn bad_parameters_are_each_named() {
         let errors = parse_query(
             "system.mass=1&system.mass=2&system=3&a..b=1&format=png&x.1=2&t=[1,&force.amplitude.x=1&force.amplitude=2",
-            &HashMap::new(),
         )
         .unwrap_err();
         let named: Vec<(&str, &str)> = errors

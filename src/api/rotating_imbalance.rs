@@ -1,12 +1,15 @@
 //! `POST /v1/rotating-imbalance`: steady state of a machine with a rotating unbalance.
 
+use super::analysis::{self, Analysis};
 use super::csv::{Column, csv_response};
 use super::error::{ApiError, ErrorResponses};
+use super::format::Format;
 use super::format::sweep_answer;
 use super::input::{JsonBody, Qty, Reader, present, schema_fields};
 use super::plot::{Curves, Figure, Values, short, svg_response, system_caption};
 use super::sweep::{Sweep, SweepInput, read_sweep, required_frequency, required_positive};
 use super::system::{Accept, Properties, SystemInput, read_system, require_translational};
+use super::{Ctx, Slot};
 use crate::solver::Sdof;
 use crate::solver::harmonic::{
     amplification, imbalance_resonance, phase_lag, require_steady_state, transmissibility,
@@ -180,18 +183,39 @@ pub struct RotatingImbalanceResponse {
         ErrorResponses
     )
 )]
-pub async fn rotating_imbalance(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiError> {
-    let mut r = Reader::new();
-    let mut parts = None;
-    if let Some(map) = r.object(&body, "", &REQUEST_FIELDS) {
-        let sys = read_system(&mut r, map, Accept::Stable);
+pub async fn rotating_imbalance(body: JsonBody) -> Result<Response, ApiError> {
+    analysis::post::<RotatingImbalance>(body).await
+}
+
+/// `/v1/rotating-imbalance`.
+pub struct RotatingImbalance;
+
+/// A rotating-imbalance request, read.
+pub struct Imbalance {
+    sys: Sdof,
+    u: f64,
+    hz: Option<f64>,
+    sweep: Option<Sweep>,
+}
+
+impl Analysis for RotatingImbalance {
+    const NAME: &'static str = "rotating-imbalance";
+    const TABLES: bool = true;
+    type Request = Imbalance;
+
+    fn fields() -> &'static [String] {
+        &REQUEST_FIELDS
+    }
+
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Imbalance> {
+        let sys = read_system(r, map, Accept::Stable);
         if let Some(s) = &sys {
-            require_translational(&mut r, s, "rotating-imbalance");
+            require_translational(r, s, "rotating-imbalance");
         }
         if let Some(s) = &sys {
-            require_mass(&mut r, s);
+            require_mass(r, s);
         }
-        let unbalance = read_unbalance(&mut r, map);
+        let unbalance = read_unbalance(r, map);
         if let (Some(s), Some((_, Some(me)))) = (&sys, unbalance)
             && s.mass().is_some_and(|m| me >= m)
         {
@@ -200,24 +224,29 @@ pub async fn rotating_imbalance(JsonBody(body, ctx): JsonBody) -> Result<Respons
                 "must be less than the total mass system.mass (which includes it)",
             );
         }
-        let sweep = read_sweep(&mut r, map, ctx.limits.max_sweep_points);
+        let sweep = read_sweep(r, map, ctx.limits.max_sweep_points);
         let hz = if present(map, "frequency") || sweep.is_none() {
-            required_frequency(&mut r, map, "", "frequency", false)
+            required_frequency(r, map, "", "frequency", false)
         } else {
             None
         };
-        parts = Some((sys, unbalance.map(|(u, _)| u), hz, sweep));
+        Some(Imbalance {
+            sys: sys?,
+            u: unbalance?.0,
+            hz,
+            sweep,
+        })
     }
-    r.finish()?;
-    let Some((Some(sys), Some(u), hz, sweep)) = parts else {
-        return Err(ApiError::internal());
-    };
-    // The cost: one evaluation and one row per frequency.
-    let weight = sweep.as_ref().map_or(1, |s| s.values.len() as u64);
-    let format = ctx.format;
-    // A log sweep is drawn on log axes.
-    let log = sweep.as_ref().is_some_and(Sweep::is_log);
-    ctx.run(weight, move |_| {
+
+    /// One evaluation and one row per frequency.
+    fn cost(request: &Imbalance) -> u64 {
+        request.sweep.as_ref().map_or(1, |s| s.values.len() as u64)
+    }
+
+    fn answer(request: Imbalance, format: Format, _: Slot) -> Result<Response, ApiError> {
+        // A log sweep is drawn on log axes.
+        let log = request.sweep.as_ref().is_some_and(Sweep::is_log);
+        let Imbalance { sys, u, hz, sweep } = request;
         let answer = solve(&sys, u, hz, sweep)?;
         sweep_answer(
             format,
@@ -245,8 +274,7 @@ pub async fn rotating_imbalance(JsonBody(body, ctx): JsonBody) -> Result<Respons
                 )
             },
         )
-    })
-    .await
+    }
 }
 
 /// The sweep's plot: amplitude and phase against rotor speed, the resonance marked and the

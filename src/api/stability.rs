@@ -1,5 +1,6 @@
 //! `POST /v1/stability` and `POST /v1/root-locus`: roots of m·s² + c·s + k for any signs.
 
+use super::analysis::{self, Analysis};
 use super::csv::{Column, csv_response};
 use super::error::{ApiError, ErrorResponses};
 use super::format::Format;
@@ -8,6 +9,7 @@ use super::json_response;
 use super::plot::{Figure, Line, Panel, Values, short, svg_response};
 use super::sweep::DEFAULT_SWEEP_POINTS;
 use super::system::{Accept, Properties, Root, SystemInput, read_system, require_translational};
+use super::{Ctx, Slot};
 use crate::solver::Sdof;
 use crate::solver::harmonic::sweep_points;
 use crate::solver::stability::{Characteristic, Parameter, breakaway, characteristic};
@@ -86,24 +88,53 @@ pub struct StabilityResponse {
         ErrorResponses
     )
 )]
-pub async fn stability(JsonBody(body, _): JsonBody) -> Result<Response, ApiError> {
-    let mut r = Reader::new();
-    let parsed = r
-        .object(&body, "", &STABILITY_FIELDS)
-        .and_then(|map| read_coefficients(&mut r, map));
-    r.finish()?;
-    let (m, c, k, sys) = parsed.ok_or_else(ApiError::internal)?;
-    let ch = characteristic(m, c, k).map_err(|e| ApiError::field("/polynomial", e.to_string()))?;
-    let top = ch.roots[0];
-    json_response(&StabilityResponse {
-        roots: ch.roots.iter().copied().map(Root::from).collect(),
-        stability: ch.stability.as_str(),
-        motion: ch.motion.as_str(),
-        growth_rate: top.re,
-        doubling_time_s: (top.re > 0.0).then(|| std::f64::consts::LN_2 / top.re),
-        oscillation_frequency_rad_s: (top.im != 0.0).then_some(top.im.abs()),
-        properties: sys.as_ref().map(Properties::from),
-    })
+pub async fn stability(body: JsonBody) -> Result<Response, ApiError> {
+    analysis::post::<Stability>(body).await
+}
+
+/// `/v1/stability`.
+pub struct Stability;
+
+impl Analysis for Stability {
+    const NAME: &'static str = "stability";
+    const TABLES: bool = false;
+    type Request = (f64, f64, f64, Option<Sdof>);
+
+    fn fields() -> &'static [String] {
+        &STABILITY_FIELDS
+    }
+
+    fn read(
+        r: &mut Reader,
+        map: &Map<String, Value>,
+        _: &Ctx,
+    ) -> Option<(f64, f64, f64, Option<Sdof>)> {
+        read_coefficients(r, map)
+    }
+
+    fn cost(_: &(f64, f64, f64, Option<Sdof>)) -> u64 {
+        1
+    }
+
+    fn answer(
+        request: (f64, f64, f64, Option<Sdof>),
+        _: Format,
+        _: Slot,
+    ) -> Result<Response, ApiError> {
+        let (m, c, k, sys) = request;
+        let ch =
+            characteristic(m, c, k).map_err(|e| ApiError::field("/polynomial", e.to_string()))?;
+        let top = ch.roots[0];
+        json_response(&StabilityResponse {
+            roots: ch.roots.iter().copied().map(Root::from).collect(),
+            stability: ch.stability.as_str(),
+            motion: ch.motion.as_str(),
+            growth_rate: top.re,
+            doubling_time_s: (top.re > 0.0).then(|| std::f64::consts::LN_2 / top.re),
+            oscillation_frequency_rad_s: (top.im != 0.0).then_some(top.im.abs()),
+            properties: sys.as_ref().map(Properties::from),
+        })
+    }
 }
 
 static STABILITY_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<StabilityRequest>);
@@ -250,11 +281,34 @@ pub struct RootLocusResponse {
         ErrorResponses
     )
 )]
-pub async fn root_locus(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiError> {
-    let mut r = Reader::new();
-    let mut parts = None;
-    if let Some(map) = r.object(&body, "", &LOCUS_FIELDS) {
-        let base = read_coefficients(&mut r, map);
+pub async fn root_locus(body: JsonBody) -> Result<Response, ApiError> {
+    analysis::post::<RootLocus>(body).await
+}
+
+/// `/v1/root-locus`.
+pub struct RootLocus;
+
+/// A root-locus request, read: the base coefficients, the varied parameter and its values.
+pub struct ValidRootLocus {
+    m: f64,
+    c: f64,
+    k: f64,
+    parameter: Parameter,
+    values: Vec<f64>,
+    physical_base: bool,
+}
+
+impl Analysis for RootLocus {
+    const NAME: &'static str = "root-locus";
+    const TABLES: bool = true;
+    type Request = ValidRootLocus;
+
+    fn fields() -> &'static [String] {
+        &LOCUS_FIELDS
+    }
+
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<ValidRootLocus> {
+        let base = read_coefficients(r, map);
         if let Some((_, _, _, Some(sys))) = &base {
             if sys.mass().is_none() || sys.stiffness().is_none() {
                 r.error(
@@ -262,26 +316,41 @@ pub async fn root_locus(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiEr
                     "a root locus needs the mass and the stiffness (not the modal form)",
                 );
             }
-            require_translational(&mut r, sys, "root-locus");
+            require_translational(r, sys, "root-locus");
         }
-        let physical = present(map, "system");
-        let vary = read_vary(&mut r, map, physical, ctx.limits.max_sweep_points);
-        parts = Some((base, vary, physical));
+        let physical_base = present(map, "system");
+        let vary = read_vary(r, map, physical_base, ctx.limits.max_sweep_points);
+        let ((m, c, k, _), (parameter, values)) = (base?, vary?);
+        Some(ValidRootLocus {
+            m,
+            c,
+            k,
+            parameter,
+            values,
+            physical_base,
+        })
     }
-    r.finish()?;
-    let Some((Some((m, c, k, _)), Some((parameter, values)), physical_base)) = parts else {
-        return Err(ApiError::internal());
-    };
-    // The cost: one characteristic equation and one row per value.
-    let weight = values.len() as u64;
-    let (lo, hi) = values
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-            (lo.min(*v), hi.max(*v))
-        });
-    let within = move |v: f64| lo <= v && v <= hi;
-    let format = ctx.format;
-    ctx.run(weight, move |_| {
+
+    /// One characteristic equation and one row per value.
+    fn cost(request: &ValidRootLocus) -> u64 {
+        request.values.len() as u64
+    }
+
+    fn answer(request: ValidRootLocus, format: Format, _: Slot) -> Result<Response, ApiError> {
+        let ValidRootLocus {
+            m,
+            c,
+            k,
+            parameter,
+            values,
+            physical_base,
+        } = request;
+        let (lo, hi) = values
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                (lo.min(*v), hi.max(*v))
+            });
+        let within = move |v: f64| lo <= v && v <= hi;
         let mut roots = Vec::with_capacity(values.len());
         let mut stability = Vec::with_capacity(values.len());
         let mut motion = Vec::with_capacity(values.len());
@@ -399,8 +468,7 @@ pub async fn root_locus(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiEr
             stability,
             motion,
         })
-    })
-    .await
+    }
 }
 
 fn read_vary(

@@ -1,13 +1,15 @@
 //! `POST /v1/transient-response`: the response to a force history, exact in every regime.
 
+use super::analysis::{self, Analysis};
 use super::csv::csv_stream;
 use super::error::{ApiError, ErrorResponses};
 use super::format::Format;
 use super::free_response::{DEFAULT_POINTS, PeakOutput};
 use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields, show};
+use super::json_response_sized;
 use super::plot::{short, svg_response, system_caption, time_history};
 use super::system::{Accept, Properties, SystemInput, load_dimensions, read_initial, read_system};
-use super::{Slot, json_response_sized};
+use super::{Ctx, Slot};
 use crate::solver::Sdof;
 use crate::solver::transient::{self, BaseMotion, BaseTable, Forcing, Sample, Segment, Transient};
 use crate::units::{Dimension, Quantity, closest};
@@ -278,11 +280,37 @@ struct Excitation {
         ErrorResponses
     )
 )]
-pub async fn transient_response(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiError> {
-    let mut r = Reader::new();
-    let mut parts = None;
-    if let Some(map) = r.object(&body, "", &REQUEST_FIELDS) {
-        let sys = read_system(&mut r, map, Accept::Stable);
+pub async fn transient_response(body: JsonBody) -> Result<Response, ApiError> {
+    analysis::post::<TransientAnalysis>(body).await
+}
+
+/// `/v1/transient-response` (its answer is [`TransientResponse`]).
+pub struct TransientAnalysis;
+
+/// A transient request, read: its window found and its peak search found feasible.
+pub struct ValidTransient {
+    sys: Sdof,
+    x0: f64,
+    v0: f64,
+    ex: Excitation,
+    duration: f64,
+    points: usize,
+    cost: u64,
+}
+
+impl Analysis for TransientAnalysis {
+    const NAME: &'static str = "transient-response";
+    const TABLES: bool = true;
+    // A 100,000-pair force table is about 2 MB of JSON.
+    const MIN_BODY_BYTES: usize = TRANSIENT_MAX_BODY_BYTES;
+    type Request = ValidTransient;
+
+    fn fields() -> &'static [String] {
+        &REQUEST_FIELDS
+    }
+
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<ValidTransient> {
+        let sys = read_system(r, map, Accept::Stable);
         if let Some(s) = &sys
             && (s.mass().is_none() || s.stiffness().is_none())
         {
@@ -291,40 +319,67 @@ pub async fn transient_response(JsonBody(body, ctx): JsonBody) -> Result<Respons
                 "required: a transient under a force needs the mass (and so the stiffness)",
             );
         }
-        let (x0, v0) = read_initial(&mut r, map, &INITIAL_FIELDS, sys.as_ref());
-        let excitation = read_excitation(&mut r, map, sys.as_ref(), ctx.limits.max_table_pairs);
+        let (x0, v0) = read_initial(r, map, &INITIAL_FIELDS, sys.as_ref());
+        let excitation = read_excitation(r, map, sys.as_ref(), ctx.limits.max_table_pairs);
         let (duration, points) =
-            super::free_response::read_samples(&mut r, map, ctx.limits.max_series_points);
-        parts = Some((sys, x0, v0, excitation, duration, points));
+            super::free_response::read_samples(r, map, ctx.limits.max_series_points);
+        let (sys, ex) = (sys?, excitation?);
+        if r.has_errors() {
+            return None;
+        }
+        let (x0, v0) = (
+            x0.unwrap_or(0.0),
+            v0.unwrap_or(0.0) - ex.base_velocity.unwrap_or(0.0),
+        );
+        let points = points.unwrap_or(DEFAULT_POINTS) as usize;
+        let given = duration.is_some();
+        let duration = match duration {
+            Some(d) => d,
+            None => match default_window(&sys, &ex) {
+                Ok(window) => ex.end + window,
+                Err(e) => {
+                    r.refuse(e);
+                    return None;
+                }
+            },
+        };
+        // The cost, from all the inputs: the samples, and the exact peak search (twice: the
+        // displacement and the velocity), whose grid grows with the periods in the window.
+        let search = transient::search_cost(&sys, &ex.segments, duration);
+        if !search.feasible() {
+            r.refuse(too_long_to_search(&search, duration, given));
+            return None;
+        }
+        let cost = (points as u64)
+            .saturating_add(2 * search.evaluations as u64)
+            .max(ex.segments.len() as u64);
+        Some(ValidTransient {
+            sys,
+            x0,
+            v0,
+            ex,
+            duration,
+            points,
+            cost,
+        })
     }
-    r.finish()?;
-    let Some((Some(sys), x0, v0, Some(ex), duration, points)) = parts else {
-        return Err(ApiError::internal());
-    };
-    let (x0, v0) = (
-        x0.unwrap_or(0.0),
-        v0.unwrap_or(0.0) - ex.base_velocity.unwrap_or(0.0),
-    );
-    let points = points.unwrap_or(DEFAULT_POINTS) as usize;
-    let given = duration.is_some();
-    let duration = match duration {
-        Some(d) => d,
-        None => ex.end + default_window(&sys, &ex)?,
-    };
-    // The cost, from all the inputs: the samples, and the exact peak search (twice: the
-    // displacement and the velocity), whose grid grows with the periods in the window.
-    let cost = transient::search_cost(&sys, &ex.segments, duration);
-    if !cost.feasible() {
-        return Err(too_long_to_search(&cost, duration, given));
+
+    fn cost(request: &ValidTransient) -> u64 {
+        request.cost
     }
-    let weight = (points as u64)
-        .saturating_add(2 * cost.evaluations as u64)
-        .max(ex.segments.len() as u64);
-    let format = ctx.format;
-    ctx.run(weight, move |slot| {
+
+    fn answer(request: ValidTransient, format: Format, slot: Slot) -> Result<Response, ApiError> {
+        let ValidTransient {
+            sys,
+            x0,
+            v0,
+            ex,
+            duration,
+            points,
+            ..
+        } = request;
         solve(&sys, x0, v0, &ex, duration, points, (format, slot))
-    })
-    .await
+    }
 }
 
 /// The window after the excitation when none is given: five damped periods or time constants
@@ -862,7 +917,7 @@ fn read_columns(
 ) -> Option<(Vec<f64>, Vec<f64>)> {
     let mut column = |key: &str, dim: Dimension| -> Option<Vec<f64>> {
         let here = pointer("/excitation", key);
-        let Some(Value::Array(items)) = ex.get(key) else {
+        let Some(items) = r.list(ex, key) else {
             r.error(
                 here,
                 "required for a table: an array of numbers (or strings with a unit)",

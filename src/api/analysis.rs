@@ -1,0 +1,96 @@
+//! One shape for every analysis: the [`Analysis`] trait, and the one path that answers it.
+//!
+//! An analysis says what it is (its name), how to read its request (every error collected,
+//! with pointers), what the request costs, and how to answer it in a format. Everything else
+//! is done here, once, for POST, GET and batch items alike:
+//!
+//! ```text
+//! POST body ─ JsonBody ──┐
+//! GET query ─ QueryRequest (ETag, 304) ─┼─ answer::<A>: 406 when the format cannot be had,
+//! batch item (parsed) ───┘   read (Reader: all errors → 422), cost → Ctx::run (inline, blocking
+//!                            pool or heavy slot; cancelled with its client), A::answer
+//! ```
+
+use super::error::ApiError;
+use super::format::Format;
+use super::input::{JsonBody, Reader};
+use super::query::QueryRequest;
+use super::{Ctx, Slot};
+use axum::response::Response;
+use serde_json::{Map, Value};
+
+/// An analysis of the service, answered at `/v1/<NAME>`.
+pub trait Analysis: Send + Sync + 'static {
+    /// Its name: the route `/v1/<NAME>`, and a batch item's `analysis`.
+    const NAME: &'static str;
+    /// Whether it has a table and a figure (a series or a sweep, as CSV and SVG); without,
+    /// CSV or SVG insisted on is a 406, and merely preferred is answered with JSON.
+    const TABLES: bool;
+    /// The largest body it needs to take, if larger than the service's limit
+    /// (`MAX_BODY_BYTES`): a transient's force tables.
+    const MIN_BODY_BYTES: usize = 0;
+    /// The request as read: typed and valid.
+    type Request: Send + 'static;
+    /// The names of the request's top-level fields (unknown ones are errors).
+    fn fields() -> &'static [String];
+    /// Reads the request; every invalid field is an error in `r`, and `None` is returned only
+    /// with an error recorded.
+    fn read(r: &mut Reader, body: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request>;
+    /// What answering costs, in points (samples, sweep values, evaluations): estimated from
+    /// all the inputs before any work starts.
+    fn cost(request: &Self::Request) -> u64;
+    /// The answer in `format` (JSON, or CSV or SVG when [`Self::TABLES`]), written into `slot`
+    /// when it is streamed.
+    fn answer(request: Self::Request, format: Format, slot: Slot) -> Result<Response, ApiError>;
+}
+
+/// Answers an analysis's request, given as the JSON value of its body.
+pub async fn answer<A: Analysis>(body: Value, mut ctx: Ctx) -> Result<Response, ApiError> {
+    if !A::TABLES && ctx.format != Format::Json {
+        if ctx.strict {
+            return Err(super::csv::nothing_to_show(
+                ctx.format,
+                "this analysis answers with JSON only",
+            ));
+        }
+        ctx.format = Format::Json;
+    }
+    let mut r = if ctx.query {
+        Reader::for_query()
+    } else {
+        Reader::new()
+    };
+    let request = r
+        .object(&body, "", A::fields())
+        .and_then(|map| A::read(&mut r, map, &ctx));
+    r.finish()?;
+    let Some(request) = request else {
+        tracing::error!(
+            analysis = A::NAME,
+            "a request was refused without saying why"
+        );
+        return Err(ApiError::internal());
+    };
+    let format = ctx.format;
+    ctx.run(A::cost(&request), move |slot| {
+        A::answer(request, format, slot)
+    })
+    .await
+}
+
+/// `POST /v1/<analysis>`.
+pub async fn post<A: Analysis>(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiError> {
+    answer::<A>(body, ctx).await
+}
+
+/// `GET /v1/<analysis>?<query>` (and `HEAD`): the same analysis, cached by its URL; each
+/// field error names its query parameter.
+pub async fn get<A: Analysis>(query: QueryRequest) -> Response {
+    query
+        .respond(|body, ctx| async move {
+            answer::<A>(body, ctx)
+                .await
+                .map_err(ApiError::with_parameters)
+        })
+        .await
+}
