@@ -3,6 +3,7 @@
 //! Routes are registered with their documentation through utoipa-axum's `OpenApiRouter`, so a
 //! route cannot exist undocumented; [`router`] is used by the server and by the tests alike.
 
+pub mod amplitude;
 pub mod analysis;
 pub mod balancing;
 pub mod base_excitation;
@@ -498,6 +499,7 @@ analyses![
     equivalent::EquivalentSystem => equivalent_system,
     stability::Stability => stability,
     stability::RootLocus => root_locus,
+    amplitude::AmplitudeConversions => amplitude_conversions,
 ];
 
 /// An analysis's routes: its documented POST and its GET, with its body limit (the

@@ -7,12 +7,11 @@
 //! spec, so that generated clients get one enum type for it.
 
 use crate::solver;
-use std::borrow::Cow;
 use utoipa::openapi::RefOr;
 use utoipa::openapi::schema::{ObjectBuilder, Schema, Type};
 
 /// A string enum of these names, with an example and a description.
-fn names(values: Vec<String>, description: &str) -> RefOr<Schema> {
+pub(crate) fn names(values: Vec<String>, description: &str) -> RefOr<Schema> {
     ObjectBuilder::new()
         .schema_type(Type::String)
         .description(Some(description))
@@ -27,20 +26,23 @@ macro_rules! name_set {
         pub struct $ty;
 
         impl utoipa::PartialSchema for $ty {
-            fn schema() -> RefOr<Schema> {
-                names($values, $description)
+            fn schema() -> utoipa::openapi::RefOr<utoipa::openapi::schema::Schema> {
+                $crate::api::names::names($values, $description)
             }
         }
 
         impl utoipa::ToSchema for $ty {
-            fn name() -> Cow<'static, str> {
-                Cow::Borrowed(stringify!($ty))
+            fn name() -> std::borrow::Cow<'static, str> {
+                std::borrow::Cow::Borrowed(stringify!($ty))
             }
         }
     };
 }
 
-fn strings<'a>(values: impl IntoIterator<Item = &'a str>) -> Vec<String> {
+/// For an analysis's own closed set of names, in its module.
+pub(crate) use name_set;
+
+pub(crate) fn strings<'a>(values: impl IntoIterator<Item = &'a str>) -> Vec<String> {
     values.into_iter().map(str::to_string).collect()
 }
 

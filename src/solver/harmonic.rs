@@ -164,10 +164,148 @@ pub fn sweep_points(from: f64, to: f64, points: usize, log: bool) -> Vec<f64> {
     super::grid::Sweep::new(from, to, points, spacing).values
 }
 
+/// Which amplitude of a sinusoidal motion x = X·sin(Ωt) is meant.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kinematic {
+    /// Displacement X, m.
+    Displacement,
+    /// Velocity V = Ω·X, m/s.
+    Velocity,
+    /// Acceleration A = Ω²·X, m/s².
+    Acceleration,
+}
+
+/// How a sinusoid's amplitude is stated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Measure {
+    /// The peak (the amplitude itself).
+    Peak,
+    /// Peak to peak: twice the peak.
+    PeakToPeak,
+    /// Root mean square: the peak over √2.
+    Rms,
+}
+
+impl Measure {
+    /// Every measure.
+    pub const ALL: [Measure; 3] = [Measure::Peak, Measure::PeakToPeak, Measure::Rms];
+
+    /// The API's name.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Measure::Peak => "peak",
+            Measure::PeakToPeak => "peak_to_peak",
+            Measure::Rms => "rms",
+        }
+    }
+
+    /// The value of this measure of a sinusoid of peak `peak`.
+    pub fn of_peak(self, peak: f64) -> f64 {
+        match self {
+            Measure::Peak => peak,
+            Measure::PeakToPeak => 2.0 * peak,
+            Measure::Rms => peak * std::f64::consts::FRAC_1_SQRT_2,
+        }
+    }
+
+    /// The peak of a sinusoid whose value in this measure is `value`.
+    pub fn peak_of(self, value: f64) -> f64 {
+        match self {
+            Measure::Peak => value,
+            Measure::PeakToPeak => 0.5 * value,
+            Measure::Rms => value * std::f64::consts::SQRT_2,
+        }
+    }
+}
+
+/// The peak displacement, velocity and acceleration of the sinusoid x = X·sin(Ωt) at Ω rad/s
+/// whose `which` amplitude has the peak `peak`:
+///
+/// ```text
+/// V = Ω·X        A = Ω·V = Ω²·X
+/// ```
+///
+/// (each derivative of a sinusoid multiplies its amplitude by Ω and advances its phase by 90°).
+///
+/// ```
+/// use vibration_api::solver::harmonic::{Kinematic, sinusoid_peaks};
+/// let [x, v, a] = sinusoid_peaks(10.0, Kinematic::Velocity, 0.5);
+/// assert_eq!((x, v, a), (0.05, 0.5, 5.0));
+/// ```
+pub fn sinusoid_peaks(omega: f64, which: Kinematic, peak: f64) -> [f64; 3] {
+    // From the given one, each other by the fewest multiplications or divisions by Ω (no Ω²
+    // formed, so that neither overflows before the amplitude does).
+    match which {
+        Kinematic::Displacement => [peak, omega * peak, omega * (omega * peak)],
+        Kinematic::Velocity => [peak / omega, peak, omega * peak],
+        Kinematic::Acceleration => [peak / omega / omega, peak / omega, peak],
+    }
+}
+
+/// A level in decibels of a root-mean-square value against a reference, 20·log₁₀(rms/ref)
+/// (ISO 1683: velocity re 1e-9 m/s, acceleration re 1e-6 m/s²); `None` for a zero value.
+pub fn level_db(rms: f64, reference: f64) -> Option<f64> {
+    (rms > 0.0).then(|| 20.0 * (rms / reference).log10())
+}
+
+/// ISO 1683 reference velocity, m/s.
+pub const VELOCITY_REFERENCE: f64 = 1e-9;
+
+/// ISO 1683 reference acceleration, m/s².
+pub const ACCELERATION_REFERENCE: f64 = 1e-6;
+
 #[cfg(test)]
 mod tests {
     use super::super::reference::close;
     use super::*;
+
+    #[test]
+    fn sinusoid_amplitudes_agree_with_a_sampled_sinusoid() {
+        // Independent: sample x = X·sin(Ωt) and its derivatives over a period and read the
+        // peaks and rms off the samples (Ω = 2π·7 Hz, X = 3 mm).
+        let (omega, x) = (std::f64::consts::TAU * 7.0, 0.003);
+        let n = 20_000;
+        let (mut peak_v, mut sum_a2) = (0.0f64, 0.0);
+        for i in 0..n {
+            let t = i as f64 / n as f64 / 7.0;
+            let v = omega * x * (omega * t).cos();
+            let a = -omega * omega * x * (omega * t).sin();
+            peak_v = peak_v.max(v.abs());
+            sum_a2 += a * a;
+        }
+        let rms_a = (sum_a2 / n as f64).sqrt();
+        for which in [
+            Kinematic::Displacement,
+            Kinematic::Velocity,
+            Kinematic::Acceleration,
+        ] {
+            let given = sinusoid_peaks(omega, Kinematic::Displacement, x)[which as usize];
+            let [xd, v, a] = sinusoid_peaks(omega, which, given);
+            close(xd, x, 1e-15, "X back");
+            close(v, peak_v, 1e-12, "peak velocity");
+            close(Measure::Rms.of_peak(a), rms_a, 1e-12, "rms acceleration");
+        }
+        for m in Measure::ALL {
+            close(m.peak_of(m.of_peak(0.7)), 0.7, 1e-15, m.as_str());
+        }
+        // 1 mm/s rms is 120 dB re 1 nm/s; 1 g rms is 139.83 dB re 1 µm/s².
+        close(
+            level_db(1e-3, VELOCITY_REFERENCE).unwrap_or(0.0),
+            120.0,
+            1e-15,
+            "dB",
+        );
+        close(
+            level_db(9.80665, ACCELERATION_REFERENCE).unwrap_or(0.0),
+            20.0 * 9.80665e6f64.log10(),
+            1e-15,
+            "dB re 1 µm/s²",
+        );
+        assert_eq!(level_db(0.0, VELOCITY_REFERENCE), None);
+        // No Ω² formed: a large Ω and a small acceleration still give the displacement.
+        let [xd, _, _] = sinusoid_peaks(1e200, Kinematic::Acceleration, 1e100);
+        close(xd, 1e-300, 1e-15, "A/Ω²");
+    }
 
     #[test]
     fn identities_of_the_amplification_and_transmissibility() {

@@ -501,3 +501,112 @@ async fn the_transmitted_force_does_not_overflow_under_enormous_damping() {
         "U·Ω²·T → U·Ω²",
     );
 }
+
+/// One amplitude of a sinusoid in every form: a 4.5 mm/s rms reading at 50 Hz (ISO 10816's
+/// zone boundary for small machines) is 20.3 µm peak, 2.0 m/s² peak, 133.06 dB re 1 nm/s.
+#[tokio::test]
+async fn amplitude_conversions_of_a_velocity_reading() {
+    let app = spawn_app().await;
+    let a = app
+        .post(
+            "/v1/amplitude-conversions",
+            json!({"frequency": "50 Hz", "velocity": "4.5 mm/s", "measure": "rms"}),
+        )
+        .await;
+    assert_eq!(a.status, 200, "{}", a.text);
+    let w = TAU * 50.0;
+    let v_peak = 0.0045 * 2f64.sqrt();
+    assert_close(&a.body["velocity"]["rms"], 0.0045, 1e-15, "rms as given");
+    assert_close(&a.body["velocity"]["peak"], v_peak, 1e-15, "peak = √2·rms");
+    assert_close(
+        &a.body["velocity"]["peak_to_peak"],
+        2.0 * v_peak,
+        1e-15,
+        "pk-pk",
+    );
+    assert_close(
+        &a.body["displacement"]["peak"],
+        v_peak / w,
+        1e-15,
+        "X = V/Ω",
+    );
+    assert_close(
+        &a.body["acceleration"]["peak"],
+        v_peak * w,
+        1e-15,
+        "A = Ω·V",
+    );
+    assert_close(
+        &a.body["acceleration_g"]["peak"],
+        v_peak * w / 9.80665,
+        1e-15,
+        "in g",
+    );
+    assert_close(
+        &a.body["velocity_db"],
+        20.0 * (0.0045f64 / 1e-9).log10(),
+        1e-14,
+        "dB re 1 nm/s",
+    );
+    assert_close(
+        &a.body["acceleration_db"],
+        20.0 * (0.0045 * w / 1e-6).log10(),
+        1e-14,
+        "dB re 1 µm/s²",
+    );
+    // The same from the displacement, as a GET; 1 g peak is 1 g.
+    let back = app
+        .get(&format!(
+            "/v1/amplitude-conversions?frequency=50&displacement={}&measure=peak",
+            v_peak / w
+        ))
+        .await;
+    assert_close(&back.body["velocity"]["rms"], 0.0045, 1e-14, "round trip");
+    let g = app
+        .post(
+            "/v1/amplitude-conversions",
+            json!({"frequency": 50, "acceleration": "1 g"}),
+        )
+        .await;
+    assert_eq!(g.body["acceleration_g"]["peak"], 1.0, "{}", g.text);
+    // A zero amplitude has no level.
+    let zero = app
+        .post(
+            "/v1/amplitude-conversions",
+            json!({"frequency": 50, "velocity": 0}),
+        )
+        .await;
+    assert_eq!(zero.body["velocity_db"], Value::Null, "{}", zero.text);
+}
+
+/// Every field's error at once: a bad frequency, a measure that does not exist, two
+/// amplitudes, and one of the wrong dimension.
+#[tokio::test]
+async fn amplitude_conversions_name_every_bad_field() {
+    let app = spawn_app().await;
+    let a = app
+        .post(
+            "/v1/amplitude-conversions",
+            json!({"frequency": -1, "velocity": "4.5 mm", "displacement": 1, "measure": "average"}),
+        )
+        .await;
+    a.assert_problem(422);
+    let pointers: Vec<String> = a.field_errors().into_iter().map(|(p, _)| p).collect();
+    for expected in ["/frequency", "/measure", "/velocity"] {
+        assert!(
+            pointers.iter().any(|p| p == expected),
+            "{expected} in {pointers:?}"
+        );
+    }
+    assert!(a.text.contains("expected a velocity"), "{}", a.text);
+    let none = app
+        .post("/v1/amplitude-conversions", json!({"frequency": 50}))
+        .await;
+    none.assert_problem(422);
+    assert!(
+        none.text
+            .contains("give one of: displacement, velocity, acceleration"),
+        "{}",
+        none.text
+    );
+}

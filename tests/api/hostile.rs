@@ -4,20 +4,14 @@ use crate::helpers::spawn_app;
 use proptest::prelude::*;
 use serde_json::{Value, json};
 
-const ROUTES: [&str; 12] = [
-    "/v1/free-response",
-    "/v1/forced-response",
-    "/v1/base-excitation",
-    "/v1/rotating-imbalance",
-    "/v1/balancing-limit",
-    "/v1/damping-conversions",
-    "/v1/transient-response",
-    "/v1/impact",
-    "/v1/equivalent-system",
-    "/v1/stability",
-    "/v1/root-locus",
-    "/v1/batch",
-];
+/// Every analysis's route, and the batch's.
+fn routes() -> Vec<String> {
+    vibration_api::api::ANALYSES
+        .iter()
+        .chain(&["batch"])
+        .map(|name| format!("/v1/{name}"))
+        .collect()
+}
 
 #[tokio::test]
 async fn a_key_given_twice_is_refused_not_silently_resolved() {
@@ -187,7 +181,8 @@ fn fuzzed_bodies_never_crash_any_route() {
             ..ProptestConfig::default()
         })
     };
-    for route in ROUTES {
+    for route in routes() {
+        let route = route.as_str();
         runner()
             .run(&prop::collection::vec(any::<u8>(), 0..200), |bytes| {
                 check(&runtime, &app, route, bytes)
