@@ -7,13 +7,15 @@ use super::input::{JsonBody, Qty, Reader, present, schema_fields, show};
 use super::json_response;
 use super::rotating_imbalance::require_mass;
 use super::sweep::{required_frequency, required_positive};
-use super::system::{Accept, Properties, SystemInput, read_system, require_translational};
+use super::system::{
+    Accept, Properties, SystemInput, natural_frequency_of, read_system, require_translational,
+};
 use super::{Ctx, Slot};
 use crate::solver::Sdof;
 use crate::solver::balancing::{
     ISO_GRADES, api_tolerance, iso_permissible_unbalance, required_grade,
 };
-use crate::solver::harmonic::{amplification, require_steady_state};
+use crate::solver::harmonic::steady_state;
 use crate::units::Dimension;
 use axum::response::Response;
 use serde::Serialize;
@@ -168,6 +170,10 @@ pub struct BalancingLimit;
 /// The request of `/v1/balancing-limit`, read.
 pub struct ValidBalancingLimit {
     sys: Sdof,
+    /// ωn, rad/s (> 0).
+    wn: f64,
+    /// The total mass, kg.
+    total: f64,
     hz: f64,
     kind: &'static str,
     value: f64,
@@ -254,8 +260,12 @@ impl Analysis for BalancingLimit {
             );
         }
         let (kind, value) = limit?;
+        let sys = sys?;
+        let wn = natural_frequency_of(r, &sys)?;
         Some(ValidBalancingLimit {
-            sys: sys?,
+            wn,
+            total: sys.mass()?,
+            sys,
             hz: hz?,
             kind,
             value,
@@ -271,6 +281,8 @@ impl Analysis for BalancingLimit {
     fn answer(request: ValidBalancingLimit, _: Format, _: Slot) -> Result<Response, ApiError> {
         let ValidBalancingLimit {
             sys,
+            wn,
+            total,
             hz,
             kind,
             value,
@@ -278,13 +290,10 @@ impl Analysis for BalancingLimit {
             grade,
         } = request;
 
-        let wn = sys.natural_frequency().ok_or_else(ApiError::internal)?;
-        let total = sys.mass().ok_or_else(ApiError::internal)?;
         let zeta = sys.damping_ratio().unwrap_or(0.0);
         let w = TAU * hz;
         let ratio = w / wn;
-        require_steady_state(ratio, zeta, "/frequency")?;
-        let gain = ratio * ratio * amplification(ratio, zeta).ok_or_else(ApiError::internal)?;
+        let gain = ratio * ratio * steady_state(ratio, zeta, "/frequency")?.amplification;
         let allowed = match kind {
             "displacement" => value,
             "velocity" => value / w,

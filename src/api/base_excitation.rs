@@ -8,12 +8,14 @@ use super::format::sweep_answer;
 use super::input::{JsonBody, Qty, Reader, schema_fields};
 use super::plot::{Curves, Figure, Values, short, svg_response, system_caption};
 use super::sweep::{Sweep, SweepInput, read_sweep, required_frequency, required_positive};
-use super::system::{Accept, Properties, SystemInput, read_system, require_translational};
+use super::system::{
+    Accept, Properties, SystemInput, natural_frequency_of, read_system, require_translational,
+};
 use super::{Ctx, Slot};
 use crate::solver::Sdof;
 use crate::solver::harmonic::{
     amplification, base_phase_lag, base_resonance, damping_range_for_transmissibility,
-    least_damping_for_relative, require_steady_state, transmissibility,
+    least_damping_for_relative, steady_state, transmissibility,
 };
 use crate::units::Dimension;
 use axum::response::Response;
@@ -255,6 +257,8 @@ pub struct BaseExcitation;
 /// A base-excitation request, read.
 pub struct Base {
     sys: Sdof,
+    /// ωn, rad/s (> 0).
+    wn: f64,
     y: f64,
     hz: f64,
     frequency_field: &'static str,
@@ -285,8 +289,11 @@ impl Analysis for BaseExcitation {
         } else {
             "base/frequency"
         };
+        let sys = sys?;
+        let wn = natural_frequency_of(r, &sys)?;
         Some(Base {
-            sys: sys?,
+            sys,
+            wn,
             y,
             hz,
             frequency_field,
@@ -305,13 +312,14 @@ impl Analysis for BaseExcitation {
         let log = request.sweep.as_ref().is_some_and(Sweep::is_log);
         let Base {
             sys,
+            wn,
             y,
             hz,
             frequency_field,
             sweep,
             limit,
         } = request;
-        let answer = solve(&sys, y, hz, frequency_field, sweep, limit)?;
+        let answer = solve(&sys, wn, y, hz, frequency_field, sweep, limit)?;
         sweep_answer(
             format,
             &answer,
@@ -455,19 +463,19 @@ fn read_limit(r: &mut Reader, map: &Map<String, Value>, hz: Option<f64>) -> Opti
 
 fn solve(
     sys: &Sdof,
+    wn: f64,
     y: f64,
     hz: f64,
     frequency_field: &'static str,
     sweep: Option<Sweep>,
     limit: Option<Limit>,
 ) -> Result<BaseExcitationResponse, ApiError> {
-    let wn = sys.natural_frequency().ok_or_else(ApiError::internal)?;
     let zeta = sys.damping_ratio().unwrap_or(0.0);
     let w = TAU * hz;
     let r = w / wn;
-    require_steady_state(r, zeta, frequency_field)?;
-    let t = transmissibility(r, zeta).ok_or_else(ApiError::internal)?;
-    let rel = r * r * amplification(r, zeta).ok_or_else(ApiError::internal)?;
+    let state = steady_state(r, zeta, frequency_field)?;
+    let t = state.transmissibility;
+    let rel = r * r * state.amplification;
     let x = t * y;
     let response = BaseOutput {
         frequency_hz: hz,

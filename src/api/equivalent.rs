@@ -349,27 +349,43 @@ pub struct EquivalentSystem;
 impl Analysis for EquivalentSystem {
     const NAME: &'static str = "equivalent-system";
     const TABLES: bool = false;
-    type Request = Parsed;
+    type Request = ValidEquivalent;
 
     fn fields() -> &'static [String] {
         &REQUEST_FIELDS
     }
 
-    fn read(r: &mut Reader, map: &Map<String, Value>, _: &Ctx) -> Option<Parsed> {
-        read_request(r, map)
-    }
-
-    fn cost(_: &Parsed) -> u64 {
-        1
-    }
-
-    fn answer(request: Parsed, _: Format, _: Slot) -> Result<Response, ApiError> {
-        let (torsional, k, m, f_hz) = request;
+    fn read(r: &mut Reader, map: &Map<String, Value>, _: &Ctx) -> Option<ValidEquivalent> {
+        let (torsional, k, m, f_hz) = read_request(r, map)?;
         let wn = match (k, m, f_hz) {
             (Some(k), Some(m), _) => (k / m).sqrt(),
             (_, _, Some(f)) => TAU * f,
-            _ => return Err(ApiError::internal()),
+            _ => {
+                r.error("", "give a spring with a mass, or a pendulum");
+                return None;
+            }
         };
+        Some(ValidEquivalent {
+            torsional,
+            k,
+            m,
+            f_hz,
+            wn,
+        })
+    }
+
+    fn cost(_: &ValidEquivalent) -> u64 {
+        1
+    }
+
+    fn answer(request: ValidEquivalent, _: Format, _: Slot) -> Result<Response, ApiError> {
+        let ValidEquivalent {
+            torsional,
+            k,
+            m,
+            f_hz,
+            wn,
+        } = request;
         json_response(&EquivalentResponse {
             kind: if torsional {
                 "torsional"
@@ -395,6 +411,17 @@ impl Analysis for EquivalentSystem {
 }
 
 type Parsed = (bool, Option<f64>, Option<f64>, Option<f64>);
+
+/// An equivalent-system request, read: its kind, k_eq and m_eq (`None` for a simple
+/// pendulum) and ωn.
+pub struct ValidEquivalent {
+    torsional: bool,
+    k: Option<f64>,
+    m: Option<f64>,
+    /// fn, Hz, of a simple pendulum (which has no mass in its frequency).
+    f_hz: Option<f64>,
+    wn: f64,
+}
 
 fn read_request(r: &mut Reader, map: &Map<String, Value>) -> Option<Parsed> {
     match r.one_of(map, "", &["spring", "pendulum", "compound_pendulum"])? {

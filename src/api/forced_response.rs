@@ -10,12 +10,13 @@ use super::plot::{Curves, Values, short, svg_response, system_caption};
 use super::sweep::{
     Sweep, SweepInput, read_sweep, required_child, required_frequency, required_positive,
 };
-use super::system::{Accept, Properties, SystemInput, load_dimensions, read_system};
+use super::system::{
+    Accept, Properties, SystemInput, load_dimensions, natural_frequency_of, read_system,
+};
 use super::{Ctx, Slot};
 use crate::solver::Sdof;
 use crate::solver::harmonic::{
-    amplification, band_over, force_resonance, least_damping_for_peak, phase_lag,
-    require_steady_state, transmissibility,
+    amplification, band_over, force_resonance, least_damping_for_peak, phase_lag, steady_state,
 };
 use axum::response::Response;
 use serde::Serialize;
@@ -226,6 +227,8 @@ pub struct ForcedResponse;
 /// A forced-response request, read.
 pub struct Forced {
     sys: Sdof,
+    /// ωn, rad/s (> 0).
+    wn: f64,
     f0: f64,
     freq: Option<f64>,
     sweep: Option<Sweep>,
@@ -287,8 +290,11 @@ impl Analysis for ForcedResponse {
         {
             r.error("/system", "a limit on the amplitude needs the stiffness: give mass with natural_frequency, or stiffness");
         }
+        let sys = sys?;
+        let wn = natural_frequency_of(r, &sys)?;
         Some(Forced {
-            sys: sys?,
+            sys,
+            wn,
             f0: f0?,
             freq,
             sweep,
@@ -306,12 +312,13 @@ impl Analysis for ForcedResponse {
         let log = request.sweep.as_ref().is_some_and(Sweep::is_log);
         let Forced {
             sys,
+            wn,
             f0,
             freq,
             sweep,
             limit,
         } = request;
-        let answer = solve(&sys, f0, freq, sweep, limit)?;
+        let answer = solve(&sys, wn, f0, freq, sweep, limit)?;
         sweep_answer(
             format,
             &answer,
@@ -401,21 +408,20 @@ fn curves<'a>(
 
 fn solve(
     sys: &Sdof,
+    wn: f64,
     f0: f64,
     freq_hz: Option<f64>,
     sweep: Option<Sweep>,
     limit: Option<f64>,
 ) -> Result<ForcedResponseResponse, ApiError> {
-    let wn = sys.natural_frequency().ok_or_else(ApiError::internal)?;
     let zeta = sys.damping_ratio().unwrap_or(0.0);
     let x_static = sys.stiffness().map(|k| f0 / k);
     let response = freq_hz
         .map(|hz| {
             let w = TAU * hz;
             let r = w / wn;
-            require_steady_state(r, zeta, "force/frequency")?;
-            let h = amplification(r, zeta).ok_or_else(ApiError::internal)?;
-            let psi = phase_lag(r, zeta);
+            let state = steady_state(r, zeta, "force/frequency")?;
+            let (h, psi) = (state.amplification, state.phase_lag);
             Ok::<_, ApiError>(ForcedOutput {
                 frequency_hz: hz,
                 frequency_rad_s: w,
@@ -426,7 +432,7 @@ fn solve(
                 phase_lag_deg: psi.to_degrees(),
                 // F_T = F0·H·√(1 + (2ζr)²) = F0·T(r): the solver's form, which does not
                 // overflow where (2ζr)² would.
-                transmitted_force: f0 * transmissibility(r, zeta).ok_or_else(ApiError::internal)?,
+                transmitted_force: f0 * state.transmissibility,
             })
         })
         .transpose()?;

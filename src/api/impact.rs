@@ -137,6 +137,9 @@ pub struct Impact;
 /// The request of `/v1/impact`, read.
 pub struct ValidImpact {
     sys: Sdof,
+    /// The moving mass and the buffer's stiffness.
+    m: f64,
+    k: f64,
     speed: f64,
     sweep: Option<Vec<f64>>,
 }
@@ -170,8 +173,11 @@ impl Analysis for Impact {
             "the arrival speed",
         );
         let sweep = read_damping_sweep(r, map, ctx.limits.max_sweep_points);
+        let sys = sys?;
         Some(ValidImpact {
-            sys: sys?,
+            m: sys.mass()?,
+            k: sys.stiffness()?,
+            sys,
             speed: speed?,
             sweep,
         })
@@ -182,19 +188,26 @@ impl Analysis for Impact {
     }
 
     fn answer(request: ValidImpact, _: Format, _: Slot) -> Result<Response, ApiError> {
-        let ValidImpact { sys, speed, sweep } = request;
-        solve(&sys, speed, sweep)
+        let ValidImpact {
+            sys,
+            m,
+            k,
+            speed,
+            sweep,
+        } = request;
+        solve(&sys, (m, k), speed, sweep)
     }
 }
 
-fn solve(sys: &Sdof, speed: f64, sweep: Option<Vec<f64>>) -> Result<Response, ApiError> {
+fn solve(
+    sys: &Sdof,
+    (m, k): (f64, f64),
+    speed: f64,
+    sweep: Option<Vec<f64>>,
+) -> Result<Response, ApiError> {
     let hit = sys.impact(speed)?;
     let damping_sweep = match sweep {
         Some(zetas) => {
-            let (m, k) = (
-                sys.mass().ok_or_else(ApiError::internal)?,
-                sys.stiffness().ok_or_else(ApiError::internal)?,
-            );
             let mut out = ImpactSweep {
                 damping_ratio: Vec::new(),
                 contact_duration_s: Vec::new(),

@@ -8,12 +8,12 @@ use super::format::sweep_answer;
 use super::input::{JsonBody, Qty, Reader, present, schema_fields};
 use super::plot::{Curves, Figure, Values, short, svg_response, system_caption};
 use super::sweep::{Sweep, SweepInput, read_sweep, required_frequency, required_positive};
-use super::system::{Accept, Properties, SystemInput, read_system, require_translational};
+use super::system::{
+    Accept, Properties, SystemInput, natural_frequency_of, read_system, require_translational,
+};
 use super::{Ctx, Slot};
 use crate::solver::Sdof;
-use crate::solver::harmonic::{
-    amplification, imbalance_resonance, phase_lag, require_steady_state, transmissibility,
-};
+use crate::solver::harmonic::{amplification, imbalance_resonance, phase_lag, steady_state};
 use crate::units::Dimension;
 use axum::response::Response;
 use serde::Serialize;
@@ -193,6 +193,10 @@ pub struct RotatingImbalance;
 /// A rotating-imbalance request, read.
 pub struct Imbalance {
     sys: Sdof,
+    /// ωn, rad/s (> 0).
+    wn: f64,
+    /// The total mass M, kg.
+    mass: f64,
     u: f64,
     hz: Option<f64>,
     sweep: Option<Sweep>,
@@ -230,8 +234,12 @@ impl Analysis for RotatingImbalance {
         } else {
             None
         };
+        let sys = sys?;
+        let wn = natural_frequency_of(r, &sys)?;
         Some(Imbalance {
-            sys: sys?,
+            wn,
+            mass: sys.mass()?,
+            sys,
             u: unbalance?.0,
             hz,
             sweep,
@@ -246,8 +254,15 @@ impl Analysis for RotatingImbalance {
     fn answer(request: Imbalance, format: Format, _: Slot) -> Result<Response, ApiError> {
         // A log sweep is drawn on log axes.
         let log = request.sweep.as_ref().is_some_and(Sweep::is_log);
-        let Imbalance { sys, u, hz, sweep } = request;
-        let answer = solve(&sys, u, hz, sweep)?;
+        let Imbalance {
+            sys,
+            wn,
+            mass,
+            u,
+            hz,
+            sweep,
+        } = request;
+        let answer = solve(&sys, (wn, mass), u, hz, sweep)?;
         sweep_answer(
             format,
             &answer,
@@ -363,20 +378,19 @@ fn read_unbalance(r: &mut Reader, map: &Map<String, Value>) -> Option<(f64, Opti
 
 fn solve(
     sys: &Sdof,
+    (wn, mass): (f64, f64),
     u: f64,
     hz: Option<f64>,
     sweep: Option<Sweep>,
 ) -> Result<RotatingImbalanceResponse, ApiError> {
-    let wn = sys.natural_frequency().ok_or_else(ApiError::internal)?;
-    let mass = sys.mass().ok_or_else(ApiError::internal)?;
     let zeta = sys.damping_ratio().unwrap_or(0.0);
     let e = u / mass;
     let response = hz
         .map(|hz| {
             let w = TAU * hz;
             let r = w / wn;
-            require_steady_state(r, zeta, "/frequency")?;
-            let h = amplification(r, zeta).ok_or_else(ApiError::internal)?;
+            let state = steady_state(r, zeta, "/frequency")?;
+            let h = state.amplification;
             let x = e * r * r * h;
             Ok::<_, ApiError>(ImbalanceOutput {
                 frequency_hz: hz,
@@ -390,10 +404,7 @@ fn solve(
                 acceleration_amplitude: w * w * x,
                 centrifugal_force: u * w * w,
                 // U·Ω²·H·√(1 + (2ζr)²) = U·Ω²·T(r), in the solver's overflow-safe form.
-                transmitted_force: u
-                    * w
-                    * w
-                    * transmissibility(r, zeta).ok_or_else(ApiError::internal)?,
+                transmitted_force: u * w * w * state.transmissibility,
             })
         })
         .transpose()?;

@@ -246,6 +246,19 @@ pub fn read_initial(
     (x0, v0)
 }
 
+/// ωn of a system whose steady state is asked for (k > 0, so it has one), or an error at
+/// `/system`.
+pub fn natural_frequency_of(r: &mut Reader, sys: &Sdof) -> Option<f64> {
+    let wn = sys.natural_frequency().filter(|w| *w > 0.0);
+    if wn.is_none() {
+        r.error(
+            "/system",
+            "a steady state needs a positive stiffness (a natural frequency above 0)",
+        );
+    }
+    wn
+}
+
 /// Records an error when the system is torsional and the analysis is not made for it.
 pub fn require_translational(r: &mut Reader, sys: &Sdof, analysis: &str) {
     if sys.is_torsional() {

@@ -154,6 +154,33 @@ pub fn require_steady_state(r: f64, zeta: f64, name: &'static str) -> Result<(),
     }
 }
 
+/// The steady state at a frequency ratio r, where it exists (bounded).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SteadyState {
+    /// H(r) = 1/D(r): the amplitude over the static deflection F0/k.
+    pub amplification: f64,
+    /// T(r) = √(1 + (2ζr)²)/D(r): the force through spring and damper over F0, and the
+    /// absolute motion over a base's motion.
+    pub transmissibility: f64,
+    /// ψ, rad, in [0, π]: the lag of x behind the force.
+    pub phase_lag: f64,
+}
+
+/// The steady state at r, or [`SolverError::NoSteadyState`] (named `name`) for an undamped
+/// system driven exactly at resonance.
+pub fn steady_state(r: f64, zeta: f64, name: &'static str) -> Result<SteadyState, SolverError> {
+    let d = root_denominator(r, zeta);
+    if d > 0.0 {
+        Ok(SteadyState {
+            amplification: 1.0 / d,
+            transmissibility: 1f64.hypot(2.0 * zeta * r) / d,
+            phase_lag: phase_lag(r, zeta),
+        })
+    } else {
+        Err(SolverError::NoSteadyState { name })
+    }
+}
+
 /// Frequencies of a sweep: `points` values from `from` to `to`, linear or logarithmic.
 pub fn sweep_points(from: f64, to: f64, points: usize, log: bool) -> Vec<f64> {
     let spacing = if log {
