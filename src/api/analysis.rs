@@ -29,6 +29,9 @@ pub trait Analysis: Send + Sync + 'static {
     /// The largest body it needs to take, if larger than the service's limit
     /// (`MAX_BODY_BYTES`): a transient's force tables.
     const MIN_BODY_BYTES: usize = 0;
+    /// What the playground adds to the example to draw a useful plot (a sweep, more samples),
+    /// as query parameters; in the spec as the operation's `x-plot-defaults`.
+    const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[];
     /// The request as read: typed and valid.
     type Request: Send + 'static;
     /// The names of the request's top-level fields (unknown ones are errors).

@@ -269,6 +269,12 @@ pub struct Base {
 impl Analysis for BaseExcitation {
     const NAME: &'static str = "base-excitation";
     const TABLES: bool = true;
+    const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[
+        ("sweep.from", "1 Hz"),
+        ("sweep.to", "200 Hz"),
+        ("sweep.spacing", "log"),
+        ("sweep.points", "400"),
+    ];
     type Request = Base;
 
     fn fields() -> &'static [String] {

@@ -238,6 +238,12 @@ pub struct Forced {
 impl Analysis for ForcedResponse {
     const NAME: &'static str = "forced-response";
     const TABLES: bool = true;
+    const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[
+        ("sweep.from", "0.1 Hz"),
+        ("sweep.to", "10 Hz"),
+        ("sweep.spacing", "log"),
+        ("sweep.points", "400"),
+    ];
     type Request = Forced;
 
     fn fields() -> &'static [String] {

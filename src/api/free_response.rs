@@ -241,6 +241,7 @@ pub struct ValidFree {
 impl Analysis for FreeResponse {
     const NAME: &'static str = "free-response";
     const TABLES: bool = true;
+    const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[("samples.points", "500")];
     type Request = ValidFree;
 
     fn fields() -> &'static [String] {

@@ -470,6 +470,14 @@ macro_rules! analyses {
             router $(.merge(registered::<$module::$ty>(routes!($module::$handler), config)))*
         }
 
+                /// Each analysis's [`analysis::Analysis::PLOT_DEFAULTS`], by name.
+        fn plot_defaults() -> Vec<(&'static str, &'static [(&'static str, &'static str)])> {
+            vec![$((
+                <$module::$ty as analysis::Analysis>::NAME,
+                <$module::$ty as analysis::Analysis>::PLOT_DEFAULTS,
+            )),*]
+        }
+
         /// The answer to a batch item naming `analysis`, or `None` when there is no such
         /// analysis.
         pub fn answer_item(
@@ -545,7 +553,7 @@ fn spec() -> &'static serde_json::Value {
         let mut value = serde_json::to_value(&doc).unwrap_or_default();
         input::finish_quantity_fields(&mut value);
         query::document_get(&mut value);
-        spec::finish(&mut value);
+        spec::finish(&mut value, &plot_defaults());
         value
     });
     &SPEC

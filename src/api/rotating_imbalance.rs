@@ -205,6 +205,11 @@ pub struct Imbalance {
 impl Analysis for RotatingImbalance {
     const NAME: &'static str = "rotating-imbalance";
     const TABLES: bool = true;
+    const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[
+        ("sweep.from", "300 rpm"),
+        ("sweep.to", "6000 rpm"),
+        ("sweep.points", "400"),
+    ];
     type Request = Imbalance;
 
     fn fields() -> &'static [String] {

@@ -18,12 +18,30 @@ use serde_json::{Map, Value, json};
 /// other analyses as it is (so it has only the fields of its kind).
 const SOMETIMES_ABSENT: [&str; 3] = ["Problem", "FieldError", "SystemOutput"];
 
-/// Applies every step of this pass.
-pub fn finish(doc: &mut Value) {
+/// Applies every step of this pass; `plots` are the analyses' plot defaults (for the
+/// playground: `x-plot-defaults` on their operations).
+pub fn finish(doc: &mut Value, plots: &[(&str, &[(&str, &str)])]) {
     require_answer_fields(doc);
     batch_union(doc);
     document_headers(doc);
     document_post_format(doc);
+    document_plot_defaults(doc, plots);
+}
+
+/// `x-plot-defaults` on both operations of each analysis that has them: the query parameters
+/// that turn its example into a useful plot.
+fn document_plot_defaults(doc: &mut Value, plots: &[(&str, &[(&str, &str)])]) {
+    for (analysis, defaults) in plots.iter().filter(|(_, d)| !d.is_empty()) {
+        let values: Map<String, Value> = defaults
+            .iter()
+            .map(|(k, v)| (k.to_string(), Value::from(*v)))
+            .collect();
+        for method in ["get", "post"] {
+            if let Some(op) = doc.pointer_mut(&format!("/paths/~1v1~1{analysis}/{method}")) {
+                op["x-plot-defaults"] = Value::Object(values.clone());
+            }
+        }
+    }
 }
 
 fn schema_name(reference: &str) -> Option<&str> {

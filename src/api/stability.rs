@@ -301,6 +301,7 @@ pub struct ValidRootLocus {
 impl Analysis for RootLocus {
     const NAME: &'static str = "root-locus";
     const TABLES: bool = true;
+    const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[("vary.points", "200")];
     type Request = ValidRootLocus;
 
     fn fields() -> &'static [String] {

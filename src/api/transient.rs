@@ -301,6 +301,7 @@ pub struct ValidTransient {
 impl Analysis for TransientAnalysis {
     const NAME: &'static str = "transient-response";
     const TABLES: bool = true;
+    const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[("samples.points", "500")];
     // A 100,000-pair force table is about 2 MB of JSON.
     const MIN_BODY_BYTES: usize = TRANSIENT_MAX_BODY_BYTES;
     type Request = ValidTransient;

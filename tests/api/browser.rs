@@ -350,6 +350,14 @@ fn drive(path: &str, base: &str) {
                 "loaded",
                 "the plot of {route}"
             );
+            // The example gets the plot defaults the spec gives (x-plot-defaults): a sweep.
+            if *route == "/v1/forced-response" {
+                let src = b.eval("document.getElementById('plot').src");
+                assert!(
+                    src.as_str().is_some_and(|s| s.contains("sweep.points=400")),
+                    "{src}"
+                );
+            }
         }
     }
     let plotted = b.eval("document.getElementById('plot').src");
