@@ -5,6 +5,13 @@
 //!   returned in the response's `x-request-id`.
 //! - [`Metrics`] counts requests and their latency per route template, method and status, and
 //!   renders them at `GET /metrics` in the Prometheus text format (version 0.0.4).
+//!
+//! Hand-written, and why: tower-http's request-id layers keep whatever id a client sends (no
+//! length cap, no check that it is a visible token fit for a log line) and the feature pulls
+//! in `uuid` for ids we would not use; `prometheus-client` renders OpenMetrics rather than the
+//! 0.0.4 text format the dashboards and the spec use, and the `metrics` exporters bring an
+//! HTTP listener of their own. What is needed here — two counters, one histogram, fixed label
+//! sets (route templates, nine methods and `other`) — is the sixty lines below.
 
 use axum::extract::{MatchedPath, Request};
 use axum::http::{HeaderName, HeaderValue};
