@@ -11,6 +11,7 @@ use super::system::{
     Accept, Properties, SystemInput, natural_frequency_of, read_system, require_translational,
 };
 use super::{Ctx, Slot};
+use crate::solver::Param;
 use crate::solver::Sdof;
 use crate::solver::balancing::{
     ISO_GRADES, api_tolerance, iso_permissible_unbalance, required_grade,
@@ -293,7 +294,8 @@ impl Analysis for BalancingLimit {
         let zeta = sys.damping_ratio().unwrap_or(0.0);
         let w = TAU * hz;
         let ratio = w / wn;
-        let gain = ratio * ratio * steady_state(ratio, zeta, "/frequency")?.amplification;
+        let gain =
+            ratio * ratio * steady_state(ratio, zeta, Param::Request("frequency"))?.amplification;
         let allowed = match kind {
             "displacement" => value,
             "velocity" => value / w,

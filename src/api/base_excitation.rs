@@ -12,6 +12,7 @@ use super::system::{
     Accept, Properties, SystemInput, natural_frequency_of, read_system, require_translational,
 };
 use super::{Ctx, Slot};
+use crate::solver::Param;
 use crate::solver::Sdof;
 use crate::solver::harmonic::{
     amplification, base_phase_lag, base_resonance, damping_range_for_transmissibility,
@@ -479,7 +480,7 @@ fn solve(
     let zeta = sys.damping_ratio().unwrap_or(0.0);
     let w = TAU * hz;
     let r = w / wn;
-    let state = steady_state(r, zeta, frequency_field)?;
+    let state = steady_state(r, zeta, Param::Request(frequency_field))?;
     let t = state.transmissibility;
     let rel = r * r * state.amplification;
     let x = t * y;

@@ -216,9 +216,9 @@ impl Analysis for DampingConversions {
 
 /// The pointer of the field a conversion error is about (`peaks/first` → `/peaks/first`).
 fn measure_pointer(e: &crate::solver::SolverError) -> String {
-    match e.name() {
-        "system/mass" | "system/stiffness" => "/system".to_string(),
-        name => format!("/{name}"),
+    match e.param() {
+        crate::solver::Param::Request("system/mass" | "system/stiffness") => "/system".to_string(),
+        param => super::error::pointer_of(param),
     }
 }
 

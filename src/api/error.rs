@@ -6,7 +6,7 @@
 //!   keeping its headers (`Allow`).
 //! - [`ErrorResponses`] documents the error responses of an analysis route in the spec.
 
-use crate::solver::SolverError;
+use crate::solver::{Param, SolverError};
 use axum::body::Body;
 use axum::extract::Request;
 use axum::http::{HeaderValue, Method, StatusCode, header};
@@ -331,19 +331,20 @@ fn display_pointer(pointer: &str) -> String {
     }
 }
 
+/// The JSON pointer of a solver's parameter: the system's fields under `/system`, the
+/// polynomial's under `/polynomial`, a request's path from the root.
+pub fn pointer_of(param: Param) -> String {
+    match param {
+        Param::System(name) => format!("/system/{name}"),
+        Param::Polynomial(name) => format!("/polynomial/{name}"),
+        Param::Request(path) => format!("/{path}"),
+    }
+}
+
 impl From<SolverError> for ApiError {
-    /// Solver errors name their parameter as the API does (`mass`, `samples/duration`, or a
-    /// pointer such as `/frequency`); the system's parameters live under `/system`.
+    /// A solver refusal, at the pointer of the parameter it names.
     fn from(err: SolverError) -> Self {
-        let name = err.name();
-        let pointer = if name.starts_with('/') {
-            name.to_string()
-        } else if name.contains('/') {
-            format!("/{name}")
-        } else {
-            format!("/system/{name}")
-        };
-        ApiError::from_solver(&err, pointer)
+        ApiError::from_solver(&err, pointer_of(err.param()))
     }
 }
 
@@ -544,5 +545,29 @@ impl utoipa::IntoResponses for ErrorResponses {
                 (status.to_string(), RefOr::T(response))
             })
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod pointer_tests {
+    use super::*;
+
+    #[test]
+    fn a_solver_parameter_is_located_by_its_kind_not_its_spelling() {
+        assert_eq!(pointer_of(Param::System("mass")), "/system/mass");
+        assert_eq!(pointer_of(Param::Polynomial("k")), "/polynomial/k");
+        assert_eq!(
+            pointer_of(Param::Request("samples/duration")),
+            "/samples/duration"
+        );
+        // A request field that is not the system's stays at the root (once `/system/speed`).
+        assert_eq!(pointer_of(Param::Request("speed")), "/speed");
+        let e = ApiError::from(SolverError::NoSteadyState {
+            param: Param::Request("force/frequency"),
+        });
+        assert_eq!(
+            e.problem().errors.as_ref().map(|v| v[0].pointer.as_str()),
+            Some("/force/frequency")
+        );
     }
 }

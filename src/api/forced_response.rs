@@ -14,6 +14,7 @@ use super::system::{
     Accept, Properties, SystemInput, load_dimensions, natural_frequency_of, read_system,
 };
 use super::{Ctx, Slot};
+use crate::solver::Param;
 use crate::solver::Sdof;
 use crate::solver::harmonic::{
     amplification, band_over, force_resonance, least_damping_for_peak, phase_lag, steady_state,
@@ -426,7 +427,7 @@ fn solve(
         .map(|hz| {
             let w = TAU * hz;
             let r = w / wn;
-            let state = steady_state(r, zeta, "force/frequency")?;
+            let state = steady_state(r, zeta, Param::Request("force/frequency"))?;
             let (h, psi) = (state.amplification, state.phase_lag);
             Ok::<_, ApiError>(ForcedOutput {
                 frequency_hz: hz,

@@ -12,6 +12,7 @@ use super::system::{
     Accept, Properties, SystemInput, natural_frequency_of, read_system, require_translational,
 };
 use super::{Ctx, Slot};
+use crate::solver::Param;
 use crate::solver::Sdof;
 use crate::solver::harmonic::{amplification, imbalance_resonance, phase_lag, steady_state};
 use crate::units::Dimension;
@@ -394,7 +395,7 @@ fn solve(
         .map(|hz| {
             let w = TAU * hz;
             let r = w / wn;
-            let state = steady_state(r, zeta, "/frequency")?;
+            let state = steady_state(r, zeta, Param::Request("frequency"))?;
             let h = state.amplification;
             let x = e * r * r * h;
             Ok::<_, ApiError>(ImbalanceOutput {

@@ -206,7 +206,11 @@ pub fn read_system(r: &mut Reader, body: &Map<String, Value>, accept: Accept) ->
     match Sdof::new(mass, spring, damper) {
         Ok(sys) => Some(if torsional { sys.torsional() } else { sys }),
         Err(e) => {
-            r.error(pointer(at, e.name()), e.to_string());
+            let here = match e.param() {
+                crate::solver::Param::System(name) => pointer(at, name),
+                param => super::error::pointer_of(param),
+            };
+            r.error(here, e.to_string());
             None
         }
     }

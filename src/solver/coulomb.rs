@@ -13,7 +13,7 @@
 //! eqs. 2.126–2.133, Example 2.15).
 
 use super::free::FreeMotion;
-use super::{Sdof, SolverError, non_negative};
+use super::{Param, Sdof, SolverError, non_negative};
 
 /// Largest number of half cycles followed before giving up on finding the stop.
 pub const MAX_HALF_CYCLES: usize = 1_000_000;
@@ -60,20 +60,20 @@ impl Sdof {
         v0: f64,
         friction: f64,
     ) -> Result<CoulombMotion, SolverError> {
-        let friction = non_negative("friction", friction)?;
+        let friction = non_negative(Param::Request("friction"), friction)?;
         let k = self.stiffness().ok_or(SolverError::Missing {
-            name: "stiffness",
+            param: Param::System("stiffness"),
             reason: "a friction force needs the stiffness (give the mass)",
         })?;
         if k <= 0.0 {
             return Err(SolverError::NotPositive {
-                name: "stiffness",
+                param: Param::System("stiffness"),
                 value: k,
             });
         }
         if self.damping().unwrap_or(0.0) < 0.0 {
             return Err(SolverError::Negative {
-                name: "damping",
+                param: Param::System("damping"),
                 value: self.damping().unwrap_or(0.0),
             });
         }

@@ -19,7 +19,7 @@
 //! Sources: Childs, Table 3.1 and Example Problem 3.4; Rao, *Mechanical Vibrations*, §2.6
 //! (logarithmic decrement, eq. 2.85–2.88) and §3.4 (quality factor, half-power points).
 
-use super::{Regime, SolverError, finite, non_negative, positive};
+use super::{Param, Regime, SolverError, finite, non_negative, positive};
 use std::f64::consts::TAU;
 
 /// The largest damping ratio for which both half-power points exist: sin(π/8).
@@ -97,16 +97,18 @@ pub struct Measures {
 /// ```
 pub fn damping_ratio(measure: Measure) -> Result<f64, SolverError> {
     Ok(match measure {
-        Measure::DampingRatio(z) => non_negative("damping_ratio", z)?,
-        Measure::PercentCritical(p) => non_negative("percent_critical", p)? / 100.0,
-        Measure::LogDecrement(d) => zeta_from_log_decrement(non_negative("log_decrement", d)?),
-        Measure::QFactor(q) => 0.5 / positive("q_factor", q)?,
-        Measure::LossFactor(e) => non_negative("loss_factor", e)? / 2.0,
+        Measure::DampingRatio(z) => non_negative(Param::Request("damping_ratio"), z)?,
+        Measure::PercentCritical(p) => non_negative(Param::Request("percent_critical"), p)? / 100.0,
+        Measure::LogDecrement(d) => {
+            zeta_from_log_decrement(non_negative(Param::Request("log_decrement"), d)?)
+        }
+        Measure::QFactor(q) => 0.5 / positive(Param::Request("q_factor"), q)?,
+        Measure::LossFactor(e) => non_negative(Param::Request("loss_factor"), e)? / 2.0,
         Measure::SpecificDampingCapacity(psi) => {
-            let psi = non_negative("specific_damping_capacity", psi)?;
+            let psi = non_negative(Param::Request("specific_damping_capacity"), psi)?;
             if psi >= 1.0 {
                 return Err(SolverError::OutOfRange {
-                    name: "specific_damping_capacity",
+                    param: Param::Request("specific_damping_capacity"),
                     value: psi,
                     range: "0 ≤ ψ < 1 (ψ = 1 would need ζ = 1, where nothing oscillates)",
                 });
@@ -117,8 +119,8 @@ pub fn damping_ratio(measure: Measure) -> Result<f64, SolverError> {
             bandwidth,
             natural_frequency,
         } => {
-            let b = non_negative("half_power_bandwidth", bandwidth)?;
-            let f = positive("natural_frequency", natural_frequency)?;
+            let b = non_negative(Param::Request("half_power_bandwidth"), bandwidth)?;
+            let f = positive(Param::Request("natural_frequency"), natural_frequency)?;
             zeta_from_half_power_ratio(b / f)?
         }
         Measure::Peaks {
@@ -126,12 +128,12 @@ pub fn damping_ratio(measure: Measure) -> Result<f64, SolverError> {
             later,
             cycles,
         } => {
-            let first = positive("peaks/first", first)?;
-            let later = positive("peaks/later", later)?;
-            let cycles = positive("peaks/cycles", cycles)?;
+            let first = positive(Param::Request("peaks/first"), first)?;
+            let later = positive(Param::Request("peaks/later"), later)?;
+            let cycles = positive(Param::Request("peaks/cycles"), cycles)?;
             if later > first {
                 return Err(SolverError::OutOfRange {
-                    name: "peaks/later",
+                    param: Param::Request("peaks/later"),
                     value: later,
                     range: "later ≤ first (a growing oscillation has negative damping)",
                 });
@@ -143,9 +145,9 @@ pub fn damping_ratio(measure: Measure) -> Result<f64, SolverError> {
             mass,
             stiffness,
         } => {
-            let c = non_negative("damping", damping)?;
-            let m = positive("system/mass", mass)?;
-            let k = positive("system/stiffness", stiffness)?;
+            let c = non_negative(Param::Request("damping"), damping)?;
+            let m = positive(Param::Request("system/mass"), mass)?;
+            let k = positive(Param::Request("system/stiffness"), stiffness)?;
             c / (2.0 * (k * m).sqrt())
         }
     })
@@ -175,7 +177,7 @@ fn zeta_from_half_power_ratio(ratio: f64) -> Result<f64, SolverError> {
     let max = half_power_ratio(HALF_POWER_MAX_ZETA);
     if ratio > max {
         return Err(SolverError::OutOfRange {
-            name: "half_power_bandwidth",
+            param: Param::Request("half_power_bandwidth"),
             value: ratio,
             range: "Δf/fn ≤ 2^(1/4) ≈ 1.1892 (beyond it the lower half-power point does not exist)",
         });
@@ -212,7 +214,10 @@ fn zeta_from_half_power_ratio(ratio: f64) -> Result<f64, SolverError> {
 /// assert!((m.log_decrement.unwrap() - 0.631484).abs() < 1e-6);
 /// ```
 pub fn measures(zeta: f64) -> Result<Measures, SolverError> {
-    let zeta = non_negative("damping_ratio", finite("damping_ratio", zeta)?)?;
+    let zeta = non_negative(
+        Param::Request("damping_ratio"),
+        finite(Param::Request("damping_ratio"), zeta)?,
+    )?;
     let regime = Regime::of_ratio(zeta);
     let oscillates = matches!(regime, Regime::Undamped | Regime::Underdamped);
     let log_decrement = oscillates.then(|| TAU * zeta / ((1.0 - zeta) * (1.0 + zeta)).sqrt());

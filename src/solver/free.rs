@@ -26,7 +26,7 @@
 //! t = artanh(−β·v₀/q)/β with q = −(a·v₀ + ωn²·x₀) otherwise (at most one zero).
 
 use super::precision::{MAX_GROWTH_EXPONENT, SMALL_BETA_T};
-use super::{Sdof, SolverError, real_roots};
+use super::{Param, Sdof, SolverError, real_roots};
 use std::f64::consts::{PI, TAU};
 
 /// The free motion of a system from its initial state.
@@ -92,8 +92,8 @@ impl Sdof {
     /// assert!((x - 2.0 * (-1.0f64).exp()).abs() < 1e-15);
     /// ```
     pub fn free_motion(&self, x0: f64, v0: f64) -> Result<FreeMotion, SolverError> {
-        let x0 = super::finite("initial/displacement", x0)?;
-        let v0 = super::finite("initial/velocity", v0)?;
+        let x0 = super::finite(Param::Request("initial/displacement"), x0)?;
+        let v0 = super::finite(Param::Request("initial/velocity"), v0)?;
         let a = self.decay_rate();
         let wn2 = self.wn2();
         let d = self.discriminant();
@@ -179,7 +179,7 @@ impl FreeMotion {
         let g = self.growth_exponent(duration);
         if g > MAX_GROWTH_EXPONENT {
             return Err(SolverError::Overflow {
-                name: "samples/duration",
+                param: Param::Request("samples/duration"),
                 detail: format!(
                     "the motion grows as e^({:.6e}·t) and exceeds the range of a double before \
                      t = {duration} s; choose a duration below {:.6e} s",
@@ -310,7 +310,7 @@ impl FreeMotion {
             .all(|v| v.is_finite());
         if !all_finite {
             return Err(SolverError::Overflow {
-                name: "samples/duration",
+                param: Param::Request("samples/duration"),
                 detail: "the motion exceeds the range of a double within the window; \
                          shorten samples.duration or reduce the initial conditions"
                     .to_string(),
@@ -548,7 +548,7 @@ mod tests {
     fn a_window_that_overflows_is_refused_before_sampling() {
         let motion = physical(1.0, -100.0, 0.0).free_motion(1.0, 0.0).unwrap();
         let err = motion.sample(1000.0, 10).unwrap_err();
-        assert_eq!(err.name(), "samples/duration");
+        assert_eq!(err.param(), Param::Request("samples/duration"));
     }
 
     #[test]

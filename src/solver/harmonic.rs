@@ -17,7 +17,7 @@
 //! (1 − r²) is evaluated as (1 − r)(1 + r), exact near resonance. Sources: Childs, lectures 11
 //! and 12 (eqs. 3.36–3.49, Table 3.2); Rao, *Mechanical Vibrations*, §3.4–3.7.
 
-use super::SolverError;
+use super::{Param, SolverError};
 use std::f64::consts::FRAC_1_SQRT_2;
 
 /// 1 − r², without cancellation near r = 1.
@@ -146,11 +146,11 @@ pub fn least_damping_for_relative(r: f64, ratio_limit: f64) -> f64 {
 
 /// Refuses an undamped system driven exactly at its natural frequency (no steady state: the
 /// amplitude grows as t·F0/(2mωn)).
-pub fn require_steady_state(r: f64, zeta: f64, name: &'static str) -> Result<(), SolverError> {
+pub fn require_steady_state(r: f64, zeta: f64, param: Param) -> Result<(), SolverError> {
     if root_denominator(r, zeta) > 0.0 {
         Ok(())
     } else {
-        Err(SolverError::NoSteadyState { name })
+        Err(SolverError::NoSteadyState { param })
     }
 }
 
@@ -166,9 +166,9 @@ pub struct SteadyState {
     pub phase_lag: f64,
 }
 
-/// The steady state at r, or [`SolverError::NoSteadyState`] (named `name`) for an undamped
+/// The steady state at r, or [`SolverError::NoSteadyState`] (about `param`) for an undamped
 /// system driven exactly at resonance.
-pub fn steady_state(r: f64, zeta: f64, name: &'static str) -> Result<SteadyState, SolverError> {
+pub fn steady_state(r: f64, zeta: f64, param: Param) -> Result<SteadyState, SolverError> {
     let d = root_denominator(r, zeta);
     if d > 0.0 {
         Ok(SteadyState {
@@ -177,7 +177,7 @@ pub fn steady_state(r: f64, zeta: f64, name: &'static str) -> Result<SteadyState
             phase_lag: phase_lag(r, zeta),
         })
     } else {
-        Err(SolverError::NoSteadyState { name })
+        Err(SolverError::NoSteadyState { param })
     }
 }
 

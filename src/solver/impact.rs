@@ -14,7 +14,7 @@
 //! ζ ≥ 1 the end of contact is bracketed and bisected to the last bit.
 
 use super::free::FreeMotion;
-use super::{Sdof, SolverError, positive};
+use super::{Param, Sdof, SolverError, positive};
 
 /// What the impact does.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -56,14 +56,14 @@ impl Sdof {
     /// assert!((hit.rebound_speed - 2.0).abs() < 1e-12);
     /// ```
     pub fn impact(&self, speed: f64) -> Result<Impact, SolverError> {
-        let v = positive("speed", speed)?;
+        let v = positive(Param::Request("speed"), speed)?;
         let (Some(k), Some(_)) = (self.stiffness(), self.mass()) else {
             return Err(SolverError::Missing {
-                name: "mass",
+                param: Param::System("mass"),
                 reason: "an impact needs the mass and the buffer's stiffness",
             });
         };
-        positive("stiffness", k)?;
+        positive(Param::System("stiffness"), k)?;
         let c = self.damping().unwrap_or(0.0);
         let motion: FreeMotion = self.free_motion(0.0, v)?;
         let force = |t: f64| {

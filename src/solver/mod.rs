@@ -40,6 +40,28 @@ pub(crate) mod precise;
 use std::f64::consts::TAU;
 use std::fmt;
 
+/// The input a solver error is about, by where it sits in a request: the API maps each to a
+/// JSON pointer (`System("mass")` → `/system/mass`) without guessing from the name's shape.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Param {
+    /// A field of the system object: `mass`, `stiffness`, `damping_ratio`, …
+    System(&'static str),
+    /// A coefficient of the characteristic polynomial: `m`, `c` or `k`.
+    Polynomial(&'static str),
+    /// A field of the request, by its path from the request's root: `samples/duration`,
+    /// `peaks/first`, `q_factor`, `force/frequency`.
+    Request(&'static str),
+}
+
+impl Param {
+    /// The parameter's name as messages give it (`mass`, `samples/duration`).
+    pub fn label(self) -> &'static str {
+        match self {
+            Param::System(name) | Param::Polynomial(name) | Param::Request(name) => name,
+        }
+    }
+}
+
 /// Why the solver refused its input. Each variant says exactly what was rejected.
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
@@ -47,26 +69,26 @@ pub enum SolverError {
     /// A parameter was NaN or infinite.
     NotFinite {
         /// The parameter's name (as in the API).
-        name: &'static str,
+        param: Param,
     },
     /// A parameter that must be greater than zero was zero or negative.
     NotPositive {
         /// The parameter's name.
-        name: &'static str,
+        param: Param,
         /// The value received.
         value: f64,
     },
     /// A parameter that must not be negative was negative.
     Negative {
         /// The parameter's name.
-        name: &'static str,
+        param: Param,
         /// The value received.
         value: f64,
     },
     /// A value is out of the range in which the quantity exists.
     OutOfRange {
         /// The parameter's name.
-        name: &'static str,
+        param: Param,
         /// The value received.
         value: f64,
         /// The range, as text (`"0 ≤ ψ < 1"`).
@@ -75,19 +97,19 @@ pub enum SolverError {
     /// A parameter is required by the other inputs but missing.
     Missing {
         /// The missing parameter's name.
-        name: &'static str,
+        param: Param,
         /// Why it is needed.
         reason: &'static str,
     },
     /// An undamped system driven exactly at its natural frequency: no steady state exists.
     NoSteadyState {
         /// The parameter that sets the driving frequency.
-        name: &'static str,
+        param: Param,
     },
     /// The requested response does not fit in a double (grows past 1e308 in the window).
     Overflow {
         /// The parameter that sets the window, whose reduction would help.
-        name: &'static str,
+        param: Param,
         /// What overflows and why.
         detail: String,
     },
@@ -96,17 +118,25 @@ pub enum SolverError {
 impl fmt::Display for SolverError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            SolverError::NotFinite { name } => write!(f, "{name} must be a finite number"),
-            SolverError::NotPositive { name, value } => {
-                write!(f, "{name} must be greater than 0, got {value}")
+            SolverError::NotFinite { param } => {
+                write!(f, "{} must be a finite number", param.label())
             }
-            SolverError::Negative { name, value } => {
-                write!(f, "{name} must not be negative, got {value}")
+            SolverError::NotPositive { param, value } => {
+                write!(f, "{} must be greater than 0, got {value}", param.label())
             }
-            SolverError::OutOfRange { name, value, range } => {
-                write!(f, "{name} must satisfy {range}, got {value}")
+            SolverError::Negative { param, value } => {
+                write!(f, "{} must not be negative, got {value}", param.label())
             }
-            SolverError::Missing { name, reason } => write!(f, "{name} is required: {reason}"),
+            SolverError::OutOfRange {
+                param,
+                value,
+                range,
+            } => {
+                write!(f, "{} must satisfy {range}, got {value}", param.label())
+            }
+            SolverError::Missing { param, reason } => {
+                write!(f, "{} is required: {reason}", param.label())
+            }
             SolverError::Overflow { detail, .. } => f.write_str(detail),
             SolverError::NoSteadyState { .. } => f.write_str(
                 "an undamped system driven exactly at its natural frequency has no steady state \
@@ -119,41 +149,41 @@ impl fmt::Display for SolverError {
 impl std::error::Error for SolverError {}
 
 impl SolverError {
-    /// The name of the parameter the error is about.
-    pub fn name(&self) -> &'static str {
+    /// The input the error is about.
+    pub fn param(&self) -> Param {
         match self {
-            SolverError::NotFinite { name }
-            | SolverError::NotPositive { name, .. }
-            | SolverError::Negative { name, .. }
-            | SolverError::OutOfRange { name, .. }
-            | SolverError::Missing { name, .. }
-            | SolverError::Overflow { name, .. }
-            | SolverError::NoSteadyState { name } => name,
+            SolverError::NotFinite { param }
+            | SolverError::NotPositive { param, .. }
+            | SolverError::Negative { param, .. }
+            | SolverError::OutOfRange { param, .. }
+            | SolverError::Missing { param, .. }
+            | SolverError::Overflow { param, .. }
+            | SolverError::NoSteadyState { param } => *param,
         }
     }
 }
 
-pub(crate) fn finite(name: &'static str, value: f64) -> Result<f64, SolverError> {
+pub(crate) fn finite(param: Param, value: f64) -> Result<f64, SolverError> {
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(SolverError::NotFinite { name })
+        Err(SolverError::NotFinite { param })
     }
 }
 
-pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64, SolverError> {
-    if finite(name, value)? > 0.0 {
+pub(crate) fn positive(param: Param, value: f64) -> Result<f64, SolverError> {
+    if finite(param, value)? > 0.0 {
         Ok(value)
     } else {
-        Err(SolverError::NotPositive { name, value })
+        Err(SolverError::NotPositive { param, value })
     }
 }
 
-pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<f64, SolverError> {
-    if finite(name, value)? >= 0.0 {
+pub(crate) fn non_negative(param: Param, value: f64) -> Result<f64, SolverError> {
+    if finite(param, value)? >= 0.0 {
         Ok(value)
     } else {
-        Err(SolverError::Negative { name, value })
+        Err(SolverError::Negative { param, value })
     }
 }
 
@@ -302,33 +332,40 @@ impl Sdof {
     /// assert!((s.damping_ratio().unwrap() - 0.403713).abs() < 1e-6);
     /// ```
     pub fn new(mass: Option<f64>, spring: Spring, damper: Damper) -> Result<Sdof, SolverError> {
-        let mass = mass.map(|m| positive("mass", m)).transpose()?;
-        let need_mass = |name, reason| mass.ok_or(SolverError::Missing { name, reason });
+        let mass = mass
+            .map(|m| positive(Param::System("mass"), m))
+            .transpose()?;
+        let need_mass = |reason| {
+            mass.ok_or(SolverError::Missing {
+                param: Param::System("mass"),
+                reason,
+            })
+        };
         let (wn2, stiffness) = match spring {
             Spring::Stiffness(k) => {
-                let k = finite("stiffness", k)?;
-                let m = need_mass("mass", "a stiffness needs the mass to give a frequency")?;
+                let k = finite(Param::System("stiffness"), k)?;
+                let m = need_mass("a stiffness needs the mass to give a frequency")?;
                 (k / m, Some(k))
             }
             Spring::NaturalFrequency(wn) => {
-                let wn = positive("natural_frequency", wn)?;
+                let wn = positive(Param::System("natural_frequency"), wn)?;
                 (wn * wn, mass.map(|m| m * wn * wn))
             }
             Spring::StaticDeflection(d) => {
-                let d = positive("static_deflection", d)?;
+                let d = positive(Param::System("static_deflection"), d)?;
                 let g = crate::units::STANDARD_GRAVITY;
                 (g / d, mass.map(|m| m * g / d))
             }
         };
         if !wn2.is_finite() {
             return Err(SolverError::OutOfRange {
-                name: "stiffness",
+                param: Param::System("stiffness"),
                 value: stiffness.unwrap_or(wn2),
                 range: "k/m within the range of a double",
             });
         }
         let loss_factor = match damper {
-            Damper::LossFactor(b) => Some(finite("loss_factor", b)?),
+            Damper::LossFactor(b) => Some(finite(Param::System("loss_factor"), b)?),
             _ => None,
         };
         let damper = match damper {
@@ -338,16 +375,16 @@ impl Sdof {
         let (a, damping, zeta) = match damper {
             Damper::None => (0.0, mass.map(|_| 0.0), (wn2 > 0.0).then_some(0.0)),
             Damper::Coefficient(c) => {
-                let c = finite("damping", c)?;
-                let m = need_mass("mass", "a damping coefficient needs the mass")?;
+                let c = finite(Param::System("damping"), c)?;
+                let m = need_mass("a damping coefficient needs the mass")?;
                 let wn = (wn2 > 0.0).then(|| wn2.sqrt());
                 (c / (2.0 * m), Some(c), wn.map(|wn| c / (2.0 * m * wn)))
             }
             Damper::Ratio(z) | Damper::LossFactor(z) => {
-                let z = finite("damping_ratio", z)?;
+                let z = finite(Param::System("damping_ratio"), z)?;
                 if wn2 <= 0.0 {
                     return Err(SolverError::OutOfRange {
-                        name: "damping_ratio",
+                        param: Param::System("damping_ratio"),
                         value: z,
                         range: "a positive stiffness (ζ is undefined for k ≤ 0; give damping)",
                     });
@@ -358,7 +395,7 @@ impl Sdof {
         };
         if !a.is_finite() {
             return Err(SolverError::OutOfRange {
-                name: "damping",
+                param: Param::System("damping"),
                 value: damping.unwrap_or(a),
                 range: "c/m within the range of a double",
             });

@@ -12,7 +12,7 @@
 //! The breakaway point of a root locus is where the discriminant c² − 4mk vanishes: the two
 //! roots meet on the real axis at s = −c/(2m) (Rao, §2.8, Example 2.13).
 
-use super::{Complex, SolverError, Stability, finite};
+use super::{Complex, Param, SolverError, Stability, finite};
 
 /// The kind of free motion the roots give.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -80,11 +80,15 @@ pub struct Characteristic {
 /// assert_eq!(ch.motion, Motion::ExponentialDecay);
 /// ```
 pub fn characteristic(m: f64, c: f64, k: f64) -> Result<Characteristic, SolverError> {
-    let (m, c, k) = (finite("m", m)?, finite("c", c)?, finite("k", k)?);
+    let (m, c, k) = (
+        finite(Param::Polynomial("m"), m)?,
+        finite(Param::Polynomial("c"), c)?,
+        finite(Param::Polynomial("k"), k)?,
+    );
     if m == 0.0 {
         if c == 0.0 {
             return Err(SolverError::OutOfRange {
-                name: "m",
+                param: Param::Polynomial("m"),
                 value: 0.0,
                 range: "m ≠ 0 or c ≠ 0 (with both zero there is no equation of motion)",
             });

@@ -22,7 +22,7 @@
 use super::cancel;
 use super::divided::{self, C};
 use super::free::FreeMotion;
-use super::{Sdof, SolverError};
+use super::{Param, Sdof, SolverError};
 
 /// The force in one segment, τ measured from the segment's start.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -262,16 +262,16 @@ impl Transient {
         segments: &[Segment],
     ) -> Result<Transient, SolverError> {
         let m = sys.mass().ok_or(SolverError::Missing {
-            name: "mass",
+            param: Param::System("mass"),
             reason: "a force needs the mass",
         })?;
         let k = sys.stiffness().ok_or(SolverError::Missing {
-            name: "stiffness",
+            param: Param::System("stiffness"),
             reason: "a force needs the stiffness",
         })?;
         if k <= 0.0 {
             return Err(SolverError::NotPositive {
-                name: "stiffness",
+                param: Param::System("stiffness"),
                 value: k,
             });
         }
@@ -288,14 +288,14 @@ impl Transient {
                 (x, v) = (px + h.displacement, pv + h.velocity);
             } else if seg.start != 0.0 {
                 return Err(SolverError::OutOfRange {
-                    name: "excitation",
+                    param: Param::Request("excitation"),
                     value: seg.start,
                     range: "a force history starting at t = 0",
                 });
             }
             if i > 0 && seg.start < segments[i - 1].start {
                 return Err(SolverError::OutOfRange {
-                    name: "excitation",
+                    param: Param::Request("excitation"),
                     value: seg.start,
                     range: "times that do not decrease",
                 });
@@ -333,7 +333,7 @@ impl Transient {
         }
         if pieces.is_empty() {
             return Err(SolverError::Missing {
-                name: "excitation",
+                param: Param::Request("excitation"),
                 reason: "a force history has at least one segment",
             });
         }
