@@ -28,56 +28,56 @@ use utoipa::ToSchema;
 
 /// Harmonic base motion, by displacement or by acceleration amplitude.
 #[derive(ToSchema)]
-#[allow(dead_code)]
 pub struct BaseInput {
     /// Base displacement amplitude Y, m; or "1 mm", "0.05 in". Give this or `acceleration`.
     /// Example: `"1 mm"`.
-    #[schema(inline)]
-    amplitude: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub amplitude: Option<f64>,
     /// Base acceleration amplitude Ω²·Y, m/s²; or "0.25 g", "100 in/s^2".
     /// Example: `"0.25 g"`.
-    #[schema(inline)]
-    acceleration: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub acceleration: Option<f64>,
     /// Frequency of the motion; a number is in Hz (or "3600 rpm"). Must be > 0.
     /// Example: `"3600 rpm"`.
-    #[schema(inline)]
-    frequency: Qty,
+    #[schema(value_type = Qty, inline)]
+    pub frequency: f64,
 }
 
 /// A sinusoidal road profile driven over at constant speed: frequency = speed / wavelength.
 #[derive(ToSchema)]
-#[allow(dead_code)]
 pub struct RoadInput {
     /// Amplitude of the profile Y, m; or "30 mm".
     /// Example: `"30 mm"`.
-    #[schema(inline)]
-    amplitude: Qty,
+    #[schema(value_type = Qty, inline)]
+    pub amplitude: f64,
     /// Wavelength of the profile, m; or "6 m", "20 ft".
     /// Example: `"6 m"`.
-    #[schema(inline)]
-    wavelength: Qty,
+    #[schema(value_type = Qty, inline)]
+    pub wavelength: f64,
     /// Vehicle speed, m/s; or "60 km/h", "40 mph".
     /// Example: `"60 km/h"`.
-    #[schema(inline)]
-    speed: Qty,
+    #[schema(value_type = Qty, inline)]
+    pub speed: f64,
 }
 
 /// A limit on the mass's motion at the driving frequency: give exactly one.
 #[derive(ToSchema)]
-#[allow(dead_code)]
 pub struct BaseLimitInput {
     /// Largest absolute acceleration amplitude of the mass, m/s²; or "0.5 g".
     /// Example: `"0.5 g"`.
-    #[schema(inline)]
-    acceleration: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub acceleration: Option<f64>,
     /// Largest absolute displacement amplitude of the mass, m; or "2 mm".
     /// Example: `"2 mm"`.
-    #[schema(inline)]
-    displacement: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub displacement: Option<f64>,
     /// Largest relative deflection amplitude |x − y| (across spring and damper), m.
     /// Example: `"5 mm"`.
-    #[schema(inline)]
-    relative_displacement: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub relative_displacement: Option<f64>,
+    /// The limit as the solver takes it.
+    #[schema(ignore)]
+    pub limit: Limit,
 }
 
 /// Request of `POST /v1/base-excitation`: give `base` or `road`.
@@ -87,18 +87,23 @@ pub struct BaseLimitInput {
     "base": {"acceleration": "0.25 g", "frequency": "3600 rpm"},
     "limit": {"acceleration": "0.5 g"}
 }))]
-#[allow(dead_code)]
 pub struct BaseExcitationRequest {
     /// The system (k > 0, c ≥ 0).
-    system: SystemInput,
+    #[schema(value_type = SystemInput)]
+    pub system: Sdof,
     /// Base motion by amplitude or acceleration, and frequency.
-    base: Option<BaseInput>,
+    pub base: Option<BaseInput>,
     /// Or a road profile.
-    road: Option<RoadInput>,
+    pub road: Option<RoadInput>,
     /// A sweep; it holds the base displacement amplitude Y constant.
-    sweep: Option<SweepInput>,
+    #[schema(value_type = Option<SweepInput>)]
+    pub sweep: Option<Sweep>,
     /// A limit on the mass's motion (optional).
-    limit: Option<BaseLimitInput>,
+    pub limit: Option<BaseLimitInput>,
+    /// ωn, rad/s (> 0); the base displacement amplitude Y, m, and the frequency, Hz: found
+    /// while reading.
+    #[schema(ignore)]
+    pub found: (f64, f64, f64),
 }
 
 static REQUEST_FIELDS: LazyLock<Vec<String>> =
@@ -226,8 +231,12 @@ pub struct BaseExcitationResponse {
     pub limit: Option<BaseLimit>,
 }
 
-enum Limit {
+/// A limit on the mass's motion as the solution takes it.
+#[derive(Debug, Clone, Copy)]
+pub enum Limit {
+    /// On its absolute displacement amplitude, m (an acceleration limit divided by Ω²).
     Absolute(f64),
+    /// On the relative deflection amplitude |x − y|, m.
     Relative(f64),
 }
 
@@ -255,18 +264,6 @@ pub async fn base_excitation(body: JsonBody) -> Result<Response, ApiError> {
 /// `/v1/base-excitation`.
 pub struct BaseExcitation;
 
-/// A base-excitation request, read.
-pub struct Base {
-    sys: Sdof,
-    /// ωn, rad/s (> 0).
-    wn: f64,
-    y: f64,
-    hz: f64,
-    frequency_field: &'static str,
-    sweep: Option<Sweep>,
-    limit: Option<Limit>,
-}
-
 impl Analysis for BaseExcitation {
     const NAME: &'static str = "base-excitation";
     const TABLES: bool = true;
@@ -276,57 +273,48 @@ impl Analysis for BaseExcitation {
         ("sweep.spacing", "log"),
         ("sweep.points", "400"),
     ];
-    type Request = Base;
+    type Request = BaseExcitationRequest;
 
     fn fields() -> &'static [String] {
         &REQUEST_FIELDS
     }
 
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Base> {
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<BaseExcitationRequest> {
         let sys = read_system(r, map, Accept::Stable);
         if let Some(s) = &sys {
             require_translational(r, s, "base-excitation");
         }
         let motion = read_motion(r, map);
         let sweep = read_sweep(r, map, ctx.limits.max_sweep_points);
-        let limit = read_limit(r, map, motion.map(|(_, hz)| hz));
-        let (y, hz) = motion?;
-        let frequency_field = if map.get("road").is_some() {
-            "road/speed"
-        } else {
-            "base/frequency"
-        };
+                let limit = read_limit(r, map, motion.as_ref().map(|m| m.hz));
+        let motion = motion?;
         let sys = sys?;
         let wn = natural_frequency_of(r, &sys)?;
-        Some(Base {
-            sys,
-            wn,
-            y,
-            hz,
-            frequency_field,
+                Some(BaseExcitationRequest {
+            system: sys,
+            found: (wn, motion.y, motion.hz),
+            base: motion.base,
+            road: motion.road,
             sweep,
             limit,
         })
     }
 
     /// One evaluation and one row per frequency.
-    fn cost(request: &Base) -> u64 {
+    fn cost(request: &BaseExcitationRequest) -> u64 {
         request.sweep.as_ref().map_or(1, |s| s.values.len() as u64)
     }
 
-    fn answer(request: Base, format: Format, _: Slot) -> Result<Response, ApiError> {
+    fn answer(request: BaseExcitationRequest, format: Format, _: Slot) -> Result<Response, ApiError> {
         // A log sweep is drawn on log axes.
         let log = request.sweep.as_ref().is_some_and(Sweep::is_log);
-        let Base {
-            sys,
-            wn,
-            y,
-            hz,
-            frequency_field,
-            sweep,
-            limit,
-        } = request;
-        let answer = solve(&sys, wn, y, hz, frequency_field, sweep, limit)?;
+                let BaseExcitationRequest { system: sys, road, sweep, limit, found: (wn, y, hz), .. } = request;
+        let frequency_field = if road.is_some() {
+            "road/speed"
+        } else {
+            "base/frequency"
+        };
+        let answer = solve(&sys, wn, y, hz, frequency_field, sweep, limit.map(|l| l.limit))?;
         sweep_answer(
             format,
             &answer,
@@ -393,7 +381,8 @@ fn figure<'a>(
 }
 
 /// (Y in m, frequency in Hz) from `base` or `road`.
-fn read_motion(r: &mut Reader, map: &Map<String, Value>) -> Option<(f64, f64)> {
+/// The base motion or road, and (Y, Hz).
+fn read_motion(r: &mut Reader, map: &Map<String, Value>) -> Option<Motion> {
     match r.one_of(map, "", &["base", "road"])? {
         "base" => {
             let base = r.child(map, "", "base", &BASE_FIELDS)?;
@@ -414,14 +403,21 @@ fn read_motion(r: &mut Reader, map: &Map<String, Value>) -> Option<(f64, f64)> {
             };
             let (value, hz) = (value?, hz?);
             let w = TAU * hz;
-            Some((
-                if which == Some("amplitude") {
+            let given = |name| Some(value).filter(|_| which == Some(name));
+            Some(Motion {
+                base: Some(BaseInput {
+                    amplitude: given("amplitude"),
+                    acceleration: given("acceleration"),
+                    frequency: hz,
+                }),
+                road: None,
+                y: if which == Some("amplitude") {
                     value
                 } else {
                     value / (w * w)
                 },
                 hz,
-            ))
+            })
         }
         _ => {
             let road = r.child(map, "", "road", &ROAD_FIELDS)?;
@@ -442,12 +438,31 @@ fn read_motion(r: &mut Reader, map: &Map<String, Value>) -> Option<(f64, f64)> {
                 "the wavelength",
             );
             let v = required_positive(r, road, "/road", "speed", Dimension::VELOCITY, "the speed");
-            Some((y?, v? / wl?))
+            let (y, wavelength, speed) = (y?, wl?, v?);
+            Some(Motion {
+                base: None,
+                road: Some(RoadInput {
+                    amplitude: y,
+                    wavelength,
+                    speed,
+                }),
+                y,
+                hz: speed / wavelength,
+            })
         }
     }
 }
 
-fn read_limit(r: &mut Reader, map: &Map<String, Value>, hz: Option<f64>) -> Option<Limit> {
+/// The base motion (or road) as given, and the displacement amplitude Y, m, and frequency,
+/// Hz, it means.
+struct Motion {
+    base: Option<BaseInput>,
+    road: Option<RoadInput>,
+    y: f64,
+    hz: f64,
+}
+
+fn read_limit(r: &mut Reader, map: &Map<String, Value>, hz: Option<f64>) -> Option<BaseLimitInput> {
     let known = &LIMIT_FIELDS;
     let limit = r.child(map, "", "limit", known)?;
     let which = r.one_of(
@@ -461,10 +476,16 @@ fn read_limit(r: &mut Reader, map: &Map<String, Value>, hz: Option<f64>) -> Opti
     };
     let value = required_positive(r, limit, "/limit", which, dim, what)?;
     let w = TAU * hz?;
-    Some(match which {
-        "acceleration" => Limit::Absolute(value / (w * w)),
-        "displacement" => Limit::Absolute(value),
-        _ => Limit::Relative(value),
+    let given = |name| Some(value).filter(|_| which == name);
+    Some(BaseLimitInput {
+        acceleration: given("acceleration"),
+        displacement: given("displacement"),
+        relative_displacement: given("relative_displacement"),
+        limit: match which {
+            "acceleration" => Limit::Absolute(value / (w * w)),
+            "displacement" => Limit::Absolute(value),
+            _ => Limit::Relative(value),
+        },
     })
 }
 

@@ -28,29 +28,27 @@ use utoipa::ToSchema;
 
 /// The harmonic force F0·cos(Ωt).
 #[derive(ToSchema)]
-#[allow(dead_code)]
 pub struct ForceInput {
     /// Force amplitude F0, N; or "2 kN", "50 lbf" (a torque, N·m, for a torsional system).
     /// Must be > 0.
     /// Example: `"10 N"`.
-    #[schema(inline)]
-    amplitude: Qty,
+        #[schema(value_type = Qty, inline)]
+    amplitude: f64,
     /// Driving frequency Ω; a number is in Hz (or "1500 rpm", "9.4 rad/s"). Must be > 0.
     /// Optional when a `sweep` is given.
     /// Example: `1.5`.
-    #[schema(inline)]
-    frequency: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    frequency: Option<f64>,
 }
 
 /// A limit on the steady-state displacement amplitude.
 #[derive(ToSchema)]
-#[allow(dead_code)]
 pub struct AmplitudeLimitInput {
     /// Largest acceptable displacement amplitude, m; or "76 mm", "3 in" (an angle for a
     /// torsional system). Must be > 0.
-    /// Example: `"20 mm"`.
-    #[schema(inline)]
-    amplitude: Qty,
+        /// Example: `"20 mm"`.
+    #[schema(value_type = Qty, inline)]
+    amplitude: f64,
 }
 
 /// Request of `POST /v1/forced-response`.
@@ -60,16 +58,20 @@ pub struct AmplitudeLimitInput {
     "force": {"amplitude": "10 N", "frequency": 1.5},
     "limit": {"amplitude": "50 mm"}
 }))]
-#[allow(dead_code)]
 pub struct ForcedResponseRequest {
     /// The system (k > 0, c ≥ 0). Without mass and stiffness (modal form), amplitudes are `null`.
-    system: SystemInput,
+    #[schema(value_type = SystemInput)]
+    system: Sdof,
     /// The force.
     force: ForceInput,
     /// A frequency sweep (optional).
-    sweep: Option<SweepInput>,
+    #[schema(value_type = Option<SweepInput>)]
+    sweep: Option<Sweep>,
     /// A limit on the amplitude (optional; needs the stiffness).
     limit: Option<AmplitudeLimitInput>,
+    /// ωn, rad/s (> 0), found while reading.
+    #[schema(ignore)]
+    wn: f64,
 }
 
 static REQUEST_FIELDS: LazyLock<Vec<String>> =
@@ -225,17 +227,6 @@ pub async fn forced_response(body: JsonBody) -> Result<Response, ApiError> {
 /// `/v1/forced-response`.
 pub struct ForcedResponse;
 
-/// A forced-response request, read.
-pub struct Forced {
-    sys: Sdof,
-    /// ωn, rad/s (> 0).
-    wn: f64,
-    f0: f64,
-    freq: Option<f64>,
-    sweep: Option<Sweep>,
-    limit: Option<f64>,
-}
-
 impl Analysis for ForcedResponse {
     const NAME: &'static str = "forced-response";
     const TABLES: bool = true;
@@ -245,13 +236,13 @@ impl Analysis for ForcedResponse {
         ("sweep.spacing", "log"),
         ("sweep.points", "400"),
     ];
-    type Request = Forced;
+    type Request = ForcedResponseRequest;
 
     fn fields() -> &'static [String] {
         &REQUEST_FIELDS
     }
 
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Forced> {
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<ForcedResponseRequest> {
         let sys = read_system(r, map, Accept::Stable);
         // A torsional system is driven by a torque and answers with angles.
         let (displacement_dim, force_dim, _) = load_dimensions(sys.as_ref());
@@ -299,33 +290,26 @@ impl Analysis for ForcedResponse {
         }
         let sys = sys?;
         let wn = natural_frequency_of(r, &sys)?;
-        Some(Forced {
-            sys,
-            wn,
-            f0: f0?,
-            freq,
+                Some(ForcedResponseRequest {
+            system: sys,
+            force: ForceInput { amplitude: f0?, frequency: freq },
             sweep,
-            limit,
+            limit: limit.map(|amplitude| AmplitudeLimitInput { amplitude }),
+            wn,
         })
     }
 
     /// One evaluation and one row per frequency.
-    fn cost(request: &Forced) -> u64 {
+    fn cost(request: &ForcedResponseRequest) -> u64 {
         request.sweep.as_ref().map_or(1, |s| s.values.len() as u64)
     }
 
-    fn answer(request: Forced, format: Format, _: Slot) -> Result<Response, ApiError> {
+    fn answer(request: ForcedResponseRequest, format: Format, _: Slot) -> Result<Response, ApiError> {
         // A log sweep is drawn on log axes.
         let log = request.sweep.as_ref().is_some_and(Sweep::is_log);
-        let Forced {
-            sys,
-            wn,
-            f0,
-            freq,
-            sweep,
-            limit,
-        } = request;
-        let answer = solve(&sys, wn, f0, freq, sweep, limit)?;
+                let ForcedResponseRequest { system: sys, force, sweep, limit, wn } = request;
+        let limit = limit.map(|l| l.amplitude);
+        let answer = solve(&sys, wn, force.amplitude, force.frequency, sweep, limit)?;
         sweep_answer(
             format,
             &answer,

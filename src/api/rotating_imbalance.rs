@@ -25,21 +25,23 @@ use utoipa::ToSchema;
 
 /// The unbalance U = m_e·e: give `mass` and `eccentricity`, or `unbalance`.
 #[derive(ToSchema)]
-#[allow(dead_code)]
 pub struct ImbalanceInput {
     /// Unbalanced mass m_e, kg; or "20 g". With `eccentricity`.
     /// Example: `"20 g"`.
-    #[schema(inline)]
-    mass: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub mass: Option<f64>,
     /// Its eccentricity e (distance from the axis), m; or "5 mm". With `mass`.
     /// Example: `"5 mm"`.
-    #[schema(inline)]
-    eccentricity: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub eccentricity: Option<f64>,
     /// The unbalance U = m_e·e, kg·m; or "120 g*mm", "0.5 oz*in". Instead of mass and
     /// eccentricity.
     /// Example: `"120 g*mm"`.
-    #[schema(inline)]
-    unbalance: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub unbalance: Option<f64>,
+    /// U as given, or m_e·e, kg·m.
+    #[schema(ignore)]
+    pub u: f64,
 }
 
 /// Request of `POST /v1/rotating-imbalance`.
@@ -49,18 +51,22 @@ pub struct ImbalanceInput {
     "imbalance": {"unbalance": "500 g*mm"},
     "frequency": "3000 rpm"
 }))]
-#[allow(dead_code)]
 pub struct RotatingImbalanceRequest {
     /// The system; `mass` is the total mass M, rotor included (required).
-    system: SystemInput,
+    #[schema(value_type = SystemInput)]
+    pub system: Sdof,
     /// The unbalance.
-    imbalance: ImbalanceInput,
+    pub imbalance: ImbalanceInput,
     /// Rotor speed Ω; a number is in Hz (or "3600 rpm"). Optional when a `sweep` is given.
     /// Example: `"3600 rpm"`.
-    #[schema(inline)]
-    frequency: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub frequency: Option<f64>,
     /// A sweep over rotor speed (optional).
-    sweep: Option<SweepInput>,
+    #[schema(value_type = Option<SweepInput>)]
+    pub sweep: Option<Sweep>,
+    /// ωn, rad/s (> 0), and the total mass M, kg: found while reading.
+    #[schema(ignore)]
+    pub wn_and_mass: (f64, f64),
 }
 
 static REQUEST_FIELDS: LazyLock<Vec<String>> =
@@ -191,18 +197,6 @@ pub async fn rotating_imbalance(body: JsonBody) -> Result<Response, ApiError> {
 /// `/v1/rotating-imbalance`.
 pub struct RotatingImbalance;
 
-/// A rotating-imbalance request, read.
-pub struct Imbalance {
-    sys: Sdof,
-    /// ωn, rad/s (> 0).
-    wn: f64,
-    /// The total mass M, kg.
-    mass: f64,
-    u: f64,
-    hz: Option<f64>,
-    sweep: Option<Sweep>,
-}
-
 impl Analysis for RotatingImbalance {
     const NAME: &'static str = "rotating-imbalance";
     const TABLES: bool = true;
@@ -211,13 +205,13 @@ impl Analysis for RotatingImbalance {
         ("sweep.to", "6000 rpm"),
         ("sweep.points", "400"),
     ];
-    type Request = Imbalance;
+    type Request = RotatingImbalanceRequest;
 
     fn fields() -> &'static [String] {
         &REQUEST_FIELDS
     }
 
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Imbalance> {
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<RotatingImbalanceRequest> {
         let sys = read_system(r, map, Accept::Stable);
         if let Some(s) = &sys {
             require_translational(r, s, "rotating-imbalance");
@@ -226,7 +220,7 @@ impl Analysis for RotatingImbalance {
             require_mass(r, s);
         }
         let unbalance = read_unbalance(r, map);
-        if let (Some(s), Some((_, Some(me)))) = (&sys, unbalance)
+                if let (Some(s), Some(me)) = (&sys, unbalance.as_ref().and_then(|i| i.mass))
             && s.mass().is_some_and(|m| me >= m)
         {
             r.error(
@@ -242,33 +236,25 @@ impl Analysis for RotatingImbalance {
         };
         let sys = sys?;
         let wn = natural_frequency_of(r, &sys)?;
-        Some(Imbalance {
-            wn,
-            mass: sys.mass()?,
-            sys,
-            u: unbalance?.0,
-            hz,
+                Some(RotatingImbalanceRequest {
+            wn_and_mass: (wn, sys.mass()?),
+            system: sys,
+            imbalance: unbalance?,
+            frequency: hz,
             sweep,
         })
     }
 
     /// One evaluation and one row per frequency.
-    fn cost(request: &Imbalance) -> u64 {
+    fn cost(request: &RotatingImbalanceRequest) -> u64 {
         request.sweep.as_ref().map_or(1, |s| s.values.len() as u64)
     }
 
-    fn answer(request: Imbalance, format: Format, _: Slot) -> Result<Response, ApiError> {
+    fn answer(request: RotatingImbalanceRequest, format: Format, _: Slot) -> Result<Response, ApiError> {
         // A log sweep is drawn on log axes.
         let log = request.sweep.as_ref().is_some_and(Sweep::is_log);
-        let Imbalance {
-            sys,
-            wn,
-            mass,
-            u,
-            hz,
-            sweep,
-        } = request;
-        let answer = solve(&sys, (wn, mass), u, hz, sweep)?;
+                let RotatingImbalanceRequest { system: sys, imbalance, frequency: hz, sweep, wn_and_mass } = request;
+        let answer = solve(&sys, wn_and_mass, imbalance.u, hz, sweep)?;
         sweep_answer(
             format,
             &answer,
@@ -345,7 +331,7 @@ pub fn require_mass(r: &mut Reader, sys: &Sdof) {
 }
 
 /// (U in kg·m, the unbalanced mass when given).
-fn read_unbalance(r: &mut Reader, map: &Map<String, Value>) -> Option<(f64, Option<f64>)> {
+fn read_unbalance(r: &mut Reader, map: &Map<String, Value>) -> Option<ImbalanceInput> {
     if !present(map, "imbalance") {
         r.error(
             "/imbalance",
@@ -364,7 +350,9 @@ fn read_unbalance(r: &mut Reader, map: &Map<String, Value>) -> Option<(f64, Opti
                 );
                 return None;
             }
-            required_positive(r, imb, at, "unbalance", Dimension::UNBALANCE, "U").map(|u| (u, None))
+                        required_positive(r, imb, at, "unbalance", Dimension::UNBALANCE, "U").map(|u| {
+                ImbalanceInput { mass: None, eccentricity: None, unbalance: Some(u), u }
+            })
         }
         _ => {
             let m = required_positive(r, imb, at, "mass", Dimension::MASS, "the unbalanced mass");
@@ -376,8 +364,8 @@ fn read_unbalance(r: &mut Reader, map: &Map<String, Value>) -> Option<(f64, Opti
                 Dimension::LENGTH,
                 "its eccentricity",
             );
-            let (m, e) = (m?, e?);
-            Some((m * e, Some(m)))
+                        let (m, e) = (m?, e?);
+            Some(ImbalanceInput { mass: Some(m), eccentricity: Some(e), unbalance: None, u: m * e })
         }
     }
 }
