@@ -27,20 +27,22 @@ use utoipa::ToSchema;
 
 /// The limit on the peak housing vibration at the operating speed: give exactly one.
 #[derive(ToSchema)]
-#[allow(dead_code)]
 pub struct VibrationLimitInput {
     /// Peak displacement amplitude, m; or "25 um", "1 mil".
     /// Example: `"25 um"`.
-    #[schema(inline)]
-    displacement: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub displacement: Option<f64>,
     /// Peak velocity amplitude, m/s; or "2.8 mm/s", "0.1 in/s".
     /// Example: `"2.8 mm/s"`.
-    #[schema(inline)]
-    velocity: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub velocity: Option<f64>,
     /// Peak acceleration amplitude, m/s²; or "0.1 g".
     /// Example: `"0.1 g"`.
-    #[schema(inline)]
-    acceleration: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub acceleration: Option<f64>,
+    /// Which one is given, and its value (SI).
+    #[schema(ignore)]
+    pub given: (&'static str, f64),
 }
 
 /// Request of `POST /v1/balancing-limit`.
@@ -52,24 +54,27 @@ pub struct VibrationLimitInput {
     "rotor_mass": "114 kg",
     "balance_grade": "G6.3"
 }))]
-#[allow(dead_code)]
 pub struct BalancingLimitRequest {
     /// The system; `mass` is the total mass M, rotor included (required).
-    system: SystemInput,
+    #[schema(value_type = SystemInput)]
+    pub system: Sdof,
     /// Operating speed Ω; a number is in Hz (or "3600 rpm"). Must be > 0.
     /// Example: `"3600 rpm"`.
-    #[schema(inline)]
-    frequency: Qty,
+    #[schema(value_type = Qty, inline)]
+    pub frequency: f64,
     /// The vibration limit (peak amplitude of the housing).
-    limit: VibrationLimitInput,
+    pub limit: VibrationLimitInput,
     /// Mass of the rotor m_r, kg (for the eccentricity, the ISO grade and the API tolerance).
     /// Example: `"114 kg"`.
-    #[schema(inline)]
-    rotor_mass: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub rotor_mass: Option<f64>,
     /// An ISO 21940-11 balance grade to check: G0.4, G1, G2.5, G6.3, G16, G40, G100, G250,
     /// G630, G1600 or G4000 (needs `rotor_mass`).
-    #[schema(example = "G6.3")]
-    balance_grade: Option<String>,
+    #[schema(example = "G6.3", value_type = Option<String>)]
+    pub balance_grade: Option<f64>,
+    /// ωn, rad/s (> 0), and the total mass M, kg: found while reading.
+    #[schema(ignore)]
+    pub wn_and_total: (f64, f64),
 }
 
 static REQUEST_FIELDS: LazyLock<Vec<String>> =
@@ -168,30 +173,16 @@ pub async fn balancing_limit(body: JsonBody) -> Result<Response, ApiError> {
 /// `/v1/balancing-limit`.
 pub struct BalancingLimit;
 
-/// The request of `/v1/balancing-limit`, read.
-pub struct ValidBalancingLimit {
-    sys: Sdof,
-    /// ωn, rad/s (> 0).
-    wn: f64,
-    /// The total mass, kg.
-    total: f64,
-    hz: f64,
-    kind: &'static str,
-    value: f64,
-    rotor: Option<f64>,
-    grade: Option<f64>,
-}
-
 impl Analysis for BalancingLimit {
     const NAME: &'static str = "balancing-limit";
     const TABLES: bool = false;
-    type Request = ValidBalancingLimit;
+    type Request = BalancingLimitRequest;
 
     fn fields() -> &'static [String] {
         &REQUEST_FIELDS
     }
 
-    fn read(r: &mut Reader, map: &Map<String, Value>, _: &Ctx) -> Option<ValidBalancingLimit> {
+    fn read(r: &mut Reader, map: &Map<String, Value>, _: &Ctx) -> Option<BalancingLimitRequest> {
         let sys = read_system(r, map, Accept::Stable);
         if let Some(s) = &sys {
             require_translational(r, s, "balancing-limit");
@@ -208,7 +199,14 @@ impl Analysis for BalancingLimit {
                     "velocity" => Dimension::VELOCITY,
                     _ => Dimension::ACCELERATION,
                 };
-                required_positive(r, l, "/limit", which, dim, "the limit").map(|v| (which, v))
+                                let value = required_positive(r, l, "/limit", which, dim, "the limit")?;
+                let given = |name| Some(value).filter(|_| which == name);
+                Some(VibrationLimitInput {
+                    displacement: given("displacement"),
+                    velocity: given("velocity"),
+                    acceleration: given("acceleration"),
+                    given: (which, value),
+                })
             })
         } else {
             r.error(
@@ -260,36 +258,32 @@ impl Analysis for BalancingLimit {
                 "required with balance_grade: U_per = G·m_r/Ω needs the rotor mass",
             );
         }
-        let (kind, value) = limit?;
         let sys = sys?;
         let wn = natural_frequency_of(r, &sys)?;
-        Some(ValidBalancingLimit {
-            wn,
-            total: sys.mass()?,
-            sys,
-            hz: hz?,
-            kind,
-            value,
-            rotor,
-            grade,
+                Some(BalancingLimitRequest {
+            wn_and_total: (wn, sys.mass()?),
+            system: sys,
+            frequency: hz?,
+            limit: limit?,
+            rotor_mass: rotor,
+            balance_grade: grade,
         })
     }
 
-    fn cost(_: &ValidBalancingLimit) -> u64 {
+    fn cost(_: &BalancingLimitRequest) -> u64 {
         1
     }
 
-    fn answer(request: ValidBalancingLimit, _: Format, _: Slot) -> Result<Response, ApiError> {
-        let ValidBalancingLimit {
-            sys,
-            wn,
-            total,
-            hz,
-            kind,
-            value,
-            rotor,
-            grade,
+    fn answer(request: BalancingLimitRequest, _: Format, _: Slot) -> Result<Response, ApiError> {
+                let BalancingLimitRequest {
+            system: sys,
+            frequency: hz,
+            limit,
+            rotor_mass: rotor,
+            balance_grade: grade,
+            wn_and_total: (wn, total),
         } = request;
+        let (kind, value) = limit.given;
 
         let zeta = sys.damping_ratio().unwrap_or(0.0);
         let w = TAU * hz;
