@@ -19,17 +19,23 @@ use utoipa::ToSchema;
 
 /// A range of damping ratios to repeat the impact over.
 #[derive(ToSchema)]
-#[allow(dead_code)]
 pub struct DampingSweepInput {
     /// First ζ, ≥ 0.
     #[schema(example = 0.0)]
-    from: f64,
+    pub from: f64,
     /// Last ζ, greater than `from`.
     #[schema(example = 2.0)]
-    to: f64,
+    pub to: f64,
     /// Number of values, 2 to 100,000. Default 200.
-    #[schema(example = 5, minimum = 2, maximum = 100_000)]
-    points: Option<u64>,
+    #[schema(example = 5, minimum = 2, maximum = 100_000, value_type = Option<u64>)]
+    pub points: u64,
+}
+
+impl DampingSweepInput {
+    /// The damping ratios, evenly spaced from `from` to `to`.
+    pub fn ratios(&self) -> Vec<f64> {
+        sweep_points(self.from, self.to, self.points as usize, false)
+    }
 }
 
 /// Request of `POST /v1/impact`.
@@ -39,16 +45,19 @@ pub struct DampingSweepInput {
     "speed": "5 km/h",
     "damping_sweep": {"from": 0, "to": 2, "points": 5}
 }))]
-#[allow(dead_code)]
 pub struct ImpactRequest {
     /// The moving mass (`mass`) and the buffer (stiffness > 0, damping ≥ 0).
-    system: SystemInput,
+    #[schema(value_type = SystemInput)]
+    pub system: Sdof,
     /// Arrival speed v, m/s; or "5 km/h", "3 ft/s". Must be > 0.
     /// Example: `"2 m/s"`.
-    #[schema(inline)]
-    speed: Qty,
+    #[schema(value_type = Qty, inline)]
+    pub speed: f64,
     /// Repeat the impact over a range of ζ (same mass and stiffness), optional.
-    damping_sweep: Option<DampingSweepInput>,
+    pub damping_sweep: Option<DampingSweepInput>,
+    /// The moving mass and the buffer's stiffness, found while reading.
+    #[schema(ignore)]
+    pub mass_and_stiffness: (f64, f64),
 }
 
 static REQUEST_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<ImpactRequest>);
@@ -134,26 +143,16 @@ pub async fn impact(body: JsonBody) -> Result<Response, ApiError> {
 /// `/v1/impact`.
 pub struct Impact;
 
-/// The request of `/v1/impact`, read.
-pub struct ValidImpact {
-    sys: Sdof,
-    /// The moving mass and the buffer's stiffness.
-    m: f64,
-    k: f64,
-    speed: f64,
-    sweep: Option<Vec<f64>>,
-}
-
 impl Analysis for Impact {
     const NAME: &'static str = "impact";
     const TABLES: bool = false;
-    type Request = ValidImpact;
+    type Request = ImpactRequest;
 
     fn fields() -> &'static [String] {
         &REQUEST_FIELDS
     }
 
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<ValidImpact> {
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<ImpactRequest> {
         let sys = read_system(r, map, Accept::Stable);
         if let Some(s) = &sys {
             require_translational(r, s, "impact");
@@ -174,28 +173,22 @@ impl Analysis for Impact {
         );
         let sweep = read_damping_sweep(r, map, ctx.limits.max_sweep_points);
         let sys = sys?;
-        Some(ValidImpact {
-            m: sys.mass()?,
-            k: sys.stiffness()?,
-            sys,
+                Some(ImpactRequest {
+            mass_and_stiffness: (sys.mass()?, sys.stiffness()?),
+            system: sys,
             speed: speed?,
-            sweep,
+            damping_sweep: sweep,
         })
     }
 
-    fn cost(request: &ValidImpact) -> u64 {
-        request.sweep.as_ref().map_or(1, |z| z.len() as u64)
+    fn cost(request: &ImpactRequest) -> u64 {
+                request.damping_sweep.as_ref().map_or(1, |z| z.points)
     }
 
-    fn answer(request: ValidImpact, _: Format, _: Slot) -> Result<Response, ApiError> {
-        let ValidImpact {
-            sys,
-            m,
-            k,
-            speed,
-            sweep,
-        } = request;
-        solve(&sys, (m, k), speed, sweep)
+    fn answer(request: ImpactRequest, _: Format, _: Slot) -> Result<Response, ApiError> {
+                let ImpactRequest { system: sys, speed, damping_sweep, mass_and_stiffness } = request;
+        let sweep = damping_sweep.map(|s| s.ratios());
+        solve(&sys, mass_and_stiffness, speed, sweep)
     }
 }
 
@@ -253,7 +246,7 @@ fn read_damping_sweep(
     r: &mut Reader,
     map: &Map<String, Value>,
     max_points: u64,
-) -> Option<Vec<f64>> {
+) -> Option<DampingSweepInput> {
     let s = r.child(map, "", "damping_sweep", &SWEEP_FIELDS)?;
     let at = "/damping_sweep";
     let mut bound = |key: &str| {
@@ -285,5 +278,5 @@ fn read_damping_sweep(
         );
         return None;
     }
-    Some(sweep_points(from, to, points as usize, false))
+    Some(DampingSweepInput { from, to, points })
 }
