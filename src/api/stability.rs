@@ -21,29 +21,31 @@ use std::sync::LazyLock;
 use utoipa::ToSchema;
 
 /// The coefficients of m·s² + c·s + k = 0 as plain numbers, any sign (m = 0: first order).
-#[derive(ToSchema)]
-#[allow(dead_code)]
+#[derive(ToSchema, Clone, Copy)]
 pub struct PolynomialInput {
     /// Coefficient of s² (a mass or inertia, in any consistent units).
     #[schema(example = 3.0)]
-    m: f64,
+    pub m: f64,
     /// Coefficient of s (a damping).
     #[schema(example = 0.0)]
-    c: f64,
+    pub c: f64,
     /// Coefficient of s⁰ (a stiffness).
     #[schema(example = 27.0)]
-    k: f64,
+    pub k: f64,
 }
 
 /// Request of `POST /v1/stability`: give `system` or `polynomial`.
 #[derive(ToSchema)]
 #[schema(example = json!({"polynomial": {"m": 1, "c": 0, "k": -4}}))]
-#[allow(dead_code)]
 pub struct StabilityRequest {
     /// A system (any sign of stiffness and damping).
-    system: Option<SystemInput>,
+    #[schema(value_type = Option<SystemInput>)]
+    pub system: Option<Sdof>,
     /// Or the characteristic polynomial's coefficients.
-    polynomial: Option<PolynomialInput>,
+    pub polynomial: Option<PolynomialInput>,
+    /// m, c, k of the one given (a system's, or in its modal form the polynomial over m).
+    #[schema(ignore)]
+    pub coefficients: PolynomialInput,
 }
 
 /// One characteristic root s = re + i·im, 1/s.
@@ -98,30 +100,23 @@ pub struct Stability;
 impl Analysis for Stability {
     const NAME: &'static str = "stability";
     const TABLES: bool = false;
-    type Request = (f64, f64, f64, Option<Sdof>);
+    type Request = StabilityRequest;
 
     fn fields() -> &'static [String] {
         &STABILITY_FIELDS
     }
 
-    fn read(
-        r: &mut Reader,
-        map: &Map<String, Value>,
-        _: &Ctx,
-    ) -> Option<(f64, f64, f64, Option<Sdof>)> {
+        fn read(r: &mut Reader, map: &Map<String, Value>, _: &Ctx) -> Option<StabilityRequest> {
         read_coefficients(r, map)
     }
 
-    fn cost(_: &(f64, f64, f64, Option<Sdof>)) -> u64 {
+    fn cost(_: &StabilityRequest) -> u64 {
         1
     }
 
-    fn answer(
-        request: (f64, f64, f64, Option<Sdof>),
-        _: Format,
-        _: Slot,
-    ) -> Result<Response, ApiError> {
-        let (m, c, k, sys) = request;
+    fn answer(request: StabilityRequest, _: Format, _: Slot) -> Result<Response, ApiError> {
+        let PolynomialInput { m, c, k } = request.coefficients;
+        let sys = request.system;
         let ch =
             characteristic(m, c, k).map_err(|e| ApiError::field("/polynomial", e.to_string()))?;
         let top = ch.roots[0];
@@ -141,15 +136,16 @@ static STABILITY_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<S
 static POLYNOMIAL_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<PolynomialInput>);
 
 /// (m, c, k) from `system` (as 1, 2ζωn, ωn² when the mass is unknown) or `polynomial`.
-fn read_coefficients(
-    r: &mut Reader,
-    map: &Map<String, Value>,
-) -> Option<(f64, f64, f64, Option<Sdof>)> {
+fn read_coefficients(r: &mut Reader, map: &Map<String, Value>) -> Option<StabilityRequest> {
     match r.one_of(map, "", &["system", "polynomial"])? {
         "system" => {
             let sys = read_system(r, map, Accept::AnySign)?;
             let (m, c, k) = coefficients_of(&sys);
-            Some((m, c, k, Some(sys)))
+            Some(StabilityRequest {
+                system: Some(sys),
+                polynomial: None,
+                coefficients: PolynomialInput { m, c, k },
+            })
         }
         _ => {
             let p = r.child(map, "", "polynomial", &POLYNOMIAL_FIELDS)?;
@@ -176,7 +172,12 @@ fn read_coefficients(
                 );
                 return None;
             }
-            Some((m, c, k, None))
+            let p = PolynomialInput { m, c, k };
+            Some(StabilityRequest {
+                system: None,
+                polynomial: Some(p),
+                coefficients: p,
+            })
         }
     }
 }
@@ -194,37 +195,46 @@ pub const PARAMETERS: [&str; 3] = ["mass", "damping", "stiffness"];
 
 /// The parameter a root locus varies and its range.
 #[derive(ToSchema)]
-#[allow(dead_code)]
 pub struct VaryInput {
     /// `mass`, `damping` or `stiffness` (m, c or k of the polynomial).
     #[schema(example = "damping", value_type = super::names::Parameter)]
-    parameter: String,
+    pub parameter: Parameter,
     /// First value: with a `system`, a quantity of the parameter's dimension ("10 N*s/m");
     /// with a `polynomial`, a number.
     /// Example: `0`.
-    #[schema(inline)]
-    from: Qty,
+    #[schema(value_type = Qty, inline)]
+    pub from: f64,
     /// Last value (greater than `from`).
     /// Example: `40`.
-    #[schema(inline)]
-    to: Qty,
+    #[schema(value_type = Qty, inline)]
+    pub to: f64,
     /// Number of values, 2 to 100,000. Default 200.
-    #[schema(example = 41, minimum = 2, maximum = 100_000)]
-    points: Option<u64>,
+    #[schema(example = 41, minimum = 2, maximum = 100_000, value_type = Option<u64>)]
+    pub points: u64,
+}
+
+impl VaryInput {
+    /// The values of the varied parameter, evenly spaced.
+    pub fn values(&self) -> Vec<f64> {
+        sweep_points(self.from, self.to, self.points as usize, false)
+    }
 }
 
 /// Request of `POST /v1/root-locus`: a base `system` or `polynomial`, and what to vary.
 #[derive(ToSchema)]
 #[schema(example = json!({"polynomial": {"m": 3, "c": 0, "k": 27},
                           "vary": {"parameter": "damping", "from": 0, "to": 40, "points": 5}}))]
-#[allow(dead_code)]
 pub struct RootLocusRequest {
     /// A system with mass and stiffness (the varied parameter's own value is ignored).
-    system: Option<SystemInput>,
+    #[schema(value_type = Option<SystemInput>)]
+    pub system: Option<Sdof>,
     /// Or the polynomial's coefficients.
-    polynomial: Option<PolynomialInput>,
+    pub polynomial: Option<PolynomialInput>,
     /// The parameter to vary.
-    vary: VaryInput,
+    pub vary: VaryInput,
+    /// m, c, k of the base (see [`StabilityRequest::coefficients`]).
+    #[schema(ignore)]
+    pub coefficients: PolynomialInput,
 }
 
 static LOCUS_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<RootLocusRequest>);
@@ -288,29 +298,19 @@ pub async fn root_locus(body: JsonBody) -> Result<Response, ApiError> {
 /// `/v1/root-locus`.
 pub struct RootLocus;
 
-/// A root-locus request, read: the base coefficients, the varied parameter and its values.
-pub struct ValidRootLocus {
-    m: f64,
-    c: f64,
-    k: f64,
-    parameter: Parameter,
-    values: Vec<f64>,
-    physical_base: bool,
-}
-
 impl Analysis for RootLocus {
     const NAME: &'static str = "root-locus";
     const TABLES: bool = true;
     const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[("vary.points", "200")];
-    type Request = ValidRootLocus;
+    type Request = RootLocusRequest;
 
     fn fields() -> &'static [String] {
         &LOCUS_FIELDS
     }
 
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<ValidRootLocus> {
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<RootLocusRequest> {
         let base = read_coefficients(r, map);
-        if let Some((_, _, _, Some(sys))) = &base {
+                if let Some(sys) = base.as_ref().and_then(|b| b.system.as_ref()) {
             if sys.mass().is_none() || sys.stiffness().is_none() {
                 r.error(
                     "/system",
@@ -321,31 +321,25 @@ impl Analysis for RootLocus {
         }
         let physical_base = present(map, "system");
         let vary = read_vary(r, map, physical_base, ctx.limits.max_sweep_points);
-        let ((m, c, k, _), (parameter, values)) = (base?, vary?);
-        Some(ValidRootLocus {
-            m,
-            c,
-            k,
-            parameter,
-            values,
-            physical_base,
+                let base = base?;
+        Some(RootLocusRequest {
+            system: base.system,
+            polynomial: base.polynomial,
+            vary: vary?,
+            coefficients: base.coefficients,
         })
     }
 
     /// One characteristic equation and one row per value.
-    fn cost(request: &ValidRootLocus) -> u64 {
-        request.values.len() as u64
+        fn cost(request: &RootLocusRequest) -> u64 {
+        request.vary.points
     }
 
-    fn answer(request: ValidRootLocus, format: Format, _: Slot) -> Result<Response, ApiError> {
-        let ValidRootLocus {
-            m,
-            c,
-            k,
-            parameter,
-            values,
-            physical_base,
-        } = request;
+    fn answer(request: RootLocusRequest, format: Format, _: Slot) -> Result<Response, ApiError> {
+                let PolynomialInput { m, c, k } = request.coefficients;
+        let physical_base = request.system.is_some();
+        let parameter = request.vary.parameter;
+        let values = request.vary.values();
         let (lo, hi) = values
             .iter()
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
@@ -476,8 +470,8 @@ fn read_vary(
     r: &mut Reader,
     map: &Map<String, Value>,
     physical: bool,
-    max_points: u64,
-) -> Option<(Parameter, Vec<f64>)> {
+        max_points: u64,
+) -> Option<VaryInput> {
     if !present(map, "vary") {
         r.error(
             "/vary",
@@ -531,5 +525,10 @@ fn read_vary(
         );
         return None;
     }
-    Some((parameter, sweep_points(from, to, points as usize, false)))
+        Some(VaryInput {
+        parameter,
+        from,
+        to,
+        points,
+    })
 }
