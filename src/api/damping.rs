@@ -19,68 +19,133 @@ use utoipa::ToSchema;
 
 /// Two peak amplitudes of a decaying oscillation, `cycles` apart.
 #[derive(ToSchema)]
-#[allow(dead_code)]
 pub struct PeaksInput {
     /// The first peak amplitude (> 0): a number, or a string with a unit of any dimension
     /// ("18 mm", "0.5 g"), the same dimension as `later`.
     /// Example: `0.018`.
-    #[schema(inline)]
-    first: Qty,
+    #[schema(value_type = Qty, inline)]
+    pub first: f64,
     /// The later peak amplitude, 0 < later ≤ first, in the same dimension.
     /// Example: `0.003`.
-    #[schema(inline)]
-    later: Qty,
+    #[schema(value_type = Qty, inline)]
+    pub later: f64,
     /// How many cycles separate the two peaks (> 0; the 1st and 4th peak are 3 apart).
     #[schema(example = 3)]
-    cycles: f64,
+    pub cycles: f64,
 }
 
 /// Request of `POST /v1/damping-conversions`: exactly one measure, optionally a system.
 #[derive(ToSchema)]
 #[schema(example = json!({"log_decrement": 0.5}))]
-#[allow(dead_code)]
 pub struct DampingConversionRequest {
     /// Damping ratio ζ = c/c_c, ≥ 0.
     #[schema(example = 0.05)]
-    damping_ratio: Option<f64>,
+    pub damping_ratio: Option<f64>,
     /// Percent of critical damping, 100·ζ, ≥ 0.
     #[schema(example = 5.0)]
-    percent_critical: Option<f64>,
+    pub percent_critical: Option<f64>,
     /// Logarithmic decrement δ = ln(x_n/x_{n+1}), ≥ 0.
     #[schema(example = 0.5)]
-    log_decrement: Option<f64>,
+    pub log_decrement: Option<f64>,
     /// Quality factor Q = 1/(2ζ), > 0.
     #[schema(example = 10.0)]
-    q_factor: Option<f64>,
+    pub q_factor: Option<f64>,
     /// Loss factor η = 2ζ, ≥ 0.
     #[schema(example = 0.02)]
-    loss_factor: Option<f64>,
+    pub loss_factor: Option<f64>,
     /// Specific damping capacity ψ = ΔW/W = 1 − e^(−2δ), the fraction of energy lost per
     /// cycle, 0 ≤ ψ < 1.
     #[schema(example = 0.3)]
-    specific_damping_capacity: Option<f64>,
+    pub specific_damping_capacity: Option<f64>,
     /// Half-power bandwidth Δf = f₂ − f₁ of the displacement amplitude curve (the two
     /// frequencies where it is the peak over √2); a number is in Hz. Needs
     /// `natural_frequency` (here or in `system`). At most 2^(1/4)·fn ≈ 1.1892·fn.
     /// Example: `"0.2 Hz"`.
-    #[schema(inline)]
-    half_power_bandwidth: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub half_power_bandwidth: Option<f64>,
     /// Undamped natural frequency fn, for `half_power_bandwidth` and for the bandwidth in Hz
     /// in the answer; a number is in Hz.
     /// Example: `2.0`.
-    #[schema(inline)]
-    natural_frequency: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub natural_frequency: Option<f64>,
     /// Two peak amplitudes and how many cycles apart they are.
-    peaks: Option<PeaksInput>,
+    pub peaks: Option<PeaksInput>,
     /// Viscous coefficient c, N·s/m (or "554 N*s/m"), ≥ 0; needs `system` with mass and a
     /// spring.
     /// Example: `"554 N*s/m"`.
-    #[schema(inline)]
-    damping: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub damping: Option<f64>,
     /// A system without damping (mass and one of stiffness, natural_frequency,
     /// static_deflection): the answer then also has the coefficients and `properties`.
-    system: Option<SystemInput>,
+    #[schema(value_type = Option<SystemInput>)]
+    pub system: Option<(Option<f64>, Spring)>,
+    /// The one measure given, as the solver takes it.
+    #[schema(ignore)]
+    pub measure: Measure,
 }
+
+impl DampingConversionRequest {
+    /// The request of one measure (and its system and natural frequency, if given): each
+    /// documented field holds what was given of it.
+    fn of(
+        measure: Measure,
+        system: Option<(Option<f64>, Spring)>,
+        natural_frequency: Option<f64>,
+    ) -> DampingConversionRequest {
+        let value = |wanted: fn(Measure) -> Option<f64>| wanted(measure);
+        DampingConversionRequest {
+            damping_ratio: value(|m| match m {
+                Measure::DampingRatio(v) => Some(v),
+                _ => None,
+            }),
+            percent_critical: value(|m| match m {
+                Measure::PercentCritical(v) => Some(v),
+                _ => None,
+            }),
+            log_decrement: value(|m| match m {
+                Measure::LogDecrement(v) => Some(v),
+                _ => None,
+            }),
+            q_factor: value(|m| match m {
+                Measure::QFactor(v) => Some(v),
+                _ => None,
+            }),
+            loss_factor: value(|m| match m {
+                Measure::LossFactor(v) => Some(v),
+                _ => None,
+            }),
+            specific_damping_capacity: value(|m| match m {
+                Measure::SpecificDampingCapacity(v) => Some(v),
+                _ => None,
+            }),
+            half_power_bandwidth: value(|m| match m {
+                Measure::HalfPowerBandwidth { bandwidth, .. } => Some(bandwidth),
+                _ => None,
+            }),
+            natural_frequency,
+            peaks: match measure {
+                Measure::Peaks {
+                    first,
+                    later,
+                    cycles,
+                } => Some(PeaksInput {
+                    first,
+                    later,
+                    cycles,
+                }),
+                _ => None,
+            },
+            damping: value(|m| match m {
+                Measure::Coefficient { damping, .. } => Some(damping),
+                _ => None,
+            }),
+            system,
+            measure,
+        }
+    }
+}
+
+
 
 static REQUEST_FIELDS: LazyLock<Vec<String>> =
     LazyLock::new(schema_fields::<DampingConversionRequest>);
@@ -165,22 +230,32 @@ pub struct DampingConversions;
 impl Analysis for DampingConversions {
     const NAME: &'static str = "damping-conversions";
     const TABLES: bool = false;
-    type Request = Parsed;
+    type Request = DampingConversionRequest;
 
     fn fields() -> &'static [String] {
         &REQUEST_FIELDS
     }
 
-    fn read(r: &mut Reader, map: &Map<String, Value>, _: &Ctx) -> Option<Parsed> {
-        read_request(r, map)
+    fn read(
+        r: &mut Reader,
+        map: &Map<String, Value>,
+        _: &Ctx,
+    ) -> Option<DampingConversionRequest> {
+        let (measure, system, natural_frequency) = read_request(r, map)?;
+        Some(DampingConversionRequest::of(measure, system, natural_frequency))
     }
 
-    fn cost(_: &Parsed) -> u64 {
+    fn cost(_: &DampingConversionRequest) -> u64 {
         1
     }
 
-    fn answer(request: Parsed, _: Format, _: Slot) -> Result<Response, ApiError> {
-        let (measure, system, natural_frequency) = request;
+    fn answer(request: DampingConversionRequest, _: Format, _: Slot) -> Result<Response, ApiError> {
+        let DampingConversionRequest {
+            measure,
+            system,
+            natural_frequency,
+            ..
+        } = request;
 
         let zeta =
             damping_ratio(measure).map_err(|e| ApiError::from_solver(&e, measure_pointer(&e)))?;
