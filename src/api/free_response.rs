@@ -26,34 +26,52 @@ use utoipa::ToSchema;
 pub const DEFAULT_POINTS: u64 = 1001;
 
 /// The state at t = 0.
-#[derive(ToSchema)]
-#[allow(dead_code)]
+#[derive(ToSchema, Clone, Copy)]
 pub struct InitialInput {
     /// Initial displacement x₀, m; or "5 mm", "0.2 in" (torsional: an angle θ₀, rad, or "6 deg").
     /// Default 0.
     /// Example: `"5 mm"`.
-    #[schema(inline)]
-    displacement: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub displacement: f64,
     /// Initial velocity v₀, m/s; or "100 mm/s", "3 in/s" (torsional: θ̇₀, a number in rad/s, or
     /// "3000 rpm"). Default 0.
     /// Example: `0.1`.
-    #[schema(inline)]
-    velocity: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub velocity: f64,
+}
+
+impl InitialInput {
+    /// The initial state as read (each default 0).
+    pub fn of((x0, v0): (Option<f64>, Option<f64>)) -> InitialInput {
+        InitialInput {
+            displacement: x0.unwrap_or(0.0),
+            velocity: v0.unwrap_or(0.0),
+        }
+    }
 }
 
 /// The time window and resolution of the series.
-#[derive(ToSchema)]
-#[allow(dead_code)]
+#[derive(ToSchema, Clone, Copy)]
 pub struct SamplesInput {
     /// Length of the window T, s; or "500 ms", "2 min". Must be > 0. Default: five damped
     /// periods or five time constants of the slowest part, whichever is shorter.
     /// Example: `"2 s"`.
-    #[schema(inline)]
-    duration: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub duration: Option<f64>,
     /// Number of samples, evenly spaced from t = 0 to t = T inclusive: 2 to 1,000,000.
     /// Default 1001.
-    #[schema(example = 501, minimum = 2, maximum = 1_000_000)]
-    points: Option<u64>,
+    #[schema(example = 501, minimum = 2, maximum = 1_000_000, value_type = Option<u64>)]
+    pub points: usize,
+}
+
+impl SamplesInput {
+    /// The sampling as read (`points` by default [`DEFAULT_POINTS`]).
+    pub fn of((duration, points): (Option<f64>, Option<u64>)) -> SamplesInput {
+        SamplesInput {
+            duration,
+            points: points.unwrap_or(DEFAULT_POINTS) as usize,
+        }
+    }
 }
 
 /// Request of `POST /v1/free-response`.
@@ -63,38 +81,45 @@ pub struct SamplesInput {
     "initial": {"displacement": "5 mm", "velocity": 0},
     "samples": {"duration": "2 s", "points": 5}
 }))]
-#[allow(dead_code)]
 pub struct FreeResponseRequest {
     /// The system. Negative stiffness or damping is accepted here (unstable systems).
-    system: SystemInput,
+    #[schema(value_type = SystemInput)]
+    pub system: Sdof,
     /// Initial conditions (default: x₀ = 0, v₀ = 0).
-    initial: Option<InitialInput>,
+    #[schema(value_type = Option<InitialInput>)]
+    pub initial: InitialInput,
     /// Sampling of the series (optional).
-    samples: Option<SamplesInput>,
+    #[schema(value_type = Option<SamplesInput>)]
+    pub samples: SamplesInput,
     /// Dry (Coulomb) friction, optional: needs k > 0 and c ≥ 0 (and the mass, for F/k).
-    friction: Option<FrictionInput>,
+    pub friction: Option<FrictionInput>,
+    /// From how many points the answer is streamed.
+    #[schema(ignore)]
+    pub stream_from: usize,
 }
 
 /// Dry friction: give `force`, or `coefficient` with `normal_force` (F = μ·N); for a torsional
 /// system, `torque`.
 #[derive(ToSchema)]
-#[allow(dead_code)]
 pub struct FrictionInput {
     /// Friction force F, N; or "2 lbf". Must be > 0 (leave friction out for none).
     /// Example: `"5 N"`.
-    #[schema(inline)]
-    force: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub force: Option<f64>,
     /// Coefficient of friction μ (with `normal_force`), > 0; μ·N must be > 0.
     #[schema(example = 0.1)]
-    coefficient: Option<f64>,
+    pub coefficient: Option<f64>,
     /// Normal force N, N (with `coefficient`); or "98.1 N", "22 lbf".
     /// Example: `"98.0665 N"`.
-    #[schema(inline)]
-    normal_force: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub normal_force: Option<f64>,
     /// Friction torque of a torsional system, N·m; or "400 N*m", "300 lbf*ft". Must be > 0.
     /// Example: `"400 N*m"`.
-    #[schema(inline)]
-    torque: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub torque: Option<f64>,
+    /// The friction force F (N, or N·m for torsion): as given, or μ·N.
+    #[schema(ignore)]
+    pub value: f64,
 }
 
 /// How the dry friction stops the motion.
@@ -226,68 +251,50 @@ pub async fn free_response(body: JsonBody) -> Result<Response, ApiError> {
 /// `/v1/free-response`.
 pub struct FreeResponse;
 
-/// A free-response request, read.
-pub struct ValidFree {
-    sys: Sdof,
-    x0: f64,
-    v0: f64,
-    duration: Option<f64>,
-    points: usize,
-    friction: Option<f64>,
-    /// From how many points the answer is streamed.
-    stream_from: usize,
-}
-
 impl Analysis for FreeResponse {
     const NAME: &'static str = "free-response";
     const TABLES: bool = true;
     const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[("samples.points", "500")];
-    type Request = ValidFree;
+    type Request = FreeResponseRequest;
 
     fn fields() -> &'static [String] {
         &REQUEST_FIELDS
     }
 
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<ValidFree> {
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<FreeResponseRequest> {
         let sys = read_system(r, map, Accept::AnySign);
         let (x0, v0) = read_initial(r, map, &INITIAL_FIELDS, sys.as_ref());
         let (duration, points) = read_samples(r, map, ctx.limits.max_series_points);
         let friction = read_friction(r, map, sys.as_ref());
-        Some(ValidFree {
-            sys: sys?,
-            x0: x0.unwrap_or(0.0),
-            v0: v0.unwrap_or(0.0),
-            duration,
-            points: points.unwrap_or(DEFAULT_POINTS) as usize,
+                Some(FreeResponseRequest {
+            system: sys?,
+            initial: InitialInput::of((x0, v0)),
+            samples: SamplesInput::of((duration, points)),
             friction,
             stream_from: ctx.limits.heavy_threshold as usize,
         })
     }
 
     /// The samples, and with friction the half cycles until the mass sticks.
-    fn cost(request: &ValidFree) -> u64 {
-        let ValidFree {
-            sys,
-            x0,
-            v0,
-            points,
-            friction,
-            ..
-        } = request;
-        (*points as u64)
-            .saturating_add(friction.map_or(0, |f| 4 * friction_half_cycles(sys, *x0, *v0, f)))
+    fn cost(request: &FreeResponseRequest) -> u64 {
+                let (x0, v0) = (request.initial.displacement, request.initial.velocity);
+        let friction = request.friction.as_ref().map(|f| f.value);
+        (request.samples.points as u64).saturating_add(
+            friction.map_or(0, |f| 4 * friction_half_cycles(&request.system, x0, v0, f)),
+        )
     }
 
-    fn answer(request: ValidFree, format: Format, slot: Slot) -> Result<Response, ApiError> {
-        let ValidFree {
-            sys,
-            x0,
-            v0,
-            duration,
-            points,
+    fn answer(request: FreeResponseRequest, format: Format, slot: Slot) -> Result<Response, ApiError> {
+                let FreeResponseRequest {
+            system: sys,
+            initial,
+            samples,
             friction,
             stream_from,
         } = request;
+        let (x0, v0) = (initial.displacement, initial.velocity);
+        let (duration, points) = (samples.duration, samples.points);
+        let friction = friction.map(|f| f.value);
         let first_order =
             (sys.wn2() == 0.0 && sys.decay_rate() != 0.0).then(|| 0.5 / sys.decay_rate());
         let motion = sys.free_motion(x0, v0)?;
@@ -469,7 +476,7 @@ fn read_friction(
     r: &mut Reader,
     map: &serde_json::Map<String, serde_json::Value>,
     sys: Option<&Sdof>,
-) -> Option<f64> {
+) -> Option<FrictionInput> {
     let f = r.child(map, "", "friction", &FRICTION_FIELDS)?;
     let at = "/friction";
     if let Some(s) = sys {
@@ -494,9 +501,20 @@ fn read_friction(
         &["force", "coefficient"]
     };
     let which = r.one_of(f, at, keys)?;
+    let mut given = FrictionInput {
+        force: None,
+        coefficient: None,
+        normal_force: None,
+        torque: None,
+        value: 0.0,
+    };
     let value = match which {
-        "torque" => r.quantity(f, at, "torque", Dimension::TORQUE)?.si(),
-        "force" => r.quantity(f, at, "force", Dimension::FORCE)?.si(),
+        "torque" => *given
+            .torque
+            .insert(r.quantity(f, at, "torque", Dimension::TORQUE)?.si()),
+        "force" => *given
+            .force
+            .insert(r.quantity(f, at, "force", Dimension::FORCE)?.si()),
         _ => {
             let mu = r
                 .quantity(f, at, "coefficient", Dimension::DIMENSIONLESS)
@@ -518,9 +536,10 @@ fn read_friction(
                     n,
                 );
             }
-            mu? * n?
+            *given.coefficient.insert(mu?) * *given.normal_force.insert(n?)
         }
     };
+    given.value = value;
     if !r.check(
         &pointer(at, which),
         value > 0.0,
@@ -540,7 +559,7 @@ fn read_friction(
             r.error(pointer(at, key), kind);
         }
     }
-    Some(value)
+    Some(given)
 }
 
 fn with_friction(
