@@ -1,10 +1,11 @@
 //! `POST /v1/transient-response`: the response to a force history, exact in every regime.
 
 use super::analysis::{self, Analysis};
+use super::free_response::{InitialInput, SamplesInput};
 use super::csv::csv_stream;
 use super::error::{ApiError, ErrorResponses};
 use super::format::Format;
-use super::free_response::{DEFAULT_POINTS, PeakOutput};
+use super::free_response::PeakOutput;
 use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields, show};
 use super::json_response_sized;
 use super::plot::{short, svg_response, system_caption, time_history};
@@ -55,57 +56,59 @@ pub const TYPES: [&str; 11] = [
 /// | `base_table` | `times`, `accelerations` | base acceleration piecewise linear, held after the last time |
 /// | `table` | `times`, `forces` | piecewise linear, held after the last time |
 #[derive(ToSchema)]
-#[allow(dead_code)]
 pub struct ExcitationInput {
     /// One of `step`, `ramp`, `ramp_hold`, `rectangular_pulse`, `half_sine_pulse`, `harmonic`,
     /// `base_acceleration`, `base_velocity`, `base_harmonic`, `base_table`, `table`.
     #[schema(example = "half_sine_pulse", value_type = super::names::ExcitationType)]
-    r#type: String,
+    pub r#type: &'static str,
     /// Force level or amplitude F0, N; or "2 kN", "50 lbf" (a torque, N·m, for a torsional
     /// system).
     /// Example: `"100 N"`.
-    #[schema(inline)]
-    force: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub force: Option<f64>,
     /// Rate of a ramp, N/s; or "5 kN/s" (N·m/s for a torsional system).
     /// Example: `"500 N/s"`.
-    #[schema(inline)]
-    rate: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub rate: Option<f64>,
     /// Rise time t1 of a ramp then hold, s; or "50 ms". Must be > 0.
     /// Example: `"50 ms"`.
-    #[schema(inline)]
-    rise_time: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub rise_time: Option<f64>,
     /// Duration td of a pulse, s; or "10 ms". Must be > 0.
     /// Example: `"10 ms"`.
-    #[schema(inline)]
-    duration: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub duration: Option<f64>,
     /// Frequency of a harmonic force (≥ 0) or base motion (> 0); a number is in Hz.
     /// Example: `"5 Hz"`.
-    #[schema(inline)]
-    frequency: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub frequency: Option<f64>,
     /// Constant acceleration a0 of the base (base_acceleration), or the amplitude Y·Ω² of the
     /// base's acceleration (base_harmonic), m/s²; or "0.5 g".
     /// Example: `"0.5 g"`.
-    #[schema(inline)]
-    acceleration: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub acceleration: Option<f64>,
     /// Displacement amplitude Y of harmonic base motion, m; or "2 mm".
     /// Example: `"2 mm"`.
-    #[schema(inline)]
-    amplitude: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub amplitude: Option<f64>,
     /// Constant velocity v0 of the base from t = 0, m/s; or "5 km/h".
     /// Example: `"2 m/s"`.
-    #[schema(inline)]
-    velocity: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub velocity: Option<f64>,
     /// Times of a tabulated force, s (numbers, or strings with a unit); from 0, not decreasing
     /// (a repeated time is a jump); up to 100,000.
-    #[schema(example = json!([0, "10 ms", 0.02]), inline)]
-    times: Option<Vec<Qty>>,
+    #[schema(example = json!([0, "10 ms", 0.02]), value_type = Option<Vec<Qty>>, inline)]
+    pub times: Option<Vec<f64>>,
     /// Forces at those times, N (numbers, or strings with a unit).
-    #[schema(example = json!([0, "100 N", 0]), inline)]
-    forces: Option<Vec<Qty>>,
+    #[schema(example = json!([0, "100 N", 0]), value_type = Option<Vec<Qty>>, inline)]
+    pub forces: Option<Vec<f64>>,
     /// Base accelerations at those times (base_table), m/s² (numbers, or strings with a unit
     /// such as "2 g").
-    #[schema(example = json!([0, "5 g", 0]), inline)]
-    accelerations: Option<Vec<Qty>>,
+    #[schema(example = json!([0, "5 g", 0]), value_type = Option<Vec<Qty>>, inline)]
+    pub accelerations: Option<Vec<f64>>,
+    /// The excitation as the solution takes it: its pieces, window and base motion.
+    #[schema(ignore)]
+    pub solved: Excitation,
 }
 
 /// Request of `POST /v1/transient-response`.
@@ -115,19 +118,25 @@ pub struct ExcitationInput {
     "excitation": {"type": "half_sine_pulse", "force": "1 kN", "duration": "20 ms"},
     "samples": {"points": 5}
 }))]
-#[allow(dead_code)]
 pub struct TransientRequest {
     /// The system: mass and stiffness (k > 0) are required; c ≥ 0.
-    system: SystemInput,
+    #[schema(value_type = SystemInput)]
+    pub system: Sdof,
     /// Initial state (default rest). For base motion, the state just before the base starts
     /// to move, relative to the base (then at rest, so also absolute); for base_velocity the
     /// relative velocity just after the snag is this velocity minus the base's.
-    initial: Option<super::free_response::InitialInput>,
+    #[schema(value_type = Option<super::free_response::InitialInput>)]
+    pub initial: super::free_response::InitialInput,
     /// The excitation.
-    excitation: ExcitationInput,
+    pub excitation: ExcitationInput,
     /// Sampling (optional): default, the excitation's own length plus five damped periods
     /// (or five time constants), 1001 points; up to 1,000,000.
-    samples: Option<super::free_response::SamplesInput>,
+    #[schema(value_type = Option<super::free_response::SamplesInput>)]
+    pub samples: super::free_response::SamplesInput,
+    /// The window (as given, or the default one) and the cost of the exact peak search in
+    /// it, found while reading.
+    #[schema(ignore)]
+    pub window: (f64, u64),
 }
 
 static REQUEST_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<TransientRequest>);
@@ -245,7 +254,7 @@ pub struct TransientResponse {
 }
 
 /// A validated excitation.
-struct Excitation {
+pub struct Excitation {
     segments: Vec<Segment>,
     /// When the excitation's own shape ends (pulse, rise, table), s.
     end: f64,
@@ -287,30 +296,19 @@ pub async fn transient_response(body: JsonBody) -> Result<Response, ApiError> {
 /// `/v1/transient-response` (its answer is [`TransientResponse`]).
 pub struct TransientAnalysis;
 
-/// A transient request, read: its window found and its peak search found feasible.
-pub struct ValidTransient {
-    sys: Sdof,
-    x0: f64,
-    v0: f64,
-    ex: Excitation,
-    duration: f64,
-    points: usize,
-    cost: u64,
-}
-
 impl Analysis for TransientAnalysis {
     const NAME: &'static str = "transient-response";
     const TABLES: bool = true;
     const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[("samples.points", "500")];
     // A 100,000-pair force table is about 2 MB of JSON.
     const MIN_BODY_BYTES: usize = TRANSIENT_MAX_BODY_BYTES;
-    type Request = ValidTransient;
+    type Request = TransientRequest;
 
     fn fields() -> &'static [String] {
         &REQUEST_FIELDS
     }
 
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<ValidTransient> {
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<TransientRequest> {
         let sys = read_system(r, map, Accept::Stable);
         if let Some(s) = &sys
             && (s.mass().is_none() || s.stiffness().is_none())
@@ -324,19 +322,16 @@ impl Analysis for TransientAnalysis {
         let excitation = read_excitation(r, map, sys.as_ref(), ctx.limits.max_table_pairs);
         let (duration, points) =
             super::free_response::read_samples(r, map, ctx.limits.max_series_points);
-        let (sys, ex) = (sys?, excitation?);
+        let (sys, excitation) = (sys?, excitation?);
         if r.has_errors() {
             return None;
         }
-        let (x0, v0) = (
-            x0.unwrap_or(0.0),
-            v0.unwrap_or(0.0) - ex.base_velocity.unwrap_or(0.0),
-        );
-        let points = points.unwrap_or(DEFAULT_POINTS) as usize;
-        let given = duration.is_some();
-        let duration = match duration {
+        let initial = InitialInput::of((x0, v0));
+        let samples = SamplesInput::of((duration, points));
+        let ex = &excitation.solved;
+        let duration = match samples.duration {
             Some(d) => d,
-            None => match default_window(&sys, &ex) {
+            None => match default_window(&sys, ex) {
                 Ok(window) => ex.end + window,
                 Err(e) => {
                     r.refuse(e);
@@ -348,38 +343,41 @@ impl Analysis for TransientAnalysis {
         // displacement and the velocity), whose grid grows with the periods in the window.
         let search = transient::search_cost(&sys, &ex.segments, duration);
         if !search.feasible() {
-            r.refuse(too_long_to_search(&search, duration, given));
+            r.refuse(too_long_to_search(
+                &search,
+                duration,
+                samples.duration.is_some(),
+            ));
             return None;
         }
-        let cost = (points as u64)
+        let cost = (samples.points as u64)
             .saturating_add(2 * search.evaluations as u64)
             .max(ex.segments.len() as u64);
-        Some(ValidTransient {
-            sys,
-            x0,
-            v0,
-            ex,
-            duration,
-            points,
-            cost,
+        Some(TransientRequest {
+            system: sys,
+            initial,
+            excitation,
+            samples,
+            window: (duration, cost),
         })
     }
 
-    fn cost(request: &ValidTransient) -> u64 {
-        request.cost
+    fn cost(request: &TransientRequest) -> u64 {
+        request.window.1
     }
 
-    fn answer(request: ValidTransient, format: Format, slot: Slot) -> Result<Response, ApiError> {
-        let ValidTransient {
-            sys,
-            x0,
-            v0,
-            ex,
-            duration,
-            points,
-            ..
+    fn answer(request: TransientRequest, format: Format, slot: Slot) -> Result<Response, ApiError> {
+        let TransientRequest {
+            system: sys,
+            initial,
+            excitation,
+            samples,
+            window: (duration, _),
         } = request;
-        solve(&sys, x0, v0, &ex, duration, points, (format, slot))
+        let ex = &excitation.solved;
+        // The initial state relative to the base: for a base velocity, just after the snag.
+        let v0 = initial.velocity - ex.base_velocity.unwrap_or(0.0);
+        solve(&sys, initial.displacement, v0, ex, duration, samples.points, (format, slot))
     }
 }
 
@@ -631,7 +629,7 @@ fn read_excitation(
     map: &Map<String, Value>,
     sys: Option<&Sdof>,
     max_pairs: usize,
-) -> Option<Excitation> {
+) -> Option<ExcitationInput> {
     let mass = sys.and_then(Sdof::mass);
     let (_, force_dim, rate_dim) = load_dimensions(sys);
     let torsional = sys.is_some_and(Sdof::is_torsional);
@@ -716,7 +714,9 @@ fn read_excitation(
         base: None,
         relative: false,
     };
-    Some(match kind {
+    // The lists of a table, kept for the request as given.
+    let mut lists: [Option<Vec<f64>>; 3] = [None, None, None];
+    let solved = match kind {
         "step" => {
             let f = need("force", force_dim)?.si();
             Excitation {
@@ -870,13 +870,15 @@ fn read_excitation(
                 .iter()
                 .map(|&(start, a0, s)| lin(start, -m * a0, -m * s))
                 .collect();
-            Excitation {
+            let solved = Excitation {
                 end: times[times.len() - 1],
                 segments,
                 base: Some(BaseMotion::Table(BaseTable::new(&pieces))),
                 relative: true,
                 ..base
-            }
+            };
+            lists = [Some(times), None, Some(acc)];
+            solved
         }
         _ => {
             let (times, forces) = read_columns(r, ex, ("forces", force_dim), max_pairs)?;
@@ -884,12 +886,40 @@ fn read_excitation(
                 .into_iter()
                 .map(|(start, f0, slope)| lin(start, f0, slope))
                 .collect();
-            Excitation {
+            let solved = Excitation {
                 end: times[times.len() - 1],
                 segments,
                 ..base
-            }
+            };
+            lists = [Some(times), Some(forces), None];
+            solved
         }
+    };
+    let kind = TYPES.iter().copied().find(|t| *t == kind)?;
+    // The scalar fields given, in SI (a frequency in Hz), as the request holds them: read
+    // again, valid now, only those this type takes.
+    let mut given = |key: &str, dim: Dimension| -> Option<f64> {
+        if !wanted.contains(&key) {
+            return None;
+        }
+        r.quantity(ex, at, key, dim)
+            .map(|q| if key == "frequency" { q.hz() } else { q.si() })
+    };
+    let [times, forces, accelerations] = lists;
+    Some(ExcitationInput {
+        r#type: kind,
+        force: given("force", force_dim),
+        rate: given("rate", rate_dim),
+        rise_time: given("rise_time", Dimension::TIME),
+        duration: given("duration", Dimension::TIME),
+        frequency: given("frequency", Dimension::FREQUENCY),
+        acceleration: given("acceleration", Dimension::ACCELERATION),
+        amplitude: given("amplitude", Dimension::LENGTH),
+        velocity: given("velocity", Dimension::VELOCITY),
+        times,
+        forces,
+        accelerations,
+        solved,
     })
 }
 
