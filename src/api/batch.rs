@@ -19,17 +19,16 @@ pub const MAX_ITEM_RESPONSE_BYTES: usize = 16 * 1024 * 1024;
 
 /// One analysis of the batch.
 #[derive(ToSchema)]
-#[allow(dead_code)]
 pub struct BatchItem {
     /// The analysis, as in its route `/v1/<analysis>`: `free-response`, `forced-response`,
     /// `base-excitation`, `rotating-imbalance`, `balancing-limit`, `damping-conversions`,
     /// `transient-response`, `impact`, `equivalent-system`, `stability`, `root-locus`.
     #[schema(example = "forced-response", value_type = super::names::Analysis)]
-    analysis: String,
+    pub analysis: String,
     /// Its request body, exactly as that route takes it.
     /// Example: `{"system": {"mass": 10, "stiffness": 1000}, "force": {"amplitude": 10, "frequency": 1.5}}`.
     #[schema(value_type = Object)]
-    input: Value,
+    pub input: Value,
 }
 
 /// Request of `POST /v1/batch`.
@@ -38,10 +37,9 @@ pub struct BatchItem {
     {"analysis": "damping-conversions", "input": {"q_factor": 20}},
     {"analysis": "forced-response", "input": {"system": {"mass": 10, "stiffness": 1000}, "force": {"amplitude": 10, "frequency": 1.5}}}
 ]}))]
-#[allow(dead_code)]
 pub struct BatchRequest {
     /// The analyses, answered in order (at most 100 by default, `MAX_BATCH_ITEMS`).
-    items: Vec<BatchItem>,
+    pub items: Vec<BatchItem>,
 }
 
 static REQUEST_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<BatchRequest>);
@@ -108,7 +106,10 @@ pub async fn batch(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiError> 
                         {
                             match obj.get("input") {
                                 Some(input @ Value::Object(_)) => {
-                                    items.push((a.clone(), input.clone()))
+                                    items.push(BatchItem {
+                                        analysis: a.clone(),
+                                        input: input.clone(),
+                                    })
                                 }
                                 Some(other) => r.error(
                                     pointer(&at, "input"),
@@ -156,7 +157,7 @@ pub async fn batch(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiError> 
     let limit = ctx.limits.max_series_points;
     let declared: u64 = items
         .iter()
-        .map(|(_, input)| declared_points(input))
+        .map(|item| declared_points(&item.input))
         .fold(0, u64::saturating_add);
     if declared > limit {
         return Err(ApiError::field(
@@ -178,7 +179,9 @@ pub async fn batch(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiError> 
     // The items run one after another on one blocking thread, in one cancellation scope; their
     // answers are copied into the batch's answer as they come, never parsed again.
     let answered = tokio::task::spawn_blocking(move || {
-        cancel::scope(&token, || answer_items(&runtime, item_ctx, items, &token))
+        cancel::scope(&token, || {
+            answer_items(&runtime, item_ctx, BatchRequest { items }, &token)
+        })
     })
     .await
     .map_err(|e| {
@@ -219,13 +222,13 @@ fn declared_points(input: &Value) -> u64 {
 fn answer_items(
     runtime: &tokio::runtime::Handle,
     ctx: Ctx,
-    items: Vec<(String, Value)>,
+    batch: BatchRequest,
     token: &cancel::Token,
 ) -> Result<Vec<u8>, ApiError> {
-    let mut out = Vec::with_capacity(256 * items.len());
+    let mut out = Vec::with_capacity(256 * batch.items.len());
     out.extend_from_slice(b"{\"results\":[");
     let (mut succeeded, mut failed) = (0usize, 0usize);
-    for (n, (analysis, input)) in items.into_iter().enumerate() {
+    for (n, BatchItem { analysis, input }) in batch.items.into_iter().enumerate() {
         if token.is_set() {
             return Err(ApiError::cancelled());
         }
