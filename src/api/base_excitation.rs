@@ -7,7 +7,7 @@ use super::format::Format;
 use super::format::sweep_answer;
 use super::input::{JsonBody, Qty, Reader, schema_fields};
 use super::plot::{Curves, Figure, Values, short, svg_response, system_caption};
-use super::sweep::{Sweep, SweepInput, read_sweep, required_frequency, required_positive};
+use super::sweep::{Spacing, Sweep, SweepInput, read_sweep, required_frequency, required_positive};
 use super::system::{
     Accept, Properties, SystemInput, natural_frequency_of, read_system, require_translational,
 };
@@ -96,8 +96,7 @@ pub struct BaseExcitationRequest {
     /// Or a road profile.
     pub road: Option<RoadInput>,
     /// A sweep; it holds the base displacement amplitude Y constant.
-    #[schema(value_type = Option<SweepInput>)]
-    pub sweep: Option<Sweep>,
+    pub sweep: Option<SweepInput>,
     /// A limit on the mass's motion (optional).
     pub limit: Option<BaseLimitInput>,
     /// ωn, rad/s (> 0); the base displacement amplitude Y, m, and the frequency, Hz: found
@@ -302,19 +301,19 @@ impl Analysis for BaseExcitation {
 
     /// One evaluation and one row per frequency.
     fn cost(request: &BaseExcitationRequest) -> u64 {
-        request.sweep.as_ref().map_or(1, |s| s.values.len() as u64)
+        request.sweep.as_ref().map_or(1, |s| s.points)
     }
 
     fn answer(request: BaseExcitationRequest, format: Format, _: Slot) -> Result<Response, ApiError> {
         // A log sweep is drawn on log axes.
-        let log = request.sweep.as_ref().is_some_and(Sweep::is_log);
+        let log = request.sweep.is_some_and(|s| s.spacing == Spacing::Log);
                 let BaseExcitationRequest { system: sys, road, sweep, limit, found: (wn, y, hz), .. } = request;
         let frequency_field = if road.is_some() {
             "road/speed"
         } else {
             "base/frequency"
         };
-        let answer = solve(&sys, wn, y, hz, frequency_field, sweep, limit.map(|l| l.limit))?;
+        let answer = solve(&sys, wn, y, hz, frequency_field, sweep.map(|s| s.sweep()), limit.map(|l| l.limit))?;
         sweep_answer(
             format,
             &answer,

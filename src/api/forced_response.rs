@@ -7,7 +7,7 @@ use super::format::Format;
 use super::format::sweep_answer;
 use super::input::{JsonBody, Qty, Reader, present, schema_fields};
 use super::plot::{Curves, Values, short, svg_response, system_caption};
-use super::sweep::{
+use super::sweep::{Spacing, 
     Sweep, SweepInput, read_sweep, required_child, required_frequency, required_positive,
 };
 use super::system::{
@@ -65,8 +65,7 @@ pub struct ForcedResponseRequest {
     /// The force.
     force: ForceInput,
     /// A frequency sweep (optional).
-    #[schema(value_type = Option<SweepInput>)]
-    sweep: Option<Sweep>,
+    sweep: Option<SweepInput>,
     /// A limit on the amplitude (optional; needs the stiffness).
     limit: Option<AmplitudeLimitInput>,
     /// ωn, rad/s (> 0), found while reading.
@@ -301,15 +300,15 @@ impl Analysis for ForcedResponse {
 
     /// One evaluation and one row per frequency.
     fn cost(request: &ForcedResponseRequest) -> u64 {
-        request.sweep.as_ref().map_or(1, |s| s.values.len() as u64)
+        request.sweep.as_ref().map_or(1, |s| s.points)
     }
 
     fn answer(request: ForcedResponseRequest, format: Format, _: Slot) -> Result<Response, ApiError> {
         // A log sweep is drawn on log axes.
-        let log = request.sweep.as_ref().is_some_and(Sweep::is_log);
+        let log = request.sweep.is_some_and(|s| s.spacing == Spacing::Log);
                 let ForcedResponseRequest { system: sys, force, sweep, limit, wn } = request;
         let limit = limit.map(|l| l.amplitude);
-        let answer = solve(&sys, wn, force.amplitude, force.frequency, sweep, limit)?;
+        let answer = solve(&sys, wn, force.amplitude, force.frequency, sweep.map(|s| s.sweep()), limit)?;
         sweep_answer(
             format,
             &answer,

@@ -7,7 +7,7 @@ use super::format::Format;
 use super::format::sweep_answer;
 use super::input::{JsonBody, Qty, Reader, present, schema_fields};
 use super::plot::{Curves, Figure, Values, short, svg_response, system_caption};
-use super::sweep::{Sweep, SweepInput, read_sweep, required_frequency, required_positive};
+use super::sweep::{Spacing, Sweep, SweepInput, read_sweep, required_frequency, required_positive};
 use super::system::{
     Accept, Properties, SystemInput, natural_frequency_of, read_system, require_translational,
 };
@@ -62,8 +62,7 @@ pub struct RotatingImbalanceRequest {
     #[schema(value_type = Option<Qty>, inline)]
     pub frequency: Option<f64>,
     /// A sweep over rotor speed (optional).
-    #[schema(value_type = Option<SweepInput>)]
-    pub sweep: Option<Sweep>,
+    pub sweep: Option<SweepInput>,
     /// ωn, rad/s (> 0), and the total mass M, kg: found while reading.
     #[schema(ignore)]
     pub wn_and_mass: (f64, f64),
@@ -247,14 +246,14 @@ impl Analysis for RotatingImbalance {
 
     /// One evaluation and one row per frequency.
     fn cost(request: &RotatingImbalanceRequest) -> u64 {
-        request.sweep.as_ref().map_or(1, |s| s.values.len() as u64)
+        request.sweep.as_ref().map_or(1, |s| s.points)
     }
 
     fn answer(request: RotatingImbalanceRequest, format: Format, _: Slot) -> Result<Response, ApiError> {
         // A log sweep is drawn on log axes.
-        let log = request.sweep.as_ref().is_some_and(Sweep::is_log);
+        let log = request.sweep.is_some_and(|s| s.spacing == Spacing::Log);
                 let RotatingImbalanceRequest { system: sys, imbalance, frequency: hz, sweep, wn_and_mass } = request;
-        let answer = solve(&sys, wn_and_mass, imbalance.u, hz, sweep)?;
+        let answer = solve(&sys, wn_and_mass, imbalance.u, hz, sweep.map(|s| s.sweep()))?;
         sweep_answer(
             format,
             &answer,

@@ -11,23 +11,29 @@ use utoipa::ToSchema;
 pub const DEFAULT_SWEEP_POINTS: u64 = 200;
 
 /// A sweep over frequency: `points` frequencies from `from` to `to`, both included.
-#[derive(ToSchema)]
-#[allow(dead_code)]
+#[derive(ToSchema, Debug, Clone, Copy)]
 pub struct SweepInput {
     /// First frequency; a number is in Hz (or "600 rpm", "10 rad/s"). ≥ 0 (> 0 for a log sweep).
     /// Example: `0.1`.
-    #[schema(inline)]
-    from: Qty,
+    #[schema(value_type = Qty, inline)]
+    pub from: f64,
     /// Last frequency, greater than `from`; a number is in Hz.
     /// Example: `"10 Hz"`.
-    #[schema(inline)]
-    to: Qty,
+    #[schema(value_type = Qty, inline)]
+    pub to: f64,
     /// Number of frequencies, 2 to 100,000. Default 200.
-    #[schema(example = 200, minimum = 2, maximum = 100_000)]
-    points: Option<u64>,
+    #[schema(example = 200, minimum = 2, maximum = 100_000, value_type = Option<u64>)]
+    pub points: u64,
     /// `linear` (default) or `log` (evenly spaced logarithms).
     #[schema(example = "log", value_type = Option<super::names::Spacing>)]
-    spacing: Option<String>,
+    pub spacing: Spacing,
+}
+
+impl SweepInput {
+    /// The frequencies, Hz.
+    pub fn sweep(&self) -> Sweep {
+        Sweep::new(self.from, self.to, self.points as usize, self.spacing)
+    }
 }
 
 static SWEEP_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<SweepInput>);
@@ -36,7 +42,11 @@ static SWEEP_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<Sweep
 /// The spacings of a sweep.
 pub const SPACINGS: [&str; 2] = ["linear", "log"];
 
-pub fn read_sweep(r: &mut Reader, body: &Map<String, Value>, max_points: u64) -> Option<Sweep> {
+pub fn read_sweep(
+    r: &mut Reader,
+    body: &Map<String, Value>,
+    max_points: u64,
+) -> Option<SweepInput> {
     let at = "/sweep";
     let map = r.child(body, "", "sweep", &SWEEP_FIELDS)?;
     let from = required_frequency(r, map, at, "from", true);
@@ -72,7 +82,12 @@ pub fn read_sweep(r: &mut Reader, body: &Map<String, Value>, max_points: u64) ->
         return None;
     }
     let spacing = if log { Spacing::Log } else { Spacing::Linear };
-    Some(Sweep::new(from, to, points as usize, spacing))
+    Some(SweepInput {
+        from,
+        to,
+        points,
+        spacing,
+    })
 }
 
 /// A frequency field, in Hz, that must be there (`zero_ok`: ≥ 0 rather than > 0).
