@@ -17,55 +17,106 @@ use utoipa::ToSchema;
 /// `natural_frequency`) and `torsional_damping` instead (free-response and stability).
 #[derive(ToSchema)]
 #[schema(example = json!({"mass": "10 kg", "stiffness": "1000 N/m", "damping_ratio": 0.05}))]
-#[allow(dead_code)]
 pub struct SystemInput {
     /// Mass m, kg; or a string with a unit: kg, g, t, lb, slug, lbf*s^2/in. Must be > 0.
     /// Example: `"10 kg"`.
-    #[schema(inline)]
-    mass: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub mass: Option<f64>,
     /// Stiffness k, N/m; or N/mm, kN/m, lbf/in, lbf/ft. Must be > 0 (free-response also
     /// accepts k ≤ 0, an unstable or neutral system).
     /// Example: `"1000 N/m"`.
-    #[schema(inline)]
-    stiffness: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub stiffness: Option<f64>,
     /// Undamped natural frequency fn instead of the stiffness: a number is in Hz; or
     /// "62.8 rad/s", "600 rpm", "1 kHz". Must be > 0.
     /// Example: `1.5`.
-    #[schema(inline)]
-    natural_frequency: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub natural_frequency: Option<f64>,
     /// Static deflection under the weight δst, m, instead of the stiffness: k = m·g/δst and
     /// ωn = √(g/δst), g = 9.80665 m/s². Must be > 0.
     /// Example: `"2 mm"`.
-    #[schema(inline)]
-    static_deflection: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub static_deflection: Option<f64>,
     /// Viscous damping coefficient c, N·s/m; or N*s/mm, lbf*s/in, lbf*s/ft. Must be ≥ 0
     /// (free-response also accepts c < 0).
     /// Example: `"554 N*s/m"`.
-    #[schema(inline)]
-    damping: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub damping: Option<f64>,
     /// Damping ratio ζ = c/(2√(km)), dimensionless, instead of `damping`. Must be ≥ 0
     /// (free-response also accepts ζ < 0).
     #[schema(example = 0.05)]
-    damping_ratio: Option<f64>,
+    pub damping_ratio: Option<f64>,
     /// Hysteretic (structural) damping: the loss factor β, instead of `damping`, modelled by
     /// its equivalent viscous damping at resonance, ζ_eq = β/2, c_eq = β·√(km) (Rao §2.10).
     /// Must be ≥ 0.
     #[schema(example = 0.0125)]
-    loss_factor: Option<f64>,
+    pub loss_factor: Option<f64>,
     /// Torsional system: mass moment of inertia J, kg·m² (or "25 kg*m^2", "3 lb*in^2"),
     /// instead of `mass`. The coordinate is then an angle (rad).
     /// Example: `"25 kg*m^2"`.
-    #[schema(inline)]
-    moment_of_inertia: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub moment_of_inertia: Option<f64>,
     /// Torsional stiffness kt, N·m/rad (or "49 kN*m/rad", "100 lbf*ft/rad"), instead of
     /// `stiffness`; 0 for a free rotor (the first-order J·ω̇ + ct·ω = 0).
     /// Example: `"49087.4 N*m/rad"`.
-    #[schema(inline)]
-    torsional_stiffness: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub torsional_stiffness: Option<f64>,
     /// Torsional viscous damping ct, N·m·s/rad, instead of `damping`.
     /// Example: `"0.5 N*m*s/rad"`.
-    #[schema(inline)]
-    torsional_damping: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub torsional_damping: Option<f64>,    /// The system these fields make.
+    #[schema(ignore)]
+    pub sdof: Sdof,
+}
+
+impl SystemInput {
+    /// The fields of a system as given (SI; a natural frequency in Hz), and the system.
+    fn of(sdof: Sdof, mass: Option<f64>, spring: Spring, damper: Damper) -> SystemInput {
+        // A torsional system's inertia, stiffness and damping have their own names.
+        let split = |v: Option<f64>| {
+            if sdof.is_torsional() {
+                (None, v)
+            } else {
+                (v, None)
+            }
+        };
+        let k = match spring {
+            Spring::Stiffness(k) => Some(k),
+            _ => None,
+        };
+        let c = match damper {
+            Damper::Coefficient(c) => Some(c),
+            _ => None,
+        };
+        let (mass, moment_of_inertia) = split(mass);
+        let (stiffness, torsional_stiffness) = split(k);
+        let (damping, torsional_damping) = split(c);
+        SystemInput {
+            mass,
+            stiffness,
+            natural_frequency: match spring {
+                Spring::NaturalFrequency(wn) => Some(wn / std::f64::consts::TAU),
+                _ => None,
+            },
+            static_deflection: match spring {
+                Spring::StaticDeflection(d) => Some(d),
+                _ => None,
+            },
+            damping,
+            damping_ratio: match damper {
+                Damper::Ratio(z) => Some(z),
+                _ => None,
+            },
+            loss_factor: match damper {
+                Damper::LossFactor(b) => Some(b),
+                _ => None,
+            },
+            moment_of_inertia,
+            torsional_stiffness,
+            torsional_damping,
+            sdof,
+        }
+    }
 }
 
 static SYSTEM_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<SystemInput>);
@@ -114,6 +165,15 @@ const TORSIONAL_ONLY: [&str; 3] = [
 /// torsional_stiffness, torsional_damping: the coordinate is then an angle); natural_frequency,
 /// damping_ratio and loss_factor serve both.
 pub fn read_system(r: &mut Reader, body: &Map<String, Value>, accept: Accept) -> Option<Sdof> {
+    read_system_input(r, body, accept).map(|s| s.sdof)
+}
+
+/// [`read_system`], with the fields as given.
+pub fn read_system_input(
+    r: &mut Reader,
+    body: &Map<String, Value>,
+    accept: Accept,
+) -> Option<SystemInput> {
     let at = "/system";
     let Some(value) = body.get("system").filter(|v| !v.is_null()) else {
         r.error(
@@ -204,7 +264,10 @@ pub fn read_system(r: &mut Reader, body: &Map<String, Value>, accept: Accept) ->
     }
     let (spring, damper) = (spring?, damper?);
     match Sdof::new(mass, spring, damper) {
-        Ok(sys) => Some(if torsional { sys.torsional() } else { sys }),
+        Ok(sys) => {
+            let sys = if torsional { sys.torsional() } else { sys };
+            Some(SystemInput::of(sys, mass, spring, damper))
+        }
         Err(e) => {
             let here = match e.param() {
                 crate::solver::Param::System(name) => pointer(at, name),
