@@ -199,7 +199,7 @@ impl Analysis for BalancingLimit {
                     "velocity" => Dimension::VELOCITY,
                     _ => Dimension::ACCELERATION,
                 };
-                                let value = required_positive(r, l, "/limit", which, dim, "the limit")?;
+                let value = required_positive(r, l, "/limit", which, dim, "the limit")?;
                 let given = |name| Some(value).filter(|_| which == name);
                 Some(VibrationLimitInput {
                     displacement: given("displacement"),
@@ -260,7 +260,7 @@ impl Analysis for BalancingLimit {
         }
         let sys = sys?;
         let wn = natural_frequency_of(r, &sys)?;
-                Some(BalancingLimitRequest {
+        Some(BalancingLimitRequest {
             wn_and_total: (wn, sys.mass()?),
             system: sys,
             frequency: hz?,
@@ -275,7 +275,7 @@ impl Analysis for BalancingLimit {
     }
 
     fn answer(request: BalancingLimitRequest, _: Format, _: Slot) -> Result<Response, ApiError> {
-                let BalancingLimitRequest {
+        let BalancingLimitRequest {
             system: sys,
             frequency: hz,
             limit,

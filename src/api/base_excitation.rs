@@ -285,11 +285,11 @@ impl Analysis for BaseExcitation {
         }
         let motion = read_motion(r, map);
         let sweep = read_sweep(r, map, ctx.limits.max_sweep_points);
-                let limit = read_limit(r, map, motion.as_ref().map(|m| m.hz));
+        let limit = read_limit(r, map, motion.as_ref().map(|m| m.hz));
         let motion = motion?;
         let sys = sys?;
         let wn = natural_frequency_of(r, &sys)?;
-                Some(BaseExcitationRequest {
+        Some(BaseExcitationRequest {
             system: sys,
             found: (wn, motion.y, motion.hz),
             base: motion.base,
@@ -304,16 +304,35 @@ impl Analysis for BaseExcitation {
         request.sweep.as_ref().map_or(1, |s| s.points)
     }
 
-    fn answer(request: BaseExcitationRequest, format: Format, _: Slot) -> Result<Response, ApiError> {
+    fn answer(
+        request: BaseExcitationRequest,
+        format: Format,
+        _: Slot,
+    ) -> Result<Response, ApiError> {
         // A log sweep is drawn on log axes.
         let log = request.sweep.is_some_and(|s| s.spacing == Spacing::Log);
-                let BaseExcitationRequest { system: sys, road, sweep, limit, found: (wn, y, hz), .. } = request;
+        let BaseExcitationRequest {
+            system: sys,
+            road,
+            sweep,
+            limit,
+            found: (wn, y, hz),
+            ..
+        } = request;
         let frequency_field = if road.is_some() {
             "road/speed"
         } else {
             "base/frequency"
         };
-        let answer = solve(&sys, wn, y, hz, frequency_field, sweep.map(|s| s.sweep()), limit.map(|l| l.limit))?;
+        let answer = solve(
+            &sys,
+            wn,
+            y,
+            hz,
+            frequency_field,
+            sweep.map(|s| s.sweep()),
+            limit.map(|l| l.limit),
+        )?;
         sweep_answer(
             format,
             &answer,

@@ -145,8 +145,6 @@ impl DampingConversionRequest {
     }
 }
 
-
-
 static REQUEST_FIELDS: LazyLock<Vec<String>> =
     LazyLock::new(schema_fields::<DampingConversionRequest>);
 static PEAKS_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<PeaksInput>);
@@ -236,13 +234,13 @@ impl Analysis for DampingConversions {
         &REQUEST_FIELDS
     }
 
-    fn read(
-        r: &mut Reader,
-        map: &Map<String, Value>,
-        _: &Ctx,
-    ) -> Option<DampingConversionRequest> {
+    fn read(r: &mut Reader, map: &Map<String, Value>, _: &Ctx) -> Option<DampingConversionRequest> {
         let (measure, system, natural_frequency) = read_request(r, map)?;
-        Some(DampingConversionRequest::of(measure, system, natural_frequency))
+        Some(DampingConversionRequest::of(
+            measure,
+            system,
+            natural_frequency,
+        ))
     }
 
     fn cost(_: &DampingConversionRequest) -> u64 {

@@ -27,141 +27,163 @@ pub const MAX_SPRINGS: usize = 100;
 
 /// A beam loaded at one point.
 #[derive(ToSchema)]
-#[allow(dead_code)]
 pub struct BeamInput {
     /// Young's modulus E, Pa; or "200 GPa", "29e6 psi".
     /// Example: `"200 GPa"`.
-    #[schema(inline)]
-    youngs_modulus: Qty,
+    #[schema(value_type = Qty, inline)]
+    pub youngs_modulus: f64,
     /// Second moment of area I, m⁴; or "8333 mm^4", "0.02 in^4".
     /// Example: `"8333 mm^4"`.
-    #[schema(inline)]
-    second_moment: Qty,
+    #[schema(value_type = Qty, inline)]
+    pub second_moment: f64,
     /// Length L, m.
     /// Example: `"1 m"`.
-    #[schema(inline)]
-    length: Qty,
+    #[schema(value_type = Qty, inline)]
+    pub length: f64,
 }
 
 /// A rod in tension or compression.
 #[derive(ToSchema)]
-#[allow(dead_code)]
 pub struct RodInput {
     /// Young's modulus E, Pa.
     /// Example: `"70 GPa"`.
-    #[schema(inline)]
-    youngs_modulus: Qty,
+    #[schema(value_type = Qty, inline)]
+    pub youngs_modulus: f64,
     /// Cross-section area A, m²; or "100 mm^2".
     /// Example: `"100 mm^2"`.
-    #[schema(inline)]
-    area: Qty,
+    #[schema(value_type = Qty, inline)]
+    pub area: f64,
     /// Length L, m.
     /// Example: `"2 m"`.
-    #[schema(inline)]
-    length: Qty,
+    #[schema(value_type = Qty, inline)]
+    pub length: f64,
 }
 
 /// A solid circular shaft in torsion.
 #[derive(ToSchema)]
-#[allow(dead_code)]
 pub struct ShaftInput {
     /// Shear modulus G, Pa; or "80 GPa".
     /// Example: `"80 GPa"`.
-    #[schema(inline)]
-    shear_modulus: Qty,
+    #[schema(value_type = Qty, inline)]
+    pub shear_modulus: f64,
     /// Diameter d, m.
     /// Example: `"50 mm"`.
-    #[schema(inline)]
-    diameter: Qty,
+    #[schema(value_type = Qty, inline)]
+    pub diameter: f64,
     /// Length l, m.
     /// Example: `"1 m"`.
-    #[schema(inline)]
-    length: Qty,
+    #[schema(value_type = Qty, inline)]
+    pub length: f64,
 }
 
 /// A helical coil spring.
 #[derive(ToSchema)]
-#[allow(dead_code)]
 pub struct HelicalInput {
     /// Shear modulus G of the wire, Pa.
     /// Example: `"79 GPa"`.
-    #[schema(inline)]
-    shear_modulus: Qty,
+    #[schema(value_type = Qty, inline)]
+    pub shear_modulus: f64,
     /// Wire diameter d, m.
     /// Example: `"3 mm"`.
-    #[schema(inline)]
-    wire_diameter: Qty,
+    #[schema(value_type = Qty, inline)]
+    pub wire_diameter: f64,
     /// Mean coil diameter D, m.
     /// Example: `"25 mm"`.
-    #[schema(inline)]
-    coil_diameter: Qty,
+    #[schema(value_type = Qty, inline)]
+    pub coil_diameter: f64,
     /// Number of active coils n (> 0).
     #[schema(example = 8.0)]
-    active_coils: f64,
+    pub active_coils: f64,
 }
 
 /// Rao Example 2.5: a mass hung from a pulley carried by two springs.
 #[derive(ToSchema)]
-#[allow(dead_code)]
 pub struct PulleyInput {
     /// Stiffness of the first spring, N/m.
     /// Example: `"1000 N/m"`.
-    #[schema(inline)]
-    k1: Qty,
+    #[schema(value_type = Qty, inline)]
+    pub k1: f64,
     /// Stiffness of the second spring, N/m.
     /// Example: `"1500 N/m"`.
-    #[schema(inline)]
-    k2: Qty,
+    #[schema(value_type = Qty, inline)]
+    pub k2: f64,
 }
 
 /// A spring: exactly one of these fields. `series` and `parallel` nest springs (up to 8 deep,
 /// 100 in each); all of a system's springs are translational, or all torsional.
 #[derive(ToSchema)]
-#[allow(dead_code)]
 pub struct SpringInput {
     /// A translational spring, N/m.
     /// Example: `"1000 N/m"`.
-    #[schema(inline)]
-    stiffness: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub stiffness: Option<f64>,
     /// A torsional spring, N·m/rad.
     /// Example: `"500 N*m/rad"`.
-    #[schema(inline)]
-    torsional_stiffness: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub torsional_stiffness: Option<f64>,
     /// Springs end to end: 1/k = Σ 1/kᵢ.
     /// Example: `[{"stiffness": "2 kN/m"}, {"stiffness": "3 kN/m"}]`.
     #[schema(no_recursion)]
-    series: Option<Vec<SpringInput>>,
+    pub series: Option<Vec<SpringInput>>,
     /// Springs side by side: k = Σ kᵢ.
     /// Example: `[{"stiffness": "2 kN/m"}, {"stiffness": "3 kN/m"}]`.
     #[schema(no_recursion)]
-    parallel: Option<Vec<SpringInput>>,
+    pub parallel: Option<Vec<SpringInput>>,
     /// A cantilever loaded at its tip: 3EI/L³.
-    cantilever: Option<BeamInput>,
+    pub cantilever: Option<BeamInput>,
     /// A simply supported beam loaded at mid-span: 48EI/L³.
-    simply_supported: Option<BeamInput>,
+    pub simply_supported: Option<BeamInput>,
     /// A beam fixed at both ends, loaded at mid-span: 192EI/L³.
-    fixed_fixed: Option<BeamInput>,
+    pub fixed_fixed: Option<BeamInput>,
     /// A rod along its axis: EA/L.
-    axial_rod: Option<RodInput>,
+    pub axial_rod: Option<RodInput>,
     /// A shaft in torsion: G·π·d⁴/(32·l) (torsional).
-    shaft: Option<ShaftInput>,
+    pub shaft: Option<ShaftInput>,
     /// A helical spring: G·d⁴/(8·D³·n).
-    helical_spring: Option<HelicalInput>,
+    pub helical_spring: Option<HelicalInput>,
     /// The pulley of Rao Example 2.5: k₁k₂/(4(k₁ + k₂)).
-    pulley: Option<PulleyInput>,
+    pub pulley: Option<PulleyInput>,
+    /// Its stiffness (N/m, or N·m/rad when torsional), found while reading.
+    #[schema(ignore)]
+    pub k: f64,
+    /// Whether it is a torsional spring.
+    #[schema(ignore)]
+    pub torsional: bool,
+}
+
+impl SpringInput {
+    /// A spring given by one of its forms: `with` sets that form on an empty one.
+    fn given(k: f64, torsional: bool, with: impl FnOnce(&mut SpringInput)) -> SpringInput {
+        let mut spring = SpringInput {
+            stiffness: None,
+            torsional_stiffness: None,
+            series: None,
+            parallel: None,
+            cantilever: None,
+            simply_supported: None,
+            fixed_fixed: None,
+            axial_rod: None,
+            shaft: None,
+            helical_spring: None,
+            pulley: None,
+            k,
+            torsional,
+        };
+        with(&mut spring);
+        spring
+    }
 }
 
 /// A beam's own mass, of which a share moves with the load point (Rayleigh).
 #[derive(ToSchema)]
-#[allow(dead_code)]
 pub struct BeamMassInput {
     /// The beam's mass, kg.
     /// Example: `"5 kg"`.
-    #[schema(inline)]
-    mass: Qty,
+    #[schema(value_type = Qty, inline)]
+    pub mass: f64,
     /// `cantilever` (33/140 of it), `simply_supported` (17/35) or `fixed_fixed` (13/35).
     #[schema(example = "cantilever", value_type = super::names::Support)]
-    support: String,
+    pub support: String,
 }
 
 /// The supports of a beam whose mass is added.
@@ -169,66 +191,68 @@ pub const SUPPORTS: [&str; 3] = ["cantilever", "simply_supported", "fixed_fixed"
 
 /// A uniform disc on the shaft.
 #[derive(ToSchema)]
-#[allow(dead_code)]
 pub struct DiscInput {
     /// The disc's mass, kg.
     /// Example: `"25 kg"`.
-    #[schema(inline)]
-    mass: Qty,
+    #[schema(value_type = Qty, inline)]
+    pub mass: f64,
     /// Its diameter, m: J = m·d²/8.
     /// Example: `"400 mm"`.
-    #[schema(inline)]
-    diameter: Qty,
+    #[schema(value_type = Qty, inline)]
+    pub diameter: f64,
 }
 
 /// What moves: the parts given are added up.
 #[derive(ToSchema)]
-#[allow(dead_code)]
 pub struct MassInput {
     /// A point mass, kg.
     /// Example: `"10 kg"`.
-    #[schema(inline)]
-    mass: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub mass: Option<f64>,
     /// A spring's own mass m_s, kg: adds m_s/3 (Rayleigh).
     /// Example: `"0.3 kg"`.
-    #[schema(inline)]
-    spring_mass: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub spring_mass: Option<f64>,
     /// A beam's own mass.
-    beam_mass: Option<BeamMassInput>,
+    pub beam_mass: Option<BeamMassInput>,
     /// A moment of inertia, kg·m² (torsional).
     /// Example: `"25 kg*m^2"`.
-    #[schema(inline)]
-    moment_of_inertia: Option<Qty>,
+    #[schema(value_type = Option<Qty>, inline)]
+    pub moment_of_inertia: Option<f64>,
     /// A uniform disc (torsional).
-    disc: Option<DiscInput>,
+    pub disc: Option<DiscInput>,
+    /// The total m_eq (kg) or J_eq (kg·m²), found while reading.
+    #[schema(ignore)]
+    pub total: f64,
+    /// Whether it is torsional.
+    #[schema(ignore)]
+    pub torsional: bool,
 }
 
 /// A simple pendulum.
 #[derive(ToSchema)]
-#[allow(dead_code)]
 pub struct PendulumInput {
     /// Length L from the pivot to the bob, m: ωn = √(g/L).
     /// Example: `"1 m"`.
-    #[schema(inline)]
-    length: Qty,
+    #[schema(value_type = Qty, inline)]
+    pub length: f64,
 }
 
 /// A rigid body swinging about a pivot.
 #[derive(ToSchema)]
-#[allow(dead_code)]
 pub struct CompoundPendulumInput {
     /// Its mass m, kg.
     /// Example: `"2 kg"`.
-    #[schema(inline)]
-    mass: Qty,
+    #[schema(value_type = Qty, inline)]
+    pub mass: f64,
     /// Distance d from the pivot to the centre of mass, m.
     /// Example: `"250 mm"`.
-    #[schema(inline)]
-    pivot_distance: Qty,
+    #[schema(value_type = Qty, inline)]
+    pub pivot_distance: f64,
     /// Moment of inertia J₀ about the pivot, kg·m²: ωn = √(m·g·d/J₀).
     /// Example: `"0.1667 kg*m^2"`.
-    #[schema(inline)]
-    moment_of_inertia: Qty,
+    #[schema(value_type = Qty, inline)]
+    pub moment_of_inertia: f64,
 }
 
 /// Request of `POST /v1/equivalent-system`: a `spring` with a `mass`, or a `pendulum`, or a
@@ -239,16 +263,18 @@ pub struct CompoundPendulumInput {
                           {"cantilever": {"youngs_modulus": "200 GPa", "second_moment": "8333 mm^4", "length": "1 m"}}]},
     "mass": {"mass": "10 kg", "spring_mass": "0.3 kg"}
 }))]
-#[allow(dead_code)]
 pub struct EquivalentRequest {
     /// The spring.
-    spring: Option<SpringInput>,
+    pub spring: Option<SpringInput>,
     /// What moves (with `spring`).
-    mass: Option<MassInput>,
+    pub mass: Option<MassInput>,
     /// Or a simple pendulum.
-    pendulum: Option<PendulumInput>,
+    pub pendulum: Option<PendulumInput>,
     /// Or a compound pendulum.
-    compound_pendulum: Option<CompoundPendulumInput>,
+    pub compound_pendulum: Option<CompoundPendulumInput>,
+    /// The system these parts make, found while reading.
+    #[schema(ignore)]
+    pub found: ValidEquivalent,
 }
 
 static REQUEST_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<EquivalentRequest>);
@@ -349,43 +375,28 @@ pub struct EquivalentSystem;
 impl Analysis for EquivalentSystem {
     const NAME: &'static str = "equivalent-system";
     const TABLES: bool = false;
-    type Request = ValidEquivalent;
+    type Request = EquivalentRequest;
 
     fn fields() -> &'static [String] {
         &REQUEST_FIELDS
     }
 
-    fn read(r: &mut Reader, map: &Map<String, Value>, _: &Ctx) -> Option<ValidEquivalent> {
-        let (torsional, k, m, f_hz) = read_request(r, map)?;
-        let wn = match (k, m, f_hz) {
-            (Some(k), Some(m), _) => (k / m).sqrt(),
-            (_, _, Some(f)) => TAU * f,
-            _ => {
-                r.error("", "give a spring with a mass, or a pendulum");
-                return None;
-            }
-        };
-        Some(ValidEquivalent {
-            torsional,
-            k,
-            m,
-            f_hz,
-            wn,
-        })
+    fn read(r: &mut Reader, map: &Map<String, Value>, _: &Ctx) -> Option<EquivalentRequest> {
+        read_request(r, map)
     }
 
-    fn cost(_: &ValidEquivalent) -> u64 {
+    fn cost(_: &EquivalentRequest) -> u64 {
         1
     }
 
-    fn answer(request: ValidEquivalent, _: Format, _: Slot) -> Result<Response, ApiError> {
+    fn answer(request: EquivalentRequest, _: Format, _: Slot) -> Result<Response, ApiError> {
         let ValidEquivalent {
             torsional,
             k,
             m,
             f_hz,
             wn,
-        } = request;
+        } = request.found;
         json_response(&EquivalentResponse {
             kind: if torsional {
                 "torsional"
@@ -410,8 +421,6 @@ impl Analysis for EquivalentSystem {
     }
 }
 
-type Parsed = (bool, Option<f64>, Option<f64>, Option<f64>);
-
 /// An equivalent-system request, read: its kind, k_eq and m_eq (`None` for a simple
 /// pendulum) and ωn.
 pub struct ValidEquivalent {
@@ -423,13 +432,27 @@ pub struct ValidEquivalent {
     wn: f64,
 }
 
-fn read_request(r: &mut Reader, map: &Map<String, Value>) -> Option<Parsed> {
-    match r.one_of(map, "", &["spring", "pendulum", "compound_pendulum"])? {
+fn read_request(r: &mut Reader, map: &Map<String, Value>) -> Option<EquivalentRequest> {
+    let mut request = EquivalentRequest {
+        spring: None,
+        mass: None,
+        pendulum: None,
+        compound_pendulum: None,
+        found: ValidEquivalent {
+            torsional: false,
+            k: None,
+            m: None,
+            f_hz: None,
+            wn: 0.0,
+        },
+    };
+    let found = match r.one_of(map, "", &["spring", "pendulum", "compound_pendulum"])? {
         "pendulum" => {
             let p = r.child(map, "", "pendulum", &PENDULUM_FIELDS)?;
-            let l =
+            let length =
                 required_positive(r, p, "/pendulum", "length", Dimension::LENGTH, "the length")?;
-            Some((false, None, None, Some(pendulum_frequency(l) / TAU)))
+            request.pendulum = Some(PendulumInput { length });
+            (false, None, None, Some(pendulum_frequency(length) / TAU))
         }
         "compound_pendulum" => {
             let p = r.child(map, "", "compound_pendulum", &COMPOUND_FIELDS)?;
@@ -451,12 +474,15 @@ fn read_request(r: &mut Reader, map: &Map<String, Value>) -> Option<Parsed> {
                 Dimension::INERTIA,
                 "J₀ about the pivot",
             );
-            Some((
-                true,
-                Some(compound_pendulum_stiffness(m?, d?)),
-                Some(j?),
-                None,
-            ))
+            let input = CompoundPendulumInput {
+                mass: m?,
+                pivot_distance: d?,
+                moment_of_inertia: j?,
+            };
+            let k = compound_pendulum_stiffness(input.mass, input.pivot_distance);
+            let j = input.moment_of_inertia;
+            request.compound_pendulum = Some(input);
+            (true, Some(k), Some(j), None)
         }
         _ => {
             let spring = map
@@ -472,9 +498,9 @@ fn read_request(r: &mut Reader, map: &Map<String, Value>) -> Option<Parsed> {
             let mass = r
                 .child(map, "", "mass", &MASS_FIELDS)
                 .and_then(|m| read_mass(r, m));
-            let ((k, k_torsional), (m, m_torsional)) = (spring?, mass?);
-            if k_torsional != m_torsional {
-                let (spring_kind, mass_kind) = if k_torsional {
+            let (spring, mass) = (spring?, mass?);
+            if spring.torsional != mass.torsional {
+                let (spring_kind, mass_kind) = if spring.torsional {
                     ("torsional", "translational")
                 } else {
                     ("translational", "torsional")
@@ -485,13 +511,33 @@ fn read_request(r: &mut Reader, map: &Map<String, Value>) -> Option<Parsed> {
                 );
                 return None;
             }
-            Some((k_torsional, Some(k), Some(m), None))
+            let found = (spring.torsional, Some(spring.k), Some(mass.total), None);
+            request.spring = Some(spring);
+            request.mass = Some(mass);
+            found
         }
-    }
+    };
+    let (torsional, k, m, f_hz) = found;
+    let wn = match (k, m, f_hz) {
+        (Some(k), Some(m), _) => (k / m).sqrt(),
+        (_, _, Some(f)) => TAU * f,
+        _ => {
+            r.error("", "give a spring with a mass, or a pendulum");
+            return None;
+        }
+    };
+    request.found = ValidEquivalent {
+        torsional,
+        k,
+        m,
+        f_hz,
+        wn,
+    };
+    Some(request)
 }
 
 /// A spring: (stiffness, torsional?).
-fn read_spring(r: &mut Reader, value: &Value, at: &str, depth: usize) -> Option<(f64, bool)> {
+fn read_spring(r: &mut Reader, value: &Value, at: &str, depth: usize) -> Option<SpringInput> {
     let map = r.object(value, at, &SPRING_FIELDS)?;
     let keys: Vec<&str> = SPRING_FIELDS.iter().map(String::as_str).collect();
     let which = r.one_of(map, at, &keys)?;
@@ -501,14 +547,23 @@ fn read_spring(r: &mut Reader, value: &Value, at: &str, depth: usize) -> Option<
     };
     match which {
         "stiffness" | "torsional_stiffness" => {
-            let dim = if which == "stiffness" {
-                Dimension::STIFFNESS
-            } else {
+            let torsional = which != "stiffness";
+            let dim = if torsional {
                 Dimension::TORSIONAL_STIFFNESS
+            } else {
+                Dimension::STIFFNESS
             };
             let k = r.quantity(map, at, which, dim)?.si();
             r.check(&here, k >= 0.0, "must not be negative", k)
-                .then_some((k, which != "stiffness"))
+                .then(|| {
+                    SpringInput::given(k, torsional, |s| {
+                        *if torsional {
+                            &mut s.torsional_stiffness
+                        } else {
+                            &mut s.stiffness
+                        } = Some(k)
+                    })
+                })
         }
         "series" | "parallel" => {
             let Some(Value::Array(items)) = map.get(which) else {
@@ -522,56 +577,75 @@ fn read_spring(r: &mut Reader, value: &Value, at: &str, depth: usize) -> Option<
                 r.error(here, format!("must hold 1 to {MAX_SPRINGS} springs, nested at most {MAX_SPRING_DEPTH} deep"));
                 return None;
             }
-            let parts: Vec<Option<(f64, bool)>> = items
+            let parts: Vec<Option<SpringInput>> = items
                 .iter()
                 .enumerate()
                 .map(|(i, item)| read_spring(r, item, &pointer(&here, &i.to_string()), depth + 1))
                 .collect();
-            let parts: Option<Vec<(f64, bool)>> = parts.into_iter().collect();
-            let parts = parts?;
-            let torsional = parts[0].1;
-            if let Some(i) = parts.iter().position(|p| p.1 != torsional) {
+            let parts: Vec<SpringInput> = parts.into_iter().collect::<Option<_>>()?;
+            let torsional = parts[0].torsional;
+            if let Some(i) = parts.iter().position(|p| p.torsional != torsional) {
                 r.error(
                     pointer(&here, &i.to_string()),
                     "translational and torsional springs cannot be combined",
                 );
                 return None;
             }
-            let ks: Vec<f64> = parts.iter().map(|p| p.0).collect();
-            Some((
-                if which == "series" {
-                    series(&ks)
-                } else {
-                    parallel(&ks)
-                },
-                torsional,
-            ))
+            let ks: Vec<f64> = parts.iter().map(|p| p.k).collect();
+            Some(if which == "series" {
+                SpringInput::given(series(&ks), torsional, |s| s.series = Some(parts))
+            } else {
+                SpringInput::given(parallel(&ks), torsional, |s| s.parallel = Some(parts))
+            })
         }
         "cantilever" | "simply_supported" | "fixed_fixed" => {
             let b = r.child(map, at, which, &BEAM_FIELDS)?;
             let e = positive(r, b, "youngs_modulus", Dimension::PRESSURE);
             let i = positive(r, b, "second_moment", Dimension::SECOND_MOMENT);
             let l = positive(r, b, "length", Dimension::LENGTH);
-            let beam = match which {
-                "cantilever" => Beam::Cantilever,
-                "simply_supported" => Beam::SimplySupported,
-                _ => Beam::FixedFixed,
+            let input = BeamInput {
+                youngs_modulus: e?,
+                second_moment: i?,
+                length: l?,
             };
-            Some((beam_stiffness(beam, e?, i?, l?), false))
+            let (beam, slot): (Beam, fn(&mut SpringInput) -> &mut Option<BeamInput>) = match which {
+                "cantilever" => (Beam::Cantilever, |s| &mut s.cantilever),
+                "simply_supported" => (Beam::SimplySupported, |s| &mut s.simply_supported),
+                _ => (Beam::FixedFixed, |s| &mut s.fixed_fixed),
+            };
+            let k = beam_stiffness(
+                beam,
+                input.youngs_modulus,
+                input.second_moment,
+                input.length,
+            );
+            Some(SpringInput::given(k, false, |s| *slot(s) = Some(input)))
         }
         "axial_rod" => {
             let b = r.child(map, at, which, &ROD_FIELDS)?;
             let e = positive(r, b, "youngs_modulus", Dimension::PRESSURE);
             let a = positive(r, b, "area", Dimension::AREA);
             let l = positive(r, b, "length", Dimension::LENGTH);
-            Some((rod_stiffness(e?, a?, l?), false))
+            let rod = RodInput {
+                youngs_modulus: e?,
+                area: a?,
+                length: l?,
+            };
+            let k = rod_stiffness(rod.youngs_modulus, rod.area, rod.length);
+            Some(SpringInput::given(k, false, |s| s.axial_rod = Some(rod)))
         }
         "shaft" => {
             let b = r.child(map, at, which, &SHAFT_FIELDS)?;
             let g = positive(r, b, "shear_modulus", Dimension::PRESSURE);
             let d = positive(r, b, "diameter", Dimension::LENGTH);
             let l = positive(r, b, "length", Dimension::LENGTH);
-            Some((shaft_stiffness(g?, d?, l?), true))
+            let shaft = ShaftInput {
+                shear_modulus: g?,
+                diameter: d?,
+                length: l?,
+            };
+            let k = shaft_stiffness(shaft.shear_modulus, shaft.diameter, shaft.length);
+            Some(SpringInput::given(k, true, |s| s.shaft = Some(shaft)))
         }
         "helical_spring" => {
             let b = r.child(map, at, which, &HELICAL_FIELDS)?;
@@ -579,19 +653,35 @@ fn read_spring(r: &mut Reader, value: &Value, at: &str, depth: usize) -> Option<
             let d = positive(r, b, "wire_diameter", Dimension::LENGTH);
             let big_d = positive(r, b, "coil_diameter", Dimension::LENGTH);
             let n = positive(r, b, "active_coils", Dimension::DIMENSIONLESS);
-            Some((helical_spring_stiffness(g?, d?, big_d?, n?), false))
+            let coil = HelicalInput {
+                shear_modulus: g?,
+                wire_diameter: d?,
+                coil_diameter: big_d?,
+                active_coils: n?,
+            };
+            let k = helical_spring_stiffness(
+                coil.shear_modulus,
+                coil.wire_diameter,
+                coil.coil_diameter,
+                coil.active_coils,
+            );
+            Some(SpringInput::given(k, false, |s| {
+                s.helical_spring = Some(coil)
+            }))
         }
         _ => {
             let b = r.child(map, at, which, &PULLEY_FIELDS)?;
             let k1 = positive(r, b, "k1", Dimension::STIFFNESS);
             let k2 = positive(r, b, "k2", Dimension::STIFFNESS);
-            Some((pulley_stiffness(k1?, k2?), false))
+            let pulley = PulleyInput { k1: k1?, k2: k2? };
+            let k = pulley_stiffness(pulley.k1, pulley.k2);
+            Some(SpringInput::given(k, false, |s| s.pulley = Some(pulley)))
         }
     }
 }
 
 /// What moves: (m_eq or J_eq, torsional?).
-fn read_mass(r: &mut Reader, m: &Map<String, Value>) -> Option<(f64, bool)> {
+fn read_mass(r: &mut Reader, m: &Map<String, Value>) -> Option<MassInput> {
     let at = "/mass";
     let translational = ["mass", "spring_mass", "beam_mass"]
         .iter()
@@ -608,16 +698,25 @@ fn read_mass(r: &mut Reader, m: &Map<String, Value>) -> Option<(f64, bool)> {
     let mut total = 0.0;
     let mut ok = true;
     let mut add = |r: &mut Reader, key: &str, dim: Dimension, share: f64| {
-        if present(m, key) {
-            match required_positive(r, m, at, key, dim, "a positive value") {
-                Some(v) => total += share * v,
-                None => ok = false,
-            }
+        if !present(m, key) {
+            return None;
         }
+        let v = required_positive(r, m, at, key, dim, "a positive value");
+        match v {
+            Some(v) => total += share * v,
+            None => ok = false,
+        }
+        v
     };
-    add(r, "mass", Dimension::MASS, 1.0);
-    add(r, "spring_mass", Dimension::MASS, 1.0 / 3.0);
-    add(r, "moment_of_inertia", Dimension::INERTIA, 1.0);
+    let mut input = MassInput {
+        mass: add(r, "mass", Dimension::MASS, 1.0),
+        spring_mass: add(r, "spring_mass", Dimension::MASS, 1.0 / 3.0),
+        beam_mass: None,
+        moment_of_inertia: add(r, "moment_of_inertia", Dimension::INERTIA, 1.0),
+        disc: None,
+        total: 0.0,
+        torsional,
+    };
     if let Some(b) = r.child(m, at, "beam_mass", &BEAM_MASS_FIELDS) {
         let mb = required_positive(
             r,
@@ -641,7 +740,13 @@ fn read_mass(r: &mut Reader, m: &Map<String, Value>) -> Option<(f64, bool)> {
             }
         };
         match (mb, support) {
-            (Some(mb), Some(s)) => total += beam_mass_fraction(s) * mb,
+            (Some(mb), Some(s)) => {
+                total += beam_mass_fraction(s) * mb;
+                input.beam_mass = Some(BeamMassInput {
+                    mass: mb,
+                    support: SUPPORTS[s as usize].to_string(),
+                });
+            }
             _ => ok = false,
         }
     }
@@ -663,9 +768,16 @@ fn read_mass(r: &mut Reader, m: &Map<String, Value>) -> Option<(f64, bool)> {
             "its diameter",
         );
         match (md, dd) {
-            (Some(md), Some(dd)) => total += disc_inertia(md, dd),
+            (Some(md), Some(dd)) => {
+                total += disc_inertia(md, dd);
+                input.disc = Some(DiscInput {
+                    mass: md,
+                    diameter: dd,
+                });
+            }
             _ => ok = false,
         }
     }
-    ok.then_some((total, torsional))
+    input.total = total;
+    ok.then_some(input)
 }

@@ -7,8 +7,8 @@ use super::format::Format;
 use super::format::sweep_answer;
 use super::input::{JsonBody, Qty, Reader, present, schema_fields};
 use super::plot::{Curves, Values, short, svg_response, system_caption};
-use super::sweep::{Spacing, 
-    Sweep, SweepInput, read_sweep, required_child, required_frequency, required_positive,
+use super::sweep::{
+    Spacing, Sweep, SweepInput, read_sweep, required_child, required_frequency, required_positive,
 };
 use super::system::{
     Accept, Properties, SystemInput, load_dimensions, natural_frequency_of, read_system,
@@ -32,7 +32,7 @@ pub struct ForceInput {
     /// Force amplitude F0, N; or "2 kN", "50 lbf" (a torque, N·m, for a torsional system).
     /// Must be > 0.
     /// Example: `"10 N"`.
-        #[schema(value_type = Qty, inline)]
+    #[schema(value_type = Qty, inline)]
     amplitude: f64,
     /// Driving frequency Ω; a number is in Hz (or "1500 rpm", "9.4 rad/s"). Must be > 0.
     /// Optional when a `sweep` is given.
@@ -46,7 +46,7 @@ pub struct ForceInput {
 pub struct AmplitudeLimitInput {
     /// Largest acceptable displacement amplitude, m; or "76 mm", "3 in" (an angle for a
     /// torsional system). Must be > 0.
-        /// Example: `"20 mm"`.
+    /// Example: `"20 mm"`.
     #[schema(value_type = Qty, inline)]
     amplitude: f64,
 }
@@ -289,9 +289,12 @@ impl Analysis for ForcedResponse {
         }
         let sys = sys?;
         let wn = natural_frequency_of(r, &sys)?;
-                Some(ForcedResponseRequest {
+        Some(ForcedResponseRequest {
             system: sys,
-            force: ForceInput { amplitude: f0?, frequency: freq },
+            force: ForceInput {
+                amplitude: f0?,
+                frequency: freq,
+            },
             sweep,
             limit: limit.map(|amplitude| AmplitudeLimitInput { amplitude }),
             wn,
@@ -303,12 +306,29 @@ impl Analysis for ForcedResponse {
         request.sweep.as_ref().map_or(1, |s| s.points)
     }
 
-    fn answer(request: ForcedResponseRequest, format: Format, _: Slot) -> Result<Response, ApiError> {
+    fn answer(
+        request: ForcedResponseRequest,
+        format: Format,
+        _: Slot,
+    ) -> Result<Response, ApiError> {
         // A log sweep is drawn on log axes.
         let log = request.sweep.is_some_and(|s| s.spacing == Spacing::Log);
-                let ForcedResponseRequest { system: sys, force, sweep, limit, wn } = request;
+        let ForcedResponseRequest {
+            system: sys,
+            force,
+            sweep,
+            limit,
+            wn,
+        } = request;
         let limit = limit.map(|l| l.amplitude);
-        let answer = solve(&sys, wn, force.amplitude, force.frequency, sweep.map(|s| s.sweep()), limit)?;
+        let answer = solve(
+            &sys,
+            wn,
+            force.amplitude,
+            force.frequency,
+            sweep.map(|s| s.sweep()),
+            limit,
+        )?;
         sweep_answer(
             format,
             &answer,

@@ -266,7 +266,7 @@ impl Analysis for FreeResponse {
         let (x0, v0) = read_initial(r, map, &INITIAL_FIELDS, sys.as_ref());
         let (duration, points) = read_samples(r, map, ctx.limits.max_series_points);
         let friction = read_friction(r, map, sys.as_ref());
-                Some(FreeResponseRequest {
+        Some(FreeResponseRequest {
             system: sys?,
             initial: InitialInput::of((x0, v0)),
             samples: SamplesInput::of((duration, points)),
@@ -277,15 +277,19 @@ impl Analysis for FreeResponse {
 
     /// The samples, and with friction the half cycles until the mass sticks.
     fn cost(request: &FreeResponseRequest) -> u64 {
-                let (x0, v0) = (request.initial.displacement, request.initial.velocity);
+        let (x0, v0) = (request.initial.displacement, request.initial.velocity);
         let friction = request.friction.as_ref().map(|f| f.value);
         (request.samples.points as u64).saturating_add(
             friction.map_or(0, |f| 4 * friction_half_cycles(&request.system, x0, v0, f)),
         )
     }
 
-    fn answer(request: FreeResponseRequest, format: Format, slot: Slot) -> Result<Response, ApiError> {
-                let FreeResponseRequest {
+    fn answer(
+        request: FreeResponseRequest,
+        format: Format,
+        slot: Slot,
+    ) -> Result<Response, ApiError> {
+        let FreeResponseRequest {
             system: sys,
             initial,
             samples,

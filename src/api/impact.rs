@@ -173,7 +173,7 @@ impl Analysis for Impact {
         );
         let sweep = read_damping_sweep(r, map, ctx.limits.max_sweep_points);
         let sys = sys?;
-                Some(ImpactRequest {
+        Some(ImpactRequest {
             mass_and_stiffness: (sys.mass()?, sys.stiffness()?),
             system: sys,
             speed: speed?,
@@ -182,11 +182,16 @@ impl Analysis for Impact {
     }
 
     fn cost(request: &ImpactRequest) -> u64 {
-                request.damping_sweep.as_ref().map_or(1, |z| z.points)
+        request.damping_sweep.as_ref().map_or(1, |z| z.points)
     }
 
     fn answer(request: ImpactRequest, _: Format, _: Slot) -> Result<Response, ApiError> {
-                let ImpactRequest { system: sys, speed, damping_sweep, mass_and_stiffness } = request;
+        let ImpactRequest {
+            system: sys,
+            speed,
+            damping_sweep,
+            mass_and_stiffness,
+        } = request;
         let sweep = damping_sweep.map(|s| s.ratios());
         solve(&sys, mass_and_stiffness, speed, sweep)
     }

@@ -210,7 +210,11 @@ impl Analysis for RotatingImbalance {
         &REQUEST_FIELDS
     }
 
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<RotatingImbalanceRequest> {
+    fn read(
+        r: &mut Reader,
+        map: &Map<String, Value>,
+        ctx: &Ctx,
+    ) -> Option<RotatingImbalanceRequest> {
         let sys = read_system(r, map, Accept::Stable);
         if let Some(s) = &sys {
             require_translational(r, s, "rotating-imbalance");
@@ -219,7 +223,7 @@ impl Analysis for RotatingImbalance {
             require_mass(r, s);
         }
         let unbalance = read_unbalance(r, map);
-                if let (Some(s), Some(me)) = (&sys, unbalance.as_ref().and_then(|i| i.mass))
+        if let (Some(s), Some(me)) = (&sys, unbalance.as_ref().and_then(|i| i.mass))
             && s.mass().is_some_and(|m| me >= m)
         {
             r.error(
@@ -235,7 +239,7 @@ impl Analysis for RotatingImbalance {
         };
         let sys = sys?;
         let wn = natural_frequency_of(r, &sys)?;
-                Some(RotatingImbalanceRequest {
+        Some(RotatingImbalanceRequest {
             wn_and_mass: (wn, sys.mass()?),
             system: sys,
             imbalance: unbalance?,
@@ -249,10 +253,20 @@ impl Analysis for RotatingImbalance {
         request.sweep.as_ref().map_or(1, |s| s.points)
     }
 
-    fn answer(request: RotatingImbalanceRequest, format: Format, _: Slot) -> Result<Response, ApiError> {
+    fn answer(
+        request: RotatingImbalanceRequest,
+        format: Format,
+        _: Slot,
+    ) -> Result<Response, ApiError> {
         // A log sweep is drawn on log axes.
         let log = request.sweep.is_some_and(|s| s.spacing == Spacing::Log);
-                let RotatingImbalanceRequest { system: sys, imbalance, frequency: hz, sweep, wn_and_mass } = request;
+        let RotatingImbalanceRequest {
+            system: sys,
+            imbalance,
+            frequency: hz,
+            sweep,
+            wn_and_mass,
+        } = request;
         let answer = solve(&sys, wn_and_mass, imbalance.u, hz, sweep.map(|s| s.sweep()))?;
         sweep_answer(
             format,
@@ -349,8 +363,13 @@ fn read_unbalance(r: &mut Reader, map: &Map<String, Value>) -> Option<ImbalanceI
                 );
                 return None;
             }
-                        required_positive(r, imb, at, "unbalance", Dimension::UNBALANCE, "U").map(|u| {
-                ImbalanceInput { mass: None, eccentricity: None, unbalance: Some(u), u }
+            required_positive(r, imb, at, "unbalance", Dimension::UNBALANCE, "U").map(|u| {
+                ImbalanceInput {
+                    mass: None,
+                    eccentricity: None,
+                    unbalance: Some(u),
+                    u,
+                }
             })
         }
         _ => {
@@ -363,8 +382,13 @@ fn read_unbalance(r: &mut Reader, map: &Map<String, Value>) -> Option<ImbalanceI
                 Dimension::LENGTH,
                 "its eccentricity",
             );
-                        let (m, e) = (m?, e?);
-            Some(ImbalanceInput { mass: Some(m), eccentricity: Some(e), unbalance: None, u: m * e })
+            let (m, e) = (m?, e?);
+            Some(ImbalanceInput {
+                mass: Some(m),
+                eccentricity: Some(e),
+                unbalance: None,
+                u: m * e,
+            })
         }
     }
 }

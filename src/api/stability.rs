@@ -106,7 +106,7 @@ impl Analysis for Stability {
         &STABILITY_FIELDS
     }
 
-        fn read(r: &mut Reader, map: &Map<String, Value>, _: &Ctx) -> Option<StabilityRequest> {
+    fn read(r: &mut Reader, map: &Map<String, Value>, _: &Ctx) -> Option<StabilityRequest> {
         read_coefficients(r, map)
     }
 
@@ -310,7 +310,7 @@ impl Analysis for RootLocus {
 
     fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<RootLocusRequest> {
         let base = read_coefficients(r, map);
-                if let Some(sys) = base.as_ref().and_then(|b| b.system.as_ref()) {
+        if let Some(sys) = base.as_ref().and_then(|b| b.system.as_ref()) {
             if sys.mass().is_none() || sys.stiffness().is_none() {
                 r.error(
                     "/system",
@@ -321,7 +321,7 @@ impl Analysis for RootLocus {
         }
         let physical_base = present(map, "system");
         let vary = read_vary(r, map, physical_base, ctx.limits.max_sweep_points);
-                let base = base?;
+        let base = base?;
         Some(RootLocusRequest {
             system: base.system,
             polynomial: base.polynomial,
@@ -331,12 +331,12 @@ impl Analysis for RootLocus {
     }
 
     /// One characteristic equation and one row per value.
-        fn cost(request: &RootLocusRequest) -> u64 {
+    fn cost(request: &RootLocusRequest) -> u64 {
         request.vary.points
     }
 
     fn answer(request: RootLocusRequest, format: Format, _: Slot) -> Result<Response, ApiError> {
-                let PolynomialInput { m, c, k } = request.coefficients;
+        let PolynomialInput { m, c, k } = request.coefficients;
         let physical_base = request.system.is_some();
         let parameter = request.vary.parameter;
         let values = request.vary.values();
@@ -470,7 +470,7 @@ fn read_vary(
     r: &mut Reader,
     map: &Map<String, Value>,
     physical: bool,
-        max_points: u64,
+    max_points: u64,
 ) -> Option<VaryInput> {
     if !present(map, "vary") {
         r.error(
@@ -525,7 +525,7 @@ fn read_vary(
         );
         return None;
     }
-        Some(VaryInput {
+    Some(VaryInput {
         parameter,
         from,
         to,

@@ -64,7 +64,8 @@ pub struct SystemInput {
     /// Torsional viscous damping ct, N·m·s/rad, instead of `damping`.
     /// Example: `"0.5 N*m*s/rad"`.
     #[schema(value_type = Option<Qty>, inline)]
-    pub torsional_damping: Option<f64>,    /// The system these fields make.
+    pub torsional_damping: Option<f64>,
+    /// The system these fields make.
     #[schema(ignore)]
     pub sdof: Sdof,
 }

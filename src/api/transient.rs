@@ -1,11 +1,11 @@
 //! `POST /v1/transient-response`: the response to a force history, exact in every regime.
 
 use super::analysis::{self, Analysis};
-use super::free_response::{InitialInput, SamplesInput};
 use super::csv::csv_stream;
 use super::error::{ApiError, ErrorResponses};
 use super::format::Format;
 use super::free_response::PeakOutput;
+use super::free_response::{InitialInput, SamplesInput};
 use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields, show};
 use super::json_response_sized;
 use super::plot::{short, svg_response, system_caption, time_history};
@@ -377,7 +377,15 @@ impl Analysis for TransientAnalysis {
         let ex = &excitation.solved;
         // The initial state relative to the base: for a base velocity, just after the snag.
         let v0 = initial.velocity - ex.base_velocity.unwrap_or(0.0);
-        solve(&sys, initial.displacement, v0, ex, duration, samples.points, (format, slot))
+        solve(
+            &sys,
+            initial.displacement,
+            v0,
+            ex,
+            duration,
+            samples.points,
+            (format, slot),
+        )
     }
 }
 
