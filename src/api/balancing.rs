@@ -8,11 +8,10 @@ use super::json_response;
 use super::rotating_imbalance::require_mass;
 use super::sweep::{required_frequency, required_positive};
 use super::system::{
-    Accept, Properties, SystemInput, natural_frequency_of, read_system, require_translational,
+    Accept, Properties, SystemInput, natural_frequency_of, read_system_input, require_translational,
 };
 use super::{Ctx, Slot};
 use crate::solver::Param;
-use crate::solver::Sdof;
 use crate::solver::balancing::{
     ISO_GRADES, api_tolerance, iso_permissible_unbalance, required_grade,
 };
@@ -56,8 +55,7 @@ pub struct VibrationLimitInput {
 }))]
 pub struct BalancingLimitRequest {
     /// The system; `mass` is the total mass M, rotor included (required).
-    #[schema(value_type = SystemInput)]
-    pub system: Sdof,
+    pub system: SystemInput,
     /// Operating speed Ω; a number is in Hz (or "3600 rpm"). Must be > 0.
     /// Example: `"3600 rpm"`.
     #[schema(value_type = Qty, inline)]
@@ -183,7 +181,8 @@ impl Analysis for BalancingLimit {
     }
 
     fn read(r: &mut Reader, map: &Map<String, Value>, _: &Ctx) -> Option<BalancingLimitRequest> {
-        let sys = read_system(r, map, Accept::Stable);
+        let system = read_system_input(r, map, Accept::Stable);
+        let sys = system.as_ref().map(|s| s.sdof.clone());
         if let Some(s) = &sys {
             require_translational(r, s, "balancing-limit");
         }
@@ -262,7 +261,7 @@ impl Analysis for BalancingLimit {
         let wn = natural_frequency_of(r, &sys)?;
         Some(BalancingLimitRequest {
             wn_and_total: (wn, sys.mass()?),
-            system: sys,
+            system: system?,
             frequency: hz?,
             limit: limit?,
             rotor_mass: rotor,
@@ -276,7 +275,7 @@ impl Analysis for BalancingLimit {
 
     fn answer(request: BalancingLimitRequest, _: Format, _: Slot) -> Result<Response, ApiError> {
         let BalancingLimitRequest {
-            system: sys,
+            system: SystemInput { sdof: sys, .. },
             frequency: hz,
             limit,
             rotor_mass: rotor,

@@ -9,7 +9,7 @@ use super::input::{JsonBody, Qty, Reader, schema_fields};
 use super::plot::{Curves, Figure, Values, short, svg_response, system_caption};
 use super::sweep::{Spacing, Sweep, SweepInput, read_sweep, required_frequency, required_positive};
 use super::system::{
-    Accept, Properties, SystemInput, natural_frequency_of, read_system, require_translational,
+    Accept, Properties, SystemInput, natural_frequency_of, read_system_input, require_translational,
 };
 use super::{Ctx, Slot};
 use crate::solver::Param;
@@ -89,8 +89,7 @@ pub struct BaseLimitInput {
 }))]
 pub struct BaseExcitationRequest {
     /// The system (k > 0, c ≥ 0).
-    #[schema(value_type = SystemInput)]
-    pub system: Sdof,
+    pub system: SystemInput,
     /// Base motion by amplitude or acceleration, and frequency.
     pub base: Option<BaseInput>,
     /// Or a road profile.
@@ -279,7 +278,8 @@ impl Analysis for BaseExcitation {
     }
 
     fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<BaseExcitationRequest> {
-        let sys = read_system(r, map, Accept::Stable);
+        let system = read_system_input(r, map, Accept::Stable);
+        let sys = system.as_ref().map(|s| s.sdof.clone());
         if let Some(s) = &sys {
             require_translational(r, s, "base-excitation");
         }
@@ -290,7 +290,7 @@ impl Analysis for BaseExcitation {
         let sys = sys?;
         let wn = natural_frequency_of(r, &sys)?;
         Some(BaseExcitationRequest {
-            system: sys,
+            system: system?,
             found: (wn, motion.y, motion.hz),
             base: motion.base,
             road: motion.road,
@@ -312,7 +312,7 @@ impl Analysis for BaseExcitation {
         // A log sweep is drawn on log axes.
         let log = request.sweep.is_some_and(|s| s.spacing == Spacing::Log);
         let BaseExcitationRequest {
-            system: sys,
+            system: SystemInput { sdof: sys, .. },
             road,
             sweep,
             limit,

@@ -11,7 +11,7 @@ use super::sweep::{
     Spacing, Sweep, SweepInput, read_sweep, required_child, required_frequency, required_positive,
 };
 use super::system::{
-    Accept, Properties, SystemInput, load_dimensions, natural_frequency_of, read_system,
+    Accept, Properties, SystemInput, load_dimensions, natural_frequency_of, read_system_input,
 };
 use super::{Ctx, Slot};
 use crate::solver::Param;
@@ -60,8 +60,7 @@ pub struct AmplitudeLimitInput {
 }))]
 pub struct ForcedResponseRequest {
     /// The system (k > 0, c ≥ 0). Without mass and stiffness (modal form), amplitudes are `null`.
-    #[schema(value_type = SystemInput)]
-    system: Sdof,
+    pub system: SystemInput,
     /// The force.
     force: ForceInput,
     /// A frequency sweep (optional).
@@ -242,7 +241,8 @@ impl Analysis for ForcedResponse {
     }
 
     fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<ForcedResponseRequest> {
-        let sys = read_system(r, map, Accept::Stable);
+        let system = read_system_input(r, map, Accept::Stable);
+        let sys = system.as_ref().map(|s| s.sdof.clone());
         // A torsional system is driven by a torque and answers with angles.
         let (displacement_dim, force_dim, _) = load_dimensions(sys.as_ref());
         let sweep = read_sweep(r, map, ctx.limits.max_sweep_points);
@@ -290,7 +290,7 @@ impl Analysis for ForcedResponse {
         let sys = sys?;
         let wn = natural_frequency_of(r, &sys)?;
         Some(ForcedResponseRequest {
-            system: sys,
+            system: system?,
             force: ForceInput {
                 amplitude: f0?,
                 frequency: freq,
@@ -314,7 +314,7 @@ impl Analysis for ForcedResponse {
         // A log sweep is drawn on log axes.
         let log = request.sweep.is_some_and(|s| s.spacing == Spacing::Log);
         let ForcedResponseRequest {
-            system: sys,
+            system: SystemInput { sdof: sys, .. },
             force,
             sweep,
             limit,

@@ -8,7 +8,7 @@ use super::finite::first_non_finite;
 use super::format::Format;
 use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields};
 use super::plot::{Figure, short, svg_response, system_caption, time_history};
-use super::system::{Accept, Properties, SystemInput, read_initial, read_system};
+use super::system::{Accept, Properties, SystemInput, read_initial, read_system_input};
 use super::{Slot, json_response, stream_json, write_floats};
 use crate::solver::Sdof;
 use crate::solver::free::Series;
@@ -83,8 +83,7 @@ impl SamplesInput {
 }))]
 pub struct FreeResponseRequest {
     /// The system. Negative stiffness or damping is accepted here (unstable systems).
-    #[schema(value_type = SystemInput)]
-    pub system: Sdof,
+    pub system: SystemInput,
     /// Initial conditions (default: x₀ = 0, v₀ = 0).
     #[schema(value_type = Option<InitialInput>)]
     pub initial: InitialInput,
@@ -262,12 +261,13 @@ impl Analysis for FreeResponse {
     }
 
     fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<FreeResponseRequest> {
-        let sys = read_system(r, map, Accept::AnySign);
+        let system = read_system_input(r, map, Accept::AnySign);
+        let sys = system.as_ref().map(|s| s.sdof.clone());
         let (x0, v0) = read_initial(r, map, &INITIAL_FIELDS, sys.as_ref());
         let (duration, points) = read_samples(r, map, ctx.limits.max_series_points);
         let friction = read_friction(r, map, sys.as_ref());
         Some(FreeResponseRequest {
-            system: sys?,
+            system: system?,
             initial: InitialInput::of((x0, v0)),
             samples: SamplesInput::of((duration, points)),
             friction,
@@ -279,9 +279,9 @@ impl Analysis for FreeResponse {
     fn cost(request: &FreeResponseRequest) -> u64 {
         let (x0, v0) = (request.initial.displacement, request.initial.velocity);
         let friction = request.friction.as_ref().map(|f| f.value);
-        (request.samples.points as u64).saturating_add(
-            friction.map_or(0, |f| 4 * friction_half_cycles(&request.system, x0, v0, f)),
-        )
+        (request.samples.points as u64).saturating_add(friction.map_or(0, |f| {
+            4 * friction_half_cycles(&request.system.sdof, x0, v0, f)
+        }))
     }
 
     fn answer(
@@ -290,7 +290,7 @@ impl Analysis for FreeResponse {
         slot: Slot,
     ) -> Result<Response, ApiError> {
         let FreeResponseRequest {
-            system: sys,
+            system: SystemInput { sdof: sys, .. },
             initial,
             samples,
             friction,

@@ -6,7 +6,7 @@ use super::format::Format;
 use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields};
 use super::json_response;
 use super::sweep::{DEFAULT_SWEEP_POINTS, required_positive};
-use super::system::{Accept, Properties, SystemInput, read_system, require_translational};
+use super::system::{Accept, Properties, SystemInput, read_system_input, require_translational};
 use super::{Ctx, Slot};
 use crate::solver::harmonic::sweep_points;
 use crate::solver::{Damper, Sdof, Spring};
@@ -47,8 +47,7 @@ impl DampingSweepInput {
 }))]
 pub struct ImpactRequest {
     /// The moving mass (`mass`) and the buffer (stiffness > 0, damping ≥ 0).
-    #[schema(value_type = SystemInput)]
-    pub system: Sdof,
+    pub system: SystemInput,
     /// Arrival speed v, m/s; or "5 km/h", "3 ft/s". Must be > 0.
     /// Example: `"2 m/s"`.
     #[schema(value_type = Qty, inline)]
@@ -153,7 +152,8 @@ impl Analysis for Impact {
     }
 
     fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<ImpactRequest> {
-        let sys = read_system(r, map, Accept::Stable);
+        let system = read_system_input(r, map, Accept::Stable);
+        let sys = system.as_ref().map(|s| s.sdof.clone());
         if let Some(s) = &sys {
             require_translational(r, s, "impact");
             if s.mass().is_none() || s.stiffness().is_none() {
@@ -175,7 +175,7 @@ impl Analysis for Impact {
         let sys = sys?;
         Some(ImpactRequest {
             mass_and_stiffness: (sys.mass()?, sys.stiffness()?),
-            system: sys,
+            system: system?,
             speed: speed?,
             damping_sweep: sweep,
         })
@@ -187,7 +187,7 @@ impl Analysis for Impact {
 
     fn answer(request: ImpactRequest, _: Format, _: Slot) -> Result<Response, ApiError> {
         let ImpactRequest {
-            system: sys,
+            system: SystemInput { sdof: sys, .. },
             speed,
             damping_sweep,
             mass_and_stiffness,

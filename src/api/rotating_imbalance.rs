@@ -9,7 +9,7 @@ use super::input::{JsonBody, Qty, Reader, present, schema_fields};
 use super::plot::{Curves, Figure, Values, short, svg_response, system_caption};
 use super::sweep::{Spacing, Sweep, SweepInput, read_sweep, required_frequency, required_positive};
 use super::system::{
-    Accept, Properties, SystemInput, natural_frequency_of, read_system, require_translational,
+    Accept, Properties, SystemInput, natural_frequency_of, read_system_input, require_translational,
 };
 use super::{Ctx, Slot};
 use crate::solver::Param;
@@ -53,8 +53,7 @@ pub struct ImbalanceInput {
 }))]
 pub struct RotatingImbalanceRequest {
     /// The system; `mass` is the total mass M, rotor included (required).
-    #[schema(value_type = SystemInput)]
-    pub system: Sdof,
+    pub system: SystemInput,
     /// The unbalance.
     pub imbalance: ImbalanceInput,
     /// Rotor speed Ω; a number is in Hz (or "3600 rpm"). Optional when a `sweep` is given.
@@ -215,7 +214,8 @@ impl Analysis for RotatingImbalance {
         map: &Map<String, Value>,
         ctx: &Ctx,
     ) -> Option<RotatingImbalanceRequest> {
-        let sys = read_system(r, map, Accept::Stable);
+        let system = read_system_input(r, map, Accept::Stable);
+        let sys = system.as_ref().map(|s| s.sdof.clone());
         if let Some(s) = &sys {
             require_translational(r, s, "rotating-imbalance");
         }
@@ -241,7 +241,7 @@ impl Analysis for RotatingImbalance {
         let wn = natural_frequency_of(r, &sys)?;
         Some(RotatingImbalanceRequest {
             wn_and_mass: (wn, sys.mass()?),
-            system: sys,
+            system: system?,
             imbalance: unbalance?,
             frequency: hz,
             sweep,
@@ -261,7 +261,7 @@ impl Analysis for RotatingImbalance {
         // A log sweep is drawn on log axes.
         let log = request.sweep.is_some_and(|s| s.spacing == Spacing::Log);
         let RotatingImbalanceRequest {
-            system: sys,
+            system: SystemInput { sdof: sys, .. },
             imbalance,
             frequency: hz,
             sweep,

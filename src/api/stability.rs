@@ -8,7 +8,9 @@ use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields, show}
 use super::json_response;
 use super::plot::{Figure, Line, Panel, Values, short, svg_response};
 use super::sweep::DEFAULT_SWEEP_POINTS;
-use super::system::{Accept, Properties, Root, SystemInput, read_system, require_translational};
+use super::system::{
+    Accept, Properties, Root, SystemInput, read_system_input, require_translational,
+};
 use super::{Ctx, Slot};
 use crate::solver::Sdof;
 use crate::solver::harmonic::sweep_points;
@@ -39,8 +41,7 @@ pub struct PolynomialInput {
 #[schema(example = json!({"polynomial": {"m": 1, "c": 0, "k": -4}}))]
 pub struct StabilityRequest {
     /// A system (any sign of stiffness and damping).
-    #[schema(value_type = Option<SystemInput>)]
-    pub system: Option<Sdof>,
+    pub system: Option<SystemInput>,
     /// Or the characteristic polynomial's coefficients.
     pub polynomial: Option<PolynomialInput>,
     /// m, c, k of the one given (a system's, or in its modal form the polynomial over m).
@@ -116,7 +117,7 @@ impl Analysis for Stability {
 
     fn answer(request: StabilityRequest, _: Format, _: Slot) -> Result<Response, ApiError> {
         let PolynomialInput { m, c, k } = request.coefficients;
-        let sys = request.system;
+        let sys = request.system.map(|s| s.sdof);
         let ch =
             characteristic(m, c, k).map_err(|e| ApiError::field("/polynomial", e.to_string()))?;
         let top = ch.roots[0];
@@ -139,10 +140,10 @@ static POLYNOMIAL_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<
 fn read_coefficients(r: &mut Reader, map: &Map<String, Value>) -> Option<StabilityRequest> {
     match r.one_of(map, "", &["system", "polynomial"])? {
         "system" => {
-            let sys = read_system(r, map, Accept::AnySign)?;
-            let (m, c, k) = coefficients_of(&sys);
+            let system = read_system_input(r, map, Accept::AnySign)?;
+            let (m, c, k) = coefficients_of(&system.sdof);
             Some(StabilityRequest {
-                system: Some(sys),
+                system: Some(system),
                 polynomial: None,
                 coefficients: PolynomialInput { m, c, k },
             })
@@ -226,8 +227,7 @@ impl VaryInput {
                           "vary": {"parameter": "damping", "from": 0, "to": 40, "points": 5}}))]
 pub struct RootLocusRequest {
     /// A system with mass and stiffness (the varied parameter's own value is ignored).
-    #[schema(value_type = Option<SystemInput>)]
-    pub system: Option<Sdof>,
+    pub system: Option<SystemInput>,
     /// Or the polynomial's coefficients.
     pub polynomial: Option<PolynomialInput>,
     /// The parameter to vary.
@@ -310,7 +310,11 @@ impl Analysis for RootLocus {
 
     fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<RootLocusRequest> {
         let base = read_coefficients(r, map);
-        if let Some(sys) = base.as_ref().and_then(|b| b.system.as_ref()) {
+        if let Some(sys) = base
+            .as_ref()
+            .and_then(|b| b.system.as_ref())
+            .map(|s| &s.sdof)
+        {
             if sys.mass().is_none() || sys.stiffness().is_none() {
                 r.error(
                     "/system",

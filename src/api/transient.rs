@@ -9,7 +9,9 @@ use super::free_response::{InitialInput, SamplesInput};
 use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields, show};
 use super::json_response_sized;
 use super::plot::{short, svg_response, system_caption, time_history};
-use super::system::{Accept, Properties, SystemInput, load_dimensions, read_initial, read_system};
+use super::system::{
+    Accept, Properties, SystemInput, load_dimensions, read_initial, read_system_input,
+};
 use super::{Ctx, Slot};
 use crate::solver::Sdof;
 use crate::solver::transient::{self, BaseMotion, BaseTable, Forcing, Sample, Segment, Transient};
@@ -120,8 +122,7 @@ pub struct ExcitationInput {
 }))]
 pub struct TransientRequest {
     /// The system: mass and stiffness (k > 0) are required; c ≥ 0.
-    #[schema(value_type = SystemInput)]
-    pub system: Sdof,
+    pub system: SystemInput,
     /// Initial state (default rest). For base motion, the state just before the base starts
     /// to move, relative to the base (then at rest, so also absolute); for base_velocity the
     /// relative velocity just after the snag is this velocity minus the base's.
@@ -309,7 +310,8 @@ impl Analysis for TransientAnalysis {
     }
 
     fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<TransientRequest> {
-        let sys = read_system(r, map, Accept::Stable);
+        let system = read_system_input(r, map, Accept::Stable);
+        let sys = system.as_ref().map(|s| s.sdof.clone());
         if let Some(s) = &sys
             && (s.mass().is_none() || s.stiffness().is_none())
         {
@@ -354,7 +356,7 @@ impl Analysis for TransientAnalysis {
             .saturating_add(2 * search.evaluations as u64)
             .max(ex.segments.len() as u64);
         Some(TransientRequest {
-            system: sys,
+            system: system?,
             initial,
             excitation,
             samples,
@@ -368,7 +370,7 @@ impl Analysis for TransientAnalysis {
 
     fn answer(request: TransientRequest, format: Format, slot: Slot) -> Result<Response, ApiError> {
         let TransientRequest {
-            system: sys,
+            system: SystemInput { sdof: sys, .. },
             initial,
             excitation,
             samples,
