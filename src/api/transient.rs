@@ -14,12 +14,12 @@ use super::system::{
 };
 use super::{Ctx, Slot};
 use crate::solver::Sdof;
-use crate::solver::transient::{self, BaseMotion, BaseTable, Forcing, Sample, Segment, Transient};
+use crate::solver::transient::{self, Loading, Named, Sample, Transient};
 use crate::units::{Dimension, Quantity, closest};
 use axum::response::Response;
 use serde::Serialize;
 use serde_json::{Map, Value};
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::TAU;
 use std::sync::LazyLock;
 use utoipa::ToSchema;
 
@@ -110,7 +110,7 @@ pub struct ExcitationInput {
     pub accelerations: Option<Vec<f64>>,
     /// The excitation as the solution takes it: its pieces, window and base motion.
     #[schema(ignore)]
-    pub solved: Excitation,
+    pub solved: Loading,
 }
 
 /// Request of `POST /v1/transient-response`.
@@ -254,25 +254,6 @@ pub struct TransientResponse {
     pub series: TransientSeries,
 }
 
-/// A validated excitation.
-pub struct Excitation {
-    segments: Vec<Segment>,
-    /// When the excitation's own shape ends (pulse, rise, table), s.
-    end: f64,
-    /// F0, when the excitation has a level.
-    level: Option<f64>,
-    /// The time of the pulse end to report.
-    pulse_end: Option<f64>,
-    /// The force that holds once the excitation's shape has ended (0 after a pulse, F0 after
-    /// a ramp_hold's rise): the residual vibration is reported about its rest position.
-    final_force: Option<f64>,
-    /// Base motion: relative coordinate, with this change of initial velocity.
-    base_velocity: Option<f64>,
-    /// The base's motion, for the absolute motion of the mass.
-    base: Option<BaseMotion>,
-    relative: bool,
-}
-
 /// Transient response to a force history or base motion.
 ///
 /// Exact solutions for every damping regime — superposed closed forms for harmonic pieces and
@@ -333,10 +314,10 @@ impl Analysis for TransientAnalysis {
         let ex = &excitation.solved;
         let duration = match samples.duration {
             Some(d) => d,
-            None => match default_window(&sys, ex) {
+            None => match ex.default_window(&sys) {
                 Ok(window) => ex.end + window,
                 Err(e) => {
-                    r.refuse(e);
+                    r.refuse(e.into());
                     return None;
                 }
             },
@@ -391,25 +372,6 @@ impl Analysis for TransientAnalysis {
     }
 }
 
-/// The window after the excitation when none is given: five damped periods or time constants
-/// of the system, or five periods of a harmonic force that lasts.
-fn default_window(sys: &Sdof, ex: &Excitation) -> Result<f64, ApiError> {
-    let free_window = sys.free_motion(0.0, 0.0)?.default_duration();
-    let forcing_window = ex
-        .segments
-        .iter()
-        .filter_map(|s| match s.forcing {
-            Forcing::Cosine { omega, .. } | Forcing::Sine { omega, .. }
-                if ex.pulse_end.is_none() && omega > 0.0 =>
-            {
-                Some(5.0 * TAU / omega)
-            }
-            _ => None,
-        })
-        .fold(0.0, f64::max);
-    Ok(free_window.max(forcing_window))
-}
-
 /// The 422 for a window whose exact peak search would not resolve every extreme, or would
 /// take too long.
 fn too_long_to_search(cost: &transient::SearchCost, duration: f64, given: bool) -> ApiError {
@@ -448,7 +410,7 @@ fn solve(
     sys: &Sdof,
     x0: f64,
     v0: f64,
-    ex: &Excitation,
+    ex: &Loading,
     duration: f64,
     points: usize,
     (format, slot): (Format, Slot),
@@ -586,17 +548,8 @@ fn solve(
             .as_ref()
             .map(|ys| samples.iter().zip(ys).map(|(s, y)| pick(s, *y)).collect())
     };
-    let residual_amplitude = ex.final_force.and_then(|f_end| {
-        let a = sys.decay_rate();
-        let rest = f_end / k;
-        sys.damped_natural_frequency()
-            .zip(ex.pulse_end)
-            .map(|(wd, t)| {
-                let s = tr.at(t);
-                let x = s.displacement - rest;
-                x.hypot((s.velocity + a * x) / wd)
-            })
-    });
+    // About the rest position the final force holds: 0 after a pulse, F0/k after a rise.
+    let residual_amplitude = ex.residual_amplitude(sys, &tr);
     json_response_sized(
         &TransientResponse {
             properties: Properties::from(sys),
@@ -710,77 +663,31 @@ fn read_excitation(
     let positive = |r: &mut Reader, key: &str, v: f64| {
         r.check(&pointer(at, key), v > 0.0, "must be greater than 0", v)
     };
-    let lin = |start: f64, f0: f64, slope: f64| Segment {
-        start,
-        forcing: Forcing::Linear { f0, slope },
-    };
-    let base = Excitation {
-        segments: Vec::new(),
-        end: 0.0,
-        level: None,
-        pulse_end: None,
-        final_force: None,
-        base_velocity: None,
-        base: None,
-        relative: false,
-    };
-    // The lists of a table, kept for the request as given.
-    let mut lists: [Option<Vec<f64>>; 3] = [None, None, None];
-    let solved = match kind {
-        "step" => {
-            let f = need("force", force_dim)?.si();
-            Excitation {
-                segments: vec![lin(0.0, f, 0.0)],
-                level: Some(f),
-                ..base
-            }
-        }
-        "ramp" => {
-            let rate = need("rate", rate_dim)?.si();
-            Excitation {
-                segments: vec![lin(0.0, 0.0, rate)],
-                ..base
-            }
-        }
+    let named = match kind {
+        "step" => Named::Step {
+            force: need("force", force_dim)?.si(),
+        },
+        "ramp" => Named::Ramp {
+            rate: need("rate", rate_dim)?.si(),
+        },
         "ramp_hold" => {
             let (f, t1) = (need("force", force_dim), need("rise_time", Dimension::TIME));
-            let (f, t1) = (f?.si(), t1?.si());
-            if !positive(r, "rise_time", t1) {
+            let (force, rise_time) = (f?.si(), t1?.si());
+            if !positive(r, "rise_time", rise_time) {
                 return None;
             }
-            Excitation {
-                segments: vec![lin(0.0, 0.0, f / t1), lin(t1, f, 0.0)],
-                end: t1,
-                level: Some(f),
-                pulse_end: Some(t1),
-                final_force: Some(f),
-                ..base
-            }
+            Named::RampHold { force, rise_time }
         }
         "rectangular_pulse" | "half_sine_pulse" => {
             let (f, td) = (need("force", force_dim), need("duration", Dimension::TIME));
-            let (f, td) = (f?.si(), td?.si());
-            if !positive(r, "duration", td) {
+            let (force, duration) = (f?.si(), td?.si());
+            if !positive(r, "duration", duration) {
                 return None;
             }
-            let first = if kind == "rectangular_pulse" {
-                lin(0.0, f, 0.0)
+            if kind == "rectangular_pulse" {
+                Named::RectangularPulse { force, duration }
             } else {
-                Segment {
-                    start: 0.0,
-                    forcing: Forcing::Sine {
-                        amplitude: f,
-                        omega: PI / td,
-                    },
-                }
-            };
-            Excitation {
-                segments: vec![first, lin(td, 0.0, 0.0)],
-                end: td,
-                level: Some(f),
-                pulse_end: Some(td),
-                final_force: Some(0.0),
-                ..base
+                Named::HalfSinePulse { force, duration }
             }
         }
         "harmonic" => {
@@ -788,7 +695,7 @@ fn read_excitation(
                 need("force", force_dim),
                 need("frequency", Dimension::FREQUENCY),
             );
-            let (f, freq) = (f?.si(), freq?);
+            let (force, freq) = (f?.si(), freq?);
             if !r.check(
                 "/excitation/frequency",
                 freq.si() >= 0.0,
@@ -797,17 +704,9 @@ fn read_excitation(
             ) {
                 return None;
             }
-            Excitation {
-                segments: vec![Segment {
-                    start: 0.0,
-                    forcing: Forcing::Cosine {
-                        amplitude: f,
-                        omega: freq.si(),
-                        phase: 0.0,
-                    },
-                }],
-                level: Some(f),
-                ..base
+            Named::Harmonic {
+                force,
+                omega: freq.si(),
             }
         }
         "base_acceleration" | "base_velocity" | "base_harmonic" | "base_table" if torsional => {
@@ -818,92 +717,57 @@ fn read_excitation(
             return None;
         }
         "base_acceleration" => {
-            let a0 = need("acceleration", Dimension::ACCELERATION)?.si();
-            let m = mass?;
-            // The equivalent force −m·a0 on the relative coordinate: its static deflection
-            // −m·a0/k is the reference of the load factor.
-            Excitation {
-                segments: vec![lin(0.0, -m * a0, 0.0)],
-                level: Some(-m * a0),
-                base: Some(BaseMotion::Acceleration(a0)),
-                relative: true,
-                ..base
+            let acceleration = need("acceleration", Dimension::ACCELERATION)?.si();
+            Named::BaseAcceleration {
+                acceleration,
+                mass: mass?,
             }
         }
-        "base_velocity" => {
-            let v = need("velocity", Dimension::VELOCITY)?.si();
-            Excitation {
-                segments: vec![lin(0.0, 0.0, 0.0)],
-                base_velocity: Some(v),
-                base: Some(BaseMotion::Velocity(v)),
-                relative: true,
-                ..base
-            }
-        }
+        "base_velocity" => Named::BaseVelocity {
+            velocity: need("velocity", Dimension::VELOCITY)?.si(),
+        },
         "base_harmonic" => {
-            let m = mass?;
-            let w = super::sweep::required_frequency(r, ex, at, "frequency", false)? * TAU;
-            let y = match r.one_of(ex, at, &["amplitude", "acceleration"])? {
+            let mass = mass?;
+            let omega = super::sweep::required_frequency(r, ex, at, "frequency", false)? * TAU;
+            let amplitude = match r.one_of(ex, at, &["amplitude", "acceleration"])? {
                 "amplitude" => r.quantity(ex, at, "amplitude", Dimension::LENGTH)?.si(),
                 _ => {
                     r.quantity(ex, at, "acceleration", Dimension::ACCELERATION)?
                         .si()
-                        / (w * w)
+                        / (omega * omega)
                 }
             };
-            // m·z̈ + c·ż + k·z = −m·ÿ = m·Y·Ω²·sin(Ωt), and ż(0) = ẋ(0) − Y·Ω.
-            let peak_force = m * y * w * w;
-            Excitation {
-                segments: vec![Segment {
-                    start: 0.0,
-                    forcing: Forcing::Sine {
-                        amplitude: peak_force,
-                        omega: w,
-                    },
-                }],
-                level: Some(peak_force),
-                base_velocity: Some(y * w),
-                base: Some(BaseMotion::Sine {
-                    amplitude: y,
-                    omega: w,
-                }),
-                relative: true,
-                ..base
+            Named::BaseHarmonic {
+                amplitude,
+                omega,
+                mass,
             }
         }
         "base_table" => {
-            let m = mass?;
-            let (times, acc) =
+            let mass = mass?;
+            let (times, accelerations) =
                 read_columns(r, ex, ("accelerations", Dimension::ACCELERATION), max_pairs)?;
-            let pieces = linear_pieces(&times, &acc);
-            let segments = pieces
-                .iter()
-                .map(|&(start, a0, s)| lin(start, -m * a0, -m * s))
-                .collect();
-            let solved = Excitation {
-                end: times[times.len() - 1],
-                segments,
-                base: Some(BaseMotion::Table(BaseTable::new(&pieces))),
-                relative: true,
-                ..base
-            };
-            lists = [Some(times), None, Some(acc)];
-            solved
+            Named::BaseTable {
+                times,
+                accelerations,
+                mass,
+            }
         }
         _ => {
             let (times, forces) = read_columns(r, ex, ("forces", force_dim), max_pairs)?;
-            let segments = linear_pieces(&times, &forces)
-                .into_iter()
-                .map(|(start, f0, slope)| lin(start, f0, slope))
-                .collect();
-            let solved = Excitation {
-                end: times[times.len() - 1],
-                segments,
-                ..base
-            };
-            lists = [Some(times), Some(forces), None];
-            solved
+            Named::Table { times, forces }
         }
+    };
+    let solved = named.loading();
+    // The lists of a table, kept for the request as given.
+    let [times, forces, accelerations] = match named {
+        Named::BaseTable {
+            times,
+            accelerations,
+            ..
+        } => [Some(times), None, Some(accelerations)],
+        Named::Table { times, forces } => [Some(times), Some(forces), None],
+        _ => [None, None, None],
     };
     let kind = TYPES.iter().copied().find(|t| *t == kind)?;
     // The scalar fields given, in SI (a frequency in Hz), as the request holds them: read
@@ -915,7 +779,6 @@ fn read_excitation(
         r.quantity(ex, at, key, dim)
             .map(|q| if key == "frequency" { q.hz() } else { q.si() })
     };
-    let [times, forces, accelerations] = lists;
     Some(ExcitationInput {
         r#type: kind,
         force: given("force", force_dim),
@@ -931,21 +794,6 @@ fn read_excitation(
         accelerations,
         solved,
     })
-}
-
-/// (start, value, slope) of each piece of a piecewise-linear table; a repeated time is a jump,
-/// and the last value is held.
-fn linear_pieces(times: &[f64], values: &[f64]) -> Vec<(f64, f64, f64)> {
-    let mut pieces = Vec::with_capacity(times.len());
-    for i in 0..times.len() {
-        let slope = match times.get(i + 1) {
-            Some(&t1) if t1 > times[i] => (values[i + 1] - values[i]) / (t1 - times[i]),
-            Some(_) => continue, // a jump: the next pair starts the next piece
-            None => 0.0,
-        };
-        pieces.push((times[i], values[i], slope));
-    }
-    pieces
 }
 
 /// The `times` of a table and its column of values (`forces` or `accelerations`), checked: as

@@ -546,6 +546,353 @@ fn shortest_period(sys: &Sdof, segments: &[Segment]) -> Option<f64> {
         .reduce(f64::min)
 }
 
+/// A transient's excitation by the name the analyses give it (SI values; ω in rad/s).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Named {
+    /// F0 from t = 0 (e.g. the weight).
+    Step {
+        /// F0.
+        force: f64,
+    },
+    /// rate·t.
+    Ramp {
+        /// The rate, N/s.
+        rate: f64,
+    },
+    /// F0·t/t1 until t1, then F0.
+    RampHold {
+        /// F0.
+        force: f64,
+        /// t1 > 0.
+        rise_time: f64,
+    },
+    /// F0 on [0, td), then 0.
+    RectangularPulse {
+        /// F0.
+        force: f64,
+        /// td > 0.
+        duration: f64,
+    },
+    /// F0·sin(πt/td) on [0, td], then 0.
+    HalfSinePulse {
+        /// F0.
+        force: f64,
+        /// td > 0.
+        duration: f64,
+    },
+    /// F0·cos(Ωt) from t = 0.
+    Harmonic {
+        /// F0.
+        force: f64,
+        /// Ω ≥ 0.
+        omega: f64,
+    },
+    /// A constant base acceleration a0 from t = 0: the force −m·a0 on the relative coordinate.
+    BaseAcceleration {
+        /// a0.
+        acceleration: f64,
+        /// m.
+        mass: f64,
+    },
+    /// A base that starts to move at v0 at t = 0 (a tow line that snags).
+    BaseVelocity {
+        /// v0.
+        velocity: f64,
+    },
+    /// Base motion y = Y·sin(Ωt) from t = 0: the force m·Y·Ω²·sin(Ωt) on the relative
+    /// coordinate, and ż(0) = ẋ(0) − Y·Ω.
+    BaseHarmonic {
+        /// Y.
+        amplitude: f64,
+        /// Ω > 0.
+        omega: f64,
+        /// m.
+        mass: f64,
+    },
+    /// A tabulated base acceleration, piecewise linear (a repeated time is a jump).
+    BaseTable {
+        /// From 0, not decreasing.
+        times: Vec<f64>,
+        /// As many as the times.
+        accelerations: Vec<f64>,
+        /// m.
+        mass: f64,
+    },
+    /// A tabulated force, piecewise linear (a repeated time is a jump), held after the last.
+    Table {
+        /// From 0, not decreasing.
+        times: Vec<f64>,
+        /// As many as the times.
+        forces: Vec<f64>,
+    },
+}
+
+/// An excitation as the exact solution takes it, and what an answer reports of it.
+#[derive(Debug, Clone)]
+pub struct Loading {
+    /// The pieces of the force.
+    pub segments: Vec<Segment>,
+    /// When the excitation's own shape ends (pulse, rise, table), s; 0 for a steady one.
+    pub end: f64,
+    /// F0, when the excitation has a level (the reference of the load factor).
+    pub level: Option<f64>,
+    /// The end of a pulse or rise, to report the state there.
+    pub pulse_end: Option<f64>,
+    /// The force that holds once the shape has ended (0 after a pulse, F0 after a rise): the
+    /// residual vibration is about its rest position.
+    pub final_force: Option<f64>,
+    /// For base motion, the base's velocity at t = 0⁺ (the relative velocity drops by it).
+    pub base_velocity: Option<f64>,
+    /// The base's motion, for the absolute motion of the mass.
+    pub base: Option<BaseMotion>,
+    /// Whether the coordinate is relative to a moving base.
+    pub relative: bool,
+}
+
+fn linear(start: f64, f0: f64, slope: f64) -> Segment {
+    Segment {
+        start,
+        forcing: Forcing::Linear { f0, slope },
+    }
+}
+
+/// (start, value, slope) of each piece of a piecewise-linear table; a repeated time is a jump,
+/// and the last value is held.
+pub fn linear_pieces(times: &[f64], values: &[f64]) -> Vec<(f64, f64, f64)> {
+    let mut pieces = Vec::with_capacity(times.len());
+    for (i, (&t, &v)) in times.iter().zip(values).enumerate() {
+        let slope = match (times.get(i + 1), values.get(i + 1)) {
+            (Some(&t1), Some(&v1)) if t1 > t => (v1 - v) / (t1 - t),
+            (Some(_), _) => continue, // a jump: the next pair starts the next piece
+            (None, _) => 0.0,
+        };
+        pieces.push((t, v, slope));
+    }
+    pieces
+}
+
+impl Named {
+    /// The pieces of the force and what an answer reports of the excitation.
+    pub fn loading(&self) -> Loading {
+        let base = Loading {
+            segments: Vec::new(),
+            end: 0.0,
+            level: None,
+            pulse_end: None,
+            final_force: None,
+            base_velocity: None,
+            base: None,
+            relative: false,
+        };
+        match *self {
+            Named::Step { force } => Loading {
+                segments: vec![linear(0.0, force, 0.0)],
+                level: Some(force),
+                ..base
+            },
+            Named::Ramp { rate } => Loading {
+                segments: vec![linear(0.0, 0.0, rate)],
+                ..base
+            },
+            Named::RampHold { force, rise_time } => Loading {
+                segments: vec![
+                    linear(0.0, 0.0, force / rise_time),
+                    linear(rise_time, force, 0.0),
+                ],
+                end: rise_time,
+                level: Some(force),
+                pulse_end: Some(rise_time),
+                final_force: Some(force),
+                ..base
+            },
+            Named::RectangularPulse { force, duration }
+            | Named::HalfSinePulse { force, duration } => {
+                let first = if matches!(self, Named::RectangularPulse { .. }) {
+                    linear(0.0, force, 0.0)
+                } else {
+                    Segment {
+                        start: 0.0,
+                        forcing: Forcing::Sine {
+                            amplitude: force,
+                            omega: std::f64::consts::PI / duration,
+                        },
+                    }
+                };
+                Loading {
+                    segments: vec![first, linear(duration, 0.0, 0.0)],
+                    end: duration,
+                    level: Some(force),
+                    pulse_end: Some(duration),
+                    final_force: Some(0.0),
+                    ..base
+                }
+            }
+            Named::Harmonic { force, omega } => Loading {
+                segments: vec![Segment {
+                    start: 0.0,
+                    forcing: Forcing::Cosine {
+                        amplitude: force,
+                        omega,
+                        phase: 0.0,
+                    },
+                }],
+                level: Some(force),
+                ..base
+            },
+            Named::BaseAcceleration { acceleration, mass } => Loading {
+                // The equivalent force −m·a0 on the relative coordinate: its static
+                // deflection −m·a0/k is the reference of the load factor.
+                segments: vec![linear(0.0, -mass * acceleration, 0.0)],
+                level: Some(-mass * acceleration),
+                base: Some(BaseMotion::Acceleration(acceleration)),
+                relative: true,
+                ..base
+            },
+            Named::BaseVelocity { velocity } => Loading {
+                segments: vec![linear(0.0, 0.0, 0.0)],
+                base_velocity: Some(velocity),
+                base: Some(BaseMotion::Velocity(velocity)),
+                relative: true,
+                ..base
+            },
+            Named::BaseHarmonic {
+                amplitude,
+                omega,
+                mass,
+            } => {
+                // m·z̈ + c·ż + k·z = −m·ÿ = m·Y·Ω²·sin(Ωt), and ż(0) = ẋ(0) − Y·Ω.
+                let peak_force = mass * amplitude * omega * omega;
+                Loading {
+                    segments: vec![Segment {
+                        start: 0.0,
+                        forcing: Forcing::Sine {
+                            amplitude: peak_force,
+                            omega,
+                        },
+                    }],
+                    level: Some(peak_force),
+                    base_velocity: Some(amplitude * omega),
+                    base: Some(BaseMotion::Sine { amplitude, omega }),
+                    relative: true,
+                    ..base
+                }
+            }
+            Named::BaseTable {
+                ref times,
+                ref accelerations,
+                mass,
+            } => {
+                let pieces = linear_pieces(times, accelerations);
+                Loading {
+                    end: times.last().copied().unwrap_or(0.0),
+                    segments: pieces
+                        .iter()
+                        .map(|&(start, a0, slope)| linear(start, -mass * a0, -mass * slope))
+                        .collect(),
+                    base: Some(BaseMotion::Table(BaseTable::new(&pieces))),
+                    relative: true,
+                    ..base
+                }
+            }
+            Named::Table {
+                ref times,
+                ref forces,
+            } => Loading {
+                end: times.last().copied().unwrap_or(0.0),
+                segments: linear_pieces(times, forces)
+                    .into_iter()
+                    .map(|(start, f0, slope)| linear(start, f0, slope))
+                    .collect(),
+                ..base
+            },
+        }
+    }
+}
+
+impl Loading {
+    /// The window after the excitation's own shape when none is given: five damped periods or
+    /// time constants of the system's free motion, or five periods of a steady harmonic force,
+    /// whichever is longer.
+    pub fn default_window(&self, sys: &Sdof) -> Result<f64, SolverError> {
+        let free_window = sys.free_motion(0.0, 0.0)?.default_duration();
+        let forcing_window = self
+            .segments
+            .iter()
+            .filter_map(|s| match s.forcing {
+                Forcing::Cosine { omega, .. } | Forcing::Sine { omega, .. }
+                    if self.pulse_end.is_none() && omega > 0.0 =>
+                {
+                    Some(5.0 * std::f64::consts::TAU / omega)
+                }
+                _ => None,
+            })
+            .fold(0.0, f64::max);
+        Ok(free_window.max(forcing_window))
+    }
+
+    /// The amplitude of the free vibration left once a pulse or a rise has ended, measured
+    /// there about the rest position the final force holds (0 after a pulse, F0/k after a
+    /// rise): √(u² + ((ẋ + ζωn·u)/ωd)²), u = x − x_rest; `None` for other excitations or a
+    /// system that does not oscillate.
+    pub fn residual_amplitude(&self, sys: &Sdof, motion: &Transient) -> Option<f64> {
+        let (_, _, k) = motion.coefficients();
+        let rest = self.final_force? / k;
+        let (wd, t) = (sys.damped_natural_frequency()?, self.pulse_end?);
+        let s = motion.at(t);
+        let u = s.displacement - rest;
+        Some(u.hypot((s.velocity + sys.decay_rate() * u) / wd))
+    }
+}
+
+#[cfg(test)]
+mod named {
+    use super::*;
+    use crate::solver::{Damper, Spring};
+
+    /// A named pulse and the table that draws the same force give the same motion.
+    #[test]
+    fn a_named_pulse_is_its_table() {
+        let sys = Sdof::new(Some(10.0), Spring::Stiffness(4e4), Damper::Ratio(0.05))
+            .expect("a valid system");
+        let named = Named::RectangularPulse {
+            force: 1e3,
+            duration: 0.02,
+        }
+        .loading();
+        let table = Named::Table {
+            times: vec![0.0, 0.02, 0.02],
+            forces: vec![1e3, 1e3, 0.0],
+        }
+        .loading();
+        let a = Transient::new(&sys, 0.0, 0.0, &named.segments).expect("a transient");
+        let b = Transient::new(&sys, 0.0, 0.0, &table.segments).expect("a transient");
+        for t in [0.005, 0.02, 0.1, 0.3] {
+            let (x, y) = (a.at(t).displacement, b.at(t).displacement);
+            assert!(
+                (x - y).abs() <= 1e-12 * x.abs().max(1e-9),
+                "t = {t}: {x} vs {y}"
+            );
+        }
+        assert_eq!(named.pulse_end, Some(0.02));
+        assert_eq!(table.end, 0.02);
+        assert_eq!(
+            linear_pieces(&[0.0, 1.0, 1.0], &[0.0, 2.0, 0.0]),
+            vec![(0.0, 0.0, 2.0), (1.0, 0.0, 0.0)]
+        );
+        // After a rectangular pulse the mass rings about 0 with the amplitude of its state.
+        let residual = named.residual_amplitude(&sys, &a).expect("it oscillates");
+        let s = a.at(0.02);
+        let (wd, decay) = (
+            sys.damped_natural_frequency().expect("underdamped"),
+            sys.decay_rate(),
+        );
+        let expected = s
+            .displacement
+            .hypot((s.velocity + decay * s.displacement) / wd);
+        assert!((residual - expected).abs() <= 1e-15 * expected);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::super::reference::close;
