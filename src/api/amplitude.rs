@@ -3,13 +3,12 @@
 //! The request type is documented and read as one struct: the reader fills it, the answer
 //! uses it (the shape every analysis is moving to).
 
+use super::Ctx;
 use super::analysis::{self, Analysis};
 use super::error::{ApiError, ErrorResponses};
-use super::format::Format;
 use super::input::{JsonBody, Qty, Reader, schema_fields};
 use super::names::name_set;
 use super::sweep::required_frequency;
-use super::{Ctx, Slot, json_response};
 use crate::solver::harmonic::{
     ACCELERATION_REFERENCE, Kinematic, Measure, VELOCITY_REFERENCE, level_db, sinusoid_peaks,
 };
@@ -188,11 +187,9 @@ impl Analysis for AmplitudeConversions {
         1
     }
 
-    fn answer(
-        request: AmplitudeConversionRequest,
-        _: Format,
-        _: Slot,
-    ) -> Result<Response, ApiError> {
+    type Answer = AmplitudeConversionResponse;
+
+    fn solve(request: AmplitudeConversionRequest) -> Result<AmplitudeConversionResponse, ApiError> {
         // The one amplitude given (the reader has checked that there is exactly one).
         let given = [
             (Kinematic::Displacement, request.displacement),
@@ -209,7 +206,7 @@ impl Analysis for AmplitudeConversions {
         };
         let omega = TAU * request.frequency;
         let [x, v, a] = sinusoid_peaks(omega, which, request.measure.peak_of(value));
-        json_response(&AmplitudeConversionResponse {
+        Ok(AmplitudeConversionResponse {
             frequency_hz: request.frequency,
             displacement: Measures::of(x),
             velocity: Measures::of(v),

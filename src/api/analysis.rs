@@ -11,9 +11,11 @@
 //!                            pool or heavy slot; cancelled with its client), A::answer
 //! ```
 
+use super::csv::Table;
 use super::error::ApiError;
 use super::format::Format;
 use super::input::{JsonBody, Reader};
+use super::plot::{Figure, svg_response};
 use super::query::QueryRequest;
 use super::{Ctx, Slot};
 use axum::response::Response;
@@ -32,6 +34,8 @@ pub trait Analysis: Send + Sync + 'static {
     /// What the playground adds to the example to draw a useful plot (a sweep, more samples),
     /// as query parameters; in the spec as the operation's `x-plot-defaults`.
     const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[];
+    /// Why a request of it may have no table or figure, for the 406.
+    const NO_TABLE: &'static str = "this request has no series or sweep";
     /// The request as read: typed and valid.
     type Request: Send + 'static;
     /// The names of the request's top-level fields (unknown ones are errors).
@@ -42,9 +46,23 @@ pub trait Analysis: Send + Sync + 'static {
     /// What answering costs, in points (samples, sweep values, evaluations): estimated from
     /// all the inputs before any work starts.
     fn cost(request: &Self::Request) -> u64;
-    /// The answer in `format` (JSON, or CSV or SVG when [`Self::TABLES`]), written into `slot`
-    /// when it is streamed.
-    fn answer(request: Self::Request, format: Format, slot: Slot) -> Result<Response, ApiError>;
+    /// The answer to a request.
+    type Answer: serde::Serialize + Send + 'static;
+    /// Computes the answer (the solver's work).
+    fn solve(request: Self::Request) -> Result<Self::Answer, ApiError>;
+    /// The answer as a table (CSV); `None` when it has no series or sweep (a forced response
+    /// at one frequency).
+    fn table(_answer: Self::Answer) -> Option<Table> {
+        None
+    }
+    /// The answer drawn (SVG); `None` as for [`Self::table`].
+    fn figure(_answer: &Self::Answer) -> Option<Figure<'_>> {
+        None
+    }
+    /// The answer as JSON (a large series may be streamed into `slot`).
+    fn json(answer: Self::Answer, _slot: Slot) -> Result<Response, ApiError> {
+        super::json_response(&answer)
+    }
 }
 
 /// Answers an analysis's request, given as the JSON value of its body.
@@ -74,9 +92,17 @@ pub async fn answer<A: Analysis>(body: Value, mut ctx: Ctx) -> Result<Response, 
         );
         return Err(ApiError::internal());
     };
-    let format = ctx.format;
+    let (format, stream_from) = (ctx.format, ctx.limits.heavy_threshold as usize);
     ctx.run(A::cost(&request), move |slot| {
-        A::answer(request, format, slot)
+        let answer = A::solve(request)?;
+        let none = || super::csv::nothing_to_show(format, A::NO_TABLE);
+        match format {
+            Format::Json => A::json(answer, slot),
+            Format::Svg => A::figure(&answer).map_or_else(|| Err(none()), |f| svg_response(&f)),
+            Format::Csv => {
+                A::table(answer).map_or_else(|| Err(none()), |t| t.response(slot, stream_from))
+            }
+        }
     })
     .await
 }

@@ -1,16 +1,14 @@
 //! `POST /v1/balancing-limit`: how well must the rotor be balanced?
 
+use super::Ctx;
 use super::analysis::{self, Analysis};
 use super::error::{ApiError, ErrorResponses};
-use super::format::Format;
 use super::input::{JsonBody, Qty, Reader, present, schema_fields, show};
-use super::json_response;
 use super::rotating_imbalance::require_mass;
 use super::sweep::{required_frequency, required_positive};
 use super::system::{
     Accept, Properties, SystemInput, natural_frequency_of, read_system_input, require_translational,
 };
-use super::{Ctx, Slot};
 use crate::solver::Param;
 use crate::solver::balancing::{
     ISO_GRADES, api_tolerance, iso_permissible_unbalance, required_grade,
@@ -273,7 +271,9 @@ impl Analysis for BalancingLimit {
         1
     }
 
-    fn answer(request: BalancingLimitRequest, _: Format, _: Slot) -> Result<Response, ApiError> {
+    type Answer = BalancingLimitResponse;
+
+    fn solve(request: BalancingLimitRequest) -> Result<BalancingLimitResponse, ApiError> {
         let BalancingLimitRequest {
             system: SystemInput { sdof: sys, .. },
             frequency: hz,
@@ -303,7 +303,7 @@ impl Analysis for BalancingLimit {
             meets_limit: u <= max_u,
         };
         let quality = rotor.map(|m| max_u / m * w * 1e3);
-        json_response(&BalancingLimitResponse {
+        Ok(BalancingLimitResponse {
             properties: Properties::from(&sys),
             frequency_ratio: ratio,
             amplification: gain,

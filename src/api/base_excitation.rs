@@ -1,17 +1,17 @@
 //! `POST /v1/base-excitation`: steady state under harmonic base motion y = Y·cos(Ωt).
 
+use super::Ctx;
 use super::analysis::{self, Analysis};
-use super::csv::{Column, csv_response};
+use super::csv::{Cells, Table};
 use super::error::{ApiError, ErrorResponses};
-use super::format::Format;
-use super::format::sweep_answer;
 use super::input::{JsonBody, Qty, Reader, schema_fields};
-use super::plot::{Curves, Figure, Values, short, svg_response, system_caption};
-use super::sweep::{Spacing, Sweep, SweepInput, read_sweep, required_frequency, required_positive};
+use super::plot::{Curves, Figure, Values, short, system_caption};
+use super::sweep::{
+    Spacing, Sweep, SweepInput, SweepPlot, read_sweep, required_frequency, required_positive,
+};
 use super::system::{
     Accept, Properties, SystemInput, natural_frequency_of, read_system_input, require_translational,
 };
-use super::{Ctx, Slot};
 use crate::solver::Param;
 use crate::solver::Sdof;
 use crate::solver::harmonic::{
@@ -227,6 +227,10 @@ pub struct BaseExcitationResponse {
     pub sweep: Option<BaseSweep>,
     /// The damping range for the limit; `null` when none was given.
     pub limit: Option<BaseLimit>,
+    /// What the figure needs besides the answer: the system and the sweep's spacing.
+    #[serde(skip)]
+    #[schema(ignore)]
+    pub plot: SweepPlot,
 }
 
 /// A limit on the mass's motion as the solution takes it.
@@ -265,6 +269,7 @@ pub struct BaseExcitation;
 impl Analysis for BaseExcitation {
     const NAME: &'static str = "base-excitation";
     const TABLES: bool = true;
+    const NO_TABLE: &'static str = "this request has no sweep";
     const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[
         ("sweep.from", "1 Hz"),
         ("sweep.to", "200 Hz"),
@@ -304,11 +309,9 @@ impl Analysis for BaseExcitation {
         request.sweep.as_ref().map_or(1, |s| s.points)
     }
 
-    fn answer(
-        request: BaseExcitationRequest,
-        format: Format,
-        _: Slot,
-    ) -> Result<Response, ApiError> {
+    type Answer = BaseExcitationResponse;
+
+    fn solve(request: BaseExcitationRequest) -> Result<BaseExcitationResponse, ApiError> {
         // A log sweep is drawn on log axes.
         let log = request.sweep.is_some_and(|s| s.spacing == Spacing::Log);
         let BaseExcitationRequest {
@@ -324,41 +327,44 @@ impl Analysis for BaseExcitation {
         } else {
             "base/frequency"
         };
-        let answer = solve(
-            &sys,
+        solve(
+            SweepPlot { sys, log },
             wn,
             y,
             hz,
             frequency_field,
             sweep.map(|s| s.sweep()),
             limit.map(|l| l.limit),
-        )?;
-        sweep_answer(
-            format,
-            &answer,
-            answer.sweep.as_ref(),
-            |sw| svg_response(&figure(&sys, &answer, sw, log)),
-            |sw| {
-                csv_response(
-                    &[
-                        "frequency_hz",
-                        "frequency_ratio",
-                        "transmissibility",
-                        "absolute_amplitude_m",
-                        "relative_amplitude_m",
-                        "phase_lag_deg",
-                    ],
-                    &[
-                        Column::Numbers(&sw.frequency_hz),
-                        Column::Numbers(&sw.frequency_ratio),
-                        Column::Optional(&sw.transmissibility),
-                        Column::Optional(&sw.absolute_amplitude),
-                        Column::Optional(&sw.relative_amplitude),
-                        Column::Numbers(&sw.phase_lag_deg),
-                    ],
-                )
-            },
         )
+    }
+
+    fn table(answer: BaseExcitationResponse) -> Option<Table> {
+        let torsional = answer.plot.sys.is_torsional();
+        let _ = torsional;
+        let sw = answer.sweep?;
+        Some(Table {
+            header: vec![
+                "frequency_hz",
+                "frequency_ratio",
+                "transmissibility",
+                "absolute_amplitude_m",
+                "relative_amplitude_m",
+                "phase_lag_deg",
+            ],
+            columns: vec![
+                Cells::Numbers(sw.frequency_hz),
+                Cells::Numbers(sw.frequency_ratio),
+                Cells::Optional(sw.transmissibility),
+                Cells::Optional(sw.absolute_amplitude),
+                Cells::Optional(sw.relative_amplitude),
+                Cells::Numbers(sw.phase_lag_deg),
+            ],
+        })
+    }
+
+    fn figure(answer: &BaseExcitationResponse) -> Option<Figure<'_>> {
+        let sw = answer.sweep.as_ref()?;
+        Some(figure(&answer.plot.sys, answer, sw, answer.plot.log))
     }
 }
 
@@ -508,7 +514,7 @@ fn read_limit(r: &mut Reader, map: &Map<String, Value>, hz: Option<f64>) -> Opti
 }
 
 fn solve(
-    sys: &Sdof,
+    plot: SweepPlot,
     wn: f64,
     y: f64,
     hz: f64,
@@ -516,6 +522,7 @@ fn solve(
     sweep: Option<Sweep>,
     limit: Option<Limit>,
 ) -> Result<BaseExcitationResponse, ApiError> {
+    let sys = &plot.sys;
     let zeta = sys.damping_ratio().unwrap_or(0.0);
     let w = TAU * hz;
     let r = w / wn;
@@ -576,8 +583,9 @@ fn solve(
             damping_max: range.and_then(|(_, hi)| hi).zip(cc).map(|(hi, cc)| hi * cc),
         }
     });
+    let properties = Properties::from(sys);
     Ok(BaseExcitationResponse {
-        properties: Properties::from(sys),
+        properties,
         response,
         resonance: BaseResonance {
             frequency_ratio: rr,
@@ -587,5 +595,6 @@ fn solve(
         isolation_frequency_ratio: SQRT_2,
         sweep,
         limit,
+        plot,
     })
 }

@@ -61,6 +61,54 @@ pub fn write_csv(out: &mut impl Write, header: &[&str], columns: &[Column]) -> s
     Ok(())
 }
 
+/// A column of an answer's table, owned (so that a large table can be streamed).
+pub enum Cells {
+    /// Numbers.
+    Numbers(Vec<f64>),
+    /// Numbers that may be missing (empty cells).
+    Optional(Vec<Option<f64>>),
+    /// Words.
+    Words(Vec<&'static str>),
+}
+
+impl Cells {
+    fn column(&self) -> Column<'_> {
+        match self {
+            Cells::Numbers(v) => Column::Numbers(v),
+            Cells::Optional(v) => Column::Optional(v),
+            Cells::Words(v) => Column::Words(v),
+        }
+    }
+}
+
+/// An answer as a table: one header row whose names carry their units, then its columns.
+pub struct Table {
+    /// The column names, with units (`time_s`, `displacement_m`).
+    pub header: Vec<&'static str>,
+    /// The columns, of one length.
+    pub columns: Vec<Cells>,
+}
+
+impl Table {
+    /// The CSV answer: built in memory when small, streamed from `stream_from` rows on.
+    pub fn response(self, slot: Slot, stream_from: usize) -> Result<Response, ApiError> {
+        let rows = self
+            .columns
+            .iter()
+            .map(|c| c.column().len())
+            .min()
+            .unwrap_or(0);
+        if rows < stream_from {
+            let columns: Vec<Column> = self.columns.iter().map(Cells::column).collect();
+            return csv_response(&self.header, &columns);
+        }
+        Ok(stream_body(slot, TEXT_CSV, move |out| {
+            let columns: Vec<Column> = self.columns.iter().map(Cells::column).collect();
+            write_csv(out, &self.header, &columns)
+        }))
+    }
+}
+
 /// A CSV answer, built in memory (small tables).
 pub fn csv_response(header: &[&str], columns: &[Column]) -> Result<Response, ApiError> {
     let mut body = Vec::with_capacity(4096);
@@ -70,14 +118,6 @@ pub fn csv_response(header: &[&str], columns: &[Column]) -> Result<Response, Api
         body,
     )
         .into_response())
-}
-
-/// A CSV answer streamed from owned columns (large series).
-pub fn csv_stream(slot: Slot, header: Vec<&'static str>, columns: Vec<Vec<f64>>) -> Response {
-    stream_body(slot, TEXT_CSV, move |out| {
-        let cols: Vec<Column> = columns.iter().map(|c| Column::Numbers(c)).collect();
-        write_csv(out, &header, &cols)
-    })
 }
 
 /// 406: CSV or SVG was asked for, but this answer has no series or sweep.

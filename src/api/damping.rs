@@ -1,12 +1,10 @@
 //! `POST /v1/damping-conversions`: every measure of viscous damping from any one of them.
 
+use super::Ctx;
 use super::analysis::{self, Analysis};
 use super::error::{ApiError, ErrorResponses};
-use super::format::Format;
 use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields, show};
-use super::json_response;
 use super::system::{Accept, Properties, SystemInput, read_system, require_translational};
-use super::{Ctx, Slot};
 use crate::solver::damping::{Measure, damping_ratio, measures};
 use crate::solver::{Damper, Sdof, Spring};
 use crate::units::{Dimension, Quantity};
@@ -247,7 +245,9 @@ impl Analysis for DampingConversions {
         1
     }
 
-    fn answer(request: DampingConversionRequest, _: Format, _: Slot) -> Result<Response, ApiError> {
+    type Answer = DampingConversionResponse;
+
+    fn solve(request: DampingConversionRequest) -> Result<DampingConversionResponse, ApiError> {
         let DampingConversionRequest {
             measure,
             system,
@@ -267,7 +267,7 @@ impl Analysis for DampingConversions {
                 .and_then(|s| s.natural_frequency())
                 .map(|w| w / TAU)
         });
-        json_response(&DampingConversionResponse {
+        Ok(DampingConversionResponse {
             damping_ratio: m.damping_ratio,
             percent_critical: m.percent_critical,
             log_decrement: m.log_decrement,

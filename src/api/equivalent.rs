@@ -1,12 +1,10 @@
 //! `POST /v1/equivalent-system`: a system from its parts.
 
+use super::Ctx;
 use super::analysis::{self, Analysis};
 use super::error::{ApiError, ErrorResponses};
-use super::format::Format;
 use super::input::{JsonBody, Qty, Reader, kind, pointer, present, schema_fields};
-use super::json_response;
 use super::sweep::required_positive;
-use super::{Ctx, Slot};
 use crate::solver::equivalent::{
     Beam, beam_mass_fraction, beam_stiffness, compound_pendulum_stiffness, disc_inertia,
     helical_spring_stiffness, parallel, pendulum_frequency, pulley_stiffness, rod_stiffness,
@@ -389,7 +387,9 @@ impl Analysis for EquivalentSystem {
         1
     }
 
-    fn answer(request: EquivalentRequest, _: Format, _: Slot) -> Result<Response, ApiError> {
+    type Answer = EquivalentResponse;
+
+    fn solve(request: EquivalentRequest) -> Result<EquivalentResponse, ApiError> {
         let ValidEquivalent {
             torsional,
             k,
@@ -397,7 +397,7 @@ impl Analysis for EquivalentSystem {
             f_hz,
             wn,
         } = request.found;
-        json_response(&EquivalentResponse {
+        Ok(EquivalentResponse {
             kind: if torsional {
                 "torsional"
             } else {

@@ -1,19 +1,19 @@
 //! `POST /v1/forced-response`: steady state under a harmonic force F0·cos(Ωt).
 
+use super::Ctx;
 use super::analysis::{self, Analysis};
-use super::csv::{Column, csv_response};
+use super::csv::{Cells, Table};
 use super::error::{ApiError, ErrorResponses};
-use super::format::Format;
-use super::format::sweep_answer;
 use super::input::{JsonBody, Qty, Reader, present, schema_fields};
-use super::plot::{Curves, Values, short, svg_response, system_caption};
+use super::plot::Figure;
+use super::plot::{Curves, Values, short, system_caption};
 use super::sweep::{
-    Spacing, Sweep, SweepInput, read_sweep, required_child, required_frequency, required_positive,
+    Spacing, Sweep, SweepInput, SweepPlot, read_sweep, required_child, required_frequency,
+    required_positive,
 };
 use super::system::{
     Accept, Properties, SystemInput, load_dimensions, natural_frequency_of, read_system_input,
 };
-use super::{Ctx, Slot};
 use crate::solver::Param;
 use crate::solver::Sdof;
 use crate::solver::harmonic::{
@@ -200,6 +200,10 @@ pub struct ForcedResponseResponse {
     pub sweep: Option<ForcedSweep>,
     /// The limit check; `null` when none was given.
     pub limit: Option<ForcedLimit>,
+    /// What the figure needs besides the answer: the system and the sweep's spacing.
+    #[serde(skip)]
+    #[schema(ignore)]
+    pub plot: SweepPlot,
 }
 
 /// Steady-state response to a harmonic force.
@@ -228,6 +232,7 @@ pub struct ForcedResponse;
 impl Analysis for ForcedResponse {
     const NAME: &'static str = "forced-response";
     const TABLES: bool = true;
+    const NO_TABLE: &'static str = "this request has no sweep";
     const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[
         ("sweep.from", "0.1 Hz"),
         ("sweep.to", "10 Hz"),
@@ -306,11 +311,9 @@ impl Analysis for ForcedResponse {
         request.sweep.as_ref().map_or(1, |s| s.points)
     }
 
-    fn answer(
-        request: ForcedResponseRequest,
-        format: Format,
-        _: Slot,
-    ) -> Result<Response, ApiError> {
+    type Answer = ForcedResponseResponse;
+
+    fn solve(request: ForcedResponseRequest) -> Result<ForcedResponseResponse, ApiError> {
         // A log sweep is drawn on log axes.
         let log = request.sweep.is_some_and(|s| s.spacing == Spacing::Log);
         let ForcedResponseRequest {
@@ -321,43 +324,45 @@ impl Analysis for ForcedResponse {
             wn,
         } = request;
         let limit = limit.map(|l| l.amplitude);
-        let answer = solve(
-            &sys,
+        solve(
+            SweepPlot { sys, log },
             wn,
             force.amplitude,
             force.frequency,
             sweep.map(|s| s.sweep()),
             limit,
-        )?;
-        sweep_answer(
-            format,
-            &answer,
-            answer.sweep.as_ref(),
-            |sw| svg_response(&curves(&sys, &answer, sw, log).figure()),
-            |sw| {
-                let torsional = sys.is_torsional();
-                csv_response(
-                    &[
-                        "frequency_hz",
-                        "frequency_ratio",
-                        "amplification",
-                        if torsional {
-                            "amplitude_rad"
-                        } else {
-                            "amplitude_m"
-                        },
-                        "phase_lag_deg",
-                    ],
-                    &[
-                        Column::Numbers(&sw.frequency_hz),
-                        Column::Numbers(&sw.frequency_ratio),
-                        Column::Optional(&sw.amplification),
-                        Column::Optional(&sw.amplitude),
-                        Column::Numbers(&sw.phase_lag_deg),
-                    ],
-                )
-            },
         )
+    }
+
+    fn table(answer: ForcedResponseResponse) -> Option<Table> {
+        let torsional = answer.plot.sys.is_torsional();
+        let _ = torsional;
+        let sw = answer.sweep?;
+        Some(Table {
+            header: vec![
+                "frequency_hz",
+                "frequency_ratio",
+                "amplification",
+                if torsional {
+                    "amplitude_rad"
+                } else {
+                    "amplitude_m"
+                },
+                "phase_lag_deg",
+            ],
+            columns: vec![
+                Cells::Numbers(sw.frequency_hz),
+                Cells::Numbers(sw.frequency_ratio),
+                Cells::Optional(sw.amplification),
+                Cells::Optional(sw.amplitude),
+                Cells::Numbers(sw.phase_lag_deg),
+            ],
+        })
+    }
+
+    fn figure(answer: &ForcedResponseResponse) -> Option<Figure<'_>> {
+        let sw = answer.sweep.as_ref()?;
+        Some(curves(&answer.plot.sys, answer, sw, answer.plot.log).figure())
     }
 }
 
@@ -417,13 +422,14 @@ fn curves<'a>(
 }
 
 fn solve(
-    sys: &Sdof,
+    plot: SweepPlot,
     wn: f64,
     f0: f64,
     freq_hz: Option<f64>,
     sweep: Option<Sweep>,
     limit: Option<f64>,
 ) -> Result<ForcedResponseResponse, ApiError> {
+    let sys = &plot.sys;
     let zeta = sys.damping_ratio().unwrap_or(0.0);
     let x_static = sys.stiffness().map(|k| f0 / k);
     let response = freq_hz
@@ -491,12 +497,14 @@ fn solve(
         }
         _ => None,
     };
+    let properties = Properties::from(sys);
     Ok(ForcedResponseResponse {
-        properties: Properties::from(sys),
+        properties,
         static_deflection: x_static,
         response,
         resonance,
         sweep,
         limit,
+        plot,
     })
 }

@@ -70,30 +70,6 @@ impl Format {
     }
 }
 
-/// The answer of an analysis whose table is an optional sweep, in the format asked for: the
-/// JSON, or the sweep drawn (`plot`) or tabulated (`table`); a 406 when there is no sweep.
-pub fn sweep_answer<T: serde::Serialize, S>(
-    format: Format,
-    answer: &T,
-    sweep: Option<&S>,
-    plot: impl FnOnce(&S) -> Result<axum::response::Response, super::error::ApiError>,
-    table: impl FnOnce(&S) -> Result<axum::response::Response, super::error::ApiError>,
-) -> Result<axum::response::Response, super::error::ApiError> {
-    if format == Format::Json {
-        return super::json_response(answer);
-    }
-    let Some(sweep) = sweep else {
-        return Err(super::csv::nothing_to_show(
-            format,
-            "this request has no sweep",
-        ));
-    };
-    match format {
-        Format::Svg => plot(sweep),
-        _ => table(sweep),
-    }
-}
-
 /// The q-values of JSON, CSV and SVG in an `Accept` header (0 when absent).
 fn weights(accept: &str) -> (f32, f32, f32) {
     let (mut csv, mut json, mut svg) = (None::<f32>, None::<f32>, None::<f32>);

@@ -2,18 +2,16 @@
 
 use super::Ctx;
 use super::analysis::{self, Analysis};
-use super::csv::{Column, csv_response, csv_stream};
+use super::csv::{Cells, Table};
 use super::error::{ApiError, ErrorResponses};
 use super::finite::first_non_finite;
-use super::format::Format;
 use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields};
-use super::plot::{Figure, short, svg_response, system_caption, time_history};
+use super::plot::{Figure, short, system_caption, time_history};
 use super::system::{Accept, Properties, SystemInput, read_initial, read_system_input};
 use super::{Slot, json_response, stream_json, write_floats};
 use crate::solver::Sdof;
 use crate::solver::free::Series;
 use crate::units::Dimension;
-use axum::response::IntoResponse;
 use axum::response::Response;
 use serde::Serialize;
 use serde_json::{Map, Value};
@@ -216,6 +214,17 @@ impl From<Series> for SeriesOutput {
     }
 }
 
+/// What the figure, the table and a streamed JSON need besides the answer.
+#[derive(Debug, Clone)]
+pub struct FreePlot {
+    /// The system (its caption, its units).
+    pub sys: Sdof,
+    /// The friction force or torque, if any.
+    pub friction: Option<f64>,
+    /// From how many samples the JSON and the CSV are streamed.
+    pub stream_from: usize,
+}
+
 /// Response of `POST /v1/free-response`.
 #[derive(Debug, Serialize, ToSchema)]
 pub struct FreeResponseResponse {
@@ -225,6 +234,11 @@ pub struct FreeResponseResponse {
     pub response: FreeResponseSummary,
     /// The sampled series.
     pub series: SeriesOutput,
+    /// For the figure, the table and the JSON: the system, the friction, and from how many
+    /// samples the answer is streamed.
+    #[serde(skip)]
+    #[schema(ignore)]
+    pub plot: FreePlot,
 }
 
 /// Free vibration from initial conditions.
@@ -284,11 +298,9 @@ impl Analysis for FreeResponse {
         }))
     }
 
-    fn answer(
-        request: FreeResponseRequest,
-        format: Format,
-        slot: Slot,
-    ) -> Result<Response, ApiError> {
+    type Answer = FreeResponseResponse;
+
+    fn solve(request: FreeResponseRequest) -> Result<FreeResponseResponse, ApiError> {
         let FreeResponseRequest {
             system: SystemInput { sdof: sys, .. },
             initial,
@@ -299,41 +311,65 @@ impl Analysis for FreeResponse {
         let (x0, v0) = (initial.displacement, initial.velocity);
         let (duration, points) = (samples.duration, samples.points);
         let friction = friction.map(|f| f.value);
+        let plot = FreePlot {
+            sys: sys.clone(),
+            friction,
+            stream_from,
+        };
         let first_order =
             (sys.wn2() == 0.0 && sys.decay_rate() != 0.0).then(|| 0.5 / sys.decay_rate());
         let motion = sys.free_motion(x0, v0)?;
         if let Some(f) = friction {
-            return with_friction(&sys, x0, v0, f, duration, points, format);
+            return with_friction(plot, x0, v0, f, duration, points);
         }
         let duration = duration.unwrap_or_else(|| motion.default_duration());
         // Sampled in full first: an overflow is a 422 before a byte of the answer is sent.
         let series = motion.sample(duration, points)?;
-        match format {
-            Format::Csv => return Ok(series_csv(slot, &sys, series, points >= stream_from)),
-            Format::Svg => return svg_response(&series_figure(&sys, &series, None)),
-            Format::Json => {}
-        }
         let peak = motion.peak(duration);
         let (amplitude, phase) = motion.amplitude_phase().unzip();
-        let properties = Properties::from(&sys);
-        let response = FreeResponseSummary {
-            amplitude,
-            phase_rad: phase,
-            peak: PeakOutput {
-                displacement: peak.displacement,
-                time_s: peak.time,
+        Ok(FreeResponseResponse {
+            properties: Properties::from(&sys),
+            response: FreeResponseSummary {
+                amplitude,
+                phase_rad: phase,
+                peak: PeakOutput {
+                    displacement: peak.displacement,
+                    time_s: peak.time,
+                },
+                first_order_time_constant_s: first_order,
+                friction: None,
             },
-            first_order_time_constant_s: first_order,
-            friction: None,
-        };
-        if points < stream_from {
-            return json_response(&FreeResponseResponse {
-                properties,
-                response,
-                series: series.into(),
-            });
+            series: series.into(),
+            plot,
+        })
+    }
+
+    fn json(answer: FreeResponseResponse, slot: Slot) -> Result<Response, ApiError> {
+        if answer.series.time_s.len() < answer.plot.stream_from {
+            return json_response(&answer);
         }
-        stream_series(slot, &properties, &response, series)
+        stream_series(slot, &answer.properties, &answer.response, answer.series)
+    }
+
+    fn figure(answer: &FreeResponseResponse) -> Option<Figure<'_>> {
+        Some(series_figure(
+            &answer.plot.sys,
+            &answer.series,
+            answer.plot.friction,
+        ))
+    }
+
+    fn table(answer: FreeResponseResponse) -> Option<Table> {
+        let s = answer.series;
+        Some(Table {
+            header: series_header(&answer.plot.sys),
+            columns: vec![
+                Cells::Numbers(s.time_s),
+                Cells::Numbers(s.displacement),
+                Cells::Numbers(s.velocity),
+                Cells::Numbers(s.acceleration),
+            ],
+        })
     }
 }
 
@@ -373,27 +409,8 @@ fn series_header(sys: &Sdof) -> Vec<&'static str> {
     }
 }
 
-/// The series as CSV: one row per sample, streamed when large.
-fn series_csv(slot: Slot, sys: &Sdof, s: Series, stream: bool) -> Response {
-    let header = series_header(sys);
-    if stream {
-        return csv_stream(
-            slot,
-            header,
-            vec![s.time, s.displacement, s.velocity, s.acceleration],
-        );
-    }
-    let columns = [
-        Column::Numbers(&s.time),
-        Column::Numbers(&s.displacement),
-        Column::Numbers(&s.velocity),
-        Column::Numbers(&s.acceleration),
-    ];
-    csv_response(&header, &columns).unwrap_or_else(IntoResponse::into_response)
-}
-
 /// The series' plot: displacement and velocity against time.
-fn series_figure<'a>(sys: &Sdof, s: &'a Series, friction: Option<f64>) -> Figure<'a> {
+fn series_figure<'a>(sys: &Sdof, s: &'a SeriesOutput, friction: Option<f64>) -> Figure<'a> {
     let (x, v) = if sys.is_torsional() {
         ("angle [rad]", "angular velocity [rad/s]")
     } else {
@@ -414,7 +431,7 @@ fn series_figure<'a>(sys: &Sdof, s: &'a Series, friction: Option<f64>) -> Figure
     };
     time_history(
         title,
-        &s.time,
+        &s.time_s,
         vec![
             (x, "displacement", &s.displacement),
             (v, "velocity", &s.velocity),
@@ -428,7 +445,7 @@ fn stream_series(
     slot: Slot,
     properties: &Properties,
     response: &FreeResponseSummary,
-    series: Series,
+    series: SeriesOutput,
 ) -> Result<Response, ApiError> {
     let head = (
         serde_json::to_vec(properties).map_err(|_| ApiError::internal())?,
@@ -446,7 +463,7 @@ fn stream_series(
         out.write_all(b",\"response\":")?;
         out.write_all(&head.1)?;
         out.write_all(b",\"series\":{\"time_s\":")?;
-        write_floats(out, &series.time)?;
+        write_floats(out, &series.time_s)?;
         out.write_all(b",\"displacement\":")?;
         write_floats(out, &series.displacement)?;
         out.write_all(b",\"velocity\":")?;
@@ -567,14 +584,14 @@ fn read_friction(
 }
 
 fn with_friction(
-    sys: &Sdof,
+    plot: FreePlot,
     x0: f64,
     v0: f64,
     friction: f64,
     duration: Option<f64>,
     points: usize,
-    format: Format,
-) -> Result<Response, ApiError> {
+) -> Result<FreeResponseResponse, ApiError> {
+    let sys = &plot.sys;
     let motion = sys
         .coulomb_motion(x0, v0, friction)
         .map_err(|e| ApiError::field("/friction", e.to_string()))?;
@@ -592,21 +609,11 @@ fn with_friction(
         series.velocity.push(v);
         series.acceleration.push(a);
     }
-    if format == Format::Svg {
-        return svg_response(&series_figure(sys, &series, Some(friction)));
-    }
-    if format == Format::Csv {
-        let columns = [
-            Column::Numbers(&series.time),
-            Column::Numbers(&series.displacement),
-            Column::Numbers(&series.velocity),
-            Column::Numbers(&series.acceleration),
-        ];
-        return csv_response(&series_header(sys), &columns);
-    }
     let (peak, t_peak) = motion.peak(duration);
-    json_response(&FreeResponseResponse {
-        properties: Properties::from(sys),
+    let properties = Properties::from(sys);
+    let torque = Some(friction).filter(|_| sys.is_torsional());
+    Ok(FreeResponseResponse {
+        properties,
         response: FreeResponseSummary {
             amplitude: None,
             phase_rad: None,
@@ -617,7 +624,7 @@ fn with_friction(
             first_order_time_constant_s: None,
             friction: Some(FrictionOutput {
                 force: friction,
-                torque: Some(friction).filter(|_| sys.is_torsional()),
+                torque,
                 amplitude_loss_per_cycle: motion.loss_per_cycle(),
                 half_cycles: motion.half_cycle_count() as u64,
                 stops: motion.stop().is_some(),
@@ -626,5 +633,6 @@ fn with_friction(
             }),
         },
         series: series.into(),
+        plot,
     })
 }

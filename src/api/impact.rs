@@ -1,13 +1,11 @@
 //! `POST /v1/impact`: a mass arriving at speed v against a spring–damper buffer.
 
+use super::Ctx;
 use super::analysis::{self, Analysis};
 use super::error::{ApiError, ErrorResponses};
-use super::format::Format;
 use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields};
-use super::json_response;
 use super::sweep::{DEFAULT_SWEEP_POINTS, required_positive};
 use super::system::{Accept, Properties, SystemInput, read_system_input, require_translational};
-use super::{Ctx, Slot};
 use crate::solver::harmonic::sweep_points;
 use crate::solver::{Damper, Sdof, Spring};
 use crate::units::Dimension;
@@ -185,7 +183,9 @@ impl Analysis for Impact {
         request.damping_sweep.as_ref().map_or(1, |z| z.points)
     }
 
-    fn answer(request: ImpactRequest, _: Format, _: Slot) -> Result<Response, ApiError> {
+    type Answer = ImpactResponse;
+
+    fn solve(request: ImpactRequest) -> Result<ImpactResponse, ApiError> {
         let ImpactRequest {
             system: SystemInput { sdof: sys, .. },
             speed,
@@ -193,16 +193,17 @@ impl Analysis for Impact {
             mass_and_stiffness,
         } = request;
         let sweep = damping_sweep.map(|s| s.ratios());
-        solve(&sys, mass_and_stiffness, speed, sweep)
+        impacts(&sys, mass_and_stiffness, speed, sweep)
     }
 }
 
-fn solve(
+/// The impact, and the same impact over the damping sweep.
+fn impacts(
     sys: &Sdof,
     (m, k): (f64, f64),
     speed: f64,
     sweep: Option<Vec<f64>>,
-) -> Result<Response, ApiError> {
+) -> Result<ImpactResponse, ApiError> {
     let hit = sys.impact(speed)?;
     let damping_sweep = match sweep {
         Some(zetas) => {
@@ -230,7 +231,7 @@ fn solve(
         }
         None => None,
     };
-    json_response(&ImpactResponse {
+    Ok(ImpactResponse {
         properties: Properties::from(sys),
         contact_duration_s: hit.contact_duration,
         max_compression: Timed {

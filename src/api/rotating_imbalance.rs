@@ -1,17 +1,17 @@
 //! `POST /v1/rotating-imbalance`: steady state of a machine with a rotating unbalance.
 
+use super::Ctx;
 use super::analysis::{self, Analysis};
-use super::csv::{Column, csv_response};
+use super::csv::{Cells, Table};
 use super::error::{ApiError, ErrorResponses};
-use super::format::Format;
-use super::format::sweep_answer;
 use super::input::{JsonBody, Qty, Reader, present, schema_fields};
-use super::plot::{Curves, Figure, Values, short, svg_response, system_caption};
-use super::sweep::{Spacing, Sweep, SweepInput, read_sweep, required_frequency, required_positive};
+use super::plot::{Curves, Figure, Values, short, system_caption};
+use super::sweep::{
+    Spacing, Sweep, SweepInput, SweepPlot, read_sweep, required_frequency, required_positive,
+};
 use super::system::{
     Accept, Properties, SystemInput, natural_frequency_of, read_system_input, require_translational,
 };
-use super::{Ctx, Slot};
 use crate::solver::Param;
 use crate::solver::Sdof;
 use crate::solver::harmonic::{amplification, imbalance_resonance, phase_lag, steady_state};
@@ -170,6 +170,10 @@ pub struct RotatingImbalanceResponse {
     pub high_speed_amplitude: f64,
     /// The sweep; `null` when none was asked for.
     pub sweep: Option<ImbalanceSweep>,
+    /// What the figure needs besides the answer: the system and the sweep's spacing.
+    #[serde(skip)]
+    #[schema(ignore)]
+    pub plot: SweepPlot,
 }
 
 /// Steady-state response to a rotating unbalance.
@@ -198,6 +202,7 @@ pub struct RotatingImbalance;
 impl Analysis for RotatingImbalance {
     const NAME: &'static str = "rotating-imbalance";
     const TABLES: bool = true;
+    const NO_TABLE: &'static str = "this request has no sweep";
     const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[
         ("sweep.from", "300 rpm"),
         ("sweep.to", "6000 rpm"),
@@ -253,11 +258,9 @@ impl Analysis for RotatingImbalance {
         request.sweep.as_ref().map_or(1, |s| s.points)
     }
 
-    fn answer(
-        request: RotatingImbalanceRequest,
-        format: Format,
-        _: Slot,
-    ) -> Result<Response, ApiError> {
+    type Answer = RotatingImbalanceResponse;
+
+    fn solve(request: RotatingImbalanceRequest) -> Result<RotatingImbalanceResponse, ApiError> {
         // A log sweep is drawn on log axes.
         let log = request.sweep.is_some_and(|s| s.spacing == Spacing::Log);
         let RotatingImbalanceRequest {
@@ -267,33 +270,42 @@ impl Analysis for RotatingImbalance {
             sweep,
             wn_and_mass,
         } = request;
-        let answer = solve(&sys, wn_and_mass, imbalance.u, hz, sweep.map(|s| s.sweep()))?;
-        sweep_answer(
-            format,
-            &answer,
-            answer.sweep.as_ref(),
-            |sw| svg_response(&figure(&sys, &answer, sw, log)),
-            |sw| {
-                csv_response(
-                    &[
-                        "frequency_hz",
-                        "frequency_rpm",
-                        "frequency_ratio",
-                        "amplification",
-                        "amplitude_m",
-                        "phase_lag_deg",
-                    ],
-                    &[
-                        Column::Numbers(&sw.frequency_hz),
-                        Column::Numbers(&sw.frequency_rpm),
-                        Column::Numbers(&sw.frequency_ratio),
-                        Column::Optional(&sw.amplification),
-                        Column::Optional(&sw.amplitude),
-                        Column::Numbers(&sw.phase_lag_deg),
-                    ],
-                )
-            },
+        solve(
+            SweepPlot { sys, log },
+            wn_and_mass,
+            imbalance.u,
+            hz,
+            sweep.map(|s| s.sweep()),
         )
+    }
+
+    fn table(answer: RotatingImbalanceResponse) -> Option<Table> {
+        let torsional = answer.plot.sys.is_torsional();
+        let _ = torsional;
+        let sw = answer.sweep?;
+        Some(Table {
+            header: vec![
+                "frequency_hz",
+                "frequency_rpm",
+                "frequency_ratio",
+                "amplification",
+                "amplitude_m",
+                "phase_lag_deg",
+            ],
+            columns: vec![
+                Cells::Numbers(sw.frequency_hz),
+                Cells::Numbers(sw.frequency_rpm),
+                Cells::Numbers(sw.frequency_ratio),
+                Cells::Optional(sw.amplification),
+                Cells::Optional(sw.amplitude),
+                Cells::Numbers(sw.phase_lag_deg),
+            ],
+        })
+    }
+
+    fn figure(answer: &RotatingImbalanceResponse) -> Option<Figure<'_>> {
+        let sw = answer.sweep.as_ref()?;
+        Some(figure(&answer.plot.sys, answer, sw, answer.plot.log))
     }
 }
 
@@ -394,12 +406,13 @@ fn read_unbalance(r: &mut Reader, map: &Map<String, Value>) -> Option<ImbalanceI
 }
 
 fn solve(
-    sys: &Sdof,
+    plot: SweepPlot,
     (wn, mass): (f64, f64),
     u: f64,
     hz: Option<f64>,
     sweep: Option<Sweep>,
 ) -> Result<RotatingImbalanceResponse, ApiError> {
+    let sys = &plot.sys;
     let zeta = sys.damping_ratio().unwrap_or(0.0);
     let e = u / mass;
     let response = hz
@@ -450,12 +463,14 @@ fn solve(
             frequency_hz: s.values,
         }
     });
+    let properties = Properties::from(sys);
     Ok(RotatingImbalanceResponse {
-        properties: Properties::from(sys),
+        properties,
         unbalance: u,
         response,
         resonance,
         high_speed_amplitude: e,
         sweep,
+        plot,
     })
 }

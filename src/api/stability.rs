@@ -1,17 +1,15 @@
 //! `POST /v1/stability` and `POST /v1/root-locus`: roots of m·s² + c·s + k for any signs.
 
+use super::Ctx;
 use super::analysis::{self, Analysis};
-use super::csv::{Column, csv_response};
+use super::csv::{Cells, Table};
 use super::error::{ApiError, ErrorResponses};
-use super::format::Format;
 use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields, show};
-use super::json_response;
-use super::plot::{Figure, Line, Panel, Values, short, svg_response};
+use super::plot::{Figure, Line, Panel, Values, short};
 use super::sweep::DEFAULT_SWEEP_POINTS;
 use super::system::{
     Accept, Properties, Root, SystemInput, read_system_input, require_translational,
 };
-use super::{Ctx, Slot};
 use crate::solver::Sdof;
 use crate::solver::harmonic::sweep_points;
 use crate::solver::stability::{Characteristic, Parameter, breakaway, characteristic};
@@ -115,13 +113,15 @@ impl Analysis for Stability {
         1
     }
 
-    fn answer(request: StabilityRequest, _: Format, _: Slot) -> Result<Response, ApiError> {
+    type Answer = StabilityResponse;
+
+    fn solve(request: StabilityRequest) -> Result<StabilityResponse, ApiError> {
         let PolynomialInput { m, c, k } = request.coefficients;
         let sys = request.system.map(|s| s.sdof);
         let ch =
             characteristic(m, c, k).map_err(|e| ApiError::field("/polynomial", e.to_string()))?;
         let top = ch.roots[0];
-        json_response(&StabilityResponse {
+        Ok(StabilityResponse {
             roots: ch.roots.iter().copied().map(Root::from).collect(),
             stability: ch.stability.as_str(),
             motion: ch.motion.as_str(),
@@ -276,6 +276,14 @@ pub struct RootLocusResponse {
     pub motion: Vec<&'static str>,
     /// The breakaway (critical) point, c² = 4mk; `null` when the roots never meet.
     pub critical: Option<Breakaway>,
+    /// For the table: whether the base was a system (the values then have units).
+    #[serde(skip)]
+    #[schema(ignore)]
+    pub physical_base: bool,
+    /// For the figure: the two branches in the complex plane, (re, im) each.
+    #[serde(skip)]
+    #[schema(ignore)]
+    pub branches: [(Vec<f64>, Vec<f64>); 2],
 }
 
 /// The roots as one of m, c, k sweeps a range, with the breakaway (critical) point
@@ -339,7 +347,9 @@ impl Analysis for RootLocus {
         request.vary.points
     }
 
-    fn answer(request: RootLocusRequest, format: Format, _: Slot) -> Result<Response, ApiError> {
+    type Answer = RootLocusResponse;
+
+    fn solve(request: RootLocusRequest) -> Result<RootLocusResponse, ApiError> {
         let PolynomialInput { m, c, k } = request.coefficients;
         let physical_base = request.system.is_some();
         let parameter = request.vary.parameter;
@@ -365,93 +375,16 @@ impl Analysis for RootLocus {
             stability.push(ch.stability.as_str());
             motion.push(ch.motion.as_str());
         }
-        if format == Format::Svg {
-            let branch = |i: usize| -> (Vec<f64>, Vec<f64>) {
-                roots
-                    .iter()
-                    .filter_map(|r: &Vec<Root>| r.get(i).map(|x| (x.re, x.im)))
-                    .unzip()
-            };
-            let ((re1, im1), (re2, im2)) = (branch(0), branch(1));
-            let name = match parameter {
-                Parameter::Mass => "mass",
-                Parameter::Damping => "damping",
-                Parameter::Stiffness => "stiffness",
-            };
-            let mut verticals = vec![(0.0, "stability boundary Re s = 0".to_string())];
-            if let Some((value, root)) = breakaway(m, c, k, parameter).filter(|(v, _)| within(*v)) {
-                verticals.push((
-                    root,
-                    format!("breakaway s = {} at {name} = {}", short(root), short(value)),
-                ));
-            }
-            return svg_response(&Figure {
-                title: format!(
-                    "Root locus: {name} from {} to {}",
-                    short(values.first().copied().unwrap_or(0.0)),
-                    short(values.last().copied().unwrap_or(0.0))
-                ),
-                x_label: "real part [1/s]",
-                x_log: false,
-                panels: vec![Panel {
-                    y_label: "imaginary part [rad/s]",
-                    y_log: false,
-                    lines: vec![
-                        Line {
-                            name: "root 1",
-                            x: &re1,
-                            y: Values::Numbers(&im1),
-                        },
-                        Line {
-                            name: "root 2",
-                            x: &re2,
-                            y: Values::Numbers(&im2),
-                        },
-                    ],
-                    verticals,
-                    horizontals: Vec::new(),
-                }],
-            });
-        }
-        if format == Format::Csv {
-            let value = match (physical_base, parameter) {
-                (true, Parameter::Mass) => "mass_kg",
-                (true, Parameter::Damping) => "damping_n_s_m",
-                (true, Parameter::Stiffness) => "stiffness_n_m",
-                (false, Parameter::Mass) => "m",
-                (false, Parameter::Damping) => "c",
-                (false, Parameter::Stiffness) => "k",
-            };
-            let root = |i: usize, im: bool| -> Vec<Option<f64>> {
-                roots
-                    .iter()
-                    .map(|r: &Vec<Root>| r.get(i).map(|x| if im { x.im } else { x.re }))
-                    .collect()
-            };
-            let (r1re, r1im, r2re, r2im) =
-                (root(0, false), root(0, true), root(1, false), root(1, true));
-            return csv_response(
-                &[
-                    value,
-                    "root1_re_1_s",
-                    "root1_im_rad_s",
-                    "root2_re_1_s",
-                    "root2_im_rad_s",
-                    "stability",
-                    "motion",
-                ],
-                &[
-                    Column::Numbers(&values),
-                    Column::Optional(&r1re),
-                    Column::Optional(&r1im),
-                    Column::Optional(&r2re),
-                    Column::Optional(&r2im),
-                    Column::Words(&stability),
-                    Column::Words(&motion),
-                ],
-            );
-        }
-        json_response(&RootLocusResponse {
+        let branch = |i: usize| -> (Vec<f64>, Vec<f64>) {
+            roots
+                .iter()
+                .filter_map(|r: &Vec<Root>| r.get(i).map(|x| (x.re, x.im)))
+                .unzip()
+        };
+        let branches = [branch(0), branch(1)];
+        Ok(RootLocusResponse {
+            physical_base,
+            branches,
             parameter: match parameter {
                 Parameter::Mass => "mass",
                 Parameter::Damping => "damping",
@@ -466,6 +399,89 @@ impl Analysis for RootLocus {
             roots,
             stability,
             motion,
+        })
+    }
+
+    fn figure(answer: &RootLocusResponse) -> Option<Figure<'_>> {
+        let name = answer.parameter;
+        let mut verticals = vec![(0.0, "stability boundary Re s = 0".to_string())];
+        if let Some(b) = answer.critical.as_ref().filter(|b| b.in_range) {
+            verticals.push((
+                b.root,
+                format!(
+                    "breakaway s = {} at {name} = {}",
+                    short(b.root),
+                    short(b.value)
+                ),
+            ));
+        }
+        let [(re1, im1), (re2, im2)] = &answer.branches;
+        Some(Figure {
+            title: format!(
+                "Root locus: {name} from {} to {}",
+                short(answer.values.first().copied().unwrap_or(0.0)),
+                short(answer.values.last().copied().unwrap_or(0.0))
+            ),
+            x_label: "real part [1/s]",
+            x_log: false,
+            panels: vec![Panel {
+                y_label: "imaginary part [rad/s]",
+                y_log: false,
+                lines: vec![
+                    Line {
+                        name: "root 1",
+                        x: re1,
+                        y: Values::Numbers(im1),
+                    },
+                    Line {
+                        name: "root 2",
+                        x: re2,
+                        y: Values::Numbers(im2),
+                    },
+                ],
+                verticals,
+                horizontals: Vec::new(),
+            }],
+        })
+    }
+
+    fn table(answer: RootLocusResponse) -> Option<Table> {
+        let value = match (answer.physical_base, answer.parameter) {
+            (true, "mass") => "mass_kg",
+            (true, "damping") => "damping_n_s_m",
+            (true, _) => "stiffness_n_m",
+            (false, "mass") => "m",
+            (false, "damping") => "c",
+            (false, _) => "k",
+        };
+        let root = |i: usize, im: bool| -> Vec<Option<f64>> {
+            answer
+                .roots
+                .iter()
+                .map(|r| r.get(i).map(|x| if im { x.im } else { x.re }))
+                .collect()
+        };
+        let roots = [root(0, false), root(0, true), root(1, false), root(1, true)];
+        let [r1re, r1im, r2re, r2im] = roots;
+        Some(Table {
+            header: vec![
+                value,
+                "root1_re_1_s",
+                "root1_im_rad_s",
+                "root2_re_1_s",
+                "root2_im_rad_s",
+                "stability",
+                "motion",
+            ],
+            columns: vec![
+                Cells::Numbers(answer.values),
+                Cells::Optional(r1re),
+                Cells::Optional(r1im),
+                Cells::Optional(r2re),
+                Cells::Optional(r2im),
+                Cells::Words(answer.stability),
+                Cells::Words(answer.motion),
+            ],
         })
     }
 }

@@ -38,6 +38,16 @@ impl SweepInput {
 
 static SWEEP_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<SweepInput>);
 
+/// What a sweep's figure needs besides the answer: the system (its caption, its units) and
+/// whether the sweep is log-spaced (then both axes are).
+#[derive(Debug, Clone)]
+pub struct SweepPlot {
+    /// The system swept.
+    pub sys: crate::solver::Sdof,
+    /// Log-spaced.
+    pub log: bool,
+}
+
 /// Reads `body.sweep` (optional).
 /// The spacings of a sweep.
 pub const SPACINGS: [&str; 2] = ["linear", "log"];

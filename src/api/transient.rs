@@ -1,14 +1,13 @@
 //! `POST /v1/transient-response`: the response to a force history, exact in every regime.
 
 use super::analysis::{self, Analysis};
-use super::csv::csv_stream;
+use super::csv::{Cells, Table};
 use super::error::{ApiError, ErrorResponses};
-use super::format::Format;
 use super::free_response::PeakOutput;
 use super::free_response::{InitialInput, SamplesInput};
 use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields, show};
 use super::json_response_sized;
-use super::plot::{short, svg_response, system_caption, time_history};
+use super::plot::{Figure, short, system_caption, time_history};
 use super::system::{
     Accept, Properties, SystemInput, load_dimensions, read_initial, read_system_input,
 };
@@ -252,6 +251,10 @@ pub struct TransientResponse {
     pub response: TransientSummary,
     /// The sampled response.
     pub series: TransientSeries,
+    /// For the figure and the table: the system.
+    #[serde(skip)]
+    #[schema(ignore)]
+    pub sys: Sdof,
 }
 
 /// Transient response to a force history or base motion.
@@ -349,7 +352,9 @@ impl Analysis for TransientAnalysis {
         request.window.1
     }
 
-    fn answer(request: TransientRequest, format: Format, slot: Slot) -> Result<Response, ApiError> {
+    type Answer = TransientResponse;
+
+    fn solve(request: TransientRequest) -> Result<TransientResponse, ApiError> {
         let TransientRequest {
             system: SystemInput { sdof: sys, .. },
             initial,
@@ -360,15 +365,94 @@ impl Analysis for TransientAnalysis {
         let ex = &excitation.solved;
         // The initial state relative to the base: for a base velocity, just after the snag.
         let v0 = initial.velocity - ex.base_velocity.unwrap_or(0.0);
-        solve(
-            &sys,
-            initial.displacement,
-            v0,
-            ex,
-            duration,
-            samples.points,
-            (format, slot),
-        )
+        transient(&sys, initial.displacement, v0, ex, duration, samples.points)
+    }
+
+    fn json(answer: TransientResponse, _: Slot) -> Result<Response, ApiError> {
+        // About 5 numbers a sample, 8 with the absolute motion of base excitation.
+        let per_sample = if answer.series.absolute_displacement.is_some() {
+            8
+        } else {
+            5
+        };
+        let floats = per_sample * answer.series.time_s.len();
+        json_response_sized(&answer, floats)
+    }
+
+    fn figure(answer: &TransientResponse) -> Option<Figure<'_>> {
+        let torsional = answer.sys.is_torsional();
+        let caption = system_caption(
+            answer.sys.damping_ratio(),
+            answer.sys.natural_frequency().map(|w| w / TAU),
+        );
+        let series = &answer.series;
+        let (y, load, load_name) = if torsional {
+            ("angle [rad]", "torque [N·m]", "applied torque")
+        } else {
+            ("displacement [m]", "force [N]", "applied force")
+        };
+        let mut figure = time_history(
+            format!("Transient response ({caption})"),
+            &series.time_s,
+            vec![
+                (y, "displacement", &series.displacement),
+                (load, load_name, &series.force),
+            ],
+        );
+        // The exact peak (not the largest sample), marked on the displacement.
+        let peak = &answer.response.peak;
+        let unit = if torsional { "rad" } else { "m" };
+        figure.panels[0].verticals.push((
+            peak.time_s,
+            format!(
+                "peak {} {unit} at {} s",
+                short(peak.displacement),
+                short(peak.time_s)
+            ),
+        ));
+        Some(figure)
+    }
+
+    fn table(answer: TransientResponse) -> Option<Table> {
+        let mut header = if answer.sys.is_torsional() {
+            vec![
+                "time_s",
+                "displacement_rad",
+                "velocity_rad_s",
+                "acceleration_rad_s2",
+                "torque_n_m",
+            ]
+        } else {
+            vec![
+                "time_s",
+                "displacement_m",
+                "velocity_m_s",
+                "acceleration_m_s2",
+                "force_n",
+            ]
+        };
+        let s = answer.series;
+        let mut columns = vec![
+            Cells::Numbers(s.time_s),
+            Cells::Numbers(s.displacement),
+            Cells::Numbers(s.velocity),
+            Cells::Numbers(s.acceleration),
+            Cells::Numbers(s.force),
+        ];
+        // The absolute motion of the mass, beside the relative one, for base motion.
+        if let (Some(x), Some(v), Some(a)) = (
+            s.absolute_displacement,
+            s.absolute_velocity,
+            s.absolute_acceleration,
+        ) {
+            header.extend([
+                "absolute_displacement_m",
+                "absolute_velocity_m_s",
+                "absolute_acceleration_m_s2",
+            ]);
+            columns.extend([Cells::Numbers(x), Cells::Numbers(v), Cells::Numbers(a)]);
+        }
+        Some(Table { header, columns })
     }
 }
 
@@ -406,126 +490,20 @@ fn too_long_to_search(cost: &transient::SearchCost, duration: f64, given: bool) 
     ApiError::field("/samples/duration", detail)
 }
 
-fn solve(
+/// The transient's answer: the motion sampled, its exact peak and largest forces, the state
+/// at a pulse's end and the vibration left after it.
+fn transient(
     sys: &Sdof,
     x0: f64,
     v0: f64,
     ex: &Loading,
     duration: f64,
     points: usize,
-    (format, slot): (Format, Slot),
-) -> Result<Response, ApiError> {
+) -> Result<TransientResponse, ApiError> {
     let tr = Transient::new(sys, x0, v0, &ex.segments)
         .map_err(|e| ApiError::field("/excitation", e.to_string()))?;
     let (_, c, k) = tr.coefficients();
     let samples = tr.sample(duration, points);
-    if format == Format::Svg {
-        let columns = [
-            crate::solver::grid::times(duration, points),
-            samples.iter().map(|s| s.displacement).collect(),
-            samples.iter().map(|s| s.force).collect(),
-        ];
-        let torsional = sys.is_torsional();
-        let caption = system_caption(
-            sys.damping_ratio(),
-            sys.natural_frequency().map(|w| w / TAU),
-        );
-        let mut figure = time_history(
-            format!("Transient response ({caption})"),
-            &columns[0],
-            vec![
-                (
-                    if torsional {
-                        "angle [rad]"
-                    } else {
-                        "displacement [m]"
-                    },
-                    "displacement",
-                    &columns[1],
-                ),
-                (
-                    if torsional {
-                        "torque [N·m]"
-                    } else {
-                        "force [N]"
-                    },
-                    if torsional {
-                        "applied torque"
-                    } else {
-                        "applied force"
-                    },
-                    &columns[2],
-                ),
-            ],
-        );
-        // The exact peak (not the largest sample), marked on the displacement.
-        let (peak, t_peak) = tr.extreme(duration, |s| s.displacement, |s| s.velocity);
-        let unit = if torsional { "rad" } else { "m" };
-        figure.panels[0].verticals.push((
-            t_peak,
-            format!("peak {} {unit} at {} s", short(peak), short(t_peak)),
-        ));
-        return svg_response(&figure);
-    }
-    if format == Format::Csv {
-        let header = if sys.is_torsional() {
-            vec![
-                "time_s",
-                "displacement_rad",
-                "velocity_rad_s",
-                "acceleration_rad_s2",
-                "torque_n_m",
-            ]
-        } else {
-            vec![
-                "time_s",
-                "displacement_m",
-                "velocity_m_s",
-                "acceleration_m_s2",
-                "force_n",
-            ]
-        };
-        let times = crate::solver::grid::times(duration, points);
-        let mut header = header;
-        let mut columns = vec![
-            times.clone(),
-            samples.iter().map(|s| s.displacement).collect(),
-            samples.iter().map(|s| s.velocity).collect(),
-            samples.iter().map(|s| s.acceleration).collect(),
-            samples.iter().map(|s| s.force).collect(),
-        ];
-        if let Some(base) = &ex.base {
-            // The absolute motion of the mass, beside the relative one.
-            header.extend([
-                "absolute_displacement_m",
-                "absolute_velocity_m_s",
-                "absolute_acceleration_m_s2",
-            ]);
-            let ys: Vec<(f64, f64, f64)> = times.iter().map(|t| base.at(*t)).collect();
-            columns.push(
-                samples
-                    .iter()
-                    .zip(&ys)
-                    .map(|(s, y)| s.displacement + y.0)
-                    .collect(),
-            );
-            columns.push(
-                samples
-                    .iter()
-                    .zip(&ys)
-                    .map(|(s, y)| s.velocity + y.1)
-                    .collect(),
-            );
-            columns.push(
-                samples
-                    .iter()
-                    .zip(&ys)
-                    .map(|(s, y)| s.acceleration + y.2)
-                    .collect(),
-            );
-        }
-        return Ok(csv_stream(slot, header, columns));
-    }
     let (peak, t_peak) = tr.extreme(duration, |s| s.displacement, |s| s.velocity);
     let (v_max, t_v) = tr.extreme(duration, |s| s.velocity, |s| s.acceleration);
     let static_deflection = ex.level.map(|f| f / k);
@@ -550,41 +528,39 @@ fn solve(
     };
     // About the rest position the final force holds: 0 after a pulse, F0/k after a rise.
     let residual_amplitude = ex.residual_amplitude(sys, &tr);
-    json_response_sized(
-        &TransientResponse {
-            properties: Properties::from(sys),
-            coordinate: if ex.relative {
-                "relative_to_base"
-            } else {
-                "absolute"
-            },
-            response: TransientSummary {
-                peak: PeakOutput {
-                    displacement: peak,
-                    time_s: t_peak,
-                },
-                max_spring_force: ForcePeak::of(k * peak.abs(), t_peak),
-                max_damper_force: ForcePeak::of(c * v_max.abs(), t_v),
-                static_deflection,
-                dynamic_load_factor: static_deflection
-                    .filter(|d| *d != 0.0)
-                    .map(|d| peak.abs() / d.abs()),
-                pulse_end,
-                residual_amplitude,
-            },
-            series: TransientSeries {
-                time_s: times.clone(),
-                displacement: samples.iter().map(|s| s.displacement).collect(),
-                velocity: samples.iter().map(|s| s.velocity).collect(),
-                acceleration: samples.iter().map(|s| s.acceleration).collect(),
-                force: samples.iter().map(|s| s.force).collect(),
-                absolute_displacement: absolute(|s, y| s.displacement + y.0),
-                absolute_velocity: absolute(|s, y| s.velocity + y.1),
-                absolute_acceleration: absolute(|s, y| s.acceleration + y.2),
-            },
+    Ok(TransientResponse {
+        sys: sys.clone(),
+        properties: Properties::from(sys),
+        coordinate: if ex.relative {
+            "relative_to_base"
+        } else {
+            "absolute"
         },
-        if ex.base.is_some() { 8 } else { 5 } * points,
-    )
+        response: TransientSummary {
+            peak: PeakOutput {
+                displacement: peak,
+                time_s: t_peak,
+            },
+            max_spring_force: ForcePeak::of(k * peak.abs(), t_peak),
+            max_damper_force: ForcePeak::of(c * v_max.abs(), t_v),
+            static_deflection,
+            dynamic_load_factor: static_deflection
+                .filter(|d| *d != 0.0)
+                .map(|d| peak.abs() / d.abs()),
+            pulse_end,
+            residual_amplitude,
+        },
+        series: TransientSeries {
+            time_s: times.clone(),
+            displacement: samples.iter().map(|s| s.displacement).collect(),
+            velocity: samples.iter().map(|s| s.velocity).collect(),
+            acceleration: samples.iter().map(|s| s.acceleration).collect(),
+            force: samples.iter().map(|s| s.force).collect(),
+            absolute_displacement: absolute(|s, y| s.displacement + y.0),
+            absolute_velocity: absolute(|s, y| s.velocity + y.1),
+            absolute_acceleration: absolute(|s, y| s.acceleration + y.2),
+        },
+    })
 }
 
 fn read_excitation(
