@@ -15,8 +15,8 @@ use super::system::{
 use crate::solver::Param;
 use crate::solver::Sdof;
 use crate::solver::harmonic::{
-    amplification, base_phase_lag, base_resonance, damping_range_for_transmissibility,
-    least_damping_for_relative, steady_state, transmissibility,
+    base_curves, base_phase_lag, base_resonance, damping_range_for_transmissibility,
+    least_damping_for_relative, relative_ratios, steady_state,
 };
 use crate::units::Dimension;
 use axum::response::Response;
@@ -546,20 +546,16 @@ fn solve(
     };
     let (rr, tr) = base_resonance(zeta);
     let sweep = sweep.map(|s| {
-        let ratios: Vec<f64> = s.values.iter().map(|f| TAU * f / wn).collect();
-        let ts: Vec<Option<f64>> = ratios.iter().map(|&q| transmissibility(q, zeta)).collect();
+        let c = base_curves(&s.values, wn, zeta);
         BaseSweep {
-            absolute_amplitude: ts.iter().map(|t| t.map(|t| t * y)).collect(),
-            relative_amplitude: ratios
-                .iter()
-                .map(|&q| amplification(q, zeta).map(|h| q * q * h * y))
+            absolute_amplitude: c.magnitude.iter().map(|t| t.map(|t| t * y)).collect(),
+            relative_amplitude: relative_ratios(&c.ratio, zeta)
+                .into_iter()
+                .map(|q| q.map(|q| q * y))
                 .collect(),
-            phase_lag_deg: ratios
-                .iter()
-                .map(|&q| base_phase_lag(q, zeta).to_degrees())
-                .collect(),
-            transmissibility: ts,
-            frequency_ratio: ratios,
+            transmissibility: c.magnitude,
+            phase_lag_deg: c.phase_lag_deg,
+            frequency_ratio: c.ratio,
             frequency_hz: s.values,
         }
     });

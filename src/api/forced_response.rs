@@ -17,7 +17,7 @@ use super::system::{
 use crate::solver::Param;
 use crate::solver::Sdof;
 use crate::solver::harmonic::{
-    amplification, band_over, force_resonance, least_damping_for_peak, phase_lag, steady_state,
+    band_over, force_curves, force_resonance, least_damping_for_peak, steady_state,
 };
 use axum::response::Response;
 use serde::Serialize;
@@ -460,19 +460,16 @@ fn solve(
         amplitude: h.zip(x_static).map(|(h, x)| h * x),
     });
     let sweep = sweep.map(|s| {
-        let ratios: Vec<f64> = s.values.iter().map(|hz| TAU * hz / wn).collect();
-        let amps: Vec<Option<f64>> = ratios.iter().map(|&r| amplification(r, zeta)).collect();
+        let c = force_curves(&s.values, wn, zeta);
         ForcedSweep {
-            amplitude: amps
+            amplitude: c
+                .magnitude
                 .iter()
                 .map(|h| h.zip(x_static).map(|(h, x)| h * x))
                 .collect(),
-            phase_lag_deg: ratios
-                .iter()
-                .map(|&r| phase_lag(r, zeta).to_degrees())
-                .collect(),
-            amplification: amps,
-            frequency_ratio: ratios,
+            amplification: c.magnitude,
+            phase_lag_deg: c.phase_lag_deg,
+            frequency_ratio: c.ratio,
             frequency_hz: s.values,
         }
     });

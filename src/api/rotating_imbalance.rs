@@ -14,7 +14,7 @@ use super::system::{
 };
 use crate::solver::Param;
 use crate::solver::Sdof;
-use crate::solver::harmonic::{amplification, imbalance_resonance, phase_lag, steady_state};
+use crate::solver::harmonic::{imbalance_curves, imbalance_resonance, phase_lag, steady_state};
 use crate::units::Dimension;
 use axum::response::Response;
 use serde::Serialize;
@@ -446,20 +446,13 @@ fn solve(
         amplitude: h.map(|h| h * e),
     });
     let sweep = sweep.map(|s| {
-        let ratios: Vec<f64> = s.values.iter().map(|f| TAU * f / wn).collect();
-        let amps: Vec<Option<f64>> = ratios
-            .iter()
-            .map(|&r| amplification(r, zeta).map(|h| r * r * h))
-            .collect();
+        let c = imbalance_curves(&s.values, wn, zeta);
         ImbalanceSweep {
             frequency_rpm: s.values.iter().map(|f| 60.0 * f).collect(),
-            amplitude: amps.iter().map(|a| a.map(|a| a * e)).collect(),
-            phase_lag_deg: ratios
-                .iter()
-                .map(|&r| phase_lag(r, zeta).to_degrees())
-                .collect(),
-            amplification: amps,
-            frequency_ratio: ratios,
+            amplitude: c.magnitude.iter().map(|a| a.map(|a| a * e)).collect(),
+            amplification: c.magnitude,
+            phase_lag_deg: c.phase_lag_deg,
+            frequency_ratio: c.ratio,
             frequency_hz: s.values,
         }
     });

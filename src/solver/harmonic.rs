@@ -181,6 +181,67 @@ pub fn steady_state(r: f64, zeta: f64, param: Param) -> Result<SteadyState, Solv
     }
 }
 
+/// The frequency response of a swept harmonic excitation: at each driving frequency (Hz)
+/// the ratio r = Ω/ωn, a magnitude, and a phase lag in degrees.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Curves {
+    /// r = 2π·f/ωn at each frequency.
+    pub ratio: Vec<f64>,
+    /// The magnitude (see the function that made the curves); `None` where unbounded
+    /// (undamped, exactly at r = 1).
+    pub magnitude: Vec<Option<f64>>,
+    /// The phase lag, degrees.
+    pub phase_lag_deg: Vec<f64>,
+}
+
+fn curves(
+    hz: &[f64],
+    wn: f64,
+    magnitude: impl Fn(f64) -> Option<f64>,
+    phase: impl Fn(f64) -> f64,
+) -> Curves {
+    let ratio: Vec<f64> = hz.iter().map(|f| std::f64::consts::TAU * f / wn).collect();
+    Curves {
+        magnitude: ratio.iter().map(|&r| magnitude(r)).collect(),
+        phase_lag_deg: ratio.iter().map(|&r| phase(r).to_degrees()).collect(),
+        ratio,
+    }
+}
+
+/// Under a force F0·cos(Ωt): the amplification H(r) and the lag of x behind the force.
+pub fn force_curves(hz: &[f64], wn: f64, zeta: f64) -> Curves {
+    curves(hz, wn, |r| amplification(r, zeta), |r| phase_lag(r, zeta))
+}
+
+/// Under a rotating imbalance U·Ω²·cos(Ωt): the amplification r²·H(r) of U/M, and the lag.
+pub fn imbalance_curves(hz: &[f64], wn: f64, zeta: f64) -> Curves {
+    curves(
+        hz,
+        wn,
+        |r| amplification(r, zeta).map(|h| r * r * h),
+        |r| phase_lag(r, zeta),
+    )
+}
+
+/// Under base motion Y·cos(Ωt): the transmissibility T(r) = X/Y and the lag of the absolute
+/// motion behind the base's; the relative motion over Y is r²·H(r) ([`relative_ratios`]).
+pub fn base_curves(hz: &[f64], wn: f64, zeta: f64) -> Curves {
+    curves(
+        hz,
+        wn,
+        |r| transmissibility(r, zeta),
+        |r| base_phase_lag(r, zeta),
+    )
+}
+
+/// r²·H(r) at each ratio: the relative motion |x − y| over the base's amplitude Y.
+pub fn relative_ratios(ratios: &[f64], zeta: f64) -> Vec<Option<f64>> {
+    ratios
+        .iter()
+        .map(|&r| amplification(r, zeta).map(|h| r * r * h))
+        .collect()
+}
+
 /// Frequencies of a sweep: `points` values from `from` to `to`, linear or logarithmic.
 pub fn sweep_points(from: f64, to: f64, points: usize, log: bool) -> Vec<f64> {
     let spacing = if log {
@@ -285,6 +346,44 @@ pub const ACCELERATION_REFERENCE: f64 = 1e-6;
 mod tests {
     use super::super::reference::close;
     use super::*;
+
+    #[test]
+    fn swept_curves_are_the_point_functions() {
+        let (wn, zeta) = (10.0, 0.05);
+        let hz = [0.1, 1.0, 1.5915494309189535, 3.0];
+        let (f, b, m) = (
+            force_curves(&hz, wn, zeta),
+            base_curves(&hz, wn, zeta),
+            imbalance_curves(&hz, wn, zeta),
+        );
+        for (i, &r) in f.ratio.iter().enumerate() {
+            close(r, std::f64::consts::TAU * hz[i] / wn, 1e-15, "r");
+            let h = amplification(r, zeta).unwrap_or(f64::NAN);
+            close(f.magnitude[i].unwrap_or(f64::NAN), h, 0.0, "H");
+            close(m.magnitude[i].unwrap_or(f64::NAN), r * r * h, 1e-15, "r²H");
+            // T² = H²·(1 + (2ζr)²), an identity the transmissibility's form does not use.
+            let t = b.magnitude[i].unwrap_or(f64::NAN);
+            close(t * t, h * h * (1.0 + (2.0 * zeta * r).powi(2)), 1e-14, "T");
+            close(
+                f.phase_lag_deg[i],
+                phase_lag(r, zeta).to_degrees(),
+                0.0,
+                "ψ",
+            );
+            close(
+                b.phase_lag_deg[i],
+                base_phase_lag(r, zeta).to_degrees(),
+                0.0,
+                "ψ base",
+            );
+        }
+        // Undamped at resonance: unbounded, so null.
+        assert_eq!(
+            force_curves(&[wn / std::f64::consts::TAU], wn, 0.0).magnitude,
+            [None]
+        );
+        assert_eq!(relative_ratios(&[1.0], 0.0), [None]);
+    }
 
     #[test]
     fn sinusoid_amplitudes_agree_with_a_sampled_sinusoid() {
