@@ -391,7 +391,7 @@ fn friction_half_cycles(sys: &Sdof, x0: f64, v0: f64, f: f64) -> u64 {
 }
 
 /// The column names of a series, with their units (angles for a torsional system).
-fn series_header(sys: &Sdof) -> Vec<&'static str> {
+pub(super) fn series_header(sys: &Sdof) -> Vec<&'static str> {
     if sys.is_torsional() {
         vec![
             "time_s",

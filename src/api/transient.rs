@@ -414,23 +414,13 @@ impl Analysis for TransientAnalysis {
     }
 
     fn table(answer: TransientResponse) -> Option<Table> {
-        let mut header = if answer.sys.is_torsional() {
-            vec![
-                "time_s",
-                "displacement_rad",
-                "velocity_rad_s",
-                "acceleration_rad_s2",
-                "torque_n_m",
-            ]
+        // The free response's columns, and the load.
+        let mut header = super::free_response::series_header(&answer.sys);
+        header.push(if answer.sys.is_torsional() {
+            "torque_n_m"
         } else {
-            vec![
-                "time_s",
-                "displacement_m",
-                "velocity_m_s",
-                "acceleration_m_s2",
-                "force_n",
-            ]
-        };
+            "force_n"
+        });
         let s = answer.series;
         let mut columns = vec![
             Cells::Numbers(s.time_s),
