@@ -90,56 +90,46 @@ impl DampingConversionRequest {
         system: Option<(Option<f64>, Spring)>,
         natural_frequency: Option<f64>,
     ) -> DampingConversionRequest {
-        let value = |wanted: fn(Measure) -> Option<f64>| wanted(measure);
-        DampingConversionRequest {
-            damping_ratio: value(|m| match m {
-                Measure::DampingRatio(v) => Some(v),
-                _ => None,
-            }),
-            percent_critical: value(|m| match m {
-                Measure::PercentCritical(v) => Some(v),
-                _ => None,
-            }),
-            log_decrement: value(|m| match m {
-                Measure::LogDecrement(v) => Some(v),
-                _ => None,
-            }),
-            q_factor: value(|m| match m {
-                Measure::QFactor(v) => Some(v),
-                _ => None,
-            }),
-            loss_factor: value(|m| match m {
-                Measure::LossFactor(v) => Some(v),
-                _ => None,
-            }),
-            specific_damping_capacity: value(|m| match m {
-                Measure::SpecificDampingCapacity(v) => Some(v),
-                _ => None,
-            }),
-            half_power_bandwidth: value(|m| match m {
-                Measure::HalfPowerBandwidth { bandwidth, .. } => Some(bandwidth),
-                _ => None,
-            }),
+        let mut request = DampingConversionRequest {
+            damping_ratio: None,
+            percent_critical: None,
+            log_decrement: None,
+            q_factor: None,
+            loss_factor: None,
+            specific_damping_capacity: None,
+            half_power_bandwidth: None,
             natural_frequency,
-            peaks: match measure {
-                Measure::Peaks {
-                    first,
-                    later,
-                    cycles,
-                } => Some(PeaksInput {
-                    first,
-                    later,
-                    cycles,
-                }),
-                _ => None,
-            },
-            damping: value(|m| match m {
-                Measure::Coefficient { damping, .. } => Some(damping),
-                _ => None,
-            }),
+            peaks: None,
+            damping: None,
             system,
             measure,
-        }
+        };
+        let (given, v) = match measure {
+            Measure::DampingRatio(v) => (&mut request.damping_ratio, v),
+            Measure::PercentCritical(v) => (&mut request.percent_critical, v),
+            Measure::LogDecrement(v) => (&mut request.log_decrement, v),
+            Measure::QFactor(v) => (&mut request.q_factor, v),
+            Measure::LossFactor(v) => (&mut request.loss_factor, v),
+            Measure::SpecificDampingCapacity(v) => (&mut request.specific_damping_capacity, v),
+            Measure::HalfPowerBandwidth { bandwidth: v, .. } => {
+                (&mut request.half_power_bandwidth, v)
+            }
+            Measure::Coefficient { damping: v, .. } => (&mut request.damping, v),
+            Measure::Peaks {
+                first,
+                later,
+                cycles,
+            } => {
+                request.peaks = Some(PeaksInput {
+                    first,
+                    later,
+                    cycles,
+                });
+                return request;
+            }
+        };
+        *given = Some(v);
+        request
     }
 }
 
