@@ -91,6 +91,9 @@ impl Dimension {
     pub const AREA: Dimension = Dimension::new(0, 2, 0, 0);
     /// m⁴ (second moment of area)
     pub const SECOND_MOMENT: Dimension = Dimension::new(0, 4, 0, 0);
+    /// (m/s²)²/Hz, an acceleration spectral density (a bare number is per Hz, as a frequency
+    /// is in Hz; `g` in it is standard gravity: `"0.04 g^2/Hz"`).
+    pub const ACCELERATION_PSD: Dimension = Dimension::new(0, 2, -3, -1);
 
     /// self · other^power, or `None` when an exponent leaves the range of `i8` (a unit such
     /// as `kg^4*kg^4*…` sixty-four times: no real unit is near it).
@@ -130,6 +133,10 @@ impl Dimension {
             Dimension::PRESSURE => ("a modulus", "Pa, MPa, GPa, psi, ksi, N/mm^2"),
             Dimension::AREA => ("an area", "m^2, mm^2, in^2"),
             Dimension::SECOND_MOMENT => ("a second moment of area", "m^4, mm^4, cm^4, in^4"),
+            Dimension::ACCELERATION_PSD => (
+                "an acceleration spectral density",
+                "g^2/Hz, m^2/s^4/Hz, in^2/s^4/Hz",
+            ),
             _ => ("a compound quantity", "a product of SI units"),
         }
     }
@@ -416,6 +423,8 @@ impl Quantity {
         }
         let two_pi = if dimension == Dimension::FREQUENCY {
             1
+        } else if dimension == Dimension::ACCELERATION_PSD {
+            -1
         } else {
             0
         };
@@ -471,6 +480,14 @@ impl Quantity {
                 dimension: expected,
             });
         }
+        // In a spectral density `g` is standard gravity (g^2/Hz), never the gram.
+        let gravity;
+        let unit = if expected == Dimension::ACCELERATION_PSD {
+            gravity = gravity_for_gram(unit);
+            gravity.as_str()
+        } else {
+            unit
+        };
         let (factor, two_pi, dimension) = parse_unit(unit, expected)?;
         if dimension != expected {
             return Err(UnitError::WrongDimension {
@@ -518,6 +535,12 @@ impl Quantity {
     /// A frequency in Hz (cycles per second); for other dimensions, the SI value divided by 2π.
     pub fn hz(&self) -> f64 {
         self.value * TAU.powi(i32::from(self.two_pi) - 1)
+    }
+
+    /// A spectral density per Hz (per cycle per second, as it is always stated): the SI value
+    /// times 2π, SI being per rad/s.
+    pub fn per_hz(&self) -> f64 {
+        self.value * TAU.powi(i32::from(self.two_pi) + 1)
     }
 
     /// The dimension of the quantity.
@@ -687,6 +710,20 @@ fn suggest(name: &str, dimension: Option<Dimension>) -> Option<&'static str> {
     )
 }
 
+/// `unit` with each symbol `g` or `G` read as `gn`, standard gravity (`g^2/Hz` → `gn^2/Hz`).
+fn gravity_for_gram(unit: &str) -> String {
+    unit.split_inclusive(['*', '/', ' ', '·', '⋅', '^', '²'])
+        .map(|term| {
+            let name = term.trim_end_matches(['*', '/', ' ', '·', '⋅', '^', '²']);
+            if name == "g" || name == "G" {
+                format!("gn{}", &term[name.len()..])
+            } else {
+                term.to_string()
+            }
+        })
+        .collect()
+}
+
 /// A unit of the expected dimension made by reading a mass as its weight: `lb` as lbf, `kg` as
 /// kgf, `g` as gn (US shorthand `lb/in` for lbf/in).
 fn force_for_mass(unit: &str, expected: Dimension) -> Option<String> {
@@ -837,6 +874,18 @@ mod tests {
     fn g_is_gravity_only_in_an_acceleration_field() {
         assert_eq!(si("2 g", Dimension::MASS), 2e-3);
         assert_eq!(si("2 g", Dimension::ACCELERATION), 2.0 * STANDARD_GRAVITY);
+        let psd = |t: &str| {
+            Quantity::parse(t, Dimension::ACCELERATION_PSD)
+                .unwrap_or_else(|e| panic!("{t}: {e}"))
+                .per_hz()
+        };
+        let g2 = STANDARD_GRAVITY * STANDARD_GRAVITY;
+        assert!((psd("0.04 g^2/Hz") - 0.04 * g2).abs() < 1e-15 * g2);
+        assert!((psd("0.04 G²/Hz") - 0.04 * g2).abs() < 1e-15 * g2);
+        assert!((psd("2 m^2/s^4/Hz") - 2.0).abs() < 1e-15);
+        assert!((psd("1 gn^2/kHz") - g2 / 1000.0).abs() < 1e-15 * g2);
+        assert_eq!(psd("3"), 3.0);
+        assert!(Quantity::parse("0.04 g/Hz", Dimension::ACCELERATION_PSD).is_err());
         assert_eq!(si("12 g*mm", Dimension::UNBALANCE), 12e-6);
     }
 

@@ -22,8 +22,10 @@ mod names;
 pub mod observe;
 pub mod plot;
 pub mod query;
+pub mod random_vibration;
 pub mod rotating_imbalance;
 pub mod serve;
+pub mod shock;
 mod spec;
 pub mod stability;
 pub mod sweep;
@@ -508,6 +510,8 @@ analyses![
     stability::Stability => stability,
     stability::RootLocus => root_locus,
     amplitude::AmplitudeConversions => amplitude_conversions,
+    shock::ShockResponseSpectrum => shock_response_spectrum,
+    random_vibration::RandomVibration => random_vibration,
 ];
 
 /// An analysis's routes: its documented POST and its GET, with its body limit (the

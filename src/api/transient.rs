@@ -712,7 +712,7 @@ fn read_excitation(
         "base_table" => {
             let mass = mass?;
             let (times, accelerations) =
-                read_columns(r, ex, ("accelerations", Dimension::ACCELERATION), max_pairs)?;
+                read_table(r, ex, ("accelerations", Dimension::ACCELERATION), max_pairs)?;
             Named::BaseTable {
                 times,
                 accelerations,
@@ -720,7 +720,7 @@ fn read_excitation(
             }
         }
         _ => {
-            let (times, forces) = read_columns(r, ex, ("forces", force_dim), max_pairs)?;
+            let (times, forces) = read_table(r, ex, ("forces", force_dim), max_pairs)?;
             Named::Table { times, forces }
         }
     };
@@ -762,17 +762,20 @@ fn read_excitation(
     })
 }
 
-/// The `times` of a table and its column of values (`forces` or `accelerations`), checked: as
-/// many as the times, from t = 0, not decreasing.
-fn read_columns(
+/// A table's two columns at `at` (`times` and `forces`, say): lists of quantities (numbers
+/// or strings with a unit) of the same length, 1 to `max_pairs`, the first not decreasing (a
+/// repeated value is a jump).
+pub(super) fn read_columns(
     r: &mut Reader,
-    ex: &Map<String, Value>,
+    map: &Map<String, Value>,
+    at: &str,
+    (x_name, x_dim): (&str, Dimension),
     (name, dim): (&str, Dimension),
     max_pairs: usize,
 ) -> Option<(Vec<f64>, Vec<f64>)> {
     let mut column = |key: &str, dim: Dimension| -> Option<Vec<f64>> {
-        let here = pointer("/excitation", key);
-        let Some(items) = r.list(ex, key) else {
+        let here = pointer(at, key);
+        let Some(items) = r.list(map, key) else {
             r.error(
                 here,
                 "required for a table: an array of numbers (or strings with a unit)",
@@ -790,19 +793,26 @@ fn read_columns(
         let mut bad = 0;
         for (i, item) in items.iter().enumerate() {
             let q = match item {
-                Value::Number(n) => n.as_f64().and_then(|x| Quantity::from_number(x, dim).ok()),
-                Value::String(s) => Quantity::parse(s, dim).ok(),
-                _ => None,
+                Value::Number(n) => n
+                    .as_f64()
+                    .ok_or(None)
+                    .and_then(|x| Quantity::from_number(x, dim).map_err(Some)),
+                Value::String(s) => Quantity::parse(s, dim).map_err(Some),
+                _ => Err(None),
             };
-            match q {
-                Some(q) => out.push(q.si()),
-                None => {
+            match q.map_err(|e| e.map(|e| format!(": {e}"))) {
+                // A frequency column in Hz, like every frequency the service takes.
+                Ok(q) if dim == Dimension::FREQUENCY => out.push(q.hz()),
+                Ok(q) if dim == Dimension::ACCELERATION_PSD => out.push(q.per_hz()),
+                Ok(q) => out.push(q.si()),
+                Err(why) => {
                     r.error(
                         pointer(&here, &i.to_string()),
                         format!(
-                            "expected {} as a number or \"<number> <unit>\", got {}",
+                            "expected {} as a number or \"<number> <unit>\", got {}{}",
                             dim.name(),
-                            show(item)
+                            show(item),
+                            why.unwrap_or_default()
                         ),
                     );
                     bad += 1;
@@ -815,34 +825,48 @@ fn read_columns(
         }
         (bad == 0).then_some(out)
     };
-    let (times, values) = (column("times", Dimension::TIME), column(name, dim));
-    let (times, values) = (times?, values?);
-    if times.len() != values.len() {
+    let (xs, values) = (column(x_name, x_dim), column(name, dim));
+    let (xs, values) = (xs?, values?);
+    if xs.len() != values.len() {
         r.error(
-            pointer("/excitation", name),
+            pointer(at, name),
             format!(
-                "must have as many values as times ({}), got {}",
-                times.len(),
+                "must have as many values as {x_name} ({}), got {}",
+                xs.len(),
                 values.len()
             ),
         );
         return None;
     }
+    if let Some(i) = xs.windows(2).position(|w| w[1] < w[0]) {
+        r.error(
+            pointer(&pointer(at, x_name), &(i + 1).to_string()),
+            format!("{x_name} must not decrease: {} after {}", xs[i + 1], xs[i]),
+        );
+        return None;
+    }
+    Some((xs, values))
+}
+
+/// A transient's table: from t = 0.
+fn read_table(
+    r: &mut Reader,
+    ex: &Map<String, Value>,
+    column: (&str, Dimension),
+    max_pairs: usize,
+) -> Option<(Vec<f64>, Vec<f64>)> {
+    let (times, values) = read_columns(
+        r,
+        ex,
+        "/excitation",
+        ("times", Dimension::TIME),
+        column,
+        max_pairs,
+    )?;
     if times[0] != 0.0 {
         r.error(
             "/excitation/times/0",
             format!("the table starts at t = 0, got {}", times[0]),
-        );
-        return None;
-    }
-    if let Some(i) = times.windows(2).position(|w| w[1] < w[0]) {
-        r.error(
-            pointer("/excitation/times", &(i + 1).to_string()),
-            format!(
-                "times must not decrease: {} after {}",
-                times[i + 1],
-                times[i]
-            ),
         );
         return None;
     }

@@ -71,9 +71,38 @@ impl Sweep {
     }
 }
 
+/// Frequencies `per_octave` to the octave from `from`: f_k = from·2^(k/n), k = 0, 1, … up to
+/// the largest f_k not above `to` (within 1e-12, so that 10 to 80 Hz at 3 per octave ends on
+/// 80). Needs 0 < from ≤ to and n ≥ 1.
+pub fn octaves(from: f64, to: f64, per_octave: u32) -> Vec<f64> {
+    let n = f64::from(per_octave.max(1));
+    let count = ((to / from).log2() * n + 1e-9).floor().max(0.0) as usize + 1;
+    (0..count)
+        .map(|k| from * (k as f64 / n).exp2())
+        .filter(|f| *f <= to * (1.0 + 1e-12))
+        .collect()
+}
+
+/// How many frequencies [`octaves`] gives, without making them.
+pub fn octave_count(from: f64, to: f64, per_octave: u32) -> u64 {
+    let n = f64::from(per_octave.max(1));
+    ((to / from).log2() * n + 1e-9).floor().max(0.0) as u64 + 1
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn octave_bands_end_on_the_last_one_not_above_to() {
+        let f = octaves(10.0, 80.0, 3);
+        assert_eq!(f.len(), 10);
+        assert_eq!(f[3], 20.0);
+        assert!((f[9] - 80.0).abs() < 1e-12);
+        assert_eq!(octaves(10.0, 10_000.0, 12).len(), 120);
+        assert_eq!(octave_count(10.0, 10_000.0, 12), 120);
+        assert_eq!(octaves(5.0, 5.0, 6), [5.0]);
+    }
 
     #[test]
     fn the_ends_are_exact_and_the_steps_even() {

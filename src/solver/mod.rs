@@ -28,6 +28,8 @@ pub mod grid;
 pub mod harmonic;
 pub mod impact;
 pub mod precision;
+pub mod random;
+pub mod shock;
 pub mod stability;
 pub mod transient;
 

@@ -1,0 +1,925 @@
+//! Shock response spectrum: the exact peak responses of base-excited oscillators.
+//!
+//! Each oscillator of the spectrum (natural frequency ωn, damping ratio ζ, σ = ζ·ωn) sits on a
+//! base whose acceleration ÿ(t) is the shock. In the relative coordinate z = x − y,
+//!
+//! ```text
+//! z̈ + 2σ·ż + ωn²·z = −ÿ(t),      absolute acceleration of the mass  ẍ = −2σ·ż − ωn²·z
+//! ```
+//!
+//! **Piecewise-linear pieces** (tables, rectangular, sawtooth and trapezoidal pulses), ÿ = a₀ + s·τ
+//! over a piece of length h: z = A + B·τ + u(τ) with B = −s/ωn², A = −(a₀ + 2σ·B)/ωn² and u the
+//! free motion from the piece's initial state minus (A, B): the exact solution (the
+//! ramp-invariant recursion of Smallwood's algorithm, evaluated at any τ rather than at a
+//! sampling rate). Then ẍ = a₀ + s·τ + ü(τ), and the extremes of z and of ẍ in the piece are at
+//! its ends or at the zeros of ż = B + u̇ and of ẍ' = s + u⃛. Every derivative of u is a free
+//! motion too, e^{−στ}·(p·C(τ) + r·S(τ)), whose zeros are known in closed form (tan, tanh or a
+//! line, by regime); between two zeros of ü (resp. u⁗) the function ż (resp. ẍ') is monotone
+//! and has at most one root, bracketed and refined to the last bit. No step size, no sampling.
+//!
+//! **Harmonic pieces** (half-sine, haversine), ÿ = a₀ + Re[G·e^{iΩτ}]: the response from rest
+//! to the harmonic part by divided differences of the exponential ([`super::divided`], exact
+//! as Ω → ωd), plus the free motion; the extremes bracketed on a grid of 1/16 of the shortest
+//! period (pulse or oscillator) and refined.
+//!
+//! **Residual**: after the shock the motion is free from the state it left, z = u(τ), ẍ = ü(τ):
+//! its extremes of each sign are at τ = 0 or at the first two zeros of the derivative (those of
+//! a damped oscillation shrink by e^{−σπ/ωd} from one to the next), found in closed form: the
+//! residual spectrum over all time, not over a finite tail.
+//!
+//! Definitions (ISO 18431-4; Smallwood, "An improved recursive formula for calculating shock
+//! response spectra", Shock and Vibration Bulletin 51, 1981; Irvine, Vibrationdata tutorials):
+//! primary = extremes over the shock, residual = after it, maximax = the largest; pseudo
+//! velocity = ωn·max|z|.
+
+use super::cancel;
+use super::divided::{self, C};
+use std::f64::consts::PI;
+
+/// A named shock pulse, of peak A and duration T.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Pulse {
+    /// A·sin(πt/T).
+    HalfSine,
+    /// A·sin²(πt/T) = A/2·(1 − cos(2πt/T)).
+    Haversine,
+    /// A·t/T, then 0.
+    TerminalPeakSawtooth,
+    /// A·(1 − t/T).
+    InitialPeakSawtooth,
+    /// A.
+    Rectangular,
+    /// Up to A over `rise_time`, held, and down over `rise_time`; 0 < rise_time ≤ T/2.
+    Trapezoidal {
+        /// The rise (and fall) time, s.
+        rise_time: f64,
+    },
+}
+
+/// One piece of a base acceleration, τ from the piece's start.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Shape {
+    /// ÿ = a0 + slope·τ.
+    Linear { a0: f64, slope: f64 },
+    /// ÿ = a0 + Re[g·e^{iΩτ}].
+    Harmonic { a0: f64, g: C, omega: f64 },
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Piece {
+    start: f64,
+    len: f64,
+    shape: Shape,
+}
+
+/// A base-acceleration shock: zero before its first time and after its last.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Shock {
+    pieces: Vec<Piece>,
+    start: f64,
+    end: f64,
+    peak: f64,
+}
+
+impl Shock {
+    /// A named pulse of peak `peak` (m/s²) and duration `duration` (s, > 0).
+    pub fn pulse(kind: Pulse, peak: f64, duration: f64) -> Shock {
+        let t = duration;
+        let linear = |start: f64, len: f64, a0: f64, slope: f64| Piece {
+            start,
+            len,
+            shape: Shape::Linear { a0, slope },
+        };
+        let pieces = match kind {
+            Pulse::HalfSine => vec![Piece {
+                start: 0.0,
+                len: t,
+                // A·sin(Ωτ) = Re[−i·A·e^{iΩτ}].
+                shape: Shape::Harmonic {
+                    a0: 0.0,
+                    g: C::new(0.0, -peak),
+                    omega: PI / t,
+                },
+            }],
+            Pulse::Haversine => vec![Piece {
+                start: 0.0,
+                len: t,
+                shape: Shape::Harmonic {
+                    a0: peak / 2.0,
+                    g: C::new(-peak / 2.0, 0.0),
+                    omega: 2.0 * PI / t,
+                },
+            }],
+            Pulse::TerminalPeakSawtooth => vec![linear(0.0, t, 0.0, peak / t)],
+            Pulse::InitialPeakSawtooth => vec![linear(0.0, t, peak, -peak / t)],
+            Pulse::Rectangular => vec![linear(0.0, t, peak, 0.0)],
+            Pulse::Trapezoidal { rise_time: r } => {
+                let hold = t - 2.0 * r;
+                let mut p = vec![linear(0.0, r, 0.0, peak / r)];
+                if hold > 0.0 {
+                    p.push(linear(r, hold, peak, 0.0));
+                }
+                p.push(linear(r + hold.max(0.0), r, peak, -peak / r));
+                p
+            }
+        };
+        Shock {
+            pieces,
+            start: 0.0,
+            end: t,
+            peak: peak.abs(),
+        }
+    }
+
+    /// A tabulated base acceleration, linear between the points (a repeated time is a jump),
+    /// zero outside [first time, last time]. Needs at least two points, times not decreasing
+    /// and the last after the first (the caller checks).
+    pub fn table(times: &[f64], accelerations: &[f64]) -> Shock {
+        let mut pieces = Vec::with_capacity(times.len());
+        for (i, w) in times.windows(2).enumerate() {
+            let len = w[1] - w[0];
+            if len > 0.0 {
+                let (a0, a1) = (accelerations[i], accelerations[i + 1]);
+                pieces.push(Piece {
+                    start: w[0],
+                    len,
+                    shape: Shape::Linear {
+                        a0,
+                        slope: (a1 - a0) / len,
+                    },
+                });
+            }
+        }
+        Shock {
+            pieces,
+            start: times.first().copied().unwrap_or(0.0),
+            end: times.last().copied().unwrap_or(0.0),
+            peak: accelerations.iter().fold(0.0, |m, a| m.max(a.abs())),
+        }
+    }
+
+    /// max|ÿ|, m/s².
+    pub fn peak_acceleration(&self) -> f64 {
+        self.peak
+    }
+
+    /// The shock's duration, last time − first time, s.
+    pub fn duration(&self) -> f64 {
+        self.end - self.start
+    }
+
+    /// The velocity change ∫ÿ dt, m/s (exact for every piece).
+    pub fn velocity_change(&self) -> f64 {
+        self.pieces
+            .iter()
+            .map(|p| match p.shape {
+                Shape::Linear { a0, slope } => a0 * p.len + slope * p.len * p.len / 2.0,
+                Shape::Harmonic { a0, g, omega } => {
+                    // ∫₀ʰ Re[g·e^{iΩτ}] dτ = Re[g·(e^{iΩh} − 1)/(iΩ)] = Re[g·h·φ₁(iΩh)].
+                    let i = C::new(0.0, omega * p.len);
+                    a0 * p.len + (g * divided::phi1(i)).re * p.len
+                }
+            })
+            .sum()
+    }
+
+    /// The number of pieces.
+    pub fn pieces(&self) -> usize {
+        self.pieces.len()
+    }
+
+    /// Evaluations of the closed form a spectrum point at ωn (rad/s) costs, about: two per
+    /// piece, and some ten per extreme (four a damped period, over the shock).
+    pub fn cost_at(&self, omega_n: f64) -> f64 {
+        let periods = self.duration() * omega_n / (2.0 * PI);
+        let harmonic = self
+            .pieces
+            .iter()
+            .filter_map(|p| match p.shape {
+                Shape::Harmonic { omega, .. } => Some(16.0 * p.len * omega.max(omega_n) / PI),
+                Shape::Linear { .. } => None,
+            })
+            .sum::<f64>();
+        2.0 * self.pieces.len() as f64 + 40.0 * periods + 2.0 * harmonic
+    }
+}
+
+/// The peak responses of one oscillator: accelerations of the mass in m/s² (the negative ones
+/// as magnitudes), the displacement relative to the base in m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Peaks {
+    /// Largest ẍ during the shock (≥ 0).
+    pub positive_primary: f64,
+    /// Largest −ẍ during the shock (≥ 0).
+    pub negative_primary: f64,
+    /// Largest ẍ after it (≥ 0).
+    pub positive_residual: f64,
+    /// Largest −ẍ after it (≥ 0).
+    pub negative_residual: f64,
+    /// max|z| over all time.
+    pub max_relative_displacement: f64,
+}
+
+impl Peaks {
+    /// The largest of the four acceleration peaks.
+    pub fn maximax(&self) -> f64 {
+        self.positive_primary
+            .max(self.negative_primary)
+            .max(self.positive_residual)
+            .max(self.negative_residual)
+    }
+}
+
+/// The free motion's regime.
+#[derive(Debug, Clone, Copy)]
+enum Regime {
+    /// ζ < 1: C = cos(ωd·τ), S = sin(ωd·τ)/ωd.
+    Under { wd: f64 },
+    /// ζ = 1: C = 1, S = τ.
+    Critical,
+    /// ζ > 1: C = cosh(q·τ), S = sinh(q·τ)/q, with the rates σ ∓ q of the two exponentials.
+    Over { q: f64, slow: f64, fast: f64 },
+}
+
+/// An oscillator ÿ-driven on its base: z̈ + 2σ·ż + ω²·z = −ÿ.
+#[derive(Debug, Clone, Copy)]
+struct Oscillator {
+    w2: f64,
+    sigma: f64,
+    regime: Regime,
+    /// The roots of s² + 2σ·s + ω², for the harmonic pieces.
+    roots: [C; 2],
+}
+
+/// A free motion u'' + 2σ·u' + ω²·u = 0 by its state (u, u') at τ = 0.
+#[derive(Debug, Clone, Copy)]
+struct Free {
+    u: f64,
+    v: f64,
+}
+
+impl Oscillator {
+    fn new(omega: f64, zeta: f64) -> Oscillator {
+        let sigma = zeta * omega;
+        let (regime, roots) = if zeta < 1.0 {
+            // √((1 − ζ)(1 + ζ)) keeps ωd accurate as ζ → 1.
+            let wd = omega * ((1.0 - zeta) * (1.0 + zeta)).sqrt();
+            (
+                Regime::Under { wd },
+                [C::new(-sigma, wd), C::new(-sigma, -wd)],
+            )
+        } else if zeta == 1.0 {
+            (Regime::Critical, [C::new(-sigma, 0.0); 2])
+        } else {
+            let q = omega * ((zeta - 1.0) * (zeta + 1.0)).sqrt();
+            // σ − q = ω²/(σ + q), without the cancellation.
+            let (slow, fast) = (omega * omega / (sigma + q), sigma + q);
+            (
+                Regime::Over { q, slow, fast },
+                [C::new(-slow, 0.0), C::new(-fast, 0.0)],
+            )
+        };
+        Oscillator {
+            w2: omega * omega,
+            sigma,
+            regime,
+            roots,
+        }
+    }
+
+    /// (e^{−στ}·C(τ), e^{−στ}·S(τ)): a free motion is u·EC + (u' + σ·u)·ES.
+    fn basis(&self, tau: f64) -> (f64, f64) {
+        match self.regime {
+            Regime::Under { wd } => {
+                let e = (-self.sigma * tau).exp();
+                let (s, c) = (wd * tau).sin_cos();
+                // sin(ωd·τ)/ωd → τ as ωd → 0 (ζ = 1 − 1e-17 rounds ωd to 0).
+                let s = if wd > 0.0 { s / wd } else { tau };
+                (e * c, e * s)
+            }
+            Regime::Critical => {
+                let e = (-self.sigma * tau).exp();
+                (e, e * tau)
+            }
+            Regime::Over { q, slow, fast } => {
+                let (es, ef) = ((-slow * tau).exp(), (-fast * tau).exp());
+                let x = 2.0 * q * tau;
+                // e^{−στ}·sinh(qτ)/q = e^{−fast·τ}·(e^{2qτ} − 1)/(2q), without cancellation.
+                let s = if x < 1.0 {
+                    ef * x.exp_m1() / (2.0 * q)
+                } else {
+                    (es - ef) / (2.0 * q)
+                };
+                ((es + ef) / 2.0, s)
+            }
+        }
+    }
+
+    fn at(&self, f: Free, (ec, es): (f64, f64)) -> f64 {
+        f.u * ec + (f.v + self.sigma * f.u) * es
+    }
+
+    /// The derivative of a free motion, itself a free motion.
+    fn d(&self, f: Free) -> Free {
+        Free {
+            u: f.v,
+            v: -2.0 * self.sigma * f.v - self.w2 * f.u,
+        }
+    }
+
+    /// The zeros of a free motion in (0, limit), in order, into `out`; at most `most`.
+    fn zeros(&self, f: Free, limit: f64, most: usize, out: &mut Vec<f64>) {
+        out.clear();
+        let w = f.v + self.sigma * f.u;
+        if f.u == 0.0 && w == 0.0 {
+            return;
+        }
+        let push = |out: &mut Vec<f64>, t: f64| {
+            if t > 0.0 && t < limit {
+                out.push(t);
+            }
+        };
+        match self.regime {
+            Regime::Under { wd } if wd > 0.0 => {
+                // u·cos θ + (w/ωd)·sin θ = 0 at θ = ωd·τ: tan θ = −u·ωd/w.
+                let mut theta = (-f.u * wd).atan2(w);
+                while theta <= 0.0 {
+                    theta += PI;
+                }
+                let mut k = 0.0;
+                while out.len() < most {
+                    let t = (theta + k * PI) / wd;
+                    if t >= limit {
+                        break;
+                    }
+                    push(out, t);
+                    k += 1.0;
+                }
+            }
+            Regime::Under { .. } | Regime::Critical => {
+                if w != 0.0 {
+                    push(out, -f.u / w);
+                }
+            }
+            Regime::Over { q, .. } => {
+                // u·cosh + w·sinh/q = 0: tanh(qτ) = −u·q/w.
+                let x = -f.u * q / w;
+                if w != 0.0 && x > 0.0 && x < 1.0 {
+                    push(out, x.atanh() / q);
+                }
+            }
+        }
+    }
+}
+
+/// The root of `g` in [a, b], where g(a) and g(b) differ in sign: the Illinois variant of
+/// regula falsi, which keeps the bracket and converges superlinearly, to adjacent doubles.
+fn root(g: impl Fn(f64) -> f64, (mut a, mut ga): (f64, f64), (mut b, mut gb): (f64, f64)) -> f64 {
+    let mut side = 0;
+    for _ in 0..200 {
+        let mut x = (a * gb - b * ga) / (gb - ga);
+        if !(x > a && x < b) {
+            x = 0.5 * (a + b);
+        }
+        if x <= a || x >= b {
+            break;
+        }
+        let gx = g(x);
+        if gx == 0.0 {
+            return x;
+        }
+        if gx.signum() == ga.signum() {
+            (a, ga) = (x, gx);
+            if side == -1 {
+                gb /= 2.0;
+            }
+            side = -1;
+        } else {
+            (b, gb) = (x, gx);
+            if side == 1 {
+                ga /= 2.0;
+            }
+            side = 1;
+        }
+        if b - a <= 4.0 * f64::EPSILON * a.abs().max(b.abs()) {
+            break;
+        }
+    }
+    if ga.abs() <= gb.abs() { a } else { b }
+}
+
+/// The largest and smallest values seen.
+#[derive(Debug, Clone, Copy)]
+struct Range {
+    max: f64,
+    min: f64,
+}
+
+impl Range {
+    fn new() -> Range {
+        Range { max: 0.0, min: 0.0 }
+    }
+    fn see(&mut self, v: f64) {
+        self.max = self.max.max(v);
+        self.min = self.min.min(v);
+    }
+}
+
+/// Scratch buffers for one oscillator's pass.
+struct Pass {
+    osc: Oscillator,
+    z: Range,
+    acc: Range,
+    cuts: Vec<f64>,
+    /// The last piece length and the basis there.
+    last: (f64, (f64, f64)),
+}
+
+impl Pass {
+    /// The extremes inside (0, h) of L(τ) = c0 + c1·τ + f(τ), `eh` being the basis at h (the
+    /// ends are seen by the caller).
+    fn extremes_linear(
+        &mut self,
+        c0: f64,
+        c1: f64,
+        f: Free,
+        (h, eh): (f64, (f64, f64)),
+        into_acc: bool,
+    ) {
+        let osc = self.osc;
+        let f1 = osc.d(f);
+        // L' = c1 + f' is monotone between the zeros of f''.
+        let most = 1 + (h * self.periods_per_second() * 2.0) as usize + 2;
+        let mut cuts = std::mem::take(&mut self.cuts);
+        osc.zeros(osc.d(f1), h, most, &mut cuts);
+        let slope = |t: f64| c1 + osc.at(f1, osc.basis(t));
+        let value = |t: f64| c0 + c1 * t + osc.at(f, osc.basis(t));
+        let mut prev = (0.0, c1 + f1.u);
+        for &t in cuts.iter().chain(std::iter::once(&h)) {
+            let b = if t < h { osc.basis(t) } else { eh };
+            let cur = (t, c1 + osc.at(f1, b));
+            if t < h {
+                // A boundary of monotony: L there too, in case a root sits on it.
+                self.see(into_acc, c0 + c1 * t + osc.at(f, b));
+            }
+            if prev.1 != 0.0 && cur.1 != 0.0 && prev.1.signum() != cur.1.signum() {
+                let x = root(slope, prev, cur);
+                self.see(into_acc, value(x));
+            }
+            prev = cur;
+        }
+        self.cuts = cuts;
+    }
+
+    fn periods_per_second(&self) -> f64 {
+        match self.osc.regime {
+            Regime::Under { wd } => wd / PI / 2.0,
+            _ => 0.0,
+        }
+    }
+
+    fn see(&mut self, into_acc: bool, v: f64) {
+        if into_acc {
+            self.acc.see(v);
+        } else {
+            self.z.see(v);
+        }
+    }
+
+    /// A linear piece from state (z, ż): its extremes, and the state at its end.
+    fn linear(&mut self, a0: f64, s: f64, h: f64, (z, v): (f64, f64)) -> (f64, f64) {
+        let osc = self.osc;
+        let b = -s / osc.w2;
+        let a = -(a0 + 2.0 * osc.sigma * b) / osc.w2;
+        let f = Free { u: z - a, v: v - b };
+        let f2 = osc.d(osc.d(f));
+        // Tables are mostly evenly spaced: the basis at h is computed once for all pieces.
+        if self.last.0 != h {
+            self.last = (h, osc.basis(h));
+        }
+        let e = self.last.1;
+        self.extremes_linear(a, b, f, (h, e), false);
+        self.extremes_linear(a0, s, f2, (h, e), true);
+        let (zh, vh) = (a + b * h + osc.at(f, e), b + osc.at(osc.d(f), e));
+        self.z.see(zh);
+        self.acc.see(-2.0 * osc.sigma * vh - osc.w2 * zh);
+        (zh, vh)
+    }
+
+    /// A harmonic piece from state (z, ż): its extremes, and the state at its end.
+    fn harmonic(&mut self, a0: f64, g: C, omega: f64, h: f64, (z0, v0): (f64, f64)) -> (f64, f64) {
+        let osc = self.osc;
+        let [s1, s2] = osc.roots;
+        let wi = C::new(0.0, omega);
+        let a = -a0 / osc.w2;
+        let f = Free { u: z0 - a, v: v0 };
+        let force = -g; // on z, per unit mass: −ÿ
+        // (z, ż, ẍ, ẍ') at τ.
+        let state = |t: f64| {
+            let e = osc.basis(t);
+            let e2 = divided::second(s1, s2, wi, t);
+            let e1 = divided::first(s2, wi, t);
+            let z = a + osc.at(f, e) + (force * e2).re;
+            let v = osc.at(osc.d(f), e) + (force * (s1 * e2 + e1)).re;
+            let (sn, cs) = (omega * t).sin_cos();
+            let base = a0 + g.re * cs - g.im * sn;
+            let zdd = -base - 2.0 * osc.sigma * v - osc.w2 * z;
+            let acc = zdd + base;
+            (z, v, acc, -2.0 * osc.sigma * zdd - osc.w2 * v)
+        };
+        let fastest = omega.max(osc.w2.sqrt());
+        let n = ((16.0 * h * fastest / (2.0 * PI)).ceil() as usize).max(16);
+        let mut prev = (0.0, state(0.0));
+        for j in 1..=n {
+            if cancel::requested_at(j) {
+                break;
+            }
+            let t = h * j as f64 / n as f64;
+            let cur = (t, state(t));
+            self.z.see(cur.1.0);
+            self.acc.see(cur.1.2);
+            let (p, c) = (prev.1, cur.1);
+            if p.1 != 0.0 && c.1 != 0.0 && p.1.signum() != c.1.signum() {
+                let x = root(|t| state(t).1, (prev.0, p.1), (t, c.1));
+                self.z.see(state(x).0);
+            }
+            if p.3 != 0.0 && c.3 != 0.0 && p.3.signum() != c.3.signum() {
+                let x = root(|t| state(t).3, (prev.0, p.3), (t, c.3));
+                self.acc.see(state(x).2);
+            }
+            prev = cur;
+        }
+        let (z, v, _, _) = state(h);
+        (z, v)
+    }
+
+    /// The extremes over τ ≥ 0 of a free motion (and 0, its limit), into `range`.
+    fn residual(osc: &Oscillator, f: Free, range: &mut Range) {
+        range.see(f.u);
+        let mut cuts = Vec::with_capacity(2);
+        osc.zeros(osc.d(f), f64::INFINITY, 2, &mut cuts);
+        for t in cuts {
+            range.see(osc.at(f, osc.basis(t)));
+        }
+    }
+}
+
+/// The peaks of the oscillator of natural frequency `omega_n` (rad/s, > 0) and damping ratio
+/// `zeta` (≥ 0) on a base driven by `shock`, from rest.
+pub fn peaks(shock: &Shock, omega_n: f64, zeta: f64) -> Peaks {
+    let osc = Oscillator::new(omega_n, zeta);
+    let mut pass = Pass {
+        osc,
+        z: Range::new(),
+        acc: Range::new(),
+        cuts: Vec::new(),
+        last: (f64::NAN, (0.0, 0.0)),
+    };
+    let mut state = (0.0, 0.0);
+    for (i, p) in shock.pieces.iter().enumerate() {
+        if cancel::requested_at(i) {
+            break;
+        }
+        // A gap between pieces (none in a table or pulse): free motion, ÿ = 0.
+        state = match p.shape {
+            Shape::Linear { a0, slope } => pass.linear(a0, slope, p.len, state),
+            Shape::Harmonic { a0, g, omega } => pass.harmonic(a0, g, omega, p.len, state),
+        };
+    }
+    let (z, v) = state;
+    let free = Free { u: z, v };
+    let mut residual_z = Range::new();
+    Pass::residual(&osc, free, &mut residual_z);
+    // After the shock ẍ = ü: the free motion whose state is (ü, u⃛) at the end.
+    let acc = osc.d(osc.d(free));
+    let mut residual = Range::new();
+    Pass::residual(&osc, acc, &mut residual);
+    Peaks {
+        positive_primary: pass.acc.max,
+        negative_primary: -pass.acc.min + 0.0,
+        positive_residual: residual.max,
+        negative_residual: -residual.min + 0.0,
+        max_relative_displacement: pass
+            .z
+            .max
+            .max(-pass.z.min)
+            .max(residual_z.max)
+            .max(-residual_z.min),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::TAU;
+
+    fn rel(a: f64, b: f64) -> f64 {
+        (a - b).abs() / b.abs().max(1e-300)
+    }
+
+    /// The undamped spectrum of a rectangular pulse, A for T: ẍ = A·(1 − cos ωt) during it,
+    /// then an oscillation of amplitude 2A·|sin(ωT/2)| (Harris' Shock and Vibration Handbook,
+    /// ch. 8).
+    #[test]
+    fn undamped_rectangular_pulse_is_the_closed_form() {
+        let (a, t) = (9.81 * 50.0, 0.011);
+        let mut worst: f64 = 0.0;
+        for k in 0..400 {
+            let wt = 0.05 + k as f64 * 0.05;
+            for wt in [wt, PI * (1.0 + 1e-9), PI * (1.0 - 1e-9), TAU] {
+                let p = peaks(&Shock::pulse(Pulse::Rectangular, a, t), wt / t, 0.0);
+                let primary = if wt < PI {
+                    a * (1.0 - wt.cos())
+                } else {
+                    2.0 * a
+                };
+                let residual = 2.0 * a * (wt / 2.0).sin().abs();
+                worst = worst.max(rel(p.positive_primary, primary));
+                assert!(p.negative_primary <= 1e-9 * a, "{wt}: {p:?}");
+                if residual > 1e-6 * a {
+                    worst = worst
+                        .max(rel(p.positive_residual, residual))
+                        .max(rel(p.negative_residual, residual));
+                }
+                let z = p.max_relative_displacement * (wt / t).powi(2);
+                worst = worst.max(rel(z, primary.max(residual)));
+            }
+        }
+        assert!(worst < 1e-11, "largest relative error {worst:e}");
+    }
+
+    /// Undamped half-sine A·sin(Ωt), T = π/Ω: residual acceleration 2AΩω·|cos(ωT/2)|/|ω² − Ω²|,
+    /// written without cancellation for ω = Ω(1 + δ) as 2Aω·|sin(πδ/2)|/(Ω·|δ|·(2 + δ)), whose
+    /// limit at δ = 0 is πA/2: the removable singularity approached from both sides.
+    #[test]
+    fn undamped_half_sine_residual_is_exact_at_and_near_its_resonance() {
+        let (a, t) = (490.0, 0.011);
+        let big_omega = PI / t;
+        let exact = |w: f64| {
+            // w − Ω is exact (Sterbenz) near Ω.
+            let delta = (w - big_omega) / big_omega;
+            if delta == 0.0 {
+                PI * a / 2.0
+            } else {
+                2.0 * a * w * (PI * delta / 2.0).sin().abs()
+                    / (big_omega * delta.abs() * (2.0 + delta))
+            }
+        };
+        let mut worst: f64 = 0.0;
+        let mut ws = vec![
+            big_omega,
+            0.3 / t,
+            1.0 / t,
+            2.0 / t,
+            5.0 / t,
+            20.0 / t,
+            100.0 / t,
+        ];
+        for k in 1..=15 {
+            ws.extend([-1.0, 1.0].map(|side| big_omega * (1.0 + side * 10f64.powi(-k))));
+        }
+        for w in ws {
+            let p = peaks(&Shock::pulse(Pulse::HalfSine, a, t), w, 0.0);
+            if exact(w) > 1e-6 * a {
+                worst = worst.max(rel(p.positive_residual, exact(w)));
+                worst = worst.max(rel(p.negative_residual, exact(w)));
+            }
+        }
+        assert!(worst < 1e-12, "largest relative error {worst:e}");
+    }
+
+    /// Far below the pulse's frequencies the shock is an impulse Δv: the residual acceleration
+    /// tends to ωn·|Δv|; far above, the mass follows the base and the maximax tends to the
+    /// pulse's peak.
+    #[test]
+    fn the_impulse_and_the_static_limits() {
+        let (a, t) = (490.0, 0.011);
+        for kind in [
+            Pulse::HalfSine,
+            Pulse::Haversine,
+            Pulse::TerminalPeakSawtooth,
+            Pulse::InitialPeakSawtooth,
+            Pulse::Rectangular,
+            Pulse::Trapezoidal { rise_time: 0.002 },
+        ] {
+            let shock = Shock::pulse(kind, a, t);
+            let dv = shock.velocity_change();
+            for wt in [1e-2, 1e-3, 1e-4] {
+                // Undamped: the free oscillation after an impulse Δv has the amplitude ω·Δv.
+                let w = wt / t;
+                let p = peaks(&shock, w, 0.0);
+                assert!(
+                    rel(p.maximax(), w * dv.abs()) < wt,
+                    "{kind:?} ωT {wt}: {} against ωΔv {}",
+                    p.maximax(),
+                    w * dv.abs()
+                );
+            }
+            // Smooth pulses only: a jump excites the oscillator at any frequency.
+            if matches!(kind, Pulse::HalfSine | Pulse::Haversine) {
+                let p = peaks(&shock, 2e4 * TAU, 0.05);
+                assert!(rel(p.maximax(), a) < 1e-3, "{kind:?}: {p:?}");
+            }
+        }
+        let dv = Shock::pulse(Pulse::HalfSine, a, t).velocity_change();
+        assert!(rel(dv, 2.0 * a * t / PI) < 1e-15);
+        let dv = Shock::pulse(Pulse::Trapezoidal { rise_time: 0.002 }, a, t).velocity_change();
+        assert!(rel(dv, a * (t - 0.002)) < 1e-15);
+    }
+
+    /// The reference: m = 1, RK4 with `steps` per piece, the extremes read off the samples by
+    /// a parabola through the three around each discrete one, and the free motion after the
+    /// shock followed for `tail` s.
+    fn rk4_peaks(times: &[f64], acc: &[f64], w: f64, zeta: f64, steps: usize, tail: f64) -> Peaks {
+        let (c, k) = (2.0 * zeta * w, w * w);
+        let mut state = (0.0, 0.0);
+        let mut z_range = Range::new();
+        let mut a_prim = Range::new();
+        let mut a_res = Range::new();
+        let f = |ydd: f64, (z, v): (f64, f64)| (v, -ydd - c * v - k * z);
+        // Samples of (value) to refine discrete extremes.
+        let mut last3_z = [0.0f64; 3];
+        let mut last3_a = [0.0f64; 3];
+        let refine = |r: &mut Range, s: [f64; 3]| {
+            let (a, b, c) = (s[0], s[1], s[2]);
+            // Not across a piece's boundary, where the derivative may jump (NaN: not yet three).
+            if a.is_finite() && ((b >= a && b >= c) || (b <= a && b <= c)) {
+                let d = a - 2.0 * b + c;
+                let v = if d != 0.0 {
+                    b - (c - a) * (c - a) / (8.0 * d)
+                } else {
+                    b
+                };
+                r.see(v);
+            }
+            r.see(b);
+        };
+        let mut run =
+            |t0: f64, t1: f64, a0: f64, a1: f64, n: usize, prim: bool, state: &mut (f64, f64)| {
+                let h = (t1 - t0) / n as f64;
+                let ydd = |tau: f64| {
+                    if t1 > t0 {
+                        a0 + (a1 - a0) * tau / (t1 - t0)
+                    } else {
+                        0.0
+                    }
+                };
+                last3_z = [f64::NAN, f64::NAN, state.0];
+                last3_a = [f64::NAN, f64::NAN, -c * state.1 - k * state.0];
+                for j in 0..n {
+                    let tau = j as f64 * h;
+                    let s = *state;
+                    let k1 = f(ydd(tau), s);
+                    let k2 = f(
+                        ydd(tau + h / 2.0),
+                        (s.0 + h / 2.0 * k1.0, s.1 + h / 2.0 * k1.1),
+                    );
+                    let k3 = f(
+                        ydd(tau + h / 2.0),
+                        (s.0 + h / 2.0 * k2.0, s.1 + h / 2.0 * k2.1),
+                    );
+                    let k4 = f(ydd(tau + h), (s.0 + h * k3.0, s.1 + h * k3.1));
+                    *state = (
+                        s.0 + h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0),
+                        s.1 + h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1),
+                    );
+                    let acc = -c * state.1 - k * state.0;
+                    last3_z = [last3_z[1], last3_z[2], state.0];
+                    last3_a = [last3_a[1], last3_a[2], acc];
+                    refine(&mut z_range, last3_z);
+                    refine(if prim { &mut a_prim } else { &mut a_res }, last3_a);
+                }
+            };
+        for i in 0..times.len() - 1 {
+            if times[i + 1] > times[i] {
+                run(
+                    times[i],
+                    times[i + 1],
+                    acc[i],
+                    acc[i + 1],
+                    steps,
+                    true,
+                    &mut state,
+                );
+            }
+        }
+        let end_acc = -c * state.1 - k * state.0;
+        let n = (tail * w * 400.0) as usize + 1000;
+        let end = times[times.len() - 1];
+        run(end, end + tail, 0.0, 0.0, n, false, &mut state);
+        a_res.see(end_acc);
+        a_prim.see(end_acc);
+        Peaks {
+            positive_primary: a_prim.max,
+            negative_primary: -a_prim.min,
+            positive_residual: a_res.max,
+            negative_residual: -a_res.min,
+            max_relative_displacement: z_range.max.max(-z_range.min),
+        }
+    }
+
+    /// A table with jumps, uneven steps and both signs, in every damping regime (at and on
+    /// both sides of critical), against fine RK4.
+    #[test]
+    fn a_table_matches_fine_rk4_in_every_regime() {
+        let times = [
+            0.001, 0.002, 0.0035, 0.0035, 0.005, 0.0071, 0.009, 0.009, 0.0102,
+        ];
+        let acc = [0.0, 300.0, 120.0, -200.0, -50.0, 400.0, 10.0, 0.0, -80.0];
+        let shock = Shock::table(&times, &acc);
+        let mut worst: f64 = 0.0;
+        for zeta in [0.0, 0.05, 0.5, 1.0 - 1e-9, 1.0, 1.0 + 1e-9, 2.5] {
+            for fhz in [20.0, 150.0, 700.0, 3000.0] {
+                let w = TAU * fhz;
+                let exact = peaks(&shock, w, zeta);
+                // The free motion after the shock: a few periods, or time constants.
+                let tail = if zeta < 0.9 {
+                    3.0 / fhz
+                } else {
+                    12.0 * zeta / w * 2.0 * zeta
+                };
+                let reference = rk4_peaks(&times, &acc, w, zeta, 4000, tail);
+                let scale = reference.maximax();
+                for (name, e, r, s) in [
+                    (
+                        "+primary",
+                        exact.positive_primary,
+                        reference.positive_primary,
+                        scale,
+                    ),
+                    (
+                        "-primary",
+                        exact.negative_primary,
+                        reference.negative_primary,
+                        scale,
+                    ),
+                    (
+                        "+residual",
+                        exact.positive_residual,
+                        reference.positive_residual,
+                        scale,
+                    ),
+                    (
+                        "-residual",
+                        exact.negative_residual,
+                        reference.negative_residual,
+                        scale,
+                    ),
+                    (
+                        "z",
+                        exact.max_relative_displacement,
+                        reference.max_relative_displacement,
+                        reference.max_relative_displacement,
+                    ),
+                ] {
+                    let err = (e - r).abs() / s;
+                    assert!(err < 1e-7, "ζ {zeta}, {fhz} Hz, {name}: {e} against {r}");
+                    worst = worst.max(err);
+                }
+            }
+        }
+        eprintln!("table against RK4: largest error {worst:e} of the maximax");
+    }
+
+    /// The harmonic and the linear paths agree: a half-sine and a haversine against their
+    /// tables of 20,001 points (interpolation error about 1e-9 of the peak).
+    #[test]
+    fn a_smooth_pulse_is_its_fine_table() {
+        let (a, t) = (490.0, 0.011);
+        for kind in [Pulse::HalfSine, Pulse::Haversine] {
+            let n = 20_000;
+            let times: Vec<f64> = (0..=n).map(|j| t * j as f64 / n as f64).collect();
+            let acc: Vec<f64> = times
+                .iter()
+                .map(|&s| match kind {
+                    Pulse::HalfSine => a * (PI * s / t).sin(),
+                    _ => a * (PI * s / t).sin().powi(2),
+                })
+                .collect();
+            let (pulse, table) = (Shock::pulse(kind, a, t), Shock::table(&times, &acc));
+            assert!(rel(table.velocity_change(), pulse.velocity_change()) < 1e-8);
+            for zeta in [0.0, 0.05, 0.3] {
+                for fhz in [5.0, 45.0, 45.454_545_454_545_45, 90.9, 400.0, 2000.0] {
+                    let (p, q) = (
+                        peaks(&pulse, TAU * fhz, zeta),
+                        peaks(&table, TAU * fhz, zeta),
+                    );
+                    let s = p.maximax();
+                    for (e, r) in [
+                        (p.positive_primary, q.positive_primary),
+                        (p.negative_primary, q.negative_primary),
+                        (p.positive_residual, q.positive_residual),
+                        (p.negative_residual, q.negative_residual),
+                    ] {
+                        assert!(
+                            (e - r).abs() < 1e-7 * s,
+                            "{kind:?} ζ {zeta} {fhz} Hz: {p:?} {q:?}"
+                        );
+                    }
+                    let (zp, zq) = (p.max_relative_displacement, q.max_relative_displacement);
+                    assert!(rel(zp, zq) < 1e-7, "{kind:?} ζ {zeta} {fhz} Hz: {zp} {zq}");
+                }
+            }
+        }
+    }
+}
