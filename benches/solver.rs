@@ -146,5 +146,83 @@ fn plots(c: &mut Criterion) {
     });
 }
 
-criterion_group!(solver, benches, plots);
+/// The shock response spectrum of a 10,000-point table at 1/12 octave over 10 Hz–10 kHz (120
+/// oscillators), exact, against its baseline in the same run: Smallwood's ramp-invariant
+/// recursion over the same samples (one second-order filter step per sample and oscillator,
+/// the peaks read off the samples: what Vibrationdata and most lab scripts do, and the
+/// cheapest way to look at every sample once). And the random-vibration integrals of one
+/// system and of a 1,000-point VRS on a NAVMAT profile.
+fn spectra(c: &mut Criterion) {
+    use vibration_api::solver::grid::octaves;
+    use vibration_api::solver::random::{Psd, response};
+    use vibration_api::solver::shock::{Shock, peaks};
+    let n = 10_000;
+    let dt = 1e-5;
+    let times: Vec<f64> = (0..n).map(|i| i as f64 * dt).collect();
+    // A decaying, chirped oscillation: a pyroshock-like record.
+    let acc: Vec<f64> = times
+        .iter()
+        .map(|t| 1000.0 * (-t / 0.02).exp() * (std::f64::consts::TAU * (200.0 + 4e4 * t) * t).sin())
+        .collect();
+    let shock = Shock::table(&times, &acc);
+    let frequencies = octaves(10.0, 10_000.0, 12);
+    let zeta: f64 = 0.05;
+    c.bench_function(
+        "baseline_smallwood_recursion_10000_samples_120_frequencies",
+        |b| {
+            b.iter(|| {
+                let mut total = 0.0;
+                for &f in &frequencies {
+                    let w = std::f64::consts::TAU * f;
+                    let wd = w * (1.0 - zeta * zeta).sqrt();
+                    let e = (-zeta * w * dt).exp();
+                    let k = wd * dt;
+                    let (cs, sn) = (e * k.cos(), e * k.sin());
+                    let sp = sn / k;
+                    let (b0, b1, b2) = (1.0 - sp, 2.0 * (sp - cs), e * e - sp);
+                    let (a1, a2) = (2.0 * cs, -e * e);
+                    let (mut x1, mut x2, mut y1, mut y2) = (0.0, 0.0, 0.0, 0.0);
+                    let (mut hi, mut lo) = (0.0f64, 0.0f64);
+                    for &y in &acc {
+                        let x = a1 * x1 + a2 * x2 + b0 * y + b1 * y1 + b2 * y2;
+                        hi = hi.max(x);
+                        lo = lo.min(x);
+                        (x2, x1, y2, y1) = (x1, x, y1, y);
+                    }
+                    total += hi - lo;
+                }
+                black_box(total)
+            })
+        },
+    );
+    c.bench_function("srs_exact_10000_point_table_120_frequencies", |b| {
+        b.iter(|| {
+            let mut total = 0.0;
+            for &f in &frequencies {
+                total += peaks(&shock, std::f64::consts::TAU * f, zeta).maximax();
+            }
+            black_box(total)
+        })
+    });
+    let g2 = 9.806_65f64.powi(2);
+    let psd = Psd::new(
+        &[20.0, 80.0, 350.0, 2000.0],
+        &[0.01 * g2, 0.04 * g2, 0.04 * g2, 0.007 * g2],
+    );
+    c.bench_function("random_vibration_one_system", |b| {
+        b.iter(|| black_box(response(&psd, black_box(200.0), 0.05)))
+    });
+    let vrs = octaves(20.0, 2000.0, 150);
+    c.bench_function("random_vibration_vrs_1000_frequencies", |b| {
+        b.iter(|| {
+            black_box(
+                vrs.iter()
+                    .map(|f| response(&psd, *f, 0.05).acceleration_ms)
+                    .sum::<f64>(),
+            )
+        })
+    });
+}
+
+criterion_group!(solver, benches, plots, spectra);
 criterion_main!(solver);

@@ -43,8 +43,9 @@ pub const DEFAULT_Q: f64 = 10.0;
 /// The default frequencies: 10 Hz to 10 kHz at 12 to the octave.
 pub const DEFAULT_FREQUENCIES: (f64, f64, u32) = (10.0, 10_000.0, 12);
 
-/// Evaluations of the closed form one spectrum may take (a few seconds of CPU).
-pub const MAX_EVALUATIONS: f64 = 4e8;
+/// Evaluations of the closed form one spectrum may take: about 5 s of one core (some 50 ns
+/// each, measured: 2.2e8 in 11.8 s).
+pub const MAX_EVALUATIONS: f64 = 1e8;
 
 /// The lowest natural frequency, as a fraction of 1/duration: below it the shock is an impulse
 /// to the oscillator, and its closed form would lose digits to cancellation (about

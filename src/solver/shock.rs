@@ -451,20 +451,47 @@ impl Pass {
         // L' = c1 + f' is monotone between the zeros of f''.
         let most = 1 + (h * self.periods_per_second() * 2.0) as usize + 2;
         let mut cuts = std::mem::take(&mut self.cuts);
-        osc.zeros(osc.d(f1), h, most, &mut cuts);
+        let f2 = osc.d(f1);
+        // The zeros of a free motion are π/ωd apart (at most one in any regime that does not
+        // oscillate): over a piece shorter than that, a zero is there exactly when the sign
+        // changes, and the closed form (an atan2) is not needed otherwise.
+        let short = most <= 3;
+        if short && (f2.u >= 0.0) == (osc.at(f2, eh) >= 0.0) {
+            cuts.clear();
+        } else {
+            osc.zeros(f2, h, most, &mut cuts);
+        }
         let slope = |t: f64| c1 + osc.at(f1, osc.basis(t));
         let value = |t: f64| c0 + c1 * t + osc.at(f, osc.basis(t));
-        let mut prev = (0.0, c1 + f1.u);
+        // (τ, L, L') at the boundaries of monotony.
+        let mut prev = (0.0, c0 + f.u, c1 + f1.u);
         for &t in cuts.iter().chain(std::iter::once(&h)) {
             let b = if t < h { osc.basis(t) } else { eh };
-            let cur = (t, c1 + osc.at(f1, b));
+            let cur = (t, c0 + c1 * t + osc.at(f, b), c1 + osc.at(f1, b));
             if t < h {
                 // A boundary of monotony: L there too, in case a root sits on it.
-                self.see(into_acc, c0 + c1 * t + osc.at(f, b));
+                self.see(into_acc, cur.1);
             }
-            if prev.1 != 0.0 && cur.1 != 0.0 && prev.1.signum() != cur.1.signum() {
-                let x = root(slope, prev, cur);
-                self.see(into_acc, value(x));
+            if prev.2 != 0.0 && cur.2 != 0.0 && prev.2.signum() != cur.2.signum() {
+                // L' is monotone here, so L is concave (a maximum inside) or convex (a
+                // minimum), and lies below (above) both tangents at the ends: when their
+                // crossing cannot beat the extreme seen so far, the root is not needed.
+                let (a, la, sa) = prev;
+                let (b, lb, sb) = cur;
+                let x = (lb - la + sa * a - sb * b) / (sa - sb);
+                let bound = la + sa * (x - a);
+                let range = if into_acc { &self.acc } else { &self.z };
+                // (A NaN bound is refined too.)
+                let beaten = if sa > 0.0 {
+                    bound <= range.max
+                } else {
+                    bound >= range.min
+                };
+                let needed = !beaten;
+                if needed {
+                    let x = root(slope, (a, sa), (b, sb));
+                    self.see(into_acc, value(x));
+                }
             }
             prev = cur;
         }

@@ -24,5 +24,6 @@ mod plots;
 mod readme;
 mod service;
 mod shutdown;
+mod spectra;
 mod stability;
 mod transient;

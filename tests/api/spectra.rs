@@ -1,0 +1,563 @@
+//! Shock response spectra and random vibration, through the socket.
+
+use crate::helpers::{Answer, assert_close, numbers, spawn_app};
+use serde_json::{Value, json};
+use std::f64::consts::{PI, TAU};
+
+const G: f64 = 9.806_65;
+
+fn spectrum(a: &Answer, key: &str) -> Vec<f64> {
+    numbers(&a.body["spectrum"][key])
+}
+
+/// Undamped, a rectangular pulse A for T: primary A(1 − cos ωT) below ωT = π and 2A above,
+/// residual 2A|sin(ωT/2)| of both signs; pseudo velocity ωn·max|z| = max(primary,
+/// residual)/ωn.
+#[tokio::test]
+async fn an_undamped_rectangular_pulse_is_its_closed_form() {
+    let app = spawn_app().await;
+    let (peak, t) = (100.0, 0.01);
+    let a = app
+        .post(
+            "/v1/shock-response-spectrum",
+            json!({"excitation": {"type": "rectangular", "peak": peak, "duration": "10 ms"},
+                   "damping_ratio": 0,
+                   "frequencies": {"from": 1, "to": 1000, "points": 60}}),
+        )
+        .await;
+    assert_eq!(a.status, 200, "{}", a.text);
+    assert_eq!(a.body["q_factor"], Value::Null);
+    assert_close(&a.body["input"]["velocity_change"], peak * t, 1e-15, "Δv");
+    let f = spectrum(&a, "frequency_hz");
+    assert_eq!(f.len(), 60);
+    assert_close(&json!(f[0]), 1.0, 0.0, "from");
+    assert_close(&json!(f[59]), 1000.0, 0.0, "to");
+    for (i, &hz) in f.iter().enumerate() {
+        let wt = TAU * hz * t;
+        let primary = if wt < PI {
+            peak * (1.0 - wt.cos())
+        } else {
+            2.0 * peak
+        };
+        let residual = 2.0 * peak * (wt / 2.0).sin().abs();
+        let what = format!("{hz} Hz");
+        assert_close(
+            &json!(spectrum(&a, "positive_primary")[i]),
+            primary,
+            1e-12,
+            &what,
+        );
+        // ẍ = A(1 − cos ωt) ≥ 0: nothing negative but rounding.
+        assert!(spectrum(&a, "negative_primary")[i] < 1e-12 * peak, "{what}");
+        for key in ["positive_residual", "negative_residual"] {
+            let got = spectrum(&a, key)[i];
+            assert!((got - residual).abs() < 1e-11 * peak, "{what} {key}: {got}");
+        }
+        assert_close(
+            &json!(spectrum(&a, "maximax")[i]),
+            primary.max(residual),
+            1e-12,
+            &what,
+        );
+        assert_close(
+            &json!(spectrum(&a, "pseudo_velocity")[i]),
+            primary.max(residual) / (TAU * hz),
+            1e-11,
+            &what,
+        );
+    }
+}
+
+/// A trapezoidal pulse and the table that draws it, shifted in time, give one spectrum: the
+/// table's pieces are solved as the pulse's are, and the start time does not matter.
+#[tokio::test]
+async fn a_named_pulse_is_its_table_wherever_it_starts() {
+    let app = spawn_app().await;
+    let frequencies = json!({"from": 5, "to": 5000, "points_per_octave": 6});
+    let pulse = app
+        .post(
+            "/v1/shock-response-spectrum",
+            json!({"excitation": {"type": "trapezoidal", "peak": "-30 g", "duration": "8 ms",
+                                  "rise_time": "2 ms"},
+                   "q_factor": 25, "frequencies": frequencies}),
+        )
+        .await;
+    assert_eq!(pulse.status, 200, "{}", pulse.text);
+    let table = app
+        .post(
+            "/v1/shock-response-spectrum",
+            json!({"excitation": {"type": "table", "times": ["1 s", 1.002, 1.006, "1008 ms"],
+                                  "accelerations": [0, "-30 g", "-30 g", 0]},
+                   "damping_ratio": 0.02, "frequencies": frequencies}),
+        )
+        .await;
+    assert_eq!(table.status, 200, "{}", table.text);
+    assert_eq!(pulse.body["damping_ratio"], 0.02);
+    assert_close(
+        &pulse.body["input"]["peak_acceleration"],
+        30.0 * G,
+        1e-15,
+        "peak",
+    );
+    assert_close(&table.body["input"]["duration_s"], 0.008, 1e-12, "duration");
+    assert_close(
+        &pulse.body["input"]["velocity_change"],
+        -30.0 * G * 0.006,
+        1e-14,
+        "Δv",
+    );
+    let n = spectrum(&pulse, "frequency_hz").len();
+    // 5·2^(k/6) up to 5 kHz: k = 0 … 59 (2^(60/6) = 1024 > 1000).
+    assert_eq!(n, 60, "5 Hz to 5 kHz at 6 to the octave");
+    for key in [
+        "maximax",
+        "positive_primary",
+        "negative_primary",
+        "positive_residual",
+        "negative_residual",
+        "pseudo_velocity",
+        "max_relative_displacement",
+    ] {
+        let (p, q) = (spectrum(&pulse, key), spectrum(&table, key));
+        let scale = p.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for i in 0..n {
+            // The table's times are 1.002 s and so on: their rounding moves the corners by 1e-16 s.
+            assert!(
+                (p[i] - q[i]).abs() <= 1e-9 * scale,
+                "{key}[{i}]: {} against {}",
+                p[i],
+                q[i]
+            );
+        }
+    }
+    // A negative pulse: the mass is thrown the other way.
+    let i = n / 2;
+    assert!(spectrum(&pulse, "negative_primary")[i] > spectrum(&pulse, "positive_primary")[i]);
+}
+
+#[tokio::test]
+async fn a_half_sine_spectrum_has_its_known_shape_as_json_csv_svg_and_get() {
+    let app = spawn_app().await;
+    let body = json!({"excitation": {"type": "half_sine", "peak": "50 g", "duration": "11 ms"},
+                      "frequencies": {"from": 10, "to": 10000, "points_per_octave": 12}});
+    let a = app.post("/v1/shock-response-spectrum", body).await;
+    assert_eq!(a.status, 200, "{}", a.text);
+    assert_eq!(a.body["q_factor"], 10.0);
+    let peak = 50.0 * G;
+    assert_close(
+        &a.body["input"]["velocity_change"],
+        2.0 * peak * 0.011 / PI,
+        1e-14,
+        "Δv",
+    );
+    let maximax = spectrum(&a, "maximax");
+    assert_eq!(maximax.len(), 120);
+    // The largest response is about 1.65 × the input near fn·T ≈ 1 (Q = 10), and the spectrum
+    // tends to the pulse's peak far above it.
+    let top = maximax.iter().fold(0.0f64, |m, v| m.max(*v));
+    assert!((1.6..1.7).contains(&(top / peak)), "{}", top / peak);
+    assert!(
+        (maximax[119] / peak - 1.0).abs() < 2e-3,
+        "{}",
+        maximax[119] / peak
+    );
+    let get = "/v1/shock-response-spectrum?excitation.type=half_sine&excitation.peak=50%20g\
+               &excitation.duration=11%20ms&frequencies.from=10&frequencies.to=10000\
+               &frequencies.points_per_octave=12";
+    let g = app.get(get).await;
+    assert_eq!(g.status, 200, "{}", g.text);
+    assert_eq!(g.body, a.body, "GET answers as POST");
+    let csv = app.get(&format!("{get}&format=csv")).await;
+    assert_eq!(csv.status, 200);
+    assert!(
+        csv.content_type().starts_with("text/csv"),
+        "{}",
+        csv.content_type()
+    );
+    let lines: Vec<&str> = csv.text.lines().collect();
+    assert_eq!(
+        lines[0],
+        "frequency_hz,maximax_m_s2,positive_primary_m_s2,negative_primary_m_s2,\
+         positive_residual_m_s2,negative_residual_m_s2,pseudo_velocity_m_s,\
+         max_relative_displacement_m"
+    );
+    assert_eq!(lines.len(), 121);
+    let row: Vec<f64> = lines[120].split(',').map(|c| c.parse().unwrap()).collect();
+    assert_eq!(row[1], maximax[119]);
+    let svg = app.get(&format!("{get}&format=svg")).await;
+    assert_eq!(svg.status, 200);
+    assert_eq!(svg.content_type(), "image/svg+xml");
+    for text in [
+        "Shock response spectrum",
+        "maximax",
+        "pseudo velocity",
+        "input peak",
+    ] {
+        assert!(svg.text.contains(text), "the plot has no {text}");
+    }
+    // As a batch item.
+    let b = app
+        .post(
+            "/v1/batch",
+            json!({"items": [{"analysis": "shock-response-spectrum", "input": {
+                "excitation": {"type": "haversine", "peak": 100, "duration": 0.02}}}]}),
+        )
+        .await;
+    assert_eq!(b.status, 200, "{}", b.text);
+    let item = &b.body["results"][0];
+    assert_eq!(item["status"], 200, "{item}");
+    assert_close(
+        &item["body"]["input"]["velocity_change"],
+        1.0,
+        1e-15,
+        "haversine Δv = A·T/2",
+    );
+    assert_eq!(
+        numbers(&item["body"]["spectrum"]["frequency_hz"]).len(),
+        120,
+        "default 10 Hz to 10 kHz at 1/12 octave"
+    );
+}
+
+#[tokio::test]
+async fn bad_shocks_are_refused_field_by_field() {
+    let app = spawn_app().await;
+    let cases = [
+        (
+            json!({"excitation": {"type": "table", "times": [0, 0.002, 0.001], "accelerations": [0, 1, 0]}}),
+            "/excitation/times/2",
+            "must not decrease",
+        ),
+        (
+            json!({"excitation": {"type": "table", "times": [0.1], "accelerations": [1]}}),
+            "/excitation/times",
+            "at least two",
+        ),
+        (
+            json!({"excitation": {"type": "table", "times": [0, 1], "accelerations": [0, "NaN g"]}}),
+            "/excitation/accelerations/1",
+            "acceleration",
+        ),
+        (
+            json!({"excitation": {"type": "half_sine", "peak": "50 kg", "duration": "11 ms"}}),
+            "/excitation/peak",
+            "acceleration",
+        ),
+        (
+            json!({"excitation": {"type": "half_sine", "peak": "50 g", "duration": 0}}),
+            "/excitation/duration",
+            "greater than 0",
+        ),
+        (
+            json!({"excitation": {"type": "trapezoidal", "peak": 1, "duration": 0.01, "rise_time": 0.006}}),
+            "/excitation/rise_time",
+            "duration/2",
+        ),
+        (
+            json!({"excitation": {"type": "half_sine", "peak": 1, "duration": 0.01, "rise_time": 0.001}}),
+            "/excitation/rise_time",
+            "does not apply",
+        ),
+        (
+            json!({"excitation": {"type": "halfsine", "peak": 1, "duration": 0.01}}),
+            "/excitation/type",
+            "did you mean \"half_sine\"",
+        ),
+        (
+            json!({"excitation": {"type": "half_sine", "peak": 1, "duration": 0.01},
+                   "damping_ratio": 0.05, "q_factor": 10}),
+            "/q_factor",
+            "only one",
+        ),
+        (
+            json!({"excitation": {"type": "half_sine", "peak": 1, "duration": 0.01},
+                   "frequencies": {"from": 0.01, "to": 100}}),
+            "/frequencies/from",
+            "impulse",
+        ),
+        (
+            json!({"excitation": {"type": "half_sine", "peak": 1, "duration": 0.01},
+                   "frequencies": {"from": 100, "to": 10}}),
+            "/frequencies/to",
+            "must not be below",
+        ),
+        (
+            json!({"excitation": {"type": "half_sine", "peak": 1, "duration": 0.01},
+                   "frequencies": {"from": 10, "to": 100, "points": 1_000_000}}),
+            "/frequencies/points",
+            "2 to 100000",
+        ),
+        (
+            json!({"excitation": {"type": "half_sine", "peak": 1, "duration": 0.01},
+                   "frequencies": {"from": 10, "to": 100, "spacing": "linear"}}),
+            "/frequencies/spacing",
+            "with points",
+        ),
+        (
+            json!({"excitation": {"type": "half_sine", "peak": 1, "duration": 0.01},
+                   "frequencies": {"from": 1, "to": 1e9, "points_per_octave": 96}}),
+            "/frequencies",
+            "evaluations",
+        ),
+    ];
+    for (body, pointer, words) in cases {
+        let a = app.post("/v1/shock-response-spectrum", body.clone()).await;
+        a.assert_problem(422);
+        let errors = a.field_errors();
+        assert!(
+            errors
+                .iter()
+                .any(|(p, d)| p == pointer && d.to_lowercase().contains(&words.to_lowercase())),
+            "{body}: want {pointer} ({words}), got {errors:?}"
+        );
+    }
+}
+
+/// A 100,000-point table at 1/24 octave up to 1 MHz: refused before any work, at once.
+#[tokio::test]
+async fn a_spectrum_too_costly_is_refused_before_it_starts() {
+    let app = spawn_app().await;
+    let n = 100_000;
+    let times: Vec<f64> = (0..n).map(|i| i as f64 * 1e-5).collect();
+    let acc: Vec<f64> = (0..n).map(|i| ((i % 7) as f64) - 3.0).collect();
+    let started = std::time::Instant::now();
+    let a = app
+        .post(
+            "/v1/shock-response-spectrum",
+            json!({"excitation": {"type": "table", "times": times, "accelerations": acc},
+                   "frequencies": {"from": 1, "to": 1e6, "points_per_octave": 24}}),
+        )
+        .await;
+    a.assert_problem(422);
+    assert!(
+        a.field_errors().iter().any(|(p, _)| p == "/frequencies"),
+        "{}",
+        a.text
+    );
+    // Reading and refusing, not computing (which would take minutes).
+    assert!(started.elapsed().as_secs() < 20);
+}
+
+fn navmat(values: Value) -> Value {
+    json!({"frequencies": [20, 80, 350, 2000], "values": values})
+}
+
+/// A flat PSD over fn·[1e-6, 1e6]: ∫|Tₐ|² df = fn·G·π(1 + 4ζ²)/(4ζ) and the relative
+/// displacement's fn·G·π/(4ζ·ωn⁴) (less tails of relative size 1e-6, taken off), however
+/// light the damping.
+#[tokio::test]
+async fn a_flat_psd_gives_the_closed_form_through_http() {
+    let app = spawn_app().await;
+    let (fn_hz, g) = (150.0, 2.0);
+    for zeta in [1e-4, 0.01, 0.05, 0.4] {
+        let a = app
+            .post(
+                "/v1/random-vibration",
+                json!({"psd": {"frequencies": [fn_hz * 1e-6, fn_hz * 1e6], "values": [g, g]},
+                       "system": {"natural_frequency": fn_hz, "damping_ratio": zeta}}),
+            )
+            .await;
+        assert_eq!(a.status, 200, "{}", a.text);
+        let z2 = 4.0 * zeta * zeta;
+        let acc = fn_hz * g * (PI * (1.0 + z2) / (4.0 * zeta) - 1e-6 - z2 * 1e-6);
+        let wn4 = (TAU * fn_hz).powi(4);
+        let disp = fn_hz * g / wn4 * (PI / (4.0 * zeta) - 1e-6);
+        let r = &a.body["response"];
+        let what = format!("ζ {zeta}");
+        assert_close(&r["rms_acceleration"], acc.sqrt(), 1e-10, &what);
+        assert_close(&r["grms"], acc.sqrt() / G, 1e-10, &what);
+        assert_close(&r["rms_relative_displacement"], disp.sqrt(), 1e-10, &what);
+        assert_close(
+            &r["three_sigma_acceleration"],
+            3.0 * acc.sqrt(),
+            1e-10,
+            &what,
+        );
+        // Miles: √(π/2·fn·Q·G), below the exact value by √(1 + 4ζ²).
+        let miles = (PI / 2.0 * fn_hz / (2.0 * zeta) * g).sqrt() / G;
+        assert_close(&r["miles_grms"], miles, 1e-12, &what);
+        assert_eq!(r["expected_peak_factor"], Value::Null);
+        assert_eq!(a.body["vrs"], Value::Null);
+    }
+}
+
+#[tokio::test]
+async fn a_navmat_profile_in_g_or_si_with_its_vrs_csv_svg_and_get() {
+    let app = spawn_app().await;
+    let g2 = G * G;
+    let si = app
+        .post(
+            "/v1/random-vibration",
+            json!({"psd": navmat(json!([0.01 * g2, 0.04 * g2, 0.04 * g2, 0.007 * g2])),
+                   "system": {"mass": 2, "natural_frequency": "200 Hz", "damping_ratio": 0.05},
+                   "duration": "1 h",
+                   "natural_frequencies": {"from": 20, "to": 2000, "points_per_octave": 3}}),
+        )
+        .await;
+    assert_eq!(si.status, 200, "{}", si.text);
+    let g = app
+        .post(
+            "/v1/random-vibration",
+            json!({"psd": navmat(json!(["0.01 g^2/Hz", "0.04 G²/Hz", "0.04 g^2/Hz", "0.007 g^2/Hz"])),
+                   "system": {"natural_frequency": 200, "q_factor": 10}, "duration": "1 h",
+                   "natural_frequencies": {"from": 20, "to": 2000, "points_per_octave": 3}}),
+        )
+        .await;
+    assert_eq!(g.status, 200, "{}", g.text);
+    for key in [
+        "rms_acceleration",
+        "rms_relative_displacement",
+        "zero_crossing_rate_hz",
+    ] {
+        let (a, b) = (&si.body["response"][key], &g.body["response"][key]);
+        assert_close(a, b.as_f64().unwrap(), 1e-13, key);
+    }
+    // NAVMAT P-9492: 6.06 grms.
+    assert!((g.body["input"]["grms"].as_f64().unwrap() - 6.06).abs() < 0.005);
+    let r = &g.body["response"];
+    let nu = r["zero_crossing_rate_hz"].as_f64().unwrap();
+    assert!((190.0..215.0).contains(&nu), "ν₀ {nu} near fn");
+    let s = (2.0 * (nu * 3600.0).ln()).sqrt();
+    assert_close(
+        &r["expected_peak_factor"],
+        s + 0.5772156649015329 / s,
+        1e-12,
+        "Davenport",
+    );
+    assert_close(
+        &r["expected_peak_acceleration"],
+        (s + 0.5772156649015329 / s) * r["rms_acceleration"].as_f64().unwrap(),
+        1e-12,
+        "peak",
+    );
+    // The VRS at 200 Hz is the system's own response.
+    let vrs = &g.body["vrs"];
+    let f = numbers(&vrs["frequency_hz"]);
+    let i = f.iter().position(|x| (x - 160.0).abs() < 1e-9).unwrap();
+    let at_160 = app
+        .post(
+            "/v1/random-vibration",
+            json!({"psd": navmat(json!(["0.01 g^2/Hz", "0.04 g^2/Hz", "0.04 g^2/Hz", "0.007 g^2/Hz"])),
+                   "system": {"natural_frequency": 160, "q_factor": 10}}),
+        )
+        .await;
+    assert_close(
+        &vrs["grms"][i],
+        at_160.body["response"]["grms"].as_f64().unwrap(),
+        1e-13,
+        "VRS at 160 Hz",
+    );
+    assert_eq!(f.len(), 20, "20·2^(k/3) up to 2 kHz: k = 0 … 19");
+    // GET, CSV, SVG.
+    let get = "/v1/random-vibration?psd.frequencies=20,80,350,2000\
+               &psd.values=0.01%20g%5E2%2FHz,0.04%20g%5E2%2FHz,0.04%20g%5E2%2FHz,0.007%20g%5E2%2FHz\
+               &system.natural_frequency=200&system.q_factor=10&response_psd_points=5";
+    let a = app.get(get).await;
+    assert_eq!(a.status, 200, "{}", a.text);
+    assert_close(
+        &a.body["response"]["grms"],
+        g.body["response"]["grms"].as_f64().unwrap(),
+        1e-13,
+        "GET",
+    );
+    assert_eq!(numbers(&a.body["response_psd"]["frequency_hz"]).len(), 5);
+    let csv = app.get(&format!("{get}&format=csv")).await;
+    assert_eq!(csv.status, 200);
+    let lines: Vec<&str> = csv.text.lines().collect();
+    assert_eq!(
+        lines[0],
+        "frequency_hz,input_psd_m2_s4_hz,response_psd_m2_s4_hz"
+    );
+    assert_eq!(lines.len(), 6);
+    let first: Vec<f64> = lines[1].split(',').map(|c| c.parse().unwrap()).collect();
+    assert_close(&json!(first[1]), 0.01 * g2, 1e-13, "PSD at 20 Hz");
+    let svg = app.get(&format!("{get}&format=svg")).await;
+    assert_eq!(svg.status, 200);
+    assert!(svg.text.contains("fn 200 Hz") && svg.text.contains("response (mass)"));
+}
+
+#[tokio::test]
+async fn bad_psds_and_systems_are_refused_field_by_field() {
+    let app = spawn_app().await;
+    let system = json!({"natural_frequency": 200, "damping_ratio": 0.05});
+    let cases = [
+        (
+            json!({"psd": {"frequencies": [20], "values": [1]}, "system": system}),
+            "/psd/frequencies",
+            "at least two",
+        ),
+        (
+            json!({"psd": {"frequencies": [20, 20, 30], "values": [1, 1, 1]}, "system": system}),
+            "/psd/frequencies/1",
+            "must increase",
+        ),
+        (
+            json!({"psd": {"frequencies": [20, 30], "values": [1, 0]}, "system": system}),
+            "/psd/values/1",
+            "greater than 0",
+        ),
+        (
+            json!({"psd": {"frequencies": [20, 30], "values": [1, "1 g/Hz"]}, "system": system}),
+            "/psd/values/1",
+            "spectral density",
+        ),
+        (
+            json!({"psd": {"frequencies": [20, 30], "values": [1, 1, 1]}, "system": system}),
+            "/psd/values",
+            "as many",
+        ),
+        (
+            json!({"psd": {"frequencies": [20, 30], "values": [1, 1]},
+                   "system": {"natural_frequency": 200}}),
+            "/system/damping_ratio",
+            "infinite",
+        ),
+        (
+            json!({"psd": {"frequencies": [20, 30], "values": [1, 1]},
+                   "system": {"natural_frequency": 200, "q_factor": 10, "damping_ratio": 0.1}}),
+            "/system/q_factor",
+            "only one",
+        ),
+        (
+            json!({"psd": {"frequencies": [20, 30], "values": [1, 1]},
+                   "system": {"natural_frequency": 200, "q_factor": -1}}),
+            "/system/q_factor",
+            "greater than 0",
+        ),
+        (
+            json!({"psd": {"frequencies": [20, 2000], "values": [1, 1]}, "system": system,
+                   "natural_frequencies": {"from": 10, "to": 1000}}),
+            "/natural_frequencies",
+            "within the PSD's band",
+        ),
+        (
+            json!({"psd": {"frequencies": [20, 2000], "values": [1, 1]}, "system": system,
+                   "natural_frequencies": {"from": 100, "to": 1000, "points_per_octave": 0}}),
+            "/natural_frequencies/points_per_octave",
+            "1 to 96",
+        ),
+        (
+            json!({"psd": {"frequencies": [20, 2000], "values": [1, 1]}, "system": system,
+                   "duration": "1 ms"}),
+            "/duration",
+            "too short",
+        ),
+        (
+            json!({"psd": {"frequencies": [20, 2000], "values": [1, 1]},
+                   "system": {"moment_of_inertia": 1, "torsional_stiffness": 100, "damping_ratio": 0.1}}),
+            "/system/moment_of_inertia",
+            "translational",
+        ),
+    ];
+    for (body, pointer, words) in cases {
+        let a = app.post("/v1/random-vibration", body.clone()).await;
+        a.assert_problem(422);
+        let errors = a.field_errors();
+        assert!(
+            errors
+                .iter()
+                .any(|(p, d)| p == pointer && d.to_lowercase().contains(&words.to_lowercase())),
+            "{body}: want {pointer} ({words}), got {errors:?}"
+        );
+    }
+}
