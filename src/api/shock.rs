@@ -264,6 +264,21 @@ impl Analysis for ShockResponseSpectrum {
         let (excitation, zeta, frequencies) = (excitation?, zeta?, frequencies?);
         let shock = &excitation.shock;
         let lowest = LOWEST_FN_TIMES_DURATION / shock.duration();
+        if !lowest.is_finite() {
+            r.error(
+                if excitation.times.is_some() {
+                    "/excitation/times"
+                } else {
+                    "/excitation/duration"
+                },
+                format!(
+                    "a shock of {} s is too short for any oscillator: 0.001/duration, the \
+                     lowest natural frequency it can be told from an impulse, is beyond doubles",
+                    short(shock.duration())
+                ),
+            );
+            return None;
+        }
         if frequencies.from < lowest * (1.0 - 1e-12) {
             r.error(
                 if present(map, "frequencies") {
@@ -277,7 +292,7 @@ impl Analysis for ShockResponseSpectrum {
                      ωn·|Δv| (here Δv = {} m/s)",
                     short(lowest),
                     short(shock.duration()),
-                    frequencies.from,
+                    short(frequencies.from),
                     short(shock.velocity_change())
                 ),
             );

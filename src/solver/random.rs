@@ -276,8 +276,11 @@ pub fn adaptive<const N: usize>(g: impl Fn(f64) -> [f64; N], cuts: &[f64]) -> [f
             }
         })
         .collect();
-    loop {
-        let mut total = [0.0; N];
+    // Pieces at the resolution of doubles, which no bisection can improve.
+    let mut settled = [0.0; N];
+    // Each turn splits one piece in two: the loop ends within MAX_INTERVALS turns.
+    for _ in 0..MAX_INTERVALS {
+        let mut total = settled;
         let mut error = [0.0; N];
         for p in &pieces {
             for j in 0..N {
@@ -285,8 +288,10 @@ pub fn adaptive<const N: usize>(g: impl Fn(f64) -> [f64; N], cuts: &[f64]) -> [f
                 error[j] += p.error[j];
             }
         }
+        // A value beyond doubles is not refined: the caller reports it as such.
+        let finite = total.iter().chain(&error).all(|v| v.is_finite());
         let done = (0..N).all(|j| error[j] <= TOLERANCE * total[j].abs() || error[j] == 0.0);
-        if done || pieces.len() >= MAX_INTERVALS || cancel::requested() {
+        if done || !finite || pieces.len() >= MAX_INTERVALS || cancel::requested() {
             return total;
         }
         // The worst piece, by its share of the relative error of any component.
@@ -306,11 +311,9 @@ pub fn adaptive<const N: usize>(g: impl Fn(f64) -> [f64; N], cuts: &[f64]) -> [f
         let p = pieces.swap_remove(worst);
         let mid = 0.5 * (p.a + p.b);
         if !(mid > p.a && mid < p.b) {
-            // As fine as doubles go: keep it as it is.
-            pieces.push(Piece {
-                error: [0.0; N],
-                ..p
-            });
+            for (s, v) in settled.iter_mut().zip(p.value) {
+                *s += v;
+            }
             continue;
         }
         for (a, b) in [(p.a, mid), (mid, p.b)] {
@@ -318,6 +321,13 @@ pub fn adaptive<const N: usize>(g: impl Fn(f64) -> [f64; N], cuts: &[f64]) -> [f
             pieces.push(Piece { a, b, value, error });
         }
     }
+    let mut total = settled;
+    for p in &pieces {
+        for (t, v) in total.iter_mut().zip(p.value) {
+            *t += v;
+        }
+    }
+    total
 }
 
 #[cfg(test)]

@@ -331,7 +331,7 @@ impl Oscillator {
     fn zeros(&self, f: Free, limit: f64, most: usize, out: &mut Vec<f64>) {
         out.clear();
         let w = f.v + self.sigma * f.u;
-        if f.u == 0.0 && w == 0.0 {
+        if (f.u == 0.0 && w == 0.0) || !(f.u.is_finite() && w.is_finite()) {
             return;
         }
         let push = |out: &mut Vec<f64>, t: f64| {
@@ -346,14 +346,13 @@ impl Oscillator {
                 while theta <= 0.0 {
                     theta += PI;
                 }
-                let mut k = 0.0;
-                while out.len() < most {
-                    let t = (theta + k * PI) / wd;
-                    if t >= limit {
+                // At most `most`, and a NaN (a state beyond doubles) ends it too.
+                for k in 0..most {
+                    let t = (theta + k as f64 * PI) / wd;
+                    if t >= limit || t.is_nan() {
                         break;
                     }
                     push(out, t);
-                    k += 1.0;
                 }
             }
             Regime::Under { .. } | Regime::Critical => {

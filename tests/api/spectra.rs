@@ -561,3 +561,132 @@ async fn bad_psds_and_systems_are_refused_field_by_field() {
         );
     }
 }
+
+/// Values at the ends of the doubles: each answered or refused at once (a state beyond
+/// doubles once sent the zero search and the quadrature round in circles), never a 5xx.
+#[tokio::test]
+async fn extreme_shocks_and_psds_are_answered_or_refused_at_once() {
+    let app = spawn_app().await;
+    let client = reqwest::Client::builder()
+        .timeout(std::time::Duration::from_secs(20))
+        .build()
+        .unwrap();
+    let cases = [
+        (
+            "shock-response-spectrum",
+            json!({"excitation": {"type": "rectangular", "peak": 1e308, "duration": 1},
+                                           "frequencies": {"from": 1, "to": 10, "points": 3}}),
+        ),
+        (
+            "shock-response-spectrum",
+            json!({"excitation": {"type": "rectangular", "peak": -1.7e308, "duration": 1},
+                                           "damping_ratio": 0, "frequencies": {"from": 1, "to": 10, "points": 3}}),
+        ),
+        (
+            "shock-response-spectrum",
+            json!({"excitation": {"type": "half_sine", "peak": 1e308, "duration": 1},
+                                           "damping_ratio": 100, "frequencies": {"from": 1, "to": 10, "points": 3}}),
+        ),
+        (
+            "shock-response-spectrum",
+            json!({"excitation": {"type": "table", "times": [0, 1], "accelerations": [1e308, -1e308]},
+                                           "damping_ratio": 1, "frequencies": {"from": 1, "to": 10, "points": 3}}),
+        ),
+        (
+            "shock-response-spectrum",
+            json!({"excitation": {"type": "half_sine", "peak": 1e308, "duration": 1e-300}}),
+        ),
+        (
+            "shock-response-spectrum",
+            json!({"excitation": {"type": "haversine", "peak": 5e-324, "duration": 1e300}}),
+        ),
+        (
+            "shock-response-spectrum",
+            json!({"excitation": {"type": "table", "times": [0, 5e-324], "accelerations": [1, 1]},
+                                           "frequencies": {"from": 1e300, "to": 1.7e308, "points": 3}}),
+        ),
+        (
+            "random-vibration",
+            json!({"psd": {"frequencies": [1, 2], "values": [1e308, 1e308]},
+                                    "system": {"natural_frequency": 1, "damping_ratio": 1e-300}}),
+        ),
+        (
+            "random-vibration",
+            json!({"psd": {"frequencies": [1e-300, 1e300], "values": [1e300, 1e-300]},
+                                    "system": {"natural_frequency": "1e-300 Hz", "damping_ratio": 1e-300}}),
+        ),
+        (
+            "random-vibration",
+            json!({"psd": {"frequencies": [1, 1.0000000000000002], "values": [5e-324, 1e300]},
+                                    "system": {"natural_frequency": 1, "damping_ratio": 0.1}, "duration": 1e300}),
+        ),
+        (
+            "random-vibration",
+            json!({"psd": {"frequencies": [1, 1e6], "values": [1, 1]},
+                                    "system": {"natural_frequency": 1e3, "damping_ratio": 100},
+                                    "natural_frequencies": {"from": 1, "to": 1e6, "points": 50}}),
+        ),
+    ];
+    for (analysis, body) in cases {
+        let response = client
+            .post(format!("{}/v1/{analysis}", app.base))
+            .json(&body)
+            .send()
+            .await
+            .unwrap_or_else(|e| panic!("{analysis} {body}: {e}"));
+        let status = response.status();
+        let text = response.text().await.unwrap();
+        assert!(status.as_u16() < 500, "{analysis} {body}: {status} {text}");
+        assert!(
+            !text.contains("NaN") && !text.contains("inf"),
+            "{analysis} {body}: {}",
+            &text[..text.len().min(300)]
+        );
+    }
+}
+
+/// A spectrum of seconds whose client leaves: its heavy slot is free again at once.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_spectrum_stops_when_its_client_leaves() {
+    use vibration_api::api::{Config, Limits};
+    let app = crate::helpers::spawn_app_with(Config {
+        limits: Limits {
+            heavy_concurrency: 1,
+            heavy_threshold: 1000,
+            ..Limits::default()
+        },
+        ..Config::default()
+    })
+    .await;
+    let n = 50_000;
+    let times: Vec<f64> = (0..n).map(|i| i as f64 * 1e-5).collect();
+    let acc: Vec<f64> = (0..n).map(|i| ((i * 37 % 101) as f64) - 50.0).collect();
+    let long = json!({"excitation": {"type": "table", "times": times, "accelerations": acc},
+                      "frequencies": {"from": 1, "to": 20000, "points_per_octave": 24}});
+    let impatient = reqwest::Client::builder()
+        .timeout(std::time::Duration::from_millis(1500))
+        .build()
+        .unwrap();
+    let gone = impatient
+        .post(format!("{}/v1/shock-response-spectrum", app.base))
+        .json(&long)
+        .send()
+        .await;
+    assert!(gone.is_err(), "the client gave up first");
+    let next = json!({"psd": {"frequencies": [20, 2000], "values": [1, 1]},
+                      "system": {"natural_frequency": 100, "damping_ratio": 0.05},
+                      "natural_frequencies": {"from": 20, "to": 2000, "points": 2000}});
+    let started = std::time::Instant::now();
+    loop {
+        let a = app.post("/v1/random-vibration", next.clone()).await;
+        if a.status == 200 {
+            break;
+        }
+        assert_eq!(a.status, 503, "{}", a.text);
+        assert!(
+            started.elapsed() < std::time::Duration::from_secs(3),
+            "the abandoned spectrum kept its slot"
+        );
+        tokio::time::sleep(std::time::Duration::from_millis(100)).await;
+    }
+}
