@@ -441,9 +441,13 @@ impl Analysis for RandomVibration {
             answer.natural_frequency_hz,
             format!("fn {} Hz", short(answer.natural_frequency_hz)),
         )];
-        // The breakpoints inside the band (the ends are the axis' ends).
-        for &x in &f[1..f.len() - 1] {
-            verticals.push((x, String::new()));
+        // The breakpoints inside the band (the ends are the axis' ends), when few enough to
+        // name in a legend; more show as the input line's corners.
+        let inner = &f[1..f.len() - 1];
+        if inner.len() <= 6 {
+            for &x in inner {
+                verticals.push((x, format!("breakpoint {} Hz", short(x))));
+            }
         }
         Some(Figure {
             title: format!(
@@ -559,7 +563,7 @@ fn read_psd(r: &mut Reader, map: &Map<String, Value>) -> Option<PsdInput> {
     }
     let psd = r.child(map, "", "psd", &PSD_FIELDS)?;
     let at = "/psd";
-    let (f, g) = super::transient::read_columns(
+    let (f, g) = super::input::read_columns(
         r,
         psd,
         at,

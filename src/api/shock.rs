@@ -644,7 +644,7 @@ fn read_shock(r: &mut Reader, map: &Map<String, Value>, max_pairs: usize) -> Opt
         );
     }
     if kind == "table" {
-        let (times, accelerations) = super::transient::read_columns(
+        let (times, accelerations) = super::input::read_columns(
             r,
             ex,
             at,

@@ -762,92 +762,6 @@ fn read_excitation(
     })
 }
 
-/// A table's two columns at `at` (`times` and `forces`, say): lists of quantities (numbers
-/// or strings with a unit) of the same length, 1 to `max_pairs`, the first not decreasing (a
-/// repeated value is a jump).
-pub(super) fn read_columns(
-    r: &mut Reader,
-    map: &Map<String, Value>,
-    at: &str,
-    (x_name, x_dim): (&str, Dimension),
-    (name, dim): (&str, Dimension),
-    max_pairs: usize,
-) -> Option<(Vec<f64>, Vec<f64>)> {
-    let mut column = |key: &str, dim: Dimension| -> Option<Vec<f64>> {
-        let here = pointer(at, key);
-        let Some(items) = r.list(map, key) else {
-            r.error(
-                here,
-                "required for a table: an array of numbers (or strings with a unit)",
-            );
-            return None;
-        };
-        if items.is_empty() || items.len() > max_pairs {
-            r.error(
-                here,
-                format!("must have 1 to {max_pairs} values, got {}", items.len()),
-            );
-            return None;
-        }
-        let mut out = Vec::with_capacity(items.len());
-        let mut bad = 0;
-        for (i, item) in items.iter().enumerate() {
-            let q = match item {
-                Value::Number(n) => n
-                    .as_f64()
-                    .ok_or(None)
-                    .and_then(|x| Quantity::from_number(x, dim).map_err(Some)),
-                Value::String(s) => Quantity::parse(s, dim).map_err(Some),
-                _ => Err(None),
-            };
-            match q.map_err(|e| e.map(|e| format!(": {e}"))) {
-                // A frequency column in Hz, like every frequency the service takes.
-                Ok(q) if dim == Dimension::FREQUENCY => out.push(q.hz()),
-                Ok(q) if dim == Dimension::ACCELERATION_PSD => out.push(q.per_hz()),
-                Ok(q) => out.push(q.si()),
-                Err(why) => {
-                    r.error(
-                        pointer(&here, &i.to_string()),
-                        format!(
-                            "expected {} as a number or \"<number> <unit>\", got {}{}",
-                            dim.name(),
-                            show(item),
-                            why.unwrap_or_default()
-                        ),
-                    );
-                    bad += 1;
-                    // Enough to see the pattern; a 100,000-entry list of errors helps nobody.
-                    if bad == 20 {
-                        break;
-                    }
-                }
-            }
-        }
-        (bad == 0).then_some(out)
-    };
-    let (xs, values) = (column(x_name, x_dim), column(name, dim));
-    let (xs, values) = (xs?, values?);
-    if xs.len() != values.len() {
-        r.error(
-            pointer(at, name),
-            format!(
-                "must have as many values as {x_name} ({}), got {}",
-                xs.len(),
-                values.len()
-            ),
-        );
-        return None;
-    }
-    if let Some(i) = xs.windows(2).position(|w| w[1] < w[0]) {
-        r.error(
-            pointer(&pointer(at, x_name), &(i + 1).to_string()),
-            format!("{x_name} must not decrease: {} after {}", xs[i + 1], xs[i]),
-        );
-        return None;
-    }
-    Some((xs, values))
-}
-
 /// A transient's table: from t = 0.
 fn read_table(
     r: &mut Reader,
@@ -855,7 +769,7 @@ fn read_table(
     column: (&str, Dimension),
     max_pairs: usize,
 ) -> Option<(Vec<f64>, Vec<f64>)> {
-    let (times, values) = read_columns(
+    let (times, values) = super::input::read_columns(
         r,
         ex,
         "/excitation",

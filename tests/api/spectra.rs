@@ -473,7 +473,14 @@ async fn a_navmat_profile_in_g_or_si_with_its_vrs_csv_svg_and_get() {
     assert_close(&json!(first[1]), 0.01 * g2, 1e-13, "PSD at 20 Hz");
     let svg = app.get(&format!("{get}&format=svg")).await;
     assert_eq!(svg.status, 200);
-    assert!(svg.text.contains("fn 200 Hz") && svg.text.contains("response (mass)"));
+    for text in [
+        "fn 200 Hz",
+        "response (mass)",
+        "breakpoint 80 Hz",
+        "breakpoint 350 Hz",
+    ] {
+        assert!(svg.text.contains(text), "the plot has no {text}");
+    }
 }
 
 #[tokio::test]
