@@ -324,14 +324,14 @@ impl Analysis for BalancingLimit {
 }
 
 /// `"G6.3"`, `"g 6.3"`, `"6.3"` → 6.3, when it is a standard grade.
-fn text_of(value: &Value) -> String {
+pub(super) fn text_of(value: &Value) -> String {
     match value {
         Value::String(s) => s.clone(),
         other => other.to_string(),
     }
 }
 
-fn parse_grade(text: &str) -> Option<f64> {
+pub(super) fn parse_grade(text: &str) -> Option<f64> {
     let t = text.trim();
     let t = t.strip_prefix(['G', 'g']).unwrap_or(t).trim();
     let g: f64 = t.parse().ok()?;
@@ -343,7 +343,7 @@ pub fn grade_name(g: f64) -> String {
     format!("G{g}")
 }
 
-fn grade_list() -> String {
+pub(super) fn grade_list() -> String {
     ISO_GRADES
         .iter()
         .map(|g| grade_name(*g))

@@ -12,6 +12,7 @@ pub mod csv;
 pub mod damping;
 pub mod equivalent;
 pub mod error;
+pub mod field_balancing;
 pub mod finite;
 pub mod forced_response;
 pub mod format;
@@ -25,6 +26,7 @@ pub mod query;
 pub mod random_vibration;
 pub mod rotating_imbalance;
 pub mod serve;
+pub mod severity;
 pub mod shock;
 mod spec;
 pub mod stability;
@@ -512,6 +514,8 @@ analyses![
     amplitude::AmplitudeConversions => amplitude_conversions,
     shock::ShockResponseSpectrum => shock_response_spectrum,
     random_vibration::RandomVibration => random_vibration,
+    severity::VibrationSeverity => vibration_severity,
+    field_balancing::FieldBalancing => field_balancing,
 ];
 
 /// An analysis's routes: its documented POST and its GET, with its body limit (the

@@ -498,6 +498,16 @@ fn flatten(
             }
             return flatten(schemas, &only, prefix, false, out, depth);
         }
+        // One object or a list of them (a field-balancing reading, or one per sensor): the
+        // object's fields as parameters, none required; the list is given by index
+        // (`initial.0.amplitude`), which the query reads as an array.
+        if let Some(object) = real
+            .iter()
+            .map(|a| resolve(schemas, a))
+            .find(|a| a.get("properties").is_some())
+        {
+            return flatten(schemas, object, prefix, false, out, depth);
+        }
     }
     if let Some(props) = schema.get("properties").and_then(Value::as_object)
         && depth < 6

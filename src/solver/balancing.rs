@@ -65,3 +65,179 @@ mod tests {
         }
     }
 }
+
+/// Field balancing by influence coefficients: readings taken on the running machine.
+///
+/// A reading is amplitude A and phase lag φ from the once-per-revolution mark to the positive
+/// peak at the sensor, the phasor R = A·e^{−iφ}; a mass m at angle θ from the mark, measured in
+/// the direction of rotation, is the unbalance phasor U = m·e^{iθ} (at the trial's radius). A
+/// linear machine answers R = R₀ + H·U, so that moving a mass by +Δ with rotation moves the
+/// phase by −Δ. One plane: H = (R₁ − R₀)/U_t, and the correction that cancels R₀ is
+/// U_c = −R₀/H. Two planes and two sensors: column j of the 2×2 matrix H is
+/// (R₁ⱼ − R₀)/U_tⱼ, and U_c = −H⁻¹·R₀. Sources: Wowk, *Machinery Vibration: Balancing* (1995),
+/// ch. 6 and 8; ISO 21940-13 (influence-coefficient procedure).
+pub mod field {
+    use crate::solver::divided::C;
+
+    /// The phasor of a reading: amplitude·e^{−i·phase}.
+    pub fn reading(amplitude: f64, phase_deg: f64) -> C {
+        let (s, c) = (-phase_deg.to_radians()).sin_cos();
+        C::new(amplitude * c, amplitude * s)
+    }
+
+    /// The phasor of a mass at an angle with rotation: mass·e^{i·angle}.
+    pub fn mass(mass: f64, angle_deg: f64) -> C {
+        let (s, c) = angle_deg.to_radians().sin_cos();
+        C::new(mass * c, mass * s)
+    }
+
+    /// An angle in [0, 360).
+    pub fn degrees(rad: f64) -> f64 {
+        let d = rad.to_degrees().rem_euclid(360.0);
+        if d >= 360.0 { 0.0 } else { d + 0.0 }
+    }
+
+    /// (|z|, angle with rotation in degrees) of a mass phasor.
+    pub fn polar_mass(z: C) -> (f64, f64) {
+        (z.abs(), degrees(z.im.atan2(z.re)))
+    }
+
+    /// (|z|, phase lag in degrees) of a reading or an influence coefficient.
+    pub fn polar_lag(z: C) -> (f64, f64) {
+        (z.abs(), degrees(-z.im.atan2(z.re)))
+    }
+
+    /// One plane: the influence coefficient H and the correction −R₀/H.
+    pub fn one_plane(initial: C, trial: C, with_trial: C) -> (C, C) {
+        let h = (with_trial - initial) / trial;
+        (h, -(initial / h))
+    }
+
+    /// Two planes: H (rows: sensors, columns: planes), the corrections −H⁻¹·R₀, and the
+    /// condition number of H (the factor by which it can magnify a reading's error).
+    pub fn two_planes(
+        initial: [C; 2],
+        trials: [C; 2],
+        with_trial: [[C; 2]; 2],
+    ) -> ([[C; 2]; 2], [C; 2], f64) {
+        // with_trial[j][s]: sensor s with trial j.
+        let col = |j: usize| {
+            [
+                (with_trial[j][0] - initial[0]) / trials[j],
+                (with_trial[j][1] - initial[1]) / trials[j],
+            ]
+        };
+        let (c0, c1) = (col(0), col(1));
+        let h = [[c0[0], c1[0]], [c0[1], c1[1]]];
+        let det = h[0][0] * h[1][1] - h[0][1] * h[1][0];
+        let r = initial;
+        // −H⁻¹·R₀ by Cramer's rule.
+        let u0 = -((h[1][1] * r[0] - h[0][1] * r[1]) / det);
+        let u1 = -((h[0][0] * r[1] - h[1][0] * r[0]) / det);
+        (h, [u0, u1], condition_number(&h))
+    }
+
+    /// σ_max/σ_min of a 2×2 complex matrix: the singular values from the trace and the
+    /// determinant of HᴴH (σ₁² + σ₂² = ‖H‖²_F, σ₁·σ₂ = |det H|).
+    pub fn condition_number(h: &[[C; 2]; 2]) -> f64 {
+        let frobenius2: f64 = h.iter().flatten().map(|z| z.abs().powi(2)).sum();
+        let det = (h[0][0] * h[1][1] - h[0][1] * h[1][0]).abs();
+        if det == 0.0 {
+            return f64::INFINITY;
+        }
+        // σ₁/σ₂ + σ₂/σ₁ = ‖H‖²_F/|det|: the ratio is the larger root of x + 1/x = s.
+        let s = frobenius2 / det;
+        let x = s / 2.0 + ((s / 2.0) * (s / 2.0) - 1.0).max(0.0).sqrt();
+        x.max(1.0)
+    }
+
+    /// A correction mass at `angle_deg` split onto the two nearest of `n` equally spaced
+    /// positions (k·360/n with rotation, n ≥ 3): m_a = M·sin(b − θ)/sin(Δ) at a and
+    /// m_b = M·sin(θ − a)/sin(Δ) at b = a + Δ, which add up to the same phasor.
+    pub fn split(mass: f64, angle_deg: f64, n: u64) -> [(u64, f64, f64); 2] {
+        let step = 360.0 / n as f64;
+        let k = ((angle_deg / step).floor() as u64).min(n - 1);
+        let (a, b) = (k as f64 * step, (k + 1) as f64 * step);
+        let s = step.to_radians().sin();
+        let ma = mass * (b - angle_deg).to_radians().sin() / s;
+        let mb = mass * (angle_deg - a).to_radians().sin() / s;
+        [(k, a, ma.max(0.0)), ((k + 1) % n, b % 360.0, mb.max(0.0))]
+    }
+
+    #[cfg(test)]
+    mod tests {
+        use super::*;
+
+        fn close(a: C, b: C) -> bool {
+            (a - b).abs() <= 1e-12 * b.abs().max(1e-300)
+        }
+
+        /// A rotor with a known unbalance: 10 g at 120°, H = 50 µm/kg lagging 30°. The trial
+        /// of 5 g at 0°; the correction found must be 10 g at 300°, whatever the numbers.
+        #[test]
+        fn one_plane_recovers_a_known_unbalance() {
+            let h = reading(50e-6 / 1e-3, 30.0);
+            let u0 = mass(0.010, 120.0);
+            let trial = mass(0.005, 0.0);
+            let r0 = h * u0;
+            let r1 = h * (u0 + trial);
+            let (found, correction) = one_plane(r0, trial, r1);
+            assert!(close(found, h));
+            let (m, angle) = polar_mass(correction);
+            assert!(
+                (m - 0.010).abs() < 1e-15 && (angle - 300.0).abs() < 1e-10,
+                "{m} {angle}"
+            );
+            // The convention: the unbalance moved by +40° with rotation moves the phase by −40°.
+            let (_, lag0) = polar_lag(h * u0);
+            let (_, lag1) = polar_lag(h * mass(0.010, 160.0));
+            assert!(((lag0 - lag1) - 40.0).abs() < 1e-9, "{lag0} {lag1}");
+        }
+
+        #[test]
+        fn two_planes_recover_two_known_unbalances() {
+            let h = [
+                [reading(4e-3, 20.0), reading(1.5e-3, 200.0)],
+                [reading(1.2e-3, 80.0), reading(3.5e-3, 310.0)],
+            ];
+            let u = [mass(0.02, 45.0), mass(0.012, 250.0)];
+            let apply = |u: [C; 2]| {
+                [
+                    h[0][0] * u[0] + h[0][1] * u[1],
+                    h[1][0] * u[0] + h[1][1] * u[1],
+                ]
+            };
+            let r0 = apply(u);
+            let trials = [mass(0.01, 0.0), mass(0.01, 90.0)];
+            let r1 = [
+                apply([u[0] + trials[0], u[1]]),
+                apply([u[0], u[1] + trials[1]]),
+            ];
+            let (found, c, cond) = two_planes(r0, trials, r1);
+            for i in 0..2 {
+                for j in 0..2 {
+                    assert!(close(found[i][j], h[i][j]));
+                }
+                assert!(close(c[i], -u[i]), "{i}: {:?}", c[i]);
+            }
+            assert!(cond > 1.0 && cond < 10.0, "{cond}");
+            // Dependent columns: infinite (or huge) condition.
+            let same = [[h[0][0], h[0][0]], [h[1][0], h[1][0]]];
+            assert!(condition_number(&same) > 1e12);
+        }
+
+        #[test]
+        fn a_split_adds_up_to_the_correction() {
+            for (m, angle, n) in [
+                (0.01, 100.0, 8),
+                (0.02, 359.0, 12),
+                (0.005, 45.0, 8),
+                (1.0, 0.0, 3),
+            ] {
+                let parts = split(m, angle, n);
+                let sum = mass(parts[0].2, parts[0].1) + mass(parts[1].2, parts[1].1);
+                assert!(close(sum, mass(m, angle)), "{m} {angle} {n}: {parts:?}");
+            }
+        }
+    }
+}

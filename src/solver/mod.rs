@@ -29,6 +29,7 @@ pub mod harmonic;
 pub mod impact;
 pub mod precision;
 pub mod random;
+pub mod severity;
 pub mod shock;
 pub mod stability;
 pub mod transient;

@@ -17,6 +17,7 @@ mod harmonic;
 mod helpers;
 mod hostile;
 mod impact;
+mod lab;
 mod limits;
 mod meaning;
 mod nonviscous;

@@ -313,3 +313,49 @@ async fn small_answers_are_gzipped_large_and_streamed_ones_are_sent_whole_uncomp
     assert_eq!(&gz[..2], &[0x1f, 0x8b]);
     assert_eq!(app.get("/health").await.status, 200);
 }
+
+/// Every schema component has one name: utoipa keys components by the type's name, so two
+/// documented types called alike (`InitialInput` in two modules) would silently share one
+/// schema, and one of them be documented wrong.
+#[test]
+fn no_two_documented_types_share_a_component_name() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/api");
+    let mut seen = std::collections::BTreeMap::new();
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "rs") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        for (i, line) in lines.iter().enumerate() {
+            if !(line.contains("derive(") && line.contains("ToSchema")) {
+                continue;
+            }
+            // The item the derive is on: the next `pub struct` or `pub enum` line.
+            let Some(item) = lines[i + 1..]
+                .iter()
+                .take(8)
+                .find(|l| l.starts_with("pub struct ") || l.starts_with("pub enum "))
+            else {
+                continue;
+            };
+            let name: String = item
+                .split_whitespace()
+                .nth(2)
+                .unwrap()
+                .chars()
+                .take_while(|c| c.is_alphanumeric() || *c == '_')
+                .collect();
+            let file = path.file_name().unwrap().to_string_lossy().to_string();
+            if let Some(other) = seen.insert(name.clone(), file.clone()) {
+                panic!("{name} is documented in both {other} and {file}");
+            }
+        }
+    }
+    assert!(
+        seen.len() > 50,
+        "found only {} documented types",
+        seen.len()
+    );
+}
