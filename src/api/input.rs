@@ -35,7 +35,20 @@ impl<S: Send + Sync> FromRequest<S> for JsonBody {
             .headers()
             .get(header::CONTENT_TYPE)
             .map(|v| String::from_utf8_lossy(v.as_bytes()).into_owned());
+        // A route that takes a table takes it as CSV too (see `csv_input`).
+        let takes_csv = req
+            .extensions()
+            .get::<super::csv_input::CsvRoute>()
+            .copied();
+        let csv = takes_csv.filter(|_| content_type.as_deref().is_some_and(is_csv));
+        let or_csv = if takes_csv.is_some() {
+            " (or text/csv, a table with a header row)"
+        } else {
+            ""
+        };
+        let query = req.uri().query().unwrap_or("").to_string();
         match content_type.as_deref() {
+            Some(_) if csv.is_some() => {}
             Some(ct) if is_json(ct) => {
                 if let Some(charset) = charset(ct).filter(|c| !c.eq_ignore_ascii_case("utf-8")) {
                     return Err(ApiError::unsupported_media_type(format!(
@@ -46,13 +59,13 @@ impl<S: Send + Sync> FromRequest<S> for JsonBody {
             }
             Some(ct) => {
                 return Err(ApiError::unsupported_media_type(format!(
-                    "expected Content-Type: application/json, got {ct} (with curl: -H 'Content-Type: application/json')"
+                    "expected Content-Type: application/json{or_csv}, got {ct} (with curl: -H 'Content-Type: application/json')"
                 )));
             }
             None => {
-                return Err(ApiError::unsupported_media_type(
-                    "expected Content-Type: application/json, got no Content-Type header",
-                ));
+                return Err(ApiError::unsupported_media_type(format!(
+                    "expected Content-Type: application/json{or_csv}, got no Content-Type header"
+                )));
             }
         }
         let limit = req
@@ -81,6 +94,23 @@ impl<S: Send + Sync> FromRequest<S> for JsonBody {
                 }
             })?,
         };
+        if let Some(super::csv_input::CsvRoute(from_csv)) = csv {
+            // The other fields from the query, as a GET gives them.
+            let (fields, _) = super::query::parse_query(&query).map_err(ApiError::validation)?;
+            let Value::Object(fields) = fields else {
+                return Err(ApiError::internal());
+            };
+            let max_rows = ctx.limits.max_table_pairs;
+            let value = if bytes.len() < LARGE_BODY_BYTES {
+                from_csv(&bytes, max_rows, fields)?
+            } else {
+                ctx.hold(ctx.acquire_heavy()?);
+                tokio::task::spawn_blocking(move || from_csv(&bytes, max_rows, fields))
+                    .await
+                    .map_err(|_| ApiError::internal())??
+            };
+            return Ok(JsonBody(value, ctx));
+        }
         if bytes.len() < LARGE_BODY_BYTES || ctx.batch.is_some() {
             return parse_json(&bytes).map(|v| JsonBody(v, ctx));
         }
@@ -171,6 +201,14 @@ fn percent_decode(text: &str) -> String {
 /// The configured body limit, put in the request's extensions by the router, for messages.
 #[derive(Debug, Clone, Copy)]
 pub struct BodyLimit(pub usize);
+
+fn is_csv(content_type: &str) -> bool {
+    content_type.split(';').next().is_some_and(|essence| {
+        essence
+            .trim()
+            .eq_ignore_ascii_case(super::csv_input::TEXT_CSV)
+    })
+}
 
 fn is_json(content_type: &str) -> bool {
     let essence = content_type
@@ -803,6 +841,10 @@ pub fn read_columns(
                     .as_f64()
                     .ok_or(None)
                     .and_then(|x| Quantity::from_number(x, dim).map_err(Some)),
+                // A column of any one unit (a measured record): its SI value.
+                Value::String(s) if dim == Dimension::DIMENSIONLESS => {
+                    Quantity::parse_any(s).map_err(Some)
+                }
                 Value::String(s) => Quantity::parse(s, dim).map_err(Some),
                 _ => Err(None),
             };

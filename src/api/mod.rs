@@ -9,6 +9,7 @@ pub mod balancing;
 pub mod base_excitation;
 pub mod batch;
 pub mod csv;
+pub mod csv_input;
 pub mod damping;
 pub mod equivalent;
 pub mod error;
@@ -17,6 +18,7 @@ pub mod finite;
 pub mod forced_response;
 pub mod format;
 pub mod free_response;
+pub mod identify;
 pub mod impact;
 pub mod input;
 mod names;
@@ -516,6 +518,7 @@ analyses![
     random_vibration::RandomVibration => random_vibration,
     severity::VibrationSeverity => vibration_severity,
     field_balancing::FieldBalancing => field_balancing,
+    identify::Identify => identify,
 ];
 
 /// An analysis's routes: its documented POST and its GET, with its body limit (the
@@ -533,6 +536,9 @@ fn registered<A: analysis::Analysis>(
         .layer(DefaultBodyLimit::max(limit))
         .layer(middleware::from_fn(move |mut req: Request, next: Next| {
             req.extensions_mut().insert(input::BodyLimit(limit));
+            if let Some(from_csv) = A::FROM_CSV {
+                req.extensions_mut().insert(csv_input::CsvRoute(from_csv));
+            }
             next.run(req)
         }))
 }

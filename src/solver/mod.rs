@@ -26,6 +26,7 @@ pub mod equivalent;
 pub mod free;
 pub mod grid;
 pub mod harmonic;
+pub mod identify;
 pub mod impact;
 pub mod precision;
 pub mod random;

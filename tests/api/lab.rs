@@ -416,3 +416,239 @@ async fn bad_balancing_runs_are_refused_and_say_why() {
         );
     }
 }
+
+/// A ring-down drawn by the service's own exact free response, sent back to be identified: as
+/// JSON, and as the CSV a logger would export (in ms and mm); fn and ζ recovered to 1e-9.
+#[tokio::test]
+async fn identify_recovers_a_free_decay_the_service_drew_as_json_and_as_csv() {
+    let app = spawn_app().await;
+    let (fn_hz, zeta) = (7.0, 0.02);
+    let drawn = app
+        .post(
+            "/v1/free-response",
+            json!({"system": {"natural_frequency": fn_hz, "damping_ratio": zeta},
+                   "initial": {"displacement": "2 mm", "velocity": "10 mm/s"},
+                   "samples": {"points": 400, "duration": 1}}),
+        )
+        .await;
+    assert_eq!(drawn.status, 200, "{}", drawn.text);
+    let t = crate::helpers::numbers(&drawn.body["series"]["time_s"]);
+    let x = crate::helpers::numbers(&drawn.body["series"]["velocity"]);
+    let a = app
+        .post(
+            "/v1/identify",
+            json!({"record": {"type": "free_decay", "times": t, "values": x}, "mass": "3 kg"}),
+        )
+        .await;
+    assert_eq!(a.status, 200, "{}", a.text);
+    assert_close(&a.body["natural_frequency_hz"], fn_hz, 1e-9, "fn");
+    assert_close(&a.body["damping_ratio"], zeta, 1e-9, "ζ");
+    assert_eq!(a.body["method"], "free_decay_fit");
+    let k = 3.0 * (TAU * fn_hz).powi(2);
+    assert_close(&a.body["system"]["stiffness"], k, 1e-9, "k");
+    assert_close(
+        &a.body["system"]["damping"],
+        2.0 * zeta * (k * 3.0).sqrt(),
+        1e-9,
+        "c",
+    );
+    assert!(a.body["fit"]["r_squared"].as_f64().unwrap() > 1.0 - 1e-15);
+    // The same record as CSV, in ms and mm/s, the mass in the query.
+    let mut csv = String::from("# exported by a logger\ntime [ms],velocity (mm/s)\n");
+    for (ti, xi) in t.iter().zip(&x) {
+        csv.push_str(&format!("{},{}\n", ti * 1e3, xi * 1e3));
+    }
+    let c = app
+        .post_raw(
+            "/v1/identify?mass=3%20kg",
+            Some("text/csv"),
+            csv.clone().into_bytes(),
+        )
+        .await;
+    assert_eq!(c.status, 200, "{}", c.text);
+    assert_close(&c.body["natural_frequency_hz"], fn_hz, 1e-9, "fn from CSV");
+    assert_close(&c.body["damping_ratio"], zeta, 1e-9, "ζ from CSV");
+    // Its fit as CSV and SVG.
+    let svg = app
+        .post_raw(
+            "/v1/identify?format=svg",
+            Some("text/csv"),
+            csv.clone().into_bytes(),
+        )
+        .await;
+    assert_eq!(svg.status, 200, "{}", svg.text);
+    assert!(svg.text.contains("measured") && svg.text.contains("fitted"));
+    let table = app
+        .post_raw(
+            "/v1/identify?format=csv",
+            Some("text/csv"),
+            csv.into_bytes(),
+        )
+        .await;
+    assert_eq!(
+        table.text.lines().next(),
+        Some("time_s,measured,fitted,residual")
+    );
+    assert_eq!(table.text.lines().count(), 401);
+}
+
+/// A frequency response drawn by the service's forced-response sweep (amplitude and phase
+/// lag): its fn and ζ, with and without the phases.
+#[tokio::test]
+async fn identify_recovers_a_frequency_response_the_service_drew() {
+    let app = spawn_app().await;
+    let (m, k, zeta): (f64, f64, f64) = (2.0, 5000.0, 0.03);
+    let drawn = app
+        .post(
+            "/v1/forced-response",
+            json!({"system": {"mass": m, "stiffness": k, "damping_ratio": zeta},
+                   "force": {"amplitude": 10, "frequency": 5},
+                   "sweep": {"from": 3, "to": 15, "points": 241}}),
+        )
+        .await;
+    let f = &drawn.body["sweep"]["frequency_hz"];
+    let amp = &drawn.body["sweep"]["amplitude"];
+    let lag = &drawn.body["sweep"]["phase_lag_deg"];
+    let fn_hz = (k / m).sqrt() / TAU;
+    for (record, method) in [
+        (
+            json!({"type": "frequency_response", "frequencies": f, "amplitudes": amp, "phases": lag}),
+            "complex",
+        ),
+        (
+            json!({"type": "frequency_response", "frequencies": f, "amplitudes": amp}),
+            "amplitudes",
+        ),
+    ] {
+        let a = app.post("/v1/identify", json!({"record": record})).await;
+        assert_eq!(a.status, 200, "{}", a.text);
+        assert_eq!(a.body["method"], "frequency_response_fit");
+        assert!(a.body["method_reason"].as_str().unwrap().contains(method));
+        assert_close(&a.body["natural_frequency_hz"], fn_hz, 1e-9, "fn");
+        assert_close(&a.body["damping_ratio"], zeta, 1e-9, "ζ");
+        let half = &a.body["half_power"];
+        assert!(
+            (half["damping_ratio"].as_f64().unwrap() - zeta).abs() < 0.003,
+            "{half}"
+        );
+    }
+}
+
+#[tokio::test]
+async fn bad_records_are_refused_with_their_line_and_column() {
+    let app = spawn_app().await;
+    let times: Vec<f64> = (0..40).map(|i| i as f64 * 0.01).collect();
+    let slow: Vec<f64> = times
+        .iter()
+        .map(|t| (-t).exp() * (TAU * 1.0 * t).cos())
+        .collect();
+    let cases = [
+        (
+            json!({"record": {"type": "free_decay", "times": times, "values": slow}}),
+            "/record/times",
+            "two cycles",
+        ),
+        (
+            json!({"record": {"type": "free_decay", "times": [0, 1, 2, 3, 2.5, 5, 6, 7], "values": [1, 0, -1, 0, 1, 0, -1, 0]}}),
+            "/record/times/4",
+            "must not decrease",
+        ),
+        (
+            json!({"record": {"type": "free_decay", "times": [0, 1, 2, 3, 3, 5, 6, 7], "values": [1, 0, -1, 0, 1, 0, -1, 0]}}),
+            "/record/times/4",
+            "must increase",
+        ),
+        (
+            json!({"record": {"type": "free_decay", "times": [0, 1, 2], "values": [1, 0, -1]}}),
+            "/record/times",
+            "at least 8",
+        ),
+        (
+            json!({"record": {"type": "ring_down", "times": [0], "values": [1]}}),
+            "/record/type",
+            "free_decay",
+        ),
+        (
+            json!({"record": {"type": "free_decay", "times": [0, 1], "values": [1, 2], "phases": [1, 2]}}),
+            "/record/phases",
+            "does not apply",
+        ),
+        (
+            json!({"record": {"type": "frequency_response", "frequencies": [1, 2, 3, 4, 5, 6, 7, 8], "amplitudes": [0, 0, 0, 0, 0, 0, 0, 0]}}),
+            "/record",
+            "every amplitude is 0",
+        ),
+        (
+            json!({"record": {"type": "free_decay", "times": [0, 1, 2, 3, 4, 5, 6, 7], "values": [1, 0, -1, 0, 1, 0, -1, 0]}, "mass": -1}),
+            "/mass",
+            "greater than 0",
+        ),
+    ];
+    for (body, pointer, words) in cases {
+        let a = app.post("/v1/identify", body.clone()).await;
+        a.assert_problem(422);
+        let errors = a.field_errors();
+        assert!(
+            errors
+                .iter()
+                .any(|(p, d)| p == pointer && d.contains(words)),
+            "{body}: want {pointer} ({words}), got {errors:?}"
+        );
+    }
+    let csv_cases = [
+        ("time;x\n0;1\n", "", "semicolons"),
+        ("0,1\n1,2\n", "", "header"),
+        (
+            "speed,x\n0,1\n",
+            "/record",
+            "time (a free decay) or frequency",
+        ),
+        (
+            "time,x\n0,1\n0.1,NaN\n",
+            "/record/values/1",
+            "line 3, column 2",
+        ),
+        ("time,x\n0,1\n0.1,2,3\n", "", "line 3: 3 cells"),
+        ("time,x,y\n0,1,2\n", "/record", "2 columns"),
+        ("", "", "empty"),
+    ];
+    for (body, pointer, words) in csv_cases {
+        let a = app
+            .post_raw(
+                "/v1/identify",
+                Some("text/csv; charset=utf-8"),
+                body.as_bytes().to_vec(),
+            )
+            .await;
+        a.assert_problem(422);
+        let errors = a.field_errors();
+        assert!(
+            errors
+                .iter()
+                .any(|(p, d)| p == pointer && d.contains(words)),
+            "{body:?}: want {pointer} ({words}), got {errors:?}"
+        );
+    }
+    // CSV where the analysis takes JSON only; and the media types the identify route names.
+    let a = app
+        .post_raw(
+            "/v1/free-response",
+            Some("text/csv"),
+            b"time,x\n0,1\n".to_vec(),
+        )
+        .await;
+    a.assert_problem(415);
+    let a = app
+        .post_raw(
+            "/v1/identify",
+            Some("text/plain"),
+            b"time,x\n0,1\n".to_vec(),
+        )
+        .await;
+    a.assert_problem(415);
+    assert!(
+        a.body["detail"].as_str().unwrap().contains("text/csv"),
+        "{}",
+        a.text
+    );
+}

@@ -119,7 +119,9 @@ fn examples(markdown: &str) -> Vec<Example> {
                     let (name, value) = header.split_once(':').expect("a header is name: value");
                     headers.push((name.trim().to_string(), value.trim().to_string()));
                 }
-                "-d" => body = Some(args.next().expect("-d takes a body").clone()),
+                "-d" | "--data-binary" => {
+                    body = Some(args.next().expect("-d takes a body").clone())
+                }
                 other if other.starts_with("localhost:8080/") => url = Some(other.to_string()),
                 other => {
                     panic!("the example `{command}` uses `{other}`, which this test cannot run")
