@@ -457,6 +457,14 @@ pub fn frequency_response(
     if peak.is_nan() || peak <= 0.0 {
         return Err(FitError::NotOscillating("no peak: every amplitude is 0"));
     }
+    // A resonance is a peak inside the record, higher than both ends.
+    let top = amplitude.iter().position(|a| *a == peak).unwrap_or(0);
+    if top == 0 || top + 1 == f.len() || amplitude[0] == peak || amplitude[f.len() - 1] == peak {
+        return Err(FitError::NotOscillating(
+            "the amplitude is largest at an end of the record, not at a resonance inside it: \
+             measure across the resonance",
+        ));
+    }
     let (fn0, z0) = match half {
         Some((fp, z)) if z > 0.0 => (fp, z),
         _ => {

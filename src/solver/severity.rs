@@ -120,16 +120,22 @@ pub fn zone(velocity_rms_mm_s: f64, bounds: [f64; 3]) -> (Zone, Option<f64>) {
 /// √(∫v² dt/T − (∫v dt/T)²), each integral exact for the piecewise-linear record. Needs
 /// times not decreasing and the last after the first (the caller checks).
 pub fn record_rms(times: &[f64], values: &[f64]) -> f64 {
+    // Scaled by the largest |v|, so that no square overflows (a 1e308 record has an rms too).
+    let scale = values.iter().fold(0.0, |m: f64, v| m.max(v.abs()));
+    if scale == 0.0 || !scale.is_finite() {
+        return if scale == 0.0 { 0.0 } else { f64::NAN };
+    }
+    let span = times[times.len() - 1] - times[0];
     let (mut s1, mut s2) = (0.0, 0.0);
     for (t, v) in times.windows(2).zip(values.windows(2)) {
-        let h = t[1] - t[0];
-        let (a, b) = (v[0], v[1]);
+        // The weight of each piece, as a fraction of the span (no underflow in h·a²).
+        let h = (t[1] - t[0]) / span;
+        let (a, b) = (v[0] / scale, v[1] / scale);
         s1 += h * (a + b) / 2.0;
         s2 += h * (a * a + a * b + b * b) / 3.0;
     }
-    let span = times[times.len() - 1] - times[0];
-    let (mean, square) = (s1 / span, s2 / span);
-    (square - mean * mean).max(0.0).sqrt()
+    let (mean, square) = (s1, s2);
+    scale * (square - mean * mean).max(0.0).sqrt()
 }
 
 #[cfg(test)]
@@ -175,5 +181,9 @@ mod tests {
         let t = [0.0, 0.25, 0.5, 0.75, 1.0];
         let tri = [0.0, 1.0, 0.0, -1.0, 0.0];
         assert!((record_rms(&t, &tri) - 1.0 / 3f64.sqrt()).abs() < 1e-15);
+        // At the ends of the doubles: the same shape, the same rms, scaled.
+        let big: Vec<f64> = tri.iter().map(|v| v * 1.7e308).collect();
+        let tiny_t: Vec<f64> = t.iter().map(|x| x * 2e-323).collect();
+        assert!((record_rms(&tiny_t, &big) / 1.7e308 - 1.0 / 3f64.sqrt()).abs() < 1e-12);
     }
 }

@@ -652,3 +652,62 @@ async fn bad_records_are_refused_with_their_line_and_column() {
         a.text
     );
 }
+
+/// At the ends of the doubles and with shapes that fit nothing: answered or refused at once,
+/// never a number that is not one (a record of ±1e308 once came back as zone A, its square
+/// overflowing to NaN and clamped to 0).
+#[tokio::test]
+async fn extreme_records_and_readings_are_answered_or_refused_never_wrong() {
+    let app = spawn_app().await;
+    let flat = app
+        .post(
+            "/v1/identify",
+            json!({"record": {"type": "frequency_response", "frequencies": [1, 2, 3, 4, 5, 6, 7, 8, 9, 10],
+                              "amplitudes": [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]}}),
+        )
+        .await;
+    flat.assert_problem(422);
+    assert!(flat.text.contains("resonance"), "{}", flat.text);
+    let huge = app
+        .post(
+            "/v1/vibration-severity",
+            json!({"record": {"times": [0, 5e-324], "velocities": [1e308, -1e308]},
+                   "machine_group": 1, "foundation": "rigid"}),
+        )
+        .await;
+    huge.assert_problem(422);
+    let alternating: Vec<f64> = (0..20)
+        .map(|i| if i % 2 == 0 { 1e308 } else { -1e308 })
+        .collect();
+    let cases = [
+        (
+            "identify",
+            json!({"record": {"type": "free_decay", "times": (0..20).collect::<Vec<_>>(), "values": alternating}}),
+        ),
+        (
+            "identify",
+            json!({"record": {"type": "free_decay", "times": (0..20).map(|i| i as f64 * 1e-300).collect::<Vec<_>>(),
+                                       "values": (0..20).map(|i| (i as f64).cos()).collect::<Vec<_>>()}}),
+        ),
+        (
+            "identify",
+            json!({"record": {"type": "frequency_response", "frequencies": (1..=10).map(|i| i as f64 * 1e300).collect::<Vec<_>>(),
+                                       "amplitudes": [1, 2, 1e308, 2, 1, 1, 1, 1, 1, 1], "phases": vec![1e300; 10]}}),
+        ),
+        (
+            "field-balancing",
+            json!({"initial": {"amplitude": 1e308, "phase": 1e308}, "trial": {"mass": 1e-300, "angle": 0},
+                                   "with_trial": {"amplitude": 5e-324, "phase": -1e308}}),
+        ),
+        (
+            "vibration-severity",
+            json!({"displacement_rms": 1e308, "frequency": 1e300, "machine_group": 1, "foundation": "rigid"}),
+        ),
+    ];
+    for (analysis, body) in cases {
+        let a = app.post(&format!("/v1/{analysis}"), body.clone()).await;
+        assert!(a.status.as_u16() < 500, "{analysis} {body}: {}", a.text);
+        // Valid JSON (no NaN or infinity can be in it), and no zone of a number that was not one.
+        assert!(a.body.is_object(), "{analysis}: {}", a.text);
+    }
+}
