@@ -482,4 +482,58 @@ fn drive(path: &str, base: &str) {
         .filter(|e| !(e.starts_with("log (\"network\")") && e.contains("422")))
         .collect();
     assert!(others.is_empty(), "console errors: {others:#?}");
+
+    // A table pasted for identify: sent as text/csv, its fit plotted over the data; a bad
+    // cell is marked at the table's box with its line and column.
+    b.eval(
+        "(() => { const s = document.getElementById('analysis'); s.value = '/v1/identify'; \
+         s.dispatchEvent(new Event('change')); })()",
+    );
+    b.wait_for("document.getElementById('csv') !== null");
+    let mut table = String::from("time [ms],displacement [mm]\\n");
+    for i in 0..60 {
+        let t = i as f64 * 0.01;
+        let x = (-0.6 * t).exp() * (std::f64::consts::TAU * 6.0 * t).cos();
+        table.push_str(&format!("{},{x}\\n", t * 1e3));
+    }
+    b.eval(&format!(
+        "(() => {{ document.getElementById('status').textContent = ''; \
+         document.getElementById('plot').dataset.state = ''; \
+         document.getElementById('csv').value = '{table}'; \
+         document.getElementById('run').click(); }})()"
+    ));
+    b.wait_for("document.getElementById('status').textContent === '200 OK'");
+    b.wait_for("['loaded', 'failed'].includes(document.getElementById('plot').dataset.state)");
+    assert_eq!(
+        b.eval("document.getElementById('plot').dataset.state"),
+        "loaded"
+    );
+    let answer: Value = serde_json::from_str(
+        b.eval("document.getElementById('answer').textContent")
+            .as_str()
+            .unwrap_or("null"),
+    )
+    .expect("the answer shown is JSON");
+    let fn_hz = answer["natural_frequency_hz"].as_f64().unwrap_or(0.0);
+    assert!(
+        (fn_hz - (36.0f64 + (0.6f64 / std::f64::consts::TAU).powi(2)).sqrt()).abs() < 1e-6,
+        "{answer}"
+    );
+    assert!(
+        b.eval("document.getElementById('curl').textContent")
+            .as_str()
+            .unwrap_or("")
+            .contains("text/csv")
+    );
+    b.eval(
+        "(() => { document.getElementById('csv').value = 'time,x\\n0,1\\n0.1,oops\\n'; \
+         document.getElementById('run').click(); })()",
+    );
+    b.wait_for("document.getElementById('status').textContent.startsWith('422')");
+    let message =
+        b.eval("document.querySelector('.field.invalid[data-name=\"\"] .error').textContent");
+    assert!(
+        message.as_str().unwrap_or("").contains("line 3, column 2"),
+        "{message}"
+    );
 }
