@@ -577,6 +577,7 @@ mod tests {
 
     #[test]
     fn a_noise_free_decay_is_recovered_exactly() {
+        let mut worst: f64 = 0.0;
         for (fn_hz, zeta) in [(12.0, 0.02), (150.0, 0.001), (3.0, 0.2), (40.0, 0.5)] {
             for which in 0..3 {
                 let (t, y) = record(fn_hz, zeta, 800, 6.0, which);
@@ -592,8 +593,12 @@ mod tests {
                     fit.zeta
                 );
                 assert!(fit.r_squared > 1.0 - 1e-12);
+                worst = worst
+                    .max((fn_got - fn_hz).abs() / fn_hz)
+                    .max((fit.zeta - zeta).abs() / zeta);
             }
         }
+        eprintln!("noise-free recovery: largest relative error {worst:e}");
     }
 
     #[test]
@@ -665,6 +670,16 @@ mod tests {
                 fit
             );
             assert!((fit.zeta - zeta).abs() < 1e-9 * zeta, "{:?}", fit);
+            eprintln!(
+                "FRF ({}): fn error {:e}, ζ error {:e}",
+                if phases.is_some() {
+                    "with phases"
+                } else {
+                    "amplitudes"
+                },
+                (fit.omega_n / TAU - fn_hz).abs() / fn_hz,
+                (fit.zeta - zeta).abs() / zeta
+            );
             let (fh, zh) = half.unwrap();
             // The half-power estimate: within the grid's resolution.
             assert!(
