@@ -150,3 +150,19 @@ pub fn numbers(v: &Value) -> Vec<f64> {
         .map(|x| x.as_f64().expect("a number"))
         .collect()
 }
+
+/// Posts each body to `path` and asserts a 422 with an error at `pointer` whose detail says
+/// `words` (case aside).
+pub async fn assert_each_refused(app: &TestApp, path: &str, cases: Vec<(Value, &str, &str)>) {
+    for (body, pointer, words) in cases {
+        let a = app.post(path, body.clone()).await;
+        a.assert_problem(422);
+        let errors = a.field_errors();
+        assert!(
+            errors
+                .iter()
+                .any(|(p, d)| p == pointer && d.to_lowercase().contains(&words.to_lowercase())),
+            "{path} {body}: want {pointer} ({words}), got {errors:?}"
+        );
+    }
+}

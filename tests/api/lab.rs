@@ -185,17 +185,7 @@ async fn bad_severity_requests_are_refused_field_by_field() {
             "velocity",
         ),
     ];
-    for (body, pointer, words) in cases {
-        let a = app.post("/v1/vibration-severity", body.clone()).await;
-        a.assert_problem(422);
-        let errors = a.field_errors();
-        assert!(
-            errors
-                .iter()
-                .any(|(p, d)| p == pointer && d.contains(words)),
-            "{body}: want {pointer} ({words}), got {errors:?}"
-        );
-    }
+    crate::helpers::assert_each_refused(&app, "/v1/vibration-severity", cases.to_vec()).await;
 }
 
 /// (amplitude, phase lag) of a reading phasor; a mass phasor from (kg, degrees with rotation).
@@ -404,17 +394,7 @@ async fn bad_balancing_runs_are_refused_and_say_why() {
             "3 to 3600",
         ),
     ];
-    for (body, pointer, words) in cases {
-        let a = app.post("/v1/field-balancing", body.clone()).await;
-        a.assert_problem(422);
-        let errors = a.field_errors();
-        assert!(
-            errors
-                .iter()
-                .any(|(p, d)| p == pointer && d.contains(words)),
-            "{body}: want {pointer} ({words}), got {errors:?}"
-        );
-    }
+    crate::helpers::assert_each_refused(&app, "/v1/field-balancing", cases.to_vec()).await;
 }
 
 /// A ring-down drawn by the service's own exact free response, sent back to be identified: as
@@ -584,17 +564,7 @@ async fn bad_records_are_refused_with_their_line_and_column() {
             "greater than 0",
         ),
     ];
-    for (body, pointer, words) in cases {
-        let a = app.post("/v1/identify", body.clone()).await;
-        a.assert_problem(422);
-        let errors = a.field_errors();
-        assert!(
-            errors
-                .iter()
-                .any(|(p, d)| p == pointer && d.contains(words)),
-            "{body}: want {pointer} ({words}), got {errors:?}"
-        );
-    }
+    crate::helpers::assert_each_refused(&app, "/v1/identify", cases.to_vec()).await;
     let csv_cases = [
         ("time;x\n0;1\n", "", "semicolons"),
         ("0,1\n1,2\n", "", "header"),

@@ -300,17 +300,7 @@ async fn bad_shocks_are_refused_field_by_field() {
             "evaluations",
         ),
     ];
-    for (body, pointer, words) in cases {
-        let a = app.post("/v1/shock-response-spectrum", body.clone()).await;
-        a.assert_problem(422);
-        let errors = a.field_errors();
-        assert!(
-            errors
-                .iter()
-                .any(|(p, d)| p == pointer && d.to_lowercase().contains(&words.to_lowercase())),
-            "{body}: want {pointer} ({words}), got {errors:?}"
-        );
-    }
+    crate::helpers::assert_each_refused(&app, "/v1/shock-response-spectrum", cases.to_vec()).await;
 }
 
 /// A 100,000-point table at 1/24 octave up to 1 MHz: refused before any work, at once.
@@ -556,17 +546,7 @@ async fn bad_psds_and_systems_are_refused_field_by_field() {
             "translational",
         ),
     ];
-    for (body, pointer, words) in cases {
-        let a = app.post("/v1/random-vibration", body.clone()).await;
-        a.assert_problem(422);
-        let errors = a.field_errors();
-        assert!(
-            errors
-                .iter()
-                .any(|(p, d)| p == pointer && d.to_lowercase().contains(&words.to_lowercase())),
-            "{body}: want {pointer} ({words}), got {errors:?}"
-        );
-    }
+    crate::helpers::assert_each_refused(&app, "/v1/random-vibration", cases.to_vec()).await;
 }
 
 /// Values at the ends of the doubles: each answered or refused at once (a state beyond
