@@ -49,8 +49,8 @@ struct Args {
     /// credentials).
     #[arg(long, env = "CORS_ALLOWED_ORIGINS", default_value = "*", value_parser = CorsOrigins::parse)]
     cors_origins: CorsOrigins,
-    /// Pages that may frame the playground (CSP frame-ancestors): 'self', *, or a
-    /// comma-separated list of origins.
+    /// Pages that may frame the playground and the /embed views (CSP frame-ancestors): 'self',
+    /// *, or a comma-separated list of origins.
     #[arg(long, env = "FRAME_ANCESTORS", default_value = "'self'", value_parser = FrameAncestors::parse)]
     frame_ancestors: FrameAncestors,
     /// Time to receive a request's headers, s (from the connection's opening, or from the

@@ -131,6 +131,12 @@ const GIVEN: [&str; 3] = ["displacement", "velocity", "acceleration"];
 
 impl Analysis for AmplitudeConversions {
     const NAME: &'static str = "amplitude-conversions";
+    const SUMMARY: &'static [(&'static str, &'static str)] = &[
+        ("/displacement/peak", "displacement, peak [m]"),
+        ("/velocity/rms", "velocity, rms [m/s]"),
+        ("/acceleration_g/peak", "acceleration, peak [g]"),
+        ("/velocity_db", "velocity level [dB re 1e-9 m/s]"),
+    ];
     const TABLES: bool = false;
     type Request = AmplitudeConversionRequest;
 

@@ -36,6 +36,9 @@ pub trait Analysis: Send + Sync + 'static {
     const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[];
     /// Why a request of it may have no table or figure, for the 406.
     const NO_TABLE: &'static str = "this request has no series or sweep";
+    /// The key answers a person came for, as (JSON pointer in the answer, label with unit):
+    /// the playground's and the embeds' results, from the spec's `x-summary`.
+    const SUMMARY: &'static [(&'static str, &'static str)] = &[];
     /// How a `text/csv` body becomes the request (an analysis that takes a table); `None`:
     /// JSON only.
     const FROM_CSV: Option<super::csv_input::FromCsv> = None;

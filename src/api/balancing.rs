@@ -171,6 +171,12 @@ pub struct BalancingLimit;
 
 impl Analysis for BalancingLimit {
     const NAME: &'static str = "balancing-limit";
+    const SUMMARY: &'static [(&'static str, &'static str)] = &[
+        ("/properties/natural_frequency_hz", "natural frequency [Hz]"),
+        ("/max_unbalance_g_mm", "largest unbalance [g·mm]"),
+        ("/balance_quality_mm_s", "balance quality [mm/s]"),
+        ("/required_grade", "required grade"),
+    ];
     const TABLES: bool = false;
     type Request = BalancingLimitRequest;
 

@@ -268,6 +268,13 @@ pub struct BaseExcitation;
 
 impl Analysis for BaseExcitation {
     const NAME: &'static str = "base-excitation";
+    const SUMMARY: &'static [(&'static str, &'static str)] = &[
+        ("/properties/natural_frequency_hz", "natural frequency [Hz]"),
+        ("/properties/regime", "regime"),
+        ("/response/transmissibility", "transmissibility"),
+        ("/response/absolute_amplitude", "mass amplitude [m]"),
+        ("/resonance/frequency_hz", "resonance [Hz]"),
+    ];
     const TABLES: bool = true;
     const NO_TABLE: &'static str = "this request has no sweep";
     const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[

@@ -215,6 +215,13 @@ pub struct DampingConversions;
 
 impl Analysis for DampingConversions {
     const NAME: &'static str = "damping-conversions";
+    const SUMMARY: &'static [(&'static str, &'static str)] = &[
+        ("/damping_ratio", "damping ratio ζ"),
+        ("/q_factor", "Q"),
+        ("/log_decrement", "log decrement δ"),
+        ("/loss_factor", "loss factor η"),
+        ("/regime", "regime"),
+    ];
     const TABLES: bool = false;
     type Request = DampingConversionRequest;
 

@@ -372,6 +372,12 @@ pub struct EquivalentSystem;
 
 impl Analysis for EquivalentSystem {
     const NAME: &'static str = "equivalent-system";
+    const SUMMARY: &'static [(&'static str, &'static str)] = &[
+        ("/natural_frequency_hz", "natural frequency [Hz]"),
+        ("/mass", "equivalent mass [kg]"),
+        ("/stiffness", "equivalent stiffness [N/m]"),
+        ("/kind", "kind"),
+    ];
     const TABLES: bool = false;
     type Request = EquivalentRequest;
 

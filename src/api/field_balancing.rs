@@ -449,6 +449,13 @@ fn items<'v>(
 
 impl Analysis for FieldBalancing {
     const NAME: &'static str = "field-balancing";
+    const SUMMARY: &'static [(&'static str, &'static str)] = &[
+        ("/corrections/0/mass", "correction, plane 1 [kg]"),
+        ("/corrections/0/angle_deg", "at angle [deg]"),
+        ("/corrections/1/mass", "correction, plane 2 [kg]"),
+        ("/corrections/1/angle_deg", "at angle [deg]"),
+        ("/trial_effect_ratio", "trial effect"),
+    ];
     const TABLES: bool = false;
     type Request = FieldBalancingRequest;
 

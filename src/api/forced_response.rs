@@ -231,6 +231,14 @@ pub struct ForcedResponse;
 
 impl Analysis for ForcedResponse {
     const NAME: &'static str = "forced-response";
+    const SUMMARY: &'static [(&'static str, &'static str)] = &[
+        ("/properties/natural_frequency_hz", "natural frequency [Hz]"),
+        ("/properties/regime", "regime"),
+        ("/response/amplitude", "amplitude [m]"),
+        ("/response/phase_lag_deg", "phase lag [deg]"),
+        ("/resonance/frequency_hz", "resonance [Hz]"),
+        ("/resonance/amplitude", "peak amplitude [m]"),
+    ];
     const TABLES: bool = true;
     const NO_TABLE: &'static str = "this request has no sweep";
     const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[

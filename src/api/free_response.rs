@@ -266,6 +266,13 @@ pub struct FreeResponse;
 
 impl Analysis for FreeResponse {
     const NAME: &'static str = "free-response";
+    const SUMMARY: &'static [(&'static str, &'static str)] = &[
+        ("/properties/natural_frequency_hz", "natural frequency [Hz]"),
+        ("/properties/damping_ratio", "damping ratio ζ"),
+        ("/properties/regime", "regime"),
+        ("/response/peak/displacement", "peak [m]"),
+        ("/response/peak/time_s", "at [s]"),
+    ];
     const TABLES: bool = true;
     const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[("samples.points", "500")];
     type Request = FreeResponseRequest;

@@ -339,6 +339,12 @@ fn read_phases(r: &mut Reader, map: &Map<String, Value>) -> Option<Vec<f64>> {
 
 impl Analysis for Identify {
     const NAME: &'static str = "identify";
+    const SUMMARY: &'static [(&'static str, &'static str)] = &[
+        ("/natural_frequency_hz", "natural frequency [Hz]"),
+        ("/damping_ratio", "damping ratio ζ"),
+        ("/fit/r_squared", "R²"),
+        ("/method", "method"),
+    ];
     const TABLES: bool = true;
     const MIN_BODY_BYTES: usize = super::transient::TRANSIENT_MAX_BODY_BYTES;
     const FROM_CSV: Option<csv_input::FromCsv> = Some(from_csv);

@@ -142,6 +142,12 @@ pub struct Impact;
 
 impl Analysis for Impact {
     const NAME: &'static str = "impact";
+    const SUMMARY: &'static [(&'static str, &'static str)] = &[
+        ("/max_compression/value", "largest compression [m]"),
+        ("/max_force/value", "largest force [N]"),
+        ("/contact_duration_s", "contact [s]"),
+        ("/coefficient_of_restitution", "restitution"),
+    ];
     const TABLES: bool = false;
     type Request = ImpactRequest;
 

@@ -484,6 +484,14 @@ macro_rules! analyses {
             )),*]
         }
 
+        /// Each analysis's [`analysis::Analysis::SUMMARY`], by name.
+        fn summaries() -> Vec<(&'static str, &'static [(&'static str, &'static str)])> {
+            vec![$((
+                <$module::$ty as analysis::Analysis>::NAME,
+                <$module::$ty as analysis::Analysis>::SUMMARY,
+            )),*]
+        }
+
         /// The answer to a batch item naming `analysis`, or `None` when there is no such
         /// analysis.
         pub fn answer_item(
@@ -547,6 +555,7 @@ fn registered<A: analysis::Analysis>(
 fn documented_routes(config: &Config) -> OpenApiRouter<AppState> {
     let router = OpenApiRouter::with_openapi(ApiDoc::openapi())
         .routes(routes!(playground))
+        .routes(routes!(embed))
         .routes(routes!(health))
         .routes(routes!(openapi_document))
         .routes(routes!(metrics_text))
@@ -567,7 +576,7 @@ fn spec() -> &'static serde_json::Value {
         let mut value = serde_json::to_value(&doc).unwrap_or_default();
         input::finish_quantity_fields(&mut value);
         query::document_get(&mut value);
-        spec::finish(&mut value, &plot_defaults());
+        spec::finish(&mut value, &plot_defaults(), &summaries());
         value
     });
     &SPEC
@@ -890,6 +899,43 @@ async fn edge(policy: HeaderValue, req: Request, next: Next) -> Response {
 }
 
 const PLAYGROUND: &str = include_str!("playground.html");
+
+const EMBED: &str = include_str!("embed.html");
+
+/// A compact view of an analysis for a portal's `<iframe>`: its key results and its plot, no
+/// page chrome, sized to the frame.
+///
+/// The query is the analysis's `GET` query. Framing is allowed to the pages `FRAME_ANCESTORS`
+/// names (the page's Content-Security-Policy `frame-ancestors`).
+#[utoipa::path(
+    get,
+    path = "/embed/{analysis}",
+    tag = "service",
+    params(("analysis" = names::Analysis, Path, description = "The analysis, as in `/v1/<analysis>`.")),
+    responses(
+        (status = 200, description = "The embeddable page.", content_type = "text/html", body = String),
+        (status = 404, description = "No such analysis.", content_type = "application/problem+json", body = Problem)
+    )
+)]
+async fn embed(
+    axum::extract::Path(analysis): axum::extract::Path<String>,
+    uri: axum::http::Uri,
+) -> Result<Response, ApiError> {
+    if !ANALYSES.contains(&analysis.as_str()) {
+        return Err(ApiError::not_found(&axum::http::Method::GET, uri.path()));
+    }
+    Ok((
+        [
+            (
+                header::CONTENT_TYPE,
+                HeaderValue::from_static("text/html; charset=utf-8"),
+            ),
+            (header::CACHE_CONTROL, HeaderValue::from_static("no-cache")),
+        ],
+        EMBED,
+    )
+        .into_response())
+}
 
 /// Liveness and readiness.
 #[utoipa::path(

@@ -246,6 +246,19 @@ pub struct RandomVibration;
 
 impl Analysis for RandomVibration {
     const NAME: &'static str = "random-vibration";
+    const SUMMARY: &'static [(&'static str, &'static str)] = &[
+        ("/input/grms", "input [grms]"),
+        ("/response/grms", "response [grms]"),
+        ("/response/miles_grms", "Miles [grms]"),
+        (
+            "/response/three_sigma_acceleration",
+            "3σ acceleration [m/s²]",
+        ),
+        (
+            "/response/rms_relative_displacement",
+            "rms relative displacement [m]",
+        ),
+    ];
     const TABLES: bool = true;
     type Request = RandomVibrationRequest;
 

@@ -201,6 +201,12 @@ pub struct RotatingImbalance;
 
 impl Analysis for RotatingImbalance {
     const NAME: &'static str = "rotating-imbalance";
+    const SUMMARY: &'static [(&'static str, &'static str)] = &[
+        ("/properties/natural_frequency_hz", "natural frequency [Hz]"),
+        ("/response/amplitude", "amplitude [m]"),
+        ("/response/transmitted_force", "transmitted force [N]"),
+        ("/resonance/frequency_rpm", "resonance [rpm]"),
+    ];
     const TABLES: bool = true;
     const NO_TABLE: &'static str = "this request has no sweep";
     const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[

@@ -172,6 +172,12 @@ pub struct VibrationSeverity;
 
 impl Analysis for VibrationSeverity {
     const NAME: &'static str = "vibration-severity";
+    const SUMMARY: &'static [(&'static str, &'static str)] = &[
+        ("/zone", "zone"),
+        ("/velocity_rms_mm_s", "velocity, rms [mm/s]"),
+        ("/margin_to_next_mm_s", "margin to the next zone [mm/s]"),
+        ("/meaning", "meaning"),
+    ];
     const TABLES: bool = false;
     const MIN_BODY_BYTES: usize = super::transient::TRANSIENT_MAX_BODY_BYTES;
     type Request = SeverityRequest;

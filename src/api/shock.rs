@@ -248,6 +248,12 @@ pub struct ShockResponseSpectrum;
 
 impl Analysis for ShockResponseSpectrum {
     const NAME: &'static str = "shock-response-spectrum";
+    const SUMMARY: &'static [(&'static str, &'static str)] = &[
+        ("/input/peak_acceleration", "input peak [m/s²]"),
+        ("/input/duration_s", "duration [s]"),
+        ("/input/velocity_change", "velocity change [m/s]"),
+        ("/q_factor", "Q"),
+    ];
     const TABLES: bool = true;
     // A 100,000-pair table is about 2 MB of JSON.
     const MIN_BODY_BYTES: usize = super::transient::TRANSIENT_MAX_BODY_BYTES;

@@ -19,13 +19,35 @@ use serde_json::{Map, Value, json};
 const SOMETIMES_ABSENT: [&str; 3] = ["Problem", "FieldError", "SystemOutput"];
 
 /// Applies every step of this pass; `plots` are the analyses' plot defaults (for the
-/// playground: `x-plot-defaults` on their operations).
-pub fn finish(doc: &mut Value, plots: &[(&str, &[(&str, &str)])]) {
+/// playground: `x-plot-defaults` on their operations), `summaries` their key answers
+/// (`x-summary`).
+pub fn finish(
+    doc: &mut Value,
+    plots: &[(&str, &[(&str, &str)])],
+    summaries: &[(&str, &[(&str, &str)])],
+) {
     require_answer_fields(doc);
     batch_union(doc);
     document_headers(doc);
     document_post_format(doc);
     document_plot_defaults(doc, plots);
+    document_summaries(doc, summaries);
+}
+
+/// `x-summary` on both operations of each analysis: the key answers (a JSON pointer into the
+/// answer and a label with its unit), which the playground and the embeds show as results.
+fn document_summaries(doc: &mut Value, summaries: &[(&str, &[(&str, &str)])]) {
+    for (analysis, items) in summaries {
+        let list: Vec<Value> = items
+            .iter()
+            .map(|(pointer, label)| serde_json::json!({"pointer": pointer, "label": label}))
+            .collect();
+        for method in ["get", "post"] {
+            if let Some(op) = doc.pointer_mut(&format!("/paths/~1v1~1{analysis}/{method}")) {
+                op["x-summary"] = Value::Array(list.clone());
+            }
+        }
+    }
 }
 
 /// `x-plot-defaults` on both operations of each analysis that has them: the query parameters

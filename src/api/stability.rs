@@ -98,6 +98,12 @@ pub struct Stability;
 
 impl Analysis for Stability {
     const NAME: &'static str = "stability";
+    const SUMMARY: &'static [(&'static str, &'static str)] = &[
+        ("/stability", "stability"),
+        ("/motion", "motion"),
+        ("/growth_rate", "growth rate [1/s]"),
+        ("/doubling_time_s", "doubling time [s]"),
+    ];
     const TABLES: bool = false;
     type Request = StabilityRequest;
 
@@ -308,6 +314,11 @@ pub struct RootLocus;
 
 impl Analysis for RootLocus {
     const NAME: &'static str = "root-locus";
+    const SUMMARY: &'static [(&'static str, &'static str)] = &[
+        ("/parameter", "parameter varied"),
+        ("/critical/value", "critical value"),
+        ("/critical/in_range", "in the range swept"),
+    ];
     const TABLES: bool = true;
     const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[("vary.points", "200")];
     type Request = RootLocusRequest;

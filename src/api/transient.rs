@@ -283,6 +283,13 @@ pub struct TransientAnalysis;
 
 impl Analysis for TransientAnalysis {
     const NAME: &'static str = "transient-response";
+    const SUMMARY: &'static [(&'static str, &'static str)] = &[
+        ("/properties/natural_frequency_hz", "natural frequency [Hz]"),
+        ("/response/peak/displacement", "peak [m]"),
+        ("/response/peak/time_s", "at [s]"),
+        ("/response/dynamic_load_factor", "dynamic load factor"),
+        ("/response/residual_amplitude", "residual amplitude [m]"),
+    ];
     const TABLES: bool = true;
     const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[("samples.points", "500")];
     // A 100,000-pair force table is about 2 MB of JSON.

@@ -400,6 +400,22 @@ fn drive(path: &str, base: &str) {
     .expect("the answer shown is JSON");
     assert_eq!(answer["properties"]["mass"], 2.0);
     assert_eq!(answer["properties"]["natural_frequency_rad_s"], 20.0);
+    // The results: the key answers (the spec's x-summary), labelled, as in the JSON.
+    let shown = b.eval(
+        "document.querySelector('#results-list dd[data-pointer=\"/properties/natural_frequency_hz\"]').textContent",
+    );
+    let fn_hz = answer["properties"]["natural_frequency_hz"]
+        .as_f64()
+        .unwrap_or(0.0);
+    assert_eq!(
+        shown.as_str(),
+        Some(format!("{}", (fn_hz * 1e3).round() / 1e3).as_str()),
+        "fn shown"
+    );
+    let regime = b.eval(
+        "document.querySelector('#results-list dd[data-pointer=\"/properties/regime\"]').textContent",
+    );
+    assert_eq!(regime.as_str(), Some("underdamped"));
     assert_eq!(
         answer["series"]["time_s"].as_array().map(Vec::len),
         Some(500)
@@ -536,4 +552,93 @@ fn drive(path: &str, base: &str) {
         message.as_str().unwrap_or("").contains("line 3, column 2"),
         "{message}"
     );
+}
+
+/// `/embed/<analysis>` in a portal's iframe, from another origin: shown (its results and plot,
+/// and a message with its height) when `FRAME_ANCESTORS` names the portal, refused by the
+/// browser otherwise.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn an_embed_shows_in_an_allowed_portal_and_is_refused_elsewhere() {
+    let Some(path) = browser_or_skip("the embed test") else {
+        return;
+    };
+    // The portal first, for its origin.
+    let listener = tokio::net::TcpListener::bind("127.0.0.1:0")
+        .await
+        .expect("bind");
+    let portal_origin = format!("http://{}", listener.local_addr().expect("address"));
+    let allowed = crate::helpers::spawn_app_with(vibration_api::api::Config {
+        frame_ancestors: vibration_api::api::FrameAncestors::parse(&portal_origin)
+            .expect("an origin"),
+        ..vibration_api::api::Config::default()
+    })
+    .await;
+    let refused = spawn_app().await;
+    let query = "system.mass=2&system.stiffness=800&system.damping_ratio=0.1&initial.displacement=0.01&samples.points=200";
+    let page = format!(
+        "<!doctype html><html lang=\"en\"><head><title>portal</title></head><body>\
+         <iframe id=\"ok\" title=\"allowed\" width=\"600\" height=\"500\" src=\"{}/embed/free-response?{query}\"></iframe>\
+         <iframe id=\"no\" title=\"refused\" width=\"600\" height=\"500\" src=\"{}/embed/free-response?{query}\"></iframe>\
+         <script>window.messages = []; addEventListener('message', e => window.messages.push([e.origin, e.data]));</script>\
+         </body></html>",
+        allowed.base, refused.base
+    );
+    let portal = axum::Router::new()
+        .route(
+            "/",
+            axum::routing::get(move || {
+                let page = page.clone();
+                async move { axum::response::Html(page) }
+            }),
+        )
+        .route(
+            "/favicon.ico",
+            axum::routing::get(|| async { axum::http::StatusCode::NO_CONTENT }),
+        );
+    tokio::spawn(async move { axum::serve(listener, portal).await });
+    let (allowed_base, refused_base) = (allowed.base.clone(), refused.base.clone());
+    tokio::task::spawn_blocking(move || {
+        let mut b = Browser::open(&path, &format!("{portal_origin}/"));
+        b.wait_for("window.messages && window.messages.length >= 1");
+        std::thread::sleep(std::time::Duration::from_millis(800));
+        let messages = b.eval("JSON.stringify(window.messages)");
+        let messages: Value =
+            serde_json::from_str(messages.as_str().unwrap_or("[]")).expect("JSON");
+        let list = messages.as_array().expect("a list");
+        assert_eq!(
+            list.len(),
+            1,
+            "one embed shown, the other refused: {messages}"
+        );
+        assert_eq!(list[0][0], Value::from(allowed_base.clone()));
+        assert_eq!(list[0][1]["status"], "ready");
+        assert!(
+            list[0][1]["height"].as_f64().unwrap_or(0.0) > 100.0,
+            "{messages}"
+        );
+        // The refused frame: the browser says why (its console), and never loaded the page.
+        let refusals: Vec<&String> = b
+            .errors
+            .iter()
+            .filter(|e| e.contains("frame-ancestors") || e.contains("Refused to frame"))
+            .collect();
+        assert!(
+            !refusals.is_empty() || b.errors.iter().any(|e| e.contains(&refused_base)),
+            "no refusal logged: {:#?}",
+            b.errors
+        );
+    })
+    .await
+    .expect("the browser test ran");
+    // The embed page itself, and an unknown analysis.
+    let page = allowed.get("/embed/free-response").await;
+    assert_eq!(page.status, 200);
+    let csp = page.headers["content-security-policy"]
+        .to_str()
+        .unwrap_or("");
+    assert!(
+        csp.contains("frame-ancestors 'self' http://127.0.0.1:"),
+        "{csp}"
+    );
+    allowed.get("/embed/nothing").await.assert_problem(404);
 }

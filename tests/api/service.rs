@@ -359,3 +359,49 @@ fn no_two_documented_types_share_a_component_name() {
         seen.len()
     );
 }
+
+/// Every analysis names its key answers (`x-summary`), and each is in the answer to its own
+/// example: the playground's and the embeds' results cannot point at nothing.
+#[tokio::test]
+async fn every_analysis_summary_points_into_its_answer() {
+    let app = spawn_app().await;
+    let spec = app.get("/openapi.json").await.body;
+    let schemas = &spec["components"]["schemas"];
+    for route in vibration_api::api::ANALYSES {
+        let post = &spec["paths"][format!("/v1/{route}")]["post"];
+        let summary = post["x-summary"]
+            .as_array()
+            .unwrap_or_else(|| panic!("{route}: no x-summary"));
+        assert!(summary.len() >= 3, "{route}: {} key answers", summary.len());
+        assert_eq!(
+            spec["paths"][format!("/v1/{route}")]["get"]["x-summary"],
+            post["x-summary"]
+        );
+        let request = post["requestBody"]["content"]["application/json"]["schema"]["$ref"]
+            .as_str()
+            .unwrap()
+            .rsplit('/')
+            .next()
+            .unwrap();
+        let example = schemas[request]["example"].clone();
+        let a = app.post(&format!("/v1/{route}"), example).await;
+        assert_eq!(a.status, 200, "{route}: {}", a.text);
+        for item in summary {
+            let pointer = item["pointer"].as_str().unwrap();
+            assert!(!item["label"].as_str().unwrap().is_empty());
+            // Present (it may be null, when it does not apply to this request).
+            let parent = pointer.rsplit_once('/').map_or("", |(p, _)| p);
+            let here = a.body.pointer(pointer).is_some()
+                || a.body.pointer(parent).is_some_and(Value::is_null);
+            // An optional item of a list (a second balancing plane) may be absent.
+            let optional_item = pointer
+                .split('/')
+                .any(|part| part.parse::<usize>().is_ok_and(|i| i > 0));
+            assert!(
+                here || optional_item,
+                "{route}: {pointer} is not in the answer {}",
+                a.text
+            );
+        }
+    }
+}
