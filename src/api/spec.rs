@@ -32,6 +32,27 @@ pub fn finish(
     document_post_format(doc);
     document_plot_defaults(doc, plots);
     document_summaries(doc, summaries);
+    document_system_form(doc);
+}
+
+/// `x-form` on the system object (the component, and the inline copy that adds `q_factor`):
+/// how the playground's form offers it ([`super::system::form_model`]).
+fn document_system_form(doc: &mut Value) {
+    let model = super::system::form_model();
+    if let Some(schema) = doc.pointer_mut("/components/schemas/SystemInput") {
+        schema["x-form"] = model.clone();
+    }
+    let Some(Value::Object(schemas)) = doc.pointer_mut("/components/schemas") else {
+        return;
+    };
+    for schema in schemas.values_mut() {
+        if let Some(system) = schema.pointer_mut("/properties/system")
+            && system.get("$ref").is_none()
+            && system.get("properties").is_some()
+        {
+            system["x-form"] = model.clone();
+        }
+    }
 }
 
 /// `x-summary` on both operations of each analysis: the key answers (a JSON pointer into the

@@ -160,6 +160,24 @@ const TORSIONAL_ONLY: [&str; 3] = [
     "torsional_damping",
 ];
 
+/// The system as a person fills it in, for the playground's form (the spec's `x-form` on the
+/// system object): per kind, the inertia field, the ways to give the spring (exactly one), and
+/// those to give the damper (at most one), in textbook order — from the tables the reader
+/// itself uses, so that the form cannot offer a name the service does not take.
+pub fn form_model() -> serde_json::Value {
+    let kind = |name: &str, names: &Names| {
+        serde_json::json!({
+            "kind": name,
+            "mass": names.mass.0,
+            "springs": names.springs,
+            "dampers": [names.damping.0, "damping_ratio", "loss_factor"],
+        })
+    };
+    serde_json::json!({
+        "kinds": [kind("translational", &TRANSLATIONAL), kind("torsional", &TORSIONAL)]
+    })
+}
+
 /// Reads `body.system`; every problem is recorded in `r` with its pointer.
 ///
 /// A system is translational (mass, stiffness, damping) or torsional (moment_of_inertia,

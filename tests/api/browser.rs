@@ -428,7 +428,8 @@ fn drive(path: &str, base: &str) {
     assert!(
         curl.as_str()
             .unwrap_or("")
-            .contains(r#""system":{"damping_ratio":0.1,"mass":"2 kg","stiffness":"800 N/m"}"#),
+            // In textbook order: the form follows the model (mass, spring, damper).
+            .contains(r#""system":{"mass":"2 kg","stiffness":"800 N/m","damping_ratio":0.1}"#),
         "{curl}"
     );
     assert!(b.errors.is_empty(), "console errors: {:#?}", b.errors);
@@ -498,6 +499,56 @@ fn drive(path: &str, base: &str) {
         .filter(|e| !(e.starts_with("log (\"network\")") && e.contains("422")))
         .collect();
     assert!(others.is_empty(), "console errors: {others:#?}");
+
+    // The system as the model has it: a torsional system by the switch, its spring and damper
+    // each one choice; only the chosen boxes shown, in textbook order.
+    b.eval(
+        "(() => { const s = document.getElementById('analysis'); s.value = '/v1/free-response'; \
+         s.dispatchEvent(new Event('change')); })()",
+    );
+    b.wait_for("document.getElementById('status').textContent === '200 OK'");
+    let visible = |b: &mut Browser| {
+        b.eval(
+            "[...document.querySelectorAll('fieldset .field')].filter(f => !f.hidden && f.dataset.name.startsWith('system.')).map(f => f.dataset.name).join(',')",
+        )
+    };
+    assert_eq!(
+        visible(&mut b).as_str(),
+        Some("system.mass,system.stiffness,system.damping_ratio"),
+        "the example's system"
+    );
+    b.eval(
+        "(() => { const r = document.querySelector('[data-kind=\"torsional\"]'); r.checked = true; \
+         r.dispatchEvent(new Event('change')); })()",
+    );
+    assert_eq!(
+        b.eval("[...document.getElementById('spring-choice').options].map(o => o.value).join(',')")
+            .as_str(),
+        Some("torsional_stiffness,natural_frequency")
+    );
+    b.eval(
+        "(() => { const d = document.getElementById('damper-choice'); d.value = 'damping_ratio'; \
+         d.dispatchEvent(new Event('change')); \
+         document.querySelector('[name=\"system.moment_of_inertia\"]').value = '0.5 kg*m^2'; \
+         document.querySelector('[name=\"system.torsional_stiffness\"]').value = '200 N*m/rad'; \
+         document.querySelector('[name=\"system.damping_ratio\"]').value = '0.05'; \
+         document.querySelector('[name=\"initial.displacement\"]').value = '0.1 rad'; \
+         document.getElementById('status').textContent = ''; \
+         document.getElementById('run').click(); })()",
+    );
+    b.wait_for("document.getElementById('status').textContent === '200 OK'");
+    assert_eq!(
+        visible(&mut b).as_str(),
+        Some("system.moment_of_inertia,system.torsional_stiffness,system.damping_ratio")
+    );
+    let answer: Value = serde_json::from_str(
+        b.eval("document.getElementById('answer').textContent")
+            .as_str()
+            .unwrap_or("null"),
+    )
+    .expect("the answer shown is JSON");
+    assert_eq!(answer["properties"]["moment_of_inertia"], 0.5, "{answer}");
+    assert_eq!(answer["properties"]["kind"], "torsional", "{answer}");
 
     // A table pasted for identify: sent as text/csv, its fit plotted over the data; a bad
     // cell is marked at the table's box with its line and column.
