@@ -374,7 +374,7 @@ fn drive(path: &str, base: &str) {
     b.wait_for("document.querySelector('[name=\"system.mass\"]') !== null");
     b.eval(
         "(() => { const set = (n, v) => { document.querySelector(`[name=\"${n}\"]`).value = v; }; \
-         for (const i of document.querySelectorAll('#fields input')) i.value = ''; \
+         for (const i of document.querySelectorAll('#fields input, #fields select')) i.value = ''; \
          set('system.mass', '2 kg'); set('system.stiffness', '800 N/m'); \
          set('system.damping_ratio', '0.1'); set('initial.displacement', '5 mm'); \
          set('samples.points', '500'); document.getElementById('run').click(); })()",
@@ -463,7 +463,7 @@ fn drive(path: &str, base: &str) {
     );
     b.wait_for("document.getElementById('plot').dataset.state === 'loaded'");
     b.eval(
-        "(() => { for (const i of document.querySelectorAll('#fields input')) \
+        "(() => { for (const i of document.querySelectorAll('#fields input, #fields select')) \
          if (i.name.startsWith('sweep.')) i.value = ''; \
          document.getElementById('run').click(); })()",
     );
@@ -557,6 +557,9 @@ fn drive(path: &str, base: &str) {
          s.dispatchEvent(new Event('change')); })()",
     );
     b.wait_for("document.getElementById('csv') !== null");
+    // The example's own run (and its plot) done first: its image must not answer for the table's.
+    b.wait_for("document.getElementById('status').textContent === '200 OK'");
+    b.wait_for("['loaded', 'failed'].includes(document.getElementById('plot').dataset.state)");
     let mut table = String::from("time [ms],displacement [mm]\\n");
     for i in 0..60 {
         let t = i as f64 * 0.01;
@@ -692,4 +695,127 @@ async fn an_embed_shows_in_an_allowed_portal_and_is_refused_elsewhere() {
         "{csp}"
     );
     allowed.get("/embed/nothing").await.assert_problem(404);
+}
+
+/// axe-core (from `scripts/clients/node_modules`, installed by `npm ci` there), or `None`
+/// (loudly) where it is not installed and this is not CI.
+fn axe_or_skip() -> Option<String> {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scripts/clients/node_modules/axe-core/axe.min.js"
+    );
+    match std::fs::read_to_string(path) {
+        Ok(source) => Some(source),
+        Err(_) => {
+            assert!(
+                std::env::var_os("CI").is_none(),
+                "no {path}: CI must install it (npm ci in scripts/clients)"
+            );
+            eprintln!(
+                "\n*** NOT RUN: the accessibility audit needs axe-core (npm ci in scripts/clients) ***\n"
+            );
+            None
+        }
+    }
+}
+
+/// The serious and critical axe-core violations of the page as it stands (WCAG 2.1 A and AA).
+fn audit(b: &mut Browser, axe: &str) -> Vec<String> {
+    b.eval(&format!("{axe}\n;0"));
+    let found = b.eval(
+        "axe.run(document, {runOnly: ['wcag2a', 'wcag2aa', 'wcag21a', 'wcag21aa']}).then(r => \
+         r.violations.filter(v => ['serious', 'critical'].includes(v.impact)).map(v => \
+         v.id + ' (' + v.impact + '): ' + v.nodes.slice(0, 3).map(n => n.target.join(' ')).join('; ')))",
+    );
+    found
+        .as_array()
+        .map(|list| {
+            list.iter()
+                .filter_map(|v| v.as_str().map(String::from))
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+/// The page as a PNG, written to `docs/<name>` when `UPDATE_README` is set (the README shows
+/// it); otherwise the committed file must be there.
+fn screenshot(b: &mut Browser, name: &str, (width, height): (u32, u32)) {
+    let path = format!("{}/docs/{name}", env!("CARGO_MANIFEST_DIR"));
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md"))
+        .expect("README.md");
+    assert!(
+        readme.contains(&format!("(docs/{name})")),
+        "the README shows docs/{name}"
+    );
+    if std::env::var_os("UPDATE_README").is_some() {
+        b.call(
+            "Emulation.setDeviceMetricsOverride",
+            json!({"width": width, "height": height, "deviceScaleFactor": 1, "mobile": false}),
+        );
+        std::thread::sleep(Duration::from_millis(500));
+        let shot = b.call("Page.captureScreenshot", json!({"format": "png"}));
+        let data = shot["data"].as_str().expect("a screenshot");
+        let bytes = base64_decode(data);
+        std::fs::write(&path, bytes).expect("write the screenshot");
+    }
+    let bytes = std::fs::read(&path)
+        .unwrap_or_else(|_| panic!("{path}: UPDATE_README=1 cargo test --test api browser"));
+    assert!(bytes.starts_with(b"\x89PNG"), "{path} is a PNG");
+}
+
+/// Standard base64 (the screenshot's encoding), without a crate for one test.
+fn base64_decode(text: &str) -> Vec<u8> {
+    let value = |c: u8| match c {
+        b'A'..=b'Z' => c - b'A',
+        b'a'..=b'z' => c - b'a' + 26,
+        b'0'..=b'9' => c - b'0' + 52,
+        b'+' => 62,
+        _ => 63,
+    };
+    let clean: Vec<u8> = text
+        .bytes()
+        .filter(|c| *c != b'=' && !c.is_ascii_whitespace())
+        .collect();
+    let mut out = Vec::with_capacity(clean.len() * 3 / 4);
+    for chunk in clean.chunks(4) {
+        let v: Vec<u32> = chunk.iter().map(|c| u32::from(value(*c))).collect();
+        let n = v.iter().fold(0u32, |acc, x| (acc << 6) | x) << (6 * (4 - v.len()));
+        let bytes = [(n >> 16) as u8, (n >> 8) as u8, n as u8];
+        out.extend_from_slice(&bytes[..v.len() - 1]);
+    }
+    out
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_playground_and_an_embed_pass_an_accessibility_audit() {
+    let Some(path) = browser_or_skip("the accessibility audit") else {
+        return;
+    };
+    let Some(axe) = axe_or_skip() else {
+        return;
+    };
+    let app = spawn_app().await;
+    let base = app.base.clone();
+    tokio::task::spawn_blocking(move || {
+        let mut b = Browser::open(&path, &format!("{base}/#analysis=forced-response"));
+        b.wait_for("document.body?.dataset.ready === 'true'");
+        b.wait_for("document.getElementById('status').textContent === '200 OK'");
+        b.wait_for("document.getElementById('plot').dataset.state === 'loaded'");
+        let found = audit(&mut b, &axe);
+        assert!(found.is_empty(), "the playground: {found:#?}");
+        screenshot(&mut b, "playground.png", (1280, 1000));
+        let mut e = Browser::open(
+            &path,
+            &format!(
+                "{base}/embed/forced-response?system.mass=10&system.stiffness=1000&system.damping_ratio=0.05\
+                 &force.amplitude=10&force.frequency=1.5&sweep.from=0.1&sweep.to=5&sweep.points=400"
+            ),
+        );
+        e.wait_for("document.body?.dataset.ready === 'true'");
+        let found = audit(&mut e, &axe);
+        assert!(found.is_empty(), "the embed: {found:#?}");
+        screenshot(&mut e, "embed.png", (640, 620));
+    })
+    .await
+    .expect("the audit ran");
 }
