@@ -269,19 +269,7 @@ async fn the_readme_portal_page_calls_the_service_from_another_origin() {
         "the example names its service as http://vibration.internal:8080"
     );
     // The portal: another server, so another origin (another port).
-    let portal = axum::Router::new()
-        .route(
-            "/",
-            axum::routing::get(move || {
-                let page = page.clone();
-                async move { axum::response::Html(page) }
-            }),
-        )
-        // The portal's own icon, so that its absence is not logged as an error.
-        .route(
-            "/favicon.ico",
-            axum::routing::get(|| async { axum::http::StatusCode::NO_CONTENT }),
-        );
+    let portal = portal_serving(page);
     let listener = tokio::net::TcpListener::bind("127.0.0.1:0")
         .await
         .expect("bind");
@@ -637,18 +625,7 @@ async fn an_embed_shows_in_an_allowed_portal_and_is_refused_elsewhere() {
          </body></html>",
         allowed.base, refused.base
     );
-    let portal = axum::Router::new()
-        .route(
-            "/",
-            axum::routing::get(move || {
-                let page = page.clone();
-                async move { axum::response::Html(page) }
-            }),
-        )
-        .route(
-            "/favicon.ico",
-            axum::routing::get(|| async { axum::http::StatusCode::NO_CONTENT }),
-        );
+    let portal = portal_serving(page);
     tokio::spawn(async move { axum::serve(listener, portal).await });
     let (allowed_base, refused_base) = (allowed.base.clone(), refused.base.clone());
     tokio::task::spawn_blocking(move || {
@@ -695,6 +672,23 @@ async fn an_embed_shows_in_an_allowed_portal_and_is_refused_elsewhere() {
         "{csp}"
     );
     allowed.get("/embed/nothing").await.assert_problem(404);
+}
+
+/// A portal: one page at `/` (and its own icon, so that its absence is not logged as an
+/// error), served from another port than the service, so from another origin.
+fn portal_serving(page: String) -> axum::Router {
+    axum::Router::new()
+        .route(
+            "/",
+            axum::routing::get(move || {
+                let page = page.clone();
+                async move { axum::response::Html(page) }
+            }),
+        )
+        .route(
+            "/favicon.ico",
+            axum::routing::get(|| async { axum::http::StatusCode::NO_CONTENT }),
+        )
 }
 
 /// axe-core (from `scripts/clients/node_modules`, installed by `npm ci` there), or `None`
