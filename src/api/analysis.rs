@@ -108,6 +108,10 @@ pub async fn answer<A: Analysis>(body: Value, mut ctx: Ctx) -> Result<Response, 
             Format::Csv => {
                 A::table(answer).map_or_else(|| Err(none()), |t| t.response(slot, stream_from))
             }
+            Format::Arrow => {
+                let scalars = super::arrow::scalars(&answer);
+                A::table(answer).map_or_else(|| Err(none()), |t| super::arrow::response(t, scalars))
+            }
         }
     })
     .await

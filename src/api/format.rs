@@ -3,7 +3,10 @@
 //! JSON is the default. `Accept: text/csv` asks for the series or sweep as CSV,
 //! `Accept: image/svg+xml` for an SVG plot of it; q-values are honoured and JSON wins ties and
 //! wildcards (`*/*`), so that a browser's `<img>` (which prefers images) gets SVG and everything
-//! else gets JSON. A `format=json|csv|svg` query parameter overrides `Accept`.
+//! else gets JSON. `Accept: application/vnd.apache.arrow.stream` asks for the series or sweep
+//! as an Arrow IPC stream (one column per quantity, its unit in the field's metadata, the
+//! answer's scalars in the schema's). A `format=json|csv|svg|arrow` query parameter overrides
+//! `Accept`.
 
 /// A representation of an answer.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -15,11 +18,16 @@ pub enum Format {
     Csv,
     /// `image/svg+xml`: a plot of the series or sweep.
     Svg,
+    /// `application/vnd.apache.arrow.stream`: the series or sweep as an Arrow IPC stream.
+    Arrow,
 }
+
+/// The media type of Arrow IPC stream answers.
+pub const ARROW_STREAM: &str = "application/vnd.apache.arrow.stream";
 
 impl Format {
     /// The values of the `format` query parameter.
-    pub const NAMES: [&'static str; 3] = ["json", "csv", "svg"];
+    pub const NAMES: [&'static str; 4] = ["json", "csv", "svg", "arrow"];
 
     /// The format named by a `format` query parameter value.
     pub fn from_name(name: &str) -> Option<Format> {
@@ -27,6 +35,7 @@ impl Format {
             "json" => Some(Format::Json),
             "csv" => Some(Format::Csv),
             "svg" => Some(Format::Svg),
+            "arrow" => Some(Format::Arrow),
             _ => None,
         }
     }
@@ -37,13 +46,16 @@ impl Format {
             Format::Json => "application/json",
             Format::Csv => "text/csv",
             Format::Svg => super::plot::IMAGE_SVG,
+            Format::Arrow => ARROW_STREAM,
         }
     }
 
     /// The format an `Accept` header prefers.
     pub fn from_accept(accept: &str) -> Format {
-        let (json, csv, svg) = weights(accept);
-        if csv > json && csv >= svg {
+        let (json, csv, svg, arrow) = weights(accept);
+        if arrow > json && arrow >= csv && arrow >= svg {
+            Format::Arrow
+        } else if csv > json && csv >= svg {
             Format::Csv
         } else if svg > json && svg > csv {
             Format::Svg
@@ -70,9 +82,10 @@ impl Format {
     }
 }
 
-/// The q-values of JSON, CSV and SVG in an `Accept` header (0 when absent).
-fn weights(accept: &str) -> (f32, f32, f32) {
-    let (mut csv, mut json, mut svg) = (None::<f32>, None::<f32>, None::<f32>);
+/// The q-values of JSON, CSV, SVG and Arrow in an `Accept` header (0 when absent).
+fn weights(accept: &str) -> (f32, f32, f32, f32) {
+    let (mut csv, mut json, mut svg, mut arrow) =
+        (None::<f32>, None::<f32>, None::<f32>, None::<f32>);
     let raise = |slot: &mut Option<f32>, q: f32| *slot = Some(slot.map_or(q, |s| s.max(q)));
     for range in accept.split(',') {
         let mut parts = range.split(';');
@@ -84,11 +97,17 @@ fn weights(accept: &str) -> (f32, f32, f32) {
         match media.as_str() {
             "text/csv" | "text/*" => raise(&mut csv, q),
             "image/svg+xml" | "image/*" => raise(&mut svg, q),
+            ARROW_STREAM => raise(&mut arrow, q),
             "application/json" | "application/*" | "*/*" => raise(&mut json, q),
             _ => {}
         }
     }
-    (json.unwrap_or(0.0), csv.unwrap_or(0.0), svg.unwrap_or(0.0))
+    (
+        json.unwrap_or(0.0),
+        csv.unwrap_or(0.0),
+        svg.unwrap_or(0.0),
+        arrow.unwrap_or(0.0),
+    )
 }
 
 #[cfg(test)]
@@ -137,5 +156,11 @@ mod tests {
             (Format::Svg, true)
         );
         assert_eq!(Format::from_name("png"), None);
+        assert_eq!(Format::from_accept(ARROW_STREAM), Format::Arrow);
+        assert_eq!(Format::from_name("arrow"), Some(Format::Arrow));
+        assert_eq!(
+            Format::from_accept("application/json, application/vnd.apache.arrow.stream;q=0.5"),
+            Format::Json
+        );
     }
 }

@@ -5,6 +5,7 @@
 
 pub mod amplitude;
 pub mod analysis;
+pub mod arrow;
 pub mod balancing;
 pub mod base_excitation;
 pub mod batch;

@@ -176,6 +176,9 @@ pub struct ResponsePsd {
     /// |T(f)|²·G(f), (m/s²)²/Hz.
     #[schema(example = json!([0.96, 385.0, 0.0066]))]
     pub acceleration: Vec<f64>,
+    /// The base's PSD G(f) at the same frequencies, (m/s²)²/Hz.
+    #[schema(example = json!([0.96, 3.85, 0.67]))]
+    pub input: Vec<f64>,
 }
 
 /// A vibration response spectrum: the rms response at each natural frequency.
@@ -381,9 +384,11 @@ impl Analysis for RandomVibration {
         let (lo, hi) = psd.band();
         let n = request.response_psd_points as usize;
         let frequency_hz = grid::Sweep::new(lo, hi, n, Spacing::Log).values;
+        let input: Vec<f64> = frequency_hz.iter().map(|&f| psd.at(f)).collect();
         let acceleration = frequency_hz
             .iter()
-            .map(|&f| random::transmissibility(f, fn_hz, zeta).0 * psd.at(f))
+            .zip(&input)
+            .map(|(&f, g)| random::transmissibility(f, fn_hz, zeta).0 * g)
             .collect();
         let vrs = match request.natural_frequencies {
             Some(f) => {
@@ -432,6 +437,7 @@ impl Analysis for RandomVibration {
             response_psd: ResponsePsd {
                 frequency_hz,
                 acceleration,
+                input,
             },
             vrs,
             breakpoints: (request.psd.frequencies, request.psd.values),
@@ -492,14 +498,7 @@ impl Analysis for RandomVibration {
     }
 
     fn table(answer: RandomVibrationResponse) -> Option<Table> {
-        let (f, g) = &answer.breakpoints;
-        let psd = Psd::new(f, g);
-        let input = answer
-            .response_psd
-            .frequency_hz
-            .iter()
-            .map(|&x| psd.at(x))
-            .collect();
+        let input = answer.response_psd.input;
         Some(Table {
             header: vec![
                 "frequency_hz",

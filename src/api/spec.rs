@@ -33,6 +33,33 @@ pub fn finish(
     document_plot_defaults(doc, plots);
     document_summaries(doc, summaries);
     document_system_form(doc);
+    document_arrow(doc);
+}
+
+/// The Arrow IPC stream beside every CSV answer ([`super::arrow`]): the same table, binary.
+fn document_arrow(doc: &mut Value) {
+    let Some(Value::Object(paths)) = doc.get_mut("paths") else {
+        return;
+    };
+    for item in paths.values_mut() {
+        for method in ["get", "post"] {
+            let Some(ok) = item.pointer_mut(&format!("/{method}/responses/200")) else {
+                continue;
+            };
+            if ok.pointer("/content/text~1csv").is_none() {
+                continue;
+            }
+            ok["content"][super::format::ARROW_STREAM] =
+                serde_json::json!({"schema": {"type": "string", "format": "binary"}});
+            if let Some(Value::String(text)) = ok.get_mut("description") {
+                text.push_str(
+                    " With `Accept: application/vnd.apache.arrow.stream` (or `format=arrow`): the \
+                     same table as an Arrow IPC stream, each field's unit in its metadata, the \
+                     answer's scalars in the schema's.",
+                );
+            }
+        }
+    }
 }
 
 /// `x-form` on the system object (the component, and the inline copy that adds `q_factor`):

@@ -145,3 +145,85 @@ async fn csv_of_an_answer_without_a_table_is_406_problem() {
     a.assert_problem(406);
     assert!(a.text.contains("no sweep"), "{}", a.text);
 }
+
+/// The Arrow IPC answer of a series: read back with arrow-ipc, bit for bit the CSV's columns
+/// (parsed by Rust's correctly rounded `f64::from_str`; serde_json's default parser may be one
+/// ulp off, and `scripts/arrow-check.py` compares with the JSON through Python's), units in the
+/// fields' metadata, the scalars in the schema's; negotiated by `Accept` as by `format`;
+/// refused (406) for an analysis with no table.
+#[tokio::test]
+async fn a_series_as_an_arrow_stream_is_its_json() {
+    use arrow_array::Float64Array;
+    let app = crate::helpers::spawn_app().await;
+    let query = "/v1/free-response?system.natural_frequency=3&system.damping_ratio=0.02&initial.displacement=0.004&samples.points=1001";
+    let json = app.get(query).await;
+    let csv = app.get(&format!("{query}&format=csv")).await;
+    let rows: Vec<Vec<f64>> = csv
+        .text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+        .collect();
+    for response in [
+        app.client
+            .get(format!("{}{query}&format=arrow", app.base))
+            .send()
+            .await
+            .unwrap(),
+        app.client
+            .get(format!("{}{query}", app.base))
+            .header("accept", "application/vnd.apache.arrow.stream")
+            .send()
+            .await
+            .unwrap(),
+    ] {
+        assert_eq!(response.status(), 200);
+        assert_eq!(
+            response.headers()["content-type"],
+            "application/vnd.apache.arrow.stream"
+        );
+        let bytes = response.bytes().await.unwrap();
+        let reader =
+            arrow_ipc::reader::StreamReader::try_new(std::io::Cursor::new(bytes.to_vec()), None)
+                .unwrap();
+        let schema = reader.schema();
+        let batches: Vec<_> = reader.map(|b| b.unwrap()).collect();
+        assert_eq!(batches.len(), 1);
+        let batch = &batches[0];
+        assert_eq!(batch.num_rows(), 1001);
+        for (j, (column, unit)) in [
+            ("time_s", "s"),
+            ("displacement_m", "m"),
+            ("velocity_m_s", "m/s"),
+            ("acceleration_m_s2", "m/s²"),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let values = batch
+                .column_by_name(column)
+                .unwrap()
+                .as_any()
+                .downcast_ref::<Float64Array>()
+                .unwrap();
+            let want: Vec<f64> = rows.iter().map(|r| r[j]).collect();
+            assert_eq!(values.values().to_vec(), want, "{column}");
+            assert_eq!(
+                schema.field_with_name(column).unwrap().metadata()["unit"],
+                unit
+            );
+        }
+        let fn_text = &schema.metadata()["properties.natural_frequency_hz"];
+        assert_eq!(
+            fn_text.parse::<f64>().unwrap(),
+            json.body["properties"]["natural_frequency_hz"]
+                .as_f64()
+                .unwrap()
+        );
+        assert_eq!(schema.metadata()["properties.regime"], "\"underdamped\"");
+    }
+    let none = app
+        .get("/v1/damping-conversions?damping_ratio=0.05&format=arrow")
+        .await;
+    none.assert_problem(406);
+}
