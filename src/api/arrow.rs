@@ -14,7 +14,7 @@ use arrow_array::{ArrayRef, Float64Array, RecordBatch, StringArray};
 use arrow_schema::{DataType, Field, Schema};
 use axum::http::{HeaderValue, header};
 use axum::response::{IntoResponse, Response};
-use serde_json::Value;
+use serde_json::{Map, Value};
 use std::collections::HashMap;
 use std::sync::Arc;
 
@@ -65,10 +65,219 @@ pub fn scalars(answer: &impl serde::Serialize) -> HashMap<String, String> {
         }
     }
     let mut out = HashMap::new();
-    if let Ok(value) = serde_json::to_value(answer) {
+    if let Ok(value) = answer.serialize(NoSequences) {
         walk(&value, "", &mut out);
     }
     out
+}
+
+/// serde_json's value serializer with every sequence left empty: the scalars of an answer
+/// without building a `Value` for each of its million samples. (Hand-written: serde_json has
+/// no option to skip sequences, and a `Value` of the whole answer costs more than the table.)
+struct NoSequences;
+
+/// A sequence's elements, not looked at.
+struct Skipped;
+
+impl serde::ser::SerializeSeq for Skipped {
+    type Ok = Value;
+    type Error = serde_json::Error;
+    fn serialize_element<T: ?Sized + serde::Serialize>(
+        &mut self,
+        _: &T,
+    ) -> Result<(), Self::Error> {
+        Ok(())
+    }
+    fn end(self) -> Result<Value, Self::Error> {
+        Ok(Value::Array(Vec::new()))
+    }
+}
+
+impl serde::ser::SerializeTuple for Skipped {
+    type Ok = Value;
+    type Error = serde_json::Error;
+    fn serialize_element<T: ?Sized + serde::Serialize>(
+        &mut self,
+        _: &T,
+    ) -> Result<(), Self::Error> {
+        Ok(())
+    }
+    fn end(self) -> Result<Value, Self::Error> {
+        Ok(Value::Array(Vec::new()))
+    }
+}
+
+/// A struct or map whose fields are serialized by [`NoSequences`] again.
+struct Fields(Map<String, Value>, Option<String>);
+
+impl serde::ser::SerializeStruct for Fields {
+    type Ok = Value;
+    type Error = serde_json::Error;
+    fn serialize_field<T: ?Sized + serde::Serialize>(
+        &mut self,
+        key: &'static str,
+        value: &T,
+    ) -> Result<(), Self::Error> {
+        self.0
+            .insert(key.to_string(), value.serialize(NoSequences)?);
+        Ok(())
+    }
+    fn end(self) -> Result<Value, Self::Error> {
+        Ok(Value::Object(self.0))
+    }
+}
+
+impl serde::ser::SerializeMap for Fields {
+    type Ok = Value;
+    type Error = serde_json::Error;
+    fn serialize_key<T: ?Sized + serde::Serialize>(&mut self, key: &T) -> Result<(), Self::Error> {
+        self.1 = Some(match key.serialize(serde_json::value::Serializer)? {
+            Value::String(s) => s,
+            other => other.to_string(),
+        });
+        Ok(())
+    }
+    fn serialize_value<T: ?Sized + serde::Serialize>(
+        &mut self,
+        value: &T,
+    ) -> Result<(), Self::Error> {
+        let key = self.1.take().unwrap_or_default();
+        self.0.insert(key, value.serialize(NoSequences)?);
+        Ok(())
+    }
+    fn end(self) -> Result<Value, Self::Error> {
+        Ok(Value::Object(self.0))
+    }
+}
+
+impl serde::Serializer for NoSequences {
+    type Ok = Value;
+    type Error = serde_json::Error;
+    type SerializeSeq = Skipped;
+    type SerializeTuple = Skipped;
+    type SerializeTupleStruct = serde::ser::Impossible<Value, serde_json::Error>;
+    type SerializeTupleVariant = serde::ser::Impossible<Value, serde_json::Error>;
+    type SerializeMap = Fields;
+    type SerializeStruct = Fields;
+    type SerializeStructVariant = serde::ser::Impossible<Value, serde_json::Error>;
+
+    fn serialize_bool(self, v: bool) -> Result<Value, Self::Error> {
+        serde_json::value::Serializer.serialize_bool(v)
+    }
+    fn serialize_i64(self, v: i64) -> Result<Value, Self::Error> {
+        serde_json::value::Serializer.serialize_i64(v)
+    }
+    fn serialize_u64(self, v: u64) -> Result<Value, Self::Error> {
+        serde_json::value::Serializer.serialize_u64(v)
+    }
+    fn serialize_f64(self, v: f64) -> Result<Value, Self::Error> {
+        serde_json::value::Serializer.serialize_f64(v)
+    }
+    fn serialize_i8(self, v: i8) -> Result<Value, Self::Error> {
+        self.serialize_i64(v.into())
+    }
+    fn serialize_i16(self, v: i16) -> Result<Value, Self::Error> {
+        self.serialize_i64(v.into())
+    }
+    fn serialize_i32(self, v: i32) -> Result<Value, Self::Error> {
+        self.serialize_i64(v.into())
+    }
+    fn serialize_u8(self, v: u8) -> Result<Value, Self::Error> {
+        self.serialize_u64(v.into())
+    }
+    fn serialize_u16(self, v: u16) -> Result<Value, Self::Error> {
+        self.serialize_u64(v.into())
+    }
+    fn serialize_u32(self, v: u32) -> Result<Value, Self::Error> {
+        self.serialize_u64(v.into())
+    }
+    fn serialize_f32(self, v: f32) -> Result<Value, Self::Error> {
+        self.serialize_f64(v.into())
+    }
+    fn serialize_char(self, v: char) -> Result<Value, Self::Error> {
+        serde_json::value::Serializer.serialize_char(v)
+    }
+    fn serialize_str(self, v: &str) -> Result<Value, Self::Error> {
+        serde_json::value::Serializer.serialize_str(v)
+    }
+    fn serialize_bytes(self, _: &[u8]) -> Result<Value, Self::Error> {
+        Ok(Value::Array(Vec::new()))
+    }
+    fn serialize_none(self) -> Result<Value, Self::Error> {
+        Ok(Value::Null)
+    }
+    fn serialize_some<T: ?Sized + serde::Serialize>(self, value: &T) -> Result<Value, Self::Error> {
+        value.serialize(self)
+    }
+    fn serialize_unit(self) -> Result<Value, Self::Error> {
+        Ok(Value::Null)
+    }
+    fn serialize_unit_struct(self, _: &'static str) -> Result<Value, Self::Error> {
+        Ok(Value::Null)
+    }
+    fn serialize_unit_variant(
+        self,
+        _: &'static str,
+        _: u32,
+        variant: &'static str,
+    ) -> Result<Value, Self::Error> {
+        Ok(Value::String(variant.to_string()))
+    }
+    fn serialize_newtype_struct<T: ?Sized + serde::Serialize>(
+        self,
+        _: &'static str,
+        value: &T,
+    ) -> Result<Value, Self::Error> {
+        value.serialize(self)
+    }
+    fn serialize_newtype_variant<T: ?Sized + serde::Serialize>(
+        self,
+        _: &'static str,
+        _: u32,
+        variant: &'static str,
+        value: &T,
+    ) -> Result<Value, Self::Error> {
+        let mut map = Map::new();
+        map.insert(variant.to_string(), value.serialize(self)?);
+        Ok(Value::Object(map))
+    }
+    fn serialize_seq(self, _: Option<usize>) -> Result<Skipped, Self::Error> {
+        Ok(Skipped)
+    }
+    fn serialize_tuple(self, _: usize) -> Result<Skipped, Self::Error> {
+        Ok(Skipped)
+    }
+    fn serialize_tuple_struct(
+        self,
+        _: &'static str,
+        _: usize,
+    ) -> Result<Self::SerializeTupleStruct, Self::Error> {
+        Err(serde::ser::Error::custom("not an answer's shape"))
+    }
+    fn serialize_tuple_variant(
+        self,
+        _: &'static str,
+        _: u32,
+        _: &'static str,
+        _: usize,
+    ) -> Result<Self::SerializeTupleVariant, Self::Error> {
+        Err(serde::ser::Error::custom("not an answer's shape"))
+    }
+    fn serialize_map(self, _: Option<usize>) -> Result<Fields, Self::Error> {
+        Ok(Fields(Map::new(), None))
+    }
+    fn serialize_struct(self, _: &'static str, _: usize) -> Result<Fields, Self::Error> {
+        Ok(Fields(Map::new(), None))
+    }
+    fn serialize_struct_variant(
+        self,
+        _: &'static str,
+        _: u32,
+        _: &'static str,
+        _: usize,
+    ) -> Result<Self::SerializeStructVariant, Self::Error> {
+        Err(serde::ser::Error::custom("not an answer's shape"))
+    }
 }
 
 /// The table as an Arrow IPC stream answer.
@@ -114,6 +323,42 @@ pub fn response(table: Table, metadata: HashMap<String, String>) -> Result<Respo
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_scalars_are_every_leaf_outside_the_arrays() {
+        #[derive(serde::Serialize)]
+        struct Inner {
+            peak: f64,
+            time_s: Option<f64>,
+        }
+        #[derive(serde::Serialize)]
+        struct Answer {
+            regime: &'static str,
+            series: Vec<f64>,
+            peak: Inner,
+            grid: Vec<Inner>,
+            map: std::collections::BTreeMap<String, bool>,
+        }
+        let a = Answer {
+            regime: "underdamped",
+            series: vec![1.0; 1000],
+            peak: Inner {
+                peak: 0.5,
+                time_s: None,
+            },
+            grid: vec![Inner {
+                peak: 1.0,
+                time_s: Some(2.0),
+            }],
+            map: [("ok".to_string(), true)].into(),
+        };
+        let s = scalars(&a);
+        assert_eq!(s.len(), 4, "{s:?}");
+        assert_eq!(s["regime"], "\"underdamped\"");
+        assert_eq!(s["peak.peak"], "0.5");
+        assert_eq!(s["peak.time_s"], "null");
+        assert_eq!(s["map.ok"], "true");
+    }
 
     #[test]
     fn units_come_from_the_suffixes() {
