@@ -255,15 +255,23 @@ fn start(t: &[f64], y: &[f64]) -> Result<(f64, f64), FitError> {
     }
     let span = crossings[crossings.len() - 1] - crossings[0];
     let wd = PI * (crossings.len() - 1) as f64 / span;
-    // The largest |y − mean| between consecutive crossings, and when.
+    // The largest |y − mean| between consecutive crossings, and when: one pass over the record
+    // (times increase), however many crossings it has.
     let (mut u, mut v) = (Vec::new(), Vec::new());
+    let mut i = 0;
     for w in crossings.windows(2) {
-        let peak = t
-            .iter()
-            .zip(y)
-            .filter(|(ti, _)| **ti >= w[0] && **ti <= w[1])
-            .map(|(ti, yi)| (*ti, (yi - mean).abs()))
-            .max_by(|a, b| a.1.total_cmp(&b.1));
+        while i < t.len() && t[i] < w[0] {
+            i += 1;
+        }
+        let mut peak: Option<(f64, f64)> = None;
+        let mut j = i;
+        while j < t.len() && t[j] <= w[1] {
+            let a = (y[j] - mean).abs();
+            if peak.is_none_or(|(_, p)| a > p) {
+                peak = Some((t[j], a));
+            }
+            j += 1;
+        }
         if let Some((tp, yp)) = peak
             && yp > 0.0
         {

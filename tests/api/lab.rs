@@ -681,3 +681,24 @@ async fn extreme_records_and_readings_are_answered_or_refused_never_wrong() {
         assert!(a.body.is_object(), "{analysis}: {}", a.text);
     }
 }
+
+/// A record that crosses its mean at every sample (30,000 times): the start of the fit looks at
+/// each sample once, not once per crossing (which was 9e8 steps, minutes in a debug build).
+#[tokio::test]
+async fn a_record_of_many_crossings_is_fitted_at_once() {
+    let app = spawn_app().await;
+    let n = 30_000;
+    let t: Vec<f64> = (0..n).map(|i| i as f64 * 1e-4).collect();
+    let y: Vec<f64> = (0..n)
+        .map(|i| if i % 2 == 0 { 1.0 } else { -1.0 } * (1.0 + 1e-3 * (i as f64).sin()))
+        .collect();
+    let started = std::time::Instant::now();
+    let a = app
+        .post(
+            "/v1/identify",
+            json!({"record": {"type": "free_decay", "times": t, "values": y}}),
+        )
+        .await;
+    assert!(a.status.as_u16() < 500, "{}", a.text);
+    assert!(started.elapsed().as_secs() < 20, "{:?}", started.elapsed());
+}
