@@ -14,6 +14,9 @@
 use super::error::{ApiError, FieldError};
 use serde_json::{Map, Value};
 
+/// The most columns a CSV body may have (no analysis takes more than a few).
+pub const MAX_COLUMNS: usize = 16;
+
 /// The media type of CSV request bodies.
 pub const TEXT_CSV: &str = "text/csv";
 
@@ -90,6 +93,16 @@ pub fn parse(
             ),
         };
         return Err(ApiError::field("", why));
+    }
+    // Counted before anything is kept for them: a header of a million commas is no table.
+    let count = header.split(',').count();
+    if count > MAX_COLUMNS {
+        return Err(ApiError::field(
+            "",
+            format!(
+                "line {header_line}: {count} columns; a table here has at most {MAX_COLUMNS}"
+            ),
+        ));
     }
     let names: Vec<(String, Option<String>)> = header.split(',').map(column_name).collect();
     if names.iter().any(|(n, _)| n.parse::<f64>().is_ok()) {

@@ -29,7 +29,7 @@ use super::cancel;
 use super::divided::{C, phi1};
 use std::f64::consts::{PI, TAU};
 
-/// Subintervals one integral may split into (QUADPACK's `limit`): the recursion's cap.
+/// Bisections one integral may make (QUADPACK's `limit`, beyond its first pieces): the cap.
 pub const MAX_INTERVALS: usize = 4000;
 
 /// The relative accuracy the integrals are taken to.
@@ -136,37 +136,36 @@ pub fn transmissibility(f: f64, fn_hz: f64, zeta: f64) -> (f64, f64) {
 /// The response of the oscillator (fn Hz, ζ > 0) to the PSD: the four integrals, each to
 /// [`TOLERANCE`] relative.
 pub fn response(psd: &Psd, fn_hz: f64, zeta: f64) -> Response {
-    let mut total = [0.0; 4];
-    for i in 0..psd.segments() {
-        let (a, b) = (psd.f[i], psd.f[i + 1]);
-        let (g0, u0, slope) = (psd.g[i], a.ln(), psd.slope[i]);
-        // The peak and its flanks, where the integrand changes on the scale ζ·fn.
-        let mut cuts = vec![u0, b.ln()];
-        for k in [0.0, 1.0, 4.0, 16.0, 64.0, 256.0] {
-            for side in [-1.0, 1.0] {
-                let f = fn_hz * (1.0 + side * k * zeta);
-                if f > a && f < b {
-                    cuts.push(f.ln());
-                }
+    let ln_f: Vec<f64> = psd.f.iter().map(|f| f.ln()).collect();
+    let (lo, hi) = psd.band();
+    // The breakpoints, and the peak and its flanks, where the integrand changes on the scale
+    // ζ·fn: one adaptive integral over the band, whose work is bounded as a whole.
+    let mut cuts = ln_f.clone();
+    for k in [0.0, 1.0, 4.0, 16.0, 64.0, 256.0] {
+        for side in [-1.0, 1.0] {
+            let f = fn_hz * (1.0 + side * k * zeta);
+            if f > lo && f < hi {
+                cuts.push(f.ln());
             }
         }
-        cuts.sort_by(f64::total_cmp);
-        cuts.dedup();
-        // In u = ln f: G = Gᵢ·e^{bᵢ(u − uᵢ)}, df = f·du.
-        let part = adaptive(
-            |u| {
-                let f = u.exp();
-                let (t, h) = transmissibility(f, fn_hz, zeta);
-                let g = g0 * (slope * (u - u0)).exp() * f;
-                let w = TAU * f;
-                [t * g, f * f * t * g, h * g, w * w * h * g]
-            },
-            &cuts,
-        );
-        for (t, p) in total.iter_mut().zip(part) {
-            *t += p;
-        }
     }
+    cuts.sort_by(f64::total_cmp);
+    cuts.dedup();
+    // In u = ln f: G = Gᵢ·e^{bᵢ(u − uᵢ)} on segment i, df = f·du.
+    let total = adaptive(
+        |u| {
+            let i = ln_f
+                .partition_point(|x| *x <= u)
+                .saturating_sub(1)
+                .min(psd.slope.len() - 1);
+            let f = u.exp();
+            let (t, h) = transmissibility(f, fn_hz, zeta);
+            let g = psd.g[i] * (psd.slope[i] * (u - ln_f[i])).exp() * f;
+            let w = TAU * f;
+            [t * g, f * f * t * g, h * g, w * w * h * g]
+        },
+        &cuts,
+    );
     Response {
         acceleration_ms: total[0],
         acceleration_m2: total[1],
@@ -256,7 +255,7 @@ fn kronrod<const N: usize>(g: &impl Fn(f64) -> [f64; N], a: f64, b: f64) -> ([f6
 
 /// ∫ g over [cuts[0], cuts[last]], each piece between cuts a first interval; the interval of
 /// largest error (relative to each component's total) is bisected until all are within
-/// [`TOLERANCE`], or [`MAX_INTERVALS`] are used, or the work is cancelled.
+/// [`TOLERANCE`], or after [`MAX_INTERVALS`] bisections, or when the work is cancelled.
 pub fn adaptive<const N: usize>(g: impl Fn(f64) -> [f64; N], cuts: &[f64]) -> [f64; N] {
     struct Piece<const N: usize> {
         a: f64,
@@ -276,23 +275,23 @@ pub fn adaptive<const N: usize>(g: impl Fn(f64) -> [f64; N], cuts: &[f64]) -> [f
             }
         })
         .collect();
-    // Pieces at the resolution of doubles, which no bisection can improve.
-    let mut settled = [0.0; N];
-    // Each turn splits one piece in two: the loop ends within MAX_INTERVALS turns.
-    for _ in 0..MAX_INTERVALS {
-        let mut total = settled;
-        let mut error = [0.0; N];
-        for p in &pieces {
-            for j in 0..N {
-                total[j] += p.value[j];
-                error[j] += p.error[j];
-            }
+    // The running totals, kept as pieces are split (recomputed from the pieces at the end).
+    let (mut total, mut error) = ([0.0; N], [0.0; N]);
+    for p in &pieces {
+        for j in 0..N {
+            total[j] += p.value[j];
+            error[j] += p.error[j];
         }
+    }
+    // Pieces at the resolution of doubles, which no bisection can improve.
+    let mut settled: Vec<Piece<N>> = Vec::new();
+    // Each turn splits one piece in two: at most MAX_INTERVALS turns, whatever the cuts.
+    for _ in 0..MAX_INTERVALS {
         // A value beyond doubles is not refined: the caller reports it as such.
         let finite = total.iter().chain(&error).all(|v| v.is_finite());
         let done = (0..N).all(|j| error[j] <= TOLERANCE * total[j].abs() || error[j] == 0.0);
-        if done || !finite || pieces.len() >= MAX_INTERVALS || cancel::requested() {
-            return total;
+        if done || !finite || cancel::requested() {
+            break;
         }
         // The worst piece, by its share of the relative error of any component.
         let share = |p: &Piece<N>| {
@@ -306,28 +305,42 @@ pub fn adaptive<const N: usize>(g: impl Fn(f64) -> [f64; N], cuts: &[f64]) -> [f
             .map(|(i, p)| (i, share(p)))
             .max_by(|x, y| x.1.total_cmp(&y.1))
         else {
-            return total;
+            break;
         };
         let p = pieces.swap_remove(worst);
         let mid = 0.5 * (p.a + p.b);
         if !(mid > p.a && mid < p.b) {
-            for (s, v) in settled.iter_mut().zip(p.value) {
-                *s += v;
+            for (e, pe) in error.iter_mut().zip(p.error) {
+                *e -= pe;
             }
+            settled.push(Piece { error: [0.0; N], ..p });
             continue;
         }
+        for j in 0..N {
+            total[j] -= p.value[j];
+            error[j] -= p.error[j];
+        }
         for (a, b) in [(p.a, mid), (mid, p.b)] {
-            let (value, error) = kronrod(&g, a, b);
-            pieces.push(Piece { a, b, value, error });
+            let (value, err) = kronrod(&g, a, b);
+            for j in 0..N {
+                total[j] += value[j];
+                error[j] += err[j];
+            }
+            pieces.push(Piece {
+                a,
+                b,
+                value,
+                error: err,
+            });
         }
     }
-    let mut total = settled;
-    for p in &pieces {
-        for (t, v) in total.iter_mut().zip(p.value) {
+    let mut sum = [0.0; N];
+    for p in pieces.iter().chain(&settled) {
+        for (t, v) in sum.iter_mut().zip(p.value) {
             *t += v;
         }
     }
-    total
+    sum
 }
 
 #[cfg(test)]
