@@ -99,9 +99,7 @@ pub fn parse(
     if count > MAX_COLUMNS {
         return Err(ApiError::field(
             "",
-            format!(
-                "line {header_line}: {count} columns; a table here has at most {MAX_COLUMNS}"
-            ),
+            format!("line {header_line}: {count} columns; a table here has at most {MAX_COLUMNS}"),
         ));
     }
     let names: Vec<(String, Option<String>)> = header.split(',').map(column_name).collect();

@@ -313,7 +313,10 @@ pub fn adaptive<const N: usize>(g: impl Fn(f64) -> [f64; N], cuts: &[f64]) -> [f
             for (e, pe) in error.iter_mut().zip(p.error) {
                 *e -= pe;
             }
-            settled.push(Piece { error: [0.0; N], ..p });
+            settled.push(Piece {
+                error: [0.0; N],
+                ..p
+            });
             continue;
         }
         for j in 0..N {
