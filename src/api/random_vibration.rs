@@ -225,8 +225,8 @@ pub struct RandomVibrationResponse {
 ///
 /// A base-acceleration PSD given by breakpoints (log-log between them): its Grms, rms velocity
 /// and displacement; the system's rms absolute acceleration, relative displacement and
-/// velocity by exact integration of |T|²·PSD (adaptive Gauss–Kronrod on each power-law
-/// segment, the resonance resolved however sharp), Miles' equation beside it, 3σ values, the
+/// velocity by exact integration of |T|²·PSD (adaptive Gauss–Kronrod over the band, split at
+/// every breakpoint, the resonance resolved however sharp), Miles' equation beside it, 3σ values, the
 /// zero-crossing rate and, over a duration, Davenport's expected peak; the response PSD, and a
 /// vibration response spectrum on request.
 #[utoipa::path(

@@ -16,9 +16,10 @@
 //! σ² = ∫ |T|²·G df,    ν₀⁺ = √(m₂/m₀) (moments of the response acceleration's PSD, in Hz)
 //! ```
 //!
-//! The integrals are taken over each power-law segment in ln f by adaptive Gauss–Kronrod
-//! (10/21 points, the interval of largest error bisected first, QUADPACK's QAG), with the
-//! resonance and fn·(1 ± 4ᵏ·ζ) as breakpoints so that a peak of width 2ζ·fn is resolved however
+//! The integrals are taken over the whole band in ln f by one adaptive Gauss–Kronrod rule
+//! (10/21 points, the interval of largest error bisected first, QUADPACK's QAG, at most
+//! [`MAX_INTERVALS`] bisections), with the PSD's breakpoints, the resonance and
+//! fn·(1 ± 4ᵏ·ζ) as the first cuts so that a peak of width 2ζ·fn is resolved however
 //! sharp, to 1e-12 relative. Miles' equation σₐ ≈ √(π/2·fn·Q·G(fn)), the flat-PSD,
 //! light-damping limit, is given beside it. Sources: Miles, "On structural fatigue under random
 //! loading", J. Aeronaut. Sci. 21 (1954); Davenport, "Note on the distribution of the largest
