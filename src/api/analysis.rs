@@ -110,7 +110,10 @@ pub async fn answer<A: Analysis>(body: Value, mut ctx: Ctx) -> Result<Response, 
             }
             Format::Arrow => {
                 let scalars = super::arrow::scalars(&answer);
-                A::table(answer).map_or_else(|| Err(none()), |t| super::arrow::response(t, scalars))
+                A::table(answer).map_or_else(
+                    || Err(none()),
+                    |t| super::arrow::response(t, scalars, slot, stream_from),
+                )
             }
         }
     })

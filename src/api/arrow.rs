@@ -10,6 +10,7 @@
 use super::csv::{Cells, Table};
 use super::error::ApiError;
 use super::format::ARROW_STREAM;
+use super::{Slot, stream_body};
 use arrow_array::{ArrayRef, Float64Array, RecordBatch, StringArray};
 use arrow_schema::{DataType, Field, Schema};
 use axum::http::{HeaderValue, header};
@@ -280,8 +281,17 @@ impl serde::Serializer for NoSequences {
     }
 }
 
-/// The table as an Arrow IPC stream answer.
-pub fn response(table: Table, metadata: HashMap<String, String>) -> Result<Response, ApiError> {
+/// The table as an Arrow IPC stream answer: written in memory when it has fewer than
+/// `stream_from` rows, else written through the streaming sink as it is encoded (64 KiB
+/// chunks, sent while the rest is written: no 32 MB buffer for a 1,000,000-row answer, no
+/// wait for its last byte before its first is sent). The batch is built, and so checked,
+/// before anything is sent.
+pub fn response(
+    table: Table,
+    metadata: HashMap<String, String>,
+    slot: Slot,
+    stream_from: usize,
+) -> Result<Response, ApiError> {
     let mut fields = Vec::with_capacity(table.columns.len());
     let mut arrays: Vec<ArrayRef> = Vec::with_capacity(table.columns.len());
     for (name, cells) in table.header.iter().zip(table.columns) {
@@ -303,6 +313,14 @@ pub fn response(table: Table, metadata: HashMap<String, String>) -> Result<Respo
         tracing::error!(error = %e, "an Arrow batch could not be built");
         ApiError::internal()
     })?;
+    if batch.num_rows() >= stream_from {
+        return Ok(stream_body(slot, ARROW_STREAM, move |out| {
+            let mut writer =
+                arrow_ipc::writer::StreamWriter::try_new(out, &schema).map_err(io_error)?;
+            writer.write(&batch).map_err(io_error)?;
+            writer.finish().map_err(io_error)
+        }));
+    }
     let mut bytes = Vec::new();
     let written = (|| {
         let mut writer = arrow_ipc::writer::StreamWriter::try_new(&mut bytes, &schema)?;
@@ -318,6 +336,17 @@ pub fn response(table: Table, metadata: HashMap<String, String>) -> Result<Respo
         bytes,
     )
         .into_response())
+}
+
+/// An Arrow error met while streaming: the stream stops (the client sees a truncated body).
+fn io_error(e: arrow_schema::ArrowError) -> std::io::Error {
+    match e {
+        arrow_schema::ArrowError::IoError(_, io) => io,
+        other => {
+            tracing::error!(error = %other, "an Arrow stream could not be written");
+            std::io::Error::other(other.to_string())
+        }
+    }
 }
 
 #[cfg(test)]

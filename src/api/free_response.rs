@@ -4,11 +4,10 @@ use super::Ctx;
 use super::analysis::{self, Analysis};
 use super::csv::{Cells, Table};
 use super::error::{ApiError, ErrorResponses};
-use super::finite::first_non_finite;
 use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields};
 use super::plot::{Figure, short, system_caption, time_history};
 use super::system::{Accept, Properties, SystemInput, read_initial, read_system_input};
-use super::{Slot, json_response, stream_json, write_floats};
+use super::{Slot, json, json_error, json_response_sized, stream_json};
 use crate::solver::Sdof;
 use crate::solver::free::Series;
 use crate::units::Dimension;
@@ -352,8 +351,9 @@ impl Analysis for FreeResponse {
     }
 
     fn json(answer: FreeResponseResponse, slot: Slot) -> Result<Response, ApiError> {
-        if answer.series.time_s.len() < answer.plot.stream_from {
-            return json_response(&answer);
+        let points = answer.series.time_s.len();
+        if points < answer.plot.stream_from {
+            return json_response_sized(&answer, 4 * points);
         }
         stream_series(slot, &answer.properties, &answer.response, answer.series)
     }
@@ -455,28 +455,22 @@ fn stream_series(
     series: SeriesOutput,
 ) -> Result<Response, ApiError> {
     let head = (
-        serde_json::to_vec(properties).map_err(|_| ApiError::internal())?,
-        serde_json::to_vec(response).map_err(|_| ApiError::internal())?,
+        json::to_vec(properties, 16).map_err(json_error)?,
+        json::to_vec(response, 16).map_err(json_error)?,
     );
-    if let Some(field) = first_non_finite(&(properties, response)) {
-        return Err(ApiError::field(
-            "",
-            format!("the result {field} exceeds the range of a double for these inputs"),
-        ));
-    }
     Ok(stream_json(slot, move |out| {
         out.write_all(b"{\"properties\":")?;
         out.write_all(&head.0)?;
         out.write_all(b",\"response\":")?;
         out.write_all(&head.1)?;
         out.write_all(b",\"series\":{\"time_s\":")?;
-        write_floats(out, &series.time_s)?;
+        out.floats(&series.time_s)?;
         out.write_all(b",\"displacement\":")?;
-        write_floats(out, &series.displacement)?;
+        out.floats(&series.displacement)?;
         out.write_all(b",\"velocity\":")?;
-        write_floats(out, &series.velocity)?;
+        out.floats(&series.velocity)?;
         out.write_all(b",\"acceleration\":")?;
-        write_floats(out, &series.acceleration)?;
+        out.floats(&series.acceleration)?;
         out.write_all(b"}}")
     }))
 }

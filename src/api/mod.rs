@@ -15,13 +15,13 @@ pub mod damping;
 pub mod equivalent;
 pub mod error;
 pub mod field_balancing;
-pub mod finite;
 pub mod forced_response;
 pub mod format;
 pub mod free_response;
 pub mod identify;
 pub mod impact;
 pub mod input;
+pub mod json;
 mod names;
 pub mod observe;
 pub mod plot;
@@ -687,23 +687,11 @@ pub fn json_response<T: Serialize>(value: &T) -> Result<Response, ApiError> {
     json_response_sized(value, 0)
 }
 
-/// [`json_response`] into a buffer sized for about `floats` numbers (≈ 22 bytes each), so a
-/// large series is written without growing and copying its buffer again and again.
+/// [`json_response`] into a buffer sized for about `floats` numbers, so a large series is
+/// written without growing and copying its buffer again and again. The numbers are checked as
+/// they are written ([`json`]), and the buffer is the body: no second pass, no copy.
 pub fn json_response_sized<T: Serialize>(value: &T, floats: usize) -> Result<Response, ApiError> {
-    if let Some(field) = finite::first_non_finite(value) {
-        return Err(ApiError::field(
-            "",
-            format!(
-                "the result {field} exceeds the range of a double (about 1.8e308) for these \
-                 inputs; check their magnitudes and units"
-            ),
-        ));
-    }
-    let mut body = Vec::with_capacity(floats.saturating_mul(22).max(4096));
-    serde_json::to_writer(&mut body, value).map_err(|e| {
-        tracing::error!(error = %e, "serializing a response failed");
-        ApiError::internal()
-    })?;
+    let body = json::to_vec(value, floats).map_err(json_error)?;
     Ok((
         [(
             header::CONTENT_TYPE,
@@ -712,6 +700,24 @@ pub fn json_response_sized<T: Serialize>(value: &T, floats: usize) -> Result<Res
         body,
     )
         .into_response())
+}
+
+/// The answer to an answer that could not be written: a 422 naming the number that overflowed,
+/// or (a bug) a 500.
+pub fn json_error(e: json::Error) -> ApiError {
+    match e {
+        json::Error::NonFinite(field) => ApiError::field(
+            "",
+            format!(
+                "the result {field} exceeds the range of a double (about 1.8e308) for these \
+                 inputs; check their magnitudes and units"
+            ),
+        ),
+        json::Error::Other(message) => {
+            tracing::error!(error = %message, "serializing a response failed");
+            ApiError::internal()
+        }
+    }
 }
 
 /// Streams a JSON body produced on a blocking thread by `write`, in chunks of about 64 KiB
@@ -731,7 +737,7 @@ where
 {
     if slot.in_place {
         let mut sink = ChunkSink {
-            buf: Vec::new(),
+            buf: json::Buf::with_capacity(CHUNK),
             tx: None,
         };
         if let Err(e) = write(&mut sink) {
@@ -739,7 +745,7 @@ where
         }
         return (
             [(header::CONTENT_TYPE, HeaderValue::from_static(content_type))],
-            sink.buf,
+            sink.buf.into_vec(),
         )
             .into_response();
     }
@@ -747,7 +753,7 @@ where
     tokio::task::spawn_blocking(move || {
         let _slot = slot;
         let mut sink = ChunkSink {
-            buf: Vec::with_capacity(CHUNK + 64),
+            buf: json::Buf::with_capacity(CHUNK + 64),
             tx: Some(tx),
         };
         let result = write(&mut sink).and_then(|()| sink.flush_chunk());
@@ -769,32 +775,117 @@ where
 
 const CHUNK: usize = 64 * 1024;
 
+/// Values per block of a column formatted on its own ([`ChunkSink::floats`]): about 400 KB of
+/// text, a few hundred microseconds of formatting, so that handing blocks between threads
+/// costs nothing next to the work.
+const BLOCK: usize = 16 * 1024;
+
 /// Where [`stream_json`] writes: bytes are sent in chunks as they fill (or, in place, kept
-/// whole).
+/// whole). Each chunk is a buffer of its own, handed to hyper as it is (no copy).
 pub struct ChunkSink {
-    buf: Vec<u8>,
+    buf: json::Buf,
     tx: Option<tokio::sync::mpsc::Sender<Result<axum::body::Bytes, std::io::Error>>>,
 }
 
 impl ChunkSink {
     fn flush_chunk(&mut self) -> std::io::Result<()> {
+        if self.tx.is_none() || self.buf.is_empty() {
+            return Ok(());
+        }
+        let chunk = std::mem::replace(&mut self.buf, json::Buf::with_capacity(CHUNK + 64));
+        self.send(chunk.into_vec())
+    }
+
+    fn send(&self, bytes: Vec<u8>) -> std::io::Result<()> {
         let Some(tx) = &self.tx else {
             return Ok(());
         };
-        if self.buf.is_empty() {
+        tx.blocking_send(Ok(bytes.into()))
+            .map_err(|_| std::io::Error::new(std::io::ErrorKind::BrokenPipe, "client gone"))
+    }
+
+    /// Writes `values` as a JSON array (serde_json's number format, [`json`]). A column of a
+    /// streamed answer several blocks long is formatted on two threads, alternate blocks each,
+    /// and sent in order as each block is ready, while the next ones are formatted: on this
+    /// service's two cores a 1,000,000-point answer goes out in about half the time. The
+    /// helper is a scoped thread of this request's own (its heavy slot bounds how many run at
+    /// once); it stops when the client goes, as soon as the block it has in hand is sent back
+    /// and refused. A non-finite value is an error (the streamed series are finite by
+    /// construction, checked before the answer starts).
+    pub fn floats(&mut self, values: &[f64]) -> std::io::Result<()> {
+        let non_finite = |i: usize| {
+            std::io::Error::other(format!(
+                "non-finite value at index {i} of a streamed column"
+            ))
+        };
+        self.extend(b"[");
+        if self.tx.is_none() || values.len() < 4 * BLOCK {
+            for (k, block) in values.chunks(BLOCK).enumerate() {
+                json::write_f64_elements(&mut self.buf, block, k == 0)
+                    .map_err(|i| non_finite(k * BLOCK + i))?;
+                if self.buf.len() >= CHUNK {
+                    self.flush_chunk()?;
+                }
+            }
+            self.extend(b"]");
             return Ok(());
         }
-        let chunk = std::mem::replace(&mut self.buf, Vec::with_capacity(CHUNK + 64));
-        tx.blocking_send(Ok(chunk.into()))
-            .map_err(|_| std::io::Error::new(std::io::ErrorKind::BrokenPipe, "client gone"))
+        self.flush_chunk()?;
+        let format = |k: usize, block: &[f64]| {
+            let mut out = json::Buf::with_capacity(block.len() * 25);
+            json::write_f64_elements(&mut out, block, k == 0)
+                .map(|()| out.into_vec())
+                .map_err(|i| k * BLOCK + i)
+        };
+        let blocks: Vec<&[f64]> = values.chunks(BLOCK).collect();
+        std::thread::scope(|scope| {
+            let (done, ready) = std::sync::mpsc::sync_channel::<Result<Vec<u8>, usize>>(2);
+            let odd = &blocks;
+            scope.spawn(move || {
+                for (k, block) in odd.iter().enumerate().skip(1).step_by(2) {
+                    if done.send(format(k, block)).is_err() {
+                        return;
+                    }
+                }
+            });
+            for (k, block) in blocks.iter().enumerate() {
+                let bytes = if k % 2 == 0 {
+                    format(k, block)
+                } else {
+                    ready
+                        .recv()
+                        .map_err(|_| std::io::Error::other("a formatting thread stopped"))?
+                };
+                self.send(bytes.map_err(non_finite)?)?;
+            }
+            Ok::<(), std::io::Error>(())
+        })?;
+        self.extend(b"]");
+        Ok(())
+    }
+
+    fn extend(&mut self, bytes: &[u8]) {
+        self.buf.extend(bytes);
     }
 }
 
 impl std::io::Write for ChunkSink {
+    /// Large writes (an Arrow column's 8 MB buffer) are cut into chunks, so that each goes
+    /// out while the next is copied.
     fn write(&mut self, data: &[u8]) -> std::io::Result<usize> {
-        self.buf.extend_from_slice(data);
-        if self.buf.len() >= CHUNK {
-            self.flush_chunk()?;
+        if self.tx.is_none() {
+            self.buf.extend(data);
+            return Ok(data.len());
+        }
+        let mut rest = data;
+        while !rest.is_empty() {
+            let room = CHUNK.saturating_sub(self.buf.len()).max(1);
+            let (now, later) = rest.split_at(room.min(rest.len()));
+            self.buf.extend(now);
+            if self.buf.len() >= CHUNK {
+                self.flush_chunk()?;
+            }
+            rest = later;
         }
         Ok(data.len())
     }
@@ -802,18 +893,6 @@ impl std::io::Write for ChunkSink {
     fn flush(&mut self) -> std::io::Result<()> {
         Ok(())
     }
-}
-
-/// Writes `[x0,x1,…]` with the same number format as serde_json.
-pub fn write_floats(out: &mut impl std::io::Write, values: &[f64]) -> std::io::Result<()> {
-    out.write_all(b"[")?;
-    for (i, v) in values.iter().enumerate() {
-        if i > 0 {
-            out.write_all(b",")?;
-        }
-        serde_json::to_writer(&mut *out, v).map_err(std::io::Error::other)?;
-    }
-    out.write_all(b"]")
 }
 
 /// Health of the service.

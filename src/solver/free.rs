@@ -29,6 +29,11 @@ use super::precision::{MAX_GROWTH_EXPONENT, SMALL_BETA_T};
 use super::{Param, Sdof, SolverError, real_roots};
 use std::f64::consts::{PI, TAU};
 
+/// Samples between re-anchorings of the rotation recurrence of [`FreeMotion::sample`] to the
+/// closed form: its drift grows with the steps (about 2 ulp of the envelope each), and an
+/// anchor costs a sine, a cosine and an exponential, which 63 steps in 64 save.
+pub const ANCHOR_EVERY: usize = 64;
+
 /// The free motion of a system from its initial state.
 #[derive(Debug, Clone)]
 pub struct FreeMotion {
@@ -117,6 +122,13 @@ impl Sdof {
     }
 }
 
+/// s + h as a sum and its rounding error, exactly (Knuth's two-sum).
+fn two_sum(s: f64, h: f64) -> (f64, f64) {
+    let sum = s + h;
+    let b = sum - s;
+    (sum, (s - (sum - b)) + (h - b))
+}
+
 impl FreeMotion {
     /// E(t) = e^(−at)·C(t) and F(t) = e^(−at)·S(t) (see the module docs).
     fn basis(&self, t: f64) -> (f64, f64) {
@@ -144,6 +156,11 @@ impl FreeMotion {
     /// The state at time `t`, s.
     pub fn state(&self, t: f64) -> State {
         let (e, f) = self.basis(t);
+        self.state_of(e, f)
+    }
+
+    /// The state from the basis values E and F at some instant.
+    fn state_of(&self, e: f64, f: f64) -> State {
         let x = e * self.x0 + f * (self.v0 + self.a * self.x0);
         let v = e * self.v0 - f * (self.a * self.v0 + self.wn2 * self.x0);
         // + 0.0: a zero motion is 0.0, not −0.0 (0 times a negative basis value).
@@ -283,6 +300,17 @@ impl FreeMotion {
     }
 
     /// `points` samples evenly spaced on [0, `duration`], both ends included.
+    ///
+    /// An oscillating motion is sampled without a sine, cosine or exponential per point: its
+    /// basis e^((−a + iωd)·t) = E + i·ωd·F advances by one complex multiplication per step,
+    /// by r = e^((−a + iωd)·h) (h the spacing), and is re-anchored to the closed form every
+    /// [`ANCHOR_EVERY`] samples, so rounding cannot build up beyond that many steps' worth;
+    /// each sample is then moved by one Taylor step from the instant the recurrence reached
+    /// to its own time (they differ by the rounding of the time, ε·t). Against a 320-bit
+    /// evaluation (test `recurrence_sampling_stays_on_the_closed_form`) the samples are as
+    /// accurate as the closed form at the same instants, relative to the local envelope:
+    /// 1.3e-14 over 40 periods at ζ = 0.05, 8.6e-13 for both after 2,000 undamped cycles (the
+    /// phase ωd·t rounded). Non-oscillating motion is evaluated per point.
     pub fn sample(&self, duration: f64, points: usize) -> Result<Series, SolverError> {
         self.check_window(duration)?;
         let mut s = Series {
@@ -291,12 +319,53 @@ impl FreeMotion {
             velocity: Vec::with_capacity(points),
             acceleration: Vec::with_capacity(points),
         };
+        let h = if points > 1 {
+            duration / (points - 1) as f64
+        } else {
+            0.0
+        };
+        let rotation = match self.kind {
+            Kind::Oscillatory { wd } => {
+                let env = (-self.a * h).exp();
+                let (sn, cs) = (wd * h).sin_cos();
+                Some((env * cs, env * sn, wd))
+            }
+            Kind::Real { .. } => None,
+        };
+        // The basis as a complex number c + i·sn (E = c, F = sn/ωd), at the instant
+        // reached + lost: the last anchor plus the steps since, summed without rounding.
+        let (mut c, mut sn, mut reached, mut lost) = (0.0, 0.0, 0.0, 0.0);
         for i in 0..points {
             if super::cancel::requested_at(i) {
                 break;
             }
             let t = super::grid::time(duration, i, points);
-            let st = self.state(t);
+            let st = match rotation {
+                Some((rc, rs, wd)) if i % ANCHOR_EVERY != 0 && i + 1 != points => {
+                    (c, sn) = (c * rc - sn * rs, c * rs + sn * rc);
+                    let err;
+                    (reached, err) = two_sum(reached, h);
+                    lost += err;
+                    // The recurrence is at the anchor + j·h exactly; the sample's time t is
+                    // that rounded to a double (about ε·t away, an error of ε·ωd·t in phase,
+                    // twice the closed form's own). One Taylor step moves the state onto t.
+                    let dt = (t - reached) - lost;
+                    let at = self.state_of(c, sn / wd);
+                    let x = at.displacement + dt * at.velocity;
+                    let v = at.velocity + dt * at.acceleration;
+                    State {
+                        displacement: x + 0.0,
+                        velocity: v + 0.0,
+                        acceleration: -2.0 * self.a * v - self.wn2 * x + 0.0,
+                    }
+                }
+                Some((_, _, wd)) => {
+                    let (e, f) = self.basis(t);
+                    (c, sn, reached, lost) = (e, f * wd, t, 0.0);
+                    self.state_of(e, f)
+                }
+                None => self.state(t),
+            };
             s.time.push(t);
             s.displacement.push(st.displacement);
             s.velocity.push(st.velocity);
@@ -615,6 +684,102 @@ mod tests {
             let err = error_against_reference(&sys, x0, v0, duration);
             prop_assert!(err < FREE_RESPONSE_REL_TOL, "ωn={wn} ζ={zeta}: {err:e}");
         }
+    }
+}
+
+/// The sampled series (a rotation recurrence, re-anchored) against the closed form per point
+/// and against a 320-bit evaluation of it.
+#[cfg(test)]
+mod recurrence {
+    use super::super::precise::Hp;
+    use super::super::{Damper, Sdof, Spring};
+
+    #[test]
+    fn recurrence_sampling_stays_on_the_closed_form() {
+        let mut hp = Hp::new();
+        // (name, ωn, ζ, x0, v0, periods, points)
+        let cases = [
+            (
+                "undamped, 2,000 cycles",
+                10.0,
+                0.0,
+                1e-3,
+                0.2,
+                2000.0,
+                200_001,
+            ),
+            ("ζ = 0.05", 10.0, 0.05, 1e-3, -0.1, 40.0, 100_000),
+            ("ζ = 0.5", 20.0, 0.5, 0.01, 1.0, 3.0, 50_000),
+            ("ζ = 1 − 1e-6", 10.0, 1.0 - 1e-6, 1e-3, 0.0, 1e-3, 50_000),
+            ("ζ = 1 − 1e-13", 10.0, 1.0 - 1e-13, 1e-3, 0.3, 1e-6, 50_000),
+            ("growing, ζ = −0.01", 10.0, -0.01, 1e-3, 0.0, 50.0, 100_000),
+            (
+                "coarse: 3 points a cycle",
+                10.0,
+                0.02,
+                1.0,
+                0.0,
+                1000.0,
+                3000,
+            ),
+        ];
+        let mut worst_drift: f64 = 0.0;
+        for (name, wn, zeta, x0, v0, periods, points) in cases {
+            let sys = Sdof::new(None, Spring::NaturalFrequency(wn), Damper::Ratio(zeta)).unwrap();
+            let motion = sys.free_motion(x0, v0).unwrap();
+            let a = sys.decay_rate();
+            let wd = (wn * wn - a * a).sqrt();
+            let duration = periods * std::f64::consts::TAU / wd;
+            let s = motion.sample(duration, points).unwrap();
+            // |x| ≤ e^(−at)·(|x0| + |v0 + a·x0|·min(t, 1/ωd)), likewise for v and ẍ: the local
+            // scale of each quantity, against which an error is measured.
+            let (p, q) = (v0 + a * x0, a * v0 + wn * wn * x0);
+            let mut drift: f64 = 0.0;
+            let mut exact: f64 = 0.0;
+            let mut closed: f64 = 0.0;
+            for i in 0..points {
+                let t = s.time[i];
+                let env = (-a * t).exp();
+                let span = t.min(1.0 / wd);
+                let ex = env * (x0.abs() + p.abs() * span);
+                let ev = env * (v0.abs() + q.abs() * span);
+                let ea = 2.0 * a.abs() * ev + wn * wn * ex;
+                let st = motion.state(t);
+                drift = drift
+                    .max((s.displacement[i] - st.displacement).abs() / ex)
+                    .max((s.velocity[i] - st.velocity).abs() / ev)
+                    .max((s.acceleration[i] - st.acceleration).abs() / ea);
+                if i % 499 == 7 {
+                    // x(t) = e^(−at)·(x0·cos ωd·t + (v0 + a·x0)/ωd·sin ωd·t), in 320 bits.
+                    let (bt, ba, bwd) = (hp.of(t), hp.of(a), hp.of(wd));
+                    let phase = bwd.mul(&bt);
+                    let e = hp.exp(&ba.mul(&bt).neg());
+                    let x = e.mul(
+                        &hp.of(x0)
+                            .mul(&hp.cos(&phase))
+                            .add(&hp.of(p).div(&bwd).mul(&hp.sin(&phase))),
+                    );
+                    let x = hp.f64(&x);
+                    exact = exact.max((s.displacement[i] - x).abs() / ex);
+                    closed = closed.max((st.displacement - x).abs() / ex);
+                }
+            }
+            println!(
+                "{name:26} drift from the closed form {drift:.1e}; from 320 bits: sampled \
+                 {exact:.1e}, closed form {closed:.1e}"
+            );
+            // As accurate as the closed form at the same instants (whose own error, ε·ωd·t from
+            // rounding the phase, reaches 8.6e-13 after 2,000 cycles), within 1e-12 of the
+            // exact motion, and everywhere within their two errors of the closed form.
+            assert!(
+                exact <= 1.5 * closed + 2e-14,
+                "{name}: {exact:e} vs {closed:e}"
+            );
+            assert!(exact < 1e-12, "{name}: error {exact:e}");
+            assert!(drift < 3e-12, "{name}: drift {drift:e}");
+            worst_drift = worst_drift.max(drift);
+        }
+        println!("worst drift {worst_drift:.1e}");
     }
 }
 

@@ -150,12 +150,26 @@ async fn csv_of_an_answer_without_a_table_is_406_problem() {
 /// (parsed by Rust's correctly rounded `f64::from_str`; serde_json's default parser may be one
 /// ulp off, and `scripts/arrow-check.py` compares with the JSON through Python's), units in the
 /// fields' metadata, the scalars in the schema's; negotiated by `Accept` as by `format`;
-/// refused (406) for an analysis with no table.
+/// refused (406) for an analysis with no table. Both a small answer (written whole) and one
+/// past the heavy threshold (streamed as it is encoded, in chunks).
 #[tokio::test]
 async fn a_series_as_an_arrow_stream_is_its_json() {
-    use arrow_array::Float64Array;
     let app = crate::helpers::spawn_app().await;
-    let query = "/v1/free-response?system.natural_frequency=3&system.damping_ratio=0.02&initial.displacement=0.004&samples.points=1001";
+    for points in [1001, 30_001] {
+        arrow_matches_csv(&app, points).await;
+    }
+    let none = app
+        .get("/v1/damping-conversions?damping_ratio=0.05&format=arrow")
+        .await;
+    none.assert_problem(406);
+}
+
+async fn arrow_matches_csv(app: &crate::helpers::TestApp, points: usize) {
+    use arrow_array::Float64Array;
+    let query = format!(
+        "/v1/free-response?system.natural_frequency=3&system.damping_ratio=0.02&initial.displacement=0.004&samples.points={points}"
+    );
+    let query = query.as_str();
     let json = app.get(query).await;
     let csv = app.get(&format!("{query}&format=csv")).await;
     let rows: Vec<Vec<f64>> = csv
@@ -190,7 +204,7 @@ async fn a_series_as_an_arrow_stream_is_its_json() {
         let batches: Vec<_> = reader.map(|b| b.unwrap()).collect();
         assert_eq!(batches.len(), 1);
         let batch = &batches[0];
-        assert_eq!(batch.num_rows(), 1001);
+        assert_eq!(batch.num_rows(), points);
         for (j, (column, unit)) in [
             ("time_s", "s"),
             ("displacement_m", "m"),
@@ -222,8 +236,4 @@ async fn a_series_as_an_arrow_stream_is_its_json() {
         );
         assert_eq!(schema.metadata()["properties.regime"], "\"underdamped\"");
     }
-    let none = app
-        .get("/v1/damping-conversions?damping_ratio=0.05&format=arrow")
-        .await;
-    none.assert_problem(406);
 }

@@ -379,15 +379,19 @@ async fn static_deflection_gives_the_natural_frequency() {
     );
 }
 
+/// Past the heavy threshold the series is streamed; past four blocks of 16,384 values a
+/// column is formatted on two threads, alternate blocks each: every value arrives, in order,
+/// on the closed form.
 #[tokio::test]
 async fn a_large_series_is_streamed_with_the_same_exact_values() {
     let app = spawn_app().await;
     let (wn, x0): (f64, f64) = (2.0 * std::f64::consts::PI * 3.0, 0.002);
+    let n = 100_001;
     let answer = app
         .post(
             FREE,
             json!({"system": {"natural_frequency": 3}, "initial": {"displacement": x0},
-                           "samples": {"duration": 2, "points": 30_001}}),
+                           "samples": {"duration": 2, "points": n}}),
         )
         .await;
     assert_eq!(answer.status, 200);
@@ -396,15 +400,29 @@ async fn a_large_series_is_streamed_with_the_same_exact_values() {
         "expected a streamed (chunked) body"
     );
     let s = &answer.body["series"];
-    let (t, x) = (numbers(&s["time_s"]), numbers(&s["displacement"]));
-    assert_eq!(
-        (t.len(), x.len(), numbers(&s["acceleration"]).len()),
-        (30_001, 30_001, 30_001)
+    let (t, x, v) = (
+        numbers(&s["time_s"]),
+        numbers(&s["displacement"]),
+        numbers(&s["velocity"]),
     );
-    for i in [0, 1, 12_345, 30_000] {
+    assert_eq!(
+        (t.len(), x.len(), v.len(), numbers(&s["acceleration"]).len()),
+        (n, n, n, n)
+    );
+    for i in 0..n {
+        assert!(
+            (t[i] - 2.0 * i as f64 / (n - 1) as f64).abs() <= 4e-16,
+            "t[{i}] = {}",
+            t[i]
+        );
         assert!(
             (x[i] - x0 * (wn * t[i]).cos()).abs() < 1e-15,
-            "t = {}",
+            "x at t = {}",
+            t[i]
+        );
+        assert!(
+            (v[i] + x0 * wn * (wn * t[i]).sin()).abs() < 1e-13,
+            "v at t = {}",
             t[i]
         );
     }

@@ -1,0 +1,852 @@
+//! Writing an answer as JSON: once, into one buffer, checking every number as it is written.
+//!
+//! The bytes are serde_json's compact form exactly (its number format, zmij's shortest
+//! round-trip digits, and its string escaping, which this module calls), with two differences
+//! that matter to a service:
+//!
+//! - **A number that is not finite is an error naming its field** (`response.transmitted_force`,
+//!   `series.velocity.17`), not `null`: serde_json would pass an overflow off as "does not
+//!   exist". The check is made as each number is written, so a clean answer costs no second
+//!   walk over its values; the path is built only on the way out of an error.
+//! - **The bytes go into one buffer reserved ahead**, which becomes the response body as it
+//!   is (no growth and copy on the way, no second copy into a body).
+//!
+//! Measured (`cargo bench --bench json`, BENCHMARKS.md): writing a 40,000-number series costs
+//! what formatting its numbers alone costs, within the noise; the formatting is the work.
+//! (Copying each number's bytes with fixed-size moves, and formatting eight before copying
+//! any, were tried against the plain copy here and measured no faster, so the plain copy stays.)
+//!
+//! Hand-written rather than a serde_json `Formatter`: a formatter is handed NaN as `write_null`,
+//! the same call as a `None`, so it cannot tell an overflow from an absent value.
+
+use serde::ser::{self, Serialize};
+use std::fmt;
+
+/// Where the writer was when a number was not finite: outermost first once reversed.
+#[derive(Debug, Clone, PartialEq)]
+enum Seg {
+    Field(&'static str),
+    Index(usize),
+    Key(String),
+}
+
+/// Why an answer could not be written.
+#[derive(Debug)]
+pub enum Error {
+    /// A number that is not finite, at this dotted path (`series.velocity.17`).
+    NonFinite(String),
+    /// Anything else serde reports (a map key that is not a string, a custom error).
+    Other(String),
+}
+
+/// The error while it travels out of the nesting: the path, innermost first.
+#[derive(Debug)]
+enum Failure {
+    NonFinite(Vec<Seg>),
+    Other(String),
+}
+
+impl Failure {
+    fn at(mut self, seg: Seg) -> Failure {
+        if let Failure::NonFinite(path) = &mut self {
+            path.push(seg);
+        }
+        self
+    }
+}
+
+impl fmt::Display for Failure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Failure::NonFinite(_) => f.write_str("a number that is not finite"),
+            Failure::Other(m) => f.write_str(m),
+        }
+    }
+}
+
+impl std::error::Error for Failure {}
+
+impl ser::Error for Failure {
+    fn custom<M: fmt::Display>(msg: M) -> Self {
+        Failure::Other(msg.to_string())
+    }
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Error::NonFinite(path) => write!(f, "non-finite number at {path}"),
+            Error::Other(m) => f.write_str(m),
+        }
+    }
+}
+
+impl From<Failure> for Error {
+    fn from(f: Failure) -> Error {
+        match f {
+            Failure::NonFinite(path) => Error::NonFinite(
+                path.iter()
+                    .rev()
+                    .map(|s| match s {
+                        Seg::Field(name) => (*name).to_string(),
+                        Seg::Index(i) => i.to_string(),
+                        Seg::Key(k) => k.clone(),
+                    })
+                    .collect::<Vec<_>>()
+                    .join("."),
+            ),
+            Failure::Other(m) => Error::Other(m),
+        }
+    }
+}
+
+/// `value` as compact JSON, in a buffer first sized for about `floats` numbers.
+pub fn to_vec<T: Serialize + ?Sized>(value: &T, floats: usize) -> Result<Vec<u8>, Error> {
+    let mut w = Writer::new(floats.saturating_mul(24).saturating_add(1024));
+    value.serialize(&mut w)?;
+    w.raw();
+    Ok(w.out.into_vec())
+}
+
+/// Appends `values` to `out` as a JSON array (`[x0,x1,…]`), refusing a non-finite one with its
+/// index.
+pub fn write_f64_array(out: &mut Buf, values: &[f64]) -> Result<(), usize> {
+    out.extend(b"[");
+    write_f64_elements(out, values, true)?;
+    out.extend(b"]");
+    Ok(())
+}
+
+/// Appends `values` as the elements of a JSON array (a comma before each, or before each but
+/// the first when `first`): the column writer of the large streamed answers, which write a
+/// column in blocks. A non-finite value is refused with its index in `values`.
+pub fn write_f64_elements(out: &mut Buf, values: &[f64], first: bool) -> Result<(), usize> {
+    let mut digits = zmij::Buffer::new();
+    out.bytes.reserve(values.len() * (MAX_NUMBER + 1));
+    for (i, &v) in values.iter().enumerate() {
+        if !v.is_finite() {
+            return Err(i);
+        }
+        if i > 0 || !first {
+            out.byte(b',');
+        }
+        out.extend(digits.format_finite(v).as_bytes());
+    }
+    Ok(())
+}
+
+/// The longest number zmij writes (`-2.2250738585072014e-308` is 24 bytes), and a comma.
+const MAX_NUMBER: usize = 25;
+
+/// The output buffer: a vector, reserved ahead, that becomes the response body as it is.
+pub struct Buf {
+    bytes: Vec<u8>,
+}
+
+impl Buf {
+    /// A buffer with room for `n` bytes.
+    pub fn with_capacity(n: usize) -> Buf {
+        Buf {
+            bytes: Vec::with_capacity(n),
+        }
+    }
+
+    /// The bytes written so far.
+    pub fn len(&self) -> usize {
+        self.bytes.len()
+    }
+
+    /// Whether nothing has been written.
+    pub fn is_empty(&self) -> bool {
+        self.bytes.is_empty()
+    }
+
+    /// The bytes written, as a vector (no copy).
+    pub fn into_vec(self) -> Vec<u8> {
+        self.bytes
+    }
+
+    /// Appends `s`.
+    #[inline]
+    pub fn extend(&mut self, s: &[u8]) {
+        self.bytes.extend_from_slice(s);
+    }
+
+    #[inline]
+    fn byte(&mut self, b: u8) {
+        self.bytes.push(b);
+    }
+}
+
+impl std::io::Write for Buf {
+    #[inline]
+    fn write(&mut self, data: &[u8]) -> std::io::Result<usize> {
+        self.extend(data);
+        Ok(data.len())
+    }
+
+    #[inline]
+    fn write_all(&mut self, data: &[u8]) -> std::io::Result<()> {
+        self.extend(data);
+        Ok(())
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+/// The serializer: compact JSON into `out`.
+struct Writer {
+    out: Buf,
+    /// A comma is due before whatever is written next (an element or field after the first).
+    comma: bool,
+}
+
+impl Writer {
+    fn new(capacity: usize) -> Writer {
+        Writer {
+            out: Buf::with_capacity(capacity),
+            comma: false,
+        }
+    }
+
+    /// The buffer, once a comma that is due is written.
+    #[inline]
+    fn raw(&mut self) -> &mut Buf {
+        if self.comma {
+            self.comma = false;
+            self.out.byte(b',');
+        }
+        &mut self.out
+    }
+
+    /// A finite number.
+    #[inline]
+    fn number(&mut self, v: f64) {
+        let mut digits = zmij::Buffer::new();
+        self.raw().extend(digits.format_finite(v).as_bytes());
+    }
+
+    fn string(&mut self, s: &str) -> Result<(), Failure> {
+        // serde_json's own escaping, for the few strings an answer has.
+        serde_json::to_writer(self.raw(), s).map_err(|e| Failure::Other(e.to_string()))
+    }
+
+    /// A field name: written as is when it needs no escaping (every name in this service).
+    fn name(&mut self, name: &str) -> Result<(), Failure> {
+        let plain = name.bytes().all(|b| b >= 0x20 && b != b'"' && b != b'\\');
+        if plain {
+            let out = self.raw();
+            out.byte(b'"');
+            out.extend(name.as_bytes());
+            out.extend(b"\":");
+            Ok(())
+        } else {
+            self.string(name)?;
+            self.raw().extend(b":");
+            Ok(())
+        }
+    }
+
+    fn integer<I: itoa::Integer>(&mut self, i: I) -> Result<(), Failure> {
+        let mut b = itoa::Buffer::new();
+        self.raw().extend(b.format(i).as_bytes());
+        Ok(())
+    }
+}
+
+/// A struct, map or sequence being written: whether an element was written yet (for commas),
+/// and for a map where its current key starts in the buffer (to name it in an error).
+struct Compound<'a> {
+    w: &'a mut Writer,
+    count: usize,
+    key_at: (usize, usize),
+    close: &'static [u8],
+    /// The variant a tuple or struct variant's elements are inside (`{"variant":[…]}`).
+    variant: Option<&'static str>,
+}
+
+impl Compound<'_> {
+    fn comma(&mut self) {
+        if self.count > 0 {
+            self.w.comma = true;
+        }
+        self.count += 1;
+    }
+
+    /// An element's error, placed inside the variant when there is one.
+    fn inside(&self, e: Failure) -> Failure {
+        match self.variant {
+            Some(v) => e.at(Seg::Field(v)),
+            None => e,
+        }
+    }
+
+    fn finish(self) -> Result<(), Failure> {
+        self.w.raw().extend(self.close);
+        Ok(())
+    }
+}
+
+macro_rules! integers {
+    ($($method:ident: $ty:ty),*) => {
+        $(fn $method(self, v: $ty) -> Result<(), Failure> { self.integer(v) })*
+    };
+}
+
+impl<'a> ser::Serializer for &'a mut Writer {
+    type Ok = ();
+    type Error = Failure;
+    type SerializeSeq = Compound<'a>;
+    type SerializeTuple = Compound<'a>;
+    type SerializeTupleStruct = Compound<'a>;
+    type SerializeTupleVariant = Compound<'a>;
+    type SerializeMap = Compound<'a>;
+    type SerializeStruct = Compound<'a>;
+    type SerializeStructVariant = Compound<'a>;
+
+    integers!(serialize_i8: i8, serialize_i16: i16, serialize_i32: i32, serialize_i64: i64,
+              serialize_i128: i128, serialize_u8: u8, serialize_u16: u16, serialize_u32: u32,
+              serialize_u64: u64, serialize_u128: u128);
+
+    fn serialize_bool(self, v: bool) -> Result<(), Failure> {
+        self.raw().extend(if v { b"true" } else { b"false" });
+        Ok(())
+    }
+    fn serialize_f32(self, v: f32) -> Result<(), Failure> {
+        if !v.is_finite() {
+            return Err(Failure::NonFinite(Vec::new()));
+        }
+        let mut b = zmij::Buffer::new();
+        self.raw().extend(b.format_finite(v).as_bytes());
+        Ok(())
+    }
+    #[inline]
+    fn serialize_f64(self, v: f64) -> Result<(), Failure> {
+        if !v.is_finite() {
+            return Err(Failure::NonFinite(Vec::new()));
+        }
+        self.number(v);
+        Ok(())
+    }
+    fn serialize_char(self, v: char) -> Result<(), Failure> {
+        self.string(v.encode_utf8(&mut [0; 4]))
+    }
+    fn serialize_str(self, v: &str) -> Result<(), Failure> {
+        self.string(v)
+    }
+    fn serialize_bytes(self, v: &[u8]) -> Result<(), Failure> {
+        // As serde_json: an array of numbers.
+        let mut seq = ser::Serializer::serialize_seq(self, Some(v.len()))?;
+        for b in v {
+            ser::SerializeSeq::serialize_element(&mut seq, b)?;
+        }
+        ser::SerializeSeq::end(seq)
+    }
+    fn serialize_none(self) -> Result<(), Failure> {
+        self.serialize_unit()
+    }
+    fn serialize_some<T: Serialize + ?Sized>(self, value: &T) -> Result<(), Failure> {
+        value.serialize(self)
+    }
+    fn serialize_unit(self) -> Result<(), Failure> {
+        self.raw().extend(b"null");
+        Ok(())
+    }
+    fn serialize_unit_struct(self, _: &'static str) -> Result<(), Failure> {
+        self.serialize_unit()
+    }
+    fn serialize_unit_variant(
+        self,
+        _: &'static str,
+        _: u32,
+        variant: &'static str,
+    ) -> Result<(), Failure> {
+        self.string(variant)
+    }
+    fn serialize_newtype_struct<T: Serialize + ?Sized>(
+        self,
+        _: &'static str,
+        value: &T,
+    ) -> Result<(), Failure> {
+        value.serialize(self)
+    }
+    fn serialize_newtype_variant<T: Serialize + ?Sized>(
+        self,
+        _: &'static str,
+        _: u32,
+        variant: &'static str,
+        value: &T,
+    ) -> Result<(), Failure> {
+        self.raw().extend(b"{");
+        self.name(variant)?;
+        value
+            .serialize(&mut *self)
+            .map_err(|e| e.at(Seg::Field(variant)))?;
+        self.raw().extend(b"}");
+        Ok(())
+    }
+    fn serialize_seq(self, _: Option<usize>) -> Result<Compound<'a>, Failure> {
+        self.raw().extend(b"[");
+        Ok(Compound {
+            w: self,
+            count: 0,
+            key_at: (0, 0),
+            close: b"]",
+            variant: None,
+        })
+    }
+    fn serialize_tuple(self, len: usize) -> Result<Compound<'a>, Failure> {
+        self.serialize_seq(Some(len))
+    }
+    fn serialize_tuple_struct(self, _: &'static str, len: usize) -> Result<Compound<'a>, Failure> {
+        self.serialize_seq(Some(len))
+    }
+    fn serialize_tuple_variant(
+        self,
+        _: &'static str,
+        _: u32,
+        variant: &'static str,
+        _: usize,
+    ) -> Result<Compound<'a>, Failure> {
+        self.raw().extend(b"{");
+        self.name(variant)?;
+        self.raw().extend(b"[");
+        Ok(Compound {
+            w: self,
+            count: 0,
+            key_at: (0, 0),
+            close: b"]}",
+            variant: Some(variant),
+        })
+    }
+    fn serialize_map(self, _: Option<usize>) -> Result<Compound<'a>, Failure> {
+        self.raw().extend(b"{");
+        Ok(Compound {
+            w: self,
+            count: 0,
+            key_at: (0, 0),
+            close: b"}",
+            variant: None,
+        })
+    }
+    fn serialize_struct(self, _: &'static str, _: usize) -> Result<Compound<'a>, Failure> {
+        self.serialize_map(None)
+    }
+    fn serialize_struct_variant(
+        self,
+        _: &'static str,
+        _: u32,
+        variant: &'static str,
+        _: usize,
+    ) -> Result<Compound<'a>, Failure> {
+        self.raw().extend(b"{");
+        self.name(variant)?;
+        self.raw().extend(b"{");
+        Ok(Compound {
+            w: self,
+            count: 0,
+            key_at: (0, 0),
+            close: b"}}",
+            variant: Some(variant),
+        })
+    }
+}
+
+impl ser::SerializeSeq for Compound<'_> {
+    type Ok = ();
+    type Error = Failure;
+    #[inline]
+    fn serialize_element<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Failure> {
+        self.comma();
+        let index = self.count - 1;
+        value
+            .serialize(&mut *self.w)
+            .map_err(|e| self.inside(e.at(Seg::Index(index))))
+    }
+    fn end(self) -> Result<(), Failure> {
+        self.finish()
+    }
+}
+
+macro_rules! like_seq {
+    ($($trait:ident :: $method:ident),*) => {
+        $(impl ser::$trait for Compound<'_> {
+            type Ok = ();
+            type Error = Failure;
+            fn $method<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Failure> {
+                ser::SerializeSeq::serialize_element(self, value)
+            }
+            fn end(self) -> Result<(), Failure> {
+                self.finish()
+            }
+        })*
+    };
+}
+
+like_seq!(
+    SerializeTuple::serialize_element,
+    SerializeTupleStruct::serialize_field,
+    SerializeTupleVariant::serialize_field
+);
+
+impl ser::SerializeMap for Compound<'_> {
+    type Ok = ();
+    type Error = Failure;
+    fn serialize_key<T: Serialize + ?Sized>(&mut self, key: &T) -> Result<(), Failure> {
+        self.comma();
+        let start = self.w.raw().len();
+        key.serialize(KeyWriter(&mut *self.w))?;
+        self.key_at = (start, self.w.raw().len());
+        self.w.raw().extend(b":");
+        Ok(())
+    }
+    fn serialize_value<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Failure> {
+        value.serialize(&mut *self.w).map_err(|e| {
+            let (from, to) = self.key_at;
+            let quoted = self.w.out.bytes.get(from..to).unwrap_or_default();
+            let key = String::from_utf8_lossy(quoted);
+            e.at(Seg::Key(key.trim_matches('"').to_string()))
+        })
+    }
+    fn end(self) -> Result<(), Failure> {
+        self.finish()
+    }
+}
+
+impl ser::SerializeStruct for Compound<'_> {
+    type Ok = ();
+    type Error = Failure;
+    #[inline]
+    fn serialize_field<T: Serialize + ?Sized>(
+        &mut self,
+        key: &'static str,
+        value: &T,
+    ) -> Result<(), Failure> {
+        self.comma();
+        self.w.name(key)?;
+        value
+            .serialize(&mut *self.w)
+            .map_err(|e| self.inside(e.at(Seg::Field(key))))
+    }
+    fn end(self) -> Result<(), Failure> {
+        self.finish()
+    }
+}
+
+impl ser::SerializeStructVariant for Compound<'_> {
+    type Ok = ();
+    type Error = Failure;
+    fn serialize_field<T: Serialize + ?Sized>(
+        &mut self,
+        key: &'static str,
+        value: &T,
+    ) -> Result<(), Failure> {
+        ser::SerializeStruct::serialize_field(self, key, value)
+    }
+    fn end(self) -> Result<(), Failure> {
+        self.finish()
+    }
+}
+
+/// A map key: a string as is; integers, booleans and chars quoted (as serde_json writes them).
+struct KeyWriter<'a>(&'a mut Writer);
+
+macro_rules! quoted {
+    ($($method:ident: $ty:ty),*) => {
+        $(fn $method(self, v: $ty) -> Result<(), Failure> {
+            self.0.raw().extend(b"\"");
+            self.0.integer(v)?;
+            self.0.raw().extend(b"\"");
+            Ok(())
+        })*
+    };
+}
+
+fn key_must_be_a_string() -> Failure {
+    Failure::Other("a map key must be a string".to_string())
+}
+
+impl ser::Serializer for KeyWriter<'_> {
+    type Ok = ();
+    type Error = Failure;
+    type SerializeSeq = ser::Impossible<(), Failure>;
+    type SerializeTuple = ser::Impossible<(), Failure>;
+    type SerializeTupleStruct = ser::Impossible<(), Failure>;
+    type SerializeTupleVariant = ser::Impossible<(), Failure>;
+    type SerializeMap = ser::Impossible<(), Failure>;
+    type SerializeStruct = ser::Impossible<(), Failure>;
+    type SerializeStructVariant = ser::Impossible<(), Failure>;
+
+    quoted!(serialize_i8: i8, serialize_i16: i16, serialize_i32: i32, serialize_i64: i64,
+            serialize_i128: i128, serialize_u8: u8, serialize_u16: u16, serialize_u32: u32,
+            serialize_u64: u64, serialize_u128: u128);
+
+    fn serialize_bool(self, v: bool) -> Result<(), Failure> {
+        self.0
+            .raw()
+            .extend(if v { b"\"true\"" } else { b"\"false\"" });
+        Ok(())
+    }
+    fn serialize_f32(self, _: f32) -> Result<(), Failure> {
+        Err(key_must_be_a_string())
+    }
+    fn serialize_f64(self, _: f64) -> Result<(), Failure> {
+        Err(key_must_be_a_string())
+    }
+    fn serialize_char(self, v: char) -> Result<(), Failure> {
+        self.0.string(v.encode_utf8(&mut [0; 4]))
+    }
+    fn serialize_str(self, v: &str) -> Result<(), Failure> {
+        self.0.string(v)
+    }
+    fn serialize_bytes(self, _: &[u8]) -> Result<(), Failure> {
+        Err(key_must_be_a_string())
+    }
+    fn serialize_none(self) -> Result<(), Failure> {
+        Err(key_must_be_a_string())
+    }
+    fn serialize_some<T: Serialize + ?Sized>(self, _: &T) -> Result<(), Failure> {
+        Err(key_must_be_a_string())
+    }
+    fn serialize_unit(self) -> Result<(), Failure> {
+        Err(key_must_be_a_string())
+    }
+    fn serialize_unit_struct(self, _: &'static str) -> Result<(), Failure> {
+        Err(key_must_be_a_string())
+    }
+    fn serialize_unit_variant(
+        self,
+        _: &'static str,
+        _: u32,
+        variant: &'static str,
+    ) -> Result<(), Failure> {
+        self.0.string(variant)
+    }
+    fn serialize_newtype_struct<T: Serialize + ?Sized>(
+        self,
+        _: &'static str,
+        value: &T,
+    ) -> Result<(), Failure> {
+        value.serialize(self)
+    }
+    fn serialize_newtype_variant<T: Serialize + ?Sized>(
+        self,
+        _: &'static str,
+        _: u32,
+        _: &'static str,
+        _: &T,
+    ) -> Result<(), Failure> {
+        Err(key_must_be_a_string())
+    }
+    fn serialize_seq(self, _: Option<usize>) -> Result<Self::SerializeSeq, Failure> {
+        Err(key_must_be_a_string())
+    }
+    fn serialize_tuple(self, _: usize) -> Result<Self::SerializeTuple, Failure> {
+        Err(key_must_be_a_string())
+    }
+    fn serialize_tuple_struct(
+        self,
+        _: &'static str,
+        _: usize,
+    ) -> Result<Self::SerializeTupleStruct, Failure> {
+        Err(key_must_be_a_string())
+    }
+    fn serialize_tuple_variant(
+        self,
+        _: &'static str,
+        _: u32,
+        _: &'static str,
+        _: usize,
+    ) -> Result<Self::SerializeTupleVariant, Failure> {
+        Err(key_must_be_a_string())
+    }
+    fn serialize_map(self, _: Option<usize>) -> Result<Self::SerializeMap, Failure> {
+        Err(key_must_be_a_string())
+    }
+    fn serialize_struct(self, _: &'static str, _: usize) -> Result<Self::SerializeStruct, Failure> {
+        Err(key_must_be_a_string())
+    }
+    fn serialize_struct_variant(
+        self,
+        _: &'static str,
+        _: u32,
+        _: &'static str,
+        _: usize,
+    ) -> Result<Self::SerializeStructVariant, Failure> {
+        Err(key_must_be_a_string())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde::Serialize;
+    use std::collections::BTreeMap;
+
+    #[derive(Serialize)]
+    struct Inner {
+        ok: f64,
+        bad: Option<f64>,
+    }
+
+    #[derive(Serialize)]
+    struct Outer {
+        list: Vec<f64>,
+        inner: Inner,
+    }
+
+    #[derive(Serialize)]
+    #[serde(rename_all = "snake_case")]
+    enum Kind {
+        Plain,
+        Wrapped(f64),
+        Pair(f64, i32),
+        Named { x: f64 },
+    }
+
+    #[derive(Serialize)]
+    struct Everything {
+        kinds: Vec<Kind>,
+        text: String,
+        #[serde(skip_serializing_if = "Option::is_none")]
+        skipped: Option<u8>,
+        none: Option<u8>,
+        tuple: (i64, u128, bool, char),
+        map: BTreeMap<String, f64>,
+        #[serde(flatten)]
+        extra: BTreeMap<u32, &'static str>,
+        bytes: Vec<u8>,
+        unit: (),
+        r#type: f32,
+    }
+
+    fn both<T: Serialize>(value: &T) -> (Vec<u8>, Vec<u8>) {
+        let ours = to_vec(value, 0).unwrap();
+        let theirs = serde_json::to_vec(value).unwrap();
+        (ours, theirs)
+    }
+
+    #[test]
+    fn writes_what_serde_json_writes() {
+        let mut map = BTreeMap::new();
+        map.insert("a \"quoted\"\nkey".to_string(), -0.0);
+        map.insert("é".to_string(), 1e300);
+        let mut extra = BTreeMap::new();
+        extra.insert(7, "seven\u{1}");
+        let v = Everything {
+            kinds: vec![
+                Kind::Plain,
+                Kind::Wrapped(0.1),
+                Kind::Pair(-2.5e-308, -3),
+                Kind::Named { x: 123456789.0 },
+            ],
+            text: "tab\t, back\\slash, emoji 🎛".to_string(),
+            skipped: None,
+            none: None,
+            tuple: (i64::MIN, u128::MAX, true, '"'),
+            map,
+            extra,
+            bytes: vec![0, 255],
+            unit: (),
+            r#type: 0.3,
+        };
+        let (ours, theirs) = both(&v);
+        assert_eq!(String::from_utf8(ours), String::from_utf8(theirs));
+    }
+
+    #[test]
+    fn numbers_are_serde_json_numbers_bit_for_bit() {
+        // Every kind of double: random bit patterns (a fixed LCG), sub-normals, powers of ten,
+        // integers, and values of every length zmij writes.
+        let mut values = vec![
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            f64::MIN_POSITIVE,
+            5e-324,
+            f64::MAX,
+            f64::MIN,
+            1e15,
+            1e16,
+            1e17,
+            123.456,
+            1.0 / 3.0,
+            9_007_199_254_740_993.0,
+        ];
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        while values.len() < 200_000 {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            let v = f64::from_bits(state);
+            if v.is_finite() {
+                values.push(v);
+                values.push((state >> 11) as f64 * 1e-9);
+            }
+        }
+        let (ours, theirs) = both(&values);
+        assert!(ours == theirs, "the number format differs from serde_json");
+        let mut column = Buf::with_capacity(0);
+        write_f64_array(&mut column, &values).unwrap();
+        assert!(column.into_vec() == theirs, "the column writer differs");
+    }
+
+    #[test]
+    fn names_the_first_non_finite_number() {
+        let path = |v: &dyn erased::Erased| match v.write() {
+            Err(Error::NonFinite(p)) => Some(p),
+            Err(Error::Other(m)) => panic!("{m}"),
+            Ok(_) => None,
+        };
+        let v = Outer {
+            list: vec![1.0, 2.0],
+            inner: Inner {
+                ok: 1.0,
+                bad: Some(f64::INFINITY),
+            },
+        };
+        assert_eq!(path(&v), Some("inner.bad".to_string()));
+        let v = Outer {
+            list: vec![1.0, f64::NAN],
+            inner: Inner { ok: 1.0, bad: None },
+        };
+        assert_eq!(path(&v), Some("list.1".to_string()));
+        let v = Outer {
+            list: vec![1.0],
+            inner: Inner { ok: 1.0, bad: None },
+        };
+        assert_eq!(path(&v), None);
+        let mut map = BTreeMap::new();
+        map.insert(
+            "level",
+            vec![Kind::Named {
+                x: f64::NEG_INFINITY,
+            }],
+        );
+        assert_eq!(path(&map), Some("level.0.named.x".to_string()));
+        let mut column = Buf::with_capacity(0);
+        assert_eq!(write_f64_array(&mut column, &[1.0, 2.0, f64::NAN]), Err(2));
+    }
+
+    #[test]
+    fn a_map_key_that_is_not_a_string_is_an_error_not_a_panic() {
+        let mut map = BTreeMap::new();
+        map.insert(vec![1], 1.0);
+        assert!(matches!(to_vec(&map, 0), Err(Error::Other(_))));
+    }
+
+    /// `to_vec` behind a trait object, so one closure takes every test value.
+    mod erased {
+        pub trait Erased {
+            fn write(&self) -> Result<Vec<u8>, super::Error>;
+        }
+        impl<T: serde::Serialize> Erased for T {
+            fn write(&self) -> Result<Vec<u8>, super::Error> {
+                super::to_vec(self, 0)
+            }
+        }
+    }
+}
