@@ -281,6 +281,10 @@ impl serde::Serializer for NoSequences {
     }
 }
 
+/// Rows per record batch of a streamed Arrow answer (a 1,000,000-row answer is 16 batches
+/// of 2 MB for its four columns); readers (pyarrow's `read_all`, polars) join them.
+pub const STREAMED_BATCH_ROWS: usize = 65_536;
+
 /// The table as an Arrow IPC stream answer: written in memory when it has fewer than
 /// `stream_from` rows, else written through the streaming sink as it is encoded (64 KiB
 /// chunks, sent while the rest is written: no 32 MB buffer for a 1,000,000-row answer, no
@@ -317,7 +321,15 @@ pub fn response(
         return Ok(stream_body(slot, ARROW_STREAM, move |out| {
             let mut writer =
                 arrow_ipc::writer::StreamWriter::try_new(out, &schema).map_err(io_error)?;
-            writer.write(&batch).map_err(io_error)?;
+            // In record batches of STREAMED_BATCH_ROWS (zero-copy slices): the writer copies
+            // a batch whole into one message before writing it, so one 32 MB batch meant a
+            // 32 MB buffer of fresh pages and a wait before the first byte; a 2 MB message
+            // stays in cache and the first goes out at once.
+            let rows = batch.num_rows();
+            for start in (0..rows).step_by(STREAMED_BATCH_ROWS) {
+                let part = batch.slice(start, STREAMED_BATCH_ROWS.min(rows - start));
+                writer.write(&part).map_err(io_error)?;
+            }
             writer.finish().map_err(io_error)
         }));
     }

@@ -34,6 +34,10 @@ use std::f64::consts::{PI, TAU};
 /// anchor costs a sine, a cosine and an exponential, which 63 steps in 64 save.
 pub const ANCHOR_EVERY: usize = 64;
 
+/// From this many samples on, a series is sampled on two threads (below it, starting a
+/// thread costs more than it saves).
+pub const PARALLEL_FROM: usize = 100_000;
+
 /// The free motion of a system from its initial state.
 #[derive(Debug, Clone)]
 pub struct FreeMotion {
@@ -83,6 +87,17 @@ pub struct Series {
     pub velocity: Vec<f64>,
     /// ẍ(t), m/s².
     pub acceleration: Vec<f64>,
+}
+
+impl Series {
+    fn as_slices(&mut self) -> [&mut [f64]; 4] {
+        [
+            &mut self.time,
+            &mut self.displacement,
+            &mut self.velocity,
+            &mut self.acceleration,
+        ]
+    }
 }
 
 impl Sdof {
@@ -313,12 +328,53 @@ impl FreeMotion {
     /// phase ωd·t rounded). Non-oscillating motion is evaluated per point.
     pub fn sample(&self, duration: f64, points: usize) -> Result<Series, SolverError> {
         self.check_window(duration)?;
+        // Zeroed by the allocator (fresh pages, no pass over them), then filled in place: by
+        // two threads for a long series, each its half from an anchor on, so that the result
+        // is the same bits either way.
         let mut s = Series {
-            time: Vec::with_capacity(points),
-            displacement: Vec::with_capacity(points),
-            velocity: Vec::with_capacity(points),
-            acceleration: Vec::with_capacity(points),
+            time: vec![0.0; points],
+            displacement: vec![0.0; points],
+            velocity: vec![0.0; points],
+            acceleration: vec![0.0; points],
         };
+        let half = (points / 2).next_multiple_of(ANCHOR_EVERY);
+        if points < PARALLEL_FROM || half >= points {
+            self.fill(duration, points, 0, s.as_slices());
+        } else {
+            let [t, x, v, a] = s.as_slices();
+            let (t, t2) = t.split_at_mut(half);
+            let (x, x2) = x.split_at_mut(half);
+            let (v, v2) = v.split_at_mut(half);
+            let (a, a2) = a.split_at_mut(half);
+            // A scoped thread of this request's own: the request's cost gate (a heavy slot)
+            // bounds how many run at once. It does not see the request's cancellation (a
+            // thread-local token), so it finishes its half (a few milliseconds) regardless.
+            std::thread::scope(|scope| {
+                scope.spawn(|| self.fill(duration, points, half, [t2, x2, v2, a2]));
+                self.fill(duration, points, 0, [t, x, v, a]);
+            });
+        }
+        let all_finite = s
+            .displacement
+            .iter()
+            .chain(&s.velocity)
+            .chain(&s.acceleration)
+            .all(|v| v.is_finite());
+        if !all_finite {
+            return Err(SolverError::Overflow {
+                param: Param::Request("samples/duration"),
+                detail: "the motion exceeds the range of a double within the window; \
+                         shorten samples.duration or reduce the initial conditions"
+                    .to_string(),
+            });
+        }
+        Ok(s)
+    }
+
+    /// Samples `from`, `from + 1`, … of `points` on [0, `duration`] into `out` (time,
+    /// displacement, velocity, acceleration), `from` being a multiple of [`ANCHOR_EVERY`].
+    fn fill(&self, duration: f64, points: usize, from: usize, out: [&mut [f64]; 4]) {
+        let [time, xs, vs, accs] = out;
         let h = if points > 1 {
             duration / (points - 1) as f64
         } else {
@@ -335,13 +391,15 @@ impl FreeMotion {
         // The basis as a complex number c + i·sn (E = c, F = sn/ωd), at the instant
         // reached + lost: the last anchor plus the steps since, summed without rounding.
         let (mut c, mut sn, mut reached, mut lost) = (0.0, 0.0, 0.0, 0.0);
-        for i in 0..points {
+        let rows = time.iter_mut().zip(xs).zip(vs).zip(accs);
+        for (k, (((t_out, x_out), v_out), a_out)) in rows.enumerate() {
+            let i = from + k;
             if super::cancel::requested_at(i) {
                 break;
             }
             let t = super::grid::time(duration, i, points);
             let st = match rotation {
-                Some((rc, rs, wd)) if i % ANCHOR_EVERY != 0 && i + 1 != points => {
+                Some((rc, rs, wd)) if !i.is_multiple_of(ANCHOR_EVERY) && i + 1 != points => {
                     (c, sn) = (c * rc - sn * rs, c * rs + sn * rc);
                     let err;
                     (reached, err) = two_sum(reached, h);
@@ -366,26 +424,11 @@ impl FreeMotion {
                 }
                 None => self.state(t),
             };
-            s.time.push(t);
-            s.displacement.push(st.displacement);
-            s.velocity.push(st.velocity);
-            s.acceleration.push(st.acceleration);
+            *t_out = t;
+            *x_out = st.displacement;
+            *v_out = st.velocity;
+            *a_out = st.acceleration;
         }
-        let all_finite = s
-            .displacement
-            .iter()
-            .chain(&s.velocity)
-            .chain(&s.acceleration)
-            .all(|v| v.is_finite());
-        if !all_finite {
-            return Err(SolverError::Overflow {
-                param: Param::Request("samples/duration"),
-                detail: "the motion exceeds the range of a double within the window; \
-                         shorten samples.duration or reduce the initial conditions"
-                    .to_string(),
-            });
-        }
-        Ok(s)
     }
 
     /// A window that shows the motion: five damped periods, or five time constants of the
@@ -693,6 +736,23 @@ mod tests {
 mod recurrence {
     use super::super::precise::Hp;
     use super::super::{Damper, Sdof, Spring};
+
+    #[test]
+    fn a_long_series_sampled_on_two_threads_is_the_same_bits_as_on_one() {
+        let sys = Sdof::new(None, Spring::NaturalFrequency(7.0), Damper::Ratio(0.03)).unwrap();
+        let motion = sys.free_motion(1e-3, 0.4).unwrap();
+        for points in [super::PARALLEL_FROM, 150_001, 150_037] {
+            let parallel = motion.sample(3.0, points).unwrap();
+            let mut serial = super::Series {
+                time: vec![f64::NAN; points],
+                displacement: vec![f64::NAN; points],
+                velocity: vec![f64::NAN; points],
+                acceleration: vec![f64::NAN; points],
+            };
+            motion.fill(3.0, points, 0, serial.as_slices());
+            assert!(parallel == serial, "{points} points");
+        }
+    }
 
     #[test]
     fn recurrence_sampling_stays_on_the_closed_form() {
