@@ -82,6 +82,37 @@ fn benches(c: &mut Criterion) {
         })
     });
     group.finish();
+
+    // The 1,000-point forced sweep's shape: five columns, three of them optional numbers.
+    let sweep = Sweep {
+        frequency_hz: (0..1000).map(|i| 0.1 + 0.01 * i as f64).collect(),
+        frequency_ratio: (0..1000).map(|i| (0.1 + 0.01 * i as f64) / 1.59).collect(),
+        amplification: (0..1000)
+            .map(|i| Some(1.0 / (1.0 + i as f64 / 7.0)))
+            .collect(),
+        amplitude: (0..1000)
+            .map(|i| Some(0.01 / (1.0 + i as f64 / 7.0)))
+            .collect(),
+        phase_lag_deg: (0..1000).map(|i| Some(180.0 * i as f64 / 999.0)).collect(),
+    };
+    let mut group = c.benchmark_group("forced_sweep_1000");
+    group.throughput(Throughput::Elements(5_000));
+    group.bench_function("serde_json", |b| {
+        b.iter(|| black_box(serde_json::to_vec(black_box(&sweep)).unwrap().len()))
+    });
+    group.bench_function("answer_writer", |b| {
+        b.iter(|| black_box(json::to_vec(black_box(&sweep), 0).unwrap().len()))
+    });
+    group.finish();
+}
+
+#[derive(Serialize)]
+struct Sweep {
+    frequency_hz: Vec<f64>,
+    frequency_ratio: Vec<f64>,
+    amplification: Vec<Option<f64>>,
+    amplitude: Vec<Option<f64>>,
+    phase_lag_deg: Vec<Option<f64>>,
 }
 
 criterion_group!(json_benches, benches);

@@ -8,16 +8,23 @@
 //!   `series.velocity.17`), not `null`: serde_json would pass an overflow off as "does not
 //!   exist". The check is made as each number is written, so a clean answer costs no second
 //!   walk over its values; the path is built only on the way out of an error.
-//! - **The bytes go into one buffer reserved ahead**, which becomes the response body as it
-//!   is (no growth and copy on the way, no second copy into a body).
+//! - **The bytes go into one buffer sized ahead**, which becomes the response body without
+//!   being copied again. Numbers are formatted eight at a time and then copied, each with two
+//!   overlapping fixed-size moves into the buffer's spare (initialized) room, rather than one
+//!   `memcpy` call per number straight after it is formatted.
 //!
-//! Measured (`cargo bench --bench json`, BENCHMARKS.md): writing a 40,000-number series costs
-//! what formatting its numbers alone costs, within the noise; the formatting is the work.
-//! (Copying each number's bytes with fixed-size moves, and formatting eight before copying
-//! any, were tried against the plain copy here and measured no faster, so the plain copy stays.)
+//! Why the last point: measured through the socket under load (wrk, 32 connections, the
+//! builds alternated twice in one run), the same writer copying each number with
+//! `Vec::extend_from_slice` answered the 1,000-point forced sweep at 6,928 and 7,786 req/s,
+//! against 9,377 and 9,065 for this one and 9,369 and 9,542 for serde_json before it, although
+//! it executes fewer instructions (callgrind: 377.9 M against 384.2 M for 200 sweeps) and
+//! criterion, with its buffers hot in cache, shows no difference. A profile put the loss in
+//! the formatter and the copy right after it (a number's bytes read back before its stores
+//! had drained). So the grouping is kept for what the socket shows, not for the microbenchmark.
 //!
 //! Hand-written rather than a serde_json `Formatter`: a formatter is handed NaN as `write_null`,
-//! the same call as a `None`, so it cannot tell an overflow from an absent value.
+//! the same call as a `None`, so it cannot tell an overflow from an absent value, and it writes
+//! through `io::Write` one small slice at a time.
 
 use serde::ser::{self, Serialize};
 use std::fmt;
@@ -121,60 +128,116 @@ pub fn write_f64_array(out: &mut Buf, values: &[f64]) -> Result<(), usize> {
 /// the first when `first`): the column writer of the large streamed answers, which write a
 /// column in blocks. A non-finite value is refused with its index in `values`.
 pub fn write_f64_elements(out: &mut Buf, values: &[f64], first: bool) -> Result<(), usize> {
-    let mut digits = zmij::Buffer::new();
-    out.bytes.reserve(values.len() * (MAX_NUMBER + 1));
-    for (i, &v) in values.iter().enumerate() {
-        if !v.is_finite() {
-            return Err(i);
+    // Eight numbers are formatted before the first is copied: copying a number straight after
+    // zmij wrote it stalls on its stores not yet being readable (70 % of the copy's time in a
+    // profile); by the time eight are written, the first is.
+    let mut digits: [zmij::Buffer; GROUP] = std::array::from_fn(|_| zmij::Buffer::new());
+    for (g, group) in values.chunks(GROUP).enumerate() {
+        if let Some(i) = group.iter().position(|v| !v.is_finite()) {
+            return Err(g * GROUP + i);
         }
-        if i > 0 || !first {
-            out.byte(b',');
+        let mut text: [&[u8]; GROUP] = [&[]; GROUP];
+        for ((t, d), &v) in text.iter_mut().zip(digits.iter_mut()).zip(group) {
+            *t = d.format_finite(v).as_bytes();
         }
-        out.extend(digits.format_finite(v).as_bytes());
+        out.room(GROUP * (MAX_NUMBER + 1));
+        for (i, t) in text[..group.len()].iter().enumerate() {
+            if g > 0 || i > 0 || !first {
+                out.byte(b',');
+            }
+            out.put(t);
+        }
     }
     Ok(())
 }
 
-/// The longest number zmij writes (`-2.2250738585072014e-308` is 24 bytes), and a comma.
+/// The longest number zmij writes (`-2.2250738585072014e-308` is 24 bytes).
 const MAX_NUMBER: usize = 25;
 
-/// The output buffer: a vector, reserved ahead, that becomes the response body as it is.
+/// An output buffer whose bytes are always initialized up to its capacity, so that a number's
+/// bytes can be copied with fixed-size moves (which may write past its end into the spare
+/// room; `len` marks what is kept).
 pub struct Buf {
     bytes: Vec<u8>,
+    len: usize,
 }
 
 impl Buf {
     /// A buffer with room for `n` bytes.
     pub fn with_capacity(n: usize) -> Buf {
         Buf {
-            bytes: Vec::with_capacity(n),
+            bytes: vec![0; n.max(64)],
+            len: 0,
         }
     }
 
     /// The bytes written so far.
     pub fn len(&self) -> usize {
-        self.bytes.len()
+        self.len
     }
 
     /// Whether nothing has been written.
     pub fn is_empty(&self) -> bool {
-        self.bytes.is_empty()
+        self.len == 0
     }
 
     /// The bytes written, as a vector (no copy).
-    pub fn into_vec(self) -> Vec<u8> {
+    pub fn into_vec(mut self) -> Vec<u8> {
+        self.bytes.truncate(self.len);
         self.bytes
     }
 
-    /// Appends `s`.
+    /// Makes sure `n` more bytes (and 32 of slack for the fixed-size moves) fit.
     #[inline]
-    pub fn extend(&mut self, s: &[u8]) {
-        self.bytes.extend_from_slice(s);
+    fn room(&mut self, n: usize) {
+        let need = self.len + n + 32;
+        if need > self.bytes.len() {
+            self.grow(need);
+        }
+    }
+
+    #[cold]
+    fn grow(&mut self, need: usize) {
+        let size = need.max(self.bytes.len().saturating_mul(2));
+        self.bytes.resize(size, 0);
     }
 
     #[inline]
     fn byte(&mut self, b: u8) {
-        self.bytes.push(b);
+        self.bytes[self.len] = b;
+        self.len += 1;
+    }
+
+    /// Appends `s` (after `room(s.len())`). Short slices, as numbers are, are copied as two
+    /// overlapping fixed-size moves: no call to `memcpy`, whose cost per call is that of the
+    /// formatting here.
+    #[inline]
+    fn put(&mut self, s: &[u8]) {
+        let n = s.len();
+        let dst = &mut self.bytes[self.len..];
+        if (16..=32).contains(&n) {
+            dst[..16].copy_from_slice(&s[..16]);
+            dst[n - 16..n].copy_from_slice(&s[n - 16..]);
+        } else if (8..16).contains(&n) {
+            dst[..8].copy_from_slice(&s[..8]);
+            dst[n - 8..n].copy_from_slice(&s[n - 8..]);
+        } else if (4..8).contains(&n) {
+            dst[..4].copy_from_slice(&s[..4]);
+            dst[n - 4..n].copy_from_slice(&s[n - 4..]);
+        } else if n < 4 {
+            for (d, b) in dst.iter_mut().zip(s) {
+                *d = *b;
+            }
+        } else {
+            dst[..n].copy_from_slice(s);
+        }
+        self.len += n;
+    }
+
+    /// Appends any slice, making room for it.
+    pub fn extend(&mut self, s: &[u8]) {
+        self.room(s.len());
+        self.put(s);
     }
 }
 
@@ -196,36 +259,68 @@ impl std::io::Write for Buf {
     }
 }
 
-/// The serializer: compact JSON into `out`.
+/// The serializer: compact JSON into `out`. Numbers wait in `queue` (with whether a comma goes
+/// before each) and are formatted eight at a time ([`write_f64_elements`] says why); any other
+/// write ([`Writer::raw`]) first writes what waits, so the bytes keep their order.
 struct Writer {
     out: Buf,
+    queue: [(f64, bool); GROUP],
+    queued: usize,
     /// A comma is due before whatever is written next (an element or field after the first).
     comma: bool,
 }
+
+/// How many numbers are formatted before the first is copied.
+const GROUP: usize = 8;
 
 impl Writer {
     fn new(capacity: usize) -> Writer {
         Writer {
             out: Buf::with_capacity(capacity),
+            queue: [(0.0, false); GROUP],
+            queued: 0,
             comma: false,
         }
     }
 
-    /// The buffer, once a comma that is due is written.
+    /// The buffer, once the numbers and the comma that wait are written.
     #[inline]
     fn raw(&mut self) -> &mut Buf {
+        if self.queued > 0 {
+            self.drain();
+        }
         if self.comma {
             self.comma = false;
-            self.out.byte(b',');
+            self.raw().extend(b",");
         }
         &mut self.out
     }
 
-    /// A finite number.
+    /// A finite number, queued.
     #[inline]
     fn number(&mut self, v: f64) {
-        let mut digits = zmij::Buffer::new();
-        self.raw().extend(digits.format_finite(v).as_bytes());
+        self.queue[self.queued] = (v, std::mem::take(&mut self.comma));
+        self.queued += 1;
+        if self.queued == GROUP {
+            self.drain();
+        }
+    }
+
+    fn drain(&mut self) {
+        let queue = &self.queue[..self.queued];
+        let mut digits: [zmij::Buffer; GROUP] = std::array::from_fn(|_| zmij::Buffer::new());
+        let mut text: [&[u8]; GROUP] = [&[]; GROUP];
+        for ((t, d), &(v, _)) in text.iter_mut().zip(digits.iter_mut()).zip(queue) {
+            *t = d.format_finite(v).as_bytes();
+        }
+        self.out.room(GROUP * (MAX_NUMBER + 1));
+        for (t, &(_, comma)) in text.iter().zip(queue) {
+            if comma {
+                self.out.byte(b',');
+            }
+            self.out.put(t);
+        }
+        self.queued = 0;
     }
 
     fn string(&mut self, s: &str) -> Result<(), Failure> {
@@ -238,9 +333,11 @@ impl Writer {
         let plain = name.bytes().all(|b| b >= 0x20 && b != b'"' && b != b'\\');
         if plain {
             let out = self.raw();
+            out.room(name.len() + 3);
             out.byte(b'"');
-            out.extend(name.as_bytes());
-            out.extend(b"\":");
+            out.put(name.as_bytes());
+            out.byte(b'"');
+            out.byte(b':');
             Ok(())
         } else {
             self.string(name)?;
