@@ -1,6 +1,7 @@
 //! Arrow IPC stream answers (`Accept: application/vnd.apache.arrow.stream`, `format=arrow`):
-//! the series or sweep of an analysis as one record batch, what pandas, polars, DuckDB and Spark
-//! read without parsing text.
+//! the series or sweep of an analysis as one record batch (or, from `HEAVY_THRESHOLD` rows on,
+//! streamed in batches of [`STREAMED_BATCH_ROWS`]), what pandas, polars, DuckDB and Spark read
+//! without parsing text.
 //!
 //! The columns are the CSV answer's ([`super::csv::Table`]), by the same names; each field
 //! carries its unit in its metadata (`unit`: `m/s²`, from the name's suffix), and the schema's
