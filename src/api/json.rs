@@ -386,6 +386,28 @@ impl Compound<'_> {
     }
 }
 
+/// Opens a sequence or map (`[` or `{`), inside `{"variant":` for a tuple or struct variant,
+/// to be closed by `close`.
+fn open<'a>(
+    w: &'a mut Writer,
+    variant: Option<&'static str>,
+    opening: &[u8],
+    close: &'static [u8],
+) -> Result<Compound<'a>, Failure> {
+    if let Some(v) = variant {
+        w.raw().extend(b"{");
+        w.name(v)?;
+    }
+    w.raw().extend(opening);
+    Ok(Compound {
+        w,
+        count: 0,
+        key_at: (0, 0),
+        close,
+        variant,
+    })
+}
+
 macro_rules! integers {
     ($($method:ident: $ty:ty),*) => {
         $(fn $method(self, v: $ty) -> Result<(), Failure> { self.integer(v) })*
@@ -485,14 +507,7 @@ impl<'a> ser::Serializer for &'a mut Writer {
         Ok(())
     }
     fn serialize_seq(self, _: Option<usize>) -> Result<Compound<'a>, Failure> {
-        self.raw().extend(b"[");
-        Ok(Compound {
-            w: self,
-            count: 0,
-            key_at: (0, 0),
-            close: b"]",
-            variant: None,
-        })
+        open(self, None, b"[", b"]")
     }
     fn serialize_tuple(self, len: usize) -> Result<Compound<'a>, Failure> {
         self.serialize_seq(Some(len))
@@ -507,26 +522,10 @@ impl<'a> ser::Serializer for &'a mut Writer {
         variant: &'static str,
         _: usize,
     ) -> Result<Compound<'a>, Failure> {
-        self.raw().extend(b"{");
-        self.name(variant)?;
-        self.raw().extend(b"[");
-        Ok(Compound {
-            w: self,
-            count: 0,
-            key_at: (0, 0),
-            close: b"]}",
-            variant: Some(variant),
-        })
+        open(self, Some(variant), b"[", b"]}")
     }
     fn serialize_map(self, _: Option<usize>) -> Result<Compound<'a>, Failure> {
-        self.raw().extend(b"{");
-        Ok(Compound {
-            w: self,
-            count: 0,
-            key_at: (0, 0),
-            close: b"}",
-            variant: None,
-        })
+        open(self, None, b"{", b"}")
     }
     fn serialize_struct(self, _: &'static str, _: usize) -> Result<Compound<'a>, Failure> {
         self.serialize_map(None)
@@ -538,16 +537,7 @@ impl<'a> ser::Serializer for &'a mut Writer {
         variant: &'static str,
         _: usize,
     ) -> Result<Compound<'a>, Failure> {
-        self.raw().extend(b"{");
-        self.name(variant)?;
-        self.raw().extend(b"{");
-        Ok(Compound {
-            w: self,
-            count: 0,
-            key_at: (0, 0),
-            close: b"}}",
-            variant: Some(variant),
-        })
+        open(self, Some(variant), b"{", b"}}")
     }
 }
 
