@@ -10,9 +10,10 @@ WORKDIR /src
 # Dependencies first, so that a change of the sources alone reuses their layer.
 COPY Cargo.toml Cargo.lock ./
 # Stubs for every target the manifest declares (cargo checks that each exists): the binary,
-# the library and the two benchmarks. Only the benchmarks' stubs stay; release builds skip them.
+# the library and each `[[bench]]` (their names read from the manifest, so a new benchmark
+# needs no change here). Only the benchmarks' stubs stay; release builds skip them.
 RUN mkdir src benches && echo 'fn main() {}' > src/main.rs && touch src/lib.rs \
-    && echo 'fn main() {}' > benches/solver.rs && echo 'fn main() {}' > benches/router.rs \
+    && awk -F'"' '/^\[\[bench\]\]/ { getline; print "fn main() {}" > ("benches/" $2 ".rs") }' Cargo.toml \
     && cargo build --release --locked \
     && rm -rf src
 COPY src ./src
