@@ -115,15 +115,6 @@ pub fn to_vec<T: Serialize + ?Sized>(value: &T, floats: usize) -> Result<Vec<u8>
     Ok(w.out.into_vec())
 }
 
-/// Appends `values` to `out` as a JSON array (`[x0,x1,…]`), refusing a non-finite one with its
-/// index.
-pub fn write_f64_array(out: &mut Buf, values: &[f64]) -> Result<(), usize> {
-    out.extend(b"[");
-    write_f64_elements(out, values, true)?;
-    out.extend(b"]");
-    Ok(())
-}
-
 /// Appends `values` as the elements of a JSON array (a comma before each, or before each but
 /// the first when `first`): the column writer of the large streamed answers, which write a
 /// column in blocks. A non-finite value is refused with its index in `values`.
@@ -813,6 +804,14 @@ mod tests {
         let ours = to_vec(value, 0).unwrap();
         let theirs = serde_json::to_vec(value).unwrap();
         (ours, theirs)
+    }
+
+    /// `values` as a JSON array through the column writer.
+    fn write_f64_array(out: &mut Buf, values: &[f64]) -> Result<(), usize> {
+        out.extend(b"[");
+        write_f64_elements(out, values, true)?;
+        out.extend(b"]");
+        Ok(())
     }
 
     #[test]
