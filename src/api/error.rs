@@ -50,7 +50,8 @@ pub struct FieldError {
 pub struct Problem {
     /// A URI reference naming the kind of problem: `/problems/validation-error`,
     /// `/problems/malformed-json`, `/problems/unsupported-media-type`,
-    /// `/problems/payload-too-large`, `/problems/uri-too-long`, `/problems/not-acceptable`,
+    /// `/problems/payload-too-large`, `/problems/uri-too-long`, `/problems/headers-too-large`,
+    /// `/problems/malformed-request`, `/problems/not-acceptable`,
     /// `/problems/not-found`, `/problems/method-not-allowed`,
     /// `/problems/timeout`, `/problems/at-capacity`, `/problems/internal-error`, or
     /// `about:blank` for other HTTP statuses.
@@ -66,7 +67,9 @@ pub struct Problem {
     /// What went wrong in this request, for a person to act on.
     #[schema(example = "1 field of the request is invalid")]
     pub detail: String,
-    /// The request path (of the item's analysis, for a batch item), on every problem.
+    /// The request path (of the item's analysis, for a batch item), on every problem but the
+    /// answer to a request whose head could not be read (`malformed-request`,
+    /// `headers-too-large`, and `uri-too-long` for a target over 65,534 bytes).
     #[serde(skip_serializing_if = "Option::is_none")]
     #[schema(example = "/v1/free-response")]
     pub instance: Option<String>,
@@ -220,6 +223,26 @@ impl ApiError {
             StatusCode::URI_TOO_LONG,
             "uri-too-long",
             "URI too long",
+            detail,
+        )
+    }
+
+    /// 400: the request's head is not HTTP (a request line or header hyper cannot parse).
+    pub fn malformed_request(detail: impl Into<String>) -> Self {
+        ApiError::new(
+            StatusCode::BAD_REQUEST,
+            "malformed-request",
+            "Malformed request",
+            detail,
+        )
+    }
+
+    /// 431: more header fields, or a larger head, than the server reads.
+    pub fn headers_too_large(detail: impl Into<String>) -> Self {
+        ApiError::new(
+            StatusCode::REQUEST_HEADER_FIELDS_TOO_LARGE,
+            "headers-too-large",
+            "Request header fields too large",
             detail,
         )
     }
@@ -480,12 +503,13 @@ pub struct ErrorResponses;
 
 impl utoipa::IntoResponses for ErrorResponses {
     fn responses() -> BTreeMap<String, RefOr<utoipa::openapi::response::Response>> {
-        let cases: [(u16, &str); 9] = [
+        let cases: [(u16, &str); 10] = [
             (
                 400,
                 "Malformed JSON (or nested deeper than 128 levels), or an empty body: `detail`, \
                  `line` and `column` say where; or an HTTP/1.1 request without exactly one \
-                 `Host` header.",
+                 `Host` header; or a request line or header line that is not HTTP \
+                 (`/problems/malformed-request`, and the connection is closed).",
             ),
             (
                 404,
@@ -515,6 +539,11 @@ impl utoipa::IntoResponses for ErrorResponses {
                 "Validation failed: `errors` has one entry per invalid field, each with a JSON \
                  Pointer into the request; or the solver refused the case (no steady state, \
                  overflow), with the field that causes it.",
+            ),
+            (
+                431,
+                "More than 100 header fields, or a request head over about 400 KiB \
+                 (`/problems/headers-too-large`); the connection is closed.",
             ),
             (
                 500,

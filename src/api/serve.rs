@@ -25,6 +25,8 @@
 //! in flight or not) to hyper's connections; the parts are hyper's own (`hyper-util`'s
 //! HTTP/1 and HTTP/2 connection builder).
 
+use super::error::{ApiError, PROBLEM_JSON};
+use super::query::MAX_QUERY_BYTES;
 use axum::Router;
 use axum::body::Body;
 use hyper::body::Incoming;
@@ -292,32 +294,148 @@ impl http_body::Body for Guarded {
     }
 }
 
-/// The socket, noting when bytes move and when a write waits on the client.
+/// The most header fields a request may carry (hyper's default, set here so that the 431's
+/// detail states it).
+const MAX_HEADERS: usize = 100;
+
+/// The largest request head read, bytes (hyper's default, set here so that the 431's detail
+/// states it).
+const MAX_HEAD_BYTES: usize = 8192 + 4096 * 100;
+
+/// The longest request target hyper reads, bytes (its `MAX_URI_LEN`, which it does not let a
+/// server change).
+const MAX_TARGET_BYTES: usize = 65_534;
+
+/// The socket, noting when bytes move and when a write waits on the client, and answering with
+/// a problem where hyper would answer a request it cannot parse with an empty body.
 struct Tracked {
     inner: TcpStream,
     conn: Arc<Conn>,
+    /// The problem being written in place of hyper's empty answer.
+    rewrite: Option<Rewrite>,
+}
+
+/// A problem response written in place of hyper's answer to a head it cannot parse.
+///
+/// hyper answers a request line or header it cannot parse (400), a target over 65,534 bytes
+/// (414) and too many or too large headers (431) itself, before any service sees the request,
+/// with an empty body and no hook to change it. Such an answer is the only thing hyper writes
+/// on a connection with no request in flight, so it is recognised there, by its status line and
+/// its empty body, and replaced by the same problem+json every other error has.
+struct Rewrite {
+    /// The response: head and body.
+    bytes: Vec<u8>,
+    /// How many of its bytes are written.
+    written: usize,
+    /// How many bytes of hyper's answer it replaces: reported written once it all is.
+    replaces: usize,
+}
+
+impl Rewrite {
+    /// The problem for hyper's answer `head`, if that is what `head` is.
+    fn of(head: &[u8]) -> Option<Rewrite> {
+        let text = std::str::from_utf8(head).ok()?;
+        let status = text.strip_prefix("HTTP/1.1 ")?.get(..4)?;
+        let empty = text.ends_with("\r\n\r\n")
+            && text.contains("\r\ncontent-length: 0\r\n")
+            && !text.contains("\r\ncontent-type:");
+        if !empty {
+            return None;
+        }
+        let error = match status {
+            "400 " => ApiError::malformed_request(
+                "the request's head is not HTTP/1.1: its request line (method, target, version) \
+                 or one of its header lines cannot be parsed",
+            ),
+            "414 " => ApiError::uri_too_long(format!(
+                "the request target is over {MAX_TARGET_BYTES} bytes, the most the server reads; \
+                 a GET's query string is read up to {MAX_QUERY_BYTES} bytes: POST the request \
+                 as JSON instead"
+            )),
+            "431 " => ApiError::headers_too_large(format!(
+                "the request has more than {MAX_HEADERS} header fields, or a head larger than \
+                 the server reads (about {} KiB)",
+                MAX_HEAD_BYTES / 1024
+            )),
+            _ => return None,
+        };
+        let body = serde_json::to_vec(error.problem()).ok()?;
+        let date = text
+            .split("\r\n")
+            .find(|line| line.starts_with("date: "))
+            .map_or(String::new(), |line| format!("{line}\r\n"));
+        let status = error.status();
+        let mut bytes = format!(
+            "HTTP/1.1 {} {}\r\ncontent-type: {PROBLEM_JSON}\r\nx-content-type-options: nosniff\r\n\
+             connection: close\r\ncontent-length: {}\r\n{date}\r\n",
+            status.as_u16(),
+            status.canonical_reason().unwrap_or(""),
+            body.len()
+        )
+        .into_bytes();
+        bytes.extend_from_slice(&body);
+        Some(Rewrite {
+            bytes,
+            written: 0,
+            replaces: head.len(),
+        })
+    }
+}
+
+/// Notes a write's outcome for the watchdog.
+fn note_write(conn: &Conn, result: &Poll<std::io::Result<usize>>) {
+    match result {
+        Poll::Ready(Ok(n)) if *n > 0 => {
+            conn.last_io.store(now_ms(), Ordering::Release);
+            conn.write_blocked_since.store(0, Ordering::Release);
+        }
+        Poll::Pending => {
+            // The watchdog may be asleep on a later deadline: woken once per stall.
+            let first = conn
+                .write_blocked_since
+                .compare_exchange(0, now_ms(), Ordering::AcqRel, Ordering::Acquire)
+                .is_ok();
+            if first {
+                conn.wake.notify_one();
+            }
+        }
+        _ => {}
+    }
 }
 
 impl Tracked {
-    fn wrote(&self, result: &Poll<std::io::Result<usize>>) {
-        match result {
-            Poll::Ready(Ok(n)) if *n > 0 => {
-                self.conn.last_io.store(now_ms(), Ordering::Release);
-                self.conn.write_blocked_since.store(0, Ordering::Release);
+    /// Writes the problem that replaces hyper's answer to a head it cannot parse, if `first`
+    /// (the first bytes hyper is writing) is that answer, or if one is being written: `None`
+    /// otherwise, for the bytes to go out as they are.
+    fn poll_rewrite(
+        &mut self,
+        cx: &mut Context<'_>,
+        first: &[u8],
+    ) -> Option<Poll<std::io::Result<usize>>> {
+        if self.rewrite.is_none() {
+            if self.conn.busy() {
+                return None;
             }
-            Poll::Pending => {
-                // The watchdog may be asleep on a later deadline: woken once per stall.
-                let first = self
-                    .conn
-                    .write_blocked_since
-                    .compare_exchange(0, now_ms(), Ordering::AcqRel, Ordering::Acquire)
-                    .is_ok();
-                if first {
-                    self.conn.wake.notify_one();
-                }
-            }
-            _ => {}
+            self.rewrite = Some(Rewrite::of(first)?);
         }
+        let rewrite = self.rewrite.as_mut()?;
+        while rewrite.written < rewrite.bytes.len() {
+            let result =
+                Pin::new(&mut self.inner).poll_write(cx, &rewrite.bytes[rewrite.written..]);
+            note_write(&self.conn, &result);
+            match result {
+                Poll::Ready(Ok(0)) => {
+                    return Some(Poll::Ready(Err(std::io::ErrorKind::WriteZero.into())));
+                }
+                Poll::Ready(Ok(n)) => rewrite.written += n,
+                Poll::Ready(Err(e)) => return Some(Poll::Ready(Err(e))),
+                Poll::Pending => return Some(Poll::Pending),
+            }
+        }
+        let replaces = rewrite.replaces;
+        self.rewrite = None;
+        tracing::debug!("answered a request hyper could not parse with a problem");
+        Some(Poll::Ready(Ok(replaces)))
     }
 }
 
@@ -351,8 +469,11 @@ impl AsyncWrite for Tracked {
         cx: &mut Context<'_>,
         buf: &[u8],
     ) -> Poll<std::io::Result<usize>> {
+        if let Some(rewritten) = self.poll_rewrite(cx, buf) {
+            return rewritten;
+        }
         let result = Pin::new(&mut self.inner).poll_write(cx, buf);
-        self.wrote(&result);
+        note_write(&self.conn, &result);
         result
     }
 
@@ -361,8 +482,15 @@ impl AsyncWrite for Tracked {
         cx: &mut Context<'_>,
         bufs: &[std::io::IoSlice<'_>],
     ) -> Poll<std::io::Result<usize>> {
+        let first = bufs
+            .iter()
+            .find(|b| !b.is_empty())
+            .map_or(&[][..], |b| &b[..]);
+        if let Some(rewritten) = self.poll_rewrite(cx, first) {
+            return rewritten;
+        }
         let result = Pin::new(&mut self.inner).poll_write_vectored(cx, bufs);
-        self.wrote(&result);
+        note_write(&self.conn, &result);
         result
     }
 
@@ -533,6 +661,7 @@ async fn serve_connection(
     let io = TokioIo::new(Tracked {
         inner: tcp,
         conn: conn.clone(),
+        rewrite: None,
     });
     let service = {
         let conn = conn.clone();
@@ -553,7 +682,11 @@ async fn serve_connection(
             }
         })
     };
-    let builder = Builder::new(TokioExecutor::new());
+    let mut builder = Builder::new(TokioExecutor::new());
+    builder
+        .http1()
+        .max_headers(MAX_HEADERS)
+        .max_buf_size(MAX_HEAD_BYTES);
     let mut served = std::pin::pin!(builder.serve_connection_with_upgrades(io, service));
     let mut draining = *stop.borrow();
     if draining {

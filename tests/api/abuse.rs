@@ -445,6 +445,92 @@ async fn invented_methods_share_one_metrics_label() {
     );
 }
 
+/// The head of a raw answer, lower-cased, and its header named `name`.
+fn header_of<'a>(answer: &'a str, name: &str) -> Option<&'a str> {
+    let head = answer.split_once("\r\n\r\n").map_or(answer, |(h, _)| h);
+    head.split("\r\n").skip(1).find_map(|line| {
+        let (n, v) = line.split_once(':')?;
+        n.eq_ignore_ascii_case(name).then(|| v.trim())
+    })
+}
+
+/// hyper answers these itself, before the router sees them, with an empty body: each must
+/// still be a problem naming what was wrong, and the connection closed after it.
+#[tokio::test]
+async fn requests_hyper_cannot_parse_get_problems_not_empty_answers() {
+    let app = spawn_app().await;
+    let long_target = format!(
+        "GET /v1/free-response?{} HTTP/1.1\r\nHost: x\r\n\r\n",
+        "a".repeat(70_000)
+    );
+    let many_headers = format!(
+        "GET /health HTTP/1.1\r\nHost: x\r\n{}\r\n",
+        (0..150)
+            .map(|i| format!("X-{i}: 1\r\n"))
+            .collect::<String>()
+    );
+    let cases: [(&[u8], u16, &str, &str); 4] = [
+        (
+            long_target.as_bytes(),
+            414,
+            "/problems/uri-too-long",
+            "POST",
+        ),
+        (
+            many_headers.as_bytes(),
+            431,
+            "/problems/headers-too-large",
+            "100 header fields",
+        ),
+        (
+            b"GE T /health HTTP/1.1\r\n\r\n",
+            400,
+            "/problems/malformed-request",
+            "request line",
+        ),
+        (
+            b"GET /health HTTP/1.1\r\nHost: x\r\nBad Header\r\n\r\n",
+            400,
+            "/problems/malformed-request",
+            "header",
+        ),
+    ];
+    for (request, status, kind, hint) in cases {
+        let answer = raw(&app, request).await;
+        assert_eq!(status_of(&answer), status, "{answer}");
+        assert_eq!(
+            header_of(&answer, "content-type"),
+            Some("application/problem+json"),
+            "{answer}"
+        );
+        let body = answer.split_once("\r\n\r\n").map_or("", |(_, b)| b);
+        assert_eq!(
+            header_of(&answer, "content-length").and_then(|n| n.parse().ok()),
+            Some(body.len()),
+            "{answer}"
+        );
+        let problem = body_of(&answer);
+        assert_eq!(problem["type"], kind, "{answer}");
+        assert_eq!(problem["status"], status, "{answer}");
+        let detail = problem["detail"].as_str().unwrap_or("");
+        assert!(detail.contains(hint), "{answer}");
+    }
+    // After a request answered in full on the same connection, too: the rewrite is keyed to
+    // what hyper writes when no request is in flight, not to the connection's first bytes.
+    let answer = raw(
+        &app,
+        b"GET /health HTTP/1.1\r\nHost: x\r\n\r\nGET /health HTTP/1.1\r\nBad Header\r\n\r\n",
+    )
+    .await;
+    let (first, second) = answer
+        .split_once("HTTP/1.1 400")
+        .expect("a 400 after the 200");
+    assert!(first.starts_with("HTTP/1.1 200"), "{answer}");
+    assert!(second.contains("/problems/malformed-request"), "{answer}");
+    // And the server is as it was.
+    health_ok(&app).await;
+}
+
 #[tokio::test]
 async fn a_declared_length_over_the_limit_is_413_at_once_without_100_continue() {
     let app = spawn_app().await;
