@@ -69,6 +69,24 @@ pub trait Analysis: Send + Sync + 'static {
     fn json(answer: Self::Answer, _slot: Slot) -> Result<Response, ApiError> {
         super::json_response(&answer)
     }
+    /// The answer as an Arrow IPC stream: its [`Self::table`], the scalars in the schema's
+    /// metadata (an analysis may stream a long series it samples as it sends it instead).
+    fn arrow(answer: Self::Answer, slot: Slot, stream_from: usize) -> Result<Response, ApiError> {
+        arrow_of_table::<Self>(answer, slot, stream_from)
+    }
+}
+
+/// [`Analysis::arrow`] from the table.
+pub fn arrow_of_table<A: Analysis + ?Sized>(
+    answer: A::Answer,
+    slot: Slot,
+    stream_from: usize,
+) -> Result<Response, ApiError> {
+    let scalars = super::arrow::scalars(&answer);
+    A::table(answer).map_or_else(
+        || Err(super::csv::nothing_to_show(Format::Arrow, A::NO_TABLE)),
+        |t| super::arrow::response(t, scalars, slot, stream_from),
+    )
 }
 
 /// Answers an analysis's request, given as the JSON value of its body.
@@ -108,13 +126,7 @@ pub async fn answer<A: Analysis>(body: Value, mut ctx: Ctx) -> Result<Response, 
             Format::Csv => {
                 A::table(answer).map_or_else(|| Err(none()), |t| t.response(slot, stream_from))
             }
-            Format::Arrow => {
-                let scalars = super::arrow::scalars(&answer);
-                A::table(answer).map_or_else(
-                    || Err(none()),
-                    |t| super::arrow::response(t, scalars, slot, stream_from),
-                )
-            }
+            Format::Arrow => A::arrow(answer, slot, stream_from),
         }
     })
     .await

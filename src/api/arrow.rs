@@ -11,7 +11,7 @@
 use super::csv::{Cells, Table};
 use super::error::ApiError;
 use super::format::ARROW_STREAM;
-use super::{Slot, stream_body};
+use super::{ChunkSink, Slot, stream_body};
 use arrow_array::{ArrayRef, Float64Array, RecordBatch, StringArray};
 use arrow_schema::{DataType, Field, Schema};
 use axum::http::{HeaderValue, header};
@@ -287,10 +287,10 @@ impl serde::Serializer for NoSequences {
 pub const STREAMED_BATCH_ROWS: usize = 65_536;
 
 /// The table as an Arrow IPC stream answer: written in memory when it has fewer than
-/// `stream_from` rows, else written through the streaming sink as it is encoded (64 KiB
-/// chunks, sent while the rest is written: no 32 MB buffer for a 1,000,000-row answer, no
-/// wait for its last byte before its first is sent). The batch is built, and so checked,
-/// before anything is sent.
+/// `stream_from` rows, else sent as it is encoded (the columns' values handed to hyper without
+/// a copy, batch by batch, while the rest is encoded: no 32 MB buffer for a 1,000,000-row
+/// answer, no wait for its last byte before its first is sent). The batch is built, and so
+/// checked, before anything is sent.
 pub fn response(
     table: Table,
     metadata: HashMap<String, String>,
@@ -305,12 +305,7 @@ pub fn response(
             Cells::Optional(v) => (DataType::Float64, Arc::new(Float64Array::from(v))),
             Cells::Words(v) => (DataType::Utf8, Arc::new(StringArray::from(v))),
         };
-        let nullable = array.null_count() > 0;
-        let mut field = Field::new(*name, data_type, nullable);
-        if let Some(unit) = unit_of(name) {
-            field = field.with_metadata(HashMap::from([("unit".to_string(), unit.to_string())]));
-        }
-        fields.push(field);
+        fields.push(field(name, data_type, array.null_count() > 0));
         arrays.push(array);
     }
     let schema = Arc::new(Schema::new_with_metadata(fields, metadata));
@@ -320,18 +315,15 @@ pub fn response(
     })?;
     if batch.num_rows() >= stream_from {
         return Ok(stream_body(slot, ARROW_STREAM, move |out| {
-            let mut writer =
-                arrow_ipc::writer::StreamWriter::try_new(out, &schema).map_err(io_error)?;
-            // In record batches of STREAMED_BATCH_ROWS (zero-copy slices): the writer copies
-            // a batch whole into one message before writing it, so one 32 MB batch meant a
-            // 32 MB buffer of fresh pages and a wait before the first byte; a 2 MB message
-            // stays in cache and the first goes out at once.
+            // In record batches of STREAMED_BATCH_ROWS (zero-copy slices), so that the first
+            // goes out at once and a reader can start on it.
+            let mut encoder = Encoder::new(&schema)?;
             let rows = batch.num_rows();
             for start in (0..rows).step_by(STREAMED_BATCH_ROWS) {
                 let part = batch.slice(start, STREAMED_BATCH_ROWS.min(rows - start));
-                writer.write(&part).map_err(io_error)?;
+                encoder.send(out, &part)?;
             }
-            writer.finish().map_err(io_error)
+            encoder.finish(out)
         }));
     }
     let mut bytes = Vec::new();
@@ -349,6 +341,89 @@ pub fn response(
         bytes,
     )
         .into_response())
+}
+
+/// A column's field: its name, type and unit (in the field's metadata).
+fn field(name: &str, data_type: DataType, nullable: bool) -> Field {
+    let field = Field::new(name, data_type, nullable);
+    match unit_of(name) {
+        Some(unit) => field.with_metadata(HashMap::from([("unit".to_string(), unit.to_string())])),
+        None => field,
+    }
+}
+
+/// The IPC stream's messages, sent as they are encoded.
+///
+/// The encoder gives each message as Arrow buffers: the columns' own values (slices of the
+/// answer's vectors) between the framing it writes. Those are handed to hyper as they are, so
+/// that a column's bytes are copied once, by the kernel, on their way to the socket.
+struct Encoder(arrow_ipc::writer::StreamEncoder);
+
+impl Encoder {
+    fn new(schema: &Schema) -> std::io::Result<Encoder> {
+        arrow_ipc::writer::StreamEncoder::try_new(schema)
+            .map(Encoder)
+            .map_err(io_error)
+    }
+
+    /// Sends one record batch (the schema before the first).
+    fn send(&mut self, out: &mut ChunkSink, batch: &RecordBatch) -> std::io::Result<()> {
+        for buffer in self.0.encode(batch).map_err(io_error)? {
+            out.put(axum::body::Bytes::from_owner(buffer))?;
+        }
+        Ok(())
+    }
+
+    /// Sends the end of the stream.
+    fn finish(self, out: &mut ChunkSink) -> std::io::Result<()> {
+        for buffer in self.0.finish().map_err(io_error)? {
+            out.put(axum::body::Bytes::from_owner(buffer))?;
+        }
+        Ok(())
+    }
+}
+
+/// A long series as an Arrow IPC stream sampled as it is sent: `sample(from, len)` gives the
+/// columns (of `header`, all numbers) of rows `from..from + len`, or `None` if a value is not
+/// finite; called for one record batch of [`STREAMED_BATCH_ROWS`] at a time while the
+/// previous ones go out. For a series known beforehand to be finite: its first byte goes out
+/// after one batch is sampled, not all of them, and each batch's buffers come from the
+/// allocator's cache rather than 32 MB of new pages. A non-finite value met all the same
+/// stops the stream (an error logged; the client sees a truncated body), since the status
+/// has been sent.
+pub fn sampled_response<F>(
+    header: &[&'static str],
+    metadata: HashMap<String, String>,
+    rows: usize,
+    mut sample: F,
+    slot: Slot,
+) -> Response
+where
+    F: FnMut(usize, usize) -> Option<Vec<Vec<f64>>> + Send + 'static,
+{
+    let fields: Vec<Field> = header
+        .iter()
+        .map(|name| field(name, DataType::Float64, false))
+        .collect();
+    let schema = Arc::new(Schema::new_with_metadata(fields, metadata));
+    stream_body(slot, ARROW_STREAM, move |out| {
+        let mut encoder = Encoder::new(&schema)?;
+        for from in (0..rows).step_by(STREAMED_BATCH_ROWS) {
+            let Some(columns) = sample(from, STREAMED_BATCH_ROWS.min(rows - from)) else {
+                tracing::error!(from, "a series bounded beforehand has a non-finite value");
+                return Err(std::io::Error::other(
+                    "a non-finite value in a sampled series",
+                ));
+            };
+            let arrays: Vec<ArrayRef> = columns
+                .into_iter()
+                .map(|c| Arc::new(Float64Array::from(c)) as ArrayRef)
+                .collect();
+            let batch = RecordBatch::try_new(schema.clone(), arrays).map_err(io_error)?;
+            encoder.send(out, &batch)?;
+        }
+        encoder.finish(out)
+    })
 }
 
 /// An Arrow error met while streaming: the stream stops (the client sees a truncated body).

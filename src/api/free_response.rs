@@ -4,12 +4,13 @@ use super::Ctx;
 use super::analysis::{self, Analysis};
 use super::csv::{Cells, Table};
 use super::error::{ApiError, ErrorResponses};
+use super::format::Format;
 use super::input::{JsonBody, Qty, Reader, pointer, present, schema_fields};
 use super::plot::{Figure, short, system_caption, time_history};
 use super::system::{Accept, Properties, SystemInput, read_initial, read_system_input};
 use super::{Slot, json, json_error, json_response_sized, stream_json};
 use crate::solver::Sdof;
-use crate::solver::free::Series;
+use crate::solver::free::{FreeMotion, Series};
 use crate::units::Dimension;
 use axum::response::Response;
 use serde::Serialize;
@@ -92,6 +93,9 @@ pub struct FreeResponseRequest {
     /// From how many points the answer is streamed.
     #[schema(ignore)]
     pub stream_from: usize,
+    /// Whether the answer is wanted as Arrow (a long series is then sampled as it is sent).
+    #[schema(ignore)]
+    pub as_arrow: bool,
 }
 
 /// Dry friction: give `force`, or `coefficient` with `normal_force` (F = μ·N); for a torsional
@@ -222,6 +226,33 @@ pub struct FreePlot {
     pub friction: Option<f64>,
     /// From how many samples the JSON and the CSV are streamed.
     pub stream_from: usize,
+    /// A long series asked for as Arrow, not sampled yet: sampled batch by batch as it is
+    /// sent ([`super::arrow::sampled_response`]). Only then; any other answer is sampled
+    /// before it is written (the series empty until then).
+    pub later: Option<Later>,
+}
+
+/// A series to be sampled as it is sent: the motion, bounded beforehand on its window.
+#[derive(Debug, Clone)]
+pub struct Later {
+    motion: FreeMotion,
+    duration: f64,
+    points: usize,
+}
+
+impl FreeResponseResponse {
+    /// The answer with its series sampled, if it was left for later (never, but for Arrow).
+    fn sampled(mut self) -> Result<FreeResponseResponse, ApiError> {
+        if let Some(Later {
+            motion,
+            duration,
+            points,
+        }) = self.plot.later.take()
+        {
+            self.series = motion.sample(duration, points)?.into();
+        }
+        Ok(self)
+    }
 }
 
 /// Response of `POST /v1/free-response`.
@@ -292,6 +323,7 @@ impl Analysis for FreeResponse {
             samples: SamplesInput::of((duration, points)),
             friction,
             stream_from: ctx.limits.heavy_threshold as usize,
+            as_arrow: ctx.format == Format::Arrow,
         })
     }
 
@@ -313,14 +345,16 @@ impl Analysis for FreeResponse {
             samples,
             friction,
             stream_from,
+            as_arrow,
         } = request;
         let (x0, v0) = (initial.displacement, initial.velocity);
         let (duration, points) = (samples.duration, samples.points);
         let friction = friction.map(|f| f.value);
-        let plot = FreePlot {
+        let mut plot = FreePlot {
             sys: sys.clone(),
             friction,
             stream_from,
+            later: None,
         };
         let first_order =
             (sys.wn2() == 0.0 && sys.decay_rate() != 0.0).then(|| 0.5 / sys.decay_rate());
@@ -329,8 +363,19 @@ impl Analysis for FreeResponse {
             return with_friction(plot, x0, v0, f, duration, points);
         }
         let duration = duration.unwrap_or_else(|| motion.default_duration());
-        // Sampled in full first: an overflow is a 422 before a byte of the answer is sent.
-        let series = motion.sample(duration, points)?;
+        let series = if as_arrow && points >= stream_from && motion.bounded_on(duration) {
+            // Finite throughout, as bounded beforehand: sampled as it is sent.
+            motion.check_window(duration)?;
+            plot.later = Some(Later {
+                motion: motion.clone(),
+                duration,
+                points,
+            });
+            Series::default()
+        } else {
+            // Sampled in full first: an overflow is a 422 before a byte of the answer is sent.
+            motion.sample(duration, points)?
+        };
         let peak = motion.peak(duration);
         let (amplitude, phase) = motion.amplitude_phase().unzip();
         Ok(FreeResponseResponse {
@@ -351,6 +396,7 @@ impl Analysis for FreeResponse {
     }
 
     fn json(answer: FreeResponseResponse, slot: Slot) -> Result<Response, ApiError> {
+        let answer = answer.sampled()?;
         let points = answer.series.time_s.len();
         if points < answer.plot.stream_from {
             return json_response_sized(&answer, 4 * points);
@@ -366,7 +412,33 @@ impl Analysis for FreeResponse {
         ))
     }
 
+    fn arrow(
+        mut answer: FreeResponseResponse,
+        slot: Slot,
+        stream_from: usize,
+    ) -> Result<Response, ApiError> {
+        let Some(later) = answer.plot.later.take() else {
+            return analysis::arrow_of_table::<Self>(answer, slot, stream_from);
+        };
+        let header = series_header(&answer.plot.sys);
+        let scalars = super::arrow::scalars(&answer);
+        let Later {
+            motion,
+            duration,
+            points,
+        } = later;
+        let sample = move |from, len| {
+            let s = motion.sample_part(duration, points, from, len).ok()?;
+            Some(vec![s.time, s.displacement, s.velocity, s.acceleration])
+        };
+        Ok(super::arrow::sampled_response(
+            &header, scalars, points, sample, slot,
+        ))
+    }
+
     fn table(answer: FreeResponseResponse) -> Option<Table> {
+        // An Arrow answer's series is the only one left for later, and it is not tabled.
+        let answer = answer.sampled().ok()?;
         let s = answer.series;
         Some(Table {
             header: series_header(&answer.plot.sys),

@@ -793,15 +793,26 @@ impl ChunkSink {
             return Ok(());
         }
         let chunk = std::mem::replace(&mut self.buf, json::Buf::with_capacity(CHUNK + 64));
-        self.send(chunk.into_vec())
+        self.send(chunk.into_vec().into())
     }
 
-    fn send(&self, bytes: Vec<u8>) -> std::io::Result<()> {
+    fn send(&self, bytes: axum::body::Bytes) -> std::io::Result<()> {
         let Some(tx) = &self.tx else {
             return Ok(());
         };
-        tx.blocking_send(Ok(bytes.into()))
+        tx.blocking_send(Ok(bytes))
             .map_err(|_| std::io::Error::new(std::io::ErrorKind::BrokenPipe, "client gone"))
+    }
+
+    /// Sends `bytes` after what is buffered: from [`CHUNK`] bytes on (an Arrow column's values)
+    /// as a chunk of its own, handed to hyper without a copy; smaller ones (an Arrow message's
+    /// framing and padding) gathered into the current chunk.
+    pub fn put(&mut self, bytes: axum::body::Bytes) -> std::io::Result<()> {
+        if self.tx.is_none() || bytes.len() < CHUNK {
+            return std::io::Write::write_all(self, &bytes);
+        }
+        self.flush_chunk()?;
+        self.send(bytes)
     }
 
     /// Writes `values` as a JSON array (serde_json's number format, [`json`]). A column of a
@@ -856,7 +867,7 @@ impl ChunkSink {
                         .recv()
                         .map_err(|_| std::io::Error::other("a formatting thread stopped"))?
                 };
-                self.send(bytes.map_err(non_finite)?)?;
+                self.send(bytes.map_err(non_finite)?.into())?;
             }
             Ok::<(), std::io::Error>(())
         })?;

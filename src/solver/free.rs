@@ -137,6 +137,16 @@ impl Sdof {
     }
 }
 
+/// A sampled value out of the range of a double.
+fn overflow_within() -> SolverError {
+    SolverError::Overflow {
+        param: Param::Request("samples/duration"),
+        detail: "the motion exceeds the range of a double within the window; \
+                 shorten samples.duration or reduce the initial conditions"
+            .to_string(),
+    }
+}
+
 /// s + h as a sum and its rounding error, exactly (Knuth's two-sum).
 fn two_sum(s: f64, h: f64) -> (f64, f64) {
     let sum = s + h;
@@ -338,8 +348,8 @@ impl FreeMotion {
             acceleration: vec![0.0; points],
         };
         let half = (points / 2).next_multiple_of(ANCHOR_EVERY);
-        if points < PARALLEL_FROM || half >= points {
-            self.fill(duration, points, 0, s.as_slices());
+        let all_finite = if points < PARALLEL_FROM || half >= points {
+            self.fill(duration, points, 0, s.as_slices())
         } else {
             let [t, x, v, a] = s.as_slices();
             let (t, t2) = t.split_at_mut(half);
@@ -350,31 +360,87 @@ impl FreeMotion {
             // bounds how many run at once. It does not see the request's cancellation (a
             // thread-local token), so it finishes its half (a few milliseconds) regardless.
             std::thread::scope(|scope| {
-                scope.spawn(|| self.fill(duration, points, half, [t2, x2, v2, a2]));
-                self.fill(duration, points, 0, [t, x, v, a]);
-            });
-        }
-        let all_finite = s
-            .displacement
-            .iter()
-            .chain(&s.velocity)
-            .chain(&s.acceleration)
-            .all(|v| v.is_finite());
+                let second = scope.spawn(|| self.fill(duration, points, half, [t2, x2, v2, a2]));
+                let first = self.fill(duration, points, 0, [t, x, v, a]);
+                // A panic of the helper is the request's (a 500), not an overflow.
+                first
+                    & second
+                        .join()
+                        .unwrap_or_else(|p| std::panic::resume_unwind(p))
+            })
+        };
         if !all_finite {
-            return Err(SolverError::Overflow {
-                param: Param::Request("samples/duration"),
-                detail: "the motion exceeds the range of a double within the window; \
-                         shorten samples.duration or reduce the initial conditions"
-                    .to_string(),
-            });
+            return Err(overflow_within());
+        }
+        Ok(s)
+    }
+
+    /// Whether every sample of x, ẋ and ẍ on [0, `duration`] is certainly finite, with a margin
+    /// of 2²⁰ below the largest double: then a series can be sampled part by part while it is
+    /// sent, with no overflow to find after the first part has gone. `false` when the bound
+    /// itself is out of range (the series is then sampled whole and checked, as
+    /// [`Self::sample`] does).
+    ///
+    /// The bound: with E = e^(−at)·C(t) and F = e^(−at)·S(t) (the module docs),
+    /// |E| ≤ M and |F| ≤ M·L on [0, T], where M = e^(max(0, g·T)) for the largest exponent
+    /// rate g (−a when oscillating, s_hi otherwise) and L = min(T, 1/ωd) (oscillating:
+    /// |sin(ωd·t)|/ωd ≤ min(t, 1/ωd)) or min(T, 1/β) (sinh(βt)/β ≤ t·cosh(βt), and
+    /// (e^(s_hi·t) − e^(s_lo·t))/(2β) ≤ M/β). Hence |x| ≤ M·(|x0| + L·|v0 + a·x0|),
+    /// |ẋ| ≤ M·(|v0| + L·|a·v0 + ωn²·x0|) and |ẍ| ≤ 2|a|·max|ẋ| + |ωn²|·max|x|. The sampled
+    /// values stay within 1e-12 of the envelope (the accuracy test), far inside the margin.
+    pub fn bounded_on(&self, duration: f64) -> bool {
+        const LIMIT: f64 = f64::MAX / 1_048_576.0;
+        let (x, v, acc) = self.bounds(duration);
+        // NaN and infinity compare false: out of range.
+        x < LIMIT && v < LIMIT && acc < LIMIT
+    }
+
+    /// Bounds on |x|, |ẋ| and |ẍ| over [0, `duration`] (see [`Self::bounded_on`]).
+    fn bounds(&self, duration: f64) -> (f64, f64, f64) {
+        let (rate, inverse) = match self.kind {
+            Kind::Oscillatory { wd } => (-self.a, 1.0 / wd.abs()),
+            // abs: β of a critically damped system may be −0, and 1/−0 is −∞.
+            Kind::Real { beta, s_hi, .. } => (s_hi, 1.0 / beta.abs()),
+        };
+        let m = (rate * duration).max(0.0).exp();
+        let l = duration.min(inverse);
+        let x = m * (self.x0.abs() + l * (self.v0 + self.a * self.x0).abs());
+        let v = m * (self.v0.abs() + l * (self.a * self.v0 + self.wn2 * self.x0).abs());
+        let acc = 2.0 * self.a.abs() * v + self.wn2.abs() * x;
+        (x, v, acc)
+    }
+
+    /// Samples `len` of the `points` samples on [0, `duration`], from the `from`-th on: the
+    /// same values, bit for bit, as [`Self::sample`] gives there when `from` is a multiple of
+    /// [`ANCHOR_EVERY`] (each part starts from an anchor). Refused, as by
+    /// [`Self::sample`], if a value is not finite (never, on a window the motion is
+    /// [`Self::bounded_on`]).
+    pub fn sample_part(
+        &self,
+        duration: f64,
+        points: usize,
+        from: usize,
+        len: usize,
+    ) -> Result<Series, SolverError> {
+        let len = len.min(points.saturating_sub(from));
+        let mut s = Series {
+            time: vec![0.0; len],
+            displacement: vec![0.0; len],
+            velocity: vec![0.0; len],
+            acceleration: vec![0.0; len],
+        };
+        if !self.fill(duration, points, from, s.as_slices()) {
+            return Err(overflow_within());
         }
         Ok(s)
     }
 
     /// Samples `from`, `from + 1`, … of `points` on [0, `duration`] into `out` (time,
-    /// displacement, velocity, acceleration), `from` being a multiple of [`ANCHOR_EVERY`].
-    fn fill(&self, duration: f64, points: usize, from: usize, out: [&mut [f64]; 4]) {
+    /// displacement, velocity, acceleration), the first from the closed form (an anchor).
+    /// Whether every value written is finite (checked as it is written, while in registers).
+    fn fill(&self, duration: f64, points: usize, from: usize, out: [&mut [f64]; 4]) -> bool {
         let [time, xs, vs, accs] = out;
+        let mut finite = true;
         let h = if points > 1 {
             duration / (points - 1) as f64
         } else {
@@ -399,7 +465,9 @@ impl FreeMotion {
             }
             let t = super::grid::time(duration, i, points);
             let st = match rotation {
-                Some((rc, rs, wd)) if !i.is_multiple_of(ANCHOR_EVERY) && i + 1 != points => {
+                Some((rc, rs, wd))
+                    if k > 0 && !i.is_multiple_of(ANCHOR_EVERY) && i + 1 != points =>
+                {
                     (c, sn) = (c * rc - sn * rs, c * rs + sn * rc);
                     let err;
                     (reached, err) = two_sum(reached, h);
@@ -424,11 +492,14 @@ impl FreeMotion {
                 }
                 None => self.state(t),
             };
+            finite &=
+                st.displacement.is_finite() & st.velocity.is_finite() & st.acceleration.is_finite();
             *t_out = t;
             *x_out = st.displacement;
             *v_out = st.velocity;
             *a_out = st.acceleration;
         }
+        finite
     }
 
     /// A window that shows the motion: five damped periods, or five time constants of the
@@ -737,6 +808,95 @@ mod recurrence {
     use super::super::precise::Hp;
     use super::super::{Damper, Sdof, Spring};
 
+    /// The regimes, each near its edges: undamped, light, ζ = 1 ± 1e-9 and exactly 1,
+    /// overdamped, negative damping, negative stiffness.
+    fn regimes() -> Vec<Sdof> {
+        let modal = |wn: f64, z: f64| {
+            Sdof::new(None, Spring::NaturalFrequency(wn), Damper::Ratio(z)).unwrap()
+        };
+        let mut all: Vec<Sdof> = [0.0, 0.03, 1.0 - 1e-9, 1.0, 1.0 + 1e-9, 2.5, -0.01]
+            .into_iter()
+            .map(|z| modal(7.0, z))
+            .collect();
+        all.push(
+            Sdof::new(
+                Some(2.0),
+                Spring::Stiffness(-50.0),
+                Damper::Coefficient(1.0),
+            )
+            .unwrap(),
+        );
+        all
+    }
+
+    #[test]
+    fn a_series_sampled_in_parts_is_the_same_bits_as_whole() {
+        for sys in regimes() {
+            let motion = sys.free_motion(1e-3, 0.4).unwrap();
+            let points = 150_037;
+            let whole = motion.sample(3.0, points).unwrap();
+            let mut parts = super::Series::default();
+            for from in (0..points).step_by(65_536) {
+                let p = motion.sample_part(3.0, points, from, 65_536).unwrap();
+                parts.time.extend(p.time);
+                parts.displacement.extend(p.displacement);
+                parts.velocity.extend(p.velocity);
+                parts.acceleration.extend(p.acceleration);
+            }
+            assert!(whole == parts, "{sys:?}");
+            // A part from any sample on starts from the closed form there.
+            let odd = motion.sample_part(3.0, points, 1000, 10).unwrap();
+            for (j, x) in odd.displacement.iter().enumerate() {
+                let want = whole.displacement[1000 + j];
+                assert!((x - want).abs() <= 1e-13 * 1e-3, "{sys:?}: {x} vs {want}");
+            }
+            // A part past the end is empty, one over it is cut.
+            let part = |from| motion.sample_part(3.0, points, from, 10).unwrap();
+            assert!(part(points).time.is_empty());
+            assert_eq!(part(points - 3).time.len(), 3);
+        }
+    }
+
+    #[test]
+    fn the_a_priori_bound_holds_over_every_sample_and_refuses_what_could_overflow() {
+        for sys in regimes() {
+            for (x0, v0) in [(1e-3, 0.4), (1.0, 0.0), (0.0, -3.0), (-2e-7, 1e-5)] {
+                let motion = sys.free_motion(x0, v0).unwrap();
+                for duration in [0.01, 3.0, 40.0] {
+                    let Ok(s) = motion.sample(duration, 20_001) else {
+                        continue;
+                    };
+                    let (bx, bv, ba) = motion.bounds(duration);
+                    let max = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                    let slack = 1.0 + 1e-9;
+                    assert!(
+                        max(&s.displacement) <= bx * slack,
+                        "{sys:?} x {x0} {v0} {duration}: {} > {bx}",
+                        max(&s.displacement)
+                    );
+                    assert!(
+                        max(&s.velocity) <= bv * slack,
+                        "{sys:?} v {x0} {v0} {duration}"
+                    );
+                    assert!(
+                        max(&s.acceleration) <= ba * slack,
+                        "{sys:?} a {x0} {v0} {duration}"
+                    );
+                    // Ordinary motions are bounded, whatever their regime.
+                    if duration <= 3.0 {
+                        assert!(motion.bounded_on(duration), "{sys:?} {x0} {v0} {duration}");
+                    }
+                }
+            }
+        }
+        // Near the top of the range, or growing out of it: sampled whole and checked instead.
+        let growing = Sdof::new(None, Spring::NaturalFrequency(7.0), Damper::Ratio(-0.5)).unwrap();
+        assert!(!growing.free_motion(1.0, 0.0).unwrap().bounded_on(200.0));
+        let light = Sdof::new(None, Spring::NaturalFrequency(7.0), Damper::Ratio(0.03)).unwrap();
+        assert!(!light.free_motion(1e305, 0.0).unwrap().bounded_on(1.0));
+        assert!(light.free_motion(1e200, 0.0).unwrap().bounded_on(1.0));
+    }
+
     #[test]
     fn a_long_series_sampled_on_two_threads_is_the_same_bits_as_on_one() {
         let sys = Sdof::new(None, Spring::NaturalFrequency(7.0), Damper::Ratio(0.03)).unwrap();
@@ -749,7 +909,7 @@ mod recurrence {
                 velocity: vec![f64::NAN; points],
                 acceleration: vec![f64::NAN; points],
             };
-            motion.fill(3.0, points, 0, serial.as_slices());
+            assert!(motion.fill(3.0, points, 0, serial.as_slices()));
             assert!(parallel == serial, "{points} points");
         }
     }

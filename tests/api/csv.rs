@@ -151,17 +151,75 @@ async fn csv_of_an_answer_without_a_table_is_406_problem() {
 /// ulp off, and `scripts/arrow-check.py` compares with the JSON through Python's), units in the
 /// fields' metadata, the scalars in the schema's; negotiated by `Accept` as by `format`;
 /// refused (406) for an analysis with no table. Both a small answer (written whole) and one
-/// past the heavy threshold (streamed as it is encoded, in chunks).
+/// past the heavy threshold (streamed as it is encoded, in record batches, the columns' values
+/// sent without a copy), in one batch and in several.
 #[tokio::test]
 async fn a_series_as_an_arrow_stream_is_its_json() {
     let app = crate::helpers::spawn_app().await;
-    for points in [1001, 30_001] {
+    // 150,001 rows: three record batches, the last one short (its buffers padded).
+    for points in [1001, 30_001, 150_001] {
         arrow_matches_csv(&app, points).await;
     }
     let none = app
         .get("/v1/damping-conversions?damping_ratio=0.05&format=arrow")
         .await;
     none.assert_problem(406);
+}
+
+/// A long series whose range cannot be bounded beforehand (a motion near the top of the range
+/// of a double) is sampled whole and checked, as for JSON, rather than as it is sent: its
+/// Arrow answer is still its CSV's, and one that overflows is the same 422 as JSON's.
+#[tokio::test]
+async fn an_arrow_series_near_the_range_of_a_double_is_checked_before_it_is_sent() {
+    use arrow_array::Float64Array;
+    let app = crate::helpers::spawn_app().await;
+    let query = |x0: &str| {
+        format!(
+            "/v1/free-response?system.natural_frequency=3&system.damping_ratio=0.02\
+             &initial.displacement={x0}&samples.points=30001"
+        )
+    };
+    // ẍ reaches about 3.6e302: finite, but past the a-priori bound's margin.
+    let near = query("1e300");
+    let csv = app.get(&format!("{near}&format=csv")).await;
+    assert_eq!(csv.status, 200, "{}", csv.text);
+    let want: Vec<f64> = csv
+        .text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(3).unwrap().parse().unwrap())
+        .collect();
+    let arrow = app
+        .client
+        .get(format!("{}{near}&format=arrow", app.base))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(arrow.status(), 200);
+    let bytes = arrow.bytes().await.unwrap();
+    let reader =
+        arrow_ipc::reader::StreamReader::try_new(std::io::Cursor::new(bytes.to_vec()), None)
+            .unwrap();
+    let got: Vec<f64> = reader
+        .flat_map(|b| {
+            let b = b.unwrap();
+            let c = b.column_by_name("acceleration_m_s2").unwrap().clone();
+            c.as_any()
+                .downcast_ref::<Float64Array>()
+                .unwrap()
+                .values()
+                .to_vec()
+        })
+        .collect();
+    assert_eq!(got, want);
+    assert!(got.iter().any(|a| a.abs() > 1e302));
+    // ẍ past the largest double: refused before a byte is sent, whatever the format.
+    let over = query("1e306");
+    let json = app.get(&over).await;
+    json.assert_problem(422);
+    let arrow = app.get(&format!("{over}&format=arrow")).await;
+    arrow.assert_problem(422);
+    assert_eq!(arrow.body["errors"], json.body["errors"]);
 }
 
 async fn arrow_matches_csv(app: &crate::helpers::TestApp, points: usize) {
@@ -202,9 +260,14 @@ async fn arrow_matches_csv(app: &crate::helpers::TestApp, points: usize) {
                 .unwrap();
         let schema = reader.schema();
         let batches: Vec<_> = reader.map(|b| b.unwrap()).collect();
-        assert_eq!(batches.len(), 1);
-        let batch = &batches[0];
-        assert_eq!(batch.num_rows(), points);
+        // Streamed answers (from the heavy threshold, 20,000 rows) come in batches of 65,536.
+        let expected_batches = if points < 20_000 {
+            1
+        } else {
+            points.div_ceil(65_536)
+        };
+        assert_eq!(batches.len(), expected_batches);
+        assert_eq!(batches.iter().map(|b| b.num_rows()).sum::<usize>(), points);
         for (j, (column, unit)) in [
             ("time_s", "s"),
             ("displacement_m", "m"),
@@ -214,14 +277,16 @@ async fn arrow_matches_csv(app: &crate::helpers::TestApp, points: usize) {
         .into_iter()
         .enumerate()
         {
-            let values = batch
-                .column_by_name(column)
-                .unwrap()
-                .as_any()
-                .downcast_ref::<Float64Array>()
-                .unwrap();
+            let values: Vec<f64> = batches
+                .iter()
+                .flat_map(|batch| {
+                    let column = batch.column_by_name(column).unwrap();
+                    let column = column.as_any().downcast_ref::<Float64Array>().unwrap();
+                    column.values().to_vec()
+                })
+                .collect();
             let want: Vec<f64> = rows.iter().map(|r| r[j]).collect();
-            assert_eq!(values.values().to_vec(), want, "{column}");
+            assert_eq!(values, want, "{column}");
             assert_eq!(
                 schema.field_with_name(column).unwrap().metadata()["unit"],
                 unit
