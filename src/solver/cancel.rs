@@ -61,6 +61,20 @@ pub fn requested() -> bool {
     CURRENT.with(|c| c.borrow().as_ref().is_some_and(Token::is_set))
 }
 
+/// This thread's token, if it runs inside a [`scope`]: for a helper thread of the same
+/// computation to run inside it too.
+pub fn current() -> Option<Token> {
+    CURRENT.with(|c| c.borrow().clone())
+}
+
+/// Runs `work` inside `token`'s scope, or outside any if there is none.
+pub fn within<R>(token: Option<&Token>, work: impl FnOnce() -> R) -> R {
+    match token {
+        Some(token) => scope(token, work),
+        None => work(),
+    }
+}
+
 /// `requested()`, looked at only every [`CHECK_EVERY`] steps of a loop over `step`.
 #[inline]
 pub fn requested_at(step: usize) -> bool {
@@ -83,5 +97,24 @@ mod tests {
             assert!(!requested_at(1));
         });
         assert!(!requested(), "restored after the scope");
+    }
+
+    #[test]
+    fn a_helper_thread_sees_the_token_it_is_given() {
+        let token = Token::new();
+        scope(&token, || {
+            let inherited = current();
+            token.set();
+            let seen = std::thread::scope(|s| {
+                s.spawn(|| within(inherited.as_ref(), requested))
+                    .join()
+                    .unwrap_or(false)
+            });
+            assert!(seen);
+            // Without the token handed over, a new thread sees none.
+            let bare = std::thread::scope(|s| s.spawn(requested).join().unwrap_or(true));
+            assert!(!bare);
+        });
+        assert!(current().is_none());
     }
 }

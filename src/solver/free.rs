@@ -357,10 +357,15 @@ impl FreeMotion {
             let (v, v2) = v.split_at_mut(half);
             let (a, a2) = a.split_at_mut(half);
             // A scoped thread of this request's own: the request's cost gate (a heavy slot)
-            // bounds how many run at once. It does not see the request's cancellation (a
-            // thread-local token), so it finishes its half (a few milliseconds) regardless.
+            // bounds how many run at once. It runs inside the request's cancellation token,
+            // as this thread does, and stops with it.
+            let token = super::cancel::current();
             std::thread::scope(|scope| {
-                let second = scope.spawn(|| self.fill(duration, points, half, [t2, x2, v2, a2]));
+                let second = scope.spawn(|| {
+                    super::cancel::within(token.as_ref(), || {
+                        self.fill(duration, points, half, [t2, x2, v2, a2])
+                    })
+                });
                 let first = self.fill(duration, points, 0, [t, x, v, a]);
                 // A panic of the helper is the request's (a 500), not an overflow.
                 first
@@ -895,6 +900,22 @@ mod recurrence {
         let light = Sdof::new(None, Spring::NaturalFrequency(7.0), Damper::Ratio(0.03)).unwrap();
         assert!(!light.free_motion(1e305, 0.0).unwrap().bounded_on(1.0));
         assert!(light.free_motion(1e200, 0.0).unwrap().bounded_on(1.0));
+    }
+
+    #[test]
+    fn both_threads_of_a_long_series_stop_when_the_request_is_cancelled() {
+        let sys = Sdof::new(None, Spring::NaturalFrequency(7.0), Damper::Ratio(0.03)).unwrap();
+        let motion = sys.free_motion(1e-3, 0.4).unwrap();
+        let token = super::super::cancel::Token::new();
+        token.set();
+        let points = 400_000;
+        let s = super::super::cancel::scope(&token, || motion.sample(3.0, points)).unwrap();
+        // Each half stops at its first look at the token (every CHECK_EVERY samples): what
+        // follows is left as allocated, zero. The second half starts at time 1.5 s, x ≠ 0.
+        let half = points / 2;
+        let untouched = |from: usize| s.time[from..].iter().take(half / 2).all(|t| *t == 0.0);
+        assert!(untouched(super::super::cancel::CHECK_EVERY));
+        assert!(untouched(half + super::super::cancel::CHECK_EVERY));
     }
 
     #[test]
