@@ -348,12 +348,28 @@ pub fn natural_frequency_of(r: &mut Reader, sys: &Sdof) -> Option<f64> {
 /// Records an error when the system is torsional and the analysis is not made for it.
 pub fn require_translational(r: &mut Reader, sys: &Sdof, analysis: &str) {
     if sys.is_torsional() {
+        let (last, rest) = TORSIONAL_ANALYSES
+            .split_last()
+            .map_or(("", &[][..]), |(l, r)| (*l, r));
         r.error(
             "/system/moment_of_inertia",
-            format!("{analysis} is for translational systems (mass, stiffness, damping); torsional systems are analysed by free-response, transient-response, forced-response and stability"),
+            format!(
+                "{analysis} is for translational systems (mass, stiffness, damping); torsional \
+                 systems are analysed by {} and {last}",
+                rest.join(", ")
+            ),
         );
     }
 }
+
+/// The analyses that take a torsional system; the others that take a system refuse one,
+/// naming these (a test holds each to it).
+pub const TORSIONAL_ANALYSES: [&str; 4] = [
+    "free-response",
+    "transient-response",
+    "forced-response",
+    "stability",
+];
 
 fn read_spring(
     r: &mut Reader,

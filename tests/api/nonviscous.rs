@@ -252,3 +252,71 @@ async fn torsional_systems_take_torques_and_answer_in_angles() {
         force_on_rotor.text
     );
 }
+
+/// Each analysis that takes only translational systems refuses a torsional one at
+/// `/system/moment_of_inertia`, naming the analyses that take it; and each one it names does.
+#[tokio::test]
+async fn a_torsional_system_is_refused_naming_the_analyses_that_take_one() {
+    let app = spawn_app().await;
+    let sys = json!({"moment_of_inertia": "2 kg*m^2", "torsional_stiffness": "800 N*m/rad", "damping_ratio": 0.05});
+    let mut named: Option<Vec<String>> = None;
+    let undamped = json!({"moment_of_inertia": "2 kg*m^2", "torsional_stiffness": "800 N*m/rad"});
+    for (analysis, body) in [
+        (
+            "damping-conversions",
+            json!({"damping_ratio": 0.05, "system": undamped}),
+        ),
+        ("balancing-limit", json!({"system": sys})),
+        ("base-excitation", json!({"system": sys})),
+        (
+            "random-vibration",
+            json!({"system": sys, "psd": {"frequencies": [20, 2000], "values": [0.01, 0.01]}}),
+        ),
+        ("rotating-imbalance", json!({"system": sys})),
+        ("impact", json!({"system": sys})),
+        ("root-locus", json!({"system": sys})),
+    ] {
+        let a = app.post(&format!("/v1/{analysis}"), body).await;
+        a.assert_problem(422);
+        let errors = a.field_errors();
+        let detail = errors
+            .iter()
+            .find(|(p, _)| p == "/system/moment_of_inertia")
+            .map(|(_, d)| d.clone())
+            .unwrap_or_else(|| panic!("{analysis}: {}", a.text));
+        assert!(detail.starts_with(analysis), "{detail}");
+        let list = detail
+            .split_once("analysed by ")
+            .map(|(_, l)| l)
+            .unwrap_or_else(|| panic!("{detail}"));
+        let names: Vec<String> = list
+            .replace(" and ", ", ")
+            .split(", ")
+            .map(str::to_string)
+            .collect();
+        assert!(named.as_ref().is_none_or(|n| *n == names), "{detail}");
+        named = Some(names);
+    }
+    let named = named.unwrap_or_default();
+    let body = |analysis: &str| match analysis {
+        "free-response" => json!({"system": sys, "initial": {"displacement": "2 deg"}}),
+        "transient-response" => {
+            json!({"system": sys, "excitation": {"type": "step", "force": "40 N*m"}})
+        }
+        "forced-response" => {
+            json!({"system": sys, "force": {"amplitude": "40 N*m", "frequency": "20 rad/s"}})
+        }
+        "stability" => json!({"system": sys}),
+        other => panic!("the refusal names {other}, which this test has no request for"),
+    };
+    assert_eq!(named.len(), 4, "{named:?}");
+    for analysis in &named {
+        let a = app.post(&format!("/v1/{analysis}"), body(analysis)).await;
+        assert_eq!(a.status, 200, "{analysis}: {}", a.text);
+        assert_eq!(
+            a.body["properties"]["moment_of_inertia"], 2.0,
+            "{analysis}: {}",
+            a.text
+        );
+    }
+}
