@@ -161,6 +161,31 @@ async def half_sent(port, stop):
     return f"{len(held)} half-sent connections opened"
 
 
+async def large_heads(port, stop):
+    # Each connection sends a 400 KB head, slowly finished (never): held until the header-read
+    # timeout, or refused (431) once past the head limit.
+    held, refused = [], 0
+    pad = b"GET /health HTTP/1.1\r\nHost: x\r\nX-Pad: " + b"a" * 400_000
+    for _ in range(2000):
+        try:
+            r, w = await asyncio.open_connection(HOST, port)
+            w.write(pad)
+            await asyncio.wait_for(w.drain(), 2)
+            held.append((r, w))
+        except (OSError, asyncio.TimeoutError):
+            refused += 1
+    await asyncio.sleep(1)
+    answered = 0
+    for r, w in held:
+        try:
+            if (await asyncio.wait_for(r.read(64), 0.05)).startswith(b"HTTP/1.1 431"):
+                answered += 1
+        except (OSError, asyncio.TimeoutError):
+            pass
+        w.close()
+    return f"{len(held)} sent whole, {answered} of them answered 431; {refused} cut off"
+
+
 async def sweeps(port, stop):
     body = {"system": {"mass": 1, "stiffness": 100}, "force": {"amplitude": 1},
             "sweep": {"from": 0.1, "to": 10, "points": 100000}}
@@ -198,6 +223,7 @@ SCENARIOS = [
     ("4 batches of 100 x 190,000 points", batch_amplification),
     ("2 clients never reading 1M points", never_read),
     ("15,000 half-sent requests", half_sent),
+    ("2,000 heads of 400 KB", large_heads),
     ("32 concurrent 100,000-point sweeps", sweeps),
     ("3,000 invented methods", methods),
     ("10 GB declared body; trickled body", big_declared_and_trickle),

@@ -69,7 +69,7 @@ pub struct Problem {
     pub detail: String,
     /// The request path (of the item's analysis, for a batch item), on every problem but the
     /// answer to a request whose head could not be read (`malformed-request`,
-    /// `headers-too-large`, and `uri-too-long` for a target over 65,534 bytes).
+    /// `headers-too-large`).
     #[serde(skip_serializing_if = "Option::is_none")]
     #[schema(example = "/v1/free-response")]
     pub instance: Option<String>,
@@ -542,8 +542,8 @@ impl utoipa::IntoResponses for ErrorResponses {
             ),
             (
                 431,
-                "More than 100 header fields, or a request head over about 400 KiB \
-                 (`/problems/headers-too-large`); the connection is closed.",
+                "More than 100 header fields, or a request head (request line and headers) over \
+                 32 KiB (`/problems/headers-too-large`); the connection is closed.",
             ),
             (
                 500,

@@ -445,7 +445,7 @@ pub fn document_get(spec: &mut Value) {
             map.insert(
                 "414".into(),
                 serde_json::json!({
-                    "description": format!("The query string is longer than {MAX_QUERY_BYTES} bytes (or the whole target longer than 65,534, the most the server reads); POST the request instead."),
+                    "description": format!("The query string is longer than {MAX_QUERY_BYTES} bytes; POST the request instead."),
                     "content": {PROBLEM_JSON: {"schema": {"$ref": "#/components/schemas/Problem"}}}
                 }),
             );

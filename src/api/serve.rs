@@ -298,13 +298,16 @@ impl http_body::Body for Guarded {
 /// detail states it).
 const MAX_HEADERS: usize = 100;
 
-/// The largest request head read, bytes (hyper's default, set here so that the 431's detail
-/// states it).
-const MAX_HEAD_BYTES: usize = 8192 + 4096 * 100;
-
-/// The longest request target hyper reads, bytes (its `MAX_URI_LEN`, which it does not let a
-/// server change).
-const MAX_TARGET_BYTES: usize = 65_534;
+/// The largest request head read, bytes: the request line and headers, buffered until the
+/// head is complete. Room for a GET's longest query ([`MAX_QUERY_BYTES`], 16 KiB) and 16 KiB
+/// of headers. hyper's default, 408 KiB, let 4,096 connections that each send a large head
+/// slowly (within the header-read timeout) hold 1.6 GB, past the 1 GiB the deployment gives
+/// the service (measured: 300 connections, +118 MB). hyper looks at the limit when a read
+/// leaves the head incomplete, so a head that arrives in one piece may pass it by one read
+/// (a 40 KB one does); one held open is refused past it (300 connections holding 30 KB heads:
+/// +11 MB; sending 400 KB: refused, +1 MB). hyper's own limit on the target alone, 65,534
+/// bytes, is beyond it.
+const MAX_HEAD_BYTES: usize = 32 * 1024;
 
 /// The socket, noting when bytes move and when a write waits on the client, and answering with
 /// a problem where hyper would answer a request it cannot parse with an empty body.
@@ -317,9 +320,9 @@ struct Tracked {
 
 /// A problem response written in place of hyper's answer to a head it cannot parse.
 ///
-/// hyper answers a request line or header it cannot parse (400), a target over 65,534 bytes
-/// (414) and too many or too large headers (431) itself, before any service sees the request,
-/// with an empty body and no hook to change it. Such an answer is the only thing hyper writes
+/// hyper answers a request line or header it cannot parse (400) and a head with too many or
+/// too large headers (431) itself, before any service sees the request, with an empty body
+/// and no hook to change it. Such an answer is the only thing hyper writes
 /// on a connection with no request in flight, so it is recognised there, by its status line and
 /// its empty body, and replaced by the same problem+json every other error has.
 struct Rewrite {
@@ -347,15 +350,12 @@ impl Rewrite {
                 "the request's head is not HTTP/1.1: its request line (method, target, version) \
                  or one of its header lines cannot be parsed",
             ),
-            "414 " => ApiError::uri_too_long(format!(
-                "the request target is over {MAX_TARGET_BYTES} bytes, the most the server reads; \
-                 a GET's query string is read up to {MAX_QUERY_BYTES} bytes: POST the request \
-                 as JSON instead"
-            )),
             "431 " => ApiError::headers_too_large(format!(
-                "the request has more than {MAX_HEADERS} header fields, or a head larger than \
-                 the server reads (about {} KiB)",
-                MAX_HEAD_BYTES / 1024
+                "the request has more than {MAX_HEADERS} header fields, or a head (request line \
+                 and headers) over {} KiB, the most the server reads; a GET's query string is \
+                 read up to {} KiB: POST a long request as JSON instead",
+                MAX_HEAD_BYTES / 1024,
+                MAX_QUERY_BYTES / 1024
             )),
             _ => return None,
         };

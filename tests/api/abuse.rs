@@ -469,12 +469,22 @@ async fn requests_hyper_cannot_parse_get_problems_not_empty_answers() {
             .map(|i| format!("X-{i}: 1\r\n"))
             .collect::<String>()
     );
-    let cases: [(&[u8], u16, &str, &str); 4] = [
+    let big_header = format!(
+        "GET /health HTTP/1.1\r\nHost: x\r\nX-Pad: {}\r\n\r\n",
+        "b".repeat(100_000)
+    );
+    let cases: [(&[u8], u16, &str, &str); 5] = [
         (
             long_target.as_bytes(),
-            414,
-            "/problems/uri-too-long",
+            431,
+            "/problems/headers-too-large",
             "POST",
+        ),
+        (
+            big_header.as_bytes(),
+            431,
+            "/problems/headers-too-large",
+            "32 KiB",
         ),
         (
             many_headers.as_bytes(),
@@ -527,6 +537,18 @@ async fn requests_hyper_cannot_parse_get_problems_not_empty_answers() {
         .expect("a 400 after the 200");
     assert!(first.starts_with("HTTP/1.1 200"), "{answer}");
     assert!(second.contains("/problems/malformed-request"), "{answer}");
+    // A query over the 16 KiB a GET reads, in a head the server reads whole: the route's 414.
+    let long_query = format!(
+        "GET /v1/free-response?{} HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n",
+        "a".repeat(20_000)
+    );
+    let answer = raw(&app, long_query.as_bytes()).await;
+    assert_eq!(status_of(&answer), 414, "{answer}");
+    assert_eq!(
+        body_of(&answer)["instance"],
+        "/v1/free-response",
+        "{answer}"
+    );
     // And the server is as it was.
     health_ok(&app).await;
 }
