@@ -337,6 +337,11 @@ struct Rewrite {
 impl Rewrite {
     /// The problem for hyper's answer `head`, if that is what `head` is.
     fn of(head: &[u8]) -> Option<Rewrite> {
+        // hyper's answer is a status line and two headers: anything else (an HTTP/2 frame, a
+        // body) is passed over at its first bytes.
+        if !head.starts_with(b"HTTP/1.1 4") || head.len() > 512 {
+            return None;
+        }
         let text = std::str::from_utf8(head).ok()?;
         let status = text.strip_prefix("HTTP/1.1 ")?.get(..4)?;
         let empty = text.ends_with("\r\n\r\n")

@@ -823,14 +823,10 @@ mod recurrence {
             .into_iter()
             .map(|z| modal(7.0, z))
             .collect();
-        all.push(
-            Sdof::new(
-                Some(2.0),
-                Spring::Stiffness(-50.0),
-                Damper::Coefficient(1.0),
-            )
-            .unwrap(),
-        );
+        // Negative stiffness; no stiffness, damped (ωn = 0); a bare mass (x = x0 + v0·t).
+        for (k, c) in [(-50.0, 1.0), (0.0, 1.0), (0.0, 0.0)] {
+            all.push(Sdof::new(Some(2.0), Spring::Stiffness(k), Damper::Coefficient(c)).unwrap());
+        }
         all
     }
 
