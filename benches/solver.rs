@@ -155,7 +155,7 @@ fn plots(c: &mut Criterion) {
 fn spectra(c: &mut Criterion) {
     use vibration_api::solver::grid::octaves;
     use vibration_api::solver::random::{Psd, response};
-    use vibration_api::solver::shock::{Shock, peaks};
+    use vibration_api::solver::shock::{Shock, peaks, spectrum};
     let n = 10_000;
     let dt = 1e-5;
     let times: Vec<f64> = (0..n).map(|i| i as f64 * dt).collect();
@@ -204,6 +204,23 @@ fn spectra(c: &mut Criterion) {
             black_box(total)
         })
     });
+    let omegas: Vec<f64> = frequencies
+        .iter()
+        .map(|f| std::f64::consts::TAU * f)
+        .collect();
+    c.bench_function(
+        "srs_exact_10000_point_table_120_frequencies_two_threads",
+        |b| {
+            b.iter(|| {
+                black_box(
+                    spectrum(&shock, &omegas, zeta)
+                        .iter()
+                        .map(|p| p.maximax())
+                        .sum::<f64>(),
+                )
+            })
+        },
+    );
     let g2 = 9.806_65f64.powi(2);
     let psd = Psd::new(
         &[20.0, 80.0, 350.0, 2000.0],

@@ -353,12 +353,9 @@ impl Analysis for ShockResponseSpectrum {
             pseudo_velocity: Vec::with_capacity(n),
             max_relative_displacement: Vec::with_capacity(n),
         };
-        for (i, &hz) in f.iter().enumerate() {
-            if crate::solver::cancel::requested_at(i) {
-                break;
-            }
-            let w = TAU * hz;
-            let p = shock::peaks(shock, w, request.zeta);
+        let omegas: Vec<f64> = f.iter().map(|hz| TAU * hz).collect();
+        let spectrum = shock::spectrum(shock, &omegas, request.zeta);
+        for ((&hz, &w), p) in f.iter().zip(&omegas).zip(spectrum) {
             s.frequency_hz.push(hz);
             s.maximax.push(p.maximax());
             s.positive_primary.push(p.positive_primary);

@@ -634,10 +634,118 @@ pub fn peaks(shock: &Shock, omega_n: f64, zeta: f64) -> Peaks {
     }
 }
 
+/// Pieces × oscillators from which [`spectrum`] runs on two threads: about 4 ms of work at
+/// some 44 ns per piece and oscillator (BENCHMARKS.md), where a thread's start (tens of µs)
+/// no longer counts.
+pub const PARALLEL_FROM: usize = 100_000;
+
+/// [`peaks`] for each natural frequency of `omegas` (rad/s), in order. From
+/// [`PARALLEL_FROM`] pieces × oscillators on, on two threads, alternate oscillators each (the
+/// cost of an oscillator grows with its frequency, so alternating balances the halves): the
+/// same values either way. The helper thread runs inside the request's cancellation token;
+/// when it is set, both stop and the spectrum is cut short (the caller discards it).
+pub fn spectrum(shock: &Shock, omegas: &[f64], zeta: f64) -> Vec<Peaks> {
+    let run = |from: usize, step: usize| {
+        let mut out = Vec::with_capacity(omegas.len().div_ceil(step));
+        for &w in omegas.iter().skip(from).step_by(step) {
+            if cancel::requested() {
+                break;
+            }
+            out.push(peaks(shock, w, zeta));
+        }
+        out
+    };
+    if omegas.len() < 2 || shock.pieces().saturating_mul(omegas.len()) < PARALLEL_FROM {
+        return run(0, 1);
+    }
+    let (even, odd) = alternate(&run);
+    let mut out = Vec::with_capacity(omegas.len());
+    for i in 0..omegas.len() {
+        let half = if i % 2 == 0 { &even } else { &odd };
+        match half.get(i / 2) {
+            Some(p) => out.push(*p),
+            None => break,
+        }
+    }
+    out
+}
+
+/// `run(0, 2)` here and `run(1, 2)` on a helper thread inside this thread's cancellation
+/// token: the even and the odd oscillators' peaks.
+fn alternate<F>(run: &F) -> (Vec<Peaks>, Vec<Peaks>)
+where
+    F: Fn(usize, usize) -> Vec<Peaks> + Sync,
+{
+    let token = cancel::current();
+    std::thread::scope(|scope| {
+        let odd = scope.spawn(|| cancel::within(token.as_ref(), || run(1, 2)));
+        let even = run(0, 2);
+        // A panic of the helper is the request's (a 500).
+        let odd = odd.join().unwrap_or_else(|p| std::panic::resume_unwind(p));
+        (even, odd)
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use std::f64::consts::TAU;
+
+    #[test]
+    fn a_spectrum_on_two_threads_is_the_spectrum_on_one() {
+        // A 20,000-piece table (a decaying chirp) at 61 frequencies: past PARALLEL_FROM.
+        let dt = 1e-5;
+        let times: Vec<f64> = (0..20_001).map(|i| i as f64 * dt).collect();
+        let acc: Vec<f64> = times
+            .iter()
+            .map(|t| (-40.0 * t).exp() * (TAU * (100.0 + 2e4 * t) * t).sin())
+            .collect();
+        let shock = Shock::table(&times, &acc);
+        let omegas: Vec<f64> = (0..61)
+            .map(|k| TAU * 10.0 * 2f64.powf(k as f64 / 6.0))
+            .collect();
+        assert!(shock.pieces() * omegas.len() >= PARALLEL_FROM);
+        let two = spectrum(&shock, &omegas, 0.05);
+        let one: Vec<Peaks> = omegas.iter().map(|&w| peaks(&shock, w, 0.05)).collect();
+        assert_eq!(two, one);
+        // Below the threshold, one thread; an odd count and a single oscillator too.
+        assert_eq!(spectrum(&shock, &omegas[..3], 0.05), one[..3].to_vec());
+        assert_eq!(spectrum(&shock, &omegas[..1], 0.05), one[..1].to_vec());
+        assert!(spectrum(&shock, &[], 0.05).is_empty());
+    }
+
+    #[test]
+    fn a_cancelled_spectrum_stops_on_both_threads() {
+        let times: Vec<f64> = (0..20_001).map(|i| i as f64 * 1e-5).collect();
+        let acc: Vec<f64> = times.iter().map(|t| (TAU * 300.0 * t).sin()).collect();
+        let shock = Shock::table(&times, &acc);
+        let omegas = vec![TAU * 100.0; 40];
+        let token = cancel::Token::new();
+        token.set();
+        let got = cancel::scope(&token, || spectrum(&shock, &omegas, 0.05));
+        assert!(got.is_empty(), "{} oscillators computed", got.len());
+        // Each half on its own: the helper thread sees the token too.
+        let run = |from: usize, step: usize| {
+            let mut out = Vec::new();
+            for &w in omegas.iter().skip(from).step_by(step) {
+                if cancel::requested() {
+                    break;
+                }
+                out.push(peaks(&shock, w, 0.05));
+            }
+            out
+        };
+        let (even, odd) = cancel::scope(&token, || alternate(&run));
+        assert!(
+            even.is_empty() && odd.is_empty(),
+            "{} and {}",
+            even.len(),
+            odd.len()
+        );
+        // Not cancelled: both halves whole.
+        let (even, odd) = alternate(&run);
+        assert_eq!((even.len(), odd.len()), (20, 20));
+    }
 
     fn rel(a: f64, b: f64) -> f64 {
         (a - b).abs() / b.abs().max(1e-300)
