@@ -583,6 +583,37 @@ fn drive(path: &str, base: &str) {
             .unwrap_or("")
             .contains("text/csv")
     );
+    // The same table from a file, through the file control (DevTools sets its file, as a
+    // person picking it would): read into the table's box, sent and answered alike.
+    let path = std::env::temp_dir().join(format!("playground-{}.csv", std::process::id()));
+    std::fs::write(&path, table.replace("\\n", "\n")).expect("a temporary file");
+    b.eval(
+        "(() => { document.getElementById('csv').value = ''; \
+         document.getElementById('status').textContent = ''; })()",
+    );
+    let document = b.call("DOM.getDocument", json!({}));
+    let node = b.call(
+        "DOM.querySelector",
+        json!({"nodeId": document["root"]["nodeId"], "selector": "#csv-file"}),
+    );
+    b.call(
+        "DOM.setFileInputFiles",
+        json!({"files": [path.to_string_lossy()], "nodeId": node["nodeId"]}),
+    );
+    b.wait_for("document.getElementById('csv').value.startsWith('time [ms],displacement [mm]')");
+    b.eval("document.getElementById('run').click()");
+    b.wait_for("document.getElementById('status').textContent === '200 OK'");
+    let from_file: Value = serde_json::from_str(
+        b.eval("document.getElementById('answer').textContent")
+            .as_str()
+            .unwrap_or("null"),
+    )
+    .expect("the answer shown is JSON");
+    assert_eq!(
+        from_file["natural_frequency_hz"], answer["natural_frequency_hz"],
+        "{from_file}"
+    );
+    let _ = std::fs::remove_file(&path);
     b.eval(
         "(() => { document.getElementById('csv').value = 'time,x\\n0,1\\n0.1,oops\\n'; \
          document.getElementById('run').click(); })()",
