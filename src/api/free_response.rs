@@ -454,7 +454,7 @@ impl Analysis for FreeResponse {
 
 /// About how many half cycles the motion with dry friction `f` takes to stop, at most: the
 /// amplitude (x0² + (v0/ωn)²)^½ falls by 2F/k each half cycle without viscous damping, faster
-/// with it. Capped at [`coulomb::MAX_HALF_CYCLES`], where the solver stops.
+/// with it. Capped at [`crate::solver::coulomb::MAX_HALF_CYCLES`], where the solver stops.
 fn friction_half_cycles(sys: &Sdof, x0: f64, v0: f64, f: f64) -> u64 {
     let cap = crate::solver::coulomb::MAX_HALF_CYCLES as f64;
     let (Some(k), Some(wn)) = (sys.stiffness(), sys.natural_frequency()) else {

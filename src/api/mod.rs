@@ -804,9 +804,9 @@ impl ChunkSink {
             .map_err(|_| std::io::Error::new(std::io::ErrorKind::BrokenPipe, "client gone"))
     }
 
-    /// Sends `bytes` after what is buffered: from [`CHUNK`] bytes on (an Arrow column's values)
-    /// as a chunk of its own, handed to hyper without a copy; smaller ones (an Arrow message's
-    /// framing and padding) gathered into the current chunk.
+    /// Sends `bytes` after what is buffered: from `CHUNK` (64 KiB) on (an Arrow column's
+    /// values) as a chunk of its own, handed to hyper without a copy; smaller ones (an Arrow
+    /// message's framing and padding) gathered into the current chunk.
     pub fn put(&mut self, bytes: axum::body::Bytes) -> std::io::Result<()> {
         if self.tx.is_none() || bytes.len() < CHUNK {
             return std::io::Write::write_all(self, &bytes);

@@ -19,7 +19,12 @@
 //!   answered 503 and closed;
 //! - **a drain deadline** ([`ConnLimits::drain_timeout`], default 30 s): on shutdown the listener
 //!   closes, in-flight requests finish, idle connections close at once, and whatever is left at
-//!   the deadline is dropped.
+//!   the deadline is dropped;
+//! - **a head limit** (`MAX_HEAD_BYTES`, 32 KiB, and `MAX_HEADERS`, 100): a request's line and
+//!   headers are buffered up to it, so that connections sending large heads slowly cannot hold
+//!   much memory each;
+//! - **problems for unparseable heads**: hyper's own empty 400 and 431 are rewritten on the
+//!   socket as problem+json (`Rewrite`).
 //!
 //! Hand-written rather than a crate's: no well-kept crate gives per-connection state (a request
 //! in flight or not) to hyper's connections; the parts are hyper's own (`hyper-util`'s
