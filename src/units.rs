@@ -366,6 +366,60 @@ pub enum UnitError {
         /// (`lb/in` for lbf/in, `kg` for kgf).
         suggestion: Option<String>,
     },
+    /// The value (in SI units) is neither 0 nor of a magnitude the solvers can square and
+    /// multiply: see [`computable`].
+    OutOfRange { value: f64 },
+}
+
+/// The largest magnitude of a quantity a request may give, in SI units.
+pub const LARGEST: f64 = 1e100;
+/// The smallest magnitude, other than 0, of a quantity a request may give, in SI units.
+pub const SMALLEST: f64 = 1e-100;
+
+/// `value` when it is 0 or of a magnitude from [`SMALLEST`] to [`LARGEST`]; else
+/// [`UnitError::OutOfRange`].
+///
+/// One rule for every number a request gives, read once where the request is read: the
+/// solvers square their inputs and multiply them together (ω², m·k, c², ω·t, F/k·ωn²), and
+/// products of up to three such values stay within doubles (1e±300) with room to spare, so no
+/// intermediate overflows to infinity or underflows to zero unseen. Physical inputs lie far
+/// inside it (a stiffness of 1e12 N/m, a time of 1e-12 s).
+///
+/// ```
+/// use vibration_api::units::computable;
+/// assert_eq!(computable(2.5e-9), Ok(2.5e-9));
+/// assert_eq!(computable(-0.0), Ok(-0.0));
+/// assert!(computable(1e-160).is_err());
+/// assert!(computable(5e-324).is_err());
+/// assert!(computable(1e300).is_err());
+/// ```
+pub fn computable(value: f64) -> Result<f64, UnitError> {
+    if value == 0.0 || (SMALLEST..=LARGEST).contains(&value.abs()) {
+        Ok(value)
+    } else {
+        Err(UnitError::OutOfRange { value })
+    }
+}
+
+/// A number for a person: the shortest form that reads back as the same double, in
+/// scientific notation outside 1e-4 ≤ |x| < 1e16 (Rust's `{}` would print 1e-300 with 300
+/// zeros).
+///
+/// ```
+/// use vibration_api::units::num;
+/// assert_eq!(num(0.25), "0.25");
+/// assert_eq!(num(1e-300), "1e-300");
+/// assert_eq!(num(-1.5e17), "-1.5e17");
+/// assert_eq!(num(1e15), "1000000000000000");
+/// assert_eq!(num(0.0), "0");
+/// ```
+pub fn num(x: f64) -> String {
+    let a = x.abs();
+    if a == 0.0 || !a.is_finite() || (1e-4..1e16).contains(&a) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
 }
 
 impl fmt::Display for UnitError {
@@ -407,6 +461,15 @@ impl fmt::Display for UnitError {
                     None => write!(f, " (e.g. {examples})"),
                 }
             }
+            UnitError::OutOfRange { value } => write!(
+                f,
+                "must be 0 or of a magnitude from {} to {} in SI units, got {}: the solvers \
+                 square and multiply their inputs, and beyond these bounds the results leave \
+                 the range of doubles",
+                num(SMALLEST),
+                num(LARGEST),
+                num(*value)
+            ),
         }
     }
 }
@@ -429,7 +492,7 @@ impl Quantity {
             0
         };
         Ok(Quantity {
-            value,
+            value: computable(value)?,
             two_pi,
             dimension,
         })
@@ -475,7 +538,7 @@ impl Quantity {
         }
         if expected == Dimension::ACCELERATION && (unit == "g" || unit == "G") {
             return Ok(Quantity {
-                value: value * STANDARD_GRAVITY,
+                value: computable(value * STANDARD_GRAVITY)?,
                 two_pi: 0,
                 dimension: expected,
             });
@@ -504,7 +567,7 @@ impl Quantity {
             });
         }
         Ok(Quantity {
-            value,
+            value: computable(value)?,
             two_pi,
             dimension,
         })
@@ -541,6 +604,21 @@ impl Quantity {
     /// times 2π, SI being per rad/s.
     pub fn per_hz(&self) -> f64 {
         self.value * TAU.powi(i32::from(self.two_pi) + 1)
+    }
+
+    /// `x` of this quantity's unit: what `"<x> <unit>"` reads as, bit for bit, when this is
+    /// `"1 <unit>"` (a CSV column's unit, read once for all its cells).
+    pub fn times(&self, x: f64) -> Result<Quantity, UnitError> {
+        if !x.is_finite() {
+            return Err(UnitError::NotFinite {
+                text: x.to_string(),
+            });
+        }
+        Ok(Quantity {
+            value: computable(x * self.value)?,
+            two_pi: self.two_pi,
+            dimension: self.dimension,
+        })
     }
 
     /// The dimension of the quantity.

@@ -119,6 +119,10 @@ pub async fn answer<A: Analysis>(body: Value, mut ctx: Ctx) -> Result<Response, 
     let (format, stream_from) = (ctx.format, ctx.limits.heavy_threshold as usize);
     ctx.run(A::cost(&request), move |slot| {
         let answer = A::solve(request)?;
+        if format != Format::Json {
+            // The refusal the JSON writer would make, made for every representation alike.
+            super::json::check_finite(&answer).map_err(super::json_error)?;
+        }
         let none = || super::csv::nothing_to_show(format, A::NO_TABLE);
         match format {
             Format::Json => A::json(answer, slot),

@@ -15,6 +15,7 @@ use crate::solver::balancing::{
 };
 use crate::solver::harmonic::steady_state;
 use crate::units::Dimension;
+use crate::units::num;
 use axum::response::Response;
 use serde::Serialize;
 use serde_json::{Map, Value};
@@ -228,7 +229,11 @@ impl Analysis for BalancingLimit {
         {
             r.error(
                 "/rotor_mass",
-                format!("must not exceed the total mass system.mass ({total} kg), got {m}"),
+                format!(
+                    "must not exceed the total mass system.mass ({} kg), got {}",
+                    num(total),
+                    num(m)
+                ),
             );
         }
         let grade = match map.get("balance_grade") {

@@ -88,6 +88,13 @@ pub struct BatchResponse {
     )
 )]
 pub async fn batch(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiError> {
+    // As every JSON-only analysis: a representation insisted on that a batch has not is a 406.
+    if ctx.format != Format::Json && ctx.strict {
+        return Err(super::csv::nothing_to_show(
+            ctx.format,
+            "a batch answers with JSON only (each item's answer is JSON)",
+        ));
+    }
     let mut r = Reader::new();
     let mut items = Vec::new();
     if let Some(map) = r.object(&body, "", &REQUEST_FIELDS) {
@@ -173,7 +180,10 @@ pub async fn batch(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiError> 
     item_ctx.batch = Some(Arc::new(Mutex::new(BatchBudget::new(limit))));
     // Each item is answered in JSON, as if sent alone by POST.
     (item_ctx.format, item_ctx.strict, item_ctx.query) = (Format::Json, false, false);
-    let token = cancel::Token::new();
+    let token = cancel::Token::with_budget(
+        super::work_budget(limit),
+        Some(std::time::Instant::now() + ctx.request_timeout),
+    );
     let _on_drop = CancelOnDrop(token.clone());
     let runtime = tokio::runtime::Handle::current();
     // The items run one after another on one blocking thread, in one cancellation scope; their
@@ -217,6 +227,10 @@ fn declared_points(input: &Value) -> u64 {
     }
 }
 
+fn limit_of(ctx: &Ctx) -> u64 {
+    ctx.limits.max_series_points
+}
+
 /// Answers the items in order, each by its analysis (a panic in one is that item's 500), and
 /// writes the batch's JSON answer.
 fn answer_items(
@@ -230,7 +244,7 @@ fn answer_items(
     let (mut succeeded, mut failed) = (0usize, 0usize);
     for (n, BatchItem { analysis, input }) in batch.items.into_iter().enumerate() {
         if token.is_set() {
-            return Err(ApiError::cancelled());
+            return Err(super::stopped(token, limit_of(&ctx)).unwrap_or_else(ApiError::cancelled));
         }
         let path = format!("/v1/{analysis}");
         let answered = match super::answer_item(&analysis, input, ctx.clone()) {

@@ -12,6 +12,7 @@
 //! needed for numeric tables), and each error must say where it is in the analysis's terms.
 
 use super::error::{ApiError, FieldError};
+use crate::units::{Dimension, Quantity, num};
 use serde_json::{Map, Value};
 
 /// The most columns a CSV body may have (no analysis takes more than a few).
@@ -64,8 +65,12 @@ pub fn parse(
     max_rows: usize,
     field_of: impl Fn(usize) -> String,
 ) -> Result<CsvTable, ApiError> {
-    let text = std::str::from_utf8(bytes)
-        .map_err(|e| ApiError::bad_request(format!("the CSV body is not UTF-8: {e}")))?;
+    let text = std::str::from_utf8(bytes).map_err(|e| {
+        ApiError::malformed_csv(format!(
+            "the CSV body is not UTF-8: {e}; send it as UTF-8 (Content-Type: text/csv, \
+                 with no charset parameter or charset=utf-8)"
+        ))
+    })?;
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut lines = text
         .lines()
@@ -101,6 +106,19 @@ pub fn parse(
             "",
             format!("line {header_line}: {count} columns; a table here has at most {MAX_COLUMNS}"),
         ));
+    }
+    for (j, cell) in header.split(',').enumerate() {
+        let cell = cell.trim();
+        let quotes = cell.matches('"').count();
+        let wrapped =
+            quotes == 2 && cell.len() >= 2 && cell.starts_with('"') && cell.ends_with('"');
+        if quotes != 0 && !wrapped {
+            return Err(ApiError::malformed_csv(format!(
+                "line {header_line}, column {}: a column name with an unbalanced or inner quote \
+                 ({cell:?}); write it bare or wholly in double quotes, with no comma inside",
+                j + 1
+            )));
+        }
     }
     let names: Vec<(String, Option<String>)> = header.split(',').map(column_name).collect();
     if names.iter().any(|(n, _)| n.parse::<f64>().is_ok()) {
@@ -165,17 +183,71 @@ pub fn parse(
     })
 }
 
-/// A column as JSON: numbers, or `"<number> <unit>"` strings when the header gave a unit.
-pub fn column_json(values: &[f64], unit: Option<&str>) -> Value {
-    Value::Array(
-        values
-            .iter()
-            .map(|v| match unit {
-                Some(u) => Value::String(format!("{v} {u}")),
-                None => Value::from(*v),
-            })
-            .collect(),
-    )
+/// The longest unit a column's header may give, bytes (`m/s^2`, `(m/s^2)^2/Hz`, `lbf*s/in`).
+pub const MAX_UNIT_BYTES: usize = 32;
+
+/// A column as the JSON numbers its field reads (SI; Hz for a frequency, per Hz for a
+/// spectral density), its header's unit read once against the field's dimension `dim` (any
+/// unit when `DIMENSIONLESS`: a record of any quantity) and applied to every cell, exactly as
+/// `"<cell> <unit>"` would read. A unit that is too long or not of `dim` is refused before
+/// any cell is converted, at the column's field `field` (a JSON pointer).
+pub fn column_json(
+    values: &[f64],
+    unit: Option<&str>,
+    dim: Dimension,
+    column: usize,
+    field: &str,
+) -> Result<Value, ApiError> {
+    let Some(unit) = unit else {
+        return Ok(Value::Array(
+            values.iter().map(|v| Value::from(*v)).collect(),
+        ));
+    };
+    let refuse = |why: String| {
+        ApiError::field(
+            field,
+            format!(
+                "line 1, column {}: the unit [{}] {why}",
+                column + 1,
+                shown(unit)
+            ),
+        )
+    };
+    if unit.len() > MAX_UNIT_BYTES {
+        return Err(refuse(format!(
+            "is {} bytes long; a unit has at most {MAX_UNIT_BYTES}",
+            unit.len()
+        )));
+    }
+    let one = format!("1 {unit}");
+    let q = if dim == Dimension::DIMENSIONLESS {
+        Quantity::parse_any(&one)
+    } else {
+        Quantity::parse(&one, dim)
+    }
+    .map_err(|e| refuse(format!("cannot be read: {e}")))?;
+    let mut out = Vec::with_capacity(values.len());
+    for (i, v) in values.iter().enumerate() {
+        let cell = q.times(*v).map_err(|e| {
+            ApiError::field(format!("{field}/{i}"), format!("{} {unit}: {e}", num(*v)))
+        })?;
+        out.push(Value::from(if dim == Dimension::FREQUENCY {
+            cell.hz()
+        } else if dim == Dimension::ACCELERATION_PSD {
+            cell.per_hz()
+        } else {
+            cell.si()
+        }));
+    }
+    Ok(Value::Array(out))
+}
+
+/// A unit in a message: at most its first 40 characters.
+fn shown(unit: &str) -> String {
+    match unit.char_indices().nth(40) {
+        Some((i, _)) => format!("{}…", &unit[..i]),
+        None => unit.to_string(),
+    }
 }
 
 #[cfg(test)]
@@ -190,10 +262,15 @@ mod tests {
         assert_eq!(t.header[1], ("velocity".into(), Some("mm/s".into())));
         assert_eq!(t.columns, vec![vec![0.0, 1.0], vec![1.5, -2.0]]);
         assert_eq!(t.lines, vec![3, 4]);
+        let v = column_json(&[1.5], Some("mm/s"), Dimension::DIMENSIONLESS, 1, "/c1").unwrap();
         assert_eq!(
-            column_json(&[1.5], Some("mm/s")),
-            serde_json::json!(["1.5 mm/s"])
+            v,
+            serde_json::json!([Quantity::parse("1.5 mm/s", Dimension::VELOCITY)
+                .unwrap()
+                .si()])
         );
+        let f = column_json(&[3600.0], Some("rpm"), Dimension::FREQUENCY, 0, "/c0").unwrap();
+        assert_eq!(f, serde_json::json!([60.0]));
     }
 
     #[test]

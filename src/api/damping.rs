@@ -408,9 +408,18 @@ fn read_peaks(r: &mut Reader, map: &Map<String, Value>) -> Option<Measure> {
                 r.error(here, "required: a peak amplitude");
                 None
             }
-            Some(Value::Number(n)) => n
-                .as_f64()
-                .and_then(|x| Quantity::from_number(x, Dimension::DIMENSIONLESS).ok()),
+            Some(Value::Number(n)) => {
+                match Quantity::from_number(
+                    n.as_f64().unwrap_or(f64::NAN),
+                    Dimension::DIMENSIONLESS,
+                ) {
+                    Ok(q) => Some(q),
+                    Err(e) => {
+                        r.error(here, e.to_string());
+                        None
+                    }
+                }
+            }
             Some(Value::String(s)) => match Quantity::parse_any(s) {
                 Ok(q) => Some(q),
                 Err(e) => {
@@ -441,7 +450,7 @@ fn read_peaks(r: &mut Reader, map: &Map<String, Value>) -> Option<Measure> {
             None
         }
         Some(v) => match v.as_f64() {
-            Some(n) => Some(n),
+            Some(n) => r.computable("/peaks/cycles", n),
             None => {
                 r.error(
                     "/peaks/cycles",

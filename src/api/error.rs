@@ -53,7 +53,9 @@ pub struct Problem {
     /// `/problems/payload-too-large`, `/problems/uri-too-long`, `/problems/headers-too-large`,
     /// `/problems/malformed-request`, `/problems/not-acceptable`,
     /// `/problems/not-found`, `/problems/method-not-allowed`,
-    /// `/problems/timeout`, `/problems/at-capacity`, `/problems/internal-error`, or
+    /// `/problems/malformed-csv`, `/problems/invalid-parameter`, `/problems/timeout`,
+    /// `/problems/cancelled`, `/problems/at-capacity`, `/problems/internal-error`,
+    /// `/problems/budget-exceeded`, or
     /// `about:blank` for other HTTP statuses.
     #[serde(rename = "type")]
     #[schema(example = "/problems/validation-error")]
@@ -207,6 +209,27 @@ impl ApiError {
         )
     }
 
+    /// 400: a `text/csv` body that cannot be read as a table (not UTF-8, an unbalanced quote).
+    pub fn malformed_csv(detail: impl Into<String>) -> Self {
+        ApiError::new(
+            StatusCode::BAD_REQUEST,
+            "malformed-csv",
+            "Malformed CSV",
+            detail,
+        )
+    }
+
+    /// 400: a query parameter of the request itself (not of the analysis), such as `format`,
+    /// has a value it cannot take.
+    pub fn invalid_parameter(detail: impl Into<String>) -> Self {
+        ApiError::new(
+            StatusCode::BAD_REQUEST,
+            "invalid-parameter",
+            "Invalid query parameter",
+            detail,
+        )
+    }
+
     /// 415: the body is not declared as JSON.
     pub fn unsupported_media_type(detail: impl Into<String>) -> Self {
         ApiError::new(
@@ -287,6 +310,18 @@ impl ApiError {
             "cancelled",
             "Cancelled",
             "the computation was stopped: its request was cancelled or timed out",
+        )
+    }
+
+    /// 500 for a computation stopped because it ran past the work its request was estimated
+    /// at (a defect of the estimate, logged with the figures): never a hang.
+    pub fn budget_exceeded() -> Self {
+        ApiError::new(
+            StatusCode::INTERNAL_SERVER_ERROR,
+            "budget-exceeded",
+            "Work budget exceeded",
+            "the computation was stopped: it needed more work than this request was estimated \
+             at before it started; the estimate is at fault, and the failure has been logged",
         )
     }
 

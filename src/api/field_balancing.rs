@@ -302,7 +302,10 @@ fn read_reading(
 ) -> Option<(BalanceReading, Option<Dimension>)> {
     let map = r.object(value, at, &READING_FIELDS)?;
     let amplitude = match map.get("amplitude") {
-        Some(Value::Number(n)) => n.as_f64().map(|a| (a, None)),
+        Some(Value::Number(n)) => n
+            .as_f64()
+            .and_then(|a| r.computable(pointer(at, "amplitude"), a))
+            .map(|a| (a, None)),
         Some(Value::String(s)) => match Quantity::parse_any(s) {
             Ok(q)
                 if [
@@ -382,7 +385,7 @@ fn read_reading(
 /// An angle in degrees: a number is in degrees (as analysers and drawings give them), a
 /// string may carry a unit ("0.5 rad", "40 deg").
 fn degrees(r: &mut Reader, map: &Map<String, Value>, at: &str, key: &str) -> Option<f64> {
-    match map.get(key)? {
+    let deg = match map.get(key)? {
         Value::Number(n) => n.as_f64(),
         Value::String(s) if s.trim().parse::<f64>().is_ok_and(f64::is_finite) => {
             s.trim().parse().ok()
@@ -390,7 +393,8 @@ fn degrees(r: &mut Reader, map: &Map<String, Value>, at: &str, key: &str) -> Opt
         _ => r
             .quantity(map, at, key, Dimension::ANGLE)
             .map(|q| q.si().to_degrees()),
-    }
+    }?;
+    r.degrees(pointer(at, key), deg)
 }
 
 /// Reads a mass at `at`: its phasor (kg) and radius.

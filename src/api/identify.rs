@@ -9,6 +9,7 @@ use super::names::name_set;
 use super::plot::{Figure, Line, Panel, Values, short};
 use super::{Ctx, json_response_sized};
 use crate::solver::identify::{self, FitError, Identified};
+use crate::units::num;
 use crate::units::{Dimension, Quantity};
 use axum::response::Response;
 use serde::Serialize;
@@ -297,13 +298,42 @@ fn from_csv(
     record.insert("type".into(), Value::from(kind));
     for (j, values) in table.columns.iter().enumerate() {
         let unit = if j == 0 { unit0 } else { &table.header[j].1 };
-        record.insert(
-            names[j].into(),
-            csv_input::column_json(values, unit.as_deref()),
-        );
+        let dim = match names[j] {
+            "times" => Dimension::TIME,
+            "frequencies" => Dimension::FREQUENCY,
+            "phases" => Dimension::ANGLE,
+            _ => Dimension::DIMENSIONLESS,
+        };
+        let field = format!("/record/{}", names[j]);
+        let column = if dim == Dimension::ANGLE {
+            // Phases are read in degrees: the column's unit, if any, is applied per degree.
+            match unit.as_deref() {
+                None => csv_input::column_json(values, None, dim, j, &field)?,
+                Some(u) => degrees_column(values, u, j, &field)?,
+            }
+        } else {
+            csv_input::column_json(values, unit.as_deref(), dim, j, &field)?
+        };
+        record.insert(names[j].into(), column);
     }
     fields.insert("record".into(), Value::Object(record));
     Ok(Value::Object(fields))
+}
+
+/// A CSV column of phase lags whose header gives a unit (`phase [rad]`): the degrees each
+/// cell reads as with that unit, the unit read once.
+fn degrees_column(values: &[f64], unit: &str, j: usize, field: &str) -> Result<Value, ApiError> {
+    let Value::Array(radians) =
+        csv_input::column_json(values, Some(unit), Dimension::ANGLE, j, field)?
+    else {
+        return Ok(Value::Array(Vec::new()));
+    };
+    Ok(Value::Array(
+        radians
+            .iter()
+            .map(|r| Value::from(r.as_f64().unwrap_or(f64::NAN).to_degrees()))
+            .collect(),
+    ))
 }
 
 /// A list of phase lags in degrees: numbers are degrees, strings may carry a unit.
@@ -321,7 +351,10 @@ fn read_phases(r: &mut Reader, map: &Map<String, Value>) -> Option<Vec<f64>> {
             _ => None,
         };
         match deg.filter(|d| d.is_finite()) {
-            Some(d) => out.push(d),
+            Some(d) => match r.degrees(format!("/record/phases/{i}"), d) {
+                Some(d) => out.push(d),
+                None => return None,
+            },
             None => {
                 r.error(
                     format!("/record/phases/{i}"),
@@ -435,14 +468,18 @@ impl Analysis for Identify {
         if let Some(i) = x.windows(2).position(|w| w[1] <= w[0]) {
             r.error(
                 format!("/record/{x_name}/{}", i + 1),
-                format!("{x_name} must increase: {} after {}", x[i + 1], x[i]),
+                format!(
+                    "{x_name} must increase: {} after {}",
+                    num(x[i + 1]),
+                    num(x[i])
+                ),
             );
             return None;
         }
         if kind == "frequency_response" && x[0] <= 0.0 {
             r.error(
                 "/record/frequencies/0",
-                format!("must be greater than 0, got {}", x[0]),
+                format!("must be greater than 0, got {}", num(x[0])),
             );
             return None;
         }

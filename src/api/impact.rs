@@ -9,6 +9,7 @@ use super::system::{Accept, Properties, SystemInput, read_system_input, require_
 use crate::solver::harmonic::sweep_points;
 use crate::solver::{Damper, Sdof, Spring};
 use crate::units::Dimension;
+use crate::units::num;
 use axum::response::Response;
 use serde::Serialize;
 use serde_json::{Map, Value};
@@ -286,7 +287,7 @@ fn read_damping_sweep(
     if to <= from {
         r.error(
             "/damping_sweep/to",
-            format!("must be greater than from ({from}), got {to}"),
+            format!("must be greater than from ({}), got {}", num(from), num(to)),
         );
         return None;
     }

@@ -8,7 +8,7 @@
 
 use super::error::{ApiError, FieldError};
 use super::format::Format;
-use crate::units::{Dimension, Quantity, closest};
+use crate::units::{Dimension, Quantity, closest, num};
 use axum::body::Bytes;
 use axum::extract::{FromRequest, Request};
 use axum::http::header;
@@ -47,8 +47,28 @@ impl<S: Send + Sync> FromRequest<S> for JsonBody {
             ""
         };
         let query = req.uri().query().unwrap_or("").to_string();
+        if let Some(coding) = req
+            .headers()
+            .get(header::CONTENT_ENCODING)
+            .map(|v| String::from_utf8_lossy(v.as_bytes()).trim().to_string())
+            .filter(|c| !c.eq_ignore_ascii_case("identity"))
+        {
+            // RFC 9110 §15.5.16: a content coding the server does not decode is a 415.
+            return Err(ApiError::unsupported_media_type(format!(
+                "request bodies are read as sent, uncompressed; got Content-Encoding: {}: send \
+                 the body without it (answers are compressed on request, with Accept-Encoding)",
+                coding.chars().take(40).collect::<String>()
+            )));
+        }
         match content_type.as_deref() {
-            Some(_) if csv.is_some() => {}
+            Some(ct) if csv.is_some() => {
+                if let Some(charset) = charset(ct).filter(|c| !c.eq_ignore_ascii_case("utf-8")) {
+                    return Err(ApiError::unsupported_media_type(format!(
+                        "expected a CSV body in UTF-8, got charset={charset}; send UTF-8, with \
+                         no charset parameter or charset=utf-8"
+                    )));
+                }
+            }
             Some(ct) if is_json(ct) => {
                 if let Some(charset) = charset(ct).filter(|c| !c.eq_ignore_ascii_case("utf-8")) {
                     return Err(ApiError::unsupported_media_type(format!(
@@ -146,8 +166,9 @@ pub fn requested_format(req: &Request) -> Result<(Format, bool), ApiError> {
         .find(|(key, _)| key == "format")
         .map(|(_, value)| {
             Format::from_name(&value).ok_or_else(|| {
-                ApiError::bad_request(format!(
-                    "the query parameter format must be one of json, csv, svg; got \"{value}\""
+                ApiError::invalid_parameter(format!(
+                    "the query parameter format must be one of json, csv, svg, arrow; got \"{}\"",
+                    value.chars().take(40).collect::<String>()
                 ))
             })
         })
@@ -550,7 +571,7 @@ impl Reader {
     ) -> Option<f64> {
         match map.get(key) {
             Some(Value::Number(n)) => match n.as_f64() {
-                Some(x) => Some(x),
+                Some(x) => self.computable(pointer(at, key), x),
                 None => {
                     self.error(
                         pointer(at, key),
@@ -650,11 +671,46 @@ impl Reader {
     /// Checks a rule on an already-read value, recording `detail` (with the value) if broken.
     pub fn check(&mut self, at: &str, ok: bool, rule: &str, got: f64) -> bool {
         if !ok {
-            self.error(at, format!("{rule}, got {got}"));
+            self.error(at, format!("{rule}, got {}", num(got)));
         }
         ok
     }
+
+    /// A bare number read at `at` outside [`Reader::quantity`]: kept when computable (see
+    /// [`crate::units::computable`], the one rule for every number a request gives), else
+    /// recorded.
+    pub fn computable(&mut self, at: impl Into<String>, x: f64) -> Option<f64> {
+        match crate::units::computable(x) {
+            Ok(x) => Some(x),
+            Err(e) => {
+                self.error(at, e.to_string());
+                None
+            }
+        }
+    }
+
+    /// An angle in degrees read at `at`: kept when within ±[`MAX_DEGREES`] (beyond, one step
+    /// between doubles exceeds a degree long before 1e16), else recorded.
+    pub fn degrees(&mut self, at: impl Into<String>, deg: f64) -> Option<f64> {
+        if deg.abs() <= MAX_DEGREES {
+            Some(deg)
+        } else {
+            self.error(
+                at,
+                format!(
+                    "must be an angle of at most {} degrees in magnitude, got {} deg: reduce \
+                     it modulo 360",
+                    num(MAX_DEGREES),
+                    num(deg)
+                ),
+            );
+            None
+        }
+    }
 }
+
+/// The largest angle, in degrees, a request may give (phases, trial-mass angles).
+pub const MAX_DEGREES: f64 = 1e6;
 
 /// A JSON value shown in a message: strings quoted, others as JSON.
 pub fn show(value: &Value) -> String {
@@ -889,7 +945,11 @@ pub fn read_columns(
     if let Some(i) = xs.windows(2).position(|w| w[1] < w[0]) {
         r.error(
             pointer(&pointer(at, x_name), &(i + 1).to_string()),
-            format!("{x_name} must not decrease: {} after {}", xs[i + 1], xs[i]),
+            format!(
+                "{x_name} must not decrease: {} after {}",
+                num(xs[i + 1]),
+                num(xs[i])
+            ),
         );
         return None;
     }

@@ -107,6 +107,16 @@ impl From<Failure> for Error {
     }
 }
 
+/// Whether every number of `value` is finite, as [`to_vec`] would find it, without formatting
+/// any: the check every other representation of an answer (CSV, Arrow, SVG) makes first, so
+/// that an answer refused as JSON is refused the same way in every format.
+pub fn check_finite<T: Serialize + ?Sized>(value: &T) -> Result<(), Error> {
+    let mut w = Writer::new(1024);
+    w.check_only = true;
+    value.serialize(&mut w)?;
+    Ok(())
+}
+
 /// `value` as compact JSON, in a buffer first sized for about `floats` numbers.
 pub fn to_vec<T: Serialize + ?Sized>(value: &T, floats: usize) -> Result<Vec<u8>, Error> {
     let mut w = Writer::new(floats.saturating_mul(24).saturating_add(1024));
@@ -259,6 +269,8 @@ struct Writer {
     queued: usize,
     /// A comma is due before whatever is written next (an element or field after the first).
     comma: bool,
+    /// Numbers are checked, not written ([`check_finite`]).
+    check_only: bool,
 }
 
 /// How many numbers are formatted before the first is copied.
@@ -271,6 +283,7 @@ impl Writer {
             queue: [(0.0, false); GROUP],
             queued: 0,
             comma: false,
+            check_only: false,
         }
     }
 
@@ -290,6 +303,9 @@ impl Writer {
     /// A finite number, queued.
     #[inline]
     fn number(&mut self, v: f64) {
+        if self.check_only {
+            return;
+        }
         self.queue[self.queued] = (v, std::mem::take(&mut self.comma));
         self.queued += 1;
         if self.queued == GROUP {

@@ -266,12 +266,15 @@ pub struct Ctx {
     pub batch: Option<Arc<std::sync::Mutex<BatchBudget>>>,
     /// The time allowed to receive a request's body.
     pub body_read_timeout: Duration,
+    /// The time allowed to answer a request (`REQUEST_TIMEOUT_SECS`): the deadline of its
+    /// computation too.
+    pub request_timeout: Duration,
     /// A heavy slot taken to parse a large body, kept for the computation it leads to.
     held: Option<Arc<std::sync::Mutex<Option<tokio::sync::OwnedSemaphorePermit>>>>,
 }
 
 impl Ctx {
-    fn new(limits: &Limits, body_read_timeout: Duration) -> Ctx {
+    fn new(limits: &Limits, body_read_timeout: Duration, request_timeout: Duration) -> Ctx {
         Ctx {
             limits: Arc::new(limits.clone()),
             heavy: Arc::new(tokio::sync::Semaphore::new(limits.heavy_concurrency.max(1))),
@@ -280,6 +283,7 @@ impl Ctx {
             query: false,
             batch: None,
             body_read_timeout,
+            request_timeout,
             held: None,
         }
     }
@@ -308,8 +312,16 @@ impl Ctx {
                 in_place: true,
             });
         }
+        // Every computation, inline or pooled, runs inside a token that carries its budget
+        // (from the estimate) and the request's deadline: a loop the estimate got wrong ends
+        // the request with a 500, never a hang.
+        let token = cancel::Token::with_budget(
+            work_budget(points),
+            Some(std::time::Instant::now() + self.request_timeout),
+        );
         if points < INLINE_POINTS.min(self.limits.heavy_threshold) {
-            return work(Slot::new(None));
+            let result = cancel::scope(&token, || work(Slot::new(None)));
+            return stopped(&token, points).map_or(result, Err);
         }
         let held = self.held.as_ref().and_then(|h| h.lock().ok()?.take());
         let permit = if points >= self.limits.heavy_threshold {
@@ -320,17 +332,12 @@ impl Ctx {
         } else {
             None
         };
-        let token = cancel::Token::new();
         // Set when this future is dropped: by the time-out layer, or by hyper when the client
         // has gone. A finished computation does not look at it any more.
         let _on_drop = CancelOnDrop(token.clone());
         let result = tokio::task::spawn_blocking(move || {
             let result = cancel::scope(&token, || work(Slot::new(permit)));
-            if token.is_set() {
-                Err(ApiError::cancelled())
-            } else {
-                result
-            }
+            stopped(&token, points).map_or(result, Err)
         })
         .await;
         result.unwrap_or_else(|e| {
@@ -397,6 +404,40 @@ impl BatchBudget {
         }
         self.spent = spent;
         Ok(())
+    }
+}
+
+/// The steps (see [`cancel::charge`]) a computation estimated at `points` may draw before it
+/// is stopped as a wrong estimate: [`BUDGET_STEPS_PER_POINT`] a point, and
+/// [`BUDGET_BASE_STEPS`] for any request (on an async worker, that base is at most some
+/// 0.2 s of work at 50 ns a step).
+pub fn work_budget(points: u64) -> u64 {
+    points
+        .saturating_mul(BUDGET_STEPS_PER_POINT)
+        .saturating_add(BUDGET_BASE_STEPS)
+}
+
+/// Steps one point of an estimate may take: the estimates count the evaluations a loop makes
+/// up to small factors (root refinements, quadrature nodes), far below this.
+pub const BUDGET_STEPS_PER_POINT: u64 = 64;
+
+/// Steps any request may take whatever its estimate.
+pub const BUDGET_BASE_STEPS: u64 = 1 << 22;
+
+/// The error a stopped computation ends its request with, if it was stopped: a wrong
+/// estimate is a 500 and an error in the log, a deadline or a cancellation a 503.
+pub(crate) fn stopped(token: &cancel::Token, points: u64) -> Option<ApiError> {
+    match token.stopped()? {
+        cancel::Stop::Exhausted => {
+            tracing::error!(
+                estimated_points = points,
+                budget = token.budget(),
+                spent = token.spent(),
+                "a computation ran past the work its request was estimated at"
+            );
+            Some(ApiError::budget_exceeded())
+        }
+        cancel::Stop::Deadline | cancel::Stop::Cancelled => Some(ApiError::cancelled()),
     }
 }
 
@@ -611,7 +652,11 @@ pub fn router(config: &Config) -> Router {
 /// of their own (one that panics, one that sleeps) behind exactly the same stack.
 pub fn with_layers(app: Router, config: &Config) -> Router {
     let limit = config.max_body_bytes;
-    let ctx = Ctx::new(&config.limits, config.connections.body_read_timeout);
+    let ctx = Ctx::new(
+        &config.limits,
+        config.connections.body_read_timeout,
+        config.request_timeout,
+    );
     let ids = Arc::new(observe::IdSource::new());
     let metrics = Arc::new(observe::Metrics::default());
     let policy = page_policy(&config.frame_ancestors);

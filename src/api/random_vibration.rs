@@ -3,7 +3,7 @@
 use super::analysis::{self, Analysis};
 use super::csv::{Cells, Table};
 use super::error::{ApiError, ErrorResponses};
-use super::input::{JsonBody, Qty, Reader, present, schema_fields, show};
+use super::input::{JsonBody, Qty, Reader, present, schema_fields};
 use super::plot::{Figure, Line, Panel, Values, short, system_caption};
 use super::shock::{SpectrumFrequencies, read_frequencies};
 use super::system::{
@@ -12,6 +12,7 @@ use super::system::{
 use super::{Ctx, json_response_sized};
 use crate::solver::grid::{self, Spacing};
 use crate::solver::random::{self, Psd};
+use crate::units::num;
 use crate::units::{Dimension, STANDARD_GRAVITY};
 use axum::response::Response;
 use serde::Serialize;
@@ -320,8 +321,11 @@ impl Analysis for RandomVibration {
             r.error(
                 "/natural_frequencies",
                 format!(
-                    "must lie within the PSD's band, {lo} to {hi} Hz, got {} to {} Hz",
-                    f.from, f.to
+                    "must lie within the PSD's band, {} to {} Hz, got {} to {} Hz",
+                    num(lo),
+                    num(hi),
+                    num(f.from),
+                    num(f.to)
                 ),
             );
             return None;
@@ -372,8 +376,9 @@ impl Analysis for RandomVibration {
                 ApiError::field(
                     "/duration",
                     format!(
-                        "too short for an expected peak: {t} s at {} zero up-crossings per \
+                        "too short for an expected peak: {} s at {} zero up-crossings per \
                          second is {} crossings, and Davenport's formula needs more than one",
+                        num(t),
                         short(nu),
                         short(nu * t)
                     ),
@@ -599,8 +604,8 @@ fn read_psd(r: &mut Reader, map: &Map<String, Value>) -> Option<PsdInput> {
             format!("/psd/frequencies/{}", i + 1),
             format!(
                 "frequencies must increase: {} Hz after {} Hz",
-                f[i + 1],
-                f[i]
+                num(f[i + 1]),
+                num(f[i])
             ),
         );
         ok = false;
@@ -610,7 +615,7 @@ fn read_psd(r: &mut Reader, map: &Map<String, Value>) -> Option<PsdInput> {
             "/psd/frequencies/0",
             format!(
                 "must be greater than 0 (log-log interpolation), got {}",
-                f[0]
+                num(f[0])
             ),
         );
         ok = false;
@@ -621,7 +626,7 @@ fn read_psd(r: &mut Reader, map: &Map<String, Value>) -> Option<PsdInput> {
             format!(
                 "must be greater than 0 (log-log interpolation; leave a band out instead of \
                  giving it 0), got {}",
-                show(&Value::from(g[i]))
+                num(g[i])
             ),
         );
         ok = false;

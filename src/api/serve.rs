@@ -321,6 +321,10 @@ struct Tracked {
     conn: Arc<Conn>,
     /// The problem being written in place of hyper's empty answer.
     rewrite: Option<Rewrite>,
+    /// Whether a line has ended in what was read of the head now being received (its request
+    /// line is whole): a head hyper finds too large without one has a target too long (414),
+    /// else too many or too large headers (431). Cleared when an answer is written.
+    line_ended: bool,
 }
 
 /// A problem response written in place of hyper's answer to a head it cannot parse.
@@ -341,7 +345,7 @@ struct Rewrite {
 
 impl Rewrite {
     /// The problem for hyper's answer `head`, if that is what `head` is.
-    fn of(head: &[u8]) -> Option<Rewrite> {
+    fn of(head: &[u8], line_ended: bool) -> Option<Rewrite> {
         // hyper's answer is a status line and two headers: anything else (an HTTP/2 frame, a
         // body) is passed over at its first bytes.
         if !head.starts_with(b"HTTP/1.1 4") || head.len() > 512 {
@@ -360,6 +364,13 @@ impl Rewrite {
                 "the request's head is not HTTP/1.1: its request line (method, target, version) \
                  or one of its header lines cannot be parsed",
             ),
+            "431 " if !line_ended => ApiError::uri_too_long(format!(
+                "the request line (method, target, version) is longer than the {} KiB the \
+                 server reads of a head; a GET's query string is read up to {} KiB: POST a \
+                 long request as JSON instead",
+                MAX_HEAD_BYTES / 1024,
+                MAX_QUERY_BYTES / 1024
+            )),
             "431 " => ApiError::headers_too_large(format!(
                 "the request has more than {MAX_HEADERS} header fields, or a head (request line \
                  and headers) over {} KiB, the most the server reads; a GET's query string is \
@@ -426,7 +437,7 @@ impl Tracked {
             if self.conn.busy() {
                 return None;
             }
-            self.rewrite = Some(Rewrite::of(first)?);
+            self.rewrite = Some(Rewrite::of(first, self.line_ended)?);
         }
         let rewrite = self.rewrite.as_mut()?;
         while rewrite.written < rewrite.bytes.len() {
@@ -467,6 +478,18 @@ impl AsyncRead for Tracked {
                     Ordering::AcqRel,
                     Ordering::Acquire,
                 );
+                // Leading empty lines (RFC 9112 §2.2) end no request line.
+                let read = &buf.filled()[before..];
+                let start = if self.line_ended {
+                    read.len()
+                } else {
+                    read.iter()
+                        .position(|b| *b != b'\r' && *b != b'\n')
+                        .unwrap_or(read.len())
+                };
+                if read[start..].contains(&b'\n') {
+                    self.line_ended = true;
+                }
             }
         }
         result
@@ -482,6 +505,7 @@ impl AsyncWrite for Tracked {
         if let Some(rewritten) = self.poll_rewrite(cx, buf) {
             return rewritten;
         }
+        self.line_ended = false;
         let result = Pin::new(&mut self.inner).poll_write(cx, buf);
         note_write(&self.conn, &result);
         result
@@ -499,6 +523,7 @@ impl AsyncWrite for Tracked {
         if let Some(rewritten) = self.poll_rewrite(cx, first) {
             return rewritten;
         }
+        self.line_ended = false;
         let result = Pin::new(&mut self.inner).poll_write_vectored(cx, bufs);
         note_write(&self.conn, &result);
         result
@@ -672,6 +697,7 @@ async fn serve_connection(
         inner: tcp,
         conn: conn.clone(),
         rewrite: None,
+        line_ended: false,
     });
     let service = {
         let conn = conn.clone();

@@ -11,6 +11,7 @@ use super::sweep::{Spacing, required_frequency};
 use super::{Ctx, json_response_sized};
 use crate::solver::grid;
 use crate::solver::shock::{self, Pulse, Shock};
+use crate::units::num;
 use crate::units::{Dimension, closest};
 use axum::response::Response;
 use serde::Serialize;
@@ -550,7 +551,11 @@ pub(super) fn read_frequencies(
     if to < from {
         r.error(
             "/frequencies/to",
-            format!("must not be below from ({from} Hz), got {to} Hz"),
+            format!(
+                "must not be below from ({} Hz), got {} Hz",
+                num(from),
+                num(to)
+            ),
         );
         return None;
     }
@@ -560,7 +565,7 @@ pub(super) fn read_frequencies(
             if to == from {
                 r.error(
                     "/frequencies/to",
-                    format!("must be above from ({from} Hz) for {n} points"),
+                    format!("must be above from ({} Hz) for {n} points", num(from)),
                 );
                 return None;
             }

@@ -13,6 +13,7 @@ use super::system::{
 use crate::solver::Sdof;
 use crate::solver::harmonic::sweep_points;
 use crate::solver::stability::{Characteristic, Parameter, breakaway, characteristic};
+use crate::units::num;
 use crate::units::{Dimension, closest};
 use axum::response::Response;
 use serde::Serialize;
@@ -159,7 +160,7 @@ fn read_coefficients(r: &mut Reader, map: &Map<String, Value>) -> Option<Stabili
             let mut number = |key: &str| {
                 let here = pointer("/polynomial", key);
                 match p.get(key) {
-                    Some(Value::Number(n)) => n.as_f64(),
+                    Some(Value::Number(n)) => n.as_f64().and_then(|x| r.computable(here, x)),
                     None | Some(Value::Null) => {
                         r.error(here, "required: a number");
                         None
@@ -552,7 +553,7 @@ fn read_vary(
     if to <= from {
         r.error(
             "/vary/to",
-            format!("must be greater than from ({from}), got {to}"),
+            format!("must be greater than from ({}), got {}", num(from), num(to)),
         );
         return None;
     }

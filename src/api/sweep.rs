@@ -3,6 +3,7 @@
 use super::input::{Qty, Reader, pointer, present, schema_fields, show};
 pub use crate::solver::grid::{Spacing, Sweep};
 use crate::units::Dimension;
+use crate::units::num;
 use serde_json::{Map, Value};
 use std::sync::LazyLock;
 use utoipa::ToSchema;
@@ -80,14 +81,18 @@ pub fn read_sweep(
     if log && from <= 0.0 {
         r.error(
             "/sweep/from",
-            format!("must be greater than 0 for a log sweep, got {from}"),
+            format!("must be greater than 0 for a log sweep, got {}", num(from)),
         );
         return None;
     }
     if to <= from {
         r.error(
             "/sweep/to",
-            format!("must be greater than from ({from} Hz), got {to} Hz"),
+            format!(
+                "must be greater than from ({} Hz), got {} Hz",
+                num(from),
+                num(to)
+            ),
         );
         return None;
     }

@@ -14,6 +14,7 @@ use super::system::{
 use super::{Ctx, Slot};
 use crate::solver::Sdof;
 use crate::solver::transient::{self, Loading, Named, Sample, Transient};
+use crate::units::num;
 use crate::units::{Dimension, Quantity, closest};
 use axum::response::Response;
 use serde::Serialize;
@@ -787,7 +788,7 @@ fn read_table(
     if times[0] != 0.0 {
         r.error(
             "/excitation/times/0",
-            format!("the table starts at t = 0, got {}", times[0]),
+            format!("the table starts at t = 0, got {}", num(times[0])),
         );
         return None;
     }

@@ -186,16 +186,10 @@ fn zeta_from_half_power_ratio(ratio: f64) -> Result<f64, SolverError> {
         return Ok(0.0);
     }
     let (mut lo, mut hi) = (0.0_f64, HALF_POWER_MAX_ZETA);
-    loop {
+    for _ in 0..super::impact::MAX_HALVINGS {
         let mid = 0.5 * (lo + hi);
-        if mid <= lo || mid >= hi {
-            return Ok(
-                if ratio - half_power_ratio(lo) < half_power_ratio(hi) - ratio {
-                    lo
-                } else {
-                    hi
-                },
-            );
+        if !(mid > lo && mid < hi) {
+            break;
         }
         if half_power_ratio(mid) < ratio {
             lo = mid;
@@ -203,6 +197,13 @@ fn zeta_from_half_power_ratio(ratio: f64) -> Result<f64, SolverError> {
             hi = mid;
         }
     }
+    Ok(
+        if ratio - half_power_ratio(lo) < half_power_ratio(hi) - ratio {
+            lo
+        } else {
+            hi
+        },
+    )
 }
 
 /// All the measures of a damping ratio ζ ≥ 0.

@@ -86,7 +86,7 @@ pub fn octaves(from: f64, to: f64, per_octave: u32) -> Vec<f64> {
 /// How many frequencies [`octaves`] gives, without making them.
 pub fn octave_count(from: f64, to: f64, per_octave: u32) -> u64 {
     let n = f64::from(per_octave.max(1));
-    ((to / from).log2() * n + 1e-9).floor().max(0.0) as u64 + 1
+    (((to / from).log2() * n + 1e-9).floor().max(0.0) as u64).saturating_add(1)
 }
 
 #[cfg(test)]

@@ -136,7 +136,8 @@ fn levenberg_marquardt<M: Model>(model: &M, mut p: Vec<f64>) -> Option<(Vec<f64>
     let (mut jtj, mut jtr, mut rss) = normal(&p, &mut grad);
     let mut lambda = 1e-3;
     for _ in 0..MAX_ITERATIONS {
-        if cancel::requested() || rss == 0.0 {
+        // An iteration evaluates every residual once or more: its samples from the budget.
+        if cancel::charge(model.len() as u64) || rss == 0.0 {
             break;
         }
         let mut a = jtj.clone();

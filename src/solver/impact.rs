@@ -29,12 +29,13 @@ pub struct Impact {
     pub rebound_speed: f64,
 }
 
-/// Bisects a sign change of `g` on [lo, hi] (g(lo) > 0 ≥ g(hi)) to the last bit.
+/// Bisects a sign change of `g` on [lo, hi] (g(lo) > 0 ≥ g(hi)) to the last bit: at most
+/// [`MAX_HALVINGS`] halvings, enough for any two doubles (a NaN end stops it too).
 fn bisect(g: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
-    loop {
+    for _ in 0..MAX_HALVINGS {
         let mid = 0.5 * (lo + hi);
-        if mid <= lo || mid >= hi {
-            return hi;
+        if !(mid > lo && mid < hi) {
+            break;
         }
         if g(mid) > 0.0 {
             lo = mid;
@@ -42,7 +43,12 @@ fn bisect(g: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
             hi = mid;
         }
     }
+    hi
 }
+
+/// Halvings that take any interval of doubles to adjacent ones: 2 × 1,075 (the exponents
+/// from the smallest subnormal to the largest double, then the 52 bits of each).
+pub const MAX_HALVINGS: usize = 2200;
 
 impl Sdof {
     /// The impact of the mass at `speed` (> 0) on the buffer this system describes (k > 0,

@@ -41,6 +41,7 @@ pub(crate) mod reference;
 #[cfg(test)]
 pub(crate) mod precise;
 
+use crate::units::num;
 use std::f64::consts::TAU;
 use std::fmt;
 
@@ -126,17 +127,32 @@ impl fmt::Display for SolverError {
                 write!(f, "{} must be a finite number", param.label())
             }
             SolverError::NotPositive { param, value } => {
-                write!(f, "{} must be greater than 0, got {value}", param.label())
+                write!(
+                    f,
+                    "{} must be greater than 0, got {}",
+                    param.label(),
+                    num(*value)
+                )
             }
             SolverError::Negative { param, value } => {
-                write!(f, "{} must not be negative, got {value}", param.label())
+                write!(
+                    f,
+                    "{} must not be negative, got {}",
+                    param.label(),
+                    num(*value)
+                )
             }
             SolverError::OutOfRange {
                 param,
                 value,
                 range,
             } => {
-                write!(f, "{} must satisfy {range}, got {value}", param.label())
+                write!(
+                    f,
+                    "{} must satisfy {range}, got {}",
+                    param.label(),
+                    num(*value)
+                )
             }
             SolverError::Missing { param, reason } => {
                 write!(f, "{} is required: {reason}", param.label())

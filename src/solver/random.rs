@@ -291,7 +291,8 @@ pub fn adaptive<const N: usize>(g: impl Fn(f64) -> [f64; N], cuts: &[f64]) -> [f
         // A value beyond doubles is not refined: the caller reports it as such.
         let finite = total.iter().chain(&error).all(|v| v.is_finite());
         let done = (0..N).all(|j| error[j] <= TOLERANCE * total[j].abs() || error[j] == 0.0);
-        if done || !finite || cancel::requested() {
+        // A turn evaluates two 21-point rules: 42 steps of the budget.
+        if done || !finite || cancel::charge(42) {
             break;
         }
         // The worst piece, by its share of the relative error of any component.

@@ -441,9 +441,9 @@ impl Transient {
                 } else if prev.1.signum() != cur.1.signum() && cur.1 != 0.0 {
                     let (mut lo, mut hi) = (prev.0, cur.0);
                     let lo_sign = prev.1.signum();
-                    loop {
+                    for _ in 0..super::impact::MAX_HALVINGS {
                         let mid = 0.5 * (lo + hi);
-                        if mid <= lo || mid >= hi {
+                        if !(mid > lo && mid < hi) {
                             break;
                         }
                         if d(mid).signum() == lo_sign {

@@ -140,7 +140,7 @@ async fn a_tiny_request_whose_window_spans_astronomically_many_periods_is_refuse
     let a = app
         .post(
             "/v1/transient-response",
-            json!({"system": {"mass": 1e300, "stiffness": 1},
+            json!({"system": {"mass": 1e100, "stiffness": 1e-100},
                    "excitation": {"type": "harmonic", "force": 1, "frequency": 1000},
                    "samples": {"points": 5}}),
         )
@@ -152,7 +152,7 @@ async fn a_tiny_request_whose_window_spans_astronomically_many_periods_is_refuse
     let ok = app
         .post(
             "/v1/transient-response",
-            json!({"system": {"mass": 1e300, "stiffness": 1},
+            json!({"system": {"mass": 1e100, "stiffness": 1e-100},
                    "excitation": {"type": "harmonic", "force": 1, "frequency": 1000},
                    "samples": {"points": 5, "duration": 1}}),
         )
@@ -475,9 +475,10 @@ async fn requests_hyper_cannot_parse_get_problems_not_empty_answers() {
     );
     let cases: [(&[u8], u16, &str, &str); 5] = [
         (
+            // RFC 9110 §15.5.15, as nginx answers it: the target is what is too long.
             long_target.as_bytes(),
-            431,
-            "/problems/headers-too-large",
+            414,
+            "/problems/uri-too-long",
             "POST",
         ),
         (

@@ -166,11 +166,12 @@ async fn a_series_as_an_arrow_stream_is_its_json() {
     none.assert_problem(406);
 }
 
-/// A long series whose range cannot be bounded beforehand (a motion near the top of the range
-/// of a double) is sampled whole and checked, as for JSON, rather than as it is sent: its
-/// Arrow answer is still its CSV's, and one that overflows is the same 422 as JSON's.
+/// A motion near the top of the range of a double (which the a-priori bound could not bound,
+/// and which was sampled whole and checked) cannot be asked for any more: its initial
+/// displacement is refused at the field, by the one range rule, in every format alike. The
+/// largest motion that can be asked for is answered as it is sent, its Arrow answer its CSV's.
 #[tokio::test]
-async fn an_arrow_series_near_the_range_of_a_double_is_checked_before_it_is_sent() {
+async fn an_arrow_series_near_the_range_of_a_double_is_refused_at_the_field_alike() {
     use arrow_array::Float64Array;
     let app = crate::helpers::spawn_app().await;
     let query = |x0: &str| {
@@ -179,8 +180,8 @@ async fn an_arrow_series_near_the_range_of_a_double_is_checked_before_it_is_sent
              &initial.displacement={x0}&samples.points=30001"
         )
     };
-    // ẍ reaches about 3.6e302: finite, but past the a-priori bound's margin.
-    let near = query("1e300");
+    // ẍ reaches about 3.6e102, far inside the range: bounded and sampled as it is sent.
+    let near = query("1e100");
     let csv = app.get(&format!("{near}&format=csv")).await;
     assert_eq!(csv.status, 200, "{}", csv.text);
     let want: Vec<f64> = csv
@@ -212,14 +213,19 @@ async fn an_arrow_series_near_the_range_of_a_double_is_checked_before_it_is_sent
         })
         .collect();
     assert_eq!(got, want);
-    assert!(got.iter().any(|a| a.abs() > 1e302));
-    // ẍ past the largest double: refused before a byte is sent, whatever the format.
-    let over = query("1e306");
-    let json = app.get(&over).await;
-    json.assert_problem(422);
-    let arrow = app.get(&format!("{over}&format=arrow")).await;
-    arrow.assert_problem(422);
-    assert_eq!(arrow.body["errors"], json.body["errors"]);
+    assert!(got.iter().any(|a| a.abs() > 1e102));
+    // Past the range: refused at the field before any work, whatever the format.
+    for x0 in ["1e300", "1e306"] {
+        let over = query(x0);
+        let json = app.get(&over).await;
+        json.assert_problem(422);
+        assert_eq!(json.field_errors()[0].0, "/initial/displacement");
+        for format in ["arrow", "csv", "svg"] {
+            let other = app.get(&format!("{over}&format={format}")).await;
+            other.assert_problem(422);
+            assert_eq!(other.body["errors"], json.body["errors"], "{format}");
+        }
+    }
 }
 
 async fn arrow_matches_csv(app: &crate::helpers::TestApp, points: usize) {

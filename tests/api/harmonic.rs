@@ -432,7 +432,8 @@ async fn balancing_limit_by_velocity_and_by_displacement_agree() {
 #[tokio::test]
 async fn extreme_inputs_give_an_error_not_a_silent_null() {
     let app = spawn_app().await;
-    // Ω² overflows: the base acceleration of 1 m at 1e300 Hz is not a double.
+    // Ω² would overflow at 1e300 Hz: the frequency is refused at its field, by the one range
+    // rule, before any work.
     let a = app
         .post(
             "/v1/base-excitation",
@@ -441,22 +442,19 @@ async fn extreme_inputs_give_an_error_not_a_silent_null() {
         )
         .await;
     a.assert_problem(422);
-    assert!(
-        a.text.contains("exceeds the range of a double"),
-        "{}",
-        a.text
-    );
-    assert!(a.text.contains("response.base_acceleration"), "{}", a.text);
-    // Far above resonance H is tiny but not zero: (1 − r²)² would overflow, √ of it does not.
+    assert_eq!(a.field_errors()[0].0, "/base/frequency");
+    assert!(a.text.contains("1e300"), "{}", a.text);
+    // Far above resonance H is tiny but not zero: (1 − r²)² would overflow (r = 6.3e50: r⁴
+    // is 1.6e203, r⁸ past doubles), √ of it does not.
     let f = app
         .post(
             "/v1/forced-response",
-            json!({"system": {"mass": 1, "stiffness": 1e300},
-                                             "force": {"amplitude": 1e300, "frequency": 1e300}}),
+            json!({"system": {"mass": 1e-100, "stiffness": 1},
+                                             "force": {"amplitude": 1e100, "frequency": 1e100}}),
         )
         .await;
     assert_eq!(f.status, 200, "{}", f.text);
-    let r = TAU * 1e300 / 1e150;
+    let r = TAU * 1e100 / 1e50;
     assert_close(
         &f.body["response"]["amplification"],
         1.0 / ((r - 1.0) * (r + 1.0)),
@@ -474,7 +472,7 @@ async fn the_transmitted_force_does_not_overflow_under_enormous_damping() {
     let forced = app
         .post(
             "/v1/forced-response",
-            serde_json::json!({"system": {"mass": 1, "stiffness": 1, "damping_ratio": 1e160},
+            serde_json::json!({"system": {"mass": 1, "stiffness": 1, "damping_ratio": 1e100},
                                "force": {"amplitude": 10, "frequency": 0.2}}),
         )
         .await;
@@ -488,7 +486,7 @@ async fn the_transmitted_force_does_not_overflow_under_enormous_damping() {
     let imbalance = app
         .post(
             "/v1/rotating-imbalance",
-            serde_json::json!({"system": {"mass": 1, "stiffness": 1, "damping_ratio": 1e160},
+            serde_json::json!({"system": {"mass": 1, "stiffness": 1, "damping_ratio": 1e100},
                                "imbalance": {"unbalance": 0.001}, "frequency": 0.2}),
         )
         .await;

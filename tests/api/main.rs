@@ -11,6 +11,7 @@ mod csv;
 mod damping;
 mod equivalent;
 mod errors;
+mod extremes;
 mod free_response;
 mod get;
 mod harmonic;

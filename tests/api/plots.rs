@@ -305,17 +305,18 @@ async fn a_json_only_analysis_refuses_a_format_it_cannot_give_unless_json_is_acc
 #[tokio::test]
 async fn absurd_ranges_still_draw_promptly() {
     // 600 decades of frequency once sent plotters' tick generation into a practically endless
-    // loop (hi/lo overflowed): the axis now shows at most 200 decades.
+    // loop (hi/lo overflowed): the axis now shows at most 200 decades, all that the range rule
+    // lets a request span (1e-100 to 1e100).
     let app = spawn_app().await;
     let start = std::time::Instant::now();
     let wide = post_svg(&app, "/v1/forced-response", json!({"system": {"mass": 1, "stiffness": 1, "damping_ratio": 0.1},
-        "force": {"amplitude": 1}, "sweep": {"from": 1e-300, "to": 1e300, "points": 50, "spacing": "log"}})).await;
+        "force": {"amplitude": 1}, "sweep": {"from": 1e-100, "to": 1e100, "points": 50, "spacing": "log"}})).await;
     Drawing::parse(&wide);
     let huge = post_svg(
         &app,
         "/v1/free-response",
         json!({"system": {"mass": 1, "stiffness": 1},
-        "initial": {"displacement": 1e300, "velocity": 1e300}, "samples": {"points": 50}}),
+        "initial": {"displacement": 1e100, "velocity": 1e100}, "samples": {"points": 50}}),
     )
     .await;
     assert!(huge.status == 200 || huge.status == 422, "{}", huge.text);
