@@ -214,6 +214,89 @@ async def big_declared_and_trickle(port, stop):
     return f"declared 10 GB: {s413[0]} in {took * 1000:.0f} ms; trickled body: {s408[0]}"
 
 
+async def srs_hang(port, stop):
+    # The 150-byte GET that once hung a worker for good (ωn² overflowed, a sample count
+    # saturated, the estimate said cheap), 16 at once, half-sine and haversine.
+    paths = [f"/v1/shock-response-spectrum?excitation.type={p}&excitation.peak=50"
+             "&excitation.duration=1e-160&frequencies.from=1e158&frequencies.to=1e159"
+             "&frequencies.points=2" for p in ["half_sine", "haversine"] * 8]
+    t = time.perf_counter()
+    got = await asyncio.gather(*[request(port, get(path), timeout=SCENARIO_SECONDS)
+                                 for path in paths])
+    return (f"statuses {sorted(set(s for s, _ in got))} "
+            f"in {(time.perf_counter() - t) * 1000:.0f} ms")
+
+
+async def csv_unit(port, stop):
+    # A 250 kB CSV body whose header unit is 100,000 factors (it was copied into every cell).
+    unit = "*".join(["m"] * 100_000)
+    rows = "".join(f"{i * 1e-3},{(i % 50) / 50}\n" for i in range(2000))
+    data = f"time [s],value [{unit}]\n{rows}".encode()
+    raw = (f"POST /v1/identify HTTP/1.1\r\nHost: x\r\nConnection: close\r\n"
+           f"Content-Type: text/csv\r\nContent-Length: {len(data)}\r\n\r\n").encode() + data
+    t = time.perf_counter()
+    got = await asyncio.gather(*[request(port, raw, timeout=SCENARIO_SECONDS) for _ in range(4)])
+    return (f"statuses {sorted(set(s for s, _ in got))} "
+            f"in {(time.perf_counter() - t) * 1000:.0f} ms")
+
+
+def examples(port):
+    with socket.create_connection((HOST, port), timeout=5) as s:
+        s.sendall(get("/openapi.json"))
+        data = b""
+        while chunk := s.recv(65536):
+            data += chunk
+    spec = json.loads(data.split(b"\r\n\r\n", 1)[1])
+    out = []
+    for path, item in spec["paths"].items():
+        ref = item.get("post", {}).get("requestBody", {}).get("content", {}).get(
+            "application/json", {}).get("schema", {}).get("$ref", "")
+        example = spec["components"]["schemas"].get(ref.rsplit("/", 1)[-1], {}).get("example")
+        if path.startswith("/v1/") and path != "/v1/batch" and isinstance(example, dict):
+            out.append((path, example))
+    return out
+
+
+def numeric_paths(value, path=()):
+    if isinstance(value, bool):
+        return
+    if isinstance(value, (int, float)):
+        yield path
+    elif isinstance(value, dict):
+        for k, v in value.items():
+            yield from numeric_paths(v, path + (k,))
+    elif isinstance(value, list):
+        for i, v in enumerate(value):
+            yield from numeric_paths(v, path + (i,))
+
+
+async def extreme_values(port, stop):
+    # Every analysis's example with each numeric field at each extreme, 8 at a time.
+    import copy
+    extremes = [5e-324, 1e-300, 1e-160, 1e160, 1e300, 1.7e308, -1e300]
+    bodies = []
+    for path, example in examples(port):
+        for field in numeric_paths(example):
+            for x in extremes:
+                body = copy.deepcopy(example)
+                at = body
+                for k in field[:-1]:
+                    at = at[k]
+                at[field[-1]] = x
+                bodies.append((path, body))
+    statuses, slowest = {}, 0.0
+    for i in range(0, len(bodies), 8):
+        t = time.perf_counter()
+        got = await asyncio.gather(*[request(port, post(p, b), timeout=SCENARIO_SECONDS)
+                                     for p, b in bodies[i:i + 8]])
+        slowest = max(slowest, time.perf_counter() - t)
+        for s, _ in got:
+            statuses[s] = statuses.get(s, 0) + 1
+    return (f"{len(bodies)} requests: "
+            + ", ".join(f"{n} × {s}" for s, n in sorted(statuses.items()))
+            + f"; slowest group of 8 {slowest * 1000:.0f} ms")
+
+
 DRAIN_FLAGS = os.environ.get(
     "DRAIN_FLAGS", "--drain-timeout-secs 2 --body-read-timeout-secs 600").split()
 
@@ -226,6 +309,9 @@ SCENARIOS = [
     ("2,000 heads of 400 KB", large_heads),
     ("32 concurrent 100,000-point sweeps", sweeps),
     ("3,000 invented methods", methods),
+    ("16 shock spectra that hung a worker", srs_hang),
+    ("4 CSV bodies with a 100,000-factor unit", csv_unit),
+    ("every example's numbers at the extremes", extreme_values),
     ("10 GB declared body; trickled body", big_declared_and_trickle),
 ]
 

@@ -183,6 +183,12 @@ pub struct IdentifyResponse {
     /// For an FRF, the half-power estimate (the fit's start); `null` for a free decay or when
     /// the half-power points are outside the record.
     pub half_power: Option<HalfPower>,
+    /// What to know before using the result: a poor fit (R² below 0.9), a value the record
+    /// does not determine (a standard error over half of it), a record that grows (negative
+    /// damping). Empty when there is nothing to say. A record the model explains less than
+    /// half of (R² < 0.5) is refused instead.
+    #[schema(example = json!([]))]
+    pub warnings: Vec<String>,
     /// With `mass`: k and c, ready for the other analyses' `system`; else `null`.
     pub system: Option<IdentifiedSystem>,
     /// For the table and the figure: x, the record, the model.
@@ -441,6 +447,19 @@ impl Analysis for Identify {
             (wanted[1], Dimension::DIMENSIONLESS),
             ctx.limits.max_table_pairs,
         )?;
+        if kind == "frequency_response"
+            && let Some(i) = y.iter().position(|a| *a < 0.0)
+        {
+            r.error(
+                format!("/record/amplitudes/{i}"),
+                format!(
+                    "must not be negative, got {}: an amplitude is a magnitude (give the sign \
+                     as a phase of 180°)",
+                    num(y[i])
+                ),
+            );
+            return None;
+        }
         let phases = if kind == "frequency_response" && present(rec, "phases") {
             let p = read_phases(r, rec)?;
             if p.len() != x.len() {
@@ -511,6 +530,11 @@ impl Analysis for Identify {
 
     fn solve(request: IdentifyRequest) -> Result<IdentifyResponse, ApiError> {
         let rec = request.record;
+        let model = if rec.times.is_some() {
+            "a free vibration of one mode"
+        } else {
+            "the frequency response of one mode"
+        };
         let refuse = |e: FitError, at: &str| match e {
             FitError::TooShort { crossings } => ApiError::field(
                 at,
@@ -522,7 +546,16 @@ impl Analysis for Identify {
             ),
             FitError::NotOscillating(why) | FitError::NoFit(why) => ApiError::field(
                 "/record",
-                format!("the record cannot be fitted as a free vibration: {why}"),
+                format!("the record cannot be fitted as {model}: {why}"),
+            ),
+            FitError::Unexplained { r_squared } => ApiError::field(
+                "/record",
+                format!(
+                    "the record is not {model}: the best fit explains R² = {r_squared:.3} of its \
+                     variance (at least {} is needed); it is noise, several modes or another \
+                     signal, and no fn or ζ describes it",
+                    identify::MIN_R_SQUARED
+                ),
             ),
         };
         let (fit, method, reason, half, curves) = match (
@@ -581,6 +614,9 @@ impl Analysis for Identify {
                             let why = match e {
                                 FitError::NoFit(w) | FitError::NotOscillating(w) => w.to_string(),
                                 FitError::TooShort { .. } => "too short".to_string(),
+                                FitError::Unexplained { r_squared } => {
+                                    format!("the fit explains only R² = {r_squared:.3}")
+                                }
                             };
                             (
                                 fit,
@@ -596,6 +632,7 @@ impl Analysis for Identify {
             }
             _ => return Err(ApiError::internal()),
         };
+        let warnings = identify::judge(&fit).map_err(|e| refuse(e, "/record"))?;
         let finite = |v: f64| v.is_finite().then_some(v);
         let under = fit.zeta < 1.0;
         let rms = if fit.rms_residual.is_finite() {
@@ -625,6 +662,7 @@ impl Analysis for Identify {
                 natural_frequency_hz: fp,
                 damping_ratio: z,
             }),
+            warnings,
             system: request.mass.map(|m| {
                 let k = m * fit.omega_n * fit.omega_n;
                 IdentifiedSystem {

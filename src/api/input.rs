@@ -744,7 +744,8 @@ pub fn quantity_schema() -> RefOr<Schema> {
 }
 
 const QUANTITY_DESCRIPTION: &str = "A number in the SI unit named above, or a string \
-\"<number> <unit>\" read against the field's dimension.";
+\"<number> <unit>\" read against the field's dimension; 0 or of a magnitude from 1e-100 to \
+1e100 in SI units (see the README's limits).";
 
 /// Rewrites the quantity fields of a generated spec into their final form.
 ///

@@ -534,6 +534,19 @@ macro_rules! analyses {
             )),*]
         }
 
+        /// The analyses whose tables need a larger body than the service's default limit, with
+        /// the limit each takes (`max(MAX_BODY_BYTES, its own)`): for `--help` and the README,
+        /// which a test holds to this list.
+        pub fn large_body_routes() -> Vec<(&'static str, usize)> {
+            [$((
+                <$module::$ty as analysis::Analysis>::NAME,
+                <$module::$ty as analysis::Analysis>::MIN_BODY_BYTES,
+            )),*]
+            .into_iter()
+            .filter(|(_, bytes)| *bytes > DEFAULT_MAX_BODY_BYTES)
+            .collect()
+        }
+
         /// The answer to a batch item naming `analysis`, or `None` when there is no such
         /// analysis.
         pub fn answer_item(
@@ -1133,6 +1146,71 @@ async fn openapi_document(axum::extract::State(state): axum::extract::State<AppS
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A computation whose loop the estimate got wrong, inline or on the pool: stopped when
+    /// its budget is drawn, and answered 500 budget-exceeded (a hang before the budget).
+    #[tokio::test]
+    async fn work_past_its_estimate_ends_with_a_500_not_a_hang() {
+        let ctx = Ctx::new(
+            &Limits::default(),
+            Duration::from_secs(10),
+            Duration::from_secs(30),
+        );
+        for points in [1, INLINE_POINTS, 30_000] {
+            let steps = Arc::new(std::sync::atomic::AtomicU64::new(0));
+            let counted = steps.clone();
+            let answer = ctx
+                .run(points, move |_| {
+                    // A loop that would never end: only the budget stops it.
+                    let mut i = 0usize;
+                    while !cancel::requested_at(i) {
+                        i += 1;
+                    }
+                    counted.store(i as u64, std::sync::atomic::Ordering::Relaxed);
+                    Ok(axum::http::StatusCode::OK.into_response())
+                })
+                .await;
+            let e = answer.expect_err("stopped");
+            assert_eq!(e.status(), axum::http::StatusCode::INTERNAL_SERVER_ERROR);
+            assert_eq!(e.problem().type_, "/problems/budget-exceeded");
+            let ran = steps.load(std::sync::atomic::Ordering::Relaxed);
+            assert!(
+                ran > work_budget(points) && ran <= work_budget(points) + 2 * 4096,
+                "{points} points: stopped after {ran} steps"
+            );
+        }
+    }
+
+    /// Work within its estimate is answered, and one stopped by its deadline is a 503.
+    #[tokio::test]
+    async fn work_within_its_estimate_is_answered_and_a_deadline_stops_it() {
+        let ctx = Ctx::new(
+            &Limits::default(),
+            Duration::from_secs(10),
+            Duration::from_millis(50),
+        );
+        let fine = ctx
+            .run(10, |_| {
+                let steps = (0..100_000usize).take_while(|i| !cancel::requested_at(*i));
+                assert_eq!(steps.count(), 100_000);
+                Ok(axum::http::StatusCode::OK.into_response())
+            })
+            .await;
+        assert_eq!(
+            fine.map(|r| r.status()).ok(),
+            Some(axum::http::StatusCode::OK)
+        );
+        let slow = ctx
+            .run(u64::MAX / 128, |_| {
+                while !cancel::charge(1) {
+                    std::hint::spin_loop();
+                }
+                Ok(axum::http::StatusCode::OK.into_response())
+            })
+            .await;
+        let e = slow.expect_err("stopped at the deadline");
+        assert_eq!(e.problem().type_, "/problems/cancelled");
+    }
 
     #[test]
     fn frame_ancestors_are_self_any_or_a_checked_list() {

@@ -39,6 +39,11 @@ pub enum FitError {
     NotOscillating(&'static str),
     /// The fit did not converge to a finite optimum.
     NoFit(&'static str),
+    /// The fit converged, but the model explains too little of the record (see [`judge`]).
+    Unexplained {
+        /// Its coefficient of determination, below [`MIN_R_SQUARED`].
+        r_squared: f64,
+    },
 }
 
 /// What a fit found: the modal parameters with their standard errors, and how well it fits.
@@ -338,6 +343,75 @@ pub fn free_decay(t: &[f64], y: &[f64]) -> Result<Identified, FitError> {
     })
 }
 
+/// The coefficient of determination below which a fit is refused: the one-mode model then
+/// explains less than half the record's variance (a noise record fits at R² ≈ 0.04), and its
+/// fn and ζ describe nothing in it.
+pub const MIN_R_SQUARED: f64 = 0.5;
+
+/// Below this R² a fit is answered with a warning: a tenth of the variance or more is not the
+/// model's (noise, a second mode, a drift).
+pub const POOR_R_SQUARED: f64 = 0.9;
+
+/// A standard error beyond this fraction of its value is warned about: the value is not
+/// determined by the record to better than that.
+pub const POOR_RELATIVE_ERROR: f64 = 0.5;
+
+/// What the fit's quality says of it: refused, or answered with these warnings.
+///
+/// ```text
+/// R² < MIN_R_SQUARED                → refused: the model does not explain the record
+/// R² < POOR_R_SQUARED               → warning: a poor fit
+/// σ(fn)/fn, σ(ζ)/|ζ| > POOR_RELATIVE_ERROR → warning: the value is not determined
+/// ζ < 0                             → warning: the record grows (negative damping)
+/// ```
+///
+/// R² = 1 − Σr²/Σ(y − ȳ)²; σ are the fit's standard errors. A fit without an R² (the
+/// half-power bandwidth alone) is judged by nothing here.
+pub fn judge(fit: &Identified) -> Result<Vec<String>, FitError> {
+    let mut warnings = Vec::new();
+    if fit.r_squared.is_finite() {
+        if fit.r_squared < MIN_R_SQUARED {
+            return Err(FitError::Unexplained {
+                r_squared: fit.r_squared,
+            });
+        }
+        if fit.r_squared < POOR_R_SQUARED {
+            warnings.push(format!(
+                "a poor fit: the model explains R² = {:.3} of the record's variance; noise, a \
+                 second mode or a drift take the rest, and fn and ζ are less certain than their \
+                 standard errors say",
+                fit.r_squared
+            ));
+        }
+    }
+    let relative = |e: f64, v: f64| e / v.abs();
+    let fn_hz = fit.omega_n / std::f64::consts::TAU;
+    if relative(fit.errors[0], fn_hz) > POOR_RELATIVE_ERROR {
+        warnings.push(format!(
+            "fn is not determined by this record: {} ± {} Hz",
+            crate::units::num(fn_hz),
+            crate::units::num(fit.errors[0])
+        ));
+    }
+    if relative(fit.errors[1], fit.zeta) > POOR_RELATIVE_ERROR {
+        warnings.push(format!(
+            "ζ is not determined by this record: {} ± {}; the damping is below what it can \
+             resolve, or the record is too short",
+            crate::units::num(fit.zeta),
+            crate::units::num(fit.errors[1])
+        ));
+    }
+    if fit.zeta < 0.0 {
+        warnings.push(format!(
+            "the record grows: negative damping, ζ = {} (a self-excited or unstable system, \
+             or a record that is not a free decay); a system with this damping grows without \
+             bound",
+            crate::units::num(fit.zeta)
+        ));
+    }
+    Ok(warnings)
+}
+
 /// The fitted free decay at the record's times, for a plot over the data: the model at the
 /// optimum is recomputed from (fn, ζ) by linear least squares for c, A, B.
 pub fn decay_curve(t: &[f64], y: &[f64], fit: &Identified) -> Vec<f64> {
@@ -464,7 +538,9 @@ pub fn frequency_response(
     let half = half_power(f, amplitude);
     let peak = amplitude.iter().copied().fold(0.0, f64::max);
     if peak.is_nan() || peak <= 0.0 {
-        return Err(FitError::NotOscillating("no peak: every amplitude is 0"));
+        return Err(FitError::NotOscillating(
+            "no peak: no amplitude is greater than 0 (amplitudes are magnitudes)",
+        ));
     }
     // A resonance is a peak inside the record, higher than both ends.
     let top = amplitude.iter().position(|a| *a == peak).unwrap_or(0);

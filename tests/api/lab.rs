@@ -556,7 +556,7 @@ async fn bad_records_are_refused_with_their_line_and_column() {
         (
             json!({"record": {"type": "frequency_response", "frequencies": [1, 2, 3, 4, 5, 6, 7, 8], "amplitudes": [0, 0, 0, 0, 0, 0, 0, 0]}}),
             "/record",
-            "every amplitude is 0",
+            "no amplitude is greater than 0",
         ),
         (
             json!({"record": {"type": "free_decay", "times": [0, 1, 2, 3, 4, 5, 6, 7], "values": [1, 0, -1, 0, 1, 0, -1, 0]}, "mass": -1}),

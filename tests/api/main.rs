@@ -24,6 +24,7 @@ mod meaning;
 mod nonviscous;
 mod plots;
 mod readme;
+mod reliability;
 mod service;
 mod shutdown;
 mod spectra;

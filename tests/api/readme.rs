@@ -327,6 +327,35 @@ fn the_readme_shows_the_binarys_help() {
     );
 }
 
+/// Every route whose body limit is raised for its tables is named where the limit is stated:
+/// in `--help` and in the README's configuration table, from the list the router uses.
+#[test]
+fn every_route_with_a_larger_body_limit_is_named_in_help_and_readme() {
+    let output = Command::new(env!("CARGO_BIN_EXE_vibration-api"))
+        .arg("--help")
+        .env_clear()
+        .output()
+        .expect("the binary runs");
+    let help = String::from_utf8(output.stdout).expect("UTF-8 help");
+    let readme = readme();
+    let row = readme
+        .lines()
+        .find(|l| l.starts_with("| `--max-body-bytes`"))
+        .expect("the configuration table has --max-body-bytes");
+    let routes = vibration_api::api::large_body_routes();
+    assert!(!routes.is_empty());
+    for (name, bytes) in routes {
+        assert_eq!(bytes, 8 * 1024 * 1024, "{name}: the 8 MiB stated");
+        // --help wraps its lines: compare without the wrapping.
+        let flat = help.split_whitespace().collect::<Vec<_>>().join(" ");
+        assert!(flat.contains(name), "--help does not name {name}");
+        assert!(
+            row.contains(name),
+            "the README's table does not name {name}"
+        );
+    }
+}
+
 /// The field tables of each analysis, generated from the spec (so that they say what the spec
 /// says): in the README between `<!-- fields: <analysis> -->` and `<!-- /fields -->`.
 /// Regenerate with `UPDATE_README=1 cargo test --test api readme`.
