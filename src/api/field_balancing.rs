@@ -757,10 +757,10 @@ impl Analysis for FieldBalancing {
             };
             if mass > 10.0 * trial.mass {
                 warnings.push(format!(
-                    "the correction in plane {} is {:.0} times its trial mass: check the readings \
+                    "the correction in plane {} is {} times its trial mass: check the readings \
                      (units, sensor, phase reference) before fitting it",
                     p + 1,
-                    mass / trial.mass
+                    crate::units::num((mass / trial.mass).round())
                 ));
             }
             let unbalance = radius.map(|r| mass * r);

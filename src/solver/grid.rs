@@ -76,7 +76,7 @@ impl Sweep {
 /// 80). Needs 0 < from ≤ to and n ≥ 1.
 pub fn octaves(from: f64, to: f64, per_octave: u32) -> Vec<f64> {
     let n = f64::from(per_octave.max(1));
-    let count = ((to / from).log2() * n + 1e-9).floor().max(0.0) as usize + 1;
+    let count = (((to / from).log2() * n + 1e-9).floor().max(0.0) as usize).saturating_add(1);
     (0..count)
         .map(|k| from * (k as f64 / n).exp2())
         .filter(|f| *f <= to * (1.0 + 1e-12))

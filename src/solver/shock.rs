@@ -346,8 +346,12 @@ impl Oscillator {
                 while theta <= 0.0 {
                     theta += PI;
                 }
-                // At most `most`, and a NaN (a state beyond doubles) ends it too.
+                // At most `most`, and a NaN (a state beyond doubles) ends it too; a long run
+                // draws from the request's budget.
                 for k in 0..most {
+                    if cancel::requested_at(k) {
+                        break;
+                    }
                     let t = (theta + k as f64 * PI) / wd;
                     if t >= limit || t.is_nan() {
                         break;

@@ -6,11 +6,53 @@ use crate::helpers::{TestApp, spawn_app};
 use serde_json::{Value, json};
 use std::time::{Duration, Instant};
 
-async fn timed_get(app: &TestApp, path: &str) -> (crate::helpers::Answer, Duration) {
+/// A GET on a plain socket from a thread of its own, with a 20 s read time-out: were the
+/// request to hang the server's workers, this still returns (and the test fails).
+fn timed_get(app: &TestApp, path: &str) -> (crate::helpers::Answer, Duration) {
+    use std::io::{Read, Write};
+    let (addr, path) = (
+        app.base.trim_start_matches("http://").to_string(),
+        path.to_string(),
+    );
     let started = Instant::now();
-    let answer = tokio::time::timeout(Duration::from_secs(20), app.get(path))
-        .await
-        .unwrap_or_else(|_| panic!("no answer within 20 s: {path}"));
+    let raw = std::thread::spawn(move || {
+        let mut s = std::net::TcpStream::connect(&addr).expect("connect");
+        s.set_read_timeout(Some(Duration::from_secs(20))).unwrap();
+        write!(
+            s,
+            "GET {path} HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n"
+        )
+        .unwrap();
+        let mut out = Vec::new();
+        s.read_to_end(&mut out).map(|_| out)
+    })
+    .join()
+    .unwrap()
+    .unwrap_or_else(|e| panic!("no answer within 20 s: {e}"));
+    let text = String::from_utf8_lossy(&raw).into_owned();
+    let (head, body) = text.split_once("\r\n\r\n").unwrap_or((&text, ""));
+    let status: u16 = head
+        .split(' ')
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(0);
+    let mut headers = reqwest::header::HeaderMap::new();
+    for line in head.lines().skip(1) {
+        if let Some((k, v)) = line.split_once(':')
+            && let (Ok(k), Ok(v)) = (
+                reqwest::header::HeaderName::from_bytes(k.trim().as_bytes()),
+                reqwest::header::HeaderValue::from_str(v.trim()),
+            )
+        {
+            headers.insert(k, v);
+        }
+    }
+    let answer = crate::helpers::Answer {
+        status: reqwest::StatusCode::from_u16(status).unwrap_or(reqwest::StatusCode::BAD_GATEWAY),
+        headers,
+        body: serde_json::from_str(body).unwrap_or(Value::Null),
+        text: body.to_string(),
+    };
     (answer, started.elapsed())
 }
 
@@ -20,7 +62,8 @@ fn pointers(a: &crate::helpers::Answer) -> Vec<String> {
 
 /// A 150-byte GET (an `<img>` tag could send it) once hung a worker for good: ωn² overflowed,
 /// a sample count saturated and the cost estimate rated it cheap.
-#[tokio::test]
+// Two workers: were a request to hang the one it runs on, the client's time-out still fires.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn the_shock_spectrum_that_hung_a_worker_is_refused_at_once() {
     let app = spawn_app().await;
     for pulse in ["half_sine", "haversine"] {
@@ -29,7 +72,7 @@ async fn the_shock_spectrum_that_hung_a_worker_is_refused_at_once() {
              &excitation.duration=1e-160&frequencies.from=1e158&frequencies.to=1e159\
              &frequencies.points=2"
         );
-        let (a, took) = timed_get(&app, &path).await;
+        let (a, took) = timed_get(&app, &path);
         a.assert_problem(422);
         let at = pointers(&a);
         assert!(at.contains(&"/excitation/duration".to_string()), "{at:?}");
