@@ -227,10 +227,6 @@ fn declared_points(input: &Value) -> u64 {
     }
 }
 
-fn limit_of(ctx: &Ctx) -> u64 {
-    ctx.limits.max_series_points
-}
-
 /// Answers the items in order, each by its analysis (a panic in one is that item's 500), and
 /// writes the batch's JSON answer.
 fn answer_items(
@@ -244,7 +240,8 @@ fn answer_items(
     let (mut succeeded, mut failed) = (0usize, 0usize);
     for (n, BatchItem { analysis, input }) in batch.items.into_iter().enumerate() {
         if token.is_set() {
-            return Err(super::stopped(token, limit_of(&ctx)).unwrap_or_else(ApiError::cancelled));
+            let points = ctx.limits.max_series_points;
+            return Err(super::stopped(token, points).unwrap_or_else(ApiError::cancelled));
         }
         let path = format!("/v1/{analysis}");
         let answered = match super::answer_item(&analysis, input, ctx.clone()) {

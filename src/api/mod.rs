@@ -307,10 +307,13 @@ impl Ctx {
             let mut budget = batch.lock().map_err(|_| ApiError::internal())?;
             budget.charge(points, self)?;
             drop(budget);
-            return work(Slot {
+            let result = work(Slot {
                 _permit: None,
                 in_place: true,
             });
+            // Stopped inside the batch's token: this item's answer is incomplete.
+            let stop = cancel::current().and_then(|token| stopped(&token, points));
+            return stop.map_or(result, Err);
         }
         // Every computation, inline or pooled, runs inside a token that carries its budget
         // (from the estimate) and the request's deadline: a loop the estimate got wrong ends

@@ -6,14 +6,38 @@ use crate::helpers::{TestApp, spawn_app};
 use serde_json::{Value, json};
 use std::time::{Duration, Instant};
 
-/// A GET on a plain socket from a thread of its own, with a 20 s read time-out: were the
-/// request to hang the server's workers, this still returns (and the test fails).
-fn timed_get(app: &TestApp, path: &str) -> (crate::helpers::Answer, Duration) {
+/// The server on a runtime of its own, in a thread never joined: were a request to hang its
+/// workers, the test still ends (a runtime with a stuck worker never finishes shutting down,
+/// so one shared with the test would hang it).
+fn spawn_detached_app() -> String {
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let runtime = tokio::runtime::Builder::new_multi_thread()
+            .worker_threads(2)
+            .enable_all()
+            .build()
+            .unwrap();
+        runtime.block_on(async move {
+            let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.unwrap();
+            tx.send(listener.local_addr().unwrap().to_string()).unwrap();
+            let config = vibration_api::api::Config::default();
+            vibration_api::api::serve::serve(
+                listener,
+                vibration_api::api::router(&config),
+                config.connections.clone(),
+                std::future::pending(),
+            )
+            .await
+        })
+    });
+    rx.recv().unwrap()
+}
+
+/// A GET on a plain socket, with a 20 s read time-out: were the request to hang the server,
+/// this still returns (and the test fails).
+fn timed_get(addr: &str, path: &str) -> (crate::helpers::Answer, Duration) {
     use std::io::{Read, Write};
-    let (addr, path) = (
-        app.base.trim_start_matches("http://").to_string(),
-        path.to_string(),
-    );
+    let (addr, path) = (addr.to_string(), path.to_string());
     let started = Instant::now();
     let raw = std::thread::spawn(move || {
         let mut s = std::net::TcpStream::connect(&addr).expect("connect");
@@ -62,17 +86,16 @@ fn pointers(a: &crate::helpers::Answer) -> Vec<String> {
 
 /// A 150-byte GET (an `<img>` tag could send it) once hung a worker for good: ωn² overflowed,
 /// a sample count saturated and the cost estimate rated it cheap.
-// Two workers: were a request to hang the one it runs on, the client's time-out still fires.
-#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
-async fn the_shock_spectrum_that_hung_a_worker_is_refused_at_once() {
-    let app = spawn_app().await;
+#[test]
+fn the_shock_spectrum_that_hung_a_worker_is_refused_at_once() {
+    let addr = spawn_detached_app();
     for pulse in ["half_sine", "haversine"] {
         let path = format!(
             "/v1/shock-response-spectrum?excitation.type={pulse}&excitation.peak=50\
              &excitation.duration=1e-160&frequencies.from=1e158&frequencies.to=1e159\
              &frequencies.points=2"
         );
-        let (a, took) = timed_get(&app, &path);
+        let (a, took) = timed_get(&addr, &path);
         a.assert_problem(422);
         let at = pointers(&a);
         assert!(at.contains(&"/excitation/duration".to_string()), "{at:?}");
@@ -80,7 +103,7 @@ async fn the_shock_spectrum_that_hung_a_worker_is_refused_at_once() {
         assert!(a.text.contains("1e-160"), "{}", a.text);
         assert!(took < Duration::from_secs(2), "{took:?}");
     }
-    let health = app.get("/health").await;
+    let (health, _) = timed_get(&addr, "/health");
     assert_eq!(health.status, 200);
 }
 
