@@ -18,7 +18,7 @@
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use serde::Serialize;
 use std::hint::black_box;
-use vibration_api::api::json;
+use vibration_api::api::response::json;
 use vibration_api::solver::{Damper, Sdof, Spring};
 
 #[derive(Serialize)]

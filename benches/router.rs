@@ -37,7 +37,9 @@ fn benches(c: &mut Criterion) {
     };
     let query = QUERY.split_once('?').map_or("", |(_, q)| q);
     c.bench_function("parse_query_5_parameters", |b| {
-        b.iter(|| black_box(vibration_api::api::query::parse_query(black_box(query)).is_ok()))
+        b.iter(|| {
+            black_box(vibration_api::api::request::query::parse_query(black_box(query)).is_ok())
+        })
     });
     c.bench_function("router_baseline_get_health", |b| {
         b.iter(|| {

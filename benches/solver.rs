@@ -15,7 +15,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
-use vibration_api::api::plot::{Curves, Values, render, time_history};
+use vibration_api::api::response::plot::{Curves, Values, render, time_history};
 use vibration_api::solver::harmonic::{amplification, phase_lag};
 use vibration_api::solver::transient::{Forcing, Segment, Transient};
 use vibration_api::solver::{Damper, Sdof, Spring};

@@ -5,7 +5,7 @@ use std::net::SocketAddr;
 use std::process::ExitCode;
 use std::time::Duration;
 use tracing_subscriber::EnvFilter;
-use vibration_api::api::serve::{self, ConnLimits};
+use vibration_api::api::transport::serve::{self, ConnLimits};
 use vibration_api::api::{self, Config, CorsOrigins, FrameAncestors, Limits};
 
 /// Single-degree-of-freedom vibration analysis over HTTP/JSON.

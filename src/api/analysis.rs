@@ -11,13 +11,13 @@
 //!                            pool or heavy slot; cancelled with its client), A::answer
 //! ```
 
-use super::csv::Table;
-use super::error::ApiError;
-use super::format::Format;
-use super::input::{JsonBody, Reader};
-use super::plot::{Figure, svg_response};
-use super::query::QueryRequest;
-use super::{Ctx, Slot};
+use crate::api::request::input::{JsonBody, Reader};
+use crate::api::request::query::QueryRequest;
+use crate::api::response::csv::Table;
+use crate::api::response::error::ApiError;
+use crate::api::response::format::Format;
+use crate::api::response::plot::{Figure, svg_response};
+use crate::api::{ctx::Ctx, ctx::Slot};
 use axum::response::Response;
 use serde_json::{Map, Value};
 
@@ -41,7 +41,7 @@ pub trait Analysis: Send + Sync + 'static {
     const SUMMARY: &'static [(&'static str, &'static str)] = &[];
     /// How a `text/csv` body becomes the request (an analysis that takes a table); `None`:
     /// JSON only.
-    const FROM_CSV: Option<super::csv_input::FromCsv> = None;
+    const FROM_CSV: Option<crate::api::request::csv_input::FromCsv> = None;
     /// The request as read: typed and valid.
     type Request: Send + 'static;
     /// The names of the request's top-level fields (unknown ones are errors).
@@ -67,7 +67,7 @@ pub trait Analysis: Send + Sync + 'static {
     }
     /// The answer as JSON (a large series may be streamed into `slot`).
     fn json(answer: Self::Answer, _slot: Slot) -> Result<Response, ApiError> {
-        super::json_response(&answer)
+        crate::api::response::body::json_response(&answer)
     }
     /// The answer as an Arrow IPC stream: its [`Self::table`], the scalars in the schema's
     /// metadata (an analysis may stream a long series it samples as it sends it instead).
@@ -82,10 +82,15 @@ pub fn arrow_of_table<A: Analysis + ?Sized>(
     slot: Slot,
     stream_from: usize,
 ) -> Result<Response, ApiError> {
-    let scalars = super::arrow::scalars(&answer);
+    let scalars = crate::api::response::arrow::scalars(&answer);
     A::table(answer).map_or_else(
-        || Err(super::csv::nothing_to_show(Format::Arrow, A::NO_TABLE)),
-        |t| super::arrow::response(t, scalars, slot, stream_from),
+        || {
+            Err(crate::api::response::csv::nothing_to_show(
+                Format::Arrow,
+                A::NO_TABLE,
+            ))
+        },
+        |t| crate::api::response::arrow::response(t, scalars, slot, stream_from),
     )
 }
 
@@ -93,7 +98,7 @@ pub fn arrow_of_table<A: Analysis + ?Sized>(
 pub async fn answer<A: Analysis>(body: Value, mut ctx: Ctx) -> Result<Response, ApiError> {
     if !A::TABLES && ctx.format != Format::Json {
         if ctx.strict {
-            return Err(super::csv::nothing_to_show(
+            return Err(crate::api::response::csv::nothing_to_show(
                 ctx.format,
                 "this analysis answers with JSON only",
             ));
@@ -121,9 +126,10 @@ pub async fn answer<A: Analysis>(body: Value, mut ctx: Ctx) -> Result<Response, 
         let answer = A::solve(request)?;
         if format != Format::Json {
             // The refusal the JSON writer would make, made for every representation alike.
-            super::json::check_finite(&answer).map_err(super::json_error)?;
+            crate::api::response::json::check_finite(&answer)
+                .map_err(crate::api::response::body::json_error)?;
         }
-        let none = || super::csv::nothing_to_show(format, A::NO_TABLE);
+        let none = || crate::api::response::csv::nothing_to_show(format, A::NO_TABLE);
         match format {
             Format::Json => A::json(answer, slot),
             Format::Svg => A::figure(&answer).map_or_else(|| Err(none()), |f| svg_response(&f)),

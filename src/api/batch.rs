@@ -1,9 +1,9 @@
 //! `POST /v1/batch`: many analyses in one request, each answered or failed on its own.
 
-use super::error::{self, ApiError, ErrorResponses};
-use super::format::Format;
-use super::input::{JsonBody, Reader, kind, pointer, schema_fields};
-use super::{BatchBudget, CancelOnDrop, Ctx};
+use crate::api::request::input::{JsonBody, Reader, kind, pointer, schema_fields};
+use crate::api::response::error::{self, ApiError, ErrorResponses};
+use crate::api::response::format::Format;
+use crate::api::{ctx::BatchBudget, ctx::CancelOnDrop, ctx::Ctx};
 use crate::solver::cancel;
 use axum::body::to_bytes;
 use axum::http::{HeaderValue, Method, header};
@@ -23,7 +23,7 @@ pub struct BatchItem {
     /// The analysis, as in its route `/v1/<analysis>`: `free-response`, `forced-response`,
     /// `base-excitation`, `rotating-imbalance`, `balancing-limit`, `damping-conversions`,
     /// `transient-response`, `impact`, `equivalent-system`, `stability`, `root-locus`.
-    #[schema(example = "forced-response", value_type = super::names::Analysis)]
+    #[schema(example = "forced-response", value_type = crate::api::spec::names::Analysis)]
     pub analysis: String,
     /// Its request body, exactly as that route takes it.
     /// Example: `{"system": {"mass": 10, "stiffness": 1000}, "force": {"amplitude": 10, "frequency": 1.5}}`.
@@ -49,7 +49,7 @@ static ITEM_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<BatchI
 #[derive(Debug, Serialize, ToSchema)]
 pub struct BatchResult {
     /// The analysis asked for.
-    #[schema(example = "damping-conversions", value_type = super::names::Analysis)]
+    #[schema(example = "damping-conversions", value_type = crate::api::spec::names::Analysis)]
     pub analysis: String,
     /// The HTTP status its route gives (200, or the problem's status).
     #[schema(example = 200)]
@@ -90,7 +90,7 @@ pub struct BatchResponse {
 pub async fn batch(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiError> {
     // As every JSON-only analysis: a representation insisted on that a batch has not is a 406.
     if ctx.format != Format::Json && ctx.strict {
-        return Err(super::csv::nothing_to_show(
+        return Err(crate::api::response::csv::nothing_to_show(
             ctx.format,
             "a batch answers with JSON only (each item's answer is JSON)",
         ));
@@ -181,7 +181,7 @@ pub async fn batch(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiError> 
     // Each item is answered in JSON, as if sent alone by POST.
     (item_ctx.format, item_ctx.strict, item_ctx.query) = (Format::Json, false, false);
     let token = cancel::Token::with_budget(
-        super::work_budget(limit),
+        crate::api::ctx::work_budget(limit),
         Some(std::time::Instant::now() + ctx.request_timeout),
     );
     let _on_drop = CancelOnDrop(token.clone());
@@ -241,10 +241,10 @@ fn answer_items(
     for (n, BatchItem { analysis, input }) in batch.items.into_iter().enumerate() {
         if token.is_set() {
             let points = ctx.limits.max_series_points;
-            return Err(super::stopped(token, points).unwrap_or_else(ApiError::cancelled));
+            return Err(crate::api::ctx::stopped(token, points).unwrap_or_else(ApiError::cancelled));
         }
         let path = format!("/v1/{analysis}");
-        let answered = match super::answer_item(&analysis, input, ctx.clone()) {
+        let answered = match crate::api::registry::answer_item(&analysis, input, ctx.clone()) {
             Some(answer) => std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
                 runtime.block_on(async {
                     let response = answer.await.unwrap_or_else(IntoResponse::into_response);

@@ -6,7 +6,7 @@ use serde_json::{Value, json};
 use std::time::{Duration, Instant};
 use tokio::io::{AsyncReadExt, AsyncWriteExt};
 use tokio::net::TcpStream;
-use vibration_api::api::serve::ConnLimits;
+use vibration_api::api::transport::serve::ConnLimits;
 use vibration_api::api::{Config, Limits};
 
 /// A raw connection to the app.

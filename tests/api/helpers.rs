@@ -74,7 +74,7 @@ pub async fn spawn_app_with(config: Config) -> TestApp {
     let addr = listener.local_addr().expect("local address");
     let app = router(&config);
     // The server's own accept loop, with its connection limits and timeouts.
-    tokio::spawn(vibration_api::api::serve::serve(
+    tokio::spawn(vibration_api::api::transport::serve::serve(
         listener,
         app,
         config.connections.clone(),

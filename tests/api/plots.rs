@@ -4,8 +4,8 @@
 use crate::helpers::{Answer, TestApp, spawn_app};
 use serde_json::{Value, json};
 
-/// The 4-significant-digit form the plots print (`vibration_api::api::plot::short`).
-use vibration_api::api::plot::short;
+/// The 4-significant-digit form the plots print (`vibration_api::api::response::plot::short`).
+use vibration_api::api::response::plot::short;
 
 const SVG: &str = "image/svg+xml";
 

@@ -21,7 +21,7 @@ fn spawn_detached_app() -> String {
             let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.unwrap();
             tx.send(listener.local_addr().unwrap().to_string()).unwrap();
             let config = vibration_api::api::Config::default();
-            vibration_api::api::serve::serve(
+            vibration_api::api::transport::serve::serve(
                 listener,
                 vibration_api::api::router(&config),
                 config.connections.clone(),

@@ -314,6 +314,24 @@ async fn small_answers_are_gzipped_large_and_streamed_ones_are_sent_whole_uncomp
     assert_eq!(app.get("/health").await.status, 200);
 }
 
+/// The `.rs` files under `dir`, in its folders too, in order.
+fn rust_files(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for entry in std::fs::read_dir(&d).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                stack.push(path);
+            } else if path.extension().is_some_and(|e| e == "rs") {
+                out.push(path);
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
 /// Every schema component has one name: utoipa keys components by the type's name, so two
 /// documented types called alike (`InitialInput` in two modules) would silently share one
 /// schema, and one of them be documented wrong.
@@ -321,11 +339,7 @@ async fn small_answers_are_gzipped_large_and_streamed_ones_are_sent_whole_uncomp
 fn no_two_documented_types_share_a_component_name() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/api");
     let mut seen = std::collections::BTreeMap::new();
-    for entry in std::fs::read_dir(&dir).unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().is_none_or(|e| e != "rs") {
-            continue;
-        }
+    for path in rust_files(&dir) {
         let text = std::fs::read_to_string(&path).unwrap();
         let lines: Vec<&str> = text.lines().collect();
         for (i, line) in lines.iter().enumerate() {
@@ -347,7 +361,11 @@ fn no_two_documented_types_share_a_component_name() {
                 .chars()
                 .take_while(|c| c.is_alphanumeric() || *c == '_')
                 .collect();
-            let file = path.file_name().unwrap().to_string_lossy().to_string();
+            let file = path
+                .strip_prefix(&dir)
+                .unwrap()
+                .to_string_lossy()
+                .to_string();
             if let Some(other) = seen.insert(name.clone(), file.clone()) {
                 panic!("{name} is documented in both {other} and {file}");
             }

@@ -1,0 +1,515 @@
+//! `POST /v1/forced-response`: steady state under a harmonic force F0·cos(Ωt).
+
+use crate::api::analysis::{self, Analysis};
+use crate::api::ctx::Ctx;
+use crate::api::inputs::sweep::{
+    Spacing, Sweep, SweepInput, SweepPlot, read_sweep, required_child, required_frequency,
+    required_positive,
+};
+use crate::api::inputs::system::{
+    Accept, Properties, SystemInput, load_dimensions, natural_frequency_of, read_system_input,
+};
+use crate::api::request::input::{JsonBody, Qty, Reader, present, schema_fields};
+use crate::api::response::csv::{Cells, Table};
+use crate::api::response::error::{ApiError, ErrorResponses};
+use crate::api::response::plot::Figure;
+use crate::api::response::plot::{Curves, Values, short, system_caption};
+use crate::solver::Param;
+use crate::solver::Sdof;
+use crate::solver::harmonic::{
+    band_over, force_curves, force_resonance, least_damping_for_peak, steady_state,
+};
+use axum::response::Response;
+use serde::Serialize;
+use serde_json::{Map, Value};
+use std::f64::consts::TAU;
+use std::sync::LazyLock;
+use utoipa::ToSchema;
+
+/// The harmonic force F0·cos(Ωt).
+#[derive(ToSchema)]
+pub struct ForceInput {
+    /// Force amplitude F0, N; or "2 kN", "50 lbf" (a torque, N·m, for a torsional system).
+    /// Must be > 0.
+    /// Example: `"10 N"`.
+    #[schema(value_type = Qty, inline)]
+    amplitude: f64,
+    /// Driving frequency Ω; a number is in Hz (or "1500 rpm", "9.4 rad/s"). Must be > 0.
+    /// Optional when a `sweep` is given.
+    /// Example: `1.5`.
+    #[schema(value_type = Option<Qty>, inline)]
+    frequency: Option<f64>,
+}
+
+/// A limit on the steady-state displacement amplitude.
+#[derive(ToSchema)]
+pub struct AmplitudeLimitInput {
+    /// Largest acceptable displacement amplitude, m; or "76 mm", "3 in" (an angle for a
+    /// torsional system). Must be > 0.
+    /// Example: `"20 mm"`.
+    #[schema(value_type = Qty, inline)]
+    amplitude: f64,
+}
+
+/// Request of `POST /v1/forced-response`.
+#[derive(ToSchema)]
+#[schema(example = json!({
+    "system": {"mass": "10 kg", "stiffness": "1000 N/m", "damping_ratio": 0.05},
+    "force": {"amplitude": "10 N", "frequency": 1.5},
+    "limit": {"amplitude": "50 mm"}
+}))]
+pub struct ForcedResponseRequest {
+    /// The system (k > 0, c ≥ 0). Without mass and stiffness (modal form), amplitudes are `null`.
+    pub system: SystemInput,
+    /// The force.
+    force: ForceInput,
+    /// A frequency sweep (optional).
+    sweep: Option<SweepInput>,
+    /// A limit on the amplitude (optional; needs the stiffness).
+    limit: Option<AmplitudeLimitInput>,
+    /// ωn, rad/s (> 0), found while reading.
+    #[schema(ignore)]
+    wn: f64,
+}
+
+static REQUEST_FIELDS: LazyLock<Vec<String>> =
+    LazyLock::new(schema_fields::<ForcedResponseRequest>);
+static FORCE_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<ForceInput>);
+static LIMIT_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<AmplitudeLimitInput>);
+
+/// The steady state at the driving frequency: x = amplitude·cos(Ωt − phase_lag).
+#[derive(Debug, Serialize, ToSchema)]
+pub struct ForcedOutput {
+    /// Driving frequency, Hz.
+    #[schema(example = 1.5)]
+    pub frequency_hz: f64,
+    /// Driving frequency Ω, rad/s.
+    #[schema(example = 9.4248)]
+    pub frequency_rad_s: f64,
+    /// r = Ω/ωn.
+    #[schema(example = 0.9425)]
+    pub frequency_ratio: f64,
+    /// H(r) = 1/√((1−r²)² + (2ζr)²): amplitude over the static deflection F0/k.
+    #[schema(example = 7.634)]
+    pub amplification: f64,
+    /// X = (F0/k)·H, m; `null` without the stiffness.
+    #[schema(example = 0.076_34)]
+    pub amplitude: Option<f64>,
+    /// ψ = atan2(2ζr, 1−r²), rad, 0..π: the lag of x behind the force.
+    #[schema(example = 0.7571)]
+    pub phase_lag_rad: f64,
+    /// ψ in degrees, 0..180.
+    #[schema(example = 43.38)]
+    pub phase_lag_deg: f64,
+    /// Amplitude of the force through spring and damper to the ground, F0·H·√(1+(2ζr)²), N.
+    #[schema(example = 77.0)]
+    pub transmitted_force: f64,
+}
+
+/// The peak of the amplitude curve.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct ForcedResonance {
+    /// r = √(1 − 2ζ²).
+    #[schema(example = 0.9975)]
+    pub frequency_ratio: f64,
+    /// Frequency of the peak, Hz.
+    #[schema(example = 1.5876)]
+    pub frequency_hz: f64,
+    /// Frequency of the peak, rad/s.
+    #[schema(example = 9.975)]
+    pub frequency_rad_s: f64,
+    /// H_max = 1/(2ζ√(1−ζ²)); `null` when undamped (unbounded).
+    #[schema(example = 10.0125)]
+    pub amplification: Option<f64>,
+    /// X_max = (F0/k)·H_max, m; `null` when unbounded or without the stiffness.
+    #[schema(example = 0.100_125)]
+    pub amplitude: Option<f64>,
+}
+
+/// The response over the sweep (arrays of the sweep's length). `null` entries: unbounded
+/// (undamped, exactly at r = 1) or, for amplitudes, no stiffness.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct ForcedSweep {
+    /// Frequencies, Hz.
+    #[schema(example = json!([0.5, 1.0, 1.5]))]
+    pub frequency_hz: Vec<f64>,
+    /// r = Ω/ωn.
+    #[schema(example = json!([0.314, 0.628, 0.942]))]
+    pub frequency_ratio: Vec<f64>,
+    /// H(r).
+    #[schema(example = json!([1.11, 1.65, 7.63]))]
+    pub amplification: Vec<Option<f64>>,
+    /// X, m.
+    #[schema(example = json!([0.0111, 0.0165, 0.0763]))]
+    pub amplitude: Vec<Option<f64>>,
+    /// ψ, degrees.
+    #[schema(example = json!([2.0, 5.9, 43.4]))]
+    pub phase_lag_deg: Vec<f64>,
+}
+
+/// Frequencies between `from` and `to`, Hz.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct Band {
+    /// Lower edge, Hz (0 when the limit is below the static deflection).
+    #[schema(example = 1.45)]
+    pub from: f64,
+    /// Upper edge, Hz.
+    #[schema(example = 1.72)]
+    pub to: f64,
+}
+
+/// The amplitude limit, checked.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct ForcedLimit {
+    /// The limit, m.
+    #[schema(example = 0.05)]
+    pub amplitude: f64,
+    /// Whether the amplitude at the driving frequency exceeds it (`null` without a frequency).
+    #[schema(example = true)]
+    pub exceeded: Option<bool>,
+    /// The band of frequencies where the amplitude exceeds the limit (exact edges, from the
+    /// quadratic in r²); `null` when it never does.
+    pub exceeded_band_hz: Option<Band>,
+    /// Whether some damping keeps the amplitude under the limit at every frequency: `false`
+    /// when the limit is below the static deflection F0/k (reached at Ω → 0 whatever ζ).
+    #[schema(example = true)]
+    pub achievable: bool,
+    /// The least ζ that keeps the peak amplitude at or under the limit at every frequency;
+    /// `null` when not achievable.
+    #[schema(example = 0.1005)]
+    pub min_damping_ratio: Option<f64>,
+    /// The least damping coefficient c = ζ_min·c_c, N·s/m; `null` when not achievable or
+    /// without the mass.
+    #[schema(example = 20.1)]
+    pub min_damping: Option<f64>,
+}
+
+/// Response of `POST /v1/forced-response`.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct ForcedResponseResponse {
+    /// Properties of the system.
+    pub properties: Properties,
+    /// F0/k, m; `null` without the stiffness.
+    #[schema(example = 0.01)]
+    pub static_deflection: Option<f64>,
+    /// The steady state at `force.frequency`; `null` when only a sweep was asked for.
+    pub response: Option<ForcedOutput>,
+    /// The peak of the amplitude curve; `null` for ζ ≥ 1/√2 (no peak: H falls from 1).
+    pub resonance: Option<ForcedResonance>,
+    /// The sweep; `null` when none was asked for.
+    pub sweep: Option<ForcedSweep>,
+    /// The limit check; `null` when none was given.
+    pub limit: Option<ForcedLimit>,
+    /// What the figure needs besides the answer: the system and the sweep's spacing.
+    #[serde(skip)]
+    #[schema(ignore)]
+    pub plot: SweepPlot,
+}
+
+/// Steady-state response to a harmonic force.
+///
+/// Amplification, amplitude, phase lag and transmitted force at a frequency; the resonance;
+/// a sweep; and against an amplitude limit, the exact band of frequencies over it and the least
+/// damping that keeps the peak under it.
+#[utoipa::path(
+    post,
+    path = "/v1/forced-response",
+    tag = "analyses",
+    request_body(content = ForcedResponseRequest, content_type = "application/json"),
+    responses(
+        (status = 200, description = "The steady state, resonance, sweep and limit check. With `Accept: text/csv` (or `format=csv`): the sweep as CSV, one header row with units; with `Accept: image/svg+xml` (or `format=svg`): amplitude and phase against frequency as an SVG plot, the resonance marked and the limit drawn.",
+         content((ForcedResponseResponse = "application/json"), (String = "text/csv"), (String = "image/svg+xml"))),
+        ErrorResponses
+    )
+)]
+pub async fn forced_response(body: JsonBody) -> Result<Response, ApiError> {
+    analysis::post::<ForcedResponse>(body).await
+}
+
+/// `/v1/forced-response`.
+pub struct ForcedResponse;
+
+impl Analysis for ForcedResponse {
+    const NAME: &'static str = "forced-response";
+    const SUMMARY: &'static [(&'static str, &'static str)] = &[
+        ("/properties/natural_frequency_hz", "natural frequency [Hz]"),
+        ("/properties/regime", "regime"),
+        ("/response/amplitude", "amplitude [m]"),
+        ("/response/phase_lag_deg", "phase lag [deg]"),
+        ("/resonance/frequency_hz", "resonance [Hz]"),
+        ("/resonance/amplitude", "peak amplitude [m]"),
+    ];
+    const TABLES: bool = true;
+    const NO_TABLE: &'static str = "this request has no sweep";
+    const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[
+        ("sweep.from", "0.1 Hz"),
+        ("sweep.to", "10 Hz"),
+        ("sweep.spacing", "log"),
+        ("sweep.points", "400"),
+    ];
+    type Request = ForcedResponseRequest;
+
+    fn fields() -> &'static [String] {
+        &REQUEST_FIELDS
+    }
+
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<ForcedResponseRequest> {
+        let system = read_system_input(r, map, Accept::Stable);
+        let sys = system.as_ref().map(|s| s.sdof.clone());
+        // A torsional system is driven by a torque and answers with angles.
+        let (displacement_dim, force_dim, _) = load_dimensions(sys.as_ref());
+        let sweep = read_sweep(r, map, ctx.limits.max_sweep_points);
+        let force = required_child(
+            r,
+            map,
+            "force",
+            &FORCE_FIELDS,
+            "the force {amplitude, frequency}",
+        );
+        let (f0, freq) = match force {
+            Some(f) => {
+                let f0 = required_positive(
+                    r,
+                    f,
+                    "/force",
+                    "amplitude",
+                    force_dim,
+                    "the force amplitude",
+                );
+                let freq = if present(f, "frequency") || !present(map, "sweep") {
+                    required_frequency(r, f, "/force", "frequency", false)
+                } else {
+                    None
+                };
+                (f0, freq)
+            }
+            None => (None, None),
+        };
+        let limit = r.child(map, "", "limit", &LIMIT_FIELDS).and_then(|l| {
+            required_positive(
+                r,
+                l,
+                "/limit",
+                "amplitude",
+                displacement_dim,
+                "the amplitude limit",
+            )
+        });
+        if let (Some(s), Some(_)) = (&sys, limit)
+            && s.stiffness().is_none()
+        {
+            r.error("/system", "a limit on the amplitude needs the stiffness: give mass with natural_frequency, or stiffness");
+        }
+        let sys = sys?;
+        let wn = natural_frequency_of(r, &sys)?;
+        Some(ForcedResponseRequest {
+            system: system?,
+            force: ForceInput {
+                amplitude: f0?,
+                frequency: freq,
+            },
+            sweep,
+            limit: limit.map(|amplitude| AmplitudeLimitInput { amplitude }),
+            wn,
+        })
+    }
+
+    /// One evaluation and one row per frequency.
+    fn cost(request: &ForcedResponseRequest) -> u64 {
+        request.sweep.as_ref().map_or(1, |s| s.points)
+    }
+
+    type Answer = ForcedResponseResponse;
+
+    fn solve(request: ForcedResponseRequest) -> Result<ForcedResponseResponse, ApiError> {
+        // A log sweep is drawn on log axes.
+        let log = request.sweep.is_some_and(|s| s.spacing == Spacing::Log);
+        let ForcedResponseRequest {
+            system: SystemInput { sdof: sys, .. },
+            force,
+            sweep,
+            limit,
+            wn,
+        } = request;
+        let limit = limit.map(|l| l.amplitude);
+        solve(
+            SweepPlot { sys, log },
+            wn,
+            force.amplitude,
+            force.frequency,
+            sweep.map(|s| s.sweep()),
+            limit,
+        )
+    }
+
+    fn table(answer: ForcedResponseResponse) -> Option<Table> {
+        let torsional = answer.plot.sys.is_torsional();
+        let _ = torsional;
+        let sw = answer.sweep?;
+        Some(Table {
+            header: vec![
+                "frequency_hz",
+                "frequency_ratio",
+                "amplification",
+                if torsional {
+                    "amplitude_rad"
+                } else {
+                    "amplitude_m"
+                },
+                "phase_lag_deg",
+            ],
+            columns: vec![
+                Cells::Numbers(sw.frequency_hz),
+                Cells::Numbers(sw.frequency_ratio),
+                Cells::Optional(sw.amplification),
+                Cells::Optional(sw.amplitude),
+                Cells::Numbers(sw.phase_lag_deg),
+            ],
+        })
+    }
+
+    fn figure(answer: &ForcedResponseResponse) -> Option<Figure<'_>> {
+        let sw = answer.sweep.as_ref()?;
+        Some(curves(&answer.plot.sys, answer, sw, answer.plot.log).figure())
+    }
+}
+
+/// The sweep's plot: the amplitude (the amplification without a stiffness) and the phase.
+fn curves<'a>(
+    sys: &Sdof,
+    answer: &ForcedResponseResponse,
+    sw: &'a ForcedSweep,
+    x_log: bool,
+) -> Curves<'a> {
+    let torsional = sys.is_torsional();
+    let magnitude = if answer.static_deflection.is_some() {
+        (
+            if torsional {
+                "amplitude [rad]"
+            } else {
+                "amplitude [m]"
+            },
+            "amplitude",
+            Values::Optional(&sw.amplitude),
+        )
+    } else {
+        (
+            "amplification X/(F0/k)",
+            "amplification",
+            Values::Optional(&sw.amplification),
+        )
+    };
+    Curves {
+        title: format!(
+            "Forced response ({})",
+            system_caption(
+                sys.damping_ratio(),
+                sys.natural_frequency().map(|w| w / TAU)
+            )
+        ),
+        frequency_hz: &sw.frequency_hz,
+        x_log,
+        magnitude,
+        phase_deg: &sw.phase_lag_deg,
+        resonance_hz: answer.resonance.as_ref().map(|r| r.frequency_hz),
+        limit: answer
+            .limit
+            .as_ref()
+            .filter(|_| answer.static_deflection.is_some())
+            .map(|l| {
+                (
+                    l.amplitude,
+                    format!(
+                        "limit {} {}",
+                        short(l.amplitude),
+                        if torsional { "rad" } else { "m" }
+                    ),
+                )
+            }),
+    }
+}
+
+fn solve(
+    plot: SweepPlot,
+    wn: f64,
+    f0: f64,
+    freq_hz: Option<f64>,
+    sweep: Option<Sweep>,
+    limit: Option<f64>,
+) -> Result<ForcedResponseResponse, ApiError> {
+    let sys = &plot.sys;
+    let zeta = sys.damping_ratio().unwrap_or(0.0);
+    let x_static = sys.stiffness().map(|k| f0 / k);
+    let response = freq_hz
+        .map(|hz| {
+            let w = TAU * hz;
+            let r = w / wn;
+            let state = steady_state(r, zeta, Param::Request("force/frequency"))?;
+            let (h, psi) = (state.amplification, state.phase_lag);
+            Ok::<_, ApiError>(ForcedOutput {
+                frequency_hz: hz,
+                frequency_rad_s: w,
+                frequency_ratio: r,
+                amplification: h,
+                amplitude: x_static.map(|x| x * h),
+                phase_lag_rad: psi,
+                phase_lag_deg: psi.to_degrees(),
+                // F_T = F0·H·√(1 + (2ζr)²) = F0·T(r): the solver's form, which does not
+                // overflow where (2ζr)² would.
+                transmitted_force: f0 * state.transmissibility,
+            })
+        })
+        .transpose()?;
+    let resonance = force_resonance(zeta).map(|(r, h)| ForcedResonance {
+        frequency_ratio: r,
+        frequency_hz: r * wn / TAU,
+        frequency_rad_s: r * wn,
+        amplification: h,
+        amplitude: h.zip(x_static).map(|(h, x)| h * x),
+    });
+    let sweep = sweep.map(|s| {
+        let c = force_curves(&s.values, wn, zeta);
+        ForcedSweep {
+            amplitude: c
+                .magnitude
+                .iter()
+                .map(|h| h.zip(x_static).map(|(h, x)| h * x))
+                .collect(),
+            amplification: c.magnitude,
+            phase_lag_deg: c.phase_lag_deg,
+            frequency_ratio: c.ratio,
+            frequency_hz: s.values,
+        }
+    });
+    let limit = match (limit, x_static) {
+        (Some(x_lim), Some(x_st)) => {
+            let h_lim = x_lim / x_st;
+            let min_zeta = least_damping_for_peak(h_lim);
+            Some(ForcedLimit {
+                amplitude: x_lim,
+                exceeded: response
+                    .as_ref()
+                    .and_then(|o| o.amplitude)
+                    .map(|x| x > x_lim),
+                exceeded_band_hz: band_over(zeta, h_lim).map(|(r1, r2)| Band {
+                    from: r1 * wn / TAU,
+                    to: r2 * wn / TAU,
+                }),
+                achievable: min_zeta.is_some(),
+                min_damping_ratio: min_zeta,
+                min_damping: min_zeta.zip(sys.critical_damping()).map(|(z, cc)| z * cc),
+            })
+        }
+        _ => None,
+    };
+    let properties = Properties::from(sys);
+    Ok(ForcedResponseResponse {
+        properties,
+        static_deflection: x_static,
+        response,
+        resonance,
+        sweep,
+        limit,
+        plot,
+    })
+}

@@ -1,0 +1,645 @@
+//! `POST /v1/random-vibration`: the rms response of a base-driven system to a PSD.
+
+use crate::api::analyses::shock::{SpectrumFrequencies, read_frequencies};
+use crate::api::analysis::{self, Analysis};
+use crate::api::inputs::system::{
+    Accept, SystemInput, natural_frequency_of, read_system_input, require_translational,
+};
+use crate::api::request::input::{JsonBody, Qty, Reader, present, schema_fields};
+use crate::api::response::csv::{Cells, Table};
+use crate::api::response::error::{ApiError, ErrorResponses};
+use crate::api::response::plot::{Figure, Line, Panel, Values, short, system_caption};
+use crate::api::{ctx::Ctx, response::body::json_response_sized};
+use crate::solver::grid::{self, Spacing};
+use crate::solver::random::{self, Psd};
+use crate::units::num;
+use crate::units::{Dimension, STANDARD_GRAVITY};
+use axum::response::Response;
+use serde::Serialize;
+use serde_json::{Map, Value};
+use std::f64::consts::TAU;
+use std::sync::LazyLock;
+use utoipa::ToSchema;
+
+/// Most breakpoints of a PSD.
+pub const MAX_BREAKPOINTS: usize = 10_000;
+
+/// Points of the response PSD when `response_psd_points` is not given.
+pub const DEFAULT_RESPONSE_POINTS: u64 = 401;
+
+/// Evaluations of the integrand one request may take (a few seconds of CPU).
+pub const MAX_EVALUATIONS: f64 = 4e8;
+
+/// The base-acceleration PSD, one-sided, by breakpoints: a power law (a straight line on
+/// log-log axes) between two, zero outside the first and the last.
+#[derive(ToSchema)]
+pub struct PsdInput {
+    /// Breakpoint frequencies, Hz (numbers, or strings with a unit): at least two, > 0,
+    /// increasing; up to 10,000.
+    #[schema(example = json!([20, 80, 350, 2000]), value_type = Vec<Qty>)]
+    pub frequencies: Vec<f64>,
+    /// The PSD at each, > 0: (m/s²)²/Hz as numbers, or strings such as "0.04 g^2/Hz" (g is
+    /// standard gravity here).
+    #[schema(example = json!(["0.01 g^2/Hz", "0.04 g^2/Hz", "0.04 g^2/Hz", "0.007 g^2/Hz"]), value_type = Vec<Qty>)]
+    pub values: Vec<f64>,
+    /// The PSD as the solver takes it.
+    #[schema(ignore)]
+    pub psd: Psd,
+}
+
+/// Request of `POST /v1/random-vibration`.
+#[derive(ToSchema)]
+#[schema(example = json!({
+    "psd": {"frequencies": [20, 80, 350, 2000],
+            "values": ["0.01 g^2/Hz", "0.04 g^2/Hz", "0.04 g^2/Hz", "0.007 g^2/Hz"]},
+    "system": {"natural_frequency": "200 Hz", "q_factor": 10},
+    "duration": "60 s"
+}))]
+pub struct RandomVibrationRequest {
+    /// The base-acceleration PSD.
+    pub psd: PsdInput,
+    /// The system on the vibrating base, translational, with damping (ζ > 0): the modal form
+    /// `natural_frequency` + `damping_ratio` suffices, and here `q_factor` (Q = 1/(2ζ)) may
+    /// replace `damping_ratio`; mass, stiffness and damping are accepted as everywhere.
+    #[schema(schema_with = system_with_q_factor)]
+    pub system: SystemInput,
+    /// How long the vibration lasts, for the expected largest peak (Davenport); s, or
+    /// "60 s", "2 h". Must be > 0.
+    /// Example: `"60 s"`.
+    #[schema(value_type = Option<Qty>, inline)]
+    pub duration: Option<f64>,
+    /// Natural frequencies for a vibration response spectrum (VRS): the rms response of an
+    /// oscillator of the system's damping at each; within the PSD's band.
+    #[schema(value_type = Option<SpectrumFrequencies>)]
+    pub natural_frequencies: Option<SpectrumFrequencies>,
+    /// Points of the response PSD, log-spaced over the PSD's band, 2 to 100,000; default 401.
+    #[schema(example = 401, minimum = 2, maximum = 100_000, value_type = Option<u64>)]
+    pub response_psd_points: u64,
+    /// ωn (rad/s) and ζ, and the cost, found while reading.
+    #[schema(ignore)]
+    pub found: (f64, f64, u64),
+}
+
+static REQUEST_FIELDS: LazyLock<Vec<String>> =
+    LazyLock::new(schema_fields::<RandomVibrationRequest>);
+
+/// The system object's schema with `q_factor` beside `damping_ratio`: the one system whose
+/// damping may be given as Q (the spec inlines it, so that a generated client's type has it).
+fn system_with_q_factor() -> utoipa::openapi::RefOr<utoipa::openapi::schema::Schema> {
+    use utoipa::openapi::RefOr;
+    use utoipa::openapi::schema::{ObjectBuilder, Schema, Type};
+    let mut schema = <SystemInput as utoipa::PartialSchema>::schema();
+    if let RefOr::T(Schema::Object(object)) = &mut schema {
+        object.properties.insert(
+            "q_factor".into(),
+            ObjectBuilder::new()
+                .schema_type(utoipa::openapi::schema::SchemaType::from_iter([
+                    Type::Number,
+                    Type::Null,
+                ]))
+                .description(Some(
+                    "Q = 1/(2ζ) instead of damping_ratio (random vibration only); > 0.",
+                ))
+                .examples([serde_json::json!(10)])
+                .into(),
+        );
+        object.example = Some(serde_json::json!({"natural_frequency": "200 Hz", "q_factor": 10}));
+    }
+    schema
+}
+static PSD_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<PsdInput>);
+
+/// The input's overall levels.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct InputLevels {
+    /// rms base acceleration √∫G df, m/s².
+    #[schema(example = 59.4)]
+    pub rms_acceleration: f64,
+    /// The same in g (9.80665 m/s²): the overall Grms.
+    #[schema(example = 6.06)]
+    pub grms: f64,
+    /// rms base velocity √∫G/(2πf)² df, m/s.
+    #[schema(example = 0.11)]
+    pub rms_velocity: f64,
+    /// rms base displacement √∫G/(2πf)⁴ df, m.
+    #[schema(example = 0.00035)]
+    pub rms_displacement: f64,
+    /// The slope of each segment between breakpoints, dB/octave (10·log₁₀2 ≈ 3.01 dB/octave
+    /// per unit of the log-log slope).
+    #[schema(example = json!([3.01, 0.0, -3.0]))]
+    pub slopes_db_per_octave: Vec<f64>,
+}
+
+/// The system's response.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct RandomResponse {
+    /// rms absolute acceleration of the mass, m/s², by the integral of |T|²·G over the band
+    /// (to 1e-9 relative).
+    #[schema(example = 131.4)]
+    pub rms_acceleration: f64,
+    /// The same in g.
+    #[schema(example = 13.4)]
+    pub grms: f64,
+    /// rms displacement of the mass relative to the base, m.
+    #[schema(example = 8.3e-5)]
+    pub rms_relative_displacement: f64,
+    /// rms velocity relative to the base, m/s.
+    #[schema(example = 0.104)]
+    pub rms_relative_velocity: f64,
+    /// 3 × rms_acceleration, m/s² (exceeded 0.27 % of the time by a Gaussian response).
+    #[schema(example = 394.2)]
+    pub three_sigma_acceleration: f64,
+    /// 3 × rms_relative_displacement, m.
+    #[schema(example = 0.00025)]
+    pub three_sigma_relative_displacement: f64,
+    /// Miles' equation √(π/2·fn·Q·G(fn)) in g, for comparison (flat PSD, light damping);
+    /// `null` when fn is outside the PSD's band.
+    #[schema(example = 13.3)]
+    pub miles_grms: Option<f64>,
+    /// ν₀⁺ = √(m₂/m₀) of the response acceleration's PSD, Hz: the rate of zero up-crossings.
+    #[schema(example = 215.0)]
+    pub zero_crossing_rate_hz: f64,
+    /// Davenport's expected peak factor √(2 ln ν₀T) + 0.5772/√(2 ln ν₀T) over `duration` T;
+    /// `null` without `duration`.
+    #[schema(example = 4.63)]
+    pub expected_peak_factor: Option<f64>,
+    /// expected_peak_factor × rms_acceleration, m/s²; `null` without `duration`.
+    #[schema(example = 608.0)]
+    pub expected_peak_acceleration: Option<f64>,
+}
+
+/// The response acceleration's PSD.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct ResponsePsd {
+    /// Frequencies, Hz, log-spaced over the PSD's band.
+    #[schema(example = json!([20.0, 200.0, 2000.0]))]
+    pub frequency_hz: Vec<f64>,
+    /// |T(f)|²·G(f), (m/s²)²/Hz.
+    #[schema(example = json!([0.96, 385.0, 0.0066]))]
+    pub acceleration: Vec<f64>,
+    /// The base's PSD G(f) at the same frequencies, (m/s²)²/Hz.
+    #[schema(example = json!([0.96, 3.85, 0.67]))]
+    pub input: Vec<f64>,
+}
+
+/// A vibration response spectrum: the rms response at each natural frequency.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct Vrs {
+    /// Natural frequencies, Hz.
+    #[schema(example = json!([20.0, 40.0, 80.0]))]
+    pub frequency_hz: Vec<f64>,
+    /// rms absolute acceleration, g.
+    #[schema(example = json!([0.8, 1.6, 3.2]))]
+    pub grms: Vec<f64>,
+    /// rms relative displacement, m.
+    #[schema(example = json!([0.0005, 0.00025, 0.00012]))]
+    pub rms_relative_displacement: Vec<f64>,
+}
+
+/// Response of `POST /v1/random-vibration`.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct RandomVibrationResponse {
+    /// The system's natural frequency, Hz.
+    #[schema(example = 200.0)]
+    pub natural_frequency_hz: f64,
+    /// ζ.
+    #[schema(example = 0.05)]
+    pub damping_ratio: f64,
+    /// Q = 1/(2ζ).
+    #[schema(example = 10.0)]
+    pub q_factor: f64,
+    /// The input PSD's levels.
+    pub input: InputLevels,
+    /// The system's rms response.
+    pub response: RandomResponse,
+    /// The response acceleration's PSD.
+    pub response_psd: ResponsePsd,
+    /// The vibration response spectrum, when `natural_frequencies` is given; else `null`.
+    pub vrs: Option<Vrs>,
+    /// For the figure: the input PSD's breakpoints.
+    #[serde(skip)]
+    #[schema(ignore)]
+    pub breakpoints: (Vec<f64>, Vec<f64>),
+}
+
+/// Random vibration of a base-driven system.
+///
+/// A base-acceleration PSD given by breakpoints (log-log between them): its Grms, rms velocity
+/// and displacement; the system's rms absolute acceleration, relative displacement and
+/// velocity by exact integration of |T|²·PSD (adaptive Gauss–Kronrod over the band, split at
+/// every breakpoint, the resonance resolved however sharp), Miles' equation beside it, 3σ values, the
+/// zero-crossing rate and, over a duration, Davenport's expected peak; the response PSD, and a
+/// vibration response spectrum on request.
+#[utoipa::path(
+    post,
+    path = "/v1/random-vibration",
+    tag = "analyses",
+    request_body(content = RandomVibrationRequest, content_type = "application/json"),
+    responses(
+        (status = 200, description = "Input levels, rms response, response PSD, VRS. With `Accept: text/csv` (or `format=csv`): the response PSD (with the input PSD beside it) as CSV; with `Accept: image/svg+xml` (or `format=svg`): input and response PSD on log-log axes, the resonance and the breakpoints marked.",
+         content((RandomVibrationResponse = "application/json"), (String = "text/csv"), (String = "image/svg+xml"))),
+        ErrorResponses
+    )
+)]
+pub async fn random_vibration(body: JsonBody) -> Result<Response, ApiError> {
+    analysis::post::<RandomVibration>(body).await
+}
+
+/// `/v1/random-vibration`.
+pub struct RandomVibration;
+
+impl Analysis for RandomVibration {
+    const NAME: &'static str = "random-vibration";
+    const SUMMARY: &'static [(&'static str, &'static str)] = &[
+        ("/input/grms", "input [grms]"),
+        ("/response/grms", "response [grms]"),
+        ("/response/miles_grms", "Miles [grms]"),
+        (
+            "/response/three_sigma_acceleration",
+            "3σ acceleration [m/s²]",
+        ),
+        (
+            "/response/rms_relative_displacement",
+            "rms relative displacement [m]",
+        ),
+    ];
+    const TABLES: bool = true;
+    type Request = RandomVibrationRequest;
+
+    fn fields() -> &'static [String] {
+        &REQUEST_FIELDS
+    }
+
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<RandomVibrationRequest> {
+        let psd = read_psd(r, map);
+        let body = with_q_factor(r, map);
+        let system = read_system_input(r, body.as_ref().unwrap_or(map), Accept::Stable);
+        let sys = system.as_ref().map(|s| s.sdof.clone());
+        let mut found = None;
+        if let Some(s) = &sys {
+            require_translational(r, s, "random-vibration");
+            let wn = natural_frequency_of(r, s);
+            let zeta = s.damping_ratio().unwrap_or(0.0);
+            if wn.is_some() && zeta <= 0.0 {
+                r.error(
+                    "/system/damping_ratio",
+                    "required, > 0: the rms response of an undamped system to a broadband \
+                     PSD is infinite (give damping_ratio, q_factor or damping)",
+                );
+            }
+            found = wn.map(|w| (w, zeta));
+        }
+        let duration = r
+            .quantity(map, "", "duration", Dimension::TIME)
+            .map(|q| q.si());
+        if let Some(t) = duration {
+            r.check("/duration", t > 0.0, "must be greater than 0", t);
+        }
+        let points = r
+            .count(
+                map,
+                "",
+                "response_psd_points",
+                2,
+                ctx.limits.max_series_points.min(100_000),
+            )
+            .unwrap_or(DEFAULT_RESPONSE_POINTS);
+        let vrs = if present(map, "natural_frequencies") {
+            let f = rename_frequencies(r, map, ctx.limits.max_sweep_points);
+            f.is_some().then_some(f)
+        } else {
+            Some(None)
+        };
+        let (psd, system, (wn, zeta), vrs) = (psd?, system?, found?, vrs?);
+        if r.has_errors() {
+            return None;
+        }
+        let (lo, hi) = psd.psd.band();
+        if let Some(f) = &vrs
+            && (f.from < lo * (1.0 - 1e-12) || f.to > hi * (1.0 + 1e-12))
+        {
+            r.error(
+                "/natural_frequencies",
+                format!(
+                    "must lie within the PSD's band, {} to {} Hz, got {} to {} Hz",
+                    num(lo),
+                    num(hi),
+                    num(f.from),
+                    num(f.to)
+                ),
+            );
+            return None;
+        }
+        // Some 21 evaluations per subinterval, a few dozen subintervals per segment.
+        let per_system = 21.0 * 40.0 * (psd.psd.segments() as f64 + 12.0);
+        let systems = 1 + vrs.as_ref().map_or(0, |f| f.values.len());
+        let evaluations = per_system * systems as f64 + points as f64;
+        if evaluations > MAX_EVALUATIONS {
+            r.error(
+                "/natural_frequencies",
+                format!(
+                    "{systems} systems over {} segments would take about {evaluations:.3e} \
+                     evaluations, more than the {MAX_EVALUATIONS:.0e} one request may take: \
+                     fewer natural frequencies or breakpoints",
+                    psd.psd.segments()
+                ),
+            );
+            return None;
+        }
+        Some(RandomVibrationRequest {
+            psd,
+            system,
+            duration,
+            natural_frequencies: vrs,
+            response_psd_points: points,
+            found: (wn, zeta, evaluations as u64),
+        })
+    }
+
+    fn cost(request: &RandomVibrationRequest) -> u64 {
+        request.found.2
+    }
+
+    type Answer = RandomVibrationResponse;
+
+    fn solve(request: RandomVibrationRequest) -> Result<RandomVibrationResponse, ApiError> {
+        let (wn, zeta, _) = request.found;
+        let fn_hz = wn / TAU;
+        let psd = &request.psd.psd;
+        let g0 = STANDARD_GRAVITY;
+        let r = random::response(psd, fn_hz, zeta);
+        let rms = r.acceleration_ms.sqrt();
+        let z = r.displacement_ms.sqrt();
+        let nu = r.zero_crossing_rate();
+        let factor = match request.duration {
+            Some(t) => Some(random::peak_factor(nu, t).ok_or_else(|| {
+                ApiError::field(
+                    "/duration",
+                    format!(
+                        "too short for an expected peak: {} s at {} zero up-crossings per \
+                         second is {} crossings, and Davenport's formula needs more than one",
+                        num(t),
+                        short(nu),
+                        short(nu * t)
+                    ),
+                )
+            })?),
+            None => None,
+        };
+        let (lo, hi) = psd.band();
+        let n = request.response_psd_points as usize;
+        let frequency_hz = grid::Sweep::new(lo, hi, n, Spacing::Log).values;
+        let input: Vec<f64> = frequency_hz.iter().map(|&f| psd.at(f)).collect();
+        let acceleration = frequency_hz
+            .iter()
+            .zip(&input)
+            .map(|(&f, g)| random::transmissibility(f, fn_hz, zeta).0 * g)
+            .collect();
+        let vrs = match request.natural_frequencies {
+            Some(f) => {
+                let mut out = Vrs {
+                    frequency_hz: Vec::with_capacity(f.values.len()),
+                    grms: Vec::with_capacity(f.values.len()),
+                    rms_relative_displacement: Vec::with_capacity(f.values.len()),
+                };
+                for (i, &fk) in f.values.iter().enumerate() {
+                    if crate::solver::cancel::requested_at(i) {
+                        break;
+                    }
+                    let rk = random::response(psd, fk, zeta);
+                    out.frequency_hz.push(fk);
+                    out.grms.push(rk.acceleration_ms.sqrt() / g0);
+                    out.rms_relative_displacement
+                        .push(rk.displacement_ms.sqrt());
+                }
+                Some(out)
+            }
+            None => None,
+        };
+        Ok(RandomVibrationResponse {
+            natural_frequency_hz: fn_hz,
+            damping_ratio: zeta,
+            q_factor: 1.0 / (2.0 * zeta),
+            input: InputLevels {
+                rms_acceleration: psd.moment(0).sqrt(),
+                grms: psd.moment(0).sqrt() / g0,
+                rms_velocity: psd.moment(-2).sqrt(),
+                rms_displacement: psd.moment(-4).sqrt(),
+                slopes_db_per_octave: psd.slopes_db_per_octave(),
+            },
+            response: RandomResponse {
+                rms_acceleration: rms,
+                grms: rms / g0,
+                rms_relative_displacement: z,
+                rms_relative_velocity: r.velocity_ms.sqrt(),
+                three_sigma_acceleration: 3.0 * rms,
+                three_sigma_relative_displacement: 3.0 * z,
+                miles_grms: random::miles(psd, fn_hz, zeta).map(|m| m / g0),
+                zero_crossing_rate_hz: nu,
+                expected_peak_factor: factor,
+                expected_peak_acceleration: factor.map(|k| k * rms),
+            },
+            response_psd: ResponsePsd {
+                frequency_hz,
+                acceleration,
+                input,
+            },
+            vrs,
+            breakpoints: (request.psd.frequencies, request.psd.values),
+        })
+    }
+
+    fn json(
+        answer: RandomVibrationResponse,
+        _: crate::api::ctx::Slot,
+    ) -> Result<Response, ApiError> {
+        let floats = 2 * answer.response_psd.frequency_hz.len()
+            + 3 * answer.vrs.as_ref().map_or(0, |v| v.frequency_hz.len());
+        json_response_sized(&answer, floats)
+    }
+
+    fn figure(answer: &RandomVibrationResponse) -> Option<Figure<'_>> {
+        let (f, g) = &answer.breakpoints;
+        let caption = system_caption(
+            Some(answer.damping_ratio),
+            Some(answer.natural_frequency_hz),
+        );
+        let mut verticals = vec![(
+            answer.natural_frequency_hz,
+            format!("fn {} Hz", short(answer.natural_frequency_hz)),
+        )];
+        // The breakpoints inside the band (the ends are the axis' ends), when few enough to
+        // name in a legend; more show as the input line's corners.
+        let inner = &f[1..f.len() - 1];
+        if inner.len() <= 6 {
+            for &x in inner {
+                verticals.push((x, format!("breakpoint {} Hz", short(x))));
+            }
+        }
+        Some(Figure {
+            title: format!(
+                "Random vibration: {} grms in, {} grms out ({caption})",
+                short(answer.input.grms),
+                short(answer.response.grms)
+            ),
+            x_label: "frequency [Hz]",
+            x_log: true,
+            panels: vec![Panel {
+                y_label: "acceleration PSD [(m/s²)²/Hz]",
+                y_log: true,
+                lines: vec![
+                    Line {
+                        name: "input (base)",
+                        x: f,
+                        y: Values::Numbers(g),
+                    },
+                    Line {
+                        name: "response (mass)",
+                        x: &answer.response_psd.frequency_hz,
+                        y: Values::Numbers(&answer.response_psd.acceleration),
+                    },
+                ],
+                verticals,
+                horizontals: Vec::new(),
+            }],
+        })
+    }
+
+    fn table(answer: RandomVibrationResponse) -> Option<Table> {
+        let input = answer.response_psd.input;
+        Some(Table {
+            header: vec![
+                "frequency_hz",
+                "input_psd_m2_s4_hz",
+                "response_psd_m2_s4_hz",
+            ],
+            columns: vec![
+                Cells::Numbers(answer.response_psd.frequency_hz),
+                Cells::Numbers(input),
+                Cells::Numbers(answer.response_psd.acceleration),
+            ],
+        })
+    }
+}
+
+/// `system` with a `q_factor` read as its `damping_ratio` (1/(2Q)); `None` when there is
+/// none. An invalid one is recorded, and the rest of the system read without it.
+fn with_q_factor(r: &mut Reader, map: &Map<String, Value>) -> Option<Map<String, Value>> {
+    let system = map.get("system")?.as_object()?;
+    if !present(system, "q_factor") {
+        return None;
+    }
+    let mut copy = system.clone();
+    copy.remove("q_factor");
+    let q = r
+        .quantity(system, "/system", "q_factor", Dimension::DIMENSIONLESS)
+        .map(|q| q.si());
+    if present(system, "damping_ratio") {
+        r.error(
+            "/system/q_factor",
+            "give only one of damping_ratio, q_factor; damping_ratio is given too",
+        );
+    } else if let Some(q) = q
+        && r.check("/system/q_factor", q > 0.0, "must be greater than 0", q)
+    {
+        copy.insert("damping_ratio".into(), Value::from(1.0 / (2.0 * q)));
+    }
+    let mut body = map.clone();
+    body.insert("system".into(), Value::Object(copy));
+    Some(body)
+}
+
+/// `natural_frequencies`: read as a spectrum's `frequencies` (the same object), its errors
+/// at their own pointer.
+fn rename_frequencies(
+    r: &mut Reader,
+    map: &Map<String, Value>,
+    max_points: u64,
+) -> Option<SpectrumFrequencies> {
+    let mut inner = Reader::new();
+    let mut body = Map::new();
+    body.insert("frequencies".into(), map["natural_frequencies"].clone());
+    let f = read_frequencies(&mut inner, &body, max_points);
+    if let Err(refusal) = inner.finish() {
+        let problem = refusal.problem();
+        for e in problem.errors.iter().flatten() {
+            let pointer = e
+                .pointer
+                .replacen("/frequencies", "/natural_frequencies", 1);
+            r.error(pointer, e.detail.clone());
+        }
+        return None;
+    }
+    f
+}
+
+fn read_psd(r: &mut Reader, map: &Map<String, Value>) -> Option<PsdInput> {
+    if !present(map, "psd") {
+        r.error(
+            "/psd",
+            "required: {\"frequencies\": [...], \"values\": [...]}, the PSD's breakpoints",
+        );
+        return None;
+    }
+    let psd = r.child(map, "", "psd", &PSD_FIELDS)?;
+    let at = "/psd";
+    let (f, g) = crate::api::request::input::read_columns(
+        r,
+        psd,
+        at,
+        ("frequencies", Dimension::FREQUENCY),
+        ("values", Dimension::ACCELERATION_PSD),
+        MAX_BREAKPOINTS,
+    )?;
+    if f.len() < 2 {
+        r.error(
+            "/psd/frequencies",
+            format!(
+                "needs at least two breakpoints (a PSD is a band), got {}",
+                f.len()
+            ),
+        );
+        return None;
+    }
+    let mut ok = true;
+    if let Some(i) = f.windows(2).position(|w| w[1] <= w[0]) {
+        r.error(
+            format!("/psd/frequencies/{}", i + 1),
+            format!(
+                "frequencies must increase: {} Hz after {} Hz",
+                num(f[i + 1]),
+                num(f[i])
+            ),
+        );
+        ok = false;
+    }
+    if f[0] <= 0.0 {
+        r.error(
+            "/psd/frequencies/0",
+            format!(
+                "must be greater than 0 (log-log interpolation), got {}",
+                num(f[0])
+            ),
+        );
+        ok = false;
+    }
+    if let Some(i) = g.iter().position(|v| *v <= 0.0) {
+        r.error(
+            format!("/psd/values/{i}"),
+            format!(
+                "must be greater than 0 (log-log interpolation; leave a band out instead of \
+                 giving it 0), got {}",
+                num(g[i])
+            ),
+        );
+        ok = false;
+    }
+    if !ok {
+        return None;
+    }
+    Some(PsdInput {
+        psd: Psd::new(&f, &g),
+        frequencies: f,
+        values: g,
+    })
+}

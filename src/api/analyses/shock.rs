@@ -1,0 +1,737 @@
+//! `POST /v1/shock-response-spectrum`: the exact peak responses of a family of oscillators to
+//! a base-acceleration shock.
+
+use crate::api::analysis::{self, Analysis};
+use crate::api::inputs::sweep::{Spacing, required_frequency};
+use crate::api::request::input::{JsonBody, Qty, Reader, pointer, present, schema_fields, show};
+use crate::api::response::csv::{Cells, Table};
+use crate::api::response::error::{ApiError, ErrorResponses};
+use crate::api::response::plot::{Figure, Line, Panel, Values, short};
+use crate::api::spec::names::name_set;
+use crate::api::{ctx::Ctx, response::body::json_response_sized};
+use crate::solver::grid;
+use crate::solver::shock::{self, Pulse, Shock};
+use crate::units::num;
+use crate::units::{Dimension, closest};
+use axum::response::Response;
+use serde::Serialize;
+use serde_json::{Map, Value};
+use std::f64::consts::TAU;
+use std::sync::LazyLock;
+use utoipa::ToSchema;
+
+/// The excitation types, as `type` names them.
+pub const TYPES: [&str; 7] = [
+    "half_sine",
+    "haversine",
+    "terminal_peak_sawtooth",
+    "initial_peak_sawtooth",
+    "rectangular",
+    "trapezoidal",
+    "table",
+];
+
+name_set!(
+    /// The kinds of shock.
+    ShockType,
+    "A named pulse of `peak` and `duration` (`trapezoidal` adds `rise_time`), or a `table` of base accelerations.",
+    crate::api::spec::names::strings(TYPES)
+);
+
+/// The Q of the spectrum when neither `damping_ratio` nor `q_factor` is given.
+pub const DEFAULT_Q: f64 = 10.0;
+
+/// The default frequencies: 10 Hz to 10 kHz at 12 to the octave.
+pub const DEFAULT_FREQUENCIES: (f64, f64, u32) = (10.0, 10_000.0, 12);
+
+/// Evaluations of the closed form one spectrum may take: about 5 s of one core (some 50 ns
+/// each, measured: 2.2e8 in 11.8 s).
+pub const MAX_EVALUATIONS: f64 = 1e8;
+
+/// The lowest natural frequency, as a fraction of 1/duration: below it the shock is an impulse
+/// to the oscillator, and its closed form would lose digits to cancellation (about
+/// 1e-16/(ωn·T)² of the answer).
+pub const LOWEST_FN_TIMES_DURATION: f64 = 1e-3;
+
+/// The base-acceleration shock.
+///
+/// | type | fields | base acceleration ÿ(t) |
+/// | --- | --- | --- |
+/// | `half_sine` | `peak`, `duration` | A·sin(πt/T) on [0, T] |
+/// | `haversine` | `peak`, `duration` | A·sin²(πt/T) on [0, T] |
+/// | `terminal_peak_sawtooth` | `peak`, `duration` | A·t/T on [0, T] |
+/// | `initial_peak_sawtooth` | `peak`, `duration` | A·(1 − t/T) on [0, T] |
+/// | `rectangular` | `peak`, `duration` | A on [0, T] |
+/// | `trapezoidal` | `peak`, `duration`, `rise_time` | rises to A over `rise_time`, holds, falls over `rise_time`; T is the whole pulse |
+/// | `table` | `times`, `accelerations` | linear between the points, 0 before the first time and after the last |
+#[derive(ToSchema)]
+pub struct ShockInput {
+    /// One of `half_sine`, `haversine`, `terminal_peak_sawtooth`, `initial_peak_sawtooth`,
+    /// `rectangular`, `trapezoidal`, `table`.
+    #[schema(example = "half_sine", value_type = ShockType)]
+    pub r#type: &'static str,
+    /// Peak base acceleration A of a named pulse, m/s²; or "50 g". May be negative.
+    /// Example: `"50 g"`.
+    #[schema(value_type = Option<Qty>, inline)]
+    pub peak: Option<f64>,
+    /// Duration T of a named pulse, s; or "11 ms". Must be > 0.
+    /// Example: `"11 ms"`.
+    #[schema(value_type = Option<Qty>, inline)]
+    pub duration: Option<f64>,
+    /// Rise (and fall) time of a trapezoidal pulse, s; 0 < rise_time ≤ duration/2 (a
+    /// triangle at duration/2).
+    /// Example: `"1 ms"`.
+    #[schema(value_type = Option<Qty>, inline)]
+    pub rise_time: Option<f64>,
+    /// Times of a table, s (numbers, or strings with a unit): at least two, not decreasing (a
+    /// repeated time is a jump), the last after the first; any start; up to 100,000.
+    #[schema(example = json!([0, "5.5 ms", "11 ms"]), value_type = Option<Vec<Qty>>, inline)]
+    pub times: Option<Vec<f64>>,
+    /// Base accelerations at those times, m/s² (numbers, or strings with a unit such as
+    /// "50 g").
+    #[schema(example = json!([0, "50 g", 0]), value_type = Option<Vec<Qty>>, inline)]
+    pub accelerations: Option<Vec<f64>>,
+    /// The shock as the solver takes it.
+    #[schema(ignore)]
+    pub shock: Shock,
+}
+
+/// The natural frequencies of the spectrum: `from`, `to` and either `points_per_octave`
+/// (f_k = from·2^(k/n), k = 0, 1, … up to the largest f_k not above `to`) or `points` (both
+/// ends included) and `spacing`. Default: 10 Hz to 10 kHz, 12 to the octave.
+#[derive(ToSchema)]
+pub struct SpectrumFrequencies {
+    /// The lowest natural frequency; a number is in Hz. > 0, and at least 0.001/T for a
+    /// shock of duration T (below, the shock is an impulse: the spectrum is ωn·|Δv|).
+    /// Example: `10`.
+    #[schema(value_type = Qty, inline)]
+    pub from: f64,
+    /// The highest, ≥ from; a number is in Hz.
+    /// Example: `"10 kHz"`.
+    #[schema(value_type = Qty, inline)]
+    pub to: f64,
+    /// Frequencies per octave, 1 to 96 (3 is 1/3 octave, 12 is 1/12 octave, 24 is 1/24).
+    #[schema(example = 12, minimum = 1, maximum = 96, value_type = Option<u64>)]
+    pub points_per_octave: Option<u64>,
+    /// Or the number of frequencies, 2 to 100,000, both ends included.
+    #[schema(example = json!(null), minimum = 2, maximum = 100_000, value_type = Option<u64>)]
+    pub points: Option<u64>,
+    /// With `points`: `log` (the default here: evenly spaced logarithms) or `linear`.
+    #[schema(example = "log", value_type = Option<crate::api::spec::names::Spacing>)]
+    pub spacing: Option<Spacing>,
+    /// The frequencies, Hz.
+    #[schema(ignore)]
+    pub values: Vec<f64>,
+}
+
+/// Request of `POST /v1/shock-response-spectrum`.
+#[derive(ToSchema)]
+#[schema(example = json!({
+    "excitation": {"type": "half_sine", "peak": "50 g", "duration": "11 ms"},
+    "q_factor": 10,
+    "frequencies": {"from": 10, "to": 2000, "points_per_octave": 3}
+}))]
+pub struct ShockSpectrumRequest {
+    /// The shock: a named pulse or a table of base accelerations.
+    pub excitation: ShockInput,
+    /// Damping ratio ζ of every oscillator, 0 to 100; give this or `q_factor`.
+    /// Example: `0.05`.
+    #[schema(example = 0.05, value_type = Option<f64>)]
+    pub damping_ratio: Option<f64>,
+    /// Q = 1/(2ζ), ≥ 0.005; default 10 (ζ = 0.05).
+    #[schema(example = 10, value_type = Option<f64>)]
+    pub q_factor: Option<f64>,
+    /// The natural frequencies (default 10 Hz to 10 kHz, 12 to the octave).
+    #[schema(value_type = Option<SpectrumFrequencies>)]
+    pub frequencies: SpectrumFrequencies,
+    /// ζ, from whichever was given.
+    #[schema(ignore)]
+    pub zeta: f64,
+    /// The cost, found while reading.
+    #[schema(ignore)]
+    pub cost: u64,
+}
+
+static REQUEST_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<ShockSpectrumRequest>);
+static EXCITATION_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<ShockInput>);
+static FREQUENCY_FIELDS: LazyLock<Vec<String>> =
+    LazyLock::new(schema_fields::<SpectrumFrequencies>);
+
+/// What the shock is.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct ShockSummary {
+    /// max|ÿ|, m/s².
+    #[schema(example = 490.3325)]
+    pub peak_acceleration: f64,
+    /// Last time − first time, s.
+    #[schema(example = 0.011)]
+    pub duration_s: f64,
+    /// ∫ÿ dt over the shock, m/s (exact): a shock measured with a drifting accelerometer, or
+    /// cut short, shows a velocity change where none is physical.
+    #[schema(example = 3.4335)]
+    pub velocity_change: f64,
+}
+
+/// The spectrum: one value per natural frequency in every array.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct Spectrum {
+    /// Natural frequencies, Hz.
+    #[schema(example = json!([10.0, 20.0, 40.0]))]
+    pub frequency_hz: Vec<f64>,
+    /// The largest |ẍ| of the mass over all time (the larger of primary and residual), m/s².
+    #[schema(example = json!([21.4, 42.6, 84.4]))]
+    pub maximax: Vec<f64>,
+    /// Largest ẍ during the shock ([first, last time]), m/s².
+    #[schema(example = json!([7.5, 29.0, 102.0]))]
+    pub positive_primary: Vec<f64>,
+    /// Largest −ẍ during the shock, as a magnitude, m/s².
+    #[schema(example = json!([0.0, 0.0, 0.0]))]
+    pub negative_primary: Vec<f64>,
+    /// Largest ẍ after the shock (over all time, from the state it left), m/s².
+    #[schema(example = json!([21.4, 42.6, 84.4]))]
+    pub positive_residual: Vec<f64>,
+    /// Largest −ẍ after the shock, as a magnitude, m/s².
+    #[schema(example = json!([21.4, 42.6, 84.4]))]
+    pub negative_residual: Vec<f64>,
+    /// Pseudo velocity ωn·max|z|, m/s.
+    #[schema(example = json!([0.34, 0.34, 0.34]))]
+    pub pseudo_velocity: Vec<f64>,
+    /// max|z| over all time, the displacement of the mass relative to the base, m.
+    #[schema(example = json!([0.0054, 0.0027, 0.0013]))]
+    pub max_relative_displacement: Vec<f64>,
+}
+
+/// Response of `POST /v1/shock-response-spectrum`.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct ShockSpectrumResponse {
+    /// ζ of every oscillator.
+    #[schema(example = 0.05)]
+    pub damping_ratio: f64,
+    /// Q = 1/(2ζ); `null` when undamped.
+    #[schema(example = 10.0)]
+    pub q_factor: Option<f64>,
+    /// The shock.
+    pub input: ShockSummary,
+    /// The spectrum.
+    pub spectrum: Spectrum,
+    /// For the figure: what the shock is, in words.
+    #[serde(skip)]
+    #[schema(ignore)]
+    pub caption: String,
+}
+
+/// Shock response spectrum (SRS) of a base-acceleration shock.
+///
+/// The peak absolute acceleration of a family of single-degree-of-freedom oscillators (one per
+/// natural frequency, all with the same damping) on a base that undergoes the shock: primary
+/// (during it), residual (after it, over all time) and maximax, the pseudo velocity and the
+/// largest relative displacement. Exact: the response to a piecewise-linear base acceleration
+/// in closed form per piece (no sampling rate, unlike the Smallwood recursion), harmonic
+/// pulses by divided differences, peaks located exactly, the residual from the state at the
+/// shock's end in closed form. ISO 18431-4; Smallwood (1981).
+#[utoipa::path(
+    post,
+    path = "/v1/shock-response-spectrum",
+    tag = "analyses",
+    request_body(content = ShockSpectrumRequest, content_type = "application/json"),
+    responses(
+        (status = 200, description = "The shock's peak, duration and velocity change, and the spectrum. With `Accept: text/csv` (or `format=csv`): the spectrum as CSV, one header row with units; with `Accept: image/svg+xml` (or `format=svg`): maximax, primary and residual, and the pseudo velocity, on log-log axes.",
+         content((ShockSpectrumResponse = "application/json"), (String = "text/csv"), (String = "image/svg+xml"))),
+        ErrorResponses
+    )
+)]
+pub async fn shock_response_spectrum(body: JsonBody) -> Result<Response, ApiError> {
+    analysis::post::<ShockResponseSpectrum>(body).await
+}
+
+/// `/v1/shock-response-spectrum`.
+pub struct ShockResponseSpectrum;
+
+impl Analysis for ShockResponseSpectrum {
+    const NAME: &'static str = "shock-response-spectrum";
+    const SUMMARY: &'static [(&'static str, &'static str)] = &[
+        ("/input/peak_acceleration", "input peak [m/s²]"),
+        ("/input/duration_s", "duration [s]"),
+        ("/input/velocity_change", "velocity change [m/s]"),
+        ("/q_factor", "Q"),
+    ];
+    const TABLES: bool = true;
+    // A 100,000-pair table is about 2 MB of JSON.
+    const MIN_BODY_BYTES: usize = crate::api::analyses::transient::TRANSIENT_MAX_BODY_BYTES;
+    type Request = ShockSpectrumRequest;
+
+    fn fields() -> &'static [String] {
+        &REQUEST_FIELDS
+    }
+
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<ShockSpectrumRequest> {
+        let excitation = read_shock(r, map, ctx.limits.max_table_pairs);
+        let zeta = read_damping(r, map);
+        let frequencies = read_frequencies(r, map, ctx.limits.max_sweep_points);
+        let (excitation, zeta, frequencies) = (excitation?, zeta?, frequencies?);
+        let shock = &excitation.shock;
+        let lowest = LOWEST_FN_TIMES_DURATION / shock.duration();
+        if !lowest.is_finite() {
+            r.error(
+                if excitation.times.is_some() {
+                    "/excitation/times"
+                } else {
+                    "/excitation/duration"
+                },
+                format!(
+                    "a shock of {} s is too short for any oscillator: 0.001/duration, the \
+                     lowest natural frequency it can be told from an impulse, is beyond doubles",
+                    short(shock.duration())
+                ),
+            );
+            return None;
+        }
+        if frequencies.from < lowest * (1.0 - 1e-12) {
+            r.error(
+                if present(map, "frequencies") {
+                    "/frequencies/from"
+                } else {
+                    "/frequencies"
+                },
+                format!(
+                    "must be at least 0.001/duration = {} Hz for this {} s shock, got {} Hz: \
+                     far below 1/duration the shock is an impulse, whose spectrum is \
+                     ωn·|Δv| (here Δv = {} m/s)",
+                    short(lowest),
+                    short(shock.duration()),
+                    short(frequencies.from),
+                    short(shock.velocity_change())
+                ),
+            );
+            return None;
+        }
+        let evaluations: f64 = frequencies
+            .values
+            .iter()
+            .map(|f| shock.cost_at(TAU * f))
+            .sum();
+        if evaluations > MAX_EVALUATIONS {
+            r.error(
+                "/frequencies",
+                format!(
+                    "this spectrum would take about {evaluations:.3e} evaluations of the exact \
+                     solution ({} frequencies over {} pieces of the shock), more than the \
+                     {MAX_EVALUATIONS:.0e} one request may take: fewer frequencies, a lower `to`, \
+                     or fewer table points",
+                    frequencies.values.len(),
+                    shock.pieces()
+                ),
+            );
+            return None;
+        }
+        Some(ShockSpectrumRequest {
+            excitation,
+            damping_ratio: present(map, "damping_ratio").then_some(zeta),
+            q_factor: present(map, "q_factor").then(|| 1.0 / (2.0 * zeta)),
+            frequencies,
+            zeta,
+            cost: evaluations as u64,
+        })
+    }
+
+    fn cost(request: &ShockSpectrumRequest) -> u64 {
+        request.cost
+    }
+
+    type Answer = ShockSpectrumResponse;
+
+    fn solve(request: ShockSpectrumRequest) -> Result<ShockSpectrumResponse, ApiError> {
+        let shock = &request.excitation.shock;
+        let f = request.frequencies.values;
+        let n = f.len();
+        let mut s = Spectrum {
+            frequency_hz: Vec::with_capacity(n),
+            maximax: Vec::with_capacity(n),
+            positive_primary: Vec::with_capacity(n),
+            negative_primary: Vec::with_capacity(n),
+            positive_residual: Vec::with_capacity(n),
+            negative_residual: Vec::with_capacity(n),
+            pseudo_velocity: Vec::with_capacity(n),
+            max_relative_displacement: Vec::with_capacity(n),
+        };
+        let omegas: Vec<f64> = f.iter().map(|hz| TAU * hz).collect();
+        let spectrum = shock::spectrum(shock, &omegas, request.zeta);
+        for ((&hz, &w), p) in f.iter().zip(&omegas).zip(spectrum) {
+            s.frequency_hz.push(hz);
+            s.maximax.push(p.maximax());
+            s.positive_primary.push(p.positive_primary);
+            s.negative_primary.push(p.negative_primary);
+            s.positive_residual.push(p.positive_residual);
+            s.negative_residual.push(p.negative_residual);
+            s.pseudo_velocity.push(w * p.max_relative_displacement);
+            s.max_relative_displacement
+                .push(p.max_relative_displacement);
+        }
+        let ex = &request.excitation;
+        let caption = match (ex.peak, ex.duration) {
+            (Some(a), Some(t)) => format!(
+                "{} {} m/s², {} s",
+                ex.r#type.replace('_', "-"),
+                short(a),
+                short(t)
+            ),
+            _ => format!("table of {} points", ex.times.as_ref().map_or(0, Vec::len)),
+        };
+        Ok(ShockSpectrumResponse {
+            damping_ratio: request.zeta,
+            q_factor: (request.zeta > 0.0).then(|| 1.0 / (2.0 * request.zeta)),
+            input: ShockSummary {
+                peak_acceleration: shock.peak_acceleration(),
+                duration_s: shock.duration(),
+                velocity_change: shock.velocity_change(),
+            },
+            spectrum: s,
+            caption,
+        })
+    }
+
+    fn json(answer: ShockSpectrumResponse, _: crate::api::ctx::Slot) -> Result<Response, ApiError> {
+        let floats = 8 * answer.spectrum.frequency_hz.len();
+        json_response_sized(&answer, floats)
+    }
+
+    fn figure(answer: &ShockSpectrumResponse) -> Option<Figure<'_>> {
+        let s = &answer.spectrum;
+        let q = answer
+            .q_factor
+            .map_or("undamped".to_string(), |q| format!("Q = {}", short(q)));
+        Some(Figure {
+            title: format!("Shock response spectrum ({}; {q})", answer.caption),
+            x_label: "natural frequency [Hz]",
+            x_log: true,
+            panels: vec![
+                Panel {
+                    y_label: "peak acceleration [m/s²]",
+                    y_log: true,
+                    lines: vec![
+                        Line {
+                            name: "maximax",
+                            x: &s.frequency_hz,
+                            y: Values::Numbers(&s.maximax),
+                        },
+                        Line {
+                            name: "positive primary",
+                            x: &s.frequency_hz,
+                            y: Values::Numbers(&s.positive_primary),
+                        },
+                        Line {
+                            name: "negative residual",
+                            x: &s.frequency_hz,
+                            y: Values::Numbers(&s.negative_residual),
+                        },
+                    ],
+                    verticals: Vec::new(),
+                    // The shock's own peak: the spectrum's limit at high frequency.
+                    horizontals: vec![(
+                        answer.input.peak_acceleration,
+                        format!("input peak {} m/s²", short(answer.input.peak_acceleration)),
+                    )],
+                },
+                Panel::single(
+                    "pseudo velocity [m/s]",
+                    true,
+                    Line {
+                        name: "pseudo velocity",
+                        x: &s.frequency_hz,
+                        y: Values::Numbers(&s.pseudo_velocity),
+                    },
+                ),
+            ],
+        })
+    }
+
+    fn table(answer: ShockSpectrumResponse) -> Option<Table> {
+        let s = answer.spectrum;
+        Some(Table {
+            header: vec![
+                "frequency_hz",
+                "maximax_m_s2",
+                "positive_primary_m_s2",
+                "negative_primary_m_s2",
+                "positive_residual_m_s2",
+                "negative_residual_m_s2",
+                "pseudo_velocity_m_s",
+                "max_relative_displacement_m",
+            ],
+            columns: vec![
+                Cells::Numbers(s.frequency_hz),
+                Cells::Numbers(s.maximax),
+                Cells::Numbers(s.positive_primary),
+                Cells::Numbers(s.negative_primary),
+                Cells::Numbers(s.positive_residual),
+                Cells::Numbers(s.negative_residual),
+                Cells::Numbers(s.pseudo_velocity),
+                Cells::Numbers(s.max_relative_displacement),
+            ],
+        })
+    }
+}
+
+/// `damping_ratio` or `q_factor` (at most one; default Q = 10): ζ.
+pub(super) fn read_damping(r: &mut Reader, map: &Map<String, Value>) -> Option<f64> {
+    let which = r
+        .at_most_one(map, "", &["damping_ratio", "q_factor"])
+        .ok()?;
+    match which {
+        None => Some(1.0 / (2.0 * DEFAULT_Q)),
+        Some("damping_ratio") => {
+            let z = r
+                .quantity(map, "", "damping_ratio", Dimension::DIMENSIONLESS)?
+                .si();
+            r.check(
+                "/damping_ratio",
+                (0.0..=100.0).contains(&z),
+                "must be from 0 to 100",
+                z,
+            )
+            .then_some(z)
+        }
+        Some(_) => {
+            let q = r
+                .quantity(map, "", "q_factor", Dimension::DIMENSIONLESS)?
+                .si();
+            r.check("/q_factor", q >= 0.005, "must be at least 0.005", q)
+                .then(|| 1.0 / (2.0 * q))
+        }
+    }
+}
+
+/// `frequencies` (optional): per octave or by count.
+pub(super) fn read_frequencies(
+    r: &mut Reader,
+    map: &Map<String, Value>,
+    max_points: u64,
+) -> Option<SpectrumFrequencies> {
+    let at = "/frequencies";
+    let Some(f) = r.child(map, "", "frequencies", &FREQUENCY_FIELDS) else {
+        if present(map, "frequencies") {
+            return None;
+        }
+        let (from, to, n) = DEFAULT_FREQUENCIES;
+        return Some(SpectrumFrequencies {
+            from,
+            to,
+            points_per_octave: Some(u64::from(n)),
+            points: None,
+            spacing: None,
+            values: grid::octaves(from, to, n),
+        });
+    };
+    let from = required_frequency(r, f, at, "from", false);
+    let to = required_frequency(r, f, at, "to", false);
+    let by_octave = r
+        .at_most_one(f, at, &["points_per_octave", "points"])
+        .ok()?;
+    let per_octave = r.count(f, at, "points_per_octave", 1, 96);
+    let points = r.count(f, at, "points", 2, max_points);
+    let spacing = match f.get("spacing") {
+        None | Some(Value::Null) => Some(Spacing::Log),
+        Some(Value::String(s)) if s == "log" => Some(Spacing::Log),
+        Some(Value::String(s)) if s == "linear" => Some(Spacing::Linear),
+        Some(other) => {
+            r.error(
+                pointer(at, "spacing"),
+                format!("expected \"log\" or \"linear\", got {}", show(other)),
+            );
+            None
+        }
+    };
+    if by_octave != Some("points") && present(f, "spacing") {
+        r.error(
+            pointer(at, "spacing"),
+            "applies with points (per octave, frequencies are log-spaced)",
+        );
+    }
+    let (from, to, spacing) = (from?, to?, spacing?);
+    if to < from {
+        r.error(
+            "/frequencies/to",
+            format!(
+                "must not be below from ({} Hz), got {} Hz",
+                num(from),
+                num(to)
+            ),
+        );
+        return None;
+    }
+    let (values, per_octave, points) = match by_octave {
+        Some("points") => {
+            let n = points?;
+            if to == from {
+                r.error(
+                    "/frequencies/to",
+                    format!("must be above from ({} Hz) for {n} points", num(from)),
+                );
+                return None;
+            }
+            (
+                grid::Sweep::new(from, to, n as usize, spacing).values,
+                None,
+                Some(n),
+            )
+        }
+        _ => {
+            let n = per_octave.unwrap_or(u64::from(DEFAULT_FREQUENCIES.2));
+            let count = grid::octave_count(from, to, n as u32);
+            if count > max_points {
+                r.error(
+                    "/frequencies/points_per_octave",
+                    format!(
+                        "gives {count} frequencies from {from} to {to} Hz, more than the \
+                         {max_points} one request may take"
+                    ),
+                );
+                return None;
+            }
+            (grid::octaves(from, to, n as u32), Some(n), None)
+        }
+    };
+    Some(SpectrumFrequencies {
+        from,
+        to,
+        points_per_octave: per_octave,
+        points,
+        spacing: points.map(|_| spacing),
+        values,
+    })
+}
+
+fn read_shock(r: &mut Reader, map: &Map<String, Value>, max_pairs: usize) -> Option<ShockInput> {
+    if !present(map, "excitation") {
+        r.error(
+            "/excitation",
+            format!(
+                "required: {{\"type\": …}} with type one of {}",
+                TYPES.join(", ")
+            ),
+        );
+        return None;
+    }
+    let ex = r.child(map, "", "excitation", &EXCITATION_FIELDS)?;
+    let at = "/excitation";
+    let kind = match ex.get("type") {
+        Some(Value::String(s)) if TYPES.contains(&s.as_str()) => s.as_str(),
+        other => {
+            let hint = other
+                .and_then(Value::as_str)
+                .and_then(|s| closest(s, TYPES))
+                .map(|s| format!(" (did you mean \"{s}\"?)"))
+                .unwrap_or_default();
+            r.error(
+                "/excitation/type",
+                format!(
+                    "expected one of {}, got {}{hint}",
+                    TYPES.join(", "),
+                    other.map_or("nothing".into(), show)
+                ),
+            );
+            return None;
+        }
+    };
+    let kind = TYPES.iter().copied().find(|t| *t == kind)?;
+    let wanted: &[&str] = match kind {
+        "table" => &["times", "accelerations"],
+        "trapezoidal" => &["peak", "duration", "rise_time"],
+        _ => &["peak", "duration"],
+    };
+    for key in ex
+        .keys()
+        .filter(|k| *k != "type" && !wanted.contains(&k.as_str()))
+    {
+        r.error(
+            pointer(at, key),
+            format!(
+                "does not apply to type {kind}, which takes: {}",
+                wanted.join(", ")
+            ),
+        );
+    }
+    if kind == "table" {
+        let (times, accelerations) = crate::api::request::input::read_columns(
+            r,
+            ex,
+            at,
+            ("times", Dimension::TIME),
+            ("accelerations", Dimension::ACCELERATION),
+            max_pairs,
+        )?;
+        let (first, last) = (times[0], times[times.len() - 1]);
+        if last <= first {
+            r.error(
+                pointer(at, "times"),
+                format!(
+                    "needs at least two times, the last after the first (a shock lasts), got \
+                     {} from {first} to {last} s",
+                    times.len()
+                ),
+            );
+            return None;
+        }
+        return Some(ShockInput {
+            r#type: kind,
+            peak: None,
+            duration: None,
+            rise_time: None,
+            shock: Shock::table(&times, &accelerations),
+            times: Some(times),
+            accelerations: Some(accelerations),
+        });
+    }
+    let mut need = |key: &str, dim: Dimension| {
+        let q = r.quantity(ex, at, key, dim);
+        if q.is_none() && !present(ex, key) {
+            r.error(pointer(at, key), format!("required for type {kind}"));
+        }
+        q.map(|q| q.si())
+    };
+    let peak = need("peak", Dimension::ACCELERATION);
+    let duration = need("duration", Dimension::TIME);
+    let rise = (kind == "trapezoidal")
+        .then(|| need("rise_time", Dimension::TIME))
+        .flatten();
+    let (peak, duration) = (peak?, duration?);
+    if !r.check(
+        "/excitation/duration",
+        duration > 0.0,
+        "must be greater than 0",
+        duration,
+    ) {
+        return None;
+    }
+    let pulse = match kind {
+        "half_sine" => Pulse::HalfSine,
+        "haversine" => Pulse::Haversine,
+        "terminal_peak_sawtooth" => Pulse::TerminalPeakSawtooth,
+        "initial_peak_sawtooth" => Pulse::InitialPeakSawtooth,
+        "rectangular" => Pulse::Rectangular,
+        _ => {
+            let rise_time = rise?;
+            if !r.check(
+                "/excitation/rise_time",
+                rise_time > 0.0 && rise_time <= duration / 2.0,
+                &format!(
+                    "must be greater than 0 and at most duration/2 = {}",
+                    duration / 2.0
+                ),
+                rise_time,
+            ) {
+                return None;
+            }
+            Pulse::Trapezoidal { rise_time }
+        }
+    };
+    Some(ShockInput {
+        r#type: kind,
+        peak: Some(peak),
+        duration: Some(duration),
+        rise_time: rise,
+        times: None,
+        accelerations: None,
+        shock: Shock::pulse(pulse, peak, duration),
+    })
+}

@@ -1,0 +1,566 @@
+//! `POST /v1/stability` and `POST /v1/root-locus`: roots of m·s² + c·s + k for any signs.
+
+use crate::api::analysis::{self, Analysis};
+use crate::api::ctx::Ctx;
+use crate::api::inputs::sweep::DEFAULT_SWEEP_POINTS;
+use crate::api::inputs::system::{
+    Accept, Properties, Root, SystemInput, read_system_input, require_translational,
+};
+use crate::api::request::input::{JsonBody, Qty, Reader, pointer, present, schema_fields, show};
+use crate::api::response::csv::{Cells, Table};
+use crate::api::response::error::{ApiError, ErrorResponses};
+use crate::api::response::plot::{Figure, Line, Panel, Values, short};
+use crate::solver::Sdof;
+use crate::solver::harmonic::sweep_points;
+use crate::solver::stability::{Characteristic, Parameter, breakaway, characteristic};
+use crate::units::num;
+use crate::units::{Dimension, closest};
+use axum::response::Response;
+use serde::Serialize;
+use serde_json::{Map, Value};
+use std::sync::LazyLock;
+use utoipa::ToSchema;
+
+/// The coefficients of m·s² + c·s + k = 0 as plain numbers, any sign (m = 0: first order).
+#[derive(ToSchema, Clone, Copy)]
+pub struct PolynomialInput {
+    /// Coefficient of s² (a mass or inertia, in any consistent units).
+    #[schema(example = 3.0)]
+    pub m: f64,
+    /// Coefficient of s (a damping).
+    #[schema(example = 0.0)]
+    pub c: f64,
+    /// Coefficient of s⁰ (a stiffness).
+    #[schema(example = 27.0)]
+    pub k: f64,
+}
+
+/// Request of `POST /v1/stability`: give `system` or `polynomial`.
+#[derive(ToSchema)]
+#[schema(example = json!({"polynomial": {"m": 1, "c": 0, "k": -4}}))]
+pub struct StabilityRequest {
+    /// A system (any sign of stiffness and damping).
+    pub system: Option<SystemInput>,
+    /// Or the characteristic polynomial's coefficients.
+    pub polynomial: Option<PolynomialInput>,
+    /// m, c, k of the one given (a system's, or in its modal form the polynomial over m).
+    #[schema(ignore)]
+    pub coefficients: PolynomialInput,
+}
+
+/// One characteristic root s = re + i·im, 1/s.
+pub type RootOutput = Root;
+
+/// Response of `POST /v1/stability`.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct StabilityResponse {
+    /// The roots, the larger real part (or positive imaginary part) first; one root when m = 0.
+    pub roots: Vec<RootOutput>,
+    /// `asymptotically_stable`, `marginally_stable` or `unstable`.
+    #[schema(example = "unstable", value_type = crate::api::spec::names::Stability)]
+    pub stability: &'static str,
+    /// The free motion: `decaying_oscillation`, `steady_oscillation`, `growing_oscillation`,
+    /// `exponential_decay`, `settles_to_offset`, `linear_drift` or `exponential_growth`.
+    #[schema(example = "exponential_growth", value_type = crate::api::spec::names::Motion)]
+    pub motion: &'static str,
+    /// Largest real part of the roots, 1/s: the rate of decay (< 0) or growth (> 0).
+    #[schema(example = 2.0)]
+    pub growth_rate: f64,
+    /// Time for the motion — or the envelope of a growing oscillation — to double,
+    /// ln 2/growth_rate, s; `null` unless it grows exponentially.
+    #[schema(example = 0.3466)]
+    pub doubling_time_s: Option<f64>,
+    /// Oscillation frequency (imaginary part), rad/s; `null` when the roots are real.
+    #[schema(example = json!(null))]
+    pub oscillation_frequency_rad_s: Option<f64>,
+    /// Properties of the system; `null` when a polynomial was given.
+    pub properties: Option<Properties>,
+}
+
+/// Roots, stability and kind of motion of m·s² + c·s + k = 0, for any signs (Rao §2.11,
+/// Example 2.18: α² > 0 oscillation, α² = 0 linear drift, α² < 0 exponential growth).
+#[utoipa::path(
+    post,
+    path = "/v1/stability",
+    tag = "analyses",
+    request_body(content = StabilityRequest, content_type = "application/json"),
+    responses(
+        (status = 200, description = "Roots, stability and kind of motion.",
+         body = StabilityResponse, content_type = "application/json"),
+        ErrorResponses
+    )
+)]
+pub async fn stability(body: JsonBody) -> Result<Response, ApiError> {
+    analysis::post::<Stability>(body).await
+}
+
+/// `/v1/stability`.
+pub struct Stability;
+
+impl Analysis for Stability {
+    const NAME: &'static str = "stability";
+    const SUMMARY: &'static [(&'static str, &'static str)] = &[
+        ("/stability", "stability"),
+        ("/motion", "motion"),
+        ("/growth_rate", "growth rate [1/s]"),
+        ("/doubling_time_s", "doubling time [s]"),
+    ];
+    const TABLES: bool = false;
+    type Request = StabilityRequest;
+
+    fn fields() -> &'static [String] {
+        &STABILITY_FIELDS
+    }
+
+    fn read(r: &mut Reader, map: &Map<String, Value>, _: &Ctx) -> Option<StabilityRequest> {
+        read_coefficients(r, map)
+    }
+
+    fn cost(_: &StabilityRequest) -> u64 {
+        1
+    }
+
+    type Answer = StabilityResponse;
+
+    fn solve(request: StabilityRequest) -> Result<StabilityResponse, ApiError> {
+        let PolynomialInput { m, c, k } = request.coefficients;
+        let sys = request.system.map(|s| s.sdof);
+        let ch =
+            characteristic(m, c, k).map_err(|e| ApiError::field("/polynomial", e.to_string()))?;
+        let top = ch.roots[0];
+        Ok(StabilityResponse {
+            roots: ch.roots.iter().copied().map(Root::from).collect(),
+            stability: ch.stability.as_str(),
+            motion: ch.motion.as_str(),
+            growth_rate: top.re,
+            doubling_time_s: (top.re > 0.0).then(|| std::f64::consts::LN_2 / top.re),
+            oscillation_frequency_rad_s: (top.im != 0.0).then_some(top.im.abs()),
+            properties: sys.as_ref().map(Properties::from),
+        })
+    }
+}
+
+static STABILITY_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<StabilityRequest>);
+static POLYNOMIAL_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<PolynomialInput>);
+
+/// (m, c, k) from `system` (as 1, 2ζωn, ωn² when the mass is unknown) or `polynomial`.
+fn read_coefficients(r: &mut Reader, map: &Map<String, Value>) -> Option<StabilityRequest> {
+    match r.one_of(map, "", &["system", "polynomial"])? {
+        "system" => {
+            let system = read_system_input(r, map, Accept::AnySign)?;
+            let (m, c, k) = coefficients_of(&system.sdof);
+            Some(StabilityRequest {
+                system: Some(system),
+                polynomial: None,
+                coefficients: PolynomialInput { m, c, k },
+            })
+        }
+        _ => {
+            let p = r.child(map, "", "polynomial", &POLYNOMIAL_FIELDS)?;
+            let mut number = |key: &str| {
+                let here = pointer("/polynomial", key);
+                match p.get(key) {
+                    Some(Value::Number(n)) => n.as_f64().and_then(|x| r.computable(here, x)),
+                    None | Some(Value::Null) => {
+                        r.error(here, "required: a number");
+                        None
+                    }
+                    Some(other) => {
+                        r.error(here, format!("expected a number, got {}", show(other)));
+                        None
+                    }
+                }
+            };
+            let (m, c, k) = (number("m"), number("c"), number("k"));
+            let (m, c, k) = (m?, c?, k?);
+            if m == 0.0 && c == 0.0 {
+                r.error(
+                    "/polynomial",
+                    "m and c cannot both be 0: there is no equation of motion",
+                );
+                return None;
+            }
+            let p = PolynomialInput { m, c, k };
+            Some(StabilityRequest {
+                system: None,
+                polynomial: Some(p),
+                coefficients: p,
+            })
+        }
+    }
+}
+
+/// m, c, k of a system; in the modal form, the same polynomial divided by m.
+fn coefficients_of(sys: &Sdof) -> (f64, f64, f64) {
+    match (sys.mass(), sys.damping(), sys.stiffness()) {
+        (Some(m), Some(c), Some(k)) => (m, c, k),
+        _ => (1.0, 2.0 * sys.decay_rate(), sys.wn2()),
+    }
+}
+
+/// The parameters a root locus may vary.
+pub const PARAMETERS: [&str; 3] = ["mass", "damping", "stiffness"];
+
+/// The parameter a root locus varies and its range.
+#[derive(ToSchema)]
+pub struct VaryInput {
+    /// `mass`, `damping` or `stiffness` (m, c or k of the polynomial).
+    #[schema(example = "damping", value_type = crate::api::spec::names::Parameter)]
+    pub parameter: Parameter,
+    /// First value: with a `system`, a quantity of the parameter's dimension ("10 N*s/m");
+    /// with a `polynomial`, a number.
+    /// Example: `0`.
+    #[schema(value_type = Qty, inline)]
+    pub from: f64,
+    /// Last value (greater than `from`).
+    /// Example: `40`.
+    #[schema(value_type = Qty, inline)]
+    pub to: f64,
+    /// Number of values, 2 to 100,000. Default 200.
+    #[schema(example = 41, minimum = 2, maximum = 100_000, value_type = Option<u64>)]
+    pub points: u64,
+}
+
+impl VaryInput {
+    /// The values of the varied parameter, evenly spaced.
+    pub fn values(&self) -> Vec<f64> {
+        sweep_points(self.from, self.to, self.points as usize, false)
+    }
+}
+
+/// Request of `POST /v1/root-locus`: a base `system` or `polynomial`, and what to vary.
+#[derive(ToSchema)]
+#[schema(example = json!({"polynomial": {"m": 3, "c": 0, "k": 27},
+                          "vary": {"parameter": "damping", "from": 0, "to": 40, "points": 5}}))]
+pub struct RootLocusRequest {
+    /// A system with mass and stiffness (the varied parameter's own value is ignored).
+    pub system: Option<SystemInput>,
+    /// Or the polynomial's coefficients.
+    pub polynomial: Option<PolynomialInput>,
+    /// The parameter to vary.
+    pub vary: VaryInput,
+    /// m, c, k of the base (see [`StabilityRequest::coefficients`]).
+    #[schema(ignore)]
+    pub coefficients: PolynomialInput,
+}
+
+static LOCUS_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<RootLocusRequest>);
+static VARY_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<VaryInput>);
+
+/// The breakaway point, where the two roots meet on the real axis.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct Breakaway {
+    /// Value of the parameter there (SI).
+    #[schema(example = 18.0)]
+    pub value: f64,
+    /// The double root −c/(2m), 1/s.
+    #[schema(example = -3.0)]
+    pub root: f64,
+    /// Whether `value` lies within the swept range (`vary.from` to `vary.to`); outside it, the
+    /// breakaway is where the locus would meet, not a point of the swept locus.
+    #[schema(example = true)]
+    pub in_range: bool,
+}
+
+/// Response of `POST /v1/root-locus`.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct RootLocusResponse {
+    /// The varied parameter.
+    #[schema(example = "damping", value_type = crate::api::spec::names::Parameter)]
+    pub parameter: &'static str,
+    /// Its values (SI).
+    #[schema(example = json!([0.0, 10.0, 20.0]))]
+    pub values: Vec<f64>,
+    /// The roots at each value, the larger real part first.
+    #[schema(example = json!([[{"re": 0.0, "im": 3.0}, {"re": 0.0, "im": -3.0}],
+                              [{"re": -3.0, "im": 0.0}, {"re": -3.0, "im": 0.0}]]))]
+    pub roots: Vec<Vec<RootOutput>>,
+    /// Stability at each value.
+    #[schema(example = json!(["marginally_stable", "asymptotically_stable", "asymptotically_stable"]), value_type = Vec<crate::api::spec::names::Stability>)]
+    pub stability: Vec<&'static str>,
+    /// Kind of motion at each value.
+    #[schema(example = json!(["steady_oscillation", "decaying_oscillation", "exponential_decay"]), value_type = Vec<crate::api::spec::names::Motion>)]
+    pub motion: Vec<&'static str>,
+    /// The breakaway (critical) point, c² = 4mk; `null` when the roots never meet.
+    pub critical: Option<Breakaway>,
+    /// For the table: whether the base was a system (the values then have units).
+    #[serde(skip)]
+    #[schema(ignore)]
+    pub physical_base: bool,
+    /// For the figure: the two branches in the complex plane, (re, im) each.
+    #[serde(skip)]
+    #[schema(ignore)]
+    pub branches: [(Vec<f64>, Vec<f64>); 2],
+}
+
+/// The roots as one of m, c, k sweeps a range, with the breakaway (critical) point
+/// (Rao §2.8, Example 2.13: 3s² + cs + 27 = 0 meets at c = 18, s = −3).
+#[utoipa::path(
+    post,
+    path = "/v1/root-locus",
+    tag = "analyses",
+    request_body(content = RootLocusRequest, content_type = "application/json"),
+    responses(
+        (status = 200, description = "The roots along the range and the breakaway point. With `Accept: text/csv` (or `format=csv`): the roots per value as CSV, one header row with units; with `Accept: image/svg+xml` (or `format=svg`): the two branches in the complex plane as an SVG plot, the breakaway point and the stability boundary marked.",
+         content((RootLocusResponse = "application/json"), (String = "text/csv"), (String = "image/svg+xml"))),
+        ErrorResponses
+    )
+)]
+pub async fn root_locus(body: JsonBody) -> Result<Response, ApiError> {
+    analysis::post::<RootLocus>(body).await
+}
+
+/// `/v1/root-locus`.
+pub struct RootLocus;
+
+impl Analysis for RootLocus {
+    const NAME: &'static str = "root-locus";
+    const SUMMARY: &'static [(&'static str, &'static str)] = &[
+        ("/parameter", "parameter varied"),
+        ("/critical/value", "critical value"),
+        ("/critical/in_range", "in the range swept"),
+    ];
+    const TABLES: bool = true;
+    const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[("vary.points", "200")];
+    type Request = RootLocusRequest;
+
+    fn fields() -> &'static [String] {
+        &LOCUS_FIELDS
+    }
+
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<RootLocusRequest> {
+        let base = read_coefficients(r, map);
+        if let Some(sys) = base
+            .as_ref()
+            .and_then(|b| b.system.as_ref())
+            .map(|s| &s.sdof)
+        {
+            if sys.mass().is_none() || sys.stiffness().is_none() {
+                r.error(
+                    "/system",
+                    "a root locus needs the mass and the stiffness (not the modal form)",
+                );
+            }
+            require_translational(r, sys, "root-locus");
+        }
+        let physical_base = present(map, "system");
+        let vary = read_vary(r, map, physical_base, ctx.limits.max_sweep_points);
+        let base = base?;
+        Some(RootLocusRequest {
+            system: base.system,
+            polynomial: base.polynomial,
+            vary: vary?,
+            coefficients: base.coefficients,
+        })
+    }
+
+    /// One characteristic equation and one row per value.
+    fn cost(request: &RootLocusRequest) -> u64 {
+        request.vary.points
+    }
+
+    type Answer = RootLocusResponse;
+
+    fn solve(request: RootLocusRequest) -> Result<RootLocusResponse, ApiError> {
+        let PolynomialInput { m, c, k } = request.coefficients;
+        let physical_base = request.system.is_some();
+        let parameter = request.vary.parameter;
+        let values = request.vary.values();
+        let (lo, hi) = values
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                (lo.min(*v), hi.max(*v))
+            });
+        let within = move |v: f64| lo <= v && v <= hi;
+        let mut roots = Vec::with_capacity(values.len());
+        let mut stability = Vec::with_capacity(values.len());
+        let mut motion = Vec::with_capacity(values.len());
+        for &v in &values {
+            let (mm, cc, kk) = match parameter {
+                Parameter::Mass => (v, c, k),
+                Parameter::Damping => (m, v, k),
+                Parameter::Stiffness => (m, c, v),
+            };
+            let ch: Characteristic = characteristic(mm, cc, kk)
+                .map_err(|e| ApiError::field("/vary/from", format!("at {v}: {e}")))?;
+            roots.push(ch.roots.iter().copied().map(Root::from).collect());
+            stability.push(ch.stability.as_str());
+            motion.push(ch.motion.as_str());
+        }
+        let branch = |i: usize| -> (Vec<f64>, Vec<f64>) {
+            roots
+                .iter()
+                .filter_map(|r: &Vec<Root>| r.get(i).map(|x| (x.re, x.im)))
+                .unzip()
+        };
+        let branches = [branch(0), branch(1)];
+        Ok(RootLocusResponse {
+            physical_base,
+            branches,
+            parameter: match parameter {
+                Parameter::Mass => "mass",
+                Parameter::Damping => "damping",
+                Parameter::Stiffness => "stiffness",
+            },
+            critical: breakaway(m, c, k, parameter).map(|(value, root)| Breakaway {
+                value,
+                root,
+                in_range: within(value),
+            }),
+            values,
+            roots,
+            stability,
+            motion,
+        })
+    }
+
+    fn figure(answer: &RootLocusResponse) -> Option<Figure<'_>> {
+        let name = answer.parameter;
+        let mut verticals = vec![(0.0, "stability boundary Re s = 0".to_string())];
+        if let Some(b) = answer.critical.as_ref().filter(|b| b.in_range) {
+            verticals.push((
+                b.root,
+                format!(
+                    "breakaway s = {} at {name} = {}",
+                    short(b.root),
+                    short(b.value)
+                ),
+            ));
+        }
+        let [(re1, im1), (re2, im2)] = &answer.branches;
+        Some(Figure {
+            title: format!(
+                "Root locus: {name} from {} to {}",
+                short(answer.values.first().copied().unwrap_or(0.0)),
+                short(answer.values.last().copied().unwrap_or(0.0))
+            ),
+            x_label: "real part [1/s]",
+            x_log: false,
+            panels: vec![Panel {
+                y_label: "imaginary part [rad/s]",
+                y_log: false,
+                lines: vec![
+                    Line {
+                        name: "root 1",
+                        x: re1,
+                        y: Values::Numbers(im1),
+                    },
+                    Line {
+                        name: "root 2",
+                        x: re2,
+                        y: Values::Numbers(im2),
+                    },
+                ],
+                verticals,
+                horizontals: Vec::new(),
+            }],
+        })
+    }
+
+    fn table(answer: RootLocusResponse) -> Option<Table> {
+        let value = match (answer.physical_base, answer.parameter) {
+            (true, "mass") => "mass_kg",
+            (true, "damping") => "damping_n_s_m",
+            (true, _) => "stiffness_n_m",
+            (false, "mass") => "m",
+            (false, "damping") => "c",
+            (false, _) => "k",
+        };
+        let root = |i: usize, im: bool| -> Vec<Option<f64>> {
+            answer
+                .roots
+                .iter()
+                .map(|r| r.get(i).map(|x| if im { x.im } else { x.re }))
+                .collect()
+        };
+        let roots = [root(0, false), root(0, true), root(1, false), root(1, true)];
+        let [r1re, r1im, r2re, r2im] = roots;
+        Some(Table {
+            header: vec![
+                value,
+                "root1_re_1_s",
+                "root1_im_rad_s",
+                "root2_re_1_s",
+                "root2_im_rad_s",
+                "stability",
+                "motion",
+            ],
+            columns: vec![
+                Cells::Numbers(answer.values),
+                Cells::Optional(r1re),
+                Cells::Optional(r1im),
+                Cells::Optional(r2re),
+                Cells::Optional(r2im),
+                Cells::Words(answer.stability),
+                Cells::Words(answer.motion),
+            ],
+        })
+    }
+}
+
+fn read_vary(
+    r: &mut Reader,
+    map: &Map<String, Value>,
+    physical: bool,
+    max_points: u64,
+) -> Option<VaryInput> {
+    if !present(map, "vary") {
+        r.error(
+            "/vary",
+            "required: {\"parameter\": \"damping\", \"from\": …, \"to\": …}",
+        );
+        return None;
+    }
+    let vary = r.child(map, "", "vary", &VARY_FIELDS)?;
+    let parameter = match vary.get("parameter") {
+        Some(Value::String(s)) if s == "mass" => Some(Parameter::Mass),
+        Some(Value::String(s)) if s == "damping" => Some(Parameter::Damping),
+        Some(Value::String(s)) if s == "stiffness" => Some(Parameter::Stiffness),
+        other => {
+            let hint = other
+                .and_then(Value::as_str)
+                .and_then(|s| closest(s, PARAMETERS))
+                .map(|s| format!(" (did you mean \"{s}\"?)"))
+                .unwrap_or_default();
+            r.error(
+                "/vary/parameter",
+                format!(
+                    "expected \"mass\", \"damping\" or \"stiffness\", got {}{hint}",
+                    other.map_or("nothing".to_string(), show)
+                ),
+            );
+            None
+        }
+    };
+    let dimension = match (physical, parameter) {
+        (false, _) => Dimension::DIMENSIONLESS,
+        (true, Some(Parameter::Mass)) => Dimension::MASS,
+        (true, Some(Parameter::Damping)) => Dimension::DAMPING,
+        (true, _) => Dimension::STIFFNESS,
+    };
+    let mut bound = |key: &str| {
+        let q = r.quantity(vary, "/vary", key, dimension);
+        if q.is_none() && !present(vary, key) {
+            r.error(pointer("/vary", key), "required");
+        }
+        q.map(|q| q.si())
+    };
+    let (from, to) = (bound("from"), bound("to"));
+    let points = r
+        .count(vary, "/vary", "points", 2, max_points)
+        .unwrap_or(DEFAULT_SWEEP_POINTS);
+    let (parameter, from, to) = (parameter?, from?, to?);
+    if to <= from {
+        r.error(
+            "/vary/to",
+            format!("must be greater than from ({}), got {}", num(from), num(to)),
+        );
+        return None;
+    }
+    Some(VaryInput {
+        parameter,
+        from,
+        to,
+        points,
+    })
+}

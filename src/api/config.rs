@@ -1,0 +1,206 @@
+//! The server settings that shape the router: limits, CORS origins, frame ancestors.
+
+use crate::api::transport::serve;
+use axum::http::HeaderValue;
+use std::time::Duration;
+use tower_http::cors::CorsLayer;
+
+/// Default limit on a request body: 1 MiB.
+pub const DEFAULT_MAX_BODY_BYTES: usize = 1024 * 1024;
+/// Default limit on the time to answer one request.
+pub const DEFAULT_REQUEST_TIMEOUT: Duration = Duration::from_secs(30);
+
+/// Server settings that shape the router.
+#[derive(Debug, Clone)]
+pub struct Config {
+    /// Largest accepted request body, bytes (`MAX_BODY_BYTES`).
+    pub max_body_bytes: usize,
+    /// Longest time to answer a request before a 503 (`REQUEST_TIMEOUT_SECS`).
+    pub request_timeout: Duration,
+    /// Sizes and concurrency of the work one request may ask for.
+    pub limits: Limits,
+    /// The origins whose browser pages may call the service (CORS): any origin by default.
+    pub cors: CorsOrigins,
+    /// Connection limits and timeouts (see [`serve`]).
+    pub connections: serve::ConnLimits,
+    /// Which pages may frame the playground and `/docs`.
+    pub frame_ancestors: FrameAncestors,
+}
+
+/// Which web origins may call the service from a browser (`CORS_ALLOWED_ORIGINS`). Never with
+/// credentials: the service has no cookies or authentication to share.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub enum CorsOrigins {
+    /// Any origin (`*`), the default.
+    #[default]
+    Any,
+    /// Only these, such as `https://lab.example.org`.
+    List(Vec<String>),
+}
+
+impl CorsOrigins {
+    /// Reads `*` or a comma-separated list of origins (`scheme://host[:port]`, no path).
+    pub fn parse(text: &str) -> Result<CorsOrigins, String> {
+        let text = text.trim();
+        if text == "*" {
+            return Ok(CorsOrigins::Any);
+        }
+        let mut origins = Vec::new();
+        for origin in text.split(',').map(str::trim).filter(|o| !o.is_empty()) {
+            let origin = origin.trim_end_matches('/');
+            let rest = origin
+                .strip_prefix("https://")
+                .or_else(|| origin.strip_prefix("http://"));
+            match rest {
+                Some(host)
+                    if !host.is_empty()
+                        && host
+                            .chars()
+                            .all(|c| c.is_ascii_alphanumeric() || ".-:[]".contains(c)) =>
+                {
+                    origins.push(origin.to_ascii_lowercase())
+                }
+                _ => {
+                    return Err(format!(
+                        "invalid origin {origin:?}: expected scheme://host[:port], such as \
+                         https://lab.example.org, or * for any origin"
+                    ));
+                }
+            }
+        }
+        if origins.is_empty() {
+            return Err("no origin given: a comma-separated list, or * for any origin".into());
+        }
+        Ok(CorsOrigins::List(origins))
+    }
+
+    pub(crate) fn layer(&self) -> CorsLayer {
+        use axum::http::Method;
+        use tower_http::cors::{AllowOrigin, Any};
+        let base = CorsLayer::new()
+            .allow_methods([Method::GET, Method::HEAD, Method::POST])
+            .allow_headers(Any)
+            .expose_headers(Any)
+            .max_age(Duration::from_secs(3600));
+        match self {
+            CorsOrigins::Any => base.allow_origin(Any),
+            CorsOrigins::List(list) => base.allow_origin(AllowOrigin::list(
+                list.iter().filter_map(|o| HeaderValue::from_str(o).ok()),
+            )),
+        }
+    }
+}
+
+/// Which pages may put the service's own pages (the playground, `/docs`) in a frame: the CSP
+/// `frame-ancestors` directive (`FRAME_ANCESTORS`). Plots embedded with `<img>` and answers
+/// fetched by a portal's script are not framing and need no entry here (they follow CORS).
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub enum FrameAncestors {
+    /// Only the service's own pages (`'self'`), the default.
+    #[default]
+    SelfOnly,
+    /// Any page (`*`).
+    Any,
+    /// The service's own pages and these origins.
+    List(Vec<String>),
+}
+
+impl FrameAncestors {
+    /// Reads `'self'` (or `self`), `*`, or a comma-separated list of origins.
+    pub fn parse(text: &str) -> Result<FrameAncestors, String> {
+        match text.trim() {
+            "'self'" | "self" => Ok(FrameAncestors::SelfOnly),
+            "*" => Ok(FrameAncestors::Any),
+            list => match CorsOrigins::parse(list)? {
+                CorsOrigins::List(origins) => Ok(FrameAncestors::List(origins)),
+                CorsOrigins::Any => Ok(FrameAncestors::Any),
+            },
+        }
+    }
+
+    /// The directive's sources.
+    pub(crate) fn sources(&self) -> String {
+        match self {
+            FrameAncestors::SelfOnly => "'self'".into(),
+            FrameAncestors::Any => "*".into(),
+            FrameAncestors::List(list) => format!("'self' {}", list.join(" ")),
+        }
+    }
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Config {
+            max_body_bytes: DEFAULT_MAX_BODY_BYTES,
+            request_timeout: DEFAULT_REQUEST_TIMEOUT,
+            limits: Limits::default(),
+            cors: CorsOrigins::Any,
+            connections: serve::ConnLimits::default(),
+            frame_ancestors: FrameAncestors::default(),
+        }
+    }
+}
+
+/// How much work one request may ask for, and how much heavy work runs at once.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Limits {
+    /// Most samples in a series (`MAX_SERIES_POINTS`, default 1,000,000).
+    pub max_series_points: u64,
+    /// Most frequencies in a sweep, values in a root locus or damping sweep
+    /// (`MAX_SWEEP_POINTS`, default 100,000).
+    pub max_sweep_points: u64,
+    /// Most (time, force) pairs in a tabulated force (`MAX_TABLE_PAIRS`, default 100,000).
+    pub max_table_pairs: usize,
+    /// Most items in one batch (`MAX_BATCH_ITEMS`, default 100).
+    pub max_batch_items: usize,
+    /// Heavy requests computed at once (`HEAVY_CONCURRENCY`, default: the number of CPUs);
+    /// beyond it a heavy request is answered 503 with `Retry-After`.
+    pub heavy_concurrency: usize,
+    /// Points (samples, sweep values, table pairs) from which a request is heavy
+    /// (`HEAVY_THRESHOLD`, default 20,000).
+    pub heavy_threshold: u64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits {
+            max_series_points: 1_000_000,
+            max_sweep_points: 100_000,
+            max_table_pairs: 100_000,
+            max_batch_items: 100,
+            heavy_concurrency: std::thread::available_parallelism().map_or(2, |n| n.get()),
+            heavy_threshold: 20_000,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frame_ancestors_are_self_any_or_a_checked_list() {
+        assert_eq!(
+            FrameAncestors::parse("'self'"),
+            Ok(FrameAncestors::SelfOnly)
+        );
+        assert_eq!(
+            FrameAncestors::parse(" self "),
+            Ok(FrameAncestors::SelfOnly)
+        );
+        assert_eq!(FrameAncestors::parse("*"), Ok(FrameAncestors::Any));
+        let list = FrameAncestors::parse("https://lab.example.org, http://localhost:3000")
+            .expect("a list");
+        assert_eq!(
+            list.sources(),
+            "'self' https://lab.example.org http://localhost:3000"
+        );
+        assert!(FrameAncestors::parse("lab.example.org").is_err());
+        assert!(FrameAncestors::parse("https://a.org; script-src *").is_err());
+        assert!(FrameAncestors::parse("https://a.org;script-src").is_err());
+        let policy = crate::api::pages::page_policy(&list);
+        assert!(policy.to_str().is_ok_and(|p| {
+            p.ends_with("frame-ancestors 'self' https://lab.example.org http://localhost:3000")
+        }));
+    }
+}

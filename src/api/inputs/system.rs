@@ -1,0 +1,560 @@
+//! The `system` object every analysis takes, and the `properties` block every response has.
+
+use crate::api::request::input::{Qty, Reader, pointer, present, schema_fields};
+use crate::solver::{Complex, Damper, Sdof, Spring};
+use crate::units::Dimension;
+use serde::Serialize;
+use serde_json::{Map, Value};
+use std::f64::consts::TAU;
+use std::sync::LazyLock;
+use utoipa::ToSchema;
+
+/// A single-degree-of-freedom mass–spring–damper. Give exactly one of `stiffness`,
+/// `natural_frequency`, `static_deflection`, and at most one of `damping`, `damping_ratio`,
+/// `loss_factor` (none: undamped). `mass` may be left out in the modal form
+/// (`natural_frequency` or `static_deflection`, with `damping_ratio`) where the analysis needs
+/// no force or mass. A torsional system uses `moment_of_inertia`, `torsional_stiffness` (or
+/// `natural_frequency`) and `torsional_damping` instead (free-response and stability).
+#[derive(ToSchema)]
+#[schema(example = json!({"mass": "10 kg", "stiffness": "1000 N/m", "damping_ratio": 0.05}))]
+pub struct SystemInput {
+    /// Mass m, kg; or a string with a unit: kg, g, t, lb, slug, lbf*s^2/in. Must be > 0.
+    /// Example: `"10 kg"`.
+    #[schema(value_type = Option<Qty>, inline)]
+    pub mass: Option<f64>,
+    /// Stiffness k, N/m; or N/mm, kN/m, lbf/in, lbf/ft. Must be > 0 (free-response also
+    /// accepts k ≤ 0, an unstable or neutral system).
+    /// Example: `"1000 N/m"`.
+    #[schema(value_type = Option<Qty>, inline)]
+    pub stiffness: Option<f64>,
+    /// Undamped natural frequency fn instead of the stiffness: a number is in Hz; or
+    /// "62.8 rad/s", "600 rpm", "1 kHz". Must be > 0.
+    /// Example: `1.5`.
+    #[schema(value_type = Option<Qty>, inline)]
+    pub natural_frequency: Option<f64>,
+    /// Static deflection under the weight δst, m, instead of the stiffness: k = m·g/δst and
+    /// ωn = √(g/δst), g = 9.80665 m/s². Must be > 0.
+    /// Example: `"2 mm"`.
+    #[schema(value_type = Option<Qty>, inline)]
+    pub static_deflection: Option<f64>,
+    /// Viscous damping coefficient c, N·s/m; or N*s/mm, lbf*s/in, lbf*s/ft. Must be ≥ 0
+    /// (free-response also accepts c < 0).
+    /// Example: `"554 N*s/m"`.
+    #[schema(value_type = Option<Qty>, inline)]
+    pub damping: Option<f64>,
+    /// Damping ratio ζ = c/(2√(km)), dimensionless, instead of `damping`. Must be ≥ 0
+    /// (free-response also accepts ζ < 0).
+    #[schema(example = 0.05)]
+    pub damping_ratio: Option<f64>,
+    /// Hysteretic (structural) damping: the loss factor β, instead of `damping`, modelled by
+    /// its equivalent viscous damping at resonance, ζ_eq = β/2, c_eq = β·√(km) (Rao §2.10).
+    /// Must be ≥ 0.
+    #[schema(example = 0.0125)]
+    pub loss_factor: Option<f64>,
+    /// Torsional system: mass moment of inertia J, kg·m² (or "25 kg*m^2", "3 lb*in^2"),
+    /// instead of `mass`. The coordinate is then an angle (rad).
+    /// Example: `"25 kg*m^2"`.
+    #[schema(value_type = Option<Qty>, inline)]
+    pub moment_of_inertia: Option<f64>,
+    /// Torsional stiffness kt, N·m/rad (or "49 kN*m/rad", "100 lbf*ft/rad"), instead of
+    /// `stiffness`; 0 for a free rotor (the first-order J·ω̇ + ct·ω = 0).
+    /// Example: `"49087.4 N*m/rad"`.
+    #[schema(value_type = Option<Qty>, inline)]
+    pub torsional_stiffness: Option<f64>,
+    /// Torsional viscous damping ct, N·m·s/rad, instead of `damping`.
+    /// Example: `"0.5 N*m*s/rad"`.
+    #[schema(value_type = Option<Qty>, inline)]
+    pub torsional_damping: Option<f64>,
+    /// The system these fields make.
+    #[schema(ignore)]
+    pub sdof: Sdof,
+}
+
+impl SystemInput {
+    /// The fields of a system as given (SI; a natural frequency in Hz), and the system.
+    fn of(sdof: Sdof, mass: Option<f64>, spring: Spring, damper: Damper) -> SystemInput {
+        // A torsional system's inertia, stiffness and damping have their own names.
+        let split = |v: Option<f64>| {
+            if sdof.is_torsional() {
+                (None, v)
+            } else {
+                (v, None)
+            }
+        };
+        let k = match spring {
+            Spring::Stiffness(k) => Some(k),
+            _ => None,
+        };
+        let c = match damper {
+            Damper::Coefficient(c) => Some(c),
+            _ => None,
+        };
+        let (mass, moment_of_inertia) = split(mass);
+        let (stiffness, torsional_stiffness) = split(k);
+        let (damping, torsional_damping) = split(c);
+        SystemInput {
+            mass,
+            stiffness,
+            natural_frequency: match spring {
+                Spring::NaturalFrequency(wn) => Some(wn / std::f64::consts::TAU),
+                _ => None,
+            },
+            static_deflection: match spring {
+                Spring::StaticDeflection(d) => Some(d),
+                _ => None,
+            },
+            damping,
+            damping_ratio: match damper {
+                Damper::Ratio(z) => Some(z),
+                _ => None,
+            },
+            loss_factor: match damper {
+                Damper::LossFactor(b) => Some(b),
+                _ => None,
+            },
+            moment_of_inertia,
+            torsional_stiffness,
+            torsional_damping,
+            sdof,
+        }
+    }
+}
+
+static SYSTEM_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<SystemInput>);
+
+/// Which systems an analysis accepts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Accept {
+    /// Any sign of k and c (free response: unstable systems are analysed).
+    AnySign,
+    /// k > 0 and c ≥ 0 (steady-state analyses).
+    Stable,
+}
+
+/// The names and dimensions of the fields of one kind of system.
+struct Names {
+    mass: (&'static str, Dimension),
+    stiffness: (&'static str, Dimension),
+    damping: (&'static str, Dimension),
+    springs: &'static [&'static str],
+}
+
+const TRANSLATIONAL: Names = Names {
+    mass: ("mass", Dimension::MASS),
+    stiffness: ("stiffness", Dimension::STIFFNESS),
+    damping: ("damping", Dimension::DAMPING),
+    springs: &["stiffness", "natural_frequency", "static_deflection"],
+};
+
+const TORSIONAL: Names = Names {
+    mass: ("moment_of_inertia", Dimension::INERTIA),
+    stiffness: ("torsional_stiffness", Dimension::TORSIONAL_STIFFNESS),
+    damping: ("torsional_damping", Dimension::TORSIONAL_DAMPING),
+    springs: &["torsional_stiffness", "natural_frequency"],
+};
+
+const TRANSLATIONAL_ONLY: [&str; 4] = ["mass", "stiffness", "damping", "static_deflection"];
+const TORSIONAL_ONLY: [&str; 3] = [
+    "moment_of_inertia",
+    "torsional_stiffness",
+    "torsional_damping",
+];
+
+/// The system as a person fills it in, for the playground's form (the spec's `x-form` on the
+/// system object): per kind, the inertia field, the ways to give the spring (exactly one), and
+/// those to give the damper (at most one), in textbook order — from the tables the reader
+/// itself uses, so that the form cannot offer a name the service does not take.
+pub fn form_model() -> serde_json::Value {
+    let kind = |name: &str, names: &Names| {
+        serde_json::json!({
+            "kind": name,
+            "mass": names.mass.0,
+            "springs": names.springs,
+            "dampers": [names.damping.0, "damping_ratio", "loss_factor"],
+        })
+    };
+    serde_json::json!({
+        "kinds": [kind("translational", &TRANSLATIONAL), kind("torsional", &TORSIONAL)]
+    })
+}
+
+/// Reads `body.system`; every problem is recorded in `r` with its pointer.
+///
+/// A system is translational (mass, stiffness, damping) or torsional (moment_of_inertia,
+/// torsional_stiffness, torsional_damping: the coordinate is then an angle); natural_frequency,
+/// damping_ratio and loss_factor serve both.
+pub fn read_system(r: &mut Reader, body: &Map<String, Value>, accept: Accept) -> Option<Sdof> {
+    read_system_input(r, body, accept).map(|s| s.sdof)
+}
+
+/// [`read_system`], with the fields as given.
+pub fn read_system_input(
+    r: &mut Reader,
+    body: &Map<String, Value>,
+    accept: Accept,
+) -> Option<SystemInput> {
+    let at = "/system";
+    let Some(value) = body.get("system").filter(|v| !v.is_null()) else {
+        r.error(
+            at,
+            "required: the system, e.g. {\"mass\": 10, \"stiffness\": 1000}",
+        );
+        return None;
+    };
+    let map = r.object(value, at, &SYSTEM_FIELDS)?;
+    let errors_before = r.has_errors();
+    let torsional = TORSIONAL_ONLY.iter().any(|k| present(map, k));
+    let names = if torsional {
+        &TORSIONAL
+    } else {
+        &TRANSLATIONAL
+    };
+    let mut ok = true;
+    if torsional {
+        for key in TRANSLATIONAL_ONLY.iter().filter(|k| present(map, k)) {
+            r.error(
+                pointer(at, key),
+                "a torsional system (moment_of_inertia, torsional_stiffness, torsional_damping) \
+                 takes no translational field",
+            );
+            ok = false;
+        }
+    }
+
+    let (mass_key, mass_dim) = names.mass;
+    let mass = r.quantity(map, at, mass_key, mass_dim).map(|q| q.si());
+    if let Some(m) = mass {
+        ok &= r.check(&pointer(at, mass_key), m > 0.0, "must be greater than 0", m);
+    }
+
+    let spring = r
+        .one_of(map, at, names.springs)
+        .and_then(|which| read_spring(r, map, which, names, accept, mass.is_some()));
+    ok &= spring.is_some();
+
+    let damper = match r.at_most_one(map, at, &[names.damping.0, "damping_ratio", "loss_factor"]) {
+        Err(_) => {
+            ok = false;
+            None
+        }
+        Ok(None) => Some(Damper::None),
+        Ok(Some(key)) if key == names.damping.0 => {
+            let c = r.quantity(map, at, key, names.damping.1).map(|q| q.si());
+            if let Some(c) = c {
+                if accept == Accept::Stable {
+                    ok &= r.check(&pointer(at, key), c >= 0.0, "must not be negative", c);
+                }
+                if mass.is_none() && !present(map, mass_key) {
+                    r.error(
+                        pointer(at, mass_key),
+                        format!(
+                            "required with {key}: ζ = c/(2·m·ωn) needs the {} (or give damping_ratio)",
+                            mass_key.replace('_', " ")
+                        ),
+                    );
+                    ok = false;
+                }
+            }
+            c.map(Damper::Coefficient)
+        }
+        Ok(Some(key)) => {
+            // Hysteretic damping of loss factor β is the viscous ζ = β/2 at resonance (Rao §2.10).
+            let hysteretic = key == "loss_factor";
+            let z = r
+                .quantity(map, at, key, Dimension::DIMENSIONLESS)
+                .map(|q| q.si());
+            if let Some(z) = z
+                && (accept == Accept::Stable || key == "loss_factor")
+            {
+                ok &= r.check(&pointer(at, key), z >= 0.0, "must not be negative", z);
+            }
+            z.map(|z| {
+                if hysteretic {
+                    Damper::LossFactor(z)
+                } else {
+                    Damper::Ratio(z)
+                }
+            })
+        }
+    };
+
+    if !ok || errors_before || r.has_errors() {
+        return None;
+    }
+    let (spring, damper) = (spring?, damper?);
+    match Sdof::new(mass, spring, damper) {
+        Ok(sys) => {
+            let sys = if torsional { sys.torsional() } else { sys };
+            Some(SystemInput::of(sys, mass, spring, damper))
+        }
+        Err(e) => {
+            let here = match e.param() {
+                crate::solver::Param::System(name) => pointer(at, name),
+                param => crate::api::response::error::pointer_of(param),
+            };
+            r.error(here, e.to_string());
+            None
+        }
+    }
+}
+
+/// The dimensions of the coordinate and of the load of a system: (displacement, force, force
+/// rate) — (m, N, N/s), or (rad, N·m, N·m/s) for a torsional system.
+pub fn load_dimensions(sys: Option<&Sdof>) -> (Dimension, Dimension, Dimension) {
+    if sys.is_some_and(Sdof::is_torsional) {
+        (Dimension::ANGLE, Dimension::TORQUE, Dimension::TORQUE_RATE)
+    } else {
+        (Dimension::LENGTH, Dimension::FORCE, Dimension::FORCE_RATE)
+    }
+}
+
+/// Reads `body.initial` (x₀, v₀) for the kind of system: a length and a velocity, or an angle
+/// and an angular velocity (a number in rad/s).
+pub fn read_initial(
+    r: &mut Reader,
+    body: &Map<String, Value>,
+    known: &[String],
+    sys: Option<&Sdof>,
+) -> (Option<f64>, Option<f64>) {
+    let Some(i) = r.child(body, "", "initial", known) else {
+        return (None, None);
+    };
+    let (displacement, _, _) = load_dimensions(sys);
+    let x0 = r
+        .quantity(i, "/initial", "displacement", displacement)
+        .map(|q| q.si());
+    let v0 = if sys.is_some_and(Sdof::is_torsional) {
+        r.angular_velocity(i, "/initial", "velocity")
+    } else {
+        r.quantity(i, "/initial", "velocity", Dimension::VELOCITY)
+            .map(|q| q.si())
+    };
+    (x0, v0)
+}
+
+/// ωn of a system whose steady state is asked for (k > 0, so it has one), or an error at
+/// `/system`.
+pub fn natural_frequency_of(r: &mut Reader, sys: &Sdof) -> Option<f64> {
+    let wn = sys.natural_frequency().filter(|w| *w > 0.0);
+    if wn.is_none() {
+        r.error(
+            "/system",
+            "a steady state needs a positive stiffness (a natural frequency above 0)",
+        );
+    }
+    wn
+}
+
+/// Records an error when the system is torsional and the analysis is not made for it.
+pub fn require_translational(r: &mut Reader, sys: &Sdof, analysis: &str) {
+    if sys.is_torsional() {
+        let (last, rest) = TORSIONAL_ANALYSES
+            .split_last()
+            .map_or(("", &[][..]), |(l, r)| (*l, r));
+        r.error(
+            "/system/moment_of_inertia",
+            format!(
+                "{analysis} is for translational systems (mass, stiffness, damping); torsional \
+                 systems are analysed by {} and {last}",
+                rest.join(", ")
+            ),
+        );
+    }
+}
+
+/// The analyses that take a torsional system; the others that take a system refuse one,
+/// naming these (a test holds each to it).
+pub const TORSIONAL_ANALYSES: [&str; 4] = [
+    "free-response",
+    "transient-response",
+    "forced-response",
+    "stability",
+];
+
+fn read_spring(
+    r: &mut Reader,
+    map: &Map<String, Value>,
+    which: &str,
+    names: &Names,
+    accept: Accept,
+    has_mass: bool,
+) -> Option<Spring> {
+    let at = "/system";
+    let here = pointer(at, which);
+    let (mass_key, _) = names.mass;
+    match which {
+        "stiffness" | "torsional_stiffness" => {
+            let k = r.quantity(map, at, which, names.stiffness.1)?.si();
+            if accept == Accept::Stable && !r.check(&here, k > 0.0, "must be greater than 0", k) {
+                return None;
+            }
+            if !has_mass && !present(map, mass_key) {
+                r.error(
+                    pointer(at, mass_key),
+                    format!(
+                        "required with {which}: ωn = √(k/m) needs the {} (or give natural_frequency)",
+                        mass_key.replace('_', " ")
+                    ),
+                );
+                return None;
+            }
+            Some(Spring::Stiffness(k))
+        }
+        "natural_frequency" => {
+            let f = r.quantity(map, at, which, Dimension::FREQUENCY)?;
+            r.check(&here, f.si() > 0.0, "must be greater than 0", f.hz())
+                .then(|| Spring::NaturalFrequency(f.si()))
+        }
+        _ => {
+            let d = r.quantity(map, at, which, Dimension::LENGTH)?.si();
+            r.check(&here, d > 0.0, "must be greater than 0", d)
+                .then_some(Spring::StaticDeflection(d))
+        }
+    }
+}
+
+/// A characteristic root s = re + i·im.
+#[derive(Debug, Clone, Copy, Serialize, ToSchema)]
+pub struct Root {
+    /// Real part, 1/s (negative: decaying).
+    #[schema(example = -0.5)]
+    pub re: f64,
+    /// Imaginary part, rad/s (the damped natural frequency when oscillatory).
+    #[schema(example = 9.987)]
+    pub im: f64,
+}
+
+impl From<Complex> for Root {
+    fn from(c: Complex) -> Self {
+        Root { re: c.re, im: c.im }
+    }
+}
+
+/// Derived properties of the system. A value that does not exist is `null` (the damped
+/// frequency of an overdamped system, the Q of an undamped one, the mass in the modal form).
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct Properties {
+    /// Mass m, kg (`null` in the modal form).
+    #[schema(example = 10.0)]
+    pub mass: Option<f64>,
+    /// Stiffness k, N/m (`null` in the modal form).
+    #[schema(example = 1000.0)]
+    pub stiffness: Option<f64>,
+    /// Viscous damping coefficient c, N·s/m (`null` in the modal form).
+    #[schema(example = 10.0)]
+    pub damping: Option<f64>,
+    /// Moment of inertia J, kg·m², of a torsional system; `null` for a translational one.
+    /// (`mass` holds J too, kept for the clients that read it there.)
+    #[schema(example = json!(null))]
+    pub moment_of_inertia: Option<f64>,
+    /// Torsional stiffness kt, N·m/rad, of a torsional system; `null` for a translational one.
+    /// (`stiffness` holds kt too.)
+    #[schema(example = json!(null))]
+    pub torsional_stiffness: Option<f64>,
+    /// Torsional damping ct, N·m·s/rad, of a torsional system; `null` for a translational one
+    /// (and in the modal form). (`damping` holds ct too.)
+    #[schema(example = json!(null))]
+    pub torsional_damping: Option<f64>,
+    /// Undamped natural frequency ωn = √(k/m), rad/s (`null` when k < 0).
+    #[schema(example = 10.0)]
+    pub natural_frequency_rad_s: Option<f64>,
+    /// Undamped natural frequency fn = ωn/2π, Hz.
+    #[schema(example = 1.5915)]
+    pub natural_frequency_hz: Option<f64>,
+    /// Undamped natural period Tn = 1/fn, s (`null` when k ≤ 0).
+    #[schema(example = 0.6283)]
+    pub natural_period_s: Option<f64>,
+    /// Damping ratio ζ = c/(2√(km)) (`null` when k ≤ 0).
+    #[schema(example = 0.05)]
+    pub damping_ratio: Option<f64>,
+    /// Critical damping c_c = 2√(km), N·s/m (`null` without mass or when k ≤ 0).
+    #[schema(example = 200.0)]
+    pub critical_damping: Option<f64>,
+    /// Damped natural frequency ωd = ωn·√(1−ζ²), rad/s (`null` when the motion does not
+    /// oscillate: ζ ≥ 1 or k ≤ 0).
+    #[schema(example = 9.9875)]
+    pub damped_natural_frequency_rad_s: Option<f64>,
+    /// Damped natural frequency fd = ωd/2π, Hz.
+    #[schema(example = 1.5896)]
+    pub damped_natural_frequency_hz: Option<f64>,
+    /// Damped period Td = 2π/ωd, s.
+    #[schema(example = 0.6291)]
+    pub damped_period_s: Option<f64>,
+    /// Logarithmic decrement δ = 2πζ/√(1−ζ²) (`null` when the motion does not oscillate;
+    /// negative for a growing oscillation).
+    #[schema(example = 0.3146)]
+    pub log_decrement: Option<f64>,
+    /// Quality factor Q = 1/(2ζ) (`null` for ζ ≤ 0).
+    #[schema(example = 10.0)]
+    pub q_factor: Option<f64>,
+    /// Time constant of the envelope of the motion τ = 1/(ζ·ωn) = 2m/c, s (`null` when c ≤ 0:
+    /// nothing decays; and when k = 0: a free mass or rotor has no envelope, its velocity decays
+    /// with m/c, the free response's `first_order_time_constant_s`).
+    #[schema(example = 2.0)]
+    pub time_constant_s: Option<f64>,
+    /// `undamped`, `underdamped`, `critically_damped`, `overdamped` (by ζ), or
+    /// `non_oscillatory` when k ≤ 0.
+    #[schema(example = "underdamped", value_type = crate::api::spec::names::Regime)]
+    pub regime: &'static str,
+    /// `asymptotically_stable` (all roots in the left half plane), `marginally_stable`
+    /// (bounded, not decaying) or `unstable`.
+    #[schema(example = "asymptotically_stable", value_type = crate::api::spec::names::Stability)]
+    pub stability: &'static str,
+    /// The two roots of m·s² + c·s + k = 0, 1/s; the one with the larger real part (or the
+    /// positive imaginary part) first.
+    pub roots: [Root; 2],
+    /// `translational`, or `torsional`: then mass, stiffness, damping and critical_damping are
+    /// J (kg·m²), kt (N·m/rad), ct and c_c (N·m·s/rad), and displacements are angles (rad).
+    #[schema(example = "translational", value_type = crate::api::spec::names::Kind)]
+    pub kind: &'static str,
+    /// What the answer assumes that its inputs do not say, in words (empty when nothing): with
+    /// a `loss_factor` β, that the hysteretic damping is modelled as the viscous ζ = β/2, which
+    /// dissipates as much only in harmonic motion at resonance.
+    #[schema(example = json!([]))]
+    pub notes: Vec<&'static str>,
+}
+
+/// The note of a system whose damping was given as a loss factor.
+pub const LOSS_FACTOR_NOTE: &str = "loss_factor β is modelled as viscous damping with ζ = β/2, \
+    which dissipates the same energy per cycle only in harmonic motion at the natural frequency; \
+    away from resonance and in transients it is an approximation (hysteretic damping has no \
+    time-domain model of its own)";
+
+impl From<&Sdof> for Properties {
+    fn from(s: &Sdof) -> Self {
+        let wn = s.natural_frequency();
+        let wd = s.damped_natural_frequency();
+        let [r1, r2] = s.roots();
+        let torsional = |v: Option<f64>| v.filter(|_| s.is_torsional());
+        Properties {
+            mass: s.mass(),
+            stiffness: s.stiffness(),
+            damping: s.damping(),
+            moment_of_inertia: torsional(s.mass()),
+            torsional_stiffness: torsional(s.stiffness()),
+            torsional_damping: torsional(s.damping()),
+            natural_frequency_rad_s: wn,
+            natural_frequency_hz: wn.map(|w| w / TAU),
+            natural_period_s: wn.filter(|w| *w > 0.0).map(|w| TAU / w),
+            damping_ratio: s.damping_ratio(),
+            critical_damping: s.critical_damping(),
+            damped_natural_frequency_rad_s: wd,
+            damped_natural_frequency_hz: wd.map(|w| w / TAU),
+            damped_period_s: wd.map(|w| TAU / w),
+            log_decrement: s.log_decrement(),
+            q_factor: s.q_factor(),
+            time_constant_s: s.time_constant(),
+            regime: s.regime().as_str(),
+            stability: s.stability().as_str(),
+            roots: [r1.into(), r2.into()],
+            kind: if s.is_torsional() {
+                "torsional"
+            } else {
+                "translational"
+            },
+            notes: s
+                .loss_factor()
+                .map_or_else(Vec::new, |_| vec![LOSS_FACTOR_NOTE]),
+        }
+    }
+}

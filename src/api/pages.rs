@@ -1,0 +1,161 @@
+//! The service's own routes: the playground and the embeds, `/health`, `/metrics`,
+//! `/openapi.json`.
+
+use crate::api::config::FrameAncestors;
+use crate::api::registry::{ANALYSES, AppState};
+use crate::api::response::error::{ApiError, Problem};
+use crate::api::spec::names;
+use crate::api::transport::{observe, serve};
+use axum::Json;
+use axum::http::{HeaderValue, header};
+use axum::response::{IntoResponse, Response};
+use serde::Serialize;
+use std::sync::Arc;
+use utoipa::ToSchema;
+
+/// Health of the service.
+#[derive(Serialize, ToSchema)]
+pub struct Health {
+    /// Always `ok` while the service answers.
+    #[schema(example = "ok")]
+    status: &'static str,
+    /// The crate version.
+    #[schema(example = "0.1.0")]
+    version: &'static str,
+}
+
+/// The playground: a page with a form per analysis, a live plot and the request to copy.
+///
+/// Served from the binary (no CDN, no network at run time); it reads `/openapi.json` and calls
+/// the analyses as `GET` URLs.
+#[utoipa::path(
+    get,
+    path = "/",
+    tag = "service",
+    responses((status = 200, description = "The playground page.", content_type = "text/html", body = String))
+)]
+pub(crate) async fn playground() -> Response {
+    (
+        [
+            (
+                header::CONTENT_TYPE,
+                HeaderValue::from_static("text/html; charset=utf-8"),
+            ),
+            (header::CACHE_CONTROL, HeaderValue::from_static("no-cache")),
+        ],
+        PLAYGROUND,
+    )
+        .into_response()
+}
+
+/// The Content-Security-Policy of the service's pages (the playground, `/docs`): everything
+/// from the service itself, inline scripts and styles (both pages have them), no other origin;
+/// framed only by the pages [`FrameAncestors`] allows.
+pub(crate) fn page_policy(frame_ancestors: &FrameAncestors) -> HeaderValue {
+    let policy = format!(
+        "default-src 'self'; img-src 'self' data:; style-src 'self' 'unsafe-inline'; \
+         script-src 'self' 'unsafe-inline'; connect-src 'self'; frame-ancestors {}",
+        frame_ancestors.sources()
+    );
+    HeaderValue::from_str(&policy).unwrap_or(HeaderValue::from_static(
+        "default-src 'self'; frame-ancestors 'self'",
+    ))
+}
+
+const PLAYGROUND: &str = include_str!("playground.html");
+
+const EMBED: &str = include_str!("embed.html");
+
+/// A compact view of an analysis for a portal's `<iframe>`: its key results and its plot, no
+/// page chrome, sized to the frame.
+///
+/// The query is the analysis's `GET` query. Framing is allowed to the pages `FRAME_ANCESTORS`
+/// names (the page's Content-Security-Policy `frame-ancestors`).
+#[utoipa::path(
+    get,
+    path = "/embed/{analysis}",
+    tag = "service",
+    params(("analysis" = names::Analysis, Path, description = "The analysis, as in `/v1/<analysis>`.")),
+    responses(
+        (status = 200, description = "The embeddable page.", content_type = "text/html", body = String),
+        (status = 404, description = "No such analysis.", content_type = "application/problem+json", body = Problem)
+    )
+)]
+pub(crate) async fn embed(
+    axum::extract::Path(analysis): axum::extract::Path<String>,
+    uri: axum::http::Uri,
+) -> Result<Response, ApiError> {
+    if !ANALYSES.contains(&analysis.as_str()) {
+        return Err(ApiError::not_found(&axum::http::Method::GET, uri.path()));
+    }
+    Ok((
+        [
+            (
+                header::CONTENT_TYPE,
+                HeaderValue::from_static("text/html; charset=utf-8"),
+            ),
+            (header::CACHE_CONTROL, HeaderValue::from_static("no-cache")),
+        ],
+        EMBED,
+    )
+        .into_response())
+}
+
+/// Liveness and readiness.
+#[utoipa::path(
+    get,
+    path = "/health",
+    tag = "service",
+    responses((status = 200, description = "The service is up.", body = Health))
+)]
+pub(crate) async fn health() -> Json<Health> {
+    Json(Health {
+        status: "ok",
+        version: env!("CARGO_PKG_VERSION"),
+    })
+}
+
+/// The media type of `/metrics`, as served and as documented.
+const METRICS_CONTENT_TYPE: &str = "text/plain; version=0.0.4; charset=utf-8";
+
+/// Request counts and latency histograms per route, method and status, in the Prometheus
+/// text format (`http_requests_total`, `http_request_duration_seconds`).
+#[utoipa::path(
+    get,
+    path = "/metrics",
+    tag = "service",
+    responses((status = 200, description = "Prometheus text exposition, version 0.0.4.",
+               content_type = METRICS_CONTENT_TYPE))
+)]
+pub(crate) async fn metrics_text(
+    axum::extract::Extension(metrics): axum::extract::Extension<Arc<observe::Metrics>>,
+) -> Response {
+    (
+        [(
+            header::CONTENT_TYPE,
+            HeaderValue::from_static(METRICS_CONTENT_TYPE),
+        )],
+        metrics.render() + &serve::render_metrics(),
+    )
+        .into_response()
+}
+
+/// This OpenAPI 3.1 document (identical to `openapi/openapi.json` in the repository).
+#[utoipa::path(
+    get,
+    path = "/openapi.json",
+    tag = "service",
+    responses((status = 200, description = "The OpenAPI document.", content_type = "application/json"))
+)]
+pub(crate) async fn openapi_document(
+    axum::extract::State(state): axum::extract::State<AppState>,
+) -> Response {
+    (
+        [(
+            header::CONTENT_TYPE,
+            HeaderValue::from_static("application/json"),
+        )],
+        state.openapi_json.as_str().to_owned(),
+    )
+        .into_response()
+}

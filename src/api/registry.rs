@@ -1,0 +1,233 @@
+//! The registry: every analysis once (`analyses![]`), their routes with their documentation,
+//! the spec built from them, and the router. The only importer of `analyses/`.
+
+use crate::api::analyses::*;
+use crate::api::config::{Config, DEFAULT_MAX_BODY_BYTES};
+use crate::api::ctx::Ctx;
+use crate::api::pages::{
+    __path_embed, __path_health, __path_metrics_text, __path_openapi_document, __path_playground,
+    embed, health, metrics_text, openapi_document, playground,
+};
+use crate::api::request::{csv_input, input, query};
+use crate::api::response::error::{ApiError, FieldError, Problem};
+use crate::api::transport::layers::{not_found, with_layers};
+use crate::api::{analysis, batch, spec};
+use axum::Router;
+use axum::extract::{DefaultBodyLimit, Request};
+use axum::middleware::{self, Next};
+use axum::response::Response;
+use std::sync::Arc;
+use utoipa::OpenApi;
+use utoipa::openapi::OpenApi as OpenApiDoc;
+use utoipa_axum::router::OpenApiRouter;
+use utoipa_axum::routes;
+use utoipa_swagger_ui::{Config as SwaggerConfig, SwaggerUi};
+
+#[derive(OpenApi)]
+#[openapi(
+    info(
+        title = "vibration-api",
+        description = "Single-degree-of-freedom vibration analysis: exact closed forms, units on \
+every input, RFC 9457 errors naming the field.\n\n\
+**Units.** Every dimensional input is a number in SI coherent units (kg, m, s, N, N/m, N·s/m, \
+kg·m; a bare number for a *frequency* is in Hz) or a string `\"<number> <unit>\"` read against \
+the field's dimension: `\"100 lbf/in\"`, `\"3600 rpm\"`, `\"0.25 g\"` (gravity in an acceleration \
+field, grams in a mass field), `\"554 N*s/m\"`. Outputs are SI; a name carries a unit suffix \
+(`_hz`, `_rad_s`, `_s`, `_deg`, ...) where the unit is not SI or is ambiguous. A value that does \
+not exist is `null`, never NaN.\n\n\
+**Errors** are `application/problem+json` with `type`, `title`, `status`, `detail`; a 422 has \
+`errors: [{pointer, detail}]`, one per invalid field, each a JSON Pointer into the request.\n\n\
+**Limits** (configurable, see the README): request bodies up to 1 MiB (`MAX_BODY_BYTES`; \
+8 MiB for the routes that take tables: transient-response, shock-response-spectrum, \
+vibration-severity, identify; a declared length over it is a 413 at once), received within \
+20 s (then 408); series up to 1,000,000 points, sweeps up to 100,000, tables up to 100,000 \
+pairs, batches up to 100 items sharing one budget of 1,000,000 points; 30 s per request \
+(`REQUEST_TIMEOUT_SECS`). Every number a request gives is 0 or of a magnitude from 1e-100 to \
+1e100 in SI units (else a 422 at its field). Each analysis estimates its cost from all its \
+inputs before it runs (a transient's exact peak search included: a window of more than 62,500 \
+periods of its fastest motion in one force segment is a 422), and its computation draws from a \
+budget fixed by that estimate (past it, a 500 `budget-exceeded`, never a hang); large requests \
+run in a bounded number of slots (`HEAVY_CONCURRENCY`): beyond them, 503 with `Retry-After`. A \
+computation whose client has gone, or whose time is up, is stopped.\n\n\
+**CSV and plots.** Series and sweeps answer CSV (`Accept: text/csv` or `format=csv`: one \
+header row whose names carry units) or an SVG plot (`Accept: image/svg+xml` or `format=svg`).\n\n\
+**GET.** Every analysis but the batch also answers `GET /v1/<analysis>?<query>`, its request \
+flattened with dots (`?system.mass=10&system.stiffness=1000&force.amplitude=10`), for \
+`<img src>` and links: same validation (each error names its `parameter`), `ETag` and \
+`Cache-Control: public, max-age=86400`.\n\n\
+**Tracing.** Every answer carries `x-request-id` (the client's, or a generated one); \
+`GET /metrics` gives Prometheus counters and latency histograms.",
+        license(name = "MIT", identifier = "MIT"),
+    ),
+    components(schemas(Problem, FieldError)),
+    tags(
+        (name = "analyses", description = "Vibration analyses: POST a JSON request, get SI results."),
+        (name = "service", description = "Health and documentation."),
+    )
+)]
+struct ApiDoc;
+
+/// The shared state of the routes.
+#[derive(Clone)]
+pub struct AppState {
+    pub(crate) openapi_json: Arc<String>,
+}
+
+/// Every analysis, once: its type (see [`analysis::Analysis`]) and its documented POST
+/// handler. This one list makes its POST and GET routes, its body limit, its batch dispatch
+/// and [`ANALYSES`].
+macro_rules! analyses {
+    ($($module:ident :: $ty:ident => $handler:ident),* $(,)?) => {
+        /// The analyses, as their routes `/v1/<analysis>` and batch items name them.
+        pub const ANALYSES: [&str; [$(stringify!($ty)),*].len()] =
+            [$(<$module::$ty as analysis::Analysis>::NAME),*];
+
+        /// The analyses' routes, POST documented and GET beside it.
+        fn analysis_routes(
+            router: OpenApiRouter<AppState>,
+            config: &Config,
+        ) -> OpenApiRouter<AppState> {
+            router $(.merge(registered::<$module::$ty>(routes!($module::$handler), config)))*
+        }
+
+                /// Each analysis's [`analysis::Analysis::PLOT_DEFAULTS`], by name.
+        fn plot_defaults() -> Vec<(&'static str, &'static [(&'static str, &'static str)])> {
+            vec![$((
+                <$module::$ty as analysis::Analysis>::NAME,
+                <$module::$ty as analysis::Analysis>::PLOT_DEFAULTS,
+            )),*]
+        }
+
+        /// Each analysis's [`analysis::Analysis::SUMMARY`], by name.
+        fn summaries() -> Vec<(&'static str, &'static [(&'static str, &'static str)])> {
+            vec![$((
+                <$module::$ty as analysis::Analysis>::NAME,
+                <$module::$ty as analysis::Analysis>::SUMMARY,
+            )),*]
+        }
+
+        /// The analyses whose tables need a larger body than the service's default limit, with
+        /// the limit each takes (`max(MAX_BODY_BYTES, its own)`): for `--help` and the README,
+        /// which a test holds to this list.
+        pub fn large_body_routes() -> Vec<(&'static str, usize)> {
+            [$((
+                <$module::$ty as analysis::Analysis>::NAME,
+                <$module::$ty as analysis::Analysis>::MIN_BODY_BYTES,
+            )),*]
+            .into_iter()
+            .filter(|(_, bytes)| *bytes > DEFAULT_MAX_BODY_BYTES)
+            .collect()
+        }
+
+        /// The answer to a batch item naming `analysis`, or `None` when there is no such
+        /// analysis.
+        pub fn answer_item(
+            analysis: &str,
+            body: serde_json::Value,
+            ctx: Ctx,
+        ) -> Option<futures_util::future::BoxFuture<'static, Result<Response, ApiError>>> {
+            $(
+                if analysis == <$module::$ty as analysis::Analysis>::NAME {
+                    return Some(Box::pin(analysis::answer::<$module::$ty>(body, ctx)));
+                }
+            )*
+            None
+        }
+    };
+}
+
+analyses![
+    free_response::FreeResponse => free_response,
+    forced_response::ForcedResponse => forced_response,
+    base_excitation::BaseExcitation => base_excitation,
+    rotating_imbalance::RotatingImbalance => rotating_imbalance,
+    balancing::BalancingLimit => balancing_limit,
+    damping::DampingConversions => damping_conversions,
+    transient::TransientAnalysis => transient_response,
+    impact::Impact => impact,
+    equivalent::EquivalentSystem => equivalent_system,
+    stability::Stability => stability,
+    stability::RootLocus => root_locus,
+    amplitude::AmplitudeConversions => amplitude_conversions,
+    shock::ShockResponseSpectrum => shock_response_spectrum,
+    random_vibration::RandomVibration => random_vibration,
+    severity::VibrationSeverity => vibration_severity,
+    field_balancing::FieldBalancing => field_balancing,
+    identify::Identify => identify,
+];
+
+/// An analysis's routes: its documented POST and its GET, with its body limit (the
+/// service's, or the larger one the analysis needs, as a transient's tables do).
+fn registered<A: analysis::Analysis>(
+    post: utoipa_axum::router::UtoipaMethodRouter<AppState>,
+    config: &Config,
+) -> OpenApiRouter<AppState> {
+    let limit = config.max_body_bytes.max(A::MIN_BODY_BYTES);
+    let path = format!("/v1/{}", A::NAME);
+    // GET first: a 405's `Allow` lists the methods in the order they were added.
+    OpenApiRouter::new()
+        .route(&path, axum::routing::get(analysis::get::<A>))
+        .routes(post)
+        .layer(DefaultBodyLimit::max(limit))
+        .layer(middleware::from_fn(move |mut req: Request, next: Next| {
+            req.extensions_mut().insert(input::BodyLimit(limit));
+            if let Some(from_csv) = A::FROM_CSV {
+                req.extensions_mut().insert(csv_input::CsvRoute(from_csv));
+            }
+            next.run(req)
+        }))
+}
+
+/// The routes with their documentation, before state and layers.
+fn documented_routes(config: &Config) -> OpenApiRouter<AppState> {
+    let router = OpenApiRouter::with_openapi(ApiDoc::openapi())
+        .routes(routes!(playground))
+        .routes(routes!(embed))
+        .routes(routes!(health))
+        .routes(routes!(openapi_document))
+        .routes(routes!(metrics_text))
+        .routes(routes!(batch::batch));
+    analysis_routes(router, config)
+}
+
+/// The OpenAPI document of the service, as JSON.
+pub fn openapi() -> serde_json::Value {
+    spec().clone()
+}
+
+/// The spec, built once: the router, its GET forms and the served document all read it.
+fn spec() -> &'static serde_json::Value {
+    static SPEC: std::sync::LazyLock<serde_json::Value> = std::sync::LazyLock::new(|| {
+        let (_, mut doc): (_, OpenApiDoc) = documented_routes(&Config::default()).split_for_parts();
+        doc.info.version = env!("CARGO_PKG_VERSION").to_string();
+        let mut value = serde_json::to_value(&doc).unwrap_or_default();
+        input::finish_quantity_fields(&mut value);
+        query::document_get(&mut value);
+        spec::finish(&mut value, &plot_defaults(), &summaries());
+        value
+    });
+    &SPEC
+}
+
+/// The OpenAPI document as served at `/openapi.json` and committed in `openapi/openapi.json`.
+pub fn openapi_json() -> String {
+    let mut text = serde_json::to_string_pretty(spec()).unwrap_or_default();
+    text.push('\n');
+    text
+}
+
+/// The whole service: routes, docs, and layers (problem+json for every error, body limit,
+/// time limit, panics caught, gzip, CORS, request tracing).
+pub fn router(config: &Config) -> Router {
+    let state = AppState {
+        openapi_json: Arc::new(openapi_json()),
+    };
+    let (routes, _) = documented_routes(config).split_for_parts();
+    let docs = SwaggerUi::new("/docs").config(
+        SwaggerConfig::new(["/openapi.json"])
+            .validator_url("none")
+            .try_it_out_enabled(true),
+    );
+    let app = routes.merge(docs).fallback(not_found).with_state(state);
+    with_layers(app, config)
+}

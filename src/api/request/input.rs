@@ -1,0 +1,959 @@
+//! Reading requests: the JSON body extractor and a field reader that collects every error.
+//!
+//! Requests are read from a `serde_json::Value` rather than deserialized straight into
+//! structs, so that one request can report *all* its invalid fields (each with a JSON Pointer),
+//! name unknown fields with a suggestion, and read every quantity against the dimension of its
+//! field. The structs that document the requests in the spec are the single source of the
+//! known field names ([`schema_fields`]), so the docs and the unknown-field check cannot drift.
+
+use crate::api::response::error::{ApiError, FieldError};
+use crate::api::response::format::Format;
+use crate::units::{Dimension, Quantity, closest, num};
+use axum::body::Bytes;
+use axum::extract::{FromRequest, Request};
+use axum::http::header;
+use serde_json::{Map, Value};
+use utoipa::openapi::schema::{ObjectBuilder, Schema, Type};
+use utoipa::openapi::{RefOr, schema};
+use utoipa::{PartialSchema, ToSchema};
+
+/// The body of a JSON request, as a `Value`, with problem+json rejections, and the request's
+/// context (limits, heavy-work gate).
+pub struct JsonBody(pub Value, pub crate::api::ctx::Ctx);
+
+impl<S: Send + Sync> FromRequest<S> for JsonBody {
+    type Rejection = ApiError;
+
+    async fn from_request(req: Request, state: &S) -> Result<Self, Self::Rejection> {
+        let mut ctx = req
+            .extensions()
+            .get::<crate::api::ctx::Ctx>()
+            .cloned()
+            .ok_or_else(ApiError::internal)?;
+        (ctx.format, ctx.strict) = requested_format(&req)?;
+        let content_type = req
+            .headers()
+            .get(header::CONTENT_TYPE)
+            .map(|v| String::from_utf8_lossy(v.as_bytes()).into_owned());
+        // A route that takes a table takes it as CSV too (see `csv_input`).
+        let takes_csv = req
+            .extensions()
+            .get::<crate::api::request::csv_input::CsvRoute>()
+            .copied();
+        let csv = takes_csv.filter(|_| content_type.as_deref().is_some_and(is_csv));
+        let or_csv = if takes_csv.is_some() {
+            " (or text/csv, a table with a header row)"
+        } else {
+            ""
+        };
+        let query = req.uri().query().unwrap_or("").to_string();
+        if let Some(coding) = req
+            .headers()
+            .get(header::CONTENT_ENCODING)
+            .map(|v| String::from_utf8_lossy(v.as_bytes()).trim().to_string())
+            .filter(|c| !c.eq_ignore_ascii_case("identity"))
+        {
+            // RFC 9110 §15.5.16: a content coding the server does not decode is a 415.
+            return Err(ApiError::unsupported_media_type(format!(
+                "request bodies are read as sent, uncompressed; got Content-Encoding: {}: send \
+                 the body without it (answers are compressed on request, with Accept-Encoding)",
+                coding.chars().take(40).collect::<String>()
+            )));
+        }
+        match content_type.as_deref() {
+            Some(ct) if csv.is_some() => {
+                if let Some(charset) = charset(ct).filter(|c| !c.eq_ignore_ascii_case("utf-8")) {
+                    return Err(ApiError::unsupported_media_type(format!(
+                        "expected a CSV body in UTF-8, got charset={charset}; send UTF-8, with \
+                         no charset parameter or charset=utf-8"
+                    )));
+                }
+            }
+            Some(ct) if is_json(ct) => {
+                if let Some(charset) = charset(ct).filter(|c| !c.eq_ignore_ascii_case("utf-8")) {
+                    return Err(ApiError::unsupported_media_type(format!(
+                        "expected JSON in UTF-8 (RFC 8259), got charset={charset}; send UTF-8, \
+                         with no charset parameter or charset=utf-8"
+                    )));
+                }
+            }
+            Some(ct) => {
+                return Err(ApiError::unsupported_media_type(format!(
+                    "expected Content-Type: application/json{or_csv}, got {ct} (with curl: -H 'Content-Type: application/json')"
+                )));
+            }
+            None => {
+                return Err(ApiError::unsupported_media_type(format!(
+                    "expected Content-Type: application/json{or_csv}, got no Content-Type header"
+                )));
+            }
+        }
+        let limit = req
+            .extensions()
+            .get::<BodyLimit>()
+            .map_or(crate::api::config::DEFAULT_MAX_BODY_BYTES, |l| l.0);
+        // A declared length over the limit is refused before a byte is read (and before hyper
+        // would send `100 Continue`).
+        let declared = req
+            .headers()
+            .get(header::CONTENT_LENGTH)
+            .and_then(|v| v.to_str().ok())
+            .and_then(|v| v.trim().parse::<u64>().ok());
+        if declared.is_some_and(|n| n > limit as u64) {
+            return Err(ApiError::payload_too_large(limit));
+        }
+        let timeout = ctx.body_read_timeout;
+        let read = Bytes::from_request(req, state);
+        let bytes = match tokio::time::timeout(timeout, read).await {
+            Err(_) => return Err(ApiError::request_timeout(timeout.as_secs_f64())),
+            Ok(read) => read.map_err(|rejection| {
+                if rejection.status() == axum::http::StatusCode::PAYLOAD_TOO_LARGE {
+                    ApiError::payload_too_large(limit)
+                } else {
+                    ApiError::bad_request(format!("could not read the request body: {rejection}"))
+                }
+            })?,
+        };
+        if let Some(crate::api::request::csv_input::CsvRoute(from_csv)) = csv {
+            // The other fields from the query, as a GET gives them.
+            let (fields, _) =
+                crate::api::request::query::parse_query(&query).map_err(ApiError::validation)?;
+            let Value::Object(fields) = fields else {
+                return Err(ApiError::internal());
+            };
+            let max_rows = ctx.limits.max_table_pairs;
+            let value = if bytes.len() < LARGE_BODY_BYTES {
+                from_csv(&bytes, max_rows, fields)?
+            } else {
+                ctx.hold(ctx.acquire_heavy()?);
+                tokio::task::spawn_blocking(move || from_csv(&bytes, max_rows, fields))
+                    .await
+                    .map_err(|_| ApiError::internal())??
+            };
+            return Ok(JsonBody(value, ctx));
+        }
+        if bytes.len() < LARGE_BODY_BYTES || ctx.batch.is_some() {
+            return parse_json(&bytes).map(|v| JsonBody(v, ctx));
+        }
+        // A large body's parse tree takes about 20 times its size: parsed in a heavy slot, off
+        // the async workers, and the slot is kept for the computation.
+        let mut ctx = ctx;
+        ctx.hold(ctx.acquire_heavy()?);
+        let parsed = tokio::task::spawn_blocking(move || parse_json(&bytes))
+            .await
+            .map_err(|_| ApiError::internal())?;
+        parsed.map(|v| JsonBody(v, ctx))
+    }
+}
+
+/// Bodies from this size are parsed in a heavy slot on the blocking pool.
+pub const LARGE_BODY_BYTES: usize = 256 * 1024;
+
+/// The `charset` parameter of a media type, if any.
+fn charset(content_type: &str) -> Option<&str> {
+    content_type.split(';').skip(1).find_map(|p| {
+        let (name, value) = p.split_once('=')?;
+        name.trim()
+            .eq_ignore_ascii_case("charset")
+            .then(|| value.trim().trim_matches('"'))
+    })
+}
+
+/// The representation a request asks for, `format=json|csv|svg` in the query overriding
+/// `Accept`, and whether it insists on it (see [`Format::negotiate`]).
+pub fn requested_format(req: &Request) -> Result<(Format, bool), ApiError> {
+    let query = req.uri().query().unwrap_or("");
+    let named = form_urlencoded_pairs(query)
+        .find(|(key, _)| key == "format")
+        .map(|(_, value)| {
+            Format::from_name(&value).ok_or_else(|| {
+                ApiError::invalid_parameter(format!(
+                    "the query parameter format must be one of json, csv, svg, arrow; got \"{}\"",
+                    value.chars().take(40).collect::<String>()
+                ))
+            })
+        })
+        .transpose()?;
+    Ok(Format::negotiate(named, accept_header(req)))
+}
+
+/// The `Accept` header, if any (and readable).
+pub fn accept_header(req: &Request) -> Option<&str> {
+    req.headers()
+        .get(header::ACCEPT)
+        .and_then(|v| v.to_str().ok())
+}
+
+/// The `key=value` pairs of a query string, percent- and `+`-decoded (invalid UTF-8 replaced).
+pub fn form_urlencoded_pairs(query: &str) -> impl Iterator<Item = (String, String)> + '_ {
+    query.split('&').filter(|p| !p.is_empty()).map(|pair| {
+        let (k, v) = pair.split_once('=').unwrap_or((pair, ""));
+        (percent_decode(k), percent_decode(v))
+    })
+}
+
+fn percent_decode(text: &str) -> String {
+    if !text.contains(['%', '+']) {
+        return text.to_string();
+    }
+    let hex = |b: u8| (b as char).to_digit(16).map(|d| d as u8);
+    let bytes = text.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        match bytes[i] {
+            b'+' => out.push(b' '),
+            b'%' => match (
+                bytes.get(i + 1).and_then(|&b| hex(b)),
+                bytes.get(i + 2).and_then(|&b| hex(b)),
+            ) {
+                (Some(h), Some(l)) => {
+                    out.push(h * 16 + l);
+                    i += 2;
+                }
+                _ => out.push(b'%'),
+            },
+            b => out.push(b),
+        }
+        i += 1;
+    }
+    String::from_utf8_lossy(&out).into_owned()
+}
+
+/// The configured body limit, put in the request's extensions by the router, for messages.
+#[derive(Debug, Clone, Copy)]
+pub struct BodyLimit(pub usize);
+
+fn is_csv(content_type: &str) -> bool {
+    content_type.split(';').next().is_some_and(|essence| {
+        essence
+            .trim()
+            .eq_ignore_ascii_case(crate::api::request::csv_input::TEXT_CSV)
+    })
+}
+
+fn is_json(content_type: &str) -> bool {
+    let essence = content_type
+        .split(';')
+        .next()
+        .unwrap_or("")
+        .trim()
+        .to_ascii_lowercase();
+    essence == "application/json"
+        || (essence.starts_with("application/") && essence.ends_with("+json"))
+}
+
+/// Parses a body as JSON; a syntax error is a 400 with its line and column.
+pub fn parse_json(bytes: &[u8]) -> Result<Value, ApiError> {
+    if bytes.iter().all(u8::is_ascii_whitespace) {
+        return Err(ApiError::bad_request(
+            "the request body is empty; expected a JSON object",
+        ));
+    }
+    let mut de = serde_json::Deserializer::from_slice(bytes);
+    let parsed = serde::de::DeserializeSeed::deserialize(Unique { at: String::new() }, &mut de)
+        .and_then(|v| de.end().map(|()| v));
+    parsed.map_err(|e| {
+        let message = e.to_string();
+        if let Some(rest) = message.strip_prefix(DUPLICATE) {
+            let (key, at) = rest.split_once(DUPLICATE_AT).unwrap_or((rest, ""));
+            let at = at.rsplit_once(" at line ").map_or(at, |(a, _)| a);
+            return ApiError::field(
+                pointer(at, key),
+                format!("\"{key}\" is given twice in the same object; give it once"),
+            );
+        }
+        // serde_json appends " at line L column C"; the fields carry it already.
+        let what = message
+            .rsplit_once(" at line ")
+            .map_or(message.as_str(), |(w, _)| w);
+        ApiError::malformed_json(
+            format!(
+                "the body is not valid JSON: {what} (line {}, column {})",
+                e.line(),
+                e.column()
+            ),
+            e.line(),
+            e.column(),
+        )
+    })
+}
+
+const DUPLICATE: &str = "duplicate key ";
+const DUPLICATE_AT: &str = " in the object at ";
+
+/// Builds a `Value` like serde_json does, but refuses an object with a key given twice (which
+/// serde_json would resolve silently, keeping the last). The error names the object's pointer.
+struct Unique {
+    at: String,
+}
+
+impl<'de> serde::de::DeserializeSeed<'de> for Unique {
+    type Value = Value;
+
+    fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<Value, D::Error> {
+        d.deserialize_any(self)
+    }
+}
+
+impl<'de> serde::de::Visitor<'de> for Unique {
+    type Value = Value;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("a JSON value")
+    }
+
+    fn visit_bool<E>(self, v: bool) -> Result<Value, E> {
+        Ok(Value::Bool(v))
+    }
+    fn visit_i64<E>(self, v: i64) -> Result<Value, E> {
+        Ok(Value::from(v))
+    }
+    fn visit_u64<E>(self, v: u64) -> Result<Value, E> {
+        Ok(Value::from(v))
+    }
+    fn visit_f64<E>(self, v: f64) -> Result<Value, E> {
+        Ok(serde_json::Number::from_f64(v).map_or(Value::Null, Value::Number))
+    }
+    fn visit_str<E>(self, v: &str) -> Result<Value, E> {
+        Ok(Value::String(v.to_string()))
+    }
+    fn visit_string<E>(self, v: String) -> Result<Value, E> {
+        Ok(Value::String(v))
+    }
+    fn visit_unit<E>(self) -> Result<Value, E> {
+        Ok(Value::Null)
+    }
+    fn visit_none<E>(self) -> Result<Value, E> {
+        Ok(Value::Null)
+    }
+    fn visit_some<D: serde::Deserializer<'de>>(self, d: D) -> Result<Value, D::Error> {
+        d.deserialize_any(self)
+    }
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Value, A::Error> {
+        let mut out = Vec::new();
+        while let Some(v) = seq.next_element_seed(Unique {
+            at: pointer(&self.at, &out.len().to_string()),
+        })? {
+            out.push(v);
+        }
+        Ok(Value::Array(out))
+    }
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Value, A::Error> {
+        let mut out = Map::new();
+        while let Some(key) = map.next_key::<String>()? {
+            if out.contains_key(&key) {
+                return Err(serde::de::Error::custom(format!(
+                    "{DUPLICATE}{key}{DUPLICATE_AT}{}",
+                    self.at
+                )));
+            }
+            let value = map.next_value_seed(Unique {
+                at: pointer(&self.at, &key),
+            })?;
+            out.insert(key, value);
+        }
+        Ok(Value::Object(out))
+    }
+}
+
+/// The property names of a documented object schema (the known fields of a request object).
+pub fn schema_fields<T: ToSchema>() -> Vec<String> {
+    match T::schema() {
+        RefOr::T(Schema::Object(object)) => object.properties.keys().cloned().collect(),
+        _ => Vec::new(),
+    }
+}
+
+/// Appends a key to a JSON Pointer, escaping `~` and `/` (RFC 6901).
+pub fn pointer(base: &str, key: &str) -> String {
+    if key.contains(['~', '/']) {
+        format!("{base}/{}", key.replace('~', "~0").replace('/', "~1"))
+    } else {
+        let mut out = String::with_capacity(base.len() + key.len() + 1);
+        out.push_str(base);
+        out.push('/');
+        out.push_str(key);
+        out
+    }
+}
+
+/// Whether `key` is given: present and not `null` (a `null` field counts as left out).
+pub fn present(map: &Map<String, Value>, key: &str) -> bool {
+    map.get(key).is_some_and(|v| !v.is_null())
+}
+
+/// The kind of a JSON value, for messages.
+pub fn kind(value: &Value) -> &'static str {
+    match value {
+        Value::Null => "null",
+        Value::Bool(_) => "a boolean",
+        Value::Number(_) => "a number",
+        Value::String(_) => "a string",
+        Value::Array(_) => "an array",
+        Value::Object(_) => "an object",
+    }
+}
+
+/// An error that has been recorded in the [`Reader`] already.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Recorded;
+
+/// Reads fields out of a request, collecting one error per invalid field.
+#[derive(Debug, Default)]
+pub struct Reader {
+    errors: Vec<FieldError>,
+    /// Reading a GET's query: each error names its query parameter too, and a list may be
+    /// given comma-separated.
+    query: bool,
+}
+
+impl Reader {
+    /// A reader with no errors yet.
+    pub fn new() -> Self {
+        Reader::default()
+    }
+
+    /// A reader of a request that came as a GET query (see [`crate::api::request::query`]).
+    pub fn for_query() -> Self {
+        Reader {
+            errors: Vec::new(),
+            query: true,
+        }
+    }
+
+    /// Records an error at `pointer` (and, for a query, the parameter that carried it).
+    pub fn error(&mut self, pointer: impl Into<String>, detail: impl Into<String>) {
+        let pointer = pointer.into();
+        let parameter = Some(crate::api::request::query::parameter_of(&pointer))
+            .filter(|p| self.query && !p.is_empty());
+        self.errors.push(FieldError {
+            pointer,
+            detail: detail.into(),
+            parameter,
+        });
+    }
+
+    /// `map[key]` as a list: a JSON array, or in a query also `1,2 ms,3` (absent: `None`).
+    pub fn list<'v>(
+        &self,
+        map: &'v Map<String, Value>,
+        key: &str,
+    ) -> Option<std::borrow::Cow<'v, [Value]>> {
+        match map.get(key)? {
+            Value::Array(items) => Some(std::borrow::Cow::Borrowed(items.as_slice())),
+            Value::String(text) if self.query => Some(std::borrow::Cow::Owned(
+                text.split(',')
+                    .filter(|t| !t.trim().is_empty())
+                    .map(crate::api::request::query::scalar_or_text)
+                    .collect(),
+            )),
+            _ => None,
+        }
+    }
+
+    /// Records the field errors of a refusal found while reading (a solver's, say).
+    pub fn refuse(&mut self, refusal: ApiError) {
+        let problem = refusal.problem();
+        match &problem.errors {
+            Some(errors) => {
+                for e in errors {
+                    self.error(e.pointer.clone(), e.detail.clone());
+                }
+            }
+            None => self.error("", problem.detail.clone()),
+        }
+    }
+
+    /// Whether any error has been recorded.
+    pub fn has_errors(&self) -> bool {
+        !self.errors.is_empty()
+    }
+
+    /// `Ok` when every field was valid, else a 422 listing every invalid field.
+    pub fn finish(self) -> Result<(), ApiError> {
+        if self.errors.is_empty() {
+            Ok(())
+        } else {
+            Err(ApiError::validation(self.errors))
+        }
+    }
+
+    /// `value` as an object whose keys are all in `known`; unknown keys are errors, each with
+    /// the closest known name as a suggestion.
+    pub fn object<'v>(
+        &mut self,
+        value: &'v Value,
+        at: &str,
+        known: &[String],
+    ) -> Option<&'v Map<String, Value>> {
+        let Value::Object(map) = value else {
+            self.error(at, format!("expected a JSON object, got {}", kind(value)));
+            return None;
+        };
+        for key in map.keys() {
+            if !known.iter().any(|k| k == key) {
+                let mut detail = format!("unknown field \"{key}\"");
+                if let Some(s) = closest(key, known.iter().map(String::as_str)) {
+                    detail.push_str(&format!(" (did you mean \"{s}\"?)"));
+                }
+                detail.push_str(&format!("; expected one of: {}", known.join(", ")));
+                self.error(pointer(at, key), detail);
+            }
+        }
+        Some(map)
+    }
+
+    /// An optional nested object (absent or `null` is `None`).
+    pub fn child<'v>(
+        &mut self,
+        map: &'v Map<String, Value>,
+        at: &str,
+        key: &str,
+        known: &[String],
+    ) -> Option<&'v Map<String, Value>> {
+        match map.get(key) {
+            None | Some(Value::Null) => None,
+            Some(v) => self.object(v, &pointer(at, key), known),
+        }
+    }
+
+    /// An optional quantity of `dimension`: a number (SI; Hz for a frequency) or
+    /// `"<number> <unit>"`. Absent or `null` is `None`; an invalid one is recorded.
+    pub fn quantity(
+        &mut self,
+        map: &Map<String, Value>,
+        at: &str,
+        key: &str,
+        dimension: Dimension,
+    ) -> Option<Quantity> {
+        let value = map.get(key)?;
+        // The pointer is built only when there is an error to report.
+        let here = || pointer(at, key);
+        let parsed = match value {
+            Value::Null => return None,
+            Value::Number(n) => match n.as_f64() {
+                Some(x) => Quantity::from_number(x, dimension),
+                None => {
+                    self.error(here(), format!("must be a finite number, got {n}"));
+                    return None;
+                }
+            },
+            Value::String(s) => Quantity::parse(s, dimension),
+            other => {
+                self.error(
+                    here(),
+                    format!(
+                        "expected {} as a number or a string \"<number> <unit>\" ({}), got {}",
+                        dimension_phrase(dimension),
+                        dimension.example_units(),
+                        kind(other)
+                    ),
+                );
+                return None;
+            }
+        };
+        match parsed {
+            Ok(q) => Some(q),
+            Err(e) => {
+                self.error(here(), e.to_string());
+                None
+            }
+        }
+    }
+
+    /// An optional angular velocity, rad/s: a number is rad/s (not Hz, unlike a frequency
+    /// field); a string takes any frequency unit ("3000 rpm", "2 rad/s", "10 deg/s").
+    pub fn angular_velocity(
+        &mut self,
+        map: &Map<String, Value>,
+        at: &str,
+        key: &str,
+    ) -> Option<f64> {
+        match map.get(key) {
+            Some(Value::Number(n)) => match n.as_f64() {
+                Some(x) => self.computable(pointer(at, key), x),
+                None => {
+                    self.error(
+                        pointer(at, key),
+                        format!("must be a finite number, got {n}"),
+                    );
+                    None
+                }
+            },
+            _ => self
+                .quantity(map, at, key, Dimension::FREQUENCY)
+                .map(|q| q.si()),
+        }
+    }
+
+    /// An optional whole number in `[min, max]`.
+    pub fn count(
+        &mut self,
+        map: &Map<String, Value>,
+        at: &str,
+        key: &str,
+        min: u64,
+        max: u64,
+    ) -> Option<u64> {
+        let value = map.get(key)?;
+        let here = pointer(at, key);
+        let n = match value {
+            Value::Null => return None,
+            Value::Number(n) => n.as_u64().or_else(|| {
+                n.as_f64()
+                    .filter(|f| f.fract() == 0.0 && *f >= 0.0 && *f <= 9e15)
+                    .map(|f| f as u64)
+            }),
+            Value::String(s) => s.trim().parse::<u64>().ok(),
+            _ => None,
+        };
+        match n {
+            Some(n) if (min..=max).contains(&n) => Some(n),
+            Some(n) => {
+                self.error(here, format!("must be from {min} to {max}, got {n}"));
+                None
+            }
+            None => {
+                self.error(
+                    here,
+                    format!(
+                        "expected a whole number from {min} to {max}, got {}",
+                        show(value)
+                    ),
+                );
+                None
+            }
+        }
+    }
+
+    /// Exactly one of `keys` given in `map`: its name. None given is an error at `at`; each
+    /// extra one is an error at its own pointer.
+    pub fn one_of<'k>(
+        &mut self,
+        map: &Map<String, Value>,
+        at: &str,
+        keys: &[&'k str],
+    ) -> Option<&'k str> {
+        let given: Vec<&str> = keys.iter().copied().filter(|k| present(map, k)).collect();
+        match given.as_slice() {
+            [] => {
+                self.error(at, format!("give one of: {}", keys.join(", ")));
+                None
+            }
+            [one] => Some(*one),
+            [first, rest @ ..] => {
+                for extra in rest {
+                    self.error(
+                        pointer(at, extra),
+                        format!("give only one of {}; {first} is given too", keys.join(", ")),
+                    );
+                }
+                None
+            }
+        }
+    }
+
+    /// At most one of `keys` given: its name, `Ok(None)` for none; `Err` (recorded at each
+    /// extra one's pointer) for more.
+    pub fn at_most_one<'k>(
+        &mut self,
+        map: &Map<String, Value>,
+        at: &str,
+        keys: &[&'k str],
+    ) -> Result<Option<&'k str>, Recorded> {
+        if keys.iter().any(|k| present(map, k)) {
+            self.one_of(map, at, keys).map(Some).ok_or(Recorded)
+        } else {
+            Ok(None)
+        }
+    }
+
+    /// Checks a rule on an already-read value, recording `detail` (with the value) if broken.
+    pub fn check(&mut self, at: &str, ok: bool, rule: &str, got: f64) -> bool {
+        if !ok {
+            self.error(at, format!("{rule}, got {}", num(got)));
+        }
+        ok
+    }
+
+    /// A bare number read at `at` outside [`Reader::quantity`]: kept when computable (see
+    /// [`crate::units::computable`], the one rule for every number a request gives), else
+    /// recorded.
+    pub fn computable(&mut self, at: impl Into<String>, x: f64) -> Option<f64> {
+        match crate::units::computable(x) {
+            Ok(x) => Some(x),
+            Err(e) => {
+                self.error(at, e.to_string());
+                None
+            }
+        }
+    }
+
+    /// An angle in degrees read at `at`: kept when within ±[`MAX_DEGREES`] (beyond, one step
+    /// between doubles exceeds a degree long before 1e16), else recorded.
+    pub fn degrees(&mut self, at: impl Into<String>, deg: f64) -> Option<f64> {
+        if deg.abs() <= MAX_DEGREES {
+            Some(deg)
+        } else {
+            self.error(
+                at,
+                format!(
+                    "must be an angle of at most {} degrees in magnitude, got {} deg: reduce \
+                     it modulo 360",
+                    num(MAX_DEGREES),
+                    num(deg)
+                ),
+            );
+            None
+        }
+    }
+}
+
+/// The largest angle, in degrees, a request may give (phases, trial-mass angles).
+pub const MAX_DEGREES: f64 = 1e6;
+
+/// A JSON value shown in a message: strings quoted, others as JSON.
+pub fn show(value: &Value) -> String {
+    let text = value.to_string();
+    if text.len() > 80 {
+        format!("{}…", &text[..text.floor_char_boundary(80)])
+    } else {
+        text
+    }
+}
+
+fn dimension_phrase(d: Dimension) -> String {
+    format!("{} {}", article(d.name()), d.name())
+}
+
+fn article(word: &str) -> &'static str {
+    if word.starts_with(['a', 'e', 'i', 'o', 'u']) {
+        "an"
+    } else {
+        "a"
+    }
+}
+
+/// The schema of a dimensional input: a number in SI units (Hz for a frequency) or a string
+/// `"<number> <unit>"`. Used by every such field, whose own description gives its unit.
+pub fn quantity_schema() -> RefOr<Schema> {
+    ObjectBuilder::new()
+        .schema_type(schema::SchemaType::from_iter([Type::Number, Type::String]))
+        .description(Some(QUANTITY_DESCRIPTION))
+        .into()
+}
+
+const QUANTITY_DESCRIPTION: &str = "A number in the SI unit named above, or a string \
+\"<number> <unit>\" read against the field's dimension; 0 or of a magnitude from 1e-100 to \
+1e100 in SI units (see the README's limits).";
+
+/// Rewrites the quantity fields of a generated spec into their final form.
+///
+/// utoipa keeps an example only on primitive fields, so a quantity field carries its example
+/// in the last line of its doc comment (``Example: `"10 kg"`.``). This turns every property
+/// whose schema is [`Qty`] (alone, or `oneOf` with `null` when optional) into
+/// `{"type": ["number", "string"], "description": …, "examples": [...]}`, the example moved
+/// out of the description.
+pub fn finish_quantity_fields(node: &mut Value) {
+    match node {
+        Value::Object(map) => {
+            if let Some(Value::Object(props)) = map.get_mut("properties") {
+                for prop in props.values_mut() {
+                    rewrite_quantity_property(prop);
+                    lift_example(prop);
+                }
+            }
+            for child in map.values_mut() {
+                finish_quantity_fields(child);
+            }
+        }
+        Value::Array(items) => items.iter_mut().for_each(finish_quantity_fields),
+        _ => {}
+    }
+}
+
+/// Any other property whose description ends with ``Example: `…`.``: the example moves into
+/// `examples` (utoipa drops examples on object-valued fields too).
+fn lift_example(prop: &mut Value) {
+    let Some(Value::String(description)) = prop.get("description").cloned() else {
+        return;
+    };
+    let Some((text, rest)) = description.rsplit_once("\nExample: `") else {
+        return;
+    };
+    let Some(example) = rest
+        .strip_suffix("`.")
+        .and_then(|e| serde_json::from_str::<Value>(e).ok())
+    else {
+        return;
+    };
+    if let Value::Object(map) = prop {
+        map.insert("description".into(), Value::from(text));
+        map.insert("examples".into(), Value::Array(vec![example]));
+    }
+}
+
+fn is_quantity(schema: &Value) -> bool {
+    schema.get("description").and_then(Value::as_str) == Some(QUANTITY_DESCRIPTION)
+}
+
+fn rewrite_quantity_property(prop: &mut Value) {
+    // Optional: {"oneOf": [Qty, null], "description"}; required: {"allOf": [Qty, {"description"}]}.
+    let optional = if let Some(items) = prop.get("oneOf").and_then(Value::as_array) {
+        if !items.iter().any(is_quantity) {
+            return;
+        }
+        true
+    } else if let Some(items) = prop.get("allOf").and_then(Value::as_array) {
+        if !items.iter().any(is_quantity) {
+            return;
+        }
+        false
+    } else if is_quantity(prop) {
+        false
+    } else {
+        return;
+    };
+    let own = |v: &Value| {
+        v.get("description")
+            .and_then(Value::as_str)
+            .filter(|d| *d != QUANTITY_DESCRIPTION)
+            .map(str::to_string)
+    };
+    let description = own(prop)
+        .or_else(|| {
+            prop.get("allOf")
+                .and_then(Value::as_array)
+                .and_then(|items| items.iter().find_map(own))
+        })
+        .unwrap_or_default();
+    let (text, example) = match description.rsplit_once("\nExample: `") {
+        Some((text, rest)) => (
+            text.to_string(),
+            rest.strip_suffix("`.")
+                .and_then(|e| serde_json::from_str::<Value>(e).ok()),
+        ),
+        None => (description.clone(), None),
+    };
+    let mut types = vec![Value::from("number"), Value::from("string")];
+    if optional {
+        types.push(Value::from("null"));
+    }
+    let mut out = Map::new();
+    out.insert("type".into(), Value::Array(types));
+    out.insert(
+        "description".into(),
+        Value::from(format!("{text}\n\n{QUANTITY_DESCRIPTION}")),
+    );
+    if let Some(e) = example {
+        out.insert("examples".into(), Value::Array(vec![e]));
+    }
+    *prop = Value::Object(out);
+}
+
+/// A dimensional input in a documented request: a number (SI; a frequency in Hz) or
+/// `"<number> <unit>"`. Documentation only; requests are read by [`Reader::quantity`].
+pub struct Qty;
+
+impl PartialSchema for Qty {
+    fn schema() -> RefOr<Schema> {
+        quantity_schema()
+    }
+}
+
+impl ToSchema for Qty {}
+
+/// A table's two columns at `at` (`times` and `forces`, say): lists of quantities (numbers
+/// or strings with a unit) of the same length, 1 to `max_pairs`, the first not decreasing (a
+/// repeated value is a jump).
+pub fn read_columns(
+    r: &mut Reader,
+    map: &Map<String, Value>,
+    at: &str,
+    (x_name, x_dim): (&str, Dimension),
+    (name, dim): (&str, Dimension),
+    max_pairs: usize,
+) -> Option<(Vec<f64>, Vec<f64>)> {
+    let mut column = |key: &str, dim: Dimension| -> Option<Vec<f64>> {
+        let here = pointer(at, key);
+        let Some(items) = r.list(map, key) else {
+            r.error(
+                here,
+                "required for a table: an array of numbers (or strings with a unit)",
+            );
+            return None;
+        };
+        if items.is_empty() || items.len() > max_pairs {
+            r.error(
+                here,
+                format!("must have 1 to {max_pairs} values, got {}", items.len()),
+            );
+            return None;
+        }
+        let mut out = Vec::with_capacity(items.len());
+        let mut bad = 0;
+        for (i, item) in items.iter().enumerate() {
+            let q = match item {
+                Value::Number(n) => n
+                    .as_f64()
+                    .ok_or(None)
+                    .and_then(|x| Quantity::from_number(x, dim).map_err(Some)),
+                // A column of any one unit (a measured record): its SI value.
+                Value::String(s) if dim == Dimension::DIMENSIONLESS => {
+                    Quantity::parse_any(s).map_err(Some)
+                }
+                Value::String(s) => Quantity::parse(s, dim).map_err(Some),
+                _ => Err(None),
+            };
+            match q.map_err(|e| e.map(|e| format!(": {e}"))) {
+                // A frequency column in Hz, like every frequency the service takes.
+                Ok(q) if dim == Dimension::FREQUENCY => out.push(q.hz()),
+                Ok(q) if dim == Dimension::ACCELERATION_PSD => out.push(q.per_hz()),
+                Ok(q) => out.push(q.si()),
+                Err(why) => {
+                    r.error(
+                        pointer(&here, &i.to_string()),
+                        format!(
+                            "expected {} as a number or \"<number> <unit>\", got {}{}",
+                            dim.name(),
+                            show(item),
+                            why.unwrap_or_default()
+                        ),
+                    );
+                    bad += 1;
+                    // Enough to see the pattern; a 100,000-entry list of errors helps nobody.
+                    if bad == 20 {
+                        break;
+                    }
+                }
+            }
+        }
+        (bad == 0).then_some(out)
+    };
+    let (xs, values) = (column(x_name, x_dim), column(name, dim));
+    let (xs, values) = (xs?, values?);
+    if xs.len() != values.len() {
+        r.error(
+            pointer(at, name),
+            format!(
+                "must have as many values as {x_name} ({}), got {}",
+                xs.len(),
+                values.len()
+            ),
+        );
+        return None;
+    }
+    if let Some(i) = xs.windows(2).position(|w| w[1] < w[0]) {
+        r.error(
+            pointer(&pointer(at, x_name), &(i + 1).to_string()),
+            format!(
+                "{x_name} must not decrease: {} after {}",
+                num(xs[i + 1]),
+                num(xs[i])
+            ),
+        );
+        return None;
+    }
+    Some((xs, values))
+}

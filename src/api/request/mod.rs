@@ -1,0 +1,6 @@
+//! Reading a request: the reader (every error collected with its JSON pointer), the body
+//! extractor, GET queries and CSV bodies.
+
+pub mod csv_input;
+pub mod input;
+pub mod query;

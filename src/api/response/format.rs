@@ -1,0 +1,166 @@
+//! Content negotiation: which representation an analysis answers with.
+//!
+//! JSON is the default. `Accept: text/csv` asks for the series or sweep as CSV,
+//! `Accept: image/svg+xml` for an SVG plot of it; q-values are honoured and JSON wins ties and
+//! wildcards (`*/*`), so that a browser's `<img>` (which prefers images) gets SVG and everything
+//! else gets JSON. `Accept: application/vnd.apache.arrow.stream` asks for the series or sweep
+//! as an Arrow IPC stream (one column per quantity, its unit in the field's metadata, the
+//! answer's scalars in the schema's). A `format=json|csv|svg|arrow` query parameter overrides
+//! `Accept`.
+
+/// A representation of an answer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Format {
+    /// `application/json` (the default).
+    #[default]
+    Json,
+    /// `text/csv`: the series or sweep, one header row with units.
+    Csv,
+    /// `image/svg+xml`: a plot of the series or sweep.
+    Svg,
+    /// `application/vnd.apache.arrow.stream`: the series or sweep as an Arrow IPC stream.
+    Arrow,
+}
+
+/// The media type of Arrow IPC stream answers.
+pub const ARROW_STREAM: &str = "application/vnd.apache.arrow.stream";
+
+impl Format {
+    /// The values of the `format` query parameter.
+    pub const NAMES: [&'static str; 4] = ["json", "csv", "svg", "arrow"];
+
+    /// The format named by a `format` query parameter value.
+    pub fn from_name(name: &str) -> Option<Format> {
+        match name.trim().to_ascii_lowercase().as_str() {
+            "json" => Some(Format::Json),
+            "csv" => Some(Format::Csv),
+            "svg" => Some(Format::Svg),
+            "arrow" => Some(Format::Arrow),
+            _ => None,
+        }
+    }
+
+    /// The media type this format is asked for with.
+    pub fn media_type(self) -> &'static str {
+        match self {
+            Format::Json => "application/json",
+            Format::Csv => "text/csv",
+            Format::Svg => crate::api::response::plot::IMAGE_SVG,
+            Format::Arrow => ARROW_STREAM,
+        }
+    }
+
+    /// The format an `Accept` header prefers.
+    pub fn from_accept(accept: &str) -> Format {
+        let (json, csv, svg, arrow) = weights(accept);
+        if arrow > json && arrow >= csv && arrow >= svg {
+            Format::Arrow
+        } else if csv > json && csv >= svg {
+            Format::Csv
+        } else if svg > json && svg > csv {
+            Format::Svg
+        } else {
+            Format::Json
+        }
+    }
+
+    /// The format to answer in, from a `format` named in the query (if any) and the `Accept`
+    /// header (if any), and whether it is insisted on: named, or asked for by an `Accept` that
+    /// takes no JSON. A JSON-only answer to an insisted-on CSV or SVG is a 406, not JSON.
+    pub fn negotiate(named: Option<Format>, accept: Option<&str>) -> (Format, bool) {
+        let accept = accept.unwrap_or("*/*");
+        match named {
+            Some(format) => (format, true),
+            None => (Format::from_accept(accept), !Format::admits_json(accept)),
+        }
+    }
+
+    /// Whether an `Accept` header takes JSON at all (`application/json`, `application/*` or
+    /// `*/*` with q > 0): if not, a JSON answer is refused with 406 rather than sent.
+    pub fn admits_json(accept: &str) -> bool {
+        weights(accept).0 > 0.0
+    }
+}
+
+/// The q-values of JSON, CSV, SVG and Arrow in an `Accept` header (0 when absent).
+fn weights(accept: &str) -> (f32, f32, f32, f32) {
+    let (mut csv, mut json, mut svg, mut arrow) =
+        (None::<f32>, None::<f32>, None::<f32>, None::<f32>);
+    let raise = |slot: &mut Option<f32>, q: f32| *slot = Some(slot.map_or(q, |s| s.max(q)));
+    for range in accept.split(',') {
+        let mut parts = range.split(';');
+        let media = parts.next().unwrap_or("").trim().to_ascii_lowercase();
+        let q = parts
+            .filter_map(|p| p.trim().strip_prefix("q="))
+            .find_map(|q| q.parse::<f32>().ok())
+            .unwrap_or(1.0);
+        match media.as_str() {
+            "text/csv" | "text/*" => raise(&mut csv, q),
+            "image/svg+xml" | "image/*" => raise(&mut svg, q),
+            ARROW_STREAM => raise(&mut arrow, q),
+            "application/json" | "application/*" | "*/*" => raise(&mut json, q),
+            _ => {}
+        }
+    }
+    (
+        json.unwrap_or(0.0),
+        csv.unwrap_or(0.0),
+        svg.unwrap_or(0.0),
+        arrow.unwrap_or(0.0),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn accept_headers_choose_csv_or_svg_only_when_preferred() {
+        assert_eq!(Format::from_accept("text/csv"), Format::Csv);
+        assert_eq!(
+            Format::from_accept("text/csv, application/json;q=0.5"),
+            Format::Csv
+        );
+        assert_eq!(
+            Format::from_accept("application/json, text/csv"),
+            Format::Json
+        );
+        assert_eq!(Format::from_accept("*/*"), Format::Json);
+        assert_eq!(Format::from_accept("text/csv;q=0"), Format::Json);
+        assert_eq!(
+            Format::from_accept("text/html, text/csv;q=0.9, */*;q=0.1"),
+            Format::Csv
+        );
+        assert_eq!(Format::from_accept("image/svg+xml"), Format::Svg);
+        // What Chromium sends for an <img>.
+        assert_eq!(
+            Format::from_accept("image/avif,image/webp,image/apng,image/svg+xml,image/*,*/*;q=0.8"),
+            Format::Svg
+        );
+        assert_eq!(Format::from_accept("image/png"), Format::Json);
+        assert_eq!(Format::from_name(" SVG "), Some(Format::Svg));
+        assert!(Format::admits_json("text/csv;q=0.5, */*;q=0.1"));
+        assert!(!Format::admits_json("text/csv"));
+        assert!(!Format::admits_json("application/json;q=0, image/svg+xml"));
+        assert_eq!(Format::negotiate(None, None), (Format::Json, false));
+        assert_eq!(
+            Format::negotiate(None, Some("text/csv")),
+            (Format::Csv, true)
+        );
+        assert_eq!(
+            Format::negotiate(None, Some("text/csv, */*;q=0.1")),
+            (Format::Csv, false)
+        );
+        assert_eq!(
+            Format::negotiate(Some(Format::Svg), Some("application/json")),
+            (Format::Svg, true)
+        );
+        assert_eq!(Format::from_name("png"), None);
+        assert_eq!(Format::from_accept(ARROW_STREAM), Format::Arrow);
+        assert_eq!(Format::from_name("arrow"), Some(Format::Arrow));
+        assert_eq!(
+            Format::from_accept("application/json, application/vnd.apache.arrow.stream;q=0.5"),
+            Format::Json
+        );
+    }
+}

@@ -1,0 +1,142 @@
+//! The closed sets of names in requests and answers, documented as string enums.
+//!
+//! Each set is taken from the code that reads or writes the names (the solver's `ALL` and
+//! `as_str`, the routes' own tables), so the spec cannot list a name the service does not use.
+//! A field that carries one says so with `#[schema(value_type = names::Regime)]` (its Rust
+//! type stays the `&str` it is read or written as); each set is one named component of the
+//! spec, so that generated clients get one enum type for it.
+
+use crate::solver;
+use utoipa::openapi::RefOr;
+use utoipa::openapi::schema::{ObjectBuilder, Schema, Type};
+
+/// A string enum of these names, with an example and a description.
+pub(crate) fn names(values: Vec<String>, description: &str) -> RefOr<Schema> {
+    ObjectBuilder::new()
+        .schema_type(Type::String)
+        .description(Some(description))
+        .examples(values.first().cloned())
+        .enum_values(Some(values))
+        .into()
+}
+
+macro_rules! name_set {
+    ($(#[$doc:meta])* $ty:ident, $description:literal, $values:expr) => {
+        $(#[$doc])*
+        pub struct $ty;
+
+        impl utoipa::PartialSchema for $ty {
+            fn schema() -> utoipa::openapi::RefOr<utoipa::openapi::schema::Schema> {
+                $crate::api::spec::names::names($values, $description)
+            }
+        }
+
+        impl utoipa::ToSchema for $ty {
+            fn name() -> std::borrow::Cow<'static, str> {
+                std::borrow::Cow::Borrowed(stringify!($ty))
+            }
+        }
+    };
+}
+
+/// For an analysis's own closed set of names, in its module.
+pub(crate) use name_set;
+
+pub(crate) fn strings<'a>(values: impl IntoIterator<Item = &'a str>) -> Vec<String> {
+    values.into_iter().map(str::to_string).collect()
+}
+
+name_set!(
+    /// The damping regime.
+    Regime,
+    "The damping regime: by ζ, or `non_oscillatory` when k ≤ 0.",
+    strings(solver::Regime::ALL.map(solver::Regime::as_str))
+);
+name_set!(
+    /// The stability of the equilibrium.
+    Stability,
+    "Lyapunov stability of the equilibrium.",
+    strings(solver::Stability::ALL.map(solver::Stability::as_str))
+);
+name_set!(
+    /// The kind of free motion.
+    Motion,
+    "The kind of free motion the roots give.",
+    strings(solver::stability::Motion::ALL.map(solver::stability::Motion::as_str))
+);
+name_set!(
+    /// Translational or torsional.
+    Kind,
+    "A translational system (kg, N/m, m) or a torsional one (kg·m², N·m/rad, rad).",
+    strings(["translational", "torsional"])
+);
+name_set!(
+    /// The coordinate of a transient's displacement.
+    Coordinate,
+    "The coordinate x: `absolute`, or `relative_to_base` for base motion.",
+    strings(["absolute", "relative_to_base"])
+);
+name_set!(
+    /// What a root locus varies.
+    Parameter,
+    "The coefficient a root locus varies: m, c or k.",
+    strings(crate::api::analyses::stability::PARAMETERS)
+);
+name_set!(
+    /// The spacing of a sweep.
+    Spacing,
+    "Values evenly spaced (`linear`) or with evenly spaced logarithms (`log`).",
+    strings(crate::api::inputs::sweep::SPACINGS)
+);
+name_set!(
+    /// The excitation of a transient.
+    ExcitationType,
+    "The kind of excitation; each takes the fields the excitation's table names.",
+    strings(crate::api::analyses::transient::TYPES)
+);
+name_set!(
+    /// An analysis, as its route names it.
+    Analysis,
+    "An analysis, as in its route `/v1/<analysis>`.",
+    strings(crate::api::registry::ANALYSES)
+);
+name_set!(
+    /// The support of a beam whose mass is added.
+    Support,
+    "How the beam is supported (its share of the mass differs).",
+    strings(crate::api::analyses::equivalent::SUPPORTS)
+);
+name_set!(
+    /// An ISO 21940-11 balance grade.
+    Grade,
+    "An ISO 21940-11 balance quality grade, G = e·Ω in mm/s.",
+    solver::balancing::ISO_GRADES
+        .iter()
+        .map(|g| crate::api::analyses::balancing::grade_name(*g))
+        .collect()
+);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use utoipa::PartialSchema;
+
+    fn values<T: PartialSchema>() -> Vec<serde_json::Value> {
+        let schema = serde_json::to_value(T::schema()).unwrap_or_default();
+        schema["enum"].as_array().cloned().unwrap_or_default()
+    }
+
+    #[test]
+    fn every_set_lists_the_names_the_code_uses() {
+        assert_eq!(values::<Regime>().len(), 5);
+        assert_eq!(values::<Stability>().len(), 3);
+        assert_eq!(values::<Motion>().len(), 7);
+        assert_eq!(
+            values::<Analysis>().len(),
+            crate::api::registry::ANALYSES.len()
+        );
+        assert_eq!(values::<ExcitationType>().len(), 11);
+        assert_eq!(values::<Grade>()[3], "G6.3");
+        assert_eq!(values::<Grade>()[0], "G0.4");
+    }
+}
