@@ -11,7 +11,8 @@
 //!                            pool or heavy slot; cancelled with its client), A::answer
 //! ```
 
-use crate::api::request::input::{JsonBody, Reader};
+use crate::api::request::body::JsonBody;
+use crate::api::request::input::Reader;
 use crate::api::request::query::QueryRequest;
 use crate::api::response::csv::Table;
 use crate::api::response::error::ApiError;

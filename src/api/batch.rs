@@ -1,6 +1,7 @@
 //! `POST /v1/batch`: many analyses in one request, each answered or failed on its own.
 
-use crate::api::request::input::{JsonBody, Reader, kind, pointer, schema_fields};
+use crate::api::request::body::JsonBody;
+use crate::api::request::input::{Reader, kind, pointer, schema_fields};
 use crate::api::response::error::{self, ApiError, ErrorResponses};
 use crate::api::response::format::Format;
 use crate::api::{ctx::BatchBudget, ctx::CancelOnDrop, ctx::Ctx};
@@ -23,7 +24,7 @@ pub struct BatchItem {
     /// The analysis, as in its route `/v1/<analysis>`: `free-response`, `forced-response`,
     /// `base-excitation`, `rotating-imbalance`, `balancing-limit`, `damping-conversions`,
     /// `transient-response`, `impact`, `equivalent-system`, `stability`, `root-locus`.
-    #[schema(example = "forced-response", value_type = crate::api::spec::names::Analysis)]
+    #[schema(example = "forced-response", value_type = crate::api::analyses::Analysis)]
     pub analysis: String,
     /// Its request body, exactly as that route takes it.
     /// Example: `{"system": {"mass": 10, "stiffness": 1000}, "force": {"amplitude": 10, "frequency": 1.5}}`.
@@ -49,7 +50,7 @@ static ITEM_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<BatchI
 #[derive(Debug, Serialize, ToSchema)]
 pub struct BatchResult {
     /// The analysis asked for.
-    #[schema(example = "damping-conversions", value_type = crate::api::spec::names::Analysis)]
+    #[schema(example = "damping-conversions", value_type = crate::api::analyses::Analysis)]
     pub analysis: String,
     /// The HTTP status its route gives (200, or the problem's status).
     #[schema(example = 200)]
@@ -244,7 +245,7 @@ fn answer_items(
             return Err(crate::api::ctx::stopped(token, points).unwrap_or_else(ApiError::cancelled));
         }
         let path = format!("/v1/{analysis}");
-        let answered = match crate::api::registry::answer_item(&analysis, input, ctx.clone()) {
+        let answered = match crate::api::analyses::answer_item(&analysis, input, ctx.clone()) {
             Some(answer) => std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
                 runtime.block_on(async {
                     let response = answer.await.unwrap_or_else(IntoResponse::into_response);

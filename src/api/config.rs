@@ -1,9 +1,13 @@
 //! The server settings that shape the router: limits, CORS origins, frame ancestors.
 
-use crate::api::transport::serve;
 use axum::http::HeaderValue;
 use std::time::Duration;
 use tower_http::cors::CorsLayer;
+
+/// The body limit of the routes that take tables (a transient's forces, a shock's or a
+/// severity record's accelerations, an identified record): 100,000 pairs as JSON numbers or
+/// strings with units fit in it.
+pub const TABLE_MAX_BODY_BYTES: usize = 8 * 1024 * 1024;
 
 /// Default limit on a request body: 1 MiB.
 pub const DEFAULT_MAX_BODY_BYTES: usize = 1024 * 1024;
@@ -22,7 +26,7 @@ pub struct Config {
     /// The origins whose browser pages may call the service (CORS): any origin by default.
     pub cors: CorsOrigins,
     /// Connection limits and timeouts (see [`serve`]).
-    pub connections: serve::ConnLimits,
+    pub connections: ConnLimits,
     /// Which pages may frame the playground and `/docs`.
     pub frame_ancestors: FrameAncestors,
 }
@@ -135,7 +139,7 @@ impl Default for Config {
             request_timeout: DEFAULT_REQUEST_TIMEOUT,
             limits: Limits::default(),
             cors: CorsOrigins::Any,
-            connections: serve::ConnLimits::default(),
+            connections: ConnLimits::default(),
             frame_ancestors: FrameAncestors::default(),
         }
     }
@@ -174,6 +178,52 @@ impl Default for Limits {
     }
 }
 
+/// Connection limits and timeouts (see `transport::serve`'s documentation).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ConnLimits {
+    /// Time to receive a request's headers (`HEADER_READ_TIMEOUT_SECS`, default 10 s).
+    pub header_read_timeout: Duration,
+    /// Time an idle connection is kept for the next request (`KEEP_ALIVE_TIMEOUT_SECS`,
+    /// default 75 s).
+    pub keep_alive_timeout: Duration,
+    /// Time a client may take none of a pending answer (`WRITE_TIMEOUT_SECS`, default 10 s).
+    pub write_timeout: Duration,
+    /// Time to receive a request's whole body (`BODY_READ_TIMEOUT_SECS`, default 20 s); past
+    /// it, 408.
+    pub body_read_timeout: Duration,
+    /// Connections open at once (`MAX_CONNECTIONS`, default 4096).
+    pub max_connections: usize,
+    /// Time given to in-flight requests on shutdown (`DRAIN_TIMEOUT_SECS`, default 30 s).
+    pub drain_timeout: Duration,
+}
+
+impl Default for ConnLimits {
+    fn default() -> Self {
+        ConnLimits {
+            header_read_timeout: Duration::from_secs(10),
+            keep_alive_timeout: Duration::from_secs(75),
+            write_timeout: Duration::from_secs(10),
+            body_read_timeout: Duration::from_secs(20),
+            max_connections: 4096,
+            drain_timeout: Duration::from_secs(30),
+        }
+    }
+}
+
+/// The Content-Security-Policy of the service's pages (the playground, `/docs`): everything
+/// from the service itself, inline scripts and styles (both pages have them), no other origin;
+/// framed only by the pages [`FrameAncestors`] allows.
+pub fn page_policy(frame_ancestors: &FrameAncestors) -> HeaderValue {
+    let policy = format!(
+        "default-src 'self'; img-src 'self' data:; style-src 'self' 'unsafe-inline'; \
+         script-src 'self' 'unsafe-inline'; connect-src 'self'; frame-ancestors {}",
+        frame_ancestors.sources()
+    );
+    HeaderValue::from_str(&policy).unwrap_or(HeaderValue::from_static(
+        "default-src 'self'; frame-ancestors 'self'",
+    ))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -198,7 +248,7 @@ mod tests {
         assert!(FrameAncestors::parse("lab.example.org").is_err());
         assert!(FrameAncestors::parse("https://a.org; script-src *").is_err());
         assert!(FrameAncestors::parse("https://a.org;script-src").is_err());
-        let policy = crate::api::pages::page_policy(&list);
+        let policy = page_policy(&list);
         assert!(policy.to_str().is_ok_and(|p| {
             p.ends_with("frame-ancestors 'self' https://lab.example.org http://localhost:3000")
         }));

@@ -36,15 +36,16 @@ pub mod config;
 pub mod ctx;
 pub mod inputs;
 pub mod pages;
-pub mod registry;
 pub mod request;
 pub mod response;
+pub mod router;
 mod spec;
 pub mod transport;
 
+pub use analyses::{ANALYSES, large_body_routes};
 pub use config::{
     Config, CorsOrigins, DEFAULT_MAX_BODY_BYTES, DEFAULT_REQUEST_TIMEOUT, FrameAncestors, Limits,
 };
 pub use ctx::Ctx;
-pub use registry::{ANALYSES, large_body_routes, openapi, openapi_json, router};
+pub use router::{openapi, openapi_json, router};
 pub use transport::layers::with_layers;

@@ -1,10 +1,8 @@
 //! The service's own routes: the playground and the embeds, `/health`, `/metrics`,
 //! `/openapi.json`.
 
-use crate::api::config::FrameAncestors;
-use crate::api::registry::{ANALYSES, AppState};
+use crate::api::analyses::ANALYSES;
 use crate::api::response::error::{ApiError, Problem};
-use crate::api::spec::names;
 use crate::api::transport::{observe, serve};
 use axum::Json;
 use axum::http::{HeaderValue, header};
@@ -12,6 +10,12 @@ use axum::response::{IntoResponse, Response};
 use serde::Serialize;
 use std::sync::Arc;
 use utoipa::ToSchema;
+
+/// The shared state of the routes.
+#[derive(Clone)]
+pub struct AppState {
+    pub(crate) openapi_json: Arc<String>,
+}
 
 /// Health of the service.
 #[derive(Serialize, ToSchema)]
@@ -48,20 +52,6 @@ pub(crate) async fn playground() -> Response {
         .into_response()
 }
 
-/// The Content-Security-Policy of the service's pages (the playground, `/docs`): everything
-/// from the service itself, inline scripts and styles (both pages have them), no other origin;
-/// framed only by the pages [`FrameAncestors`] allows.
-pub(crate) fn page_policy(frame_ancestors: &FrameAncestors) -> HeaderValue {
-    let policy = format!(
-        "default-src 'self'; img-src 'self' data:; style-src 'self' 'unsafe-inline'; \
-         script-src 'self' 'unsafe-inline'; connect-src 'self'; frame-ancestors {}",
-        frame_ancestors.sources()
-    );
-    HeaderValue::from_str(&policy).unwrap_or(HeaderValue::from_static(
-        "default-src 'self'; frame-ancestors 'self'",
-    ))
-}
-
 const PLAYGROUND: &str = include_str!("playground.html");
 
 const EMBED: &str = include_str!("embed.html");
@@ -75,7 +65,7 @@ const EMBED: &str = include_str!("embed.html");
     get,
     path = "/embed/{analysis}",
     tag = "service",
-    params(("analysis" = names::Analysis, Path, description = "The analysis, as in `/v1/<analysis>`.")),
+    params(("analysis" = crate::api::analyses::Analysis, Path, description = "The analysis, as in `/v1/<analysis>`.")),
     responses(
         (status = 200, description = "The embeddable page.", content_type = "text/html", body = String),
         (status = 404, description = "No such analysis.", content_type = "application/problem+json", body = Problem)

@@ -6,7 +6,8 @@
 use crate::api::analysis::{self, Analysis};
 use crate::api::ctx::Ctx;
 use crate::api::inputs::sweep::required_frequency;
-use crate::api::request::input::{JsonBody, Qty, Reader, schema_fields};
+use crate::api::request::body::JsonBody;
+use crate::api::request::input::{Qty, Reader, schema_fields};
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::api::spec::names::name_set;
 use crate::solver::harmonic::{

@@ -1,18 +1,18 @@
 //! `POST /v1/balancing-limit`: how well must the rotor be balanced?
 
-use crate::api::analyses::rotating_imbalance::require_mass;
 use crate::api::analysis::{self, Analysis};
 use crate::api::ctx::Ctx;
+use crate::api::inputs::grades::{grade_list, grade_name, parse_grade, text_of};
 use crate::api::inputs::sweep::{required_frequency, required_positive};
+use crate::api::inputs::system::require_mass;
 use crate::api::inputs::system::{
     Accept, Properties, SystemInput, natural_frequency_of, read_system_input, require_translational,
 };
-use crate::api::request::input::{JsonBody, Qty, Reader, present, schema_fields, show};
+use crate::api::request::body::JsonBody;
+use crate::api::request::input::{Qty, Reader, present, schema_fields, show};
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::solver::Param;
-use crate::solver::balancing::{
-    ISO_GRADES, api_tolerance, iso_permissible_unbalance, required_grade,
-};
+use crate::solver::balancing::{api_tolerance, iso_permissible_unbalance, required_grade};
 use crate::solver::harmonic::steady_state;
 use crate::units::Dimension;
 use crate::units::num;
@@ -99,7 +99,7 @@ pub struct UnbalanceCheck {
 #[derive(Debug, Serialize, ToSchema)]
 pub struct GradeCheck {
     /// The grade, e.g. `G6.3` (e·Ω ≤ 6.3 mm/s).
-    #[schema(example = "G6.3", value_type = crate::api::spec::names::Grade)]
+    #[schema(example = "G6.3", value_type = crate::api::inputs::grades::Grade)]
     pub grade: String,
     /// Its permissible residual unbalance U_per = G·m_r/Ω (1000·G·m/Ω g·mm with G in mm/s,
     /// m in kg, Ω in rad/s), checked.
@@ -138,7 +138,7 @@ pub struct BalancingLimitResponse {
     pub balance_quality_mm_s: Option<f64>,
     /// The coarsest ISO 21940-11 grade whose e·Ω does not exceed the allowed one (with
     /// `rotor_mass`); `null` when even G0.4 is too coarse.
-    #[schema(example = "G16", value_type = Option<crate::api::spec::names::Grade>)]
+    #[schema(example = "G16", value_type = Option<crate::api::inputs::grades::Grade>)]
     pub required_grade: Option<String>,
     /// The `balance_grade` asked for, checked; `null` when none was given.
     pub grade_check: Option<GradeCheck>,
@@ -332,32 +332,4 @@ impl Analysis for BalancingLimit {
             api_tolerance: rotor.map(|m| check(api_tolerance(m, 60.0 * hz))),
         })
     }
-}
-
-/// `"G6.3"`, `"g 6.3"`, `"6.3"` → 6.3, when it is a standard grade.
-pub(super) fn text_of(value: &Value) -> String {
-    match value {
-        Value::String(s) => s.clone(),
-        other => other.to_string(),
-    }
-}
-
-pub(super) fn parse_grade(text: &str) -> Option<f64> {
-    let t = text.trim();
-    let t = t.strip_prefix(['G', 'g']).unwrap_or(t).trim();
-    let g: f64 = t.parse().ok()?;
-    ISO_GRADES.iter().copied().find(|s| *s == g)
-}
-
-/// The name of an ISO grade: `G6.3`.
-pub fn grade_name(g: f64) -> String {
-    format!("G{g}")
-}
-
-pub(super) fn grade_list() -> String {
-    ISO_GRADES
-        .iter()
-        .map(|g| grade_name(*g))
-        .collect::<Vec<_>>()
-        .join(", ")
 }

@@ -8,7 +8,8 @@ use crate::api::inputs::sweep::{
 use crate::api::inputs::system::{
     Accept, Properties, SystemInput, natural_frequency_of, read_system_input, require_translational,
 };
-use crate::api::request::input::{JsonBody, Qty, Reader, schema_fields};
+use crate::api::request::body::JsonBody;
+use crate::api::request::input::{Qty, Reader, schema_fields};
 use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::api::response::plot::{Curves, Figure, Values, short, system_caption};

@@ -5,7 +5,8 @@ use crate::api::ctx::Ctx;
 use crate::api::inputs::system::{
     Accept, Properties, SystemInput, read_system, require_translational,
 };
-use crate::api::request::input::{JsonBody, Qty, Reader, pointer, present, schema_fields, show};
+use crate::api::request::body::JsonBody;
+use crate::api::request::input::{Qty, Reader, pointer, present, schema_fields, show};
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::solver::damping::{Measure, damping_ratio, measures};
 use crate::solver::{Damper, Sdof, Spring};

@@ -3,8 +3,10 @@
 use crate::api::analysis::{self, Analysis};
 use crate::api::ctx::Ctx;
 use crate::api::inputs::sweep::required_positive;
-use crate::api::request::input::{JsonBody, Qty, Reader, kind, pointer, present, schema_fields};
+use crate::api::request::body::JsonBody;
+use crate::api::request::input::{Qty, Reader, kind, pointer, present, schema_fields};
 use crate::api::response::error::{ApiError, ErrorResponses};
+use crate::api::spec::names::name_set;
 use crate::solver::equivalent::{
     Beam, beam_mass_fraction, beam_stiffness, compound_pendulum_stiffness, disc_inertia,
     helical_spring_stiffness, parallel, pendulum_frequency, pulley_stiffness, rod_stiffness,
@@ -17,6 +19,13 @@ use serde_json::{Map, Value};
 use std::f64::consts::TAU;
 use std::sync::LazyLock;
 use utoipa::ToSchema;
+
+name_set!(
+    /// The support of a beam whose mass is added.
+    Support,
+    "How the beam is supported (its share of the mass differs).",
+    crate::api::spec::names::strings(SUPPORTS)
+);
 
 /// Deepest nesting of `series`/`parallel`.
 pub const MAX_SPRING_DEPTH: usize = 8;
@@ -180,7 +189,7 @@ pub struct BeamMassInput {
     #[schema(value_type = Qty, inline)]
     pub mass: f64,
     /// `cantilever` (33/140 of it), `simply_supported` (17/35) or `fixed_fixed` (13/35).
-    #[schema(example = "cantilever", value_type = crate::api::spec::names::Support)]
+    #[schema(example = "cantilever", value_type = Support)]
     pub support: String,
 }
 

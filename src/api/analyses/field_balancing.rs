@@ -1,10 +1,11 @@
 //! `POST /v1/field-balancing`: a rotor balanced in place by the influence-coefficient method.
 
-use crate::api::analyses::balancing::{grade_list, grade_name, parse_grade, text_of};
 use crate::api::analysis::{self, Analysis};
 use crate::api::ctx::Ctx;
+use crate::api::inputs::grades::{grade_list, grade_name, parse_grade, text_of};
 use crate::api::inputs::sweep::required_frequency;
-use crate::api::request::input::{JsonBody, Qty, Reader, pointer, present, schema_fields, show};
+use crate::api::request::body::JsonBody;
+use crate::api::request::input::{Qty, Reader, pointer, present, schema_fields, show};
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::solver::balancing::field::{self, polar_lag, polar_mass};
 use crate::solver::balancing::iso_permissible_unbalance;
@@ -137,7 +138,7 @@ pub struct FieldBalancingRequest {
     #[schema(value_type = Option<Qty>, inline)]
     pub frequency: Option<f64>,
     /// An ISO 21940-11 grade to judge the unbalance found against (e.g. "G6.3").
-    #[schema(example = "G6.3", value_type = Option<crate::api::spec::names::Grade>)]
+    #[schema(example = "G6.3", value_type = Option<crate::api::inputs::grades::Grade>)]
     pub balance_grade: Option<f64>,
     /// The SI unit of the readings (`None`: bare numbers), found while reading.
     #[schema(ignore)]
@@ -217,7 +218,7 @@ pub struct Correction {
 #[derive(Debug, Serialize, ToSchema)]
 pub struct FieldGradeCheck {
     /// The grade.
-    #[schema(example = "G6.3", value_type = crate::api::spec::names::Grade)]
+    #[schema(example = "G6.3", value_type = crate::api::inputs::grades::Grade)]
     pub grade: String,
     /// U_per = G·m_r/Ω for the rotor, kg·m (for two planes, half in each, for a rotor
     /// symmetric about its centre of mass).

@@ -9,7 +9,8 @@ use crate::api::inputs::sweep::{
 use crate::api::inputs::system::{
     Accept, Properties, SystemInput, load_dimensions, natural_frequency_of, read_system_input,
 };
-use crate::api::request::input::{JsonBody, Qty, Reader, present, schema_fields};
+use crate::api::request::body::JsonBody;
+use crate::api::request::input::{Qty, Reader, present, schema_fields};
 use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::api::response::plot::Figure;

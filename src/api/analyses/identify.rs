@@ -1,9 +1,10 @@
 //! `POST /v1/identify`: natural frequency and damping from a measured record (JSON or CSV).
 
 use crate::api::analysis::{self, Analysis};
+use crate::api::request::body::JsonBody;
 use crate::api::request::csv_input::{self, CsvTable};
 use crate::api::request::input::{
-    JsonBody, Qty, Reader, pointer, present, read_columns, schema_fields, show,
+    Qty, Reader, pointer, present, read_columns, schema_fields, show,
 };
 use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::{ApiError, ErrorResponses};
@@ -387,7 +388,7 @@ impl Analysis for Identify {
         ("/method", "method"),
     ];
     const TABLES: bool = true;
-    const MIN_BODY_BYTES: usize = crate::api::analyses::transient::TRANSIENT_MAX_BODY_BYTES;
+    const MIN_BODY_BYTES: usize = crate::api::config::TABLE_MAX_BODY_BYTES;
     const FROM_CSV: Option<csv_input::FromCsv> = Some(from_csv);
     type Request = IdentifyRequest;
 

@@ -6,7 +6,8 @@ use crate::api::inputs::sweep::{DEFAULT_SWEEP_POINTS, required_positive};
 use crate::api::inputs::system::{
     Accept, Properties, SystemInput, read_system_input, require_translational,
 };
-use crate::api::request::input::{JsonBody, Qty, Reader, pointer, present, schema_fields};
+use crate::api::request::body::JsonBody;
+use crate::api::request::input::{Qty, Reader, pointer, present, schema_fields};
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::solver::harmonic::sweep_points;
 use crate::solver::{Damper, Sdof, Spring};

@@ -1,5 +1,8 @@
-//! One file per analysis: its request and answer types, documented, and its `impl Analysis`.
-//! Only the registry imports them; none imports another.
+//! The registry: every analysis once (`analyses![]` below), one file each. From this one
+//! list come each analysis's POST and GET routes with their documentation and body limit, its
+//! batch dispatch, [`ANALYSES`] and the spec's enum of them. Only this module imports the
+//! analysis modules, and none of them imports another: what several read is in
+//! [`crate::api::inputs`].
 
 pub mod amplitude;
 pub mod balancing;
@@ -17,3 +20,145 @@ pub mod severity;
 pub mod shock;
 pub mod stability;
 pub mod transient;
+
+use crate::api::analysis;
+use crate::api::config::{Config, DEFAULT_MAX_BODY_BYTES};
+use crate::api::ctx::Ctx;
+use crate::api::request::csv_input;
+use crate::api::response::error::ApiError;
+use crate::api::spec::names::name_set;
+use axum::extract::{DefaultBodyLimit, Request};
+use axum::middleware::{self, Next};
+use axum::response::Response;
+use utoipa_axum::router::OpenApiRouter;
+use utoipa_axum::routes;
+
+name_set!(
+    /// An analysis, as its route names it.
+    Analysis,
+    "An analysis, as in its route `/v1/<analysis>`.",
+    crate::api::spec::names::strings(ANALYSES)
+);
+
+/// Every analysis, once: its type (see [`analysis::Analysis`]) and its documented POST
+/// handler. This one list makes its POST and GET routes, its body limit, its batch dispatch
+/// and [`ANALYSES`].
+macro_rules! analyses {
+    ($($module:ident :: $ty:ident => $handler:ident),* $(,)?) => {
+        /// The analyses, as their routes `/v1/<analysis>` and batch items name them.
+        pub const ANALYSES: [&str; [$(stringify!($ty)),*].len()] =
+            [$(<$module::$ty as analysis::Analysis>::NAME),*];
+
+        /// The analyses' routes, POST documented and GET beside it.
+        pub fn analysis_routes<S: Clone + Send + Sync + 'static>(
+            router: OpenApiRouter<S>,
+            config: &Config,
+        ) -> OpenApiRouter<S> {
+            router $(.merge(registered::<$module::$ty, S>(routes!($module::$handler), config)))*
+        }
+
+        /// Each analysis's [`analysis::Analysis::PLOT_DEFAULTS`], by name.
+        pub fn plot_defaults() -> Vec<(&'static str, &'static [(&'static str, &'static str)])> {
+            vec![$((
+                <$module::$ty as analysis::Analysis>::NAME,
+                <$module::$ty as analysis::Analysis>::PLOT_DEFAULTS,
+            )),*]
+        }
+
+        /// Each analysis's [`analysis::Analysis::SUMMARY`], by name.
+        pub fn summaries() -> Vec<(&'static str, &'static [(&'static str, &'static str)])> {
+            vec![$((
+                <$module::$ty as analysis::Analysis>::NAME,
+                <$module::$ty as analysis::Analysis>::SUMMARY,
+            )),*]
+        }
+
+        /// The analyses whose tables need a larger body than the service's default limit, with
+        /// the limit each takes (`max(MAX_BODY_BYTES, its own)`): for `--help` and the README,
+        /// which a test holds to this list.
+        pub fn large_body_routes() -> Vec<(&'static str, usize)> {
+            [$((
+                <$module::$ty as analysis::Analysis>::NAME,
+                <$module::$ty as analysis::Analysis>::MIN_BODY_BYTES,
+            )),*]
+            .into_iter()
+            .filter(|(_, bytes)| *bytes > DEFAULT_MAX_BODY_BYTES)
+            .collect()
+        }
+
+        /// The answer to a batch item naming `analysis`, or `None` when there is no such
+        /// analysis.
+        pub fn answer_item(
+            analysis: &str,
+            body: serde_json::Value,
+            ctx: Ctx,
+        ) -> Option<futures_util::future::BoxFuture<'static, Result<Response, ApiError>>> {
+            $(
+                if analysis == <$module::$ty as analysis::Analysis>::NAME {
+                    return Some(Box::pin(analysis::answer::<$module::$ty>(body, ctx)));
+                }
+            )*
+            None
+        }
+    };
+}
+
+analyses![
+    free_response::FreeResponse => free_response,
+    forced_response::ForcedResponse => forced_response,
+    base_excitation::BaseExcitation => base_excitation,
+    rotating_imbalance::RotatingImbalance => rotating_imbalance,
+    balancing::BalancingLimit => balancing_limit,
+    damping::DampingConversions => damping_conversions,
+    transient::TransientAnalysis => transient_response,
+    impact::Impact => impact,
+    equivalent::EquivalentSystem => equivalent_system,
+    stability::Stability => stability,
+    stability::RootLocus => root_locus,
+    amplitude::AmplitudeConversions => amplitude_conversions,
+    shock::ShockResponseSpectrum => shock_response_spectrum,
+    random_vibration::RandomVibration => random_vibration,
+    severity::VibrationSeverity => vibration_severity,
+    field_balancing::FieldBalancing => field_balancing,
+    identify::Identify => identify,
+];
+
+/// An analysis's routes: its documented POST and its GET, with its body limit (the
+/// service's, or the larger one the analysis needs, as a transient's tables do).
+fn registered<A: analysis::Analysis, S: Clone + Send + Sync + 'static>(
+    post: utoipa_axum::router::UtoipaMethodRouter<S>,
+    config: &Config,
+) -> OpenApiRouter<S> {
+    let limit = config.max_body_bytes.max(A::MIN_BODY_BYTES);
+    let path = format!("/v1/{}", A::NAME);
+    // GET first: a 405's `Allow` lists the methods in the order they were added.
+    OpenApiRouter::new()
+        .route(&path, axum::routing::get(analysis::get::<A>))
+        .routes(post)
+        .layer(DefaultBodyLimit::max(limit))
+        .layer(middleware::from_fn(move |mut req: Request, next: Next| {
+            req.extensions_mut()
+                .insert(crate::api::request::body::BodyLimit(limit));
+            if let Some(from_csv) = A::FROM_CSV {
+                req.extensions_mut().insert(csv_input::CsvRoute(from_csv));
+            }
+            next.run(req)
+        }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use utoipa::PartialSchema;
+
+    #[test]
+    fn the_analysis_and_excitation_sets_list_what_the_code_uses() {
+        let enum_of = |s: utoipa::openapi::RefOr<utoipa::openapi::schema::Schema>| {
+            serde_json::to_value(s).unwrap_or_default()["enum"]
+                .as_array()
+                .map_or(0, Vec::len)
+        };
+        assert_eq!(enum_of(Analysis::schema()), ANALYSES.len());
+        assert_eq!(enum_of(transient::ExcitationType::schema()), 11);
+    }
+}

@@ -1,11 +1,12 @@
 //! `POST /v1/random-vibration`: the rms response of a base-driven system to a PSD.
 
-use crate::api::analyses::shock::{SpectrumFrequencies, read_frequencies};
 use crate::api::analysis::{self, Analysis};
+use crate::api::inputs::frequencies::{SpectrumFrequencies, read_frequencies};
 use crate::api::inputs::system::{
     Accept, SystemInput, natural_frequency_of, read_system_input, require_translational,
 };
-use crate::api::request::input::{JsonBody, Qty, Reader, present, schema_fields};
+use crate::api::request::body::JsonBody;
+use crate::api::request::input::{Qty, Reader, present, schema_fields};
 use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::api::response::plot::{Figure, Line, Panel, Values, short, system_caption};

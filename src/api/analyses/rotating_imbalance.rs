@@ -5,10 +5,12 @@ use crate::api::ctx::Ctx;
 use crate::api::inputs::sweep::{
     Spacing, Sweep, SweepInput, SweepPlot, read_sweep, required_frequency, required_positive,
 };
+use crate::api::inputs::system::require_mass;
 use crate::api::inputs::system::{
     Accept, Properties, SystemInput, natural_frequency_of, read_system_input, require_translational,
 };
-use crate::api::request::input::{JsonBody, Qty, Reader, present, schema_fields};
+use crate::api::request::body::JsonBody;
+use crate::api::request::input::{Qty, Reader, present, schema_fields};
 use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::api::response::plot::{Curves, Figure, Values, short, system_caption};
@@ -349,16 +351,6 @@ fn figure<'a>(
         format!("U/M = {} m", short(answer.high_speed_amplitude)),
     ));
     figure
-}
-
-/// The total mass is required where the analysis divides by it.
-pub fn require_mass(r: &mut Reader, sys: &Sdof) {
-    if sys.mass().is_none() {
-        r.error(
-            "/system/mass",
-            "required: the total mass M (rotor included)",
-        );
-    }
 }
 
 /// (U in kg·m, the unbalanced mass when given).

@@ -3,9 +3,8 @@
 use crate::api::analysis::{self, Analysis};
 use crate::api::ctx::Ctx;
 use crate::api::inputs::sweep::required_frequency;
-use crate::api::request::input::{
-    JsonBody, Qty, Reader, present, read_columns, schema_fields, show,
-};
+use crate::api::request::body::JsonBody;
+use crate::api::request::input::{Qty, Reader, present, read_columns, schema_fields, show};
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::api::spec::names::name_set;
 use crate::solver::severity::{self, Foundation, Group, Zone};
@@ -181,7 +180,7 @@ impl Analysis for VibrationSeverity {
         ("/meaning", "meaning"),
     ];
     const TABLES: bool = false;
-    const MIN_BODY_BYTES: usize = crate::api::analyses::transient::TRANSIENT_MAX_BODY_BYTES;
+    const MIN_BODY_BYTES: usize = crate::api::config::TABLE_MAX_BODY_BYTES;
     type Request = SeverityRequest;
 
     fn fields() -> &'static [String] {

@@ -6,7 +6,8 @@ use crate::api::inputs::sweep::DEFAULT_SWEEP_POINTS;
 use crate::api::inputs::system::{
     Accept, Properties, Root, SystemInput, read_system_input, require_translational,
 };
-use crate::api::request::input::{JsonBody, Qty, Reader, pointer, present, schema_fields, show};
+use crate::api::request::body::JsonBody;
+use crate::api::request::input::{Qty, Reader, pointer, present, schema_fields, show};
 use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::api::response::plot::{Figure, Line, Panel, Values, short};
@@ -20,6 +21,17 @@ use serde::Serialize;
 use serde_json::{Map, Value};
 use std::sync::LazyLock;
 use utoipa::ToSchema;
+
+/// The spec's enums of this module, named as the spec names them (beside the solver's own
+/// `Parameter`).
+mod spec_names {
+    crate::api::spec::names::name_set!(
+        /// What a root locus varies.
+        Parameter,
+        "The coefficient a root locus varies: m, c or k.",
+        crate::api::spec::names::strings(super::PARAMETERS)
+    );
+}
 
 /// The coefficients of m·s² + c·s + k = 0 as plain numbers, any sign (m = 0: first order).
 #[derive(ToSchema, Clone, Copy)]
@@ -205,7 +217,7 @@ pub const PARAMETERS: [&str; 3] = ["mass", "damping", "stiffness"];
 #[derive(ToSchema)]
 pub struct VaryInput {
     /// `mass`, `damping` or `stiffness` (m, c or k of the polynomial).
-    #[schema(example = "damping", value_type = crate::api::spec::names::Parameter)]
+    #[schema(example = "damping", value_type = spec_names::Parameter)]
     pub parameter: Parameter,
     /// First value: with a `system`, a quantity of the parameter's dimension ("10 N*s/m");
     /// with a `polynomial`, a number.
@@ -266,7 +278,7 @@ pub struct Breakaway {
 #[derive(Debug, Serialize, ToSchema)]
 pub struct RootLocusResponse {
     /// The varied parameter.
-    #[schema(example = "damping", value_type = crate::api::spec::names::Parameter)]
+    #[schema(example = "damping", value_type = spec_names::Parameter)]
     pub parameter: &'static str,
     /// Its values (SI).
     #[schema(example = json!([0.0, 10.0, 20.0]))]

@@ -1,16 +1,19 @@
 //! `POST /v1/transient-response`: the response to a force history, exact in every regime.
 
-use crate::api::analyses::free_response::PeakOutput;
-use crate::api::analyses::free_response::{InitialInput, SamplesInput};
 use crate::api::analysis::{self, Analysis};
+use crate::api::inputs::samples::{
+    INITIAL_FIELDS, InitialInput, PeakOutput, SamplesInput, read_samples, series_header,
+};
 use crate::api::inputs::system::{
     Accept, Properties, SystemInput, load_dimensions, read_initial, read_system_input,
 };
-use crate::api::request::input::{JsonBody, Qty, Reader, pointer, present, schema_fields, show};
+use crate::api::request::body::JsonBody;
+use crate::api::request::input::{Qty, Reader, pointer, present, schema_fields, show};
 use crate::api::response::body::json_response_sized;
 use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::api::response::plot::{Figure, short, system_caption, time_history};
+use crate::api::spec::names::name_set;
 use crate::api::{ctx::Ctx, ctx::Slot};
 use crate::solver::Sdof;
 use crate::solver::transient::{self, Loading, Named, Sample, Transient};
@@ -23,9 +26,12 @@ use std::f64::consts::TAU;
 use std::sync::LazyLock;
 use utoipa::ToSchema;
 
-/// Body limit of this route (a 100,000-pair table is about 2 MB of JSON), unless
-/// `MAX_BODY_BYTES` is larger.
-pub const TRANSIENT_MAX_BODY_BYTES: usize = 8 * 1024 * 1024;
+name_set!(
+    /// The excitation of a transient.
+    ExcitationType,
+    "The kind of excitation; each takes the fields the excitation's table names.",
+    crate::api::spec::names::strings(TYPES)
+);
 
 /// The excitation types, as `type` names them.
 pub const TYPES: [&str; 11] = [
@@ -61,7 +67,7 @@ pub const TYPES: [&str; 11] = [
 pub struct ExcitationInput {
     /// One of `step`, `ramp`, `ramp_hold`, `rectangular_pulse`, `half_sine_pulse`, `harmonic`,
     /// `base_acceleration`, `base_velocity`, `base_harmonic`, `base_table`, `table`.
-    #[schema(example = "half_sine_pulse", value_type = crate::api::spec::names::ExcitationType)]
+    #[schema(example = "half_sine_pulse", value_type = ExcitationType)]
     pub r#type: &'static str,
     /// Force level or amplitude F0, N; or "2 kN", "50 lbf" (a torque, N·m, for a torsional
     /// system).
@@ -126,14 +132,14 @@ pub struct TransientRequest {
     /// Initial state (default rest). For base motion, the state just before the base starts
     /// to move, relative to the base (then at rest, so also absolute); for base_velocity the
     /// relative velocity just after the snag is this velocity minus the base's.
-    #[schema(value_type = Option<crate::api::analyses::free_response::InitialInput>)]
-    pub initial: crate::api::analyses::free_response::InitialInput,
+    #[schema(value_type = Option<InitialInput>)]
+    pub initial: InitialInput,
     /// The excitation.
     pub excitation: ExcitationInput,
     /// Sampling (optional): default, the excitation's own length plus five damped periods
     /// (or five time constants), 1001 points; up to 1,000,000.
-    #[schema(value_type = Option<crate::api::analyses::free_response::SamplesInput>)]
-    pub samples: crate::api::analyses::free_response::SamplesInput,
+    #[schema(value_type = Option<SamplesInput>)]
+    pub samples: SamplesInput,
     /// The window (as given, or the default one) and the cost of the exact peak search in
     /// it, found while reading.
     #[schema(ignore)]
@@ -142,8 +148,6 @@ pub struct TransientRequest {
 
 static REQUEST_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<TransientRequest>);
 static EXCITATION_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<ExcitationInput>);
-static INITIAL_FIELDS: LazyLock<Vec<String>> =
-    LazyLock::new(schema_fields::<crate::api::analyses::free_response::InitialInput>);
 
 /// A largest force and when it occurs.
 #[derive(Debug, Serialize, ToSchema)]
@@ -294,7 +298,7 @@ impl Analysis for TransientAnalysis {
     const TABLES: bool = true;
     const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[("samples.points", "500")];
     // A 100,000-pair force table is about 2 MB of JSON.
-    const MIN_BODY_BYTES: usize = TRANSIENT_MAX_BODY_BYTES;
+    const MIN_BODY_BYTES: usize = crate::api::config::TABLE_MAX_BODY_BYTES;
     type Request = TransientRequest;
 
     fn fields() -> &'static [String] {
@@ -314,8 +318,7 @@ impl Analysis for TransientAnalysis {
         }
         let (x0, v0) = read_initial(r, map, &INITIAL_FIELDS, sys.as_ref());
         let excitation = read_excitation(r, map, sys.as_ref(), ctx.limits.max_table_pairs);
-        let (duration, points) =
-            crate::api::analyses::free_response::read_samples(r, map, ctx.limits.max_series_points);
+        let (duration, points) = read_samples(r, map, ctx.limits.max_series_points);
         let (sys, excitation) = (sys?, excitation?);
         if r.has_errors() {
             return None;
@@ -423,7 +426,7 @@ impl Analysis for TransientAnalysis {
 
     fn table(answer: TransientResponse) -> Option<Table> {
         // The free response's columns, and the load.
-        let mut header = crate::api::analyses::free_response::series_header(&answer.sys);
+        let mut header = series_header(&answer.sys);
         header.push(if answer.sys.is_torsional() {
             "torque_n_m"
         } else {

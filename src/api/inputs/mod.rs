@@ -1,4 +1,7 @@
-//! What several analyses read: the system object, sweeps and frequencies.
+//! What several analyses read: the system object, sweeps and frequencies, balance grades, the initial state and the samples of a series.
 
+pub mod frequencies;
+pub mod grades;
+pub mod samples;
 pub mod sweep;
 pub mod system;

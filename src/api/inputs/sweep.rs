@@ -8,6 +8,16 @@ use serde_json::{Map, Value};
 use std::sync::LazyLock;
 use utoipa::ToSchema;
 
+/// The spec's enum of spacings, named as the spec names it (beside the solver's `Spacing`).
+pub mod spec_names {
+    crate::api::spec::names::name_set!(
+        /// The spacing of a sweep.
+        Spacing,
+        "Values evenly spaced (`linear`) or with evenly spaced logarithms (`log`).",
+        crate::api::spec::names::strings(super::SPACINGS)
+    );
+}
+
 /// Frequencies when `sweep.points` is not given.
 pub const DEFAULT_SWEEP_POINTS: u64 = 200;
 
@@ -26,7 +36,7 @@ pub struct SweepInput {
     #[schema(example = 200, minimum = 2, maximum = 100_000, value_type = Option<u64>)]
     pub points: u64,
     /// `linear` (default) or `log` (evenly spaced logarithms).
-    #[schema(example = "log", value_type = Option<crate::api::spec::names::Spacing>)]
+    #[schema(example = "log", value_type = Option<spec_names::Spacing>)]
     pub spacing: Spacing,
 }
 

@@ -558,3 +558,12 @@ impl From<&Sdof> for Properties {
         }
     }
 }
+/// The total mass is required where the analysis divides by it.
+pub fn require_mass(r: &mut Reader, sys: &Sdof) {
+    if sys.mass().is_none() {
+        r.error(
+            "/system/mass",
+            "required: the total mass M (rotor included)",
+        );
+    }
+}

@@ -1,4 +1,5 @@
-//! Reading requests: the JSON body extractor and a field reader that collects every error.
+//! Reading requests: a field reader that collects every error (the body extractor is
+//! [`crate::api::request::body`]).
 //!
 //! Requests are read from a `serde_json::Value` rather than deserialized straight into
 //! structs, so that one request can report *all* its invalid fields (each with a JSON Pointer),
@@ -7,182 +8,11 @@
 //! known field names ([`schema_fields`]), so the docs and the unknown-field check cannot drift.
 
 use crate::api::response::error::{ApiError, FieldError};
-use crate::api::response::format::Format;
 use crate::units::{Dimension, Quantity, closest, num};
-use axum::body::Bytes;
-use axum::extract::{FromRequest, Request};
-use axum::http::header;
 use serde_json::{Map, Value};
 use utoipa::openapi::schema::{ObjectBuilder, Schema, Type};
 use utoipa::openapi::{RefOr, schema};
 use utoipa::{PartialSchema, ToSchema};
-
-/// The body of a JSON request, as a `Value`, with problem+json rejections, and the request's
-/// context (limits, heavy-work gate).
-pub struct JsonBody(pub Value, pub crate::api::ctx::Ctx);
-
-impl<S: Send + Sync> FromRequest<S> for JsonBody {
-    type Rejection = ApiError;
-
-    async fn from_request(req: Request, state: &S) -> Result<Self, Self::Rejection> {
-        let mut ctx = req
-            .extensions()
-            .get::<crate::api::ctx::Ctx>()
-            .cloned()
-            .ok_or_else(ApiError::internal)?;
-        (ctx.format, ctx.strict) = requested_format(&req)?;
-        let content_type = req
-            .headers()
-            .get(header::CONTENT_TYPE)
-            .map(|v| String::from_utf8_lossy(v.as_bytes()).into_owned());
-        // A route that takes a table takes it as CSV too (see `csv_input`).
-        let takes_csv = req
-            .extensions()
-            .get::<crate::api::request::csv_input::CsvRoute>()
-            .copied();
-        let csv = takes_csv.filter(|_| content_type.as_deref().is_some_and(is_csv));
-        let or_csv = if takes_csv.is_some() {
-            " (or text/csv, a table with a header row)"
-        } else {
-            ""
-        };
-        let query = req.uri().query().unwrap_or("").to_string();
-        if let Some(coding) = req
-            .headers()
-            .get(header::CONTENT_ENCODING)
-            .map(|v| String::from_utf8_lossy(v.as_bytes()).trim().to_string())
-            .filter(|c| !c.eq_ignore_ascii_case("identity"))
-        {
-            // RFC 9110 §15.5.16: a content coding the server does not decode is a 415.
-            return Err(ApiError::unsupported_media_type(format!(
-                "request bodies are read as sent, uncompressed; got Content-Encoding: {}: send \
-                 the body without it (answers are compressed on request, with Accept-Encoding)",
-                coding.chars().take(40).collect::<String>()
-            )));
-        }
-        match content_type.as_deref() {
-            Some(ct) if csv.is_some() => {
-                if let Some(charset) = charset(ct).filter(|c| !c.eq_ignore_ascii_case("utf-8")) {
-                    return Err(ApiError::unsupported_media_type(format!(
-                        "expected a CSV body in UTF-8, got charset={charset}; send UTF-8, with \
-                         no charset parameter or charset=utf-8"
-                    )));
-                }
-            }
-            Some(ct) if is_json(ct) => {
-                if let Some(charset) = charset(ct).filter(|c| !c.eq_ignore_ascii_case("utf-8")) {
-                    return Err(ApiError::unsupported_media_type(format!(
-                        "expected JSON in UTF-8 (RFC 8259), got charset={charset}; send UTF-8, \
-                         with no charset parameter or charset=utf-8"
-                    )));
-                }
-            }
-            Some(ct) => {
-                return Err(ApiError::unsupported_media_type(format!(
-                    "expected Content-Type: application/json{or_csv}, got {ct} (with curl: -H 'Content-Type: application/json')"
-                )));
-            }
-            None => {
-                return Err(ApiError::unsupported_media_type(format!(
-                    "expected Content-Type: application/json{or_csv}, got no Content-Type header"
-                )));
-            }
-        }
-        let limit = req
-            .extensions()
-            .get::<BodyLimit>()
-            .map_or(crate::api::config::DEFAULT_MAX_BODY_BYTES, |l| l.0);
-        // A declared length over the limit is refused before a byte is read (and before hyper
-        // would send `100 Continue`).
-        let declared = req
-            .headers()
-            .get(header::CONTENT_LENGTH)
-            .and_then(|v| v.to_str().ok())
-            .and_then(|v| v.trim().parse::<u64>().ok());
-        if declared.is_some_and(|n| n > limit as u64) {
-            return Err(ApiError::payload_too_large(limit));
-        }
-        let timeout = ctx.body_read_timeout;
-        let read = Bytes::from_request(req, state);
-        let bytes = match tokio::time::timeout(timeout, read).await {
-            Err(_) => return Err(ApiError::request_timeout(timeout.as_secs_f64())),
-            Ok(read) => read.map_err(|rejection| {
-                if rejection.status() == axum::http::StatusCode::PAYLOAD_TOO_LARGE {
-                    ApiError::payload_too_large(limit)
-                } else {
-                    ApiError::bad_request(format!("could not read the request body: {rejection}"))
-                }
-            })?,
-        };
-        if let Some(crate::api::request::csv_input::CsvRoute(from_csv)) = csv {
-            // The other fields from the query, as a GET gives them.
-            let (fields, _) =
-                crate::api::request::query::parse_query(&query).map_err(ApiError::validation)?;
-            let Value::Object(fields) = fields else {
-                return Err(ApiError::internal());
-            };
-            let max_rows = ctx.limits.max_table_pairs;
-            let value = if bytes.len() < LARGE_BODY_BYTES {
-                from_csv(&bytes, max_rows, fields)?
-            } else {
-                ctx.hold(ctx.acquire_heavy()?);
-                tokio::task::spawn_blocking(move || from_csv(&bytes, max_rows, fields))
-                    .await
-                    .map_err(|_| ApiError::internal())??
-            };
-            return Ok(JsonBody(value, ctx));
-        }
-        if bytes.len() < LARGE_BODY_BYTES || ctx.batch.is_some() {
-            return parse_json(&bytes).map(|v| JsonBody(v, ctx));
-        }
-        // A large body's parse tree takes about 20 times its size: parsed in a heavy slot, off
-        // the async workers, and the slot is kept for the computation.
-        let mut ctx = ctx;
-        ctx.hold(ctx.acquire_heavy()?);
-        let parsed = tokio::task::spawn_blocking(move || parse_json(&bytes))
-            .await
-            .map_err(|_| ApiError::internal())?;
-        parsed.map(|v| JsonBody(v, ctx))
-    }
-}
-
-/// Bodies from this size are parsed in a heavy slot on the blocking pool.
-pub const LARGE_BODY_BYTES: usize = 256 * 1024;
-
-/// The `charset` parameter of a media type, if any.
-fn charset(content_type: &str) -> Option<&str> {
-    content_type.split(';').skip(1).find_map(|p| {
-        let (name, value) = p.split_once('=')?;
-        name.trim()
-            .eq_ignore_ascii_case("charset")
-            .then(|| value.trim().trim_matches('"'))
-    })
-}
-
-/// The representation a request asks for, `format=json|csv|svg` in the query overriding
-/// `Accept`, and whether it insists on it (see [`Format::negotiate`]).
-pub fn requested_format(req: &Request) -> Result<(Format, bool), ApiError> {
-    let query = req.uri().query().unwrap_or("");
-    let named = form_urlencoded_pairs(query)
-        .find(|(key, _)| key == "format")
-        .map(|(_, value)| {
-            Format::from_name(&value).ok_or_else(|| {
-                ApiError::invalid_parameter(format!(
-                    "the query parameter format must be one of json, csv, svg, arrow; got \"{}\"",
-                    value.chars().take(40).collect::<String>()
-                ))
-            })
-        })
-        .transpose()?;
-    Ok(Format::negotiate(named, accept_header(req)))
-}
-
-/// The `Accept` header, if any (and readable).
-pub fn accept_header(req: &Request) -> Option<&str> {
-    req.headers()
-        .get(header::ACCEPT)
-        .and_then(|v| v.to_str().ok())
-}
 
 /// The `key=value` pairs of a query string, percent- and `+`-decoded (invalid UTF-8 replaced).
 pub fn form_urlencoded_pairs(query: &str) -> impl Iterator<Item = (String, String)> + '_ {
@@ -218,29 +48,6 @@ fn percent_decode(text: &str) -> String {
         i += 1;
     }
     String::from_utf8_lossy(&out).into_owned()
-}
-
-/// The configured body limit, put in the request's extensions by the router, for messages.
-#[derive(Debug, Clone, Copy)]
-pub struct BodyLimit(pub usize);
-
-fn is_csv(content_type: &str) -> bool {
-    content_type.split(';').next().is_some_and(|essence| {
-        essence
-            .trim()
-            .eq_ignore_ascii_case(crate::api::request::csv_input::TEXT_CSV)
-    })
-}
-
-fn is_json(content_type: &str) -> bool {
-    let essence = content_type
-        .split(';')
-        .next()
-        .unwrap_or("")
-        .trim()
-        .to_ascii_lowercase();
-    essence == "application/json"
-        || (essence.starts_with("application/") && essence.ends_with("+json"))
 }
 
 /// Parses a body as JSON; a syntax error is a 400 with its line and column.
@@ -425,7 +232,7 @@ impl Reader {
     /// Records an error at `pointer` (and, for a query, the parameter that carried it).
     pub fn error(&mut self, pointer: impl Into<String>, detail: impl Into<String>) {
         let pointer = pointer.into();
-        let parameter = Some(crate::api::request::query::parameter_of(&pointer))
+        let parameter = Some(crate::api::response::error::parameter_of(&pointer))
             .filter(|p| self.query && !p.is_empty());
         self.errors.push(FieldError {
             pointer,
@@ -445,7 +252,7 @@ impl Reader {
             Value::String(text) if self.query => Some(std::borrow::Cow::Owned(
                 text.split(',')
                     .filter(|t| !t.trim().is_empty())
-                    .map(crate::api::request::query::scalar_or_text)
+                    .map(scalar_or_text)
                     .collect(),
             )),
             _ => None,
@@ -956,4 +763,66 @@ pub fn read_columns(
         return None;
     }
     Some((xs, values))
+}
+/// One item of a comma-separated list, as JSON would have it (text when it is no JSON).
+pub fn scalar_or_text(text: &str) -> Value {
+    scalar(text).unwrap_or_else(|_| Value::String(text.to_string()))
+}
+
+/// A query value as JSON would have it.
+pub(crate) fn scalar(text: &str) -> Result<Value, String> {
+    let trimmed = text.trim();
+    match trimmed {
+        "true" => return Ok(Value::Bool(true)),
+        "false" => return Ok(Value::Bool(false)),
+        // No `null`: a parameter is left out to be absent, and `null` is no number.
+        _ => {}
+    }
+    if trimmed.starts_with('[') || trimmed.starts_with('{') {
+        return parse_json(trimmed.as_bytes())
+            .map_err(|e| format!("is not valid JSON: {}", e.problem().detail));
+    }
+    // Only what JSON would read as a number (so `1e5` is, `0x10`, `.5` and `inf` are not).
+    if is_json_number(trimmed)
+        && let Ok(n @ Value::Number(_)) = serde_json::from_str::<Value>(trimmed)
+    {
+        return Ok(n);
+    }
+    Ok(Value::String(text.to_string()))
+}
+
+/// The JSON number grammar: `-?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][+-]?[0-9]+)?`.
+pub(crate) fn is_json_number(text: &str) -> bool {
+    let b = text.as_bytes();
+    let mut i = usize::from(b.first() == Some(&b'-'));
+    let digits = |i: &mut usize| {
+        let start = *i;
+        while b.get(*i).is_some_and(u8::is_ascii_digit) {
+            *i += 1;
+        }
+        *i > start
+    };
+    match b.get(i) {
+        Some(b'0') => i += 1,
+        Some(b'1'..=b'9') => {
+            digits(&mut i);
+        }
+        _ => return false,
+    }
+    if b.get(i) == Some(&b'.') {
+        i += 1;
+        if !digits(&mut i) {
+            return false;
+        }
+    }
+    if matches!(b.get(i), Some(b'e' | b'E')) {
+        i += 1;
+        if matches!(b.get(i), Some(b'+' | b'-')) {
+            i += 1;
+        }
+        if !digits(&mut i) {
+            return false;
+        }
+    }
+    i == b.len()
 }

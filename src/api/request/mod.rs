@@ -1,6 +1,7 @@
 //! Reading a request: the reader (every error collected with its JSON pointer), the body
 //! extractor, GET queries and CSV bodies.
 
+pub mod body;
 pub mod csv_input;
 pub mod input;
 pub mod query;

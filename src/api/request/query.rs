@@ -16,6 +16,7 @@
 //! `If-None-Match` is answered 304 without computing anything.
 
 use crate::api::request::input::form_urlencoded_pairs;
+use crate::api::request::input::scalar;
 use crate::api::response::error::{ApiError, FieldError, PROBLEM_JSON};
 use crate::api::response::format::Format;
 use axum::http::{HeaderValue, StatusCode, header};
@@ -162,16 +163,6 @@ fn etag(path: &str, query: &str, format: Format) -> String {
     format!("W/\"{hash:016x}\"")
 }
 
-/// `/system/mass` → `system.mass` (RFC 6901 escapes undone).
-pub fn parameter_of(pointer: &str) -> String {
-    pointer
-        .split('/')
-        .skip(1)
-        .map(|s| s.replace("~1", "/").replace("~0", "~"))
-        .collect::<Vec<_>>()
-        .join(".")
-}
-
 /// A query parameter's place in the tree being built.
 enum Node {
     Leaf(String, Value),
@@ -260,69 +251,6 @@ pub fn parse_query(query: &str) -> Result<(Value, Option<Format>), Vec<FieldErro
     } else {
         Err(errors)
     }
-}
-
-/// One item of a comma-separated list, as JSON would have it (text when it is no JSON).
-pub fn scalar_or_text(text: &str) -> Value {
-    scalar(text).unwrap_or_else(|_| Value::String(text.to_string()))
-}
-
-/// A query value as JSON would have it.
-fn scalar(text: &str) -> Result<Value, String> {
-    let trimmed = text.trim();
-    match trimmed {
-        "true" => return Ok(Value::Bool(true)),
-        "false" => return Ok(Value::Bool(false)),
-        // No `null`: a parameter is left out to be absent, and `null` is no number.
-        _ => {}
-    }
-    if trimmed.starts_with('[') || trimmed.starts_with('{') {
-        return crate::api::request::input::parse_json(trimmed.as_bytes())
-            .map_err(|e| format!("is not valid JSON: {}", e.problem().detail));
-    }
-    // Only what JSON would read as a number (so `1e5` is, `0x10`, `.5` and `inf` are not).
-    if is_json_number(trimmed)
-        && let Ok(n @ Value::Number(_)) = serde_json::from_str::<Value>(trimmed)
-    {
-        return Ok(n);
-    }
-    Ok(Value::String(text.to_string()))
-}
-
-/// The JSON number grammar: `-?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][+-]?[0-9]+)?`.
-fn is_json_number(text: &str) -> bool {
-    let b = text.as_bytes();
-    let mut i = usize::from(b.first() == Some(&b'-'));
-    let digits = |i: &mut usize| {
-        let start = *i;
-        while b.get(*i).is_some_and(u8::is_ascii_digit) {
-            *i += 1;
-        }
-        *i > start
-    };
-    match b.get(i) {
-        Some(b'0') => i += 1,
-        Some(b'1'..=b'9') => {
-            digits(&mut i);
-        }
-        _ => return false,
-    }
-    if b.get(i) == Some(&b'.') {
-        i += 1;
-        if !digits(&mut i) {
-            return false;
-        }
-    }
-    if matches!(b.get(i), Some(b'e' | b'E')) {
-        i += 1;
-        if matches!(b.get(i), Some(b'+' | b'-')) {
-            i += 1;
-        }
-        if !digits(&mut i) {
-            return false;
-        }
-    }
-    i == b.len()
 }
 
 fn insert(
@@ -592,6 +520,8 @@ fn resolve<'a>(schemas: &'a Value, schema: &'a Value) -> &'a Value {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::api::request::input::{is_json_number, scalar_or_text};
+    use crate::api::response::error::parameter_of;
     use serde_json::json;
 
     #[test]

@@ -363,7 +363,7 @@ impl ApiError {
     pub fn with_parameters(mut self) -> Self {
         for e in self.problem.errors.iter_mut().flatten() {
             if e.parameter.is_none() {
-                let dotted = crate::api::request::query::parameter_of(&e.pointer);
+                let dotted = parameter_of(&e.pointer);
                 e.parameter = Some(dotted).filter(|p| !p.is_empty());
             }
         }
@@ -610,6 +610,16 @@ impl utoipa::IntoResponses for ErrorResponses {
             })
             .collect()
     }
+}
+
+/// `/system/mass` → `system.mass` (RFC 6901 escapes undone).
+pub fn parameter_of(pointer: &str) -> String {
+    pointer
+        .split('/')
+        .skip(1)
+        .map(|s| s.replace("~1", "/").replace("~0", "~"))
+        .collect::<Vec<_>>()
+        .join(".")
 }
 
 #[cfg(test)]

@@ -22,6 +22,9 @@ pub enum Format {
     Arrow,
 }
 
+/// The media type of SVG answers.
+pub const IMAGE_SVG: &str = "image/svg+xml";
+
 /// The media type of Arrow IPC stream answers.
 pub const ARROW_STREAM: &str = "application/vnd.apache.arrow.stream";
 
@@ -45,7 +48,7 @@ impl Format {
         match self {
             Format::Json => "application/json",
             Format::Csv => "text/csv",
-            Format::Svg => crate::api::response::plot::IMAGE_SVG,
+            Format::Svg => IMAGE_SVG,
             Format::Arrow => ARROW_STREAM,
         }
     }

@@ -14,8 +14,7 @@ use axum::response::{IntoResponse, Response};
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::prelude::*;
 
-/// The media type of SVG answers.
-pub const IMAGE_SVG: &str = "image/svg+xml";
+pub use crate::api::response::format::IMAGE_SVG;
 
 /// A series longer than twice this is reduced to the extremes of this many buckets.
 pub const BUCKETS: usize = 1500;

@@ -11,7 +11,7 @@
 
 pub(crate) mod names;
 
-use crate::api::registry::ANALYSES;
+use crate::api::analyses::ANALYSES;
 use crate::api::response::format::Format;
 use serde_json::{Map, Value, json};
 
@@ -370,7 +370,7 @@ mod tests {
 
     #[test]
     fn every_answer_field_is_required_and_the_batch_is_a_union() {
-        let doc = crate::api::registry::openapi();
+        let doc = crate::api::router::openapi();
         let props = &doc["components"]["schemas"]["Properties"];
         let required = props["required"].as_array().expect("required").len();
         assert_eq!(

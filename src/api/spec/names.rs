@@ -76,45 +76,6 @@ name_set!(
     "The coordinate x: `absolute`, or `relative_to_base` for base motion.",
     strings(["absolute", "relative_to_base"])
 );
-name_set!(
-    /// What a root locus varies.
-    Parameter,
-    "The coefficient a root locus varies: m, c or k.",
-    strings(crate::api::analyses::stability::PARAMETERS)
-);
-name_set!(
-    /// The spacing of a sweep.
-    Spacing,
-    "Values evenly spaced (`linear`) or with evenly spaced logarithms (`log`).",
-    strings(crate::api::inputs::sweep::SPACINGS)
-);
-name_set!(
-    /// The excitation of a transient.
-    ExcitationType,
-    "The kind of excitation; each takes the fields the excitation's table names.",
-    strings(crate::api::analyses::transient::TYPES)
-);
-name_set!(
-    /// An analysis, as its route names it.
-    Analysis,
-    "An analysis, as in its route `/v1/<analysis>`.",
-    strings(crate::api::registry::ANALYSES)
-);
-name_set!(
-    /// The support of a beam whose mass is added.
-    Support,
-    "How the beam is supported (its share of the mass differs).",
-    strings(crate::api::analyses::equivalent::SUPPORTS)
-);
-name_set!(
-    /// An ISO 21940-11 balance grade.
-    Grade,
-    "An ISO 21940-11 balance quality grade, G = e·Ω in mm/s.",
-    solver::balancing::ISO_GRADES
-        .iter()
-        .map(|g| crate::api::analyses::balancing::grade_name(*g))
-        .collect()
-);
 
 #[cfg(test)]
 mod tests {
@@ -131,12 +92,5 @@ mod tests {
         assert_eq!(values::<Regime>().len(), 5);
         assert_eq!(values::<Stability>().len(), 3);
         assert_eq!(values::<Motion>().len(), 7);
-        assert_eq!(
-            values::<Analysis>().len(),
-            crate::api::registry::ANALYSES.len()
-        );
-        assert_eq!(values::<ExcitationType>().len(), 11);
-        assert_eq!(values::<Grade>()[3], "G6.3");
-        assert_eq!(values::<Grade>()[0], "G0.4");
     }
 }

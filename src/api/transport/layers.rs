@@ -2,9 +2,8 @@
 //! compression, the problem mapping, the edge checks, the time limit, panics, the context.
 
 use crate::api::config::Config;
+use crate::api::config::page_policy;
 use crate::api::ctx::Ctx;
-use crate::api::pages::page_policy;
-use crate::api::request::input;
 use crate::api::response::error;
 use crate::api::response::error::ApiError;
 use crate::api::transport::observe;
@@ -35,7 +34,8 @@ pub fn with_layers(app: Router, config: &Config) -> Router {
     let app = app
         .layer(DefaultBodyLimit::max(limit))
         .layer(middleware::from_fn(move |mut req: Request, next: Next| {
-            req.extensions_mut().insert(input::BodyLimit(limit));
+            req.extensions_mut()
+                .insert(crate::api::request::body::BodyLimit(limit));
             req.extensions_mut().insert(ctx.clone());
             next.run(req)
         }))

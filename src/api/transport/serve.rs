@@ -49,37 +49,7 @@ use tokio::net::{TcpListener, TcpStream};
 use tokio::sync::{Notify, watch};
 use tower::ServiceExt;
 
-/// Connection limits and timeouts (see the module's documentation).
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct ConnLimits {
-    /// Time to receive a request's headers (`HEADER_READ_TIMEOUT_SECS`, default 10 s).
-    pub header_read_timeout: Duration,
-    /// Time an idle connection is kept for the next request (`KEEP_ALIVE_TIMEOUT_SECS`,
-    /// default 75 s).
-    pub keep_alive_timeout: Duration,
-    /// Time a client may take none of a pending answer (`WRITE_TIMEOUT_SECS`, default 10 s).
-    pub write_timeout: Duration,
-    /// Time to receive a request's whole body (`BODY_READ_TIMEOUT_SECS`, default 20 s); past
-    /// it, 408.
-    pub body_read_timeout: Duration,
-    /// Connections open at once (`MAX_CONNECTIONS`, default 4096).
-    pub max_connections: usize,
-    /// Time given to in-flight requests on shutdown (`DRAIN_TIMEOUT_SECS`, default 30 s).
-    pub drain_timeout: Duration,
-}
-
-impl Default for ConnLimits {
-    fn default() -> Self {
-        ConnLimits {
-            header_read_timeout: Duration::from_secs(10),
-            keep_alive_timeout: Duration::from_secs(75),
-            write_timeout: Duration::from_secs(10),
-            body_read_timeout: Duration::from_secs(20),
-            max_connections: 4096,
-            drain_timeout: Duration::from_secs(30),
-        }
-    }
-}
+pub use crate::api::config::ConnLimits;
 
 /// Why the server closed a connection itself, for the metrics.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

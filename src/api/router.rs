@@ -1,21 +1,18 @@
-//! The registry: every analysis once (`analyses![]`), their routes with their documentation,
-//! the spec built from them, and the router. The only importer of `analyses/`.
+//! The router: the analyses' routes from the registry ([`crate::api::analyses`]), the
+//! service's own routes, the spec built from them, and the layers around them.
 
-use crate::api::analyses::*;
-use crate::api::config::{Config, DEFAULT_MAX_BODY_BYTES};
-use crate::api::ctx::Ctx;
+use crate::api::analyses::{analysis_routes, plot_defaults, summaries};
+use crate::api::config::Config;
+use crate::api::pages::AppState;
 use crate::api::pages::{
     __path_embed, __path_health, __path_metrics_text, __path_openapi_document, __path_playground,
     embed, health, metrics_text, openapi_document, playground,
 };
-use crate::api::request::{csv_input, input, query};
-use crate::api::response::error::{ApiError, FieldError, Problem};
+use crate::api::request::{input, query};
+use crate::api::response::error::{FieldError, Problem};
 use crate::api::transport::layers::{not_found, with_layers};
-use crate::api::{analysis, batch, spec};
+use crate::api::{batch, spec};
 use axum::Router;
-use axum::extract::{DefaultBodyLimit, Request};
-use axum::middleware::{self, Next};
-use axum::response::Response;
 use std::sync::Arc;
 use utoipa::OpenApi;
 use utoipa::openapi::OpenApi as OpenApiDoc;
@@ -66,117 +63,6 @@ flattened with dots (`?system.mass=10&system.stiffness=1000&force.amplitude=10`)
     )
 )]
 struct ApiDoc;
-
-/// The shared state of the routes.
-#[derive(Clone)]
-pub struct AppState {
-    pub(crate) openapi_json: Arc<String>,
-}
-
-/// Every analysis, once: its type (see [`analysis::Analysis`]) and its documented POST
-/// handler. This one list makes its POST and GET routes, its body limit, its batch dispatch
-/// and [`ANALYSES`].
-macro_rules! analyses {
-    ($($module:ident :: $ty:ident => $handler:ident),* $(,)?) => {
-        /// The analyses, as their routes `/v1/<analysis>` and batch items name them.
-        pub const ANALYSES: [&str; [$(stringify!($ty)),*].len()] =
-            [$(<$module::$ty as analysis::Analysis>::NAME),*];
-
-        /// The analyses' routes, POST documented and GET beside it.
-        fn analysis_routes(
-            router: OpenApiRouter<AppState>,
-            config: &Config,
-        ) -> OpenApiRouter<AppState> {
-            router $(.merge(registered::<$module::$ty>(routes!($module::$handler), config)))*
-        }
-
-                /// Each analysis's [`analysis::Analysis::PLOT_DEFAULTS`], by name.
-        fn plot_defaults() -> Vec<(&'static str, &'static [(&'static str, &'static str)])> {
-            vec![$((
-                <$module::$ty as analysis::Analysis>::NAME,
-                <$module::$ty as analysis::Analysis>::PLOT_DEFAULTS,
-            )),*]
-        }
-
-        /// Each analysis's [`analysis::Analysis::SUMMARY`], by name.
-        fn summaries() -> Vec<(&'static str, &'static [(&'static str, &'static str)])> {
-            vec![$((
-                <$module::$ty as analysis::Analysis>::NAME,
-                <$module::$ty as analysis::Analysis>::SUMMARY,
-            )),*]
-        }
-
-        /// The analyses whose tables need a larger body than the service's default limit, with
-        /// the limit each takes (`max(MAX_BODY_BYTES, its own)`): for `--help` and the README,
-        /// which a test holds to this list.
-        pub fn large_body_routes() -> Vec<(&'static str, usize)> {
-            [$((
-                <$module::$ty as analysis::Analysis>::NAME,
-                <$module::$ty as analysis::Analysis>::MIN_BODY_BYTES,
-            )),*]
-            .into_iter()
-            .filter(|(_, bytes)| *bytes > DEFAULT_MAX_BODY_BYTES)
-            .collect()
-        }
-
-        /// The answer to a batch item naming `analysis`, or `None` when there is no such
-        /// analysis.
-        pub fn answer_item(
-            analysis: &str,
-            body: serde_json::Value,
-            ctx: Ctx,
-        ) -> Option<futures_util::future::BoxFuture<'static, Result<Response, ApiError>>> {
-            $(
-                if analysis == <$module::$ty as analysis::Analysis>::NAME {
-                    return Some(Box::pin(analysis::answer::<$module::$ty>(body, ctx)));
-                }
-            )*
-            None
-        }
-    };
-}
-
-analyses![
-    free_response::FreeResponse => free_response,
-    forced_response::ForcedResponse => forced_response,
-    base_excitation::BaseExcitation => base_excitation,
-    rotating_imbalance::RotatingImbalance => rotating_imbalance,
-    balancing::BalancingLimit => balancing_limit,
-    damping::DampingConversions => damping_conversions,
-    transient::TransientAnalysis => transient_response,
-    impact::Impact => impact,
-    equivalent::EquivalentSystem => equivalent_system,
-    stability::Stability => stability,
-    stability::RootLocus => root_locus,
-    amplitude::AmplitudeConversions => amplitude_conversions,
-    shock::ShockResponseSpectrum => shock_response_spectrum,
-    random_vibration::RandomVibration => random_vibration,
-    severity::VibrationSeverity => vibration_severity,
-    field_balancing::FieldBalancing => field_balancing,
-    identify::Identify => identify,
-];
-
-/// An analysis's routes: its documented POST and its GET, with its body limit (the
-/// service's, or the larger one the analysis needs, as a transient's tables do).
-fn registered<A: analysis::Analysis>(
-    post: utoipa_axum::router::UtoipaMethodRouter<AppState>,
-    config: &Config,
-) -> OpenApiRouter<AppState> {
-    let limit = config.max_body_bytes.max(A::MIN_BODY_BYTES);
-    let path = format!("/v1/{}", A::NAME);
-    // GET first: a 405's `Allow` lists the methods in the order they were added.
-    OpenApiRouter::new()
-        .route(&path, axum::routing::get(analysis::get::<A>))
-        .routes(post)
-        .layer(DefaultBodyLimit::max(limit))
-        .layer(middleware::from_fn(move |mut req: Request, next: Next| {
-            req.extensions_mut().insert(input::BodyLimit(limit));
-            if let Some(from_csv) = A::FROM_CSV {
-                req.extensions_mut().insert(csv_input::CsvRoute(from_csv));
-            }
-            next.run(req)
-        }))
-}
 
 /// The routes with their documentation, before state and layers.
 fn documented_routes(config: &Config) -> OpenApiRouter<AppState> {
