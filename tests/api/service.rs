@@ -423,3 +423,119 @@ async fn every_analysis_summary_points_into_its_answer() {
         }
     }
 }
+
+/// The modules of `src/` as paths (`api::request::input`), each with its file.
+fn modules() -> std::collections::BTreeMap<String, std::path::PathBuf> {
+    let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    rust_files(&src)
+        .into_iter()
+        .filter_map(|path| {
+            let rel = path.strip_prefix(&src).ok()?.with_extension("");
+            let mut parts: Vec<String> = rel
+                .components()
+                .map(|c| c.as_os_str().to_string_lossy().into_owned())
+                .collect();
+            if parts.last().is_some_and(|p| p == "mod") {
+                parts.pop();
+            }
+            let name = parts.join("::");
+            (name != "lib" && name != "main").then_some((name, path))
+        })
+        .collect()
+}
+
+/// The modules a module's code (not its comments or tests) names by `crate::` paths, braces
+/// included (`crate::api::{ctx::Ctx, config::Config}`).
+fn uses(
+    me: &str,
+    text: &str,
+    known: &std::collections::BTreeMap<String, std::path::PathBuf>,
+) -> std::collections::BTreeSet<String> {
+    let code: String = text
+        .split("#[cfg(test)]")
+        .next()
+        .unwrap_or("")
+        .lines()
+        .filter(|l| !l.trim_start().starts_with("//"))
+        .collect::<Vec<_>>()
+        .join("\n");
+    let ident = |c: char| c.is_alphanumeric() || c == '_' || c == ':';
+    let mut paths = Vec::new();
+    for (i, _) in code.match_indices("crate::") {
+        let rest = &code[i + "crate::".len()..];
+        let head: String = rest.chars().take_while(|c| ident(*c)).collect();
+        let after = &rest[head.len()..];
+        if head.ends_with("::") && after.starts_with('{') {
+            let inner = &after[1..after.find('}').unwrap_or(1)];
+            paths.extend(
+                inner
+                    .split(',')
+                    .map(|item| format!("{head}{}", item.trim())),
+            );
+        } else {
+            paths.push(head);
+        }
+    }
+    let mut out = std::collections::BTreeSet::new();
+    for path in paths {
+        let segments: Vec<&str> = path.split("::").filter(|s| !s.is_empty()).collect();
+        let module = (1..=segments.len())
+            .rev()
+            .map(|k| segments[..k].join("::"))
+            .find(|m| known.contains_key(m));
+        if let Some(m) = module
+            && m != me
+            && !me.starts_with(&format!("{m}::"))
+        {
+            out.insert(m);
+        }
+    }
+    out
+}
+
+/// The layout's rule, held: no import cycle among the modules of `src/`, and no analysis
+/// module named by any module but the registry (`api::analyses`), so none imports another.
+#[test]
+fn the_modules_import_one_way_and_analyses_only_through_the_registry() {
+    let known = modules();
+    let graph: std::collections::BTreeMap<String, std::collections::BTreeSet<String>> = known
+        .iter()
+        .map(|(m, path)| {
+            (
+                m.clone(),
+                uses(m, &std::fs::read_to_string(path).unwrap(), &known),
+            )
+        })
+        .collect();
+    for (m, deps) in &graph {
+        for d in deps {
+            if d.starts_with("api::analyses::") {
+                assert_eq!(m, "api::analyses", "{m} imports the analysis {d}");
+            }
+        }
+    }
+    // A depth-first walk: a module met again on the current path closes a cycle.
+    fn walk<'a>(
+        m: &'a str,
+        graph: &'a std::collections::BTreeMap<String, std::collections::BTreeSet<String>>,
+        path: &mut Vec<&'a str>,
+        done: &mut std::collections::BTreeSet<&'a str>,
+    ) {
+        if let Some(i) = path.iter().position(|p| *p == m) {
+            panic!("an import cycle: {} → {m}", path[i..].join(" → "));
+        }
+        if !done.insert(m) {
+            return;
+        }
+        path.push(m);
+        for d in &graph[m] {
+            walk(d, graph, path, done);
+        }
+        path.pop();
+    }
+    let mut done = std::collections::BTreeSet::new();
+    for m in graph.keys() {
+        walk(m, &graph, &mut Vec::new(), &mut done);
+    }
+    assert!(graph.len() > 60, "found {} modules", graph.len());
+}
