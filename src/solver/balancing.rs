@@ -151,6 +151,205 @@ pub mod field {
         x.max(1.0)
     }
 
+    /// Below this trial effect ratio the trial is refused: measurement noise alone moves a
+    /// reading that much.
+    pub const MIN_TRIAL_EFFECT: f64 = 0.02;
+
+    /// Below this the trial is answered with a warning that it was light.
+    pub const LIGHT_TRIAL_EFFECT: f64 = 0.3;
+
+    /// Above this condition number of the two-plane matrix the run is refused: a 1 % reading
+    /// error could move the corrections by 100 %.
+    pub const MAX_CONDITION: f64 = 100.0;
+
+    /// A correction more than this many times its trial mass is answered with a warning.
+    pub const LARGE_CORRECTION: f64 = 10.0;
+
+    /// The phasors of a balancing run: one plane, or two planes and two sensors.
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub enum Run {
+        /// One plane: the initial reading, the trial mass and the reading with it.
+        One {
+            /// R₀.
+            initial: C,
+            /// U_t.
+            trial: C,
+            /// R₁.
+            with_trial: C,
+        },
+        /// Two planes: the initial readings at the two sensors, the two trial masses, and
+        /// `with_trial[j][s]`, sensor s with trial j.
+        Two {
+            /// R₀ at sensors 1 and 2.
+            initial: [C; 2],
+            /// U_t in planes 1 and 2.
+            trials: [C; 2],
+            /// R₁ⱼₛ.
+            with_trial: [[C; 2]; 2],
+        },
+    }
+
+    /// The influence coefficients found: H, or the 2×2 matrix of them.
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub enum Influence {
+        /// One plane.
+        One(C),
+        /// Two planes (rows: sensors, columns: planes).
+        Two([[C; 2]; 2]),
+    }
+
+    /// What a run gives: its influence coefficients, the correction phasor of each plane, how
+    /// much the trial moved the readings, and (two planes) the matrix's condition.
+    #[derive(Debug, Clone, PartialEq)]
+    pub struct Balance {
+        /// H.
+        pub influence: Influence,
+        /// U_c of each plane, in order.
+        pub corrections: Vec<C>,
+        /// |R₁ − R₀|/|R₀|: of the weaker trial, at its more moved sensor (two planes).
+        pub trial_effect: f64,
+        /// The condition number of H (two planes).
+        pub condition: Option<f64>,
+    }
+
+    /// Why a run is refused: a decision about the measurement, not the arithmetic.
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub enum Refusal {
+        /// The trial (`Some(j)`: trial j + 1 of two) moved the readings by less than
+        /// [`MIN_TRIAL_EFFECT`]: noise alone could.
+        NoEffect {
+            /// The trial, for two planes.
+            trial: Option<usize>,
+            /// Its effect ratio.
+            effect: f64,
+        },
+        /// The two trials moved the sensors nearly alike: the condition number is over
+        /// [`MAX_CONDITION`] (or not a number).
+        IllConditioned {
+            /// The condition number.
+            condition: f64,
+        },
+    }
+
+    impl std::fmt::Display for Refusal {
+        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            match *self {
+                Refusal::NoEffect {
+                    trial: None,
+                    effect,
+                } => write!(
+                    f,
+                    "the trial moved the reading by {:.2} % of it, which measurement noise alone \
+                     can do: the influence coefficient cannot be told; use a heavier trial mass \
+                     (aim for 30 % or more)",
+                    100.0 * effect
+                ),
+                Refusal::NoEffect {
+                    trial: Some(j),
+                    effect,
+                } => write!(
+                    f,
+                    "trial {} moved the readings by at most {:.2} % of them, which measurement \
+                     noise alone can do: use a heavier trial mass in plane {}",
+                    j + 1,
+                    100.0 * effect,
+                    j + 1
+                ),
+                Refusal::IllConditioned { condition } => write!(
+                    f,
+                    "the influence matrix is ill-conditioned (condition number {}): the two \
+                     trials moved the sensors nearly alike, so the planes cannot be told apart \
+                     — move the planes apart, the sensors closer to them, or use heavier trials",
+                    crate::units::num(if condition.is_finite() {
+                        (condition * 1e3).round() / 1e3
+                    } else {
+                        condition
+                    })
+                ),
+            }
+        }
+    }
+
+    /// The influence coefficients and corrections of a run, or why its readings cannot give
+    /// them ([`Refusal`]): a trial whose effect ratio |R₁ − R₀|/|R₀| is under
+    /// [`MIN_TRIAL_EFFECT`], or a two-plane matrix whose condition number is over
+    /// [`MAX_CONDITION`].
+    pub fn balance(run: &Run) -> Result<Balance, Refusal> {
+        let effect = |w: C, i: C| (w - i).abs() / i.abs();
+        match *run {
+            Run::One {
+                initial,
+                trial,
+                with_trial,
+            } => {
+                let ratio = effect(with_trial, initial);
+                if ratio < MIN_TRIAL_EFFECT {
+                    return Err(Refusal::NoEffect {
+                        trial: None,
+                        effect: ratio,
+                    });
+                }
+                let (h, c) = one_plane(initial, trial, with_trial);
+                Ok(Balance {
+                    influence: Influence::One(h),
+                    corrections: vec![c],
+                    trial_effect: ratio,
+                    condition: None,
+                })
+            }
+            Run::Two {
+                initial,
+                trials,
+                with_trial,
+            } => {
+                let per_trial: [f64; 2] = [0, 1].map(|j| {
+                    effect(with_trial[j][0], initial[0]).max(effect(with_trial[j][1], initial[1]))
+                });
+                if let Some(j) = per_trial.iter().position(|e| *e < MIN_TRIAL_EFFECT) {
+                    return Err(Refusal::NoEffect {
+                        trial: Some(j),
+                        effect: per_trial[j],
+                    });
+                }
+                let (h, c, cond) = two_planes(initial, trials, with_trial);
+                if cond > MAX_CONDITION || cond.is_nan() {
+                    return Err(Refusal::IllConditioned { condition: cond });
+                }
+                Ok(Balance {
+                    influence: Influence::Two(h),
+                    corrections: c.to_vec(),
+                    trial_effect: per_trial[0].min(per_trial[1]),
+                    condition: Some(cond),
+                })
+            }
+        }
+    }
+
+    /// What to check before fitting the corrections: a light trial (effect under
+    /// [`LIGHT_TRIAL_EFFECT`]), a correction of more than [`LARGE_CORRECTION`] times its
+    /// trial mass. `masses` are (correction, its trial), kg, plane by plane.
+    pub fn warnings(balance: &Balance, masses: &[(f64, f64)]) -> Vec<String> {
+        let mut out = Vec::new();
+        if balance.trial_effect < LIGHT_TRIAL_EFFECT {
+            out.push(format!(
+                "the trial moved the readings by only {:.0} %: the influence coefficients are \
+                 uncertain; a heavier trial (30 % or more) gives a surer correction",
+                100.0 * balance.trial_effect
+            ));
+        }
+        for (p, (correction, trial)) in masses.iter().enumerate() {
+            if *correction > LARGE_CORRECTION * trial {
+                out.push(format!(
+                    "the correction in plane {} is {} times its trial mass: check the readings \
+                     (units, sensor, phase reference) before fitting it",
+                    p + 1,
+                    crate::units::num((correction / trial).round())
+                ));
+            }
+        }
+        out
+    }
+
     /// A correction mass at `angle_deg` split onto the two nearest of `n` equally spaced
     /// positions (k·360/n with rotation, n ≥ 3): m_a = M·sin(b − θ)/sin(Δ) at a and
     /// m_b = M·sin(θ − a)/sin(Δ) at b = a + Δ, which add up to the same phasor.
@@ -167,6 +366,47 @@ pub mod field {
     #[cfg(test)]
     mod tests {
         use super::*;
+
+        #[test]
+        fn a_run_is_refused_or_warned_about_as_its_measurement_deserves() {
+            let r0 = reading(50.0, 30.0);
+            // A trial that moves the reading by 1 %: noise could.
+            let weak = Run::One {
+                initial: r0,
+                trial: mass(0.01, 0.0),
+                with_trial: r0 * C::new(1.01, 0.0),
+            };
+            assert!(matches!(
+                balance(&weak),
+                Err(Refusal::NoEffect { trial: None, effect }) if (effect - 0.01).abs() < 1e-12
+            ));
+            // 20 %: answered, with a warning that it was light.
+            let light = Run::One {
+                initial: r0,
+                trial: mass(0.01, 0.0),
+                with_trial: r0 * C::new(1.2, 0.0),
+            };
+            let b = balance(&light).unwrap();
+            assert!((b.trial_effect - 0.2).abs() < 1e-12);
+            let w = warnings(&b, &[(0.5, 0.01)]);
+            assert_eq!(w.len(), 2, "{w:?}");
+            assert!(w[0].contains("only 20 %"), "{w:?}");
+            assert!(w[1].contains("50 times its trial mass"), "{w:?}");
+            // Two trials that move both sensors alike: the planes cannot be told apart.
+            let (a, b2) = (reading(10.0, 0.0), reading(10.0, 90.0));
+            let alike = Run::Two {
+                initial: [a, b2],
+                trials: [mass(0.01, 0.0), mass(0.01, 0.0)],
+                with_trial: [
+                    [a * C::new(2.0, 0.0), b2 * C::new(2.0, 0.0)],
+                    [a * C::new(2.0001, 0.0), b2 * C::new(2.0001, 0.0)],
+                ],
+            };
+            assert!(matches!(
+                balance(&alike),
+                Err(Refusal::IllConditioned { condition }) if condition > MAX_CONDITION
+            ));
+        }
 
         fn close(a: C, b: C) -> bool {
             (a - b).abs() <= 1e-12 * b.abs().max(1e-300)

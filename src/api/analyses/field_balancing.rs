@@ -18,17 +18,6 @@ use std::f64::consts::TAU;
 use std::sync::LazyLock;
 use utoipa::ToSchema;
 
-/// Below this trial effect ratio the trial is refused: measurement noise alone moves a reading
-/// that much.
-pub const MIN_TRIAL_EFFECT: f64 = 0.02;
-
-/// Below this the answer warns that the trial was light.
-pub const LIGHT_TRIAL_EFFECT: f64 = 0.3;
-
-/// Above this condition number of the two-plane matrix the answer is refused: a 1 % reading
-/// error could move the corrections by 100 %.
-pub const MAX_CONDITION: f64 = 100.0;
-
 /// A vibration reading at a sensor.
 #[derive(ToSchema)]
 pub struct BalanceReading {
@@ -141,6 +130,9 @@ pub struct FieldBalancingRequest {
     #[schema(example = "G6.3", value_type = Option<crate::api::inputs::grades::Grade>)]
     pub balance_grade: Option<f64>,
     /// The SI unit of the readings (`None`: bare numbers), found while reading.
+    /// The run's phasors, as the solver takes them (one plane or two, whole).
+    #[schema(ignore)]
+    pub run: field::Run,
     #[schema(ignore)]
     pub unit: Option<&'static str>,
 }
@@ -644,12 +636,42 @@ impl Analysis for FieldBalancing {
         if r.has_errors() {
             return None;
         }
+        let (initial, with_trial) = (initial?, with_trial?);
+        let masses: Vec<&TrialMass> = trial.iter().chain(trials.iter().flatten()).collect();
+        let run = match (&initial, &with_trial, masses.as_slice()) {
+            (BalanceInitial::One(i), BalanceWithTrial::One(w), [t]) => field::Run::One {
+                initial: i.phasor,
+                trial: t.phasor,
+                with_trial: w.phasor,
+            },
+            (BalanceInitial::Two(i), BalanceWithTrial::Two(w), [t0, t1])
+                if let ([i0, i1], [w0, w1]) = (i.as_slice(), w.as_slice())
+                    && let ([w00, w01], [w10, w11]) = (w0.as_slice(), w1.as_slice()) =>
+            {
+                field::Run::Two {
+                    initial: [i0.phasor, i1.phasor],
+                    trials: [t0.phasor, t1.phasor],
+                    with_trial: [[w00.phasor, w01.phasor], [w10.phasor, w11.phasor]],
+                }
+            }
+            _ => {
+                r.error(
+                    "",
+                    format!(
+                        "the readings and trials do not make one {planes}-plane run: give \
+                         initial, trial(s) and with_trial of the same number of planes"
+                    ),
+                );
+                return None;
+            }
+        };
         Some(FieldBalancingRequest {
+            run,
             planes,
-            initial: initial?,
+            initial,
             trial,
             trials,
-            with_trial: with_trial?,
+            with_trial,
             positions,
             correction_radius,
             rotor_mass,
@@ -670,90 +692,26 @@ impl Analysis for FieldBalancing {
     type Answer = FieldBalancingResponse;
 
     fn solve(q: FieldBalancingRequest) -> Result<FieldBalancingResponse, ApiError> {
-        let mut warnings = Vec::new();
-        let effect = |w: C, i: C| (w - i).abs() / i.abs();
         let masses: Vec<&TrialMass> = q.trial.iter().chain(q.trials.iter().flatten()).collect();
-        let (influence, raw, ratio, condition) = if let (
-            BalanceInitial::One(i),
-            BalanceWithTrial::One(w),
-            [t],
-        ) =
-            (&q.initial, &q.with_trial, masses.as_slice())
-        {
-            let (i, t, w) = (i.phasor, t.phasor, w.phasor);
-            let ratio = effect(w, i);
-            if ratio < MIN_TRIAL_EFFECT {
-                return Err(ApiError::field(
-                    "/with_trial",
-                    format!(
-                        "the trial moved the reading by {:.2} % of it, which measurement noise alone \
-                         can do: the influence coefficient cannot be told; use a heavier trial mass \
-                         (aim for 30 % or more)",
-                        100.0 * ratio
-                    ),
-                ));
-            }
-            let (h, c) = field::one_plane(i, t, w);
-            (Influence::One(Coefficient::of(h)), vec![c], ratio, None)
-        } else if let (BalanceInitial::Two(i), BalanceWithTrial::Two(w), [t0, t1]) =
-            (&q.initial, &q.with_trial, masses.as_slice())
-            && let ([i0, i1], [w0, w1]) = (i.as_slice(), w.as_slice())
-            && let ([w00, w01], [w10, w11]) = (w0.as_slice(), w1.as_slice())
-        {
-            let i = [i0.phasor, i1.phasor];
-            let t = [t0.phasor, t1.phasor];
-            let w = [[w00.phasor, w01.phasor], [w10.phasor, w11.phasor]];
-            let per_trial: Vec<f64> = (0..2)
-                .map(|j| effect(w[j][0], i[0]).max(effect(w[j][1], i[1])))
-                .collect();
-            let ratio = per_trial[0].min(per_trial[1]);
-            if let Some(j) = per_trial.iter().position(|e| *e < MIN_TRIAL_EFFECT) {
-                return Err(ApiError::field(
-                    format!("/with_trial/{j}"),
-                    format!(
-                        "trial {} moved the readings by at most {:.2} % of them, which measurement \
-                         noise alone can do: use a heavier trial mass in plane {}",
-                        j + 1,
-                        100.0 * per_trial[j],
-                        j + 1
-                    ),
-                ));
-            }
-            let (h, c, cond) = field::two_planes(i, t, w);
-            if cond > MAX_CONDITION || cond.is_nan() {
-                return Err(ApiError::field(
-                    "/with_trial",
-                    format!(
-                        "the influence matrix is ill-conditioned (condition number {}): the two \
-                         trials moved the sensors nearly alike, so the planes cannot be told apart \
-                         — move the planes apart, the sensors closer to them, or use heavier trials",
-                        crate::api::response::plot::short(cond)
-                    ),
-                ));
-            }
-            let coefficient = |s: usize, p: usize| Coefficient::of(h[s][p]);
-            (
-                Influence::Two([
-                    [coefficient(0, 0), coefficient(0, 1)],
-                    [coefficient(1, 0), coefficient(1, 1)],
-                ]),
-                c.to_vec(),
-                ratio,
-                Some(cond),
-            )
-        } else {
-            // The reader gives one shape or the other, whole.
-            return Err(ApiError::internal());
+        let balance = field::balance(&q.run).map_err(|refusal| {
+            let at = match refusal {
+                field::Refusal::NoEffect { trial: Some(j), .. } => format!("/with_trial/{j}"),
+                _ => "/with_trial".to_string(),
+            };
+            ApiError::field(at, refusal.to_string())
+        })?;
+        let influence = match balance.influence {
+            field::Influence::One(h) => Influence::One(Coefficient::of(h)),
+            field::Influence::Two(h) => Influence::Two(h.map(|row| row.map(Coefficient::of))),
         };
-        if ratio < LIGHT_TRIAL_EFFECT {
-            warnings.push(format!(
-                "the trial moved the readings by only {:.0} %: the influence coefficients are \
-                 uncertain; a heavier trial (30 % or more) gives a surer correction",
-                100.0 * ratio
-            ));
-        }
+        let (raw, ratio, condition) = (
+            &balance.corrections,
+            balance.trial_effect,
+            balance.condition,
+        );
         let mut corrections = Vec::new();
         let mut found = Vec::new();
+        let mut sizes = Vec::new();
         for (p, (c, trial)) in raw.iter().zip(&masses).enumerate() {
             let trial_radius = &trial.radius;
             let (m, angle) = polar_mass(*c);
@@ -763,14 +721,7 @@ impl Analysis for FieldBalancing {
                 (Some(rc), None) => (m, Some(rc)),
                 (None, rt) => (m, *rt),
             };
-            if mass > 10.0 * trial.mass {
-                warnings.push(format!(
-                    "the correction in plane {} is {} times its trial mass: check the readings \
-                     (units, sensor, phase reference) before fitting it",
-                    p + 1,
-                    crate::units::num((mass / trial.mass).round())
-                ));
-            }
+            sizes.push((mass, trial.mass));
             let unbalance = radius.map(|r| mass * r);
             found.push(unbalance);
             corrections.push(Correction {
@@ -790,6 +741,7 @@ impl Analysis for FieldBalancing {
                 }),
             });
         }
+        let warnings = field::warnings(&balance, &sizes);
         let grade_check = match (q.balance_grade, q.rotor_mass, q.frequency) {
             (Some(g), Some(m), Some(hz)) => {
                 let share = if q.planes == 2 { 0.5 } else { 1.0 };

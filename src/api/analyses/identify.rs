@@ -93,6 +93,17 @@ pub struct IdentifyRequest {
     /// Example: `"2 kg"`.
     #[schema(value_type = Option<Qty>, inline)]
     pub mass: Option<f64>,
+    /// The record as the fit takes it: one kind, whole.
+    #[schema(ignore)]
+    pub measured: Measured,
+}
+
+/// A record's data by kind, as read.
+pub enum Measured {
+    /// A free decay: times, s, and values.
+    Decay(Vec<f64>, Vec<f64>),
+    /// A frequency response: frequencies, Hz, amplitudes, and phase lags in degrees if given.
+    Response(Vec<f64>, Vec<f64>, Option<Vec<f64>>),
 }
 
 static REQUEST_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<IdentifyRequest>);
@@ -513,9 +524,14 @@ impl Analysis for Identify {
                 values: free.then(|| y.clone()),
                 frequencies: (!free).then(|| x.clone()),
                 amplitudes: (!free).then(|| y.clone()),
-                phases,
+                phases: phases.clone(),
             },
             mass,
+            measured: if free {
+                Measured::Decay(x, y)
+            } else {
+                Measured::Response(x, y, phases)
+            },
         })
     }
 
@@ -532,8 +548,7 @@ impl Analysis for Identify {
     type Answer = IdentifyResponse;
 
     fn solve(request: IdentifyRequest) -> Result<IdentifyResponse, ApiError> {
-        let rec = request.record;
-        let model = if rec.times.is_some() {
+        let model = if matches!(request.measured, Measured::Decay(..)) {
             "a free vibration of one mode"
         } else {
             "the frequency response of one mode"
@@ -561,13 +576,8 @@ impl Analysis for Identify {
                 ),
             ),
         };
-        let (fit, method, reason, half, curves) = match (
-            rec.times,
-            rec.values,
-            rec.frequencies,
-            rec.amplitudes,
-        ) {
-            (Some(t), Some(y), _, _) => {
+        let (fit, method, reason, half, curves) = match request.measured {
+            Measured::Decay(t, y) => {
                 let fit = identify::free_decay(&t, &y).map_err(|e| refuse(e, "/record/times"))?;
                 let model = identify::decay_curve(&t, &y, &fit);
                 (
@@ -580,8 +590,8 @@ impl Analysis for Identify {
                     (false, t, y, model),
                 )
             }
-            (_, _, Some(f), Some(a)) => {
-                let phases = rec.phases.as_deref();
+            Measured::Response(f, a, phases) => {
+                let phases = phases.as_deref();
                 match identify::frequency_response(&f, &a, phases) {
                     Ok((fit, half)) => {
                         let g = fit_gain(&f, &a, &fit);
@@ -633,7 +643,6 @@ impl Analysis for Identify {
                     },
                 }
             }
-            _ => return Err(ApiError::internal()),
         };
         let warnings = identify::judge(&fit).map_err(|e| refuse(e, "/record"))?;
         let finite = |v: f64| v.is_finite().then_some(v);
