@@ -8,8 +8,10 @@
 //! - [`solver`]: the pure model (no HTTP): [`solver::Sdof`], free, harmonic and transient
 //!   response, friction, impact, stability, damping measures, equivalent systems, balancing.
 //! - [`units`]: quantities with units (`"100 lbf/in"`), dimensions, exact factors.
-//! - [`api`]: the axum router and its layers, the accept loop, request reading and
-//!   validation, problem+json errors, the OpenAPI document, JSON, CSV and SVG answers.
+//! - [`api`]: the HTTP layer, one folder a part: [`api::transport`] (the accept loop, ids
+//!   and metrics, the layers), [`api::request`] (reading and validation), [`api::response`]
+//!   (problem+json, negotiation, JSON, CSV, Arrow, SVG), [`api::inputs`] (what several
+//!   analyses read), [`api::analyses`] (one file each; the registry), the router and the spec.
 //! - `main.rs`: configuration (clap), telemetry, the runtime, bind, serve with graceful
 //!   shutdown.
 //!

@@ -25,7 +25,7 @@ pub struct Config {
     pub limits: Limits,
     /// The origins whose browser pages may call the service (CORS): any origin by default.
     pub cors: CorsOrigins,
-    /// Connection limits and timeouts (see [`serve`]).
+    /// Connection limits and timeouts (see [`crate::api::transport::serve`]).
     pub connections: ConnLimits,
     /// Which pages may frame the playground and `/docs`.
     pub frame_ancestors: FrameAncestors,

@@ -2,7 +2,7 @@
 //! answer's way out. Each folder is one part, and the arrows between them point one way:
 //!
 //! ```text
-//! transport (serve, observe, layers) ──▶ registry ──▶ analyses/<one file each>
+//! transport (serve, observe, layers) ──▶ router ──▶ analyses (the registry) ──▶ <one file each>
 //!                                           │              │
 //!                                           ▼              ▼
 //!              analysis (the one path: read, cost, run, answer) ◀── inputs (system, sweep)
@@ -16,8 +16,8 @@
 //! | module | what it owns |
 //! | --- | --- |
 //! | [`transport`] | connections ([`transport::serve`]), request ids and metrics ([`transport::observe`]), the layers every request passes ([`transport::layers`]) |
-//! | [`registry`] | every analysis once (`analyses![]`): routes, body limits, batch dispatch, [`ANALYSES`], the spec and the [`router`]; the only importer of [`analyses`] |
-//! | [`analyses`] | one file per analysis: its request and answer types, its `impl Analysis` |
+//! | [`analyses`] | the registry (`analyses![]`: every analysis once, its routes, body limit and batch dispatch, [`ANALYSES`]), the only importer of its modules, one file per analysis: its request and answer types, its `impl Analysis` |
+//! | [`router`] | the router and the spec built from the registry's routes and the service's own |
 //! | [`analysis`] | the `Analysis` trait and the one path that answers it (POST, GET, batch item) |
 //! | [`inputs`] | what several analyses read: the system object, sweeps and frequencies |
 //! | [`request`] | the reader (every error with its pointer), GET queries, CSV bodies |
