@@ -649,6 +649,10 @@ fn rewrite_quantity_property(prop: &mut Value) {
     }
     let mut out = Map::new();
     out.insert("type".into(), Value::Array(types));
+    // The range rule's outer bounds, for a number (JSON Schema's numeric keywords leave a
+    // string alone); the inner one, |x| ≥ 1e-100 unless 0, is in the description.
+    out.insert("minimum".into(), Value::from(-crate::units::LARGEST));
+    out.insert("maximum".into(), Value::from(crate::units::LARGEST));
     out.insert(
         "description".into(),
         Value::from(format!("{text}\n\n{QUANTITY_DESCRIPTION}")),
