@@ -13,7 +13,7 @@
 //!   does, where each answer must come within 2 s.
 
 use crate::helpers::spawn_app;
-use serde_json::{Map, Value};
+use serde_json::Value;
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
@@ -508,14 +508,10 @@ async fn every_analysis_answers_or_refuses_extreme_values_alike_in_every_form() 
         sent += n;
         failures.extend(f);
     }
-    let analyses: Map<String, Value> = examples
-        .iter()
-        .map(|(a, _)| (a.to_string(), Value::Null))
-        .collect();
     println!(
         "extreme-value sweep ({}): {} analyses, {total} cases, {sent} requests in {:.1} s",
         if full { "full" } else { "subset" },
-        analyses.len(),
+        examples.len(),
         started.elapsed().as_secs_f64()
     );
     failures.sort();
