@@ -46,7 +46,7 @@ pub trait Analysis: Send + Sync + 'static {
     /// The request as read: typed and valid.
     type Request: Send + 'static;
     /// The names of the request's top-level fields (unknown ones are errors).
-    fn fields() -> &'static [String];
+    fn fields() -> &'static [&'static str];
     /// Reads the request; every invalid field is an error in `r`, and `None` is returned only
     /// with an error recorded.
     fn read(r: &mut Reader, body: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request>;

@@ -43,8 +43,8 @@ pub struct BatchRequest {
     pub items: Vec<BatchItem>,
 }
 
-static REQUEST_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<BatchRequest>);
-static ITEM_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<BatchItem>);
+static REQUEST_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<BatchRequest>);
+static ITEM_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<BatchItem>);
 
 /// The answer to one item: what its route would have answered.
 #[derive(Debug, Serialize, ToSchema)]

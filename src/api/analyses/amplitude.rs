@@ -5,20 +5,19 @@
 
 use crate::api::analysis::{self, Analysis};
 use crate::api::ctx::Ctx;
-use crate::api::inputs::sweep::required_frequency;
 use crate::api::request::body::JsonBody;
-use crate::api::request::input::{Qty, Reader, schema_fields};
+use crate::api::request::declare::{Declared, request};
+use crate::api::request::input::Reader;
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::api::spec::names::name_set;
 use crate::solver::harmonic::{
     ACCELERATION_REFERENCE, Kinematic, Measure, VELOCITY_REFERENCE, level_db, sinusoid_peaks,
 };
-use crate::units::{Dimension, STANDARD_GRAVITY};
+use crate::units::STANDARD_GRAVITY;
 use axum::response::Response;
 use serde::Serialize;
 use serde_json::{Map, Value};
 use std::f64::consts::TAU;
-use std::sync::LazyLock;
 use utoipa::ToSchema;
 
 name_set!(
@@ -29,33 +28,60 @@ name_set!(
 );
 
 /// Request of `POST /v1/amplitude-conversions`: one amplitude of x = X·sin(Ωt) and Ω.
+#[request(validate)]
 #[derive(ToSchema)]
 #[schema(example = json!({"frequency": "50 Hz", "velocity": "4.5 mm/s", "measure": "rms"}))]
 pub struct AmplitudeConversionRequest {
-    /// Frequency of the vibration; a number is in Hz (or "3000 rpm"). Must be > 0.
+    /// Frequency of the vibration; a number is in Hz (or "3000 rpm").
     /// Example: `"50 Hz"`.
-    #[schema(value_type = Qty, inline)]
+    #[field(quantity = FREQUENCY, above = 0)]
     frequency: f64,
     /// A displacement amplitude, m; or "25 um", "1 mil". Give exactly one of displacement,
-    /// velocity, acceleration. Must be ≥ 0.
+    /// velocity, acceleration.
     /// Example: `"0.02 mm"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = LENGTH, min = 0, one_of = "amplitude")]
     displacement: Option<f64>,
     /// A velocity amplitude, m/s; or "4.5 mm/s", "0.2 in/s".
     /// Example: `"4.5 mm/s"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = VELOCITY, min = 0, one_of = "amplitude")]
     velocity: Option<f64>,
     /// An acceleration amplitude, m/s²; or "0.5 g".
     /// Example: `"0.5 g"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = ACCELERATION, min = 0, one_of = "amplitude")]
     acceleration: Option<f64>,
-    /// How the given amplitude is stated: `peak` (the default), `peak_to_peak` or `rms`.
+    /// How the given amplitude is stated: `peak`, `peak_to_peak` or `rms`.
+    #[field(default = "peak")]
     #[schema(value_type = Option<AmplitudeMeasure>)]
     measure: Measure,
+    /// The amplitude given (the one of the group), set by `validate`.
+    #[field(skip)]
+    given: Given,
 }
 
-static REQUEST_FIELDS: LazyLock<Vec<String>> =
-    LazyLock::new(schema_fields::<AmplitudeConversionRequest>);
+/// Which amplitude is given, and its value.
+struct Given(Kinematic, f64);
+
+/// Only a placeholder while the fields are read: `validate` runs once the group has found
+/// exactly one amplitude, and replaces it.
+impl Default for Given {
+    fn default() -> Given {
+        Given(Kinematic::Displacement, 0.0)
+    }
+}
+
+impl AmplitudeConversionRequest {
+    /// The one amplitude given (the group has made sure there is exactly one).
+    fn validate(&mut self, _: &mut Reader, _: &str, _: &Ctx) {
+        let given = [
+            (Kinematic::Displacement, self.displacement),
+            (Kinematic::Velocity, self.velocity),
+            (Kinematic::Acceleration, self.acceleration),
+        ]
+        .into_iter()
+        .find_map(|(which, value)| Some(Given(which, value?)));
+        self.given = given.unwrap_or_default();
+    }
+}
 
 /// One amplitude in its three measures.
 #[derive(Debug, Serialize, ToSchema)]
@@ -128,8 +154,6 @@ pub async fn amplitude_conversions(body: JsonBody) -> Result<Response, ApiError>
 /// `/v1/amplitude-conversions`.
 pub struct AmplitudeConversions;
 
-const GIVEN: [&str; 3] = ["displacement", "velocity", "acceleration"];
-
 impl Analysis for AmplitudeConversions {
     const NAME: &'static str = "amplitude-conversions";
     const SUMMARY: &'static [(&'static str, &'static str)] = &[
@@ -141,53 +165,12 @@ impl Analysis for AmplitudeConversions {
     const TABLES: bool = false;
     type Request = AmplitudeConversionRequest;
 
-    fn fields() -> &'static [String] {
-        &REQUEST_FIELDS
+    fn fields() -> &'static [&'static str] {
+        AmplitudeConversionRequest::KNOWN
     }
 
-    fn read(
-        r: &mut Reader,
-        map: &Map<String, Value>,
-        _: &Ctx,
-    ) -> Option<AmplitudeConversionRequest> {
-        let frequency = required_frequency(r, map, "", "frequency", false);
-        let measure = match map.get("measure") {
-            None | Some(Value::Null) => Some(Measure::Peak),
-            Some(Value::String(m)) => Measure::ALL.into_iter().find(|n| n.as_str() == m),
-            Some(_) => None,
-        };
-        if measure.is_none() {
-            r.error(
-                "/measure",
-                format!(
-                    "expected \"peak\", \"peak_to_peak\" or \"rms\", got {}",
-                    crate::api::request::input::show(&map["measure"])
-                ),
-            );
-        }
-        let amplitude = |r: &mut Reader, key: &str, dimension: Dimension| {
-            let value = r.quantity(map, "", key, dimension)?.si();
-            r.check(
-                &format!("/{key}"),
-                value >= 0.0,
-                "must not be negative",
-                value,
-            )
-            .then_some(value)
-        };
-        // Every field read (and its errors recorded) before any is found missing.
-        let which = r.one_of(map, "", &GIVEN);
-        let displacement = amplitude(r, "displacement", Dimension::LENGTH);
-        let velocity = amplitude(r, "velocity", Dimension::VELOCITY);
-        let acceleration = amplitude(r, "acceleration", Dimension::ACCELERATION);
-        which?;
-        Some(AmplitudeConversionRequest {
-            frequency: frequency?,
-            displacement,
-            velocity,
-            acceleration,
-            measure: measure?,
-        })
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request> {
+        AmplitudeConversionRequest::read_fields(r, map, "", ctx)
     }
 
     fn cost(_: &AmplitudeConversionRequest) -> u64 {
@@ -197,20 +180,7 @@ impl Analysis for AmplitudeConversions {
     type Answer = AmplitudeConversionResponse;
 
     fn solve(request: AmplitudeConversionRequest) -> Result<AmplitudeConversionResponse, ApiError> {
-        // The one amplitude given (the reader has checked that there is exactly one).
-        let given = [
-            (Kinematic::Displacement, request.displacement),
-            (Kinematic::Velocity, request.velocity),
-            (Kinematic::Acceleration, request.acceleration),
-        ]
-        .into_iter()
-        .find_map(|(which, value)| Some((which, value?)));
-        let Some((which, value)) = given else {
-            return Err(ApiError::field(
-                "",
-                format!("give one of: {}", GIVEN.join(", ")),
-            ));
-        };
+        let Given(which, value) = request.given;
         let omega = TAU * request.frequency;
         let [x, v, a] = sinusoid_peaks(omega, which, request.measure.peak_of(value));
         Ok(AmplitudeConversionResponse {

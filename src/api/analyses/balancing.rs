@@ -74,9 +74,10 @@ pub struct BalancingLimitRequest {
     pub wn_and_total: (f64, f64),
 }
 
-static REQUEST_FIELDS: LazyLock<Vec<String>> =
+static REQUEST_FIELDS: LazyLock<Vec<&'static str>> =
     LazyLock::new(schema_fields::<BalancingLimitRequest>);
-static LIMIT_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<VibrationLimitInput>);
+static LIMIT_FIELDS: LazyLock<Vec<&'static str>> =
+    LazyLock::new(schema_fields::<VibrationLimitInput>);
 
 /// An unbalance checked against the vibration limit.
 #[derive(Debug, Serialize, ToSchema)]
@@ -181,7 +182,7 @@ impl Analysis for BalancingLimit {
     const TABLES: bool = false;
     type Request = BalancingLimitRequest;
 
-    fn fields() -> &'static [String] {
+    fn fields() -> &'static [&'static str] {
         &REQUEST_FIELDS
     }
 

@@ -105,11 +105,11 @@ pub struct BaseExcitationRequest {
     pub found: (f64, f64, f64),
 }
 
-static REQUEST_FIELDS: LazyLock<Vec<String>> =
+static REQUEST_FIELDS: LazyLock<Vec<&'static str>> =
     LazyLock::new(schema_fields::<BaseExcitationRequest>);
-static BASE_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<BaseInput>);
-static ROAD_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<RoadInput>);
-static LIMIT_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<BaseLimitInput>);
+static BASE_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<BaseInput>);
+static ROAD_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<RoadInput>);
+static LIMIT_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<BaseLimitInput>);
 
 /// The steady state at the driving frequency.
 #[derive(Debug, Serialize, ToSchema)]
@@ -286,7 +286,7 @@ impl Analysis for BaseExcitation {
     ];
     type Request = BaseExcitationRequest;
 
-    fn fields() -> &'static [String] {
+    fn fields() -> &'static [&'static str] {
         &REQUEST_FIELDS
     }
 
@@ -297,7 +297,7 @@ impl Analysis for BaseExcitation {
             require_translational(r, s, "base-excitation");
         }
         let motion = read_motion(r, map);
-        let sweep = read_sweep(r, map, ctx.limits.max_sweep_points);
+        let sweep = read_sweep(r, map, ctx);
         let limit = read_limit(r, map, motion.as_ref().map(|m| m.hz));
         let motion = motion?;
         let sys = sys?;

@@ -136,9 +136,9 @@ impl DampingConversionRequest {
     }
 }
 
-static REQUEST_FIELDS: LazyLock<Vec<String>> =
+static REQUEST_FIELDS: LazyLock<Vec<&'static str>> =
     LazyLock::new(schema_fields::<DampingConversionRequest>);
-static PEAKS_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<PeaksInput>);
+static PEAKS_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<PeaksInput>);
 
 const MEASURES: [&str; 9] = [
     "damping_ratio",
@@ -228,7 +228,7 @@ impl Analysis for DampingConversions {
     const TABLES: bool = false;
     type Request = DampingConversionRequest;
 
-    fn fields() -> &'static [String] {
+    fn fields() -> &'static [&'static str] {
         &REQUEST_FIELDS
     }
 

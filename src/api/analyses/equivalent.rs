@@ -284,18 +284,20 @@ pub struct EquivalentRequest {
     pub found: ValidEquivalent,
 }
 
-static REQUEST_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<EquivalentRequest>);
-static SPRING_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<SpringInput>);
-static BEAM_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<BeamInput>);
-static ROD_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<RodInput>);
-static SHAFT_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<ShaftInput>);
-static HELICAL_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<HelicalInput>);
-static PULLEY_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<PulleyInput>);
-static MASS_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<MassInput>);
-static BEAM_MASS_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<BeamMassInput>);
-static DISC_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<DiscInput>);
-static PENDULUM_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<PendulumInput>);
-static COMPOUND_FIELDS: LazyLock<Vec<String>> =
+static REQUEST_FIELDS: LazyLock<Vec<&'static str>> =
+    LazyLock::new(schema_fields::<EquivalentRequest>);
+static SPRING_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<SpringInput>);
+static BEAM_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<BeamInput>);
+static ROD_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<RodInput>);
+static SHAFT_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<ShaftInput>);
+static HELICAL_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<HelicalInput>);
+static PULLEY_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<PulleyInput>);
+static MASS_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<MassInput>);
+static BEAM_MASS_FIELDS: LazyLock<Vec<&'static str>> =
+    LazyLock::new(schema_fields::<BeamMassInput>);
+static DISC_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<DiscInput>);
+static PENDULUM_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<PendulumInput>);
+static COMPOUND_FIELDS: LazyLock<Vec<&'static str>> =
     LazyLock::new(schema_fields::<CompoundPendulumInput>);
 
 /// The equivalent system, ready to be sent as `system` to the other analyses.
@@ -390,7 +392,7 @@ impl Analysis for EquivalentSystem {
     const TABLES: bool = false;
     type Request = EquivalentRequest;
 
-    fn fields() -> &'static [String] {
+    fn fields() -> &'static [&'static str] {
         &REQUEST_FIELDS
     }
 
@@ -554,7 +556,7 @@ fn read_request(r: &mut Reader, map: &Map<String, Value>) -> Option<EquivalentRe
 /// A spring: (stiffness, torsional?).
 fn read_spring(r: &mut Reader, value: &Value, at: &str, depth: usize) -> Option<SpringInput> {
     let map = r.object(value, at, &SPRING_FIELDS)?;
-    let keys: Vec<&str> = SPRING_FIELDS.iter().map(String::as_str).collect();
+    let keys: Vec<&str> = SPRING_FIELDS.to_vec();
     let which = r.one_of(map, at, &keys)?;
     let here = pointer(at, which);
     let positive = |r: &mut Reader, m: &Map<String, Value>, key: &str, dim: Dimension| {

@@ -79,8 +79,8 @@ pub struct TrialMass {
     pub phasor: C,
 }
 
-static READING_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<BalanceReading>);
-static MASS_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<TrialMass>);
+static READING_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<BalanceReading>);
+static MASS_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<TrialMass>);
 
 /// Request of `POST /v1/field-balancing`.
 ///
@@ -137,7 +137,7 @@ pub struct FieldBalancingRequest {
     pub unit: Option<&'static str>,
 }
 
-static REQUEST_FIELDS: LazyLock<Vec<String>> =
+static REQUEST_FIELDS: LazyLock<Vec<&'static str>> =
     LazyLock::new(schema_fields::<FieldBalancingRequest>);
 
 /// An influence coefficient: how much the reading moves per kg of trial at the trial's radius.
@@ -463,7 +463,7 @@ impl Analysis for FieldBalancing {
     const TABLES: bool = false;
     type Request = FieldBalancingRequest;
 
-    fn fields() -> &'static [String] {
+    fn fields() -> &'static [&'static str] {
         &REQUEST_FIELDS
     }
 

@@ -2,15 +2,11 @@
 
 use crate::api::analysis::{self, Analysis};
 use crate::api::ctx::Ctx;
-use crate::api::inputs::sweep::{
-    Spacing, Sweep, SweepInput, SweepPlot, read_sweep, required_child, required_frequency,
-    required_positive,
-};
-use crate::api::inputs::system::{
-    Accept, Properties, SystemInput, load_dimensions, natural_frequency_of, read_system_input,
-};
+use crate::api::inputs::sweep::{Spacing, Sweep, SweepInput, SweepPlot};
+use crate::api::inputs::system::{self, Properties, SystemInput, natural_frequency_of};
 use crate::api::request::body::JsonBody;
-use crate::api::request::input::{Qty, Reader, present, schema_fields};
+use crate::api::request::declare::{Declared, request};
+use crate::api::request::input::{Reader, pointer};
 use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::api::response::plot::Figure;
@@ -24,35 +20,36 @@ use axum::response::Response;
 use serde::Serialize;
 use serde_json::{Map, Value};
 use std::f64::consts::TAU;
-use std::sync::LazyLock;
 use utoipa::ToSchema;
 
 /// The harmonic force F0·cos(Ωt).
+#[request]
 #[derive(ToSchema)]
 pub struct ForceInput {
     /// Force amplitude F0, N; or "2 kN", "50 lbf" (a torque, N·m, for a torsional system).
-    /// Must be > 0.
     /// Example: `"10 N"`.
-    #[schema(value_type = Qty, inline)]
+    #[field(quantity = FORCE, torsional = TORQUE, above = 0, required = "the force amplitude")]
     amplitude: f64,
-    /// Driving frequency Ω; a number is in Hz (or "1500 rpm", "9.4 rad/s"). Must be > 0.
-    /// Optional when a `sweep` is given.
+    /// Driving frequency Ω; a number is in Hz (or "1500 rpm", "9.4 rad/s"). Optional when a
+    /// `sweep` is given.
     /// Example: `1.5`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = FREQUENCY, above = 0)]
     frequency: Option<f64>,
 }
 
 /// A limit on the steady-state displacement amplitude.
+#[request]
 #[derive(ToSchema)]
 pub struct AmplitudeLimitInput {
     /// Largest acceptable displacement amplitude, m; or "76 mm", "3 in" (an angle for a
-    /// torsional system). Must be > 0.
+    /// torsional system).
     /// Example: `"20 mm"`.
-    #[schema(value_type = Qty, inline)]
+    #[field(quantity = LENGTH, torsional = ANGLE, above = 0, required = "the amplitude limit")]
     amplitude: f64,
 }
 
 /// Request of `POST /v1/forced-response`.
+#[request(validate)]
 #[derive(ToSchema)]
 #[schema(example = json!({
     "system": {"mass": "10 kg", "stiffness": "1000 N/m", "damping_ratio": 0.05},
@@ -61,22 +58,40 @@ pub struct AmplitudeLimitInput {
 }))]
 pub struct ForcedResponseRequest {
     /// The system (k > 0, c ≥ 0). Without mass and stiffness (modal form), amplitudes are `null`.
+    #[field(with = system::stable)]
     pub system: SystemInput,
-    /// The force.
-    force: ForceInput,
     /// A frequency sweep (optional).
     sweep: Option<SweepInput>,
+    /// The force.
+    #[field(required = "the force {amplitude, frequency}")]
+    force: ForceInput,
     /// A limit on the amplitude (optional; needs the stiffness).
     limit: Option<AmplitudeLimitInput>,
-    /// ωn, rad/s (> 0), found while reading.
-    #[schema(ignore)]
+    /// ωn, rad/s (> 0), found by `validate`.
+    #[field(skip)]
     wn: f64,
 }
 
-static REQUEST_FIELDS: LazyLock<Vec<String>> =
-    LazyLock::new(schema_fields::<ForcedResponseRequest>);
-static FORCE_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<ForceInput>);
-static LIMIT_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<AmplitudeLimitInput>);
+impl ForcedResponseRequest {
+    /// A driving frequency unless swept; a limit needs the stiffness; ωn.
+    fn validate(&mut self, r: &mut Reader, _: &str, _: &Ctx) {
+        if self.force.frequency.is_none() && self.sweep.is_none() {
+            r.error(
+                pointer(&pointer("", Self::KEYS.force), ForceInput::KEYS.frequency),
+                "required: a frequency (a number is in Hz; or \"3600 rpm\")",
+            );
+        }
+        if self.limit.is_some() && self.system.sdof.stiffness().is_none() {
+            r.error(
+                pointer("", Self::KEYS.system),
+                "a limit on the amplitude needs the stiffness: give mass with natural_frequency, or stiffness",
+            );
+        }
+        if let Some(wn) = natural_frequency_of(r, &self.system.sdof) {
+            self.wn = wn;
+        }
+    }
+}
 
 /// The steady state at the driving frequency: x = amplitude·cos(Ωt − phase_lag).
 #[derive(Debug, Serialize, ToSchema)]
@@ -250,72 +265,14 @@ impl Analysis for ForcedResponse {
     ];
     type Request = ForcedResponseRequest;
 
-    fn fields() -> &'static [String] {
-        &REQUEST_FIELDS
+    fn fields() -> &'static [&'static str] {
+        ForcedResponseRequest::KNOWN
     }
 
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<ForcedResponseRequest> {
-        let system = read_system_input(r, map, Accept::Stable);
-        let sys = system.as_ref().map(|s| s.sdof.clone());
-        // A torsional system is driven by a torque and answers with angles.
-        let (displacement_dim, force_dim, _) = load_dimensions(sys.as_ref());
-        let sweep = read_sweep(r, map, ctx.limits.max_sweep_points);
-        let force = required_child(
-            r,
-            map,
-            "force",
-            &FORCE_FIELDS,
-            "the force {amplitude, frequency}",
-        );
-        let (f0, freq) = match force {
-            Some(f) => {
-                let f0 = required_positive(
-                    r,
-                    f,
-                    "/force",
-                    "amplitude",
-                    force_dim,
-                    "the force amplitude",
-                );
-                let freq = if present(f, "frequency") || !present(map, "sweep") {
-                    required_frequency(r, f, "/force", "frequency", false)
-                } else {
-                    None
-                };
-                (f0, freq)
-            }
-            None => (None, None),
-        };
-        let limit = r.child(map, "", "limit", &LIMIT_FIELDS).and_then(|l| {
-            required_positive(
-                r,
-                l,
-                "/limit",
-                "amplitude",
-                displacement_dim,
-                "the amplitude limit",
-            )
-        });
-        if let (Some(s), Some(_)) = (&sys, limit)
-            && s.stiffness().is_none()
-        {
-            r.error("/system", "a limit on the amplitude needs the stiffness: give mass with natural_frequency, or stiffness");
-        }
-        let sys = sys?;
-        let wn = natural_frequency_of(r, &sys)?;
-        Some(ForcedResponseRequest {
-            system: system?,
-            force: ForceInput {
-                amplitude: f0?,
-                frequency: freq,
-            },
-            sweep,
-            limit: limit.map(|amplitude| AmplitudeLimitInput { amplitude }),
-            wn,
-        })
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request> {
+        ForcedResponseRequest::read_fields(r, map, "", ctx)
     }
 
-    /// One evaluation and one row per frequency.
     fn cost(request: &ForcedResponseRequest) -> u64 {
         request.sweep.as_ref().map_or(1, |s| s.points)
     }

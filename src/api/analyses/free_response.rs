@@ -110,8 +110,9 @@ pub struct FrictionOutput {
     pub rest_position: Option<f64>,
 }
 
-static REQUEST_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<FreeResponseRequest>);
-static FRICTION_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<FrictionInput>);
+static REQUEST_FIELDS: LazyLock<Vec<&'static str>> =
+    LazyLock::new(schema_fields::<FreeResponseRequest>);
+static FRICTION_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<FrictionInput>);
 
 /// The motion in closed form.
 #[derive(Debug, Serialize, ToSchema)]
@@ -251,7 +252,7 @@ impl Analysis for FreeResponse {
     const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[("samples.points", "500")];
     type Request = FreeResponseRequest;
 
-    fn fields() -> &'static [String] {
+    fn fields() -> &'static [&'static str] {
         &REQUEST_FIELDS
     }
 

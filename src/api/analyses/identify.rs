@@ -106,8 +106,9 @@ pub enum Measured {
     Response(Vec<f64>, Vec<f64>, Option<Vec<f64>>),
 }
 
-static REQUEST_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<IdentifyRequest>);
-static RECORD_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<RecordInput>);
+static REQUEST_FIELDS: LazyLock<Vec<&'static str>> =
+    LazyLock::new(schema_fields::<IdentifyRequest>);
+static RECORD_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<RecordInput>);
 
 /// Standard errors of the fit, from its covariance (`null` when the record leaves too few
 /// degrees of freedom, or for the half-power estimate).
@@ -403,7 +404,7 @@ impl Analysis for Identify {
     const FROM_CSV: Option<csv_input::FromCsv> = Some(from_csv);
     type Request = IdentifyRequest;
 
-    fn fields() -> &'static [String] {
+    fn fields() -> &'static [&'static str] {
         &REQUEST_FIELDS
     }
 

@@ -61,8 +61,9 @@ pub struct ImpactRequest {
     pub mass_and_stiffness: (f64, f64),
 }
 
-static REQUEST_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<ImpactRequest>);
-static SWEEP_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<DampingSweepInput>);
+static REQUEST_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<ImpactRequest>);
+static SWEEP_FIELDS: LazyLock<Vec<&'static str>> =
+    LazyLock::new(schema_fields::<DampingSweepInput>);
 
 /// A value and when it occurs.
 #[derive(Debug, Serialize, ToSchema)]
@@ -155,7 +156,7 @@ impl Analysis for Impact {
     const TABLES: bool = false;
     type Request = ImpactRequest;
 
-    fn fields() -> &'static [String] {
+    fn fields() -> &'static [&'static str] {
         &REQUEST_FIELDS
     }
 

@@ -81,7 +81,7 @@ pub struct RandomVibrationRequest {
     pub found: (f64, f64, u64),
 }
 
-static REQUEST_FIELDS: LazyLock<Vec<String>> =
+static REQUEST_FIELDS: LazyLock<Vec<&'static str>> =
     LazyLock::new(schema_fields::<RandomVibrationRequest>);
 
 /// The system object's schema with `q_factor` beside `damping_ratio`: the one system whose
@@ -108,7 +108,7 @@ fn system_with_q_factor() -> utoipa::openapi::RefOr<utoipa::openapi::schema::Sch
     }
     schema
 }
-static PSD_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<PsdInput>);
+static PSD_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<PsdInput>);
 
 /// The input's overall levels.
 #[derive(Debug, Serialize, ToSchema)]
@@ -267,7 +267,7 @@ impl Analysis for RandomVibration {
     const TABLES: bool = true;
     type Request = RandomVibrationRequest;
 
-    fn fields() -> &'static [String] {
+    fn fields() -> &'static [&'static str] {
         &REQUEST_FIELDS
     }
 

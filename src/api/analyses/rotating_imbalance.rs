@@ -69,9 +69,10 @@ pub struct RotatingImbalanceRequest {
     pub wn_and_mass: (f64, f64),
 }
 
-static REQUEST_FIELDS: LazyLock<Vec<String>> =
+static REQUEST_FIELDS: LazyLock<Vec<&'static str>> =
     LazyLock::new(schema_fields::<RotatingImbalanceRequest>);
-static IMBALANCE_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<ImbalanceInput>);
+static IMBALANCE_FIELDS: LazyLock<Vec<&'static str>> =
+    LazyLock::new(schema_fields::<ImbalanceInput>);
 
 /// The steady state at the rotor speed: x = amplitude·cos(Ωt − phase_lag) for a centrifugal
 /// force U·Ω²·cos(Ωt).
@@ -218,7 +219,7 @@ impl Analysis for RotatingImbalance {
     ];
     type Request = RotatingImbalanceRequest;
 
-    fn fields() -> &'static [String] {
+    fn fields() -> &'static [&'static str] {
         &REQUEST_FIELDS
     }
 
@@ -244,7 +245,7 @@ impl Analysis for RotatingImbalance {
                 "must be less than the total mass system.mass (which includes it)",
             );
         }
-        let sweep = read_sweep(r, map, ctx.limits.max_sweep_points);
+        let sweep = read_sweep(r, map, ctx);
         let hz = if present(map, "frequency") || sweep.is_none() {
             required_frequency(r, map, "", "frequency", false)
         } else {

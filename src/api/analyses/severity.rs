@@ -94,8 +94,9 @@ pub struct SeverityRequest {
     pub found: (f64, &'static str),
 }
 
-static REQUEST_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<SeverityRequest>);
-static RECORD_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<VelocityRecord>);
+static REQUEST_FIELDS: LazyLock<Vec<&'static str>> =
+    LazyLock::new(schema_fields::<SeverityRequest>);
+static RECORD_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<VelocityRecord>);
 
 /// The zone boundaries, mm/s rms.
 #[derive(Debug, Serialize, ToSchema)]
@@ -183,7 +184,7 @@ impl Analysis for VibrationSeverity {
     const MIN_BODY_BYTES: usize = crate::api::config::TABLE_MAX_BODY_BYTES;
     type Request = SeverityRequest;
 
-    fn fields() -> &'static [String] {
+    fn fields() -> &'static [&'static str] {
         &REQUEST_FIELDS
     }
 

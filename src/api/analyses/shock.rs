@@ -120,8 +120,9 @@ pub struct ShockSpectrumRequest {
     pub cost: u64,
 }
 
-static REQUEST_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<ShockSpectrumRequest>);
-static EXCITATION_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<ShockInput>);
+static REQUEST_FIELDS: LazyLock<Vec<&'static str>> =
+    LazyLock::new(schema_fields::<ShockSpectrumRequest>);
+static EXCITATION_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<ShockInput>);
 
 /// What the shock is.
 #[derive(Debug, Serialize, ToSchema)]
@@ -226,7 +227,7 @@ impl Analysis for ShockResponseSpectrum {
     const MIN_BODY_BYTES: usize = crate::api::config::TABLE_MAX_BODY_BYTES;
     type Request = ShockSpectrumRequest;
 
-    fn fields() -> &'static [String] {
+    fn fields() -> &'static [&'static str] {
         &REQUEST_FIELDS
     }
 

@@ -120,7 +120,7 @@ impl Analysis for Stability {
     const TABLES: bool = false;
     type Request = StabilityRequest;
 
-    fn fields() -> &'static [String] {
+    fn fields() -> &'static [&'static str] {
         &STABILITY_FIELDS
     }
 
@@ -152,8 +152,10 @@ impl Analysis for Stability {
     }
 }
 
-static STABILITY_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<StabilityRequest>);
-static POLYNOMIAL_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<PolynomialInput>);
+static STABILITY_FIELDS: LazyLock<Vec<&'static str>> =
+    LazyLock::new(schema_fields::<StabilityRequest>);
+static POLYNOMIAL_FIELDS: LazyLock<Vec<&'static str>> =
+    LazyLock::new(schema_fields::<PolynomialInput>);
 
 /// (m, c, k) from `system` (as 1, 2ζωn, ωn² when the mass is unknown) or `polynomial`.
 fn read_coefficients(r: &mut Reader, map: &Map<String, Value>) -> Option<StabilityRequest> {
@@ -256,8 +258,8 @@ pub struct RootLocusRequest {
     pub coefficients: PolynomialInput,
 }
 
-static LOCUS_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<RootLocusRequest>);
-static VARY_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<VaryInput>);
+static LOCUS_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<RootLocusRequest>);
+static VARY_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<VaryInput>);
 
 /// The breakaway point, where the two roots meet on the real axis.
 #[derive(Debug, Serialize, ToSchema)]
@@ -336,7 +338,7 @@ impl Analysis for RootLocus {
     const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[("vary.points", "200")];
     type Request = RootLocusRequest;
 
-    fn fields() -> &'static [String] {
+    fn fields() -> &'static [&'static str] {
         &LOCUS_FIELDS
     }
 

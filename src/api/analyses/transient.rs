@@ -146,8 +146,10 @@ pub struct TransientRequest {
     pub window: (f64, u64),
 }
 
-static REQUEST_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<TransientRequest>);
-static EXCITATION_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<ExcitationInput>);
+static REQUEST_FIELDS: LazyLock<Vec<&'static str>> =
+    LazyLock::new(schema_fields::<TransientRequest>);
+static EXCITATION_FIELDS: LazyLock<Vec<&'static str>> =
+    LazyLock::new(schema_fields::<ExcitationInput>);
 
 /// A largest force and when it occurs.
 #[derive(Debug, Serialize, ToSchema)]
@@ -301,7 +303,7 @@ impl Analysis for TransientAnalysis {
     const MIN_BODY_BYTES: usize = crate::api::config::TABLE_MAX_BODY_BYTES;
     type Request = TransientRequest;
 
-    fn fields() -> &'static [String] {
+    fn fields() -> &'static [&'static str] {
         &REQUEST_FIELDS
     }
 

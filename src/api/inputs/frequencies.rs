@@ -40,7 +40,7 @@ pub struct SpectrumFrequencies {
     pub values: Vec<f64>,
 }
 
-static FREQUENCY_FIELDS: LazyLock<Vec<String>> =
+static FREQUENCY_FIELDS: LazyLock<Vec<&'static str>> =
     LazyLock::new(schema_fields::<SpectrumFrequencies>);
 
 /// `frequencies` (optional): per octave or by count.

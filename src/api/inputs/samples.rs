@@ -61,8 +61,9 @@ impl SamplesInput {
 }
 
 /// The fields of `initial`.
-pub static INITIAL_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<InitialInput>);
-static SAMPLES_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<SamplesInput>);
+pub static INITIAL_FIELDS: LazyLock<Vec<&'static str>> =
+    LazyLock::new(schema_fields::<InitialInput>);
+static SAMPLES_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<SamplesInput>);
 
 /// The largest |x| in the window, located exactly (at a zero of the velocity or an end).
 #[derive(Debug, Serialize, ToSchema)]

@@ -1,11 +1,12 @@
 //! The frequency sweep shared by the steady-state analyses, and reading a driving frequency.
 
-use crate::api::request::input::{Qty, Reader, pointer, present, schema_fields, show};
+use crate::api::ctx::Ctx;
+use crate::api::request::declare::{Field, Named, Spec, named_field, request};
+use crate::api::request::input::{Reader, pointer, present};
 pub use crate::solver::grid::{Spacing, Sweep};
 use crate::units::Dimension;
 use crate::units::num;
 use serde_json::{Map, Value};
-use std::sync::LazyLock;
 use utoipa::ToSchema;
 
 /// The spec's enum of spacings, named as the spec names it (beside the solver's `Spacing`).
@@ -22,22 +23,50 @@ pub mod spec_names {
 pub const DEFAULT_SWEEP_POINTS: u64 = 200;
 
 /// A sweep over frequency: `points` frequencies from `from` to `to`, both included.
+#[request(validate)]
 #[derive(ToSchema, Debug, Clone, Copy)]
 pub struct SweepInput {
-    /// First frequency; a number is in Hz (or "600 rpm", "10 rad/s"). ≥ 0 (> 0 for a log sweep).
+    /// First frequency; a number is in Hz (or "600 rpm", "10 rad/s"); > 0 for a log sweep.
     /// Example: `0.1`.
-    #[schema(value_type = Qty, inline)]
+    #[field(quantity = FREQUENCY, min = 0)]
     pub from: f64,
     /// Last frequency, greater than `from`; a number is in Hz.
     /// Example: `"10 Hz"`.
-    #[schema(value_type = Qty, inline)]
+    #[field(quantity = FREQUENCY, min = 0)]
     pub to: f64,
-    /// Number of frequencies, 2 to 100,000. Default 200.
-    #[schema(example = 200, minimum = 2, maximum = 100_000, value_type = Option<u64>)]
+    /// Number of frequencies, from 2 to the service's `MAX_SWEEP_POINTS` (100,000 unless
+    /// configured).
+    #[field(min = 2, limit = max_sweep_points, default = 200)]
+    #[schema(example = 200, value_type = Option<u64>)]
     pub points: u64,
-    /// `linear` (default) or `log` (evenly spaced logarithms).
+    /// `linear` or `log` (evenly spaced logarithms).
+    #[field(default = "linear")]
     #[schema(example = "log", value_type = Option<spec_names::Spacing>)]
     pub spacing: Spacing,
+}
+
+impl SweepInput {
+    /// A log sweep starts above 0; a sweep ends above its start.
+    fn validate(&mut self, r: &mut Reader, at: &str, _: &Ctx) {
+        if self.spacing == Spacing::Log && self.from <= 0.0 {
+            r.error(
+                pointer(at, Self::KEYS.from),
+                format!(
+                    "must be greater than 0 for a log sweep, got {}",
+                    num(self.from)
+                ),
+            );
+        } else if self.to <= self.from {
+            r.error(
+                pointer(at, Self::KEYS.to),
+                format!(
+                    "must be greater than from ({} Hz), got {} Hz",
+                    num(self.from),
+                    num(self.to)
+                ),
+            );
+        }
+    }
 }
 
 impl SweepInput {
@@ -46,8 +75,6 @@ impl SweepInput {
         Sweep::new(self.from, self.to, self.points as usize, self.spacing)
     }
 }
-
-static SWEEP_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<SweepInput>);
 
 /// What a sweep's figure needs besides the answer: the system (its caption, its units) and
 /// whether the sweep is log-spaced (then both axes are).
@@ -59,60 +86,24 @@ pub struct SweepPlot {
     pub log: bool,
 }
 
-/// Reads `body.sweep` (optional).
 /// The spacings of a sweep.
 pub const SPACINGS: [&str; 2] = ["linear", "log"];
 
-pub fn read_sweep(
-    r: &mut Reader,
-    body: &Map<String, Value>,
-    max_points: u64,
-) -> Option<SweepInput> {
-    let at = "/sweep";
-    let map = r.child(body, "", "sweep", &SWEEP_FIELDS)?;
-    let from = required_frequency(r, map, at, "from", true);
-    let to = required_frequency(r, map, at, "to", true);
-    let points = r
-        .count(map, at, "points", 2, max_points)
-        .unwrap_or(DEFAULT_SWEEP_POINTS);
-    let log = match map.get("spacing") {
-        None | Some(Value::Null) => false,
-        Some(Value::String(s)) if s == SPACINGS[0] => false,
-        Some(Value::String(s)) if s == SPACINGS[1] => true,
-        Some(other) => {
-            r.error(
-                pointer(at, "spacing"),
-                format!("expected \"linear\" or \"log\", got {}", show(other)),
-            );
-            return None;
+impl Named for Spacing {
+    const ALL: &'static [Spacing] = &[Spacing::Linear, Spacing::Log];
+    fn name(self) -> &'static str {
+        match self {
+            Spacing::Linear => SPACINGS[0],
+            Spacing::Log => SPACINGS[1],
         }
-    };
-    let (from, to) = (from?, to?);
-    if log && from <= 0.0 {
-        r.error(
-            "/sweep/from",
-            format!("must be greater than 0 for a log sweep, got {}", num(from)),
-        );
-        return None;
     }
-    if to <= from {
-        r.error(
-            "/sweep/to",
-            format!(
-                "must be greater than from ({} Hz), got {} Hz",
-                num(from),
-                num(to)
-            ),
-        );
-        return None;
-    }
-    let spacing = if log { Spacing::Log } else { Spacing::Linear };
-    Some(SweepInput {
-        from,
-        to,
-        points,
-        spacing,
-    })
+}
+named_field!(Spacing);
+
+/// Reads `body.sweep` (optional).
+pub fn read_sweep(r: &mut Reader, body: &Map<String, Value>, ctx: &Ctx) -> Option<SweepInput> {
+    let value = body.get("sweep").filter(|v| !v.is_null())?;
+    SweepInput::read(r, value, "/sweep", &Spec::NONE, ctx)
 }
 
 /// A frequency field, in Hz, that must be there (`zero_ok`: ≥ 0 rather than > 0).
@@ -169,7 +160,7 @@ pub fn required_child<'v>(
     r: &mut Reader,
     map: &'v Map<String, Value>,
     key: &str,
-    known: &[String],
+    known: &[&str],
     what: &str,
 ) -> Option<&'v Map<String, Value>> {
     if !present(map, key) {

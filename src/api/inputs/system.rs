@@ -120,7 +120,7 @@ impl SystemInput {
     }
 }
 
-static SYSTEM_FIELDS: LazyLock<Vec<String>> = LazyLock::new(schema_fields::<SystemInput>);
+static SYSTEM_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<SystemInput>);
 
 /// Which systems an analysis accepts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -187,6 +187,26 @@ pub fn read_system(r: &mut Reader, body: &Map<String, Value>, accept: Accept) ->
     read_system_input(r, body, accept).map(|s| s.sdof)
 }
 
+/// A declared request's `system` (`#[field(with = system::stable)]`): k > 0, c ≥ 0.
+pub fn stable(
+    r: &mut Reader,
+    body: &Map<String, Value>,
+    _: &str,
+    _: &crate::api::ctx::Ctx,
+) -> Option<SystemInput> {
+    read_system_input(r, body, Accept::Stable)
+}
+
+/// A declared request's `system` of any sign of k and c (free response).
+pub fn any_sign(
+    r: &mut Reader,
+    body: &Map<String, Value>,
+    _: &str,
+    _: &crate::api::ctx::Ctx,
+) -> Option<SystemInput> {
+    read_system_input(r, body, Accept::AnySign)
+}
+
 /// [`read_system`], with the fields as given.
 pub fn read_system_input(
     r: &mut Reader,
@@ -204,6 +224,8 @@ pub fn read_system_input(
     let map = r.object(value, at, &SYSTEM_FIELDS)?;
     let errors_before = r.has_errors();
     let torsional = TORSIONAL_ONLY.iter().any(|k| present(map, k));
+    // The loads and displacements declared after the system take its kind's dimensions.
+    r.set_torsional(torsional);
     let names = if torsional {
         &TORSIONAL
     } else {
@@ -313,7 +335,7 @@ pub fn load_dimensions(sys: Option<&Sdof>) -> (Dimension, Dimension, Dimension) 
 pub fn read_initial(
     r: &mut Reader,
     body: &Map<String, Value>,
-    known: &[String],
+    known: &[&str],
     sys: Option<&Sdof>,
 ) -> (Option<f64>, Option<f64>) {
     let Some(i) = r.child(body, "", "initial", known) else {

@@ -164,10 +164,15 @@ impl<'de> serde::de::Visitor<'de> for Unique {
     }
 }
 
-/// The property names of a documented object schema (the known fields of a request object).
-pub fn schema_fields<T: ToSchema>() -> Vec<String> {
+/// The property names of a documented object schema (the known fields of a request object),
+/// made once per type and kept for the life of the process (a `LazyLock` holds them).
+pub fn schema_fields<T: ToSchema>() -> Vec<&'static str> {
     match T::schema() {
-        RefOr::T(Schema::Object(object)) => object.properties.keys().cloned().collect(),
+        RefOr::T(Schema::Object(object)) => object
+            .properties
+            .keys()
+            .map(|k| &*k.clone().leak())
+            .collect(),
         _ => Vec::new(),
     }
 }
@@ -213,6 +218,9 @@ pub struct Reader {
     /// Reading a GET's query: each error names its query parameter too, and a list may be
     /// given comma-separated.
     query: bool,
+    /// The request's system is torsional: declared fields of a load or a displacement take
+    /// its torsional dimension (see [`crate::api::request::declare::Spec::torsional`]).
+    torsional: bool,
 }
 
 impl Reader {
@@ -224,9 +232,29 @@ impl Reader {
     /// A reader of a request that came as a GET query (see [`crate::api::request::query`]).
     pub fn for_query() -> Self {
         Reader {
-            errors: Vec::new(),
             query: true,
+            ..Reader::default()
         }
+    }
+
+    /// The number of errors recorded so far.
+    pub fn error_count(&self) -> usize {
+        self.errors.len()
+    }
+
+    /// Whether the request came as a GET query.
+    pub fn is_query(&self) -> bool {
+        self.query
+    }
+
+    /// Whether the request's system is torsional.
+    pub fn torsional(&self) -> bool {
+        self.torsional
+    }
+
+    /// Says that the request's system is torsional (the system's reader does).
+    pub fn set_torsional(&mut self, torsional: bool) {
+        self.torsional = torsional;
     }
 
     /// Records an error at `pointer` (and, for a query, the parameter that carried it).
@@ -288,23 +316,24 @@ impl Reader {
 
     /// `value` as an object whose keys are all in `known`; unknown keys are errors, each with
     /// the closest known name as a suggestion.
-    pub fn object<'v>(
+    pub fn object<'v, K: AsRef<str>>(
         &mut self,
         value: &'v Value,
         at: &str,
-        known: &[String],
+        known: &[K],
     ) -> Option<&'v Map<String, Value>> {
         let Value::Object(map) = value else {
             self.error(at, format!("expected a JSON object, got {}", kind(value)));
             return None;
         };
         for key in map.keys() {
-            if !known.iter().any(|k| k == key) {
+            if !known.iter().any(|k| k.as_ref() == key) {
                 let mut detail = format!("unknown field \"{key}\"");
-                if let Some(s) = closest(key, known.iter().map(String::as_str)) {
+                if let Some(s) = closest(key, known.iter().map(AsRef::as_ref)) {
                     detail.push_str(&format!(" (did you mean \"{s}\"?)"));
                 }
-                detail.push_str(&format!("; expected one of: {}", known.join(", ")));
+                let names: Vec<&str> = known.iter().map(AsRef::as_ref).collect();
+                detail.push_str(&format!("; expected one of: {}", names.join(", ")));
                 self.error(pointer(at, key), detail);
             }
         }
@@ -317,7 +346,7 @@ impl Reader {
         map: &'v Map<String, Value>,
         at: &str,
         key: &str,
-        known: &[String],
+        known: &[&str],
     ) -> Option<&'v Map<String, Value>> {
         match map.get(key) {
             None | Some(Value::Null) => None,
@@ -335,21 +364,32 @@ impl Reader {
         dimension: Dimension,
     ) -> Option<Quantity> {
         let value = map.get(key)?;
-        // The pointer is built only when there is an error to report.
-        let here = || pointer(at, key);
+        if value.is_null() {
+            return None;
+        }
+        self.quantity_value(value, &pointer(at, key), dimension)
+    }
+
+    /// A given (non-null) value read as a quantity of `dimension` (see [`Reader::quantity`]).
+    pub fn quantity_value(
+        &mut self,
+        value: &Value,
+        here: &str,
+        dimension: Dimension,
+    ) -> Option<Quantity> {
         let parsed = match value {
             Value::Null => return None,
             Value::Number(n) => match n.as_f64() {
                 Some(x) => Quantity::from_number(x, dimension),
                 None => {
-                    self.error(here(), format!("must be a finite number, got {n}"));
+                    self.error(here, format!("must be a finite number, got {n}"));
                     return None;
                 }
             },
             Value::String(s) => Quantity::parse(s, dimension),
             other => {
                 self.error(
-                    here(),
+                    here,
                     format!(
                         "expected {} as a number or a string \"<number> <unit>\" ({}), got {}",
                         dimension_phrase(dimension),
@@ -363,7 +403,7 @@ impl Reader {
         match parsed {
             Ok(q) => Some(q),
             Err(e) => {
-                self.error(here(), e.to_string());
+                self.error(here, e.to_string());
                 None
             }
         }
@@ -378,18 +418,23 @@ impl Reader {
         key: &str,
     ) -> Option<f64> {
         match map.get(key) {
-            Some(Value::Number(n)) => match n.as_f64() {
-                Some(x) => self.computable(pointer(at, key), x),
+            None | Some(Value::Null) => None,
+            Some(value) => self.angular_velocity_value(value, &pointer(at, key)),
+        }
+    }
+
+    /// A given value read as an angular velocity (see [`Reader::angular_velocity`]).
+    pub fn angular_velocity_value(&mut self, value: &Value, here: &str) -> Option<f64> {
+        match value {
+            Value::Number(n) => match n.as_f64() {
+                Some(x) => self.computable(here, x),
                 None => {
-                    self.error(
-                        pointer(at, key),
-                        format!("must be a finite number, got {n}"),
-                    );
+                    self.error(here, format!("must be a finite number, got {n}"));
                     None
                 }
             },
             _ => self
-                .quantity(map, at, key, Dimension::FREQUENCY)
+                .quantity_value(value, here, Dimension::FREQUENCY)
                 .map(|q| q.si()),
         }
     }
@@ -404,7 +449,11 @@ impl Reader {
         max: u64,
     ) -> Option<u64> {
         let value = map.get(key)?;
-        let here = pointer(at, key);
+        self.count_value(value, &pointer(at, key), min, max)
+    }
+
+    /// A given value read as a whole number in `[min, max]` (see [`Reader::count`]).
+    pub fn count_value(&mut self, value: &Value, here: &str, min: u64, max: u64) -> Option<u64> {
         let n = match value {
             Value::Null => return None,
             Value::Number(n) => n.as_u64().or_else(|| {
@@ -551,7 +600,7 @@ pub fn quantity_schema() -> RefOr<Schema> {
         .into()
 }
 
-const QUANTITY_DESCRIPTION: &str = "A number in the SI unit named above, or a string \
+pub const QUANTITY_DESCRIPTION: &str = "A number in the SI unit named above, or a string \
 \"<number> <unit>\" read against the field's dimension; 0 or of a magnitude from 1e-100 to \
 1e100 in SI units (see the README's limits).";
 

@@ -3,5 +3,6 @@
 
 pub mod body;
 pub mod csv_input;
+pub mod declare;
 pub mod input;
 pub mod query;

@@ -1,0 +1,485 @@
+//! `#[request]`: a request type declared once.
+//!
+//! Put on a struct with named fields (above its `#[derive(ToSchema)]`), it reads each field's
+//! `#[field(...)]` declaration and makes, from that one statement:
+//!
+//! - the reader: `impl Declared` (every field read, every error recorded with its JSON Pointer,
+//!   "exactly one of" groups checked, then the type's own `validate` on the typed values), and
+//!   `impl Field` so that the type nests in another request;
+//! - the schema: the `#[schema(...)]` attributes utoipa's derive reads (bounds, defaults, a
+//!   quantity's number-or-string schema with its bounds), so that the spec states what the
+//!   reader enforces;
+//! - the field names as constants (`Type::KEYS.name`), for the messages of `validate`.
+//!
+//! A field's declaration (all optional):
+//!
+//! | key | meaning |
+//! |---|---|
+//! | `quantity = LENGTH` | a quantity of that `Dimension` (a number in SI, Hz for a frequency) |
+//! | `torsional = TORQUE` | its dimension when the request's system is torsional |
+//! | `angular_velocity` | a rate in rad/s as a bare number, any frequency unit as a string |
+//! | `above = 0`, `min = 0`, `below = 1`, `max = 1` | bounds (exclusive, inclusive) |
+//! | `note = "…"` | why, appended to a bound's message |
+//! | `default = "peak"` | the value when absent, as JSON (read like a given one) |
+//! | `required = "the force amplitude"` | what the "required" message names |
+//! | `one_of = "given"`, `at_most_one = "damper"` | a group: exactly one / at most one given |
+//! | `min_items = 1`, `max_items = 100` | a list's length |
+//! | `limit = max_sweep_points` | a count's greatest value: that limit of the service's |
+//! | `with = path` | read by `path(r, map, at, ctx) -> Option<T>` (a shared input) |
+//! | `skip` | not read: `Default::default()`, for `validate` to fill |
+//!
+//! The runtime half (the `Field` and `Declared` traits, `Spec`) is the service's
+//! `api::request::declare`; the generated code names it by the path `crate::api::request::declare`.
+
+use proc_macro::TokenStream;
+use proc_macro2::{Span, TokenStream as Tokens};
+use quote::{format_ident, quote};
+use syn::{
+    Attribute, Expr, ExprLit, Fields, Ident, ItemStruct, Lit, LitStr, Meta, Type, parse_macro_input,
+};
+
+/// Declares a request type: see the crate's documentation.
+#[proc_macro_attribute]
+pub fn request(args: TokenStream, item: TokenStream) -> TokenStream {
+    let mut item = parse_macro_input!(item as ItemStruct);
+    let options = match parse_options(args.into()) {
+        Ok(o) => o,
+        Err(e) => return e.to_compile_error().into(),
+    };
+    match expand(&mut item, &options) {
+        Ok(tokens) => tokens.into(),
+        Err(e) => e.to_compile_error().into(),
+    }
+}
+
+/// The attribute's own arguments: `#[request(validate)]`.
+struct Options {
+    validate: bool,
+}
+
+fn parse_options(args: Tokens) -> syn::Result<Options> {
+    let mut options = Options { validate: false };
+    let parser = syn::meta::parser(|meta| {
+        if meta.path.is_ident("validate") {
+            options.validate = true;
+            Ok(())
+        } else {
+            Err(meta.error("expected `validate`"))
+        }
+    });
+    syn::parse::Parser::parse2(parser, args)?;
+    Ok(options)
+}
+
+/// One field's declaration.
+#[derive(Default)]
+struct Decl {
+    quantity: Option<Ident>,
+    torsional: Option<Ident>,
+    angular_velocity: bool,
+    above: Option<Expr>,
+    min: Option<Expr>,
+    below: Option<Expr>,
+    max: Option<Expr>,
+    note: Option<LitStr>,
+    default: Option<Expr>,
+    required: Option<LitStr>,
+    one_of: Option<LitStr>,
+    at_most_one: Option<LitStr>,
+    min_items: Option<Expr>,
+    max_items: Option<Expr>,
+    with: Option<Expr>,
+    limit: Option<Ident>,
+    skip: bool,
+}
+
+fn parse_decl(attrs: &mut Vec<Attribute>) -> syn::Result<Decl> {
+    let mut decl = Decl::default();
+    let mut kept = Vec::with_capacity(attrs.len());
+    for attr in attrs.drain(..) {
+        if !attr.path().is_ident("field") {
+            kept.push(attr);
+            continue;
+        }
+        attr.parse_nested_meta(|meta| {
+            let key = meta
+                .path
+                .get_ident()
+                .map(Ident::to_string)
+                .unwrap_or_default();
+            match key.as_str() {
+                "quantity" => decl.quantity = Some(meta.value()?.parse()?),
+                "torsional" => decl.torsional = Some(meta.value()?.parse()?),
+                "angular_velocity" => decl.angular_velocity = true,
+                "above" => decl.above = Some(meta.value()?.parse()?),
+                "min" => decl.min = Some(meta.value()?.parse()?),
+                "below" => decl.below = Some(meta.value()?.parse()?),
+                "max" => decl.max = Some(meta.value()?.parse()?),
+                "note" => decl.note = Some(meta.value()?.parse()?),
+                "default" => decl.default = Some(meta.value()?.parse()?),
+                "required" => decl.required = Some(meta.value()?.parse()?),
+                "one_of" => decl.one_of = Some(meta.value()?.parse()?),
+                "at_most_one" => decl.at_most_one = Some(meta.value()?.parse()?),
+                "min_items" => decl.min_items = Some(meta.value()?.parse()?),
+                "max_items" => decl.max_items = Some(meta.value()?.parse()?),
+                "with" => decl.with = Some(meta.value()?.parse()?),
+                "limit" => decl.limit = Some(meta.value()?.parse()?),
+                "skip" => decl.skip = true,
+                _ => return Err(meta.error("unknown key of #[field(...)]")),
+            }
+            Ok(())
+        })?;
+    }
+    *attrs = kept;
+    Ok(decl)
+}
+
+/// `Option<T>`'s `T`, when the type is written as an `Option`.
+fn option_inner(ty: &Type) -> Option<&Type> {
+    let Type::Path(path) = ty else { return None };
+    let last = path.path.segments.last()?;
+    if last.ident != "Option" {
+        return None;
+    }
+    let syn::PathArguments::AngleBracketed(args) = &last.arguments else {
+        return None;
+    };
+    match args.args.first()? {
+        syn::GenericArgument::Type(t) => Some(t),
+        _ => None,
+    }
+}
+
+/// The doc comment's lines, as utoipa joins them.
+fn doc_of(attrs: &[Attribute]) -> String {
+    let mut lines = Vec::new();
+    for attr in attrs {
+        if let Meta::NameValue(nv) = &attr.meta
+            && nv.path.is_ident("doc")
+            && let Expr::Lit(ExprLit {
+                lit: Lit::Str(s), ..
+            }) = &nv.value
+        {
+            let line = s.value();
+            lines.push(line.strip_prefix(' ').unwrap_or(&line).to_string());
+        }
+    }
+    lines.join("\n")
+}
+
+/// The declaration's bounds, default and length as a sentence of the field's doc, before its
+/// ``Example: `…`.`` line (which must stay last): "Must be > 0. Default: `peak`."
+fn add_rule_to_doc(attrs: &mut Vec<Attribute>, decl: &Decl) {
+    let text = |e: &Expr| quote!(#e).to_string().replace(' ', "");
+    let mut bounds = Vec::new();
+    if let Some(v) = &decl.above {
+        bounds.push(format!("> {}", text(v)));
+    }
+    if let Some(v) = &decl.min {
+        bounds.push(format!("≥ {}", text(v)));
+    }
+    if let Some(v) = &decl.below {
+        bounds.push(format!("< {}", text(v)));
+    }
+    if let Some(v) = &decl.max {
+        bounds.push(format!("≤ {}", text(v)));
+    }
+    let mut sentence = Vec::new();
+    if !bounds.is_empty() {
+        let note = decl
+            .note
+            .as_ref()
+            .map(|n| format!(" ({})", n.value()))
+            .unwrap_or_default();
+        sentence.push(format!("Must be {}{note}.", bounds.join(" and ")));
+    }
+    match (&decl.min_items, &decl.max_items) {
+        (Some(a), Some(b)) => sentence.push(format!("{} to {} values.", text(a), text(b))),
+        (None, Some(b)) => sentence.push(format!("At most {} values.", text(b))),
+        (Some(a), None) => sentence.push(format!("At least {} values.", text(a))),
+        (None, None) => {}
+    }
+    if let Some(v) = &decl.default {
+        sentence.push(format!("Default: `{}`.", text(v).trim_matches('"')));
+    }
+    if sentence.is_empty() {
+        return;
+    }
+    let line = format!(" {}", sentence.join(" "));
+    let docs: Vec<usize> = attrs
+        .iter()
+        .enumerate()
+        .filter(|(_, a)| a.path().is_ident("doc"))
+        .map(|(i, _)| i)
+        .collect();
+    let last_is_example = docs
+        .last()
+        .is_some_and(|&i| doc_of(&attrs[i..=i]).starts_with("Example:"));
+    let at = match (docs.last(), last_is_example) {
+        (Some(&i), true) => i,
+        (Some(&i), false) => i + 1,
+        (None, _) => 0,
+    };
+    attrs.insert(at, syn::parse_quote!(#[doc = #line]));
+}
+
+fn opt<T: quote::ToTokens>(value: &Option<T>) -> Tokens {
+    match value {
+        Some(v) => quote!(::core::option::Option::Some(#v)),
+        None => quote!(::core::option::Option::None),
+    }
+}
+
+fn dimension(ident: &Option<Ident>) -> Tokens {
+    match ident {
+        Some(d) => quote!(::core::option::Option::Some(crate::units::Dimension::#d)),
+        None => quote!(::core::option::Option::None),
+    }
+}
+
+fn expand(item: &mut ItemStruct, options: &Options) -> syn::Result<Tokens> {
+    let name = item.ident.clone();
+    let Fields::Named(fields) = &mut item.fields else {
+        return Err(syn::Error::new(
+            Span::call_site(),
+            "#[request] takes a struct with named fields",
+        ));
+    };
+    let d = quote!(crate::api::request::declare);
+    let keys_type = format_ident!("{}Keys", name);
+    let mut reads = Vec::new();
+    let mut builds = Vec::new();
+    let mut keys = Vec::new();
+    let mut key_fields = Vec::new();
+    let mut schema_fns = Vec::new();
+    // Groups: (name, exactly one, keys).
+    let mut groups: Vec<(String, bool, Vec<String>)> = Vec::new();
+    for field in fields.named.iter_mut() {
+        let Some(ident) = field.ident.clone() else {
+            continue;
+        };
+        let decl = parse_decl(&mut field.attrs)?;
+        let key = ident.to_string();
+        if decl.skip {
+            field.attrs.push(syn::parse_quote!(#[schema(ignore)]));
+            builds.push(quote!(#ident: ::core::default::Default::default()));
+            continue;
+        }
+        keys.push(key.clone());
+        key_fields.push(quote!(pub #ident: &'static str));
+        for (group, exactly) in [(&decl.one_of, true), (&decl.at_most_one, false)] {
+            if let Some(g) = group {
+                match groups.iter_mut().find(|(n, ..)| *n == g.value()) {
+                    Some((_, _, members)) => members.push(key.clone()),
+                    None => groups.push((g.value(), exactly, vec![key.clone()])),
+                }
+            }
+        }
+        add_rule_to_doc(&mut field.attrs, &decl);
+        let optional = option_inner(&field.ty).is_some();
+        let inner = option_inner(&field.ty).unwrap_or(&field.ty).clone();
+        let var = format_ident!("__{}", ident);
+        if let Some(with) = &decl.with {
+            reads.push(quote!(let #var = (#with)(r, map, at, ctx);));
+            builds.push(quote!(#ident: #var?));
+            continue;
+        }
+        let bound = |e: &Option<Expr>, inclusive: bool| match e {
+            Some(v) => {
+                quote!(::core::option::Option::Some(#d::Bound { value: (#v) as f64, inclusive: #inclusive }))
+            }
+            None => quote!(::core::option::Option::None),
+        };
+        let lower = match (&decl.above, &decl.min) {
+            (Some(_), Some(_)) => {
+                return Err(syn::Error::new_spanned(
+                    &ident,
+                    "give `above` or `min`, not both",
+                ));
+            }
+            (Some(_), None) => bound(&decl.above, false),
+            (None, _) => bound(&decl.min, true),
+        };
+        let upper = match (&decl.below, &decl.max) {
+            (Some(_), Some(_)) => {
+                return Err(syn::Error::new_spanned(
+                    &ident,
+                    "give `below` or `max`, not both",
+                ));
+            }
+            (Some(_), None) => bound(&decl.below, false),
+            (None, _) => bound(&decl.max, true),
+        };
+        let default = match &decl.default {
+            Some(v) => quote!(::core::option::Option::Some(|| ::serde_json::json!(#v))),
+            None => quote!(::core::option::Option::None),
+        };
+        let (dim, torsional) = (dimension(&decl.quantity), dimension(&decl.torsional));
+        let (note, required) = (opt(&decl.note), opt(&decl.required));
+        let (min_items, max_items) = (
+            opt(&decl.min_items.as_ref().map(|e| quote!((#e) as usize))),
+            opt(&decl.max_items.as_ref().map(|e| quote!((#e) as usize))),
+        );
+        let angular = decl.angular_velocity;
+        let limit = match &decl.limit {
+            Some(l) => {
+                quote!(::core::option::Option::Some(|l: &crate::api::config::Limits| l.#l as u64))
+            }
+            None => quote!(::core::option::Option::None),
+        };
+        let spec = quote! {
+            #d::Spec {
+                dimension: #dim,
+                torsional: #torsional,
+                angular_velocity: #angular,
+                lower: #lower,
+                upper: #upper,
+                note: #note,
+                default: #default,
+                required: #required,
+                min_items: #min_items,
+                max_items: #max_items,
+                limit: #limit,
+            }
+        };
+        let spec_name = format_ident!("__SPEC_{}_{}", name, ident);
+        schema_fns.push(quote! {
+            #[allow(non_upper_case_globals)]
+            const #spec_name: #d::Spec = #spec;
+        });
+        if optional {
+            reads.push(
+                quote!(let #var = #d::optional::<#inner>(r, map, at, #key, &#spec_name, ctx);),
+            );
+        } else {
+            reads.push(
+                quote!(let #var = #d::required::<#inner>(r, map, at, #key, &#spec_name, ctx);),
+            );
+        }
+        builds.push(quote!(#ident: #var?));
+        // The schema: a quantity's whole property from the declaration; bounds and defaults
+        // of any other field as utoipa attributes.
+        if decl.quantity.is_some() || decl.angular_velocity {
+            let doc = doc_of(&field.attrs);
+            let fn_name = format_ident!("__schema_{}_{}", name, ident);
+            schema_fns.push(quote! {
+                #[allow(non_snake_case)]
+                fn #fn_name() -> ::utoipa::openapi::RefOr<::utoipa::openapi::schema::Schema> {
+                    #d::quantity_schema(#doc, #optional, &#spec_name)
+                }
+            });
+            field
+                .attrs
+                .push(syn::parse_quote!(#[schema(schema_with = #fn_name)]));
+            if decl.default.is_some() && !optional {
+                field
+                    .attrs
+                    .push(syn::parse_quote!(#[schema(required = false)]));
+            }
+        } else {
+            let mut schema = Vec::new();
+            if let Some(v) = decl.above.as_ref().or(decl.min.as_ref()) {
+                let k = if decl.above.is_some() {
+                    quote!(exclusive_minimum)
+                } else {
+                    quote!(minimum)
+                };
+                schema.push(quote!(#k = #v));
+            }
+            if let Some(v) = decl.below.as_ref().or(decl.max.as_ref()) {
+                let k = if decl.below.is_some() {
+                    quote!(exclusive_maximum)
+                } else {
+                    quote!(maximum)
+                };
+                schema.push(quote!(#k = #v));
+            }
+            if let Some(v) = &decl.default {
+                schema.push(quote!(default = #v));
+                if !optional {
+                    schema.push(quote!(required = false));
+                }
+            }
+            if let Some(v) = &decl.min_items {
+                schema.push(quote!(min_items = #v));
+            }
+            if let Some(v) = &decl.max_items {
+                schema.push(quote!(max_items = #v));
+            }
+            if !schema.is_empty() {
+                field.attrs.push(syn::parse_quote!(#[schema(#(#schema),*)]));
+            }
+        }
+    }
+    let group_checks = groups.iter().map(|(_, exactly, members)| {
+        if *exactly {
+            quote!(let __group_ok = r.one_of(map, at, &[#(#members),*]).is_some() && __group_ok;)
+        } else {
+            quote!(let __group_ok = r.at_most_one(map, at, &[#(#members),*]).is_ok() && __group_ok;)
+        }
+    });
+    let validate = if options.validate {
+        quote! {
+            let __before = r.error_count();
+            out.validate(r, at, ctx);
+            (r.error_count() == __before).then_some(out)
+        }
+    } else {
+        quote!(::core::option::Option::Some(out))
+    };
+    let key_values = keys.iter().map(|k| {
+        let i = Ident::new(k, Span::call_site());
+        quote!(#i: #k)
+    });
+    let vis = &item.vis;
+    Ok(quote! {
+        #item
+
+        #(#schema_fns)*
+
+        /// The names of the fields of its request type, for messages.
+        #[allow(dead_code)]
+        #vis struct #keys_type { #(#key_fields),* }
+
+        impl #name {
+            /// The names of its fields.
+            #[allow(dead_code)]
+            pub const KEYS: #keys_type = #keys_type { #(#key_values),* };
+        }
+
+        impl #d::Declared for #name {
+            const KNOWN: &'static [&'static str] = &[#(#keys),*];
+
+            fn read_fields(
+                r: &mut crate::api::request::input::Reader,
+                map: &::serde_json::Map<::std::string::String, ::serde_json::Value>,
+                at: &str,
+                ctx: &crate::api::ctx::Ctx,
+            ) -> ::core::option::Option<Self> {
+                let _ = (&map, &ctx);
+                #(#reads)*
+                let __group_ok = true;
+                #(#group_checks)*
+                #[allow(unused_mut)]
+                let mut out = #name { #(#builds),* };
+                if !__group_ok {
+                    return ::core::option::Option::None;
+                }
+                #validate
+            }
+        }
+
+        impl #d::Field for #name {
+            fn read(
+                r: &mut crate::api::request::input::Reader,
+                value: &::serde_json::Value,
+                here: &str,
+                _: &#d::Spec,
+                ctx: &crate::api::ctx::Ctx,
+            ) -> ::core::option::Option<Self> {
+                let map = r.object(value, here, <Self as #d::Declared>::KNOWN)?;
+                <Self as #d::Declared>::read_fields(r, map, here, ctx)
+            }
+        }
+    })
+}

@@ -1,0 +1,411 @@
+//! Requests declared once: the runtime half of `#[request]` (the attribute is the workspace
+//! crate `vibration-declare`).
+//!
+//! A request type says each fact about a field once, in its `#[field(...)]` declaration: its
+//! dimension (and the unit a bare number means), bounds, default, "exactly one of" group,
+//! list length. The attribute turns that into a [`Spec`] per field, reads each field through
+//! its type's [`Field`] impl against that spec, and writes the same spec into the schema
+//! ([`quantity_schema`], or utoipa's own bounds and defaults). What no field can say alone
+//! (a rule across fields) is the type's `validate(&mut self, r, at, ctx)`, which sees typed
+//! values and names fields by `Type::KEYS`.
+//!
+//! ```text
+//! #[request] struct … { #[field(quantity = FORCE, above = 0)] amplitude: f64, … }
+//!     ├─ Declared::read_fields: every field read, all errors recorded, groups, validate
+//!     ├─ Field (so that it nests in another request)
+//!     └─ #[schema(...)]: the bounds and defaults the reader enforces, in the spec
+//! ```
+
+use crate::api::ctx::Ctx;
+use crate::api::request::input::{Reader, kind, pointer, show};
+use crate::units::{Dimension, Quantity, num};
+use serde_json::{Map, Value};
+use utoipa::openapi::RefOr;
+use utoipa::openapi::schema::{ObjectBuilder, Schema, SchemaType, Type};
+
+pub use vibration_declare::request;
+
+/// A bound on a number.
+#[derive(Debug, Clone, Copy)]
+pub struct Bound {
+    /// The bound, in the field's unit (SI; Hz for a frequency).
+    pub value: f64,
+    /// Whether the bound itself is allowed (`min`, `max`) or not (`above`, `below`).
+    pub inclusive: bool,
+}
+
+/// What a field's declaration says, for its reader and its schema.
+#[derive(Debug, Clone, Copy)]
+pub struct Spec {
+    /// A quantity's dimension (`None`: not a quantity).
+    pub dimension: Option<Dimension>,
+    /// Its dimension in a torsional system (a torque for a force).
+    pub torsional: Option<Dimension>,
+    /// A rate: rad/s as a bare number, any frequency unit as a string.
+    pub angular_velocity: bool,
+    /// The least value.
+    pub lower: Option<Bound>,
+    /// The greatest value.
+    pub upper: Option<Bound>,
+    /// Why the bounds are what they are, appended to their message.
+    pub note: Option<&'static str>,
+    /// The value when absent, as JSON (read as if given).
+    pub default: Option<fn() -> Value>,
+    /// What the "required" message names.
+    pub required: Option<&'static str>,
+    /// A list's least length.
+    pub min_items: Option<usize>,
+    /// A list's greatest length.
+    pub max_items: Option<usize>,
+    /// A count's greatest value: a limit of the service's (`MAX_SWEEP_POINTS`, say).
+    pub limit: Option<fn(&crate::api::config::Limits) -> u64>,
+}
+
+impl Spec {
+    /// A spec that says nothing (a list's items, a nested object).
+    pub const NONE: Spec = Spec {
+        dimension: None,
+        torsional: None,
+        angular_velocity: false,
+        lower: None,
+        upper: None,
+        note: None,
+        default: None,
+        required: None,
+        min_items: None,
+        max_items: None,
+        limit: None,
+    };
+
+    /// Whether `x` is within the bounds; if not, the error is recorded at `here`.
+    pub fn check(&self, r: &mut Reader, here: &str, x: f64) -> bool {
+        let rule = match (self.lower, self.upper) {
+            (Some(b), _) if !(x > b.value || (b.inclusive && x == b.value)) => {
+                if b.inclusive && b.value == 0.0 {
+                    "must not be negative".to_string()
+                } else if b.inclusive {
+                    format!("must be at least {}", num(b.value))
+                } else {
+                    format!("must be greater than {}", num(b.value))
+                }
+            }
+            (_, Some(b)) if !(x < b.value || (b.inclusive && x == b.value)) => {
+                if b.inclusive {
+                    format!("must be at most {}", num(b.value))
+                } else {
+                    format!("must be less than {}", num(b.value))
+                }
+            }
+            _ => return true,
+        };
+        let rule = match self.note {
+            Some(note) => format!("{rule} ({note})"),
+            None => rule,
+        };
+        r.error(here, format!("{rule}, got {}", num(x)));
+        false
+    }
+
+    /// The dimension of a quantity field in the request being read.
+    fn dimension_in(&self, r: &Reader) -> Dimension {
+        match self.torsional {
+            Some(t) if r.torsional() => t,
+            _ => self.dimension.unwrap_or(Dimension::DIMENSIONLESS),
+        }
+    }
+}
+
+/// A value a request field can hold, read from JSON against its field's [`Spec`].
+pub trait Field: Sized {
+    /// Reads a given (non-null) value at `here`; an invalid one is recorded and `None`.
+    fn read(r: &mut Reader, value: &Value, here: &str, spec: &Spec, ctx: &Ctx) -> Option<Self>;
+
+    /// What the "required" message names when the declaration does not say.
+    fn what(_spec: &Spec) -> String {
+        "a value".to_string()
+    }
+}
+
+/// A request type declared with `#[request]`.
+pub trait Declared: Sized {
+    /// Its field names (any other is an unknown field).
+    const KNOWN: &'static [&'static str];
+
+    /// Reads its fields out of `map`, the object at `at`.
+    fn read_fields(r: &mut Reader, map: &Map<String, Value>, at: &str, ctx: &Ctx) -> Option<Self>;
+}
+
+/// A field that must be there (or has a default): `None` with its error recorded.
+pub fn required<T: Field>(
+    r: &mut Reader,
+    map: &Map<String, Value>,
+    at: &str,
+    key: &str,
+    spec: &Spec,
+    ctx: &Ctx,
+) -> Option<T> {
+    match map.get(key).filter(|v| !v.is_null()) {
+        Some(value) => T::read(r, value, &pointer(at, key), spec, ctx),
+        None => match spec.default {
+            Some(default) => T::read(r, &default(), &pointer(at, key), spec, ctx),
+            None => {
+                let what = spec.required.map_or_else(|| T::what(spec), str::to_string);
+                r.error(pointer(at, key), format!("required: {what}"));
+                None
+            }
+        },
+    }
+}
+
+/// A field that may be left out: `Some(None)` when it is (absent or `null`).
+pub fn optional<T: Field>(
+    r: &mut Reader,
+    map: &Map<String, Value>,
+    at: &str,
+    key: &str,
+    spec: &Spec,
+    ctx: &Ctx,
+) -> Option<Option<T>> {
+    match map.get(key).filter(|v| !v.is_null()) {
+        Some(value) => T::read(r, value, &pointer(at, key), spec, ctx).map(Some),
+        None => Some(None),
+    }
+}
+
+/// A number of a dimension: SI, a frequency in Hz, a spectral density per Hz.
+impl Field for f64 {
+    fn read(r: &mut Reader, value: &Value, here: &str, spec: &Spec, _: &Ctx) -> Option<f64> {
+        let x = if spec.angular_velocity {
+            r.angular_velocity_value(value, here)?
+        } else {
+            let dimension = spec.dimension_in(r);
+            let q = r.quantity_value(value, here, dimension)?;
+            value_of(&q, dimension)
+        };
+        spec.check(r, here, x).then_some(x)
+    }
+
+    fn what(spec: &Spec) -> String {
+        match spec.dimension {
+            Some(Dimension::FREQUENCY) => {
+                "a frequency (a number is in Hz; or \"3600 rpm\")".to_string()
+            }
+            Some(d) => format!("{} {}", article(d.name()), d.name()),
+            None => "a number".to_string(),
+        }
+    }
+}
+
+/// A quantity's value in its field's unit.
+pub fn value_of(q: &Quantity, dimension: Dimension) -> f64 {
+    if dimension == Dimension::FREQUENCY {
+        q.hz()
+    } else if dimension == Dimension::ACCELERATION_PSD {
+        q.per_hz()
+    } else {
+        q.si()
+    }
+}
+
+fn article(word: &str) -> &'static str {
+    if word.starts_with(['a', 'e', 'i', 'o', 'u']) {
+        "an"
+    } else {
+        "a"
+    }
+}
+
+/// A whole number within the declared bounds (or up to the declared limit of the service).
+impl Field for u64 {
+    fn read(r: &mut Reader, value: &Value, here: &str, spec: &Spec, ctx: &Ctx) -> Option<u64> {
+        let bound = |b: Option<Bound>, up: bool| {
+            b.map_or(if up { u64::MAX } else { 0 }, |b| {
+                let v = b.value.max(0.0) as u64;
+                match (b.inclusive, up) {
+                    (true, _) => v,
+                    (false, true) => v.saturating_sub(1),
+                    (false, false) => v.saturating_add(1),
+                }
+            })
+        };
+        let most = match spec.limit {
+            Some(limit) => limit(&ctx.limits),
+            None => bound(spec.upper, true),
+        };
+        r.count_value(value, here, bound(spec.lower, false), most)
+    }
+
+    fn what(_: &Spec) -> String {
+        "a whole number".to_string()
+    }
+}
+
+/// `true` or `false` (in a query, also the words).
+impl Field for bool {
+    fn read(r: &mut Reader, value: &Value, here: &str, _: &Spec, _: &Ctx) -> Option<bool> {
+        match value {
+            Value::Bool(b) => Some(*b),
+            Value::String(s) if s == "true" => Some(true),
+            Value::String(s) if s == "false" => Some(false),
+            other => {
+                r.error(here, format!("expected true or false, got {}", show(other)));
+                None
+            }
+        }
+    }
+}
+
+/// A list (in a query, also comma-separated), of the declared length; each item read with
+/// the list's spec (its dimension and bounds), its errors at its index (the first 20).
+impl<T: Field> Field for Vec<T> {
+    fn read(r: &mut Reader, value: &Value, here: &str, spec: &Spec, ctx: &Ctx) -> Option<Vec<T>> {
+        let items: std::borrow::Cow<'_, [Value]> = match value {
+            Value::Array(items) => std::borrow::Cow::Borrowed(items.as_slice()),
+            Value::String(text) if r.is_query() => std::borrow::Cow::Owned(
+                text.split(',')
+                    .filter(|t| !t.trim().is_empty())
+                    .map(crate::api::request::input::scalar_or_text)
+                    .collect(),
+            ),
+            other => {
+                r.error(here, format!("expected an array, got {}", kind(other)));
+                return None;
+            }
+        };
+        let (least, most) = (
+            spec.min_items.unwrap_or(0),
+            spec.max_items.unwrap_or(usize::MAX),
+        );
+        if items.len() < least || items.len() > most {
+            let range = match spec.max_items {
+                Some(most) => format!("{least} to {most}"),
+                None => format!("at least {least}"),
+            };
+            r.error(
+                here,
+                format!("must have {range} values, got {}", items.len()),
+            );
+            return None;
+        }
+        let mut out = Vec::with_capacity(items.len());
+        let mut bad = 0;
+        for (i, item) in items.iter().enumerate() {
+            match T::read(r, item, &pointer(here, &i.to_string()), spec, ctx) {
+                Some(v) => out.push(v),
+                None => {
+                    bad += 1;
+                    // Enough to see the pattern; a 100,000-entry list of errors helps nobody.
+                    if bad == 20 {
+                        break;
+                    }
+                }
+            }
+        }
+        (bad == 0).then_some(out)
+    }
+
+    fn what(_: &Spec) -> String {
+        "a list".to_string()
+    }
+}
+
+/// A field that is one of a fixed set of names (an enum of the solver's), read by its names.
+pub trait Named: Copy + 'static {
+    /// Every value, in the order the messages list them.
+    const ALL: &'static [Self];
+    /// Its name in requests and answers.
+    fn name(self) -> &'static str;
+}
+
+/// Reads one of the names of `T`; anything else is recorded, listing them.
+pub fn read_named<T: Named>(r: &mut Reader, value: &Value, here: &str) -> Option<T> {
+    if let Value::String(s) = value
+        && let Some(v) = T::ALL.iter().find(|v| v.name() == s)
+    {
+        return Some(*v);
+    }
+    let names: Vec<String> = T::ALL.iter().map(|v| format!("\"{}\"", v.name())).collect();
+    let list = match names.split_last() {
+        Some((last, [])) => last.clone(),
+        Some((last, rest)) => format!("{} or {last}", rest.join(", ")),
+        None => String::new(),
+    };
+    r.error(here, format!("expected {list}, got {}", show(value)));
+    None
+}
+
+/// `impl Field` for a [`Named`] type.
+#[macro_export]
+macro_rules! named_field {
+    ($t:ty) => {
+        impl $crate::api::request::declare::Field for $t {
+            fn read(
+                r: &mut $crate::api::request::input::Reader,
+                value: &::serde_json::Value,
+                here: &str,
+                _: &$crate::api::request::declare::Spec,
+                _: &$crate::api::ctx::Ctx,
+            ) -> Option<Self> {
+                $crate::api::request::declare::read_named(r, value, here)
+            }
+
+            fn what(_: &$crate::api::request::declare::Spec) -> String {
+                let names: Vec<&str> = <$t as $crate::api::request::declare::Named>::ALL
+                    .iter()
+                    .map(|v| $crate::api::request::declare::Named::name(*v))
+                    .collect();
+                format!("one of {}", names.join(", "))
+            }
+        }
+    };
+}
+pub use named_field;
+
+/// The schema of a quantity field from its declaration: a number in the field's unit or a
+/// string `"<number> <unit>"`, its description (the doc comment, the example lifted out of
+/// its last line ``Example: `…`.``), the declared bounds within the range rule's, and the
+/// default.
+pub fn quantity_schema(doc: &str, optional: bool, spec: &Spec) -> RefOr<Schema> {
+    let (text, example) = match doc.rsplit_once("\nExample: `") {
+        Some((text, rest)) => (
+            text,
+            rest.strip_suffix("`.")
+                .and_then(|e| serde_json::from_str::<Value>(e).ok()),
+        ),
+        None => (doc, None),
+    };
+    let mut types = vec![Type::Number, Type::String];
+    if optional {
+        types.push(Type::Null);
+    }
+    let largest = crate::units::LARGEST;
+    let mut b = ObjectBuilder::new()
+        .schema_type(SchemaType::from_iter(types))
+        .description(Some(format!(
+            "{text}\n\n{}",
+            crate::api::request::input::QUANTITY_DESCRIPTION
+        )));
+    b = match spec.lower {
+        Some(Bound {
+            value,
+            inclusive: false,
+        }) => b.exclusive_minimum(Some(value)),
+        Some(Bound { value, .. }) => b.minimum(Some(value.max(-largest))),
+        None => b.minimum(Some(-largest)),
+    };
+    b = match spec.upper {
+        Some(Bound {
+            value,
+            inclusive: false,
+        }) => b.exclusive_maximum(Some(value)),
+        Some(Bound { value, .. }) => b.maximum(Some(value.min(largest))),
+        None => b.maximum(Some(largest)),
+    };
+    if let Some(default) = spec.default {
+        b = b.default(Some(default()));
+    }
+    if let Some(e) = example {
+        b = b.examples([e]);
+    }
+    b.into()
+}
