@@ -2,14 +2,11 @@
 
 use crate::api::analysis::{self, Analysis};
 use crate::api::ctx::Ctx;
-use crate::api::inputs::sweep::{
-    Spacing, Sweep, SweepInput, SweepPlot, read_sweep, required_frequency, required_positive,
-};
-use crate::api::inputs::system::{
-    Accept, Properties, SystemInput, natural_frequency_of, read_system_input, require_translational,
-};
+use crate::api::inputs::sweep::{Spacing, Sweep, SweepInput, SweepPlot};
+use crate::api::inputs::system::{self, Properties, SystemInput, natural_frequency_of};
 use crate::api::request::body::JsonBody;
-use crate::api::request::input::{Qty, Reader, schema_fields};
+use crate::api::request::declare::{Declared, request};
+use crate::api::request::input::Reader;
 use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::api::response::plot::{Curves, Figure, Values, short, system_caption};
@@ -19,69 +16,68 @@ use crate::solver::harmonic::{
     base_curves, base_phase_lag, base_resonance, damping_range_for_transmissibility,
     least_damping_for_relative, relative_ratios, steady_state,
 };
-use crate::units::Dimension;
 use axum::response::Response;
 use serde::Serialize;
 use serde_json::{Map, Value};
 use std::f64::consts::{SQRT_2, TAU};
-use std::sync::LazyLock;
 use utoipa::ToSchema;
 
 /// Harmonic base motion, by displacement or by acceleration amplitude.
+#[request]
 #[derive(ToSchema)]
 pub struct BaseInput {
     /// Base displacement amplitude Y, m; or "1 mm", "0.05 in". Give this or `acceleration`.
     /// Example: `"1 mm"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = LENGTH, above = 0, one_of = "given")]
     pub amplitude: Option<f64>,
     /// Base acceleration amplitude Ω²·Y, m/s²; or "0.25 g", "100 in/s^2".
     /// Example: `"0.25 g"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = ACCELERATION, above = 0, one_of = "given")]
     pub acceleration: Option<f64>,
-    /// Frequency of the motion; a number is in Hz (or "3600 rpm"). Must be > 0.
+    /// Frequency of the motion; a number is in Hz (or "3600 rpm").
     /// Example: `"3600 rpm"`.
-    #[schema(value_type = Qty, inline)]
+    #[field(quantity = FREQUENCY, above = 0)]
     pub frequency: f64,
 }
 
 /// A sinusoidal road profile driven over at constant speed: frequency = speed / wavelength.
+#[request]
 #[derive(ToSchema)]
 pub struct RoadInput {
     /// Amplitude of the profile Y, m; or "30 mm".
     /// Example: `"30 mm"`.
-    #[schema(value_type = Qty, inline)]
+    #[field(quantity = LENGTH, above = 0, required = "the profile amplitude")]
     pub amplitude: f64,
     /// Wavelength of the profile, m; or "6 m", "20 ft".
     /// Example: `"6 m"`.
-    #[schema(value_type = Qty, inline)]
+    #[field(quantity = LENGTH, above = 0, required = "the wavelength")]
     pub wavelength: f64,
     /// Vehicle speed, m/s; or "60 km/h", "40 mph".
     /// Example: `"60 km/h"`.
-    #[schema(value_type = Qty, inline)]
+    #[field(quantity = VELOCITY, above = 0, required = "the speed")]
     pub speed: f64,
 }
 
 /// A limit on the mass's motion at the driving frequency: give exactly one.
+#[request]
 #[derive(ToSchema)]
 pub struct BaseLimitInput {
     /// Largest absolute acceleration amplitude of the mass, m/s²; or "0.5 g".
     /// Example: `"0.5 g"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = ACCELERATION, above = 0, one_of = "limit")]
     pub acceleration: Option<f64>,
     /// Largest absolute displacement amplitude of the mass, m; or "2 mm".
     /// Example: `"2 mm"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = LENGTH, above = 0, one_of = "limit")]
     pub displacement: Option<f64>,
     /// Largest relative deflection amplitude |x − y| (across spring and damper), m.
     /// Example: `"5 mm"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = LENGTH, above = 0, one_of = "limit")]
     pub relative_displacement: Option<f64>,
-    /// The limit as the solver takes it.
-    #[schema(ignore)]
-    pub limit: Limit,
 }
 
 /// Request of `POST /v1/base-excitation`: give `base` or `road`.
+#[request(validate)]
 #[derive(ToSchema)]
 #[schema(example = json!({
     "system": {"mass": "0.5 kg", "stiffness": "1e5 N/m"},
@@ -90,26 +86,51 @@ pub struct BaseLimitInput {
 }))]
 pub struct BaseExcitationRequest {
     /// The system (k > 0, c ≥ 0).
+    #[field(with = system::translational(BaseExcitation::NAME, false))]
     pub system: SystemInput,
     /// Base motion by amplitude or acceleration, and frequency.
+    #[field(one_of = "motion")]
     pub base: Option<BaseInput>,
     /// Or a road profile.
+    #[field(one_of = "motion")]
     pub road: Option<RoadInput>,
     /// A sweep; it holds the base displacement amplitude Y constant.
     pub sweep: Option<SweepInput>,
     /// A limit on the mass's motion (optional).
     pub limit: Option<BaseLimitInput>,
     /// ωn, rad/s (> 0); the base displacement amplitude Y, m, and the frequency, Hz: found
-    /// while reading.
-    #[schema(ignore)]
+    /// by `validate`.
+    #[field(skip)]
     pub found: (f64, f64, f64),
+    /// The limit as the solver takes it, found by `validate`.
+    #[field(skip)]
+    pub solver_limit: Option<Limit>,
 }
 
-static REQUEST_FIELDS: LazyLock<Vec<&'static str>> =
-    LazyLock::new(schema_fields::<BaseExcitationRequest>);
-static BASE_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<BaseInput>);
-static ROAD_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<RoadInput>);
-static LIMIT_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<BaseLimitInput>);
+impl BaseExcitationRequest {
+    /// A translational system; Y and the frequency from the base or the road; the limit.
+    fn validate(&mut self, r: &mut Reader, _: &str, _: &Ctx) {
+        let (y, hz) = match (&self.base, &self.road) {
+            (Some(b), _) => {
+                let w = TAU * b.frequency;
+                let y = b.amplitude.or(b.acceleration.map(|a| a / (w * w)));
+                (y.unwrap_or_default(), b.frequency)
+            }
+            (None, Some(road)) => (road.amplitude, road.speed / road.wavelength),
+            (None, None) => return,
+        };
+        let w = TAU * hz;
+        self.solver_limit = self.limit.as_ref().and_then(|l| {
+            l.acceleration
+                .map(|a| Limit::Absolute(a / (w * w)))
+                .or(l.displacement.map(Limit::Absolute))
+                .or(l.relative_displacement.map(Limit::Relative))
+        });
+        if let Some(wn) = natural_frequency_of(r, &self.system.sdof) {
+            self.found = (wn, y, hz);
+        }
+    }
+}
 
 /// The steady state at the driving frequency.
 #[derive(Debug, Serialize, ToSchema)]
@@ -287,29 +308,11 @@ impl Analysis for BaseExcitation {
     type Request = BaseExcitationRequest;
 
     fn fields() -> &'static [&'static str] {
-        &REQUEST_FIELDS
+        BaseExcitationRequest::KNOWN
     }
 
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<BaseExcitationRequest> {
-        let system = read_system_input(r, map, Accept::Stable);
-        let sys = system.as_ref().map(|s| s.sdof.clone());
-        if let Some(s) = &sys {
-            require_translational(r, s, "base-excitation");
-        }
-        let motion = read_motion(r, map);
-        let sweep = read_sweep(r, map, ctx);
-        let limit = read_limit(r, map, motion.as_ref().map(|m| m.hz));
-        let motion = motion?;
-        let sys = sys?;
-        let wn = natural_frequency_of(r, &sys)?;
-        Some(BaseExcitationRequest {
-            system: system?,
-            found: (wn, motion.y, motion.hz),
-            base: motion.base,
-            road: motion.road,
-            sweep,
-            limit,
-        })
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request> {
+        BaseExcitationRequest::read_fields(r, map, "", ctx)
     }
 
     /// One evaluation and one row per frequency.
@@ -326,7 +329,7 @@ impl Analysis for BaseExcitation {
             system: SystemInput { sdof: sys, .. },
             road,
             sweep,
-            limit,
+            solver_limit,
             found: (wn, y, hz),
             ..
         } = request;
@@ -342,7 +345,7 @@ impl Analysis for BaseExcitation {
             hz,
             frequency_field,
             sweep.map(|s| s.sweep()),
-            limit.map(|l| l.limit),
+            solver_limit,
         )
     }
 
@@ -410,115 +413,6 @@ fn figure<'a>(
         ));
     }
     figure
-}
-
-/// (Y in m, frequency in Hz) from `base` or `road`.
-/// The base motion or road, and (Y, Hz).
-fn read_motion(r: &mut Reader, map: &Map<String, Value>) -> Option<Motion> {
-    match r.one_of(map, "", &["base", "road"])? {
-        "base" => {
-            let base = r.child(map, "", "base", &BASE_FIELDS)?;
-            let hz = required_frequency(r, base, "/base", "frequency", false);
-            let which = r.one_of(base, "/base", &["amplitude", "acceleration"]);
-            let value = match which? {
-                "amplitude" => {
-                    required_positive(r, base, "/base", "amplitude", Dimension::LENGTH, "Y")
-                }
-                _ => required_positive(
-                    r,
-                    base,
-                    "/base",
-                    "acceleration",
-                    Dimension::ACCELERATION,
-                    "Ω²Y",
-                ),
-            };
-            let (value, hz) = (value?, hz?);
-            let w = TAU * hz;
-            let given = |name| Some(value).filter(|_| which == Some(name));
-            Some(Motion {
-                base: Some(BaseInput {
-                    amplitude: given("amplitude"),
-                    acceleration: given("acceleration"),
-                    frequency: hz,
-                }),
-                road: None,
-                y: if which == Some("amplitude") {
-                    value
-                } else {
-                    value / (w * w)
-                },
-                hz,
-            })
-        }
-        _ => {
-            let road = r.child(map, "", "road", &ROAD_FIELDS)?;
-            let y = required_positive(
-                r,
-                road,
-                "/road",
-                "amplitude",
-                Dimension::LENGTH,
-                "the profile amplitude",
-            );
-            let wl = required_positive(
-                r,
-                road,
-                "/road",
-                "wavelength",
-                Dimension::LENGTH,
-                "the wavelength",
-            );
-            let v = required_positive(r, road, "/road", "speed", Dimension::VELOCITY, "the speed");
-            let (y, wavelength, speed) = (y?, wl?, v?);
-            Some(Motion {
-                base: None,
-                road: Some(RoadInput {
-                    amplitude: y,
-                    wavelength,
-                    speed,
-                }),
-                y,
-                hz: speed / wavelength,
-            })
-        }
-    }
-}
-
-/// The base motion (or road) as given, and the displacement amplitude Y, m, and frequency,
-/// Hz, it means.
-struct Motion {
-    base: Option<BaseInput>,
-    road: Option<RoadInput>,
-    y: f64,
-    hz: f64,
-}
-
-fn read_limit(r: &mut Reader, map: &Map<String, Value>, hz: Option<f64>) -> Option<BaseLimitInput> {
-    let known = &LIMIT_FIELDS;
-    let limit = r.child(map, "", "limit", known)?;
-    let which = r.one_of(
-        limit,
-        "/limit",
-        &["acceleration", "displacement", "relative_displacement"],
-    )?;
-    let (dim, what) = match which {
-        "acceleration" => (Dimension::ACCELERATION, "the acceleration limit"),
-        _ => (Dimension::LENGTH, "the displacement limit"),
-    };
-    let value = required_positive(r, limit, "/limit", which, dim, what)?;
-    let w = TAU * hz?;
-    let given = |name| Some(value).filter(|_| which == name);
-    Some(BaseLimitInput {
-        acceleration: given("acceleration"),
-        displacement: given("displacement"),
-        relative_displacement: given("relative_displacement"),
-        limit: match which {
-            "acceleration" => Limit::Absolute(value / (w * w)),
-            "displacement" => Limit::Absolute(value),
-            _ => Limit::Relative(value),
-        },
-    })
 }
 
 fn solve(

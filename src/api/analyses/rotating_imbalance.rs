@@ -2,51 +2,63 @@
 
 use crate::api::analysis::{self, Analysis};
 use crate::api::ctx::Ctx;
-use crate::api::inputs::sweep::{
-    Spacing, Sweep, SweepInput, SweepPlot, read_sweep, required_frequency, required_positive,
-};
-use crate::api::inputs::system::require_mass;
-use crate::api::inputs::system::{
-    Accept, Properties, SystemInput, natural_frequency_of, read_system_input, require_translational,
-};
+use crate::api::inputs::sweep::{Spacing, Sweep, SweepInput, SweepPlot};
+use crate::api::inputs::system::{self, Properties, SystemInput, natural_frequency_of};
 use crate::api::request::body::JsonBody;
-use crate::api::request::input::{Qty, Reader, present, schema_fields};
+use crate::api::request::declare::{Declared, path, request};
+use crate::api::request::input::{Reader, pointer};
 use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::api::response::plot::{Curves, Figure, Values, short, system_caption};
 use crate::solver::Param;
 use crate::solver::Sdof;
 use crate::solver::harmonic::{imbalance_curves, imbalance_resonance, phase_lag, steady_state};
-use crate::units::Dimension;
 use axum::response::Response;
 use serde::Serialize;
 use serde_json::{Map, Value};
 use std::f64::consts::TAU;
-use std::sync::LazyLock;
 use utoipa::ToSchema;
 
 /// The unbalance U = m_e·e: give `mass` and `eccentricity`, or `unbalance`.
+#[request(validate)]
 #[derive(ToSchema)]
 pub struct ImbalanceInput {
-    /// Unbalanced mass m_e, kg; or "20 g". With `eccentricity`.
-    /// Example: `"20 g"`.
-    #[schema(value_type = Option<Qty>, inline)]
-    pub mass: Option<f64>,
-    /// Its eccentricity e (distance from the axis), m; or "5 mm". With `mass`.
-    /// Example: `"5 mm"`.
-    #[schema(value_type = Option<Qty>, inline)]
-    pub eccentricity: Option<f64>,
     /// The unbalance U = m_e·e, kg·m; or "120 g*mm", "0.5 oz*in". Instead of mass and
     /// eccentricity.
     /// Example: `"120 g*mm"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = UNBALANCE, above = 0, one_of = "unbalance")]
     pub unbalance: Option<f64>,
-    /// U as given, or m_e·e, kg·m.
-    #[schema(ignore)]
+    /// Unbalanced mass m_e, kg; or "20 g". With `eccentricity`.
+    /// Example: `"20 g"`.
+    #[field(quantity = MASS, above = 0, one_of = "unbalance")]
+    pub mass: Option<f64>,
+    /// Its eccentricity e (distance from the axis), m; or "5 mm". With `mass`.
+    /// Example: `"5 mm"`.
+    #[field(quantity = LENGTH, above = 0)]
+    pub eccentricity: Option<f64>,
+    /// U as given, or m_e·e, kg·m: found by `validate`.
+    #[field(skip)]
     pub u: f64,
 }
 
+impl ImbalanceInput {
+    /// The eccentricity goes with the mass, not with the unbalance; U.
+    fn validate(&mut self, r: &mut Reader, at: &str, _: &Ctx) {
+        let here = pointer(at, Self::KEYS.eccentricity);
+        match (self.unbalance, self.mass, self.eccentricity) {
+            (Some(u), _, None) => self.u = u,
+            (Some(_), _, Some(_)) => {
+                r.error(here, "give unbalance alone, or mass with eccentricity");
+            }
+            (None, Some(m), Some(e)) => self.u = m * e,
+            (None, _, None) => r.error(here, "required: its eccentricity"),
+            (None, None, Some(_)) => {}
+        }
+    }
+}
+
 /// Request of `POST /v1/rotating-imbalance`.
+#[request(validate)]
 #[derive(ToSchema)]
 #[schema(example = json!({
     "system": {"mass": "50 kg", "stiffness": "2e6 N/m", "damping_ratio": 0.05},
@@ -55,24 +67,46 @@ pub struct ImbalanceInput {
 }))]
 pub struct RotatingImbalanceRequest {
     /// The system; `mass` is the total mass M, rotor included (required).
+    #[field(with = system::translational(RotatingImbalance::NAME, true))]
     pub system: SystemInput,
     /// The unbalance.
+    #[field(required = "{\"unbalance\": \"120 g*mm\"} or {\"mass\", \"eccentricity\"}")]
     pub imbalance: ImbalanceInput,
-    /// Rotor speed Ω; a number is in Hz (or "3600 rpm"). Optional when a `sweep` is given.
-    /// Example: `"3600 rpm"`.
-    #[schema(value_type = Option<Qty>, inline)]
-    pub frequency: Option<f64>,
     /// A sweep over rotor speed (optional).
     pub sweep: Option<SweepInput>,
-    /// ωn, rad/s (> 0), and the total mass M, kg: found while reading.
-    #[schema(ignore)]
+    /// Rotor speed Ω; a number is in Hz (or "3600 rpm"). Optional when a `sweep` is given.
+    /// Example: `"3600 rpm"`.
+    #[field(quantity = FREQUENCY, above = 0)]
+    pub frequency: Option<f64>,
+    /// ωn, rad/s (> 0), and the total mass M, kg: found by `validate`.
+    #[field(skip)]
     pub wn_and_mass: (f64, f64),
 }
 
-static REQUEST_FIELDS: LazyLock<Vec<&'static str>> =
-    LazyLock::new(schema_fields::<RotatingImbalanceRequest>);
-static IMBALANCE_FIELDS: LazyLock<Vec<&'static str>> =
-    LazyLock::new(schema_fields::<ImbalanceInput>);
+impl RotatingImbalanceRequest {
+    /// A translational system with its total mass, more than the unbalanced mass; a speed
+    /// unless swept; ωn.
+    fn validate(&mut self, r: &mut Reader, _: &str, _: &Ctx) {
+        let sys = &self.system.sdof;
+        if let (Some(m), Some(me)) = (sys.mass(), self.imbalance.mass)
+            && me >= m
+        {
+            r.error(
+                path(&[Self::KEYS.imbalance, ImbalanceInput::KEYS.mass]),
+                "must be less than the total mass system.mass (which includes it)",
+            );
+        }
+        if self.frequency.is_none() && self.sweep.is_none() {
+            r.error(
+                path(&[Self::KEYS.frequency]),
+                "required: a frequency (a number is in Hz; or \"3600 rpm\")",
+            );
+        }
+        if let (Some(wn), Some(m)) = (natural_frequency_of(r, sys), sys.mass()) {
+            self.wn_and_mass = (wn, m);
+        }
+    }
+}
 
 /// The steady state at the rotor speed: x = amplitude·cos(Ωt − phase_lag) for a centrifugal
 /// force U·Ω²·cos(Ωt).
@@ -220,49 +254,13 @@ impl Analysis for RotatingImbalance {
     type Request = RotatingImbalanceRequest;
 
     fn fields() -> &'static [&'static str] {
-        &REQUEST_FIELDS
+        RotatingImbalanceRequest::KNOWN
     }
 
-    fn read(
-        r: &mut Reader,
-        map: &Map<String, Value>,
-        ctx: &Ctx,
-    ) -> Option<RotatingImbalanceRequest> {
-        let system = read_system_input(r, map, Accept::Stable);
-        let sys = system.as_ref().map(|s| s.sdof.clone());
-        if let Some(s) = &sys {
-            require_translational(r, s, "rotating-imbalance");
-        }
-        if let Some(s) = &sys {
-            require_mass(r, s);
-        }
-        let unbalance = read_unbalance(r, map);
-        if let (Some(s), Some(me)) = (&sys, unbalance.as_ref().and_then(|i| i.mass))
-            && s.mass().is_some_and(|m| me >= m)
-        {
-            r.error(
-                "/imbalance/mass",
-                "must be less than the total mass system.mass (which includes it)",
-            );
-        }
-        let sweep = read_sweep(r, map, ctx);
-        let hz = if present(map, "frequency") || sweep.is_none() {
-            required_frequency(r, map, "", "frequency", false)
-        } else {
-            None
-        };
-        let sys = sys?;
-        let wn = natural_frequency_of(r, &sys)?;
-        Some(RotatingImbalanceRequest {
-            wn_and_mass: (wn, sys.mass()?),
-            system: system?,
-            imbalance: unbalance?,
-            frequency: hz,
-            sweep,
-        })
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request> {
+        RotatingImbalanceRequest::read_fields(r, map, "", ctx)
     }
 
-    /// One evaluation and one row per frequency.
     fn cost(request: &RotatingImbalanceRequest) -> u64 {
         request.sweep.as_ref().map_or(1, |s| s.points)
     }
@@ -355,54 +353,6 @@ fn figure<'a>(
 }
 
 /// (U in kg·m, the unbalanced mass when given).
-fn read_unbalance(r: &mut Reader, map: &Map<String, Value>) -> Option<ImbalanceInput> {
-    if !present(map, "imbalance") {
-        r.error(
-            "/imbalance",
-            "required: {\"unbalance\": \"120 g*mm\"} or {\"mass\", \"eccentricity\"}",
-        );
-        return None;
-    }
-    let imb = r.child(map, "", "imbalance", &IMBALANCE_FIELDS)?;
-    let at = "/imbalance";
-    match r.one_of(imb, at, &["unbalance", "mass"])? {
-        "unbalance" => {
-            if present(imb, "eccentricity") {
-                r.error(
-                    "/imbalance/eccentricity",
-                    "give unbalance alone, or mass with eccentricity",
-                );
-                return None;
-            }
-            required_positive(r, imb, at, "unbalance", Dimension::UNBALANCE, "U").map(|u| {
-                ImbalanceInput {
-                    mass: None,
-                    eccentricity: None,
-                    unbalance: Some(u),
-                    u,
-                }
-            })
-        }
-        _ => {
-            let m = required_positive(r, imb, at, "mass", Dimension::MASS, "the unbalanced mass");
-            let e = required_positive(
-                r,
-                imb,
-                at,
-                "eccentricity",
-                Dimension::LENGTH,
-                "its eccentricity",
-            );
-            let (m, e) = (m?, e?);
-            Some(ImbalanceInput {
-                mass: Some(m),
-                eccentricity: Some(e),
-                unbalance: None,
-                u: m * e,
-            })
-        }
-    }
-}
 
 fn solve(
     plot: SweepPlot,

@@ -207,6 +207,25 @@ pub fn any_sign(
     read_system_input(r, body, Accept::AnySign)
 }
 
+/// A declared request's `system` for an analysis of translational systems only (k > 0,
+/// c ≥ 0), its mass required too when `needs_mass` (`#[field(with =
+/// system::translational(Self::NAME, false))]`): a torsional one is refused naming the
+/// analyses that take one.
+pub fn translational(
+    analysis: &'static str,
+    needs_mass: bool,
+) -> impl Fn(&mut Reader, &Map<String, Value>, &str, &crate::api::ctx::Ctx) -> Option<SystemInput> {
+    move |r, body, _, _| {
+        let system = read_system_input(r, body, Accept::Stable)?;
+        let before = r.error_count();
+        require_translational(r, &system.sdof, analysis);
+        if needs_mass {
+            require_mass(r, &system.sdof);
+        }
+        (r.error_count() == before).then_some(system)
+    }
+}
+
 /// [`read_system`], with the fields as given.
 pub fn read_system_input(
     r: &mut Reader,

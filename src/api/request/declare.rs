@@ -409,3 +409,9 @@ pub fn quantity_schema(doc: &str, optional: bool, spec: &Spec) -> RefOr<Schema> 
     }
     b.into()
 }
+
+/// The JSON Pointer of a field by its keys from the request's top (`Type::KEYS.name`s):
+/// `path(&[Request::KEYS.force, Force::KEYS.frequency])` is `/force/frequency`.
+pub fn path(keys: &[&str]) -> String {
+    keys.iter().fold(String::new(), |at, key| pointer(&at, key))
+}
