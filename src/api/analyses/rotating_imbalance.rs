@@ -352,8 +352,6 @@ fn figure<'a>(
     figure
 }
 
-/// (U in kg·m, the unbalanced mass when given).
-
 fn solve(
     plot: SweepPlot,
     (wn, mass): (f64, f64),
