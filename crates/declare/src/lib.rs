@@ -28,6 +28,11 @@
 //! | `with = path` | read by `path(r, map, at, ctx) -> Option<T>` (a shared input) |
 //! | `skip` | not read: `Default::default()`, for `validate` to fill |
 //!
+//! On the struct: `#[request(validate)]` calls `validate(&mut self, r, at, ctx)` once every
+//! field is valid (to derive what the answer needs, or refuse a combination);
+//! `#[request(check(rule: a, b))]` calls `Self::rule(r, at, &a, &b)` as soon as `a` and `b`
+//! are valid, whatever the other fields, so that a request learns every error at once.
+//!
 //! The runtime half (the `Field` and `Declared` traits, `Spec`) is the service's
 //! `api::request::declare`; the generated code names it by the path `crate::api::request::declare`.
 
@@ -52,19 +57,35 @@ pub fn request(args: TokenStream, item: TokenStream) -> TokenStream {
     }
 }
 
-/// The attribute's own arguments: `#[request(validate)]`.
+/// The attribute's own arguments: `#[request(validate, check(rule: field, field))]`.
 struct Options {
+    /// Call `validate(&mut self, r, at, ctx)` once every field is valid.
     validate: bool,
+    /// Rules across fields, each run as soon as the fields it names are valid (whatever
+    /// the others): `Self::rule(r, at, &field, &field)`.
+    checks: Vec<(Ident, Vec<Ident>)>,
 }
 
 fn parse_options(args: Tokens) -> syn::Result<Options> {
-    let mut options = Options { validate: false };
+    let mut options = Options {
+        validate: false,
+        checks: Vec::new(),
+    };
     let parser = syn::meta::parser(|meta| {
         if meta.path.is_ident("validate") {
             options.validate = true;
             Ok(())
+        } else if meta.path.is_ident("check") {
+            let content;
+            syn::parenthesized!(content in meta.input);
+            let rule: Ident = content.parse()?;
+            content.parse::<syn::Token![:]>()?;
+            let fields =
+                syn::punctuated::Punctuated::<Ident, syn::Token![,]>::parse_terminated(&content)?;
+            options.checks.push((rule, fields.into_iter().collect()));
+            Ok(())
         } else {
-            Err(meta.error("expected `validate`"))
+            Err(meta.error("expected `validate` or `check(rule: field, …)`"))
         }
     });
     syn::parse::Parser::parse2(parser, args)?;
@@ -418,6 +439,14 @@ fn expand(item: &mut ItemStruct, options: &Options) -> syn::Result<Tokens> {
             quote!(let __group_ok = r.at_most_one(map, at, &[#(#members),*]).is_ok() && __group_ok;)
         }
     });
+    let checks = options.checks.iter().map(|(rule, fields)| {
+        let vars: Vec<Ident> = fields.iter().map(|f| format_ident!("__{}", f)).collect();
+        quote! {
+            if let (#(::core::option::Option::Some(#fields),)*) = (#(&#vars,)*) {
+                Self::#rule(r, at, #(#fields),*);
+            }
+        }
+    });
     let validate = if options.validate {
         quote! {
             let __before = r.error_count();
@@ -460,6 +489,9 @@ fn expand(item: &mut ItemStruct, options: &Options) -> syn::Result<Tokens> {
                 #(#reads)*
                 let __group_ok = true;
                 #(#group_checks)*
+                let __before_checks = r.error_count();
+                #(#checks)*
+                let __group_ok = __group_ok && r.error_count() == __before_checks;
                 #[allow(unused_mut)]
                 let mut out = #name { #(#builds),* };
                 if !__group_ok {

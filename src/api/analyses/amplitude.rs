@@ -5,13 +5,14 @@
 
 use crate::api::analysis::{self, Analysis};
 use crate::api::ctx::Ctx;
+use crate::api::inputs::kinematic::Given;
 use crate::api::request::body::JsonBody;
 use crate::api::request::declare::{Declared, request};
 use crate::api::request::input::Reader;
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::api::spec::names::name_set;
 use crate::solver::harmonic::{
-    ACCELERATION_REFERENCE, Kinematic, Measure, VELOCITY_REFERENCE, level_db, sinusoid_peaks,
+    ACCELERATION_REFERENCE, Measure, VELOCITY_REFERENCE, level_db, sinusoid_peaks,
 };
 use crate::units::STANDARD_GRAVITY;
 use axum::response::Response;
@@ -58,28 +59,10 @@ pub struct AmplitudeConversionRequest {
     given: Given,
 }
 
-/// Which amplitude is given, and its value.
-struct Given(Kinematic, f64);
-
-/// Only a placeholder while the fields are read: `validate` runs once the group has found
-/// exactly one amplitude, and replaces it.
-impl Default for Given {
-    fn default() -> Given {
-        Given(Kinematic::Displacement, 0.0)
-    }
-}
-
 impl AmplitudeConversionRequest {
     /// The one amplitude given (the group has made sure there is exactly one).
     fn validate(&mut self, _: &mut Reader, _: &str, _: &Ctx) {
-        let given = [
-            (Kinematic::Displacement, self.displacement),
-            (Kinematic::Velocity, self.velocity),
-            (Kinematic::Acceleration, self.acceleration),
-        ]
-        .into_iter()
-        .find_map(|(which, value)| Some(Given(which, value?)));
-        self.given = given.unwrap_or_default();
+        self.given = Given::of(self.displacement, self.velocity, self.acceleration);
     }
 }
 

@@ -2,48 +2,52 @@
 
 use crate::api::analysis::{self, Analysis};
 use crate::api::ctx::Ctx;
-use crate::api::inputs::grades::{grade_list, grade_name, parse_grade, text_of};
-use crate::api::inputs::sweep::{required_frequency, required_positive};
-use crate::api::inputs::system::require_mass;
-use crate::api::inputs::system::{
-    Accept, Properties, SystemInput, natural_frequency_of, read_system_input, require_translational,
-};
+use crate::api::inputs::grades::{IsoGrade, grade_name};
+use crate::api::inputs::kinematic::Given;
+use crate::api::inputs::system::{self, Properties, SystemInput, natural_frequency_of};
 use crate::api::request::body::JsonBody;
-use crate::api::request::input::{Qty, Reader, present, schema_fields, show};
+use crate::api::request::declare::{Declared, path, request};
+use crate::api::request::input::Reader;
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::solver::Param;
 use crate::solver::balancing::{api_tolerance, iso_permissible_unbalance, required_grade};
-use crate::solver::harmonic::steady_state;
-use crate::units::Dimension;
+use crate::solver::harmonic::{sinusoid_peaks, steady_state};
 use crate::units::num;
 use axum::response::Response;
 use serde::Serialize;
 use serde_json::{Map, Value};
 use std::f64::consts::TAU;
-use std::sync::LazyLock;
 use utoipa::ToSchema;
 
 /// The limit on the peak housing vibration at the operating speed: give exactly one.
+#[request(validate)]
 #[derive(ToSchema)]
 pub struct VibrationLimitInput {
     /// Peak displacement amplitude, m; or "25 um", "1 mil".
     /// Example: `"25 um"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = LENGTH, above = 0, one_of = "limit")]
     pub displacement: Option<f64>,
     /// Peak velocity amplitude, m/s; or "2.8 mm/s", "0.1 in/s".
     /// Example: `"2.8 mm/s"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = VELOCITY, above = 0, one_of = "limit")]
     pub velocity: Option<f64>,
     /// Peak acceleration amplitude, m/s²; or "0.1 g".
     /// Example: `"0.1 g"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = ACCELERATION, above = 0, one_of = "limit")]
     pub acceleration: Option<f64>,
-    /// Which one is given, and its value (SI).
-    #[schema(ignore)]
-    pub given: (&'static str, f64),
+    /// Which one is given, and its value (SI): found by `validate`.
+    #[field(skip)]
+    pub given: Given,
+}
+
+impl VibrationLimitInput {
+    fn validate(&mut self, _: &mut Reader, _: &str, _: &Ctx) {
+        self.given = Given::of(self.displacement, self.velocity, self.acceleration);
+    }
 }
 
 /// Request of `POST /v1/balancing-limit`.
+#[request(validate, check(rotor_within: system, rotor_mass, balance_grade))]
 #[derive(ToSchema)]
 #[schema(example = json!({
     "system": {"mass": "181.92 kg", "natural_frequency": "10.4 Hz", "damping_ratio": 0.01},
@@ -54,30 +58,65 @@ pub struct VibrationLimitInput {
 }))]
 pub struct BalancingLimitRequest {
     /// The system; `mass` is the total mass M, rotor included (required).
+    #[field(with = system::translational(BalancingLimit::NAME, true))]
     pub system: SystemInput,
-    /// Operating speed Ω; a number is in Hz (or "3600 rpm"). Must be > 0.
+    /// Operating speed Ω; a number is in Hz (or "3600 rpm").
     /// Example: `"3600 rpm"`.
-    #[schema(value_type = Qty, inline)]
+    #[field(quantity = FREQUENCY, above = 0)]
     pub frequency: f64,
     /// The vibration limit (peak amplitude of the housing).
+    #[field(required = "{\"displacement\" | \"velocity\" | \"acceleration\": …}")]
     pub limit: VibrationLimitInput,
     /// Mass of the rotor m_r, kg (for the eccentricity, the ISO grade and the API tolerance).
     /// Example: `"114 kg"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = MASS, above = 0)]
     pub rotor_mass: Option<f64>,
     /// An ISO 21940-11 balance grade to check: G0.4, G1, G2.5, G6.3, G16, G40, G100, G250,
     /// G630, G1600 or G4000 (needs `rotor_mass`).
     #[schema(example = "G6.3", value_type = Option<String>)]
-    pub balance_grade: Option<f64>,
-    /// ωn, rad/s (> 0), and the total mass M, kg: found while reading.
-    #[schema(ignore)]
+    pub balance_grade: Option<IsoGrade>,
+    /// ωn, rad/s (> 0), and the total mass M, kg: found by `validate`.
+    #[field(skip)]
     pub wn_and_total: (f64, f64),
 }
 
-static REQUEST_FIELDS: LazyLock<Vec<&'static str>> =
-    LazyLock::new(schema_fields::<BalancingLimitRequest>);
-static LIMIT_FIELDS: LazyLock<Vec<&'static str>> =
-    LazyLock::new(schema_fields::<VibrationLimitInput>);
+impl BalancingLimitRequest {
+    /// The rotor within the total mass, and given with a grade.
+    fn rotor_within(
+        r: &mut Reader,
+        _: &str,
+        system: &SystemInput,
+        rotor_mass: &Option<f64>,
+        balance_grade: &Option<IsoGrade>,
+    ) {
+        if let (Some(m), Some(total)) = (*rotor_mass, system.sdof.mass())
+            && m > total
+        {
+            r.error(
+                path(&[Self::KEYS.rotor_mass]),
+                format!(
+                    "must not exceed the total mass system.mass ({} kg), got {}",
+                    num(total),
+                    num(m)
+                ),
+            );
+        }
+        if balance_grade.is_some() && rotor_mass.is_none() {
+            r.error(
+                path(&[Self::KEYS.rotor_mass]),
+                "required with balance_grade: U_per = G·m_r/Ω needs the rotor mass",
+            );
+        }
+    }
+
+    /// ωn and the total mass.
+    fn validate(&mut self, r: &mut Reader, _: &str, _: &Ctx) {
+        let total = self.system.sdof.mass();
+        if let (Some(wn), Some(total)) = (natural_frequency_of(r, &self.system.sdof), total) {
+            self.wn_and_total = (wn, total);
+        }
+    }
+}
 
 /// An unbalance checked against the vibration limit.
 #[derive(Debug, Serialize, ToSchema)]
@@ -183,100 +222,11 @@ impl Analysis for BalancingLimit {
     type Request = BalancingLimitRequest;
 
     fn fields() -> &'static [&'static str] {
-        &REQUEST_FIELDS
+        BalancingLimitRequest::KNOWN
     }
 
-    fn read(r: &mut Reader, map: &Map<String, Value>, _: &Ctx) -> Option<BalancingLimitRequest> {
-        let system = read_system_input(r, map, Accept::Stable);
-        let sys = system.as_ref().map(|s| s.sdof.clone());
-        if let Some(s) = &sys {
-            require_translational(r, s, "balancing-limit");
-        }
-        if let Some(s) = &sys {
-            require_mass(r, s);
-        }
-        let hz = required_frequency(r, map, "", "frequency", false);
-        let limit = if present(map, "limit") {
-            r.child(map, "", "limit", &LIMIT_FIELDS).and_then(|l| {
-                let which = r.one_of(l, "/limit", &["displacement", "velocity", "acceleration"])?;
-                let dim = match which {
-                    "displacement" => Dimension::LENGTH,
-                    "velocity" => Dimension::VELOCITY,
-                    _ => Dimension::ACCELERATION,
-                };
-                let value = required_positive(r, l, "/limit", which, dim, "the limit")?;
-                let given = |name| Some(value).filter(|_| which == name);
-                Some(VibrationLimitInput {
-                    displacement: given("displacement"),
-                    velocity: given("velocity"),
-                    acceleration: given("acceleration"),
-                    given: (which, value),
-                })
-            })
-        } else {
-            r.error(
-                "/limit",
-                "required: {\"displacement\" | \"velocity\" | \"acceleration\": …}",
-            );
-            None
-        };
-        let rotor = r
-            .quantity(map, "", "rotor_mass", Dimension::MASS)
-            .map(|q| q.si());
-        if let Some(m) = rotor
-            && r.check("/rotor_mass", m > 0.0, "must be greater than 0", m)
-            && let Some(total) = sys.as_ref().and_then(|s| s.mass())
-            && m > total
-        {
-            r.error(
-                "/rotor_mass",
-                format!(
-                    "must not exceed the total mass system.mass ({} kg), got {}",
-                    num(total),
-                    num(m)
-                ),
-            );
-        }
-        let grade = match map.get("balance_grade") {
-            None | Some(Value::Null) => None,
-            // A number is a grade too (`6.3`, as a query gives it).
-            Some(g @ (Value::String(_) | Value::Number(_))) => match parse_grade(&text_of(g)) {
-                Some(g) => Some(g),
-                None => {
-                    r.error(
-                        "/balance_grade",
-                        format!(
-                            "unknown ISO 21940-11 grade {g:?}; expected one of: {}",
-                            grade_list()
-                        ),
-                    );
-                    None
-                }
-            },
-            Some(other) => {
-                r.error(
-                    "/balance_grade",
-                    format!("expected a grade such as \"G6.3\", got {}", show(other)),
-                );
-                None
-            }
-        };
-        if grade.is_some() && !present(map, "rotor_mass") {
-            r.error(
-                "/rotor_mass",
-                "required with balance_grade: U_per = G·m_r/Ω needs the rotor mass",
-            );
-        }
-        let sys = sys?;
-        let wn = natural_frequency_of(r, &sys)?;
-        Some(BalancingLimitRequest {
-            wn_and_total: (wn, sys.mass()?),
-            system: system?,
-            frequency: hz?,
-            limit: limit?,
-            rotor_mass: rotor,
-            balance_grade: grade,
-        })
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request> {
+        BalancingLimitRequest::read_fields(r, map, "", ctx)
     }
 
     fn cost(_: &BalancingLimitRequest) -> u64 {
@@ -291,21 +241,19 @@ impl Analysis for BalancingLimit {
             frequency: hz,
             limit,
             rotor_mass: rotor,
-            balance_grade: grade,
+            balance_grade,
             wn_and_total: (wn, total),
         } = request;
-        let (kind, value) = limit.given;
+        let Given(kind, value) = limit.given;
 
         let zeta = sys.damping_ratio().unwrap_or(0.0);
         let w = TAU * hz;
         let ratio = w / wn;
-        let gain =
-            ratio * ratio * steady_state(ratio, zeta, Param::Request("frequency"))?.amplification;
-        let allowed = match kind {
-            "displacement" => value,
-            "velocity" => value / w,
-            _ => value / (w * w),
-        };
+        let gain = ratio
+            * ratio
+            * steady_state(ratio, zeta, Param::Request(Self::Request::KEYS.frequency))?
+                .amplification;
+        let [allowed, _, _] = sinusoid_peaks(w, kind, value);
         let max_u = allowed * total / gain;
         let amplitude_of = |u: f64| u / total * gain;
         let check = |u: f64| UnbalanceCheck {
@@ -326,10 +274,13 @@ impl Analysis for BalancingLimit {
             max_eccentricity_um: rotor.map(|m| max_u / m * 1e6),
             balance_quality_mm_s: quality,
             required_grade: quality.and_then(required_grade).map(grade_name),
-            grade_check: grade.zip(rotor).map(|(g, m)| GradeCheck {
-                grade: grade_name(g),
-                check: check(iso_permissible_unbalance(g, m, w)),
-            }),
+            grade_check: balance_grade
+                .map(|g| g.0)
+                .zip(rotor)
+                .map(|(g, m)| GradeCheck {
+                    grade: grade_name(g),
+                    check: check(iso_permissible_unbalance(g, m, w)),
+                }),
             api_tolerance: rotor.map(|m| check(api_tolerance(m, 60.0 * hz))),
         })
     }

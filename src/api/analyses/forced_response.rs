@@ -5,8 +5,8 @@ use crate::api::ctx::Ctx;
 use crate::api::inputs::sweep::{Spacing, Sweep, SweepInput, SweepPlot};
 use crate::api::inputs::system::{self, Properties, SystemInput, natural_frequency_of};
 use crate::api::request::body::JsonBody;
-use crate::api::request::declare::{Declared, request};
-use crate::api::request::input::{Reader, pointer};
+use crate::api::request::declare::{Declared, path, request};
+use crate::api::request::input::Reader;
 use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::api::response::plot::Figure;
@@ -49,7 +49,7 @@ pub struct AmplitudeLimitInput {
 }
 
 /// Request of `POST /v1/forced-response`.
-#[request(validate)]
+#[request(validate, check(frequency_unless_swept: force, sweep), check(limit_needs_stiffness: system, limit))]
 #[derive(ToSchema)]
 #[schema(example = json!({
     "system": {"mass": "10 kg", "stiffness": "1000 N/m", "damping_ratio": 0.05},
@@ -73,20 +73,38 @@ pub struct ForcedResponseRequest {
 }
 
 impl ForcedResponseRequest {
-    /// A driving frequency unless swept; a limit needs the stiffness; ωn.
-    fn validate(&mut self, r: &mut Reader, _: &str, _: &Ctx) {
-        if self.force.frequency.is_none() && self.sweep.is_none() {
+    /// A driving frequency unless swept.
+    fn frequency_unless_swept(
+        r: &mut Reader,
+        _: &str,
+        force: &ForceInput,
+        sweep: &Option<SweepInput>,
+    ) {
+        if force.frequency.is_none() && sweep.is_none() {
             r.error(
-                pointer(&pointer("", Self::KEYS.force), ForceInput::KEYS.frequency),
+                path(&[Self::KEYS.force, ForceInput::KEYS.frequency]),
                 "required: a frequency (a number is in Hz; or \"3600 rpm\")",
             );
         }
-        if self.limit.is_some() && self.system.sdof.stiffness().is_none() {
+    }
+
+    /// A limit needs the stiffness.
+    fn limit_needs_stiffness(
+        r: &mut Reader,
+        _: &str,
+        system: &SystemInput,
+        limit: &Option<AmplitudeLimitInput>,
+    ) {
+        if limit.is_some() && system.sdof.stiffness().is_none() {
             r.error(
-                pointer("", Self::KEYS.system),
+                path(&[Self::KEYS.system]),
                 "a limit on the amplitude needs the stiffness: give mass with natural_frequency, or stiffness",
             );
         }
+    }
+
+    /// ωn.
+    fn validate(&mut self, r: &mut Reader, _: &str, _: &Ctx) {
         if let Some(wn) = natural_frequency_of(r, &self.system.sdof) {
             self.wn = wn;
         }

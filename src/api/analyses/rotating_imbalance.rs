@@ -58,7 +58,7 @@ impl ImbalanceInput {
 }
 
 /// Request of `POST /v1/rotating-imbalance`.
-#[request(validate)]
+#[request(validate, check(within_total: system, imbalance), check(speed_unless_swept: frequency, sweep))]
 #[derive(ToSchema)]
 #[schema(example = json!({
     "system": {"mass": "50 kg", "stiffness": "2e6 N/m", "damping_ratio": 0.05},
@@ -84,11 +84,9 @@ pub struct RotatingImbalanceRequest {
 }
 
 impl RotatingImbalanceRequest {
-    /// A translational system with its total mass, more than the unbalanced mass; a speed
-    /// unless swept; ωn.
-    fn validate(&mut self, r: &mut Reader, _: &str, _: &Ctx) {
-        let sys = &self.system.sdof;
-        if let (Some(m), Some(me)) = (sys.mass(), self.imbalance.mass)
+    /// The total mass more than the unbalanced mass.
+    fn within_total(r: &mut Reader, _: &str, system: &SystemInput, imbalance: &ImbalanceInput) {
+        if let (Some(m), Some(me)) = (system.sdof.mass(), imbalance.mass)
             && me >= m
         {
             r.error(
@@ -96,12 +94,26 @@ impl RotatingImbalanceRequest {
                 "must be less than the total mass system.mass (which includes it)",
             );
         }
-        if self.frequency.is_none() && self.sweep.is_none() {
+    }
+
+    /// A speed unless swept.
+    fn speed_unless_swept(
+        r: &mut Reader,
+        _: &str,
+        frequency: &Option<f64>,
+        sweep: &Option<SweepInput>,
+    ) {
+        if frequency.is_none() && sweep.is_none() {
             r.error(
                 path(&[Self::KEYS.frequency]),
                 "required: a frequency (a number is in Hz; or \"3600 rpm\")",
             );
         }
+    }
+
+    /// ωn and the total mass.
+    fn validate(&mut self, r: &mut Reader, _: &str, _: &Ctx) {
+        let sys = &self.system.sdof;
         if let (Some(wn), Some(m)) = (natural_frequency_of(r, sys), sys.mass()) {
             self.wn_and_mass = (wn, m);
         }

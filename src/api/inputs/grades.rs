@@ -1,6 +1,9 @@
 //! ISO 21940-11 balance quality grades as requests give them and answers name them: read by
 //! the balancing limit and by field balancing.
 
+use crate::api::ctx::Ctx;
+use crate::api::request::declare::{Field, Spec};
+use crate::api::request::input::{Reader, show};
 use crate::api::spec::names::name_set;
 use crate::solver::balancing::ISO_GRADES;
 use serde_json::Value;
@@ -11,6 +14,39 @@ name_set!(
     "An ISO 21940-11 balance quality grade, G = e·Ω in mm/s.",
     ISO_GRADES.iter().map(|g| grade_name(*g)).collect()
 );
+
+/// A grade as a request gives it: `"G6.3"`, `"g 6.3"`, or the number `6.3` (as a query gives
+/// it); G = e·Ω in mm/s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IsoGrade(pub f64);
+
+impl Field for IsoGrade {
+    fn read(r: &mut Reader, value: &Value, here: &str, _: &Spec, _: &Ctx) -> Option<IsoGrade> {
+        match value {
+            Value::String(_) | Value::Number(_) => match parse_grade(&text_of(value)) {
+                Some(g) => Some(IsoGrade(g)),
+                None => {
+                    r.error(
+                        here,
+                        format!(
+                            "unknown ISO 21940-11 grade {}; expected one of: {}",
+                            show(value),
+                            grade_list()
+                        ),
+                    );
+                    None
+                }
+            },
+            other => {
+                r.error(
+                    here,
+                    format!("expected a grade such as \"G6.3\", got {}", show(other)),
+                );
+                None
+            }
+        }
+    }
+}
 
 /// A JSON value as the text a grade is read from (a number as written).
 pub fn text_of(value: &Value) -> String {

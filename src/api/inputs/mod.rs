@@ -2,6 +2,7 @@
 
 pub mod frequencies;
 pub mod grades;
+pub mod kinematic;
 pub mod named;
 pub mod samples;
 pub mod sweep;
