@@ -2,38 +2,53 @@
 
 use crate::api::analysis::{self, Analysis};
 use crate::api::ctx::Ctx;
-use crate::api::inputs::sweep::{DEFAULT_SWEEP_POINTS, required_positive};
-use crate::api::inputs::system::{
-    Accept, Properties, SystemInput, read_system_input, require_translational,
-};
+use crate::api::inputs::system::{self, Properties, SystemInput};
 use crate::api::request::body::JsonBody;
-use crate::api::request::input::{Qty, Reader, pointer, present, schema_fields};
+use crate::api::request::declare::{Declared, request};
+use crate::api::request::input::{Reader, pointer};
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::solver::harmonic::sweep_points;
 use crate::solver::{Damper, Sdof, Spring};
-use crate::units::Dimension;
 use crate::units::num;
 use axum::response::Response;
 use serde::Serialize;
 use serde_json::{Map, Value};
-use std::sync::LazyLock;
 use utoipa::ToSchema;
 
 /// A range of damping ratios to repeat the impact over.
+#[request(validate)]
 #[derive(ToSchema)]
 pub struct DampingSweepInput {
-    /// First ζ, ≥ 0.
-    #[schema(example = 0.0)]
+    /// First ζ.
+    /// Example: `0`.
+    #[field(quantity = DIMENSIONLESS, min = 0, required = "a damping ratio")]
     pub from: f64,
     /// Last ζ, greater than `from`.
-    #[schema(example = 2.0)]
+    /// Example: `2`.
+    #[field(quantity = DIMENSIONLESS, required = "a damping ratio")]
     pub to: f64,
-    /// Number of values, 2 to 100,000. Default 200.
-    #[schema(example = 5, minimum = 2, maximum = 100_000, value_type = Option<u64>)]
+    /// Number of values, from 2 to the service's `MAX_SWEEP_POINTS` (100,000 unless
+    /// configured).
+    #[field(min = 2, limit = max_sweep_points, default = 200)]
+    #[schema(example = 5, value_type = Option<u64>)]
     pub points: u64,
 }
 
 impl DampingSweepInput {
+    /// The range ends above its start.
+    fn validate(&mut self, r: &mut Reader, at: &str, _: &Ctx) {
+        if self.to <= self.from {
+            r.error(
+                pointer(at, Self::KEYS.to),
+                format!(
+                    "must be greater than from ({}), got {}",
+                    num(self.from),
+                    num(self.to)
+                ),
+            );
+        }
+    }
+
     /// The damping ratios, evenly spaced from `from` to `to`.
     pub fn ratios(&self) -> Vec<f64> {
         sweep_points(self.from, self.to, self.points as usize, false)
@@ -41,6 +56,7 @@ impl DampingSweepInput {
 }
 
 /// Request of `POST /v1/impact`.
+#[request(validate, check(buffer: system))]
 #[derive(ToSchema)]
 #[schema(example = json!({
     "system": {"mass": "200 kg", "stiffness": "50 kN/m", "damping_ratio": 0.3},
@@ -49,21 +65,37 @@ impl DampingSweepInput {
 }))]
 pub struct ImpactRequest {
     /// The moving mass (`mass`) and the buffer (stiffness > 0, damping ≥ 0).
+    #[field(with = system::translational(Impact::NAME, false))]
     pub system: SystemInput,
-    /// Arrival speed v, m/s; or "5 km/h", "3 ft/s". Must be > 0.
+    /// Arrival speed v, m/s; or "5 km/h", "3 ft/s".
     /// Example: `"2 m/s"`.
-    #[schema(value_type = Qty, inline)]
+    #[field(quantity = VELOCITY, above = 0, required = "the arrival speed")]
     pub speed: f64,
     /// Repeat the impact over a range of ζ (same mass and stiffness), optional.
     pub damping_sweep: Option<DampingSweepInput>,
-    /// The moving mass and the buffer's stiffness, found while reading.
-    #[schema(ignore)]
+    /// The moving mass and the buffer's stiffness, found by `validate`.
+    #[field(skip)]
     pub mass_and_stiffness: (f64, f64),
 }
 
-static REQUEST_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<ImpactRequest>);
-static SWEEP_FIELDS: LazyLock<Vec<&'static str>> =
-    LazyLock::new(schema_fields::<DampingSweepInput>);
+impl ImpactRequest {
+    /// The moving mass and the buffer's stiffness are needed.
+    fn buffer(r: &mut Reader, _: &str, system: &SystemInput) {
+        if system.sdof.mass().is_none() || system.sdof.stiffness().is_none() {
+            r.error(
+                system::MASS_POINTER,
+                "required: the moving mass (and so the buffer's stiffness)",
+            );
+        }
+    }
+
+    fn validate(&mut self, _: &mut Reader, _: &str, _: &Ctx) {
+        let sys = &self.system.sdof;
+        if let (Some(m), Some(k)) = (sys.mass(), sys.stiffness()) {
+            self.mass_and_stiffness = (m, k);
+        }
+    }
+}
 
 /// A value and when it occurs.
 #[derive(Debug, Serialize, ToSchema)]
@@ -157,37 +189,11 @@ impl Analysis for Impact {
     type Request = ImpactRequest;
 
     fn fields() -> &'static [&'static str] {
-        &REQUEST_FIELDS
+        ImpactRequest::KNOWN
     }
 
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<ImpactRequest> {
-        let system = read_system_input(r, map, Accept::Stable);
-        let sys = system.as_ref().map(|s| s.sdof.clone());
-        if let Some(s) = &sys {
-            require_translational(r, s, "impact");
-            if s.mass().is_none() || s.stiffness().is_none() {
-                r.error(
-                    "/system/mass",
-                    "required: the moving mass (and so the buffer's stiffness)",
-                );
-            }
-        }
-        let speed = required_positive(
-            r,
-            map,
-            "",
-            "speed",
-            Dimension::VELOCITY,
-            "the arrival speed",
-        );
-        let sweep = read_damping_sweep(r, map, ctx.limits.max_sweep_points);
-        let sys = sys?;
-        Some(ImpactRequest {
-            mass_and_stiffness: (sys.mass()?, sys.stiffness()?),
-            system: system?,
-            speed: speed?,
-            damping_sweep: sweep,
-        })
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request> {
+        ImpactRequest::read_fields(r, map, "", ctx)
     }
 
     fn cost(request: &ImpactRequest) -> u64 {
@@ -257,43 +263,4 @@ fn impacts(
         coefficient_of_restitution: hit.rebound_speed / speed,
         damping_sweep,
     })
-}
-
-fn read_damping_sweep(
-    r: &mut Reader,
-    map: &Map<String, Value>,
-    max_points: u64,
-) -> Option<DampingSweepInput> {
-    let s = r.child(map, "", "damping_sweep", &SWEEP_FIELDS)?;
-    let at = "/damping_sweep";
-    let mut bound = |key: &str| {
-        let q = r
-            .quantity(s, at, key, Dimension::DIMENSIONLESS)
-            .map(|q| q.si());
-        if q.is_none() && !present(s, key) {
-            r.error(pointer(at, key), "required: a damping ratio");
-        }
-        q
-    };
-    let (from, to) = (bound("from"), bound("to"));
-    let points = r
-        .count(s, at, "points", 2, max_points)
-        .unwrap_or(DEFAULT_SWEEP_POINTS);
-    let (from, to) = (from?, to?);
-    if !r.check(
-        "/damping_sweep/from",
-        from >= 0.0,
-        "must not be negative",
-        from,
-    ) {
-        return None;
-    }
-    if to <= from {
-        r.error(
-            "/damping_sweep/to",
-            format!("must be greater than from ({}), got {}", num(from), num(to)),
-        );
-        return None;
-    }
-    Some(DampingSweepInput { from, to, points })
 }

@@ -599,12 +599,13 @@ impl From<&Sdof> for Properties {
         }
     }
 }
+
+/// Where a system's mass is given.
+pub const MASS_POINTER: &str = "/system/mass";
+
 /// The total mass is required where the analysis divides by it.
 pub fn require_mass(r: &mut Reader, sys: &Sdof) {
     if sys.mass().is_none() {
-        r.error(
-            "/system/mass",
-            "required: the total mass M (rotor included)",
-        );
+        r.error(MASS_POINTER, "required: the total mass M (rotor included)");
     }
 }
