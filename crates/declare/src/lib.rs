@@ -379,8 +379,10 @@ fn expand(item: &mut ItemStruct, options: &Options) -> syn::Result<Tokens> {
         }
         builds.push(quote!(#ident: #var?));
         // The schema: a quantity's whole property from the declaration; bounds and defaults
-        // of any other field as utoipa attributes.
-        if decl.quantity.is_some() || decl.angular_velocity {
+        // of any other field as utoipa attributes (a column of quantities keeps its own
+        // `#[schema(value_type = Vec<Qty>)]`).
+        let scalar = matches!(&inner, Type::Path(p) if p.path.is_ident("f64"));
+        if scalar && (decl.quantity.is_some() || decl.angular_velocity) {
             let doc = doc_of(&field.attrs);
             let fn_name = format_ident!("__schema_{}_{}", name, ident);
             schema_fns.push(quote! {

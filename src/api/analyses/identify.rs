@@ -3,9 +3,8 @@
 use crate::api::analysis::{self, Analysis};
 use crate::api::request::body::JsonBody;
 use crate::api::request::csv_input::{self, CsvTable};
-use crate::api::request::input::{
-    Qty, Reader, pointer, present, read_columns, schema_fields, show,
-};
+use crate::api::request::declare::read_columns;
+use crate::api::request::input::{Qty, Reader, pointer, present, schema_fields, show};
 use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::api::response::plot::{Figure, Line, Panel, Values, short};

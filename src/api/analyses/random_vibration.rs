@@ -584,7 +584,7 @@ fn read_psd(r: &mut Reader, map: &Map<String, Value>) -> Option<PsdInput> {
     }
     let psd = r.child(map, "", "psd", &PSD_FIELDS)?;
     let at = "/psd";
-    let (f, g) = crate::api::request::input::read_columns(
+    let (f, g) = crate::api::request::declare::read_columns(
         r,
         psd,
         at,

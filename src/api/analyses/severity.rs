@@ -2,18 +2,17 @@
 
 use crate::api::analysis::{self, Analysis};
 use crate::api::ctx::Ctx;
-use crate::api::inputs::sweep::required_frequency;
 use crate::api::request::body::JsonBody;
-use crate::api::request::input::{Qty, Reader, present, read_columns, schema_fields, show};
+use crate::api::request::declare::{Column, check_pairs};
+use crate::api::request::declare::{Declared, Named, named_field, path, request};
+use crate::api::request::input::{Qty, Reader, pointer};
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::api::spec::names::name_set;
 use crate::solver::severity::{self, Foundation, Group, Zone};
-use crate::units::Dimension;
 use axum::response::Response;
 use serde::Serialize;
 use serde_json::{Map, Value};
 use std::f64::consts::{SQRT_2, TAU};
-use std::sync::LazyLock;
 use utoipa::ToSchema;
 
 name_set!(
@@ -29,74 +28,144 @@ name_set!(
     crate::api::spec::names::strings(Foundation::ALL.map(Foundation::as_str))
 );
 
-/// The readings a request may give, one of them.
-const READINGS: [&str; 5] = [
-    "velocity_rms",
-    "velocity_peak",
-    "displacement_rms",
-    "displacement_peak_to_peak",
-    "record",
-];
-
 /// A velocity record: times and velocities, linear between the samples.
+#[request(validate)]
 #[derive(ToSchema)]
 pub struct VelocityRecord {
     /// Times, s (numbers, or strings with a unit): at least two, not decreasing, the last
     /// after the first; up to 100,000.
+    #[field(quantity = TIME, limit = max_table_pairs)]
     #[schema(example = json!([0, 0.005, 0.01, 0.015, 0.02]), value_type = Vec<Qty>)]
-    pub times: Vec<f64>,
+    pub times: Column,
     /// Velocities at those times, m/s (numbers, or strings such as "4 mm/s").
+    #[field(quantity = VELOCITY, limit = max_table_pairs)]
     #[schema(example = json!([0, "6 mm/s", 0, "-6 mm/s", 0]), value_type = Vec<Qty>)]
-    pub velocities: Vec<f64>,
+    pub velocities: Column,
 }
 
+impl VelocityRecord {
+    /// Pairs of (time, velocity); two times at least, the last after the first.
+    fn validate(&mut self, r: &mut Reader, at: &str, _: &Ctx) {
+        let (t, v) = (&self.times.0, &self.velocities.0);
+        if !check_pairs(r, at, (Self::KEYS.times, t), (Self::KEYS.velocities, v)) {
+            return;
+        }
+        if t.len() < 2 || t[t.len() - 1] <= t[0] {
+            r.error(
+                pointer(at, Self::KEYS.times),
+                "needs at least two times, the last after the first",
+            );
+        }
+    }
+}
+
+/// How the machine stands.
+impl Named for Foundation {
+    const ALL: &'static [Foundation] = &Foundation::ALL;
+    fn name(self) -> &'static str {
+        self.as_str()
+    }
+}
+named_field!(Foundation);
+
 /// Request of `POST /v1/vibration-severity`: one reading, the machine group and its support.
+#[request(validate, check(frequency_with_displacement: frequency, displacement_rms, displacement_peak_to_peak))]
 #[derive(ToSchema)]
 #[schema(example = json!({"velocity_rms": "3.2 mm/s", "machine_group": 2, "foundation": "rigid"}))]
 pub struct SeverityRequest {
     /// Broadband rms velocity on a bearing housing, m/s; or "3.2 mm/s", "0.12 in/s". Give
     /// exactly one reading (velocity_rms, velocity_peak, displacement_rms,
-    /// displacement_peak_to_peak or record). Must be ≥ 0.
+    /// displacement_peak_to_peak or record).
     /// Example: `"3.2 mm/s"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = VELOCITY, min = 0, one_of = "reading")]
     pub velocity_rms: Option<f64>,
-    /// Peak velocity of a sinusoidal vibration, m/s (rms = peak/√2). Must be ≥ 0.
+    /// Peak velocity of a sinusoidal vibration, m/s (rms = peak/√2).
     /// Example: `"4.5 mm/s"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = VELOCITY, min = 0, one_of = "reading")]
     pub velocity_peak: Option<f64>,
     /// rms displacement of a sinusoidal vibration at `frequency`, m (velocity rms = 2πf·x).
-    /// Must be ≥ 0.
     /// Example: `"20 um"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = LENGTH, min = 0, one_of = "reading")]
     pub displacement_rms: Option<f64>,
     /// Peak-to-peak displacement of a sinusoidal vibration at `frequency`, m (velocity rms =
-    /// 2πf·x_pp/(2√2)). Must be ≥ 0.
+    /// 2πf·x_pp/(2√2)).
     /// Example: `"2 mil"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = LENGTH, min = 0, one_of = "reading")]
     pub displacement_peak_to_peak: Option<f64>,
     /// A velocity record, whose rms (the mean removed) is the reading.
-    #[schema(value_type = Option<VelocityRecord>)]
-    pub record: Option<(Vec<f64>, Vec<f64>)>,
+    #[field(one_of = "reading")]
+    pub record: Option<VelocityRecord>,
     /// The frequency of the vibration, to turn a displacement into a velocity (required with
     /// one); a number is in Hz (or "1500 rpm").
     /// Example: `"25 Hz"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = FREQUENCY, above = 0)]
     pub frequency: Option<f64>,
     /// 1 (large machines, 300 kW – 50 MW, electrical machines of shaft height ≥ 315 mm) or 2
     /// (medium machines, 15 – 300 kW, shaft height 160 – 315 mm).
-    #[schema(example = 2, minimum = 1, maximum = 2, value_type = u64)]
+    #[field(
+        min = 1,
+        max = 2,
+        required = "1 (large machines, 300 kW – 50 MW) or 2 (medium, 15 – 300 kW)"
+    )]
+    #[schema(example = 2, value_type = u64)]
     pub machine_group: u64,
     /// `rigid` or `flexible`.
     #[schema(example = "rigid", value_type = FoundationKind)]
-    pub foundation: &'static str,
-    /// The reading as an rms velocity, mm/s, and the field it came from.
-    #[schema(ignore)]
+    pub foundation: Foundation,
+    /// The reading as an rms velocity, mm/s, and the field it came from: found by `validate`.
+    #[field(skip)]
     pub found: (f64, &'static str),
 }
 
-static REQUEST_FIELDS: LazyLock<Vec<&'static str>> =
-    LazyLock::new(schema_fields::<SeverityRequest>);
-static RECORD_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<VelocityRecord>);
+impl SeverityRequest {
+    /// A frequency with a displacement, and only with one.
+    fn frequency_with_displacement(
+        r: &mut Reader,
+        _: &str,
+        frequency: &Option<f64>,
+        displacement_rms: &Option<f64>,
+        displacement_peak_to_peak: &Option<f64>,
+    ) {
+        let displacement = displacement_rms.is_some() || displacement_peak_to_peak.is_some();
+        let here = path(&[Self::KEYS.frequency]);
+        if displacement && frequency.is_none() {
+            r.error(
+                here,
+                "required: a frequency (a number is in Hz; or \"3600 rpm\")",
+            );
+        } else if frequency.is_some() && !displacement {
+            r.error(
+                here,
+                "applies with a displacement (to turn it into a velocity)",
+            );
+        }
+    }
+
+    /// The reading as an rms velocity.
+    fn validate(&mut self, _: &mut Reader, _: &str, _: &Ctx) {
+        let w = TAU * self.frequency.unwrap_or_default();
+        let k = Self::KEYS;
+        let found = [
+            (k.velocity_rms, self.velocity_rms),
+            (k.velocity_peak, self.velocity_peak.map(|v| v / SQRT_2)),
+            (k.displacement_rms, self.displacement_rms.map(|x| w * x)),
+            (
+                k.displacement_peak_to_peak,
+                self.displacement_peak_to_peak
+                    .map(|x| w * x / (2.0 * SQRT_2)),
+            ),
+            (
+                k.record,
+                self.record
+                    .as_ref()
+                    .map(|rec| severity::record_rms(&rec.times.0, &rec.velocities.0)),
+            ),
+        ]
+        .into_iter()
+        .find_map(|(name, v)| Some((v? * 1000.0, name)));
+        self.found = found.unwrap_or_default();
+    }
+}
 
 /// The zone boundaries, mm/s rms.
 #[derive(Debug, Serialize, ToSchema)]
@@ -185,107 +254,18 @@ impl Analysis for VibrationSeverity {
     type Request = SeverityRequest;
 
     fn fields() -> &'static [&'static str] {
-        &REQUEST_FIELDS
+        SeverityRequest::KNOWN
     }
 
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<SeverityRequest> {
-        let which = r.one_of(map, "", &READINGS);
-        let group = match map.get("machine_group") {
-            None | Some(Value::Null) => {
-                r.error(
-                    "/machine_group",
-                    "required: 1 (large machines, 300 kW – 50 MW) or 2 (medium, 15 – 300 kW)",
-                );
-                None
-            }
-            Some(_) => r.count(map, "", "machine_group", 1, 2),
-        };
-        let foundation = match map.get("foundation") {
-            Some(Value::String(s)) => Foundation::ALL.into_iter().find(|f| f.as_str() == s),
-            _ => None,
-        };
-        if foundation.is_none() {
-            r.error(
-                "/foundation",
-                format!(
-                    "required: \"rigid\" or \"flexible\", got {}",
-                    map.get("foundation").map_or("nothing".into(), show)
-                ),
-            );
-        }
-        let needs_frequency = matches!(
-            which,
-            Some("displacement_rms" | "displacement_peak_to_peak")
-        );
-        let frequency = if needs_frequency || present(map, "frequency") {
-            required_frequency(r, map, "", "frequency", false)
-        } else {
-            None
-        };
-        if present(map, "frequency") && !needs_frequency && which.is_some() {
-            r.error(
-                "/frequency",
-                "applies with a displacement (to turn it into a velocity)",
-            );
-        }
-        let mut scalar = |key: &str, dim: Dimension| {
-            let v = r.quantity(map, "", key, dim)?.si();
-            r.check(&format!("/{key}"), v >= 0.0, "must not be negative", v)
-                .then_some(v)
-        };
-        let velocity_rms = scalar("velocity_rms", Dimension::VELOCITY);
-        let velocity_peak = scalar("velocity_peak", Dimension::VELOCITY);
-        let displacement_rms = scalar("displacement_rms", Dimension::LENGTH);
-        let displacement_pp = scalar("displacement_peak_to_peak", Dimension::LENGTH);
-        let record = match r.child(map, "", "record", &RECORD_FIELDS) {
-            Some(rec) => {
-                let (t, v) = read_columns(
-                    r,
-                    rec,
-                    "/record",
-                    ("times", Dimension::TIME),
-                    ("velocities", Dimension::VELOCITY),
-                    ctx.limits.max_table_pairs,
-                )?;
-                if t.len() < 2 || t[t.len() - 1] <= t[0] {
-                    r.error(
-                        "/record/times",
-                        "needs at least two times, the last after the first",
-                    );
-                    return None;
-                }
-                Some((t, v))
-            }
-            None => None,
-        };
-        let which = which?;
-        let (group, foundation) = (group?, foundation?);
-        let si = match which {
-            "velocity_rms" => velocity_rms?,
-            "velocity_peak" => velocity_peak? / SQRT_2,
-            "displacement_rms" => TAU * frequency? * displacement_rms?,
-            "displacement_peak_to_peak" => TAU * frequency? * displacement_pp? / (2.0 * SQRT_2),
-            _ => {
-                let (t, v) = record.as_ref()?;
-                severity::record_rms(t, v)
-            }
-        };
-        let reading = READINGS.iter().copied().find(|k| *k == which)?;
-        Some(SeverityRequest {
-            velocity_rms,
-            velocity_peak,
-            displacement_rms,
-            displacement_peak_to_peak: displacement_pp,
-            record,
-            frequency,
-            machine_group: group,
-            foundation: foundation.as_str(),
-            found: (si * 1000.0, reading),
-        })
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request> {
+        SeverityRequest::read_fields(r, map, "", ctx)
     }
 
     fn cost(request: &SeverityRequest) -> u64 {
-        request.record.as_ref().map_or(1, |(t, _)| t.len() as u64)
+        request
+            .record
+            .as_ref()
+            .map_or(1, |rec| rec.times.0.len() as u64)
     }
 
     type Answer = SeverityResponse;
@@ -296,11 +276,7 @@ impl Analysis for VibrationSeverity {
         } else {
             Group::Two
         };
-        let foundation = if request.foundation == Foundation::Rigid.as_str() {
-            Foundation::Rigid
-        } else {
-            Foundation::Flexible
-        };
+        let foundation = request.foundation;
         let bounds = severity::boundaries(group, foundation);
         let (v, reading) = request.found;
         let (zone, margin) = severity::zone(v, bounds);

@@ -519,7 +519,7 @@ fn read_shock(r: &mut Reader, map: &Map<String, Value>, max_pairs: usize) -> Opt
         );
     }
     if kind == "table" {
-        let (times, accelerations) = crate::api::request::input::read_columns(
+        let (times, accelerations) = crate::api::request::declare::read_columns(
             r,
             ex,
             at,

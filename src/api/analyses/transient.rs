@@ -783,7 +783,7 @@ fn read_table(
     column: (&str, Dimension),
     max_pairs: usize,
 ) -> Option<(Vec<f64>, Vec<f64>)> {
-    let (times, values) = crate::api::request::input::read_columns(
+    let (times, values) = crate::api::request::declare::read_columns(
         r,
         ex,
         "/excitation",

@@ -410,6 +410,146 @@ pub fn quantity_schema(doc: &str, optional: bool, spec: &Spec) -> RefOr<Schema> 
     b.into()
 }
 
+/// A column of a table (times, forces, frequencies…): 1 to the declared limit of quantities
+/// of the field's dimension, numbers or strings with a unit (a dimensionless column takes
+/// any one unit: a measured record). Declared as `#[field(quantity = TIME, limit =
+/// max_table_pairs)]`; [`check_pairs`] then holds two columns together.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Column(pub Vec<f64>);
+
+impl Field for Column {
+    fn read(r: &mut Reader, value: &Value, here: &str, spec: &Spec, ctx: &Ctx) -> Option<Column> {
+        let most = spec.limit.map_or(usize::MAX, |l| l(&ctx.limits) as usize);
+        let dim = spec.dimension.unwrap_or(Dimension::DIMENSIONLESS);
+        read_column(r, Some(value), here, dim, most).map(Column)
+    }
+
+    fn what(_: &Spec) -> String {
+        "an array of numbers (or strings with a unit)".to_string()
+    }
+}
+
+/// A column's values at `here` (see [`Column`]): every bad item recorded (the first 20).
+fn read_column(
+    r: &mut Reader,
+    value: Option<&Value>,
+    here: &str,
+    dim: Dimension,
+    max_pairs: usize,
+) -> Option<Vec<f64>> {
+    let items: Option<std::borrow::Cow<'_, [Value]>> = match value {
+        Some(Value::Array(items)) => Some(std::borrow::Cow::Borrowed(items.as_slice())),
+        Some(Value::String(text)) if r.is_query() => Some(std::borrow::Cow::Owned(
+            text.split(',')
+                .filter(|t| !t.trim().is_empty())
+                .map(crate::api::request::input::scalar_or_text)
+                .collect(),
+        )),
+        _ => None,
+    };
+    let Some(items) = items else {
+        r.error(
+            here,
+            "required for a table: an array of numbers (or strings with a unit)",
+        );
+        return None;
+    };
+    if items.is_empty() || items.len() > max_pairs {
+        r.error(
+            here,
+            format!("must have 1 to {max_pairs} values, got {}", items.len()),
+        );
+        return None;
+    }
+    let mut out = Vec::with_capacity(items.len());
+    let mut bad = 0;
+    for (i, item) in items.iter().enumerate() {
+        let q = match item {
+            Value::Number(n) => n
+                .as_f64()
+                .ok_or(None)
+                .and_then(|x| Quantity::from_number(x, dim).map_err(Some)),
+            // A column of any one unit (a measured record): its SI value.
+            Value::String(s) if dim == Dimension::DIMENSIONLESS => {
+                Quantity::parse_any(s).map_err(Some)
+            }
+            Value::String(s) => Quantity::parse(s, dim).map_err(Some),
+            _ => Err(None),
+        };
+        match q.map_err(|e| e.map(|e| format!(": {e}"))) {
+            // A frequency column in Hz, like every frequency the service takes.
+            Ok(q) => out.push(value_of(&q, dim)),
+            Err(why) => {
+                r.error(
+                    pointer(here, &i.to_string()),
+                    format!(
+                        "expected {} as a number or \"<number> <unit>\", got {}{}",
+                        dim.name(),
+                        show(item),
+                        why.unwrap_or_default()
+                    ),
+                );
+                bad += 1;
+                // Enough to see the pattern; a 100,000-entry list of errors helps nobody.
+                if bad == 20 {
+                    break;
+                }
+            }
+        }
+    }
+    (bad == 0).then_some(out)
+}
+
+/// Two columns of a table at `at` (`times` and `forces`, say) held together: as many values
+/// in each, the first not decreasing (a repeated value is a jump). Recorded if not.
+pub fn check_pairs(
+    r: &mut Reader,
+    at: &str,
+    (x_name, xs): (&str, &[f64]),
+    (name, values): (&str, &[f64]),
+) -> bool {
+    if xs.len() != values.len() {
+        r.error(
+            pointer(at, name),
+            format!(
+                "must have as many values as {x_name} ({}), got {}",
+                xs.len(),
+                values.len()
+            ),
+        );
+        return false;
+    }
+    if let Some(i) = xs.windows(2).position(|w| w[1] < w[0]) {
+        r.error(
+            pointer(&pointer(at, x_name), &(i + 1).to_string()),
+            format!(
+                "{x_name} must not decrease: {} after {}",
+                num(xs[i + 1]),
+                num(xs[i])
+            ),
+        );
+        return false;
+    }
+    true
+}
+
+/// A table's two columns at `at` (`times` and `forces`, say): lists of quantities (numbers
+/// or strings with a unit) of the same length, 1 to `max_pairs`, the first not decreasing (a
+/// repeated value is a jump).
+pub fn read_columns(
+    r: &mut Reader,
+    map: &Map<String, Value>,
+    at: &str,
+    (x_name, x_dim): (&str, Dimension),
+    (name, dim): (&str, Dimension),
+    max_pairs: usize,
+) -> Option<(Vec<f64>, Vec<f64>)> {
+    let xs = read_column(r, map.get(x_name), &pointer(at, x_name), x_dim, max_pairs);
+    let values = read_column(r, map.get(name), &pointer(at, name), dim, max_pairs);
+    let (xs, values) = (xs?, values?);
+    check_pairs(r, at, (x_name, &xs), (name, &values)).then_some((xs, values))
+}
+
 /// The JSON Pointer of a field by its keys from the request's top (`Type::KEYS.name`s):
 /// `path(&[Request::KEYS.force, Force::KEYS.frequency])` is `/force/frequency`.
 pub fn path(keys: &[&str]) -> String {
