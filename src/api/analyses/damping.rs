@@ -2,155 +2,217 @@
 
 use crate::api::analysis::{self, Analysis};
 use crate::api::ctx::Ctx;
-use crate::api::inputs::system::{
-    Accept, Properties, SystemInput, read_system, require_translational,
-};
+use crate::api::inputs::system::{self, Properties, SystemInput, Undamped};
 use crate::api::request::body::JsonBody;
-use crate::api::request::input::{Qty, Reader, pointer, present, schema_fields, show};
+use crate::api::request::declare::{Declared, path, request};
+use crate::api::request::input::{Qty, Reader, pointer};
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::solver::damping::{Measure, damping_ratio, measures};
-use crate::solver::{Damper, Sdof, Spring};
-use crate::units::{Dimension, Quantity};
+use crate::solver::{Damper, Sdof};
+use crate::units::Quantity;
 use axum::response::Response;
 use serde::Serialize;
 use serde_json::{Map, Value};
 use std::f64::consts::TAU;
-use std::sync::LazyLock;
 use utoipa::ToSchema;
 
 /// Two peak amplitudes of a decaying oscillation, `cycles` apart.
+#[request(validate)]
 #[derive(ToSchema)]
 pub struct PeaksInput {
-    /// The first peak amplitude (> 0): a number, or a string with a unit of any dimension
+    /// The first peak amplitude: a number, or a string with a unit of any dimension
     /// ("18 mm", "0.5 g"), the same dimension as `later`.
     /// Example: `0.018`.
+    #[field(above = 0, required = "a peak amplitude")]
     #[schema(value_type = Qty, inline)]
-    pub first: f64,
-    /// The later peak amplitude, 0 < later ≤ first, in the same dimension.
+    pub first: Quantity,
+    /// The later peak amplitude, at most `first`, in the same dimension.
     /// Example: `0.003`.
+    #[field(above = 0, required = "a peak amplitude")]
     #[schema(value_type = Qty, inline)]
-    pub later: f64,
-    /// How many cycles separate the two peaks (> 0; the 1st and 4th peak are 3 apart).
-    #[schema(example = 3)]
+    pub later: Quantity,
+    /// How many cycles separate the two peaks (the 1st and 4th peak are 3 apart).
+    /// Example: `3`.
+    #[field(quantity = DIMENSIONLESS, above = 0, required = "how many cycles apart the peaks are")]
     pub cycles: f64,
 }
 
+impl PeaksInput {
+    /// Both peaks of one dimension.
+    fn validate(&mut self, r: &mut Reader, at: &str, _: &Ctx) {
+        if self.first.dimension() != self.later.dimension() {
+            r.error(
+                pointer(at, Self::KEYS.later),
+                format!(
+                    "must be of the same dimension as first ({}), got {}",
+                    self.first.dimension().name(),
+                    self.later.dimension().name()
+                ),
+            );
+        }
+    }
+}
+
 /// Request of `POST /v1/damping-conversions`: exactly one measure, optionally a system.
+#[request(validate, check(needs: half_power_bandwidth, damping, natural_frequency, system))]
 #[derive(ToSchema)]
 #[schema(example = json!({"log_decrement": 0.5}))]
 pub struct DampingConversionRequest {
-    /// Damping ratio ζ = c/c_c, ≥ 0.
-    #[schema(example = 0.05)]
+    /// Damping ratio ζ = c/c_c.
+    /// Example: `0.05`.
+    #[field(quantity = DIMENSIONLESS, min = 0, one_of = "measure")]
     pub damping_ratio: Option<f64>,
-    /// Percent of critical damping, 100·ζ, ≥ 0.
-    #[schema(example = 5.0)]
+    /// Percent of critical damping, 100·ζ.
+    /// Example: `5`.
+    #[field(quantity = DIMENSIONLESS, min = 0, one_of = "measure")]
     pub percent_critical: Option<f64>,
-    /// Logarithmic decrement δ = ln(x_n/x_{n+1}), ≥ 0.
-    #[schema(example = 0.5)]
+    /// Logarithmic decrement δ = ln(x_n/x_{n+1}).
+    /// Example: `0.5`.
+    #[field(quantity = DIMENSIONLESS, min = 0, one_of = "measure")]
     pub log_decrement: Option<f64>,
-    /// Quality factor Q = 1/(2ζ), > 0.
-    #[schema(example = 10.0)]
+    /// Quality factor Q = 1/(2ζ).
+    /// Example: `10`.
+    #[field(quantity = DIMENSIONLESS, above = 0, one_of = "measure")]
     pub q_factor: Option<f64>,
-    /// Loss factor η = 2ζ, ≥ 0.
-    #[schema(example = 0.02)]
+    /// Loss factor η = 2ζ.
+    /// Example: `0.02`.
+    #[field(quantity = DIMENSIONLESS, min = 0, one_of = "measure")]
     pub loss_factor: Option<f64>,
     /// Specific damping capacity ψ = ΔW/W = 1 − e^(−2δ), the fraction of energy lost per
-    /// cycle, 0 ≤ ψ < 1.
-    #[schema(example = 0.3)]
+    /// cycle.
+    /// Example: `0.3`.
+    #[field(quantity = DIMENSIONLESS, min = 0, below = 1, one_of = "measure")]
     pub specific_damping_capacity: Option<f64>,
     /// Half-power bandwidth Δf = f₂ − f₁ of the displacement amplitude curve (the two
     /// frequencies where it is the peak over √2); a number is in Hz. Needs
     /// `natural_frequency` (here or in `system`). At most 2^(1/4)·fn ≈ 1.1892·fn.
     /// Example: `"0.2 Hz"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = FREQUENCY, min = 0, one_of = "measure")]
     pub half_power_bandwidth: Option<f64>,
     /// Undamped natural frequency fn, for `half_power_bandwidth` and for the bandwidth in Hz
     /// in the answer; a number is in Hz.
     /// Example: `2.0`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = FREQUENCY, above = 0)]
     pub natural_frequency: Option<f64>,
     /// Two peak amplitudes and how many cycles apart they are.
+    #[field(one_of = "measure")]
     pub peaks: Option<PeaksInput>,
-    /// Viscous coefficient c, N·s/m (or "554 N*s/m"), ≥ 0; needs `system` with mass and a
+    /// Viscous coefficient c, N·s/m (or "554 N*s/m"); needs `system` with mass and a
     /// spring.
     /// Example: `"554 N*s/m"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = DAMPING, min = 0, one_of = "measure")]
     pub damping: Option<f64>,
     /// A system without damping (mass and one of stiffness, natural_frequency,
     /// static_deflection): the answer then also has the coefficients and `properties`.
+    #[field(with = system::undamped(DampingConversions::NAME))]
     #[schema(value_type = Option<SystemInput>)]
-    pub system: Option<(Option<f64>, Spring)>,
-    /// The one measure given, as the solver takes it.
-    #[schema(ignore)]
-    pub measure: Measure,
+    pub system: Option<Undamped>,
+    /// The one measure given, as the solver takes it: found by `validate`.
+    #[field(skip)]
+    pub measure: Given,
 }
 
-impl DampingConversionRequest {
-    /// The request of one measure (and its system and natural frequency, if given): each
-    /// documented field holds what was given of it.
-    fn of(
-        measure: Measure,
-        system: Option<(Option<f64>, Spring)>,
-        natural_frequency: Option<f64>,
-    ) -> DampingConversionRequest {
-        let mut request = DampingConversionRequest {
-            damping_ratio: None,
-            percent_critical: None,
-            log_decrement: None,
-            q_factor: None,
-            loss_factor: None,
-            specific_damping_capacity: None,
-            half_power_bandwidth: None,
-            natural_frequency,
-            peaks: None,
-            damping: None,
-            system,
-            measure,
-        };
-        let (given, v) = match measure {
-            Measure::DampingRatio(v) => (&mut request.damping_ratio, v),
-            Measure::PercentCritical(v) => (&mut request.percent_critical, v),
-            Measure::LogDecrement(v) => (&mut request.log_decrement, v),
-            Measure::QFactor(v) => (&mut request.q_factor, v),
-            Measure::LossFactor(v) => (&mut request.loss_factor, v),
-            Measure::SpecificDampingCapacity(v) => (&mut request.specific_damping_capacity, v),
-            Measure::HalfPowerBandwidth { bandwidth: v, .. } => {
-                (&mut request.half_power_bandwidth, v)
-            }
-            Measure::Coefficient { damping: v, .. } => (&mut request.damping, v),
-            Measure::Peaks {
-                first,
-                later,
-                cycles,
-            } => {
-                request.peaks = Some(PeaksInput {
-                    first,
-                    later,
-                    cycles,
-                });
-                return request;
-            }
-        };
-        *given = Some(v);
-        request
+/// The one measure given.
+#[derive(Debug, Clone, Copy)]
+pub struct Given(Measure);
+
+/// A placeholder while the fields are read: `validate` runs once the group has found exactly
+/// one measure, and replaces it.
+impl Default for Given {
+    fn default() -> Given {
+        Given(Measure::DampingRatio(0.0))
     }
 }
 
-static REQUEST_FIELDS: LazyLock<Vec<&'static str>> =
-    LazyLock::new(schema_fields::<DampingConversionRequest>);
-static PEAKS_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<PeaksInput>);
+impl DampingConversionRequest {
+    /// The natural frequency the bandwidth is of: given, or the system's.
+    fn natural_frequency_hz(
+        natural_frequency: Option<f64>,
+        system: &Option<Undamped>,
+    ) -> Option<f64> {
+        natural_frequency.or_else(|| {
+            system
+                .as_ref()
+                .and_then(|(mass, spring)| Sdof::new(*mass, *spring, Damper::None).ok())
+                .and_then(|s| s.natural_frequency())
+                .map(|w| w / TAU)
+        })
+    }
 
-const MEASURES: [&str; 9] = [
-    "damping_ratio",
-    "percent_critical",
-    "log_decrement",
-    "q_factor",
-    "loss_factor",
-    "specific_damping_capacity",
-    "half_power_bandwidth",
-    "peaks",
-    "damping",
-];
+    /// A bandwidth needs a natural frequency; a coefficient a system with mass and spring.
+    fn needs(
+        r: &mut Reader,
+        _: &str,
+        half_power_bandwidth: &Option<f64>,
+        damping: &Option<f64>,
+        natural_frequency: &Option<f64>,
+        system: &Option<Undamped>,
+    ) {
+        let k = Self::KEYS;
+        if half_power_bandwidth.is_some()
+            && Self::natural_frequency_hz(*natural_frequency, system).is_none()
+        {
+            r.error(
+                path(&[k.natural_frequency]),
+                "required with half_power_bandwidth (or give a system)",
+            );
+        }
+        if damping.is_some() {
+            match system {
+                None => r.error(
+                    path(&[k.system]),
+                    "required with damping: ζ = c/(2√(km)) needs the mass and the stiffness",
+                ),
+                Some((None, _)) => r.error(
+                    system::MASS_POINTER,
+                    "required with damping: ζ = c/(2√(km))",
+                ),
+                Some(_) => {}
+            }
+        }
+    }
+
+    /// The measure given, as the solver takes it.
+    fn validate(&mut self, _: &mut Reader, _: &str, _: &Ctx) {
+        let sys = self
+            .system
+            .and_then(|(mass, spring)| Sdof::new(mass, spring, Damper::None).ok());
+        let given = [
+            self.damping_ratio.map(Measure::DampingRatio),
+            self.percent_critical.map(Measure::PercentCritical),
+            self.log_decrement.map(Measure::LogDecrement),
+            self.q_factor.map(Measure::QFactor),
+            self.loss_factor.map(Measure::LossFactor),
+            self.specific_damping_capacity
+                .map(Measure::SpecificDampingCapacity),
+            self.half_power_bandwidth.and_then(|bandwidth| {
+                Some(Measure::HalfPowerBandwidth {
+                    bandwidth,
+                    natural_frequency: Self::natural_frequency_hz(
+                        self.natural_frequency,
+                        &self.system,
+                    )?,
+                })
+            }),
+            self.peaks.as_ref().map(|p| Measure::Peaks {
+                first: p.first.si(),
+                later: p.later.si(),
+                cycles: p.cycles,
+            }),
+            self.damping.and_then(|c| {
+                let sys = sys.as_ref()?;
+                Some(Measure::Coefficient {
+                    damping: c,
+                    mass: sys.mass()?,
+                    stiffness: sys.stiffness()?,
+                })
+            }),
+        ];
+        if let Some(m) = given.into_iter().flatten().next() {
+            self.measure = Given(m);
+        }
+    }
+}
 
 /// Every measure of the damping. `null` where a measure does not exist for this ζ.
 #[derive(Debug, Serialize, ToSchema)]
@@ -229,16 +291,11 @@ impl Analysis for DampingConversions {
     type Request = DampingConversionRequest;
 
     fn fields() -> &'static [&'static str] {
-        &REQUEST_FIELDS
+        DampingConversionRequest::KNOWN
     }
 
-    fn read(r: &mut Reader, map: &Map<String, Value>, _: &Ctx) -> Option<DampingConversionRequest> {
-        let (measure, system, natural_frequency) = read_request(r, map)?;
-        Some(DampingConversionRequest::of(
-            measure,
-            system,
-            natural_frequency,
-        ))
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request> {
+        DampingConversionRequest::read_fields(r, map, "", ctx)
     }
 
     fn cost(_: &DampingConversionRequest) -> u64 {
@@ -249,7 +306,7 @@ impl Analysis for DampingConversions {
 
     fn solve(request: DampingConversionRequest) -> Result<DampingConversionResponse, ApiError> {
         let DampingConversionRequest {
-            measure,
+            measure: Given(measure),
             system,
             natural_frequency,
             ..
@@ -293,191 +350,4 @@ fn measure_pointer(e: &crate::solver::SolverError) -> String {
         crate::solver::Param::Request("system/mass" | "system/stiffness") => "/system".to_string(),
         param => crate::api::response::error::pointer_of(param),
     }
-}
-
-type Parsed = (Measure, Option<(Option<f64>, Spring)>, Option<f64>);
-
-fn read_request(r: &mut Reader, map: &Map<String, Value>) -> Option<Parsed> {
-    let which = r.one_of(map, "", &MEASURES);
-
-    let natural_frequency = r
-        .quantity(map, "", "natural_frequency", Dimension::FREQUENCY)
-        .map(|q| q.hz());
-    if let Some(f) = natural_frequency {
-        r.check("/natural_frequency", f > 0.0, "must be greater than 0", f);
-    }
-
-    let system = if present(map, "system") {
-        read_undamped_system(r, map)
-    } else {
-        None
-    };
-
-    let measure = match which? {
-        "half_power_bandwidth" => {
-            let bw = r.quantity(map, "", "half_power_bandwidth", Dimension::FREQUENCY)?;
-            let fn_hz = natural_frequency.or_else(|| {
-                system
-                    .as_ref()
-                    .and_then(|(mass, spring)| Sdof::new(*mass, *spring, Damper::None).ok())
-                    .and_then(|s| s.natural_frequency())
-                    .map(|w| w / TAU)
-            });
-            let Some(fn_hz) = fn_hz else {
-                if !present(map, "natural_frequency") {
-                    r.error(
-                        "/natural_frequency",
-                        "required with half_power_bandwidth (or give a system)",
-                    );
-                }
-                return None;
-            };
-            Measure::HalfPowerBandwidth {
-                bandwidth: bw.hz(),
-                natural_frequency: fn_hz,
-            }
-        }
-        "peaks" => read_peaks(r, map)?,
-        "damping" => {
-            let c = r.quantity(map, "", "damping", Dimension::DAMPING)?.si();
-            let Some((mass, spring)) = system else {
-                if !present(map, "system") {
-                    r.error(
-                        "/system",
-                        "required with damping: ζ = c/(2√(km)) needs the mass and the stiffness",
-                    );
-                }
-                return None;
-            };
-            let sys = Sdof::new(mass, spring, Damper::None).ok()?;
-            match (sys.mass(), sys.stiffness()) {
-                (Some(m), Some(k)) => Measure::Coefficient {
-                    damping: c,
-                    mass: m,
-                    stiffness: k,
-                },
-                _ => {
-                    r.error("/system/mass", "required with damping: ζ = c/(2√(km))");
-                    return None;
-                }
-            }
-        }
-        name => {
-            let value = r.quantity(map, "", name, Dimension::DIMENSIONLESS)?.si();
-            match name {
-                "damping_ratio" => Measure::DampingRatio(value),
-                "percent_critical" => Measure::PercentCritical(value),
-                "log_decrement" => Measure::LogDecrement(value),
-                "q_factor" => Measure::QFactor(value),
-                "loss_factor" => Measure::LossFactor(value),
-                _ => Measure::SpecificDampingCapacity(value),
-            }
-        }
-    };
-    if r.has_errors() {
-        return None;
-    }
-    Some((measure, system, natural_frequency))
-}
-
-/// The system of a conversion: it must carry no damping of its own.
-fn read_undamped_system(r: &mut Reader, map: &Map<String, Value>) -> Option<(Option<f64>, Spring)> {
-    if let Some(Value::Object(s)) = map.get("system") {
-        for key in ["damping", "damping_ratio"] {
-            if present(s, key) {
-                r.error(
-                    pointer("/system", key),
-                    "the system of a conversion carries no damping: give the measure at the top level",
-                );
-                return None;
-            }
-        }
-    }
-    let sys = read_system(r, map, Accept::Stable)?;
-    require_translational(r, &sys, "damping-conversions");
-    let spring = match (sys.stiffness(), sys.mass()) {
-        (Some(k), Some(_)) => Spring::Stiffness(k),
-        _ => Spring::NaturalFrequency(sys.natural_frequency()?),
-    };
-    Some((sys.mass(), spring))
-}
-
-fn read_peaks(r: &mut Reader, map: &Map<String, Value>) -> Option<Measure> {
-    let peaks = r.child(map, "", "peaks", &PEAKS_FIELDS)?;
-    let mut amplitude = |key: &str| -> Option<Quantity> {
-        let here = pointer("/peaks", key);
-        match peaks.get(key) {
-            None | Some(Value::Null) => {
-                r.error(here, "required: a peak amplitude");
-                None
-            }
-            Some(Value::Number(n)) => {
-                match Quantity::from_number(
-                    n.as_f64().unwrap_or(f64::NAN),
-                    Dimension::DIMENSIONLESS,
-                ) {
-                    Ok(q) => Some(q),
-                    Err(e) => {
-                        r.error(here, e.to_string());
-                        None
-                    }
-                }
-            }
-            Some(Value::String(s)) => match Quantity::parse_any(s) {
-                Ok(q) => Some(q),
-                Err(e) => {
-                    r.error(here, e.to_string());
-                    None
-                }
-            },
-            Some(other) => {
-                r.error(
-                    here,
-                    format!(
-                        "expected a number or a string \"<number> <unit>\", got {}",
-                        show(other)
-                    ),
-                );
-                None
-            }
-        }
-    };
-    let first = amplitude("first");
-    let later = amplitude("later");
-    let cycles = match peaks.get("cycles") {
-        None | Some(Value::Null) => {
-            r.error(
-                "/peaks/cycles",
-                "required: how many cycles apart the peaks are",
-            );
-            None
-        }
-        Some(v) => match v.as_f64() {
-            Some(n) => r.computable("/peaks/cycles", n),
-            None => {
-                r.error(
-                    "/peaks/cycles",
-                    format!("expected a number, got {}", show(v)),
-                );
-                None
-            }
-        },
-    };
-    let (first, later, cycles) = (first?, later?, cycles?);
-    if first.dimension() != later.dimension() {
-        r.error(
-            "/peaks/later",
-            format!(
-                "must be of the same dimension as first ({}), got {}",
-                first.dimension().name(),
-                later.dimension().name()
-            ),
-        );
-        return None;
-    }
-    Some(Measure::Peaks {
-        first: first.si(),
-        later: later.si(),
-        cycles,
-    })
 }

@@ -226,6 +226,42 @@ pub fn translational(
     }
 }
 
+/// An undamped system as given: its mass (if given) and its spring.
+pub type Undamped = (Option<f64>, Spring);
+
+/// A declared request's optional `system` that must carry no damping of its own (a
+/// conversion of damping measures): its mass (if given) and its spring.
+pub fn undamped(
+    analysis: &'static str,
+) -> impl Fn(&mut Reader, &Map<String, Value>, &str, &crate::api::ctx::Ctx) -> Option<Option<Undamped>>
+{
+    move |r, body, _, _| {
+        let Some(value) = body.get("system").filter(|v| !v.is_null()) else {
+            return Some(None);
+        };
+        if let Value::Object(s) = value {
+            for key in ["damping", "damping_ratio"] {
+                if present(s, key) {
+                    r.error(
+                        pointer("/system", key),
+                        "the system of a conversion carries no damping: give the measure at \
+                         the top level",
+                    );
+                    return None;
+                }
+            }
+        }
+        let sys = read_system(r, body, Accept::Stable)?;
+        let before = r.error_count();
+        require_translational(r, &sys, analysis);
+        let spring = match (sys.stiffness(), sys.mass()) {
+            (Some(k), Some(_)) => Spring::Stiffness(k),
+            _ => Spring::NaturalFrequency(sys.natural_frequency()?),
+        };
+        (r.error_count() == before).then_some(Some((sys.mass(), spring)))
+    }
+}
+
 /// [`read_system`], with the fields as given.
 pub fn read_system_input(
     r: &mut Reader,

@@ -196,6 +196,40 @@ impl Field for f64 {
     }
 }
 
+/// A quantity of any dimension (a measured amplitude: "18 mm", "0.5 g"; a number is
+/// dimensionless), within the declared bounds in SI.
+impl Field for Quantity {
+    fn read(r: &mut Reader, value: &Value, here: &str, spec: &Spec, _: &Ctx) -> Option<Quantity> {
+        let q = match value {
+            Value::Number(n) => {
+                Quantity::from_number(n.as_f64().unwrap_or(f64::NAN), Dimension::DIMENSIONLESS)
+            }
+            Value::String(s) => Quantity::parse_any(s),
+            other => {
+                r.error(
+                    here,
+                    format!(
+                        "expected a number or a string \"<number> <unit>\", got {}",
+                        show(other)
+                    ),
+                );
+                return None;
+            }
+        };
+        match q {
+            Ok(q) => spec.check(r, here, q.si()).then_some(q),
+            Err(e) => {
+                r.error(here, e.to_string());
+                None
+            }
+        }
+    }
+
+    fn what(_: &Spec) -> String {
+        "a quantity".to_string()
+    }
+}
+
 /// A quantity's value in its field's unit.
 pub fn value_of(q: &Quantity, dimension: Dimension) -> f64 {
     if dimension == Dimension::FREQUENCY {
