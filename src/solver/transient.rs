@@ -627,8 +627,9 @@ pub enum Named {
     },
 }
 
-/// An excitation as the exact solution takes it, and what an answer reports of it.
-#[derive(Debug, Clone)]
+/// An excitation as the exact solution takes it, and what an answer reports of it. The
+/// default is no excitation at all (no pieces).
+#[derive(Debug, Clone, Default)]
 pub struct Loading {
     /// The pieces of the force.
     pub segments: Vec<Segment>,

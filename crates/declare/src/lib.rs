@@ -16,7 +16,7 @@
 //! | key | meaning |
 //! |---|---|
 //! | `quantity = LENGTH` | a quantity of that `Dimension` (a number in SI, Hz for a frequency) |
-//! | `torsional = TORQUE` | its dimension when the request's system is torsional |
+//! | `torsional = TORQUE` | its dimension when the request's system is torsional (`ANGULAR_VELOCITY`: a rate, rad/s as a bare number) |
 //! | `angular_velocity` | a rate in rad/s as a bare number, any frequency unit as a string |
 //! | `above = 0`, `min = 0`, `below = 1`, `max = 1` | bounds (exclusive, inclusive) |
 //! | `note = "…"` | why, appended to a bound's message |
@@ -31,7 +31,8 @@
 //! On the struct: `#[request(validate)]` calls `validate(&mut self, r, at, ctx)` once every
 //! field is valid (to derive what the answer needs, or refuse a combination);
 //! `#[request(check(rule: a, b))]` calls `Self::rule(r, at, &a, &b)` as soon as `a` and `b`
-//! are valid, whatever the other fields, so that a request learns every error at once.
+//! are valid, whatever the other fields, so that a request learns every error at once
+//! (`check(rule: a, ?b)` passes whether `b` is given at all, valid or not, as `&bool`).
 //!
 //! The runtime half (the `Field` and `Declared` traits, `Spec`) is the service's
 //! `api::request::declare`; the generated code names it by the path `crate::api::request::declare`.
@@ -62,8 +63,9 @@ struct Options {
     /// Call `validate(&mut self, r, at, ctx)` once every field is valid.
     validate: bool,
     /// Rules across fields, each run as soon as the fields it names are valid (whatever
-    /// the others): `Self::rule(r, at, &field, &field)`.
-    checks: Vec<(Ident, Vec<Ident>)>,
+    /// the others): `Self::rule(r, at, &field, &field)`; a field named `?field` is passed as
+    /// whether it is given at all (`&bool`, valid or not).
+    checks: Vec<(Ident, Vec<(bool, Ident)>)>,
 }
 
 fn parse_options(args: Tokens) -> syn::Result<Options> {
@@ -80,9 +82,15 @@ fn parse_options(args: Tokens) -> syn::Result<Options> {
             syn::parenthesized!(content in meta.input);
             let rule: Ident = content.parse()?;
             content.parse::<syn::Token![:]>()?;
-            let fields =
-                syn::punctuated::Punctuated::<Ident, syn::Token![,]>::parse_terminated(&content)?;
-            options.checks.push((rule, fields.into_iter().collect()));
+            let mut fields = Vec::new();
+            while !content.is_empty() {
+                let given = content.parse::<Option<syn::Token![?]>>()?.is_some();
+                fields.push((given, content.parse::<Ident>()?));
+                if !content.is_empty() {
+                    content.parse::<syn::Token![,]>()?;
+                }
+            }
+            options.checks.push((rule, fields));
             Ok(())
         } else {
             Err(meta.error("expected `validate` or `check(rule: field, …)`"))
@@ -191,7 +199,13 @@ fn doc_of(attrs: &[Attribute]) -> String {
 /// The declaration's bounds, default and length as a sentence of the field's doc, before its
 /// ``Example: `…`.`` line (which must stay last): "Must be > 0. Default: `peak`."
 fn add_rule_to_doc(attrs: &mut Vec<Attribute>, decl: &Decl) {
-    let text = |e: &Expr| quote!(#e).to_string().replace(' ', "");
+    let text = |e: &Expr| {
+        let t = quote!(#e).to_string().replace(' ', "");
+        match t.strip_prefix("json!(").and_then(|t| t.strip_suffix(')')) {
+            Some(inner) => inner.to_string(),
+            None => t,
+        }
+    };
     let mut bounds = Vec::new();
     if let Some(v) = &decl.above {
         bounds.push(format!("> {}", text(v)));
@@ -272,6 +286,7 @@ fn expand(item: &mut ItemStruct, options: &Options) -> syn::Result<Tokens> {
     let mut builds = Vec::new();
     let mut keys = Vec::new();
     let mut key_fields = Vec::new();
+    let mut key_values = Vec::new();
     let mut schema_fns = Vec::new();
     // Groups: (name, exactly one, keys).
     let mut groups: Vec<(String, bool, Vec<String>)> = Vec::new();
@@ -280,7 +295,8 @@ fn expand(item: &mut ItemStruct, options: &Options) -> syn::Result<Tokens> {
             continue;
         };
         let decl = parse_decl(&mut field.attrs)?;
-        let key = ident.to_string();
+        // `r#type` is the field "type".
+        let key = syn::ext::IdentExt::unraw(&ident).to_string();
         if decl.skip {
             field.attrs.push(syn::parse_quote!(#[schema(ignore)]));
             builds.push(quote!(#ident: ::core::default::Default::default()));
@@ -288,6 +304,7 @@ fn expand(item: &mut ItemStruct, options: &Options) -> syn::Result<Tokens> {
         }
         keys.push(key.clone());
         key_fields.push(quote!(pub #ident: &'static str));
+        key_values.push(quote!(#ident: #key));
         for (group, exactly) in [(&decl.one_of, true), (&decl.at_most_one, false)] {
             if let Some(g) = group {
                 match groups.iter_mut().find(|(n, ..)| *n == g.value()) {
@@ -332,10 +349,28 @@ fn expand(item: &mut ItemStruct, options: &Options) -> syn::Result<Tokens> {
             (None, _) => bound(&decl.max, true),
         };
         let default = match &decl.default {
+            // `json!({...})` as utoipa takes it: its tokens are the JSON.
+            Some(Expr::Macro(m)) if m.mac.path.is_ident("json") => {
+                let tokens = &m.mac.tokens;
+                quote!(::core::option::Option::Some(
+                    || ::serde_json::json!(#tokens)
+                ))
+            }
             Some(v) => quote!(::core::option::Option::Some(|| ::serde_json::json!(#v))),
             None => quote!(::core::option::Option::None),
         };
-        let (dim, torsional) = (dimension(&decl.quantity), dimension(&decl.torsional));
+        // `torsional = ANGULAR_VELOCITY`: a rate in rad/s (as `angular_velocity`) when the
+        // system is torsional.
+        let torsional_angular = decl
+            .torsional
+            .as_ref()
+            .is_some_and(|t| t == "ANGULAR_VELOCITY");
+        let torsional_dim = if torsional_angular {
+            None
+        } else {
+            decl.torsional.clone()
+        };
+        let (dim, torsional) = (dimension(&decl.quantity), dimension(&torsional_dim));
         let (note, required) = (opt(&decl.note), opt(&decl.required));
         let (min_items, max_items) = (
             opt(&decl.min_items.as_ref().map(|e| quote!((#e) as usize))),
@@ -353,6 +388,7 @@ fn expand(item: &mut ItemStruct, options: &Options) -> syn::Result<Tokens> {
                 dimension: #dim,
                 torsional: #torsional,
                 angular_velocity: #angular,
+                torsional_angular_velocity: #torsional_angular,
                 lower: #lower,
                 upper: #upper,
                 note: #note,
@@ -442,10 +478,19 @@ fn expand(item: &mut ItemStruct, options: &Options) -> syn::Result<Tokens> {
         }
     });
     let checks = options.checks.iter().map(|(rule, fields)| {
-        let vars: Vec<Ident> = fields.iter().map(|f| format_ident!("__{}", f)).collect();
+        let names: Vec<&Ident> = fields.iter().map(|(_, f)| f).collect();
+        let values = fields.iter().map(|(given, f)| {
+            let var = format_ident!("__{}", f);
+            if *given {
+                let key = syn::ext::IdentExt::unraw(f).to_string();
+                quote!(::core::option::Option::Some(&map.get(#key).is_some_and(|v| !v.is_null())))
+            } else {
+                quote!(#var.as_ref())
+            }
+        });
         quote! {
-            if let (#(::core::option::Option::Some(#fields),)*) = (#(&#vars,)*) {
-                Self::#rule(r, at, #(#fields),*);
+            if let (#(::core::option::Option::Some(#names),)*) = (#(#values,)*) {
+                Self::#rule(r, at, #(#names),*);
             }
         }
     });
@@ -458,10 +503,6 @@ fn expand(item: &mut ItemStruct, options: &Options) -> syn::Result<Tokens> {
     } else {
         quote!(::core::option::Option::Some(out))
     };
-    let key_values = keys.iter().map(|k| {
-        let i = Ident::new(k, Span::call_site());
-        quote!(#i: #k)
-    });
     let vis = &item.vis;
     Ok(quote! {
         #item

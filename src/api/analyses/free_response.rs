@@ -2,14 +2,11 @@
 
 use crate::api::analysis::{self, Analysis};
 use crate::api::ctx::Ctx;
-use crate::api::inputs::samples::{
-    INITIAL_FIELDS, InitialInput, PeakOutput, SamplesInput, read_samples, series_header,
-};
-use crate::api::inputs::system::{
-    Accept, Properties, SystemInput, read_initial, read_system_input,
-};
+use crate::api::inputs::samples::{InitialInput, PeakOutput, SamplesInput, series_header};
+use crate::api::inputs::system::{self, Properties, SystemInput};
 use crate::api::request::body::JsonBody;
-use crate::api::request::input::{Qty, Reader, pointer, present, schema_fields};
+use crate::api::request::declare::{Declared, exactly_one, path, request};
+use crate::api::request::input::{Reader, pointer};
 use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::api::response::format::Format;
@@ -20,16 +17,15 @@ use crate::api::{
 };
 use crate::solver::Sdof;
 use crate::solver::free::{FreeMotion, Series};
-use crate::units::Dimension;
 use axum::response::Response;
 use serde::Serialize;
 use serde_json::{Map, Value};
 use std::f64::consts::TAU;
 use std::io::Write;
-use std::sync::LazyLock;
 use utoipa::ToSchema;
 
 /// Request of `POST /v1/free-response`.
+#[request(validate, check(friction_needs: system, ?friction))]
 #[derive(ToSchema)]
 #[schema(example = json!({
     "system": {"mass": "10 kg", "stiffness": "1000 N/m", "damping_ratio": 0.05},
@@ -38,45 +34,145 @@ use utoipa::ToSchema;
 }))]
 pub struct FreeResponseRequest {
     /// The system. Negative stiffness or damping is accepted here (unstable systems).
+    #[field(with = system::any_sign)]
     pub system: SystemInput,
     /// Initial conditions (default: x₀ = 0, v₀ = 0).
+    #[field(default = json!({}))]
     #[schema(value_type = Option<InitialInput>)]
     pub initial: InitialInput,
     /// Sampling of the series (optional).
+    #[field(default = json!({}))]
     #[schema(value_type = Option<SamplesInput>)]
     pub samples: SamplesInput,
     /// Dry (Coulomb) friction, optional: needs k > 0 and c ≥ 0 (and the mass, for F/k).
     pub friction: Option<FrictionInput>,
-    /// From how many points the answer is streamed.
-    #[schema(ignore)]
+    /// From how many points the answer is streamed: set by `validate`.
+    #[field(skip)]
     pub stream_from: usize,
     /// Whether the answer is wanted as Arrow (a long series is then sampled as it is sent).
-    #[schema(ignore)]
+    #[field(skip)]
     pub as_arrow: bool,
+}
+
+impl FreeResponseRequest {
+    /// Dry friction needs a positive stiffness, and no negative damping.
+    fn friction_needs(r: &mut Reader, _: &str, system: &SystemInput, friction: &bool) {
+        let s = &system.sdof;
+        if !friction {
+            return;
+        }
+        let here = path(&[Self::KEYS.system]);
+        if s.stiffness().is_none_or(|k| k <= 0.0) {
+            r.error(
+                here.clone(),
+                "dry friction needs a positive stiffness and the mass (F/k)",
+            );
+        }
+        if s.damping().is_some_and(|c| c < 0.0) {
+            r.error(
+                here,
+                "dry friction with negative viscous damping is not supported",
+            );
+        }
+    }
+
+    /// How the answer is sent.
+    fn validate(&mut self, _: &mut Reader, _: &str, ctx: &Ctx) {
+        self.stream_from = ctx.limits.heavy_threshold as usize;
+        self.as_arrow = ctx.format == Format::Arrow;
+    }
 }
 
 /// Dry friction: give `force`, or `coefficient` with `normal_force` (F = μ·N); for a torsional
 /// system, `torque`.
+#[request(validate)]
 #[derive(ToSchema)]
 pub struct FrictionInput {
-    /// Friction force F, N; or "2 lbf". Must be > 0 (leave friction out for none).
+    /// Friction force F, N; or "2 lbf".
     /// Example: `"5 N"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = FORCE, above = 0, note = "leave friction out for none: a zero friction force never stops the mass, so it has no half cycles to count")]
     pub force: Option<f64>,
-    /// Coefficient of friction μ (with `normal_force`), > 0; μ·N must be > 0.
-    #[schema(example = 0.1)]
+    /// Coefficient of friction μ (with `normal_force`); μ·N must be > 0.
+    /// Example: `0.1`.
+    #[field(quantity = DIMENSIONLESS, above = 0)]
     pub coefficient: Option<f64>,
     /// Normal force N, N (with `coefficient`); or "98.1 N", "22 lbf".
     /// Example: `"98.0665 N"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = FORCE, min = 0)]
     pub normal_force: Option<f64>,
-    /// Friction torque of a torsional system, N·m; or "400 N*m", "300 lbf*ft". Must be > 0.
+    /// Friction torque of a torsional system, N·m; or "400 N*m", "300 lbf*ft".
     /// Example: `"400 N*m"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = TORQUE, above = 0, note = "leave friction out for none: a zero friction force never stops the mass, so it has no half cycles to count")]
     pub torque: Option<f64>,
-    /// The friction force F (N, or N·m for torsion): as given, or μ·N.
-    #[schema(ignore)]
+    /// The friction force F (N, or N·m for torsion): as given, or μ·N; found by `validate`.
+    #[field(skip)]
     pub value: f64,
+}
+
+impl FrictionInput {
+    /// A torsional system takes a torque, a translational one a force or μ with N; F > 0.
+    fn validate(&mut self, r: &mut Reader, at: &str, _: &Ctx) {
+        let k = Self::KEYS;
+        let torsional = r.torsional();
+        let (kind, wrong): (&str, &[(&str, bool)]) = if torsional {
+            (
+                "a torsional system takes torque",
+                &[
+                    (k.force, self.force.is_some()),
+                    (k.normal_force, self.normal_force.is_some()),
+                ],
+            )
+        } else {
+            (
+                "a translational system takes force or coefficient with normal_force",
+                &[(k.torque, self.torque.is_some())],
+            )
+        };
+        let one = if torsional {
+            exactly_one(r, at, &[(k.torque, self.torque.is_some())])
+        } else {
+            exactly_one(
+                r,
+                at,
+                &[
+                    (k.force, self.force.is_some()),
+                    (k.coefficient, self.coefficient.is_some()),
+                ],
+            )
+        };
+        if !one {
+            return;
+        }
+        for (key, _) in wrong.iter().filter(|(_, given)| *given) {
+            r.error(pointer(at, key), kind);
+        }
+        self.value = match (self.torque, self.force, self.coefficient, self.normal_force) {
+            (Some(t), ..) if torsional => t,
+            (_, Some(f), ..) => f,
+            (_, _, Some(mu), Some(n)) => {
+                let f = mu * n;
+                if f <= 0.0 {
+                    r.error(
+                        pointer(at, k.coefficient),
+                        format!(
+                            "must be greater than 0 (leave friction out for none: a zero \
+                             friction force never stops the mass, so it has no half cycles to \
+                             count), got {}",
+                            crate::units::num(f)
+                        ),
+                    );
+                }
+                f
+            }
+            _ => {
+                r.error(
+                    pointer(at, k.normal_force),
+                    "required with coefficient: F = μ·N",
+                );
+                0.0
+            }
+        };
+    }
 }
 
 /// How the dry friction stops the motion.
@@ -109,10 +205,6 @@ pub struct FrictionOutput {
     #[schema(example = 0.006_935)]
     pub rest_position: Option<f64>,
 }
-
-static REQUEST_FIELDS: LazyLock<Vec<&'static str>> =
-    LazyLock::new(schema_fields::<FreeResponseRequest>);
-static FRICTION_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<FrictionInput>);
 
 /// The motion in closed form.
 #[derive(Debug, Serialize, ToSchema)]
@@ -253,32 +345,23 @@ impl Analysis for FreeResponse {
     type Request = FreeResponseRequest;
 
     fn fields() -> &'static [&'static str] {
-        &REQUEST_FIELDS
+        FreeResponseRequest::KNOWN
     }
 
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<FreeResponseRequest> {
-        let system = read_system_input(r, map, Accept::AnySign);
-        let sys = system.as_ref().map(|s| s.sdof.clone());
-        let (x0, v0) = read_initial(r, map, &INITIAL_FIELDS, sys.as_ref());
-        let (duration, points) = read_samples(r, map, ctx.limits.max_series_points);
-        let friction = read_friction(r, map, sys.as_ref());
-        Some(FreeResponseRequest {
-            system: system?,
-            initial: InitialInput::of((x0, v0)),
-            samples: SamplesInput::of((duration, points)),
-            friction,
-            stream_from: ctx.limits.heavy_threshold as usize,
-            as_arrow: ctx.format == Format::Arrow,
-        })
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request> {
+        FreeResponseRequest::read_fields(r, map, "", ctx)
     }
 
     /// The samples, and with friction the half cycles until the mass sticks.
     fn cost(request: &FreeResponseRequest) -> u64 {
         let (x0, v0) = (request.initial.displacement, request.initial.velocity);
         let friction = request.friction.as_ref().map(|f| f.value);
-        (request.samples.points as u64).saturating_add(friction.map_or(0, |f| {
-            4 * friction_half_cycles(&request.system.sdof, x0, v0, f)
-        }))
+        request
+            .samples
+            .points
+            .saturating_add(friction.map_or(0, |f| {
+                4 * friction_half_cycles(&request.system.sdof, x0, v0, f)
+            }))
     }
 
     type Answer = FreeResponseResponse;
@@ -293,7 +376,7 @@ impl Analysis for FreeResponse {
             as_arrow,
         } = request;
         let (x0, v0) = (initial.displacement, initial.velocity);
-        let (duration, points) = (samples.duration, samples.points);
+        let (duration, points) = (samples.duration, samples.points as usize);
         let friction = friction.map(|f| f.value);
         let mut plot = FreePlot {
             sys: sys.clone(),
@@ -471,97 +554,6 @@ fn stream_series(
         out.floats(&series.acceleration)?;
         out.write_all(b"}}")
     }))
-}
-
-/// The friction force (N, or N·m for torsion), validated against the system.
-fn read_friction(
-    r: &mut Reader,
-    map: &serde_json::Map<String, serde_json::Value>,
-    sys: Option<&Sdof>,
-) -> Option<FrictionInput> {
-    let f = r.child(map, "", "friction", &FRICTION_FIELDS)?;
-    let at = "/friction";
-    if let Some(s) = sys {
-        if s.stiffness().is_none_or(|k| k <= 0.0) {
-            r.error(
-                "/system",
-                "dry friction needs a positive stiffness and the mass (F/k)",
-            );
-        }
-        if s.damping().is_some_and(|c| c < 0.0) {
-            r.error(
-                "/system",
-                "dry friction with negative viscous damping is not supported",
-            );
-        }
-    }
-
-    let torsional = sys.is_some_and(Sdof::is_torsional);
-    let keys: &[&str] = if torsional {
-        &["torque"]
-    } else {
-        &["force", "coefficient"]
-    };
-    let which = r.one_of(f, at, keys)?;
-    let mut given = FrictionInput {
-        force: None,
-        coefficient: None,
-        normal_force: None,
-        torque: None,
-        value: 0.0,
-    };
-    let value = match which {
-        "torque" => *given
-            .torque
-            .insert(r.quantity(f, at, "torque", Dimension::TORQUE)?.si()),
-        "force" => *given
-            .force
-            .insert(r.quantity(f, at, "force", Dimension::FORCE)?.si()),
-        _ => {
-            let mu = r
-                .quantity(f, at, "coefficient", Dimension::DIMENSIONLESS)
-                .map(|q| q.si());
-            let n = r
-                .quantity(f, at, "normal_force", Dimension::FORCE)
-                .map(|q| q.si());
-            if n.is_none() && !present(f, "normal_force") {
-                r.error(
-                    "/friction/normal_force",
-                    "required with coefficient: F = μ·N",
-                );
-            }
-            if let Some(n) = n {
-                r.check(
-                    "/friction/normal_force",
-                    n >= 0.0,
-                    "must not be negative",
-                    n,
-                );
-            }
-            *given.coefficient.insert(mu?) * *given.normal_force.insert(n?)
-        }
-    };
-    given.value = value;
-    if !r.check(
-        &pointer(at, which),
-        value > 0.0,
-        "must be greater than 0 (leave friction out for none: a zero friction force never \
-         stops the mass, so it has no half cycles to count)",
-        value,
-    ) {
-        return None;
-    }
-    for key in ["torque", "force", "normal_force"] {
-        if present(f, key) && !keys.contains(&key) && key != "normal_force" {
-            let kind = if torsional {
-                "a torsional system takes torque"
-            } else {
-                "a translational system takes force or coefficient with normal_force"
-            };
-            r.error(pointer(at, key), kind);
-        }
-    }
-    Some(given)
 }
 
 fn with_friction(

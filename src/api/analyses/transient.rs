@@ -1,14 +1,13 @@
 //! `POST /v1/transient-response`: the response to a force history, exact in every regime.
 
 use crate::api::analysis::{self, Analysis};
-use crate::api::inputs::samples::{
-    INITIAL_FIELDS, InitialInput, PeakOutput, SamplesInput, read_samples, series_header,
-};
-use crate::api::inputs::system::{
-    Accept, Properties, SystemInput, load_dimensions, read_initial, read_system_input,
-};
+use crate::api::inputs::samples::{InitialInput, PeakOutput, SamplesInput, series_header};
+use crate::api::inputs::system::{self, Properties, SystemInput};
 use crate::api::request::body::JsonBody;
-use crate::api::request::input::{Qty, Reader, pointer, present, schema_fields, show};
+use crate::api::request::declare::{
+    Column, Declared, Named, check_pairs, exactly_one, named_field, request,
+};
+use crate::api::request::input::{Qty, Reader, pointer};
 use crate::api::response::body::json_response_sized;
 use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::{ApiError, ErrorResponses};
@@ -16,14 +15,12 @@ use crate::api::response::plot::{Figure, short, system_caption, time_history};
 use crate::api::spec::names::name_set;
 use crate::api::{ctx::Ctx, ctx::Slot};
 use crate::solver::Sdof;
-use crate::solver::transient::{self, Loading, Named, Sample, Transient};
+use crate::solver::transient::{self, Loading, Named as Excitation, Sample, Transient};
 use crate::units::num;
-use crate::units::{Dimension, Quantity, closest};
 use axum::response::Response;
 use serde::Serialize;
 use serde_json::{Map, Value};
 use std::f64::consts::TAU;
-use std::sync::LazyLock;
 use utoipa::ToSchema;
 
 name_set!(
@@ -63,63 +60,274 @@ pub const TYPES: [&str; 11] = [
 /// | `base_harmonic` | `amplitude` or `acceleration`, `frequency` | base moving as y = Y·sin(Ωt) from t = 0 (`acceleration`: the amplitude Y·Ω² of ÿ), transient included |
 /// | `base_table` | `times`, `accelerations` | base acceleration piecewise linear, held after the last time |
 /// | `table` | `times`, `forces` | piecewise linear, held after the last time |
+#[request(validate)]
 #[derive(ToSchema)]
 pub struct ExcitationInput {
     /// One of `step`, `ramp`, `ramp_hold`, `rectangular_pulse`, `half_sine_pulse`, `harmonic`,
     /// `base_acceleration`, `base_velocity`, `base_harmonic`, `base_table`, `table`.
     #[schema(example = "half_sine_pulse", value_type = ExcitationType)]
-    pub r#type: &'static str,
+    pub r#type: Kind,
     /// Force level or amplitude F0, N; or "2 kN", "50 lbf" (a torque, N·m, for a torsional
     /// system).
     /// Example: `"100 N"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = FORCE, torsional = TORQUE)]
     pub force: Option<f64>,
     /// Rate of a ramp, N/s; or "5 kN/s" (N·m/s for a torsional system).
     /// Example: `"500 N/s"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = FORCE_RATE, torsional = TORQUE_RATE)]
     pub rate: Option<f64>,
-    /// Rise time t1 of a ramp then hold, s; or "50 ms". Must be > 0.
+    /// Rise time t1 of a ramp then hold, s; or "50 ms".
     /// Example: `"50 ms"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = TIME, above = 0)]
     pub rise_time: Option<f64>,
-    /// Duration td of a pulse, s; or "10 ms". Must be > 0.
+    /// Duration td of a pulse, s; or "10 ms".
     /// Example: `"10 ms"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = TIME, above = 0)]
     pub duration: Option<f64>,
-    /// Frequency of a harmonic force (≥ 0) or base motion (> 0); a number is in Hz.
+    /// Frequency of a harmonic force or base motion (> 0 for base motion); a number is in Hz.
     /// Example: `"5 Hz"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = FREQUENCY, min = 0)]
     pub frequency: Option<f64>,
     /// Constant acceleration a0 of the base (base_acceleration), or the amplitude Y·Ω² of the
     /// base's acceleration (base_harmonic), m/s²; or "0.5 g".
     /// Example: `"0.5 g"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = ACCELERATION)]
     pub acceleration: Option<f64>,
     /// Displacement amplitude Y of harmonic base motion, m; or "2 mm".
     /// Example: `"2 mm"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = LENGTH)]
     pub amplitude: Option<f64>,
     /// Constant velocity v0 of the base from t = 0, m/s; or "5 km/h".
     /// Example: `"2 m/s"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = VELOCITY)]
     pub velocity: Option<f64>,
     /// Times of a tabulated force, s (numbers, or strings with a unit); from 0, not decreasing
     /// (a repeated time is a jump); up to 100,000.
+    #[field(quantity = TIME, limit = max_table_pairs)]
     #[schema(example = json!([0, "10 ms", 0.02]), value_type = Option<Vec<Qty>>, inline)]
-    pub times: Option<Vec<f64>>,
+    pub times: Option<Column>,
     /// Forces at those times, N (numbers, or strings with a unit).
+    #[field(quantity = FORCE, torsional = TORQUE, limit = max_table_pairs)]
     #[schema(example = json!([0, "100 N", 0]), value_type = Option<Vec<Qty>>, inline)]
-    pub forces: Option<Vec<f64>>,
+    pub forces: Option<Column>,
     /// Base accelerations at those times (base_table), m/s² (numbers, or strings with a unit
     /// such as "2 g").
+    #[field(quantity = ACCELERATION, limit = max_table_pairs)]
     #[schema(example = json!([0, "5 g", 0]), value_type = Option<Vec<Qty>>, inline)]
-    pub accelerations: Option<Vec<f64>>,
-    /// The excitation as the solution takes it: its pieces, window and base motion.
-    #[schema(ignore)]
-    pub solved: Loading,
+    pub accelerations: Option<Column>,
+}
+
+/// The kinds of excitation, in the order of [`TYPES`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    Step,
+    Ramp,
+    RampHold,
+    RectangularPulse,
+    HalfSinePulse,
+    Harmonic,
+    BaseAcceleration,
+    BaseVelocity,
+    BaseHarmonic,
+    BaseTable,
+    Table,
+}
+
+impl Named for Kind {
+    const ALL: &'static [Kind] = &[
+        Kind::Step,
+        Kind::Ramp,
+        Kind::RampHold,
+        Kind::RectangularPulse,
+        Kind::HalfSinePulse,
+        Kind::Harmonic,
+        Kind::BaseAcceleration,
+        Kind::BaseVelocity,
+        Kind::BaseHarmonic,
+        Kind::BaseTable,
+        Kind::Table,
+    ];
+    fn name(self) -> &'static str {
+        TYPES[self as usize]
+    }
+}
+named_field!(Kind);
+
+impl Kind {
+    /// The fields this kind takes.
+    fn takes(self) -> &'static [&'static str] {
+        const K: ExcitationInputKeys = ExcitationInput::KEYS;
+        match self {
+            Kind::Step => &[K.force],
+            Kind::Ramp => &[K.rate],
+            Kind::RampHold => &[K.force, K.rise_time],
+            Kind::RectangularPulse | Kind::HalfSinePulse => &[K.force, K.duration],
+            Kind::Harmonic => &[K.force, K.frequency],
+            Kind::BaseAcceleration => &[K.acceleration],
+            Kind::BaseVelocity => &[K.velocity],
+            Kind::BaseHarmonic => &[K.amplitude, K.acceleration, K.frequency],
+            Kind::BaseTable => &[K.times, K.accelerations],
+            Kind::Table => &[K.times, K.forces],
+        }
+    }
+
+    /// Whether it moves a base (along a line: translational systems only).
+    fn moves_base(self) -> bool {
+        matches!(
+            self,
+            Kind::BaseAcceleration | Kind::BaseVelocity | Kind::BaseHarmonic | Kind::BaseTable
+        )
+    }
+}
+
+impl ExcitationInput {
+    /// The fields given, by name.
+    fn given(&self) -> [(&'static str, bool); 11] {
+        let k = Self::KEYS;
+        [
+            (k.force, self.force.is_some()),
+            (k.rate, self.rate.is_some()),
+            (k.rise_time, self.rise_time.is_some()),
+            (k.duration, self.duration.is_some()),
+            (k.frequency, self.frequency.is_some()),
+            (k.acceleration, self.acceleration.is_some()),
+            (k.amplitude, self.amplitude.is_some()),
+            (k.velocity, self.velocity.is_some()),
+            (k.times, self.times.is_some()),
+            (k.forces, self.forces.is_some()),
+            (k.accelerations, self.accelerations.is_some()),
+        ]
+    }
+
+    /// Exactly the fields its type takes (base motion: of a translational system); a table
+    /// from t = 0.
+    fn validate(&mut self, r: &mut Reader, at: &str, _: &Ctx) {
+        let (kind, k) = (self.r#type, Self::KEYS);
+        let takes = kind.takes();
+        let given = self.given();
+        for (key, _) in given.iter().filter(|(key, g)| *g && !takes.contains(key)) {
+            r.error(
+                pointer(at, key),
+                format!(
+                    "does not apply to type {}, which takes: {}",
+                    kind.name(),
+                    takes.join(", ")
+                ),
+            );
+        }
+        let is_given = |key: &str| given.iter().any(|(k, g)| *k == key && *g);
+        if kind == Kind::BaseHarmonic {
+            exactly_one(
+                r,
+                at,
+                &[
+                    (k.amplitude, self.amplitude.is_some()),
+                    (k.acceleration, self.acceleration.is_some()),
+                ],
+            );
+        }
+        for key in takes.iter().filter(|key| !is_given(key)) {
+            if kind == Kind::BaseHarmonic && *key != k.frequency {
+                continue;
+            }
+            let what = if *key == k.frequency && kind == Kind::BaseHarmonic {
+                "required: a frequency (a number is in Hz; or \"3600 rpm\")".to_string()
+            } else {
+                format!("required for type {}", kind.name())
+            };
+            r.error(pointer(at, key), what);
+        }
+        if kind == Kind::BaseHarmonic
+            && let Some(f) = self.frequency.filter(|f| *f <= 0.0)
+        {
+            r.error(
+                pointer(at, k.frequency),
+                format!("must be greater than 0, got {}", num(f)),
+            );
+        }
+        if kind.moves_base() && r.torsional() {
+            r.error(
+                pointer(at, k.r#type),
+                format!(
+                    "{} moves a base along a line: it applies to translational systems",
+                    kind.name()
+                ),
+            );
+        }
+        let column = if kind == Kind::BaseTable {
+            (k.accelerations, &self.accelerations)
+        } else {
+            (k.forces, &self.forces)
+        };
+        if let (Some(times), (name, Some(values))) = (&self.times, column)
+            && check_pairs(r, at, (k.times, &times.0), (name, &values.0))
+            && let Some(t0) = times.0.first().filter(|t| **t != 0.0)
+        {
+            r.error(
+                pointer(&pointer(at, k.times), "0"),
+                format!("the table starts at t = 0, got {}", num(*t0)),
+            );
+        }
+    }
+
+    /// The excitation as the solution takes it, of a system of mass `mass` (validated: each
+    /// field its type takes is given).
+    fn loading(&self, mass: f64) -> Loading {
+        let (f, t) = (
+            self.force.unwrap_or_default(),
+            self.duration.unwrap_or_default(),
+        );
+        let column = |c: &Option<Column>| c.as_ref().map(|c| c.0.clone()).unwrap_or_default();
+        let omega = TAU * self.frequency.unwrap_or_default();
+        let named = match self.r#type {
+            Kind::Step => Excitation::Step { force: f },
+            Kind::Ramp => Excitation::Ramp {
+                rate: self.rate.unwrap_or_default(),
+            },
+            Kind::RampHold => Excitation::RampHold {
+                force: f,
+                rise_time: self.rise_time.unwrap_or_default(),
+            },
+            Kind::RectangularPulse => Excitation::RectangularPulse {
+                force: f,
+                duration: t,
+            },
+            Kind::HalfSinePulse => Excitation::HalfSinePulse {
+                force: f,
+                duration: t,
+            },
+            Kind::Harmonic => Excitation::Harmonic { force: f, omega },
+            Kind::BaseAcceleration => Excitation::BaseAcceleration {
+                acceleration: self.acceleration.unwrap_or_default(),
+                mass,
+            },
+            Kind::BaseVelocity => Excitation::BaseVelocity {
+                velocity: self.velocity.unwrap_or_default(),
+            },
+            Kind::BaseHarmonic => Excitation::BaseHarmonic {
+                amplitude: self
+                    .amplitude
+                    .or(self.acceleration.map(|a| a / (omega * omega)))
+                    .unwrap_or_default(),
+                omega,
+                mass,
+            },
+            Kind::BaseTable => Excitation::BaseTable {
+                times: column(&self.times),
+                accelerations: column(&self.accelerations),
+                mass,
+            },
+            Kind::Table => Excitation::Table {
+                times: column(&self.times),
+                forces: column(&self.forces),
+            },
+        };
+        named.loading()
+    }
 }
 
 /// Request of `POST /v1/transient-response`.
+#[request(validate, check(needs_mass: system))]
 #[derive(ToSchema)]
 #[schema(example = json!({
     "system": {"mass": "10 kg", "stiffness": "40 kN/m", "damping_ratio": 0.05},
@@ -128,28 +336,69 @@ pub struct ExcitationInput {
 }))]
 pub struct TransientRequest {
     /// The system: mass and stiffness (k > 0) are required; c ≥ 0.
+    #[field(with = system::stable)]
     pub system: SystemInput,
     /// Initial state (default rest). For base motion, the state just before the base starts
     /// to move, relative to the base (then at rest, so also absolute); for base_velocity the
     /// relative velocity just after the snag is this velocity minus the base's.
+    #[field(default = json!({}))]
     #[schema(value_type = Option<InitialInput>)]
     pub initial: InitialInput,
     /// The excitation.
+    #[field(required = "{\"type\": …} and the fields its type takes")]
     pub excitation: ExcitationInput,
     /// Sampling (optional): default, the excitation's own length plus five damped periods
     /// (or five time constants), 1001 points; up to 1,000,000.
+    #[field(default = json!({}))]
     #[schema(value_type = Option<SamplesInput>)]
     pub samples: SamplesInput,
-    /// The window (as given, or the default one) and the cost of the exact peak search in
-    /// it, found while reading.
-    #[schema(ignore)]
-    pub window: (f64, u64),
+    /// The excitation as the solution takes it (its pieces, window and base motion), the
+    /// window (as given, or the default one) and the cost of the exact peak search in it:
+    /// found by `validate`.
+    #[field(skip)]
+    pub solved: (Loading, f64, u64),
 }
 
-static REQUEST_FIELDS: LazyLock<Vec<&'static str>> =
-    LazyLock::new(schema_fields::<TransientRequest>);
-static EXCITATION_FIELDS: LazyLock<Vec<&'static str>> =
-    LazyLock::new(schema_fields::<ExcitationInput>);
+impl TransientRequest {
+    /// A force needs the mass (and so the stiffness).
+    fn needs_mass(r: &mut Reader, _: &str, system: &SystemInput) {
+        if system.sdof.mass().is_none() || system.sdof.stiffness().is_none() {
+            r.error(
+                system::MASS_POINTER,
+                "required: a transient under a force needs the mass (and so the stiffness)",
+            );
+        }
+    }
+
+    /// The loading, the window and the cost, from all the inputs.
+    fn validate(&mut self, r: &mut Reader, _: &str, _: &Ctx) {
+        let sys = &self.system.sdof;
+        let ex = self.excitation.loading(sys.mass().unwrap_or_default());
+        let duration = match self.samples.duration {
+            Some(d) => d,
+            None => match ex.default_window(sys) {
+                Ok(window) => ex.end + window,
+                Err(e) => return r.refuse(e.into()),
+            },
+        };
+        // The cost: the samples, and the exact peak search (twice: the displacement and the
+        // velocity), whose grid grows with the periods in the window.
+        let search = transient::search_cost(sys, &ex.segments, duration);
+        if !search.feasible() {
+            return r.refuse(too_long_to_search(
+                &search,
+                duration,
+                self.samples.duration.is_some(),
+            ));
+        }
+        let cost = self
+            .samples
+            .points
+            .saturating_add(2 * search.evaluations as u64)
+            .max(ex.segments.len() as u64);
+        self.solved = (ex, duration, cost);
+    }
+}
 
 /// A largest force and when it occurs.
 #[derive(Debug, Serialize, ToSchema)]
@@ -304,65 +553,15 @@ impl Analysis for TransientAnalysis {
     type Request = TransientRequest;
 
     fn fields() -> &'static [&'static str] {
-        &REQUEST_FIELDS
+        TransientRequest::KNOWN
     }
 
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<TransientRequest> {
-        let system = read_system_input(r, map, Accept::Stable);
-        let sys = system.as_ref().map(|s| s.sdof.clone());
-        if let Some(s) = &sys
-            && (s.mass().is_none() || s.stiffness().is_none())
-        {
-            r.error(
-                "/system/mass",
-                "required: a transient under a force needs the mass (and so the stiffness)",
-            );
-        }
-        let (x0, v0) = read_initial(r, map, &INITIAL_FIELDS, sys.as_ref());
-        let excitation = read_excitation(r, map, sys.as_ref(), ctx.limits.max_table_pairs);
-        let (duration, points) = read_samples(r, map, ctx.limits.max_series_points);
-        let (sys, excitation) = (sys?, excitation?);
-        if r.has_errors() {
-            return None;
-        }
-        let initial = InitialInput::of((x0, v0));
-        let samples = SamplesInput::of((duration, points));
-        let ex = &excitation.solved;
-        let duration = match samples.duration {
-            Some(d) => d,
-            None => match ex.default_window(&sys) {
-                Ok(window) => ex.end + window,
-                Err(e) => {
-                    r.refuse(e.into());
-                    return None;
-                }
-            },
-        };
-        // The cost, from all the inputs: the samples, and the exact peak search (twice: the
-        // displacement and the velocity), whose grid grows with the periods in the window.
-        let search = transient::search_cost(&sys, &ex.segments, duration);
-        if !search.feasible() {
-            r.refuse(too_long_to_search(
-                &search,
-                duration,
-                samples.duration.is_some(),
-            ));
-            return None;
-        }
-        let cost = (samples.points as u64)
-            .saturating_add(2 * search.evaluations as u64)
-            .max(ex.segments.len() as u64);
-        Some(TransientRequest {
-            system: system?,
-            initial,
-            excitation,
-            samples,
-            window: (duration, cost),
-        })
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request> {
+        TransientRequest::read_fields(r, map, "", ctx)
     }
 
     fn cost(request: &TransientRequest) -> u64 {
-        request.window.1
+        request.solved.2
     }
 
     type Answer = TransientResponse;
@@ -371,14 +570,21 @@ impl Analysis for TransientAnalysis {
         let TransientRequest {
             system: SystemInput { sdof: sys, .. },
             initial,
-            excitation,
             samples,
-            window: (duration, _),
+            solved: (ex, duration, _),
+            ..
         } = request;
-        let ex = &excitation.solved;
+        let ex = &ex;
         // The initial state relative to the base: for a base velocity, just after the snag.
         let v0 = initial.velocity - ex.base_velocity.unwrap_or(0.0);
-        transient(&sys, initial.displacement, v0, ex, duration, samples.points)
+        transient(
+            &sys,
+            initial.displacement,
+            v0,
+            ex,
+            duration,
+            samples.points as usize,
+        )
     }
 
     fn json(answer: TransientResponse, _: Slot) -> Result<Response, ApiError> {
@@ -564,239 +770,4 @@ fn transient(
             absolute_acceleration: absolute(|s, y| s.acceleration + y.2),
         },
     })
-}
-
-fn read_excitation(
-    r: &mut Reader,
-    map: &Map<String, Value>,
-    sys: Option<&Sdof>,
-    max_pairs: usize,
-) -> Option<ExcitationInput> {
-    let mass = sys.and_then(Sdof::mass);
-    let (_, force_dim, rate_dim) = load_dimensions(sys);
-    let torsional = sys.is_some_and(Sdof::is_torsional);
-    if !present(map, "excitation") {
-        r.error(
-            "/excitation",
-            format!(
-                "required: {{\"type\": …}} with type one of {}",
-                TYPES.join(", ")
-            ),
-        );
-        return None;
-    }
-    let ex = r.child(map, "", "excitation", &EXCITATION_FIELDS)?;
-    let at = "/excitation";
-    let kind = match ex.get("type") {
-        Some(Value::String(s)) if TYPES.contains(&s.as_str()) => s.as_str(),
-        other => {
-            let hint = other
-                .and_then(Value::as_str)
-                .and_then(|s| closest(s, TYPES))
-                .map(|s| format!(" (did you mean \"{s}\"?)"))
-                .unwrap_or_default();
-            r.error(
-                "/excitation/type",
-                format!(
-                    "expected one of {}, got {}{hint}",
-                    TYPES.join(", "),
-                    other.map_or("nothing".into(), show)
-                ),
-            );
-            return None;
-        }
-    };
-    let wanted: &[&str] = match kind {
-        "step" => &["force"],
-        "ramp" => &["rate"],
-        "ramp_hold" => &["force", "rise_time"],
-        "rectangular_pulse" | "half_sine_pulse" => &["force", "duration"],
-        "harmonic" => &["force", "frequency"],
-        "base_acceleration" => &["acceleration"],
-        "base_velocity" => &["velocity"],
-        "base_harmonic" => &["amplitude", "acceleration", "frequency"],
-        "base_table" => &["times", "accelerations"],
-        _ => &["times", "forces"],
-    };
-    for key in ex
-        .keys()
-        .filter(|k| *k != "type" && !wanted.contains(&k.as_str()))
-    {
-        if EXCITATION_FIELDS.iter().any(|f| f == key) {
-            r.error(
-                pointer(at, key),
-                format!(
-                    "does not apply to type {kind}, which takes: {}",
-                    wanted.join(", ")
-                ),
-            );
-        }
-    }
-    let mut need = |key: &str, dim: Dimension| -> Option<Quantity> {
-        let q = r.quantity(ex, at, key, dim);
-        if q.is_none() && !present(ex, key) {
-            r.error(pointer(at, key), format!("required for type {kind}"));
-        }
-        q
-    };
-    let positive = |r: &mut Reader, key: &str, v: f64| {
-        r.check(&pointer(at, key), v > 0.0, "must be greater than 0", v)
-    };
-    let named = match kind {
-        "step" => Named::Step {
-            force: need("force", force_dim)?.si(),
-        },
-        "ramp" => Named::Ramp {
-            rate: need("rate", rate_dim)?.si(),
-        },
-        "ramp_hold" => {
-            let (f, t1) = (need("force", force_dim), need("rise_time", Dimension::TIME));
-            let (force, rise_time) = (f?.si(), t1?.si());
-            if !positive(r, "rise_time", rise_time) {
-                return None;
-            }
-            Named::RampHold { force, rise_time }
-        }
-        "rectangular_pulse" | "half_sine_pulse" => {
-            let (f, td) = (need("force", force_dim), need("duration", Dimension::TIME));
-            let (force, duration) = (f?.si(), td?.si());
-            if !positive(r, "duration", duration) {
-                return None;
-            }
-            if kind == "rectangular_pulse" {
-                Named::RectangularPulse { force, duration }
-            } else {
-                Named::HalfSinePulse { force, duration }
-            }
-        }
-        "harmonic" => {
-            let (f, freq) = (
-                need("force", force_dim),
-                need("frequency", Dimension::FREQUENCY),
-            );
-            let (force, freq) = (f?.si(), freq?);
-            if !r.check(
-                "/excitation/frequency",
-                freq.si() >= 0.0,
-                "must not be negative",
-                freq.hz(),
-            ) {
-                return None;
-            }
-            Named::Harmonic {
-                force,
-                omega: freq.si(),
-            }
-        }
-        "base_acceleration" | "base_velocity" | "base_harmonic" | "base_table" if torsional => {
-            r.error(
-                "/excitation/type",
-                format!("{kind} moves a base along a line: it applies to translational systems"),
-            );
-            return None;
-        }
-        "base_acceleration" => {
-            let acceleration = need("acceleration", Dimension::ACCELERATION)?.si();
-            Named::BaseAcceleration {
-                acceleration,
-                mass: mass?,
-            }
-        }
-        "base_velocity" => Named::BaseVelocity {
-            velocity: need("velocity", Dimension::VELOCITY)?.si(),
-        },
-        "base_harmonic" => {
-            let mass = mass?;
-            let omega =
-                crate::api::inputs::sweep::required_frequency(r, ex, at, "frequency", false)? * TAU;
-            let amplitude = match r.one_of(ex, at, &["amplitude", "acceleration"])? {
-                "amplitude" => r.quantity(ex, at, "amplitude", Dimension::LENGTH)?.si(),
-                _ => {
-                    r.quantity(ex, at, "acceleration", Dimension::ACCELERATION)?
-                        .si()
-                        / (omega * omega)
-                }
-            };
-            Named::BaseHarmonic {
-                amplitude,
-                omega,
-                mass,
-            }
-        }
-        "base_table" => {
-            let mass = mass?;
-            let (times, accelerations) =
-                read_table(r, ex, ("accelerations", Dimension::ACCELERATION), max_pairs)?;
-            Named::BaseTable {
-                times,
-                accelerations,
-                mass,
-            }
-        }
-        _ => {
-            let (times, forces) = read_table(r, ex, ("forces", force_dim), max_pairs)?;
-            Named::Table { times, forces }
-        }
-    };
-    let solved = named.loading();
-    // The lists of a table, kept for the request as given.
-    let [times, forces, accelerations] = match named {
-        Named::BaseTable {
-            times,
-            accelerations,
-            ..
-        } => [Some(times), None, Some(accelerations)],
-        Named::Table { times, forces } => [Some(times), Some(forces), None],
-        _ => [None, None, None],
-    };
-    let kind = TYPES.iter().copied().find(|t| *t == kind)?;
-    // The scalar fields given, in SI (a frequency in Hz), as the request holds them: read
-    // again, valid now, only those this type takes.
-    let mut given = |key: &str, dim: Dimension| -> Option<f64> {
-        if !wanted.contains(&key) {
-            return None;
-        }
-        r.quantity(ex, at, key, dim)
-            .map(|q| if key == "frequency" { q.hz() } else { q.si() })
-    };
-    Some(ExcitationInput {
-        r#type: kind,
-        force: given("force", force_dim),
-        rate: given("rate", rate_dim),
-        rise_time: given("rise_time", Dimension::TIME),
-        duration: given("duration", Dimension::TIME),
-        frequency: given("frequency", Dimension::FREQUENCY),
-        acceleration: given("acceleration", Dimension::ACCELERATION),
-        amplitude: given("amplitude", Dimension::LENGTH),
-        velocity: given("velocity", Dimension::VELOCITY),
-        times,
-        forces,
-        accelerations,
-        solved,
-    })
-}
-
-/// A transient's table: from t = 0.
-fn read_table(
-    r: &mut Reader,
-    ex: &Map<String, Value>,
-    column: (&str, Dimension),
-    max_pairs: usize,
-) -> Option<(Vec<f64>, Vec<f64>)> {
-    let (times, values) = crate::api::request::declare::read_columns(
-        r,
-        ex,
-        "/excitation",
-        ("times", Dimension::TIME),
-        column,
-        max_pairs,
-    )?;
-    if times[0] != 0.0 {
-        r.error(
-            "/excitation/times/0",
-            format!("the table starts at t = 0, got {}", num(times[0])),
-        );
-        return None;
-    }
-    Some((times, values))
 }

@@ -385,30 +385,6 @@ pub fn load_dimensions(sys: Option<&Sdof>) -> (Dimension, Dimension, Dimension) 
     }
 }
 
-/// Reads `body.initial` (x₀, v₀) for the kind of system: a length and a velocity, or an angle
-/// and an angular velocity (a number in rad/s).
-pub fn read_initial(
-    r: &mut Reader,
-    body: &Map<String, Value>,
-    known: &[&str],
-    sys: Option<&Sdof>,
-) -> (Option<f64>, Option<f64>) {
-    let Some(i) = r.child(body, "", "initial", known) else {
-        return (None, None);
-    };
-    let (displacement, _, _) = load_dimensions(sys);
-    let x0 = r
-        .quantity(i, "/initial", "displacement", displacement)
-        .map(|q| q.si());
-    let v0 = if sys.is_some_and(Sdof::is_torsional) {
-        r.angular_velocity(i, "/initial", "velocity")
-    } else {
-        r.quantity(i, "/initial", "velocity", Dimension::VELOCITY)
-            .map(|q| q.si())
-    };
-    (x0, v0)
-}
-
 /// ωn of a system whose steady state is asked for (k > 0, so it has one), or an error at
 /// `/system`.
 pub fn natural_frequency_of(r: &mut Reader, sys: &Sdof) -> Option<f64> {

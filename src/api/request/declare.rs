@@ -43,6 +43,8 @@ pub struct Spec {
     pub torsional: Option<Dimension>,
     /// A rate: rad/s as a bare number, any frequency unit as a string.
     pub angular_velocity: bool,
+    /// A rate (as `angular_velocity`) when the system is torsional.
+    pub torsional_angular_velocity: bool,
     /// The least value.
     pub lower: Option<Bound>,
     /// The greatest value.
@@ -67,6 +69,7 @@ impl Spec {
         dimension: None,
         torsional: None,
         angular_velocity: false,
+        torsional_angular_velocity: false,
         lower: None,
         upper: None,
         note: None,
@@ -175,7 +178,7 @@ pub fn optional<T: Field>(
 /// A number of a dimension: SI, a frequency in Hz, a spectral density per Hz.
 impl Field for f64 {
     fn read(r: &mut Reader, value: &Value, here: &str, spec: &Spec, _: &Ctx) -> Option<f64> {
-        let x = if spec.angular_velocity {
+        let x = if spec.angular_velocity || (spec.torsional_angular_velocity && r.torsional()) {
             r.angular_velocity_value(value, here)?
         } else {
             let dimension = spec.dimension_in(r);
@@ -364,7 +367,12 @@ pub fn read_named<T: Named>(r: &mut Reader, value: &Value, here: &str) -> Option
         Some((last, rest)) => format!("{} or {last}", rest.join(", ")),
         None => String::new(),
     };
-    r.error(here, format!("expected {list}, got {}", show(value)));
+    let hint = value
+        .as_str()
+        .and_then(|s| crate::units::closest(s, T::ALL.iter().map(|v| v.name())))
+        .map(|s| format!(" (did you mean \"{s}\"?)"))
+        .unwrap_or_default();
+    r.error(here, format!("expected {list}, got {}{hint}", show(value)));
     None
 }
 
@@ -454,7 +462,7 @@ pub struct Column(pub Vec<f64>);
 impl Field for Column {
     fn read(r: &mut Reader, value: &Value, here: &str, spec: &Spec, ctx: &Ctx) -> Option<Column> {
         let most = spec.limit.map_or(usize::MAX, |l| l(&ctx.limits) as usize);
-        let dim = spec.dimension.unwrap_or(Dimension::DIMENSIONLESS);
+        let dim = spec.dimension_in(r);
         read_column(r, Some(value), here, dim, most).map(Column)
     }
 
@@ -582,6 +590,30 @@ pub fn read_columns(
     let values = read_column(r, map.get(name), &pointer(at, name), dim, max_pairs);
     let (xs, values) = (xs?, values?);
     check_pairs(r, at, (x_name, &xs), (name, &values)).then_some((xs, values))
+}
+
+/// Exactly one of `given` (each a key and whether it was given) at `at`: recorded as
+/// [`Reader::one_of`] would (none: at `at`; each extra one at its own pointer), for a group
+/// that depends on a value read (a torsional system's friction takes `torque`).
+pub fn exactly_one(r: &mut Reader, at: &str, given: &[(&str, bool)]) -> bool {
+    let keys: Vec<&str> = given.iter().map(|(k, _)| *k).collect();
+    let present: Vec<&str> = given.iter().filter(|(_, g)| *g).map(|(k, _)| *k).collect();
+    match present.as_slice() {
+        [] => {
+            r.error(at, format!("give one of: {}", keys.join(", ")));
+            false
+        }
+        [_] => true,
+        [first, rest @ ..] => {
+            for extra in rest {
+                r.error(
+                    pointer(at, extra),
+                    format!("give only one of {}; {first} is given too", keys.join(", ")),
+                );
+            }
+            false
+        }
+    }
 }
 
 /// The JSON Pointer of a field by its keys from the request's top (`Type::KEYS.name`s):
