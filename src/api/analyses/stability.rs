@@ -2,24 +2,20 @@
 
 use crate::api::analysis::{self, Analysis};
 use crate::api::ctx::Ctx;
-use crate::api::inputs::sweep::DEFAULT_SWEEP_POINTS;
-use crate::api::inputs::system::{
-    Accept, Properties, Root, SystemInput, read_system_input, require_translational,
-};
+use crate::api::inputs::system::{self, Properties, Root, SystemInput, require_translational};
 use crate::api::request::body::JsonBody;
-use crate::api::request::input::{Qty, Reader, pointer, present, schema_fields, show};
+use crate::api::request::declare::{Declared, Named, named_field, path, request};
+use crate::api::request::input::{Qty, Reader, pointer};
 use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::api::response::plot::{Figure, Line, Panel, Values, short};
-use crate::solver::Sdof;
 use crate::solver::harmonic::sweep_points;
 use crate::solver::stability::{Characteristic, Parameter, breakaway, characteristic};
 use crate::units::num;
-use crate::units::{Dimension, closest};
+use crate::units::{Dimension, Quantity};
 use axum::response::Response;
 use serde::Serialize;
 use serde_json::{Map, Value};
-use std::sync::LazyLock;
 use utoipa::ToSchema;
 
 /// The spec's enums of this module, named as the spec names them (beside the solver's own
@@ -34,30 +30,70 @@ mod spec_names {
 }
 
 /// The coefficients of m·s² + c·s + k = 0 as plain numbers, any sign (m = 0: first order).
-#[derive(ToSchema, Clone, Copy)]
+#[request(validate)]
+#[derive(ToSchema, Clone, Copy, Default)]
 pub struct PolynomialInput {
     /// Coefficient of s² (a mass or inertia, in any consistent units).
-    #[schema(example = 3.0)]
+    /// Example: `3`.
+    #[field(quantity = DIMENSIONLESS, required = "a number")]
     pub m: f64,
     /// Coefficient of s (a damping).
-    #[schema(example = 0.0)]
+    /// Example: `0`.
+    #[field(quantity = DIMENSIONLESS, required = "a number")]
     pub c: f64,
     /// Coefficient of s⁰ (a stiffness).
-    #[schema(example = 27.0)]
+    /// Example: `27`.
+    #[field(quantity = DIMENSIONLESS, required = "a number")]
     pub k: f64,
 }
 
+impl PolynomialInput {
+    /// An equation of motion: not both m and c zero.
+    fn validate(&mut self, r: &mut Reader, at: &str, _: &Ctx) {
+        if self.m == 0.0 && self.c == 0.0 {
+            r.error(
+                at,
+                "m and c cannot both be 0: there is no equation of motion",
+            );
+        }
+    }
+
+    /// m, c, k of the base given: a system's (as 1, 2ζωn, ωn² in the modal form, when the mass
+    /// is unknown), or the polynomial.
+    fn of(system: Option<&SystemInput>, polynomial: Option<PolynomialInput>) -> PolynomialInput {
+        match (system.map(|s| &s.sdof), polynomial) {
+            (Some(sys), _) => {
+                let (m, c, k) = match (sys.mass(), sys.damping(), sys.stiffness()) {
+                    (Some(m), Some(c), Some(k)) => (m, c, k),
+                    _ => (1.0, 2.0 * sys.decay_rate(), sys.wn2()),
+                };
+                PolynomialInput { m, c, k }
+            }
+            (None, p) => p.unwrap_or_default(),
+        }
+    }
+}
+
 /// Request of `POST /v1/stability`: give `system` or `polynomial`.
+#[request(validate)]
 #[derive(ToSchema)]
 #[schema(example = json!({"polynomial": {"m": 1, "c": 0, "k": -4}}))]
 pub struct StabilityRequest {
     /// A system (any sign of stiffness and damping).
+    #[field(with = system::optional_any_sign, one_of = "base")]
     pub system: Option<SystemInput>,
     /// Or the characteristic polynomial's coefficients.
+    #[field(one_of = "base")]
     pub polynomial: Option<PolynomialInput>,
-    /// m, c, k of the one given (a system's, or in its modal form the polynomial over m).
-    #[schema(ignore)]
+    /// m, c, k of the one given: found by `validate`.
+    #[field(skip)]
     pub coefficients: PolynomialInput,
+}
+
+impl StabilityRequest {
+    fn validate(&mut self, _: &mut Reader, _: &str, _: &Ctx) {
+        self.coefficients = PolynomialInput::of(self.system.as_ref(), self.polynomial);
+    }
 }
 
 /// One characteristic root s = re + i·im, 1/s.
@@ -121,11 +157,11 @@ impl Analysis for Stability {
     type Request = StabilityRequest;
 
     fn fields() -> &'static [&'static str] {
-        &STABILITY_FIELDS
+        StabilityRequest::KNOWN
     }
 
-    fn read(r: &mut Reader, map: &Map<String, Value>, _: &Ctx) -> Option<StabilityRequest> {
-        read_coefficients(r, map)
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request> {
+        StabilityRequest::read_fields(r, map, "", ctx)
     }
 
     fn cost(_: &StabilityRequest) -> u64 {
@@ -137,8 +173,9 @@ impl Analysis for Stability {
     fn solve(request: StabilityRequest) -> Result<StabilityResponse, ApiError> {
         let PolynomialInput { m, c, k } = request.coefficients;
         let sys = request.system.map(|s| s.sdof);
-        let ch =
-            characteristic(m, c, k).map_err(|e| ApiError::field("/polynomial", e.to_string()))?;
+        let ch = characteristic(m, c, k).map_err(|e| {
+            ApiError::field(path(&[StabilityRequest::KEYS.polynomial]), e.to_string())
+        })?;
         let top = ch.roots[0];
         Ok(StabilityResponse {
             roots: ch.roots.iter().copied().map(Root::from).collect(),
@@ -152,114 +189,125 @@ impl Analysis for Stability {
     }
 }
 
-static STABILITY_FIELDS: LazyLock<Vec<&'static str>> =
-    LazyLock::new(schema_fields::<StabilityRequest>);
-static POLYNOMIAL_FIELDS: LazyLock<Vec<&'static str>> =
-    LazyLock::new(schema_fields::<PolynomialInput>);
-
-/// (m, c, k) from `system` (as 1, 2ζωn, ωn² when the mass is unknown) or `polynomial`.
-fn read_coefficients(r: &mut Reader, map: &Map<String, Value>) -> Option<StabilityRequest> {
-    match r.one_of(map, "", &["system", "polynomial"])? {
-        "system" => {
-            let system = read_system_input(r, map, Accept::AnySign)?;
-            let (m, c, k) = coefficients_of(&system.sdof);
-            Some(StabilityRequest {
-                system: Some(system),
-                polynomial: None,
-                coefficients: PolynomialInput { m, c, k },
-            })
-        }
-        _ => {
-            let p = r.child(map, "", "polynomial", &POLYNOMIAL_FIELDS)?;
-            let mut number = |key: &str| {
-                let here = pointer("/polynomial", key);
-                match p.get(key) {
-                    Some(Value::Number(n)) => n.as_f64().and_then(|x| r.computable(here, x)),
-                    None | Some(Value::Null) => {
-                        r.error(here, "required: a number");
-                        None
-                    }
-                    Some(other) => {
-                        r.error(here, format!("expected a number, got {}", show(other)));
-                        None
-                    }
-                }
-            };
-            let (m, c, k) = (number("m"), number("c"), number("k"));
-            let (m, c, k) = (m?, c?, k?);
-            if m == 0.0 && c == 0.0 {
-                r.error(
-                    "/polynomial",
-                    "m and c cannot both be 0: there is no equation of motion",
-                );
-                return None;
-            }
-            let p = PolynomialInput { m, c, k };
-            Some(StabilityRequest {
-                system: None,
-                polynomial: Some(p),
-                coefficients: p,
-            })
-        }
-    }
-}
-
-/// m, c, k of a system; in the modal form, the same polynomial divided by m.
-fn coefficients_of(sys: &Sdof) -> (f64, f64, f64) {
-    match (sys.mass(), sys.damping(), sys.stiffness()) {
-        (Some(m), Some(c), Some(k)) => (m, c, k),
-        _ => (1.0, 2.0 * sys.decay_rate(), sys.wn2()),
-    }
-}
-
 /// The parameters a root locus may vary.
 pub const PARAMETERS: [&str; 3] = ["mass", "damping", "stiffness"];
 
 /// The parameter a root locus varies and its range.
+#[request(validate)]
 #[derive(ToSchema)]
 pub struct VaryInput {
     /// `mass`, `damping` or `stiffness` (m, c or k of the polynomial).
     #[schema(example = "damping", value_type = spec_names::Parameter)]
     pub parameter: Parameter,
-    /// First value: with a `system`, a quantity of the parameter's dimension ("10 N*s/m");
-    /// with a `polynomial`, a number.
+    /// First value: with a `system`, a quantity of the parameter's dimension ("10 N*s/m"; a
+    /// number is SI); with a `polynomial`, a number.
     /// Example: `0`.
+    #[field(required = "a value")]
     #[schema(value_type = Qty, inline)]
-    pub from: f64,
+    pub from: Quantity,
     /// Last value (greater than `from`).
     /// Example: `40`.
+    #[field(required = "a value")]
     #[schema(value_type = Qty, inline)]
-    pub to: f64,
-    /// Number of values, 2 to 100,000. Default 200.
-    #[schema(example = 41, minimum = 2, maximum = 100_000, value_type = Option<u64>)]
+    pub to: Quantity,
+    /// Number of values, from 2 to the service's `MAX_SWEEP_POINTS` (100,000 unless
+    /// configured).
+    #[field(min = 2, limit = max_sweep_points, default = 200)]
+    #[schema(example = 41, value_type = Option<u64>)]
     pub points: u64,
 }
 
+impl Named for Parameter {
+    const ALL: &'static [Parameter] = &[Parameter::Mass, Parameter::Damping, Parameter::Stiffness];
+    fn name(self) -> &'static str {
+        PARAMETERS[self as usize]
+    }
+}
+named_field!(Parameter);
+
 impl VaryInput {
+    /// The range ends above its start.
+    fn validate(&mut self, r: &mut Reader, at: &str, _: &Ctx) {
+        let (from, to) = (self.from.si(), self.to.si());
+        if to <= from {
+            r.error(
+                pointer(at, Self::KEYS.to),
+                format!("must be greater than from ({}), got {}", num(from), num(to)),
+            );
+        }
+    }
+
     /// The values of the varied parameter, evenly spaced.
     pub fn values(&self) -> Vec<f64> {
-        sweep_points(self.from, self.to, self.points as usize, false)
+        sweep_points(self.from.si(), self.to.si(), self.points as usize, false)
     }
 }
 
 /// Request of `POST /v1/root-locus`: a base `system` or `polynomial`, and what to vary.
+#[request(validate, check(physical: system), check(units: ?system, vary))]
 #[derive(ToSchema)]
 #[schema(example = json!({"polynomial": {"m": 3, "c": 0, "k": 27},
                           "vary": {"parameter": "damping", "from": 0, "to": 40, "points": 5}}))]
 pub struct RootLocusRequest {
     /// A system with mass and stiffness (the varied parameter's own value is ignored).
+    #[field(with = system::optional_any_sign, one_of = "base")]
     pub system: Option<SystemInput>,
     /// Or the polynomial's coefficients.
+    #[field(one_of = "base")]
     pub polynomial: Option<PolynomialInput>,
     /// The parameter to vary.
+    #[field(required = "{\"parameter\": \"damping\", \"from\": …, \"to\": …}")]
     pub vary: VaryInput,
-    /// m, c, k of the base (see [`StabilityRequest::coefficients`]).
-    #[schema(ignore)]
+    /// m, c, k of the base (see [`StabilityRequest::coefficients`]): found by `validate`.
+    #[field(skip)]
     pub coefficients: PolynomialInput,
 }
 
-static LOCUS_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<RootLocusRequest>);
-static VARY_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<VaryInput>);
+impl RootLocusRequest {
+    /// A system base has its mass and stiffness, and is translational.
+    fn physical(r: &mut Reader, _: &str, system: &Option<SystemInput>) {
+        let Some(sys) = system.as_ref().map(|s| &s.sdof) else {
+            return;
+        };
+        if sys.mass().is_none() || sys.stiffness().is_none() {
+            r.error(
+                path(&[Self::KEYS.system]),
+                "a root locus needs the mass and the stiffness (not the modal form)",
+            );
+        }
+        require_translational(r, sys, RootLocus::NAME);
+    }
+
+    /// The range in the parameter's dimension with a system (a number is SI), a number with a
+    /// polynomial.
+    fn units(r: &mut Reader, _: &str, system: &bool, vary: &VaryInput) {
+        let dimension = match (*system, vary.parameter) {
+            (false, _) => Dimension::DIMENSIONLESS,
+            (true, Parameter::Mass) => Dimension::MASS,
+            (true, Parameter::Damping) => Dimension::DAMPING,
+            (true, Parameter::Stiffness) => Dimension::STIFFNESS,
+        };
+        let k = VaryInput::KEYS;
+        for (key, q) in [(k.from, &vary.from), (k.to, &vary.to)] {
+            let d = q.dimension();
+            if d != dimension && d != Dimension::DIMENSIONLESS {
+                r.error(
+                    path(&[Self::KEYS.vary, key]),
+                    format!(
+                        "expected {} ({}), got {}",
+                        dimension.name(),
+                        dimension.example_units(),
+                        d.name()
+                    ),
+                );
+            }
+        }
+    }
+
+    fn validate(&mut self, _: &mut Reader, _: &str, _: &Ctx) {
+        self.coefficients = PolynomialInput::of(self.system.as_ref(), self.polynomial);
+    }
+}
 
 /// The breakaway point, where the two roots meet on the real axis.
 #[derive(Debug, Serialize, ToSchema)]
@@ -339,33 +387,11 @@ impl Analysis for RootLocus {
     type Request = RootLocusRequest;
 
     fn fields() -> &'static [&'static str] {
-        &LOCUS_FIELDS
+        RootLocusRequest::KNOWN
     }
 
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<RootLocusRequest> {
-        let base = read_coefficients(r, map);
-        if let Some(sys) = base
-            .as_ref()
-            .and_then(|b| b.system.as_ref())
-            .map(|s| &s.sdof)
-        {
-            if sys.mass().is_none() || sys.stiffness().is_none() {
-                r.error(
-                    "/system",
-                    "a root locus needs the mass and the stiffness (not the modal form)",
-                );
-            }
-            require_translational(r, sys, "root-locus");
-        }
-        let physical_base = present(map, "system");
-        let vary = read_vary(r, map, physical_base, ctx.limits.max_sweep_points);
-        let base = base?;
-        Some(RootLocusRequest {
-            system: base.system,
-            polynomial: base.polynomial,
-            vary: vary?,
-            coefficients: base.coefficients,
-        })
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request> {
+        RootLocusRequest::read_fields(r, map, "", ctx)
     }
 
     /// One characteristic equation and one row per value.
@@ -395,8 +421,12 @@ impl Analysis for RootLocus {
                 Parameter::Damping => (m, v, k),
                 Parameter::Stiffness => (m, c, v),
             };
-            let ch: Characteristic = characteristic(mm, cc, kk)
-                .map_err(|e| ApiError::field("/vary/from", format!("at {v}: {e}")))?;
+            let ch: Characteristic = characteristic(mm, cc, kk).map_err(|e| {
+                ApiError::field(
+                    path(&[RootLocusRequest::KEYS.vary, VaryInput::KEYS.from]),
+                    format!("at {v}: {e}"),
+                )
+            })?;
             roots.push(ch.roots.iter().copied().map(Root::from).collect());
             stability.push(ch.stability.as_str());
             motion.push(ch.motion.as_str());
@@ -510,71 +540,4 @@ impl Analysis for RootLocus {
             ],
         })
     }
-}
-
-fn read_vary(
-    r: &mut Reader,
-    map: &Map<String, Value>,
-    physical: bool,
-    max_points: u64,
-) -> Option<VaryInput> {
-    if !present(map, "vary") {
-        r.error(
-            "/vary",
-            "required: {\"parameter\": \"damping\", \"from\": …, \"to\": …}",
-        );
-        return None;
-    }
-    let vary = r.child(map, "", "vary", &VARY_FIELDS)?;
-    let parameter = match vary.get("parameter") {
-        Some(Value::String(s)) if s == "mass" => Some(Parameter::Mass),
-        Some(Value::String(s)) if s == "damping" => Some(Parameter::Damping),
-        Some(Value::String(s)) if s == "stiffness" => Some(Parameter::Stiffness),
-        other => {
-            let hint = other
-                .and_then(Value::as_str)
-                .and_then(|s| closest(s, PARAMETERS))
-                .map(|s| format!(" (did you mean \"{s}\"?)"))
-                .unwrap_or_default();
-            r.error(
-                "/vary/parameter",
-                format!(
-                    "expected \"mass\", \"damping\" or \"stiffness\", got {}{hint}",
-                    other.map_or("nothing".to_string(), show)
-                ),
-            );
-            None
-        }
-    };
-    let dimension = match (physical, parameter) {
-        (false, _) => Dimension::DIMENSIONLESS,
-        (true, Some(Parameter::Mass)) => Dimension::MASS,
-        (true, Some(Parameter::Damping)) => Dimension::DAMPING,
-        (true, _) => Dimension::STIFFNESS,
-    };
-    let mut bound = |key: &str| {
-        let q = r.quantity(vary, "/vary", key, dimension);
-        if q.is_none() && !present(vary, key) {
-            r.error(pointer("/vary", key), "required");
-        }
-        q.map(|q| q.si())
-    };
-    let (from, to) = (bound("from"), bound("to"));
-    let points = r
-        .count(vary, "/vary", "points", 2, max_points)
-        .unwrap_or(DEFAULT_SWEEP_POINTS);
-    let (parameter, from, to) = (parameter?, from?, to?);
-    if to <= from {
-        r.error(
-            "/vary/to",
-            format!("must be greater than from ({}), got {}", num(from), num(to)),
-        );
-        return None;
-    }
-    Some(VaryInput {
-        parameter,
-        from,
-        to,
-        points,
-    })
 }

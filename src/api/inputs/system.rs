@@ -262,6 +262,20 @@ pub fn undamped(
     }
 }
 
+/// A declared request's optional `system` of any sign of k and c (stability, root locus):
+/// `Some(None)` when not given.
+pub fn optional_any_sign(
+    r: &mut Reader,
+    body: &Map<String, Value>,
+    _: &str,
+    _: &crate::api::ctx::Ctx,
+) -> Option<Option<SystemInput>> {
+    if !present(body, "system") {
+        return Some(None);
+    }
+    read_system_input(r, body, Accept::AnySign).map(Some)
+}
+
 /// [`read_system`], with the fields as given.
 pub fn read_system_input(
     r: &mut Reader,
