@@ -3,21 +3,22 @@
 use crate::api::analysis::{self, Analysis};
 use crate::api::request::body::JsonBody;
 use crate::api::request::csv_input::{self, CsvTable};
-use crate::api::request::declare::read_columns;
-use crate::api::request::input::{Qty, Reader, pointer, present, schema_fields, show};
+use crate::api::request::declare::{
+    Column, Declared, Degrees, Named, check_pairs, named_field, path, request,
+};
+use crate::api::request::input::{Qty, Reader, pointer};
 use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::api::response::plot::{Figure, Line, Panel, Values, short};
 use crate::api::spec::names::name_set;
 use crate::api::{ctx::Ctx, response::body::json_response_sized};
 use crate::solver::identify::{self, FitError, Identified};
+use crate::units::Dimension;
 use crate::units::num;
-use crate::units::{Dimension, Quantity};
 use axum::response::Response;
 use serde::Serialize;
 use serde_json::{Map, Value};
 use std::f64::consts::TAU;
-use std::sync::LazyLock;
 use utoipa::ToSchema;
 
 /// The record types.
@@ -49,35 +50,172 @@ name_set!(
 /// | --- | --- |
 /// | `free_decay` | `times`, `values` (displacement, velocity or acceleration; an offset is fitted) |
 /// | `frequency_response` | `frequencies`, `amplitudes`, optionally `phases` (lags, degrees) |
+#[request(validate)]
 #[derive(ToSchema)]
 pub struct RecordInput {
     /// `free_decay` or `frequency_response`.
     #[schema(example = "free_decay", value_type = RecordType)]
-    pub r#type: &'static str,
+    pub r#type: RecordKind,
     /// Times of a free decay, s (numbers, or strings with a unit): increasing, unevenly spaced
     /// allowed; at least 8 and two cycles; up to 100,000.
+    #[field(quantity = TIME, limit = max_table_pairs)]
     #[schema(example = json!([0, 0.01, 0.02]), value_type = Option<Vec<Qty>>, inline)]
-    pub times: Option<Vec<f64>>,
+    pub times: Option<Column>,
     /// The decaying signal at those times: displacement, velocity or acceleration, in any one
     /// unit (numbers, or strings such as "0.3 mm/s").
+    #[field(quantity = DIMENSIONLESS, limit = max_table_pairs)]
     #[schema(example = json!([0.003, 0.0021, -0.0004]), value_type = Option<Vec<Qty>>, inline)]
-    pub values: Option<Vec<f64>>,
+    pub values: Option<Column>,
     /// Frequencies of a measured FRF, Hz (numbers, or strings with a unit): increasing; at
     /// least 8.
+    #[field(quantity = FREQUENCY, limit = max_table_pairs)]
     #[schema(example = json!([70, 80, 90]), value_type = Option<Vec<Qty>>, inline)]
-    pub frequencies: Option<Vec<f64>>,
+    pub frequencies: Option<Column>,
     /// Its amplitudes, in any one unit (a receptance in m/N, an accelerance, a ratio).
+    #[field(quantity = DIMENSIONLESS, limit = max_table_pairs)]
     #[schema(example = json!([0.0015, 0.0031, 0.0014]), value_type = Option<Vec<Qty>>, inline)]
-    pub amplitudes: Option<Vec<f64>>,
+    pub amplitudes: Option<Column>,
     /// Its phase lags, degrees (a number is in degrees; or "1.2 rad"); optional.
     #[schema(example = json!([20, 90, 160]), value_type = Option<Vec<Qty>>, inline)]
-    pub phases: Option<Vec<f64>>,
+    pub phases: Option<Vec<Degrees>>,
+    /// The record as the fit takes it: one kind, whole; found by `validate`.
+    #[field(skip)]
+    pub measured: Measured,
+}
+
+/// The kinds of record, in the order of [`TYPES`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RecordKind {
+    FreeDecay,
+    FrequencyResponse,
+}
+
+impl Named for RecordKind {
+    const ALL: &'static [RecordKind] = &[RecordKind::FreeDecay, RecordKind::FrequencyResponse];
+    fn name(self) -> &'static str {
+        TYPES[self as usize]
+    }
+}
+named_field!(RecordKind);
+
+impl RecordKind {
+    /// The columns a record of this kind takes (the abscissa first).
+    fn takes(self) -> &'static [&'static str] {
+        const K: RecordInputKeys = RecordInput::KEYS;
+        match self {
+            RecordKind::FreeDecay => &[K.times, K.values],
+            RecordKind::FrequencyResponse => &[K.frequencies, K.amplitudes, K.phases],
+        }
+    }
+}
+
+impl RecordInput {
+    /// The columns of its kind, as many in each, at least 8, the abscissa increasing (an
+    /// FRF's from above 0, its amplitudes magnitudes).
+    fn validate(&mut self, r: &mut Reader, at: &str, _: &Ctx) {
+        let (kind, k) = (self.r#type, Self::KEYS);
+        let takes = kind.takes();
+        let given = [
+            (k.times, self.times.is_some()),
+            (k.values, self.values.is_some()),
+            (k.frequencies, self.frequencies.is_some()),
+            (k.amplitudes, self.amplitudes.is_some()),
+            (k.phases, self.phases.is_some()),
+        ];
+        let mut ok = true;
+        for (key, _) in given.iter().filter(|(key, g)| *g && !takes.contains(key)) {
+            r.error(
+                pointer(at, key),
+                format!(
+                    "does not apply to type {}, which takes: {}",
+                    kind.name(),
+                    takes.join(", ")
+                ),
+            );
+            ok = false;
+        }
+        let free = kind == RecordKind::FreeDecay;
+        let (x_name, y_name) = (takes[0], takes[1]);
+        let (x, y) = if free {
+            (&self.times, &self.values)
+        } else {
+            (&self.frequencies, &self.amplitudes)
+        };
+        for (key, column) in [(x_name, x), (y_name, y)] {
+            if column.is_none() {
+                r.error(
+                    pointer(at, key),
+                    "required for a table: an array of numbers (or strings with a unit)",
+                );
+            }
+        }
+        let (Some(Column(x)), Some(Column(y)), true) = (x, y, ok) else {
+            return;
+        };
+        if !check_pairs(r, at, (x_name, x), (y_name, y)) {
+            return;
+        }
+        if !free && let Some(i) = y.iter().position(|a| *a < 0.0) {
+            return r.error(
+                pointer(&pointer(at, y_name), &i.to_string()),
+                format!(
+                    "must not be negative, got {}: an amplitude is a magnitude (give the sign \
+                     as a phase of 180°)",
+                    num(y[i])
+                ),
+            );
+        }
+        let phases: Option<Vec<f64>> = self
+            .phases
+            .as_ref()
+            .map(|p| p.iter().map(|d| d.0).collect());
+        if let Some(p) = &phases
+            && p.len() != x.len()
+        {
+            return r.error(
+                pointer(at, k.phases),
+                format!(
+                    "must have as many values as frequencies ({}), got {}",
+                    x.len(),
+                    p.len()
+                ),
+            );
+        }
+        if x.len() < 8 {
+            return r.error(
+                pointer(at, x_name),
+                format!("needs at least 8 points to fit, got {}", x.len()),
+            );
+        }
+        if let Some(i) = x.windows(2).position(|w| w[1] <= w[0]) {
+            return r.error(
+                pointer(&pointer(at, x_name), &(i + 1).to_string()),
+                format!(
+                    "{x_name} must increase: {} after {}",
+                    num(x[i + 1]),
+                    num(x[i])
+                ),
+            );
+        }
+        if !free && x[0] <= 0.0 {
+            return r.error(
+                pointer(&pointer(at, x_name), "0"),
+                format!("must be greater than 0, got {}", num(x[0])),
+            );
+        }
+        self.measured = if free {
+            Measured::Decay(x.clone(), y.clone())
+        } else {
+            Measured::Response(x.clone(), y.clone(), phases)
+        };
+    }
 }
 
 /// Request of `POST /v1/identify`. Also accepted as a `text/csv` body with a header row,
 /// the first column `time` or `frequency` (a unit in brackets: `time [ms]`,
 /// `velocity (mm/s)`), then the values (and, for an FRF, `phase`); the other fields (`mass`)
 /// in the query string.
+#[request]
 #[derive(ToSchema)]
 #[schema(example = json!({
     "record": {"type": "free_decay",
@@ -87,14 +225,14 @@ pub struct RecordInput {
 }))]
 pub struct IdentifyRequest {
     /// The measured record.
+    #[field(
+        required = "{\"type\": \"free_decay\", \"times\": […], \"values\": […]} or {\"type\": \"frequency_response\", \"frequencies\": […], \"amplitudes\": […]}"
+    )]
     pub record: RecordInput,
-    /// The system's mass, kg (or "2 kg"); with it the answer gives k and c. Must be > 0.
+    /// The system's mass, kg (or "2 kg"); with it the answer gives k and c.
     /// Example: `"2 kg"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = MASS, above = 0)]
     pub mass: Option<f64>,
-    /// The record as the fit takes it: one kind, whole.
-    #[schema(ignore)]
-    pub measured: Measured,
 }
 
 /// A record's data by kind, as read.
@@ -105,9 +243,13 @@ pub enum Measured {
     Response(Vec<f64>, Vec<f64>, Option<Vec<f64>>),
 }
 
-static REQUEST_FIELDS: LazyLock<Vec<&'static str>> =
-    LazyLock::new(schema_fields::<IdentifyRequest>);
-static RECORD_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<RecordInput>);
+/// A placeholder while a record's fields are read (an empty decay): its `validate` replaces
+/// it, and a request whose record it does not replace is refused.
+impl Default for Measured {
+    fn default() -> Measured {
+        Measured::Decay(Vec::new(), Vec::new())
+    }
+}
 
 /// Standard errors of the fit, from its covariance (`null` when the record leaves too few
 /// degrees of freedom, or for the half-power estimate).
@@ -241,20 +383,21 @@ pub async fn identify(body: JsonBody) -> Result<Response, ApiError> {
 pub struct Identify;
 
 /// What the first column of a CSV says the record is.
-fn csv_kind(name: &str) -> Option<&'static str> {
+fn csv_kind(name: &str) -> Option<RecordKind> {
     match name {
-        "time" | "t" | "time_s" | "seconds" | "sec" => Some("free_decay"),
-        "frequency" | "freq" | "f" | "frequency_hz" | "hz" => Some("frequency_response"),
+        "time" | "t" | "time_s" | "seconds" | "sec" => Some(RecordKind::FreeDecay),
+        "frequency" | "freq" | "f" | "frequency_hz" | "hz" => Some(RecordKind::FrequencyResponse),
         _ => None,
     }
 }
 
-/// The fields a CSV column fills, by type.
-fn csv_fields(kind: &str) -> [&'static str; 3] {
-    if kind == "free_decay" {
-        ["times", "values", ""]
+/// The pointer of the record, and of one of its fields.
+fn at_record(key: &str) -> String {
+    let record = path(&[IdentifyRequest::KEYS.record]);
+    if key.is_empty() {
+        record
     } else {
-        ["frequencies", "amplitudes", "phases"]
+        pointer(&record, key)
     }
 }
 
@@ -281,50 +424,51 @@ fn from_csv(
         .unwrap_or("")
         .trim()
         .to_string();
-    let kind = csv_kind(&name).unwrap_or("free_decay");
-    let names = csv_fields(kind);
+    let kind = csv_kind(&name).unwrap_or(RecordKind::FreeDecay);
+    let names = kind.takes();
     let table: CsvTable = csv_input::parse(bytes, max_rows, |j| {
-        format!("/record/{}", names.get(j).copied().unwrap_or(""))
+        at_record(names.get(j).copied().unwrap_or(""))
     })?;
     let (column0, unit0) = &table.header[0];
     if csv_kind(column0).is_none() {
         return Err(ApiError::field(
-            "/record",
+            at_record(""),
             format!(
                 "line 1, column 1: the first column must be time (a free decay) or frequency (a \
                  frequency response), got {column0:?}"
             ),
         ));
     }
-    let most = if kind == "free_decay" { 2 } else { 3 };
+    let most = names.len();
     if table.header.len() < 2 || table.header.len() > most {
         return Err(ApiError::field(
-            "/record",
+            at_record(""),
             format!(
-                "line 1: a {kind} table has {} columns ({}), got {}",
+                "line 1: a {} table has {} columns ({}), got {}",
+                kind.name(),
                 if most == 2 { "2" } else { "2 or 3" },
                 names[..most].join(", "),
                 table.header.len()
             ),
         ));
     }
-    if fields.contains_key("record") {
+    if fields.contains_key(IdentifyRequest::KEYS.record) {
         return Err(ApiError::field(
-            "/record",
+            at_record(""),
             "given by the CSV body: leave it out of the query",
         ));
     }
     let mut record = Map::new();
-    record.insert("type".into(), Value::from(kind));
+    record.insert(RecordInput::KEYS.r#type.into(), Value::from(kind.name()));
     for (j, values) in table.columns.iter().enumerate() {
         let unit = if j == 0 { unit0 } else { &table.header[j].1 };
-        let dim = match names[j] {
-            "times" => Dimension::TIME,
-            "frequencies" => Dimension::FREQUENCY,
-            "phases" => Dimension::ANGLE,
+        let dim = match (j, kind) {
+            (0, RecordKind::FreeDecay) => Dimension::TIME,
+            (0, RecordKind::FrequencyResponse) => Dimension::FREQUENCY,
+            (2, _) => Dimension::ANGLE,
             _ => Dimension::DIMENSIONLESS,
         };
-        let field = format!("/record/{}", names[j]);
+        let field = at_record(names[j]);
         let column = if dim == Dimension::ANGLE {
             // Phases are read in degrees: the column's unit, if any, is applied per degree.
             match unit.as_deref() {
@@ -336,7 +480,7 @@ fn from_csv(
         };
         record.insert(names[j].into(), column);
     }
-    fields.insert("record".into(), Value::Object(record));
+    fields.insert(IdentifyRequest::KEYS.record.into(), Value::Object(record));
     Ok(Value::Object(fields))
 }
 
@@ -356,40 +500,6 @@ fn degrees_column(values: &[f64], unit: &str, j: usize, field: &str) -> Result<V
     ))
 }
 
-/// A list of phase lags in degrees: numbers are degrees, strings may carry a unit.
-fn read_phases(r: &mut Reader, map: &Map<String, Value>) -> Option<Vec<f64>> {
-    let items = r.list(map, "phases")?;
-    let mut out = Vec::with_capacity(items.len());
-    for (i, item) in items.iter().enumerate() {
-        let deg = match item {
-            Value::Number(n) => n.as_f64(),
-            Value::String(s) => s.trim().parse::<f64>().ok().or_else(|| {
-                Quantity::parse(s, Dimension::ANGLE)
-                    .ok()
-                    .map(|q| q.si().to_degrees())
-            }),
-            _ => None,
-        };
-        match deg.filter(|d| d.is_finite()) {
-            Some(d) => match r.degrees(format!("/record/phases/{i}"), d) {
-                Some(d) => out.push(d),
-                None => return None,
-            },
-            None => {
-                r.error(
-                    format!("/record/phases/{i}"),
-                    format!(
-                        "expected a phase lag in degrees (or \"1.2 rad\"), got {}",
-                        show(item)
-                    ),
-                );
-                return None;
-            }
-        }
-    }
-    Some(out)
-}
-
 impl Analysis for Identify {
     const NAME: &'static str = "identify";
     const SUMMARY: &'static [(&'static str, &'static str)] = &[
@@ -404,151 +514,24 @@ impl Analysis for Identify {
     type Request = IdentifyRequest;
 
     fn fields() -> &'static [&'static str] {
-        &REQUEST_FIELDS
+        IdentifyRequest::KNOWN
     }
 
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<IdentifyRequest> {
-        let mass = r.quantity(map, "", "mass", Dimension::MASS).map(|q| q.si());
-        if let Some(m) = mass {
-            r.check("/mass", m > 0.0, "must be greater than 0", m);
-        }
-        if !present(map, "record") {
-            r.error(
-                "/record",
-                "required: {\"type\": \"free_decay\", \"times\": […], \"values\": […]} or \
-                 {\"type\": \"frequency_response\", \"frequencies\": […], \"amplitudes\": […]}",
-            );
-            return None;
-        }
-        let rec = r.child(map, "", "record", &RECORD_FIELDS)?;
-        let kind = match rec.get("type") {
-            Some(Value::String(s)) => TYPES.iter().copied().find(|t| t == s),
-            _ => None,
-        };
-        let Some(kind) = kind else {
-            r.error(
-                "/record/type",
-                format!(
-                    "expected \"free_decay\" or \"frequency_response\", got {}",
-                    rec.get("type").map_or("nothing".into(), show)
-                ),
-            );
-            return None;
-        };
-        let wanted = csv_fields(kind);
-        for key in rec
-            .keys()
-            .filter(|k| *k != "type" && !wanted.contains(&k.as_str()))
-        {
-            r.error(
-                pointer("/record", key),
-                format!(
-                    "does not apply to type {kind}, which takes: {}",
-                    wanted.join(", ").trim_end_matches(", ")
-                ),
-            );
-        }
-        let (x_name, x_dim) = if kind == "free_decay" {
-            ("times", Dimension::TIME)
-        } else {
-            ("frequencies", Dimension::FREQUENCY)
-        };
-        let (x, y) = read_columns(
-            r,
-            rec,
-            "/record",
-            (x_name, x_dim),
-            (wanted[1], Dimension::DIMENSIONLESS),
-            ctx.limits.max_table_pairs,
-        )?;
-        if kind == "frequency_response"
-            && let Some(i) = y.iter().position(|a| *a < 0.0)
-        {
-            r.error(
-                format!("/record/amplitudes/{i}"),
-                format!(
-                    "must not be negative, got {}: an amplitude is a magnitude (give the sign \
-                     as a phase of 180°)",
-                    num(y[i])
-                ),
-            );
-            return None;
-        }
-        let phases = if kind == "frequency_response" && present(rec, "phases") {
-            let p = read_phases(r, rec)?;
-            if p.len() != x.len() {
-                r.error(
-                    "/record/phases",
-                    format!(
-                        "must have as many values as frequencies ({}), got {}",
-                        x.len(),
-                        p.len()
-                    ),
-                );
-                return None;
-            }
-            Some(p)
-        } else {
-            None
-        };
-        if x.len() < 8 {
-            r.error(
-                pointer("/record", x_name),
-                format!("needs at least 8 points to fit, got {}", x.len()),
-            );
-            return None;
-        }
-        if let Some(i) = x.windows(2).position(|w| w[1] <= w[0]) {
-            r.error(
-                format!("/record/{x_name}/{}", i + 1),
-                format!(
-                    "{x_name} must increase: {} after {}",
-                    num(x[i + 1]),
-                    num(x[i])
-                ),
-            );
-            return None;
-        }
-        if kind == "frequency_response" && x[0] <= 0.0 {
-            r.error(
-                "/record/frequencies/0",
-                format!("must be greater than 0, got {}", num(x[0])),
-            );
-            return None;
-        }
-        let free = kind == "free_decay";
-        Some(IdentifyRequest {
-            record: RecordInput {
-                r#type: kind,
-                times: free.then(|| x.clone()),
-                values: free.then(|| y.clone()),
-                frequencies: (!free).then(|| x.clone()),
-                amplitudes: (!free).then(|| y.clone()),
-                phases: phases.clone(),
-            },
-            mass,
-            measured: if free {
-                Measured::Decay(x, y)
-            } else {
-                Measured::Response(x, y, phases)
-            },
-        })
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request> {
+        IdentifyRequest::read_fields(r, map, "", ctx)
     }
 
     fn cost(request: &IdentifyRequest) -> u64 {
-        let r = &request.record;
-        let n = r
-            .times
-            .as_ref()
-            .or(r.frequencies.as_ref())
-            .map_or(0, Vec::len) as u64;
+        let n = match &request.record.measured {
+            Measured::Decay(x, _) | Measured::Response(x, ..) => x.len() as u64,
+        };
         n.saturating_mul(identify::MAX_ITERATIONS as u64 / 10)
     }
 
     type Answer = IdentifyResponse;
 
     fn solve(request: IdentifyRequest) -> Result<IdentifyResponse, ApiError> {
-        let model = if matches!(request.measured, Measured::Decay(..)) {
+        let model = if matches!(request.record.measured, Measured::Decay(..)) {
             "a free vibration of one mode"
         } else {
             "the frequency response of one mode"
@@ -563,11 +546,11 @@ impl Analysis for Identify {
                 ),
             ),
             FitError::NotOscillating(why) | FitError::NoFit(why) => ApiError::field(
-                "/record",
+                at_record(""),
                 format!("the record cannot be fitted as {model}: {why}"),
             ),
             FitError::Unexplained { r_squared } => ApiError::field(
-                "/record",
+                at_record(""),
                 format!(
                     "the record is not {model}: the best fit explains R² = {r_squared:.3} of its \
                      variance (at least {} is needed); it is noise, several modes or another \
@@ -576,9 +559,10 @@ impl Analysis for Identify {
                 ),
             ),
         };
-        let (fit, method, reason, half, curves) = match request.measured {
+        let (fit, method, reason, half, curves) = match request.record.measured {
             Measured::Decay(t, y) => {
-                let fit = identify::free_decay(&t, &y).map_err(|e| refuse(e, "/record/times"))?;
+                let fit = identify::free_decay(&t, &y)
+                    .map_err(|e| refuse(e, &at_record(RecordInput::KEYS.times)))?;
                 let model = identify::decay_curve(&t, &y, &fit);
                 (
                     fit,
@@ -639,12 +623,12 @@ impl Analysis for Identify {
                                 (true, f.clone(), a, vec![f64::NAN; f.len()]),
                             )
                         }
-                        _ => return Err(refuse(e, "/record/frequencies")),
+                        _ => return Err(refuse(e, &at_record(RecordInput::KEYS.frequencies))),
                     },
                 }
             }
         };
-        let warnings = identify::judge(&fit).map_err(|e| refuse(e, "/record"))?;
+        let warnings = identify::judge(&fit).map_err(|e| refuse(e, &at_record("")))?;
         let finite = |v: f64| v.is_finite().then_some(v);
         let under = fit.zeta < 1.0;
         let rms = if fit.rms_residual.is_finite() {

@@ -233,6 +233,31 @@ impl Field for Quantity {
     }
 }
 
+/// An angle in degrees: a number is in degrees (as analysers and drawings give them), a
+/// string may carry a unit ("0.5 rad", "40 deg"); at most
+/// [`crate::api::request::input::MAX_DEGREES`] in magnitude.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Degrees(pub f64);
+
+impl Field for Degrees {
+    fn read(r: &mut Reader, value: &Value, here: &str, _: &Spec, _: &Ctx) -> Option<Degrees> {
+        let deg = match value {
+            Value::Number(n) => n.as_f64(),
+            Value::String(s) if s.trim().parse::<f64>().is_ok_and(f64::is_finite) => {
+                s.trim().parse().ok()
+            }
+            _ => r
+                .quantity_value(value, here, Dimension::ANGLE)
+                .map(|q| q.si().to_degrees()),
+        }?;
+        r.degrees(here, deg).map(Degrees)
+    }
+
+    fn what(_: &Spec) -> String {
+        "an angle in degrees (or \"1.2 rad\")".to_string()
+    }
+}
+
 /// A quantity's value in its field's unit.
 pub fn value_of(q: &Quantity, dimension: Dimension) -> f64 {
     if dimension == Dimension::FREQUENCY {
