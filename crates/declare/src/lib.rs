@@ -478,7 +478,17 @@ fn expand(item: &mut ItemStruct, options: &Options) -> syn::Result<Tokens> {
         }
     });
     let checks = options.checks.iter().map(|(rule, fields)| {
-        let names: Vec<&Ident> = fields.iter().map(|(_, f)| f).collect();
+        // `?field` binds `field_given`.
+        let names: Vec<Ident> = fields
+            .iter()
+            .map(|(given, f)| {
+                if *given {
+                    format_ident!("{}_given", f)
+                } else {
+                    f.clone()
+                }
+            })
+            .collect();
         let values = fields.iter().map(|(given, f)| {
             let var = format_ident!("__{}", f);
             if *given {

@@ -1,54 +1,101 @@
 //! `POST /v1/random-vibration`: the rms response of a base-driven system to a PSD.
 
 use crate::api::analysis::{self, Analysis};
-use crate::api::inputs::frequencies::{SpectrumFrequencies, read_frequencies};
-use crate::api::inputs::system::{
-    Accept, SystemInput, natural_frequency_of, read_system_input, require_translational,
-};
+use crate::api::inputs::frequencies::SpectrumFrequencies;
+use crate::api::inputs::system::{self, SystemInput, natural_frequency_of};
 use crate::api::request::body::JsonBody;
-use crate::api::request::input::{Qty, Reader, present, schema_fields};
+use crate::api::request::declare::{Column, Declared, check_pairs, path, request};
+use crate::api::request::input::{Qty, Reader, pointer};
 use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::api::response::plot::{Figure, Line, Panel, Values, short, system_caption};
 use crate::api::{ctx::Ctx, response::body::json_response_sized};
 use crate::solver::grid::{self, Spacing};
 use crate::solver::random::{self, Psd};
+use crate::units::STANDARD_GRAVITY;
 use crate::units::num;
-use crate::units::{Dimension, STANDARD_GRAVITY};
 use axum::response::Response;
 use serde::Serialize;
 use serde_json::{Map, Value};
 use std::f64::consts::TAU;
-use std::sync::LazyLock;
 use utoipa::ToSchema;
-
-/// Most breakpoints of a PSD.
-pub const MAX_BREAKPOINTS: usize = 10_000;
-
-/// Points of the response PSD when `response_psd_points` is not given.
-pub const DEFAULT_RESPONSE_POINTS: u64 = 401;
 
 /// Evaluations of the integrand one request may take (a few seconds of CPU).
 pub const MAX_EVALUATIONS: f64 = 4e8;
 
 /// The base-acceleration PSD, one-sided, by breakpoints: a power law (a straight line on
 /// log-log axes) between two, zero outside the first and the last.
+#[request(validate)]
 #[derive(ToSchema)]
 pub struct PsdInput {
     /// Breakpoint frequencies, Hz (numbers, or strings with a unit): at least two, > 0,
     /// increasing; up to 10,000.
+    #[field(quantity = FREQUENCY, max_items = 10_000)]
     #[schema(example = json!([20, 80, 350, 2000]), value_type = Vec<Qty>)]
-    pub frequencies: Vec<f64>,
+    pub frequencies: Column,
     /// The PSD at each, > 0: (m/s²)²/Hz as numbers, or strings such as "0.04 g^2/Hz" (g is
     /// standard gravity here).
+    #[field(quantity = ACCELERATION_PSD, max_items = 10_000)]
     #[schema(example = json!(["0.01 g^2/Hz", "0.04 g^2/Hz", "0.04 g^2/Hz", "0.007 g^2/Hz"]), value_type = Vec<Qty>)]
-    pub values: Vec<f64>,
+    pub values: Column,
+}
+
+impl PsdInput {
+    /// A band of increasing frequencies above 0, and values above 0 (log-log interpolation).
+    fn validate(&mut self, r: &mut Reader, at: &str, _: &Ctx) {
+        let (k, f, g) = (Self::KEYS, &self.frequencies.0, &self.values.0);
+        if !check_pairs(r, at, (k.frequencies, f), (k.values, g)) {
+            return;
+        }
+        let item = |key: &str, i: usize| pointer(&pointer(at, key), &i.to_string());
+        if f.len() < 2 {
+            return r.error(
+                pointer(at, k.frequencies),
+                format!(
+                    "needs at least two breakpoints (a PSD is a band), got {}",
+                    f.len()
+                ),
+            );
+        }
+        if let Some(i) = f.windows(2).position(|w| w[1] <= w[0]) {
+            r.error(
+                item(k.frequencies, i + 1),
+                format!(
+                    "frequencies must increase: {} Hz after {} Hz",
+                    num(f[i + 1]),
+                    num(f[i])
+                ),
+            );
+        }
+        if f[0] <= 0.0 {
+            r.error(
+                item(k.frequencies, 0),
+                format!(
+                    "must be greater than 0 (log-log interpolation), got {}",
+                    num(f[0])
+                ),
+            );
+        }
+        if let Some(i) = g.iter().position(|v| *v <= 0.0) {
+            r.error(
+                item(k.values, i),
+                format!(
+                    "must be greater than 0 (log-log interpolation; leave a band out instead of \
+                     giving it 0), got {}",
+                    num(g[i])
+                ),
+            );
+        }
+    }
+
     /// The PSD as the solver takes it.
-    #[schema(ignore)]
-    pub psd: Psd,
+    pub fn psd(&self) -> Psd {
+        Psd::new(&self.frequencies.0, &self.values.0)
+    }
 }
 
 /// Request of `POST /v1/random-vibration`.
+#[request(validate, check(damped: system))]
 #[derive(ToSchema)]
 #[schema(example = json!({
     "psd": {"frequencies": [20, 80, 350, 2000],
@@ -58,57 +105,97 @@ pub struct PsdInput {
 }))]
 pub struct RandomVibrationRequest {
     /// The base-acceleration PSD.
+    #[field(required = "{\"frequencies\": [...], \"values\": [...]}, the PSD's breakpoints")]
     pub psd: PsdInput,
     /// The system on the vibrating base, translational, with damping (ζ > 0): the modal form
     /// `natural_frequency` + `damping_ratio` suffices, and here `q_factor` (Q = 1/(2ζ)) may
     /// replace `damping_ratio`; mass, stiffness and damping are accepted as everywhere.
-    #[schema(schema_with = system_with_q_factor)]
+    #[field(with = system::with_q_factor(RandomVibration::NAME))]
+    #[schema(schema_with = system::schema_with_q_factor)]
     pub system: SystemInput,
     /// How long the vibration lasts, for the expected largest peak (Davenport); s, or
-    /// "60 s", "2 h". Must be > 0.
+    /// "60 s", "2 h".
     /// Example: `"60 s"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = TIME, above = 0)]
     pub duration: Option<f64>,
     /// Natural frequencies for a vibration response spectrum (VRS): the rms response of an
     /// oscillator of the system's damping at each; within the PSD's band.
-    #[schema(value_type = Option<SpectrumFrequencies>)]
     pub natural_frequencies: Option<SpectrumFrequencies>,
-    /// Points of the response PSD, log-spaced over the PSD's band, 2 to 100,000; default 401.
-    #[schema(example = 401, minimum = 2, maximum = 100_000, value_type = Option<u64>)]
+    /// Points of the response PSD, log-spaced over the PSD's band, up to the service's
+    /// `MAX_SERIES_POINTS` if lower.
+    #[field(min = 2, max = 100_000, default = 401)]
+    #[schema(example = 401, value_type = Option<u64>)]
     pub response_psd_points: u64,
-    /// ωn (rad/s) and ζ, and the cost, found while reading.
-    #[schema(ignore)]
+    /// ωn (rad/s) and ζ, and the cost: found by `validate`.
+    #[field(skip)]
     pub found: (f64, f64, u64),
 }
 
-static REQUEST_FIELDS: LazyLock<Vec<&'static str>> =
-    LazyLock::new(schema_fields::<RandomVibrationRequest>);
-
-/// The system object's schema with `q_factor` beside `damping_ratio`: the one system whose
-/// damping may be given as Q (the spec inlines it, so that a generated client's type has it).
-fn system_with_q_factor() -> utoipa::openapi::RefOr<utoipa::openapi::schema::Schema> {
-    use utoipa::openapi::RefOr;
-    use utoipa::openapi::schema::{ObjectBuilder, Schema, Type};
-    let mut schema = <SystemInput as utoipa::PartialSchema>::schema();
-    if let RefOr::T(Schema::Object(object)) = &mut schema {
-        object.properties.insert(
-            "q_factor".into(),
-            ObjectBuilder::new()
-                .schema_type(utoipa::openapi::schema::SchemaType::from_iter([
-                    Type::Number,
-                    Type::Null,
-                ]))
-                .description(Some(
-                    "Q = 1/(2ζ) instead of damping_ratio (random vibration only); > 0.",
-                ))
-                .examples([serde_json::json!(10)])
-                .into(),
-        );
-        object.example = Some(serde_json::json!({"natural_frequency": "200 Hz", "q_factor": 10}));
+impl RandomVibrationRequest {
+    /// The system is damped: an undamped one's rms response to a broadband PSD is infinite.
+    fn damped(r: &mut Reader, _: &str, system: &SystemInput) {
+        let s = &system.sdof;
+        let stiff = s.natural_frequency().is_some_and(|w| w > 0.0);
+        if stiff && s.damping_ratio().unwrap_or(0.0) <= 0.0 {
+            r.error(
+                system::DAMPING_RATIO_POINTER,
+                "required, > 0: the rms response of an undamped system to a broadband \
+                 PSD is infinite (give damping_ratio, q_factor or damping)",
+            );
+        }
     }
-    schema
+
+    /// The response spectrum within the band, the work within one request's; ωn, ζ, cost.
+    fn validate(&mut self, r: &mut Reader, _: &str, ctx: &Ctx) {
+        let k = Self::KEYS;
+        let points = self.response_psd_points;
+        let most = ctx.limits.max_series_points.min(100_000);
+        if points > most {
+            return r.error(
+                path(&[k.response_psd_points]),
+                format!("must be from 2 to {most}, got {points}"),
+            );
+        }
+        let psd = self.psd.psd();
+        let (lo, hi) = psd.band();
+        if let Some(f) = &self.natural_frequencies
+            && (f.from < lo * (1.0 - 1e-12) || f.to > hi * (1.0 + 1e-12))
+        {
+            return r.error(
+                path(&[k.natural_frequencies]),
+                format!(
+                    "must lie within the PSD's band, {} to {} Hz, got {} to {} Hz",
+                    num(lo),
+                    num(hi),
+                    num(f.from),
+                    num(f.to)
+                ),
+            );
+        }
+        // Some 21 evaluations per subinterval, a few dozen subintervals per segment.
+        let per_system = 21.0 * 40.0 * (psd.segments() as f64 + 12.0);
+        let systems = 1 + self
+            .natural_frequencies
+            .as_ref()
+            .map_or(0, |f| f.values.len());
+        let evaluations = per_system * systems as f64 + points as f64;
+        if evaluations > MAX_EVALUATIONS {
+            return r.error(
+                path(&[k.natural_frequencies]),
+                format!(
+                    "{systems} systems over {} segments would take about {evaluations:.3e} \
+                     evaluations, more than the {MAX_EVALUATIONS:.0e} one request may take: \
+                     fewer natural frequencies or breakpoints",
+                    psd.segments()
+                ),
+            );
+        }
+        let sys = &self.system.sdof;
+        if let Some(wn) = natural_frequency_of(r, sys) {
+            self.found = (wn, sys.damping_ratio().unwrap_or(0.0), evaluations as u64);
+        }
+    }
 }
-static PSD_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<PsdInput>);
 
 /// The input's overall levels.
 #[derive(Debug, Serialize, ToSchema)]
@@ -268,93 +355,11 @@ impl Analysis for RandomVibration {
     type Request = RandomVibrationRequest;
 
     fn fields() -> &'static [&'static str] {
-        &REQUEST_FIELDS
+        RandomVibrationRequest::KNOWN
     }
 
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<RandomVibrationRequest> {
-        let psd = read_psd(r, map);
-        let body = with_q_factor(r, map);
-        let system = read_system_input(r, body.as_ref().unwrap_or(map), Accept::Stable);
-        let sys = system.as_ref().map(|s| s.sdof.clone());
-        let mut found = None;
-        if let Some(s) = &sys {
-            require_translational(r, s, "random-vibration");
-            let wn = natural_frequency_of(r, s);
-            let zeta = s.damping_ratio().unwrap_or(0.0);
-            if wn.is_some() && zeta <= 0.0 {
-                r.error(
-                    "/system/damping_ratio",
-                    "required, > 0: the rms response of an undamped system to a broadband \
-                     PSD is infinite (give damping_ratio, q_factor or damping)",
-                );
-            }
-            found = wn.map(|w| (w, zeta));
-        }
-        let duration = r
-            .quantity(map, "", "duration", Dimension::TIME)
-            .map(|q| q.si());
-        if let Some(t) = duration {
-            r.check("/duration", t > 0.0, "must be greater than 0", t);
-        }
-        let points = r
-            .count(
-                map,
-                "",
-                "response_psd_points",
-                2,
-                ctx.limits.max_series_points.min(100_000),
-            )
-            .unwrap_or(DEFAULT_RESPONSE_POINTS);
-        let vrs = if present(map, "natural_frequencies") {
-            let f = rename_frequencies(r, map, ctx.limits.max_sweep_points);
-            f.is_some().then_some(f)
-        } else {
-            Some(None)
-        };
-        let (psd, system, (wn, zeta), vrs) = (psd?, system?, found?, vrs?);
-        if r.has_errors() {
-            return None;
-        }
-        let (lo, hi) = psd.psd.band();
-        if let Some(f) = &vrs
-            && (f.from < lo * (1.0 - 1e-12) || f.to > hi * (1.0 + 1e-12))
-        {
-            r.error(
-                "/natural_frequencies",
-                format!(
-                    "must lie within the PSD's band, {} to {} Hz, got {} to {} Hz",
-                    num(lo),
-                    num(hi),
-                    num(f.from),
-                    num(f.to)
-                ),
-            );
-            return None;
-        }
-        // Some 21 evaluations per subinterval, a few dozen subintervals per segment.
-        let per_system = 21.0 * 40.0 * (psd.psd.segments() as f64 + 12.0);
-        let systems = 1 + vrs.as_ref().map_or(0, |f| f.values.len());
-        let evaluations = per_system * systems as f64 + points as f64;
-        if evaluations > MAX_EVALUATIONS {
-            r.error(
-                "/natural_frequencies",
-                format!(
-                    "{systems} systems over {} segments would take about {evaluations:.3e} \
-                     evaluations, more than the {MAX_EVALUATIONS:.0e} one request may take: \
-                     fewer natural frequencies or breakpoints",
-                    psd.psd.segments()
-                ),
-            );
-            return None;
-        }
-        Some(RandomVibrationRequest {
-            psd,
-            system,
-            duration,
-            natural_frequencies: vrs,
-            response_psd_points: points,
-            found: (wn, zeta, evaluations as u64),
-        })
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request> {
+        RandomVibrationRequest::read_fields(r, map, "", ctx)
     }
 
     fn cost(request: &RandomVibrationRequest) -> u64 {
@@ -366,7 +371,7 @@ impl Analysis for RandomVibration {
     fn solve(request: RandomVibrationRequest) -> Result<RandomVibrationResponse, ApiError> {
         let (wn, zeta, _) = request.found;
         let fn_hz = wn / TAU;
-        let psd = &request.psd.psd;
+        let psd = &request.psd.psd();
         let g0 = STANDARD_GRAVITY;
         let r = random::response(psd, fn_hz, zeta);
         let rms = r.acceleration_ms.sqrt();
@@ -446,7 +451,7 @@ impl Analysis for RandomVibration {
                 input,
             },
             vrs,
-            breakpoints: (request.psd.frequencies, request.psd.values),
+            breakpoints: (request.psd.frequencies.0, request.psd.values.0),
         })
     }
 
@@ -521,126 +526,4 @@ impl Analysis for RandomVibration {
             ],
         })
     }
-}
-
-/// `system` with a `q_factor` read as its `damping_ratio` (1/(2Q)); `None` when there is
-/// none. An invalid one is recorded, and the rest of the system read without it.
-fn with_q_factor(r: &mut Reader, map: &Map<String, Value>) -> Option<Map<String, Value>> {
-    let system = map.get("system")?.as_object()?;
-    if !present(system, "q_factor") {
-        return None;
-    }
-    let mut copy = system.clone();
-    copy.remove("q_factor");
-    let q = r
-        .quantity(system, "/system", "q_factor", Dimension::DIMENSIONLESS)
-        .map(|q| q.si());
-    if present(system, "damping_ratio") {
-        r.error(
-            "/system/q_factor",
-            "give only one of damping_ratio, q_factor; damping_ratio is given too",
-        );
-    } else if let Some(q) = q
-        && r.check("/system/q_factor", q > 0.0, "must be greater than 0", q)
-    {
-        copy.insert("damping_ratio".into(), Value::from(1.0 / (2.0 * q)));
-    }
-    let mut body = map.clone();
-    body.insert("system".into(), Value::Object(copy));
-    Some(body)
-}
-
-/// `natural_frequencies`: read as a spectrum's `frequencies` (the same object), its errors
-/// at their own pointer.
-fn rename_frequencies(
-    r: &mut Reader,
-    map: &Map<String, Value>,
-    max_points: u64,
-) -> Option<SpectrumFrequencies> {
-    let mut inner = Reader::new();
-    let mut body = Map::new();
-    body.insert("frequencies".into(), map["natural_frequencies"].clone());
-    let f = read_frequencies(&mut inner, &body, max_points);
-    if let Err(refusal) = inner.finish() {
-        let problem = refusal.problem();
-        for e in problem.errors.iter().flatten() {
-            let pointer = e
-                .pointer
-                .replacen("/frequencies", "/natural_frequencies", 1);
-            r.error(pointer, e.detail.clone());
-        }
-        return None;
-    }
-    f
-}
-
-fn read_psd(r: &mut Reader, map: &Map<String, Value>) -> Option<PsdInput> {
-    if !present(map, "psd") {
-        r.error(
-            "/psd",
-            "required: {\"frequencies\": [...], \"values\": [...]}, the PSD's breakpoints",
-        );
-        return None;
-    }
-    let psd = r.child(map, "", "psd", &PSD_FIELDS)?;
-    let at = "/psd";
-    let (f, g) = crate::api::request::declare::read_columns(
-        r,
-        psd,
-        at,
-        ("frequencies", Dimension::FREQUENCY),
-        ("values", Dimension::ACCELERATION_PSD),
-        MAX_BREAKPOINTS,
-    )?;
-    if f.len() < 2 {
-        r.error(
-            "/psd/frequencies",
-            format!(
-                "needs at least two breakpoints (a PSD is a band), got {}",
-                f.len()
-            ),
-        );
-        return None;
-    }
-    let mut ok = true;
-    if let Some(i) = f.windows(2).position(|w| w[1] <= w[0]) {
-        r.error(
-            format!("/psd/frequencies/{}", i + 1),
-            format!(
-                "frequencies must increase: {} Hz after {} Hz",
-                num(f[i + 1]),
-                num(f[i])
-            ),
-        );
-        ok = false;
-    }
-    if f[0] <= 0.0 {
-        r.error(
-            "/psd/frequencies/0",
-            format!(
-                "must be greater than 0 (log-log interpolation), got {}",
-                num(f[0])
-            ),
-        );
-        ok = false;
-    }
-    if let Some(i) = g.iter().position(|v| *v <= 0.0) {
-        r.error(
-            format!("/psd/values/{i}"),
-            format!(
-                "must be greater than 0 (log-log interpolation; leave a band out instead of \
-                 giving it 0), got {}",
-                num(g[i])
-            ),
-        );
-        ok = false;
-    }
-    if !ok {
-        return None;
-    }
-    Some(PsdInput {
-        psd: Psd::new(&f, &g),
-        frequencies: f,
-        values: g,
-    })
 }

@@ -2,21 +2,22 @@
 //! a base-acceleration shock.
 
 use crate::api::analysis::{self, Analysis};
-use crate::api::inputs::frequencies::{SpectrumFrequencies, read_frequencies};
+use crate::api::inputs::frequencies::SpectrumFrequencies;
 use crate::api::request::body::JsonBody;
-use crate::api::request::input::{Qty, Reader, pointer, present, schema_fields, show};
+use crate::api::request::declare::{
+    Column, Declared, Named, check_pairs, named_field, path, request,
+};
+use crate::api::request::input::{Qty, Reader, pointer};
 use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::api::response::plot::{Figure, Line, Panel, Values, short};
 use crate::api::spec::names::name_set;
 use crate::api::{ctx::Ctx, response::body::json_response_sized};
 use crate::solver::shock::{self, Pulse, Shock};
-use crate::units::{Dimension, closest};
 use axum::response::Response;
 use serde::Serialize;
 use serde_json::{Map, Value};
 use std::f64::consts::TAU;
-use std::sync::LazyLock;
 use utoipa::ToSchema;
 
 /// The excitation types, as `type` names them.
@@ -60,39 +61,167 @@ pub const LOWEST_FN_TIMES_DURATION: f64 = 1e-3;
 /// | `rectangular` | `peak`, `duration` | A on [0, T] |
 /// | `trapezoidal` | `peak`, `duration`, `rise_time` | rises to A over `rise_time`, holds, falls over `rise_time`; T is the whole pulse |
 /// | `table` | `times`, `accelerations` | linear between the points, 0 before the first time and after the last |
+#[request(validate)]
 #[derive(ToSchema)]
 pub struct ShockInput {
     /// One of `half_sine`, `haversine`, `terminal_peak_sawtooth`, `initial_peak_sawtooth`,
     /// `rectangular`, `trapezoidal`, `table`.
     #[schema(example = "half_sine", value_type = ShockType)]
-    pub r#type: &'static str,
+    pub r#type: ShockKind,
     /// Peak base acceleration A of a named pulse, m/s²; or "50 g". May be negative.
     /// Example: `"50 g"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = ACCELERATION)]
     pub peak: Option<f64>,
-    /// Duration T of a named pulse, s; or "11 ms". Must be > 0.
+    /// Duration T of a named pulse, s; or "11 ms".
     /// Example: `"11 ms"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = TIME, above = 0)]
     pub duration: Option<f64>,
-    /// Rise (and fall) time of a trapezoidal pulse, s; 0 < rise_time ≤ duration/2 (a
-    /// triangle at duration/2).
+    /// Rise (and fall) time of a trapezoidal pulse, s; at most duration/2 (a triangle at
+    /// duration/2).
     /// Example: `"1 ms"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = TIME, above = 0)]
     pub rise_time: Option<f64>,
     /// Times of a table, s (numbers, or strings with a unit): at least two, not decreasing (a
     /// repeated time is a jump), the last after the first; any start; up to 100,000.
+    #[field(quantity = TIME, limit = max_table_pairs)]
     #[schema(example = json!([0, "5.5 ms", "11 ms"]), value_type = Option<Vec<Qty>>, inline)]
-    pub times: Option<Vec<f64>>,
+    pub times: Option<Column>,
     /// Base accelerations at those times, m/s² (numbers, or strings with a unit such as
     /// "50 g").
+    #[field(quantity = ACCELERATION, limit = max_table_pairs)]
     #[schema(example = json!([0, "50 g", 0]), value_type = Option<Vec<Qty>>, inline)]
-    pub accelerations: Option<Vec<f64>>,
-    /// The shock as the solver takes it.
-    #[schema(ignore)]
-    pub shock: Shock,
+    pub accelerations: Option<Column>,
+}
+
+/// The kinds of shock, in the order of [`TYPES`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ShockKind {
+    HalfSine,
+    Haversine,
+    TerminalPeakSawtooth,
+    InitialPeakSawtooth,
+    Rectangular,
+    Trapezoidal,
+    Table,
+}
+
+impl Named for ShockKind {
+    const ALL: &'static [ShockKind] = &[
+        ShockKind::HalfSine,
+        ShockKind::Haversine,
+        ShockKind::TerminalPeakSawtooth,
+        ShockKind::InitialPeakSawtooth,
+        ShockKind::Rectangular,
+        ShockKind::Trapezoidal,
+        ShockKind::Table,
+    ];
+    fn name(self) -> &'static str {
+        TYPES[self as usize]
+    }
+}
+named_field!(ShockKind);
+
+impl ShockKind {
+    /// The fields this kind takes.
+    fn takes(self) -> &'static [&'static str] {
+        const K: ShockInputKeys = ShockInput::KEYS;
+        match self {
+            ShockKind::Table => &[K.times, K.accelerations],
+            ShockKind::Trapezoidal => &[K.peak, K.duration, K.rise_time],
+            _ => &[K.peak, K.duration],
+        }
+    }
+}
+
+impl ShockInput {
+    /// Exactly the fields its type takes; a table lasts; a trapezoid's rise fits twice.
+    fn validate(&mut self, r: &mut Reader, at: &str, _: &Ctx) {
+        let (kind, k) = (self.r#type, Self::KEYS);
+        let takes = kind.takes();
+        let given = [
+            (k.peak, self.peak.is_some()),
+            (k.duration, self.duration.is_some()),
+            (k.rise_time, self.rise_time.is_some()),
+            (k.times, self.times.is_some()),
+            (k.accelerations, self.accelerations.is_some()),
+        ];
+        for (key, given) in given {
+            if given && !takes.contains(&key) {
+                r.error(
+                    pointer(at, key),
+                    format!(
+                        "does not apply to type {}, which takes: {}",
+                        kind.name(),
+                        takes.join(", ")
+                    ),
+                );
+            } else if !given && takes.contains(&key) {
+                let what = if kind == ShockKind::Table {
+                    "required for a table: an array of numbers (or strings with a unit)".to_string()
+                } else {
+                    format!("required for type {}", kind.name())
+                };
+                r.error(pointer(at, key), what);
+            }
+        }
+        if let (Some(Column(t)), Some(Column(a))) = (&self.times, &self.accelerations)
+            && check_pairs(r, at, (k.times, t), (k.accelerations, a))
+            && t[t.len() - 1] <= t[0]
+        {
+            r.error(
+                pointer(at, k.times),
+                format!(
+                    "needs at least two times, the last after the first (a shock lasts), got \
+                     {} from {} to {} s",
+                    t.len(),
+                    t[0],
+                    t[t.len() - 1]
+                ),
+            );
+        }
+        if let (Some(rise), Some(d)) = (self.rise_time, self.duration)
+            && kind == ShockKind::Trapezoidal
+            && rise > d / 2.0
+        {
+            r.error(
+                pointer(at, k.rise_time),
+                format!(
+                    "must be greater than 0 and at most duration/2 = {}, got {}",
+                    d / 2.0,
+                    crate::units::num(rise)
+                ),
+            );
+        }
+    }
+
+    /// The shock as the solver takes it (validated: the fields its type takes are given).
+    fn shock(&self) -> Shock {
+        fn column(c: &Option<Column>) -> &[f64] {
+            c.as_ref().map_or(&[][..], |c| c.0.as_slice())
+        }
+        let pulse = match self.r#type {
+            ShockKind::Table => {
+                return Shock::table(column(&self.times), column(&self.accelerations));
+            }
+            ShockKind::HalfSine => Pulse::HalfSine,
+            ShockKind::Haversine => Pulse::Haversine,
+            ShockKind::TerminalPeakSawtooth => Pulse::TerminalPeakSawtooth,
+            ShockKind::InitialPeakSawtooth => Pulse::InitialPeakSawtooth,
+            ShockKind::Rectangular => Pulse::Rectangular,
+            ShockKind::Trapezoidal => Pulse::Trapezoidal {
+                rise_time: self.rise_time.unwrap_or_default(),
+            },
+        };
+        Shock::pulse(
+            pulse,
+            self.peak.unwrap_or_default(),
+            self.duration.unwrap_or_default(),
+        )
+    }
 }
 
 /// Request of `POST /v1/shock-response-spectrum`.
+#[request(validate, check(spectrum: excitation, frequencies, ?frequencies))]
 #[derive(ToSchema)]
 #[schema(example = json!({
     "excitation": {"type": "half_sine", "peak": "50 g", "duration": "11 ms"},
@@ -101,28 +230,117 @@ pub struct ShockInput {
 }))]
 pub struct ShockSpectrumRequest {
     /// The shock: a named pulse or a table of base accelerations.
+    #[field(required = "{\"type\": …} and the fields its type takes")]
     pub excitation: ShockInput,
-    /// Damping ratio ζ of every oscillator, 0 to 100; give this or `q_factor`.
+    /// Damping ratio ζ of every oscillator; give this or `q_factor`.
     /// Example: `0.05`.
-    #[schema(example = 0.05, value_type = Option<f64>)]
+    #[field(quantity = DIMENSIONLESS, min = 0, max = 100, at_most_one = "damping")]
     pub damping_ratio: Option<f64>,
-    /// Q = 1/(2ζ), ≥ 0.005; default 10 (ζ = 0.05).
-    #[schema(example = 10, value_type = Option<f64>)]
+    /// Q = 1/(2ζ); default 10 (ζ = 0.05).
+    /// Example: `10`.
+    #[field(quantity = DIMENSIONLESS, min = 0.005, at_most_one = "damping")]
     pub q_factor: Option<f64>,
     /// The natural frequencies (default 10 Hz to 10 kHz, 12 to the octave).
+    #[field(default = json!({"from": 10, "to": 10000}))]
     #[schema(value_type = Option<SpectrumFrequencies>)]
     pub frequencies: SpectrumFrequencies,
-    /// ζ, from whichever was given.
-    #[schema(ignore)]
-    pub zeta: f64,
-    /// The cost, found while reading.
-    #[schema(ignore)]
-    pub cost: u64,
+    /// ζ, from whichever was given, and the cost: found by `validate`.
+    #[field(skip)]
+    pub found: (f64, u64),
 }
 
-static REQUEST_FIELDS: LazyLock<Vec<&'static str>> =
-    LazyLock::new(schema_fields::<ShockSpectrumRequest>);
-static EXCITATION_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<ShockInput>);
+impl ShockSpectrumRequest {
+    /// The evaluations of the closed form the spectrum takes, or why it cannot be had: the
+    /// frequencies above 0.001/duration, and the work within one request's.
+    fn evaluations(
+        shock: &Shock,
+        frequencies: &SpectrumFrequencies,
+        given: bool,
+    ) -> Result<f64, (String, String)> {
+        let (k, f) = (Self::KEYS, SpectrumFrequencies::KEYS);
+        let lowest = LOWEST_FN_TIMES_DURATION / shock.duration();
+        if !lowest.is_finite() {
+            return Err((
+                path(&[k.excitation, ShockInput::KEYS.duration]),
+                format!(
+                    "a shock of {} s is too short for any oscillator: 0.001/duration, the \
+                     lowest natural frequency it can be told from an impulse, is beyond doubles",
+                    short(shock.duration())
+                ),
+            ));
+        }
+        if frequencies.from < lowest * (1.0 - 1e-12) {
+            let here = if given {
+                path(&[k.frequencies, f.from])
+            } else {
+                path(&[k.frequencies])
+            };
+            return Err((
+                here,
+                format!(
+                    "must be at least 0.001/duration = {} Hz for this {} s shock, got {} Hz: \
+                     far below 1/duration the shock is an impulse, whose spectrum is \
+                     ωn·|Δv| (here Δv = {} m/s)",
+                    short(lowest),
+                    short(shock.duration()),
+                    short(frequencies.from),
+                    short(shock.velocity_change())
+                ),
+            ));
+        }
+        let evaluations: f64 = frequencies
+            .values
+            .iter()
+            .map(|f| shock.cost_at(TAU * f))
+            .sum();
+        if evaluations > MAX_EVALUATIONS {
+            return Err((
+                path(&[k.frequencies]),
+                format!(
+                    "this spectrum would take about {evaluations:.3e} evaluations of the exact \
+                     solution ({} frequencies over {} pieces of the shock), more than the \
+                     {MAX_EVALUATIONS:.0e} one request may take: fewer frequencies, a lower `to`, \
+                     or fewer table points",
+                    frequencies.values.len(),
+                    shock.pieces()
+                ),
+            ));
+        }
+        Ok(evaluations)
+    }
+
+    /// The spectrum can be had.
+    fn spectrum(
+        r: &mut Reader,
+        _: &str,
+        excitation: &ShockInput,
+        frequencies: &SpectrumFrequencies,
+        frequencies_given: &bool,
+    ) {
+        if let Err((here, why)) =
+            Self::evaluations(&excitation.shock(), frequencies, *frequencies_given)
+        {
+            let here = if excitation.times.is_some() && here.ends_with(ShockInput::KEYS.duration) {
+                path(&[Self::KEYS.excitation, ShockInput::KEYS.times])
+            } else {
+                here
+            };
+            r.error(here, why);
+        }
+    }
+
+    /// ζ, and the cost.
+    fn validate(&mut self, _: &mut Reader, _: &str, _: &Ctx) {
+        let zeta = match (self.damping_ratio, self.q_factor) {
+            (Some(z), _) => z,
+            (None, Some(q)) => 1.0 / (2.0 * q),
+            (None, None) => 1.0 / (2.0 * DEFAULT_Q),
+        };
+        let evaluations = Self::evaluations(&self.excitation.shock(), &self.frequencies, true)
+            .unwrap_or_default();
+        self.found = (zeta, evaluations as u64);
+    }
+}
 
 /// What the shock is.
 #[derive(Debug, Serialize, ToSchema)]
@@ -228,87 +446,22 @@ impl Analysis for ShockResponseSpectrum {
     type Request = ShockSpectrumRequest;
 
     fn fields() -> &'static [&'static str] {
-        &REQUEST_FIELDS
+        ShockSpectrumRequest::KNOWN
     }
 
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<ShockSpectrumRequest> {
-        let excitation = read_shock(r, map, ctx.limits.max_table_pairs);
-        let zeta = read_damping(r, map);
-        let frequencies = read_frequencies(r, map, ctx.limits.max_sweep_points);
-        let (excitation, zeta, frequencies) = (excitation?, zeta?, frequencies?);
-        let shock = &excitation.shock;
-        let lowest = LOWEST_FN_TIMES_DURATION / shock.duration();
-        if !lowest.is_finite() {
-            r.error(
-                if excitation.times.is_some() {
-                    "/excitation/times"
-                } else {
-                    "/excitation/duration"
-                },
-                format!(
-                    "a shock of {} s is too short for any oscillator: 0.001/duration, the \
-                     lowest natural frequency it can be told from an impulse, is beyond doubles",
-                    short(shock.duration())
-                ),
-            );
-            return None;
-        }
-        if frequencies.from < lowest * (1.0 - 1e-12) {
-            r.error(
-                if present(map, "frequencies") {
-                    "/frequencies/from"
-                } else {
-                    "/frequencies"
-                },
-                format!(
-                    "must be at least 0.001/duration = {} Hz for this {} s shock, got {} Hz: \
-                     far below 1/duration the shock is an impulse, whose spectrum is \
-                     ωn·|Δv| (here Δv = {} m/s)",
-                    short(lowest),
-                    short(shock.duration()),
-                    short(frequencies.from),
-                    short(shock.velocity_change())
-                ),
-            );
-            return None;
-        }
-        let evaluations: f64 = frequencies
-            .values
-            .iter()
-            .map(|f| shock.cost_at(TAU * f))
-            .sum();
-        if evaluations > MAX_EVALUATIONS {
-            r.error(
-                "/frequencies",
-                format!(
-                    "this spectrum would take about {evaluations:.3e} evaluations of the exact \
-                     solution ({} frequencies over {} pieces of the shock), more than the \
-                     {MAX_EVALUATIONS:.0e} one request may take: fewer frequencies, a lower `to`, \
-                     or fewer table points",
-                    frequencies.values.len(),
-                    shock.pieces()
-                ),
-            );
-            return None;
-        }
-        Some(ShockSpectrumRequest {
-            excitation,
-            damping_ratio: present(map, "damping_ratio").then_some(zeta),
-            q_factor: present(map, "q_factor").then(|| 1.0 / (2.0 * zeta)),
-            frequencies,
-            zeta,
-            cost: evaluations as u64,
-        })
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request> {
+        ShockSpectrumRequest::read_fields(r, map, "", ctx)
     }
 
     fn cost(request: &ShockSpectrumRequest) -> u64 {
-        request.cost
+        request.found.1
     }
 
     type Answer = ShockSpectrumResponse;
 
     fn solve(request: ShockSpectrumRequest) -> Result<ShockSpectrumResponse, ApiError> {
-        let shock = &request.excitation.shock;
+        let shock = &request.excitation.shock();
+        let zeta = request.found.0;
         let f = request.frequencies.values;
         let n = f.len();
         let mut s = Spectrum {
@@ -322,7 +475,7 @@ impl Analysis for ShockResponseSpectrum {
             max_relative_displacement: Vec::with_capacity(n),
         };
         let omegas: Vec<f64> = f.iter().map(|hz| TAU * hz).collect();
-        let spectrum = shock::spectrum(shock, &omegas, request.zeta);
+        let spectrum = shock::spectrum(shock, &omegas, zeta);
         for ((&hz, &w), p) in f.iter().zip(&omegas).zip(spectrum) {
             s.frequency_hz.push(hz);
             s.maximax.push(p.maximax());
@@ -338,15 +491,18 @@ impl Analysis for ShockResponseSpectrum {
         let caption = match (ex.peak, ex.duration) {
             (Some(a), Some(t)) => format!(
                 "{} {} m/s², {} s",
-                ex.r#type.replace('_', "-"),
+                ex.r#type.name().replace('_', "-"),
                 short(a),
                 short(t)
             ),
-            _ => format!("table of {} points", ex.times.as_ref().map_or(0, Vec::len)),
+            _ => format!(
+                "table of {} points",
+                ex.times.as_ref().map_or(0, |t| t.0.len())
+            ),
         };
         Ok(ShockSpectrumResponse {
-            damping_ratio: request.zeta,
-            q_factor: (request.zeta > 0.0).then(|| 1.0 / (2.0 * request.zeta)),
+            damping_ratio: zeta,
+            q_factor: (zeta > 0.0).then(|| 1.0 / (2.0 * zeta)),
             input: ShockSummary {
                 peak_acceleration: shock.peak_acceleration(),
                 duration_s: shock.duration(),
@@ -437,168 +593,4 @@ impl Analysis for ShockResponseSpectrum {
             ],
         })
     }
-}
-
-/// `damping_ratio` or `q_factor` (at most one; default Q = 10): ζ.
-pub(super) fn read_damping(r: &mut Reader, map: &Map<String, Value>) -> Option<f64> {
-    let which = r
-        .at_most_one(map, "", &["damping_ratio", "q_factor"])
-        .ok()?;
-    match which {
-        None => Some(1.0 / (2.0 * DEFAULT_Q)),
-        Some("damping_ratio") => {
-            let z = r
-                .quantity(map, "", "damping_ratio", Dimension::DIMENSIONLESS)?
-                .si();
-            r.check(
-                "/damping_ratio",
-                (0.0..=100.0).contains(&z),
-                "must be from 0 to 100",
-                z,
-            )
-            .then_some(z)
-        }
-        Some(_) => {
-            let q = r
-                .quantity(map, "", "q_factor", Dimension::DIMENSIONLESS)?
-                .si();
-            r.check("/q_factor", q >= 0.005, "must be at least 0.005", q)
-                .then(|| 1.0 / (2.0 * q))
-        }
-    }
-}
-
-fn read_shock(r: &mut Reader, map: &Map<String, Value>, max_pairs: usize) -> Option<ShockInput> {
-    if !present(map, "excitation") {
-        r.error(
-            "/excitation",
-            format!(
-                "required: {{\"type\": …}} with type one of {}",
-                TYPES.join(", ")
-            ),
-        );
-        return None;
-    }
-    let ex = r.child(map, "", "excitation", &EXCITATION_FIELDS)?;
-    let at = "/excitation";
-    let kind = match ex.get("type") {
-        Some(Value::String(s)) if TYPES.contains(&s.as_str()) => s.as_str(),
-        other => {
-            let hint = other
-                .and_then(Value::as_str)
-                .and_then(|s| closest(s, TYPES))
-                .map(|s| format!(" (did you mean \"{s}\"?)"))
-                .unwrap_or_default();
-            r.error(
-                "/excitation/type",
-                format!(
-                    "expected one of {}, got {}{hint}",
-                    TYPES.join(", "),
-                    other.map_or("nothing".into(), show)
-                ),
-            );
-            return None;
-        }
-    };
-    let kind = TYPES.iter().copied().find(|t| *t == kind)?;
-    let wanted: &[&str] = match kind {
-        "table" => &["times", "accelerations"],
-        "trapezoidal" => &["peak", "duration", "rise_time"],
-        _ => &["peak", "duration"],
-    };
-    for key in ex
-        .keys()
-        .filter(|k| *k != "type" && !wanted.contains(&k.as_str()))
-    {
-        r.error(
-            pointer(at, key),
-            format!(
-                "does not apply to type {kind}, which takes: {}",
-                wanted.join(", ")
-            ),
-        );
-    }
-    if kind == "table" {
-        let (times, accelerations) = crate::api::request::declare::read_columns(
-            r,
-            ex,
-            at,
-            ("times", Dimension::TIME),
-            ("accelerations", Dimension::ACCELERATION),
-            max_pairs,
-        )?;
-        let (first, last) = (times[0], times[times.len() - 1]);
-        if last <= first {
-            r.error(
-                pointer(at, "times"),
-                format!(
-                    "needs at least two times, the last after the first (a shock lasts), got \
-                     {} from {first} to {last} s",
-                    times.len()
-                ),
-            );
-            return None;
-        }
-        return Some(ShockInput {
-            r#type: kind,
-            peak: None,
-            duration: None,
-            rise_time: None,
-            shock: Shock::table(&times, &accelerations),
-            times: Some(times),
-            accelerations: Some(accelerations),
-        });
-    }
-    let mut need = |key: &str, dim: Dimension| {
-        let q = r.quantity(ex, at, key, dim);
-        if q.is_none() && !present(ex, key) {
-            r.error(pointer(at, key), format!("required for type {kind}"));
-        }
-        q.map(|q| q.si())
-    };
-    let peak = need("peak", Dimension::ACCELERATION);
-    let duration = need("duration", Dimension::TIME);
-    let rise = (kind == "trapezoidal")
-        .then(|| need("rise_time", Dimension::TIME))
-        .flatten();
-    let (peak, duration) = (peak?, duration?);
-    if !r.check(
-        "/excitation/duration",
-        duration > 0.0,
-        "must be greater than 0",
-        duration,
-    ) {
-        return None;
-    }
-    let pulse = match kind {
-        "half_sine" => Pulse::HalfSine,
-        "haversine" => Pulse::Haversine,
-        "terminal_peak_sawtooth" => Pulse::TerminalPeakSawtooth,
-        "initial_peak_sawtooth" => Pulse::InitialPeakSawtooth,
-        "rectangular" => Pulse::Rectangular,
-        _ => {
-            let rise_time = rise?;
-            if !r.check(
-                "/excitation/rise_time",
-                rise_time > 0.0 && rise_time <= duration / 2.0,
-                &format!(
-                    "must be greater than 0 and at most duration/2 = {}",
-                    duration / 2.0
-                ),
-                rise_time,
-            ) {
-                return None;
-            }
-            Pulse::Trapezoidal { rise_time }
-        }
-    };
-    Some(ShockInput {
-        r#type: kind,
-        peak: Some(peak),
-        duration: Some(duration),
-        rise_time: rise,
-        times: None,
-        accelerations: None,
-        shock: Shock::pulse(pulse, peak, duration),
-    })
 }

@@ -19,9 +19,6 @@ pub mod spec_names {
     );
 }
 
-/// Frequencies when `sweep.points` is not given.
-pub const DEFAULT_SWEEP_POINTS: u64 = 200;
-
 /// A sweep over frequency: `points` frequencies from `from` to `to`, both included.
 #[request(validate)]
 #[derive(ToSchema, Debug, Clone, Copy)]

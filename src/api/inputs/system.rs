@@ -276,6 +276,73 @@ pub fn optional_any_sign(
     read_system_input(r, body, Accept::AnySign).map(Some)
 }
 
+/// Where a system's damping ratio is given.
+pub const DAMPING_RATIO_POINTER: &str = "/system/damping_ratio";
+
+/// A declared request's `system` whose damping may be given as `q_factor` (Q = 1/(2ζ))
+/// instead of `damping_ratio`: a translational one, k > 0, c ≥ 0 (random vibration; its
+/// schema is [`schema_with_q_factor`]).
+pub fn with_q_factor(
+    analysis: &'static str,
+) -> impl Fn(&mut Reader, &Map<String, Value>, &str, &crate::api::ctx::Ctx) -> Option<SystemInput> {
+    move |r, map, at, ctx| {
+        let body = q_factor_as_ratio(r, map);
+        translational(analysis, false)(r, body.as_ref().unwrap_or(map), at, ctx)
+    }
+}
+
+/// `system` with a `q_factor` read as its `damping_ratio` (1/(2Q)); `None` when there is
+/// none. An invalid one is recorded, and the rest of the system read without it.
+fn q_factor_as_ratio(r: &mut Reader, map: &Map<String, Value>) -> Option<Map<String, Value>> {
+    let system = map.get("system")?.as_object()?;
+    if !present(system, "q_factor") {
+        return None;
+    }
+    let mut copy = system.clone();
+    copy.remove("q_factor");
+    let q = r
+        .quantity(system, "/system", "q_factor", Dimension::DIMENSIONLESS)
+        .map(|q| q.si());
+    if present(system, "damping_ratio") {
+        r.error(
+            "/system/q_factor",
+            "give only one of damping_ratio, q_factor; damping_ratio is given too",
+        );
+    } else if let Some(q) = q
+        && r.check("/system/q_factor", q > 0.0, "must be greater than 0", q)
+    {
+        copy.insert("damping_ratio".into(), Value::from(1.0 / (2.0 * q)));
+    }
+    let mut body = map.clone();
+    body.insert("system".into(), Value::Object(copy));
+    Some(body)
+}
+
+/// The system object's schema with `q_factor` beside `damping_ratio`: the one system whose
+/// damping may be given as Q (the spec inlines it, so that a generated client's type has it).
+pub fn schema_with_q_factor() -> utoipa::openapi::RefOr<utoipa::openapi::schema::Schema> {
+    use utoipa::openapi::RefOr;
+    use utoipa::openapi::schema::{ObjectBuilder, Schema, Type};
+    let mut schema = <SystemInput as utoipa::PartialSchema>::schema();
+    if let RefOr::T(Schema::Object(object)) = &mut schema {
+        object.properties.insert(
+            "q_factor".into(),
+            ObjectBuilder::new()
+                .schema_type(utoipa::openapi::schema::SchemaType::from_iter([
+                    Type::Number,
+                    Type::Null,
+                ]))
+                .description(Some(
+                    "Q = 1/(2ζ) instead of damping_ratio (random vibration only); > 0.",
+                ))
+                .examples([serde_json::json!(10)])
+                .into(),
+        );
+        object.example = Some(serde_json::json!({"natural_frequency": "200 Hz", "q_factor": 10}));
+    }
+    schema
+}
+
 /// [`read_system`], with the fields as given.
 pub fn read_system_input(
     r: &mut Reader,

@@ -486,7 +486,10 @@ pub struct Column(pub Vec<f64>);
 
 impl Field for Column {
     fn read(r: &mut Reader, value: &Value, here: &str, spec: &Spec, ctx: &Ctx) -> Option<Column> {
-        let most = spec.limit.map_or(usize::MAX, |l| l(&ctx.limits) as usize);
+        let most = match spec.limit {
+            Some(l) => l(&ctx.limits) as usize,
+            None => spec.max_items.unwrap_or(usize::MAX),
+        };
         let dim = spec.dimension_in(r);
         read_column(r, Some(value), here, dim, most).map(Column)
     }
