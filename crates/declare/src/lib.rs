@@ -25,6 +25,7 @@
 //! | `one_of = "given"`, `at_most_one = "damper"` | a group: exactly one / at most one given |
 //! | `min_items = 1`, `max_items = 100` | a list's length |
 //! | `limit = max_sweep_points` | a count's greatest value: that limit of the service's |
+//! | `max_depth = 8` | how deep the field may nest within itself (a spring of springs) |
 //! | `with = path` | read by `path(r, map, at, ctx) -> Option<T>` (a shared input) |
 //! | `skip` | not read: `Default::default()`, for `validate` to fill |
 //!
@@ -119,6 +120,7 @@ struct Decl {
     max_items: Option<Expr>,
     with: Option<Expr>,
     limit: Option<Ident>,
+    max_depth: Option<Expr>,
     skip: bool,
 }
 
@@ -153,6 +155,7 @@ fn parse_decl(attrs: &mut Vec<Attribute>) -> syn::Result<Decl> {
                 "max_items" => decl.max_items = Some(meta.value()?.parse()?),
                 "with" => decl.with = Some(meta.value()?.parse()?),
                 "limit" => decl.limit = Some(meta.value()?.parse()?),
+                "max_depth" => decl.max_depth = Some(meta.value()?.parse()?),
                 "skip" => decl.skip = true,
                 _ => return Err(meta.error("unknown key of #[field(...)]")),
             }
@@ -377,6 +380,7 @@ fn expand(item: &mut ItemStruct, options: &Options) -> syn::Result<Tokens> {
             opt(&decl.max_items.as_ref().map(|e| quote!((#e) as usize))),
         );
         let angular = decl.angular_velocity;
+        let max_depth = opt(&decl.max_depth.as_ref().map(|e| quote!((#e) as usize)));
         let limit = match &decl.limit {
             Some(l) => {
                 quote!(::core::option::Option::Some(|l: &crate::api::config::Limits| l.#l as u64))
@@ -397,6 +401,7 @@ fn expand(item: &mut ItemStruct, options: &Options) -> syn::Result<Tokens> {
                 min_items: #min_items,
                 max_items: #max_items,
                 limit: #limit,
+                max_depth: #max_depth,
             }
         };
         let spec_name = format_ident!("__SPEC_{}_{}", name, ident);

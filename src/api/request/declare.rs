@@ -61,6 +61,9 @@ pub struct Spec {
     pub max_items: Option<usize>,
     /// A count's greatest value: a limit of the service's (`MAX_SWEEP_POINTS`, say).
     pub limit: Option<fn(&crate::api::config::Limits) -> u64>,
+    /// How deep a field may nest within itself (a spring of springs): the cap of the
+    /// recursion its reading is.
+    pub max_depth: Option<usize>,
 }
 
 impl Spec {
@@ -78,6 +81,7 @@ impl Spec {
         min_items: None,
         max_items: None,
         limit: None,
+        max_depth: None,
     };
 
     /// Whether `x` is within the bounds; if not, the error is recorded at `here`.
@@ -148,7 +152,9 @@ pub fn required<T: Field>(
     ctx: &Ctx,
 ) -> Option<T> {
     match map.get(key).filter(|v| !v.is_null()) {
-        Some(value) => T::read(r, value, &pointer(at, key), spec, ctx),
+        Some(value) => nested(r, &pointer(at, key), spec, |r, here| {
+            T::read(r, value, here, spec, ctx)
+        }),
         None => match spec.default {
             Some(default) => T::read(r, &default(), &pointer(at, key), spec, ctx),
             None => {
@@ -170,9 +176,32 @@ pub fn optional<T: Field>(
     ctx: &Ctx,
 ) -> Option<Option<T>> {
     match map.get(key).filter(|v| !v.is_null()) {
-        Some(value) => T::read(r, value, &pointer(at, key), spec, ctx).map(Some),
+        Some(value) => nested(r, &pointer(at, key), spec, |r, here| {
+            T::read(r, value, here, spec, ctx)
+        })
+        .map(Some),
         None => Some(None),
     }
+}
+
+/// Reads a field at `here` one level deeper, refused past its declared `max_depth`.
+fn nested<T>(
+    r: &mut Reader,
+    here: &str,
+    spec: &Spec,
+    read: impl FnOnce(&mut Reader, &str) -> Option<T>,
+) -> Option<T> {
+    let Some(most) = spec.max_depth else {
+        return read(r, here);
+    };
+    if r.depth() >= most {
+        r.error(here, format!("must be nested at most {most} deep"));
+        return None;
+    }
+    r.set_depth(r.depth() + 1);
+    let value = read(r, here);
+    r.set_depth(r.depth() - 1);
+    value
 }
 
 /// A number of a dimension: SI, a frequency in Hz, a spectral density per Hz.

@@ -221,6 +221,9 @@ pub struct Reader {
     /// The request's system is torsional: declared fields of a load or a displacement take
     /// its torsional dimension (see [`crate::api::request::declare::Spec::torsional`]).
     torsional: bool,
+    /// How deep the field being read is nested within itself (see
+    /// [`crate::api::request::declare::Spec::max_depth`]).
+    depth: usize,
 }
 
 impl Reader {
@@ -250,6 +253,16 @@ impl Reader {
     /// Whether the request's system is torsional.
     pub fn torsional(&self) -> bool {
         self.torsional
+    }
+
+    /// How deep the field being read is nested within itself.
+    pub fn depth(&self) -> usize {
+        self.depth
+    }
+
+    /// Sets how deep the field being read is nested.
+    pub fn set_depth(&mut self, depth: usize) {
+        self.depth = depth;
     }
 
     /// Says that the request's system is torsional (the system's reader does).
