@@ -2,10 +2,10 @@
 
 use crate::api::analysis::{self, Analysis};
 use crate::api::ctx::Ctx;
-use crate::api::inputs::grades::{grade_list, grade_name, parse_grade, text_of};
-use crate::api::inputs::sweep::required_frequency;
+use crate::api::inputs::grades::{IsoGrade, grade_name};
 use crate::api::request::body::JsonBody;
-use crate::api::request::input::{Qty, Reader, pointer, present, schema_fields, show};
+use crate::api::request::declare::{Declared, Degrees, Field, Spec, path, request};
+use crate::api::request::input::{Qty, Reader, pointer};
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::solver::balancing::field::{self, polar_lag, polar_mass};
 use crate::solver::balancing::iso_permissible_unbalance;
@@ -15,26 +15,62 @@ use axum::response::Response;
 use serde::Serialize;
 use serde_json::{Map, Value};
 use std::f64::consts::TAU;
-use std::sync::LazyLock;
 use utoipa::ToSchema;
 
 /// A vibration reading at a sensor.
+#[request(validate)]
 #[derive(ToSchema)]
 pub struct BalanceReading {
     /// Amplitude of displacement, velocity or acceleration ("50 um", "4 mm/s", "0.3 g"), or
     /// a bare number in whatever unit the instrument shows; the same quantity in every reading
-    /// of a request. Must be ≥ 0 (> 0 for the initial reading).
+    /// of a request (> 0 for the initial reading).
     /// Example: `"4.2 mm/s"`.
+    #[field(min = 0, required = "the vibration's amplitude")]
     #[schema(value_type = Qty, inline)]
-    pub amplitude: f64,
+    pub amplitude: Quantity,
     /// Phase lag, degrees (a number is in degrees; or "1.2 rad"), from the once-per-revolution mark to the positive
     /// peak of the vibration at the sensor, as a tachometer-referenced analyser shows it.
     /// Example: `40`.
+    #[field(required = "the phase lag, degrees")]
     #[schema(value_type = Qty, inline)]
-    pub phase: f64,
+    pub phase: Degrees,
+}
+
+impl BalanceReading {
+    /// A displacement, velocity or acceleration, or a bare number.
+    fn validate(&mut self, r: &mut Reader, at: &str, _: &Ctx) {
+        let d = self.amplitude.dimension();
+        if ![
+            Dimension::LENGTH,
+            Dimension::VELOCITY,
+            Dimension::ACCELERATION,
+            Dimension::DIMENSIONLESS,
+        ]
+        .contains(&d)
+        {
+            r.error(
+                pointer(at, Self::KEYS.amplitude),
+                format!(
+                    "expected a displacement, velocity or acceleration (\"50 um\", \"4 mm/s\", \"0.3 g\"), got {} {}",
+                    article(d.name()),
+                    d.name()
+                ),
+            );
+        }
+    }
+
     /// amplitude·e^{−i·phase}.
-    #[schema(ignore)]
-    pub phasor: C,
+    fn phasor(&self) -> C {
+        field::reading(self.amplitude.si(), self.phase.0)
+    }
+}
+
+fn article(word: &str) -> &'static str {
+    if word.starts_with(['a', 'e', 'i', 'o', 'u']) {
+        "an"
+    } else {
+        "a"
+    }
 }
 
 /// The initial run: one reading (one plane), or `[sensor 1, sensor 2]` (two planes).
@@ -45,6 +81,16 @@ pub enum BalanceInitial {
     One(BalanceReading),
     /// Two planes: at sensor 1, at sensor 2.
     Two(Vec<BalanceReading>),
+}
+
+/// An array is two planes' readings, anything else one reading.
+impl Field for BalanceInitial {
+    fn read(r: &mut Reader, value: &Value, here: &str, spec: &Spec, ctx: &Ctx) -> Option<Self> {
+        match value {
+            Value::Array(_) => Field::read(r, value, here, spec, ctx).map(BalanceInitial::Two),
+            _ => Field::read(r, value, here, spec, ctx).map(BalanceInitial::One),
+        }
+    }
 }
 
 /// The runs with a trial: one reading (one plane), or `[[sensor 1, sensor 2] with trial 1,
@@ -58,35 +104,55 @@ pub enum BalanceWithTrial {
     Two(Vec<Vec<BalanceReading>>),
 }
 
+/// An array is two planes' runs, anything else one reading.
+impl Field for BalanceWithTrial {
+    fn read(r: &mut Reader, value: &Value, here: &str, spec: &Spec, ctx: &Ctx) -> Option<Self> {
+        match value {
+            Value::Array(_) => Field::read(r, value, here, spec, ctx).map(BalanceWithTrial::Two),
+            _ => Field::read(r, value, here, spec, ctx).map(BalanceWithTrial::One),
+        }
+    }
+}
+
 /// A mass at an angle on the rotor.
+#[request]
 #[derive(ToSchema)]
 pub struct TrialMass {
-    /// The mass, kg; or "10 g". Must be > 0.
+    /// The mass, kg; or "10 g".
     /// Example: `"10 g"`.
-    #[schema(value_type = Qty, inline)]
+    #[field(quantity = MASS, above = 0, required = "the trial mass")]
     pub mass: f64,
     /// Its angle from the reference mark **in the direction of rotation**, degrees (a number
     /// is in degrees; or "0.5 rad").
     /// Example: `0`.
+    #[field(required = "the angle from the mark, with rotation")]
     #[schema(value_type = Qty, inline)]
-    pub angle: f64,
+    pub angle: Degrees,
     /// Its radius, m (or "150 mm"); optional. Needed for the unbalance in kg·m and a grade check.
     /// Example: `"150 mm"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = LENGTH, above = 0)]
     pub radius: Option<f64>,
-    /// mass·e^{i·angle}, kg.
-    #[schema(ignore)]
-    pub phasor: C,
 }
 
-static READING_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<BalanceReading>);
-static MASS_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<TrialMass>);
+impl TrialMass {
+    /// mass·e^{i·angle}, kg.
+    fn phasor(&self) -> C {
+        field::mass(self.mass, self.angle.0)
+    }
+}
 
 /// Request of `POST /v1/field-balancing`.
 ///
 /// One plane: `initial` (a reading), `trial` (a mass), `with_trial` (a reading). Two planes:
 /// `initial` (the readings at sensors 1 and 2), `trials` (the trial in plane 1, in plane 2),
 /// `with_trial` (`[[sensor 1, sensor 2] with trial 1], [[…] with trial 2]]`).
+#[request(
+    validate,
+    check(shape: planes, initial, with_trial, ?trial, ?trials),
+    check(one_quantity: initial, with_trial),
+    check(grade_needs: balance_grade, ?rotor_mass, ?frequency),
+    check(grade_radius: balance_grade, correction_radius, trial, trials)
+)]
 #[derive(ToSchema)]
 #[schema(example = json!({
     "initial": {"amplitude": "6.2 mm/s", "phase": 40},
@@ -95,10 +161,12 @@ static MASS_FIELDS: LazyLock<Vec<&'static str>> = LazyLock::new(schema_fields::<
     "positions": 8
 }))]
 pub struct FieldBalancingRequest {
-    /// 1 (default) or 2 correction planes.
-    #[schema(example = 1, minimum = 1, maximum = 2, value_type = Option<u64>)]
+    /// Correction planes.
+    #[field(min = 1, max = 2, default = 1)]
+    #[schema(example = 1, value_type = Option<u64>)]
     pub planes: u64,
     /// The reading before any trial: one reading (one plane), or `[sensor 1, sensor 2]`.
+    #[field(required = "the reading before any trial (one plane), or [sensor 1, sensor 2]")]
     pub initial: BalanceInitial,
     /// The trial mass (one plane).
     pub trial: Option<TrialMass>,
@@ -107,38 +175,298 @@ pub struct FieldBalancingRequest {
     pub trials: Option<Vec<TrialMass>>,
     /// The reading with the trial (one plane), or `[[sensor 1, sensor 2] with trial 1,
     /// [sensor 1, sensor 2] with trial 2]`.
+    #[field(required = "the reading with the trial (one plane), or the two runs of two planes")]
     pub with_trial: BalanceWithTrial,
     /// Correct only at N equally spaced positions (holes, blades), position k at k·360/N
     /// degrees from the mark with rotation, k = 0 … N−1: each correction is split onto the two
-    /// nearest. 3 to 3600.
-    #[schema(example = 8, minimum = 3, maximum = 3600, value_type = Option<u64>)]
+    /// nearest.
+    #[field(min = 3, max = 3600)]
+    #[schema(example = 8, value_type = Option<u64>)]
     pub positions: Option<u64>,
     /// Radius of the corrections, m (default: the trials'); their masses scale as
     /// trial radius / correction radius.
     /// Example: `"120 mm"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = LENGTH, above = 0)]
     pub correction_radius: Option<f64>,
     /// Rotor mass, kg, for the grade check (with `frequency` and `balance_grade`).
     /// Example: `"250 kg"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = MASS, above = 0)]
     pub rotor_mass: Option<f64>,
     /// Service speed, for the grade check; a number is in Hz (or "1480 rpm").
     /// Example: `"1480 rpm"`.
-    #[schema(value_type = Option<Qty>, inline)]
+    #[field(quantity = FREQUENCY, above = 0)]
     pub frequency: Option<f64>,
     /// An ISO 21940-11 grade to judge the unbalance found against (e.g. "G6.3").
     #[schema(example = "G6.3", value_type = Option<crate::api::inputs::grades::Grade>)]
-    pub balance_grade: Option<f64>,
-    /// The SI unit of the readings (`None`: bare numbers), found while reading.
-    /// The run's phasors, as the solver takes them (one plane or two, whole).
-    #[schema(ignore)]
-    pub run: field::Run,
-    #[schema(ignore)]
-    pub unit: Option<&'static str>,
+    pub balance_grade: Option<IsoGrade>,
+    /// The run's phasors, as the solver takes them (one plane or two, whole), and the SI unit
+    /// of the readings (`None`: bare numbers): found by `validate`.
+    #[field(skip)]
+    pub found: (Option<field::Run>, Option<&'static str>),
 }
 
-static REQUEST_FIELDS: LazyLock<Vec<&'static str>> =
-    LazyLock::new(schema_fields::<FieldBalancingRequest>);
+impl FieldBalancingRequest {
+    /// The readings of the runs, each with its pointer.
+    fn readings<'a>(
+        initial: &'a BalanceInitial,
+        with_trial: &'a BalanceWithTrial,
+    ) -> Vec<(String, &'a BalanceReading)> {
+        let k = Self::KEYS;
+        let mut out = Vec::new();
+        match initial {
+            BalanceInitial::One(i) => out.push((path(&[k.initial]), i)),
+            BalanceInitial::Two(list) => out.extend(
+                list.iter()
+                    .enumerate()
+                    .map(|(s, i)| (path(&[k.initial, &s.to_string()]), i)),
+            ),
+        }
+        match with_trial {
+            BalanceWithTrial::One(w) => out.push((path(&[k.with_trial]), w)),
+            BalanceWithTrial::Two(runs) => {
+                for (j, run) in runs.iter().enumerate() {
+                    out.extend(
+                        run.iter().enumerate().map(|(s, w)| {
+                            (path(&[k.with_trial, &j.to_string(), &s.to_string()]), w)
+                        }),
+                    );
+                }
+            }
+        }
+        out
+    }
+
+    /// The runs of the number of planes: one reading, a trial and a reading; or two readings,
+    /// two trials and two runs of two readings. The initial rotor vibrates.
+    fn shape(
+        r: &mut Reader,
+        _: &str,
+        planes: &u64,
+        initial: &BalanceInitial,
+        with_trial: &BalanceWithTrial,
+        trial_given: &bool,
+        trials_given: &bool,
+    ) {
+        let k = Self::KEYS;
+        let two = |r: &mut Reader, key: &str, n: Option<usize>| {
+            if n != Some(2) {
+                let got = n.map_or("an object".to_string(), |n| format!("{n} items"));
+                r.error(
+                    path(&[key]),
+                    format!("expected an array of 2 (two planes), got {got}"),
+                );
+            }
+        };
+        if *planes == 1 {
+            if *trials_given {
+                r.error(
+                    path(&[k.trials]),
+                    "applies with planes: 2; one plane takes trial",
+                );
+            }
+            if !trial_given {
+                r.error(path(&[k.trial]), "required for one plane");
+            }
+            for (key, many) in [
+                (k.initial, matches!(initial, BalanceInitial::Two(_))),
+                (k.with_trial, matches!(with_trial, BalanceWithTrial::Two(_))),
+            ] {
+                if many {
+                    r.error(
+                        path(&[key]),
+                        "expected a JSON object (one plane's reading), got an array",
+                    );
+                }
+            }
+        } else {
+            if *trial_given {
+                r.error(
+                    path(&[k.trial]),
+                    "two planes take trials: [plane 1, plane 2]",
+                );
+            }
+            if !trials_given {
+                r.error(path(&[k.trials]), "required");
+            }
+            two(
+                r,
+                k.initial,
+                match initial {
+                    BalanceInitial::Two(list) => Some(list.len()),
+                    BalanceInitial::One(_) => None,
+                },
+            );
+            match with_trial {
+                BalanceWithTrial::Two(runs) if runs.len() == 2 => {
+                    for (j, run) in runs.iter().enumerate().filter(|(_, run)| run.len() != 2) {
+                        r.error(
+                            path(&[k.with_trial, &j.to_string()]),
+                            format!(
+                                "expected the two readings [sensor 1, sensor 2] with trial {}, \
+                                 got {} items",
+                                j + 1,
+                                run.len()
+                            ),
+                        );
+                    }
+                }
+                BalanceWithTrial::Two(runs) => two(r, k.with_trial, Some(runs.len())),
+                BalanceWithTrial::One(_) => two(r, k.with_trial, None),
+            }
+        }
+        let first = match initial {
+            BalanceInitial::One(i) => vec![(path(&[k.initial]), i)],
+            BalanceInitial::Two(list) => list
+                .iter()
+                .enumerate()
+                .map(|(s, i)| (path(&[k.initial, &s.to_string()]), i))
+                .collect(),
+        };
+        for (at, i) in first {
+            let a = i.amplitude.si();
+            if a <= 0.0 {
+                r.error(
+                    pointer(&at, BalanceReading::KEYS.amplitude),
+                    format!(
+                        "must be greater than 0 (a rotor that does not vibrate has nothing to \
+                         correct), got {}",
+                        crate::units::num(a)
+                    ),
+                );
+            }
+        }
+    }
+
+    /// One quantity in every reading.
+    fn one_quantity(
+        r: &mut Reader,
+        _: &str,
+        initial: &BalanceInitial,
+        with_trial: &BalanceWithTrial,
+    ) {
+        let readings = Self::readings(initial, with_trial);
+        let Some((first_at, first)) = readings.first() else {
+            return;
+        };
+        let name = |d: Dimension| {
+            if d == Dimension::DIMENSIONLESS {
+                "a bare number"
+            } else {
+                d.name()
+            }
+        };
+        let d0 = first.amplitude.dimension();
+        for (at, reading) in &readings[1..] {
+            let d = reading.amplitude.dimension();
+            if d != d0 {
+                r.error(
+                    pointer(at, BalanceReading::KEYS.amplitude),
+                    format!(
+                        "every reading must be of one quantity: {first_at} is {}, this is {}",
+                        name(d0),
+                        name(d)
+                    ),
+                );
+            }
+        }
+    }
+
+    /// A grade check needs the speed and the rotor's mass.
+    fn grade_needs(
+        r: &mut Reader,
+        _: &str,
+        balance_grade: &Option<IsoGrade>,
+        rotor_mass_given: &bool,
+        frequency_given: &bool,
+    ) {
+        let k = Self::KEYS;
+        if balance_grade.is_some() && !frequency_given {
+            r.error(
+                path(&[k.frequency]),
+                "required: a frequency (a number is in Hz; or \"3600 rpm\")",
+            );
+        }
+        if balance_grade.is_some() && !rotor_mass_given {
+            r.error(
+                path(&[k.rotor_mass]),
+                "required with balance_grade: U_per = G·m_r/Ω",
+            );
+        }
+    }
+
+    /// A grade check needs the radius of the corrections (the unbalance is mass × radius).
+    fn grade_radius(
+        r: &mut Reader,
+        _: &str,
+        balance_grade: &Option<IsoGrade>,
+        correction_radius: &Option<f64>,
+        trial: &Option<TrialMass>,
+        trials: &Option<Vec<TrialMass>>,
+    ) {
+        let no_radius = trial
+            .iter()
+            .chain(trials.iter().flatten())
+            .any(|m| m.radius.is_none());
+        if balance_grade.is_none() || correction_radius.is_some() || !no_radius {
+            return;
+        }
+        let (k, radius) = (Self::KEYS, TrialMass::KEYS.radius);
+        let here = match trial {
+            Some(_) => path(&[k.trial, radius]),
+            None => path(&[k.trials, "0", radius]),
+        };
+        r.error(
+            here,
+            "required with balance_grade (or give correction_radius): the unbalance is mass × radius",
+        );
+    }
+
+    /// The run as the solver takes it, and the readings' unit.
+    fn validate(&mut self, r: &mut Reader, _: &str, _: &Ctx) {
+        let masses: Vec<&TrialMass> = self
+            .trial
+            .iter()
+            .chain(self.trials.iter().flatten())
+            .collect();
+        let run = match (&self.initial, &self.with_trial, masses.as_slice()) {
+            (BalanceInitial::One(i), BalanceWithTrial::One(w), [t]) => field::Run::One {
+                initial: i.phasor(),
+                trial: t.phasor(),
+                with_trial: w.phasor(),
+            },
+            (BalanceInitial::Two(i), BalanceWithTrial::Two(w), [t0, t1])
+                if let ([i0, i1], [w0, w1]) = (i.as_slice(), w.as_slice())
+                    && let ([w00, w01], [w10, w11]) = (w0.as_slice(), w1.as_slice()) =>
+            {
+                field::Run::Two {
+                    initial: [i0.phasor(), i1.phasor()],
+                    trials: [t0.phasor(), t1.phasor()],
+                    with_trial: [[w00.phasor(), w01.phasor()], [w10.phasor(), w11.phasor()]],
+                }
+            }
+            _ => {
+                return r.error(
+                    "",
+                    format!(
+                        "the readings and trials do not make one {}-plane run: give \
+                         initial, trial(s) and with_trial of the same number of planes",
+                        self.planes
+                    ),
+                );
+            }
+        };
+        let unit = match Self::readings(&self.initial, &self.with_trial)
+            .first()
+            .map(|(_, reading)| reading.amplitude.dimension())
+        {
+            Some(Dimension::LENGTH) => Some("m"),
+            Some(Dimension::VELOCITY) => Some("m/s"),
+            Some(Dimension::ACCELERATION) => Some("m/s²"),
+            _ => None,
+        };
+        self.found = (Some(run), unit);
+    }
+}
 
 /// An influence coefficient: how much the reading moves per kg of trial at the trial's radius.
 #[derive(Debug, Clone, Copy, Serialize, ToSchema)]
@@ -286,171 +614,6 @@ pub async fn field_balancing(body: JsonBody) -> Result<Response, ApiError> {
 /// `/v1/field-balancing`.
 pub struct FieldBalancing;
 
-/// Reads a reading at `at`: its phasor and its amplitude's dimension (`None`: a bare number).
-fn read_reading(
-    r: &mut Reader,
-    value: &Value,
-    at: &str,
-    initial: bool,
-) -> Option<(BalanceReading, Option<Dimension>)> {
-    let map = r.object(value, at, &READING_FIELDS)?;
-    let amplitude = match map.get("amplitude") {
-        Some(Value::Number(n)) => n
-            .as_f64()
-            .and_then(|a| r.computable(pointer(at, "amplitude"), a))
-            .map(|a| (a, None)),
-        Some(Value::String(s)) => match Quantity::parse_any(s) {
-            Ok(q)
-                if [
-                    Dimension::LENGTH,
-                    Dimension::VELOCITY,
-                    Dimension::ACCELERATION,
-                ]
-                .contains(&q.dimension()) =>
-            {
-                Some((q.si(), Some(q.dimension())))
-            }
-            Ok(q) if q.dimension() == Dimension::DIMENSIONLESS => Some((q.si(), None)),
-            Ok(_) => {
-                r.error(
-                    pointer(at, "amplitude"),
-                    format!(
-                        "expected a displacement, velocity or acceleration (\"50 um\", \"4 mm/s\", \"0.3 g\"), got {}",
-                        show(&map["amplitude"])
-                    ),
-                );
-                return None;
-            }
-            Err(e) => {
-                r.error(pointer(at, "amplitude"), e.to_string());
-                return None;
-            }
-        },
-        None | Some(Value::Null) => {
-            r.error(
-                pointer(at, "amplitude"),
-                "required: the vibration's amplitude",
-            );
-            return None;
-        }
-        Some(other) => {
-            r.error(
-                pointer(at, "amplitude"),
-                format!(
-                    "expected a number or \"<number> <unit>\", got {}",
-                    show(other)
-                ),
-            );
-            return None;
-        }
-    };
-    let phase = degrees(r, map, at, "phase");
-    if phase.is_none() && !present(map, "phase") {
-        r.error(pointer(at, "phase"), "required: the phase lag, degrees");
-    }
-    let (a, dim) = amplitude?;
-    let ok = if initial {
-        r.check(
-            &pointer(at, "amplitude"),
-            a > 0.0,
-            "must be greater than 0 (a rotor that does not vibrate has nothing to correct)",
-            a,
-        )
-    } else {
-        r.check(
-            &pointer(at, "amplitude"),
-            a >= 0.0,
-            "must not be negative",
-            a,
-        )
-    };
-    let phase = phase?;
-    ok.then(|| {
-        let reading = BalanceReading {
-            amplitude: a,
-            phase,
-            phasor: field::reading(a, phase),
-        };
-        (reading, dim)
-    })
-}
-
-/// An angle in degrees: a number is in degrees (as analysers and drawings give them), a
-/// string may carry a unit ("0.5 rad", "40 deg").
-fn degrees(r: &mut Reader, map: &Map<String, Value>, at: &str, key: &str) -> Option<f64> {
-    let deg = match map.get(key)? {
-        Value::Number(n) => n.as_f64(),
-        Value::String(s) if s.trim().parse::<f64>().is_ok_and(f64::is_finite) => {
-            s.trim().parse().ok()
-        }
-        _ => r
-            .quantity(map, at, key, Dimension::ANGLE)
-            .map(|q| q.si().to_degrees()),
-    }?;
-    r.degrees(pointer(at, key), deg)
-}
-
-/// Reads a mass at `at`: its phasor (kg) and radius.
-fn read_mass(r: &mut Reader, value: &Value, at: &str) -> Option<TrialMass> {
-    let map = r.object(value, at, &MASS_FIELDS)?;
-    let m = crate::api::inputs::sweep::required_positive(
-        r,
-        map,
-        at,
-        "mass",
-        Dimension::MASS,
-        "the trial mass",
-    );
-    let angle = degrees(r, map, at, "angle");
-    if angle.is_none() && !present(map, "angle") {
-        r.error(
-            pointer(at, "angle"),
-            "required: the angle from the mark, with rotation",
-        );
-    }
-    let radius = r
-        .quantity(map, at, "radius", Dimension::LENGTH)
-        .map(|q| q.si());
-    if let Some(rad) = radius {
-        r.check(
-            &pointer(at, "radius"),
-            rad > 0.0,
-            "must be greater than 0",
-            rad,
-        );
-    }
-    let (mass, angle) = (m?, angle?);
-    Some(TrialMass {
-        mass,
-        angle,
-        radius,
-        phasor: field::mass(mass, angle),
-    })
-}
-
-/// `map[key]` as an array of `n` items (or, for `n` = 0, not an array).
-fn items<'v>(
-    r: &mut Reader,
-    map: &'v Map<String, Value>,
-    key: &str,
-    n: usize,
-) -> Option<&'v [Value]> {
-    match map.get(key) {
-        Some(Value::Array(list)) if list.len() == n => Some(list),
-        Some(other) => {
-            r.error(
-                pointer("", key),
-                format!("expected an array of {n} (two planes), got {}", show(other)),
-            );
-            None
-        }
-        None => {
-            r.error(pointer("", key), "required");
-            None
-        }
-    }
-}
-
 impl Analysis for FieldBalancing {
     const NAME: &'static str = "field-balancing";
     const SUMMARY: &'static [(&'static str, &'static str)] = &[
@@ -464,225 +627,11 @@ impl Analysis for FieldBalancing {
     type Request = FieldBalancingRequest;
 
     fn fields() -> &'static [&'static str] {
-        &REQUEST_FIELDS
+        FieldBalancingRequest::KNOWN
     }
 
-    fn read(r: &mut Reader, map: &Map<String, Value>, _: &Ctx) -> Option<FieldBalancingRequest> {
-        let planes = r.count(map, "", "planes", 1, 2).unwrap_or(1);
-        let mut dims: Vec<(String, Option<Dimension>)> = Vec::new();
-        let keep = |dims: &mut Vec<(String, Option<Dimension>)>,
-                    at: String,
-                    x: Option<(BalanceReading, Option<Dimension>)>| {
-            x.map(|(z, d)| {
-                dims.push((at, d));
-                z
-            })
-        };
-        let (initial, with_trial, trial, trials) = if planes == 1 {
-            if present(map, "trials") {
-                r.error("/trials", "applies with planes: 2; one plane takes trial");
-            }
-            let i = map
-                .get("initial")
-                .map(|v| read_reading(r, v, "/initial", true));
-            let w = map
-                .get("with_trial")
-                .map(|v| read_reading(r, v, "/with_trial", false));
-            let t = map.get("trial").map(|v| read_mass(r, v, "/trial"));
-            for (key, got) in [
-                ("initial", i.is_some()),
-                ("with_trial", w.is_some()),
-                ("trial", t.is_some()),
-            ] {
-                if !got {
-                    r.error(pointer("", key), "required for one plane");
-                }
-            }
-            let i = keep(&mut dims, "/initial".into(), i.flatten());
-            let w = keep(&mut dims, "/with_trial".into(), w.flatten());
-            (
-                i.map(BalanceInitial::One),
-                w.map(BalanceWithTrial::One),
-                t.flatten().map(Some),
-                Some(None),
-            )
-        } else {
-            if present(map, "trial") {
-                r.error("/trial", "two planes take trials: [plane 1, plane 2]");
-            }
-            let i = items(r, map, "initial", 2).map(|list| {
-                list.iter()
-                    .enumerate()
-                    .map(|(s, v)| {
-                        let at = format!("/initial/{s}");
-                        let x = read_reading(r, v, &at, true);
-                        keep(&mut dims, at, x)
-                    })
-                    .collect::<Vec<_>>()
-            });
-            let t = items(r, map, "trials", 2).map(|list| {
-                list.iter()
-                    .enumerate()
-                    .map(|(j, v)| read_mass(r, v, &format!("/trials/{j}")))
-                    .collect::<Vec<_>>()
-            });
-            let w = items(r, map, "with_trial", 2).map(|runs| {
-                runs.iter()
-                    .enumerate()
-                    .map(|(j, run)| match run {
-                        Value::Array(list) if list.len() == 2 => list
-                            .iter()
-                            .enumerate()
-                            .map(|(s, v)| {
-                                let at = format!("/with_trial/{j}/{s}");
-                                let x = read_reading(r, v, &at, false);
-                                keep(&mut dims, at, x)
-                            })
-                            .collect::<Option<Vec<_>>>(),
-                        other => {
-                            r.error(
-                                format!("/with_trial/{j}"),
-                                format!(
-                                    "expected the two readings [sensor 1, sensor 2] with trial \
-                                     {}, got {}",
-                                    j + 1,
-                                    show(other)
-                                ),
-                            );
-                            None
-                        }
-                    })
-                    .collect::<Vec<_>>()
-            });
-            // Every item read (and its errors recorded) before any is found missing.
-            let i = i.and_then(|v| v.into_iter().collect::<Option<Vec<_>>>());
-            let t = t.and_then(|v| v.into_iter().collect::<Option<Vec<_>>>());
-            let w = w.and_then(|v| v.into_iter().collect::<Option<Vec<_>>>());
-            (
-                i.map(BalanceInitial::Two),
-                w.map(BalanceWithTrial::Two),
-                Some(None),
-                t.map(Some),
-            )
-        };
-        // One quantity in every reading.
-        if let Some((first_at, first)) = dims.first().cloned() {
-            for (at, d) in &dims[1..] {
-                if *d != first {
-                    let name = |d: &Option<Dimension>| d.map_or("a bare number", |d| d.name());
-                    r.error(
-                        pointer(at, "amplitude"),
-                        format!(
-                            "every reading must be of one quantity: {first_at} is {}, this is {}",
-                            name(&first),
-                            name(d)
-                        ),
-                    );
-                }
-            }
-        }
-        let positions = r.count(map, "", "positions", 3, 3600);
-        let correction_radius = r
-            .quantity(map, "", "correction_radius", Dimension::LENGTH)
-            .map(|q| q.si());
-        if let Some(cr) = correction_radius {
-            r.check("/correction_radius", cr > 0.0, "must be greater than 0", cr);
-        }
-        let rotor_mass = r
-            .quantity(map, "", "rotor_mass", Dimension::MASS)
-            .map(|q| q.si());
-        if let Some(m) = rotor_mass {
-            r.check("/rotor_mass", m > 0.0, "must be greater than 0", m);
-        }
-        let grade = match map.get("balance_grade") {
-            None | Some(Value::Null) => None,
-            Some(g) => {
-                let parsed = parse_grade(&text_of(g));
-                if parsed.is_none() {
-                    r.error(
-                        "/balance_grade",
-                        format!(
-                            "unknown ISO 21940-11 grade {}; expected one of: {}",
-                            show(g),
-                            grade_list()
-                        ),
-                    );
-                }
-                parsed
-            }
-        };
-        let frequency = if present(map, "frequency") || grade.is_some() {
-            required_frequency(r, map, "", "frequency", false)
-        } else {
-            None
-        };
-        if grade.is_some() && rotor_mass.is_none() && !present(map, "rotor_mass") {
-            r.error(
-                "/rotor_mass",
-                "required with balance_grade: U_per = G·m_r/Ω",
-            );
-        }
-        let (trial, trials) = (trial?, trials?);
-        let no_radius = trial
-            .iter()
-            .chain(trials.iter().flatten())
-            .any(|m| m.radius.is_none());
-        if grade.is_some() && correction_radius.is_none() && no_radius {
-            r.error(
-                if planes == 1 { "/trial/radius" } else { "/trials/0/radius" },
-                "required with balance_grade (or give correction_radius): the unbalance is mass × radius",
-            );
-        }
-        if r.has_errors() {
-            return None;
-        }
-        let (initial, with_trial) = (initial?, with_trial?);
-        let masses: Vec<&TrialMass> = trial.iter().chain(trials.iter().flatten()).collect();
-        let run = match (&initial, &with_trial, masses.as_slice()) {
-            (BalanceInitial::One(i), BalanceWithTrial::One(w), [t]) => field::Run::One {
-                initial: i.phasor,
-                trial: t.phasor,
-                with_trial: w.phasor,
-            },
-            (BalanceInitial::Two(i), BalanceWithTrial::Two(w), [t0, t1])
-                if let ([i0, i1], [w0, w1]) = (i.as_slice(), w.as_slice())
-                    && let ([w00, w01], [w10, w11]) = (w0.as_slice(), w1.as_slice()) =>
-            {
-                field::Run::Two {
-                    initial: [i0.phasor, i1.phasor],
-                    trials: [t0.phasor, t1.phasor],
-                    with_trial: [[w00.phasor, w01.phasor], [w10.phasor, w11.phasor]],
-                }
-            }
-            _ => {
-                r.error(
-                    "",
-                    format!(
-                        "the readings and trials do not make one {planes}-plane run: give \
-                         initial, trial(s) and with_trial of the same number of planes"
-                    ),
-                );
-                return None;
-            }
-        };
-        Some(FieldBalancingRequest {
-            run,
-            planes,
-            initial,
-            trial,
-            trials,
-            with_trial,
-            positions,
-            correction_radius,
-            rotor_mass,
-            frequency,
-            balance_grade: grade,
-            unit: dims.first().and_then(|(_, d)| *d).map(|d| match d {
-                Dimension::LENGTH => "m",
-                Dimension::VELOCITY => "m/s",
-                _ => "m/s²",
-            }),
-        })
+    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request> {
+        FieldBalancingRequest::read_fields(r, map, "", ctx)
     }
 
     fn cost(_: &FieldBalancingRequest) -> u64 {
@@ -693,10 +642,17 @@ impl Analysis for FieldBalancing {
 
     fn solve(q: FieldBalancingRequest) -> Result<FieldBalancingResponse, ApiError> {
         let masses: Vec<&TrialMass> = q.trial.iter().chain(q.trials.iter().flatten()).collect();
-        let balance = field::balance(&q.run).map_err(|refusal| {
+        let (run, unit) = &q.found;
+        let with_trial = FieldBalancingRequest::KEYS.with_trial;
+        let run = run
+            .as_ref()
+            .ok_or_else(|| ApiError::field("", "the readings and trials do not make one run"))?;
+        let balance = field::balance(run).map_err(|refusal| {
             let at = match refusal {
-                field::Refusal::NoEffect { trial: Some(j), .. } => format!("/with_trial/{j}"),
-                _ => "/with_trial".to_string(),
+                field::Refusal::NoEffect { trial: Some(j), .. } => {
+                    path(&[with_trial, &j.to_string()])
+                }
+                _ => path(&[with_trial]),
             };
             ApiError::field(at, refusal.to_string())
         })?;
@@ -742,7 +698,7 @@ impl Analysis for FieldBalancing {
             });
         }
         let warnings = field::warnings(&balance, &sizes);
-        let grade_check = match (q.balance_grade, q.rotor_mass, q.frequency) {
+        let grade_check = match (q.balance_grade.map(|g| g.0), q.rotor_mass, q.frequency) {
             (Some(g), Some(m), Some(hz)) => {
                 let share = if q.planes == 2 { 0.5 } else { 1.0 };
                 let permissible = iso_permissible_unbalance(g, m, TAU * hz) * share;
@@ -759,7 +715,7 @@ impl Analysis for FieldBalancing {
         };
         Ok(FieldBalancingResponse {
             planes: q.planes,
-            reading_unit: q.unit,
+            reading_unit: *unit,
             influence_coefficients: influence,
             corrections,
             trial_effect_ratio: ratio,
