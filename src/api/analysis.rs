@@ -12,6 +12,7 @@
 //! ```
 
 use crate::api::request::body::JsonBody;
+use crate::api::request::declare::Declared;
 use crate::api::request::input::Reader;
 use crate::api::request::query::QueryRequest;
 use crate::api::response::csv::Table;
@@ -20,7 +21,7 @@ use crate::api::response::format::Format;
 use crate::api::response::plot::{Figure, svg_response};
 use crate::api::{ctx::Ctx, ctx::Slot};
 use axum::response::Response;
-use serde_json::{Map, Value};
+use serde_json::Value;
 
 /// An analysis of the service, answered at `/v1/<NAME>`.
 pub trait Analysis: Send + Sync + 'static {
@@ -43,13 +44,9 @@ pub trait Analysis: Send + Sync + 'static {
     /// How a `text/csv` body becomes the request (an analysis that takes a table); `None`:
     /// JSON only.
     const FROM_CSV: Option<crate::api::request::csv_input::FromCsv> = None;
-    /// The request as read: typed and valid.
-    type Request: Send + 'static;
-    /// The names of the request's top-level fields (unknown ones are errors).
-    fn fields() -> &'static [&'static str];
-    /// Reads the request; every invalid field is an error in `r`, and `None` is returned only
-    /// with an error recorded.
-    fn read(r: &mut Reader, body: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request>;
+    /// The request as read: typed and valid, declared once with `#[request]` (its fields,
+    /// their reading and their schema; see [`crate::api::request::declare`]).
+    type Request: Declared + Send + 'static;
     /// What answering costs, in points (samples, sweep values, evaluations): estimated from
     /// all the inputs before any work starts.
     fn cost(request: &Self::Request) -> u64;
@@ -112,8 +109,8 @@ pub async fn answer<A: Analysis>(body: Value, mut ctx: Ctx) -> Result<Response, 
         Reader::new()
     };
     let request = r
-        .object(&body, "", A::fields())
-        .and_then(|map| A::read(&mut r, map, &ctx));
+        .object(&body, "", A::Request::KNOWN)
+        .and_then(|map| A::Request::read_fields(&mut r, map, "", &ctx));
     r.finish()?;
     let Some(request) = request else {
         tracing::error!(

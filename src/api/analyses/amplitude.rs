@@ -7,7 +7,7 @@ use crate::api::analysis::{self, Analysis};
 use crate::api::ctx::Ctx;
 use crate::api::inputs::kinematic::Given;
 use crate::api::request::body::JsonBody;
-use crate::api::request::declare::{Declared, request};
+use crate::api::request::declare::request;
 use crate::api::request::input::Reader;
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::api::spec::names::name_set;
@@ -17,7 +17,6 @@ use crate::solver::harmonic::{
 use crate::units::STANDARD_GRAVITY;
 use axum::response::Response;
 use serde::Serialize;
-use serde_json::{Map, Value};
 use std::f64::consts::TAU;
 use utoipa::ToSchema;
 
@@ -147,14 +146,6 @@ impl Analysis for AmplitudeConversions {
     ];
     const TABLES: bool = false;
     type Request = AmplitudeConversionRequest;
-
-    fn fields() -> &'static [&'static str] {
-        AmplitudeConversionRequest::KNOWN
-    }
-
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request> {
-        AmplitudeConversionRequest::read_fields(r, map, "", ctx)
-    }
 
     fn cost(_: &AmplitudeConversionRequest) -> u64 {
         1

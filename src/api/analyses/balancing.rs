@@ -6,7 +6,7 @@ use crate::api::inputs::grades::{IsoGrade, grade_name};
 use crate::api::inputs::kinematic::Given;
 use crate::api::inputs::system::{self, Properties, SystemInput, natural_frequency_of};
 use crate::api::request::body::JsonBody;
-use crate::api::request::declare::{Declared, path, request};
+use crate::api::request::declare::{path, request};
 use crate::api::request::input::Reader;
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::solver::Param;
@@ -15,7 +15,6 @@ use crate::solver::harmonic::{sinusoid_peaks, steady_state};
 use crate::units::num;
 use axum::response::Response;
 use serde::Serialize;
-use serde_json::{Map, Value};
 use std::f64::consts::TAU;
 use utoipa::ToSchema;
 
@@ -220,14 +219,6 @@ impl Analysis for BalancingLimit {
     ];
     const TABLES: bool = false;
     type Request = BalancingLimitRequest;
-
-    fn fields() -> &'static [&'static str] {
-        BalancingLimitRequest::KNOWN
-    }
-
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request> {
-        BalancingLimitRequest::read_fields(r, map, "", ctx)
-    }
 
     fn cost(_: &BalancingLimitRequest) -> u64 {
         1

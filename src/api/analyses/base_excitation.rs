@@ -5,7 +5,7 @@ use crate::api::ctx::Ctx;
 use crate::api::inputs::sweep::{Spacing, Sweep, SweepInput, SweepPlot};
 use crate::api::inputs::system::{self, Properties, SystemInput, natural_frequency_of};
 use crate::api::request::body::JsonBody;
-use crate::api::request::declare::{Declared, request};
+use crate::api::request::declare::request;
 use crate::api::request::input::Reader;
 use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::{ApiError, ErrorResponses};
@@ -18,7 +18,6 @@ use crate::solver::harmonic::{
 };
 use axum::response::Response;
 use serde::Serialize;
-use serde_json::{Map, Value};
 use std::f64::consts::{SQRT_2, TAU};
 use utoipa::ToSchema;
 
@@ -306,14 +305,6 @@ impl Analysis for BaseExcitation {
         ("sweep.points", "400"),
     ];
     type Request = BaseExcitationRequest;
-
-    fn fields() -> &'static [&'static str] {
-        BaseExcitationRequest::KNOWN
-    }
-
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request> {
-        BaseExcitationRequest::read_fields(r, map, "", ctx)
-    }
 
     /// One evaluation and one row per frequency.
     fn cost(request: &BaseExcitationRequest) -> u64 {

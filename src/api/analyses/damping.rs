@@ -4,7 +4,7 @@ use crate::api::analysis::{self, Analysis};
 use crate::api::ctx::Ctx;
 use crate::api::inputs::system::{self, Properties, SystemInput, Undamped};
 use crate::api::request::body::JsonBody;
-use crate::api::request::declare::{Declared, path, request};
+use crate::api::request::declare::{path, request};
 use crate::api::request::input::{Qty, Reader, pointer};
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::solver::damping::{Measure, damping_ratio, measures};
@@ -12,7 +12,6 @@ use crate::solver::{Damper, Sdof};
 use crate::units::Quantity;
 use axum::response::Response;
 use serde::Serialize;
-use serde_json::{Map, Value};
 use std::f64::consts::TAU;
 use utoipa::ToSchema;
 
@@ -289,14 +288,6 @@ impl Analysis for DampingConversions {
     ];
     const TABLES: bool = false;
     type Request = DampingConversionRequest;
-
-    fn fields() -> &'static [&'static str] {
-        DampingConversionRequest::KNOWN
-    }
-
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request> {
-        DampingConversionRequest::read_fields(r, map, "", ctx)
-    }
 
     fn cost(_: &DampingConversionRequest) -> u64 {
         1

@@ -3,7 +3,7 @@
 use crate::api::analysis::{self, Analysis};
 use crate::api::ctx::Ctx;
 use crate::api::request::body::JsonBody;
-use crate::api::request::declare::{Declared, Named, named_field, path, request};
+use crate::api::request::declare::{Named, named_field, path, request};
 use crate::api::request::input::{Reader, pointer};
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::api::spec::names::name_set;
@@ -14,7 +14,6 @@ use crate::solver::equivalent::{
 };
 use axum::response::Response;
 use serde::Serialize;
-use serde_json::{Map, Value};
 use std::f64::consts::TAU;
 use utoipa::ToSchema;
 
@@ -514,14 +513,6 @@ impl Analysis for EquivalentSystem {
     ];
     const TABLES: bool = false;
     type Request = EquivalentRequest;
-
-    fn fields() -> &'static [&'static str] {
-        EquivalentRequest::KNOWN
-    }
-
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request> {
-        EquivalentRequest::read_fields(r, map, "", ctx)
-    }
 
     fn cost(_: &EquivalentRequest) -> u64 {
         1

@@ -4,7 +4,7 @@ use crate::api::analysis::{self, Analysis};
 use crate::api::ctx::Ctx;
 use crate::api::inputs::grades::{IsoGrade, grade_name};
 use crate::api::request::body::JsonBody;
-use crate::api::request::declare::{Declared, Degrees, Field, Spec, path, request};
+use crate::api::request::declare::{Degrees, Field, Spec, path, request};
 use crate::api::request::input::{Qty, Reader, pointer};
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::solver::balancing::field::{self, polar_lag, polar_mass};
@@ -13,7 +13,7 @@ use crate::solver::divided::C;
 use crate::units::{Dimension, Quantity};
 use axum::response::Response;
 use serde::Serialize;
-use serde_json::{Map, Value};
+use serde_json::Value;
 use std::f64::consts::TAU;
 use utoipa::ToSchema;
 
@@ -625,14 +625,6 @@ impl Analysis for FieldBalancing {
     ];
     const TABLES: bool = false;
     type Request = FieldBalancingRequest;
-
-    fn fields() -> &'static [&'static str] {
-        FieldBalancingRequest::KNOWN
-    }
-
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request> {
-        FieldBalancingRequest::read_fields(r, map, "", ctx)
-    }
 
     fn cost(_: &FieldBalancingRequest) -> u64 {
         1

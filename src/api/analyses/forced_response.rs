@@ -5,7 +5,7 @@ use crate::api::ctx::Ctx;
 use crate::api::inputs::sweep::{Spacing, Sweep, SweepInput, SweepPlot};
 use crate::api::inputs::system::{self, Properties, SystemInput, natural_frequency_of};
 use crate::api::request::body::JsonBody;
-use crate::api::request::declare::{Declared, path, request};
+use crate::api::request::declare::{path, request};
 use crate::api::request::input::Reader;
 use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::{ApiError, ErrorResponses};
@@ -18,7 +18,6 @@ use crate::solver::harmonic::{
 };
 use axum::response::Response;
 use serde::Serialize;
-use serde_json::{Map, Value};
 use std::f64::consts::TAU;
 use utoipa::ToSchema;
 
@@ -282,14 +281,6 @@ impl Analysis for ForcedResponse {
         ("sweep.points", "400"),
     ];
     type Request = ForcedResponseRequest;
-
-    fn fields() -> &'static [&'static str] {
-        ForcedResponseRequest::KNOWN
-    }
-
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request> {
-        ForcedResponseRequest::read_fields(r, map, "", ctx)
-    }
 
     fn cost(request: &ForcedResponseRequest) -> u64 {
         request.sweep.as_ref().map_or(1, |s| s.points)

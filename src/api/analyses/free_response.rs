@@ -5,7 +5,7 @@ use crate::api::ctx::Ctx;
 use crate::api::inputs::samples::{InitialInput, PeakOutput, SamplesInput, series_header};
 use crate::api::inputs::system::{self, Properties, SystemInput};
 use crate::api::request::body::JsonBody;
-use crate::api::request::declare::{Declared, exactly_one, path, request};
+use crate::api::request::declare::{exactly_one, path, request};
 use crate::api::request::input::{Reader, pointer};
 use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::{ApiError, ErrorResponses};
@@ -19,7 +19,6 @@ use crate::solver::Sdof;
 use crate::solver::free::{FreeMotion, Series};
 use axum::response::Response;
 use serde::Serialize;
-use serde_json::{Map, Value};
 use std::f64::consts::TAU;
 use std::io::Write;
 use utoipa::ToSchema;
@@ -343,14 +342,6 @@ impl Analysis for FreeResponse {
     const TABLES: bool = true;
     const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[("samples.points", "500")];
     type Request = FreeResponseRequest;
-
-    fn fields() -> &'static [&'static str] {
-        FreeResponseRequest::KNOWN
-    }
-
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request> {
-        FreeResponseRequest::read_fields(r, map, "", ctx)
-    }
 
     /// The samples, and with friction the half cycles until the mass sticks.
     fn cost(request: &FreeResponseRequest) -> u64 {

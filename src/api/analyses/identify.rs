@@ -4,7 +4,7 @@ use crate::api::analysis::{self, Analysis};
 use crate::api::request::body::JsonBody;
 use crate::api::request::csv_input::{self, CsvTable};
 use crate::api::request::declare::{
-    Column, Declared, Degrees, Named, check_pairs, named_field, path, request,
+    Column, Degrees, Named, check_pairs, named_field, path, request,
 };
 use crate::api::request::input::{Qty, Reader, pointer};
 use crate::api::response::csv::{Cells, Table};
@@ -512,14 +512,6 @@ impl Analysis for Identify {
     const MIN_BODY_BYTES: usize = crate::api::config::TABLE_MAX_BODY_BYTES;
     const FROM_CSV: Option<csv_input::FromCsv> = Some(from_csv);
     type Request = IdentifyRequest;
-
-    fn fields() -> &'static [&'static str] {
-        IdentifyRequest::KNOWN
-    }
-
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request> {
-        IdentifyRequest::read_fields(r, map, "", ctx)
-    }
 
     fn cost(request: &IdentifyRequest) -> u64 {
         let n = match &request.record.measured {

@@ -4,7 +4,7 @@ use crate::api::analysis::{self, Analysis};
 use crate::api::ctx::Ctx;
 use crate::api::inputs::system::{self, Properties, SystemInput};
 use crate::api::request::body::JsonBody;
-use crate::api::request::declare::{Declared, request};
+use crate::api::request::declare::request;
 use crate::api::request::input::{Reader, pointer};
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::solver::harmonic::sweep_points;
@@ -12,7 +12,6 @@ use crate::solver::{Damper, Sdof, Spring};
 use crate::units::num;
 use axum::response::Response;
 use serde::Serialize;
-use serde_json::{Map, Value};
 use utoipa::ToSchema;
 
 /// A range of damping ratios to repeat the impact over.
@@ -187,14 +186,6 @@ impl Analysis for Impact {
     ];
     const TABLES: bool = false;
     type Request = ImpactRequest;
-
-    fn fields() -> &'static [&'static str] {
-        ImpactRequest::KNOWN
-    }
-
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request> {
-        ImpactRequest::read_fields(r, map, "", ctx)
-    }
 
     fn cost(request: &ImpactRequest) -> u64 {
         request.damping_sweep.as_ref().map_or(1, |z| z.points)

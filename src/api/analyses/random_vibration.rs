@@ -4,7 +4,7 @@ use crate::api::analysis::{self, Analysis};
 use crate::api::inputs::frequencies::SpectrumFrequencies;
 use crate::api::inputs::system::{self, SystemInput, natural_frequency_of};
 use crate::api::request::body::JsonBody;
-use crate::api::request::declare::{Column, Declared, check_pairs, path, request};
+use crate::api::request::declare::{Column, check_pairs, path, request};
 use crate::api::request::input::{Qty, Reader, pointer};
 use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::{ApiError, ErrorResponses};
@@ -16,7 +16,6 @@ use crate::units::STANDARD_GRAVITY;
 use crate::units::num;
 use axum::response::Response;
 use serde::Serialize;
-use serde_json::{Map, Value};
 use std::f64::consts::TAU;
 use utoipa::ToSchema;
 
@@ -353,14 +352,6 @@ impl Analysis for RandomVibration {
     ];
     const TABLES: bool = true;
     type Request = RandomVibrationRequest;
-
-    fn fields() -> &'static [&'static str] {
-        RandomVibrationRequest::KNOWN
-    }
-
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request> {
-        RandomVibrationRequest::read_fields(r, map, "", ctx)
-    }
 
     fn cost(request: &RandomVibrationRequest) -> u64 {
         request.found.2

@@ -4,14 +4,13 @@ use crate::api::analysis::{self, Analysis};
 use crate::api::ctx::Ctx;
 use crate::api::request::body::JsonBody;
 use crate::api::request::declare::{Column, check_pairs};
-use crate::api::request::declare::{Declared, Named, named_field, path, request};
+use crate::api::request::declare::{Named, named_field, path, request};
 use crate::api::request::input::{Qty, Reader, pointer};
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::api::spec::names::name_set;
 use crate::solver::severity::{self, Foundation, Group, Zone};
 use axum::response::Response;
 use serde::Serialize;
-use serde_json::{Map, Value};
 use std::f64::consts::{SQRT_2, TAU};
 use utoipa::ToSchema;
 
@@ -252,14 +251,6 @@ impl Analysis for VibrationSeverity {
     const TABLES: bool = false;
     const MIN_BODY_BYTES: usize = crate::api::config::TABLE_MAX_BODY_BYTES;
     type Request = SeverityRequest;
-
-    fn fields() -> &'static [&'static str] {
-        SeverityRequest::KNOWN
-    }
-
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request> {
-        SeverityRequest::read_fields(r, map, "", ctx)
-    }
 
     fn cost(request: &SeverityRequest) -> u64 {
         request

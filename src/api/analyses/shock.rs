@@ -4,9 +4,7 @@
 use crate::api::analysis::{self, Analysis};
 use crate::api::inputs::frequencies::SpectrumFrequencies;
 use crate::api::request::body::JsonBody;
-use crate::api::request::declare::{
-    Column, Declared, Named, check_pairs, named_field, path, request,
-};
+use crate::api::request::declare::{Column, Named, check_pairs, named_field, path, request};
 use crate::api::request::input::{Qty, Reader, pointer};
 use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::{ApiError, ErrorResponses};
@@ -16,7 +14,6 @@ use crate::api::{ctx::Ctx, response::body::json_response_sized};
 use crate::solver::shock::{self, Pulse, Shock};
 use axum::response::Response;
 use serde::Serialize;
-use serde_json::{Map, Value};
 use std::f64::consts::TAU;
 use utoipa::ToSchema;
 
@@ -444,14 +441,6 @@ impl Analysis for ShockResponseSpectrum {
     // A 100,000-pair table is about 2 MB of JSON.
     const MIN_BODY_BYTES: usize = crate::api::config::TABLE_MAX_BODY_BYTES;
     type Request = ShockSpectrumRequest;
-
-    fn fields() -> &'static [&'static str] {
-        ShockSpectrumRequest::KNOWN
-    }
-
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request> {
-        ShockSpectrumRequest::read_fields(r, map, "", ctx)
-    }
 
     fn cost(request: &ShockSpectrumRequest) -> u64 {
         request.found.1

@@ -4,7 +4,7 @@ use crate::api::analysis::{self, Analysis};
 use crate::api::ctx::Ctx;
 use crate::api::inputs::system::{self, Properties, Root, SystemInput, require_translational};
 use crate::api::request::body::JsonBody;
-use crate::api::request::declare::{Declared, Named, named_field, path, request};
+use crate::api::request::declare::{Named, named_field, path, request};
 use crate::api::request::input::{Qty, Reader, pointer};
 use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::{ApiError, ErrorResponses};
@@ -15,7 +15,6 @@ use crate::units::num;
 use crate::units::{Dimension, Quantity};
 use axum::response::Response;
 use serde::Serialize;
-use serde_json::{Map, Value};
 use utoipa::ToSchema;
 
 /// The spec's enums of this module, named as the spec names them (beside the solver's own
@@ -155,14 +154,6 @@ impl Analysis for Stability {
     ];
     const TABLES: bool = false;
     type Request = StabilityRequest;
-
-    fn fields() -> &'static [&'static str] {
-        StabilityRequest::KNOWN
-    }
-
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request> {
-        StabilityRequest::read_fields(r, map, "", ctx)
-    }
 
     fn cost(_: &StabilityRequest) -> u64 {
         1
@@ -385,14 +376,6 @@ impl Analysis for RootLocus {
     const TABLES: bool = true;
     const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[("vary.points", "200")];
     type Request = RootLocusRequest;
-
-    fn fields() -> &'static [&'static str] {
-        RootLocusRequest::KNOWN
-    }
-
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request> {
-        RootLocusRequest::read_fields(r, map, "", ctx)
-    }
 
     /// One characteristic equation and one row per value.
     fn cost(request: &RootLocusRequest) -> u64 {

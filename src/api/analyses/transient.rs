@@ -4,9 +4,7 @@ use crate::api::analysis::{self, Analysis};
 use crate::api::inputs::samples::{InitialInput, PeakOutput, SamplesInput, series_header};
 use crate::api::inputs::system::{self, Properties, SystemInput};
 use crate::api::request::body::JsonBody;
-use crate::api::request::declare::{
-    Column, Declared, Named, check_pairs, exactly_one, named_field, request,
-};
+use crate::api::request::declare::{Column, Named, check_pairs, exactly_one, named_field, request};
 use crate::api::request::input::{Qty, Reader, pointer};
 use crate::api::response::body::json_response_sized;
 use crate::api::response::csv::{Cells, Table};
@@ -19,7 +17,6 @@ use crate::solver::transient::{self, Loading, Named as Excitation, Sample, Trans
 use crate::units::num;
 use axum::response::Response;
 use serde::Serialize;
-use serde_json::{Map, Value};
 use std::f64::consts::TAU;
 use utoipa::ToSchema;
 
@@ -551,14 +548,6 @@ impl Analysis for TransientAnalysis {
     // A 100,000-pair force table is about 2 MB of JSON.
     const MIN_BODY_BYTES: usize = crate::api::config::TABLE_MAX_BODY_BYTES;
     type Request = TransientRequest;
-
-    fn fields() -> &'static [&'static str] {
-        TransientRequest::KNOWN
-    }
-
-    fn read(r: &mut Reader, map: &Map<String, Value>, ctx: &Ctx) -> Option<Self::Request> {
-        TransientRequest::read_fields(r, map, "", ctx)
-    }
 
     fn cost(request: &TransientRequest) -> u64 {
         request.solved.2
