@@ -23,6 +23,10 @@ use crate::api::{ctx::Ctx, ctx::Slot};
 use axum::response::Response;
 use serde_json::Value;
 
+/// A query parameter the playground adds for a plot: the field's path by its declared names
+/// (`[Request::KEYS.sweep, SweepInput::KEYS.points]` is `sweep.points`), and its value.
+pub type PlotDefault = (&'static [&'static str], &'static str);
+
 /// An analysis of the service, answered at `/v1/<NAME>`.
 pub trait Analysis: Send + Sync + 'static {
     /// Its name: the route `/v1/<NAME>`, and a batch item's `analysis`.
@@ -35,7 +39,7 @@ pub trait Analysis: Send + Sync + 'static {
     const MIN_BODY_BYTES: usize = 0;
     /// What the playground adds to the example to draw a useful plot (a sweep, more samples),
     /// as query parameters; in the spec as the operation's `x-plot-defaults`.
-    const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[];
+    const PLOT_DEFAULTS: &'static [PlotDefault] = &[];
     /// Why a request of it may have no table or figure, for the 406.
     const NO_TABLE: &'static str = "this request has no series or sweep";
     /// The key answers a person came for, as (JSON pointer in the answer, label with unit):

@@ -146,8 +146,8 @@ pub fn damping_ratio(measure: Measure) -> Result<f64, SolverError> {
             stiffness,
         } => {
             let c = non_negative(Param::Request("damping"), damping)?;
-            let m = positive(Param::Request("system/mass"), mass)?;
-            let k = positive(Param::Request("system/stiffness"), stiffness)?;
+            let m = positive(Param::System("mass"), mass)?;
+            let k = positive(Param::System("stiffness"), stiffness)?;
             c / (2.0 * (k * m).sqrt())
         }
     })

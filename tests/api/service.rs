@@ -539,3 +539,124 @@ fn the_modules_import_one_way_and_analyses_only_through_the_registry() {
     }
     assert!(graph.len() > 60, "found {} modules", graph.len());
 }
+
+/// The field names of the `#[request]`-declared types of an analysis module, and the lines
+/// their declarations take (the attribute, the type's own attributes and its fields).
+fn declared_fields(lines: &[&str]) -> (std::collections::BTreeSet<String>, Vec<(usize, usize)>) {
+    let mut names = std::collections::BTreeSet::new();
+    let mut spans = Vec::new();
+    let mut i = 0;
+    while i < lines.len() {
+        if lines[i].starts_with("#[request") {
+            let start = i;
+            while i < lines.len() && !lines[i].starts_with("pub struct") {
+                i += 1;
+            }
+            while i < lines.len() && lines[i] != "}" {
+                let field = lines[i].trim_start().trim_start_matches("pub ");
+                if !field.starts_with("///")
+                    && !field.starts_with("#[")
+                    && let Some((name, _)) = field.split_once(": ")
+                    && name
+                        .chars()
+                        .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '#')
+                {
+                    names.insert(name.trim_start_matches("r#").to_string());
+                }
+                i += 1;
+            }
+            spans.push((start, i));
+        }
+        i += 1;
+    }
+    (names, spans)
+}
+
+/// Issue "Say each request once": a request's fields are named in its declaration and
+/// nowhere else in its module. Outside the `#[request]` types, no string literal is a JSON
+/// Pointer or a path (`/force/frequency`, `sweep.points`) through a request field, nor a
+/// field's name handed to a pointer, a path or the solver (`Param::Request("frequency")`):
+/// those are built from `Type::KEYS`. The answers' own pointers (`SUMMARY`) and the labels of
+/// tables and plots name the answer, not the request, and are not looked at.
+#[test]
+fn no_analysis_restates_a_request_field_outside_its_declaration() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/api/analyses");
+    let mut found = Vec::new();
+    let mut declared = 0;
+    for path in rust_files(&dir) {
+        if path.ends_with("mod.rs") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).unwrap();
+        let code = text.split("#[cfg(test)]").next().unwrap_or("");
+        let lines: Vec<&str> = code.lines().collect();
+        let (names, spans) = declared_fields(&lines);
+        assert!(!names.is_empty(), "{}: no #[request] type", path.display());
+        declared += names.len();
+        let mut in_summary = false;
+        for (n, line) in lines.iter().enumerate() {
+            if line.contains("const SUMMARY") {
+                in_summary = true;
+            }
+            if in_summary {
+                in_summary = !line.trim_end().ends_with("];");
+                continue;
+            }
+            let t = line.trim_start();
+            if t.starts_with("//") || spans.iter().any(|(a, b)| (*a..=*b).contains(&n)) {
+                continue;
+            }
+            for (i, literal) in line.split('"').enumerate().filter(|(i, _)| i % 2 == 1) {
+                let pathlike = !literal.is_empty()
+                    && literal
+                        .chars()
+                        .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || "_/.".contains(c));
+                if !pathlike {
+                    continue;
+                }
+                let segments: Vec<&str> = literal.split(['/', '.']).collect();
+                let named = segments.iter().any(|s| names.contains(*s));
+                let before = line.split('"').take(i).collect::<Vec<_>>().join("\"");
+                let handed = ["Param::Request(", "pointer(", "path(", ".error(", "field("]
+                    .iter()
+                    .any(|call| {
+                        before.trim_end().ends_with(call) || before.contains(&format!("{call}&"))
+                    });
+                if named && (segments.len() > 1 || handed) {
+                    found.push(format!(
+                        "{}:{}: \"{literal}\"",
+                        path.file_name().unwrap().to_string_lossy(),
+                        n + 1
+                    ));
+                }
+            }
+        }
+    }
+    assert!(declared > 150, "only {declared} declared fields found");
+    // Nor is a request read by hand: the Reader's field-by-field calls are the declarations'.
+    for path in rust_files(&dir) {
+        let text = std::fs::read_to_string(&path).unwrap();
+        let code = text.split("#[cfg(test)]").next().unwrap_or("");
+        for call in [
+            ".quantity(",
+            ".child(",
+            ".count(",
+            ".one_of(",
+            ".at_most_one(",
+            ".list(",
+            "present(",
+            "read_columns(",
+            ".object(",
+            "schema_fields",
+        ] {
+            if code.contains(call) {
+                found.push(format!("{}: reads `{call}` by hand", path.display()));
+            }
+        }
+    }
+    assert!(
+        found.is_empty(),
+        "request fields restated as strings:\n{}",
+        found.join("\n")
+    );
+}

@@ -5,7 +5,7 @@ use crate::api::ctx::Ctx;
 use crate::api::inputs::sweep::{Spacing, Sweep, SweepInput, SweepPlot};
 use crate::api::inputs::system::{self, Properties, SystemInput, natural_frequency_of};
 use crate::api::request::body::JsonBody;
-use crate::api::request::declare::request;
+use crate::api::request::declare::{path, request};
 use crate::api::request::input::Reader;
 use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::{ApiError, ErrorResponses};
@@ -298,11 +298,23 @@ impl Analysis for BaseExcitation {
     ];
     const TABLES: bool = true;
     const NO_TABLE: &'static str = "this request has no sweep";
-    const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[
-        ("sweep.from", "1 Hz"),
-        ("sweep.to", "200 Hz"),
-        ("sweep.spacing", "log"),
-        ("sweep.points", "400"),
+    const PLOT_DEFAULTS: &'static [analysis::PlotDefault] = &[
+        (
+            &[BaseExcitationRequest::KEYS.sweep, SweepInput::KEYS.from],
+            "1 Hz",
+        ),
+        (
+            &[BaseExcitationRequest::KEYS.sweep, SweepInput::KEYS.to],
+            "200 Hz",
+        ),
+        (
+            &[BaseExcitationRequest::KEYS.sweep, SweepInput::KEYS.spacing],
+            "log",
+        ),
+        (
+            &[BaseExcitationRequest::KEYS.sweep, SweepInput::KEYS.points],
+            "400",
+        ),
     ];
     type Request = BaseExcitationRequest;
 
@@ -324,10 +336,12 @@ impl Analysis for BaseExcitation {
             found: (wn, y, hz),
             ..
         } = request;
+        // Where a refusal about the driving frequency points: what set it.
+        let k = BaseExcitationRequest::KEYS;
         let frequency_field = if road.is_some() {
-            "road/speed"
+            path(&[k.road, RoadInput::KEYS.speed])
         } else {
-            "base/frequency"
+            path(&[k.base, BaseInput::KEYS.frequency])
         };
         solve(
             SweepPlot { sys, log },
@@ -411,7 +425,7 @@ fn solve(
     wn: f64,
     y: f64,
     hz: f64,
-    frequency_field: &'static str,
+    frequency_field: String,
     sweep: Option<Sweep>,
     limit: Option<Limit>,
 ) -> Result<BaseExcitationResponse, ApiError> {
@@ -419,7 +433,8 @@ fn solve(
     let zeta = sys.damping_ratio().unwrap_or(0.0);
     let w = TAU * hz;
     let r = w / wn;
-    let state = steady_state(r, zeta, Param::Request(frequency_field))?;
+    let state = steady_state(r, zeta, Param::Request(BaseInput::KEYS.frequency))
+        .map_err(|e| ApiError::from_solver(&e, frequency_field))?;
     let t = state.transmissibility;
     let rel = r * r * state.amplification;
     let x = t * y;

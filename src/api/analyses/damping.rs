@@ -338,7 +338,8 @@ impl Analysis for DampingConversions {
 /// The pointer of the field a conversion error is about (`peaks/first` → `/peaks/first`).
 fn measure_pointer(e: &crate::solver::SolverError) -> String {
     match e.param() {
-        crate::solver::Param::Request("system/mass" | "system/stiffness") => "/system".to_string(),
+        // The coefficient's mass and stiffness are the system's, as a whole.
+        crate::solver::Param::System(_) => path(&[DampingConversionRequest::KEYS.system]),
         param => crate::api::response::error::pointer_of(param),
     }
 }

@@ -242,7 +242,11 @@ impl Named for Beam {
 named_field!(Beam);
 
 /// The supports of a beam whose mass is added.
-pub const SUPPORTS: [&str; 3] = ["cantilever", "simply_supported", "fixed_fixed"];
+pub const SUPPORTS: [&str; 3] = [
+    SpringInput::KEYS.cantilever,
+    SpringInput::KEYS.simply_supported,
+    SpringInput::KEYS.fixed_fixed,
+];
 
 /// A uniform disc on the shaft.
 #[request]

@@ -274,11 +274,23 @@ impl Analysis for ForcedResponse {
     ];
     const TABLES: bool = true;
     const NO_TABLE: &'static str = "this request has no sweep";
-    const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[
-        ("sweep.from", "0.1 Hz"),
-        ("sweep.to", "10 Hz"),
-        ("sweep.spacing", "log"),
-        ("sweep.points", "400"),
+    const PLOT_DEFAULTS: &'static [analysis::PlotDefault] = &[
+        (
+            &[ForcedResponseRequest::KEYS.sweep, SweepInput::KEYS.from],
+            "0.1 Hz",
+        ),
+        (
+            &[ForcedResponseRequest::KEYS.sweep, SweepInput::KEYS.to],
+            "10 Hz",
+        ),
+        (
+            &[ForcedResponseRequest::KEYS.sweep, SweepInput::KEYS.spacing],
+            "log",
+        ),
+        (
+            &[ForcedResponseRequest::KEYS.sweep, SweepInput::KEYS.points],
+            "400",
+        ),
     ];
     type Request = ForcedResponseRequest;
 
@@ -411,7 +423,16 @@ fn solve(
         .map(|hz| {
             let w = TAU * hz;
             let r = w / wn;
-            let state = steady_state(r, zeta, Param::Request("force/frequency"))?;
+            let state =
+                steady_state(r, zeta, Param::Request(ForceInput::KEYS.frequency)).map_err(|e| {
+                    ApiError::from_solver(
+                        &e,
+                        path(&[
+                            ForcedResponseRequest::KEYS.force,
+                            ForceInput::KEYS.frequency,
+                        ]),
+                    )
+                })?;
             let (h, psi) = (state.amplification, state.phase_lag);
             Ok::<_, ApiError>(ForcedOutput {
                 frequency_hz: hz,

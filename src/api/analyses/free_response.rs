@@ -340,7 +340,10 @@ impl Analysis for FreeResponse {
         ("/response/peak/time_s", "at [s]"),
     ];
     const TABLES: bool = true;
-    const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[("samples.points", "500")];
+    const PLOT_DEFAULTS: &'static [analysis::PlotDefault] = &[(
+        &[FreeResponseRequest::KEYS.samples, SamplesInput::KEYS.points],
+        "500",
+    )];
     type Request = FreeResponseRequest;
 
     /// The samples, and with friction the half cycles until the mass sticks.
@@ -558,7 +561,7 @@ fn with_friction(
     let sys = &plot.sys;
     let motion = sys
         .coulomb_motion(x0, v0, friction)
-        .map_err(|e| ApiError::field("/friction", e.to_string()))?;
+        .map_err(|e| ApiError::field(path(&[FreeResponseRequest::KEYS.friction]), e.to_string()))?;
     let free_window = sys.free_motion(x0, v0)?.default_duration();
     let duration = duration.unwrap_or_else(|| match motion.stop() {
         Some((t, _)) if t > 0.0 => t * 1.1,

@@ -58,7 +58,7 @@ macro_rules! analyses {
         }
 
         /// Each analysis's [`analysis::Analysis::PLOT_DEFAULTS`], by name.
-        pub fn plot_defaults() -> Vec<(&'static str, &'static [(&'static str, &'static str)])> {
+        pub fn plot_defaults() -> Vec<(&'static str, &'static [analysis::PlotDefault])> {
             vec![$((
                 <$module::$ty as analysis::Analysis>::NAME,
                 <$module::$ty as analysis::Analysis>::PLOT_DEFAULTS,

@@ -371,7 +371,7 @@ impl Analysis for RandomVibration {
         let factor = match request.duration {
             Some(t) => Some(random::peak_factor(nu, t).ok_or_else(|| {
                 ApiError::field(
-                    "/duration",
+                    path(&[RandomVibrationRequest::KEYS.duration]),
                     format!(
                         "too short for an expected peak: {} s at {} zero up-crossings per \
                          second is {} crossings, and Davenport's formula needs more than one",

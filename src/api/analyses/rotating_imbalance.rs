@@ -257,10 +257,22 @@ impl Analysis for RotatingImbalance {
     ];
     const TABLES: bool = true;
     const NO_TABLE: &'static str = "this request has no sweep";
-    const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[
-        ("sweep.from", "300 rpm"),
-        ("sweep.to", "6000 rpm"),
-        ("sweep.points", "400"),
+    const PLOT_DEFAULTS: &'static [analysis::PlotDefault] = &[
+        (
+            &[RotatingImbalanceRequest::KEYS.sweep, SweepInput::KEYS.from],
+            "300 rpm",
+        ),
+        (
+            &[RotatingImbalanceRequest::KEYS.sweep, SweepInput::KEYS.to],
+            "6000 rpm",
+        ),
+        (
+            &[
+                RotatingImbalanceRequest::KEYS.sweep,
+                SweepInput::KEYS.points,
+            ],
+            "400",
+        ),
     ];
     type Request = RotatingImbalanceRequest;
 
@@ -369,7 +381,11 @@ fn solve(
         .map(|hz| {
             let w = TAU * hz;
             let r = w / wn;
-            let state = steady_state(r, zeta, Param::Request("frequency"))?;
+            let state = steady_state(
+                r,
+                zeta,
+                Param::Request(RotatingImbalanceRequest::KEYS.frequency),
+            )?;
             let h = state.amplification;
             let x = e * r * r * h;
             Ok::<_, ApiError>(ImbalanceOutput {

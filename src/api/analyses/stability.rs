@@ -374,7 +374,10 @@ impl Analysis for RootLocus {
         ("/critical/in_range", "in the range swept"),
     ];
     const TABLES: bool = true;
-    const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[("vary.points", "200")];
+    const PLOT_DEFAULTS: &'static [analysis::PlotDefault] = &[(
+        &[RootLocusRequest::KEYS.vary, VaryInput::KEYS.points],
+        "200",
+    )];
     type Request = RootLocusRequest;
 
     /// One characteristic equation and one row per value.

@@ -4,7 +4,9 @@ use crate::api::analysis::{self, Analysis};
 use crate::api::inputs::samples::{InitialInput, PeakOutput, SamplesInput, series_header};
 use crate::api::inputs::system::{self, Properties, SystemInput};
 use crate::api::request::body::JsonBody;
-use crate::api::request::declare::{Column, Named, check_pairs, exactly_one, named_field, request};
+use crate::api::request::declare::{
+    Column, Named, check_pairs, exactly_one, named_field, path, request,
+};
 use crate::api::request::input::{Qty, Reader, pointer};
 use crate::api::response::body::json_response_sized;
 use crate::api::response::csv::{Cells, Table};
@@ -544,7 +546,10 @@ impl Analysis for TransientAnalysis {
         ("/response/residual_amplitude", "residual amplitude [m]"),
     ];
     const TABLES: bool = true;
-    const PLOT_DEFAULTS: &'static [(&'static str, &'static str)] = &[("samples.points", "500")];
+    const PLOT_DEFAULTS: &'static [analysis::PlotDefault] = &[(
+        &[TransientRequest::KEYS.samples, SamplesInput::KEYS.points],
+        "500",
+    )];
     // A 100,000-pair force table is about 2 MB of JSON.
     const MIN_BODY_BYTES: usize = crate::api::config::TABLE_MAX_BODY_BYTES;
     type Request = TransientRequest;
@@ -685,7 +690,10 @@ fn too_long_to_search(cost: &transient::SearchCost, duration: f64, given: bool) 
             transient::MAX_SEARCH_EVALUATIONS
         )
     };
-    ApiError::field("/samples/duration", detail)
+    ApiError::field(
+        path(&[TransientRequest::KEYS.samples, SamplesInput::KEYS.duration]),
+        detail,
+    )
 }
 
 /// The transient's answer: the motion sampled, its exact peak and largest forces, the state
@@ -699,7 +707,7 @@ fn transient(
     points: usize,
 ) -> Result<TransientResponse, ApiError> {
     let tr = Transient::new(sys, x0, v0, &ex.segments)
-        .map_err(|e| ApiError::field("/excitation", e.to_string()))?;
+        .map_err(|e| ApiError::field(path(&[TransientRequest::KEYS.excitation]), e.to_string()))?;
     let (_, c, k) = tr.coefficients();
     let samples = tr.sample(duration, points);
     let (peak, t_peak) = tr.extreme(duration, |s| s.displacement, |s| s.velocity);

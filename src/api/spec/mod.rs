@@ -25,7 +25,7 @@ const SOMETIMES_ABSENT: [&str; 3] = ["Problem", "FieldError", "SystemOutput"];
 /// (`x-summary`).
 pub fn finish(
     doc: &mut Value,
-    plots: &[(&str, &[(&str, &str)])],
+    plots: &[(&str, &[crate::api::analysis::PlotDefault])],
     summaries: &[(&str, &[(&str, &str)])],
 ) {
     require_answer_fields(doc);
@@ -102,11 +102,11 @@ fn document_summaries(doc: &mut Value, summaries: &[(&str, &[(&str, &str)])]) {
 
 /// `x-plot-defaults` on both operations of each analysis that has them: the query parameters
 /// that turn its example into a useful plot.
-fn document_plot_defaults(doc: &mut Value, plots: &[(&str, &[(&str, &str)])]) {
+fn document_plot_defaults(doc: &mut Value, plots: &[(&str, &[crate::api::analysis::PlotDefault])]) {
     for (analysis, defaults) in plots.iter().filter(|(_, d)| !d.is_empty()) {
         let values: Map<String, Value> = defaults
             .iter()
-            .map(|(k, v)| (k.to_string(), Value::from(*v)))
+            .map(|(path, v)| (path.join("."), Value::from(*v)))
             .collect();
         for method in ["get", "post"] {
             if let Some(op) = doc.pointer_mut(&format!("/paths/~1v1~1{analysis}/{method}")) {
