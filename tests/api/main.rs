@@ -9,6 +9,7 @@ mod browser;
 mod cors;
 mod csv;
 mod damping;
+mod declared;
 mod equivalent;
 mod errors;
 mod extremes;

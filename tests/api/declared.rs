@@ -1,0 +1,194 @@
+//! Requests declared once (`#[request]`): what the spec states of a field is what its reader
+//! does. The bounds and defaults come from the served spec, so every declared field is held
+//! without a line written here.
+
+use crate::helpers::spawn_app;
+use serde_json::{Value, json};
+
+/// A schema with its `$ref`, `allOf` and non-null `oneOf` resolved.
+fn resolve<'a>(spec: &'a Value, mut schema: &'a Value) -> &'a Value {
+    for _ in 0..16 {
+        if let Some(r) = schema["$ref"].as_str() {
+            schema = &spec["components"]["schemas"][r.rsplit('/').next().unwrap_or("")];
+        } else if let Some(first) = schema["allOf"].as_array().and_then(|a| a.first()) {
+            schema = first;
+        } else if let Some(alt) = schema["oneOf"]
+            .as_array()
+            .and_then(|a| a.iter().find(|s| s["type"] != "null"))
+        {
+            schema = alt;
+        } else {
+            break;
+        }
+    }
+    schema
+}
+
+/// The numeric leaves of an example, each with its JSON Pointer and the schema of its
+/// property (objects only: a list's items carry no bounds of their own).
+fn leaves<'a>(
+    spec: &'a Value,
+    schema: &'a Value,
+    value: &Value,
+    at: &str,
+    out: &mut Vec<(String, &'a Value)>,
+) {
+    let Value::Object(map) = value else { return };
+    for (key, v) in map {
+        let Some(property) = resolve(spec, schema)["properties"].get(key) else {
+            continue;
+        };
+        let here = format!("{at}/{key}");
+        match v {
+            Value::Object(_) => leaves(spec, property, v, &here, out),
+            Value::Number(_) | Value::String(_) => out.push((here, property)),
+            _ => {}
+        }
+    }
+}
+
+/// A value just outside a property's declared bound (in the field's own unit, as a bare
+/// number), when it declares one tighter than the range rule's ±1e100.
+fn outside(property: &Value) -> Option<f64> {
+    let bound = |key: &str| property[key].as_f64().filter(|b| b.abs() < 1e100);
+    if let Some(b) = bound("exclusiveMinimum") {
+        Some(b)
+    } else if let Some(b) = bound("minimum") {
+        Some(b - b.abs().max(1.0))
+    } else if let Some(b) = bound("exclusiveMaximum") {
+        Some(b)
+    } else {
+        bound("maximum").map(|b| b + b.abs().max(1.0))
+    }
+}
+
+fn set(value: &mut Value, pointer: &str, to: Value) {
+    if let Some(slot) = value.pointer_mut(pointer) {
+        *slot = to;
+    }
+}
+
+/// Every bound the spec declares on a field of an example is the reader's: a value just
+/// outside it is refused, at that field.
+#[tokio::test]
+async fn every_declared_bound_in_the_spec_is_enforced_at_its_field() {
+    let app = spawn_app().await;
+    let spec = app.get("/openapi.json").await.body;
+    let mut checked = 0;
+    for name in vibration_api::api::ANALYSES {
+        let post = &spec["paths"][format!("/v1/{name}")]["post"];
+        let schema = &post["requestBody"]["content"]["application/json"]["schema"];
+        let example = resolve(&spec, schema)["example"].clone();
+        let mut found = Vec::new();
+        leaves(&spec, schema, &example, "", &mut found);
+        for (pointer, property) in found {
+            let Some(x) = outside(property) else { continue };
+            let mut body = example.clone();
+            set(&mut body, &pointer, json!(x));
+            let a = app.post(&format!("/v1/{name}"), body.clone()).await;
+            a.assert_problem(422);
+            assert!(
+                a.field_errors().iter().any(|(p, _)| *p == pointer),
+                "{name}: {pointer} = {x} (declared {property}) not refused there: {}",
+                a.text
+            );
+            checked += 1;
+        }
+    }
+    assert!(
+        checked >= 20,
+        "only {checked} declared bounds in the examples"
+    );
+}
+
+/// A field left out means its declared default, exactly as if it were given.
+#[tokio::test]
+async fn an_omitted_field_means_its_declared_default() {
+    let app = spawn_app().await;
+    let spec = app.get("/openapi.json").await.body;
+    let measure = &spec["components"]["schemas"]["AmplitudeConversionRequest"]["properties"]["measure"]
+        ["default"];
+    let base = json!({"frequency": "50 Hz", "velocity": "4.5 mm/s"});
+    let mut given = base.clone();
+    given["measure"] = measure.clone();
+    let (a, b) = (
+        app.post("/v1/amplitude-conversions", base).await,
+        app.post("/v1/amplitude-conversions", given).await,
+    );
+    assert_eq!(a.status, 200, "{}", a.text);
+    assert_eq!(a.body, b.body);
+    let points = spec["components"]["schemas"]["SweepInput"]["properties"]["points"]["default"]
+        .as_u64()
+        .unwrap();
+    let swept = app
+        .post(
+            "/v1/forced-response",
+            json!({"system": {"mass": 1, "stiffness": 100}, "force": {"amplitude": 1},
+                   "sweep": {"from": 0, "to": 10}}),
+        )
+        .await;
+    assert_eq!(swept.status, 200, "{}", swept.text);
+    assert_eq!(
+        swept.body["sweep"]["frequency_hz"]
+            .as_array()
+            .unwrap()
+            .len() as u64,
+        points
+    );
+}
+
+/// A name of a declared set that is a typo of one is answered with it.
+#[tokio::test]
+async fn a_mistyped_name_is_answered_with_the_closest_one() {
+    let app = spawn_app().await;
+    let a = app
+        .post(
+            "/v1/amplitude-conversions",
+            json!({"frequency": 50, "velocity": 1, "measure": "rsm"}),
+        )
+        .await;
+    a.assert_problem(422);
+    let errors = a.field_errors();
+    assert_eq!(errors[0].0, "/measure");
+    assert!(
+        errors[0].1.contains("did you mean \"rms\""),
+        "{:?}",
+        errors[0]
+    );
+}
+
+/// A recursion of declarations (a spring of springs) stops at its declared depth, with the
+/// field that went too deep named.
+#[tokio::test]
+async fn a_spring_nested_past_its_declared_depth_is_refused_there() {
+    let app = spawn_app().await;
+    let nest = |depth: usize| {
+        let mut spring = json!({"stiffness": "1 kN/m"});
+        for _ in 0..depth {
+            spring = json!({"series": [spring]});
+        }
+        spring
+    };
+    let ok = app
+        .post(
+            "/v1/equivalent-system",
+            json!({"spring": nest(8), "mass": {"mass": 1}}),
+        )
+        .await;
+    assert_eq!(ok.status, 200, "{}", ok.text);
+    let deep = app
+        .post(
+            "/v1/equivalent-system",
+            json!({"spring": nest(9), "mass": {"mass": 1}}),
+        )
+        .await;
+    deep.assert_problem(422);
+    let pointer = format!("/spring{}/series", "/series/0".repeat(8));
+    assert!(
+        deep.field_errors()
+            .iter()
+            .any(|(p, d)| *p == pointer && d.contains("nested at most 8 deep")),
+        "{}",
+        deep.text
+    );
+}
