@@ -425,11 +425,13 @@ fn expand(item: &mut ItemStruct, options: &Options) -> syn::Result<Tokens> {
         let scalar = matches!(&inner, Type::Path(p) if p.path.is_ident("f64"));
         if scalar && (decl.quantity.is_some() || decl.angular_velocity) {
             let doc = doc_of(&field.attrs);
+            // A field with a default takes null as left out (so its schema admits null).
+            let nullable = optional || decl.default.is_some();
             let fn_name = format_ident!("__schema_{}_{}", name, ident);
             schema_fns.push(quote! {
                 #[allow(non_snake_case)]
                 fn #fn_name() -> ::utoipa::openapi::RefOr<::utoipa::openapi::schema::Schema> {
-                    #d::quantity_schema(#doc, #optional, &#spec_name)
+                    #d::quantity_schema(#doc, #nullable, &#spec_name)
                 }
             });
             field

@@ -678,3 +678,150 @@ pub fn exactly_one(r: &mut Reader, at: &str, given: &[(&str, bool)]) -> bool {
 pub fn path(keys: &[&str]) -> String {
     keys.iter().fold(String::new(), |at, key| pointer(&at, key))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn errors(r: Reader) -> Vec<(String, String)> {
+        match r.finish() {
+            Ok(()) => Vec::new(),
+            Err(e) => e
+                .problem()
+                .errors
+                .clone()
+                .unwrap_or_default()
+                .into_iter()
+                .map(|e| (e.pointer, e.detail))
+                .collect(),
+        }
+    }
+
+    const fn bounded(lower: Option<Bound>, upper: Option<Bound>) -> Spec {
+        Spec {
+            lower,
+            upper,
+            ..Spec::NONE
+        }
+    }
+
+    #[test]
+    fn a_bound_says_what_it_is_and_what_came() {
+        let (open, closed) = (
+            |value| Bound {
+                value,
+                inclusive: false,
+            },
+            |value| Bound {
+                value,
+                inclusive: true,
+            },
+        );
+        let cases = [
+            (
+                bounded(Some(open(0.0)), None),
+                0.0,
+                "must be greater than 0, got 0",
+            ),
+            (
+                bounded(Some(closed(0.0)), None),
+                -1.0,
+                "must not be negative, got -1",
+            ),
+            (
+                bounded(Some(closed(0.005)), None),
+                0.001,
+                "must be at least 0.005, got 0.001",
+            ),
+            (
+                bounded(None, Some(closed(100.0))),
+                101.0,
+                "must be at most 100, got 101",
+            ),
+            (
+                bounded(None, Some(open(1.0))),
+                1.0,
+                "must be less than 1, got 1",
+            ),
+        ];
+        for (spec, x, message) in cases {
+            let mut r = Reader::new();
+            assert!(!spec.check(&mut r, "/x", x));
+            assert_eq!(errors(r), [("/x".to_string(), message.to_string())]);
+        }
+        let mut r = Reader::new();
+        let inside = bounded(Some(closed(0.0)), Some(open(1.0)));
+        assert!(inside.check(&mut r, "/x", 0.0) && inside.check(&mut r, "/x", 0.5));
+        assert!(errors(r).is_empty());
+        let noted = Spec {
+            note: Some("why"),
+            ..bounded(Some(open(0.0)), None)
+        };
+        let mut r = Reader::new();
+        noted.check(&mut r, "/x", -2.0);
+        assert_eq!(errors(r)[0].1, "must be greater than 0 (why), got -2");
+    }
+
+    #[test]
+    fn exactly_one_names_none_or_each_extra() {
+        let mut r = Reader::new();
+        assert!(exactly_one(&mut r, "/f", &[("a", false), ("b", true)]));
+        assert!(!exactly_one(&mut r, "/f", &[("a", false), ("b", false)]));
+        assert!(!exactly_one(
+            &mut r,
+            "/f",
+            &[("a", true), ("b", true), ("c", true)]
+        ));
+        let pointers: Vec<String> = errors(r).into_iter().map(|(p, _)| p).collect();
+        assert_eq!(pointers, ["/f", "/f/b", "/f/c"]);
+    }
+
+    #[test]
+    fn a_path_is_a_json_pointer_with_its_keys_escaped() {
+        assert_eq!(path(&["force", "frequency"]), "/force/frequency");
+        assert_eq!(path(&["a/b", "c~d"]), "/a~1b/c~0d");
+        assert_eq!(path(&[]), "");
+    }
+
+    #[test]
+    fn a_list_is_held_to_its_length_and_each_item_to_its_spec() {
+        let ctx = Ctx::new(
+            &crate::api::config::Limits::default(),
+            std::time::Duration::from_secs(1),
+            std::time::Duration::from_secs(1),
+        );
+        let spec = Spec {
+            min_items: Some(1),
+            max_items: Some(2),
+            ..bounded(
+                Some(Bound {
+                    value: 0.0,
+                    inclusive: true,
+                }),
+                None,
+            )
+        };
+        let mut r = Reader::new();
+        let ok: Option<Vec<f64>> =
+            Field::read(&mut r, &serde_json::json!([1, 2]), "/l", &spec, &ctx);
+        assert_eq!(ok, Some(vec![1.0, 2.0]));
+        let long: Option<Vec<f64>> =
+            Field::read(&mut r, &serde_json::json!([1, 2, 3]), "/l", &spec, &ctx);
+        let negative: Option<Vec<f64>> =
+            Field::read(&mut r, &serde_json::json!([1, -1]), "/l", &spec, &ctx);
+        assert!(long.is_none() && negative.is_none());
+        assert_eq!(
+            errors(r),
+            [
+                (
+                    "/l".to_string(),
+                    "must have 1 to 2 values, got 3".to_string()
+                ),
+                (
+                    "/l/1".to_string(),
+                    "must not be negative, got -1".to_string()
+                ),
+            ]
+        );
+    }
+}
