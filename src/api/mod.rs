@@ -5,7 +5,7 @@
 //! transport (serve, observe, layers) ──▶ router ──▶ analyses (the registry) ──▶ <one file each>
 //!                                           │              │
 //!                                           ▼              ▼
-//!              analysis (the one path: read, cost, run, answer) ◀── inputs (system, sweep)
+//!   analysis (the one path: read by declaration, cost, run, answer) ◀── inputs (system, sweep)
 //!                                           │
 //!                     request (reader, query, csv)   response (error, format, json, csv,
 //!                                           │          arrow, plot, body)
@@ -20,7 +20,7 @@
 //! | [`router`] | the router and the spec built from the registry's routes and the service's own |
 //! | [`analysis`] | the `Analysis` trait and the one path that answers it (POST, GET, batch item) |
 //! | [`inputs`] | what several analyses read: the system object, sweeps and frequencies |
-//! | [`request`] | the reader (every error with its pointer), GET queries, CSV bodies |
+//! | [`request`] | the declarations' runtime ([`request::declare`]: each request type says each field once, with `#[request]`), the reader (every error with its pointer), GET queries, CSV bodies |
 //! | [`response`] | problems, negotiation, and the representations: JSON, CSV, Arrow, SVG, bodies |
 //! | [`config`], [`ctx`] | the settings, and what a handler needs besides its body: limits, heavy slots, the budgeted run |
 //! | [`batch`], [`pages`] | `POST /v1/batch`; the service's own routes (playground, embeds, health, metrics, spec) |
