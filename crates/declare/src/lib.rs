@@ -290,6 +290,8 @@ fn expand(item: &mut ItemStruct, options: &Options) -> syn::Result<Tokens> {
     let mut keys = Vec::new();
     let mut key_fields = Vec::new();
     let mut key_values = Vec::new();
+    // The optional fields, for `given()`: (key, field).
+    let mut optionals = Vec::new();
     let mut schema_fns = Vec::new();
     // Groups: (name, exactly one, keys).
     let mut groups: Vec<(String, bool, Vec<String>)> = Vec::new();
@@ -318,6 +320,9 @@ fn expand(item: &mut ItemStruct, options: &Options) -> syn::Result<Tokens> {
         }
         add_rule_to_doc(&mut field.attrs, &decl);
         let optional = option_inner(&field.ty).is_some();
+        if optional {
+            optionals.push((key.clone(), ident.clone()));
+        }
         let inner = option_inner(&field.ty).unwrap_or(&field.ty).clone();
         let var = format_ident!("__{}", ident);
         if let Some(with) = &decl.with {
@@ -521,6 +526,9 @@ fn expand(item: &mut ItemStruct, options: &Options) -> syn::Result<Tokens> {
         quote!(::core::option::Option::Some(out))
     };
     let vis = &item.vis;
+    let optional_count = optionals.len();
+    let optional_keys = optionals.iter().map(|(k, _)| k);
+    let optional_idents = optionals.iter().map(|(_, i)| i);
     Ok(quote! {
         #item
 
@@ -534,6 +542,12 @@ fn expand(item: &mut ItemStruct, options: &Options) -> syn::Result<Tokens> {
             /// The names of its fields.
             #[allow(dead_code)]
             pub const KEYS: #keys_type = #keys_type { #(#key_values),* };
+
+            /// Its optional fields by name, and whether each is given.
+            #[allow(dead_code)]
+            pub fn given(&self) -> [(&'static str, bool); #optional_count] {
+                [#((#optional_keys, self.#optional_idents.is_some())),*]
+            }
         }
 
         impl #d::Declared for #name {

@@ -4,7 +4,7 @@ use crate::api::analysis::{self, Analysis};
 use crate::api::request::body::JsonBody;
 use crate::api::request::csv_input::{self, CsvTable};
 use crate::api::request::declare::{
-    Column, Degrees, Named, check_pairs, named_field, path, request,
+    Column, Degrees, Named, check_pairs, named_field, path, request, takes_only,
 };
 use crate::api::request::input::{Qty, Reader, pointer};
 use crate::api::response::csv::{Cells, Table};
@@ -115,25 +115,14 @@ impl RecordInput {
     fn validate(&mut self, r: &mut Reader, at: &str, _: &Ctx) {
         let (kind, k) = (self.r#type, Self::KEYS);
         let takes = kind.takes();
-        let given = [
-            (k.times, self.times.is_some()),
-            (k.values, self.values.is_some()),
-            (k.frequencies, self.frequencies.is_some()),
-            (k.amplitudes, self.amplitudes.is_some()),
-            (k.phases, self.phases.is_some()),
-        ];
-        let mut ok = true;
-        for (key, _) in given.iter().filter(|(key, g)| *g && !takes.contains(key)) {
-            r.error(
-                pointer(at, key),
-                format!(
-                    "does not apply to type {}, which takes: {}",
-                    kind.name(),
-                    takes.join(", ")
-                ),
-            );
-            ok = false;
-        }
+        // An FRF's phases may be left out.
+        let ok = takes_only(
+            r,
+            at,
+            (kind.name(), takes, &[k.phases]),
+            &self.given(),
+            |_| "required for a table: an array of numbers (or strings with a unit)".to_string(),
+        );
         let free = kind == RecordKind::FreeDecay;
         let (x_name, y_name) = (takes[0], takes[1]);
         let (x, y) = if free {
@@ -141,15 +130,7 @@ impl RecordInput {
         } else {
             (&self.frequencies, &self.amplitudes)
         };
-        for (key, column) in [(x_name, x), (y_name, y)] {
-            if column.is_none() {
-                r.error(
-                    pointer(at, key),
-                    "required for a table: an array of numbers (or strings with a unit)",
-                );
-            }
-        }
-        let (Some(Column(x)), Some(Column(y)), true) = (x, y, ok) else {
+        let (Some(Column(x)), Some(Column(y)), true) = (x.as_ref(), y.as_ref(), ok) else {
             return;
         };
         if !check_pairs(r, at, (x_name, x), (y_name, y)) {

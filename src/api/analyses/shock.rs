@@ -4,7 +4,9 @@
 use crate::api::analysis::{self, Analysis};
 use crate::api::inputs::frequencies::SpectrumFrequencies;
 use crate::api::request::body::JsonBody;
-use crate::api::request::declare::{Column, Named, check_pairs, named_field, path, request};
+use crate::api::request::declare::{
+    Column, Named, check_pairs, named_field, path, request, takes_only,
+};
 use crate::api::request::input::{Qty, Reader, pointer};
 use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::{ApiError, ErrorResponses};
@@ -134,33 +136,19 @@ impl ShockInput {
     /// Exactly the fields its type takes; a table lasts; a trapezoid's rise fits twice.
     fn validate(&mut self, r: &mut Reader, at: &str, _: &Ctx) {
         let (kind, k) = (self.r#type, Self::KEYS);
-        let takes = kind.takes();
-        let given = [
-            (k.peak, self.peak.is_some()),
-            (k.duration, self.duration.is_some()),
-            (k.rise_time, self.rise_time.is_some()),
-            (k.times, self.times.is_some()),
-            (k.accelerations, self.accelerations.is_some()),
-        ];
-        for (key, given) in given {
-            if given && !takes.contains(&key) {
-                r.error(
-                    pointer(at, key),
-                    format!(
-                        "does not apply to type {}, which takes: {}",
-                        kind.name(),
-                        takes.join(", ")
-                    ),
-                );
-            } else if !given && takes.contains(&key) {
-                let what = if kind == ShockKind::Table {
+        takes_only(
+            r,
+            at,
+            (kind.name(), kind.takes(), &[]),
+            &self.given(),
+            |_| {
+                if kind == ShockKind::Table {
                     "required for a table: an array of numbers (or strings with a unit)".to_string()
                 } else {
                     format!("required for type {}", kind.name())
-                };
-                r.error(pointer(at, key), what);
-            }
-        }
+                }
+            },
+        );
         if let (Some(Column(t)), Some(Column(a))) = (&self.times, &self.accelerations)
             && check_pairs(r, at, (k.times, t), (k.accelerations, a))
             && t[t.len() - 1] <= t[0]

@@ -5,7 +5,7 @@ use crate::api::inputs::samples::{InitialInput, PeakOutput, SamplesInput, series
 use crate::api::inputs::system::{self, Properties, SystemInput};
 use crate::api::request::body::JsonBody;
 use crate::api::request::declare::{
-    Column, Named, check_pairs, exactly_one, named_field, path, request,
+    Column, Named, check_pairs, exactly_one, named_field, path, request, takes_only,
 };
 use crate::api::request::input::{Qty, Reader, pointer};
 use crate::api::response::body::json_response_sized;
@@ -180,42 +180,31 @@ impl Kind {
 }
 
 impl ExcitationInput {
-    /// The fields given, by name.
-    fn given(&self) -> [(&'static str, bool); 11] {
-        let k = Self::KEYS;
-        [
-            (k.force, self.force.is_some()),
-            (k.rate, self.rate.is_some()),
-            (k.rise_time, self.rise_time.is_some()),
-            (k.duration, self.duration.is_some()),
-            (k.frequency, self.frequency.is_some()),
-            (k.acceleration, self.acceleration.is_some()),
-            (k.amplitude, self.amplitude.is_some()),
-            (k.velocity, self.velocity.is_some()),
-            (k.times, self.times.is_some()),
-            (k.forces, self.forces.is_some()),
-            (k.accelerations, self.accelerations.is_some()),
-        ]
-    }
-
     /// Exactly the fields its type takes (base motion: of a translational system); a table
     /// from t = 0.
     fn validate(&mut self, r: &mut Reader, at: &str, _: &Ctx) {
         let (kind, k) = (self.r#type, Self::KEYS);
-        let takes = kind.takes();
-        let given = self.given();
-        for (key, _) in given.iter().filter(|(key, g)| *g && !takes.contains(key)) {
-            r.error(
-                pointer(at, key),
-                format!(
-                    "does not apply to type {}, which takes: {}",
-                    kind.name(),
-                    takes.join(", ")
-                ),
-            );
-        }
-        let is_given = |key: &str| given.iter().any(|(k, g)| *k == key && *g);
-        if kind == Kind::BaseHarmonic {
+        let harmonic = kind == Kind::BaseHarmonic;
+        // A harmonic base motion takes its amplitude or its acceleration: one of the two.
+        let either: &[&str] = if harmonic {
+            &[k.amplitude, k.acceleration]
+        } else {
+            &[]
+        };
+        takes_only(
+            r,
+            at,
+            (kind.name(), kind.takes(), either),
+            &self.given(),
+            |key| {
+                if harmonic && key == k.frequency {
+                    "required: a frequency (a number is in Hz; or \"3600 rpm\")".to_string()
+                } else {
+                    format!("required for type {}", kind.name())
+                }
+            },
+        );
+        if harmonic {
             exactly_one(
                 r,
                 at,
@@ -224,17 +213,6 @@ impl ExcitationInput {
                     (k.acceleration, self.acceleration.is_some()),
                 ],
             );
-        }
-        for key in takes.iter().filter(|key| !is_given(key)) {
-            if kind == Kind::BaseHarmonic && *key != k.frequency {
-                continue;
-            }
-            let what = if *key == k.frequency && kind == Kind::BaseHarmonic {
-                "required: a frequency (a number is in Hz; or \"3600 rpm\")".to_string()
-            } else {
-                format!("required for type {}", kind.name())
-            };
-            r.error(pointer(at, key), what);
         }
         if kind == Kind::BaseHarmonic
             && let Some(f) = self.frequency.filter(|f| *f <= 0.0)

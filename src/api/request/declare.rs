@@ -673,6 +673,34 @@ pub fn exactly_one(r: &mut Reader, at: &str, given: &[(&str, bool)]) -> bool {
     }
 }
 
+/// The fields of an object whose kind says which it takes (an excitation's `type`): each
+/// given one that `kind` does not take is refused, and each it takes that is missing is
+/// `missing(key)`; `given` is the object's optional fields (its `given()`), `optional` those
+/// of `takes` that may be left out. Whether all was well.
+pub fn takes_only(
+    r: &mut Reader,
+    at: &str,
+    (kind, takes, optional): (&str, &[&str], &[&str]),
+    given: &[(&str, bool)],
+    missing: impl Fn(&str) -> String,
+) -> bool {
+    let before = r.error_count();
+    for (key, given) in given {
+        if *given && !takes.contains(key) {
+            r.error(
+                pointer(at, key),
+                format!(
+                    "does not apply to type {kind}, which takes: {}",
+                    takes.join(", ")
+                ),
+            );
+        } else if !given && takes.contains(key) && !optional.contains(key) {
+            r.error(pointer(at, key), missing(key));
+        }
+    }
+    r.error_count() == before
+}
+
 /// The JSON Pointer of a field by its keys from the request's top (`Type::KEYS.name`s):
 /// `path(&[Request::KEYS.force, Force::KEYS.frequency])` is `/force/frequency`.
 pub fn path(keys: &[&str]) -> String {
