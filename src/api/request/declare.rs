@@ -350,18 +350,9 @@ impl Field for bool {
 /// the list's spec (its dimension and bounds), its errors at its index (the first 20).
 impl<T: Field> Field for Vec<T> {
     fn read(r: &mut Reader, value: &Value, here: &str, spec: &Spec, ctx: &Ctx) -> Option<Vec<T>> {
-        let items: std::borrow::Cow<'_, [Value]> = match value {
-            Value::Array(items) => std::borrow::Cow::Borrowed(items.as_slice()),
-            Value::String(text) if r.is_query() => std::borrow::Cow::Owned(
-                text.split(',')
-                    .filter(|t| !t.trim().is_empty())
-                    .map(crate::api::request::input::scalar_or_text)
-                    .collect(),
-            ),
-            other => {
-                r.error(here, format!("expected an array, got {}", kind(other)));
-                return None;
-            }
+        let Some(items) = items_of(r, value) else {
+            r.error(here, format!("expected an array, got {}", kind(value)));
+            return None;
         };
         let (least, most) = (
             spec.min_items.unwrap_or(0),
@@ -378,21 +369,9 @@ impl<T: Field> Field for Vec<T> {
             );
             return None;
         }
-        let mut out = Vec::with_capacity(items.len());
-        let mut bad = 0;
-        for (i, item) in items.iter().enumerate() {
-            match T::read(r, item, &pointer(here, &i.to_string()), spec, ctx) {
-                Some(v) => out.push(v),
-                None => {
-                    bad += 1;
-                    // Enough to see the pattern; a 100,000-entry list of errors helps nobody.
-                    if bad == 20 {
-                        break;
-                    }
-                }
-            }
-        }
-        (bad == 0).then_some(out)
+        each(r, &items, here, |r, item, at| {
+            T::read(r, item, at, spec, ctx)
+        })
     }
 
     fn what(_: &Spec) -> String {
@@ -536,17 +515,7 @@ fn read_column(
     dim: Dimension,
     max_pairs: usize,
 ) -> Option<Vec<f64>> {
-    let items: Option<std::borrow::Cow<'_, [Value]>> = match value {
-        Some(Value::Array(items)) => Some(std::borrow::Cow::Borrowed(items.as_slice())),
-        Some(Value::String(text)) if r.is_query() => Some(std::borrow::Cow::Owned(
-            text.split(',')
-                .filter(|t| !t.trim().is_empty())
-                .map(crate::api::request::input::scalar_or_text)
-                .collect(),
-        )),
-        _ => None,
-    };
-    let Some(items) = items else {
+    let Some(items) = value.and_then(|v| items_of(r, v)) else {
         r.error(
             here,
             "required for a table: an array of numbers (or strings with a unit)",
@@ -560,9 +529,7 @@ fn read_column(
         );
         return None;
     }
-    let mut out = Vec::with_capacity(items.len());
-    let mut bad = 0;
-    for (i, item) in items.iter().enumerate() {
+    each(r, &items, here, |r, item, at| {
         let q = match item {
             Value::Number(n) => n
                 .as_f64()
@@ -577,10 +544,10 @@ fn read_column(
         };
         match q.map_err(|e| e.map(|e| format!(": {e}"))) {
             // A frequency column in Hz, like every frequency the service takes.
-            Ok(q) => out.push(value_of(&q, dim)),
+            Ok(q) => Some(value_of(&q, dim)),
             Err(why) => {
                 r.error(
-                    pointer(here, &i.to_string()),
+                    at,
                     format!(
                         "expected {} as a number or \"<number> <unit>\", got {}{}",
                         dim.name(),
@@ -588,8 +555,42 @@ fn read_column(
                         why.unwrap_or_default()
                     ),
                 );
+                None
+            }
+        }
+    })
+}
+
+/// A list's items: a JSON array, or in a query also `1,2 ms,3`; `None` for anything else.
+fn items_of<'v>(r: &Reader, value: &'v Value) -> Option<std::borrow::Cow<'v, [Value]>> {
+    match value {
+        Value::Array(items) => Some(std::borrow::Cow::Borrowed(items.as_slice())),
+        Value::String(text) if r.is_query() => Some(std::borrow::Cow::Owned(
+            text.split(',')
+                .filter(|t| !t.trim().is_empty())
+                .map(crate::api::request::input::scalar_or_text)
+                .collect(),
+        )),
+        _ => None,
+    }
+}
+
+/// Each item read at its index (`read` records why one is bad): all of them, or `None` once
+/// any is bad — after the first 20 bad ones, enough to see the pattern (a 100,000-entry list
+/// of errors helps nobody).
+fn each<T>(
+    r: &mut Reader,
+    items: &[Value],
+    here: &str,
+    mut read: impl FnMut(&mut Reader, &Value, &str) -> Option<T>,
+) -> Option<Vec<T>> {
+    let mut out = Vec::with_capacity(items.len());
+    let mut bad = 0;
+    for (i, item) in items.iter().enumerate() {
+        match read(r, item, &pointer(here, &i.to_string())) {
+            Some(v) => out.push(v),
+            None => {
                 bad += 1;
-                // Enough to see the pattern; a 100,000-entry list of errors helps nobody.
                 if bad == 20 {
                     break;
                 }
