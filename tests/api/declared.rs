@@ -192,3 +192,45 @@ async fn a_spring_nested_past_its_declared_depth_is_refused_there() {
         deep.text
     );
 }
+
+/// Schemathesis found it: a `null` item in a list (`"phases": [null]`) was refused without a
+/// word, and the one path answered 500. Every item of every declared list is now read against
+/// its field, and a `null` one is a 422 at its index, in every analysis that takes a list.
+#[tokio::test]
+async fn a_null_in_a_list_is_a_422_at_its_index() {
+    let app = spawn_app().await;
+    let frf = json!({"record": {"type": "frequency_response",
+        "frequencies": [1, 2, 3, 4, 5, 6, 7, 8], "amplitudes": [1, 2, 3, 4, 3, 2, 1, 1],
+        "phases": [null, 1, 2, 3, 4, 5, 6, 7]}});
+    let cases = [
+        ("/v1/identify", frf, "/record/phases/0"),
+        (
+            "/v1/transient-response",
+            json!({"system": {"mass": 1, "stiffness": 100},
+                   "excitation": {"type": "table", "times": [0, null], "forces": [1, 2]}}),
+            "/excitation/times/1",
+        ),
+        (
+            "/v1/field-balancing",
+            json!({"planes": 2, "initial": [null, {"amplitude": 1, "phase": 0}],
+                   "trials": [{"mass": 1, "angle": 0}, {"mass": 1, "angle": 90}],
+                   "with_trial": [[{"amplitude": 1, "phase": 0}, {"amplitude": 1, "phase": 0}],
+                                  [{"amplitude": 1, "phase": 0}, {"amplitude": 1, "phase": 0}]]}),
+            "/initial/0",
+        ),
+        (
+            "/v1/equivalent-system",
+            json!({"spring": {"series": [null]}, "mass": {"mass": 1}}),
+            "/spring/series/0",
+        ),
+    ];
+    for (path, body, pointer) in cases {
+        let a = app.post(path, body).await;
+        a.assert_problem(422);
+        assert!(
+            a.field_errors().iter().any(|(p, _)| p == pointer),
+            "{path}: {}",
+            a.text
+        );
+    }
+}

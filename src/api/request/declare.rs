@@ -153,10 +153,10 @@ pub fn required<T: Field>(
 ) -> Option<T> {
     match map.get(key).filter(|v| !v.is_null()) {
         Some(value) => nested(r, &pointer(at, key), spec, |r, here| {
-            T::read(r, value, here, spec, ctx)
+            read_at(r, value, here, spec, ctx)
         }),
         None => match spec.default {
-            Some(default) => T::read(r, &default(), &pointer(at, key), spec, ctx),
+            Some(default) => read_at(r, &default(), &pointer(at, key), spec, ctx),
             None => {
                 let what = spec.required.map_or_else(|| T::what(spec), str::to_string);
                 r.error(pointer(at, key), format!("required: {what}"));
@@ -177,11 +177,31 @@ pub fn optional<T: Field>(
 ) -> Option<Option<T>> {
     match map.get(key).filter(|v| !v.is_null()) {
         Some(value) => nested(r, &pointer(at, key), spec, |r, here| {
-            T::read(r, value, here, spec, ctx)
+            read_at(r, value, here, spec, ctx)
         })
         .map(Some),
         None => Some(None),
     }
+}
+
+/// `T::read`, held to its contract: a value it refuses has its error recorded (a reader that
+/// forgot to say why is answered with what was expected, not with a 500).
+fn read_at<T: Field>(
+    r: &mut Reader,
+    value: &Value,
+    here: &str,
+    spec: &Spec,
+    ctx: &Ctx,
+) -> Option<T> {
+    let before = r.error_count();
+    let read = T::read(r, value, here, spec, ctx);
+    if read.is_none() && r.error_count() == before {
+        r.error(
+            here,
+            format!("expected {}, got {}", T::what(spec), show(value)),
+        );
+    }
+    read
 }
 
 /// Reads a field at `here` one level deeper, refused past its declared `max_depth`.

@@ -391,7 +391,6 @@ impl Reader {
         dimension: Dimension,
     ) -> Option<Quantity> {
         let parsed = match value {
-            Value::Null => return None,
             Value::Number(n) => match n.as_f64() {
                 Some(x) => Quantity::from_number(x, dimension),
                 None => {
@@ -461,14 +460,13 @@ impl Reader {
         min: u64,
         max: u64,
     ) -> Option<u64> {
-        let value = map.get(key)?;
+        let value = map.get(key).filter(|v| !v.is_null())?;
         self.count_value(value, &pointer(at, key), min, max)
     }
 
     /// A given value read as a whole number in `[min, max]` (see [`Reader::count`]).
     pub fn count_value(&mut self, value: &Value, here: &str, min: u64, max: u64) -> Option<u64> {
         let n = match value {
-            Value::Null => return None,
             Value::Number(n) => n.as_u64().or_else(|| {
                 n.as_f64()
                     .filter(|f| f.fract() == 0.0 && *f >= 0.0 && *f <= 9e15)
