@@ -4,8 +4,10 @@
 //! Requests are read from a `serde_json::Value` rather than deserialized straight into
 //! structs, so that one request can report *all* its invalid fields (each with a JSON Pointer),
 //! name unknown fields with a suggestion, and read every quantity against the dimension of its
-//! field. The structs that document the requests in the spec are the single source of the
-//! known field names ([`schema_fields`]), so the docs and the unknown-field check cannot drift.
+//! field. The requests' types are declared once with `#[request]` (see
+//! [`crate::api::request::declare`]), which reads their fields through this reader; the few
+//! objects still read by hand (the system, a batch) take their known field names from their
+//! documented structs ([`schema_fields`]), so the docs and the unknown-field check cannot drift.
 
 use crate::api::response::error::{ApiError, FieldError};
 use crate::units::{Dimension, Quantity, closest, num};
