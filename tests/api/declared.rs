@@ -101,25 +101,40 @@ async fn every_declared_bound_in_the_spec_is_enforced_at_its_field() {
     );
 }
 
-/// A field left out means its declared default, exactly as if it were given.
+/// The default a field's description states ("Default: `peak`."), read back from the spec.
+fn declared_default(property: &Value) -> Value {
+    // utoipa puts the description of a `$ref` beside `null` inside the `oneOf`.
+    let description = std::iter::once(property)
+        .chain(property["oneOf"].as_array().into_iter().flatten())
+        .chain(property["allOf"].as_array().into_iter().flatten())
+        .find_map(|s| s["description"].as_str())
+        .unwrap_or("");
+    let text = description
+        .split("Default: `")
+        .nth(1)
+        .and_then(|rest| rest.split('`').next())
+        .unwrap_or_else(|| panic!("no default stated in {description:?}"));
+    serde_json::from_str(text).unwrap_or_else(|_| Value::from(text))
+}
+
+/// A field left out means the default its description states, exactly as if it were given.
 #[tokio::test]
 async fn an_omitted_field_means_its_declared_default() {
     let app = spawn_app().await;
     let spec = app.get("/openapi.json").await.body;
-    let measure = &spec["components"]["schemas"]["AmplitudeConversionRequest"]["properties"]["measure"]
-        ["default"];
+    let schemas = &spec["components"]["schemas"];
+    let measure = declared_default(&schemas["AmplitudeConversionRequest"]["properties"]["measure"]);
+    assert_eq!(measure, "peak");
     let base = json!({"frequency": "50 Hz", "velocity": "4.5 mm/s"});
     let mut given = base.clone();
-    given["measure"] = measure.clone();
+    given["measure"] = measure;
     let (a, b) = (
         app.post("/v1/amplitude-conversions", base).await,
         app.post("/v1/amplitude-conversions", given).await,
     );
     assert_eq!(a.status, 200, "{}", a.text);
     assert_eq!(a.body, b.body);
-    let points = spec["components"]["schemas"]["SweepInput"]["properties"]["points"]["default"]
-        .as_u64()
-        .unwrap();
+    let points = declared_default(&schemas["SweepInput"]["properties"]["points"]);
     let swept = app
         .post(
             "/v1/forced-response",
@@ -133,7 +148,7 @@ async fn an_omitted_field_means_its_declared_default() {
             .as_array()
             .unwrap()
             .len() as u64,
-        points
+        points.as_u64().unwrap()
     );
 }
 

@@ -6,9 +6,9 @@
 //! - the reader: `impl Declared` (every field read, every error recorded with its JSON Pointer,
 //!   "exactly one of" groups checked, then the type's own `validate` on the typed values), and
 //!   `impl Field` so that the type nests in another request;
-//! - the schema: the `#[schema(...)]` attributes utoipa's derive reads (bounds, defaults, a
-//!   quantity's number-or-string schema with its bounds), so that the spec states what the
-//!   reader enforces;
+//! - the schema: the `#[schema(...)]` attributes utoipa's derive reads (bounds, a quantity's
+//!   number-or-string schema with its bounds), and the bounds and default as a sentence of the
+//!   field's description, so that the spec states what the reader enforces;
 //! - the field names as constants (`Type::KEYS.name`), for the messages of `validate`.
 //!
 //! A field's declaration (all optional):
@@ -465,11 +465,12 @@ fn expand(item: &mut ItemStruct, options: &Options) -> syn::Result<Tokens> {
                 };
                 schema.push(quote!(#k = #v));
             }
-            if let Some(v) = &decl.default {
-                schema.push(quote!(default = #v));
-                if !optional {
-                    schema.push(quote!(required = false));
-                }
+            // The default is said in the description ("Default: `200`."), not as the schema's
+            // `default` keyword: openapi-typescript 7 makes a property with a `default` a
+            // required one in the types it generates (openapi-ts/openapi-typescript#2489),
+            // so a client would have to send what it may leave out.
+            if decl.default.is_some() && !optional {
+                schema.push(quote!(required = false));
             }
             if let Some(v) = &decl.min_items {
                 schema.push(quote!(min_items = #v));

@@ -5,7 +5,8 @@
 //! dimension (and the unit a bare number means), bounds, default, "exactly one of" group,
 //! list length. The attribute turns that into a [`Spec`] per field, reads each field through
 //! its type's [`Field`] impl against that spec, and writes the same spec into the schema
-//! ([`quantity_schema`], or utoipa's own bounds and defaults). What no field can say alone
+//! ([`quantity_schema`], or utoipa's own bounds; a default in the description). What no field
+//! can say alone
 //! (a rule across fields) is the type's `validate(&mut self, r, at, ctx)`, which sees typed
 //! values and names fields by `Type::KEYS`.
 //!
@@ -13,7 +14,8 @@
 //! #[request] struct … { #[field(quantity = FORCE, above = 0)] amplitude: f64, … }
 //!     ├─ Declared::read_fields: every field read, all errors recorded, groups, validate
 //!     ├─ Field (so that it nests in another request)
-//!     └─ #[schema(...)]: the bounds and defaults the reader enforces, in the spec
+//!     └─ #[schema(...)]: the bounds the reader enforces, in the spec (and its default, in
+//!        the field's description)
 //! ```
 
 use crate::api::ctx::Ctx;
@@ -458,8 +460,8 @@ pub use named_field;
 
 /// The schema of a quantity field from its declaration: a number in the field's unit or a
 /// string `"<number> <unit>"`, its description (the doc comment, the example lifted out of
-/// its last line ``Example: `…`.``), the declared bounds within the range rule's, and the
-/// default.
+/// its last line ``Example: `…`.``), and the declared bounds within the range rule's (the
+/// default is in the description: see `crates/declare`, why not as `default`).
 pub fn quantity_schema(doc: &str, optional: bool, spec: &Spec) -> RefOr<Schema> {
     let (text, example) = match doc.rsplit_once("\nExample: `") {
         Some((text, rest)) => (
@@ -496,9 +498,6 @@ pub fn quantity_schema(doc: &str, optional: bool, spec: &Spec) -> RefOr<Schema> 
         Some(Bound { value, .. }) => b.maximum(Some(value.min(largest))),
         None => b.maximum(Some(largest)),
     };
-    if let Some(default) = spec.default {
-        b = b.default(Some(default()));
-    }
     if let Some(e) = example {
         b = b.examples([e]);
     }
