@@ -1,12 +1,10 @@
 //! The frequency sweep shared by the steady-state analyses, and reading a driving frequency.
 
 use crate::api::ctx::Ctx;
-use crate::api::request::declare::{Field, Named, Spec, named_field, request};
-use crate::api::request::input::{Reader, pointer, present};
+use crate::api::request::declare::{Named, named_field, request};
+use crate::api::request::input::{Reader, pointer};
 pub use crate::solver::grid::{Spacing, Sweep};
-use crate::units::Dimension;
 use crate::units::num;
-use serde_json::{Map, Value};
 use utoipa::ToSchema;
 
 /// The spec's enum of spacings, named as the spec names it (beside the solver's `Spacing`).
@@ -96,73 +94,3 @@ impl Named for Spacing {
     }
 }
 named_field!(Spacing);
-
-/// Reads `body.sweep` (optional).
-pub fn read_sweep(r: &mut Reader, body: &Map<String, Value>, ctx: &Ctx) -> Option<SweepInput> {
-    let value = body.get("sweep").filter(|v| !v.is_null())?;
-    SweepInput::read(r, value, "/sweep", &Spec::NONE, ctx)
-}
-
-/// A frequency field, in Hz, that must be there (`zero_ok`: ≥ 0 rather than > 0).
-pub fn required_frequency(
-    r: &mut Reader,
-    map: &Map<String, Value>,
-    at: &str,
-    key: &str,
-    zero_ok: bool,
-) -> Option<f64> {
-    let here = pointer(at, key);
-    let Some(q) = r.quantity(map, at, key, Dimension::FREQUENCY) else {
-        if !present(map, key) {
-            r.error(
-                here,
-                "required: a frequency (a number is in Hz; or \"3600 rpm\")",
-            );
-        }
-        return None;
-    };
-    let hz = q.hz();
-    let ok = if zero_ok { hz >= 0.0 } else { hz > 0.0 };
-    let rule = if zero_ok {
-        "must not be negative"
-    } else {
-        "must be greater than 0"
-    };
-    r.check(&here, ok, rule, hz).then_some(hz)
-}
-
-/// A positive quantity that must be there.
-pub fn required_positive(
-    r: &mut Reader,
-    map: &Map<String, Value>,
-    at: &str,
-    key: &str,
-    dimension: Dimension,
-    what: &str,
-) -> Option<f64> {
-    let here = pointer(at, key);
-    let Some(q) = r.quantity(map, at, key, dimension) else {
-        if !present(map, key) {
-            r.error(here, format!("required: {what}"));
-        }
-        return None;
-    };
-    let v = q.si();
-    r.check(&here, v > 0.0, "must be greater than 0", v)
-        .then_some(v)
-}
-
-/// A required object.
-pub fn required_child<'v>(
-    r: &mut Reader,
-    map: &'v Map<String, Value>,
-    key: &str,
-    known: &[&str],
-    what: &str,
-) -> Option<&'v Map<String, Value>> {
-    if !present(map, key) {
-        r.error(pointer("", key), format!("required: {what}"));
-        return None;
-    }
-    r.child(map, "", key, known)
-}

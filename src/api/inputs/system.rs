@@ -456,16 +456,6 @@ pub fn read_system_input(
     }
 }
 
-/// The dimensions of the coordinate and of the load of a system: (displacement, force, force
-/// rate) — (m, N, N/s), or (rad, N·m, N·m/s) for a torsional system.
-pub fn load_dimensions(sys: Option<&Sdof>) -> (Dimension, Dimension, Dimension) {
-    if sys.is_some_and(Sdof::is_torsional) {
-        (Dimension::ANGLE, Dimension::TORQUE, Dimension::TORQUE_RATE)
-    } else {
-        (Dimension::LENGTH, Dimension::FORCE, Dimension::FORCE_RATE)
-    }
-}
-
 /// ωn of a system whose steady state is asked for (k > 0, so it has one), or an error at
 /// `/system`.
 pub fn natural_frequency_of(r: &mut Reader, sys: &Sdof) -> Option<f64> {

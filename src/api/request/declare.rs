@@ -652,23 +652,6 @@ pub fn check_pairs(
     true
 }
 
-/// A table's two columns at `at` (`times` and `forces`, say): lists of quantities (numbers
-/// or strings with a unit) of the same length, 1 to `max_pairs`, the first not decreasing (a
-/// repeated value is a jump).
-pub fn read_columns(
-    r: &mut Reader,
-    map: &Map<String, Value>,
-    at: &str,
-    (x_name, x_dim): (&str, Dimension),
-    (name, dim): (&str, Dimension),
-    max_pairs: usize,
-) -> Option<(Vec<f64>, Vec<f64>)> {
-    let xs = read_column(r, map.get(x_name), &pointer(at, x_name), x_dim, max_pairs);
-    let values = read_column(r, map.get(name), &pointer(at, name), dim, max_pairs);
-    let (xs, values) = (xs?, values?);
-    check_pairs(r, at, (x_name, &xs), (name, &values)).then_some((xs, values))
-}
-
 /// Exactly one of `given` (each a key and whether it was given) at `at`: recorded as
 /// [`Reader::one_of`] would (none: at `at`; each extra one at its own pointer), for a group
 /// that depends on a value read (a torsional system's friction takes `torque`).
