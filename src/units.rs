@@ -141,6 +141,11 @@ impl Dimension {
         }
     }
 
+    /// Whether it holds a plane angle (a frequency, an angle, a rate in rad/s).
+    pub fn has_angle(self) -> bool {
+        self.angle != 0
+    }
+
     /// The article-free name: `"stiffness"`.
     pub fn name(self) -> &'static str {
         let (name, _) = self.describe();

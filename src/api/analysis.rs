@@ -48,6 +48,8 @@ pub trait Analysis: Send + Sync + 'static {
     /// How a `text/csv` body becomes the request (an analysis that takes a table); `None`:
     /// JSON only.
     const FROM_CSV: Option<crate::api::request::csv_input::FromCsv> = None;
+    /// The most rows such a CSV body may have (the limit of the columns it fills).
+    const CSV_ROWS: fn(&crate::api::config::Limits) -> usize = |l| l.max_table_pairs;
     /// The request as read: typed and valid, declared once with `#[request]` (its fields,
     /// their reading and their schema; see [`crate::api::request::declare`]).
     type Request: Declared + Send + 'static;

@@ -9,6 +9,10 @@ use tower_http::cors::CorsLayer;
 /// strings with units fit in it.
 pub const TABLE_MAX_BODY_BYTES: usize = 8 * 1024 * 1024;
 
+/// The body limit of an analysis that takes a measured record of up to `MAX_SERIES_POINTS`
+/// samples (a million samples of 20 characters, with their times as CSV: some 30 MB).
+pub const RECORD_MAX_BODY_BYTES: usize = 48 * 1024 * 1024;
+
 /// Default limit on a request body: 1 MiB.
 pub const DEFAULT_MAX_BODY_BYTES: usize = 1024 * 1024;
 /// Default limit on the time to answer one request.

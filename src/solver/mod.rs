@@ -32,6 +32,7 @@ pub mod precision;
 pub mod random;
 pub mod severity;
 pub mod shock;
+pub mod spectral;
 pub mod stability;
 pub mod transient;
 

@@ -29,5 +29,6 @@ mod reliability;
 mod service;
 mod shutdown;
 mod spectra;
+mod spectral_density;
 mod stability;
 mod transient;

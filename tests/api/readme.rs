@@ -345,7 +345,12 @@ fn every_route_with_a_larger_body_limit_is_named_in_help_and_readme() {
     let routes = vibration_api::api::large_body_routes();
     assert!(!routes.is_empty());
     for (name, bytes) in routes {
-        assert_eq!(bytes, 8 * 1024 * 1024, "{name}: the 8 MiB stated");
+        let stated = if name == "spectral-density" { 48 } else { 8 };
+        assert_eq!(
+            bytes,
+            stated * 1024 * 1024,
+            "{name}: the {stated} MiB stated"
+        );
         // --help wraps its lines: compare without the wrapping.
         let flat = help.split_whitespace().collect::<Vec<_>>().join(" ");
         assert!(flat.contains(name), "--help does not name {name}");

@@ -389,22 +389,7 @@ fn from_csv(
     mut fields: Map<String, Value>,
 ) -> Result<Value, ApiError> {
     // The header decides the fields; it is read first, for the cells' pointers.
-    let first = std::str::from_utf8(bytes)
-        .ok()
-        .and_then(|t| {
-            t.trim_start_matches('\u{feff}')
-                .lines()
-                .find(|l| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
-        })
-        .and_then(|l| l.split(',').next())
-        .map(|c| c.trim().trim_matches('"').to_lowercase())
-        .unwrap_or_default();
-    let name = first
-        .split(['[', '('])
-        .next()
-        .unwrap_or("")
-        .trim()
-        .to_string();
+    let name = csv_input::first_column(bytes).unwrap_or_default();
     let kind = csv_kind(&name).unwrap_or(RecordKind::FreeDecay);
     let names = kind.takes();
     let table: CsvTable = csv_input::parse(bytes, max_rows, |j| {
@@ -660,7 +645,7 @@ impl Analysis for Identify {
             x_label: if *frf { "frequency [Hz]" } else { "time [s]" },
             x_log: false,
             panels: vec![Panel {
-                y_label: if *frf { "amplitude" } else { "record" },
+                y_label: if *frf { "amplitude" } else { "record" }.into(),
                 y_log: false,
                 lines: vec![
                     Line {

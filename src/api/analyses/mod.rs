@@ -18,6 +18,7 @@ pub mod random_vibration;
 pub mod rotating_imbalance;
 pub mod severity;
 pub mod shock;
+pub mod spectral_density;
 pub mod stability;
 pub mod transient;
 
@@ -117,6 +118,7 @@ analyses![
     stability::RootLocus => root_locus,
     amplitude::AmplitudeConversions => amplitude_conversions,
     shock::ShockResponseSpectrum => shock_response_spectrum,
+    spectral_density::SpectralDensity => spectral_density,
     random_vibration::RandomVibration => random_vibration,
     severity::VibrationSeverity => vibration_severity,
     field_balancing::FieldBalancing => field_balancing,
@@ -140,7 +142,8 @@ fn registered<A: analysis::Analysis, S: Clone + Send + Sync + 'static>(
             req.extensions_mut()
                 .insert(crate::api::request::body::BodyLimit(limit));
             if let Some(from_csv) = A::FROM_CSV {
-                req.extensions_mut().insert(csv_input::CsvRoute(from_csv));
+                req.extensions_mut()
+                    .insert(csv_input::CsvRoute(from_csv, A::CSV_ROWS));
             }
             next.run(req)
         }))

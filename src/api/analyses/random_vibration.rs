@@ -482,7 +482,7 @@ impl Analysis for RandomVibration {
             x_label: "frequency [Hz]",
             x_log: true,
             panels: vec![Panel {
-                y_label: "acceleration PSD [(m/s²)²/Hz]",
+                y_label: "acceleration PSD [(m/s²)²/Hz]".into(),
                 y_log: true,
                 lines: vec![
                     Line {

@@ -506,7 +506,7 @@ impl Analysis for ShockResponseSpectrum {
             x_log: true,
             panels: vec![
                 Panel {
-                    y_label: "peak acceleration [m/s²]",
+                    y_label: "peak acceleration [m/s²]".into(),
                     y_log: true,
                     lines: vec![
                         Line {

@@ -467,7 +467,7 @@ impl Analysis for RootLocus {
             x_label: "real part [1/s]",
             x_log: false,
             panels: vec![Panel {
-                y_label: "imaginary part [rad/s]",
+                y_label: "imaginary part [rad/s]".into(),
                 y_log: false,
                 lines: vec![
                     Line {

@@ -94,6 +94,15 @@ impl<S: Send + Sync> FromRequest<S> for JsonBody {
         if declared.is_some_and(|n| n > limit as u64) {
             return Err(ApiError::payload_too_large(limit));
         }
+        // A large body is read only inside a heavy slot (kept for its parse and its
+        // computation): the memory bodies take is then bounded by the slots times the limit,
+        // not by the connections. A body of unknown length counts as large on a route whose
+        // limit is.
+        let large = declared.map_or(limit > LARGE_BODY_BYTES, |n| n >= LARGE_BODY_BYTES as u64);
+        let early = large && ctx.batch.is_none();
+        if early {
+            ctx.hold(ctx.acquire_heavy()?);
+        }
         let timeout = ctx.body_read_timeout;
         let read = Bytes::from_request(req, state);
         let bytes = match tokio::time::timeout(timeout, read).await {
@@ -106,18 +115,20 @@ impl<S: Send + Sync> FromRequest<S> for JsonBody {
                 }
             })?,
         };
-        if let Some(crate::api::request::csv_input::CsvRoute(from_csv)) = csv {
+        if let Some(crate::api::request::csv_input::CsvRoute(from_csv, rows)) = csv {
             // The other fields from the query, as a GET gives them.
             let (fields, _) =
                 crate::api::request::query::parse_query(&query).map_err(ApiError::validation)?;
             let Value::Object(fields) = fields else {
                 return Err(ApiError::internal());
             };
-            let max_rows = ctx.limits.max_table_pairs;
+            let max_rows = rows(&ctx.limits);
             let value = if bytes.len() < LARGE_BODY_BYTES {
                 from_csv(&bytes, max_rows, fields)?
             } else {
-                ctx.hold(ctx.acquire_heavy()?);
+                if !early {
+                    ctx.hold(ctx.acquire_heavy()?);
+                }
                 tokio::task::spawn_blocking(move || from_csv(&bytes, max_rows, fields))
                     .await
                     .map_err(|_| ApiError::internal())??
@@ -129,8 +140,9 @@ impl<S: Send + Sync> FromRequest<S> for JsonBody {
         }
         // A large body's parse tree takes about 20 times its size: parsed in a heavy slot, off
         // the async workers, and the slot is kept for the computation.
-        let mut ctx = ctx;
-        ctx.hold(ctx.acquire_heavy()?);
+        if !early {
+            ctx.hold(ctx.acquire_heavy()?);
+        }
         let parsed = tokio::task::spawn_blocking(move || parse_json(&bytes))
             .await
             .map_err(|_| ApiError::internal())?;

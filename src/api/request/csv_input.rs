@@ -38,7 +38,18 @@ pub type FromCsv = fn(&[u8], usize, Map<String, Value>) -> Result<Value, ApiErro
 
 /// The route's [`FromCsv`], as a request extension.
 #[derive(Debug, Clone, Copy)]
-pub struct CsvRoute(pub FromCsv);
+pub struct CsvRoute(pub FromCsv, pub fn(&crate::api::config::Limits) -> usize);
+
+/// The name of a CSV body's first column (lowercase, without its unit), read from its header
+/// row before the body is parsed: for a route whose columns depend on it.
+pub fn first_column(bytes: &[u8]) -> Option<String> {
+    let line = std::str::from_utf8(bytes)
+        .ok()?
+        .trim_start_matches('\u{feff}')
+        .lines()
+        .find(|l| !l.trim().is_empty() && !l.trim_start().starts_with('#'))?;
+    Some(column_name(line.split(',').next()?).0)
+}
 
 /// `name [unit]`, `name (unit)` or `name`: the name (lowercase, trimmed) and the unit.
 fn column_name(cell: &str) -> (String, Option<String>) {
@@ -83,21 +94,20 @@ pub fn parse(
             "the CSV body is empty: expected a header row, then rows of numbers",
         ));
     };
-    if !header.contains(',') {
-        let found = [(';', "semicolons"), ('\t', "tabs")]
+    // A header without a comma is a table of one column (a record's values alone), unless
+    // it is separated by something else.
+    if !header.contains(',')
+        && let Some((_, name)) = [(';', "semicolons"), ('\t', "tabs")]
             .into_iter()
-            .find(|(c, _)| header.contains(*c));
-        let why = match found {
-            Some((_, name)) => format!(
+            .find(|(c, _)| header.contains(*c))
+    {
+        return Err(ApiError::field(
+            "",
+            format!(
                 "line {header_line}: the columns are separated by {name}; send comma-separated \
                  values (with a decimal point)"
             ),
-            None => format!(
-                "line {header_line}: expected a header row of comma-separated column names, got \
-                 {header:?}"
-            ),
-        };
-        return Err(ApiError::field("", why));
+        ));
     }
     // Counted before anything is kept for them: a header of a million commas is no table.
     let count = header.split(',').count();

@@ -548,6 +548,20 @@ fn read_column(
         );
         return None;
     }
+    // The common case, a column of plain numbers, without a pointer made per item (a
+    // million-sample record); anything else is read item by item, its errors at their index.
+    let plain: Option<Vec<f64>> = items
+        .iter()
+        .map(|item| {
+            let x = item.as_f64()?;
+            Quantity::from_number(x, dim)
+                .ok()
+                .map(|q| value_of(&q, dim))
+        })
+        .collect();
+    if plain.is_some() {
+        return plain;
+    }
     each(r, &items, here, |r, item, at| {
         let q = match item {
             Value::Number(n) => n
@@ -578,6 +592,138 @@ fn read_column(
             }
         }
     })
+}
+
+/// Samples of a record whose unit is given once beside them (`record.values` with `unit`):
+/// 1 to the declared limit of plain numbers (JSON numbers; in a query, `1,2,3`), each within
+/// the computable range. A string with a unit is refused: the unit is the record's.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Samples(pub Vec<f64>);
+
+impl Field for Samples {
+    fn read(r: &mut Reader, value: &Value, here: &str, spec: &Spec, ctx: &Ctx) -> Option<Samples> {
+        let most = match spec.limit {
+            Some(l) => l(&ctx.limits) as usize,
+            None => spec.max_items.unwrap_or(usize::MAX),
+        };
+        let Some(items) = items_of(r, value) else {
+            r.error(
+                here,
+                format!("expected an array of numbers, got {}", kind(value)),
+            );
+            return None;
+        };
+        if items.is_empty() || items.len() > most {
+            r.error(
+                here,
+                format!("must have 1 to {most} values, got {}", items.len()),
+            );
+            return None;
+        }
+        let number = |item: &Value| {
+            let x = item
+                .as_f64()
+                .or_else(|| item.as_str().and_then(|t| t.trim().parse().ok()))?;
+            crate::units::computable(x).ok()
+        };
+        let plain: Option<Vec<f64>> = items.iter().map(number).collect();
+        if plain.is_some() {
+            return plain.map(Samples);
+        }
+        each(r, &items, here, |r, item, at| {
+            let x = number(item);
+            if x.is_none() {
+                let why = match item.as_f64() {
+                    Some(x) => format!(": {}", crate::units::computable(x).err()?),
+                    None if item.is_string() => {
+                        ": a sample is a plain number, in the record's unit (given once, \
+                         beside the values)"
+                            .to_string()
+                    }
+                    None => String::new(),
+                };
+                r.error(at, format!("expected a number, got {}{why}", show(item)));
+            }
+            x
+        })
+        .map(Samples)
+    }
+
+    fn what(_: &Spec) -> String {
+        "an array of numbers".to_string()
+    }
+}
+
+/// A unit alone, of any dimension (`"g"`, `"mm/s"`, `"MPa"`, `"N"`; `g` alone is standard
+/// gravity): what the plain numbers beside it are in. Its factor to SI and its dimension are
+/// read as the value of `"1 <unit>"` would be; at most 32 characters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Unit {
+    /// As given (trimmed), for labels.
+    pub text: String,
+    /// One of it in SI coherent units.
+    pub si: f64,
+    /// Its dimension.
+    pub dimension: Dimension,
+}
+
+impl Default for Unit {
+    fn default() -> Unit {
+        Unit {
+            text: String::new(),
+            si: 1.0,
+            dimension: Dimension::DIMENSIONLESS,
+        }
+    }
+}
+
+impl Field for Unit {
+    fn read(r: &mut Reader, value: &Value, here: &str, _: &Spec, _: &Ctx) -> Option<Unit> {
+        const LONGEST: usize = 32;
+        let Value::String(text) = value else {
+            r.error(
+                here,
+                format!(
+                    "expected a unit such as \"g\" or \"mm/s\", got {}",
+                    show(value)
+                ),
+            );
+            return None;
+        };
+        let text = text.trim();
+        if text.is_empty() || text.chars().count() > LONGEST {
+            r.error(
+                here,
+                format!(
+                    "expected a unit of 1 to {LONGEST} characters, got {}",
+                    show(value)
+                ),
+            );
+            return None;
+        }
+        if text.starts_with(|c: char| c.is_ascii_digit() || c == '.' || c == '-' || c == '+') {
+            r.error(
+                here,
+                format!("expected a unit alone (\"g\", \"mm/s\"), without a number, got {text:?}"),
+            );
+            return None;
+        }
+        match Quantity::parse_any(&format!("1 {text}")) {
+            Ok(q) => Some(Unit {
+                text: text.to_string(),
+                si: q.si(),
+                dimension: q.dimension(),
+            }),
+            Err(e) => {
+                r.error(here, format!("expected a unit, got {text:?}: {e}"));
+                None
+            }
+        }
+    }
+
+    fn what(_: &Spec) -> String {
+        "a unit (\"g\", \"mm/s\", \"MPa\")".to_string()
+    }
 }
 
 /// A list's items: a JSON array, or in a query also `1,2 ms,3`; `None` for anything else.

@@ -48,8 +48,8 @@ pub struct Figure<'a> {
 
 /// One chart of a figure.
 pub struct Panel<'a> {
-    /// The y axis label, with its unit.
-    pub y_label: &'static str,
+    /// The y axis label, with its unit (the request's, where it gave one).
+    pub y_label: std::borrow::Cow<'static, str>,
     /// A logarithmic y axis (amplitudes over a log sweep); non-positive values are not drawn.
     pub y_log: bool,
     /// The lines.
@@ -64,7 +64,7 @@ impl<'a> Panel<'a> {
     /// A panel with one line.
     pub fn single(y_label: &'static str, y_log: bool, line: Line<'a>) -> Panel<'a> {
         Panel {
-            y_label,
+            y_label: y_label.into(),
             y_log,
             lines: vec![line],
             verticals: Vec::new(),
@@ -142,7 +142,7 @@ impl<'a> Curves<'a> {
             x_log: log,
             panels: vec![
                 Panel {
-                    y_label,
+                    y_label: y_label.into(),
                     y_log: log,
                     lines: vec![Line {
                         name,
@@ -153,7 +153,7 @@ impl<'a> Curves<'a> {
                     horizontals: self.limit.into_iter().collect(),
                 },
                 Panel {
-                    y_label: "phase lag [deg]",
+                    y_label: "phase lag [deg]".into(),
                     y_log: false,
                     lines: vec![Line {
                         name: "phase lag",
@@ -318,7 +318,7 @@ where
     chart
         .configure_mesh()
         .x_desc(figure.x_label)
-        .y_desc(panel.y_label)
+        .y_desc(panel.y_label.as_ref())
         .x_label_formatter(&|v| tick_label(snap(*v, x_span)))
         .y_label_formatter(&|v| tick_label(snap(*v, y_span)))
         .light_line_style(RGBColor(235, 235, 235))
@@ -548,7 +548,7 @@ mod tests {
             x_label: "frequency [Hz]",
             x_log,
             panels: vec![Panel {
-                y_label: "amplitude [m]",
+                y_label: "amplitude [m]".into(),
                 y_log: x_log,
                 lines: vec![Line {
                     name: "amplitude",
