@@ -241,5 +241,29 @@ fn spectra(c: &mut Criterion) {
     });
 }
 
-criterion_group!(solver, benches, plots, spectra);
+/// Welch's PSD of a 1,000,000-sample record with the defaults (Hann, 131,072-point segments,
+/// half overlap: 14 FFTs), beside the baseline of one pass over the record (its rms): the
+/// FFTs' cost as a multiple of touching each sample once.
+fn spectral_density(c: &mut Criterion) {
+    use vibration_api::solver::spectral::{self, Detrend, Options, Window};
+    let n = 1_000_000;
+    let x: Vec<f64> = (0..n)
+        .map(|j| (j as f64 * 0.0123).sin() + 0.3 * (j as f64 * 0.377).cos())
+        .collect();
+    let segment = spectral::default_segment(n);
+    let options = Options {
+        segment,
+        overlap: segment / 2,
+        window: Window::Hann,
+        detrend: Detrend::Constant,
+    };
+    c.bench_function("welch_1000000_samples_default_options", |b| {
+        b.iter(|| black_box(spectral::welch(black_box(&x), 20_000.0, &options)))
+    });
+    c.bench_function("baseline_rms_1000000_samples", |b| {
+        b.iter(|| black_box(spectral::detrended_rms(black_box(&x), Detrend::Constant)))
+    });
+}
+
+criterion_group!(solver, benches, plots, spectra, spectral_density);
 criterion_main!(solver);
