@@ -370,6 +370,48 @@ pub fn band_levels(density: &[f64], resolution_hz: f64, fs: f64, kind: Bands) ->
     out
 }
 
+/// `x`, evenly sampled, upsampled `factor` times by its FFT with zero padding: the
+/// band-limited signal through the samples (the record taken as one period of it, as an FFT
+/// takes it), at the `(n − 1)·factor + 1` instants from the first sample to the last.
+///
+/// ```text
+/// X = rfft(x)  (n bins)      Y_k = X_k for k < n/2, Y_(n/2) = X_(n/2)/2 for even n (the
+/// Nyquist bin split between ±fs/2), 0 above     y = irfft_(n·factor)(Y) · factor
+/// ```
+///
+/// scipy's `signal.resample(x, n·factor)` up to the truncation; pyyeti's `srs(...,
+/// rolloff="fft")` upsamples alike. `None` when stopped (see [`cancel`]).
+pub fn upsample(x: &[f64], factor: usize) -> Option<Vec<f64>> {
+    let n = x.len();
+    if factor <= 1 || n < 2 {
+        return Some(x.to_vec());
+    }
+    let m = n.checked_mul(factor)?;
+    if cancel::charge(m as u64) {
+        return None;
+    }
+    let mut planner = RealFftPlanner::<f64>::new();
+    let forward = planner.plan_fft_forward(n);
+    let inverse = planner.plan_fft_inverse(m);
+    let mut input = x.to_vec();
+    let mut spectrum = forward.make_output_vec();
+    forward.process(&mut input, &mut spectrum).ok()?;
+    let mut padded = inverse.make_input_vec();
+    for (k, c) in spectrum.iter().enumerate() {
+        padded[k] = *c;
+    }
+    if n.is_multiple_of(2) {
+        padded[n / 2] = spectrum[n / 2] * 0.5;
+    }
+    let mut y = inverse.make_output_vec();
+    inverse.process(&mut padded, &mut y).ok()?;
+    // realfft's inverse is unnormalised (a factor m); the samples are x's at every factor-th.
+    let scale = 1.0 / n as f64;
+    y.truncate((n - 1) * factor + 1);
+    y.iter_mut().for_each(|v| *v *= scale);
+    Some(y)
+}
+
 /// The sample rate of evenly spaced `times`: (n − 1)/(t_last − t₀), or the first index whose
 /// time is off the even grid t₀ + i·Δt by more than `tolerance`·Δt, with its offset in steps.
 pub fn sample_rate_of(times: &[f64], tolerance: f64) -> Result<f64, (usize, f64)> {
@@ -574,6 +616,31 @@ mod tests {
         assert!((bands.last().expect("bands").center_hz - 3_162.277_660_168_379_5).abs() < 1e-9);
         let octaves = band_levels(&density, df, fs, Bands::Octave);
         assert!(octaves.iter().any(|b| (b.center_hz - 1000.0).abs() < 1e-9));
+    }
+
+    #[test]
+    fn upsampling_keeps_the_samples_and_draws_the_band_limited_signal_between() {
+        // A sum of tones below fs/2, periodic over the record: exact between the samples.
+        for n in [64, 63] {
+            let f = |t: f64| (TAU * 3.0 * t).sin() + 0.5 * (TAU * 11.0 * t + 0.3).cos();
+            let x: Vec<f64> = (0..n).map(|j| f(j as f64 / n as f64)).collect();
+            let y = upsample(&x, 7).expect("upsampled");
+            assert_eq!(y.len(), (n - 1) * 7 + 1);
+            for (i, v) in y.iter().enumerate() {
+                let want = f(i as f64 / (7 * n) as f64);
+                assert!((v - want).abs() < 1e-12, "n={n} i={i}: {v} vs {want}");
+            }
+        }
+        // A tone at the Nyquist frequency of an even record: cos(πj) is cos(π·fs·t) between.
+        let x: Vec<f64> = (0..8)
+            .map(|j| if j % 2 == 0 { 1.0 } else { -1.0 })
+            .collect();
+        let y = upsample(&x, 4).expect("upsampled");
+        for (i, v) in y.iter().enumerate() {
+            let want = (std::f64::consts::PI * i as f64 / 4.0).cos();
+            assert!((v - want).abs() < 1e-12, "{i}: {v} vs {want}");
+        }
+        assert_eq!(upsample(&[1.0, 2.0], 1), Some(vec![1.0, 2.0]));
     }
 
     #[test]

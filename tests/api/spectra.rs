@@ -179,7 +179,7 @@ async fn a_half_sine_spectrum_has_its_known_shape_as_json_csv_svg_and_get() {
         lines[0],
         "frequency_hz,maximax_m_s2,positive_primary_m_s2,negative_primary_m_s2,\
          positive_residual_m_s2,negative_residual_m_s2,pseudo_velocity_m_s,\
-         max_relative_displacement_m"
+         max_relative_displacement_m,pseudo_acceleration_m_s2"
     );
     assert_eq!(lines.len(), 121);
     let row: Vec<f64> = lines[120].split(',').map(|c| c.parse().unwrap()).collect();
@@ -271,7 +271,7 @@ async fn bad_shocks_are_refused_field_by_field() {
         ),
         (
             json!({"excitation": {"type": "half_sine", "peak": 1, "duration": 0.01},
-                   "frequencies": {"from": 0.01, "to": 100}}),
+                   "damping_ratio": 2, "frequencies": {"from": 0.01, "to": 100}}),
             "/frequencies/from",
             "impulse",
         ),
@@ -676,4 +676,227 @@ async fn a_spectrum_stops_when_its_client_leaves() {
         );
         tokio::time::sleep(std::time::Duration::from_millis(100)).await;
     }
+}
+
+/// The band-limited signal through `x` (one period of n samples at `fs`) at time `t`, by its
+/// DFT written out (the Nyquist bin of an even n split between ±fs/2): the trigonometric
+/// interpolant, independent of the service's FFT.
+fn band_limited_at(spectrum: &[(f64, f64)], n: usize, fs: f64, t: f64) -> f64 {
+    let mut sum = spectrum[0].0;
+    for (k, &(re, im)) in spectrum.iter().enumerate().skip(1) {
+        let weight = if 2 * k == n { 1.0 } else { 2.0 };
+        let a = TAU * k as f64 * fs * t / n as f64;
+        sum += weight * (re * a.cos() - im * a.sin());
+    }
+    sum / n as f64
+}
+
+/// A 20 kHz burst (tones at 0.5, 2.3 and 5.1 kHz under a Hann envelope, 20 ms), its SRS to
+/// 8 kHz (2.5 samples per cycle at the top): read as band-limited data it equals the SRS of
+/// the band-limited signal itself (sampled 100 times finer, by the DFT written out, then read
+/// as straight lines) to 1e-3; read as straight lines it reads low near the top, and the
+/// answer says so.
+#[tokio::test]
+async fn a_band_limited_burst_is_read_as_the_signal_through_its_samples() {
+    let app = spawn_app().await;
+    let (fs, n) = (20_000.0, 400);
+    let x: Vec<f64> = (0..n)
+        .map(|j| {
+            let t = j as f64 / fs;
+            let envelope = 0.5 - 0.5 * (TAU * j as f64 / n as f64).cos();
+            envelope
+                * (30.0 * (TAU * 500.0 * t).sin()
+                    + 20.0 * (TAU * 2300.0 * t).sin()
+                    + 15.0 * (TAU * 5100.0 * t + 0.4).sin())
+        })
+        .collect();
+    let times: Vec<f64> = (0..n).map(|j| j as f64 / fs).collect();
+    let spectrum: Vec<(f64, f64)> = (0..=n / 2)
+        .map(|k| {
+            x.iter().enumerate().fold((0.0, 0.0), |(re, im), (j, v)| {
+                let a = TAU * ((j * k) % n) as f64 / n as f64;
+                (re + v * a.cos(), im - v * a.sin())
+            })
+        })
+        .collect();
+    let fine = 100 * (n - 1) + 1;
+    let fine_times: Vec<f64> = (0..fine).map(|i| i as f64 / (100.0 * fs)).collect();
+    let fine_x: Vec<f64> = fine_times
+        .iter()
+        .map(|&t| band_limited_at(&spectrum, n, fs, t))
+        .collect();
+    let frequencies = json!({"from": 100, "to": 8000, "points_per_octave": 6});
+    let ask = |times: &[f64], x: &[f64], reconstruction: &str| {
+        json!({"excitation": {"type": "table", "times": times, "accelerations": x},
+               "frequencies": frequencies, "q_factor": 10, "reconstruction": reconstruction})
+    };
+    let reference = app
+        .post(
+            "/v1/shock-response-spectrum",
+            ask(&fine_times, &fine_x, "linear"),
+        )
+        .await;
+    let band = app
+        .post(
+            "/v1/shock-response-spectrum",
+            ask(&times, &x, "band_limited"),
+        )
+        .await;
+    let linear = app
+        .post("/v1/shock-response-spectrum", ask(&times, &x, "linear"))
+        .await;
+    for a in [&reference, &band, &linear] {
+        assert_eq!(a.status, 200, "{}", a.text);
+    }
+    assert_eq!(band.body["reconstruction"], "band_limited");
+    assert!(
+        band.body["warnings"][0]
+            .as_str()
+            .unwrap()
+            .contains("upsampled 23 times"),
+        "{}",
+        band.body["warnings"]
+    );
+    let (mut worst_linear, mut worst_band): (f64, f64) = (0.0, 0.0);
+    for key in [
+        "maximax",
+        "positive_primary",
+        "negative_residual",
+        "pseudo_acceleration",
+    ] {
+        let (want, got, lin) = (
+            spectrum_of(&reference, key),
+            spectrum_of(&band, key),
+            spectrum_of(&linear, key),
+        );
+        for i in 0..want.len() {
+            let err = (got[i] - want[i]).abs() / want[i];
+            assert!(
+                err < 1e-3,
+                "{key} at {} Hz: {} vs {} ({err:.2e})",
+                spectrum_of(&band, "frequency_hz")[i],
+                got[i],
+                want[i]
+            );
+            worst_band = worst_band.max(err);
+            worst_linear = worst_linear.max((lin[i] - want[i]).abs() / want[i]);
+        }
+    }
+    eprintln!(
+        "band-limited: {worst_band:.2e} off the reference at most; straight lines {worst_linear:.3}"
+    );
+    assert!(
+        worst_linear > 0.03,
+        "straight lines read {worst_linear:.3} off at most"
+    );
+    let warning = linear.body["warnings"][0].as_str().unwrap();
+    assert!(warning.contains("2.784 samples per cycle"), "{warning}");
+    assert!(warning.contains("band_limited"), "{warning}");
+    // The pseudo acceleration is ωn²·max|z|.
+    let f = spectrum_of(&band, "frequency_hz");
+    let z = spectrum_of(&band, "max_relative_displacement");
+    let pa = spectrum_of(&band, "pseudo_acceleration");
+    for i in 0..f.len() {
+        let w = TAU * f[i];
+        assert!((pa[i] - w * w * z[i]).abs() <= 1e-15 * pa[i]);
+    }
+}
+
+fn spectrum_of(a: &Answer, key: &str) -> Vec<f64> {
+    numbers(&a.body["spectrum"][key])
+}
+
+#[tokio::test]
+async fn band_limited_needs_an_evenly_sampled_table() {
+    let app = spawn_app().await;
+    let path = "/v1/shock-response-spectrum";
+    crate::helpers::assert_each_refused(
+        &app,
+        path,
+        vec![
+            (
+                json!({"excitation": {"type": "half_sine", "peak": 100, "duration": 0.01},
+                       "reconstruction": "band_limited"}),
+                "/reconstruction",
+                "a half_sine pulse is solved exactly",
+            ),
+            (
+                json!({"excitation": {"type": "table", "times": [0, 0.001, 0.0025, 0.003],
+                                      "accelerations": [0, 10, 5, 0]},
+                       "reconstruction": "band_limited"}),
+                "/excitation/times/2",
+                "evenly sampled",
+            ),
+            (
+                json!({"excitation": {"type": "table", "times": [0, 0.001, 0.002],
+                                      "accelerations": [0, 10, 0]},
+                       "reconstruction": "smooth"}),
+                "/reconstruction",
+                "band_limited",
+            ),
+        ],
+    )
+    .await;
+    // Linear, given or not, is the table as it always was, to the bit.
+    let table = json!({"type": "table", "times": [0, 0.001, 0.002], "accelerations": [0, 10, 0]});
+    let a = app.post(path, json!({"excitation": table})).await;
+    let b = app
+        .post(
+            path,
+            json!({"excitation": table, "reconstruction": "linear"}),
+        )
+        .await;
+    assert_eq!(a.body["spectrum"], b.body["spectrum"]);
+    assert_eq!(a.body["reconstruction"], "linear");
+}
+
+/// Far below 1/T the shock is an impulse: answered (not refused), the maximax ωn·|Δv| to
+/// first order in ωn·T, the pseudo velocity |Δv|; continuous with the closed form at 0.001/T.
+#[tokio::test]
+async fn far_below_one_over_the_duration_the_shock_is_answered_as_an_impulse() {
+    let app = spawn_app().await;
+    let a = app
+        .post(
+            "/v1/shock-response-spectrum",
+            json!({"excitation": {"type": "half_sine", "peak": "50 g", "duration": "11 ms"},
+                   "q_factor": 10,
+                   "frequencies": {"from": 1e-5, "to": 1, "points_per_octave": 3}}),
+        )
+        .await;
+    assert_eq!(a.status, 200, "{}", a.text);
+    let dv = a.body["input"]["velocity_change"].as_f64().unwrap();
+    let f = spectrum(&a, "frequency_hz");
+    let maximax = spectrum(&a, "maximax");
+    let pv = spectrum(&a, "pseudo_velocity");
+    for i in 0..f.len() {
+        let w = TAU * f[i];
+        let wt = w * 0.011;
+        // With ζ = 0.05 the residual's first peak is e^(−ζ·atan(√(1−ζ²)/ζ)/√(1−ζ²))·ωn·|Δv|
+        // for z and about ωn·|Δv| for the acceleration (within 2ζ).
+        assert!(
+            (maximax[i] - w * dv).abs() <= (0.11 + 2.0 * wt) * w * dv,
+            "{} Hz: {}",
+            f[i],
+            maximax[i]
+        );
+        assert!(
+            pv[i] <= dv * (1.0 + 2.0 * wt) && pv[i] >= 0.9 * dv,
+            "{} Hz: {}",
+            f[i],
+            pv[i]
+        );
+    }
+    // On both sides of 0.001/T = 0.0909 Hz the two methods join without a step.
+    let b = app
+        .post(
+            "/v1/shock-response-spectrum",
+            json!({"excitation": {"type": "half_sine", "peak": "50 g", "duration": "11 ms"},
+                   "q_factor": 10,
+                   "frequencies": {"from": 0.0909, "to": 0.091, "points": 2, "spacing": "linear"}}),
+        )
+        .await;
+    assert_eq!(b.status, 200, "{}", b.text);
+    let m = spectrum(&b, "maximax");
+    let rel = (m[1] / m[0]) / (0.091 / 0.0909);
+    assert!((rel - 1.0).abs() < 1e-6, "{m:?}");
 }

@@ -13,6 +13,7 @@ use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::api::response::plot::{Figure, Line, Panel, Values, short};
 use crate::api::spec::names::name_set;
 use crate::api::{ctx::Ctx, response::body::json_response_sized};
+use crate::solver::grid::Spacing;
 use crate::solver::shock::{self, Pulse, Shock};
 use axum::response::Response;
 use serde::Serialize;
@@ -37,6 +38,48 @@ name_set!(
     crate::api::spec::names::strings(TYPES)
 );
 
+/// How a table is read between its samples, as `reconstruction` names them.
+pub const RECONSTRUCTIONS: [&str; 2] = ["linear", "band_limited"];
+
+name_set!(
+    /// How a table is read between its samples.
+    ReconstructionName,
+    "`linear`: straight lines between the samples (the table as given); `band_limited`: an evenly sampled table taken as band-limited data, upsampled by FFT, then solved exactly.",
+    crate::api::spec::names::strings(RECONSTRUCTIONS)
+);
+
+/// How a table is read between its samples.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Reconstruction {
+    /// Straight lines between the samples.
+    Linear,
+    /// The band-limited signal through the samples (FFT upsampling).
+    BandLimited,
+}
+
+impl Named for Reconstruction {
+    const ALL: &'static [Reconstruction] = &[Reconstruction::Linear, Reconstruction::BandLimited];
+    fn name(self) -> &'static str {
+        RECONSTRUCTIONS[self as usize]
+    }
+}
+named_field!(Reconstruction);
+
+/// Below this many samples per cycle of the highest natural frequency, a table read as
+/// straight lines is warned about: against the band-limited signal through the same samples,
+/// its SRS reads 8–45 % low near the top at 2 samples per cycle (pyyeti's comparison), some
+/// 3 % at 10.
+pub const WARN_BELOW_POINTS_PER_CYCLE: f64 = 10.0;
+
+/// The points per cycle of the highest natural frequency a band-limited table is upsampled
+/// to (at least): straight lines between them then read the band-limited signal's SRS to
+/// within about (π/64)²/3 ≈ 8e-4 at the top, less below (the triangle's sinc² at 1/64 of the
+/// sample rate).
+pub const BAND_LIMITED_POINTS_PER_CYCLE: f64 = 64.0;
+
+/// How far a band-limited table's times may be off the even grid, in steps.
+pub const EVEN_TIMES: f64 = 1e-9;
+
 /// The Q of the spectrum when neither `damping_ratio` nor `q_factor` is given.
 pub const DEFAULT_Q: f64 = 10.0;
 
@@ -44,9 +87,10 @@ pub const DEFAULT_Q: f64 = 10.0;
 /// each, measured: 2.2e8 in 11.8 s).
 pub const MAX_EVALUATIONS: f64 = 1e8;
 
-/// The lowest natural frequency, as a fraction of 1/duration: below it the shock is an impulse
-/// to the oscillator, and its closed form would lose digits to cancellation (about
-/// 1e-16/(ωn·T)² of the answer).
+/// The lowest natural frequency the closed form answers, as a fraction of 1/duration: below it
+/// the shock is an impulse to the oscillator, the closed form would lose digits to
+/// cancellation (about 1e-16/(ωn·T)² of the answer), and the impulse expansion answers
+/// (`solver::shock::impulse_peaks`; for ζ ≤ 1).
 pub const LOWEST_FN_TIMES_DURATION: f64 = 1e-3;
 
 /// The base-acceleration shock.
@@ -206,7 +250,7 @@ impl ShockInput {
 }
 
 /// Request of `POST /v1/shock-response-spectrum`.
-#[request(validate, check(spectrum: excitation, frequencies, ?frequencies))]
+#[request(validate, check(spectrum: excitation, frequencies, reconstruction, ?frequencies))]
 #[derive(ToSchema)]
 #[schema(example = json!({
     "excitation": {"type": "half_sine", "peak": "50 g", "duration": "11 ms"},
@@ -229,9 +273,18 @@ pub struct ShockSpectrumRequest {
     #[field(default = json!({"from": 10, "to": 10000}))]
     #[schema(value_type = Option<SpectrumFrequencies>)]
     pub frequencies: SpectrumFrequencies,
-    /// ζ, from whichever was given, and the cost: found by `validate`.
+    /// How a table is read between its samples: `linear` (straight lines, the table as
+    /// given) or `band_limited` (an evenly sampled table taken as band-limited data: upsampled
+    /// by FFT, zero padding, to at least 64 points per cycle of the highest natural frequency,
+    /// then solved exactly piece by piece; the record is taken as one period, as an FFT takes
+    /// it, so it should start and end at rest).
+    #[field(default = "linear")]
+    #[schema(example = "linear", value_type = Option<ReconstructionName>)]
+    pub reconstruction: Reconstruction,
+    /// ζ, from whichever was given, the cost, and a band-limited table's upsampling factor:
+    /// found by `validate`.
     #[field(skip)]
-    pub found: (f64, u64),
+    pub found: (f64, u64, usize),
 }
 
 impl ShockSpectrumRequest {
@@ -241,6 +294,8 @@ impl ShockSpectrumRequest {
         shock: &Shock,
         frequencies: &SpectrumFrequencies,
         given: bool,
+        factor: usize,
+        zeta: f64,
     ) -> Result<f64, (String, String)> {
         let (k, f) = (Self::KEYS, SpectrumFrequencies::KEYS);
         let lowest = LOWEST_FN_TIMES_DURATION / shock.duration();
@@ -254,7 +309,7 @@ impl ShockSpectrumRequest {
                 ),
             ));
         }
-        if frequencies.from < lowest * (1.0 - 1e-12) {
+        if zeta > 1.0 && frequencies.from < lowest * (1.0 - 1e-12) {
             let here = if given {
                 path(&[k.frequencies, f.from])
             } else {
@@ -263,20 +318,22 @@ impl ShockSpectrumRequest {
             return Err((
                 here,
                 format!(
-                    "must be at least 0.001/duration = {} Hz for this {} s shock, got {} Hz: \
-                     far below 1/duration the shock is an impulse, whose spectrum is \
-                     ωn·|Δv| (here Δv = {} m/s)",
+                    "must be at least 0.001/duration = {} Hz for this {} s shock when ζ > 1 \
+                     (here {}), got {} Hz: far below 1/duration the shock is an impulse, whose \
+                     spectrum is answered by its expansion for ζ ≤ 1 only",
                     short(lowest),
                     short(shock.duration()),
+                    short(zeta),
                     short(frequencies.from),
-                    short(shock.velocity_change())
                 ),
             ));
         }
+        // An upsampled table has `factor` times the pieces.
+        let extra = 2.0 * shock.pieces() as f64 * (factor.max(1) - 1) as f64;
         let evaluations: f64 = frequencies
             .values
             .iter()
-            .map(|f| shock.cost_at(TAU * f))
+            .map(|f| shock.cost_at(TAU * f) + extra)
             .sum();
         if evaluations > MAX_EVALUATIONS {
             return Err((
@@ -287,11 +344,51 @@ impl ShockSpectrumRequest {
                      {MAX_EVALUATIONS:.0e} one request may take: fewer frequencies, a lower `to`, \
                      or fewer table points",
                     frequencies.values.len(),
-                    shock.pieces()
+                    shock.pieces() * factor.max(1)
                 ),
             ));
         }
         Ok(evaluations)
+    }
+
+    /// A band-limited reading's upsampling factor: 1 for straight lines; else the table must
+    /// be evenly sampled, and is upsampled to at least [`BAND_LIMITED_POINTS_PER_CYCLE`] points
+    /// a cycle of the highest natural frequency.
+    fn factor(
+        excitation: &ShockInput,
+        frequencies: &SpectrumFrequencies,
+        reconstruction: Reconstruction,
+    ) -> Result<usize, (String, String)> {
+        let (k, e) = (Self::KEYS, ShockInput::KEYS);
+        if reconstruction == Reconstruction::Linear {
+            return Ok(1);
+        }
+        let Some(Column(t)) = &excitation.times else {
+            return Err((
+                path(&[k.reconstruction]),
+                format!(
+                    "band_limited reads a table's samples; a {} pulse is solved exactly as it \
+                     is: leave reconstruction out (or \"linear\")",
+                    excitation.r#type.name()
+                ),
+            ));
+        };
+        if let Err((i, off)) = crate::solver::spectral::sample_rate_of(t, EVEN_TIMES) {
+            return Err((
+                pointer(&path(&[k.excitation, e.times]), &i.to_string()),
+                format!(
+                    "band_limited needs evenly sampled times (within {EVEN_TIMES:e} of a step, no \
+                     jumps): time {} s is {} steps off the even grid; resample the table, or \
+                     read it as straight lines (reconstruction \"linear\")",
+                    crate::units::num(t[i]),
+                    short(off)
+                ),
+            ));
+        }
+        let step = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
+        let top = frequencies.values.iter().cloned().fold(0.0, f64::max);
+        let per_cycle = 1.0 / (top * step);
+        Ok((BAND_LIMITED_POINTS_PER_CYCLE / per_cycle).ceil().max(1.0) as usize)
     }
 
     /// The spectrum can be had.
@@ -300,11 +397,21 @@ impl ShockSpectrumRequest {
         _: &str,
         excitation: &ShockInput,
         frequencies: &SpectrumFrequencies,
+        reconstruction: &Reconstruction,
         frequencies_given: &bool,
     ) {
-        if let Err((here, why)) =
-            Self::evaluations(&excitation.shock(), frequencies, *frequencies_given)
-        {
+        let factor = match Self::factor(excitation, frequencies, *reconstruction) {
+            Ok(f) => f,
+            Err((here, why)) => return r.error(here, why),
+        };
+        // ζ > 1 below 0.001/T is refused by `validate`, which knows ζ.
+        if let Err((here, why)) = Self::evaluations(
+            &excitation.shock(),
+            frequencies,
+            *frequencies_given,
+            factor,
+            0.0,
+        ) {
             let here = if excitation.times.is_some() && here.ends_with(ShockInput::KEYS.duration) {
                 path(&[Self::KEYS.excitation, ShockInput::KEYS.times])
             } else {
@@ -314,16 +421,56 @@ impl ShockSpectrumRequest {
         }
     }
 
-    /// ζ, and the cost.
-    fn validate(&mut self, _: &mut Reader, _: &str, _: &Ctx) {
+    /// ζ, the cost, and the upsampling factor (its samples within the service's limit).
+    fn validate(&mut self, r: &mut Reader, _: &str, ctx: &Ctx) {
         let zeta = match (self.damping_ratio, self.q_factor) {
             (Some(z), _) => z,
             (None, Some(q)) => 1.0 / (2.0 * q),
             (None, None) => 1.0 / (2.0 * DEFAULT_Q),
         };
-        let evaluations = Self::evaluations(&self.excitation.shock(), &self.frequencies, true)
-            .unwrap_or_default();
-        self.found = (zeta, evaluations as u64);
+        let factor =
+            Self::factor(&self.excitation, &self.frequencies, self.reconstruction).unwrap_or(1);
+        let n = self.excitation.times.as_ref().map_or(0, |t| t.0.len());
+        let points = (n.saturating_sub(1) as u64).saturating_mul(factor as u64) + 1;
+        if factor > 1 && points > ctx.limits.max_series_points {
+            return r.error(
+                path(&[Self::KEYS.reconstruction]),
+                format!(
+                    "band_limited would upsample the {n} samples {factor} times, to {points} \
+                     points, more than the {} one request may have (MAX_SERIES_POINTS): a lower \
+                     `to`, or a shorter table",
+                    ctx.limits.max_series_points
+                ),
+            );
+        }
+        let evaluations = match Self::evaluations(
+            &self.excitation.shock(),
+            &self.frequencies,
+            true,
+            factor,
+            zeta,
+        ) {
+            Ok(e) => e,
+            Err((here, why)) => return r.error(here, why),
+        };
+        self.found = (zeta, evaluations as u64, factor);
+    }
+
+    /// The shock as it is solved: the table upsampled when it is read as band-limited data
+    /// (`None` when stopped).
+    fn solved_shock(&self) -> Option<Shock> {
+        let factor = self.found.2;
+        match (&self.excitation.times, &self.excitation.accelerations) {
+            (Some(Column(t)), Some(Column(a))) if factor > 1 => {
+                let a = crate::solver::spectral::upsample(a, factor)?;
+                let (t0, span, m) = (t[0], t[t.len() - 1] - t[0], a.len());
+                let times: Vec<f64> = (0..m)
+                    .map(|i| crate::solver::grid::point(t0, t0 + span, i, m, Spacing::Linear))
+                    .collect();
+                Some(Shock::table(&times, &a))
+            }
+            _ => Some(self.excitation.shock()),
+        }
     }
 }
 
@@ -369,6 +516,9 @@ pub struct Spectrum {
     /// max|z| over all time, the displacement of the mass relative to the base, m.
     #[schema(example = json!([0.0054, 0.0027, 0.0013]))]
     pub max_relative_displacement: Vec<f64>,
+    /// Pseudo acceleration ωn²·max|z|, m/s².
+    #[schema(example = json!([21.3, 42.6, 84.0]))]
+    pub pseudo_acceleration: Vec<f64>,
 }
 
 /// Response of `POST /v1/shock-response-spectrum`.
@@ -384,6 +534,15 @@ pub struct ShockSpectrumResponse {
     pub input: ShockSummary,
     /// The spectrum.
     pub spectrum: Spectrum,
+    /// How the table was read between its samples (`linear` for a named pulse).
+    #[schema(example = "linear", value_type = ReconstructionName)]
+    pub reconstruction: &'static str,
+    /// What to know before using the spectrum: a table with fewer than 10 samples per cycle
+    /// of the highest natural frequency read as straight lines (it reads low there against
+    /// the band-limited signal), how a band-limited table was upsampled, a band-limited record
+    /// that does not start and end at rest. Empty when there is nothing to say.
+    #[schema(example = json!([]))]
+    pub warnings: Vec<String>,
     /// For the figure: what the shock is, in words.
     #[serde(skip)]
     #[schema(ignore)]
@@ -437,8 +596,11 @@ impl Analysis for ShockResponseSpectrum {
     type Answer = ShockSpectrumResponse;
 
     fn solve(request: ShockSpectrumRequest) -> Result<ShockSpectrumResponse, ApiError> {
-        let shock = &request.excitation.shock();
-        let zeta = request.found.0;
+        // Stopped while upsampling: the answer is discarded by the caller.
+        let solved = request.solved_shock().ok_or_else(ApiError::internal)?;
+        let given = request.excitation.shock();
+        let (shock, zeta, factor) = (&solved, request.found.0, request.found.2);
+        let warnings = warnings(&request, factor);
         let f = request.frequencies.values;
         let n = f.len();
         let mut s = Spectrum {
@@ -450,6 +612,7 @@ impl Analysis for ShockResponseSpectrum {
             negative_residual: Vec::with_capacity(n),
             pseudo_velocity: Vec::with_capacity(n),
             max_relative_displacement: Vec::with_capacity(n),
+            pseudo_acceleration: Vec::with_capacity(n),
         };
         let omegas: Vec<f64> = f.iter().map(|hz| TAU * hz).collect();
         let spectrum = shock::spectrum(shock, &omegas, zeta);
@@ -463,6 +626,8 @@ impl Analysis for ShockResponseSpectrum {
             s.pseudo_velocity.push(w * p.max_relative_displacement);
             s.max_relative_displacement
                 .push(p.max_relative_displacement);
+            s.pseudo_acceleration
+                .push(w * w * p.max_relative_displacement);
         }
         let ex = &request.excitation;
         let caption = match (ex.peak, ex.duration) {
@@ -480,12 +645,15 @@ impl Analysis for ShockResponseSpectrum {
         Ok(ShockSpectrumResponse {
             damping_ratio: zeta,
             q_factor: (zeta > 0.0).then(|| 1.0 / (2.0 * zeta)),
+            // The input as given: a band-limited table's peak and Δv are its samples'.
             input: ShockSummary {
-                peak_acceleration: shock.peak_acceleration(),
-                duration_s: shock.duration(),
-                velocity_change: shock.velocity_change(),
+                peak_acceleration: given.peak_acceleration(),
+                duration_s: given.duration(),
+                velocity_change: given.velocity_change(),
             },
             spectrum: s,
+            reconstruction: request.reconstruction.name(),
+            warnings,
             caption,
         })
     }
@@ -557,6 +725,7 @@ impl Analysis for ShockResponseSpectrum {
                 "negative_residual_m_s2",
                 "pseudo_velocity_m_s",
                 "max_relative_displacement_m",
+                "pseudo_acceleration_m_s2",
             ],
             columns: vec![
                 Cells::Numbers(s.frequency_hz),
@@ -567,7 +736,63 @@ impl Analysis for ShockResponseSpectrum {
                 Cells::Numbers(s.negative_residual),
                 Cells::Numbers(s.pseudo_velocity),
                 Cells::Numbers(s.max_relative_displacement),
+                Cells::Numbers(s.pseudo_acceleration),
             ],
         })
     }
+}
+
+/// What to know about how a table was read: too few samples per cycle as straight lines, the
+/// upsampling of a band-limited one, a band-limited record that does not end at rest.
+fn warnings(request: &ShockSpectrumRequest, factor: usize) -> Vec<String> {
+    let mut out = Vec::new();
+    let (Some(Column(t)), Some(Column(a))) =
+        (&request.excitation.times, &request.excitation.accelerations)
+    else {
+        return out;
+    };
+    let top = request
+        .frequencies
+        .values
+        .iter()
+        .cloned()
+        .fold(0.0, f64::max);
+    let step = t.windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max);
+    let per_cycle = 1.0 / (top * step);
+    match request.reconstruction {
+        Reconstruction::Linear if per_cycle < WARN_BELOW_POINTS_PER_CYCLE => out.push(format!(
+            "the table has {} samples per cycle of the highest natural frequency ({} Hz; its \
+             longest step is {} s): read as straight lines between samples it can read 8–45 % \
+             low there against the band-limited signal through them; an evenly sampled record \
+             can be read as band-limited data (reconstruction \"band_limited\"), or the \
+             spectrum stopped below {} Hz",
+            short(per_cycle),
+            short(top),
+            short(step),
+            short(1.0 / (WARN_BELOW_POINTS_PER_CYCLE * step))
+        )),
+        Reconstruction::BandLimited => {
+            out.push(format!(
+                "read as band-limited data: the {} samples ({} per cycle of {} Hz) upsampled \
+                 {factor} times by FFT to {} points, then solved exactly",
+                t.len(),
+                short(per_cycle),
+                short(top),
+                (t.len() - 1) * factor + 1
+            ));
+            let peak = a.iter().fold(0.0, |m: f64, v| m.max(v.abs()));
+            let ends = a[0].abs().max(a[a.len() - 1].abs());
+            if ends > 1e-3 * peak {
+                out.push(format!(
+                    "the record does not start and end at rest (|ÿ| = {} m/s² at an end, {} % \
+                     of its peak): an FFT takes it as one period, so the band-limited signal \
+                     rings near its ends; pad it with zeros",
+                    short(ends),
+                    short(100.0 * ends / peak)
+                ));
+            }
+        }
+        Reconstruction::Linear => {}
+    }
+    out
 }

@@ -120,7 +120,7 @@ impl SampledRecord {
                     let step = (t[n - 1] - t[0]) / (n - 1) as f64;
                     let detail = if step > 0.0 {
                         format!(
-                            "the times must be evenly spaced (within {EVEN_TIMES} of a step): \
+                            "the times must be evenly spaced (within {EVEN_TIMES:e} of a step): \
                              time {} s is {} steps of {} s off the even grid from {} s to {} \
                              s; resample the record, or give sample_rate",
                             num(t[i]),
