@@ -29,6 +29,8 @@ QUERIES = [
     "0.04%20g%5E2%2FHz,0.007%20g%5E2%2FHz&system.natural_frequency=200&system.q_factor=10",
     "transient-response?system.mass=10&system.stiffness=40000&system.damping_ratio=0.05"
     "&excitation.type=base_table&excitation.times=0,0.01,0.02&excitation.accelerations=0,50,0&samples.points=500",
+    "spectral-density?record.sample_rate=400&unit=g&record.values="
+    + ",".join(str(round(0.5 * __import__("math").sin(0.785 * j) + 0.01 * j, 4)) for j in range(256)),
 ]
 
 

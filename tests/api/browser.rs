@@ -354,6 +354,46 @@ fn drive(path: &str, base: &str) {
         "{plotted}"
     );
 
+    // A measured record's PSD: its example asks for third octaves finer than its resolution,
+    // and the answer's warning shows beside the results, with the log-log plot.
+    b.eval(
+        "(() => { const s = document.getElementById('analysis'); s.value = '/v1/spectral-density'; \
+         document.getElementById('status').textContent = ''; \
+         document.getElementById('plot').dataset.state = ''; \
+         s.dispatchEvent(new Event('change')); })()",
+    );
+    b.wait_for("document.getElementById('plot').dataset.state === 'loaded'");
+    assert_eq!(b.eval("document.getElementById('warnings').hidden"), false);
+    let warning = b.eval("document.querySelector('#warnings li').textContent");
+    assert!(
+        warning
+            .as_str()
+            .is_some_and(|w| w.contains("narrower than the resolution")),
+        "{warning}"
+    );
+    // An undersampled shock table: the SRS says so where the results are.
+    b.eval(
+        "(() => { const s = document.getElementById('analysis'); s.value = '/v1/shock-response-spectrum'; \
+         s.dispatchEvent(new Event('change')); })()",
+    );
+    b.wait_for("document.querySelector('[name=\"excitation.times\"]') !== null");
+    b.eval(
+        "(() => { const set = (n, v) => { document.querySelector(`[name=\"${n}\"]`).value = v; }; \
+         set('excitation.type', 'table'); set('excitation.peak', ''); set('excitation.duration', ''); \
+         set('excitation.times', '0,0.001,0.002,0.003'); set('excitation.accelerations', '0,100,-50,0'); \
+         document.getElementById('status').textContent = ''; \
+         document.getElementById('run').click(); })()",
+    );
+    b.wait_for("document.getElementById('status').textContent === '200 OK'");
+    b.wait_for("!document.getElementById('warnings').hidden");
+    let warning = b.eval("document.querySelector('#warnings li').textContent");
+    assert!(
+        warning
+            .as_str()
+            .is_some_and(|w| w.contains("samples per cycle")),
+        "{warning}"
+    );
+
     // Choose the free response, fill the form, submit.
     b.eval(
         "(() => { const s = document.getElementById('analysis'); s.value = '/v1/free-response'; \

@@ -341,6 +341,10 @@ pub struct SpectralDensityResponse {
     /// nothing to say.
     #[schema(example = json!([]))]
     pub warnings: Vec<String>,
+    /// For the figure: each band's mean density (rms²/width, the unit²/Hz) at its centre.
+    #[serde(skip)]
+    #[schema(ignore)]
+    pub band_density: Vec<f64>,
 }
 
 /// The power spectral density of a measured record (Welch).
@@ -546,6 +550,11 @@ impl Analysis for SpectralDensity {
                 density: psd.density.iter().map(|g| g * si * si).collect(),
                 density_in_unit: psd.density,
             },
+            band_density: bands.as_ref().map_or_else(Vec::new, |b| {
+                (0..b.center_hz.len())
+                    .map(|i| b.rms_in_unit[i].powi(2) / (b.upper_hz[i] - b.lower_hz[i]))
+                    .collect()
+            }),
             bands,
             warnings,
         })
@@ -565,6 +574,18 @@ impl Analysis for SpectralDensity {
             &answer.psd.frequency_hz[1..],
             &answer.psd.density_in_unit[1..],
         );
+        let mut lines = vec![Line {
+            name: "density",
+            x: f,
+            y: Values::Numbers(g),
+        }];
+        if let Some(b) = &answer.bands {
+            lines.push(Line {
+                name: "band level (rms²/bandwidth)",
+                x: &b.center_hz,
+                y: Values::Numbers(&answer.band_density),
+            });
+        }
         Some(Figure {
             title: format!(
                 "PSD (Welch): {} {} rms, Δf = {} Hz, {} segments",
@@ -578,11 +599,7 @@ impl Analysis for SpectralDensity {
             panels: vec![Panel {
                 y_label: format!("PSD [{}²/Hz]", answer.unit).into(),
                 y_log: true,
-                lines: vec![Line {
-                    name: "density",
-                    x: f,
-                    y: Values::Numbers(g),
-                }],
+                lines,
                 verticals: Vec::new(),
                 horizontals: Vec::new(),
             }],
