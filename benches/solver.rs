@@ -265,5 +265,48 @@ fn spectral_density(c: &mut Criterion) {
     });
 }
 
-criterion_group!(solver, benches, plots, spectra, spectral_density);
+/// The five spectral methods of fatigue damage on a 10,000-point stress PSD (its moments
+/// integrated exactly, then each method), and rainflow counting of a 100,000-sample record.
+fn fatigue(c: &mut Criterion) {
+    use vibration_api::solver::fatigue::{self, SnCurve, Spectral};
+    let f: Vec<f64> = (0..10_000).map(|i| i as f64 * 0.2).collect();
+    let g: Vec<f64> = f
+        .iter()
+        .map(|x| {
+            1e12 * ((-((x - 50.0) / 5.0).powi(2)).exp()
+                + 0.2 * (-((x - 600.0) / 40.0).powi(2)).exp())
+        })
+        .collect();
+    let sn = SnCurve {
+        exponent: 5.0,
+        reference_amplitude: 2e8,
+        reference_cycles: 1e6,
+    };
+    c.bench_function("fatigue_five_methods_10000_point_psd", |b| {
+        b.iter(|| {
+            let s = Spectral::new(fatigue::moments_linear(black_box(&f), black_box(&g)));
+            black_box([
+                s.narrowband(&sn),
+                s.wirsching_light(&sn),
+                s.tovo_benasciutti(&sn),
+                s.dirlik(&sn),
+                s.zhao_baker(&sn),
+            ])
+        })
+    });
+    let mut state = 1u64;
+    let x: Vec<f64> = (0..100_000)
+        .map(|_| {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        })
+        .collect();
+    c.bench_function("rainflow_100000_samples", |b| {
+        b.iter(|| black_box(fatigue::rainflow(black_box(&x))))
+    });
+}
+
+criterion_group!(solver, benches, plots, spectra, spectral_density, fatigue);
 criterion_main!(solver);

@@ -94,6 +94,14 @@ impl Dimension {
     /// (m/s²)²/Hz, an acceleration spectral density (a bare number is per Hz, as a frequency
     /// is in Hz; `g` in it is standard gravity: `"0.04 g^2/Hz"`).
     pub const ACCELERATION_PSD: Dimension = Dimension::new(0, 2, -3, -1);
+    /// Pa²/Hz, a stress spectral density (a bare number is per Hz: `"100 MPa^2/Hz"`).
+    pub const STRESS_PSD: Dimension = Dimension::new(2, -2, -3, -1);
+
+    /// Whether it is a spectral density, stated per Hz (a bare number is per Hz, not per
+    /// rad/s).
+    pub fn is_density(self) -> bool {
+        self == Dimension::ACCELERATION_PSD || self == Dimension::STRESS_PSD
+    }
 
     /// self · other^power, or `None` when an exponent leaves the range of `i8` (a unit such
     /// as `kg^4*kg^4*…` sixty-four times: no real unit is near it).
@@ -137,6 +145,7 @@ impl Dimension {
                 "an acceleration spectral density",
                 "g^2/Hz, m^2/s^4/Hz, in^2/s^4/Hz",
             ),
+            Dimension::STRESS_PSD => ("a stress spectral density", "MPa^2/Hz, Pa^2/Hz, ksi^2/Hz"),
             _ => ("a compound quantity", "a product of SI units"),
         }
     }
@@ -491,7 +500,7 @@ impl Quantity {
         }
         let two_pi = if dimension == Dimension::FREQUENCY {
             1
-        } else if dimension == Dimension::ACCELERATION_PSD {
+        } else if dimension.is_density() {
             -1
         } else {
             0

@@ -23,6 +23,7 @@ pub mod coulomb;
 pub mod damping;
 pub mod divided;
 pub mod equivalent;
+pub mod fatigue;
 pub mod free;
 pub mod grid;
 pub mod harmonic;

@@ -13,6 +13,7 @@ mod declared;
 mod equivalent;
 mod errors;
 mod extremes;
+mod fatigue;
 mod free_response;
 mod get;
 mod harmonic;

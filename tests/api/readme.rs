@@ -345,7 +345,11 @@ fn every_route_with_a_larger_body_limit_is_named_in_help_and_readme() {
     let routes = vibration_api::api::large_body_routes();
     assert!(!routes.is_empty());
     for (name, bytes) in routes {
-        let stated = if name == "spectral-density" { 48 } else { 8 };
+        let stated = if ["spectral-density", "fatigue-damage"].contains(&name) {
+            48
+        } else {
+            8
+        };
         assert_eq!(
             bytes,
             stated * 1024 * 1024,

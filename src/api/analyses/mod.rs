@@ -9,6 +9,7 @@ pub mod balancing;
 pub mod base_excitation;
 pub mod damping;
 pub mod equivalent;
+pub mod fatigue_damage;
 pub mod field_balancing;
 pub mod forced_response;
 pub mod free_response;
@@ -119,6 +120,7 @@ analyses![
     amplitude::AmplitudeConversions => amplitude_conversions,
     shock::ShockResponseSpectrum => shock_response_spectrum,
     spectral_density::SpectralDensity => spectral_density,
+    fatigue_damage::FatigueDamage => fatigue_damage,
     random_vibration::RandomVibration => random_vibration,
     severity::VibrationSeverity => vibration_severity,
     field_balancing::FieldBalancing => field_balancing,

@@ -3,6 +3,7 @@
 
 use crate::api::analysis::{self, Analysis};
 use crate::api::inputs::frequencies::SpectrumFrequencies;
+use crate::api::inputs::record::EVEN_TIMES;
 use crate::api::request::body::JsonBody;
 use crate::api::request::declare::{
     Column, Named, check_pairs, named_field, path, request, takes_only,
@@ -76,9 +77,6 @@ pub const WARN_BELOW_POINTS_PER_CYCLE: f64 = 10.0;
 /// within about (π/64)²/3 ≈ 8e-4 at the top, less below (the triangle's sinc² at 1/64 of the
 /// sample rate).
 pub const BAND_LIMITED_POINTS_PER_CYCLE: f64 = 64.0;
-
-/// How far a band-limited table's times may be off the even grid, in steps.
-pub const EVEN_TIMES: f64 = 1e-9;
 
 /// The Q of the spectrum when neither `damping_ratio` nor `q_factor` is given.
 pub const DEFAULT_Q: f64 = 10.0;

@@ -2,6 +2,7 @@
 
 use crate::api::analysis::{self, Analysis};
 use crate::api::ctx::Ctx;
+use crate::api::inputs::record;
 use crate::api::request::body::JsonBody;
 use crate::api::request::csv_input::{self, CsvTable};
 use crate::api::request::declare::{Column, Named, Samples, Unit, named_field, path, request};
@@ -12,14 +13,11 @@ use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::api::response::plot::{Figure, Line, Panel, Values, short};
 use crate::api::spec::names::name_set;
 use crate::solver::spectral::{self, Bands, Detrend, Options, Window};
-use crate::units::{Dimension, num};
+use crate::units::Dimension;
 use axum::response::Response;
 use serde::Serialize;
 use serde_json::{Map, Value};
 use utoipa::ToSchema;
-
-/// How far a time may be off the even grid, in steps, for a record to be evenly sampled.
-pub const EVEN_TIMES: f64 = 1e-9;
 
 /// The fewest samples a record may have.
 pub const MIN_SAMPLES: usize = 16;
@@ -114,31 +112,9 @@ impl SampledRecord {
                     format!("must have as many times as values ({n}), got {}", t.len()),
                 );
             }
-            (None, Some(Column(t))) => match spectral::sample_rate_of(t, EVEN_TIMES) {
-                Ok(fs) => fs,
-                Err((i, off)) => {
-                    let step = (t[n - 1] - t[0]) / (n - 1) as f64;
-                    let detail = if step > 0.0 {
-                        format!(
-                            "the times must be evenly spaced (within {EVEN_TIMES:e} of a step): \
-                             time {} s is {} steps of {} s off the even grid from {} s to {} \
-                             s; resample the record, or give sample_rate",
-                            num(t[i]),
-                            short(off),
-                            num(step),
-                            num(t[0]),
-                            num(t[n - 1])
-                        )
-                    } else {
-                        format!(
-                            "the times must increase: the last, {} s, is not after the first, \
-                             {} s",
-                            num(t[n - 1]),
-                            num(t[0])
-                        )
-                    };
-                    return r.error(pointer(&pointer(at, k.times), &i.to_string()), detail);
-                }
+            (None, Some(Column(t))) => match record::sample_rate(r, &pointer(at, k.times), t) {
+                Some(fs) => fs,
+                None => return,
             },
             // The group "clock" has made sure one is given.
             (None, None) => return,

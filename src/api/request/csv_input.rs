@@ -243,7 +243,7 @@ pub fn column_json(
         })?;
         out.push(Value::from(if dim == Dimension::FREQUENCY {
             cell.hz()
-        } else if dim == Dimension::ACCELERATION_PSD {
+        } else if dim.is_density() {
             cell.per_hz()
         } else {
             cell.si()

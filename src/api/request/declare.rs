@@ -313,7 +313,7 @@ impl Field for Degrees {
 pub fn value_of(q: &Quantity, dimension: Dimension) -> f64 {
     if dimension == Dimension::FREQUENCY {
         q.hz()
-    } else if dimension == Dimension::ACCELERATION_PSD {
+    } else if dimension.is_density() {
         q.per_hz()
     } else {
         q.si()

@@ -1,0 +1,155 @@
+#!/usr/bin/env python3
+"""The service's fatigue damage against FLife 2.3 and the `rainflow` package, through its socket.
+
+    fatigue-check.py [SERVICE_BIN]
+
+Starts the service on a free loopback port, then:
+
+- spectral methods: for dense PSDs (the service's own random-vibration response PSD, as a
+  stress PSD), a bimodal PSD and a wideband PSD, posts each to /v1/fatigue-damage and builds
+  FLife's SpectralData from the same points, with its moments, rates and bandwidth parameters
+  set to the service's (FLife integrates by trapezoids; the service integrates the PSD linear
+  between its points exactly: the same moments make the methods comparable). Each method's
+  life must equal FLife's (Narrowband, WirschingLight, TovoBenasciutti method 2, Dirlik,
+  ZhaoBaker method 1) to 1e-9; the narrow band the closed form to 1e-12.
+- rainflow: random and adversarial records (plateaus, equal peaks, two points, monotone,
+  constant stretches), each counted by rainflow.extract_cycles: the same ranges, means and
+  counts, exactly, in the same order; the Miner damage to 1e-12.
+"""
+
+import json
+import math
+import pathlib
+import socket
+import subprocess
+import sys
+import time
+import urllib.error
+import urllib.request
+
+import numpy as np
+import rainflow
+import FLife
+
+TOLERANCE = 1e-9
+K, S_REF, N_REF = 5.0, 200.0, 1e6  # MPa
+C = N_REF * S_REF**K
+
+
+def post(base, path, body):
+    req = urllib.request.Request(f"{base}{path}", data=json.dumps(body).encode(),
+                                 headers={"Content-Type": "application/json"})
+    try:
+        with urllib.request.urlopen(req, timeout=120) as r:
+            return json.load(r)
+    except urllib.error.HTTPError as e:
+        raise SystemExit(f"{e.code} from {path}: {e.read().decode()[:800]}")
+
+
+def flife_lives(f, g_mpa, answer):
+    """FLife's lives for the PSD (MPa²/Hz), its spectral data set to the service's moments."""
+    sd = FLife.SpectralData(input={"PSD": np.asarray(g_mpa), "f": np.asarray(f)})
+    m = answer["moments"]
+    scale = 1e-12  # Pa² → MPa²
+    # FLife's moments are in rad/s: m_i(ω) = (2π)^i·m_i(Hz); the methods use its m0, m1, m2, m4
+    # through ratios and its rates in Hz.
+    two_pi = 2 * math.pi
+    sd.moments = np.array([m["m0"] * scale, m["m1"] * scale * two_pi, m["m2"] * scale * two_pi**2,
+                           float("nan"), m["m4"] * scale * two_pi**4])
+    sd.nu = answer["zero_crossing_rate_hz"]
+    sd.m_p = answer["peak_rate_hz"]
+    sd.alpha1 = m["m1"] / math.sqrt(m["m0"] * m["m2"])
+    sd.alpha2 = answer["irregularity_factor"]
+    return {
+        "narrowband": FLife.Narrowband(sd).get_life(C, K),
+        "wirsching_light": FLife.WirschingLight(sd).get_life(C, K),
+        "tovo_benasciutti": FLife.TovoBenasciutti(sd).get_life(C, K, method="method 2"),
+        "dirlik": FLife.Dirlik(sd).get_life(C, K),
+        "zhao_baker": FLife.ZhaoBaker(sd).get_life(C, K, method="method 1"),
+    }
+
+
+def main(binary):
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    server = subprocess.Popen([binary, "--port", str(port)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    failures, worst = [], 0.0
+    try:
+        base = f"http://127.0.0.1:{port}"
+        for _ in range(200):
+            try:
+                urllib.request.urlopen(base + "/health", timeout=1)
+                break
+            except OSError:
+                time.sleep(0.05)
+        sn = {"exponent": K, "reference_stress": f"{S_REF} MPa", "reference_cycles": N_REF}
+        # The service's own random-vibration response PSD, read as a stress PSD in MPa²/Hz.
+        rv = post(base, "/v1/random-vibration", {
+            "psd": {"frequencies": [20, 80, 350, 2000], "values": ["0.01 g^2/Hz", "0.04 g^2/Hz", "0.04 g^2/Hz", "0.007 g^2/Hz"]},
+            "system": {"natural_frequency": 200, "q_factor": 10}, "response_psd_points": 2000})
+        dense_f = rv["response_psd"]["frequency_hz"]
+        dense_g = [v * 1e-2 for v in rv["response_psd"]["acceleration"]]
+        f = np.linspace(0, 1000, 2001)
+        bimodal = 5.0 * np.exp(-((f - 50) / 5) ** 2) + 1.0 * np.exp(-((f - 600) / 40) ** 2)
+        psds = {
+            "random-vibration response": (dense_f, dense_g),
+            "bimodal": (f.tolist(), bimodal.tolist()),
+            "wideband": ([1.0, 2000.0], [10.0, 10.0]),
+            "narrow": ([99.0, 100.0, 101.0], [0.0, 50.0, 0.0]),
+        }
+        for name, (fs, gs) in psds.items():
+            answer = post(base, "/v1/fatigue-damage", {
+                "sn_curve": sn, "psd": {"frequencies": fs, "values": [f"{g!r} MPa^2/Hz" for g in gs]},
+                "duration": 3600})
+            want = flife_lives(fs, gs, answer)
+            for method, life in want.items():
+                got = answer["methods"][method]["life_s"]
+                err = abs(got - life) / life
+                worst = max(worst, err)
+                if err > TOLERANCE:
+                    failures.append(f"{name} {method}: life {got} s, FLife {life} s ({err:.2e})")
+            m0 = answer["moments"]["m0"] * 1e-12
+            nb = answer["zero_crossing_rate_hz"] * math.sqrt(2 * m0) ** K * math.gamma(1 + K / 2) / C
+            if abs(answer["methods"]["narrowband"]["damage_rate_per_s"] - nb) > 1e-12 * nb:
+                failures.append(f"{name}: narrow band {answer['methods']['narrowband']['damage_rate_per_s']} vs {nb}")
+            print(f"ok  {name}: α₂ = {answer['irregularity_factor']:.4f}, Dirlik life {answer['methods']['dirlik']['life_s']:.6g} s")
+        # Rainflow: the same cycles, exactly.
+        rng = np.random.default_rng(7)
+        records = {
+            "random": (rng.normal(0, 50e6, 20000)).tolist(),
+            "random walk": np.cumsum(rng.normal(0, 5e6, 20000)).tolist(),
+            "plateaus": [0, 1e7, 1e7, 1e7, -2e7, -2e7, 3e7, 3e7, 3e7, -1e7, 0, 0, 2e7, 2e7, -3e7, 1e7],
+            "equal peaks": [0, 5e7, -5e7, 5e7, -5e7, 5e7, -5e7, 5e7, -5e7, 5e7, -5e7, 5e7, -5e7, 5e7, -5e7, 0],
+            "monotone": [float(i) * 1e6 for i in range(16)],
+            "two values": [1e7, -1e7] * 8,
+            "constant then a step": [0.0] * 8 + [4e7] * 8,
+            "integers": rng.integers(-5, 6, 5000).astype(float).tolist(),
+        }
+        for name, x in records.items():
+            answer = post(base, "/v1/fatigue-damage", {"sn_curve": sn, "record": {"sample_rate": 1000, "values": x}})
+            want = [(r, m, c) for r, m, c, _, _ in rainflow.extract_cycles(x)]
+            got = list(zip(answer["cycles"]["range"], answer["cycles"]["mean"], answer["cycles"]["count"]))
+            if got != want:
+                failures.append(f"rainflow {name}: {len(got)} cycles, the package {len(want)}; first difference at "
+                                f"{next((i for i, (a, b) in enumerate(zip(got, want)) if a != b), min(len(got), len(want)))}")
+            damage = sum(c * (r / 2 / (S_REF * 1e6)) ** K / N_REF for r, _, c in want)
+            own = len(x) / 1000
+            if abs(answer["damage"] - damage) > 1e-12 * max(damage, 1e-300):
+                failures.append(f"rainflow {name}: damage {answer['damage']} vs {damage}")
+            if abs(answer["record_duration_s"] - own) > 1e-15:
+                failures.append(f"rainflow {name}: duration {answer['record_duration_s']}")
+            print(f"ok  rainflow {name}: {len(want)} cycles, damage {answer['damage']:.6g}")
+        print(f"fatigue-damage against FLife {FLife.__version__ if hasattr(FLife, '__version__') else '2.3'} and "
+              f"rainflow {rainflow.__version__}: largest difference of a life {worst:.2e} (tolerance {TOLERANCE})")
+        if failures:
+            print("\n".join(failures))
+            sys.exit(1)
+    finally:
+        server.terminate()
+        server.wait()
+
+
+if __name__ == "__main__":
+    root = pathlib.Path(__file__).resolve().parent.parent
+    main(sys.argv[1] if len(sys.argv) > 1 else str(root / "target/release/vibration-api"))
