@@ -15,6 +15,13 @@ Starts the service on a free loopback port, then:
 - rainflow: random and adversarial records (plateaus, equal peaks, two points, monotone,
   constant stretches), each counted by rainflow.extract_cycles: the same ranges, means and
   counts, exactly, in the same order; the Miner damage to 1e-12.
+- damage spectrum of a PSD (/v1/damage-spectrum): σ_z and ν₀⁺ by an independent quadrature
+  (scipy.integrate.quad of |H_z|²·G, log-log between the breakpoints), the damage to 1e-9;
+  the equivalent PSD's own narrow-band damage (Miles' σ_z, ν₀⁺ = fn) over the test equal to
+  the environment's to 1e-9.
+- damage spectrum of a record: the response of each oscillator by scipy.signal.lsim on the
+  record upsampled 40 times (linear between its points: first-order hold is exact there),
+  counted by the rainflow package, the damage to 1e-3.
 """
 
 import json
@@ -28,6 +35,8 @@ import urllib.error
 import urllib.request
 
 import numpy as np
+from scipy import integrate, signal
+from scipy.special import gamma as Gamma
 import rainflow
 import FLife
 
@@ -140,6 +149,59 @@ def main(binary):
             if abs(answer["record_duration_s"] - own) > 1e-15:
                 failures.append(f"rainflow {name}: duration {answer['record_duration_s']}")
             print(f"ok  rainflow {name}: {len(want)} cycles, damage {answer['damage']:.6g}")
+        # The damage spectrum of a PSD, against an independent quadrature.
+        bf = np.array([20.0, 80.0, 350.0, 2000.0])
+        bg = np.array([0.01, 0.04, 0.04, 0.007]) * 9.80665**2
+        b_exp, q, t_env, t_test = 8.0, 10.0, 3.6e6, 3600.0
+        zeta = 1 / (2 * q)
+        ds = post(base, "/v1/damage-spectrum", {
+            "psd": {"frequencies": bf.tolist(), "values": bg.tolist()}, "duration": t_env,
+            "natural_frequencies": {"from": 25, "to": 1500, "points": 7}, "q_factor": q,
+            "fatigue_exponent": b_exp, "test_duration": t_test})
+        def g_at(f):
+            i = min(max(np.searchsorted(bf, f) - 1, 0), len(bf) - 2)
+            return bg[i] * (f / bf[i]) ** (math.log(bg[i + 1] / bg[i]) / math.log(bf[i + 1] / bf[i]))
+        for i, fn in enumerate(ds["fds"]["frequency_hz"]):
+            wn = 2 * math.pi * fn
+            h2 = lambda f: 1 / (wn**4 * ((1 - (f / fn) ** 2) ** 2 + (2 * zeta * f / fn) ** 2))
+            cuts = sorted(set(bf.tolist() + [c for c in (fn * (1 - 4 * zeta), fn, fn * (1 + 4 * zeta)) if bf[0] < c < bf[-1]]))
+            m0 = sum(integrate.quad(lambda f: h2(f) * g_at(f), a, b, epsabs=0, epsrel=1e-13, limit=500)[0] for a, b in zip(cuts, cuts[1:]))
+            m2 = sum(integrate.quad(lambda f: f * f * h2(f) * g_at(f), a, b, epsabs=0, epsrel=1e-13, limit=500)[0] for a, b in zip(cuts, cuts[1:]))
+            nu = math.sqrt(m2 / m0)
+            want = nu * t_env * (math.sqrt(2 * m0)) ** b_exp * Gamma(1 + b_exp / 2)
+            got = ds["fds"]["damage"][i]
+            if abs(got - want) > 1e-9 * want:
+                failures.append(f"FDS of a PSD at {fn} Hz: {got} vs quadrature {want} ({abs(got - want) / want:.2e})")
+            g_eq = ds["equivalent_psd"]["acceleration"][i]
+            sigma = math.sqrt(q * g_eq / (32 * math.pi**3 * fn**3))
+            back = fn * t_test * (math.sqrt(2) * sigma) ** b_exp * Gamma(1 + b_exp / 2)
+            if abs(back - got) > 1e-9 * got:
+                failures.append(f"equivalent PSD at {fn} Hz does {back}, the environment {got}")
+        print(f"ok  damage spectrum of a PSD: {len(ds['fds']['damage'])} oscillators against quad")
+        # The damage spectrum of a record, against lsim on a fine grid and the rainflow package.
+        fs_rec = 10000.0
+        n = 2000
+        t = np.arange(n) / fs_rec
+        acc = (np.exp(-30 * t) * (40 * np.sin(2 * np.pi * 300 * t) + 25 * np.sin(2 * np.pi * 1100 * t + 1))
+               + rng.normal(0, 3, n))
+        acc[0] = acc[-1] = 0.0
+        rec = post(base, "/v1/damage-spectrum", {
+            "record": {"times": t.tolist(), "accelerations": acc.tolist()}, "fatigue_exponent": 5,
+            "natural_frequencies": {"from": 100, "to": 1600, "points_per_octave": 1}, "q_factor": 10})
+        fine = np.linspace(t[0], t[-1], (n - 1) * 40 + 1)
+        fine_acc = np.interp(fine, t, acc)
+        worst_rec = 0.0
+        for i, fn in enumerate(rec["fds"]["frequency_hz"]):
+            wn = 2 * math.pi * fn
+            sys_ = signal.lti([-1.0], [1.0, 2 * 0.05 * wn, wn * wn])
+            _, z, _ = signal.lsim(sys_, fine_acc, fine, interp=True)
+            want = sum(c * (r / 2) ** 5 for r, _, c, _, _ in rainflow.extract_cycles(np.concatenate([[0.0], z])))
+            got = rec["fds"]["damage"][i]
+            err = abs(got - want) / want
+            worst_rec = max(worst_rec, err)
+            if err > 1e-3:
+                failures.append(f"FDS of a record at {fn} Hz: {got} vs lsim + rainflow {want} ({err:.2e})")
+        print(f"ok  damage spectrum of a record: {len(rec['fds']['damage'])} oscillators, {worst_rec:.2e} from lsim + rainflow at most")
         print(f"fatigue-damage against FLife {FLife.__version__ if hasattr(FLife, '__version__') else '2.3'} and "
               f"rainflow {rainflow.__version__}: largest difference of a life {worst:.2e} (tolerance {TOLERANCE})")
         if failures:

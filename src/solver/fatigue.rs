@@ -245,6 +245,89 @@ pub fn rainflow(x: &[f64]) -> Option<Vec<Cycle>> {
     Some(out)
 }
 
+/// The fatigue damage spectrum (FDS) and extreme response spectrum (ERS) of one oscillator,
+/// unit-free (K = 1, C = 1: the damage of a cycle of amplitude z is z^b, z in m), after
+/// Lalanne, *Mechanical Vibration and Shock Analysis*, vol. 5 (2014), and Henderson &
+/// Piersol, "Fatigue damage related descriptor for random vibration test environments",
+/// Sound and Vibration 29 (1995).
+///
+/// The narrow-band damage over T of a Gaussian response of rms σ_z crossing zero upwards ν₀⁺
+/// times a second: D = ν₀⁺·T·(√2·σ_z)^b·Γ(1 + b/2) (Rayleigh amplitudes).
+pub fn narrowband_damage(sigma_z: f64, nu: f64, duration: f64, b: f64) -> f64 {
+    nu * duration * (2f64.sqrt() * sigma_z).powf(b) * gamma(1.0 + b / 2.0)
+}
+
+/// The expected largest response over T: σ_z·√(2·ln(ν₀⁺T)); `None` when ν₀⁺T ≤ 1.
+pub fn extreme_response(sigma_z: f64, nu: f64, duration: f64) -> Option<f64> {
+    let n = nu * duration;
+    (n > 1.0).then(|| sigma_z * (2.0 * n.ln()).sqrt())
+}
+
+/// Σ count·(range/2)^b of `history`'s rainflow count (ASTM E1049-85, half cycles 0.5), and
+/// its largest |value|; `None` when stopped.
+pub fn rainflow_damage(history: &[f64], b: f64) -> Option<(f64, f64)> {
+    let cycles = rainflow(history)?;
+    let damage = cycles
+        .iter()
+        .map(|c| c.count * (c.range / 2.0).powf(b))
+        .sum();
+    Some((damage, history.iter().fold(0.0, |m: f64, v| m.max(v.abs()))))
+}
+
+/// The PSD (base acceleration, (m/s²)²/Hz) that does `damage` to the oscillator fn, Q over
+/// `test_duration` in the narrow-band approximation with Miles' σ_z² = Q·G/(32π³fn³) and
+/// ν₀⁺ = fn: G = (32π³fn³/Q)·[D/(fn·T·2^(b/2)·Γ(1 + b/2))]^(2/b).
+pub fn equivalent_psd(fn_hz: f64, q: f64, b: f64, damage: f64, test_duration: f64) -> f64 {
+    let pi3 = std::f64::consts::PI.powi(3);
+    let per = damage / (fn_hz * test_duration * 2f64.powf(b / 2.0) * gamma(1.0 + b / 2.0));
+    32.0 * pi3 * fn_hz.powi(3) / q * per.powf(2.0 / b)
+}
+
+/// [`rainflow_damage`] of the exact relative response of each oscillator (ωn in `omegas`,
+/// rad/s) to a tabulated base acceleration, on two threads (alternate oscillators each,
+/// inside the request's cancellation token): the damage and the largest |z| of each, in
+/// order; `None` when stopped.
+pub fn record_spectrum(
+    shock: &crate::solver::shock::Shock,
+    omegas: &[f64],
+    zeta: f64,
+    b: f64,
+) -> Option<Vec<(f64, f64)>> {
+    let one = |w: f64| {
+        let history = crate::solver::shock::relative_history(shock, w, zeta)?;
+        rainflow_damage(&history, b)
+    };
+    let run = |from: usize| -> Option<Vec<(f64, f64)>> {
+        omegas
+            .iter()
+            .skip(from)
+            .step_by(2)
+            .map(|&w| one(w))
+            .collect()
+    };
+    let token = cancel::current();
+    let (even, odd) = std::thread::scope(|scope| {
+        let odd = scope.spawn(|| cancel::within(token.as_ref(), || run(1)));
+        let even = run(0);
+        // A panic of the helper is the request's (a 500).
+        let odd = odd.join().unwrap_or_else(|p| std::panic::resume_unwind(p));
+        (even, odd)
+    });
+    let (even, odd) = (even?, odd?);
+    Some(
+        (0..omegas.len())
+            .filter_map(|i| {
+                if i % 2 == 0 {
+                    even.get(i / 2)
+                } else {
+                    odd.get(i / 2)
+                }
+            })
+            .copied()
+            .collect(),
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -282,6 +365,21 @@ mod tests {
             [(0, 0.0), (3, 1.0), (4, 0.0), (6, 2.0)]
         );
         assert_eq!(reversals(&[0.0, 1.0, 2.0, 3.0]), [(0, 0.0), (3, 3.0)]);
+    }
+
+    #[test]
+    fn the_equivalent_psd_does_the_damage_it_was_made_for() {
+        // Its own narrow-band damage with Miles' σ_z and ν₀ = fn, over the test's duration.
+        for (fn_hz, q, b) in [(50.0, 10.0, 4.0), (800.0, 25.0, 8.5), (12.0, 5.0, 3.0)] {
+            let damage = 3.7e-9;
+            let g = equivalent_psd(fn_hz, q, b, damage, 3600.0);
+            let sigma = (q * g / (32.0 * std::f64::consts::PI.powi(3) * fn_hz.powi(3))).sqrt();
+            let back = narrowband_damage(sigma, fn_hz, 3600.0, b);
+            assert!(
+                (back - damage).abs() <= 1e-12 * damage,
+                "{back} vs {damage}"
+            );
+        }
     }
 
     #[test]

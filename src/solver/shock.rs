@@ -436,6 +436,9 @@ struct Pass {
     cuts: Vec<f64>,
     /// The last piece length and the basis there.
     last: (f64, (f64, f64)),
+    /// When asked for: every value of z seen, in time order (its turning points among them),
+    /// for a rainflow count of the response.
+    turning: Option<Vec<f64>>,
 }
 
 impl Pass {
@@ -468,13 +471,11 @@ impl Pass {
         let value = |t: f64| c0 + c1 * t + osc.at(f, osc.basis(t));
         // (τ, L, L') at the boundaries of monotony.
         let mut prev = (0.0, c0 + f.u, c1 + f1.u);
+        // Collecting z's turning points: every root, in time order.
+        let every = !into_acc && self.turning.is_some();
         for &t in cuts.iter().chain(std::iter::once(&h)) {
             let b = if t < h { osc.basis(t) } else { eh };
             let cur = (t, c0 + c1 * t + osc.at(f, b), c1 + osc.at(f1, b));
-            if t < h {
-                // A boundary of monotony: L there too, in case a root sits on it.
-                self.see(into_acc, cur.1);
-            }
             if prev.2 != 0.0 && cur.2 != 0.0 && prev.2.signum() != cur.2.signum() {
                 // L' is monotone here, so L is concave (a maximum inside) or convex (a
                 // minimum), and lies below (above) both tangents at the ends: when their
@@ -490,11 +491,16 @@ impl Pass {
                 } else {
                     bound >= range.min
                 };
-                let needed = !beaten;
+                let needed = !beaten || every;
                 if needed {
                     let x = root(slope, (a, sa), (b, sb));
                     self.see(into_acc, value(x));
                 }
+            }
+            if t < h {
+                // A boundary of monotony: L there too, in case a root sits on it (after the
+                // root before it: the values seen are in time order).
+                self.see(into_acc, cur.1);
             }
             prev = cur;
         }
@@ -513,6 +519,9 @@ impl Pass {
             self.acc.see(v);
         } else {
             self.z.see(v);
+            if let Some(t) = &mut self.turning {
+                t.push(v);
+            }
         }
     }
 
@@ -531,7 +540,7 @@ impl Pass {
         self.extremes_linear(a, b, f, (h, e), false);
         self.extremes_linear(a0, s, f2, (h, e), true);
         let (zh, vh) = (a + b * h + osc.at(f, e), b + osc.at(osc.d(f), e));
-        self.z.see(zh);
+        self.see(false, zh);
         self.acc.see(-2.0 * osc.sigma * vh - osc.w2 * zh);
         (zh, vh)
     }
@@ -604,6 +613,7 @@ pub fn peaks(shock: &Shock, omega_n: f64, zeta: f64) -> Peaks {
         acc: Range::new(),
         cuts: Vec::new(),
         last: (f64::NAN, (0.0, 0.0)),
+        turning: None,
     };
     let mut state = (0.0, 0.0);
     for (i, p) in shock.pieces.iter().enumerate() {
@@ -861,6 +871,33 @@ pub fn impulse_peaks(imp: &Impulse, omega_n: f64, zeta: f64) -> Peaks {
             .max(residual_z.max)
             .max(-residual_z.min),
     }
+}
+
+/// The relative displacement z of the oscillator (ωn rad/s, ζ) over the shock, from rest:
+/// its value at the start (0), at every extreme and at every piece's end, in time order —
+/// its turning points among them, exact as the peaks are (the residual free vibration after
+/// the shock not included). For a rainflow count of the response. `None` for a shock with a
+/// harmonic piece (a named pulse: a table is what a measured record is), or when stopped.
+pub fn relative_history(shock: &Shock, omega_n: f64, zeta: f64) -> Option<Vec<f64>> {
+    let mut pass = Pass {
+        osc: Oscillator::new(omega_n, zeta),
+        z: Range::new(),
+        acc: Range::new(),
+        cuts: Vec::new(),
+        last: (f64::NAN, (0.0, 0.0)),
+        turning: Some(vec![0.0]),
+    };
+    let mut state = (0.0, 0.0);
+    for (i, p) in shock.pieces.iter().enumerate() {
+        if cancel::requested_at(i) {
+            return None;
+        }
+        let Shape::Linear { a0, slope } = p.shape else {
+            return None;
+        };
+        state = pass.linear(a0, slope, p.len, state);
+    }
+    pass.turning
 }
 
 /// Pieces × oscillators from which [`spectrum`] runs on two threads: about 4 ms of work at

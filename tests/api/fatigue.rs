@@ -219,3 +219,133 @@ async fn bad_curves_and_inputs_are_refused_at_their_field() {
     )
     .await;
 }
+
+const DAMAGE: &str = "/v1/damage-spectrum";
+
+/// A flat PSD: the equivalent test PSD of an exposure as long as the test is the environment
+/// itself, within what Miles' σ_z and ν₀⁺ = fn leave out (a few %); a shorter test needs a
+/// PSD (T/T_test)^(2/b) times stronger; the damage grows with the exposure.
+#[tokio::test]
+async fn an_equivalent_test_of_the_same_length_is_the_environment() {
+    let app = spawn_app().await;
+    let g = 0.04;
+    let ask = |duration: f64, test: f64| {
+        json!({"psd": {"frequencies": [10, 3000], "values": [format!("{g} g^2/Hz"), format!("{g} g^2/Hz")]},
+               "duration": duration, "test_duration": test, "fatigue_exponent": 6,
+               "natural_frequencies": {"from": 50, "to": 800, "points_per_octave": 1}})
+    };
+    let same = app.post(DAMAGE, ask(3600.0, 3600.0)).await;
+    assert_eq!(same.status, 200, "{}", same.text);
+    let eq = numbers(&same.body["equivalent_psd"]["acceleration_g2_hz"]);
+    for (i, v) in eq.iter().enumerate() {
+        assert!((v / g - 1.0).abs() < 0.05, "{i}: {v} g²/Hz for {g}");
+    }
+    // Ten years into an hour: (87,600)^(2/6) ≈ 44.4 times the level.
+    let ten_years = 10.0 * 8760.0 * 3600.0;
+    let long = app.post(DAMAGE, ask(ten_years, 3600.0)).await;
+    let eq_long = numbers(&long.body["equivalent_psd"]["acceleration"]);
+    let eq_same = numbers(&same.body["equivalent_psd"]["acceleration"]);
+    let ratio = (ten_years / 3600.0f64).powf(2.0 / 6.0);
+    for (a, b) in eq_long.iter().zip(&eq_same) {
+        assert!((a / b / ratio - 1.0).abs() < 1e-12, "{a} / {b} vs {ratio}");
+    }
+    let d_long = numbers(&long.body["fds"]["damage"]);
+    let d_same = numbers(&same.body["fds"]["damage"]);
+    for (a, b) in d_long.iter().zip(&d_same) {
+        assert!((a / b / (ten_years / 3600.0) - 1.0).abs() < 1e-12);
+    }
+    // The ERS grows with √(2 ln ν₀⁺T).
+    let ers = numbers(&long.body["ers"]["relative_displacement"]);
+    let ers_same = numbers(&same.body["ers"]["relative_displacement"]);
+    assert!(ers.iter().zip(&ers_same).all(|(a, b)| a > b));
+    // CSV with the three spectra, and the SVG.
+    let csv = app
+        .post_raw(
+            &format!("{DAMAGE}?format=csv"),
+            Some("application/json"),
+            serde_json::to_vec(&ask(3600.0, 3600.0)).unwrap(),
+        )
+        .await;
+    assert!(csv.text.starts_with("frequency_hz,damage,ers_relative_displacement_m,ers_pseudo_acceleration_m_s2,equivalent_psd_m2_s4_hz,equivalent_psd_g2_hz\n"), "{}", csv.text);
+    let svg = app
+        .post_raw(
+            &format!("{DAMAGE}?format=svg"),
+            Some("application/json"),
+            serde_json::to_vec(&ask(3600.0, 3600.0)).unwrap(),
+        )
+        .await;
+    assert_eq!(svg.status, 200);
+    assert!(svg.text.contains("equivalent test PSD"));
+}
+
+/// A record: its own length is the exposure; a longer one scales the damage; the ERS is the
+/// largest |z| over the record.
+#[tokio::test]
+async fn a_record_is_its_own_exposure_unless_scaled() {
+    let app = spawn_app().await;
+    let t: Vec<f64> = (0..400).map(|i| i as f64 * 1e-4).collect();
+    let a: Vec<f64> = t
+        .iter()
+        .map(|t| 50.0 * (-60.0 * t).exp() * (std::f64::consts::TAU * 700.0 * t).sin())
+        .collect();
+    let ask = |extra: serde_json::Value| {
+        let mut body = json!({"record": {"times": t, "accelerations": a}, "fatigue_exponent": 4,
+                              "natural_frequencies": {"from": 200, "to": 3200, "points_per_octave": 1}});
+        if let Some(d) = extra.get("duration") {
+            body["duration"] = d.clone();
+        }
+        body
+    };
+    let own = app.post(DAMAGE, ask(json!({}))).await;
+    assert_eq!(own.status, 200, "{}", own.text);
+    assert_close(&own.body["duration_s"], 0.0399, 1e-12, "last − first");
+    let scaled = app
+        .post(DAMAGE, ask(json!({"duration": 0.0399 * 10.0})))
+        .await;
+    for (x, y) in numbers(&scaled.body["fds"]["damage"])
+        .iter()
+        .zip(numbers(&own.body["fds"]["damage"]))
+    {
+        assert!((x / y - 10.0).abs() < 1e-12);
+    }
+    // The oscillator at 800 Hz (near the tone) responds most (in pseudo acceleration).
+    let z = numbers(&own.body["ers"]["pseudo_acceleration"]);
+    let f = numbers(&own.body["ers"]["frequency_hz"]);
+    let top = f[z
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(b.1))
+        .unwrap()
+        .0];
+    assert_eq!(top, 800.0, "{f:?} {z:?}");
+    assert_eq!(own.body["equivalent_psd"], serde_json::Value::Null);
+}
+
+#[tokio::test]
+async fn bad_environments_are_refused_at_their_field() {
+    let app = spawn_app().await;
+    let psd = json!({"frequencies": [20, 2000], "values": ["0.01 g^2/Hz", "0.01 g^2/Hz"]});
+    assert_each_refused(
+        &app,
+        DAMAGE,
+        vec![
+            (json!({"fatigue_exponent": 5}), "", "psd"),
+            (json!({"psd": psd, "fatigue_exponent": 5}), "/duration", "required"),
+            (json!({"psd": psd, "duration": 10}), "/fatigue_exponent", "required"),
+            (json!({"psd": psd, "duration": 10, "fatigue_exponent": 0}), "/fatigue_exponent", "greater than 0"),
+            (json!({"psd": psd, "duration": 10, "fatigue_exponent": 5, "q_factor": 0.4}), "/q_factor", "greater than 0.5"),
+            (
+                json!({"record": {"times": [0, 0.01], "accelerations": [0, 1]}, "fatigue_exponent": 5,
+                       "natural_frequencies": {"from": 0.01, "to": 100}}),
+                "/natural_frequencies/from",
+                "0.001/T",
+            ),
+            (
+                json!({"record": {"times": [0, 0.01, 0.005], "accelerations": [0, 1, 0]}, "fatigue_exponent": 5}),
+                "/record/times/2",
+                "must not decrease",
+            ),
+        ],
+    )
+    .await;
+}

@@ -7,6 +7,7 @@
 pub mod amplitude;
 pub mod balancing;
 pub mod base_excitation;
+pub mod damage_spectrum;
 pub mod damping;
 pub mod equivalent;
 pub mod fatigue_damage;
@@ -121,6 +122,7 @@ analyses![
     shock::ShockResponseSpectrum => shock_response_spectrum,
     spectral_density::SpectralDensity => spectral_density,
     fatigue_damage::FatigueDamage => fatigue_damage,
+    damage_spectrum::DamageSpectrum => damage_spectrum,
     random_vibration::RandomVibration => random_vibration,
     severity::VibrationSeverity => vibration_severity,
     field_balancing::FieldBalancing => field_balancing,

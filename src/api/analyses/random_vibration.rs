@@ -2,16 +2,17 @@
 
 use crate::api::analysis::{self, Analysis};
 use crate::api::inputs::frequencies::SpectrumFrequencies;
+use crate::api::inputs::psd::PsdInput;
 use crate::api::inputs::system::{self, SystemInput, natural_frequency_of};
 use crate::api::request::body::JsonBody;
-use crate::api::request::declare::{Column, check_pairs, path, request};
-use crate::api::request::input::{Qty, Reader, pointer};
+use crate::api::request::declare::{path, request};
+use crate::api::request::input::Reader;
 use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::api::response::plot::{Figure, Line, Panel, Values, short, system_caption};
 use crate::api::{ctx::Ctx, response::body::json_response_sized};
 use crate::solver::grid::{self, Spacing};
-use crate::solver::random::{self, Psd};
+use crate::solver::random;
 use crate::units::STANDARD_GRAVITY;
 use crate::units::num;
 use axum::response::Response;
@@ -21,77 +22,6 @@ use utoipa::ToSchema;
 
 /// Evaluations of the integrand one request may take (a few seconds of CPU).
 pub const MAX_EVALUATIONS: f64 = 4e8;
-
-/// The base-acceleration PSD, one-sided, by breakpoints: a power law (a straight line on
-/// log-log axes) between two, zero outside the first and the last.
-#[request(validate)]
-#[derive(ToSchema)]
-pub struct PsdInput {
-    /// Breakpoint frequencies, Hz (numbers, or strings with a unit): at least two, > 0,
-    /// increasing; up to 10,000.
-    #[field(quantity = FREQUENCY, max_items = 10_000)]
-    #[schema(example = json!([20, 80, 350, 2000]), value_type = Vec<Qty>)]
-    pub frequencies: Column,
-    /// The PSD at each, > 0: (m/s²)²/Hz as numbers, or strings such as "0.04 g^2/Hz" (g is
-    /// standard gravity here).
-    #[field(quantity = ACCELERATION_PSD, max_items = 10_000)]
-    #[schema(example = json!(["0.01 g^2/Hz", "0.04 g^2/Hz", "0.04 g^2/Hz", "0.007 g^2/Hz"]), value_type = Vec<Qty>)]
-    pub values: Column,
-}
-
-impl PsdInput {
-    /// A band of increasing frequencies above 0, and values above 0 (log-log interpolation).
-    fn validate(&mut self, r: &mut Reader, at: &str, _: &Ctx) {
-        let (k, f, g) = (Self::KEYS, &self.frequencies.0, &self.values.0);
-        if !check_pairs(r, at, (k.frequencies, f), (k.values, g)) {
-            return;
-        }
-        let item = |key: &str, i: usize| pointer(&pointer(at, key), &i.to_string());
-        if f.len() < 2 {
-            return r.error(
-                pointer(at, k.frequencies),
-                format!(
-                    "needs at least two breakpoints (a PSD is a band), got {}",
-                    f.len()
-                ),
-            );
-        }
-        if let Some(i) = f.windows(2).position(|w| w[1] <= w[0]) {
-            r.error(
-                item(k.frequencies, i + 1),
-                format!(
-                    "frequencies must increase: {} Hz after {} Hz",
-                    num(f[i + 1]),
-                    num(f[i])
-                ),
-            );
-        }
-        if f[0] <= 0.0 {
-            r.error(
-                item(k.frequencies, 0),
-                format!(
-                    "must be greater than 0 (log-log interpolation), got {}",
-                    num(f[0])
-                ),
-            );
-        }
-        if let Some(i) = g.iter().position(|v| *v <= 0.0) {
-            r.error(
-                item(k.values, i),
-                format!(
-                    "must be greater than 0 (log-log interpolation; leave a band out instead of \
-                     giving it 0), got {}",
-                    num(g[i])
-                ),
-            );
-        }
-    }
-
-    /// The PSD as the solver takes it.
-    pub fn psd(&self) -> Psd {
-        Psd::new(&self.frequencies.0, &self.values.0)
-    }
-}
 
 /// Request of `POST /v1/random-vibration`.
 #[request(validate, check(damped: system))]

@@ -4,6 +4,7 @@ pub mod frequencies;
 pub mod grades;
 pub mod kinematic;
 pub mod named;
+pub mod psd;
 pub mod record;
 pub mod samples;
 pub mod sweep;

@@ -1,0 +1,466 @@
+//! `POST /v1/damage-spectrum`: the fatigue damage spectrum and the extreme response spectrum
+//! of an environment, and the test PSD as severe in a given time.
+
+use crate::api::analysis::{self, Analysis};
+use crate::api::ctx::Ctx;
+use crate::api::inputs::frequencies::SpectrumFrequencies;
+use crate::api::inputs::psd::PsdInput;
+use crate::api::request::body::JsonBody;
+use crate::api::request::declare::{Column, check_pairs, path, request};
+use crate::api::request::input::{Qty, Reader, pointer};
+use crate::api::response::body::json_response_sized;
+use crate::api::response::csv::{Cells, Table};
+use crate::api::response::error::{ApiError, ErrorResponses};
+use crate::api::response::plot::{Figure, Line, Panel, Values, short};
+use crate::solver::fatigue;
+use crate::solver::random::{self, Psd};
+use crate::solver::shock::Shock;
+use crate::units::{STANDARD_GRAVITY, num};
+use axum::response::Response;
+use serde::Serialize;
+use std::f64::consts::TAU;
+use utoipa::ToSchema;
+
+/// The Q of the oscillators when neither `damping_ratio` nor `q_factor` is given.
+pub const DEFAULT_Q: f64 = 10.0;
+
+/// Evaluations one request may take (about 5 s of one core), as the shock spectrum's and
+/// random vibration's.
+pub const MAX_EVALUATIONS: f64 = 1e8;
+
+/// The lowest natural frequency of a record's spectrum, as a fraction of 1/T (below it the
+/// exact solution loses digits; the shock spectrum's limit).
+pub const LOWEST_FN_TIMES_DURATION: f64 = 1e-3;
+
+/// A measured base acceleration, as a table: linear between its points, zero outside.
+#[request(validate)]
+#[derive(ToSchema)]
+pub struct BaseRecordInput {
+    /// Times, s (numbers, or strings with a unit): not decreasing (a repeated time is a jump),
+    /// the last after the first; up to 100,000.
+    #[field(quantity = TIME, limit = max_table_pairs)]
+    #[schema(example = json!([0, 0.001, 0.002]), value_type = Vec<Qty>)]
+    pub times: Column,
+    /// Base accelerations at those times, m/s² (numbers, or strings such as "3 g").
+    #[field(quantity = ACCELERATION, limit = max_table_pairs)]
+    #[schema(example = json!([0, "3 g", "-2 g"]), value_type = Vec<Qty>)]
+    pub accelerations: Column,
+}
+
+impl BaseRecordInput {
+    /// As many of each, times not decreasing, a record that lasts.
+    fn validate(&mut self, r: &mut Reader, at: &str, _: &Ctx) {
+        let (k, t, a) = (Self::KEYS, &self.times.0, &self.accelerations.0);
+        if check_pairs(r, at, (k.times, t), (k.accelerations, a)) && t[t.len() - 1] <= t[0] {
+            r.error(
+                pointer(at, k.times),
+                format!(
+                    "needs at least two times, the last after the first (a record lasts), got \
+                     {} from {} to {} s",
+                    t.len(),
+                    num(t[0]),
+                    num(t[t.len() - 1])
+                ),
+            );
+        }
+    }
+}
+
+/// Request of `POST /v1/damage-spectrum`.
+#[request(validate)]
+#[derive(ToSchema)]
+#[schema(example = json!({
+    "psd": {"frequencies": [20, 80, 350, 2000],
+            "values": ["0.01 g^2/Hz", "0.04 g^2/Hz", "0.04 g^2/Hz", "0.007 g^2/Hz"]},
+    "duration": "1000 h",
+    "natural_frequencies": {"from": 20, "to": 2000, "points_per_octave": 3},
+    "fatigue_exponent": 8,
+    "test_duration": "1 h"
+}))]
+pub struct DamageSpectrumRequest {
+    /// The environment as a base-acceleration PSD (breakpoints, log-log between them); give
+    /// it or `record`.
+    #[field(one_of = "environment")]
+    pub psd: Option<PsdInput>,
+    /// The environment as a measured base acceleration (a table, linear between its points);
+    /// give it or `psd`.
+    #[field(one_of = "environment")]
+    pub record: Option<BaseRecordInput>,
+    /// The exposure, s (or "10 h", "3 min"): required with a PSD; a record's own length
+    /// (last time − first) unless given, the damage scaled to it.
+    /// Example: `"1000 h"`.
+    #[field(quantity = TIME, above = 0)]
+    pub duration: Option<f64>,
+    /// The oscillators' natural frequencies (default 10 Hz to 2 kHz, 12 to the octave).
+    #[field(default = json!({"from": 10, "to": 2000}))]
+    #[schema(value_type = Option<SpectrumFrequencies>)]
+    pub natural_frequencies: SpectrumFrequencies,
+    /// Damping ratio ζ of every oscillator; give this or `q_factor`.
+    /// Example: `0.05`.
+    #[field(quantity = DIMENSIONLESS, above = 0, below = 1, at_most_one = "damping")]
+    pub damping_ratio: Option<f64>,
+    /// Q = 1/(2ζ) of every oscillator; default 10.
+    /// Example: `10`.
+    #[field(quantity = DIMENSIONLESS, above = 0.5, max = 10_000, at_most_one = "damping")]
+    pub q_factor: Option<f64>,
+    /// b, the fatigue exponent of the damage z^b per cycle (the S–N curve's k when stress
+    /// is proportional to z; 3–12 for metals).
+    /// Example: `8`.
+    #[field(quantity = DIMENSIONLESS, above = 0, max = 50, required = "the fatigue exponent b")]
+    pub fatigue_exponent: f64,
+    /// With it, the PSD that does the same damage in this time: the test as severe as the
+    /// environment, s (or "1 h").
+    /// Example: `"1 h"`.
+    #[field(quantity = TIME, above = 0)]
+    pub test_duration: Option<f64>,
+    /// ζ, the exposure and the cost: found by `validate`.
+    #[field(skip)]
+    pub found: (f64, f64, u64),
+}
+
+impl DamageSpectrumRequest {
+    /// The exposure, ζ, the frequencies within the environment, the cost within the limit.
+    fn validate(&mut self, r: &mut Reader, _: &str, _: &Ctx) {
+        let k = Self::KEYS;
+        let zeta = match (self.damping_ratio, self.q_factor) {
+            (Some(z), _) => z,
+            (None, Some(q)) => 1.0 / (2.0 * q),
+            (None, None) => 1.0 / (2.0 * DEFAULT_Q),
+        };
+        let f = &self.natural_frequencies.values;
+        let (exposure, evaluations) = match (&self.psd, &self.record) {
+            (Some(p), _) => {
+                let Some(t) = self.duration else {
+                    return r.error(
+                        path(&[k.duration]),
+                        "required with a psd: the exposure, s (or \"1000 h\")",
+                    );
+                };
+                let psd = p.psd();
+                let per_system = 21.0 * 40.0 * (psd.segments() as f64 + 12.0);
+                (t, per_system * f.len() as f64)
+            }
+            (None, Some(rec)) => {
+                let shock = Shock::table(&rec.times.0, &rec.accelerations.0);
+                let own = shock.duration();
+                let lowest = LOWEST_FN_TIMES_DURATION / own;
+                if self.natural_frequencies.from < lowest * (1.0 - 1e-12) {
+                    return r.error(
+                        path(&[k.natural_frequencies, SpectrumFrequencies::KEYS.from]),
+                        format!(
+                            "must be at least 0.001/T = {} Hz for this {} s record: far below \
+                             1/T an oscillator sees the record as one impulse, and its exact \
+                             response loses digits",
+                            short(lowest),
+                            short(own)
+                        ),
+                    );
+                }
+                // The exact response of each (as the shock spectrum's), and its count.
+                let work: f64 = f
+                    .iter()
+                    .map(|hz| shock.cost_at(TAU * hz) + 2.0 * shock.pieces() as f64)
+                    .sum();
+                (self.duration.unwrap_or(own), work)
+            }
+            (None, None) => return,
+        };
+        if evaluations > MAX_EVALUATIONS {
+            return r.error(
+                path(&[k.natural_frequencies]),
+                format!(
+                    "{} oscillators would take about {evaluations:.3e} evaluations, more than \
+                     the {MAX_EVALUATIONS:.0e} one request may take: fewer natural frequencies, \
+                     or a shorter record",
+                    f.len()
+                ),
+            );
+        }
+        self.found = (zeta, exposure, evaluations as u64);
+    }
+}
+
+/// The fatigue damage spectrum.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct Fds {
+    /// Natural frequencies, Hz.
+    #[schema(example = json!([20.0, 25.2, 31.7]))]
+    pub frequency_hz: Vec<f64>,
+    /// The damage over the exposure, unit-free (K = 1, C = 1: a cycle of amplitude z, m, does
+    /// z^b).
+    #[schema(example = json!([1.2e-20, 3.4e-20, 8.0e-20]))]
+    pub damage: Vec<f64>,
+}
+
+/// The extreme response spectrum.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct Ers {
+    /// Natural frequencies, Hz.
+    #[schema(example = json!([20.0, 25.2, 31.7]))]
+    pub frequency_hz: Vec<f64>,
+    /// The largest relative displacement, m: σ_z·√(2·ln(ν₀⁺T)) for a PSD (`null` where
+    /// ν₀⁺T ≤ 1), max|z| for a record.
+    #[schema(example = json!([0.0012, 0.0009, 0.0007]))]
+    pub relative_displacement: Vec<Option<f64>>,
+    /// ωn²·that, m/s².
+    #[schema(example = json!([19.0, 22.5, 27.8]))]
+    pub pseudo_acceleration: Vec<Option<f64>>,
+}
+
+/// The test PSD as severe as the environment over `test_duration`.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct EquivalentPsd {
+    /// Natural frequencies, Hz.
+    #[schema(example = json!([20.0, 25.2, 31.7]))]
+    pub frequency_hz: Vec<f64>,
+    /// G(fn) = (32π³fn³/Q)·[D(fn)/(fn·T_test·2^(b/2)·Γ(1 + b/2))]^(2/b), (m/s²)²/Hz.
+    #[schema(example = json!([4.1, 5.3, 6.0]))]
+    pub acceleration: Vec<f64>,
+    /// The same in g²/Hz.
+    #[schema(example = json!([0.043, 0.055, 0.062]))]
+    pub acceleration_g2_hz: Vec<f64>,
+}
+
+/// Response of `POST /v1/damage-spectrum`.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct DamageSpectrumResponse {
+    /// ζ of every oscillator.
+    #[schema(example = 0.05)]
+    pub damping_ratio: f64,
+    /// Q = 1/(2ζ).
+    #[schema(example = 10.0)]
+    pub q_factor: f64,
+    /// b.
+    #[schema(example = 8.0)]
+    pub fatigue_exponent: f64,
+    /// The exposure the damage is over, s.
+    #[schema(example = 3.6e6)]
+    pub duration_s: f64,
+    /// The test's duration, s; `null` without one.
+    #[schema(example = 3600.0)]
+    pub test_duration_s: Option<f64>,
+    /// The fatigue damage spectrum.
+    pub fds: Fds,
+    /// The extreme response spectrum.
+    pub ers: Ers,
+    /// With `test_duration`: the equivalent test PSD; else `null`.
+    pub equivalent_psd: Option<EquivalentPsd>,
+    /// For the figure: the environment's PSD breakpoints, if it is one.
+    #[serde(skip)]
+    #[schema(ignore)]
+    pub environment: Option<(Vec<f64>, Vec<f64>)>,
+}
+
+/// Fatigue damage spectrum, extreme response spectrum and the equivalent test PSD.
+///
+/// The damage an environment does to a family of oscillators (one per natural frequency, all
+/// with the same Q), unit-free on their relative displacement, and their largest response:
+/// from a base-acceleration PSD over an exposure (σ_z by exact integration, Rayleigh
+/// amplitudes), or from a measured record (the exact response of each oscillator,
+/// rainflow-counted). With a test duration, the PSD that does the same damage to each
+/// oscillator in that time: how a field environment of years becomes a test of hours
+/// (Lalanne, *Mechanical Vibration and Shock Analysis* vol. 5; Henderson & Piersol 1995).
+#[utoipa::path(
+    post,
+    path = "/v1/damage-spectrum",
+    tag = "analyses",
+    request_body(content = DamageSpectrumRequest, content_type = "application/json"),
+    responses(
+        (status = 200, description = "The FDS, the ERS and with a test duration the equivalent PSD. With `Accept: text/csv` (or `format=csv`): the three as columns; with `Accept: image/svg+xml` (or `format=svg`): the FDS, and the equivalent PSD over the environment's, on log-log axes.",
+         content((DamageSpectrumResponse = "application/json"), (String = "text/csv"), (String = "image/svg+xml"))),
+        ErrorResponses
+    )
+)]
+pub async fn damage_spectrum(body: JsonBody) -> Result<Response, ApiError> {
+    analysis::post::<DamageSpectrum>(body).await
+}
+
+/// `/v1/damage-spectrum`.
+pub struct DamageSpectrum;
+
+impl Analysis for DamageSpectrum {
+    const NAME: &'static str = "damage-spectrum";
+    const SUMMARY: &'static [(&'static str, &'static str)] = &[
+        ("/duration_s", "exposure [s]"),
+        ("/test_duration_s", "test [s]"),
+        ("/q_factor", "Q"),
+        ("/fatigue_exponent", "b"),
+    ];
+    const TABLES: bool = true;
+    const MIN_BODY_BYTES: usize = crate::api::config::TABLE_MAX_BODY_BYTES;
+    type Request = DamageSpectrumRequest;
+
+    fn cost(request: &DamageSpectrumRequest) -> u64 {
+        request.found.2
+    }
+
+    type Answer = DamageSpectrumResponse;
+
+    fn solve(request: DamageSpectrumRequest) -> Result<DamageSpectrumResponse, ApiError> {
+        let (zeta, exposure, _) = request.found;
+        let (q, b) = (1.0 / (2.0 * zeta), request.fatigue_exponent);
+        let f = request.natural_frequencies.values;
+        let (damage, extreme, environment) = match (&request.psd, &request.record) {
+            (Some(p), _) => {
+                let psd: Psd = p.psd();
+                let mut damage = Vec::with_capacity(f.len());
+                let mut extreme = Vec::with_capacity(f.len());
+                for (i, &hz) in f.iter().enumerate() {
+                    if crate::solver::cancel::requested_at(i) {
+                        return Err(ApiError::internal());
+                    }
+                    let r = random::response(&psd, hz, zeta);
+                    let sigma = r.displacement_ms.sqrt();
+                    // ν₀⁺ of z: √(∫(2πf)²|H_z|²G df / ∫|H_z|²G df)/(2π).
+                    let nu = (r.velocity_ms / r.displacement_ms).sqrt() / TAU;
+                    damage.push(fatigue::narrowband_damage(sigma, nu, exposure, b));
+                    extreme.push(fatigue::extreme_response(sigma, nu, exposure));
+                }
+                (
+                    damage,
+                    extreme,
+                    Some((p.frequencies.0.clone(), p.values.0.clone())),
+                )
+            }
+            (None, Some(rec)) => {
+                let shock = Shock::table(&rec.times.0, &rec.accelerations.0);
+                let omegas: Vec<f64> = f.iter().map(|hz| TAU * hz).collect();
+                let spectrum = fatigue::record_spectrum(&shock, &omegas, zeta, b)
+                    .ok_or_else(ApiError::internal)?;
+                let scale = exposure / shock.duration();
+                (
+                    spectrum.iter().map(|(d, _)| d * scale).collect(),
+                    spectrum.iter().map(|(_, z)| Some(*z)).collect(),
+                    None,
+                )
+            }
+            (None, None) => return Err(ApiError::internal()),
+        };
+        if damage.iter().any(|d| !d.is_finite()) {
+            return Err(ApiError::field(
+                path(&[DamageSpectrumRequest::KEYS.fatigue_exponent]),
+                format!(
+                    "the damage z^{} is beyond doubles for these responses: a smaller exponent",
+                    short(b)
+                ),
+            ));
+        }
+        let equivalent_psd = request.test_duration.map(|t| {
+            let g: Vec<f64> = f
+                .iter()
+                .zip(&damage)
+                .map(|(&hz, &d)| fatigue::equivalent_psd(hz, q, b, d, t))
+                .collect();
+            EquivalentPsd {
+                frequency_hz: f.clone(),
+                acceleration_g2_hz: g
+                    .iter()
+                    .map(|v| v / (STANDARD_GRAVITY * STANDARD_GRAVITY))
+                    .collect(),
+                acceleration: g,
+            }
+        });
+        let pseudo = f
+            .iter()
+            .zip(&extreme)
+            .map(|(hz, z)| z.map(|z| (TAU * hz).powi(2) * z))
+            .collect();
+        Ok(DamageSpectrumResponse {
+            damping_ratio: zeta,
+            q_factor: q,
+            fatigue_exponent: b,
+            duration_s: exposure,
+            test_duration_s: request.test_duration,
+            fds: Fds {
+                frequency_hz: f.clone(),
+                damage,
+            },
+            ers: Ers {
+                frequency_hz: f,
+                relative_displacement: extreme,
+                pseudo_acceleration: pseudo,
+            },
+            equivalent_psd,
+            environment,
+        })
+    }
+
+    fn json(
+        answer: DamageSpectrumResponse,
+        _: crate::api::ctx::Slot,
+    ) -> Result<Response, ApiError> {
+        let floats = 8 * answer.fds.frequency_hz.len();
+        json_response_sized(&answer, floats)
+    }
+
+    fn figure(answer: &DamageSpectrumResponse) -> Option<Figure<'_>> {
+        let f = &answer.fds.frequency_hz;
+        let mut panels = vec![Panel::single(
+            "damage (unit-free)",
+            true,
+            Line {
+                name: "fatigue damage spectrum",
+                x: f,
+                y: Values::Numbers(&answer.fds.damage),
+            },
+        )];
+        if let Some(e) = &answer.equivalent_psd {
+            let mut lines = vec![Line {
+                name: "equivalent test PSD",
+                x: &e.frequency_hz,
+                y: Values::Numbers(&e.acceleration),
+            }];
+            if let Some((ef, eg)) = &answer.environment {
+                lines.push(Line {
+                    name: "environment PSD",
+                    x: ef,
+                    y: Values::Numbers(eg),
+                });
+            }
+            panels.push(Panel {
+                y_label: "acceleration PSD [(m/s²)²/Hz]".into(),
+                y_log: true,
+                lines,
+                verticals: Vec::new(),
+                horizontals: Vec::new(),
+            });
+        }
+        Some(Figure {
+            title: format!(
+                "Fatigue damage spectrum (Q = {}, b = {}, {} s{})",
+                short(answer.q_factor),
+                short(answer.fatigue_exponent),
+                short(answer.duration_s),
+                answer
+                    .test_duration_s
+                    .map_or(String::new(), |t| format!("; test of {} s", short(t)))
+            ),
+            x_label: "natural frequency [Hz]",
+            x_log: true,
+            panels,
+        })
+    }
+
+    fn table(answer: DamageSpectrumResponse) -> Option<Table> {
+        let mut header = vec![
+            "frequency_hz",
+            "damage",
+            "ers_relative_displacement_m",
+            "ers_pseudo_acceleration_m_s2",
+        ];
+        let mut columns = vec![
+            Cells::Numbers(answer.fds.frequency_hz),
+            Cells::Numbers(answer.fds.damage),
+            Cells::Optional(answer.ers.relative_displacement),
+            Cells::Optional(answer.ers.pseudo_acceleration),
+        ];
+        if let Some(e) = answer.equivalent_psd {
+            header.extend(["equivalent_psd_m2_s4_hz", "equivalent_psd_g2_hz"]);
+            columns.extend([
+                Cells::Numbers(e.acceleration),
+                Cells::Numbers(e.acceleration_g2_hz),
+            ]);
+        }
+        Some(Table { header, columns })
+    }
+}
