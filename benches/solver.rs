@@ -306,6 +306,20 @@ fn fatigue(c: &mut Criterion) {
     c.bench_function("rainflow_100000_samples", |b| {
         b.iter(|| black_box(fatigue::rainflow(black_box(&x))))
     });
+    // The FDS of a 100,000-sample record (10 kHz) over 1/12 octave from 10 Hz to 2 kHz: 92
+    // oscillators, each solved exactly and rainflow-counted, on two threads.
+    let times: Vec<f64> = (0..100_000).map(|i| i as f64 * 1e-4).collect();
+    let shock = vibration_api::solver::shock::Shock::table(&times, &x);
+    let omegas: Vec<f64> = vibration_api::solver::grid::octaves(10.0, 2000.0, 12)
+        .iter()
+        .map(|f| std::f64::consts::TAU * f)
+        .collect();
+    let mut group = c.benchmark_group("fds");
+    group.sample_size(10);
+    group.bench_function("fds_100000_sample_record_92_oscillators_two_threads", |b| {
+        b.iter(|| black_box(fatigue::record_spectrum(&shock, &omegas, 0.05, 5.0)))
+    });
+    group.finish();
 }
 
 criterion_group!(solver, benches, plots, spectra, spectral_density, fatigue);
