@@ -12,11 +12,10 @@ JSON answer's value at that dotted path.
 
 import json
 import pathlib
-import socket
-import subprocess
 import sys
-import time
 import urllib.request
+
+import service
 
 import pyarrow as pa
 
@@ -29,6 +28,8 @@ QUERIES = [
     "0.04%20g%5E2%2FHz,0.007%20g%5E2%2FHz&system.natural_frequency=200&system.q_factor=10",
     "transient-response?system.mass=10&system.stiffness=40000&system.damping_ratio=0.05"
     "&excitation.type=base_table&excitation.times=0,0.01,0.02&excitation.accelerations=0,50,0&samples.points=500",
+    "damage-spectrum?psd.frequencies=20,2000&psd.values=0.01%20g%5E2%2FHz,0.01%20g%5E2%2FHz&duration=3600"
+    "&fatigue_exponent=5&test_duration=60&natural_frequencies.from=20&natural_frequencies.to=1000",
     "spectral-density?record.sample_rate=400&unit=g&record.values="
     + ",".join(str(round(0.5 * __import__("math").sin(0.785 * j) + 0.01 * j, 4)) for j in range(256)),
 ]
@@ -50,18 +51,8 @@ def scalar_at(value, path):
 
 
 def main(binary):
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        port = s.getsockname()[1]
-    server = subprocess.Popen([binary, "--port", str(port)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    server, base = service.start(binary)
     try:
-        base = f"http://127.0.0.1:{port}"
-        for _ in range(200):
-            try:
-                urllib.request.urlopen(base + "/health", timeout=1)
-                break
-            except OSError:
-                time.sleep(0.05)
         failures = []
         for query in QUERIES:
             name = query.split("?")[0]

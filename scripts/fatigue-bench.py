@@ -19,11 +19,11 @@ Prints the median and the minimum of each (BENCHMARKS.md).
 
 import json
 import pathlib
-import socket
-import subprocess
 import sys
 import time
 import urllib.request
+
+import service
 
 import numpy as np
 import FLife
@@ -31,18 +31,7 @@ from pyyeti import fdepsd
 
 
 def main(binary):
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        port = s.getsockname()[1]
-    srv = subprocess.Popen([binary, "--port", str(port)], stdout=subprocess.DEVNULL,
-                           stderr=subprocess.DEVNULL, env={"RUST_LOG": "warn"})
-    base = f"http://127.0.0.1:{port}"
-    for _ in range(200):
-        try:
-            urllib.request.urlopen(base + "/health", timeout=1)
-            break
-        except OSError:
-            time.sleep(0.05)
+    srv, base = service.start(binary, env={"RUST_LOG": "warn"})
 
     def post(path, body):
         req = urllib.request.Request(base + path, data=body, headers={"Content-Type": "application/json"})

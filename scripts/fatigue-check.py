@@ -27,12 +27,11 @@ Starts the service on a free loopback port, then:
 import json
 import math
 import pathlib
-import socket
-import subprocess
 import sys
-import time
 import urllib.error
 import urllib.request
+
+import service
 
 import numpy as np
 from scipy import integrate, signal
@@ -79,19 +78,9 @@ def flife_lives(f, g_mpa, answer):
 
 
 def main(binary):
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        port = s.getsockname()[1]
-    server = subprocess.Popen([binary, "--port", str(port)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    server, base = service.start(binary)
     failures, worst = [], 0.0
     try:
-        base = f"http://127.0.0.1:{port}"
-        for _ in range(200):
-            try:
-                urllib.request.urlopen(base + "/health", timeout=1)
-                break
-            except OSError:
-                time.sleep(0.05)
         sn = {"exponent": K, "reference_stress": f"{S_REF} MPa", "reference_cycles": N_REF}
         # The service's own random-vibration response PSD, read as a stress PSD in MPa²/Hz.
         rv = post(base, "/v1/random-vibration", {

@@ -8,17 +8,12 @@ alternately, a 1,000,000-sample record posted as JSON and as CSV to /v1/spectral
 scipy's welch on the same record (as a numpy array, and after parsing the same JSON), with the
 same segment length. Prints the median and the minimum of each (BENCHMARKS.md).
 """
-import json, time, socket, subprocess, sys, urllib.request
+import json, time, sys, urllib.request
+import service
 import numpy as np
 from scipy import signal
 binary = sys.argv[1] if len(sys.argv) > 1 else "target/release/vibration-api"
-with socket.socket() as s:
-    s.bind(("127.0.0.1", 0)); port = s.getsockname()[1]
-srv = subprocess.Popen([binary, "--port", str(port)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env={"RUST_LOG": "warn"})
-base = f"http://127.0.0.1:{port}"
-for _ in range(200):
-    try: urllib.request.urlopen(base + "/health", timeout=1); break
-    except OSError: time.sleep(0.05)
+srv, base = service.start(binary, env={"RUST_LOG": "warn"})
 rng = np.random.default_rng(1)
 x = np.sin(2*np.pi*1234.5*np.arange(1_000_000)/20000.0) + rng.normal(0, 0.3, 1_000_000)
 body = json.dumps({"record": {"sample_rate": 20000, "values": x.tolist()}, "unit": "g"}).encode()

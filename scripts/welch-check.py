@@ -17,12 +17,11 @@ and the times must give the same answer as the JSON with a sample rate.
 import json
 import math
 import pathlib
-import socket
-import subprocess
 import sys
-import time
 import urllib.error
 import urllib.request
+
+import service
 
 import numpy as np
 from scipy import signal, stats
@@ -64,19 +63,9 @@ def bands_reference(density, df, fs, tenths):
 
 
 def main(binary):
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        port = s.getsockname()[1]
-    server = subprocess.Popen([binary, "--port", str(port)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    server, base = service.start(binary)
     failures, cases, worst = [], 0, 0.0
     try:
-        base = f"http://127.0.0.1:{port}"
-        for _ in range(200):
-            try:
-                urllib.request.urlopen(base + "/health", timeout=1)
-                break
-            except OSError:
-                time.sleep(0.05)
         for n, fs, seed in [(4096, 2000.0, 1), (3001, 512.0, 2)]:
             x = record(n, fs, seed)
             for window, scipy_window in WINDOWS.items():

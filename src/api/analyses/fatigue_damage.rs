@@ -4,7 +4,7 @@ use crate::api::analysis::{self, Analysis};
 use crate::api::ctx::Ctx;
 use crate::api::inputs::record;
 use crate::api::request::body::JsonBody;
-use crate::api::request::declare::{Column, Named, check_pairs, named_field, path, request};
+use crate::api::request::declare::{Column, Named, named_field, path, request};
 use crate::api::request::input::{Qty, Reader, pointer};
 use crate::api::response::body::json_response_sized;
 use crate::api::response::csv::{Cells, Table};
@@ -115,28 +115,9 @@ impl StressPsdInput {
     /// Increasing frequencies from 0 up, values ≥ 0, some power.
     fn validate(&mut self, r: &mut Reader, at: &str, _: &Ctx) {
         let (k, f, g) = (Self::KEYS, &self.frequencies.0, &self.values.0);
-        if !check_pairs(r, at, (k.frequencies, f), (k.values, g)) {
-            return;
-        }
         let item = |key: &str, i: usize| pointer(&pointer(at, key), &i.to_string());
-        if f.len() < 2 {
-            return r.error(
-                pointer(at, k.frequencies),
-                format!(
-                    "needs at least two breakpoints (a PSD is a band), got {}",
-                    f.len()
-                ),
-            );
-        }
-        if let Some(i) = f.windows(2).position(|w| w[1] <= w[0]) {
-            return r.error(
-                item(k.frequencies, i + 1),
-                format!(
-                    "frequencies must increase: {} Hz after {} Hz",
-                    num(f[i + 1]),
-                    num(f[i])
-                ),
-            );
+        if !crate::api::inputs::psd::breakpoints(r, at, (k.frequencies, f), (k.values, g)) {
+            return;
         }
         if f[0] < 0.0 {
             return r.error(
@@ -194,20 +175,10 @@ impl StressRecordInput {
                 format!("needs at least 16 samples (a spectrum is compared), got {n}"),
             );
         }
-        self.rate = match (self.sample_rate, &self.times) {
-            (Some(fs), _) => fs,
-            (None, Some(Column(t))) if t.len() != n => {
-                return r.error(
-                    pointer(at, k.times),
-                    format!("must have as many times as values ({n}), got {}", t.len()),
-                );
-            }
-            (None, Some(Column(t))) => match record::sample_rate(r, &pointer(at, k.times), t) {
-                Some(fs) => fs,
-                None => return,
-            },
-            (None, None) => return,
-        };
+        let times = self.times.as_ref().map(|t| t.0.as_slice());
+        if let Some(fs) = record::clock(r, (at, k.times), self.sample_rate, times, n) {
+            self.rate = fs;
+        }
     }
 }
 

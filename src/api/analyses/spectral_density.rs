@@ -104,21 +104,10 @@ impl SampledRecord {
                 format!("needs at least {MIN_SAMPLES} samples for a spectrum, got {n}"),
             );
         }
-        self.rate = match (&self.sample_rate, &self.times) {
-            (Some(fs), _) => *fs,
-            (None, Some(Column(t))) if t.len() != n => {
-                return r.error(
-                    pointer(at, k.times),
-                    format!("must have as many times as values ({n}), got {}", t.len()),
-                );
-            }
-            (None, Some(Column(t))) => match record::sample_rate(r, &pointer(at, k.times), t) {
-                Some(fs) => fs,
-                None => return,
-            },
-            // The group "clock" has made sure one is given.
-            (None, None) => return,
-        };
+        let times = self.times.as_ref().map(|t| t.0.as_slice());
+        if let Some(fs) = record::clock(r, (at, k.times), self.sample_rate, times, n) {
+            self.rate = fs;
+        }
     }
 }
 

@@ -8,6 +8,41 @@ use crate::solver::random::Psd;
 use crate::units::num;
 use utoipa::ToSchema;
 
+/// A PSD's breakpoints at `at`: as many values as frequencies, at least two, the frequencies
+/// increasing. Whether they are (each refusal recorded).
+pub fn breakpoints(
+    r: &mut Reader,
+    at: &str,
+    (fk, f): (&str, &[f64]),
+    (gk, g): (&str, &[f64]),
+) -> bool {
+    if !check_pairs(r, at, (fk, f), (gk, g)) {
+        return false;
+    }
+    if f.len() < 2 {
+        r.error(
+            pointer(at, fk),
+            format!(
+                "needs at least two breakpoints (a PSD is a band), got {}",
+                f.len()
+            ),
+        );
+        return false;
+    }
+    if let Some(i) = f.windows(2).position(|w| w[1] <= w[0]) {
+        r.error(
+            pointer(&pointer(at, fk), &(i + 1).to_string()),
+            format!(
+                "frequencies must increase: {} Hz after {} Hz",
+                num(f[i + 1]),
+                num(f[i])
+            ),
+        );
+        return false;
+    }
+    true
+}
+
 /// The base-acceleration PSD, one-sided, by breakpoints: a power law (a straight line on
 /// log-log axes) between two, zero outside the first and the last.
 #[request(validate)]
@@ -29,28 +64,12 @@ impl PsdInput {
     /// A band of increasing frequencies above 0, and values above 0 (log-log interpolation).
     fn validate(&mut self, r: &mut Reader, at: &str, _: &Ctx) {
         let (k, f, g) = (Self::KEYS, &self.frequencies.0, &self.values.0);
-        if !check_pairs(r, at, (k.frequencies, f), (k.values, g)) {
-            return;
-        }
         let item = |key: &str, i: usize| pointer(&pointer(at, key), &i.to_string());
-        if f.len() < 2 {
-            return r.error(
-                pointer(at, k.frequencies),
-                format!(
-                    "needs at least two breakpoints (a PSD is a band), got {}",
-                    f.len()
-                ),
-            );
-        }
-        if let Some(i) = f.windows(2).position(|w| w[1] <= w[0]) {
-            r.error(
-                item(k.frequencies, i + 1),
-                format!(
-                    "frequencies must increase: {} Hz after {} Hz",
-                    num(f[i + 1]),
-                    num(f[i])
-                ),
-            );
+        // Its other refusals are recorded too when only the order is wrong.
+        if !breakpoints(r, at, (k.frequencies, f), (k.values, g))
+            && (f.len() < 2 || f.len() != g.len())
+        {
+            return;
         }
         if f[0] <= 0.0 {
             r.error(

@@ -41,6 +41,30 @@ pub fn sample_rate(r: &mut Reader, at: &str, t: &[f64]) -> Option<f64> {
     }
 }
 
+/// A record's sample rate: `sample_rate` if given, else from its `times` (at `at`/`times_key`:
+/// as many as the `n` values, evenly spaced); `None` with the error recorded (or none given:
+/// the declaration's "one of" group has said so).
+pub fn clock(
+    r: &mut Reader,
+    (at, times_key): (&str, &str),
+    rate: Option<f64>,
+    times: Option<&[f64]>,
+    n: usize,
+) -> Option<f64> {
+    match (rate, times) {
+        (Some(fs), _) => Some(fs),
+        (None, Some(t)) if t.len() != n => {
+            r.error(
+                pointer(at, times_key),
+                format!("must have as many times as values ({n}), got {}", t.len()),
+            );
+            None
+        }
+        (None, Some(t)) => sample_rate(r, &pointer(at, times_key), t),
+        (None, None) => None,
+    }
+}
+
 /// The spectral density's defaults for a record of `n` samples: Hann, half overlap, the
 /// segment nearest n/8, each segment's mean taken out.
 pub fn welch_defaults(n: usize) -> Options {
