@@ -240,6 +240,41 @@ async def csv_unit(port, stop):
             f"in {(time.perf_counter() - t) * 1000:.0f} ms")
 
 
+async def record_uploads(port, stop):
+    # Eight million-sample records (20 MB of JSON each) posted at once to the route whose body
+    # limit is 48 MiB: a body that large is read only inside a heavy slot, so two are read and
+    # answered, the others refused (503) before a byte of theirs is held.
+    values = ",".join(f"{((i * 7919) % 1000) / 1000 - 0.5:.15f}" for i in range(1_000_000))
+    data = ('{"record": {"sample_rate": 20000, "values": [' + values + ']}, "unit": "g"}').encode()
+    head = (f"POST /v1/spectral-density HTTP/1.1\r\nHost: x\r\nConnection: close\r\n"
+            f"Content-Type: application/json\r\nContent-Length: {len(data)}\r\n\r\n").encode()
+
+    async def one():
+        # The head first: a refusal arrives before the body is sent; else the body follows.
+        try:
+            r, w = await asyncio.wait_for(asyncio.open_connection(HOST, port), 10)
+            w.write(head)
+            await w.drain()
+            try:
+                early = await asyncio.wait_for(r.read(64), 0.5)
+            except asyncio.TimeoutError:
+                early = b""
+            if not early:
+                w.write(data)
+                await w.drain()
+                early = await asyncio.wait_for(r.read(64), 60)
+            w.close()
+            parts = early.split(b" ")
+            return int(parts[1]) if len(parts) > 1 and parts[1].isdigit() else 0
+        except (OSError, asyncio.TimeoutError, ValueError):
+            return 0
+
+    t = time.perf_counter()
+    statuses = sorted(await asyncio.gather(*[one() for _ in range(8)]))
+    return (f"{len(data) / 1e6:.0f} MB each: statuses {statuses} "
+            f"in {(time.perf_counter() - t) * 1000:.0f} ms")
+
+
 def examples(port):
     with socket.create_connection((HOST, port), timeout=5) as s:
         s.sendall(get("/openapi.json"))
@@ -313,6 +348,7 @@ SCENARIOS = [
     ("4 CSV bodies with a 100,000-factor unit", csv_unit),
     ("every example's numbers at the extremes", extreme_values),
     ("10 GB declared body; trickled body", big_declared_and_trickle),
+    ("8 million-sample records at once (20 MB each)", record_uploads),
 ]
 
 
