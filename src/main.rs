@@ -8,6 +8,19 @@ use tracing_subscriber::EnvFilter;
 use vibration_api::api::transport::serve::{self, ConnLimits};
 use vibration_api::api::{self, Config, CorsOrigins, FrameAncestors, Limits};
 
+/// How log lines are written.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum LogFormat {
+    // Human-readable lines. (Plain comments: a documented value would switch --help to its
+    // long form.)
+    Text,
+    // One JSON object a line.
+    Json,
+}
+
+/// Log lines waiting for the log thread at most; past it a line is dropped and counted.
+const LOG_QUEUE_LINES: usize = 65_536;
+
 /// Single-degree-of-freedom vibration analysis over HTTP/JSON.
 ///
 /// Every option can also be set by the environment variable shown; a flag wins. Logging:
@@ -75,6 +88,10 @@ struct Args {
     /// Time given to in-flight requests after SIGTERM or Ctrl-C, s; then the process exits.
     #[arg(long, env = "DRAIN_TIMEOUT_SECS", default_value_t = ConnLimits::default().drain_timeout.as_secs_f64(), value_parser = seconds)]
     drain_timeout_secs: f64,
+    /// Log lines as text or as JSON lines (for log shippers); written by a thread of their
+    /// own, what overflows its queue counted in /metrics (log_lines_dropped_total).
+    #[arg(long, env = "LOG_FORMAT", value_enum, default_value_t = LogFormat::Text)]
+    log_format: LogFormat,
     /// Print the OpenAPI document and exit.
     #[arg(long)]
     openapi: bool,
@@ -190,13 +207,26 @@ fn main() -> ExitCode {
         print!("{}", api::openapi_json());
         return ExitCode::SUCCESS;
     }
-    // Colours only on a terminal: log files and collectors get plain text.
-    tracing_subscriber::fmt()
-        .with_ansi(std::io::IsTerminal::is_terminal(&std::io::stdout()))
-        .with_env_filter(
-            EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("info")),
-        )
-        .init();
+    // Lines are formatted on the thread that logs and written to stdout by a thread of their
+    // own, so that a slow stdout (a pipe, a collector) never blocks a request; a full queue
+    // drops the line and counts it (/metrics). The guard flushes what is queued at exit.
+    let (writer, _log_guard) = tracing_appender::non_blocking::NonBlockingBuilder::default()
+        .lossy(true)
+        .buffered_lines_limit(LOG_QUEUE_LINES)
+        .thread_name("log-writer")
+        .finish(std::io::stdout());
+    api::transport::observe::count_dropped_log_lines(writer.error_counter());
+    let filter = EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("info"));
+    let logs = tracing_subscriber::fmt()
+        .with_writer(writer)
+        .with_env_filter(filter);
+    match args.log_format {
+        // Colours only on a terminal: log files and collectors get plain text.
+        LogFormat::Text => logs
+            .with_ansi(std::io::IsTerminal::is_terminal(&std::io::stdout()))
+            .init(),
+        LogFormat::Json => logs.json().init(),
+    }
     // Computations below the heavy threshold are not gated one by one; the blocking pool is
     // what bounds how many run at once (the rest wait in its queue, holding only their inputs).
     let cpus = std::thread::available_parallelism().map_or(2, |n| n.get());

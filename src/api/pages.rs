@@ -125,7 +125,7 @@ pub(crate) async fn metrics_text(
             header::CONTENT_TYPE,
             HeaderValue::from_static(METRICS_CONTENT_TYPE),
         )],
-        metrics.render() + &serve::render_metrics(),
+        metrics.render() + &serve::render_metrics() + &observe::render_log_metrics(),
     )
         .into_response()
 }

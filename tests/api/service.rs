@@ -278,6 +278,8 @@ async fn metrics_count_requests_per_route_and_status() {
         r#"http_requests_total{route="/v1/free-response",method="POST",status="422"} 1"#,
         r#"http_requests_total{route="unmatched",method="GET",status="404"} 1"#,
         r#"http_request_duration_seconds_count{route="/health",method="GET",status="200"} 1"#,
+        // No log writer in this process (its logs go nowhere): none dropped.
+        "log_lines_dropped_total 0",
     ] {
         assert!(m.text.contains(line), "missing {line} in\n{}", m.text);
     }
@@ -658,5 +660,53 @@ fn no_analysis_restates_a_request_field_outside_its_declaration() {
         found.is_empty(),
         "request fields restated as strings:\n{}",
         found.join("\n")
+    );
+}
+
+/// `--log-format json`: the binary's log lines are JSON objects, the request's id in its line,
+/// and the last line (written at shutdown by the log thread) is not lost.
+#[test]
+fn the_binary_logs_json_lines_with_the_request_id() {
+    use std::io::{BufRead, BufReader, Read, Write};
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .and_then(|l| l.local_addr())
+        .map(|a| a.port())
+        .expect("a free port");
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_vibration-api"))
+        .args(["--port", &port.to_string(), "--log-format", "json"])
+        .env_remove("RUST_LOG")
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .expect("the binary starts");
+    let stdout = child.stdout.take().expect("its stdout");
+    let mut lines = BufReader::new(stdout).lines();
+    let first = lines.next().expect("a line").expect("text");
+    let started: serde_json::Value = serde_json::from_str(&first).expect("a JSON line");
+    assert_eq!(started["level"], "INFO", "{first}");
+    let mut s = std::net::TcpStream::connect(("127.0.0.1", port)).expect("connects");
+    s.write_all(b"GET /health HTTP/1.1\r\nHost: x\r\nx-request-id: log-test-42\r\nConnection: close\r\n\r\n")
+        .expect("sent");
+    let mut answer = String::new();
+    s.read_to_string(&mut answer).expect("answered");
+    assert!(answer.starts_with("HTTP/1.1 200"), "{answer}");
+    let line = lines
+        .by_ref()
+        .map(|l| l.expect("text"))
+        .find(|l| l.contains("log-test-42"))
+        .expect("the request's line");
+    let logged: serde_json::Value = serde_json::from_str(&line).expect("a JSON line");
+    assert_eq!(logged["span"]["request_id"], "log-test-42", "{line}");
+    assert_eq!(logged["fields"]["status"], 200, "{line}");
+    // SIGTERM: the lines written at shutdown reach stdout (the log thread is flushed).
+    let pid = child.id().to_string();
+    std::process::Command::new("kill")
+        .args(["-TERM", &pid])
+        .status()
+        .expect("kill runs");
+    let rest: Vec<String> = lines.map(|l| l.expect("text")).collect();
+    assert!(child.wait().expect("exits").success());
+    assert!(
+        rest.iter().any(|l| l.contains("\"stopped\"")),
+        "the last line: {rest:?}"
     );
 }

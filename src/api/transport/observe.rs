@@ -230,6 +230,27 @@ pub async fn observe(
     response
 }
 
+/// The log writer's count of lines it dropped (its queue full), for /metrics; unset where
+/// nothing writes logs that way (tests, benchmarks).
+static DROPPED_LOG_LINES: std::sync::OnceLock<tracing_appender::non_blocking::ErrorCounter> =
+    std::sync::OnceLock::new();
+
+/// Makes /metrics report `counter` as `log_lines_dropped_total` (once; later calls are
+/// ignored).
+pub fn count_dropped_log_lines(counter: tracing_appender::non_blocking::ErrorCounter) {
+    let _ = DROPPED_LOG_LINES.set(counter);
+}
+
+/// `log_lines_dropped_total` in the Prometheus text format.
+pub fn render_log_metrics() -> String {
+    format!(
+        "# HELP log_lines_dropped_total Log lines dropped because the log writer's queue was full.\n\
+         # TYPE log_lines_dropped_total counter\n\
+         log_lines_dropped_total {}\n",
+        DROPPED_LOG_LINES.get().map_or(0, |c| c.dropped_lines())
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
