@@ -199,6 +199,24 @@ async fn bad_curves_and_inputs_are_refused_at_their_field() {
                 "stress spectral density",
             ),
             (
+                json!({"sn_curve": sn, "duration": 1,
+                       "psd": {"frequencies": [1e90, 1e99], "values": [1e10, 1e10]}}),
+                "/psd/frequencies",
+                "beyond doubles",
+            ),
+            (
+                json!({"sn_curve": sn, "duration": 1,
+                       "psd": {"frequencies": [0, 1e-90], "values": [1e-90, 1e-90]}}),
+                "/psd/frequencies",
+                "too low",
+            ),
+            (
+                json!({"sn_curve": sn, "duration": 1,
+                       "psd": {"frequencies": [10, 100], "values": [0, 0]}}),
+                "/psd/values",
+                "no power",
+            ),
+            (
                 json!({"sn_curve": sn, "record": {"sample_rate": 100, "values": [1, 2, 3]}}),
                 "/record/values",
                 "at least 16",

@@ -131,12 +131,30 @@ impl StressPsdInput {
                 format!("must not be negative (a density), got {}", num(g[i])),
             );
         }
-        // The moments m₀, m₂, m₄ must be positive for the rates: power somewhere above 0 Hz.
+        // The moments m₀, m₂, m₄ must be finite and positive for the rates.
         let m = fatigue::moments_linear(f, g);
-        if !(m[0] > 0.0 && m[2] > 0.0 && m[3] > 0.0) {
+        if m.iter().any(|x| !x.is_finite()) {
+            r.error(
+                pointer(at, k.frequencies),
+                format!(
+                    "the PSD's moments (up to ∫f⁴·G df) are beyond doubles for frequencies up to \
+                     {} Hz: give the band in Hz of the stress's own frequencies",
+                    num(f[f.len() - 1])
+                ),
+            );
+        } else if m[0] <= 0.0 {
             r.error(
                 pointer(at, k.values),
-                "holds no power above 0 Hz: a stress PSD needs a band where it is greater than 0",
+                "holds no power: a stress PSD needs a band where it is greater than 0",
+            );
+        } else if !(m[2] > 0.0 && m[3] > 0.0) {
+            r.error(
+                pointer(at, k.frequencies),
+                format!(
+                    "the PSD's power lies at frequencies too low for its rates (∫f²·G df and \
+                     ∫f⁴·G df are 0 in doubles) up to {} Hz: a stress PSD needs power above 0 Hz",
+                    num(f[f.len() - 1])
+                ),
             );
         }
     }
