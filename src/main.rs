@@ -246,6 +246,7 @@ fn main() -> ExitCode {
     // Computations still running past the drain deadline were told to stop when their
     // requests were dropped; the process does not wait on them for long.
     runtime.shutdown_timeout(Duration::from_secs(1));
+    api::transport::observe::flush_access_log(Duration::from_secs(1));
     tracing::info!("stopped");
     code
 }

@@ -147,7 +147,12 @@ pub async fn answer<A: Analysis>(body: Value, mut ctx: Ctx) -> Result<Response, 
 }
 
 /// `POST /v1/<analysis>`.
-pub async fn post<A: Analysis>(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiError> {
+pub async fn post<A: Analysis>(body: JsonBody) -> Result<Response, ApiError> {
+    let route = crate::api::request::body::BodyRoute {
+        min_body_bytes: A::MIN_BODY_BYTES,
+        csv: A::FROM_CSV.map(|from| crate::api::request::csv_input::CsvRoute(from, A::CSV_ROWS)),
+    };
+    let (body, ctx) = body.read(route).await?;
     answer::<A>(body, ctx).await
 }
 

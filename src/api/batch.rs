@@ -88,7 +88,8 @@ pub struct BatchResponse {
         ErrorResponses
     )
 )]
-pub async fn batch(JsonBody(body, ctx): JsonBody) -> Result<Response, ApiError> {
+pub async fn batch(body: JsonBody) -> Result<Response, ApiError> {
+    let (body, ctx) = body.read(Default::default()).await?;
     // As every JSON-only analysis: a representation insisted on that a batch has not is a 406.
     if ctx.format != Format::Json && ctx.strict {
         return Err(crate::api::response::csv::nothing_to_show(

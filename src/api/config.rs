@@ -2,7 +2,6 @@
 
 use axum::http::HeaderValue;
 use std::time::Duration;
-use tower_http::cors::CorsLayer;
 
 /// The body limit of the routes that take tables (a transient's forces, a shock's or a
 /// severity record's accelerations, an identified record): 100,000 pairs as JSON numbers or
@@ -82,19 +81,15 @@ impl CorsOrigins {
         Ok(CorsOrigins::List(origins))
     }
 
-    pub(crate) fn layer(&self) -> CorsLayer {
-        use axum::http::Method;
-        use tower_http::cors::{AllowOrigin, Any};
-        let base = CorsLayer::new()
-            .allow_methods([Method::GET, Method::HEAD, Method::POST])
-            .allow_headers(Any)
-            .expose_headers(Any)
-            .max_age(Duration::from_secs(3600));
+    /// The origins as header values, `None` for any origin.
+    pub(crate) fn header_values(&self) -> Option<Vec<HeaderValue>> {
         match self {
-            CorsOrigins::Any => base.allow_origin(Any),
-            CorsOrigins::List(list) => base.allow_origin(AllowOrigin::list(
-                list.iter().filter_map(|o| HeaderValue::from_str(o).ok()),
-            )),
+            CorsOrigins::Any => None,
+            CorsOrigins::List(list) => Some(
+                list.iter()
+                    .filter_map(|o| HeaderValue::from_str(o).ok())
+                    .collect(),
+            ),
         }
     }
 }

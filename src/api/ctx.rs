@@ -51,6 +51,10 @@ pub struct Ctx {
     /// The time allowed to answer a request (`REQUEST_TIMEOUT_SECS`): the deadline of its
     /// computation too.
     pub request_timeout: Duration,
+    /// The largest body a route takes unless it needs more (`MAX_BODY_BYTES`).
+    pub max_body_bytes: usize,
+    /// The service's metrics (for `/metrics`), when served behind the edge.
+    pub(crate) metrics: Option<Arc<crate::api::transport::observe::Metrics>>,
     /// A heavy slot taken to parse a large body, kept for the computation it leads to.
     held: Option<Arc<std::sync::Mutex<Option<tokio::sync::OwnedSemaphorePermit>>>>,
 }
@@ -70,7 +74,22 @@ impl Ctx {
             batch: None,
             body_read_timeout,
             request_timeout,
+            max_body_bytes: crate::api::config::DEFAULT_MAX_BODY_BYTES,
+            metrics: None,
             held: None,
+        }
+    }
+
+    /// The context of the requests of one service: its body limit and its metrics.
+    pub(crate) fn serving(
+        self,
+        max_body_bytes: usize,
+        metrics: Arc<crate::api::transport::observe::Metrics>,
+    ) -> Ctx {
+        Ctx {
+            max_body_bytes,
+            metrics: Some(metrics),
+            ..self
         }
     }
 

@@ -2,7 +2,7 @@
 //! answer's way out. Each folder is one part, and the arrows between them point one way:
 //!
 //! ```text
-//! transport (serve, observe, layers) ──▶ router ──▶ analyses (the registry) ──▶ <one file each>
+//! transport (serve ──▶ edge) ──▶ router ──▶ analyses (the registry) ──▶ <one file each>
 //!                                           │              │
 //!                                           ▼              ▼
 //!   analysis (the one path: read by declaration, cost, run, answer) ◀── inputs (system, sweep)
@@ -15,7 +15,7 @@
 //!
 //! | module | what it owns |
 //! | --- | --- |
-//! | [`transport`] | connections ([`transport::serve`]), request ids and metrics ([`transport::observe`]), the layers every request passes ([`transport::layers`]) |
+//! | [`transport`] | connections ([`transport::serve`]), the edge every request passes ([`transport::edge`]: ids, Host check, CORS, compression, time limit, problems, metrics, access log), request ids, metrics and the access log ([`transport::observe`]) |
 //! | [`analyses`] | the registry (`analyses![]`: every analysis once, its routes, body limit and batch dispatch, [`ANALYSES`]), the only importer of its modules, one file per analysis: its request and answer types, its `impl Analysis` |
 //! | [`router`] | the router and the spec built from the registry's routes and the service's own |
 //! | [`analysis`] | the `Analysis` trait and the one path that answers it (POST, GET, batch item) |
@@ -48,4 +48,4 @@ pub use config::{
 };
 pub use ctx::Ctx;
 pub use router::{openapi, openapi_json, router};
-pub use transport::layers::with_layers;
+pub use transport::edge::App;

@@ -118,14 +118,18 @@ const METRICS_CONTENT_TYPE: &str = "text/plain; version=0.0.4; charset=utf-8";
                content_type = METRICS_CONTENT_TYPE))
 )]
 pub(crate) async fn metrics_text(
-    axum::extract::Extension(metrics): axum::extract::Extension<Arc<observe::Metrics>>,
+    axum::extract::Extension(ctx): axum::extract::Extension<crate::api::ctx::Ctx>,
 ) -> Response {
+    let answered = ctx
+        .metrics
+        .as_ref()
+        .map_or_else(String::new, |m| m.render());
     (
         [(
             header::CONTENT_TYPE,
             HeaderValue::from_static(METRICS_CONTENT_TYPE),
         )],
-        metrics.render() + &serve::render_metrics() + &observe::render_log_metrics(),
+        answered + &serve::render_metrics() + &observe::render_log_metrics(),
     )
         .into_response()
 }

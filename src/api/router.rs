@@ -1,5 +1,5 @@
 //! The router: the analyses' routes from the registry ([`crate::api::analyses`]), the
-//! service's own routes, the spec built from them, and the layers around them.
+//! service's own routes, the spec built from them, and the edge around them.
 
 use crate::api::analyses::{analysis_routes, plot_defaults, summaries};
 use crate::api::config::Config;
@@ -10,9 +10,8 @@ use crate::api::pages::{
 };
 use crate::api::request::{input, query};
 use crate::api::response::error::{FieldError, Problem};
-use crate::api::transport::layers::{not_found, with_layers};
+use crate::api::transport::edge::{App, not_found};
 use crate::api::{batch, spec};
-use axum::Router;
 use std::sync::Arc;
 use utoipa::OpenApi;
 use utoipa::openapi::OpenApi as OpenApiDoc;
@@ -65,7 +64,7 @@ flattened with dots (`?system.mass=10&system.stiffness=1000&force.amplitude=10`)
 struct ApiDoc;
 
 /// The routes with their documentation, before state and layers.
-fn documented_routes(config: &Config) -> OpenApiRouter<AppState> {
+fn documented_routes() -> OpenApiRouter<AppState> {
     let router = OpenApiRouter::with_openapi(ApiDoc::openapi())
         .routes(routes!(playground))
         .routes(routes!(embed))
@@ -73,7 +72,7 @@ fn documented_routes(config: &Config) -> OpenApiRouter<AppState> {
         .routes(routes!(openapi_document))
         .routes(routes!(metrics_text))
         .routes(routes!(batch::batch));
-    analysis_routes(router, config)
+    analysis_routes(router)
 }
 
 /// The OpenAPI document of the service, as JSON.
@@ -84,7 +83,7 @@ pub fn openapi() -> serde_json::Value {
 /// The spec, built once: the router, its GET forms and the served document all read it.
 fn spec() -> &'static serde_json::Value {
     static SPEC: std::sync::LazyLock<serde_json::Value> = std::sync::LazyLock::new(|| {
-        let (_, mut doc): (_, OpenApiDoc) = documented_routes(&Config::default()).split_for_parts();
+        let (_, mut doc): (_, OpenApiDoc) = documented_routes().split_for_parts();
         doc.info.version = env!("CARGO_PKG_VERSION").to_string();
         let mut value = serde_json::to_value(&doc).unwrap_or_default();
         input::finish_quantity_fields(&mut value);
@@ -102,18 +101,28 @@ pub fn openapi_json() -> String {
     text
 }
 
-/// The whole service: routes, docs, and layers (problem+json for every error, body limit,
-/// time limit, panics caught, gzip, CORS, request tracing).
-pub fn router(config: &Config) -> Router {
+/// The paths of the Swagger UI's routes (utoipa-swagger-ui's, at `/docs`).
+const DOCS_ROUTES: [&str; 3] = ["/docs", "/docs/", "/docs/{*rest}"];
+
+/// The whole service: routes, docs, and the edge (request ids, problem+json for every error,
+/// time limit, panics caught, gzip, CORS, metrics, the access log).
+pub fn router(config: &Config) -> App {
     let state = AppState {
         openapi_json: Arc::new(openapi_json()),
     };
-    let (routes, _) = documented_routes(config).split_for_parts();
+    let (routes, _) = documented_routes().split_for_parts();
     let docs = SwaggerUi::new("/docs").config(
         SwaggerConfig::new(["/openapi.json"])
             .validator_url("none")
             .try_it_out_enabled(true),
     );
     let app = routes.merge(docs).fallback(not_found).with_state(state);
-    with_layers(app, config)
+    // The routes' templates for the metrics: the spec's paths are the routes (GET and POST of
+    // an analysis share theirs), and the docs'.
+    let templates = spec()["paths"]
+        .as_object()
+        .into_iter()
+        .flat_map(|paths| paths.keys().map(String::as_str))
+        .chain(DOCS_ROUTES);
+    App::new(app, config, templates)
 }

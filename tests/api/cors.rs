@@ -46,6 +46,62 @@ async fn any_origin_may_call_by_default_without_credentials() {
     assert_eq!(r.headers()["access-control-expose-headers"], "*");
 }
 
+/// The edge's own answers carry CORS too: a preflight (with an id, in the metrics under its
+/// route), an error, and the refusal of a request with two Host headers.
+#[tokio::test]
+async fn every_answer_is_readable_by_a_page_errors_and_preflights_included() {
+    use tokio::io::{AsyncReadExt, AsyncWriteExt};
+    let app = spawn_app().await;
+    let r = preflight(&app, "https://portal.example.org").await;
+    assert!(r.headers().get("x-request-id").is_some());
+    assert_eq!(r.headers()["access-control-max-age"], "3600");
+    assert_eq!(r.headers()["access-control-allow-headers"], "*");
+    let vary = r.headers()["vary"].to_str().unwrap().to_string();
+    assert!(
+        vary.contains("origin") && vary.contains("access-control-request-method"),
+        "{vary}"
+    );
+    let metrics = app.get("/metrics").await.text;
+    assert!(
+        metrics.contains(
+            r#"http_requests_total{route="/v1/forced-response",method="OPTIONS",status="200"} 1"#
+        ),
+        "{metrics}"
+    );
+    let invalid = app
+        .client
+        .post(format!("{}/v1/forced-response", app.base))
+        .header("origin", "https://portal.example.org")
+        .json(&serde_json::json!({"system": {"mass": -1}}))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(invalid.status(), 422);
+    assert_eq!(invalid.headers()["access-control-allow-origin"], "*");
+    let addr = app.base.trim_start_matches("http://").to_string();
+    let mut s = tokio::net::TcpStream::connect(&addr).await.unwrap();
+    s.write_all(b"GET /health HTTP/1.1\r\nHost: a\r\nHost: b\r\nOrigin: https://x.org\r\nConnection: close\r\n\r\n")
+        .await
+        .unwrap();
+    let mut bytes = Vec::new();
+    tokio::time::timeout(
+        std::time::Duration::from_secs(10),
+        s.read_to_end(&mut bytes),
+    )
+    .await
+    .expect("answered and closed")
+    .unwrap();
+    let answer = String::from_utf8_lossy(&bytes);
+    assert!(answer.starts_with("HTTP/1.1 400"), "{answer}");
+    assert!(
+        answer
+            .to_ascii_lowercase()
+            .contains("access-control-allow-origin: *"),
+        "{answer}"
+    );
+    assert!(answer.contains("\"instance\":\"/health\""), "{answer}");
+}
+
 #[tokio::test]
 async fn a_configured_list_admits_only_its_origins() {
     let cors = CorsOrigins::parse("https://lab.example.org, http://localhost:3000/").unwrap();

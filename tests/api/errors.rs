@@ -299,17 +299,24 @@ async fn a_panic_in_a_handler_is_a_generic_500_and_the_server_keeps_serving() {
     async fn boom() -> &'static str {
         panic!("internal detail that must not leak")
     }
-    let app = vibration_api::api::with_layers(
+    let config = Config::default();
+    let app = vibration_api::api::App::new(
         Router::new()
             .route("/boom", get(boom))
             .route("/ok", get(|| async { "ok" })),
-        &Config::default(),
+        &config,
+        ["/boom", "/ok"],
     );
     let listener = tokio::net::TcpListener::bind("127.0.0.1:0")
         .await
         .expect("bind");
     let base = format!("http://{}", listener.local_addr().expect("addr"));
-    tokio::spawn(async move { axum::serve(listener, app).await.expect("serve") });
+    tokio::spawn(vibration_api::api::transport::serve::serve(
+        listener,
+        app,
+        config.connections.clone(),
+        std::future::pending(),
+    ));
     let client = reqwest::Client::new();
     let answer = crate::helpers::TestApp::read(
         client

@@ -205,8 +205,26 @@ async fn responses_are_gzipped_when_the_client_accepts_it() {
         .expect("request");
     assert_eq!(response.status(), 200);
     assert_eq!(response.headers()["content-encoding"], "gzip");
+    let vary: Vec<_> = response.headers().get_all("vary").iter().cloned().collect();
     let bytes = response.bytes().await.expect("body");
     assert_eq!(&bytes[..2], &[0x1f, 0x8b], "not a gzip stream");
+    // Without Accept-Encoding the same answer goes out as it is, and says to caches that it
+    // depends on the header all the same.
+    let plain = app
+        .client
+        .post(format!("{}/v1/free-response", app.base))
+        .header("accept-encoding", "")
+        .json(
+            &serde_json::json!({"system": {"natural_frequency": 1, "damping_ratio": 0.1},
+                                  "initial": {"displacement": 1}}),
+        )
+        .send()
+        .await
+        .expect("request");
+    assert!(plain.headers().get("content-encoding").is_none());
+    let plain_vary: Vec<_> = plain.headers().get_all("vary").iter().cloned().collect();
+    assert_eq!(plain_vary, vary);
+    assert!(vary.iter().any(|v| v == "accept-encoding"), "{vary:?}");
 }
 
 #[tokio::test]
@@ -696,7 +714,10 @@ fn the_binary_logs_json_lines_with_the_request_id() {
         .expect("the request's line");
     let logged: serde_json::Value = serde_json::from_str(&line).expect("a JSON line");
     assert_eq!(logged["span"]["request_id"], "log-test-42", "{line}");
+    assert_eq!(logged["span"]["uri"], "/health", "{line}");
+    assert_eq!(logged["target"], "vibration_api::access", "{line}");
     assert_eq!(logged["fields"]["status"], 200, "{line}");
+    assert!(logged["fields"]["latency_ms"].as_f64().is_some(), "{line}");
     // SIGTERM: the lines written at shutdown reach stdout (the log thread is flushed).
     let pid = child.id().to_string();
     std::process::Command::new("kill")

@@ -25,13 +25,10 @@ pub mod stability;
 pub mod transient;
 
 use crate::api::analysis;
-use crate::api::config::{Config, DEFAULT_MAX_BODY_BYTES};
+use crate::api::config::DEFAULT_MAX_BODY_BYTES;
 use crate::api::ctx::Ctx;
-use crate::api::request::csv_input;
 use crate::api::response::error::ApiError;
 use crate::api::spec::names::name_set;
-use axum::extract::{DefaultBodyLimit, Request};
-use axum::middleware::{self, Next};
 use axum::response::Response;
 use utoipa_axum::router::OpenApiRouter;
 use utoipa_axum::routes;
@@ -55,9 +52,8 @@ macro_rules! analyses {
         /// The analyses' routes, POST documented and GET beside it.
         pub fn analysis_routes<S: Clone + Send + Sync + 'static>(
             router: OpenApiRouter<S>,
-            config: &Config,
         ) -> OpenApiRouter<S> {
-            router $(.merge(registered::<$module::$ty, S>(routes!($module::$handler), config)))*
+            router $(.merge(registered::<$module::$ty, S>(routes!($module::$handler))))*
         }
 
         /// Each analysis's [`analysis::Analysis::PLOT_DEFAULTS`], by name.
@@ -129,28 +125,16 @@ analyses![
     identify::Identify => identify,
 ];
 
-/// An analysis's routes: its documented POST and its GET, with its body limit (the
-/// service's, or the larger one the analysis needs, as a transient's tables do).
+/// An analysis's routes: its documented POST and its GET (the POST reads its body within
+/// the analysis's limit: [`analysis::post`]).
 fn registered<A: analysis::Analysis, S: Clone + Send + Sync + 'static>(
     post: utoipa_axum::router::UtoipaMethodRouter<S>,
-    config: &Config,
 ) -> OpenApiRouter<S> {
-    let limit = config.max_body_bytes.max(A::MIN_BODY_BYTES);
     let path = format!("/v1/{}", A::NAME);
     // GET first: a 405's `Allow` lists the methods in the order they were added.
     OpenApiRouter::new()
         .route(&path, axum::routing::get(analysis::get::<A>))
         .routes(post)
-        .layer(DefaultBodyLimit::max(limit))
-        .layer(middleware::from_fn(move |mut req: Request, next: Next| {
-            req.extensions_mut()
-                .insert(crate::api::request::body::BodyLimit(limit));
-            if let Some(from_csv) = A::FROM_CSV {
-                req.extensions_mut()
-                    .insert(csv_input::CsvRoute(from_csv, A::CSV_ROWS));
-            }
-            next.run(req)
-        }))
 }
 
 #[cfg(test)]

@@ -4,19 +4,37 @@
 use crate::api::request::input::{form_urlencoded_pairs, parse_json};
 use crate::api::response::error::ApiError;
 use crate::api::response::format::Format;
-use axum::body::Bytes;
+
 use axum::extract::{FromRequest, Request};
 use axum::http::header;
 use serde_json::Value;
 
-/// The body of a JSON request, as a `Value`, with problem+json rejections, and the request's
-/// context (limits, heavy-work gate).
-pub struct JsonBody(pub Value, pub crate::api::ctx::Ctx);
+/// The body of a JSON request, not yet read: its handler reads it with [`JsonBody::read`],
+/// within its route's limit, as JSON or as the CSV its route takes.
+pub struct JsonBody(Request);
 
 impl<S: Send + Sync> FromRequest<S> for JsonBody {
     type Rejection = ApiError;
 
-    async fn from_request(req: Request, state: &S) -> Result<Self, Self::Rejection> {
+    async fn from_request(req: Request, _state: &S) -> Result<Self, Self::Rejection> {
+        Ok(JsonBody(req))
+    }
+}
+
+/// What a route takes as a body besides JSON within the service's limit.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct BodyRoute {
+    /// The largest body it needs, when more than the service's limit (a transient's tables).
+    pub min_body_bytes: usize,
+    /// The CSV it takes, if any (see `csv_input`).
+    pub csv: Option<crate::api::request::csv_input::CsvRoute>,
+}
+
+impl JsonBody {
+    /// The body as a `Value`, with problem+json refusals, and the request's context (limits,
+    /// heavy-work gate, the representation asked for).
+    pub async fn read(self, route: BodyRoute) -> Result<(Value, crate::api::ctx::Ctx), ApiError> {
+        let JsonBody(req) = self;
         let mut ctx = req
             .extensions()
             .get::<crate::api::ctx::Ctx>()
@@ -28,10 +46,7 @@ impl<S: Send + Sync> FromRequest<S> for JsonBody {
             .get(header::CONTENT_TYPE)
             .map(|v| String::from_utf8_lossy(v.as_bytes()).into_owned());
         // A route that takes a table takes it as CSV too (see `csv_input`).
-        let takes_csv = req
-            .extensions()
-            .get::<crate::api::request::csv_input::CsvRoute>()
-            .copied();
+        let takes_csv = route.csv;
         let csv = takes_csv.filter(|_| content_type.as_deref().is_some_and(is_csv));
         let or_csv = if takes_csv.is_some() {
             " (or text/csv, a table with a header row)"
@@ -80,10 +95,7 @@ impl<S: Send + Sync> FromRequest<S> for JsonBody {
                 )));
             }
         }
-        let limit = req
-            .extensions()
-            .get::<BodyLimit>()
-            .map_or(crate::api::config::DEFAULT_MAX_BODY_BYTES, |l| l.0);
+        let limit = ctx.max_body_bytes.max(route.min_body_bytes);
         // A declared length over the limit is refused before a byte is read (and before hyper
         // would send `100 Continue`).
         let declared = req
@@ -104,16 +116,19 @@ impl<S: Send + Sync> FromRequest<S> for JsonBody {
             ctx.hold(ctx.acquire_heavy()?);
         }
         let timeout = ctx.body_read_timeout;
-        let read = Bytes::from_request(req, state);
+        let read =
+            http_body_util::BodyExt::collect(http_body_util::Limited::new(req.into_body(), limit));
         let bytes = match tokio::time::timeout(timeout, read).await {
             Err(_) => return Err(ApiError::request_timeout(timeout.as_secs_f64())),
-            Ok(read) => read.map_err(|rejection| {
-                if rejection.status() == axum::http::StatusCode::PAYLOAD_TOO_LARGE {
-                    ApiError::payload_too_large(limit)
-                } else {
-                    ApiError::bad_request(format!("could not read the request body: {rejection}"))
-                }
-            })?,
+            Ok(Ok(collected)) => collected.to_bytes(),
+            Ok(Err(e)) if e.is::<http_body_util::LengthLimitError>() => {
+                return Err(ApiError::payload_too_large(limit));
+            }
+            Ok(Err(e)) => {
+                return Err(ApiError::bad_request(format!(
+                    "could not read the request body: {e}"
+                )));
+            }
         };
         if let Some(crate::api::request::csv_input::CsvRoute(from_csv, rows)) = csv {
             // The other fields from the query, as a GET gives them.
@@ -133,10 +148,10 @@ impl<S: Send + Sync> FromRequest<S> for JsonBody {
                     .await
                     .map_err(|_| ApiError::internal())??
             };
-            return Ok(JsonBody(value, ctx));
+            return Ok((value, ctx));
         }
         if bytes.len() < LARGE_BODY_BYTES || ctx.batch.is_some() {
-            return parse_json(&bytes).map(|v| JsonBody(v, ctx));
+            return parse_json(&bytes).map(|v| (v, ctx));
         }
         // A large body's parse tree takes about 20 times its size: parsed in a heavy slot, off
         // the async workers, and the slot is kept for the computation.
@@ -146,7 +161,7 @@ impl<S: Send + Sync> FromRequest<S> for JsonBody {
         let parsed = tokio::task::spawn_blocking(move || parse_json(&bytes))
             .await
             .map_err(|_| ApiError::internal())?;
-        parsed.map(|v| JsonBody(v, ctx))
+        parsed.map(|v| (v, ctx))
     }
 }
 
@@ -187,10 +202,6 @@ pub fn accept_header(req: &Request) -> Option<&str> {
         .get(header::ACCEPT)
         .and_then(|v| v.to_str().ok())
 }
-
-/// The configured body limit, put in the request's extensions by the router, for messages.
-#[derive(Debug, Clone, Copy)]
-pub struct BodyLimit(pub usize);
 
 fn is_csv(content_type: &str) -> bool {
     content_type.split(';').next().is_some_and(|essence| {

@@ -1,16 +1,14 @@
 //! Errors as RFC 9457 problem details (`application/problem+json`), from every route.
 //!
 //! - [`ApiError`] is what handlers and extractors return; `?` works on [`SolverError`].
-//! - [`problem_for_plain_errors`] is a middleware that turns every other error response (axum's
-//!   404 and 405, tower-http's 413 and time-out, anything with a plain body) into a problem too,
-//!   keeping its headers (`Allow`).
+//! - [`complete_problem`] (called by the edge for every error answer) gives a problem its
+//!   `instance` and turns every other error response (axum's 405, tower-http's time-out,
+//!   anything with a plain body) into a problem too, keeping its headers (`Allow`).
 //! - [`ErrorResponses`] documents the error responses of an analysis route in the spec.
 
 use crate::solver::{Param, SolverError};
 use axum::body::Body;
-use axum::extract::Request;
 use axum::http::{HeaderValue, Method, StatusCode, header};
-use axum::middleware::Next;
 use axum::response::{IntoResponse, Response};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -428,14 +426,13 @@ impl IntoResponse for ApiError {
     }
 }
 
-/// Turns every error response that is not already a problem into one, keeping its headers.
+/// Makes an error response a complete problem: one that is already gets its `instance` (the
+/// request path); any other becomes one, keeping its headers (the edge's last step for every
+/// error).
 ///
 /// axum answers an unknown method with an empty 405 (and an `Allow` header), tower-http's
-/// limits and time-outs with empty or plain-text bodies: clients get problem+json from all.
-pub async fn problem_for_plain_errors(req: Request, next: Next) -> Response {
-    let method = req.method().clone();
-    let path = req.uri().path().to_string();
-    let response = next.run(req).await;
+/// time limit with an empty 503: clients get problem+json from all.
+pub async fn complete_problem(method: Method, path: String, response: Response) -> Response {
     let status = response.status();
     let is_problem = response
         .headers()

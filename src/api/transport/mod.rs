@@ -1,5 +1,5 @@
-//! Connections, request ids and metrics, and the layers every request passes.
+//! Connections, the edge every request passes, request ids, metrics and the access log.
 
-pub mod layers;
+pub mod edge;
 pub mod observe;
 pub mod serve;

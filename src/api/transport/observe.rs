@@ -1,39 +1,38 @@
-//! Observability: request ids and Prometheus metrics.
+//! Observability: request ids, Prometheus metrics, and the access log.
 //!
 //! - Every request gets an id: the client's `x-request-id` when it is a sane token (1–128
 //!   visible ASCII characters), otherwise a generated one. It is in the request's log span and
 //!   returned in the response's `x-request-id`.
 //! - [`Metrics`] counts requests and their latency per route template, method and status, and
-//!   renders them at `GET /metrics` in the Prometheus text format (version 0.0.4).
+//!   renders them at `GET /metrics` in the Prometheus text format (version 0.0.4). The route
+//!   template is looked up in [`Routes`] (the router's own templates), so a label is one of a
+//!   fixed set: the templates, `unmatched`, nine methods and `other`.
+//! - [`log_access`] hands a request's access line to a thread of its own, which formats it and
+//!   writes it with the other log lines: the request's thread only copies five fields into a
+//!   queue. A line that finds the queue full is dropped and counted (`log_lines_dropped_total`).
 //!
 //! Hand-written, and why: tower-http's request-id layers keep whatever id a client sends (no
 //! length cap, no check that it is a visible token fit for a log line) and the feature pulls
 //! in `uuid` for ids we would not use; `prometheus-client` renders OpenMetrics rather than the
 //! 0.0.4 text format the dashboards and the spec use, and the `metrics` exporters bring an
 //! HTTP listener of their own. What is needed here — two counters, one histogram, fixed label
-//! sets (route templates, nine methods and `other`) — is the sixty lines below.
+//! sets — is the hundred lines below. tower-http's `TraceLayer` formats its line on the
+//! request's thread, which is what the access log here avoids.
 
-use axum::extract::{MatchedPath, Request};
-use axum::http::{HeaderName, HeaderValue};
-use axum::middleware::Next;
-use axum::response::Response;
-use std::collections::BTreeMap;
+use axum::http::{HeaderMap, HeaderValue, Method, Uri};
+use std::collections::HashMap;
 use std::fmt::Write;
+use std::sync::Mutex;
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::{Arc, Mutex};
-use std::time::{Instant, SystemTime, UNIX_EPOCH};
+use std::time::{Duration, SystemTime, UNIX_EPOCH};
 
 /// The header that carries the request id.
-pub static REQUEST_ID: HeaderName = HeaderName::from_static("x-request-id");
+pub static REQUEST_ID: axum::http::HeaderName = axum::http::HeaderName::from_static("x-request-id");
 
 /// Upper bounds of the latency histogram buckets, s.
 const BUCKETS: [f64; 11] = [
     0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025, 0.05, 0.1, 0.25, 1.0, 5.0,
 ];
-
-/// The id of one request, in its extensions.
-#[derive(Debug, Clone)]
-pub struct RequestId(pub String);
 
 /// Generates ids: a prefix unique to this process start, then a counter.
 #[derive(Debug)]
@@ -54,12 +53,58 @@ impl IdSource {
         }
     }
 
-    fn generate(&self) -> String {
-        format!(
+    /// The request's id: the client's when acceptable, else the next generated one.
+    pub fn id_of(&self, headers: &HeaderMap) -> HeaderValue {
+        match headers.get(&REQUEST_ID) {
+            Some(given) if acceptable(given.as_bytes()) => given.clone(),
+            _ => self.generate(),
+        }
+    }
+
+    fn generate(&self) -> HeaderValue {
+        // Written on the stack, then copied once into the header value: at most 16 + 1 + 8 +
+        // 1 + 20 characters.
+        let mut text = arrayvec_string::<64>();
+        let _ = write!(
+            text,
             "{}-{}",
             self.prefix,
             self.next.fetch_add(1, Ordering::Relaxed)
-        )
+        );
+        HeaderValue::from_bytes(text.as_bytes()).unwrap_or(HeaderValue::from_static("-"))
+    }
+}
+
+/// A string buffer on the stack (what is written past its capacity is cut off).
+fn arrayvec_string<const N: usize>() -> StackText<N> {
+    StackText {
+        bytes: [0; N],
+        len: 0,
+    }
+}
+
+struct StackText<const N: usize> {
+    bytes: [u8; N],
+    len: usize,
+}
+
+impl<const N: usize> StackText<N> {
+    fn as_bytes(&self) -> &[u8] {
+        &self.bytes[..self.len]
+    }
+}
+
+impl<const N: usize> Write for StackText<N> {
+    fn write_str(&mut self, s: &str) -> std::fmt::Result {
+        let room = N - self.len;
+        let take = s.len().min(room);
+        self.bytes[self.len..self.len + take].copy_from_slice(&s.as_bytes()[..take]);
+        self.len += take;
+        if take < s.len() {
+            Err(std::fmt::Error)
+        } else {
+            Ok(())
+        }
     }
 }
 
@@ -69,14 +114,59 @@ impl Default for IdSource {
     }
 }
 
-fn acceptable(id: &str) -> bool {
-    (1..=128).contains(&id.len()) && id.bytes().all(|b| b.is_ascii_graphic())
+fn acceptable(id: &[u8]) -> bool {
+    (1..=128).contains(&id.len()) && id.iter().all(u8::is_ascii_graphic)
 }
 
-/// Request and latency counts per (route, method, status).
-#[derive(Debug, Default)]
+/// The route templates of a router, for the metrics' `route` label: a path is labelled with
+/// the template it matches (`/embed/{analysis}`), or `unmatched`.
+#[derive(Debug)]
+pub struct Routes {
+    templates: Vec<String>,
+    matcher: matchit::Router<u16>,
+}
+
+/// The label of a path that matches no route (index 0 of every [`Routes`]).
+const UNMATCHED: &str = "unmatched";
+
+impl Routes {
+    /// The table of these templates (axum's syntax: `{name}`, `{*rest}`); a template that
+    /// cannot be inserted (a duplicate) is skipped.
+    pub fn new<'a>(templates: impl IntoIterator<Item = &'a str>) -> Routes {
+        let mut routes = Routes {
+            templates: vec![UNMATCHED.to_string()],
+            matcher: matchit::Router::new(),
+        };
+        for template in templates {
+            let Ok(index) = u16::try_from(routes.templates.len()) else {
+                break;
+            };
+            if routes.matcher.insert(template, index).is_ok() {
+                routes.templates.push(template.to_string());
+            }
+        }
+        routes
+    }
+
+    /// The index of the template `path` matches (0: none).
+    pub fn of(&self, path: &str) -> u16 {
+        self.matcher.at(path).map_or(0, |m| *m.value)
+    }
+
+    /// The template of an index.
+    fn template(&self, index: u16) -> &str {
+        self.templates
+            .get(usize::from(index))
+            .map_or(UNMATCHED, String::as_str)
+    }
+}
+
+/// Request and latency counts per (route, method, status): recorded without allocating once
+/// a series exists.
+#[derive(Debug)]
 pub struct Metrics {
-    series: Mutex<BTreeMap<(String, String, u16), Series>>,
+    routes: Routes,
+    series: Mutex<HashMap<(u16, u8, u16), Series>>,
 }
 
 #[derive(Debug, Default, Clone)]
@@ -87,12 +177,27 @@ struct Series {
 }
 
 impl Metrics {
-    fn record(&self, route: &str, method: &str, status: u16, seconds: f64) {
+    /// Metrics labelled by these routes.
+    pub fn new(routes: Routes) -> Metrics {
+        Metrics {
+            routes,
+            series: Mutex::new(HashMap::new()),
+        }
+    }
+
+    /// The route index of a path (see [`Routes::of`]).
+    pub fn route_of(&self, path: &str) -> u16 {
+        self.routes.of(path)
+    }
+
+    /// Counts one answer.
+    pub fn record(&self, route: u16, method: &Method, status: u16, elapsed: Duration) {
+        let seconds = elapsed.as_secs_f64();
         let Ok(mut map) = self.series.lock() else {
             return;
         };
         let s = map
-            .entry((route.to_string(), method.to_string(), status))
+            .entry((route, method_index(method), status))
             .or_default();
         s.count += 1;
         s.sum += seconds;
@@ -103,18 +208,29 @@ impl Metrics {
         }
     }
 
-    /// The Prometheus text exposition of every series.
+    /// The Prometheus text exposition of every series, ordered by route, method and status.
     pub fn render(&self) -> String {
-        let map = match self.series.lock() {
-            Ok(m) => m.clone(),
+        let mut series: Vec<((&str, &str, u16), Series)> = match self.series.lock() {
+            Ok(m) => m
+                .iter()
+                .map(|(&(route, method, status), s)| {
+                    let key = (
+                        self.routes.template(route),
+                        METHODS[usize::from(method)].1,
+                        status,
+                    );
+                    (key, s.clone())
+                })
+                .collect(),
             Err(_) => return String::new(),
         };
+        series.sort_by(|a, b| a.0.cmp(&b.0));
         let mut out = String::new();
         out.push_str(
             "# HELP http_requests_total Requests answered, by route, method and status.\n",
         );
         out.push_str("# TYPE http_requests_total counter\n");
-        for ((route, method, status), s) in &map {
+        for ((route, method, status), s) in &series {
             let _ = writeln!(
                 out,
                 "http_requests_total{{route=\"{route}\",method=\"{method}\",status=\"{status}\"}} {}",
@@ -125,7 +241,7 @@ impl Metrics {
             "# HELP http_request_duration_seconds Time to answer, by route, method and status.\n",
         );
         out.push_str("# TYPE http_request_duration_seconds histogram\n");
-        for ((route, method, status), s) in &map {
+        for ((route, method, status), s) in &series {
             let labels = format!("route=\"{route}\",method=\"{method}\",status=\"{status}\"");
             for (bound, n) in BUCKETS.iter().zip(s.buckets) {
                 let _ = writeln!(
@@ -153,81 +269,126 @@ impl Metrics {
     }
 }
 
-/// The route template a request matched, carried out on the response for the outer layer.
-#[derive(Debug, Clone)]
-pub struct Route(pub String);
+/// The methods of RFC 9110 and PATCH by name, any other as `other` (the last), so that
+/// invented methods cannot grow the label set.
+const METHODS: [(Method, &str); 10] = [
+    (Method::GET, "GET"),
+    (Method::HEAD, "HEAD"),
+    (Method::POST, "POST"),
+    (Method::PUT, "PUT"),
+    (Method::DELETE, "DELETE"),
+    (Method::CONNECT, "CONNECT"),
+    (Method::OPTIONS, "OPTIONS"),
+    (Method::TRACE, "TRACE"),
+    (Method::PATCH, "PATCH"),
+    (Method::GET, "other"),
+];
 
-/// Inner (per-route) layer: copies the matched route onto the response.
-pub async fn mark_route(req: Request, next: Next) -> Response {
-    let route = req
-        .extensions()
-        .get::<MatchedPath>()
-        .map(|m| m.as_str().to_string());
-    let mut response = next.run(req).await;
-    if let Some(route) = route {
-        response.extensions_mut().insert(Route(route));
-    }
-    response
-}
-
-/// The method as a metrics label: the methods of RFC 9110 and PATCH by name, any other as
-/// `other`, so that invented methods cannot grow the label set.
-fn method_label(method: &axum::http::Method) -> &'static str {
-    use axum::http::Method;
-    const KNOWN: [(Method, &str); 9] = [
-        (Method::GET, "GET"),
-        (Method::HEAD, "HEAD"),
-        (Method::POST, "POST"),
-        (Method::PUT, "PUT"),
-        (Method::DELETE, "DELETE"),
-        (Method::CONNECT, "CONNECT"),
-        (Method::OPTIONS, "OPTIONS"),
-        (Method::TRACE, "TRACE"),
-        (Method::PATCH, "PATCH"),
-    ];
-    KNOWN
+fn method_index(method: &Method) -> u8 {
+    METHODS[..9]
         .iter()
-        .find(|(m, _)| m == method)
-        .map_or("other", |(_, name)| name)
+        .position(|(m, _)| m == method)
+        .map_or(9, |i| i as u8)
 }
 
-/// Outer layer: the request id, and the metrics of every answer (including 404s and
-/// time-outs, as route `unmatched` when no route matched).
-pub async fn observe(
-    ids: Arc<IdSource>,
-    metrics: Arc<Metrics>,
-    mut req: Request,
-    next: Next,
-) -> Response {
-    let id = req
-        .headers()
-        .get(&REQUEST_ID)
-        .and_then(|v| v.to_str().ok())
-        .filter(|v| acceptable(v))
-        .map_or_else(|| ids.generate(), str::to_string);
-    if let Ok(value) = HeaderValue::from_str(&id) {
-        req.headers_mut().insert(REQUEST_ID.clone(), value);
+/// The method as a log and metrics label (see [`METHODS`]).
+fn method_label(method: &Method) -> &'static str {
+    METHODS[usize::from(method_index(method))].1
+}
+
+/// The target of the access log's lines: `RUST_LOG=vibration_api::access=off` silences them
+/// and keeps the rest.
+pub const ACCESS_TARGET: &str = "vibration_api::access";
+
+/// Whether access lines are wanted (the filter's answer, cached by `tracing` per call site).
+pub fn access_enabled() -> bool {
+    tracing::enabled!(target: ACCESS_TARGET, tracing::Level::INFO)
+}
+
+/// One answered request, as the access log's thread receives it.
+#[derive(Debug)]
+pub struct Access {
+    /// The request id.
+    pub id: HeaderValue,
+    /// The method.
+    pub method: Method,
+    /// The request target.
+    pub uri: Uri,
+    /// The status answered.
+    pub status: u16,
+    /// The time to the answer's head.
+    pub latency: Duration,
+}
+
+enum AccessMessage {
+    Line(Access),
+    Flush(std::sync::mpsc::SyncSender<()>),
+}
+
+/// Access lines waiting for the access log's thread at most (about 100 bytes each).
+const ACCESS_QUEUE: usize = 8192;
+
+/// Access lines dropped because the queue was full (or the thread could not start).
+static DROPPED_ACCESS_LINES: AtomicU64 = AtomicU64::new(0);
+
+fn access_queue() -> Option<&'static std::sync::mpsc::SyncSender<AccessMessage>> {
+    static QUEUE: std::sync::OnceLock<Option<std::sync::mpsc::SyncSender<AccessMessage>>> =
+        std::sync::OnceLock::new();
+    QUEUE
+        .get_or_init(|| {
+            let (tx, rx) = std::sync::mpsc::sync_channel(ACCESS_QUEUE);
+            std::thread::Builder::new()
+                .name("access-log".to_string())
+                .spawn(move || write_access_lines(&rx))
+                .ok()
+                .map(|_| tx)
+        })
+        .as_ref()
+}
+
+/// The access log's thread: each line formatted as the other log lines are (text or JSON),
+/// inside a `request` span carrying the request's id, method and target.
+fn write_access_lines(rx: &std::sync::mpsc::Receiver<AccessMessage>) {
+    for message in rx {
+        match message {
+            AccessMessage::Line(a) => {
+                let span = tracing::info_span!(
+                    target: ACCESS_TARGET,
+                    "request",
+                    method = method_label(&a.method),
+                    uri = %a.uri,
+                    request_id = a.id.to_str().unwrap_or("-"),
+                );
+                let _entered = span.enter();
+                tracing::info!(
+                    target: ACCESS_TARGET,
+                    status = a.status,
+                    latency_ms = a.latency.as_secs_f64() * 1e3,
+                    "answered"
+                );
+            }
+            AccessMessage::Flush(done) => {
+                let _ = done.send(());
+            }
+        }
     }
-    req.extensions_mut().insert(RequestId(id.clone()));
-    req.extensions_mut().insert(metrics.clone());
-    let method = method_label(req.method());
-    let started = Instant::now();
-    let mut response = next.run(req).await;
-    let route = response
-        .extensions()
-        .get::<Route>()
-        .map_or("unmatched", |r| r.0.as_str())
-        .to_string();
-    metrics.record(
-        &route,
-        method,
-        response.status().as_u16(),
-        started.elapsed().as_secs_f64(),
-    );
-    if let Ok(value) = HeaderValue::from_str(&id) {
-        response.headers_mut().insert(REQUEST_ID.clone(), value);
+}
+
+/// Queues a request's access line (never waits: a full queue drops the line and counts it).
+pub fn log_access(access: Access) {
+    let sent = access_queue().is_some_and(|q| q.try_send(AccessMessage::Line(access)).is_ok());
+    if !sent {
+        DROPPED_ACCESS_LINES.fetch_add(1, Ordering::Relaxed);
     }
-    response
+}
+
+/// Waits (up to `within`) until the access lines queued so far are written to the log: at
+/// shutdown, so that the last requests' lines are not lost.
+pub fn flush_access_log(within: Duration) {
+    let (done, wait) = std::sync::mpsc::sync_channel(1);
+    if access_queue().is_some_and(|q| q.send(AccessMessage::Flush(done)).is_ok()) {
+        let _ = wait.recv_timeout(within);
+    }
 }
 
 /// The log writer's count of lines it dropped (its queue full), for /metrics; unset where
@@ -247,7 +408,10 @@ pub fn render_log_metrics() -> String {
         "# HELP log_lines_dropped_total Log lines dropped because the log writer's queue was full.\n\
          # TYPE log_lines_dropped_total counter\n\
          log_lines_dropped_total {}\n",
-        DROPPED_LOG_LINES.get().map_or(0, |c| c.dropped_lines())
+        DROPPED_LOG_LINES
+            .get()
+            .map_or(0, |c| c.dropped_lines() as u64)
+            + DROPPED_ACCESS_LINES.load(Ordering::Relaxed)
     )
 }
 
@@ -257,9 +421,10 @@ mod tests {
 
     #[test]
     fn histogram_buckets_are_cumulative() {
-        let m = Metrics::default();
-        m.record("/x", "GET", 200, 0.003);
-        m.record("/x", "GET", 200, 0.3);
+        let m = Metrics::new(Routes::new(["/x"]));
+        let x = m.route_of("/x");
+        m.record(x, &Method::GET, 200, Duration::from_millis(3));
+        m.record(x, &Method::GET, 200, Duration::from_millis(300));
         let text = m.render();
         assert!(text.contains("http_requests_total{route=\"/x\",method=\"GET\",status=\"200\"} 2"));
         assert!(text.contains("le=\"0.005\"} 1"), "{text}");
@@ -269,9 +434,28 @@ mod tests {
 
     #[test]
     fn client_ids_are_kept_only_when_sane() {
-        assert!(acceptable("abc-123"));
-        assert!(!acceptable(""));
-        assert!(!acceptable("has space"));
-        assert!(!acceptable(&"x".repeat(129)));
+        assert!(acceptable(b"abc-123"));
+        assert!(!acceptable(b""));
+        assert!(!acceptable(b"has space"));
+        assert!(!acceptable("x".repeat(129).as_bytes()));
+        let ids = IdSource::new();
+        let (a, b) = (ids.id_of(&HeaderMap::new()), ids.id_of(&HeaderMap::new()));
+        assert_ne!(a, b);
+        assert!(acceptable(a.as_bytes()), "{a:?}");
+    }
+
+    #[test]
+    fn paths_are_labelled_by_their_template_and_the_rest_unmatched() {
+        let routes = Routes::new(["/health", "/embed/{analysis}", "/docs/{*rest}"]);
+        let label = |path| routes.template(routes.of(path));
+        assert_eq!(label("/health"), "/health");
+        assert_eq!(label("/embed/forced-response"), "/embed/{analysis}");
+        assert_eq!(label("/docs/index.css"), "/docs/{*rest}");
+        assert_eq!(label("/nothing"), "unmatched");
+        assert_eq!(label("/health/"), "unmatched");
+        assert_eq!(
+            method_label(&Method::from_bytes(b"BREW").unwrap_or(Method::GET)),
+            "other"
+        );
     }
 }

@@ -32,7 +32,7 @@
 
 use crate::api::request::query::MAX_QUERY_BYTES;
 use crate::api::response::error::{ApiError, PROBLEM_JSON};
-use axum::Router;
+use crate::api::transport::edge::App;
 use axum::body::Body;
 use hyper::body::Incoming;
 use hyper_util::rt::{TokioExecutor, TokioIo};
@@ -588,7 +588,7 @@ impl Registry {
 /// documentation). Returns once every connection has closed or the drain deadline has passed.
 pub async fn serve(
     listener: TcpListener,
-    app: Router,
+    app: App,
     limits: ConnLimits,
     shutdown: impl Future<Output = ()>,
 ) {
@@ -659,7 +659,7 @@ pub async fn serve(
 async fn serve_connection(
     tcp: TcpStream,
     conn: Arc<Conn>,
-    app: Router,
+    app: App,
     limits: &ConnLimits,
     stop: &mut watch::Receiver<bool>,
 ) {
