@@ -107,6 +107,7 @@ fn benches(c: &mut Criterion) {
         Request::post("/v1/forced-response")
             .header("host", "localhost")
             .header("content-type", "application/json")
+            .header("content-length", BODY.len())
             .body(Body::from(BODY))
             .expect("request")
     };

@@ -378,7 +378,7 @@ fn at_record(key: &str) -> String {
     if key.is_empty() {
         record
     } else {
-        pointer(&record, key)
+        pointer(&record, key).into()
     }
 }
 

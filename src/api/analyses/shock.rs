@@ -373,7 +373,7 @@ impl ShockSpectrumRequest {
         };
         if let Err((i, off)) = crate::solver::spectral::sample_rate_of(t, EVEN_TIMES) {
             return Err((
-                pointer(&path(&[k.excitation, e.times]), &i.to_string()),
+                crate::api::request::input::index(&path(&[k.excitation, e.times]), i).into(),
                 format!(
                     "band_limited needs evenly sampled times (within {EVEN_TIMES:e} of a step, no \
                      jumps): time {} s is {} steps off the even grid; resample the table, or \

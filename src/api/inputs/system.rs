@@ -447,7 +447,7 @@ pub fn read_system_input(
         }
         Err(e) => {
             let here = match e.param() {
-                crate::solver::Param::System(name) => pointer(at, name),
+                crate::solver::Param::System(name) => pointer(at, name).into(),
                 param => crate::api::response::error::pointer_of(param),
             };
             r.error(here, e.to_string());

@@ -44,7 +44,7 @@ impl JsonBody {
         let content_type = req
             .headers()
             .get(header::CONTENT_TYPE)
-            .map(|v| String::from_utf8_lossy(v.as_bytes()).into_owned());
+            .map(|v| String::from_utf8_lossy(v.as_bytes()));
         // A route that takes a table takes it as CSV too (see `csv_input`).
         let takes_csv = route.csv;
         let csv = takes_csv.filter(|_| content_type.as_deref().is_some_and(is_csv));
@@ -53,7 +53,8 @@ impl JsonBody {
         } else {
             ""
         };
-        let query = req.uri().query().unwrap_or("").to_string();
+        // The query, for a CSV body only (its other fields come from it).
+        let query = csv.map(|_| req.uri().query().unwrap_or("").to_string());
         if let Some(coding) = req
             .headers()
             .get(header::CONTENT_ENCODING)
@@ -133,7 +134,8 @@ impl JsonBody {
         if let Some(crate::api::request::csv_input::CsvRoute(from_csv, rows)) = csv {
             // The other fields from the query, as a GET gives them.
             let (fields, _) =
-                crate::api::request::query::parse_query(&query).map_err(ApiError::validation)?;
+                crate::api::request::query::parse_query(query.as_deref().unwrap_or(""))
+                    .map_err(ApiError::validation)?;
             let Value::Object(fields) = fields else {
                 return Err(ApiError::internal());
             };
@@ -212,12 +214,17 @@ fn is_csv(content_type: &str) -> bool {
 }
 
 fn is_json(content_type: &str) -> bool {
-    let essence = content_type
-        .split(';')
-        .next()
-        .unwrap_or("")
-        .trim()
-        .to_ascii_lowercase();
-    essence == "application/json"
-        || (essence.starts_with("application/") && essence.ends_with("+json"))
+    let essence = content_type.split(';').next().unwrap_or("").trim();
+    let starts = |prefix: &str| {
+        essence
+            .get(..prefix.len())
+            .is_some_and(|p| p.eq_ignore_ascii_case(prefix))
+    };
+    let ends = |suffix: &str| {
+        essence.len() >= suffix.len()
+            && essence
+                .get(essence.len() - suffix.len()..)
+                .is_some_and(|s| s.eq_ignore_ascii_case(suffix))
+    };
+    essence.eq_ignore_ascii_case("application/json") || (starts("application/") && ends("+json"))
 }

@@ -752,7 +752,7 @@ fn each<T>(
     let mut out = Vec::with_capacity(items.len());
     let mut bad = 0;
     for (i, item) in items.iter().enumerate() {
-        match read(r, item, &pointer(here, &i.to_string())) {
+        match read(r, item, &crate::api::request::input::index(here, i)) {
             Some(v) => out.push(v),
             None => {
                 bad += 1;
@@ -853,7 +853,8 @@ pub fn takes_only(
 /// The JSON Pointer of a field by its keys from the request's top (`Type::KEYS.name`s):
 /// `path(&[Request::KEYS.force, Force::KEYS.frequency])` is `/force/frequency`.
 pub fn path(keys: &[&str]) -> String {
-    keys.iter().fold(String::new(), |at, key| pointer(&at, key))
+    keys.iter()
+        .fold(String::new(), |at, key| pointer(&at, key).into())
 }
 
 #[cfg(test)]

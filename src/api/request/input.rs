@@ -60,7 +60,7 @@ pub fn parse_json(bytes: &[u8]) -> Result<Value, ApiError> {
         ));
     }
     let mut de = serde_json::Deserializer::from_slice(bytes);
-    let parsed = serde::de::DeserializeSeed::deserialize(Unique { at: String::new() }, &mut de)
+    let parsed = serde::de::DeserializeSeed::deserialize(Unique { at: At::Root }, &mut de)
         .and_then(|v| de.end().map(|()| v));
     parsed.map_err(|e| {
         let message = e.to_string();
@@ -93,11 +93,30 @@ const DUPLICATE_AT: &str = " in the object at ";
 
 /// Builds a `Value` like serde_json does, but refuses an object with a key given twice (which
 /// serde_json would resolve silently, keeping the last). The error names the object's pointer.
-struct Unique {
-    at: String,
+struct Unique<'a> {
+    at: At<'a>,
 }
 
-impl<'de> serde::de::DeserializeSeed<'de> for Unique {
+/// Where a value is in the document: a chain of keys and indices on the stack, written out as
+/// a JSON Pointer only for an error (a million-sample array costs no string per sample).
+#[derive(Clone, Copy)]
+enum At<'a> {
+    Root,
+    Key(&'a At<'a>, &'a str),
+    Index(&'a At<'a>, usize),
+}
+
+impl At<'_> {
+    fn pointer(&self) -> String {
+        match self {
+            At::Root => String::new(),
+            At::Key(parent, key) => pointer(&parent.pointer(), key).into(),
+            At::Index(parent, i) => index(&parent.pointer(), *i).into(),
+        }
+    }
+}
+
+impl<'de> serde::de::DeserializeSeed<'de> for Unique<'_> {
     type Value = Value;
 
     fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<Value, D::Error> {
@@ -105,7 +124,7 @@ impl<'de> serde::de::DeserializeSeed<'de> for Unique {
     }
 }
 
-impl<'de> serde::de::Visitor<'de> for Unique {
+impl<'de> serde::de::Visitor<'de> for Unique<'_> {
     type Value = Value;
 
     fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -140,25 +159,27 @@ impl<'de> serde::de::Visitor<'de> for Unique {
         d.deserialize_any(self)
     }
     fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Value, A::Error> {
-        let mut out = Vec::new();
+        let at = self.at;
+        let mut out = Vec::with_capacity(seq.size_hint().unwrap_or(0).min(4096));
         while let Some(v) = seq.next_element_seed(Unique {
-            at: pointer(&self.at, &out.len().to_string()),
+            at: At::Index(&at, out.len()),
         })? {
             out.push(v);
         }
         Ok(Value::Array(out))
     }
     fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Value, A::Error> {
+        let at = self.at;
         let mut out = Map::new();
         while let Some(key) = map.next_key::<String>()? {
             if out.contains_key(&key) {
                 return Err(serde::de::Error::custom(format!(
                     "{DUPLICATE}{key}{DUPLICATE_AT}{}",
-                    self.at
+                    at.pointer()
                 )));
             }
             let value = map.next_value_seed(Unique {
-                at: pointer(&self.at, &key),
+                at: At::Key(&at, &key),
             })?;
             out.insert(key, value);
         }
@@ -180,15 +201,125 @@ pub fn schema_fields<T: ToSchema>() -> Vec<&'static str> {
 }
 
 /// Appends a key to a JSON Pointer, escaping `~` and `/` (RFC 6901).
-pub fn pointer(base: &str, key: &str) -> String {
+pub fn pointer(base: &str, key: &str) -> Pointer {
+    let mut out = Pointer::from(base);
+    out.push('/');
     if key.contains(['~', '/']) {
-        format!("{base}/{}", key.replace('~', "~0").replace('/', "~1"))
+        for c in key.chars() {
+            match c {
+                '~' => out.push_str("~0"),
+                '/' => out.push_str("~1"),
+                c => out.push(c),
+            }
+        }
     } else {
-        let mut out = String::with_capacity(base.len() + key.len() + 1);
-        out.push_str(base);
-        out.push('/');
         out.push_str(key);
-        out
+    }
+    out
+}
+
+/// Appends an array index to a JSON Pointer.
+pub fn index(base: &str, i: usize) -> Pointer {
+    let mut out = Pointer::from(base);
+    out.push('/');
+    out.push_str(itoa::Buffer::new().format(i));
+    out
+}
+
+/// The bytes a [`Pointer`] holds without allocating.
+const INLINE: usize = 56;
+
+/// A JSON Pointer as it is built: on the stack while it fits in 56 bytes (nearly every pointer
+/// a valid request passes through — `/system/damping_ratio`, `/samples/values/12345` — is built
+/// for an error that never comes, so it should cost no allocation), on the heap beyond.
+#[derive(Clone)]
+pub struct Pointer(Repr);
+
+#[derive(Clone)]
+enum Repr {
+    Inline { bytes: [u8; INLINE], len: usize },
+    Heap(String),
+}
+
+impl Pointer {
+    fn push_str(&mut self, s: &str) {
+        match &mut self.0 {
+            Repr::Inline { bytes, len } if *len + s.len() <= INLINE => {
+                bytes[*len..*len + s.len()].copy_from_slice(s.as_bytes());
+                *len += s.len();
+            }
+            Repr::Inline { .. } => {
+                let mut long = String::with_capacity(2 * INLINE);
+                long.push_str(self.as_str());
+                long.push_str(s);
+                self.0 = Repr::Heap(long);
+            }
+            Repr::Heap(long) => long.push_str(s),
+        }
+    }
+
+    fn push(&mut self, c: char) {
+        self.push_str(c.encode_utf8(&mut [0; 4]));
+    }
+
+    /// The pointer's text.
+    pub fn as_str(&self) -> &str {
+        match &self.0 {
+            // Only whole `&str`s are ever copied in, so the bytes are UTF-8.
+            Repr::Inline { bytes, len } => std::str::from_utf8(&bytes[..*len]).unwrap_or(""),
+            Repr::Heap(long) => long,
+        }
+    }
+}
+
+impl From<&str> for Pointer {
+    fn from(s: &str) -> Pointer {
+        let mut p = Pointer(Repr::Inline {
+            bytes: [0; INLINE],
+            len: 0,
+        });
+        p.push_str(s);
+        p
+    }
+}
+
+impl std::ops::Deref for Pointer {
+    type Target = str;
+    fn deref(&self) -> &str {
+        self.as_str()
+    }
+}
+
+impl AsRef<str> for Pointer {
+    fn as_ref(&self) -> &str {
+        self.as_str()
+    }
+}
+
+impl std::fmt::Display for Pointer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl std::fmt::Debug for Pointer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        std::fmt::Debug::fmt(self.as_str(), f)
+    }
+}
+
+impl From<Pointer> for String {
+    fn from(p: Pointer) -> String {
+        match p.0 {
+            Repr::Heap(long) => long,
+            Repr::Inline { .. } => p.as_str().to_string(),
+        }
+    }
+}
+
+impl PartialEq<&str> for Pointer {
+    fn eq(&self, other: &&str) -> bool {
+        self.as_str() == *other
     }
 }
 
@@ -798,4 +929,28 @@ pub(crate) fn is_json_number(text: &str) -> bool {
         }
     }
     i == b.len()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pointers_escape_their_keys_and_grow_past_the_stack() {
+        assert_eq!(pointer("/system", "mass"), "/system/mass");
+        assert_eq!(pointer("", "a/b~c"), "/a~1b~0c");
+        assert_eq!(index("/samples", 12_345), "/samples/12345");
+        let long = "x".repeat(50);
+        let p = pointer(&pointer("/items", &long), "damping_ratio");
+        assert_eq!(p.as_str(), format!("/items/{long}/damping_ratio"));
+        assert_eq!(String::from(p.clone()), p.as_str());
+        assert_eq!(String::from(pointer("/é", "ü")), "/é/ü");
+    }
+
+    #[test]
+    fn a_duplicate_key_is_named_by_its_pointer() {
+        let e = parse_json(br#"{"a": [1, {"b": 2, "b": 3}]}"#).err();
+        let text = format!("{e:?}");
+        assert!(text.contains("/a/1/b"), "{text}");
+    }
 }

@@ -92,17 +92,20 @@ fn weights(accept: &str) -> (f32, f32, f32, f32) {
     let raise = |slot: &mut Option<f32>, q: f32| *slot = Some(slot.map_or(q, |s| s.max(q)));
     for range in accept.split(',') {
         let mut parts = range.split(';');
-        let media = parts.next().unwrap_or("").trim().to_ascii_lowercase();
+        let media = parts.next().unwrap_or("").trim();
         let q = parts
             .filter_map(|p| p.trim().strip_prefix("q="))
             .find_map(|q| q.parse::<f32>().ok())
             .unwrap_or(1.0);
-        match media.as_str() {
-            "text/csv" | "text/*" => raise(&mut csv, q),
-            "image/svg+xml" | "image/*" => raise(&mut svg, q),
-            ARROW_STREAM => raise(&mut arrow, q),
-            "application/json" | "application/*" | "*/*" => raise(&mut json, q),
-            _ => {}
+        let is = |names: &[&str]| names.iter().any(|n| media.eq_ignore_ascii_case(n));
+        if is(&["text/csv", "text/*"]) {
+            raise(&mut csv, q);
+        } else if is(&["image/svg+xml", "image/*"]) {
+            raise(&mut svg, q);
+        } else if is(&[ARROW_STREAM]) {
+            raise(&mut arrow, q);
+        } else if is(&["application/json", "application/*", "*/*"]) {
+            raise(&mut json, q);
         }
     }
     (

@@ -263,6 +263,11 @@ impl std::io::Write for Buf {
 /// The serializer: compact JSON into `out`. Numbers wait in `queue` (with whether a comma goes
 /// before each) and are formatted eight at a time ([`write_f64_elements`] says why); any other
 /// write ([`Writer::raw`]) first writes what waits, so the bytes keep their order.
+/// Whether a name is written as it is in JSON (no quote, backslash or control character).
+fn plain(name: &str) -> bool {
+    name.bytes().all(|b| b >= 0x20 && b != b'"' && b != b'\\')
+}
+
 struct Writer {
     out: Buf,
     queue: [(f64, bool); GROUP],
@@ -314,6 +319,20 @@ impl Writer {
     }
 
     fn drain(&mut self) {
+        if self.queued == 1 {
+            // One number before a name or a bracket (most numbers of a small answer): formatted
+            // alone, without setting up the group's buffers.
+            let (v, comma) = self.queue[0];
+            let mut digits = zmij::Buffer::new();
+            let text = digits.format_finite(v).as_bytes();
+            self.out.room(MAX_NUMBER + 1);
+            if comma {
+                self.out.byte(b',');
+            }
+            self.out.put(text);
+            self.queued = 0;
+            return;
+        }
         let queue = &self.queue[..self.queued];
         let mut digits: [zmij::Buffer; GROUP] = std::array::from_fn(|_| zmij::Buffer::new());
         let mut text: [&[u8]; GROUP] = [&[]; GROUP];
@@ -335,10 +354,29 @@ impl Writer {
         serde_json::to_writer(self.raw(), s).map_err(|e| Failure::Other(e.to_string()))
     }
 
+    /// A struct's field name: a Rust identifier or its `rename`, which needs no escaping
+    /// (checked in debug builds, so by every test that writes an answer). The comma, the quotes
+    /// and the colon go out with it: this is a third of the work of writing a small answer.
+    #[inline]
+    fn field_name(&mut self, name: &'static str) {
+        debug_assert!(plain(name), "a field name that needs escaping: {name:?}");
+        if self.queued > 0 {
+            self.drain();
+        }
+        let out = &mut self.out;
+        out.room(name.len() + 4);
+        if std::mem::take(&mut self.comma) {
+            out.byte(b',');
+        }
+        out.byte(b'"');
+        out.put(name.as_bytes());
+        out.byte(b'"');
+        out.byte(b':');
+    }
+
     /// A field name: written as is when it needs no escaping (every name in this service).
     fn name(&mut self, name: &str) -> Result<(), Failure> {
-        let plain = name.bytes().all(|b| b >= 0x20 && b != b'"' && b != b'\\');
-        if plain {
+        if plain(name) {
             let out = self.raw();
             out.room(name.len() + 3);
             out.byte(b'"');
@@ -619,7 +657,7 @@ impl ser::SerializeStruct for Compound<'_> {
         value: &T,
     ) -> Result<(), Failure> {
         self.comma();
-        self.w.name(key)?;
+        self.w.field_name(key);
         value
             .serialize(&mut *self.w)
             .map_err(|e| self.inside(e.at(Seg::Field(key))))

@@ -679,11 +679,10 @@ async fn serve_connection(
                     Ok(r) => r,
                     Err(never) => match never {},
                 };
-                Ok::<_, std::convert::Infallible>(response.map(|inner| {
-                    Body::new(Guarded {
-                        inner,
-                        _in_flight: in_flight,
-                    })
+                // Handed to hyper as it is (hyper is generic over the body): no second box.
+                Ok::<_, std::convert::Infallible>(response.map(|inner| Guarded {
+                    inner,
+                    _in_flight: in_flight,
                 }))
             }
         })
