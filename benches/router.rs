@@ -49,6 +49,25 @@ unsafe impl std::alloc::GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
+/// The service or the bare router answering one request, its body read whole.
+fn answer_by<S>(rt: &tokio::runtime::Runtime, app: &S, request: Request<Body>) -> usize
+where
+    S: tower::Service<
+            Request<Body>,
+            Response = axum::response::Response,
+            Error = std::convert::Infallible,
+        > + Clone,
+{
+    let app = app.clone();
+    rt.block_on(async move {
+        let Ok(response) = app.oneshot(request).await;
+        assert!(response.status().is_success());
+        to_bytes(response.into_body(), usize::MAX)
+            .await
+            .map_or(0, |b| b.len())
+    })
+}
+
 /// The same answer as the service's `/health`, from a router with no layers: the baseline.
 fn bare_router() -> axum::Router {
     #[derive(serde::Serialize)]
@@ -77,26 +96,8 @@ fn benches(c: &mut Criterion) {
         .expect("runtime");
     let app = router(&Config::default());
     let bare = bare_router();
-    let answer = |request: Request<Body>| {
-        let app = app.clone();
-        rt.block_on(async move {
-            let response = app.oneshot(request).await.expect("infallible");
-            assert!(response.status().is_success());
-            to_bytes(response.into_body(), usize::MAX)
-                .await
-                .map(|b| b.len())
-        })
-    };
-    let answer_bare = |request: Request<Body>| {
-        let app = bare.clone();
-        rt.block_on(async move {
-            let response = app.oneshot(request).await.expect("infallible");
-            assert!(response.status().is_success());
-            to_bytes(response.into_body(), usize::MAX)
-                .await
-                .map(|b| b.len())
-        })
-    };
+    let answer = |request: Request<Body>| answer_by(&rt, &app, request);
+    let answer_bare = |request: Request<Body>| answer_by(&rt, &bare, request);
     let health = || {
         Request::get("/health")
             .header("host", "localhost")
@@ -128,10 +129,18 @@ fn benches(c: &mut Criterion) {
     eprintln!(
         "heap allocations per request: bare router GET /health {:.1}, service GET /health {:.1}, \
          single-point POST {:.1}, single-point GET {:.1}",
-        allocations(&|| drop(black_box(answer_bare(health())))),
-        allocations(&|| drop(black_box(answer(health())))),
-        allocations(&|| drop(black_box(answer(post())))),
-        allocations(&|| drop(black_box(answer(get())))),
+        allocations(&|| {
+            black_box(answer_bare(health()));
+        }),
+        allocations(&|| {
+            black_box(answer(health()));
+        }),
+        allocations(&|| {
+            black_box(answer(post()));
+        }),
+        allocations(&|| {
+            black_box(answer(get()));
+        }),
     );
     let query = QUERY.split_once('?').map_or("", |(_, q)| q);
     c.bench_function("parse_query_5_parameters", |b| {

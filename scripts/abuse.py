@@ -73,6 +73,7 @@ async def request(port, raw, read=True, timeout=10.0):
         w.write(raw)
         await w.drain()
         if not read:
+            w.reader = r
             return w
         data = await asyncio.wait_for(r.read(), timeout)
         w.close()
@@ -134,6 +135,14 @@ async def never_read(port, stop):
     body = {"system": {"natural_frequency": 50, "damping_ratio": 0.01},
             "initial": {"displacement": 1}, "samples": {"points": 1000000}}
     writers = [await request(port, post("/v1/free-response", body), read=False) for _ in range(2)]
+    # Both answers under way (their status lines read, the rest never) before the next one is
+    # sent: otherwise it may take a slot before the second has, and the family measures a race.
+    for w in writers:
+        if hasattr(w, "reader"):
+            try:
+                await asyncio.wait_for(w.reader.readuntil(b"\r\n"), 10)
+            except (OSError, asyncio.TimeoutError, asyncio.IncompleteReadError):
+                pass
     # Another large request, until it is answered (the stalled ones are dropped by then).
     small = {"system": {"natural_frequency": 5}, "samples": {"points": 30000}}
     t0, status = time.time(), 0

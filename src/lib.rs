@@ -9,7 +9,7 @@
 //!   response, friction, impact, stability, damping measures, equivalent systems, balancing.
 //! - [`units`]: quantities with units (`"100 lbf/in"`), dimensions, exact factors.
 //! - [`api`]: the HTTP layer, one folder a part: [`api::transport`] (the accept loop, ids
-//!   and metrics, the layers), [`api::request`] (reading and validation), [`api::response`]
+//!   and metrics, the edge), [`api::request`] (reading and validation), [`api::response`]
 //!   (problem+json, negotiation, JSON, CSV, Arrow, SVG), [`api::inputs`] (what several
 //!   analyses read), [`api::analyses`] (one file each; the registry), the router and the spec.
 //! - `main.rs`: configuration (clap), telemetry, the runtime, bind, serve with graceful

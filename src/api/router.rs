@@ -63,7 +63,7 @@ flattened with dots (`?system.mass=10&system.stiffness=1000&force.amplitude=10`)
 )]
 struct ApiDoc;
 
-/// The routes with their documentation, before state and layers.
+/// The routes with their documentation, before state and the edge.
 fn documented_routes() -> OpenApiRouter<AppState> {
     let router = OpenApiRouter::with_openapi(ApiDoc::openapi())
         .routes(routes!(playground))

@@ -192,35 +192,28 @@ async fn cors_allows_any_origin_without_credentials() {
 #[tokio::test]
 async fn responses_are_gzipped_when_the_client_accepts_it() {
     let app = spawn_app().await;
-    let response = app
-        .client
-        .post(format!("{}/v1/free-response", app.base))
-        .header("accept-encoding", "gzip")
-        .json(
-            &serde_json::json!({"system": {"natural_frequency": 1, "damping_ratio": 0.1},
-                                  "initial": {"displacement": 1}}),
-        )
-        .send()
-        .await
-        .expect("request");
+    let send = |accept_encoding: Option<&str>| {
+        let mut request = app
+            .client
+            .post(format!("{}/v1/free-response", app.base))
+            .json(
+                &serde_json::json!({"system": {"natural_frequency": 1, "damping_ratio": 0.1},
+                                      "initial": {"displacement": 1}}),
+            );
+        if let Some(coding) = accept_encoding {
+            request = request.header("accept-encoding", coding);
+        }
+        request.send()
+    };
+    let response = send(Some("gzip")).await.expect("request");
     assert_eq!(response.status(), 200);
     assert_eq!(response.headers()["content-encoding"], "gzip");
     let vary: Vec<_> = response.headers().get_all("vary").iter().cloned().collect();
     let bytes = response.bytes().await.expect("body");
     assert_eq!(&bytes[..2], &[0x1f, 0x8b], "not a gzip stream");
-    // Without Accept-Encoding the same answer goes out as it is, and says to caches that it
-    // depends on the header all the same.
-    let plain = app
-        .client
-        .post(format!("{}/v1/free-response", app.base))
-        .header("accept-encoding", "")
-        .json(
-            &serde_json::json!({"system": {"natural_frequency": 1, "damping_ratio": 0.1},
-                                  "initial": {"displacement": 1}}),
-        )
-        .send()
-        .await
-        .expect("request");
+    // Without Accept-Encoding (the edge skips compression then) the same answer goes out as it
+    // is, and says to caches that it depends on the header all the same.
+    let plain = send(None).await.expect("request");
     assert!(plain.headers().get("content-encoding").is_none());
     let plain_vary: Vec<_> = plain.headers().get_all("vary").iter().cloned().collect();
     assert_eq!(plain_vary, vary);
