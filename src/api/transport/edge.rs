@@ -15,7 +15,7 @@
 //! What was five `middleware::from_fn` layers (each boxing its future and the next service per
 //! request) and tower-http's `TraceLayer` (its line formatted on the request's thread),
 //! `CorsLayer`, `TimeoutLayer` and `CatchPanicLayer` is [`App`]. Measured per `GET /health`
-//! (dhat, criterion): 159 allocations before, 20 for a bare axum router, 29 here. Written
+//! (dhat, criterion): 159 allocations before, 20 for a bare axum router, 27 here. Written
 //! here rather than taken from tower-http, and why:
 //!
 //! - CORS: the policy is fixed (any origin or a list, never credentials, three methods), and
