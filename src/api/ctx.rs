@@ -245,7 +245,10 @@ pub(crate) fn stopped(token: &cancel::Token, points: u64) -> Option<ApiError> {
             );
             Some(ApiError::budget_exceeded())
         }
-        cancel::Stop::Deadline | cancel::Stop::Cancelled => Some(ApiError::cancelled()),
+        // The request's deadline is the edge's time limit: whichever notices first, the client
+        // reads the same problem.
+        cancel::Stop::Deadline => Some(ApiError::timeout()),
+        cancel::Stop::Cancelled => Some(ApiError::cancelled()),
     }
 }
 
@@ -329,6 +332,6 @@ mod tests {
             })
             .await;
         let e = slow.expect_err("stopped at the deadline");
-        assert_eq!(e.problem().type_, "/problems/cancelled");
+        assert_eq!(e.problem().type_, "/problems/timeout");
     }
 }

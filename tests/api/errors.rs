@@ -328,8 +328,62 @@ async fn a_panic_in_a_handler_is_a_generic_500_and_the_server_keeps_serving() {
     .await;
     answer.assert_problem(500);
     assert!(!answer.text.contains("internal detail"), "{}", answer.text);
+    // Caught by the edge, the 500 is an answer like any other: an id, CORS, its `instance`.
+    assert!(answer.headers.get("x-request-id").is_some());
+    assert_eq!(answer.headers["access-control-allow-origin"], "*");
+    assert_eq!(answer.body["instance"], "/boom");
     let ok = client.get(format!("{base}/ok")).send().await.expect("sent");
     assert_eq!(ok.status(), 200);
+}
+
+/// A route that only waits (no computation, so no deadline of its own) is stopped by the
+/// edge's time limit: its timer is set once the request first waits.
+#[tokio::test]
+async fn a_route_that_waits_past_the_time_limit_is_a_503_timeout_problem() {
+    use axum::Router;
+    use axum::routing::get;
+    let config = Config {
+        request_timeout: Duration::from_millis(200),
+        ..Config::default()
+    };
+    let app = vibration_api::api::App::new(
+        Router::new().route(
+            "/slow",
+            get(|| async {
+                tokio::time::sleep(Duration::from_secs(30)).await;
+                "late"
+            }),
+        ),
+        &config,
+        ["/slow"],
+    );
+    let listener = tokio::net::TcpListener::bind("127.0.0.1:0")
+        .await
+        .expect("bind");
+    let base = format!("http://{}", listener.local_addr().expect("addr"));
+    tokio::spawn(vibration_api::api::transport::serve::serve(
+        listener,
+        app,
+        config.connections.clone(),
+        std::future::pending(),
+    ));
+    let started = std::time::Instant::now();
+    let answer = crate::helpers::TestApp::read(
+        reqwest::Client::new()
+            .get(format!("{base}/slow"))
+            .send()
+            .await
+            .expect("sent"),
+    )
+    .await;
+    answer.assert_problem(503);
+    assert_eq!(answer.body["type"], "/problems/timeout");
+    assert_eq!(answer.body["instance"], "/slow");
+    assert!(
+        started.elapsed() < Duration::from_secs(5),
+        "{:?}",
+        started.elapsed()
+    );
 }
 
 /// Every problem names its occurrence: `instance` is the request path, on a 400, 404, 405, 406,

@@ -15,6 +15,9 @@ use std::collections::BTreeMap;
 use utoipa::ToSchema;
 use utoipa::openapi::{ContentBuilder, RefOr, ResponseBuilder};
 
+const TIMEOUT_TITLE: &str = "Request timed out";
+const TIMEOUT_DETAIL: &str = "the request did not complete within the server's time limit";
+
 /// The media type of every error body.
 pub const PROBLEM_JSON: &str = "application/problem+json";
 
@@ -300,8 +303,19 @@ impl ApiError {
         )
     }
 
-    /// 503 for a computation stopped because its request was dropped (the client has gone or
-    /// its time is up): nobody receives it, but it must not pass for an answer.
+    /// 503 for a request past the server's time limit (`REQUEST_TIMEOUT_SECS`): stopped by
+    /// the edge, or its computation stopped at the same deadline — the same problem either way.
+    pub fn timeout() -> Self {
+        ApiError::new(
+            StatusCode::SERVICE_UNAVAILABLE,
+            "timeout",
+            TIMEOUT_TITLE,
+            TIMEOUT_DETAIL,
+        )
+    }
+
+    /// 503 for a computation stopped because its request was dropped (the client has gone):
+    /// nobody receives it, but it must not pass for an answer.
     pub fn cancelled() -> Self {
         ApiError::new(
             StatusCode::SERVICE_UNAVAILABLE,
@@ -475,11 +489,9 @@ pub async fn complete_problem(method: Method, path: String, response: Response) 
             "Request body too large",
             "the request body exceeds the server's limit".to_string(),
         ),
-        StatusCode::SERVICE_UNAVAILABLE | StatusCode::REQUEST_TIMEOUT => (
-            "timeout",
-            "Request timed out",
-            "the request did not complete within the server's time limit".to_string(),
-        ),
+        StatusCode::SERVICE_UNAVAILABLE | StatusCode::REQUEST_TIMEOUT => {
+            ("timeout", TIMEOUT_TITLE, TIMEOUT_DETAIL.to_string())
+        }
         _ => (
             "about:blank",
             status.canonical_reason().unwrap_or("Error"),

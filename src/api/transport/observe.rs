@@ -65,12 +65,11 @@ impl IdSource {
         // Written on the stack, then copied once into the header value: at most 16 + 1 + 8 +
         // 1 + 20 characters.
         let mut text = arrayvec_string::<64>();
-        let _ = write!(
-            text,
-            "{}-{}",
-            self.prefix,
-            self.next.fetch_add(1, Ordering::Relaxed)
-        );
+        let n = self.next.fetch_add(1, Ordering::Relaxed);
+        let _ = text
+            .write_str(&self.prefix)
+            .and_then(|()| text.write_str("-"))
+            .and_then(|()| text.write_str(itoa::Buffer::new().format(n)));
         HeaderValue::from_bytes(text.as_bytes()).unwrap_or(HeaderValue::from_static("-"))
     }
 }
@@ -166,7 +165,9 @@ impl Routes {
 #[derive(Debug)]
 pub struct Metrics {
     routes: Routes,
-    series: Mutex<HashMap<(u16, u8, u16), Series>>,
+    // ahash (already built for Arrow) rather than SipHash: the key is three small integers of
+    // fixed sets, chosen by nobody who could aim at collisions.
+    series: Mutex<HashMap<(u16, u8, u16), Series, ahash::RandomState>>,
 }
 
 #[derive(Debug, Default, Clone)]
@@ -181,7 +182,7 @@ impl Metrics {
     pub fn new(routes: Routes) -> Metrics {
         Metrics {
             routes,
-            series: Mutex::new(HashMap::new()),
+            series: Mutex::new(HashMap::with_hasher(ahash::RandomState::new())),
         }
     }
 
