@@ -292,21 +292,9 @@ async fn deeply_nested_and_out_of_range_json_is_400_not_a_crash() {
     assert_eq!(app.get("/health").await.status, 200);
 }
 
-#[tokio::test]
-async fn a_panic_in_a_handler_is_a_generic_500_and_the_server_keeps_serving() {
-    use axum::Router;
-    use axum::routing::get;
-    async fn boom() -> &'static str {
-        panic!("internal detail that must not leak")
-    }
-    let config = Config::default();
-    let app = vibration_api::api::App::new(
-        Router::new()
-            .route("/boom", get(boom))
-            .route("/ok", get(|| async { "ok" })),
-        &config,
-        ["/boom", "/ok"],
-    );
+/// Routes of a test's own behind exactly the service's edge and accept loop; their base URL.
+async fn serve_routes(routes: axum::Router, config: Config, templates: &[&str]) -> String {
+    let app = vibration_api::api::App::new(routes, &config, templates.iter().copied());
     let listener = tokio::net::TcpListener::bind("127.0.0.1:0")
         .await
         .expect("bind");
@@ -317,6 +305,24 @@ async fn a_panic_in_a_handler_is_a_generic_500_and_the_server_keeps_serving() {
         config.connections.clone(),
         std::future::pending(),
     ));
+    base
+}
+
+#[tokio::test]
+async fn a_panic_in_a_handler_is_a_generic_500_and_the_server_keeps_serving() {
+    use axum::Router;
+    use axum::routing::get;
+    async fn boom() -> &'static str {
+        panic!("internal detail that must not leak")
+    }
+    let base = serve_routes(
+        Router::new()
+            .route("/boom", get(boom))
+            .route("/ok", get(|| async { "ok" })),
+        Config::default(),
+        &["/boom", "/ok"],
+    )
+    .await;
     let client = reqwest::Client::new();
     let answer = crate::helpers::TestApp::read(
         client
@@ -346,7 +352,7 @@ async fn a_route_that_waits_past_the_time_limit_is_a_503_timeout_problem() {
         request_timeout: Duration::from_millis(200),
         ..Config::default()
     };
-    let app = vibration_api::api::App::new(
+    let base = serve_routes(
         Router::new().route(
             "/slow",
             get(|| async {
@@ -354,19 +360,10 @@ async fn a_route_that_waits_past_the_time_limit_is_a_503_timeout_problem() {
                 "late"
             }),
         ),
-        &config,
-        ["/slow"],
-    );
-    let listener = tokio::net::TcpListener::bind("127.0.0.1:0")
-        .await
-        .expect("bind");
-    let base = format!("http://{}", listener.local_addr().expect("addr"));
-    tokio::spawn(vibration_api::api::transport::serve::serve(
-        listener,
-        app,
-        config.connections.clone(),
-        std::future::pending(),
-    ));
+        config,
+        &["/slow"],
+    )
+    .await;
     let started = std::time::Instant::now();
     let answer = crate::helpers::TestApp::read(
         reqwest::Client::new()
