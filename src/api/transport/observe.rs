@@ -62,48 +62,15 @@ impl IdSource {
     }
 
     fn generate(&self) -> HeaderValue {
-        // Written on the stack, then copied once into the header value: at most 16 + 1 + 8 +
-        // 1 + 20 characters.
-        let mut text = arrayvec_string::<64>();
+        // One allocation, of the exact size, which the header value then owns (no copy).
         let n = self.next.fetch_add(1, Ordering::Relaxed);
-        let _ = text
-            .write_str(&self.prefix)
-            .and_then(|()| text.write_str("-"))
-            .and_then(|()| text.write_str(itoa::Buffer::new().format(n)));
-        HeaderValue::from_bytes(text.as_bytes()).unwrap_or(HeaderValue::from_static("-"))
-    }
-}
-
-/// A string buffer on the stack (what is written past its capacity is cut off).
-fn arrayvec_string<const N: usize>() -> StackText<N> {
-    StackText {
-        bytes: [0; N],
-        len: 0,
-    }
-}
-
-struct StackText<const N: usize> {
-    bytes: [u8; N],
-    len: usize,
-}
-
-impl<const N: usize> StackText<N> {
-    fn as_bytes(&self) -> &[u8] {
-        &self.bytes[..self.len]
-    }
-}
-
-impl<const N: usize> Write for StackText<N> {
-    fn write_str(&mut self, s: &str) -> std::fmt::Result {
-        let room = N - self.len;
-        let take = s.len().min(room);
-        self.bytes[self.len..self.len + take].copy_from_slice(&s.as_bytes()[..take]);
-        self.len += take;
-        if take < s.len() {
-            Err(std::fmt::Error)
-        } else {
-            Ok(())
-        }
+        let mut digits = itoa::Buffer::new();
+        let digits = digits.format(n);
+        let mut text = String::with_capacity(self.prefix.len() + 1 + digits.len());
+        text.push_str(&self.prefix);
+        text.push('-');
+        text.push_str(digits);
+        HeaderValue::try_from(text).unwrap_or(HeaderValue::from_static("-"))
     }
 }
 
