@@ -50,6 +50,9 @@ fn series(points: usize) -> Series {
 }
 
 fn benches(c: &mut Criterion) {
+    // The server's malloc settings (its `main` sets them), so that an answer's allocations
+    // behave here as they do there.
+    vibration_api::api::transport::serve::tune_malloc();
     let s = series(10_000);
     let columns = [&s.time_s, &s.displacement, &s.velocity, &s.acceleration];
     let mut group = c.benchmark_group("free_10000_series");

@@ -90,6 +90,9 @@ const BODY: &str = r#"{"system":{"mass":10,"stiffness":1000,"damping_ratio":0.05
 const QUERY: &str = "/v1/forced-response?system.mass=10&system.stiffness=1000&system.damping_ratio=0.05&force.amplitude=10&force.frequency=1.5";
 
 fn benches(c: &mut Criterion) {
+    // The server's malloc settings (its `main` sets them), so that an answer's allocations
+    // behave here as they do there.
+    vibration_api::api::transport::serve::tune_malloc();
     let rt = tokio::runtime::Builder::new_current_thread()
         .enable_all()
         .build()

@@ -202,6 +202,7 @@ async fn run(args: Args) -> ExitCode {
 }
 
 fn main() -> ExitCode {
+    serve::tune_malloc();
     let args = Args::parse();
     if args.openapi {
         print!("{}", api::openapi_json());

@@ -51,6 +51,9 @@ pub enum Error {
 enum Failure {
     NonFinite(Vec<Seg>),
     Other(String),
+    /// An element [`Element`] does not read (not an error of the answer: it is written by the
+    /// writer itself).
+    NotANumber,
 }
 
 impl Failure {
@@ -67,6 +70,7 @@ impl fmt::Display for Failure {
         match self {
             Failure::NonFinite(_) => f.write_str("a number that is not finite"),
             Failure::Other(m) => f.write_str(m),
+            Failure::NotANumber => f.write_str("not a number"),
         }
     }
 }
@@ -103,6 +107,7 @@ impl From<Failure> for Error {
                     .join("."),
             ),
             Failure::Other(m) => Error::Other(m),
+            Failure::NotANumber => Error::Other("not a number".to_string()),
         }
     }
 }
@@ -118,38 +123,70 @@ pub fn check_finite<T: Serialize + ?Sized>(value: &T) -> Result<(), Error> {
 }
 
 /// `value` as compact JSON, in a buffer first sized for about `floats` numbers.
+///
+/// An answer expected to fit in [`SPARE_BYTES`] (every answer but the large series) is written
+/// into this thread's spare buffer and copied out at its exact size: no buffer zeroed per
+/// request and none grown (a 1,000-point sweep, written into a buffer of the default size, was
+/// grown seven times: each time zeroed and copied, 360 KB of memory traffic for a 90 KB answer).
+/// A larger one gets a buffer of its own, which becomes the body without a copy.
 pub fn to_vec<T: Serialize + ?Sized>(value: &T, floats: usize) -> Result<Vec<u8>, Error> {
-    let mut w = Writer::new(floats.saturating_mul(24).saturating_add(1024));
-    value.serialize(&mut w)?;
+    let capacity = floats.saturating_mul(24).saturating_add(1024);
+    if capacity > SPARE_BYTES {
+        let mut w = Writer::new(capacity);
+        value.serialize(&mut w)?;
+        w.raw();
+        return Ok(w.out.into_vec());
+    }
+    let mut w = Writer::with_buf(Buf::spare());
+    let written = value.serialize(&mut w);
     w.raw();
-    Ok(w.out.into_vec())
+    let body = w.out.bytes[..w.out.len].to_vec();
+    w.out.give_back();
+    written?;
+    Ok(body)
+}
+
+/// The size of the buffer each thread keeps for writing answers ([`to_vec`]): a 1,000-point
+/// sweep's 90 KB fits; an answer that outgrows it is copied out and its grown buffer dropped, so
+/// a thread keeps at most this much.
+const SPARE_BYTES: usize = 256 * 1024;
+
+thread_local! {
+    /// This thread's spare answer buffer (empty until its first answer, and while in use).
+    static SPARE: std::cell::Cell<Vec<u8>> = const { std::cell::Cell::new(Vec::new()) };
 }
 
 /// Appends `values` as the elements of a JSON array (a comma before each, or before each but
 /// the first when `first`): the column writer of the large streamed answers, which write a
 /// column in blocks. A non-finite value is refused with its index in `values`.
 pub fn write_f64_elements(out: &mut Buf, values: &[f64], first: bool) -> Result<(), usize> {
-    // Eight numbers are formatted before the first is copied: copying a number straight after
-    // zmij wrote it stalls on its stores not yet being readable (70 % of the copy's time in a
-    // profile); by the time eight are written, the first is.
-    let mut digits: [zmij::Buffer; GROUP] = std::array::from_fn(|_| zmij::Buffer::new());
     for (g, group) in values.chunks(GROUP).enumerate() {
         if let Some(i) = group.iter().position(|v| !v.is_finite()) {
             return Err(g * GROUP + i);
         }
-        let mut text: [&[u8]; GROUP] = [&[]; GROUP];
-        for ((t, d), &v) in text.iter_mut().zip(digits.iter_mut()).zip(group) {
-            *t = d.format_finite(v).as_bytes();
-        }
-        out.room(GROUP * (MAX_NUMBER + 1));
-        for (i, t) in text[..group.len()].iter().enumerate() {
-            if g > 0 || i > 0 || !first {
-                out.byte(b',');
-            }
-            out.put(t);
-        }
+        put_group(out, group, first && g == 0);
     }
     Ok(())
+}
+
+/// Appends at most [`GROUP`] finite numbers, a comma before each (but the first, when `first`).
+#[inline]
+fn put_group(out: &mut Buf, group: &[f64], first: bool) {
+    // Eight numbers are formatted before the first is copied: copying a number straight after
+    // zmij wrote it stalls on its stores not yet being readable (70 % of the copy's time in a
+    // profile); by the time eight are written, the first is.
+    let mut digits: [zmij::Buffer; GROUP] = std::array::from_fn(|_| zmij::Buffer::new());
+    let mut text: [&[u8]; GROUP] = [&[]; GROUP];
+    for ((t, d), &v) in text.iter_mut().zip(digits.iter_mut()).zip(group) {
+        *t = d.format_finite(v).as_bytes();
+    }
+    out.room(GROUP * (MAX_NUMBER + 1));
+    for (i, t) in text[..group.len()].iter().enumerate() {
+        if i > 0 || !first {
+            out.byte(b',');
+        }
+        out.put(t);
+    }
 }
 
 /// The longest number zmij writes (`-2.2250738585072014e-308` is 24 bytes).
@@ -169,6 +206,24 @@ impl Buf {
         Buf {
             bytes: vec![0; n.max(64)],
             len: 0,
+        }
+    }
+
+    /// This thread's spare buffer ([`to_vec`]), initialized to [`SPARE_BYTES`] on first use;
+    /// a fresh one if it is in use (a serializer that writes an answer inside an answer).
+    fn spare() -> Buf {
+        let mut bytes = SPARE.take();
+        if bytes.len() < SPARE_BYTES {
+            bytes.resize(SPARE_BYTES, 0);
+        }
+        Buf { bytes, len: 0 }
+    }
+
+    /// Returns the buffer to this thread's spare, unless it grew past [`SPARE_BYTES`]. The
+    /// bytes it holds stay initialized (with this answer's bytes), which is all [`Buf`] needs.
+    fn give_back(self) {
+        if self.bytes.len() <= SPARE_BYTES {
+            SPARE.set(self.bytes);
         }
     }
 
@@ -283,8 +338,12 @@ const GROUP: usize = 8;
 
 impl Writer {
     fn new(capacity: usize) -> Writer {
+        Writer::with_buf(Buf::with_capacity(capacity))
+    }
+
+    fn with_buf(out: Buf) -> Writer {
         Writer {
-            out: Buf::with_capacity(capacity),
+            out,
             queue: [(0.0, false); GROUP],
             queued: 0,
             comma: false,
@@ -347,6 +406,20 @@ impl Writer {
             self.out.put(t);
         }
         self.queued = 0;
+    }
+
+    /// At most [`GROUP`] finite numbers of a sequence, written with a comma before each (but the
+    /// first, when `first`), after whatever waits.
+    #[inline]
+    fn group(&mut self, values: &[f64], first: bool) {
+        if values.is_empty() {
+            return;
+        }
+        if self.queued > 0 {
+            self.drain();
+        }
+        // Finite: checked as each was read.
+        put_group(&mut self.out, values, first);
     }
 
     fn string(&mut self, s: &str) -> Result<(), Failure> {
@@ -583,6 +656,170 @@ impl<'a> ser::Serializer for &'a mut Writer {
         _: usize,
     ) -> Result<Compound<'a>, Failure> {
         open(self, Some(variant), b"{", b"}}")
+    }
+
+    /// A sequence (every `Vec` and slice): its numbers (and `null`s) are read straight into
+    /// groups of eight and written as [`write_f64_elements`] writes a column, rather than one
+    /// element at a time through [`ser::SerializeSeq`] and the writer's queue (a third of the
+    /// work of a sweep's 5,000 numbers was that bookkeeping, callgrind). Any other element is
+    /// written as `SerializeSeq` would.
+    fn collect_seq<I>(self, iter: I) -> Result<(), Failure>
+    where
+        I: IntoIterator,
+        I::Item: Serialize,
+    {
+        if self.check_only {
+            let mut seq = ser::Serializer::serialize_seq(self, None)?;
+            for item in iter {
+                ser::SerializeSeq::serialize_element(&mut seq, &item)?;
+            }
+            return ser::SerializeSeq::end(seq);
+        }
+        self.raw().extend(b"[");
+        let mut group = [0.0; GROUP];
+        let (mut queued, mut index) = (0, 0);
+        for item in iter {
+            match item.serialize(Element) {
+                Ok(Some(v)) => {
+                    if !v.is_finite() {
+                        return Err(Failure::NonFinite(vec![Seg::Index(index)]));
+                    }
+                    group[queued] = v;
+                    queued += 1;
+                    if queued == GROUP {
+                        self.group(&group, index + 1 == GROUP);
+                        queued = 0;
+                    }
+                }
+                element => {
+                    self.group(&group[..queued], index == queued);
+                    queued = 0;
+                    self.comma = index > 0;
+                    match element {
+                        Ok(None) => {
+                            self.raw().extend(b"null");
+                        }
+                        _ => item
+                            .serialize(&mut *self)
+                            .map_err(|e| e.at(Seg::Index(index)))?,
+                    }
+                }
+            }
+            index += 1;
+        }
+        self.group(&group[..queued], index == queued);
+        self.raw().extend(b"]");
+        Ok(())
+    }
+}
+
+/// What an element of a sequence is to [`Writer::collect_seq`]: a number (`Some`), a `null`
+/// (`None`), or anything else ([`Failure::NotANumber`], to be written by the writer itself).
+struct Element;
+
+fn not_a_number() -> Failure {
+    Failure::NotANumber
+}
+
+macro_rules! not_numbers {
+    ($($method:ident: $ty:ty),*) => {
+        $(fn $method(self, _: $ty) -> Result<Option<f64>, Failure> { Err(not_a_number()) })*
+    };
+}
+
+impl ser::Serializer for Element {
+    type Ok = Option<f64>;
+    type Error = Failure;
+    type SerializeSeq = ser::Impossible<Option<f64>, Failure>;
+    type SerializeTuple = ser::Impossible<Option<f64>, Failure>;
+    type SerializeTupleStruct = ser::Impossible<Option<f64>, Failure>;
+    type SerializeTupleVariant = ser::Impossible<Option<f64>, Failure>;
+    type SerializeMap = ser::Impossible<Option<f64>, Failure>;
+    type SerializeStruct = ser::Impossible<Option<f64>, Failure>;
+    type SerializeStructVariant = ser::Impossible<Option<f64>, Failure>;
+
+    not_numbers!(serialize_i8: i8, serialize_i16: i16, serialize_i32: i32, serialize_i64: i64,
+                 serialize_i128: i128, serialize_u8: u8, serialize_u16: u16, serialize_u32: u32,
+                 serialize_u64: u64, serialize_u128: u128, serialize_bool: bool,
+                 serialize_f32: f32, serialize_char: char, serialize_str: &str,
+                 serialize_bytes: &[u8], serialize_unit_struct: &'static str);
+
+    #[inline]
+    fn serialize_f64(self, v: f64) -> Result<Option<f64>, Failure> {
+        Ok(Some(v))
+    }
+    #[inline]
+    fn serialize_none(self) -> Result<Option<f64>, Failure> {
+        Ok(None)
+    }
+    #[inline]
+    fn serialize_some<T: Serialize + ?Sized>(self, value: &T) -> Result<Option<f64>, Failure> {
+        // `Some(None)` is `null`, as serde_json writes it.
+        value.serialize(Element)
+    }
+    fn serialize_unit(self) -> Result<Option<f64>, Failure> {
+        Err(not_a_number())
+    }
+    fn serialize_unit_variant(
+        self,
+        _: &'static str,
+        _: u32,
+        _: &'static str,
+    ) -> Result<Option<f64>, Failure> {
+        Err(not_a_number())
+    }
+    fn serialize_newtype_struct<T: Serialize + ?Sized>(
+        self,
+        _: &'static str,
+        _: &T,
+    ) -> Result<Option<f64>, Failure> {
+        Err(not_a_number())
+    }
+    fn serialize_newtype_variant<T: Serialize + ?Sized>(
+        self,
+        _: &'static str,
+        _: u32,
+        _: &'static str,
+        _: &T,
+    ) -> Result<Option<f64>, Failure> {
+        Err(not_a_number())
+    }
+    fn serialize_seq(self, _: Option<usize>) -> Result<Self::SerializeSeq, Failure> {
+        Err(not_a_number())
+    }
+    fn serialize_tuple(self, _: usize) -> Result<Self::SerializeTuple, Failure> {
+        Err(not_a_number())
+    }
+    fn serialize_tuple_struct(
+        self,
+        _: &'static str,
+        _: usize,
+    ) -> Result<Self::SerializeTupleStruct, Failure> {
+        Err(not_a_number())
+    }
+    fn serialize_tuple_variant(
+        self,
+        _: &'static str,
+        _: u32,
+        _: &'static str,
+        _: usize,
+    ) -> Result<Self::SerializeTupleVariant, Failure> {
+        Err(not_a_number())
+    }
+    fn serialize_map(self, _: Option<usize>) -> Result<Self::SerializeMap, Failure> {
+        Err(not_a_number())
+    }
+    fn serialize_struct(self, _: &'static str, _: usize) -> Result<Self::SerializeStruct, Failure> {
+        Err(not_a_number())
+    }
+    fn serialize_struct_variant(
+        self,
+        _: &'static str,
+        _: u32,
+        _: &'static str,
+        _: usize,
+    ) -> Result<Self::SerializeStructVariant, Failure> {
+        Err(not_a_number())
     }
 }
 
@@ -894,6 +1131,54 @@ mod tests {
         };
         let (ours, theirs) = both(&v);
         assert_eq!(String::from_utf8(ours), String::from_utf8(theirs));
+    }
+
+    /// Sequences of every length around the group of eight, numbers mixed with `null`s,
+    /// nested sequences, structs and f32 (which the sequence writer hands back to the writer):
+    /// the bytes are serde_json's, and a non-finite element is named by its index.
+    #[test]
+    fn sequences_are_written_as_serde_json_writes_them() {
+        for n in 0..=25 {
+            let numbers: Vec<f64> = (0..n).map(|i| (i as f64 - 3.5) * 1.1e-3).collect();
+            let holes: Vec<Option<f64>> = (0..n)
+                .map(|i| (i % 3 != 1).then_some(i as f64 * 0.7))
+                .collect();
+            let mixed: Vec<Kind> = (0..n)
+                .map(|i| match i % 3 {
+                    0 => Kind::Wrapped(i as f64),
+                    1 => Kind::Plain,
+                    _ => Kind::Named { x: -(i as f64) },
+                })
+                .collect();
+            let nested: Vec<Vec<f64>> = (0..n).map(|i| numbers[..i].to_vec()).collect();
+            let doubled: Vec<Option<Option<f64>>> = (0..n)
+                .map(|i| match i % 4 {
+                    0 => None,
+                    1 => Some(None),
+                    _ => Some(Some(i as f64 / 3.0)),
+                })
+                .collect();
+            let singles: Vec<f32> = (0..n).map(|i| i as f32 / 3.0).collect();
+            let integers: Vec<i64> = (0..n).map(|i| i as i64 - 5).collect();
+            let value = (numbers, holes, mixed, nested, doubled, singles, integers);
+            let (ours, theirs) = both(&value);
+            assert_eq!(
+                String::from_utf8(ours),
+                String::from_utf8(theirs),
+                "n = {n}"
+            );
+            for bad in 0..n {
+                let mut holes: Vec<Option<f64>> = (0..n).map(|i| Some(i as f64)).collect();
+                holes[bad] = Some(f64::NAN);
+                if bad > 0 {
+                    holes[bad - 1] = None;
+                }
+                match to_vec(&holes, 0) {
+                    Err(Error::NonFinite(p)) => assert_eq!(p, bad.to_string()),
+                    other => panic!("n = {n}, bad = {bad}: {other:?}"),
+                }
+            }
+        }
     }
 
     #[test]
