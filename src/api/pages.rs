@@ -54,6 +54,31 @@ pub(crate) async fn playground() -> Response {
 
 const PLAYGROUND: &str = include_str!("playground.html");
 
+/// The playground's reader of large answers: a Web Worker that parses an answer off the page's
+/// thread and sends back a digest (the scalars, each list cut to its first values), so that a
+/// 1,000,000-sample answer never freezes the tab.
+#[utoipa::path(
+    get,
+    path = "/playground/answer-worker.js",
+    tag = "service",
+    responses((status = 200, description = "The playground's worker script.", content_type = "text/javascript", body = String))
+)]
+pub(crate) async fn answer_worker() -> Response {
+    (
+        [
+            (
+                header::CONTENT_TYPE,
+                HeaderValue::from_static("text/javascript; charset=utf-8"),
+            ),
+            (header::CACHE_CONTROL, HeaderValue::from_static("no-cache")),
+        ],
+        ANSWER_WORKER,
+    )
+        .into_response()
+}
+
+const ANSWER_WORKER: &str = include_str!("answer-worker.js");
+
 const EMBED: &str = include_str!("embed.html");
 
 /// A compact view of an analysis for a portal's `<iframe>`: its key results and its plot, no

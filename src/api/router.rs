@@ -5,8 +5,9 @@ use crate::api::analyses::{analysis_routes, plot_defaults, summaries};
 use crate::api::config::Config;
 use crate::api::pages::AppState;
 use crate::api::pages::{
-    __path_embed, __path_health, __path_metrics_text, __path_openapi_document, __path_playground,
-    embed, health, metrics_text, openapi_document, playground,
+    __path_answer_worker, __path_embed, __path_health, __path_metrics_text,
+    __path_openapi_document, __path_playground, answer_worker, embed, health, metrics_text,
+    openapi_document, playground,
 };
 use crate::api::request::{input, query};
 use crate::api::response::error::{FieldError, Problem};
@@ -67,6 +68,7 @@ struct ApiDoc;
 fn documented_routes() -> OpenApiRouter<AppState> {
     let router = OpenApiRouter::with_openapi(ApiDoc::openapi())
         .routes(routes!(playground))
+        .routes(routes!(answer_worker))
         .routes(routes!(embed))
         .routes(routes!(health))
         .routes(routes!(openapi_document))

@@ -21,6 +21,10 @@ use std::time::{Duration, Instant};
 
 const WAIT: Duration = Duration::from_secs(60);
 
+/// The playground is not running a request (Run is disabled while one is under way: a test
+/// that clicks it must wait, as a person would).
+const IDLE: &str = "!document.getElementById('run').disabled";
+
 fn find_browser() -> Option<String> {
     if let Ok(path) = std::env::var("CHROMIUM") {
         return Some(path);
@@ -244,6 +248,124 @@ async fn the_playground_runs_an_analysis_and_shows_its_plot_in_chromium() {
         .expect("the browser test ran");
 }
 
+/// A 1,000,000-sample answer (85 MB) never freezes the playground: while it arrives and while it
+/// is read, the page's event loop never stalls for 200 ms (a 10 ms timer's longest gap, which
+/// bounds how long an input waits); Run is disabled with the bytes received beside it; the old
+/// results are cleared; the answer is shown as a bounded digest with its size and a download of
+/// all of it; and Cancel stops a request under way.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_million_sample_answer_never_freezes_the_playground() {
+    let Some(path) = browser_or_skip("the large-answer playground test") else {
+        return;
+    };
+    let app = spawn_app().await;
+    let base = app.base.clone();
+    tokio::task::spawn_blocking(move || large_answer(&path, &base))
+        .await
+        .expect("the browser test ran");
+}
+
+fn large_answer(path: &str, base: &str) {
+    let mut b = Browser::open(path, &format!("{base}/#analysis=transient-response"));
+    b.wait_for("document.body?.dataset.ready === 'true'");
+    b.wait_for("document.getElementById('status').textContent === '200 OK'");
+    let el = |id: &str, what: &str| format!("document.getElementById('{id}').{what}");
+    assert_eq!(
+        b.eval(&el("key-results", "hidden")),
+        false,
+        "the example's results"
+    );
+    // The page's event loop, watched from inside: the longest gap between ticks of a 10 ms timer.
+    let watch = "window.gap = 0; window.last = performance.now(); clearInterval(window.ticks); \
+                 window.ticks = setInterval(() => { const t = performance.now(); \
+                 window.gap = Math.max(window.gap, t - window.last); window.last = t; }, 10); true";
+    b.eval(watch);
+    b.wait_for(IDLE);
+    b.eval(
+        "document.getElementById('f-samples-points').value = '1000000'; \
+         document.getElementById('run').click(); true",
+    );
+    assert_eq!(
+        b.eval(&el("run", "disabled")),
+        true,
+        "Run disabled while it runs"
+    );
+    assert_eq!(b.eval(&el("cancel", "hidden")), false, "Cancel offered");
+    assert_eq!(
+        b.eval(&el("answer", "textContent")),
+        "",
+        "the old answer cleared"
+    );
+    assert_eq!(
+        b.eval(&el("key-results", "hidden")),
+        true,
+        "the old results cleared"
+    );
+    assert_eq!(
+        b.eval(&el("plot-box", "hidden")),
+        true,
+        "the old plot cleared"
+    );
+    b.wait_for("/receiving… [0-9.]+ MB/.test(document.getElementById('progress').textContent)");
+    b.wait_for("document.getElementById('status').textContent === '200 OK'");
+    let gap = b.eval("window.gap").as_f64().expect("a number");
+    assert!(
+        gap < 200.0,
+        "the page stalled for {gap:.0} ms while a 1,000,000-sample answer arrived and was read"
+    );
+    let shown = b.eval(&el("answer", "textContent.length")).as_u64();
+    assert!(
+        shown.is_some_and(|n| (1_000..100_000).contains(&n)),
+        "the answer is shown as a bounded digest: {shown:?} characters"
+    );
+    let digest = b.eval(&el("answer", "textContent")).to_string();
+    assert!(digest.contains("more"), "the digest says what it cut");
+    let size = b.eval(&el("answer-size", "textContent"));
+    assert!(
+        size.as_str().is_some_and(|s| s.ends_with(" MB")),
+        "the answer's size: {size}"
+    );
+    assert_eq!(b.eval(&el("download-json", "hidden")), false);
+    assert_eq!(
+        b.eval(&el("download-json", "href.startsWith('blob:')")),
+        true,
+        "all of the answer to download"
+    );
+    assert_eq!(
+        b.eval(&el("key-results", "hidden")),
+        false,
+        "its results shown"
+    );
+    assert_eq!(b.eval(&el("run", "disabled")), false, "Run enabled again");
+    assert_eq!(b.eval(&el("cancel", "hidden")), true);
+    assert_eq!(b.eval(&el("progress", "textContent")), "");
+
+    // Cancel, while the next large answer is on its way.
+    b.eval(watch);
+    b.wait_for(IDLE);
+    b.eval("document.getElementById('run').click(); true");
+    b.wait_for("document.getElementById('progress').textContent !== ''");
+    b.eval("document.getElementById('cancel').click(); true");
+    b.wait_for("document.getElementById('status').textContent === 'Cancelled'");
+    assert_eq!(
+        b.eval(&el("run", "disabled")),
+        false,
+        "Run enabled after Cancel"
+    );
+    assert_eq!(b.eval(&el("cancel", "hidden")), true);
+    assert_eq!(
+        b.eval(&el("answer", "textContent")),
+        "",
+        "nothing half-shown"
+    );
+    let gap = b.eval("window.gap").as_f64().expect("a number");
+    assert!(
+        gap < 200.0,
+        "the page stalled for {gap:.0} ms around a cancel"
+    );
+    assert!(b.errors.is_empty(), "errors in the page: {:?}", b.errors);
+}
+
 /// The README's portal page, served from another origin, embeds a plot and reads an answer:
 /// CORS for real, preflight included (a JSON POST), and the README's example kept working.
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
@@ -338,6 +460,11 @@ fn drive(path: &str, base: &str) {
                 "loaded",
                 "the plot of {route}"
             );
+            let plotted = b.eval("document.getElementById('plot').src");
+            assert!(
+                plotted.as_str().is_some_and(|s| s.contains("format=svg")),
+                "{plotted}"
+            );
             // The example gets the plot defaults the spec gives (x-plot-defaults): a sweep.
             if *route == "/v1/forced-response" {
                 let src = b.eval("document.getElementById('plot').src");
@@ -348,11 +475,13 @@ fn drive(path: &str, base: &str) {
             }
         }
     }
-    let plotted = b.eval("document.getElementById('plot').src");
-    assert!(
-        plotted.as_str().is_some_and(|s| s.contains("format=svg")),
-        "{plotted}"
-    );
+    // The last analysis's answer has no plot: none is left from an earlier one.
+    if b.eval("document.getElementById('plot-box').hidden") == true {
+        assert_eq!(
+            b.eval("document.getElementById('plot').hasAttribute('src')"),
+            false
+        );
+    }
 
     // A measured record's PSD: its example asks for third octaves finer than its resolution,
     // and the answer's warning shows beside the results, with the log-log plot.
@@ -377,6 +506,7 @@ fn drive(path: &str, base: &str) {
          s.dispatchEvent(new Event('change')); })()",
     );
     b.wait_for("document.querySelector('[name=\"excitation.times\"]') !== null");
+    b.wait_for(IDLE);
     b.eval(
         "(() => { const set = (n, v) => { document.querySelector(`[name=\"${n}\"]`).value = v; }; \
          set('excitation.type', 'table'); set('excitation.peak', ''); set('excitation.duration', ''); \
@@ -400,6 +530,7 @@ fn drive(path: &str, base: &str) {
          s.dispatchEvent(new Event('change')); })()",
     );
     b.wait_for("document.querySelector('[name=\"system.mass\"]') !== null");
+    b.wait_for(IDLE);
     b.eval(
         "(() => { const set = (n, v) => { document.querySelector(`[name=\"${n}\"]`).value = v; }; \
          for (const i of document.querySelectorAll('#fields input, #fields select')) i.value = ''; \
@@ -490,6 +621,7 @@ fn drive(path: &str, base: &str) {
          s.dispatchEvent(new Event('change')); })()",
     );
     b.wait_for("document.getElementById('plot').dataset.state === 'loaded'");
+    b.wait_for(IDLE);
     b.eval(
         "(() => { for (const i of document.querySelectorAll('#fields input, #fields select')) \
          if (i.name.startsWith('sweep.')) i.value = ''; \
@@ -507,6 +639,7 @@ fn drive(path: &str, base: &str) {
     assert!(b.errors.is_empty(), "console errors: {:#?}", b.errors);
 
     // A bad value: the field is marked with the service's message.
+    b.wait_for(IDLE);
     b.eval(
         "(() => { document.querySelector('[name=\"system.mass\"]').value = '-2 kg'; \
          document.getElementById('run').click(); })()",
@@ -554,6 +687,7 @@ fn drive(path: &str, base: &str) {
             .as_str(),
         Some("torsional_stiffness,natural_frequency")
     );
+    b.wait_for(IDLE);
     b.eval(
         "(() => { const d = document.getElementById('damper-choice'); d.value = 'damping_ratio'; \
          d.dispatchEvent(new Event('change')); \
@@ -594,6 +728,7 @@ fn drive(path: &str, base: &str) {
         let x = (-0.6 * t).exp() * (std::f64::consts::TAU * 6.0 * t).cos();
         table.push_str(&format!("{},{x}\\n", t * 1e3));
     }
+    b.wait_for(IDLE);
     b.eval(&format!(
         "(() => {{ document.getElementById('status').textContent = ''; \
          document.getElementById('plot').dataset.state = ''; \
@@ -641,6 +776,7 @@ fn drive(path: &str, base: &str) {
         json!({"files": [path.to_string_lossy()], "nodeId": node["nodeId"]}),
     );
     b.wait_for("document.getElementById('csv').value.startsWith('time [ms],displacement [mm]')");
+    b.wait_for(IDLE);
     b.eval("document.getElementById('run').click()");
     b.wait_for("document.getElementById('status').textContent === '200 OK'");
     let from_file: Value = serde_json::from_str(
@@ -654,6 +790,7 @@ fn drive(path: &str, base: &str) {
         "{from_file}"
     );
     let _ = std::fs::remove_file(&path);
+    b.wait_for(IDLE);
     b.eval(
         "(() => { document.getElementById('csv').value = 'time,x\\n0,1\\n0.1,oops\\n'; \
          document.getElementById('run').click(); })()",
