@@ -10,15 +10,16 @@ use crate::api::pages::{
     openapi_document, playground,
 };
 use crate::api::request::{input, query};
-use crate::api::response::error::{FieldError, Problem};
+use crate::api::response::error::{ApiError, FieldError, Problem};
 use crate::api::transport::edge::{App, not_found};
 use crate::api::{batch, spec};
+use axum::response::IntoResponse;
 use std::sync::Arc;
 use utoipa::OpenApi;
 use utoipa::openapi::OpenApi as OpenApiDoc;
 use utoipa_axum::router::OpenApiRouter;
 use utoipa_axum::routes;
-use utoipa_swagger_ui::{Config as SwaggerConfig, SwaggerUi};
+use utoipa_swagger_ui::Config as SwaggerConfig;
 
 #[derive(OpenApi)]
 #[openapi(
@@ -103,8 +104,69 @@ pub fn openapi_json() -> String {
     text
 }
 
-/// The paths of the Swagger UI's routes (utoipa-swagger-ui's, at `/docs`).
+/// The docs' routes ([`docs`]: the page, and utoipa-swagger-ui's files under it).
 const DOCS_ROUTES: [&str; 3] = ["/docs", "/docs/", "/docs/{*rest}"];
+
+/// `/docs`: Swagger UI (utoipa-swagger-ui's files) with a page of our own around it — a phone's
+/// viewport and a way back to the playground, which its stock `index.html` lacks. The routes
+/// are those `SwaggerUi` registers ([`DOCS_ROUTES`]); every file but the page is its.
+fn docs() -> axum::Router<AppState> {
+    let config = Arc::new(
+        SwaggerConfig::new(["/openapi.json"])
+            .validator_url("none")
+            .try_it_out_enabled(true),
+    );
+    let file = move |axum::extract::Path(rest): axum::extract::Path<String>| {
+        let config = Arc::clone(&config);
+        async move {
+            if rest == "index.html" {
+                return docs_page().into_response();
+            }
+            match utoipa_swagger_ui::serve(&rest, config) {
+                Ok(Some(file)) => {
+                    let mut answer = (
+                        [(axum::http::header::CONTENT_TYPE, file.content_type)],
+                        file.bytes.into_owned(),
+                    )
+                        .into_response();
+                    // Stored compressed, sent so (as utoipa-swagger-ui's own handler does).
+                    if file.gzpipped {
+                        answer.headers_mut().insert(
+                            axum::http::header::CONTENT_ENCODING,
+                            axum::http::HeaderValue::from_static("gzip"),
+                        );
+                    }
+                    answer
+                }
+                Ok(None) => ApiError::not_found(&axum::http::Method::GET, &format!("/docs/{rest}"))
+                    .into_response(),
+                Err(e) => {
+                    tracing::error!(error = %e, "the docs' files");
+                    ApiError::internal().into_response()
+                }
+            }
+        }
+    };
+    axum::Router::new()
+        .route(
+            DOCS_ROUTES[0],
+            axum::routing::get(|| async { axum::response::Redirect::to(DOCS_ROUTES[1]) }),
+        )
+        .route(DOCS_ROUTES[1], axum::routing::get(|| async { docs_page() }))
+        .route(DOCS_ROUTES[2], axum::routing::get(file))
+}
+
+/// The docs' page: Swagger UI's `index.html` with a viewport, a title and a link back.
+fn docs_page() -> axum::response::Response {
+    (
+        [(
+            axum::http::header::CONTENT_TYPE,
+            axum::http::HeaderValue::from_static("text/html; charset=utf-8"),
+        )],
+        include_str!("docs.html"),
+    )
+        .into_response()
+}
 
 /// The whole service: routes, docs, and the edge (request ids, problem+json for every error,
 /// time limit, panics caught, gzip, CORS, metrics, the access log).
@@ -113,12 +175,7 @@ pub fn router(config: &Config) -> App {
         openapi_json: Arc::new(openapi_json()),
     };
     let (routes, _) = documented_routes().split_for_parts();
-    let docs = SwaggerUi::new("/docs").config(
-        SwaggerConfig::new(["/openapi.json"])
-            .validator_url("none")
-            .try_it_out_enabled(true),
-    );
-    let app = routes.merge(docs).fallback(not_found).with_state(state);
+    let app = routes.merge(docs()).fallback(not_found).with_state(state);
     // The routes' templates for the metrics: the spec's paths are the routes (GET and POST of
     // an analysis share theirs), and the docs'.
     let templates = spec()["paths"]

@@ -366,6 +366,172 @@ fn large_answer(path: &str, base: &str) {
     assert!(b.errors.is_empty(), "errors in the page: {:?}", b.errors);
 }
 
+/// On a phone (390 CSS px) the page fits its width, header included; the answer can be
+/// downloaded as JSON, CSV, SVG and Arrow; a copy button says it copied, also where the
+/// clipboard API is missing; an analysis without a plot has no "Embed the plot"; status
+/// changes are announced and a field's error is tied to its box; `/docs` has a phone's
+/// viewport and a link back.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_playground_downloads_copies_and_fits_a_phone() {
+    let Some(path) = browser_or_skip("the phone and downloads playground test") else {
+        return;
+    };
+    let app = spawn_app().await;
+    let base = app.base.clone();
+    tokio::task::spawn_blocking(move || phone_and_downloads(&path, &base))
+        .await
+        .expect("the browser test ran");
+}
+
+/// No horizontal scrolling at the page's width, and every child of `selector` inside it.
+const FITS: &str = "document.documentElement.scrollWidth <= window.innerWidth";
+
+fn phone_and_downloads(path: &str, base: &str) {
+    let mut b = Browser::open(path, &format!("{base}/"));
+    b.call(
+        "Emulation.setDeviceMetricsOverride",
+        json!({"width": 390, "height": 844, "deviceScaleFactor": 2, "mobile": true}),
+    );
+    b.call("Page.reload", json!({}));
+    b.wait_for("document.body?.dataset.ready === 'true'");
+    b.wait_for("document.getElementById('status').textContent === '200 OK'");
+    assert_eq!(b.eval("window.innerWidth"), 390);
+    assert_eq!(
+        b.eval(FITS),
+        true,
+        "the playground scrolls sideways on a phone"
+    );
+    assert_eq!(
+        b.eval(
+            "[...document.querySelectorAll('header > *')].every(e => \
+             e.getBoundingClientRect().right <= window.innerWidth)"
+        ),
+        true,
+        "the header wraps on a phone"
+    );
+    assert_eq!(
+        b.eval("document.getElementById('status').getAttribute('aria-live')"),
+        "polite"
+    );
+
+    // Downloads: the JSON as received, the other formats from the same URL; each answers.
+    assert_eq!(
+        b.eval("document.getElementById('embed-heading').textContent"),
+        "Embed the plot"
+    );
+    for (format, mime) in [
+        ("json", "application/json"),
+        ("csv", "text/csv"),
+        ("svg", "image/svg+xml"),
+        ("arrow", "application/vnd.apache.arrow.stream"),
+    ] {
+        let link = format!("document.getElementById('download-{format}')");
+        assert_eq!(b.eval(&format!("{link}.hidden")), false, "{format} offered");
+        let name = b.eval(&format!("{link}.download"));
+        assert!(
+            name.as_str()
+                .is_some_and(|n| n.starts_with("forced-response.")),
+            "{format}: {name}"
+        );
+        if format == "json" {
+            // The bytes received, kept (the page's CSP keeps it from fetching blob: URLs).
+            assert_eq!(b.eval(&format!("{link}.href.startsWith('blob:')")), true);
+            continue;
+        }
+        let fetched = b.eval(&format!(
+            "fetch({link}.href).then(r => r.status + ' ' + r.headers.get('content-type'))"
+        ));
+        assert!(
+            fetched
+                .as_str()
+                .is_some_and(|f| f.starts_with(&format!("200 {mime}"))),
+            "{format}: {fetched}"
+        );
+    }
+
+    // Copy: feedback on the button, with the clipboard API and without it.
+    let button = "document.querySelector('[data-copy=\"curl\"]')";
+    b.eval(&format!("{button}.click(); true"));
+    b.wait_for(&format!("{button}.textContent !== 'Copy'"));
+    let said = b.eval(&format!("{button}.textContent"));
+    assert!(
+        ["Copied", "Selected: press Ctrl+C"].contains(&said.as_str().unwrap_or_default()),
+        "{said}"
+    );
+    b.wait_for(&format!("{button}.textContent === 'Copy'"));
+    b.eval(&format!(
+        "Object.defineProperty(navigator, 'clipboard', {{ value: undefined }}); {button}.click(); true"
+    ));
+    b.wait_for(&format!("{button}.textContent !== 'Copy'"));
+    let said = b.eval(&format!("{button}.textContent"));
+    assert!(
+        ["Copied", "Selected: press Ctrl+C"].contains(&said.as_str().unwrap_or_default()),
+        "without the clipboard API: {said}"
+    );
+    let selected = b.eval("window.getSelection().toString()");
+    assert!(
+        selected
+            .as_str()
+            .is_some_and(|s| s.starts_with("curl -s -X POST")),
+        "the snippet selected for the fallback: {selected}"
+    );
+
+    // A field's error, tied to its box.
+    b.wait_for(IDLE);
+    b.eval(
+        "document.querySelector('[name=\"system.mass\"]').value = '-2 kg'; \
+         document.getElementById('run').click(); true",
+    );
+    b.wait_for("document.getElementById('status').textContent.startsWith('422')");
+    let input = "document.querySelector('[name=\"system.mass\"]')";
+    assert_eq!(
+        b.eval(&format!("{input}.getAttribute('aria-invalid')")),
+        "true"
+    );
+    let described = b.eval(&format!(
+        "document.getElementById({input}.getAttribute('aria-describedby')).textContent"
+    ));
+    assert!(
+        described.as_str().is_some_and(|d| d.contains("-2")),
+        "the error tied to the box: {described}"
+    );
+    assert_eq!(b.eval(FITS), true, "an error does not widen the page");
+
+    // An analysis without a plot says how to call it, not "Embed the plot".
+    b.wait_for(IDLE);
+    b.eval(
+        "(() => { const s = document.getElementById('analysis'); s.value = '/v1/damping-conversions'; \
+         s.dispatchEvent(new Event('change')); })()",
+    );
+    b.wait_for("document.getElementById('status').textContent === '200 OK'");
+    assert_eq!(
+        b.eval("document.getElementById('embed-heading').textContent"),
+        "Call it from a page"
+    );
+    assert_eq!(
+        b.eval("document.getElementById('download-svg').hidden"),
+        true
+    );
+    // The 422 asked for above, as the browser logs it.
+    b.errors
+        .retain(|e| !(e.starts_with("log (\"network\")") && e.contains("422")));
+    assert!(b.errors.is_empty(), "console errors: {:#?}", b.errors);
+
+    // The docs: a phone's viewport, a way back.
+    b.call("Page.navigate", json!({"url": format!("{base}/docs")}));
+    b.wait_for("document.querySelector('.swagger-ui .info') !== null");
+    assert_eq!(
+        b.eval("document.querySelector('meta[name=viewport]')?.content"),
+        "width=device-width, initial-scale=1"
+    );
+    assert_eq!(
+        b.eval("[...document.querySelectorAll('a')].some(a => a.getAttribute('href') === '/')"),
+        true,
+        "a link back to the playground"
+    );
+    assert_eq!(b.eval(FITS), true, "/docs scrolls sideways on a phone");
+}
+
 /// The README's portal page, served from another origin, embeds a plot and reads an answer:
 /// CORS for real, preflight included (a JSON POST), and the README's example kept working.
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
