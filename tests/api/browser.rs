@@ -309,6 +309,7 @@ fn large_answer(path: &str, base: &str) {
     b.wait_for("/receiving… [0-9.]+ MB/.test(document.getElementById('progress').textContent)");
     b.wait_for("document.getElementById('status').textContent === '200 OK'");
     let gap = b.eval("window.gap").as_f64().expect("a number");
+    eprintln!("the page's longest stall while a 1,000,000-sample answer arrived: {gap:.0} ms");
     assert!(
         gap < 200.0,
         "the page stalled for {gap:.0} ms while a 1,000,000-sample answer arrived and was read"
@@ -530,6 +531,152 @@ fn phone_and_downloads(path: &str, base: &str) {
         "a link back to the playground"
     );
     assert_eq!(b.eval(FITS), true, "/docs scrolls sideways on a phone");
+}
+
+/// Errors always land somewhere visible: a partial link is the example with what it gives
+/// (and without the example's rivals of it), a group's error is marked on its group, the
+/// page's own link keeps a field left empty empty, and the torsional switch keeps what was
+/// typed and names the torsional fields it needs.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_playground_places_every_error_and_reads_partial_links() {
+    let Some(path) = browser_or_skip("the partial-link playground test") else {
+        return;
+    };
+    let app = spawn_app().await;
+    let base = app.base.clone();
+    tokio::task::spawn_blocking(move || partial_links(&path, &base))
+        .await
+        .expect("the browser test ran");
+}
+
+fn partial_links(path: &str, base: &str) {
+    let value = |name: &str| format!("document.querySelector('[name=\"{name}\"]').value");
+    let open = |b: &mut Browser, hash: &str| {
+        // Through a blank page: a new document, not a change of the fragment.
+        b.call("Page.navigate", json!({"url": "about:blank"}));
+        b.wait_for("location.href === 'about:blank'");
+        b.call("Page.navigate", json!({"url": format!("{base}/#{hash}")}));
+        b.wait_for("document.body?.dataset.ready === 'true'");
+        b.wait_for(IDLE);
+    };
+    let mut b = Browser::open(path, &format!("{base}/"));
+    b.wait_for("document.body?.dataset.ready === 'true'");
+
+    // The issue's link: the example, with the damping ratio it gives.
+    open(&mut b, "analysis=forced-response&system.damping_ratio=0.3");
+    assert_eq!(
+        b.eval("document.getElementById('status').textContent"),
+        "200 OK"
+    );
+    assert_eq!(b.eval(&value("system.damping_ratio")), "0.3");
+    assert_eq!(b.eval(&value("system.mass")), "10 kg", "the example's mass");
+    // A damping coefficient instead: the example's ratio goes, the damper choice follows.
+    open(&mut b, "analysis=forced-response&system.damping=20");
+    assert_eq!(
+        b.eval("document.getElementById('status').textContent"),
+        "200 OK"
+    );
+    assert_eq!(b.eval(&value("system.damping_ratio")), "");
+    assert_eq!(
+        b.eval("document.getElementById('damper-choice').value"),
+        "damping"
+    );
+
+    // Errors of whole groups, on their groups.
+    b.eval(
+        "(() => { for (const i of document.querySelectorAll('#fields [name^=\"force.\"], \
+         #fields [name=\"system.stiffness\"]')) i.value = ''; \
+         document.getElementById('run').click(); })()",
+    );
+    b.wait_for("document.getElementById('status').textContent.startsWith('422')");
+    for group in ["system", "force"] {
+        let fs = format!("document.querySelector('fieldset[data-group=\"{group}\"]')");
+        assert_eq!(
+            b.eval(&format!("{fs}.classList.contains('invalid')")),
+            true,
+            "{group} marked"
+        );
+        let said = b.eval(&format!("{fs}.querySelector('.group-error').textContent"));
+        assert!(
+            said.as_str().is_some_and(|s| !s.is_empty()),
+            "{group}'s error shown"
+        );
+        assert_eq!(
+            b.eval(&format!(
+                "document.getElementById({fs}.getAttribute('aria-describedby')) === {fs}.querySelector('.group-error')"
+            )),
+            true
+        );
+    }
+    assert_eq!(
+        b.eval("document.querySelectorAll('.field.invalid, fieldset.invalid').length > 0"),
+        true
+    );
+
+    // The page's own link keeps a field of the example left empty, empty.
+    open(&mut b, "analysis=forced-response");
+    b.eval(&format!(
+        "{} = ''; document.getElementById('run').click(); true",
+        value("sweep.points")
+    ));
+    b.wait_for(IDLE);
+    let hash = b.eval("location.hash");
+    assert!(
+        hash.as_str()
+            .is_some_and(|h| h.contains("sweep.points=&") || h.ends_with("sweep.points=")),
+        "{hash}"
+    );
+    b.call("Page.reload", json!({}));
+    b.wait_for("document.body?.dataset.ready === 'true'");
+    b.wait_for(IDLE);
+    assert_eq!(
+        b.eval(&value("sweep.points")),
+        "",
+        "a cleared field stays cleared"
+    );
+
+    // The switch keeps what was typed; an empty torsional system names its own fields.
+    let kind = |k: &str| {
+        format!(
+            "(() => {{ const r = document.querySelector('[data-kind=\"{k}\"]'); r.checked = true; \
+             r.dispatchEvent(new Event('change')); }})()"
+        )
+    };
+    open(&mut b, "analysis=forced-response");
+    b.eval(&kind("torsional"));
+    assert_eq!(
+        b.eval("document.querySelector('[data-name=\"system.mass\"]').hidden"),
+        true
+    );
+    b.eval(&kind("translational"));
+    assert_eq!(
+        b.eval(&value("system.mass")),
+        "10 kg",
+        "the mass back after the switch"
+    );
+    assert_eq!(
+        b.eval(&value("system.stiffness")),
+        "1000 N/m",
+        "the stiffness back"
+    );
+    b.eval(&kind("torsional"));
+    b.eval("document.getElementById('run').click(); true");
+    b.wait_for("document.getElementById('status').textContent.includes('required')");
+    let error = b.eval(
+        "document.querySelector('[data-name=\"system.moment_of_inertia\"] .error').textContent",
+    );
+    assert!(
+        error.as_str().is_some_and(|e| e.contains("torsional")),
+        "the torsional field named: {error}"
+    );
+    assert_eq!(
+        b.eval("[...document.querySelectorAll('.field.invalid')].every(f => !f.hidden)"),
+        true,
+        "no hidden field marked"
+    );
+    b.errors
+        .retain(|e| !(e.starts_with("log (\"network\")") && e.contains("422")));
+    assert!(b.errors.is_empty(), "console errors: {:#?}", b.errors);
 }
 
 /// The README's portal page, served from another origin, embeds a plot and reads an answer:
