@@ -679,6 +679,95 @@ fn partial_links(path: &str, base: &str) {
     assert!(b.errors.is_empty(), "console errors: {:#?}", b.errors);
 }
 
+/// Forms follow the choice: a transient's excitation shows the fields of its `type` only (from
+/// the spec's `x-variants`) and keeps a hidden value for when its type comes back; labels lead
+/// with the quantity's name and symbol, the API path beside; a short range of integers
+/// (`machine_group`) is a select.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_playground_forms_follow_the_chosen_type() {
+    let Some(path) = browser_or_skip("the form-variants playground test") else {
+        return;
+    };
+    let app = spawn_app().await;
+    let base = app.base.clone();
+    tokio::task::spawn_blocking(move || forms_follow(&path, &base))
+        .await
+        .expect("the browser test ran");
+}
+
+fn forms_follow(path: &str, base: &str) {
+    let mut b = Browser::open(path, &format!("{base}/#analysis=transient-response"));
+    b.wait_for("document.body?.dataset.ready === 'true'");
+    b.wait_for(IDLE);
+    let shown = "[...document.querySelectorAll('fieldset[data-group=\"excitation\"] .field')]\
+                 .filter(f => !f.hidden).map(f => f.dataset.name).join(',')";
+    assert_eq!(
+        b.eval(shown),
+        "excitation.duration,excitation.force,excitation.type",
+        "a half-sine pulse's fields only"
+    );
+    let pick = |t: &str| {
+        format!(
+            "(() => {{ const s = document.querySelector('[name=\"excitation.type\"]'); \
+             s.value = '{t}'; s.dispatchEvent(new Event('change')); }})()"
+        )
+    };
+    b.eval(&pick("table"));
+    assert_eq!(
+        b.eval(shown),
+        "excitation.forces,excitation.times,excitation.type"
+    );
+    b.eval(&pick("step"));
+    assert_eq!(b.eval(shown), "excitation.force,excitation.type");
+    b.eval(&pick("half_sine_pulse"));
+    assert_eq!(
+        b.eval("document.querySelector('[name=\"excitation.duration\"]').value"),
+        "20 ms",
+        "the duration back with its type"
+    );
+    // A type without the example's force: runs as the form shows it.
+    b.eval(&pick("ramp"));
+    b.eval(
+        "document.querySelector('[name=\"excitation.rate\"]').value = '5 kN/s'; \
+         document.getElementById('run').click(); true",
+    );
+    b.wait_for(IDLE);
+    assert_eq!(
+        b.eval("document.getElementById('status').textContent"),
+        "200 OK",
+        "{}",
+        b.eval("document.getElementById('answer').textContent")
+    );
+
+    // Labels: the quantity first, the path beside.
+    let label = |name: &str, part: &str| {
+        format!("document.querySelector('[data-name=\"{name}\"] label .{part}').textContent")
+    };
+    assert_eq!(b.eval(&label("system.mass", "name")), "Mass m");
+    assert_eq!(b.eval(&label("system.mass", "path")), "system.mass");
+    assert_eq!(b.eval(&label("excitation.rate", "name")), "Rate of a ramp");
+
+    // A short range of integers is a choice.
+    b.eval(
+        "(() => { const s = document.getElementById('analysis'); s.value = '/v1/vibration-severity'; \
+         s.dispatchEvent(new Event('change')); })()",
+    );
+    b.wait_for(IDLE);
+    assert_eq!(
+        b.eval("document.querySelector('[name=\"machine_group\"]').tagName"),
+        "SELECT"
+    );
+    assert_eq!(
+        b.eval("[...document.querySelector('[name=\"machine_group\"]').options].map(o => o.value).join(',')"),
+        ",1,2"
+    );
+    assert_eq!(
+        b.eval("document.getElementById('status').textContent"),
+        "200 OK"
+    );
+    assert!(b.errors.is_empty(), "console errors: {:#?}", b.errors);
+}
+
 /// The README's portal page, served from another origin, embeds a plot and reads an answer:
 /// CORS for real, preflight included (a JSON POST), and the README's example kept working.
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]

@@ -249,3 +249,101 @@ async fn a_null_in_a_list_is_a_422_at_its_index() {
         );
     }
 }
+
+/// The spec's `x-variants` (which fields each `type` takes: the playground shows those of the
+/// chosen type only) say what the service checks. For every type of each group that has them,
+/// the analysis's example with that group replaced by the type and exactly its fields (each
+/// field's own example) draws no error about which fields apply; one field more draws "does
+/// not apply to type".
+#[tokio::test]
+async fn each_types_fields_in_the_spec_are_those_the_service_takes() {
+    let app = spawn_app().await;
+    let spec = app.get("/openapi.json").await.body;
+    let schemas = &spec["components"]["schemas"];
+    let example_of = |property: &Value| {
+        let first = &property["examples"][0];
+        if first.is_null() {
+            property["example"].clone()
+        } else {
+            first.clone()
+        }
+    };
+    for (route, group, schema) in [
+        ("/v1/transient-response", "excitation", "ExcitationInput"),
+        ("/v1/shock-response-spectrum", "excitation", "ShockInput"),
+        ("/v1/identify", "record", "RecordInput"),
+    ] {
+        let variants = &schemas[schema]["x-variants"];
+        assert_eq!(variants["property"], "type", "{schema}");
+        let properties = schemas[schema]["properties"]
+            .as_object()
+            .expect("properties");
+        let request = spec["paths"][route]["post"]["requestBody"]["content"]["application/json"]
+            ["schema"]["$ref"]
+            .as_str()
+            .and_then(|r| r.rsplit('/').next())
+            .expect("a request schema");
+        let example = &schemas[request]["example"];
+        let kinds = variants["fields"].as_object().expect("fields by type");
+        let listed = schemas[schema]["properties"]["type"]["$ref"]
+            .as_str()
+            .and_then(|r| r.rsplit('/').next())
+            .map(|t| schemas[t]["enum"].clone())
+            .expect("the type's names");
+        let mut names: Vec<&str> = listed
+            .as_array()
+            .expect("names")
+            .iter()
+            .filter_map(Value::as_str)
+            .collect();
+        names.sort_unstable();
+        assert_eq!(
+            kinds.keys().map(String::as_str).collect::<Vec<_>>(),
+            names,
+            "{schema}: every type"
+        );
+        for (kind, fields) in kinds {
+            let fields: Vec<&str> = fields
+                .as_array()
+                .expect("names")
+                .iter()
+                .filter_map(Value::as_str)
+                .collect();
+            let mut given = json!({"type": kind});
+            for f in &fields {
+                given[*f] = example_of(&properties[*f]);
+            }
+            let mut body = example.clone();
+            body[group] = given.clone();
+            let answer = app.post(route, body.clone()).await;
+            let about_fields: Vec<_> = answer
+                .field_errors()
+                .into_iter()
+                .filter(|(at, detail)| {
+                    at.starts_with(&format!("/{group}/"))
+                        && (detail.contains("does not apply") || detail.starts_with("required"))
+                })
+                .collect();
+            assert!(
+                about_fields.is_empty(),
+                "{route} {kind} with {fields:?}: {about_fields:?}"
+            );
+            if let Some(extra) = properties
+                .keys()
+                .find(|k| *k != "type" && !fields.contains(&k.as_str()))
+            {
+                body[group][extra] = example_of(&properties[extra]);
+                let answer = app.post(route, body).await;
+                assert!(
+                    answer
+                        .field_errors()
+                        .iter()
+                        .any(|(at, detail)| at == &format!("/{group}/{extra}")
+                            && detail.contains("does not apply to type")),
+                    "{route} {kind} with {extra} too: {}",
+                    answer.text
+                );
+            }
+        }
+    }
+}

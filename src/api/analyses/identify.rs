@@ -98,9 +98,14 @@ impl Named for RecordKind {
 }
 named_field!(RecordKind);
 
+/// The fields of each kind, for the spec (`x-variants` on `RecordInput`).
+pub fn variants() -> serde_json::Value {
+    crate::api::request::declare::variants(RecordKind::takes)
+}
+
 impl RecordKind {
     /// The columns a record of this kind takes (the abscissa first).
-    fn takes(self) -> &'static [&'static str] {
+    pub(crate) fn takes(self) -> &'static [&'static str] {
         const K: RecordInputKeys = RecordInput::KEYS;
         match self {
             RecordKind::FreeDecay => &[K.times, K.values],

@@ -125,6 +125,16 @@ analyses![
     identify::Identify => identify,
 ];
 
+/// The request objects whose `type` picks the fields they take, by schema name, with those
+/// fields for each type: the spec's `x-variants`, from the lists their readers check.
+pub fn variants() -> Vec<(&'static str, serde_json::Value)> {
+    vec![
+        ("ExcitationInput", transient::variants()),
+        ("ShockInput", shock::variants()),
+        ("RecordInput", identify::variants()),
+    ]
+}
+
 /// An analysis's routes: its documented POST and its GET (the POST reads its body within
 /// the analysis's limit: [`analysis::post`]).
 fn registered<A: analysis::Analysis, S: Clone + Send + Sync + 'static>(

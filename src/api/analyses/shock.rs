@@ -162,9 +162,14 @@ impl Named for ShockKind {
 }
 named_field!(ShockKind);
 
+/// The fields of each kind, for the spec (`x-variants` on `ShockInput`).
+pub fn variants() -> serde_json::Value {
+    crate::api::request::declare::variants(ShockKind::takes)
+}
+
 impl ShockKind {
     /// The fields this kind takes.
-    fn takes(self) -> &'static [&'static str] {
+    pub(crate) fn takes(self) -> &'static [&'static str] {
         const K: ShockInputKeys = ShockInput::KEYS;
         match self {
             ShockKind::Table => &[K.times, K.accelerations],

@@ -152,9 +152,14 @@ impl Named for Kind {
 }
 named_field!(Kind);
 
+/// The fields of each kind, for the spec (`x-variants` on `ExcitationInput`).
+pub fn variants() -> serde_json::Value {
+    crate::api::request::declare::variants(Kind::takes)
+}
+
 impl Kind {
     /// The fields this kind takes.
-    fn takes(self) -> &'static [&'static str] {
+    pub(crate) fn takes(self) -> &'static [&'static str] {
         const K: ExcitationInputKeys = ExcitationInput::KEYS;
         match self {
             Kind::Step => &[K.force],

@@ -409,6 +409,17 @@ pub trait Named: Copy + 'static {
     fn name(self) -> &'static str;
 }
 
+/// The fields each kind of `T` takes, as the spec's `x-variants` gives them to the playground's
+/// form (`{"property": "type", "fields": {"step": ["force"], …}}`): the same lists the reader
+/// checks a request against ([`takes_only`]).
+pub fn variants<T: Named>(takes: fn(T) -> &'static [&'static str]) -> Value {
+    let fields: serde_json::Map<String, Value> = T::ALL
+        .iter()
+        .map(|&kind| (kind.name().to_string(), Value::from(takes(kind).to_vec())))
+        .collect();
+    serde_json::json!({"property": "type", "fields": fields})
+}
+
 /// Reads one of the names of `T`; anything else is recorded, listing them.
 pub fn read_named<T: Named>(r: &mut Reader, value: &Value, here: &str) -> Option<T> {
     if let Value::String(s) = value

@@ -22,11 +22,12 @@ const SOMETIMES_ABSENT: [&str; 3] = ["Problem", "FieldError", "SystemOutput"];
 
 /// Applies every step of this pass; `plots` are the analyses' plot defaults (for the
 /// playground: `x-plot-defaults` on their operations), `summaries` their key answers
-/// (`x-summary`).
+/// (`x-summary`), `variants` the fields each `type` takes (`x-variants`).
 pub fn finish(
     doc: &mut Value,
     plots: &[(&str, &[crate::api::analysis::PlotDefault])],
     summaries: &[(&str, &[(&str, &str)])],
+    variants: &[(&str, Value)],
 ) {
     require_answer_fields(doc);
     batch_union(doc);
@@ -35,7 +36,19 @@ pub fn finish(
     document_plot_defaults(doc, plots);
     document_summaries(doc, summaries);
     document_system_form(doc);
+    document_variants(doc, variants);
     document_arrow(doc);
+}
+
+/// `x-variants` on each object whose `type` picks the fields it takes (a transient's and a
+/// shock's excitation, a record to identify): which fields each type takes, so that the
+/// playground's form shows those of the chosen type only.
+fn document_variants(doc: &mut Value, variants: &[(&str, Value)]) {
+    for (name, fields) in variants {
+        if let Some(schema) = doc.pointer_mut(&format!("/components/schemas/{name}")) {
+            schema["x-variants"] = fields.clone();
+        }
+    }
 }
 
 /// The Arrow IPC stream beside every CSV answer ([`crate::api::response::arrow`]): the same table, binary.
