@@ -739,6 +739,12 @@ fn forms_follow(path: &str, base: &str) {
         b.eval("document.getElementById('answer').textContent")
     );
 
+    // Results outside 1e-3 … 1e6 in scientific notation.
+    assert_eq!(
+        b.eval("[scientific(6.907e-5), scientific(12000000), scientific(-1.05e-12)].join(' ')"),
+        "6.907e-5 1.2e7 -1.05e-12"
+    );
+
     // Labels: the quantity first, the path beside.
     let label = |name: &str, part: &str| {
         format!("document.querySelector('[data-name=\"{name}\"] label .{part}').textContent")
@@ -765,6 +771,116 @@ fn forms_follow(path: &str, base: &str) {
         b.eval("document.getElementById('status').textContent"),
         "200 OK"
     );
+    assert!(b.errors.is_empty(), "console errors: {:#?}", b.errors);
+}
+
+/// An embed fills the frame it is given and shows all of itself without scrolling: the
+/// README's frame (600×520, read from the README), a forced sweep at 600×500 and at 320 px wide,
+/// a short and wide frame; where there is nothing to draw it says so instead of showing a
+/// broken image.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn an_embed_fits_every_frame_it_is_given() {
+    let Some(path) = browser_or_skip("the embed sizes test") else {
+        return;
+    };
+    let app = spawn_app().await;
+    let base = app.base.clone();
+    tokio::task::spawn_blocking(move || embeds_fit(&path, &base))
+        .await
+        .expect("the browser test ran");
+}
+
+fn embeds_fit(path: &str, base: &str) {
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md"))
+        .expect("README.md");
+    let frame = readme
+        .split("<iframe src=\"…")
+        .nth(1)
+        .and_then(|rest| rest.split("></iframe>").next())
+        .expect("the README's iframe");
+    let (src, size) = frame.split_once('"').expect("its src");
+    let number = |name: &str| -> u32 {
+        size.split(&format!("{name}=\""))
+            .nth(1)
+            .and_then(|v| v.split('"').next())
+            .and_then(|v| v.parse().ok())
+            .unwrap_or_else(|| panic!("the README's iframe {name}: {size}"))
+    };
+    let sweep = "/embed/forced-response?system.mass=10&system.stiffness=1000\
+                 &system.damping_ratio=0.05&force.amplitude=10&force.frequency=1.5\
+                 &sweep.from=0.1&sweep.to=10&sweep.points=400&sweep.spacing=log";
+    let single = "/embed/forced-response?system.mass=10&system.stiffness=1000\
+                  &system.damping_ratio=0.05&force.amplitude=10&force.frequency=1.5";
+    let cases = [
+        (src.to_string(), (number("width"), number("height")), true),
+        (sweep.to_string(), (600, 500), true),
+        (sweep.to_string(), (320, 480), true),
+        (sweep.to_string(), (900, 260), true),
+        (single.to_string(), (600, 300), false),
+    ];
+    let mut b = Browser::open(path, "about:blank");
+    for (url, (width, height), plotted) in cases {
+        b.call(
+            "Emulation.setDeviceMetricsOverride",
+            json!({"width": width, "height": height, "deviceScaleFactor": 1, "mobile": false}),
+        );
+        b.call("Page.navigate", json!({"url": format!("{base}{url}")}));
+        b.wait_for("['true', 'failed'].includes(document.body?.dataset.ready)");
+        let what = format!("{url} in {width}×{height}");
+        assert_eq!(b.eval("document.body.dataset.ready"), "true", "{what}");
+        assert_eq!(
+            b.eval(
+                "document.documentElement.scrollHeight <= innerHeight && \
+                 document.documentElement.scrollWidth <= innerWidth"
+            ),
+            true,
+            "{what} scrolls: {}",
+            b.eval("[document.documentElement.scrollWidth, document.documentElement.scrollHeight].join('×')")
+        );
+        assert_eq!(
+            b.eval("document.getElementById('open').getBoundingClientRect().bottom <= innerHeight"),
+            true,
+            "{what}: the link to the playground in view"
+        );
+        assert_eq!(
+            b.eval("document.getElementById('results').children.length > 0"),
+            true,
+            "{what}: results"
+        );
+        if plotted {
+            // The plot drawn whole inside the frame, as large as the frame allows.
+            let (w, h) = (f64::from(width), f64::from(height));
+            let drawn = b.eval(
+                "(() => { const img = document.getElementById('plot'); const r = img.getBoundingClientRect(); \
+                 const s = Math.min(r.width / img.naturalWidth, r.height / img.naturalHeight); \
+                 return [img.complete && img.naturalWidth > 0, r.bottom, img.naturalWidth * s, img.naturalHeight * s]; })()",
+            );
+            assert_eq!(drawn[0], true, "{what}: the plot loaded");
+            let bottom = drawn[1].as_f64().unwrap_or(f64::MAX);
+            let shown = (
+                drawn[2].as_f64().unwrap_or(0.0),
+                drawn[3].as_f64().unwrap_or(0.0),
+            );
+            assert!(bottom <= h, "{what}: the plot's bottom at {bottom}");
+            assert!(
+                shown.0 >= 0.9 * (w - 16.0) || shown.1 >= 0.5 * h,
+                "{what}: the plot drawn at {shown:?}, small for its frame"
+            );
+        } else {
+            assert_eq!(
+                b.eval("document.getElementById('plot').hidden"),
+                true,
+                "{what}"
+            );
+            let said = b.eval("document.getElementById('nothing').textContent");
+            assert!(
+                said.as_str().is_some_and(|s| s.starts_with("No plot")),
+                "{what}: {said}"
+            );
+        }
+    }
+    b.errors
+        .retain(|e| !(e.starts_with("log (\"network\")") && e.contains("status of 4")));
     assert!(b.errors.is_empty(), "console errors: {:#?}", b.errors);
 }
 

@@ -310,13 +310,17 @@ where
     X::CoordDescType: ValueFormatter<f64>,
     Y::CoordDescType: ValueFormatter<f64>,
 {
+    // Tick labels at 15 px and axis names at 16 px of the 860-px figure: readable (10–11 CSS
+    // px) where it is shown at 600 px wide, as in the README's frame.
     let mut chart = ChartBuilder::on(area)
         .margin(12)
-        .x_label_area_size(42)
-        .y_label_area_size(78)
+        .x_label_area_size(50)
+        .y_label_area_size(92)
         .build_cartesian_2d(x, y)?;
     chart
         .configure_mesh()
+        .label_style(("sans-serif", 15))
+        .axis_desc_style(("sans-serif", 16))
         .x_desc(figure.x_label)
         .y_desc(panel.y_label.as_ref())
         .x_label_formatter(&|v| tick_label(snap(*v, x_span)))
@@ -360,6 +364,7 @@ where
     }
     chart
         .configure_series_labels()
+        .label_font(("sans-serif", 14))
         .background_style(WHITE.mix(0.85))
         .border_style(RGBColor(200, 200, 200))
         .position(legend)
