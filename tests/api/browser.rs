@@ -1251,6 +1251,7 @@ fn drive(path: &str, base: &str) {
         "(() => {{ document.getElementById('status').textContent = ''; \
          document.getElementById('plot').dataset.state = ''; \
          document.getElementById('csv').value = '{table}'; \
+         document.querySelector('[name=\"mass\"]').value = '2 kg'; \
          document.getElementById('run').click(); }})()"
     ));
     b.wait_for("document.getElementById('status').textContent === '200 OK'");
@@ -1258,6 +1259,26 @@ fn drive(path: &str, base: &str) {
     assert_eq!(
         b.eval("document.getElementById('plot').dataset.state"),
         "loaded"
+    );
+    // With a mass: k and c among the results, and the standard errors.
+    let results = b.eval("document.getElementById('results-list').textContent");
+    for shown in [
+        "stiffness k [N/m]",
+        "damping c [N·s/m]",
+        "± natural frequency [Hz]",
+        "± damping ratio",
+    ] {
+        assert!(
+            results.as_str().is_some_and(|r| r.contains(shown)),
+            "{shown} in {results}"
+        );
+    }
+    // The link keeps the other fields, not the table, nor the example's record in its place.
+    let hash = b.eval("location.hash");
+    assert!(
+        hash.as_str()
+            .is_some_and(|h| h.contains("mass=2+kg") && !gives_a_record(h)),
+        "{hash}"
     );
     let answer: Value = serde_json::from_str(
         b.eval("document.getElementById('answer').textContent")
@@ -1538,4 +1559,12 @@ async fn the_playground_and_an_embed_pass_an_accessibility_audit() {
     })
     .await
     .expect("the audit ran");
+}
+
+/// Whether an address gives a record's field a value (`record.times=0,0.01…`).
+fn gives_a_record(hash: &str) -> bool {
+    hash.split('&').any(|pair| {
+        pair.split_once('=')
+            .is_some_and(|(name, value)| name.starts_with("record.") && !value.is_empty())
+    })
 }

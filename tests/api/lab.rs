@@ -458,6 +458,13 @@ async fn identify_recovers_a_free_decay_the_service_drew_as_json_and_as_csv() {
         .await;
     assert_eq!(svg.status, 200, "{}", svg.text);
     assert!(svg.text.contains("measured") && svg.text.contains("fitted"));
+    // The measured points as markers (one per sample of the 400, and the legend's), the fit
+    // as a line over them.
+    let markers = svg.text.matches("<circle").count();
+    assert!(
+        (400..=402).contains(&markers),
+        "{markers} markers for 400 samples"
+    );
     let table = app
         .post_raw(
             "/v1/identify?format=csv",

@@ -475,7 +475,14 @@ impl Analysis for Identify {
     const NAME: &'static str = "identify";
     const SUMMARY: &'static [(&'static str, &'static str)] = &[
         ("/natural_frequency_hz", "natural frequency [Hz]"),
+        (
+            "/standard_errors/natural_frequency_hz",
+            "± natural frequency [Hz]",
+        ),
         ("/damping_ratio", "damping ratio ζ"),
+        ("/standard_errors/damping_ratio", "± damping ratio"),
+        ("/system/stiffness", "stiffness k [N/m]"),
+        ("/system/damping", "damping c [N·s/m]"),
         ("/fit/r_squared", "R²"),
         ("/method", "method"),
     ];
@@ -656,7 +663,7 @@ impl Analysis for Identify {
                     Line {
                         name: "measured",
                         x,
-                        y: Values::Numbers(data),
+                        y: Values::Points(data),
                     },
                     Line {
                         name: "fitted",

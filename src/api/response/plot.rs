@@ -89,19 +89,21 @@ pub enum Values<'a> {
     Numbers(&'a [f64]),
     /// Some missing (`null`), where the line is broken.
     Optional(&'a [Option<f64>]),
+    /// Measured points: drawn as markers, not joined (a record under the model fitted to it).
+    Points(&'a [f64]),
 }
 
 impl Values<'_> {
     fn get(&self, i: usize) -> Option<f64> {
         match self {
-            Values::Numbers(v) => v.get(i).copied(),
+            Values::Numbers(v) | Values::Points(v) => v.get(i).copied(),
             Values::Optional(v) => v.get(i).copied().flatten(),
         }
     }
 
     fn len(&self) -> usize {
         match self {
-            Values::Numbers(v) => v.len(),
+            Values::Numbers(v) | Values::Points(v) => v.len(),
             Values::Optional(v) => v.len(),
         }
     }
@@ -331,6 +333,14 @@ where
     for (i, (line, segs)) in panel.lines.iter().zip(segments).enumerate() {
         let color = PALETTE[i % PALETTE.len()];
         let style = color.stroke_width(2);
+        if matches!(line.y, Values::Points(_)) {
+            let points = segs.iter().flatten().copied();
+            chart
+                .draw_series(points.map(|p| Circle::new(p, 3, color.mix(0.6).filled())))?
+                .label(line.name)
+                .legend(move |(x, y)| Circle::new((x + 10, y), 3, color.filled()));
+            continue;
+        }
         let mut anno = None;
         for seg in segs {
             anno = Some(chart.draw_series(LineSeries::new(seg.iter().copied(), style))?);
