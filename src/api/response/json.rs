@@ -713,6 +713,54 @@ impl<'a> ser::Serializer for &'a mut Writer {
     }
 }
 
+/// The compound methods (sequences, tuples, maps, structs) of a serializer that takes none of
+/// them, each refused with `$refuse()`.
+macro_rules! compounds_refused {
+    ($refuse:ident) => {
+        fn serialize_seq(self, _: Option<usize>) -> Result<Self::SerializeSeq, Failure> {
+            Err($refuse())
+        }
+        fn serialize_tuple(self, _: usize) -> Result<Self::SerializeTuple, Failure> {
+            Err($refuse())
+        }
+        fn serialize_tuple_struct(
+            self,
+            _: &'static str,
+            _: usize,
+        ) -> Result<Self::SerializeTupleStruct, Failure> {
+            Err($refuse())
+        }
+        fn serialize_tuple_variant(
+            self,
+            _: &'static str,
+            _: u32,
+            _: &'static str,
+            _: usize,
+        ) -> Result<Self::SerializeTupleVariant, Failure> {
+            Err($refuse())
+        }
+        fn serialize_map(self, _: Option<usize>) -> Result<Self::SerializeMap, Failure> {
+            Err($refuse())
+        }
+        fn serialize_struct(
+            self,
+            _: &'static str,
+            _: usize,
+        ) -> Result<Self::SerializeStruct, Failure> {
+            Err($refuse())
+        }
+        fn serialize_struct_variant(
+            self,
+            _: &'static str,
+            _: u32,
+            _: &'static str,
+            _: usize,
+        ) -> Result<Self::SerializeStructVariant, Failure> {
+            Err($refuse())
+        }
+    };
+}
+
 /// What an element of a sequence is to [`Writer::collect_seq`]: a number (`Some`), a `null`
 /// (`None`), or anything else ([`Failure::NotANumber`], to be written by the writer itself).
 struct Element;
@@ -784,43 +832,7 @@ impl ser::Serializer for Element {
     ) -> Result<Option<f64>, Failure> {
         Err(not_a_number())
     }
-    fn serialize_seq(self, _: Option<usize>) -> Result<Self::SerializeSeq, Failure> {
-        Err(not_a_number())
-    }
-    fn serialize_tuple(self, _: usize) -> Result<Self::SerializeTuple, Failure> {
-        Err(not_a_number())
-    }
-    fn serialize_tuple_struct(
-        self,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeTupleStruct, Failure> {
-        Err(not_a_number())
-    }
-    fn serialize_tuple_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeTupleVariant, Failure> {
-        Err(not_a_number())
-    }
-    fn serialize_map(self, _: Option<usize>) -> Result<Self::SerializeMap, Failure> {
-        Err(not_a_number())
-    }
-    fn serialize_struct(self, _: &'static str, _: usize) -> Result<Self::SerializeStruct, Failure> {
-        Err(not_a_number())
-    }
-    fn serialize_struct_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeStructVariant, Failure> {
-        Err(not_a_number())
-    }
+    compounds_refused!(not_a_number);
 }
 
 impl ser::SerializeSeq for Compound<'_> {
@@ -1009,43 +1021,7 @@ impl ser::Serializer for KeyWriter<'_> {
     ) -> Result<(), Failure> {
         Err(key_must_be_a_string())
     }
-    fn serialize_seq(self, _: Option<usize>) -> Result<Self::SerializeSeq, Failure> {
-        Err(key_must_be_a_string())
-    }
-    fn serialize_tuple(self, _: usize) -> Result<Self::SerializeTuple, Failure> {
-        Err(key_must_be_a_string())
-    }
-    fn serialize_tuple_struct(
-        self,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeTupleStruct, Failure> {
-        Err(key_must_be_a_string())
-    }
-    fn serialize_tuple_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeTupleVariant, Failure> {
-        Err(key_must_be_a_string())
-    }
-    fn serialize_map(self, _: Option<usize>) -> Result<Self::SerializeMap, Failure> {
-        Err(key_must_be_a_string())
-    }
-    fn serialize_struct(self, _: &'static str, _: usize) -> Result<Self::SerializeStruct, Failure> {
-        Err(key_must_be_a_string())
-    }
-    fn serialize_struct_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeStructVariant, Failure> {
-        Err(key_must_be_a_string())
-    }
+    compounds_refused!(key_must_be_a_string);
 }
 
 #[cfg(test)]
