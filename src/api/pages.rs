@@ -54,9 +54,9 @@ pub(crate) async fn playground() -> Response {
 
 const PLAYGROUND: &str = include_str!("playground.html");
 
-/// The playground's reader of large answers: a Web Worker that parses an answer off the page's
-/// thread and sends back a digest (the scalars, each list cut to its first values), so that a
-/// 1,000,000-sample answer never freezes the tab.
+/// The playground's requests, off the page's thread: a Web Worker that fetches and parses each
+/// answer and sends back the answer (a digest of a large one: the scalars, each list cut to its
+/// first values) with its bytes, so that a 1,000,000-sample answer never freezes the tab.
 #[utoipa::path(
     get,
     path = "/playground/answer-worker.js",

@@ -16,7 +16,8 @@ pub fn json_response<T: Serialize>(value: &T) -> Result<Response, ApiError> {
 
 /// [`json_response`] into a buffer sized for about `floats` numbers, so a large series is
 /// written without growing and copying its buffer again and again. The numbers are checked as
-/// they are written ([`json`]), and the buffer is the body: no second pass, no copy.
+/// they are written ([`json`]): no second pass; a large answer's buffer is the body, a small
+/// one is copied out of the thread's spare buffer once ([`json::to_vec`]).
 pub fn json_response_sized<T: Serialize>(value: &T, floats: usize) -> Result<Response, ApiError> {
     let body = json::to_vec(value, floats).map_err(json_error)?;
     Ok((

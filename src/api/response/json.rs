@@ -8,8 +8,10 @@
 //!   `series.velocity.17`), not `null`: serde_json would pass an overflow off as "does not
 //!   exist". The check is made as each number is written, so a clean answer costs no second
 //!   walk over its values; the path is built only on the way out of an error.
-//! - **The bytes go into one buffer sized ahead**, which becomes the response body without
-//!   being copied again. Numbers are formatted eight at a time and then copied, each with two
+//! - **The bytes go into one buffer**: this thread's spare one, copied out once at the
+//!   answer's exact size, for an answer under 256 KB; one sized ahead, which becomes the body
+//!   without a copy, for a larger one ([`to_vec`]). Numbers are formatted eight at a time and
+//!   then copied, each with two
 //!   overlapping fixed-size moves into the buffer's spare (initialized) room, rather than one
 //!   `memcpy` call per number straight after it is formatted.
 //!
@@ -124,8 +126,8 @@ pub fn check_finite<T: Serialize + ?Sized>(value: &T) -> Result<(), Error> {
 
 /// `value` as compact JSON, in a buffer first sized for about `floats` numbers.
 ///
-/// An answer expected to fit in [`SPARE_BYTES`] (every answer but the large series) is written
-/// into this thread's spare buffer and copied out at its exact size: no buffer zeroed per
+/// An answer expected to fit in 256 KB (`SPARE_BYTES`: every answer but the large series) is
+/// written into this thread's spare buffer and copied out at its exact size: no buffer zeroed per
 /// request and none grown (a 1,000-point sweep, written into a buffer of the default size, was
 /// grown seven times: each time zeroed and copied, 360 KB of memory traffic for a 90 KB answer).
 /// A larger one gets a buffer of its own, which becomes the body without a copy.
