@@ -18,7 +18,7 @@ use crate::api::request::query::QueryRequest;
 use crate::api::response::csv::Table;
 use crate::api::response::error::ApiError;
 use crate::api::response::format::Format;
-use crate::api::response::plot::{Figure, svg_response};
+use crate::api::response::plot::{Figure, figure_response, svg_response};
 use crate::api::{ctx::Ctx, ctx::Slot};
 use axum::response::Response;
 use serde_json::Value;
@@ -137,6 +137,9 @@ pub async fn answer<A: Analysis>(body: Value, mut ctx: Ctx) -> Result<Response, 
         match format {
             Format::Json => A::json(answer, slot),
             Format::Svg => A::figure(&answer).map_or_else(|| Err(none()), |f| svg_response(&f)),
+            Format::Figure => {
+                A::figure(&answer).map_or_else(|| Err(none()), |f| figure_response(&f))
+            }
             Format::Csv => {
                 A::table(answer).map_or_else(|| Err(none()), |t| t.response(slot, stream_from))
             }

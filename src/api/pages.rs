@@ -39,15 +39,21 @@ pub struct Health {
     responses((status = 200, description = "The playground page.", content_type = "text/html", body = String))
 )]
 pub(crate) async fn playground() -> Response {
+    page(HTML, PLAYGROUND)
+}
+
+const HTML: &str = "text/html; charset=utf-8";
+const JAVASCRIPT: &str = "text/javascript; charset=utf-8";
+
+/// A page or script of the binary's own: revalidated on each use (`no-cache`), so that a new
+/// version of the service is never run with an old script.
+fn page(content_type: &'static str, text: &'static str) -> Response {
     (
         [
-            (
-                header::CONTENT_TYPE,
-                HeaderValue::from_static("text/html; charset=utf-8"),
-            ),
+            (header::CONTENT_TYPE, HeaderValue::from_static(content_type)),
             (header::CACHE_CONTROL, HeaderValue::from_static("no-cache")),
         ],
-        PLAYGROUND,
+        text,
     )
         .into_response()
 }
@@ -64,20 +70,49 @@ const PLAYGROUND: &str = include_str!("playground.html");
     responses((status = 200, description = "The playground's worker script.", content_type = "text/javascript", body = String))
 )]
 pub(crate) async fn answer_worker() -> Response {
-    (
-        [
-            (
-                header::CONTENT_TYPE,
-                HeaderValue::from_static("text/javascript; charset=utf-8"),
-            ),
-            (header::CACHE_CONTROL, HeaderValue::from_static("no-cache")),
-        ],
-        ANSWER_WORKER,
-    )
-        .into_response()
+    page(JAVASCRIPT, ANSWER_WORKER)
 }
 
 const ANSWER_WORKER: &str = include_str!("answer-worker.js");
+
+/// uPlot 1.6.32 (MIT, <https://github.com/leeoniya/uPlot>), which draws the playground's
+/// interactive plots: vendored (`src/api/vendor/`, its licence beside it), served from the binary.
+#[utoipa::path(
+    get,
+    path = "/playground/uplot.js",
+    tag = "service",
+    responses((status = 200, description = "uPlot 1.6.32, minified (MIT licence).", content_type = "text/javascript", body = String))
+)]
+pub(crate) async fn uplot_script() -> Response {
+    page(JAVASCRIPT, UPLOT_JS)
+}
+
+/// uPlot's style sheet, for the playground's interactive plots.
+#[utoipa::path(
+    get,
+    path = "/playground/uplot.css",
+    tag = "service",
+    responses((status = 200, description = "uPlot 1.6.32's style sheet (MIT licence).", content_type = "text/css", body = String))
+)]
+pub(crate) async fn uplot_style() -> Response {
+    page("text/css; charset=utf-8", UPLOT_CSS)
+}
+
+/// The playground's interactive plots: a figure as data (`format=figure`) drawn with uPlot —
+/// the values under the cursor, zoom, linear or logarithmic axes.
+#[utoipa::path(
+    get,
+    path = "/playground/figure.js",
+    tag = "service",
+    responses((status = 200, description = "The playground's plotting script.", content_type = "text/javascript", body = String))
+)]
+pub(crate) async fn figure_script() -> Response {
+    page(JAVASCRIPT, FIGURE_JS)
+}
+
+const FIGURE_JS: &str = include_str!("figure.js");
+const UPLOT_JS: &str = include_str!("vendor/uplot.iife.min.js");
+const UPLOT_CSS: &str = include_str!("vendor/uplot.min.css");
 
 const EMBED: &str = include_str!("embed.html");
 
@@ -103,17 +138,7 @@ pub(crate) async fn embed(
     if !ANALYSES.contains(&analysis.as_str()) {
         return Err(ApiError::not_found(&axum::http::Method::GET, uri.path()));
     }
-    Ok((
-        [
-            (
-                header::CONTENT_TYPE,
-                HeaderValue::from_static("text/html; charset=utf-8"),
-            ),
-            (header::CACHE_CONTROL, HeaderValue::from_static("no-cache")),
-        ],
-        EMBED,
-    )
-        .into_response())
+    Ok(page(HTML, EMBED))
 }
 
 /// Liveness and readiness.

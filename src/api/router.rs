@@ -5,9 +5,10 @@ use crate::api::analyses::{analysis_routes, plot_defaults, summaries, variants};
 use crate::api::config::Config;
 use crate::api::pages::AppState;
 use crate::api::pages::{
-    __path_answer_worker, __path_embed, __path_health, __path_metrics_text,
-    __path_openapi_document, __path_playground, answer_worker, embed, health, metrics_text,
-    openapi_document, playground,
+    __path_answer_worker, __path_embed, __path_figure_script, __path_health, __path_metrics_text,
+    __path_openapi_document, __path_playground, __path_uplot_script, __path_uplot_style,
+    answer_worker, embed, figure_script, health, metrics_text, openapi_document, playground,
+    uplot_script, uplot_style,
 };
 use crate::api::request::{input, query};
 use crate::api::response::error::{ApiError, FieldError, Problem};
@@ -57,7 +58,14 @@ flattened with dots (`?system.mass=10&system.stiffness=1000&force.amplitude=10`)
 `GET /metrics` gives Prometheus counters and latency histograms.",
         license(name = "MIT", identifier = "MIT"),
     ),
-    components(schemas(Problem, FieldError)),
+    components(schemas(
+        Problem,
+        FieldError,
+        crate::api::response::plot::FigureData,
+        crate::api::response::plot::PanelData,
+        crate::api::response::plot::LineData,
+        crate::api::response::plot::Mark
+    )),
     tags(
         (name = "analyses", description = "Vibration analyses: POST a JSON request, get SI results."),
         (name = "service", description = "Health and documentation."),
@@ -70,6 +78,9 @@ fn documented_routes() -> OpenApiRouter<AppState> {
     let router = OpenApiRouter::with_openapi(ApiDoc::openapi())
         .routes(routes!(playground))
         .routes(routes!(answer_worker))
+        .routes(routes!(figure_script))
+        .routes(routes!(uplot_script))
+        .routes(routes!(uplot_style))
         .routes(routes!(embed))
         .routes(routes!(health))
         .routes(routes!(openapi_document))

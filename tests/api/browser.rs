@@ -276,7 +276,10 @@ fn large_answer(path: &str, base: &str) {
         "the example's results"
     );
     // The page's event loop, watched from inside: the longest gap between ticks of a 10 ms timer.
-    let watch = "window.gap = 0; window.last = performance.now(); clearInterval(window.ticks); \
+    let watch = "window.tasks = []; if (!window.longs) { window.longs = new PerformanceObserver(l => \
+                 window.tasks.push(...l.getEntries().map(e => Math.round(e.duration)))); \
+                 window.longs.observe({type: 'longtask'}); } \
+                 window.gap = 0; window.last = performance.now(); clearInterval(window.ticks); \
                  window.ticks = setInterval(() => { const t = performance.now(); \
                  window.gap = Math.max(window.gap, t - window.last); window.last = t; }, 10); true";
     b.eval(watch);
@@ -308,8 +311,18 @@ fn large_answer(path: &str, base: &str) {
     );
     b.wait_for("/receiving… [0-9.]+ MB/.test(document.getElementById('progress').textContent)");
     b.wait_for("document.getElementById('status').textContent === '200 OK'");
+    // Then its plot: the figure (each line reduced by the service) drawn, and Run enabled again.
+    b.wait_for(IDLE);
+    assert_eq!(
+        b.eval(&el("plot", "dataset.state")),
+        "loaded",
+        "its plot drawn"
+    );
     let gap = b.eval("window.gap").as_f64().expect("a number");
-    eprintln!("the page's longest stall while a 1,000,000-sample answer arrived: {gap:.0} ms");
+    let tasks = b.eval("window.tasks");
+    eprintln!(
+        "the page's longest stall while a 1,000,000-sample answer arrived and was plotted: {gap:.0} ms (its tasks over 50 ms: {tasks})"
+    );
     assert!(
         gap < 200.0,
         "the page stalled for {gap:.0} ms while a 1,000,000-sample answer arrived and was read"
@@ -365,6 +378,136 @@ fn large_answer(path: &str, base: &str) {
         "the page stalled for {gap:.0} ms around a cancel"
     );
     assert!(b.errors.is_empty(), "errors in the page: {:?}", b.errors);
+}
+
+/// The playground's plots answer the pointer (uPlot on the service's `format=figure`): hovering
+/// reads the values under the cursor into the legend — the amplitude there is the closed form's
+/// at the frequency read, within the rounding of the four digits shown; dragging zooms both
+/// panels to the same frequencies; a double-click returns; the log switch makes the frequency
+/// axis linear.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_playground_plots_read_zoom_and_switch_axes() {
+    let Some(path) = browser_or_skip("the interactive plot test") else {
+        return;
+    };
+    let app = spawn_app().await;
+    let base = app.base.clone();
+    tokio::task::spawn_blocking(move || interactive_plot(&path, &base))
+        .await
+        .expect("the browser test ran");
+}
+
+/// Where panel `n`'s plotting area is on the page: left, top, width, height (CSS px).
+fn plot_area(b: &mut Browser, n: usize) -> (f64, f64, f64, f64) {
+    let r = b.eval(&format!(
+        "(() => {{ const o = document.querySelectorAll('#plot .u-over')[{n}]; \
+         o.scrollIntoView({{block: 'center'}}); const r = o.getBoundingClientRect(); \
+         return [r.left, r.top, r.width, r.height]; }})()"
+    ));
+    let v = |i: usize| r[i].as_f64().expect("a number");
+    (v(0), v(1), v(2), v(3))
+}
+
+fn mouse(b: &mut Browser, kind: &str, (x, y): (f64, f64), clicks: u32) {
+    b.call(
+        "Input.dispatchMouseEvent",
+        json!({"type": kind, "x": x, "y": y, "button": if kind == "mouseMoved" { "none" } else { "left" },
+               "buttons": if kind == "mouseReleased" || kind == "mouseMoved" { 0 } else { 1 }, "clickCount": clicks}),
+    );
+}
+
+/// The legend's readout of panel `n` after the pointer moved to `fraction` of its width, at
+/// mid-height: (x, first line's y).
+fn readout(b: &mut Browser, n: usize, fraction: f64) -> (f64, f64) {
+    let (left, top, width, height) = plot_area(b, n);
+    mouse(
+        b,
+        "mouseMoved",
+        (left + fraction * width, top + height / 2.0),
+        0,
+    );
+    // uPlot writes the readout on the next frame.
+    b.eval(
+        "new Promise(done => requestAnimationFrame(() => requestAnimationFrame(() => done(true))))",
+    );
+    let values = format!(
+        "document.querySelectorAll('#plot .figure-panel')[{n}].querySelectorAll('.u-legend .u-value')"
+    );
+    b.wait_for(&format!(
+        "[...{values}].every(v => /[0-9]/.test(v.textContent))"
+    ));
+    let read = |b: &mut Browser, i: usize| -> f64 {
+        let text = b.eval(&format!("{values}[{i}].textContent"));
+        text.as_str()
+            .and_then(|t| t.parse().ok())
+            .unwrap_or_else(|| panic!("the readout {text} is not a number"))
+    };
+    (read(b, 0), read(b, 1))
+}
+
+fn interactive_plot(path: &str, base: &str) {
+    let mut b = Browser::open(path, &format!("{base}/#analysis=forced-response"));
+    b.wait_for("document.body?.dataset.ready === 'true'");
+    b.wait_for("document.getElementById('plot').dataset.state === 'loaded'");
+    assert_eq!(
+        b.eval("document.querySelectorAll('#plot .figure-panel').length"),
+        2,
+        "amplitude and phase"
+    );
+    // The example: 10 kg, 1000 N/m, ζ = 0.05, 10 N, swept 0.1–10 Hz on log axes.
+    let amplitude = |f: f64| {
+        let r = f / (1000.0f64 / 10.0).sqrt() * std::f64::consts::TAU;
+        10.0 / 1000.0 / ((1.0 - r * r).powi(2) + (0.1 * r).powi(2)).sqrt()
+    };
+    let (f, a) = readout(&mut b, 0, 0.5);
+    assert!(
+        (0.9..1.11).contains(&f),
+        "the middle of 0.1–10 Hz on a log axis: {f}"
+    );
+    assert!(
+        (a / amplitude(f) - 1.0).abs() < 2e-3,
+        "the amplitude read at {f} Hz: {a}, the closed form {}",
+        amplitude(f)
+    );
+    // Drag across the upper panel from a quarter to a half of its width: both panels zoom to
+    // about 0.32–1 Hz.
+    let (left, top, width, height) = plot_area(&mut b, 0);
+    let y = top + height / 2.0;
+    mouse(&mut b, "mouseMoved", (left + 0.25 * width, y), 0);
+    mouse(&mut b, "mousePressed", (left + 0.25 * width, y), 1);
+    mouse(&mut b, "mouseMoved", (left + 0.375 * width, y + 2.0), 0);
+    mouse(&mut b, "mouseMoved", (left + 0.5 * width, y + 2.0), 0);
+    mouse(&mut b, "mouseReleased", (left + 0.5 * width, y + 2.0), 1);
+    for panel in [0, 1] {
+        let (from, _) = readout(&mut b, panel, 0.002);
+        let (to, _) = readout(&mut b, panel, 0.998);
+        assert!(
+            (0.28..0.36).contains(&from) && (0.9..1.1).contains(&to),
+            "panel {panel} zoomed to {from}–{to} Hz"
+        );
+    }
+    // A double-click returns to the whole sweep.
+    let (left, top, width, height) = plot_area(&mut b, 0);
+    let middle = (left + width / 2.0, top + height / 2.0);
+    mouse(&mut b, "mousePressed", middle, 1);
+    mouse(&mut b, "mouseReleased", middle, 1);
+    mouse(&mut b, "mousePressed", middle, 2);
+    mouse(&mut b, "mouseReleased", middle, 2);
+    let (from, _) = readout(&mut b, 1, 0.002);
+    assert!((0.09..0.11).contains(&from), "back to 0.1 Hz: {from}");
+    // A linear frequency axis: its middle is 5 Hz.
+    b.eval(
+        "(() => { const box = [...document.querySelectorAll('#plot .figure-controls label')] \
+         .find(l => l.textContent.includes('log frequency')).querySelector('input'); \
+         box.click(); return true; })()",
+    );
+    let (f, a) = readout(&mut b, 0, 0.5);
+    assert!(
+        (4.8..5.3).contains(&f),
+        "the middle of 0.1–10 Hz on a linear axis: {f}"
+    );
+    assert!((a / amplitude(f) - 1.0).abs() < 2e-3, "{a} at {f} Hz");
+    assert!(b.errors.is_empty(), "console errors: {:#?}", b.errors);
 }
 
 /// On a phone (390 CSS px) the page fits its width, header included; the answer can be
@@ -978,14 +1121,22 @@ fn drive(path: &str, base: &str) {
                 "loaded",
                 "the plot of {route}"
             );
-            let plotted = b.eval("document.getElementById('plot').src");
+            // Drawn from the figure as data (uPlot's canvases), not an image.
+            let plotted = b.eval("document.getElementById('plot').dataset.src");
             assert!(
-                plotted.as_str().is_some_and(|s| s.contains("format=svg")),
+                plotted
+                    .as_str()
+                    .is_some_and(|s| s.contains("format=figure")),
                 "{plotted}"
+            );
+            assert_eq!(
+                b.eval("document.querySelectorAll('#plot canvas').length > 0"),
+                true,
+                "the plot of {route} drawn"
             );
             // The example gets the plot defaults the spec gives (x-plot-defaults): a sweep.
             if *route == "/v1/forced-response" {
-                let src = b.eval("document.getElementById('plot').src");
+                let src = b.eval("document.getElementById('plot').dataset.src");
                 assert!(
                     src.as_str().is_some_and(|s| s.contains("sweep.points=400")),
                     "{src}"
@@ -996,7 +1147,7 @@ fn drive(path: &str, base: &str) {
     // The last analysis's answer has no plot: none is left from an earlier one.
     if b.eval("document.getElementById('plot-box').hidden") == true {
         assert_eq!(
-            b.eval("document.getElementById('plot').hasAttribute('src')"),
+            b.eval("document.getElementById('plot').hasAttribute('data-src')"),
             false
         );
     }
@@ -1057,16 +1208,19 @@ fn drive(path: &str, base: &str) {
          set('samples.points', '500'); document.getElementById('run').click(); })()",
     );
     b.wait_for(
-        "document.getElementById('plot').src.includes('system.mass=2+kg') && \
+        "(document.getElementById('plot').dataset.src || '').includes('system.mass=2+kg') && \
          document.getElementById('plot').dataset.state === 'loaded'",
     );
     assert_eq!(
         b.eval("document.getElementById('status').textContent"),
         "200 OK"
     );
-    // The plot is the SVG of this request, drawn (non-zero size), and the JSON is its answer.
+    // The plot is the figure of this request, drawn (a canvas of non-zero size), and the JSON
+    // is its answer.
     assert_eq!(
-        b.eval("document.getElementById('plot').naturalWidth > 0"),
+        b.eval(
+            "[...document.querySelectorAll('#plot canvas')].some(c => c.width > 0 && c.height > 0)"
+        ),
         true
     );
     let answer: Value = serde_json::from_str(

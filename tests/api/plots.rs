@@ -325,3 +325,89 @@ async fn absurd_ranges_still_draw_promptly() {
     }
     assert!(start.elapsed() < std::time::Duration::from_secs(20));
 }
+
+/// `format=figure` (`Accept: application/vnd.vibration.figure+json`): what the SVG draws, as
+/// data — the same panels, the answer's own values on the lines, the resonance and the limit
+/// as marks; a long series reduced to bucket extremes with its peak kept; a 406 where the SVG
+/// is one.
+#[tokio::test]
+async fn the_figure_as_data_is_the_answers_own_series_and_marks() {
+    const FIGURE: &str = "application/vnd.vibration.figure+json";
+    let app = spawn_app().await;
+    let request = json!({"system": {"mass": 10, "stiffness": 1000, "damping_ratio": 0.05},
+                         "force": {"amplitude": 10}, "limit": {"amplitude": "50 mm"},
+                         "sweep": {"from": 0.1, "to": 10, "points": 120, "spacing": "log"}});
+    let json = app.post("/v1/forced-response", request.clone()).await;
+    let ask = |path: &str, accept: &'static str, body: Value| {
+        let request = app
+            .client
+            .post(format!("{}{path}", app.base))
+            .header("accept", accept)
+            .json(&body);
+        async move { TestApp::read(request.send().await.expect("request sent")).await }
+    };
+    let figure = ask("/v1/forced-response", FIGURE, request.clone()).await;
+    assert_eq!(figure.status, 200, "{}", figure.text);
+    assert_eq!(figure.headers["content-type"], FIGURE);
+    let f = &figure.body;
+    assert_eq!(f["title"], "Forced response (ζ = 0.05, fn = 1.592 Hz)");
+    assert_eq!(f["x_label"], "frequency [Hz]");
+    assert_eq!(f["x_log"], true);
+    let panels = f["panels"].as_array().expect("panels");
+    assert_eq!(panels.len(), 2, "amplitude over phase");
+    assert_eq!(panels[0]["y_label"], "amplitude [m]");
+    assert_eq!(panels[0]["y_log"], true);
+    assert_eq!(panels[1]["y_label"], "phase lag [deg]");
+    // The lines are the sweep as answered, every one of its 120 points.
+    let line = &panels[0]["lines"][0];
+    assert_eq!(line["markers"], false);
+    assert_eq!(line["x"], json.body["sweep"]["frequency_hz"]);
+    assert_eq!(line["y"], json.body["sweep"]["amplitude"]);
+    assert_eq!(
+        panels[1]["lines"][0]["y"],
+        json.body["sweep"]["phase_lag_deg"]
+    );
+    // The resonance on both panels, the limit on the amplitude's.
+    let fr = json.body["resonance"]["frequency_hz"].as_f64().expect("fr");
+    for panel in panels {
+        assert_eq!(panel["verticals"][0]["at"].as_f64(), Some(fr));
+    }
+    assert_eq!(panels[0]["horizontals"][0]["at"].as_f64(), Some(0.05));
+    assert_eq!(panels[0]["horizontals"][0]["label"], "limit 0.05 m");
+    // The same by format=, and by GET.
+    let by_name = ask(
+        "/v1/forced-response?format=figure",
+        "application/json",
+        request,
+    )
+    .await;
+    assert_eq!(by_name.body, figure.body);
+
+    // A million samples: each line at most 12,000 points, ascending, its largest value kept.
+    let big = json!({"system": {"mass": 1, "stiffness": 100, "damping_ratio": 0.01},
+        "initial": {"displacement": 0.01}, "samples": {"points": 1_000_000}});
+    let figure = ask("/v1/free-response", FIGURE, big).await;
+    assert_eq!(figure.status, 200, "{}", figure.text);
+    assert!(figure.text.len() < 1_000_000, "{} bytes", figure.text.len());
+    for panel in figure.body["panels"].as_array().expect("panels") {
+        let x: Vec<f64> = serde_json::from_value(panel["lines"][0]["x"].clone()).expect("x");
+        assert!((1000..=12_000).contains(&x.len()), "{} points", x.len());
+        assert!(x.windows(2).all(|w| w[0] < w[1]));
+    }
+    let first: Vec<f64> =
+        serde_json::from_value(figure.body["panels"][0]["lines"][0]["y"].clone()).expect("y");
+    assert_eq!(
+        first[0], 0.01,
+        "the release from 0.01 m, the largest displacement, kept"
+    );
+
+    // Nothing to draw (one frequency): a 406 naming the figure's type.
+    let none = ask(
+        "/v1/forced-response",
+        FIGURE,
+        json!({"system": {"mass": 1, "stiffness": 100}, "force": {"amplitude": 1, "frequency": 1}}),
+    )
+    .await;
+    none.assert_problem(406);
+    assert!(none.text.contains(FIGURE), "{}", none.text);
+}

@@ -359,8 +359,7 @@ pub fn document_get(spec: &mut Value) {
             "name": "format",
             "in": "query",
             "required": false,
-            "description": "The representation of the answer, instead of `Accept`: `json` (the \
-                default), `csv` (the series or sweep as CSV) or `svg` (a plot of it).",
+            "description": Format::PARAMETER_DOC,
             "schema": {"type": "string", "enum": Format::NAMES},
             "example": "svg",
         }));

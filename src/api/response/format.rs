@@ -5,8 +5,9 @@
 //! wildcards (`*/*`), so that a browser's `<img>` (which prefers images) gets SVG and everything
 //! else gets JSON. `Accept: application/vnd.apache.arrow.stream` asks for the series or sweep
 //! as an Arrow IPC stream (one column per quantity, its unit in the field's metadata, the
-//! answer's scalars in the schema's). A `format=json|csv|svg|arrow` query parameter overrides
-//! `Accept`.
+//! answer's scalars in the schema's). `Accept: application/vnd.vibration.figure+json` asks for
+//! what the SVG draws, as data (the playground's interactive plots). A
+//! `format=json|csv|svg|arrow|figure` query parameter overrides `Accept`.
 
 /// A representation of an answer.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -20,6 +21,8 @@ pub enum Format {
     Svg,
     /// `application/vnd.apache.arrow.stream`: the series or sweep as an Arrow IPC stream.
     Arrow,
+    /// `application/vnd.vibration.figure+json`: the plot as data (its panels, lines and marks).
+    Figure,
 }
 
 /// The media type of SVG answers.
@@ -28,9 +31,18 @@ pub const IMAGE_SVG: &str = "image/svg+xml";
 /// The media type of Arrow IPC stream answers.
 pub const ARROW_STREAM: &str = "application/vnd.apache.arrow.stream";
 
+/// The media type of a figure as data ([`crate::api::response::plot::FigureData`]).
+pub const FIGURE_JSON: &str = "application/vnd.vibration.figure+json";
+
 impl Format {
     /// The values of the `format` query parameter.
-    pub const NAMES: [&'static str; 4] = ["json", "csv", "svg", "arrow"];
+    pub const NAMES: [&'static str; 5] = ["json", "csv", "svg", "arrow", "figure"];
+
+    /// The `format` query parameter's description in the spec.
+    pub const PARAMETER_DOC: &'static str = "The representation of the answer, instead of \
+        `Accept`: `json` (the default), `csv` (the series or sweep as CSV), `svg` (a plot of it), \
+        `arrow` (the series or sweep as an Arrow IPC stream) or `figure` (the plot as data, for \
+        a page that draws it).";
 
     /// The format named by a `format` query parameter value.
     pub fn from_name(name: &str) -> Option<Format> {
@@ -39,6 +51,7 @@ impl Format {
             "csv" => Some(Format::Csv),
             "svg" => Some(Format::Svg),
             "arrow" => Some(Format::Arrow),
+            "figure" => Some(Format::Figure),
             _ => None,
         }
     }
@@ -50,13 +63,16 @@ impl Format {
             Format::Csv => "text/csv",
             Format::Svg => IMAGE_SVG,
             Format::Arrow => ARROW_STREAM,
+            Format::Figure => FIGURE_JSON,
         }
     }
 
     /// The format an `Accept` header prefers.
     pub fn from_accept(accept: &str) -> Format {
-        let (json, csv, svg, arrow) = weights(accept);
-        if arrow > json && arrow >= csv && arrow >= svg {
+        let (json, csv, svg, arrow, figure) = weights(accept);
+        if figure > json && figure >= csv && figure >= svg && figure >= arrow {
+            Format::Figure
+        } else if arrow > json && arrow >= csv && arrow >= svg {
             Format::Arrow
         } else if csv > json && csv >= svg {
             Format::Csv
@@ -85,10 +101,9 @@ impl Format {
     }
 }
 
-/// The q-values of JSON, CSV, SVG and Arrow in an `Accept` header (0 when absent).
-fn weights(accept: &str) -> (f32, f32, f32, f32) {
-    let (mut csv, mut json, mut svg, mut arrow) =
-        (None::<f32>, None::<f32>, None::<f32>, None::<f32>);
+/// The q-values of JSON, CSV, SVG, Arrow and the figure in an `Accept` header (0 when absent).
+fn weights(accept: &str) -> (f32, f32, f32, f32, f32) {
+    let (mut csv, mut json, mut svg, mut arrow, mut figure) = (None, None, None, None, None);
     let raise = |slot: &mut Option<f32>, q: f32| *slot = Some(slot.map_or(q, |s| s.max(q)));
     for range in accept.split(',') {
         let mut parts = range.split(';');
@@ -104,6 +119,8 @@ fn weights(accept: &str) -> (f32, f32, f32, f32) {
             raise(&mut svg, q);
         } else if is(&[ARROW_STREAM]) {
             raise(&mut arrow, q);
+        } else if is(&[FIGURE_JSON]) {
+            raise(&mut figure, q);
         } else if is(&["application/json", "application/*", "*/*"]) {
             raise(&mut json, q);
         }
@@ -113,6 +130,7 @@ fn weights(accept: &str) -> (f32, f32, f32, f32) {
         csv.unwrap_or(0.0),
         svg.unwrap_or(0.0),
         arrow.unwrap_or(0.0),
+        figure.unwrap_or(0.0),
     )
 }
 
@@ -168,5 +186,12 @@ mod tests {
             Format::from_accept("application/json, application/vnd.apache.arrow.stream;q=0.5"),
             Format::Json
         );
+        assert_eq!(Format::from_accept(FIGURE_JSON), Format::Figure);
+        assert_eq!(Format::from_name("figure"), Some(Format::Figure));
+        assert_eq!(
+            Format::from_accept("application/json, application/vnd.vibration.figure+json;q=0.5"),
+            Format::Json
+        );
+        assert!(!Format::admits_json(FIGURE_JSON));
     }
 }

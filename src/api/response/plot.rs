@@ -209,6 +209,168 @@ pub fn system_caption(damping_ratio: Option<f64>, natural_frequency_hz: Option<f
     parts.join(", ")
 }
 
+/// A line of a figure as data has at most about twice this many points: the extremes of this
+/// many buckets, as in the SVG but finer, for a page that zooms into it.
+pub const FIGURE_BUCKETS: usize = 4000;
+
+/// A figure as data (`format=figure`, [`crate::api::response::format::FIGURE_JSON`]): what the
+/// SVG draws — its panels over one x axis, their lines and marks — for a page that draws it
+/// itself (the playground's interactive plots). A line longer than twice [`FIGURE_BUCKETS`] is
+/// reduced to each bucket's extremes, in the order they occur, so that every peak stays; a
+/// missing value (a `null` in the answer) is a `null` that breaks the line.
+#[derive(serde::Serialize, utoipa::ToSchema)]
+#[schema(as = Figure)]
+pub struct FigureData<'a> {
+    /// The title.
+    #[schema(example = "Forced response (ζ = 0.05, fn = 1.592 Hz)")]
+    pub title: &'a str,
+    /// The x axis's name, with its unit.
+    #[schema(example = "frequency [Hz]")]
+    pub x_label: &'static str,
+    /// Whether the x axis is logarithmic (a log-spaced sweep).
+    #[schema(example = true)]
+    pub x_log: bool,
+    /// The panels, top to bottom, sharing the x axis.
+    pub panels: Vec<PanelData<'a>>,
+}
+
+/// One chart of a [`FigureData`].
+#[derive(serde::Serialize, utoipa::ToSchema)]
+#[schema(as = FigurePanel)]
+pub struct PanelData<'a> {
+    /// The y axis's name, with its unit.
+    #[schema(example = "amplitude [m]")]
+    pub y_label: &'a str,
+    /// Whether the y axis is logarithmic (values ≤ 0 are then not drawn).
+    #[schema(example = true)]
+    pub y_log: bool,
+    /// The lines.
+    pub lines: Vec<LineData>,
+    /// Vertical marks: a frequency such as the resonance, with its label.
+    pub verticals: Vec<Mark<'a>>,
+    /// Horizontal marks: a value such as a limit, with its label.
+    pub horizontals: Vec<Mark<'a>>,
+}
+
+/// A line of a [`PanelData`]: its points, in the x axis's and the panel's units.
+#[derive(serde::Serialize, utoipa::ToSchema)]
+#[schema(as = FigureLine)]
+pub struct LineData {
+    /// The name in the legend.
+    #[schema(example = "amplitude")]
+    pub name: &'static str,
+    /// Measured points, drawn as markers, not joined.
+    #[schema(example = false)]
+    pub markers: bool,
+    /// The x values, in the x axis's unit, ascending for a sweep or a series.
+    #[schema(example = json!([0.1, 1.0, 10.0]))]
+    pub x: Vec<f64>,
+    /// The y values, in the panel's unit; `null` where the line is broken (a value the answer
+    /// does not have).
+    #[schema(example = json!([0.0101, 0.0684, null]))]
+    pub y: Vec<Option<f64>>,
+}
+
+/// A mark on an axis.
+#[derive(serde::Serialize, utoipa::ToSchema)]
+#[schema(as = FigureMark)]
+pub struct Mark<'a> {
+    /// Where, in the axis's unit.
+    #[schema(example = 1.592)]
+    pub at: f64,
+    /// What it is.
+    #[schema(example = "resonance 1.592 Hz")]
+    pub label: &'a str,
+}
+
+impl Figure<'_> {
+    /// The figure as data ([`FigureData`]).
+    pub fn data(&self) -> FigureData<'_> {
+        FigureData {
+            title: &self.title,
+            x_label: self.x_label,
+            x_log: self.x_log,
+            panels: self
+                .panels
+                .iter()
+                .map(|p| PanelData {
+                    y_label: &p.y_label,
+                    y_log: p.y_log,
+                    lines: p.lines.iter().map(reduced).collect(),
+                    verticals: marks(&p.verticals),
+                    horizontals: marks(&p.horizontals),
+                })
+                .collect(),
+        }
+    }
+}
+
+fn marks(m: &[(f64, String)]) -> Vec<Mark<'_>> {
+    m.iter()
+        .map(|(at, label)| Mark { at: *at, label })
+        .collect()
+}
+
+/// A line as data: each of [`FIGURE_BUCKETS`] buckets reduced to its extremes and, where it
+/// has a missing value, a `null` at the first one, the three in the order of x.
+fn reduced(line: &Line) -> LineData {
+    let n = line.x.len().min(line.y.len());
+    let bucket = if n > 2 * FIGURE_BUCKETS {
+        n.div_ceil(FIGURE_BUCKETS)
+    } else {
+        1
+    };
+    let (mut x, mut y) = (Vec::with_capacity(n.min(3 * FIGURE_BUCKETS)), Vec::new());
+    let mut start = 0;
+    while start < n {
+        let end = (start + bucket).min(n);
+        let mut lo: Option<usize> = None;
+        let mut hi: Option<usize> = None;
+        let mut gap: Option<usize> = None;
+        for i in start..end {
+            match line.y.get(i) {
+                Some(v) if v.is_finite() => {
+                    if lo.is_none_or(|l| line.y.get(l).is_some_and(|w| v < w)) {
+                        lo = Some(i);
+                    }
+                    if hi.is_none_or(|h| line.y.get(h).is_some_and(|w| v > w)) {
+                        hi = Some(i);
+                    }
+                }
+                _ => gap = gap.or(Some(i)),
+            }
+        }
+        let mut picked = [lo, hi, gap];
+        picked.sort_unstable();
+        let mut last = None;
+        for i in picked.into_iter().flatten() {
+            if last == Some(i) {
+                continue;
+            }
+            last = Some(i);
+            x.push(line.x[i]);
+            y.push(if Some(i) == gap { None } else { line.y.get(i) });
+        }
+        start = end;
+    }
+    LineData {
+        name: line.name,
+        markers: matches!(line.y, Values::Points(_)),
+        x,
+        y,
+    }
+}
+
+/// A figure's answer as data (`format=figure`).
+pub fn figure_response(figure: &Figure) -> Result<Response, ApiError> {
+    let mut response = crate::api::response::body::json_response(&figure.data())?;
+    response.headers_mut().insert(
+        header::CONTENT_TYPE,
+        HeaderValue::from_static(crate::api::response::format::FIGURE_JSON),
+    );
+    Ok(response)
+}
+
 /// An SVG answer.
 pub fn svg_response(figure: &Figure) -> Result<Response, ApiError> {
     let body = render(figure).map_err(|e| {
@@ -261,35 +423,27 @@ pub fn render(figure: &Figure) -> DrawResult<String> {
             let spans = (x1 - x0, y1 - y0);
             let legend = emptiest_corner(&segments, x_range, figure.x_log, y_range, panel.y_log);
             let at = (spans, legend);
+            // Log axes carry their own ticks (`log_ticks`): plotters labels every multiple of a
+            // decade where the range is short (500, 600, … 900 over one another) and none
+            // before the first decade (20–100 Hz unlabelled).
+            let (xt, yt) = (log_ticks(x0, x1, 10), log_ticks(y0, y1, 6));
+            let xs = || {
+                (x0..x1)
+                    .log_scale()
+                    .with_key_points(xt.0.clone())
+                    .with_light_points(xt.1.clone())
+            };
+            let ys = || {
+                (y0..y1)
+                    .log_scale()
+                    .with_key_points(yt.0.clone())
+                    .with_light_points(yt.1.clone())
+            };
             match (figure.x_log, panel.y_log) {
                 (false, false) => draw(area, figure, panel, &segments, x0..x1, y0..y1, at)?,
-                (true, false) => draw(
-                    area,
-                    figure,
-                    panel,
-                    &segments,
-                    (x0..x1).log_scale(),
-                    y0..y1,
-                    at,
-                )?,
-                (false, true) => draw(
-                    area,
-                    figure,
-                    panel,
-                    &segments,
-                    x0..x1,
-                    (y0..y1).log_scale(),
-                    at,
-                )?,
-                (true, true) => draw(
-                    area,
-                    figure,
-                    panel,
-                    &segments,
-                    (x0..x1).log_scale(),
-                    (y0..y1).log_scale(),
-                    at,
-                )?,
+                (true, false) => draw(area, figure, panel, &segments, xs(), y0..y1, at)?,
+                (false, true) => draw(area, figure, panel, &segments, x0..x1, ys(), at)?,
+                (true, true) => draw(area, figure, panel, &segments, xs(), ys(), at)?,
             }
         }
         root.present()?;
@@ -380,6 +534,63 @@ where
         .position(legend)
         .draw()?;
     Ok(())
+}
+
+/// The ticks of a log axis from `lo` to `hi` (> 0), with room for about `room` labels: the
+/// labelled ones (whole decades, every k-th when there are many; 1, 2 and 5 × 10ᵏ over less than
+/// three decades; round values within one short decade) and the grid's light ones (every
+/// multiple of a decade, or the decades). Bounded: at most 200 decades reach here ([`range`]).
+fn log_ticks(lo: f64, hi: f64, room: usize) -> (Vec<f64>, Vec<f64>) {
+    let most = room.max(2);
+    if !(lo > 0.0 && hi > lo && hi.is_finite()) {
+        return (Vec::new(), Vec::new());
+    }
+    let (a, b) = (
+        (lo.log10() - 1e-9).ceil() as i32,
+        (hi.log10() + 1e-9).floor() as i32,
+    );
+    // m × 10ᵉ as its decimal reads (3 × 0.1 is 0.30000000000000004; "3e-1" is 0.3).
+    let times = |m: u8, e: i32| format!("{m}e{e}").parse::<f64>().unwrap_or(f64::NAN);
+    let decade = |e: i32| times(1, e);
+    let inside = |v: &f64| *v >= lo * (1.0 - 1e-12) && *v <= hi * (1.0 + 1e-12);
+    let multiples = || -> Vec<f64> {
+        (a - 1..=b)
+            .flat_map(|e| (1..10).map(move |m| times(m, e)))
+            .filter(inside)
+            .collect()
+    };
+    let count = b - a + 1;
+    if count >= 3 {
+        let step = (count as usize).div_ceil(most);
+        let bold = (a..=b).step_by(step).map(decade).collect();
+        let light = if count <= 6 {
+            multiples()
+        } else {
+            (a..=b).map(decade).collect()
+        };
+        return (bold, light);
+    }
+    let bold: Vec<f64> = (a - 1..=b)
+        .flat_map(|e| [1, 2, 5].map(|m| times(m, e)))
+        .filter(inside)
+        .collect();
+    if bold.len() >= 2 {
+        return (bold, multiples());
+    }
+    // Within a decade or so: round values, as on a linear axis (490–900: 500, 600, … 900).
+    let raw = (hi - lo) / most as f64;
+    let p = decade(raw.log10().floor() as i32);
+    let step = [1.0, 2.0, 2.5, 5.0, 10.0]
+        .map(|m| m * p)
+        .into_iter()
+        .find(|s| (hi - lo) / s <= most as f64)
+        .unwrap_or(10.0 * p);
+    let first = (lo / step).ceil();
+    let bold: Vec<f64> = (0..=most + 1)
+        .map(|k| (first + k as f64) * step)
+        .take_while(|v| *v <= hi)
+        .collect();
+    (bold, multiples())
 }
 
 /// A tick at rounding noise from zero (1.4e-17 on an axis 0.2 wide) is zero.
@@ -645,6 +856,51 @@ mod tests {
     }
 
     #[test]
+    fn a_figure_as_data_keeps_gaps_peaks_and_marks() {
+        let x: Vec<f64> = (0..10).map(f64::from).collect();
+        let y = [
+            Some(1.0),
+            None,
+            Some(3.0),
+            Some(2.0),
+            None,
+            None,
+            Some(5.0),
+            Some(6.0),
+            Some(7.0),
+            Some(8.0),
+        ];
+        let fig = figure(&x, Values::Optional(&y), false);
+        let data = fig.data();
+        let line = &data.panels[0].lines[0];
+        // Short: every point as it is, a null where a value is missing.
+        assert_eq!(line.x, x);
+        assert_eq!(line.y, y);
+        assert!(!line.markers);
+        assert_eq!(data.panels[0].verticals[0].label, "resonance 1 Hz");
+        assert_eq!(data.panels[0].horizontals[0].at, 0.5);
+        // A million samples with a spike and a gap: bounded, ascending, the spike and a null kept.
+        let n = 1_000_000;
+        let x: Vec<f64> = (0..n).map(|i| i as f64).collect();
+        let mut y: Vec<Option<f64>> = x.iter().map(|t| Some((t * 1e-4).sin())).collect();
+        y[123_457] = Some(10.0);
+        y[600_001] = None;
+        let fig = figure(&x, Values::Optional(&y), false);
+        let data = fig.data();
+        let line = &data.panels[0].lines[0];
+        assert!(line.x.len() <= 3 * FIGURE_BUCKETS, "{}", line.x.len());
+        assert_eq!(line.x.len(), line.y.len());
+        assert!(line.x.windows(2).all(|w| w[0] < w[1]));
+        let at = |v: f64| line.x.iter().position(|&x| x == v);
+        assert_eq!(at(123_457.0).map(|i| line.y[i]), Some(Some(10.0)));
+        assert_eq!(at(600_001.0).map(|i| line.y[i]), Some(None));
+        // Measured points are markers.
+        let fig = figure(&x[..5], Values::Points(&x[..5]), false);
+        let data = fig.data();
+        assert!(data.panels[0].lines[0].markers);
+    }
+
+    #[test]
     fn ranges() {
         assert_eq!(range([2.0, 2.0].into_iter(), false), (1.8, 2.2));
         let (lo, hi) = range([-f64::MAX, f64::MAX].into_iter(), false);
@@ -693,6 +949,24 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn log_axes_label_decades_or_round_values() {
+        // Four decades: the decades; the grid at every multiple.
+        let (bold, light) = log_ticks(0.08, 12.0, 10);
+        assert_eq!(bold, vec![0.1, 1.0, 10.0]);
+        assert!(light.contains(&0.3) && light.contains(&0.09) && !light.contains(&12.0));
+        // 20–2000 Hz: 1, 2, 5 × 10ᵏ from the first value (random vibration had 100 and 1000 only).
+        let (bold, _) = log_ticks(18.0, 2200.0, 10);
+        assert_eq!(bold, vec![20.0, 50.0, 100.0, 200.0, 500.0, 1000.0, 2000.0]);
+        // 450–950: round values, not 500, 600, … drawn over one another by plotters' hundreds.
+        let (bold, _) = log_ticks(450.0, 950.0, 6);
+        assert_eq!(bold, vec![500.0, 600.0, 700.0, 800.0, 900.0]);
+        // Many decades: every k-th, never more than the room.
+        let (bold, _) = log_ticks(1e-300, 1e-100, 10);
+        assert!(bold.len() <= 11 && bold.len() >= 5, "{bold:?}");
+        assert!(log_ticks(0.0, 1.0, 5).0.is_empty());
     }
 
     #[test]

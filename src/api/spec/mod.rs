@@ -38,6 +38,34 @@ pub fn finish(
     document_system_form(doc);
     document_variants(doc, variants);
     document_arrow(doc);
+    document_figure(doc);
+}
+
+/// The figure as data beside every SVG answer ([`crate::api::response::plot::FigureData`]).
+fn document_figure(doc: &mut Value) {
+    let Some(Value::Object(paths)) = doc.get_mut("paths") else {
+        return;
+    };
+    for item in paths.values_mut() {
+        for method in ["get", "post"] {
+            let Some(ok) = item.pointer_mut(&format!("/{method}/responses/200")) else {
+                continue;
+            };
+            if ok.pointer("/content/image~1svg+xml").is_none() {
+                continue;
+            }
+            ok["content"][crate::api::response::format::FIGURE_JSON] =
+                json!({"schema": {"$ref": "#/components/schemas/Figure"}});
+            if let Some(Value::String(text)) = ok.get_mut("description") {
+                text.push_str(
+                    " With `Accept: application/vnd.vibration.figure+json` (or `format=figure`): \
+                     what the SVG draws, as data — its panels, lines (each reduced to the \
+                     extremes of at most 4,000 buckets) and marks — for a page that draws it \
+                     itself.",
+                );
+            }
+        }
+    }
 }
 
 /// `x-variants` on each object whose `type` picks the fields it takes (a transient's and a
@@ -364,7 +392,7 @@ fn document_post_format(doc: &mut Value) {
             "name": "format",
             "in": "query",
             "required": false,
-            "description": "The representation of the answer, instead of `Accept`: `json` (the default), `csv` (the series or sweep as CSV) or `svg` (a plot of it).",
+            "description": Format::PARAMETER_DOC,
             "schema": {"type": "string", "enum": Format::NAMES},
             "example": "csv",
         }]);
