@@ -642,7 +642,7 @@ impl Quantity {
 }
 
 /// Splits a leading decimal number (sign, digits, point, exponent) from the rest.
-fn split_number(text: &str) -> Option<(&str, &str)> {
+pub(crate) fn split_number(text: &str) -> Option<(&str, &str)> {
     let bytes = text.as_bytes();
     let mut i = 0;
     if i < bytes.len() && (bytes[i] == b'+' || bytes[i] == b'-') {

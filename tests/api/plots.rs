@@ -411,3 +411,108 @@ async fn the_figure_as_data_is_the_answers_own_series_and_marks() {
     none.assert_problem(406);
     assert!(none.text.contains(FIGURE), "{}", none.text);
 }
+
+/// Plotted quantities are in the unit the request gave them in, where every value gave the
+/// same one: a PSD of `"0.04 g^2/Hz"` breakpoints is drawn in g²/Hz (the SVG's axis and the
+/// figure's values), a record from a CSV whose header says `[mm]` in mm; numbers, or units
+/// that differ, stay SI.
+#[tokio::test]
+async fn plots_show_values_in_the_unit_the_request_gave() {
+    const FIGURE: &str = "application/vnd.vibration.figure+json";
+    let app = spawn_app().await;
+    let figure = |path: &'static str, content_type: &'static str, body: String| {
+        let request = app
+            .client
+            .post(format!("{}{path}", app.base))
+            .header("accept", FIGURE)
+            .header("content-type", content_type)
+            .body(body);
+        async move {
+            let answer = TestApp::read(request.send().await.expect("request sent")).await;
+            assert_eq!(answer.status, 200, "{}", answer.text);
+            answer.body
+        }
+    };
+    let psd = |values: Value| {
+        json!({"system": {"natural_frequency": "200 Hz", "q_factor": 10}, "duration": "60 s",
+               "psd": {"frequencies": [20, 80, 350, 2000], "values": values}})
+    };
+    let g2 = psd(json!([
+        "0.01 g^2/Hz",
+        "0.04 g^2/Hz",
+        "0.04 g^2/Hz",
+        "0.007 g^2/Hz"
+    ]));
+    let f = figure("/v1/random-vibration", "application/json", g2.to_string()).await;
+    let panel = &f["panels"][0];
+    assert_eq!(panel["y_label"], "acceleration PSD [g²/Hz]");
+    let input: Vec<f64> = serde_json::from_value(panel["lines"][0]["y"].clone()).expect("y");
+    for (got, given) in input.iter().zip([0.01, 0.04, 0.04, 0.007]) {
+        assert!((got / given - 1.0).abs() < 1e-12, "{got} for {given} g²/Hz");
+    }
+    // The response in the same unit: the JSON's SI density over g².
+    let json = app.post("/v1/random-vibration", g2.clone()).await;
+    let si = json.body["response_psd"]["acceleration"][0]
+        .as_f64()
+        .expect("SI");
+    let shown = panel["lines"][1]["y"][0].as_f64().expect("shown");
+    assert!(
+        (shown * 9.80665f64.powi(2) / si - 1.0).abs() < 1e-12,
+        "{shown} g²/Hz, {si} SI"
+    );
+    let svg = app
+        .client
+        .post(format!("{}/v1/random-vibration?format=svg", app.base))
+        .json(&g2)
+        .send()
+        .await
+        .expect("request sent");
+    let svg = TestApp::read(svg).await;
+    Drawing::parse(&svg).assert_texts(&["acceleration PSD [g²/Hz]"]);
+    // Numbers, or two units: SI.
+    for values in [
+        json!([0.96, 3.85, 3.85, 0.67]),
+        json!([
+            "0.01 g^2/Hz",
+            "3.85 m^2/s^4/Hz",
+            "0.04 g^2/Hz",
+            "0.007 g^2/Hz"
+        ]),
+    ] {
+        let f = figure(
+            "/v1/random-vibration",
+            "application/json",
+            psd(values).to_string(),
+        )
+        .await;
+        assert_eq!(f["panels"][0]["y_label"], "acceleration PSD [(m/s²)²/Hz]");
+    }
+
+    // A CSV record whose header names its unit, and the same without.
+    let mut mm = String::from("time [s],displacement [mm]\n");
+    let mut bare = String::from("time [s],displacement\n");
+    for i in 0..200 {
+        let t = f64::from(i) * 0.005;
+        let x = 3.0 * (-0.6 * t).exp() * (std::f64::consts::TAU * 6.0 * t).cos();
+        mm.push_str(&format!("{t},{x}\n"));
+        bare.push_str(&format!("{t},{x}\n"));
+    }
+    let f = figure("/v1/identify", "text/csv", mm.clone()).await;
+    assert_eq!(f["panels"][0]["y_label"], "record [mm]");
+    assert_eq!(
+        f["panels"][0]["lines"][0]["y"][0].as_f64(),
+        Some(3.0),
+        "in mm, as given"
+    );
+    let f = figure("/v1/identify", "text/csv", bare).await;
+    assert_eq!(f["panels"][0]["y_label"], "record");
+    // The identification itself does not depend on the unit.
+    let a = app
+        .post_raw("/v1/identify", Some("text/csv"), mm.into_bytes())
+        .await;
+    assert!(
+        (a.body["natural_frequency_hz"].as_f64().expect("fn") - 6.0).abs() < 0.01,
+        "{}",
+        a.text
+    );
+}

@@ -249,6 +249,11 @@ pub struct DamageSpectrumResponse {
     #[serde(skip)]
     #[schema(ignore)]
     pub environment: Option<(Vec<f64>, Vec<f64>)>,
+    /// For the figure: one of the unit the environment's PSD was given in ((m/s²)²/Hz), and
+    /// its name, when every breakpoint named the same one (`"0.04 g^2/Hz"`).
+    #[serde(skip)]
+    #[schema(ignore)]
+    pub shown_in: (f64, Option<String>),
 }
 
 /// Fatigue damage spectrum, extreme response spectrum and the equivalent test PSD.
@@ -300,6 +305,10 @@ impl Analysis for DamageSpectrum {
         let (zeta, exposure, _) = request.found;
         let (q, b) = (1.0 / (2.0 * zeta), request.fatigue_exponent);
         let f = request.natural_frequencies.values;
+        let shown_in = request
+            .psd
+            .as_ref()
+            .map_or((1.0, None), |p| p.values.as_given());
         let (damage, extreme, environment) = match (&request.psd, &request.record) {
             (Some(p), _) => {
                 let psd: Psd = p.psd();
@@ -382,6 +391,7 @@ impl Analysis for DamageSpectrum {
             },
             equivalent_psd,
             environment,
+            shown_in,
         })
     }
 
@@ -405,20 +415,31 @@ impl Analysis for DamageSpectrum {
             },
         )];
         if let Some(e) = &answer.equivalent_psd {
+            // In the environment's unit, where it gave one (g²/Hz).
+            let (by, unit) = &answer.shown_in;
+            let shown = |values| Values::Divided {
+                values,
+                by: *by,
+                points: false,
+            };
             let mut lines = vec![Line {
                 name: "equivalent test PSD",
                 x: &e.frequency_hz,
-                y: Values::Numbers(&e.acceleration),
+                y: shown(&e.acceleration),
             }];
             if let Some((ef, eg)) = &answer.environment {
                 lines.push(Line {
                     name: "environment PSD",
                     x: ef,
-                    y: Values::Numbers(eg),
+                    y: shown(eg),
                 });
             }
             panels.push(Panel {
-                y_label: "acceleration PSD [(m/s²)²/Hz]".into(),
+                y_label: format!(
+                    "acceleration PSD [{}]",
+                    unit.as_deref().unwrap_or("(m/s²)²/Hz")
+                )
+                .into(),
                 y_log: true,
                 lines,
                 verticals: Vec::new(),

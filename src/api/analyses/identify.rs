@@ -135,7 +135,7 @@ impl RecordInput {
         } else {
             (&self.frequencies, &self.amplitudes)
         };
-        let (Some(Column(x)), Some(Column(y)), true) = (x.as_ref(), y.as_ref(), ok) else {
+        let (Some(Column(x, _)), Some(Column(y, _)), true) = (x.as_ref(), y.as_ref(), ok) else {
             return;
         };
         if !check_pairs(r, at, (x_name, x), (y_name, y)) {
@@ -337,6 +337,11 @@ pub struct IdentifyResponse {
     #[serde(skip)]
     #[schema(ignore)]
     pub curves: (bool, Vec<f64>, Vec<f64>, Vec<f64>),
+    /// For the figure: one of the unit the record was given in (SI), and its name, when every
+    /// value named the same one (`"0.3 mm"`, a CSV header's `[mm]`).
+    #[serde(skip)]
+    #[schema(ignore)]
+    pub shown_in: (f64, Option<String>),
 }
 
 /// System identification from measured data.
@@ -446,6 +451,16 @@ fn from_csv(
                 None => csv_input::column_json(values, None, dim, j, &field)?,
                 Some(u) => degrees_column(values, u, j, &field)?,
             }
+        } else if let (1, Some(u)) = (j, unit.as_deref()) {
+            // The record's values with their unit, as `"3.1 mm"` would be given: the answer's
+            // plot shows them in it. The unit is checked once first, with the header's line.
+            csv_input::column_json(&values[..values.len().min(1)], Some(u), dim, j, &field)?;
+            Value::Array(
+                values
+                    .iter()
+                    .map(|v| Value::from(format!("{v:e} {u}")))
+                    .collect(),
+            )
         } else {
             csv_input::column_json(values, unit.as_deref(), dim, j, &field)?
         };
@@ -529,6 +544,12 @@ impl Analysis for Identify {
                 ),
             ),
         };
+        let record = &request.record;
+        let shown_in = match record.r#type {
+            RecordKind::FreeDecay => record.values.as_ref(),
+            RecordKind::FrequencyResponse => record.amplitudes.as_ref(),
+        }
+        .map_or((1.0, None), Column::as_given);
         let (fit, method, reason, half, curves) = match request.record.measured {
             Measured::Decay(t, y) => {
                 let fit = identify::free_decay(&t, &y)
@@ -638,6 +659,7 @@ impl Analysis for Identify {
                 }
             }),
             curves,
+            shown_in,
         })
     }
 
@@ -647,6 +669,8 @@ impl Analysis for Identify {
 
     fn figure(answer: &IdentifyResponse) -> Option<Figure<'_>> {
         let (frf, x, data, model) = &answer.curves;
+        let (by, unit) = &answer.shown_in;
+        let name = if *frf { "amplitude" } else { "record" };
         Some(Figure {
             title: format!(
                 "Identified: fn = {} Hz, ζ = {} ({})",
@@ -657,18 +681,29 @@ impl Analysis for Identify {
             x_label: if *frf { "frequency [Hz]" } else { "time [s]" },
             x_log: false,
             panels: vec![Panel {
-                y_label: if *frf { "amplitude" } else { "record" }.into(),
+                y_label: match unit {
+                    Some(unit) => format!("{name} [{unit}]").into(),
+                    None => name.into(),
+                },
                 y_log: false,
                 lines: vec![
                     Line {
                         name: "measured",
                         x,
-                        y: Values::Points(data),
+                        y: Values::Divided {
+                            values: data,
+                            by: *by,
+                            points: true,
+                        },
                     },
                     Line {
                         name: "fitted",
                         x,
-                        y: Values::Numbers(model),
+                        y: Values::Divided {
+                            values: model,
+                            by: *by,
+                            points: false,
+                        },
                     },
                 ],
                 verticals: if *frf {

@@ -237,6 +237,11 @@ pub struct RandomVibrationResponse {
     #[serde(skip)]
     #[schema(ignore)]
     pub breakpoints: (Vec<f64>, Vec<f64>),
+    /// For the figure: one of the unit the PSD was given in ((m/s²)²/Hz), and its name, when
+    /// every breakpoint named the same one (`"0.04 g^2/Hz"`).
+    #[serde(skip)]
+    #[schema(ignore)]
+    pub shown_in: (f64, Option<String>),
 }
 
 /// Random vibration of a base-driven system.
@@ -372,6 +377,7 @@ impl Analysis for RandomVibration {
                 input,
             },
             vrs,
+            shown_in: request.psd.values.as_given(),
             breakpoints: (request.psd.frequencies.0, request.psd.values.0),
         })
     }
@@ -387,6 +393,7 @@ impl Analysis for RandomVibration {
 
     fn figure(answer: &RandomVibrationResponse) -> Option<Figure<'_>> {
         let (f, g) = &answer.breakpoints;
+        let (by, unit) = &answer.shown_in;
         let caption = system_caption(
             Some(answer.damping_ratio),
             Some(answer.natural_frequency_hz),
@@ -412,18 +419,30 @@ impl Analysis for RandomVibration {
             x_label: "frequency [Hz]",
             x_log: true,
             panels: vec![Panel {
-                y_label: "acceleration PSD [(m/s²)²/Hz]".into(),
+                y_label: format!(
+                    "acceleration PSD [{}]",
+                    unit.as_deref().unwrap_or("(m/s²)²/Hz")
+                )
+                .into(),
                 y_log: true,
                 lines: vec![
                     Line {
                         name: "input (base)",
                         x: f,
-                        y: Values::Numbers(g),
+                        y: Values::Divided {
+                            values: g,
+                            by: *by,
+                            points: false,
+                        },
                     },
                     Line {
                         name: "response (mass)",
                         x: &answer.response_psd.frequency_hz,
-                        y: Values::Numbers(&answer.response_psd.acceleration),
+                        y: Values::Divided {
+                            values: &answer.response_psd.acceleration,
+                            by: *by,
+                            points: false,
+                        },
                     },
                 ],
                 verticals,

@@ -196,7 +196,7 @@ impl ShockInput {
                 }
             },
         );
-        if let (Some(Column(t)), Some(Column(a))) = (&self.times, &self.accelerations)
+        if let (Some(Column(t, _)), Some(Column(a, _))) = (&self.times, &self.accelerations)
             && check_pairs(r, at, (k.times, t), (k.accelerations, a))
             && t[t.len() - 1] <= t[0]
         {
@@ -366,7 +366,7 @@ impl ShockSpectrumRequest {
         if reconstruction == Reconstruction::Linear {
             return Ok(1);
         }
-        let Some(Column(t)) = &excitation.times else {
+        let Some(Column(t, _)) = &excitation.times else {
             return Err((
                 path(&[k.reconstruction]),
                 format!(
@@ -464,7 +464,7 @@ impl ShockSpectrumRequest {
     fn solved_shock(&self) -> Option<Shock> {
         let factor = self.found.2;
         match (&self.excitation.times, &self.excitation.accelerations) {
-            (Some(Column(t)), Some(Column(a))) if factor > 1 => {
+            (Some(Column(t, _)), Some(Column(a, _))) if factor > 1 => {
                 let a = crate::solver::spectral::upsample(a, factor)?;
                 let (t0, span, m) = (t[0], t[t.len() - 1] - t[0], a.len());
                 let times: Vec<f64> = (0..m)
@@ -749,7 +749,7 @@ impl Analysis for ShockResponseSpectrum {
 /// upsampling of a band-limited one, a band-limited record that does not end at rest.
 fn warnings(request: &ShockSpectrumRequest, factor: usize) -> Vec<String> {
     let mut out = Vec::new();
-    let (Some(Column(t)), Some(Column(a))) =
+    let (Some(Column(t, _)), Some(Column(a, _))) =
         (&request.excitation.times, &request.excitation.accelerations)
     else {
         return out;

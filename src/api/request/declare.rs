@@ -519,8 +519,57 @@ pub fn quantity_schema(doc: &str, optional: bool, spec: &Spec) -> RefOr<Schema> 
 /// of the field's dimension, numbers or strings with a unit (a dimensionless column takes
 /// any one unit: a measured record). Declared as `#[field(quantity = TIME, limit =
 /// max_table_pairs)]`; [`check_pairs`] then holds two columns together.
+///
+/// The second member is the unit every item gave, when each is a string with the same unit
+/// (`["0.01 g^2/Hz", "0.04 g^2/Hz"]`, or a CSV column whose header names a unit): plots show
+/// the values in it, as the request gave them. `None` for numbers, or units that differ.
 #[derive(Debug, Clone, Default, PartialEq)]
-pub struct Column(pub Vec<f64>);
+pub struct Column(pub Vec<f64>, pub Option<Unit>);
+
+impl Column {
+    /// The values in the unit they were given in (SI when none was), and its name: what a
+    /// plot labels them with (`"g²/Hz"`), or `None` for SI.
+    pub fn as_given(&self) -> (f64, Option<String>) {
+        match &self.1 {
+            Some(u) if u.si.is_finite() && u.si > 0.0 => (u.si, Some(pretty_unit(&u.text))),
+            _ => (1.0, None),
+        }
+    }
+}
+
+/// A unit as a label prints it: `^2`, `^3` and `^4` as superscripts (`g^2/Hz` → `g²/Hz`).
+pub fn pretty_unit(text: &str) -> String {
+    text.replace("^2", "²")
+        .replace("^3", "³")
+        .replace("^4", "⁴")
+}
+
+/// The one unit every item of a column gave (each a string, the same unit after the number),
+/// with its factor to the column's values (as [`value_of`] reads one of it).
+fn common_unit(items: &[Value], dim: Dimension) -> Option<Unit> {
+    fn unit_of(item: &Value) -> Option<&str> {
+        item.as_str()
+            .and_then(|s| crate::units::split_number(s.trim()))
+            .map(|(_, unit)| unit.trim())
+            .filter(|u| !u.is_empty())
+    }
+    let first = unit_of(items.first()?)?;
+    if !items.iter().all(|item| unit_of(item) == Some(first)) {
+        return None;
+    }
+    let one = format!("1 {first}");
+    let q = if dim == Dimension::DIMENSIONLESS {
+        Quantity::parse_any(&one)
+    } else {
+        Quantity::parse(&one, dim)
+    }
+    .ok()?;
+    Some(Unit {
+        text: first.to_string(),
+        si: value_of(&q, dim),
+        dimension: q.dimension(),
+    })
+}
 
 impl Field for Column {
     fn read(r: &mut Reader, value: &Value, here: &str, spec: &Spec, ctx: &Ctx) -> Option<Column> {
@@ -529,7 +578,9 @@ impl Field for Column {
             None => spec.max_items.unwrap_or(usize::MAX),
         };
         let dim = spec.dimension_in(r);
-        read_column(r, Some(value), here, dim, most).map(Column)
+        let values = read_column(r, Some(value), here, dim, most)?;
+        let unit = items_of(r, value).and_then(|items| common_unit(&items, dim));
+        Some(Column(values, unit))
     }
 
     fn what(_: &Spec) -> String {

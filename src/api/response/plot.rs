@@ -91,6 +91,13 @@ pub enum Values<'a> {
     Optional(&'a [Option<f64>]),
     /// Measured points: drawn as markers, not joined (a record under the model fitted to it).
     Points(&'a [f64]),
+    /// Values shown in another unit: each divided by `by` (one of that unit in SI), drawn as
+    /// markers when `points` (a record in the unit the request gave it in).
+    Divided {
+        values: &'a [f64],
+        by: f64,
+        points: bool,
+    },
 }
 
 impl Values<'_> {
@@ -98,6 +105,7 @@ impl Values<'_> {
         match self {
             Values::Numbers(v) | Values::Points(v) => v.get(i).copied(),
             Values::Optional(v) => v.get(i).copied().flatten(),
+            Values::Divided { values, by, .. } => values.get(i).map(|v| v / by),
         }
     }
 
@@ -105,7 +113,16 @@ impl Values<'_> {
         match self {
             Values::Numbers(v) | Values::Points(v) => v.len(),
             Values::Optional(v) => v.len(),
+            Values::Divided { values, .. } => values.len(),
         }
+    }
+
+    /// Drawn as markers.
+    fn markers(&self) -> bool {
+        matches!(
+            self,
+            Values::Points(_) | Values::Divided { points: true, .. }
+        )
     }
 }
 
@@ -355,7 +372,7 @@ fn reduced(line: &Line) -> LineData {
     }
     LineData {
         name: line.name,
-        markers: matches!(line.y, Values::Points(_)),
+        markers: line.y.markers(),
         x,
         y,
     }
@@ -487,7 +504,7 @@ where
     for (i, (line, segs)) in panel.lines.iter().zip(segments).enumerate() {
         let color = PALETTE[i % PALETTE.len()];
         let style = color.stroke_width(2);
-        if matches!(line.y, Values::Points(_)) {
+        if line.y.markers() {
             let points = segs.iter().flatten().copied();
             chart
                 .draw_series(points.map(|p| Circle::new(p, 3, color.mix(0.6).filled())))?
