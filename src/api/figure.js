@@ -132,9 +132,20 @@ function drawMarks(u, panel) {
   ctx.restore();
 }
 
+// The content box of an element (its size less its padding), CSS px.
+function contentSize(el) {
+  const style = getComputedStyle(el);
+  const px = v => parseFloat(v) || 0;
+  return {
+    width: el.clientWidth - px(style.paddingLeft) - px(style.paddingRight),
+    height: el.clientHeight - px(style.paddingTop) - px(style.paddingBottom),
+  };
+}
+
 // Draws `figure` into `box` (emptied first); returns {ready, destroy()}: `ready` settles once
-// every panel is drawn.
-function drawFigure(box, figure) {
+// every panel is drawn. With `fit` (an embed in a frame) the panels share the box's height
+// and the switches are left out (drag and double-click still zoom and return).
+function drawFigure(box, figure, { fit = false } = {}) {
   box.textContent = "";
   const sync = uPlot.sync("figure-" + Math.random().toString(36).slice(2));
   const logs = { x: figure.x_log, y: figure.panels.map(p => p.y_log) };
@@ -168,7 +179,14 @@ function drawFigure(box, figure) {
   title.className = "figure-title";
   title.textContent = figure.title;
   const charts = document.createElement("div");
-  box.append(title, controls, charts);
+  box.append(title, ...(fit ? [] : [controls]), charts);
+
+  // A panel's height: fixed on a page; in a frame, its share of what the title leaves, less
+  // what its legend and marks take (measured once drawn).
+  const panelHeight = (extra = 0) => fit
+    ? Math.max(50, Math.floor((contentSize(box).height - title.offsetHeight) / figure.panels.length) - extra)
+    : PANEL_HEIGHT;
+  const panelWidth = () => Math.max(200, Math.floor(contentSize(box).width) || 600);
 
   // Each panel is drawn in a task of its own, so that a figure of long lines never holds the
   // page's thread for all of them at once; a newer build (a switch flipped) stops an older one.
@@ -178,7 +196,7 @@ function drawFigure(box, figure) {
     for (const p of plots) p.destroy();
     plots = [];
     charts.textContent = "";
-    const width = Math.max(260, box.clientWidth || 600);
+    const width = panelWidth();
     for (const [i, panel] of figure.panels.entries()) {
       await new Promise(next => setTimeout(next, 0));
       if (mine !== builds) return;
@@ -190,7 +208,7 @@ function drawFigure(box, figure) {
       charts.append(div);
       const opts = {
         width,
-        height: PANEL_HEIGHT,
+        height: panelHeight(),
         cursor: { sync: { key: sync.key }, drag: { x: true, y: true, uni: 30 } },
         scales: {
           x: {
@@ -223,7 +241,8 @@ function drawFigure(box, figure) {
             values: (u, s) => s.map(figureNumber), size: 64, labelSize: 22,
           },
         ],
-        legend: { live: true },
+        // In a short frame the legend's row would take the plot's room: left out.
+        legend: { show: !fit || panelHeight() >= 150, live: true },
         series: [
           { label: figure.x_label, value: (u, v) => figureNumber(v) },
           ...panel.lines.map((line, j) => {
@@ -251,19 +270,34 @@ function drawFigure(box, figure) {
       const plot = new uPlot(opts, data, div);
       sync.sub(plot);
       plots.push(plot);
-      if (panel.verticals.length || panel.horizontals.length) {
+      // (In a frame the marks' labels on the plot suffice.)
+      if (!fit && (panel.verticals.length || panel.horizontals.length)) {
         const marksLine = document.createElement("div");
         marksLine.className = "figure-marks";
         marksLine.textContent = [...panel.verticals, ...panel.horizontals].map(m => m.label).join(" · ");
         div.append(marksLine);
       }
     }
+    // uPlot applies a size in a microtask: measured once it has.
+    await new Promise(next => setTimeout(next, 0));
+    if (mine === builds) fitted();
+  }
+
+  // In a frame: each panel shrunk by what its legend and marks add to it, so that all fit.
+  function fitted() {
+    if (!fit) return;
+    for (const p of plots) {
+      const wrap = p.root.querySelector(".u-wrap");
+      const extra = p.root.parentElement.offsetHeight - (wrap ? wrap.offsetHeight : p.height);
+      p.setSize({ width: panelWidth(), height: panelHeight(extra) });
+    }
   }
 
   const ready = build();
   const resized = new ResizeObserver(() => {
-    const width = Math.max(260, box.clientWidth || 600);
-    for (const p of plots) if (Math.abs(p.width - width) > 1) p.setSize({ width, height: PANEL_HEIGHT });
+    const width = panelWidth();
+    if (fit) fitted();
+    else for (const p of plots) if (Math.abs(p.width - width) > 1) p.setSize({ width, height: PANEL_HEIGHT });
   });
   resized.observe(box);
   return {

@@ -248,9 +248,12 @@ async fn the_playground_runs_an_analysis_and_shows_its_plot_in_chromium() {
         .expect("the browser test ran");
 }
 
-/// A 1,000,000-sample answer (85 MB) never freezes the playground: while it arrives and while it
-/// is read, the page's event loop never stalls for 200 ms (a 10 ms timer's longest gap, which
-/// bounds how long an input waits); Run is disabled with the bytes received beside it; the old
+/// A 1,000,000-sample answer (85 MB) never freezes the playground: while it arrives, is read and
+/// is plotted, no task of the page's thread takes 200 ms (the Long Tasks API: what an input
+/// waits behind), and a 10 ms timer never waits a second (its longest gap also counts the
+/// machine's other work: on 2 cores, the server computing the same million samples again for the
+/// figure and the other browsers of the suite took it from 67 to 301 ms while the page's
+/// longest task stayed at 52–105 ms); Run is disabled with the bytes received beside it; the old
 /// results are cleared; the answer is shown as a bounded digest with its size and a download of
 /// all of it; and Cancel stops a request under way.
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
@@ -263,6 +266,17 @@ async fn a_million_sample_answer_never_freezes_the_playground() {
     tokio::task::spawn_blocking(move || large_answer(&path, &base))
         .await
         .expect("the browser test ran");
+}
+
+/// Since the page's `watch` started: its timer's longest gap, and its longest task (0 when none
+/// took 50 ms, the Long Tasks API's threshold), ms.
+fn stalls(b: &mut Browser) -> (f64, f64) {
+    let gap = b.eval("window.gap").as_f64().expect("a number");
+    let longest = b
+        .eval("Math.max(0, ...window.tasks)")
+        .as_f64()
+        .expect("a number");
+    (gap, longest)
 }
 
 fn large_answer(path: &str, base: &str) {
@@ -318,14 +332,15 @@ fn large_answer(path: &str, base: &str) {
         "loaded",
         "its plot drawn"
     );
-    let gap = b.eval("window.gap").as_f64().expect("a number");
-    let tasks = b.eval("window.tasks");
+    let (gap, longest) = stalls(&mut b);
     eprintln!(
-        "the page's longest stall while a 1,000,000-sample answer arrived and was plotted: {gap:.0} ms (its tasks over 50 ms: {tasks})"
+        "while a 1,000,000-sample answer arrived and was plotted: the page's longest task \
+         {longest:.0} ms, its timer's longest gap {gap:.0} ms"
     );
     assert!(
-        gap < 200.0,
-        "the page stalled for {gap:.0} ms while a 1,000,000-sample answer arrived and was read"
+        longest < 200.0 && gap < 1000.0,
+        "a task of {longest:.0} ms (the timer's gap {gap:.0} ms) while a 1,000,000-sample answer \
+         arrived, was read and plotted"
     );
     let shown = b.eval(&el("answer", "textContent.length")).as_u64();
     assert!(
@@ -372,10 +387,10 @@ fn large_answer(path: &str, base: &str) {
         "",
         "nothing half-shown"
     );
-    let gap = b.eval("window.gap").as_f64().expect("a number");
+    let (gap, longest) = stalls(&mut b);
     assert!(
-        gap < 200.0,
-        "the page stalled for {gap:.0} ms around a cancel"
+        longest < 200.0 && gap < 1000.0,
+        "a task of {longest:.0} ms (the timer's gap {gap:.0} ms) around a cancel"
     );
     assert!(b.errors.is_empty(), "errors in the page: {:?}", b.errors);
 }
@@ -991,24 +1006,23 @@ fn embeds_fit(path: &str, base: &str) {
             "{what}: results"
         );
         if plotted {
-            // The plot drawn whole inside the frame, as large as the frame allows.
+            // The plot drawn inside the frame at its size (uPlot from the figure: its ticks at
+            // their own font size, whatever the width), its panels sharing the height.
             let (w, h) = (f64::from(width), f64::from(height));
+            b.wait_for("document.getElementById('plot').dataset.state === 'loaded'");
             let drawn = b.eval(
-                "(() => { const img = document.getElementById('plot'); const r = img.getBoundingClientRect(); \
-                 const s = Math.min(r.width / img.naturalWidth, r.height / img.naturalHeight); \
-                 return [img.complete && img.naturalWidth > 0, r.bottom, img.naturalWidth * s, img.naturalHeight * s]; })()",
+                "(() => { const panels = [...document.querySelectorAll('#plot .figure-panel')]; \
+                 const rects = panels.map(p => p.getBoundingClientRect()); \
+                 const canvas = [...document.querySelectorAll('#plot canvas')].map(c => c.getBoundingClientRect()); \
+                 return [panels.length, Math.max(...rects.map(r => r.bottom)), Math.min(...rects.map(r => r.width)), \
+                         Math.min(...canvas.map(c => c.height)), Math.max(...rects.map(r => r.right))]; })()",
             );
-            assert_eq!(drawn[0], true, "{what}: the plot loaded");
-            let bottom = drawn[1].as_f64().unwrap_or(f64::MAX);
-            let shown = (
-                drawn[2].as_f64().unwrap_or(0.0),
-                drawn[3].as_f64().unwrap_or(0.0),
-            );
-            assert!(bottom <= h, "{what}: the plot's bottom at {bottom}");
-            assert!(
-                shown.0 >= 0.9 * (w - 16.0) || shown.1 >= 0.5 * h,
-                "{what}: the plot drawn at {shown:?}, small for its frame"
-            );
+            let n = |i: usize| drawn[i].as_f64().unwrap_or(f64::NAN);
+            assert!(n(0) >= 1.0, "{what}: panels drawn");
+            assert!(n(1) <= h, "{what}: the plot's bottom at {}", n(1));
+            assert!(n(4) <= w, "{what}: the plot's right at {}", n(4));
+            assert!(n(2) >= 0.9 * (w - 16.0), "{what}: the panels {} wide", n(2));
+            assert!(n(3) >= 50.0, "{what}: a panel {} high", n(3));
         } else {
             assert_eq!(
                 b.eval("document.getElementById('plot').hidden"),
