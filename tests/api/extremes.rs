@@ -1,6 +1,6 @@
 //! The extreme-value sweep: every analysis's documented example with one numeric field at a
 //! time (then pairs of fields of one object) set to each of the extreme magnitudes, by POST
-//! and GET, as JSON, CSV and Arrow. Each answer must come in time and be either a 200 whose
+//! and GET, as JSON, CSV, Arrow and the figure (`format=figure`). Each answer must come in time and be either a 200 whose
 //! every number is finite, the same request answered alike in every format, or a 422 that
 //! names a field (of the request, or the result that left the range of doubles).
 //!
@@ -250,6 +250,7 @@ impl Sweep {
                     None => json_problem(&bytes, case.analysis),
                     Some("csv") => csv_problem(&bytes),
                     Some("arrow") => arrow_problem(&bytes),
+                    Some("figure") => figure_problem(&bytes),
                     _ => None,
                 };
                 if let Some(why) = problem {
@@ -313,6 +314,7 @@ impl Sweep {
         let forms = [
             ("CSV", self.send(case, Some("csv"), false).await),
             ("Arrow", self.send(case, Some("arrow"), false).await),
+            ("Figure", self.send(case, Some("figure"), false).await),
             ("GET", self.send(case, None, true).await),
         ];
         let Some(json) = json else { return };
@@ -326,6 +328,32 @@ impl Sweep {
             }
         }
     }
+}
+
+/// A figure (`format=figure`): JSON with every number finite, and as many y values as x on
+/// every line.
+fn figure_problem(bytes: &[u8]) -> Option<String> {
+    let body: Value = match serde_json::from_slice(bytes) {
+        Ok(body) => body,
+        Err(e) => return Some(format!("a figure that is not JSON: {e}")),
+    };
+    let lines = body["panels"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .flat_map(|p| p["lines"].as_array().into_iter().flatten());
+    for line in lines {
+        let (x, y) = (line["x"].as_array(), line["y"].as_array());
+        match (x, y) {
+            (Some(x), Some(y)) if x.len() == y.len() => {
+                if x.iter().any(|v| !v.as_f64().is_some_and(f64::is_finite)) {
+                    return Some("a figure's x that is not a finite number".into());
+                }
+            }
+            _ => return Some(format!("a figure's line without as many y as x: {line}")),
+        }
+    }
+    None
 }
 
 /// Every number of a JSON answer finite (the writer refuses others: checked all the same),
