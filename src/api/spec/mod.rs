@@ -41,33 +41,6 @@ pub fn finish(
     document_figure(doc);
 }
 
-/// The figure as data beside every SVG answer ([`crate::api::response::plot::FigureData`]).
-fn document_figure(doc: &mut Value) {
-    let Some(Value::Object(paths)) = doc.get_mut("paths") else {
-        return;
-    };
-    for item in paths.values_mut() {
-        for method in ["get", "post"] {
-            let Some(ok) = item.pointer_mut(&format!("/{method}/responses/200")) else {
-                continue;
-            };
-            if ok.pointer("/content/image~1svg+xml").is_none() {
-                continue;
-            }
-            ok["content"][crate::api::response::format::FIGURE_JSON] =
-                json!({"schema": {"$ref": "#/components/schemas/Figure"}});
-            if let Some(Value::String(text)) = ok.get_mut("description") {
-                text.push_str(
-                    " With `Accept: application/vnd.vibration.figure+json` (or `format=figure`): \
-                     what the SVG draws, as data — its panels, lines (each reduced to the \
-                     extremes of at most 4,000 buckets) and marks — for a page that draws it \
-                     itself.",
-                );
-            }
-        }
-    }
-}
-
 /// `x-variants` on each object whose `type` picks the fields it takes (a transient's and a
 /// shock's excitation, a record to identify): which fields each type takes, so that the
 /// playground's form shows those of the chosen type only.
@@ -81,25 +54,48 @@ fn document_variants(doc: &mut Value, variants: &[(&str, Value)]) {
 
 /// The Arrow IPC stream beside every CSV answer ([`crate::api::response::arrow`]): the same table, binary.
 fn document_arrow(doc: &mut Value) {
+    document_beside(
+        doc,
+        "text/csv",
+        crate::api::response::format::ARROW_STREAM,
+        json!({"schema": {"type": "string", "format": "binary"}}),
+        " With `Accept: application/vnd.apache.arrow.stream` (or `format=arrow`): the same table \
+         as an Arrow IPC stream, each field's unit in its metadata, the answer's scalars in the \
+         schema's.",
+    );
+}
+
+/// The figure as data beside every SVG answer ([`crate::api::response::plot::FigureData`]).
+fn document_figure(doc: &mut Value) {
+    document_beside(
+        doc,
+        "image/svg+xml",
+        crate::api::response::format::FIGURE_JSON,
+        json!({"schema": {"$ref": "#/components/schemas/Figure"}}),
+        " With `Accept: application/vnd.vibration.figure+json` (or `format=figure`): what the \
+         SVG draws, as data — its panels, lines (each reduced to the extremes of at most 4,000 \
+         buckets) and marks — for a page that draws it itself.",
+    );
+}
+
+/// A representation `media` (its content `content`, its description `said`) beside every 200
+/// answer that has the representation `beside`, on both operations of each path.
+fn document_beside(doc: &mut Value, beside: &str, media: &str, content: Value, said: &str) {
     let Some(Value::Object(paths)) = doc.get_mut("paths") else {
         return;
     };
+    let has = format!("/content/{}", beside.replace('/', "~1"));
     for item in paths.values_mut() {
         for method in ["get", "post"] {
             let Some(ok) = item.pointer_mut(&format!("/{method}/responses/200")) else {
                 continue;
             };
-            if ok.pointer("/content/text~1csv").is_none() {
+            if ok.pointer(&has).is_none() {
                 continue;
             }
-            ok["content"][crate::api::response::format::ARROW_STREAM] =
-                serde_json::json!({"schema": {"type": "string", "format": "binary"}});
+            ok["content"][media] = content.clone();
             if let Some(Value::String(text)) = ok.get_mut("description") {
-                text.push_str(
-                    " With `Accept: application/vnd.apache.arrow.stream` (or `format=arrow`): the \
-                     same table as an Arrow IPC stream, each field's unit in its metadata, the \
-                     answer's scalars in the schema's.",
-                );
+                text.push_str(said);
             }
         }
     }
