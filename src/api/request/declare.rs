@@ -521,8 +521,9 @@ pub fn quantity_schema(doc: &str, optional: bool, spec: &Spec) -> RefOr<Schema> 
 /// max_table_pairs)]`; [`check_pairs`] then holds two columns together.
 ///
 /// The second member is the unit every item gave, when each is a string with the same unit
-/// (`["0.01 g^2/Hz", "0.04 g^2/Hz"]`, or a CSV column whose header names a unit): plots show
-/// the values in it, as the request gave them. `None` for numbers, or units that differ.
+/// (`["0.01 g^2/Hz", "0.04 g^2/Hz"]`; identify's CSV route gives its record's cells so when
+/// the header names a unit): plots show the values in it, as the request gave them. `None` for
+/// numbers, or units that differ.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Column(pub Vec<f64>, pub Option<Unit>);
 
