@@ -899,7 +899,9 @@ fn forms_follow(path: &str, base: &str) {
 
     // Results outside 1e-3 … 1e6 in scientific notation.
     assert_eq!(
-        b.eval("[scientific(6.907e-5), scientific(12000000), scientific(-1.05e-12)].join(' ')"),
+        b.eval(
+            "[figureNumber(6.907e-5), figureNumber(12000000), figureNumber(-1.05e-12)].join(' ')"
+        ),
         "6.907e-5 1.2e7 -1.05e-12"
     );
 

@@ -337,7 +337,8 @@ fn reduced(line: &Line) -> LineData {
     } else {
         1
     };
-    let (mut x, mut y) = (Vec::with_capacity(n.min(3 * FIGURE_BUCKETS)), Vec::new());
+    let most = n.min(3 * FIGURE_BUCKETS);
+    let (mut x, mut y) = (Vec::with_capacity(most), Vec::with_capacity(most));
     let mut start = 0;
     while start < n {
         let end = (start + bucket).min(n);
