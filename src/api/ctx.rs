@@ -29,6 +29,39 @@ impl Slot {
     }
 }
 
+/// The shared state of the routes, one reference counted per request (axum hands every
+/// handler a clone of it).
+#[derive(Clone)]
+pub struct AppState(Arc<Served>);
+
+/// What the routes of one service share: the spec as served, and the requests' context (its
+/// limits, heavy slots and metrics), from which each request's own is cloned by the handlers
+/// that take one.
+struct Served {
+    openapi_json: axum::body::Bytes,
+    ctx: Ctx,
+}
+
+impl AppState {
+    pub(crate) fn new(openapi_json: String, ctx: Ctx) -> AppState {
+        AppState(Arc::new(Served {
+            openapi_json: openapi_json.into(),
+            ctx,
+        }))
+    }
+
+    /// The spec as served (shared, not copied, by each answer).
+    pub(crate) fn openapi_json(&self) -> axum::body::Bytes {
+        self.0.openapi_json.clone()
+    }
+}
+
+impl axum::extract::FromRef<AppState> for Ctx {
+    fn from_ref(state: &AppState) -> Self {
+        state.0.ctx.clone()
+    }
+}
+
 /// What a handler needs besides the body: the limits and the gate for heavy work.
 #[derive(Debug, Clone)]
 pub struct Ctx {
@@ -78,6 +111,19 @@ impl Ctx {
             metrics: None,
             held: None,
         }
+    }
+
+    /// The context of the requests of a service so configured, counting into `metrics`.
+    pub(crate) fn of_service(
+        config: &crate::api::config::Config,
+        metrics: Arc<crate::api::transport::observe::Metrics>,
+    ) -> Ctx {
+        Ctx::new(
+            &config.limits,
+            config.connections.body_read_timeout,
+            config.request_timeout,
+        )
+        .serving(config.max_body_bytes, metrics)
     }
 
     /// The context of the requests of one service: its body limit and its metrics.

@@ -2,20 +2,14 @@
 //! `/openapi.json`.
 
 use crate::api::analyses::ANALYSES;
+use crate::api::ctx::AppState;
+use crate::api::response::body::json_response;
 use crate::api::response::error::{ApiError, Problem};
 use crate::api::transport::{observe, serve};
-use axum::Json;
 use axum::http::{HeaderValue, header};
 use axum::response::{IntoResponse, Response};
 use serde::Serialize;
-use std::sync::Arc;
 use utoipa::ToSchema;
-
-/// The shared state of the routes.
-#[derive(Clone)]
-pub struct AppState {
-    pub(crate) openapi_json: Arc<String>,
-}
 
 /// Health of the service.
 #[derive(Serialize, ToSchema)]
@@ -148,8 +142,8 @@ pub(crate) async fn embed(
     tag = "service",
     responses((status = 200, description = "The service is up.", body = Health))
 )]
-pub(crate) async fn health() -> Json<Health> {
-    Json(Health {
+pub(crate) async fn health() -> Result<Response, ApiError> {
+    json_response(&Health {
         status: "ok",
         version: env!("CARGO_PKG_VERSION"),
     })
@@ -168,7 +162,7 @@ const METRICS_CONTENT_TYPE: &str = "text/plain; version=0.0.4; charset=utf-8";
                content_type = METRICS_CONTENT_TYPE))
 )]
 pub(crate) async fn metrics_text(
-    axum::extract::Extension(ctx): axum::extract::Extension<crate::api::ctx::Ctx>,
+    axum::extract::State(ctx): axum::extract::State<crate::api::ctx::Ctx>,
 ) -> Response {
     let answered = ctx
         .metrics
@@ -199,7 +193,7 @@ pub(crate) async fn openapi_document(
             header::CONTENT_TYPE,
             HeaderValue::from_static("application/json"),
         )],
-        state.openapi_json.as_str().to_owned(),
+        state.openapi_json(),
     )
         .into_response()
 }

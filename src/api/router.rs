@@ -3,7 +3,8 @@
 
 use crate::api::analyses::{analysis_routes, plot_defaults, summaries, variants};
 use crate::api::config::Config;
-use crate::api::pages::AppState;
+use crate::api::ctx::AppState;
+use crate::api::ctx::Ctx;
 use crate::api::pages::{
     __path_answer_worker, __path_embed, __path_figure_script, __path_health, __path_metrics_text,
     __path_openapi_document, __path_playground, __path_uplot_script, __path_uplot_style,
@@ -13,6 +14,7 @@ use crate::api::pages::{
 use crate::api::request::{input, query};
 use crate::api::response::error::{ApiError, FieldError, Problem};
 use crate::api::transport::edge::{App, not_found};
+use crate::api::transport::observe::{Metrics, Routes};
 use crate::api::{batch, spec};
 use axum::response::IntoResponse;
 use std::sync::Arc;
@@ -182,11 +184,6 @@ fn docs_page() -> axum::response::Response {
 /// The whole service: routes, docs, and the edge (request ids, problem+json for every error,
 /// time limit, panics caught, gzip, CORS, metrics, the access log).
 pub fn router(config: &Config) -> App {
-    let state = AppState {
-        openapi_json: Arc::new(openapi_json()),
-    };
-    let (routes, _) = documented_routes().split_for_parts();
-    let app = routes.merge(docs()).fallback(not_found).with_state(state);
     // The routes' templates for the metrics: the spec's paths are the routes (GET and POST of
     // an analysis share theirs), and the docs'.
     let templates = spec()["paths"]
@@ -194,5 +191,9 @@ pub fn router(config: &Config) -> App {
         .into_iter()
         .flat_map(|paths| paths.keys().map(String::as_str))
         .chain(DOCS_ROUTES);
-    App::new(app, config, templates)
+    let metrics = Arc::new(Metrics::new(Routes::new(templates)));
+    let state = AppState::new(openapi_json(), Ctx::of_service(config, metrics.clone()));
+    let (routes, _) = documented_routes().split_for_parts();
+    let app = routes.merge(docs()).fallback(not_found).with_state(state);
+    App::with_metrics(app, config, metrics)
 }

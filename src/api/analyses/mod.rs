@@ -26,6 +26,7 @@ pub mod transient;
 
 use crate::api::analysis;
 use crate::api::config::DEFAULT_MAX_BODY_BYTES;
+use crate::api::ctx::AppState;
 use crate::api::ctx::Ctx;
 use crate::api::response::error::ApiError;
 use crate::api::spec::names::name_set;
@@ -50,10 +51,8 @@ macro_rules! analyses {
             [$(<$module::$ty as analysis::Analysis>::NAME),*];
 
         /// The analyses' routes, POST documented and GET beside it.
-        pub fn analysis_routes<S: Clone + Send + Sync + 'static>(
-            router: OpenApiRouter<S>,
-        ) -> OpenApiRouter<S> {
-            router $(.merge(registered::<$module::$ty, S>(routes!($module::$handler))))*
+        pub fn analysis_routes(router: OpenApiRouter<AppState>) -> OpenApiRouter<AppState> {
+            router $(.merge(registered::<$module::$ty>(routes!($module::$handler))))*
         }
 
         /// Each analysis's [`analysis::Analysis::PLOT_DEFAULTS`], by name.
@@ -137,9 +136,9 @@ pub fn variants() -> Vec<(&'static str, serde_json::Value)> {
 
 /// An analysis's routes: its documented POST and its GET (the POST reads its body within
 /// the analysis's limit: [`analysis::post`]).
-fn registered<A: analysis::Analysis, S: Clone + Send + Sync + 'static>(
-    post: utoipa_axum::router::UtoipaMethodRouter<S>,
-) -> OpenApiRouter<S> {
+fn registered<A: analysis::Analysis>(
+    post: utoipa_axum::router::UtoipaMethodRouter<AppState>,
+) -> OpenApiRouter<AppState> {
     let path = format!("/v1/{}", A::NAME);
     // GET first: a 405's `Allow` lists the methods in the order they were added.
     OpenApiRouter::new()

@@ -382,7 +382,7 @@ pub fn read_system_input(
     let (mass_key, mass_dim) = names.mass;
     let mass = r.quantity(map, at, mass_key, mass_dim).map(|q| q.si());
     if let Some(m) = mass {
-        ok &= r.check(&pointer(at, mass_key), m > 0.0, "must be greater than 0", m);
+        ok &= r.check_field(at, mass_key, m > 0.0, "must be greater than 0", m);
     }
 
     let spring = r
@@ -400,7 +400,7 @@ pub fn read_system_input(
             let c = r.quantity(map, at, key, names.damping.1).map(|q| q.si());
             if let Some(c) = c {
                 if accept == Accept::Stable {
-                    ok &= r.check(&pointer(at, key), c >= 0.0, "must not be negative", c);
+                    ok &= r.check_field(at, key, c >= 0.0, "must not be negative", c);
                 }
                 if mass.is_none() && !present(map, mass_key) {
                     r.error(
@@ -424,7 +424,7 @@ pub fn read_system_input(
             if let Some(z) = z
                 && (accept == Accept::Stable || key == "loss_factor")
             {
-                ok &= r.check(&pointer(at, key), z >= 0.0, "must not be negative", z);
+                ok &= r.check_field(at, key, z >= 0.0, "must not be negative", z);
             }
             z.map(|z| {
                 if hysteretic {

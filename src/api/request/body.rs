@@ -5,19 +5,23 @@ use crate::api::request::input::{form_urlencoded_pairs, parse_json};
 use crate::api::response::error::ApiError;
 use crate::api::response::format::Format;
 
+use axum::body::Bytes;
 use axum::extract::{FromRequest, Request};
 use axum::http::header;
 use serde_json::Value;
 
 /// The body of a JSON request, not yet read: its handler reads it with [`JsonBody::read`],
 /// within its route's limit, as JSON or as the CSV its route takes.
-pub struct JsonBody(Request);
+pub struct JsonBody(Request, crate::api::ctx::Ctx);
 
-impl<S: Send + Sync> FromRequest<S> for JsonBody {
+impl<S: Send + Sync> FromRequest<S> for JsonBody
+where
+    crate::api::ctx::Ctx: axum::extract::FromRef<S>,
+{
     type Rejection = ApiError;
 
-    async fn from_request(req: Request, _state: &S) -> Result<Self, Self::Rejection> {
-        Ok(JsonBody(req))
+    async fn from_request(req: Request, state: &S) -> Result<Self, Self::Rejection> {
+        Ok(JsonBody(req, axum::extract::FromRef::from_ref(state)))
     }
 }
 
@@ -34,12 +38,7 @@ impl JsonBody {
     /// The body as a `Value`, with problem+json refusals, and the request's context (limits,
     /// heavy-work gate, the representation asked for).
     pub async fn read(self, route: BodyRoute) -> Result<(Value, crate::api::ctx::Ctx), ApiError> {
-        let JsonBody(req) = self;
-        let mut ctx = req
-            .extensions()
-            .get::<crate::api::ctx::Ctx>()
-            .cloned()
-            .ok_or_else(ApiError::internal)?;
+        let JsonBody(req, mut ctx) = self;
         (ctx.format, ctx.strict) = requested_format(&req)?;
         let content_type = req
             .headers()
@@ -117,15 +116,11 @@ impl JsonBody {
             ctx.hold(ctx.acquire_heavy()?);
         }
         let timeout = ctx.body_read_timeout;
-        let read =
-            http_body_util::BodyExt::collect(http_body_util::Limited::new(req.into_body(), limit));
-        let bytes = match tokio::time::timeout(timeout, read).await {
+        let bytes = match tokio::time::timeout(timeout, read_within(req.into_body(), limit)).await {
             Err(_) => return Err(ApiError::request_timeout(timeout.as_secs_f64())),
-            Ok(Ok(collected)) => collected.to_bytes(),
-            Ok(Err(e)) if e.is::<http_body_util::LengthLimitError>() => {
-                return Err(ApiError::payload_too_large(limit));
-            }
-            Ok(Err(e)) => {
+            Ok(Ok(bytes)) => bytes,
+            Ok(Err(Unread::TooLarge)) => return Err(ApiError::payload_too_large(limit)),
+            Ok(Err(Unread::Failed(e))) => {
                 return Err(ApiError::bad_request(format!(
                     "could not read the request body: {e}"
                 )));
@@ -165,6 +160,48 @@ impl JsonBody {
             .map_err(|_| ApiError::internal())?;
         parsed.map(|v| (v, ctx))
     }
+}
+
+/// Why a body could not be read.
+enum Unread {
+    /// More than the route's limit.
+    TooLarge,
+    /// The connection's error.
+    Failed(axum::Error),
+}
+
+/// The body's bytes, refused once they pass `limit`. A body that arrives in one frame (a small
+/// request nearly always does) is that frame's bytes, without a copy; more frames are gathered
+/// into one vector as they come (never reserved ahead from the declared length, which a
+/// client could state and not send).
+///
+/// Written here rather than `http_body_util`'s `Limited` and `collect`, which queue every frame
+/// in a list before copying them out: two allocations and a copy for the one frame of a small
+/// body.
+async fn read_within(mut body: axum::body::Body, limit: usize) -> Result<Bytes, Unread> {
+    use http_body_util::BodyExt;
+    let mut first: Option<Bytes> = None;
+    let mut gathered: Vec<u8> = Vec::new();
+    let mut total = 0usize;
+    while let Some(frame) = body.frame().await {
+        let Ok(data) = frame.map_err(Unread::Failed)?.into_data() else {
+            continue; // trailers
+        };
+        total = total.saturating_add(data.len());
+        if total > limit {
+            return Err(Unread::TooLarge);
+        }
+        match first.take() {
+            None if gathered.is_empty() => first = Some(data),
+            earlier => {
+                if let Some(earlier) = earlier {
+                    gathered.extend_from_slice(&earlier);
+                }
+                gathered.extend_from_slice(&data);
+            }
+        }
+    }
+    Ok(first.unwrap_or_else(|| Bytes::from(gathered)))
 }
 
 /// Bodies from this size are parsed in a heavy slot on the blocking pool.

@@ -203,8 +203,8 @@ pub fn schema_fields<T: ToSchema>() -> Vec<&'static str> {
 /// Appends a key to a JSON Pointer, escaping `~` and `/` (RFC 6901).
 pub fn pointer(base: &str, key: &str) -> Pointer {
     let mut out = Pointer::from(base);
-    out.push('/');
-    if key.contains(['~', '/']) {
+    out.push_str("/");
+    if key.bytes().any(|b| b == b'~' || b == b'/') {
         for c in key.chars() {
             match c {
                 '~' => out.push_str("~0"),
@@ -221,7 +221,7 @@ pub fn pointer(base: &str, key: &str) -> Pointer {
 /// Appends an array index to a JSON Pointer.
 pub fn index(base: &str, i: usize) -> Pointer {
     let mut out = Pointer::from(base);
-    out.push('/');
+    out.push_str("/");
     out.push_str(itoa::Buffer::new().format(i));
     out
 }
@@ -263,10 +263,14 @@ impl Pointer {
     }
 
     /// The pointer's text.
+    #[allow(unsafe_code)]
     pub fn as_str(&self) -> &str {
         match &self.0 {
-            // Only whole `&str`s are ever copied in, so the bytes are UTF-8.
-            Repr::Inline { bytes, len } => std::str::from_utf8(&bytes[..*len]).unwrap_or(""),
+            // SAFETY: only whole `&str`s are ever copied in (`push_str`, from its start), one
+            // after the other from the start of `bytes`, so `bytes[..len]` is a concatenation
+            // of UTF-8 strings: UTF-8. (Checking it again cost more than building the pointer:
+            // nearly every pointer is read once, for a field that is valid.)
+            Repr::Inline { bytes, len } => unsafe { std::str::from_utf8_unchecked(&bytes[..*len]) },
             Repr::Heap(long) => long,
         }
     }
@@ -513,6 +517,23 @@ impl Reader {
         if value.is_null() {
             return None;
         }
+        // The pointer is built only for an error (nearly every field read is valid).
+        match value {
+            Value::Number(n) => {
+                if let Some(q) = n
+                    .as_f64()
+                    .and_then(|x| Quantity::from_number(x, dimension).ok())
+                {
+                    return Some(q);
+                }
+            }
+            Value::String(s) => {
+                if let Ok(q) = Quantity::parse(s, dimension) {
+                    return Some(q);
+                }
+            }
+            _ => {}
+        }
         self.quantity_value(value, &pointer(at, key), dimension)
     }
 
@@ -635,23 +656,21 @@ impl Reader {
         at: &str,
         keys: &[&'k str],
     ) -> Option<&'k str> {
-        let given: Vec<&str> = keys.iter().copied().filter(|k| present(map, k)).collect();
-        match given.as_slice() {
-            [] => {
-                self.error(at, format!("give one of: {}", keys.join(", ")));
-                None
-            }
-            [one] => Some(*one),
-            [first, rest @ ..] => {
-                for extra in rest {
-                    self.error(
-                        pointer(at, extra),
-                        format!("give only one of {}; {first} is given too", keys.join(", ")),
-                    );
-                }
-                None
-            }
+        let mut given = keys.iter().copied().filter(|k| present(map, k)).peekable();
+        let Some(first) = given.next() else {
+            self.error(at, format!("give one of: {}", keys.join(", ")));
+            return None;
+        };
+        if given.peek().is_none() {
+            return Some(first);
         }
+        for extra in given {
+            self.error(
+                pointer(at, extra),
+                format!("give only one of {}; {first} is given too", keys.join(", ")),
+            );
+        }
+        None
     }
 
     /// At most one of `keys` given: its name, `Ok(None)` for none; `Err` (recorded at each
@@ -673,6 +692,15 @@ impl Reader {
     pub fn check(&mut self, at: &str, ok: bool, rule: &str, got: f64) -> bool {
         if !ok {
             self.error(at, format!("{rule}, got {}", num(got)));
+        }
+        ok
+    }
+
+    /// [`Reader::check`] of the field `key` of the object at `at`, its pointer built only for
+    /// an error.
+    pub fn check_field(&mut self, at: &str, key: &str, ok: bool, rule: &str, got: f64) -> bool {
+        if !ok {
+            self.error(pointer(at, key), format!("{rule}, got {}", num(got)));
         }
         ok
     }

@@ -50,18 +50,17 @@ pub struct QueryRequest {
     pub any: bool,
 }
 
-impl<S: Send + Sync> axum::extract::FromRequestParts<S> for QueryRequest {
+impl<S: Send + Sync> axum::extract::FromRequestParts<S> for QueryRequest
+where
+    crate::api::ctx::Ctx: axum::extract::FromRef<S>,
+{
     type Rejection = ApiError;
 
     async fn from_request_parts(
         parts: &mut axum::http::request::Parts,
-        _: &S,
+        state: &S,
     ) -> Result<Self, Self::Rejection> {
-        let mut ctx = parts
-            .extensions
-            .get::<crate::api::ctx::Ctx>()
-            .cloned()
-            .ok_or_else(ApiError::internal)?;
+        let mut ctx: crate::api::ctx::Ctx = axum::extract::FromRef::from_ref(state);
         let query = parts.uri.query().unwrap_or("");
         if query.len() > MAX_QUERY_BYTES {
             return Err(ApiError::uri_too_long(format!(

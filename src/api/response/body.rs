@@ -20,15 +20,24 @@ pub fn json_response<T: Serialize>(value: &T) -> Result<Response, ApiError> {
 /// one is copied out of the thread's spare buffer once ([`json::to_vec`]).
 pub fn json_response_sized<T: Serialize>(value: &T, floats: usize) -> Result<Response, ApiError> {
     let body = json::to_vec(value, floats).map_err(json_error)?;
-    Ok((
-        [(
-            header::CONTENT_TYPE,
-            HeaderValue::from_static("application/json"),
-        )],
-        body,
-    )
-        .into_response())
+    Ok(sized_response("application/json", body))
 }
+
+/// A response of a body whole in memory, its header map made once with room for every header
+/// the edge adds on the way out (CORS, `Vary`, `nosniff`, the request id): growing it there
+/// costs a reallocation and a rehash of every answer.
+pub fn sized_response(content_type: &'static str, body: Vec<u8>) -> Response {
+    let mut headers = axum::http::HeaderMap::with_capacity(ANSWER_HEADERS);
+    headers.insert(header::CONTENT_TYPE, HeaderValue::from_static(content_type));
+    headers.insert(header::CONTENT_LENGTH, HeaderValue::from(body.len()));
+    let mut response = Response::new(axum::body::Body::from(body));
+    *response.headers_mut() = headers;
+    response
+}
+
+/// The headers a JSON answer ends with at most (its own two, and the edge's: CORS three, `Vary`,
+/// `X-Content-Type-Options`, `X-Request-Id`, an ETag and `Cache-Control` for a GET).
+const ANSWER_HEADERS: usize = 12;
 
 /// The answer to an answer that could not be written: a 422 naming the number that overflowed,
 /// or (a bug) a 500.

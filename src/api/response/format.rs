@@ -88,6 +88,10 @@ impl Format {
     /// takes no JSON. A JSON-only answer to an insisted-on CSV or SVG is a 406, not JSON.
     pub fn negotiate(named: Option<Format>, accept: Option<&str>) -> (Format, bool) {
         let accept = accept.unwrap_or("*/*");
+        // What nearly every client sends (curl `*/*`, libraries none or JSON), without parsing.
+        if named.is_none() && matches!(accept, "*/*" | "application/json") {
+            return (Format::Json, false);
+        }
         match named {
             Some(format) => (format, true),
             None => (Format::from_accept(accept), !Format::admits_json(accept)),

@@ -8,12 +8,10 @@
 //!   `series.velocity.17`), not `null`: serde_json would pass an overflow off as "does not
 //!   exist". The check is made as each number is written, so a clean answer costs no second
 //!   walk over its values; the path is built only on the way out of an error.
-//! - **The bytes go into one buffer**: this thread's spare one, copied out once at the
-//!   answer's exact size, for an answer under 256 KB; one sized ahead, which becomes the body
-//!   without a copy, for a larger one ([`to_vec`]). Numbers are formatted eight at a time and
-//!   then copied, each with two
-//!   overlapping fixed-size moves into the buffer's spare (initialized) room, rather than one
-//!   `memcpy` call per number straight after it is formatted.
+//! - **The bytes go into one buffer**, allocated at about the answer's size and never zeroed,
+//!   which becomes the body without a copy ([`to_vec`]). Numbers are formatted eight at a time
+//!   and then copied, each with two overlapping fixed-size moves into the buffer's spare
+//!   capacity, rather than one `memcpy` call per number straight after it is formatted.
 //!
 //! Why the last point: measured through the socket under load (wrk, 32 connections, the
 //! builds alternated twice in one run), the same writer copying each number with
@@ -127,10 +125,14 @@ pub fn check_finite<T: Serialize + ?Sized>(value: &T) -> Result<(), Error> {
 /// `value` as compact JSON, in a buffer first sized for about `floats` numbers.
 ///
 /// An answer expected to fit in 256 KB (`SPARE_BYTES`: every answer but the large series) is
-/// written into this thread's spare buffer and copied out at its exact size: no buffer zeroed per
-/// request and none grown (a 1,000-point sweep, written into a buffer of the default size, was
-/// grown seven times: each time zeroed and copied, 360 KB of memory traffic for a 90 KB answer).
-/// A larger one gets a buffer of its own, which becomes the body without a copy.
+/// written into this thread's spare buffer, allocated at that size once and never zeroed
+/// ([`Buf`] writes into its spare capacity): no buffer grown while it is written (a 1,000-point
+/// sweep written into a buffer of the default size was grown seven times, each a copy). A small
+/// answer (up to 16 KB) is copied out at its exact size and the spare kept; a larger one takes
+/// the spare with it as its body, shrunk in place to its size (glibc's `realloc` splits the
+/// block, no copy), and the thread allocates a new spare when it next needs one (from the heap
+/// glibc keeps: its thresholds are fixed at start, `serve::tune_malloc`, so no page is faulted
+/// in again). An answer expected to be larger gets a buffer of its own at that size.
 pub fn to_vec<T: Serialize + ?Sized>(value: &T, floats: usize) -> Result<Vec<u8>, Error> {
     let capacity = floats.saturating_mul(24).saturating_add(1024);
     if capacity > SPARE_BYTES {
@@ -142,16 +144,26 @@ pub fn to_vec<T: Serialize + ?Sized>(value: &T, floats: usize) -> Result<Vec<u8>
     let mut w = Writer::with_buf(Buf::spare());
     let written = value.serialize(&mut w);
     w.raw();
-    let body = w.out.bytes[..w.out.len].to_vec();
-    w.out.give_back();
+    let mut bytes = w.out.into_vec();
+    let body = if bytes.len() <= COPIED_OUT_BYTES {
+        let body = bytes.clone();
+        bytes.clear();
+        Buf::give_back(bytes);
+        body
+    } else {
+        bytes.shrink_to_fit();
+        bytes
+    };
     written?;
     Ok(body)
 }
 
-/// The size of the buffer each thread keeps for writing answers ([`to_vec`]): a 1,000-point
-/// sweep's 90 KB fits; an answer that outgrows it is copied out and its grown buffer dropped, so
-/// a thread keeps at most this much.
+/// The capacity of the buffer each thread keeps for writing answers ([`to_vec`]): a
+/// 1,000-point sweep's 90 KB fit.
 const SPARE_BYTES: usize = 256 * 1024;
+
+/// Answers up to this size are copied out of the spare buffer, which the thread keeps.
+const COPIED_OUT_BYTES: usize = 16 * 1024;
 
 thread_local! {
     /// This thread's spare answer buffer (empty until its first answer, and while in use).
@@ -182,120 +194,189 @@ fn put_group(out: &mut Buf, group: &[f64], first: bool) {
     for ((t, d), &v) in text.iter_mut().zip(digits.iter_mut()).zip(group) {
         *t = d.format_finite(v).as_bytes();
     }
-    out.room(GROUP * (MAX_NUMBER + 1));
+    let mut room = out.room_for(GROUP * (MAX_NUMBER + 1));
     for (i, t) in text[..group.len()].iter().enumerate() {
         if i > 0 || !first {
-            out.byte(b',');
+            room.byte(b',');
         }
-        out.put(t);
+        room.put(t);
     }
 }
 
 /// The longest number zmij writes (`-2.2250738585072014e-308` is 24 bytes).
 const MAX_NUMBER: usize = 25;
 
-/// An output buffer whose bytes are always initialized up to its capacity, so that a number's
-/// bytes can be copied with fixed-size moves (which may write past its end into the spare
-/// room; `len` marks what is kept).
+/// An output buffer: a vector whose length is what is written, and into whose spare capacity
+/// short slices (numbers, names) are copied with fixed-size moves rather than a `memcpy` call
+/// each (whose cost per call is that of the formatting here).
 pub struct Buf {
     bytes: Vec<u8>,
-    len: usize,
 }
 
 impl Buf {
-    /// A buffer with room for `n` bytes.
+    /// A buffer with room for `n` bytes (allocated, not initialized).
     pub fn with_capacity(n: usize) -> Buf {
         Buf {
-            bytes: vec![0; n.max(64)],
-            len: 0,
-        }
-    }
-
-    /// This thread's spare buffer ([`to_vec`]), initialized to [`SPARE_BYTES`] on first use;
-    /// a fresh one if it is in use (a serializer that writes an answer inside an answer).
-    fn spare() -> Buf {
-        let mut bytes = SPARE.take();
-        if bytes.len() < SPARE_BYTES {
-            bytes.resize(SPARE_BYTES, 0);
-        }
-        Buf { bytes, len: 0 }
-    }
-
-    /// Returns the buffer to this thread's spare, unless it grew past [`SPARE_BYTES`]. The
-    /// bytes it holds stay initialized (with this answer's bytes), which is all [`Buf`] needs.
-    fn give_back(self) {
-        if self.bytes.len() <= SPARE_BYTES {
-            SPARE.set(self.bytes);
+            bytes: Vec::with_capacity(n.max(64)),
         }
     }
 
     /// The bytes written so far.
     pub fn len(&self) -> usize {
-        self.len
+        self.bytes.len()
     }
 
     /// Whether nothing has been written.
     pub fn is_empty(&self) -> bool {
-        self.len == 0
+        self.bytes.is_empty()
     }
 
     /// The bytes written, as a vector (no copy).
-    pub fn into_vec(mut self) -> Vec<u8> {
-        self.bytes.truncate(self.len);
+    pub fn into_vec(self) -> Vec<u8> {
         self.bytes
     }
 
-    /// Makes sure `n` more bytes (and 32 of slack for the fixed-size moves) fit.
+    /// This thread's spare buffer ([`to_vec`]), allocated at [`SPARE_BYTES`] when it has none
+    /// (a fresh one when it is in use: a serializer that writes an answer inside an answer).
+    fn spare() -> Buf {
+        let mut bytes = SPARE.take();
+        if bytes.capacity() < SPARE_BYTES {
+            bytes = Vec::with_capacity(SPARE_BYTES);
+        }
+        Buf { bytes }
+    }
+
+    /// Keeps an emptied buffer as this thread's spare, unless it grew past [`SPARE_BYTES`].
+    fn give_back(bytes: Vec<u8>) {
+        if bytes.capacity() <= SPARE_BYTES {
+            SPARE.set(bytes);
+        }
+    }
+
+    /// Makes sure `n` more bytes fit without growing, so that the writes of a group that
+    /// follow each find their room at once.
     #[inline]
     fn room(&mut self, n: usize) {
-        let need = self.len + n + 32;
-        if need > self.bytes.len() {
-            self.grow(need);
+        if self.bytes.capacity() - self.bytes.len() < n {
+            self.grow(n);
         }
     }
 
     #[cold]
-    fn grow(&mut self, need: usize) {
-        let size = need.max(self.bytes.len().saturating_mul(2));
-        self.bytes.resize(size, 0);
+    fn grow(&mut self, n: usize) {
+        self.bytes.reserve(n.max(self.bytes.capacity()));
+    }
+
+    /// Room for `n` more bytes, written through a [`Room`] that keeps the length in a register
+    /// until it is dropped.
+    #[inline]
+    fn room_for(&mut self, n: usize) -> Room<'_> {
+        self.room(n);
+        let len = self.bytes.len();
+        Room {
+            ptr: self.bytes.as_mut_ptr(),
+            len,
+            end: len + n,
+            bytes: &mut self.bytes,
+        }
     }
 
     #[inline]
     fn byte(&mut self, b: u8) {
-        self.bytes[self.len] = b;
-        self.len += 1;
+        self.bytes.push(b);
     }
 
-    /// Appends `s` (after `room(s.len())`). Short slices, as numbers are, are copied as two
-    /// overlapping fixed-size moves: no call to `memcpy`, whose cost per call is that of the
-    /// formatting here.
+    /// Appends `s`.
     #[inline]
     fn put(&mut self, s: &[u8]) {
-        let n = s.len();
-        let dst = &mut self.bytes[self.len..];
-        if (16..=32).contains(&n) {
-            dst[..16].copy_from_slice(&s[..16]);
-            dst[n - 16..n].copy_from_slice(&s[n - 16..]);
-        } else if (8..16).contains(&n) {
-            dst[..8].copy_from_slice(&s[..8]);
-            dst[n - 8..n].copy_from_slice(&s[n - 8..]);
-        } else if (4..8).contains(&n) {
-            dst[..4].copy_from_slice(&s[..4]);
-            dst[n - 4..n].copy_from_slice(&s[n - 4..]);
-        } else if n < 4 {
-            for (d, b) in dst.iter_mut().zip(s) {
-                *d = *b;
-            }
-        } else {
-            dst[..n].copy_from_slice(s);
-        }
-        self.len += n;
+        self.room_for(s.len()).put(s);
     }
 
     /// Appends any slice, making room for it.
     pub fn extend(&mut self, s: &[u8]) {
-        self.room(s.len());
         self.put(s);
+    }
+}
+
+/// Bytes being appended to a [`Buf`] inside room made for them: the vector's pointer, the
+/// length written so far and the end of the room, kept in locals while a group of numbers or
+/// a name is written (a store through the vector's own length after every byte would be
+/// reloaded after every byte), the length set when it is dropped. A write past the room is
+/// not an error: it grows the vector as `extend_from_slice` does.
+///
+/// Invariant: `ptr` is `bytes`' buffer, `len <= end <= bytes.capacity()`, and the bytes
+/// `..len` are initialized (the vector's own ones, then the ones written here).
+struct Room<'a> {
+    bytes: &'a mut Vec<u8>,
+    ptr: *mut u8,
+    len: usize,
+    end: usize,
+}
+
+#[allow(unsafe_code)]
+impl Room<'_> {
+    #[inline]
+    fn byte(&mut self, b: u8) {
+        if self.len < self.end {
+            // SAFETY: `len < end <= capacity`: inside the allocation.
+            unsafe { self.ptr.add(self.len).write(b) };
+            self.len += 1;
+        } else {
+            self.spill(&[b]);
+        }
+    }
+
+    /// Appends `s`: a slice of 4 to 32 bytes (every number but `0.0`, nearly every name) as two
+    /// overlapping fixed-size moves, both inside `s`'s place in the buffer.
+    #[inline]
+    fn put(&mut self, s: &[u8]) {
+        let n = s.len();
+        if n > self.end - self.len {
+            self.spill(s);
+            return;
+        }
+        // SAFETY: `len + n <= end <= capacity`, so `dst .. dst + n` is inside the allocation;
+        // each move writes `k <= n` bytes at `dst` or at `dst + n - k`, read from `s` at `0`
+        // or at `n - k` (`s` has `n` bytes), and `s` cannot overlap the vector (it is borrowed
+        // while the vector is borrowed mutably). Every byte of `dst .. dst + n` is written.
+        unsafe {
+            let (src, dst) = (s.as_ptr(), self.ptr.add(self.len));
+            let moves = |k: usize| {
+                std::ptr::copy_nonoverlapping(src, dst, k);
+                std::ptr::copy_nonoverlapping(src.add(n - k), dst.add(n - k), k);
+            };
+            match n {
+                16..=32 => moves(16),
+                8..=15 => moves(8),
+                4..=7 => moves(4),
+                0..=3 => {
+                    for i in 0..n {
+                        dst.add(i).write(*src.add(i));
+                    }
+                }
+                _ => std::ptr::copy_nonoverlapping(src, dst, n),
+            }
+        }
+        self.len += n;
+    }
+
+    /// A write that does not fit the room: the vector grows for it.
+    #[cold]
+    fn spill(&mut self, s: &[u8]) {
+        // SAFETY: the invariant: `..len` is initialized and inside the capacity.
+        unsafe { self.bytes.set_len(self.len) };
+        self.bytes.extend_from_slice(s);
+        self.len = self.bytes.len();
+        self.end = self.bytes.capacity();
+        self.ptr = self.bytes.as_mut_ptr();
+    }
+}
+
+impl Drop for Room<'_> {
+    #[allow(unsafe_code)]
+    fn drop(&mut self) {
+        // SAFETY: the invariant: `..len` is initialized and inside the capacity.
+        unsafe { self.bytes.set_len(self.len) };
     }
 }
 
@@ -317,14 +398,15 @@ impl std::io::Write for Buf {
     }
 }
 
-/// The serializer: compact JSON into `out`. Numbers wait in `queue` (with whether a comma goes
-/// before each) and are formatted eight at a time ([`write_f64_elements`] says why); any other
-/// write ([`Writer::raw`]) first writes what waits, so the bytes keep their order.
-/// Whether a name is written as it is in JSON (no quote, backslash or control character).
+/// Whether a name or string is written as it is in JSON (no quote, backslash or control
+/// character: what serde_json escapes).
 fn plain(name: &str) -> bool {
     name.bytes().all(|b| b >= 0x20 && b != b'"' && b != b'\\')
 }
 
+/// The serializer: compact JSON into `out`. Numbers wait in `queue` (with whether a comma goes
+/// before each) and are formatted eight at a time ([`write_f64_elements`] says why); any other
+/// write ([`Writer::raw`]) first writes what waits, so the bytes keep their order.
 struct Writer {
     out: Buf,
     queue: [(f64, bool); GROUP],
@@ -386,11 +468,11 @@ impl Writer {
             let (v, comma) = self.queue[0];
             let mut digits = zmij::Buffer::new();
             let text = digits.format_finite(v).as_bytes();
-            self.out.room(MAX_NUMBER + 1);
+            let mut room = self.out.room_for(MAX_NUMBER + 1);
             if comma {
-                self.out.byte(b',');
+                room.byte(b',');
             }
-            self.out.put(text);
+            room.put(text);
             self.queued = 0;
             return;
         }
@@ -400,12 +482,12 @@ impl Writer {
         for ((t, d), &(v, _)) in text.iter_mut().zip(digits.iter_mut()).zip(queue) {
             *t = d.format_finite(v).as_bytes();
         }
-        self.out.room(GROUP * (MAX_NUMBER + 1));
+        let mut room = self.out.room_for(GROUP * (MAX_NUMBER + 1));
         for (t, &(_, comma)) in text.iter().zip(queue) {
             if comma {
-                self.out.byte(b',');
+                room.byte(b',');
             }
-            self.out.put(t);
+            room.put(t);
         }
         self.queued = 0;
     }
@@ -425,8 +507,17 @@ impl Writer {
     }
 
     fn string(&mut self, s: &str) -> Result<(), Failure> {
-        // serde_json's own escaping, for the few strings an answer has.
-        serde_json::to_writer(self.raw(), s).map_err(|e| Failure::Other(e.to_string()))
+        let out = self.raw();
+        if plain(s) {
+            // Nothing to escape (the answers' enum names, units, notes): quoted as it is.
+            let mut room = out.room_for(s.len() + 2);
+            room.byte(b'"');
+            room.put(s.as_bytes());
+            room.byte(b'"');
+            return Ok(());
+        }
+        // serde_json's own escaping otherwise.
+        serde_json::to_writer(out, s).map_err(|e| Failure::Other(e.to_string()))
     }
 
     /// A struct's field name: a Rust identifier or its `rename`, which needs no escaping
@@ -438,15 +529,14 @@ impl Writer {
         if self.queued > 0 {
             self.drain();
         }
-        let out = &mut self.out;
-        out.room(name.len() + 4);
+        let mut room = self.out.room_for(name.len() + 4);
         if std::mem::take(&mut self.comma) {
-            out.byte(b',');
+            room.byte(b',');
         }
-        out.byte(b'"');
-        out.put(name.as_bytes());
-        out.byte(b'"');
-        out.byte(b':');
+        room.byte(b'"');
+        room.put(name.as_bytes());
+        room.byte(b'"');
+        room.byte(b':');
     }
 
     /// A field name: written as is when it needs no escaping (every name in this service).
@@ -1031,6 +1121,30 @@ mod tests {
     use super::*;
     use serde::Serialize;
     use std::collections::BTreeMap;
+
+    /// Every length of slice (each class of fixed-size moves and the byte loop) lands whole and
+    /// in order, in a buffer that must grow and in room made too small (the spill).
+    #[test]
+    fn the_buffer_keeps_every_byte_of_every_length() {
+        let source: Vec<u8> = (0..=255u8).cycle().take(100).collect();
+        let mut out = Buf::with_capacity(1);
+        let mut expected = Vec::new();
+        for n in 0..=40 {
+            out.extend(&source[..n]);
+            expected.extend_from_slice(&source[..n]);
+            {
+                let mut room = out.room_for(3);
+                room.byte(b'<');
+                room.put(&source[n..n + 20]);
+                room.byte(b'>');
+            }
+            expected.push(b'<');
+            expected.extend_from_slice(&source[n..n + 20]);
+            expected.push(b'>');
+            assert_eq!(out.len(), expected.len());
+        }
+        assert_eq!(out.into_vec(), expected);
+    }
 
     #[derive(Serialize)]
     struct Inner {

@@ -34,7 +34,6 @@
 //! Errors are never compressed (they are small), so the edge can complete a problem body.
 
 use crate::api::config::{Config, page_policy};
-use crate::api::ctx::Ctx;
 use crate::api::response::error::{self, ApiError};
 use crate::api::transport::observe::{self, Access, IdSource, Metrics, REQUEST_ID};
 use axum::Router;
@@ -66,7 +65,6 @@ pub struct App {
 struct Shared {
     ids: IdSource,
     metrics: Arc<Metrics>,
-    ctx: Ctx,
     policy: HeaderValue,
     cors: Cors,
     timeout: std::time::Duration,
@@ -81,13 +79,16 @@ impl App {
         config: &Config,
         routes: impl IntoIterator<Item = &'a str>,
     ) -> App {
-        let metrics = Arc::new(Metrics::new(observe::Routes::new(routes)));
-        let ctx = Ctx::new(
-            &config.limits,
-            config.connections.body_read_timeout,
-            config.request_timeout,
+        App::with_metrics(
+            router,
+            config,
+            Arc::new(Metrics::new(observe::Routes::new(routes))),
         )
-        .serving(config.max_body_bytes, metrics.clone());
+    }
+
+    /// The edge over `router`, counting into `metrics` (which the router's state shares, for
+    /// `/metrics`).
+    pub(crate) fn with_metrics(router: Router, config: &Config, metrics: Arc<Metrics>) -> App {
         let compressed = CompressionLayer::new()
             .compress_when(SmallEnoughToCompress)
             .layer(router.clone());
@@ -98,7 +99,6 @@ impl App {
                 timeout: config.request_timeout,
                 ids: IdSource::new(),
                 metrics,
-                ctx,
                 policy: page_policy(&config.frame_ancestors),
                 cors: Cors {
                     origins: config.cors.header_values(),
@@ -118,7 +118,7 @@ impl Service<Request<Body>> for App {
         Poll::Ready(Ok(()))
     }
 
-    fn call(&mut self, mut req: Request<Body>) -> EdgeFuture {
+    fn call(&mut self, req: Request<Body>) -> EdgeFuture {
         let started = Instant::now();
         let shared = self.shared.clone();
         let id = shared.ids.id_of(req.headers());
@@ -134,7 +134,6 @@ impl Service<Request<Body>> for App {
                 response: Some(Cors::preflight()),
             },
             None => {
-                req.extensions_mut().insert(shared.ctx.clone());
                 let _entered = span.enter();
                 if req.headers().contains_key(header::ACCEPT_ENCODING) {
                     State::Compressed {
