@@ -119,7 +119,7 @@ pub async fn answer<A: Analysis>(body: Value, mut ctx: Ctx) -> Result<Response, 
         .and_then(|map| A::Request::read_fields(&mut r, map, "", &ctx));
     r.finish()?;
     let Some(request) = request else {
-        tracing::error!(
+        tracing::error!(request_id = %crate::api::transport::observe::request_id(),
             analysis = A::NAME,
             "a request was refused without saying why"
         );

@@ -154,7 +154,7 @@ fn docs() -> axum::Router<AppState> {
                 Ok(None) => ApiError::not_found(&axum::http::Method::GET, &format!("/docs/{rest}"))
                     .into_response(),
                 Err(e) => {
-                    tracing::error!(error = %e, "the docs' files");
+                    tracing::error!(request_id = %crate::api::transport::observe::request_id(), error = %e, "the docs' files");
                     ApiError::internal().into_response()
                 }
             }

@@ -315,6 +315,26 @@ async fn a_panic_in_a_handler_is_a_generic_500_and_the_server_keeps_serving() {
     async fn boom() -> &'static str {
         panic!("internal detail that must not leak")
     }
+    // The log lines made on this thread (the test's runtime, where the server runs too).
+    #[derive(Clone, Default)]
+    struct Lines(std::sync::Arc<std::sync::Mutex<Vec<u8>>>);
+    impl std::io::Write for Lines {
+        fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
+            self.0.lock().expect("lines").extend_from_slice(b);
+            Ok(b.len())
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+    let lines = Lines::default();
+    let writer = lines.clone();
+    let _logs = tracing::subscriber::set_default(
+        tracing_subscriber::fmt()
+            .with_ansi(false)
+            .with_writer(move || writer.clone())
+            .finish(),
+    );
     let base = serve_routes(
         Router::new()
             .route("/boom", get(boom))
@@ -327,12 +347,20 @@ async fn a_panic_in_a_handler_is_a_generic_500_and_the_server_keeps_serving() {
     let answer = crate::helpers::TestApp::read(
         client
             .get(format!("{base}/boom"))
+            .header("x-request-id", "boom-7")
             .send()
             .await
             .expect("sent"),
     )
     .await;
     answer.assert_problem(500);
+    // The error line names the request it was made for.
+    let logged = String::from_utf8_lossy(&lines.0.lock().expect("lines")).to_string();
+    let line = logged
+        .lines()
+        .find(|l| l.contains("a request handler panicked"))
+        .unwrap_or_else(|| panic!("no panic line in {logged}"));
+    assert!(line.contains("request_id=boom-7"), "{line}");
     assert!(!answer.text.contains("internal detail"), "{}", answer.text);
     // Caught by the edge, the 500 is an answer like any other: an id, CORS, its `instance`.
     assert!(answer.headers.get("x-request-id").is_some());

@@ -141,9 +141,11 @@ impl JsonBody {
                 if !early {
                     ctx.hold(ctx.acquire_heavy()?);
                 }
-                tokio::task::spawn_blocking(move || from_csv(&bytes, max_rows, fields))
-                    .await
-                    .map_err(|_| ApiError::internal())??
+                crate::api::transport::observe::spawn_blocking(move || {
+                    from_csv(&bytes, max_rows, fields)
+                })
+                .await
+                .map_err(|_| ApiError::internal())??
             };
             return Ok((value, ctx));
         }
@@ -155,7 +157,7 @@ impl JsonBody {
         if !early {
             ctx.hold(ctx.acquire_heavy()?);
         }
-        let parsed = tokio::task::spawn_blocking(move || parse_json(&bytes))
+        let parsed = crate::api::transport::observe::spawn_blocking(move || parse_json(&bytes))
             .await
             .map_err(|_| ApiError::internal())?;
         parsed.map(|v| (v, ctx))

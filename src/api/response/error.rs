@@ -538,7 +538,7 @@ pub fn with_instance(body: axum::body::Bytes, path: &str) -> axum::body::Bytes {
 
 /// The answer to a panic inside a handler: a generic 500 (the panic is logged by the layer).
 pub fn panic_response(_panic: Box<dyn std::any::Any + Send + 'static>) -> Response {
-    tracing::error!("a request handler panicked");
+    tracing::error!(request_id = %crate::api::transport::observe::request_id(), "a request handler panicked");
     ApiError::internal().into_response()
 }
 

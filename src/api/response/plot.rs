@@ -392,7 +392,7 @@ pub fn figure_response(figure: &Figure) -> Result<Response, ApiError> {
 /// An SVG answer.
 pub fn svg_response(figure: &Figure) -> Result<Response, ApiError> {
     let body = render(figure).map_err(|e| {
-        tracing::error!(error = %e, "drawing a plot failed");
+        tracing::error!(request_id = %crate::api::transport::observe::request_id(), error = %e, "drawing a plot failed");
         ApiError::internal()
     })?;
     Ok((

@@ -3,7 +3,8 @@
 //! ```text
 //! App (this module: one future per request, no boxing on the way of a successful answer)
 //!   request id · Host check · CORS (a preflight answered here) · the request's context
-//!   │   (limits, heavy slots, metrics) · its span · the time limit · panics → 500
+//!   │   (limits, heavy slots, metrics) · its id for the log lines made inside it · the time
+//!   │   limit · panics → 500
 //!   │   on the way out: problem+json for every error (with `instance`), CORS headers,
 //!   │   x-request-id, nosniff, the pages' CSP, the metrics, the access line (to its own thread)
 //!   ├ a request with Accept-Encoding: compression (tower-http: successful answers of a
@@ -124,7 +125,6 @@ impl Service<Request<Body>> for App {
         let id = shared.ids.id_of(req.headers());
         let route = shared.metrics.route_of(req.uri().path());
         let (method, uri) = (req.method().clone(), req.uri().clone());
-        let span = tracing::info_span!("request", request_id = id.to_str().unwrap_or("-"));
         let allow_origin = shared.cors.allow_origin(req.headers());
         let state = match host_refusal(&req) {
             Some(refusal) => State::Done {
@@ -134,7 +134,7 @@ impl Service<Request<Body>> for App {
                 response: Some(Cors::preflight()),
             },
             None => {
-                let _entered = span.enter();
+                let _in = observe::InRequest::enter(id.as_bytes());
                 if req.headers().contains_key(header::ACCEPT_ENCODING) {
                     State::Compressed {
                         future: self.compressed.call(req),
@@ -157,7 +157,6 @@ impl Service<Request<Body>> for App {
                 route,
                 allow_origin,
             }),
-            span,
             deadline: None,
         }
     }
@@ -298,7 +297,6 @@ pin_project_lite::pin_project! {
         #[pin]
         state: State,
         exchange: Option<Exchange>,
-        span: tracing::Span,
         // Set when the exchange first waits: at the request's start plus the time limit.
         deadline: Option<Pin<Box<tokio::time::Sleep>>>,
     }
@@ -339,7 +337,8 @@ impl Future for EdgeFuture {
 
     fn poll(self: Pin<&mut Self>, cx: &mut Context<'_>) -> Poll<Self::Output> {
         let mut this = self.project();
-        let _entered = this.span.enter();
+        let _in =
+            observe::InRequest::enter(this.exchange.as_ref().map_or(&[], |e| e.id.as_bytes()));
         loop {
             let answered = match this.state.as_mut().project() {
                 StateProj::Plain { future } => poll_caught(future, cx).map(vary_as_compression),

@@ -264,6 +264,99 @@ fn method_label(method: &Method) -> &'static str {
     METHODS[usize::from(method_index(method))].1
 }
 
+/// The longest request id there is (see [`acceptable`]).
+const MAX_ID: usize = 128;
+
+/// A request id held inline (no allocation), as this thread's current one.
+#[derive(Clone, Copy)]
+struct HeldId {
+    len: u8,
+    bytes: [u8; MAX_ID],
+}
+
+impl HeldId {
+    const NONE: HeldId = HeldId {
+        len: 0,
+        bytes: [0; MAX_ID],
+    };
+
+    fn of(id: &[u8]) -> HeldId {
+        let mut held = HeldId::NONE;
+        let n = id.len().min(MAX_ID);
+        held.bytes[..n].copy_from_slice(&id[..n]);
+        held.len = n as u8;
+        held
+    }
+}
+
+thread_local! {
+    /// The id of the request this thread is working for, if any (see [`InRequest`]).
+    static CURRENT_ID: std::cell::Cell<HeldId> = const { std::cell::Cell::new(HeldId::NONE) };
+}
+
+/// While it lives, this thread works for a request: the log lines made meanwhile name its id
+/// ([`request_id`]). The edge enters one for every poll of a request, and
+/// [`spawn_blocking`] carries it to the blocking thread that computes for the request.
+///
+/// Why not a `tracing` span per request, as before: formatting and storing the span's field
+/// for every request cost about 4,800 instructions of the 21,500 of a `GET /health` under the
+/// service's own log subscriber (callgrind, in process); its only use was the few error lines
+/// made inside a request, which now name the id themselves. The access line is made on its own
+/// thread, in a span of its own, as before.
+pub struct InRequest {
+    previous: HeldId,
+}
+
+impl InRequest {
+    /// Enters the request of this id (a copy of at most 128 bytes, no allocation).
+    pub fn enter(id: &[u8]) -> InRequest {
+        InRequest {
+            previous: CURRENT_ID.replace(HeldId::of(id)),
+        }
+    }
+}
+
+impl Drop for InRequest {
+    fn drop(&mut self) {
+        CURRENT_ID.set(self.previous);
+    }
+}
+
+/// The id of the request this thread works for, as a log field (`request_id =
+/// %observe::request_id()`): `-` outside any request.
+pub fn request_id() -> CurrentId {
+    CurrentId(CURRENT_ID.get())
+}
+
+/// See [`request_id`].
+pub struct CurrentId(HeldId);
+
+impl std::fmt::Display for CurrentId {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let id = &self.0.bytes[..usize::from(self.0.len)];
+        match std::str::from_utf8(id) {
+            Ok(text) if !text.is_empty() => f.write_str(text),
+            _ => f.write_str("-"),
+        }
+    }
+}
+
+/// `tokio::task::spawn_blocking`, the blocking thread working for this thread's request (its
+/// log lines name the request's id).
+pub fn spawn_blocking<F, R>(work: F) -> tokio::task::JoinHandle<R>
+where
+    F: FnOnce() -> R + Send + 'static,
+    R: Send + 'static,
+{
+    let id = CURRENT_ID.get();
+    tokio::task::spawn_blocking(move || {
+        let _in = InRequest {
+            previous: CURRENT_ID.replace(id),
+        };
+        work()
+    })
+}
+
 /// The target of the access log's lines: `RUST_LOG=vibration_api::access=off` silences them
 /// and keeps the rest.
 pub const ACCESS_TARGET: &str = "vibration_api::access";
@@ -410,6 +503,33 @@ mod tests {
         let (a, b) = (ids.id_of(&HeaderMap::new()), ids.id_of(&HeaderMap::new()));
         assert_ne!(a, b);
         assert!(acceptable(a.as_bytes()), "{a:?}");
+    }
+
+    #[tokio::test]
+    async fn a_request_id_is_current_while_its_request_is_worked_on_and_follows_it_to_a_thread() {
+        assert_eq!(request_id().to_string(), "-");
+        {
+            let _outer = InRequest::enter(b"outer-1");
+            assert_eq!(request_id().to_string(), "outer-1");
+            {
+                let _inner = InRequest::enter("x".repeat(200).as_bytes());
+                assert_eq!(
+                    request_id().to_string(),
+                    "x".repeat(MAX_ID),
+                    "kept to 128 bytes"
+                );
+            }
+            assert_eq!(
+                request_id().to_string(),
+                "outer-1",
+                "the outer one restored"
+            );
+            let on_thread = spawn_blocking(|| request_id().to_string()).await.unwrap();
+            assert_eq!(on_thread, "outer-1");
+        }
+        assert_eq!(request_id().to_string(), "-");
+        let outside = spawn_blocking(|| request_id().to_string()).await.unwrap();
+        assert_eq!(outside, "-");
     }
 
     #[test]
