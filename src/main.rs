@@ -217,6 +217,14 @@ fn main() -> ExitCode {
         .thread_name("log-writer")
         .finish(std::io::stdout());
     api::transport::observe::count_dropped_log_lines(writer.error_counter());
+    // Access lines are formatted by their own thread, as the others look, into the same queue.
+    api::transport::observe::write_access_lines_to(
+        writer.clone(),
+        match args.log_format {
+            LogFormat::Text => api::transport::observe::LineFormat::Text,
+            LogFormat::Json => api::transport::observe::LineFormat::Json,
+        },
+    );
     let filter = EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("info"));
     let logs = tracing_subscriber::fmt()
         .with_writer(writer)

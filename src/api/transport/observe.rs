@@ -407,32 +407,154 @@ fn access_queue() -> Option<&'static std::sync::mpsc::SyncSender<AccessMessage>>
         .as_ref()
 }
 
-/// The access log's thread: each line formatted as the other log lines are (text or JSON),
-/// inside a `request` span carrying the request's id, method and target.
+/// How the binary's log lines are written: the access lines are formatted the same way.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LineFormat {
+    /// `tracing-subscriber`'s default text line, without colours.
+    Text,
+    /// `tracing-subscriber`'s JSON line (`timestamp`, `level`, `fields`, `target`, `span`,
+    /// `spans`).
+    Json,
+}
+
+/// Where the access thread writes its lines, when the binary has said ([`write_access_lines_to`]).
+struct AccessOut {
+    writer: Box<dyn std::io::Write + Send>,
+    format: LineFormat,
+}
+
+static ACCESS_OUT: std::sync::OnceLock<std::sync::Mutex<AccessOut>> = std::sync::OnceLock::new();
+
+/// Has the access thread write its lines itself, in `format`, to `writer` (the log writer's
+/// queue, which other lines take too) instead of through `tracing`. Once; later calls are
+/// ignored. Without it (tests, a library user) each line is a `tracing` event in a `request`
+/// span, as the subscriber in place formats it.
+///
+/// Why: formatted by `tracing-subscriber` (a span with three fields, an event with two, through
+/// `fmt::Write`), an access line cost about 27,000 instructions on the access thread, more than
+/// the request it reports (callgrind, in process); on the two cores this service is measured
+/// on, logging every answer (the default `RUST_LOG=info`) took a quarter of the single-point
+/// throughput (wrk: 58,000 req/s with `RUST_LOG=warn`, 44,700 with `info`). Written here, a
+/// line is a few hundred instructions, and the lines waiting are written together.
+pub fn write_access_lines_to(writer: impl std::io::Write + Send + 'static, format: LineFormat) {
+    let _ = ACCESS_OUT.set(std::sync::Mutex::new(AccessOut {
+        writer: Box::new(writer),
+        format,
+    }));
+}
+
+/// Lines gathered before one write, at most (bytes).
+const ACCESS_BATCH_BYTES: usize = 64 * 1024;
+
+/// The access log's thread: the lines waiting are formatted into one buffer (at most
+/// [`ACCESS_BATCH_BYTES`]) and written at once; a flush is answered once what came before it
+/// is written.
 fn write_access_lines(rx: &std::sync::mpsc::Receiver<AccessMessage>) {
-    for message in rx {
-        match message {
-            AccessMessage::Line(a) => {
-                let span = tracing::info_span!(
-                    target: ACCESS_TARGET,
-                    "request",
-                    method = method_label(&a.method),
-                    uri = %a.uri,
-                    request_id = a.id.to_str().unwrap_or("-"),
-                );
-                let _entered = span.enter();
-                tracing::info!(
-                    target: ACCESS_TARGET,
-                    status = a.status,
-                    latency_ms = a.latency.as_secs_f64() * 1e3,
-                    "answered"
-                );
+    let mut batch: Vec<u8> = Vec::with_capacity(ACCESS_BATCH_BYTES + 1024);
+    while let Ok(first) = rx.recv() {
+        let mut next = Some(first);
+        while let Some(message) = next.take() {
+            match message {
+                AccessMessage::Line(a) => match ACCESS_OUT.get() {
+                    Some(out) => {
+                        let format = out.lock().map_or(LineFormat::Text, |o| o.format);
+                        access_line(&mut batch, &a, format, &timestamp());
+                    }
+                    None => access_event(&a),
+                },
+                AccessMessage::Flush(done) => {
+                    write_batch(&mut batch);
+                    let _ = done.send(());
+                }
             }
-            AccessMessage::Flush(done) => {
-                let _ = done.send(());
+            if batch.len() < ACCESS_BATCH_BYTES {
+                next = rx.try_recv().ok();
             }
         }
+        write_batch(&mut batch);
     }
+}
+
+/// Writes and empties the lines gathered.
+fn write_batch(batch: &mut Vec<u8>) {
+    if batch.is_empty() {
+        return;
+    }
+    if let Some(Ok(mut out)) = ACCESS_OUT.get().map(std::sync::Mutex::lock) {
+        // The log writer never blocks: a full queue drops the write and counts it
+        // (`log_lines_dropped_total`).
+        let _ = out.writer.write_all(batch);
+    }
+    batch.clear();
+}
+
+/// Now, as `tracing-subscriber` stamps its lines (RFC 3339, UTC, microseconds).
+fn timestamp() -> String {
+    chrono::Utc::now().to_rfc3339_opts(chrono::SecondsFormat::Micros, true)
+}
+
+/// Appends one access line (with its newline) as the other log lines of `format` look:
+///
+/// ```text
+/// 2026-12-21T06:13:00.552580Z  INFO request{method="GET" uri=/health request_id="abc-1"}: vibration_api::access: answered status=200 latency_ms=0.073
+/// {"timestamp":"…","level":"INFO","fields":{"message":"answered","status":200,"latency_ms":0.073},"target":"vibration_api::access","span":{…},"spans":[{…}]}
+/// ```
+///
+/// The latency is in milliseconds to the microsecond.
+fn access_line(out: &mut Vec<u8>, a: &Access, format: LineFormat, timestamp: &str) {
+    use std::io::Write as _;
+    let method = method_label(&a.method);
+    let id = a.id.to_str().unwrap_or("-");
+    let latency_ms = (a.latency.as_secs_f64() * 1e6).round() / 1e3;
+    // Writing into a vector does not fail.
+    let _ = match format {
+        LineFormat::Text => writeln!(
+            out,
+            "{timestamp}  INFO request{{method={method:?} uri={} request_id={id:?}}}: \
+             {ACCESS_TARGET}: answered status={} latency_ms={latency_ms}",
+            a.uri, a.status
+        ),
+        LineFormat::Json => {
+            let span = |out: &mut Vec<u8>| -> std::io::Result<()> {
+                out.extend_from_slice(b"{\"method\":");
+                serde_json::to_writer(&mut *out, method)?;
+                out.extend_from_slice(b",\"request_id\":");
+                serde_json::to_writer(&mut *out, id)?;
+                out.extend_from_slice(b",\"uri\":");
+                serde_json::to_writer(&mut *out, &a.uri.to_string())?;
+                out.extend_from_slice(b",\"name\":\"request\"}");
+                Ok(())
+            };
+            write!(
+                out,
+                "{{\"timestamp\":\"{timestamp}\",\"level\":\"INFO\",\"fields\":{{\"message\":\"answered\",\
+                 \"status\":{},\"latency_ms\":{latency_ms}}},\"target\":\"{ACCESS_TARGET}\",\"span\":",
+                a.status
+            )
+            .and_then(|()| span(out))
+            .and_then(|()| write!(out, ",\"spans\":["))
+            .and_then(|()| span(out))
+            .and_then(|()| writeln!(out, "]}}"))
+        }
+    };
+}
+
+/// One access line as a `tracing` event in a `request` span (no writer of its own was set).
+fn access_event(a: &Access) {
+    let span = tracing::info_span!(
+        target: ACCESS_TARGET,
+        "request",
+        method = method_label(&a.method),
+        uri = %a.uri,
+        request_id = a.id.to_str().unwrap_or("-"),
+    );
+    let _entered = span.enter();
+    tracing::info!(
+        target: ACCESS_TARGET,
+        status = a.status,
+        latency_ms = a.latency.as_secs_f64() * 1e3,
+        "answered"
+    );
 }
 
 /// Queues a request's access line (never waits: a full queue drops the line and counts it).
@@ -503,6 +625,44 @@ mod tests {
         let (a, b) = (ids.id_of(&HeaderMap::new()), ids.id_of(&HeaderMap::new()));
         assert_ne!(a, b);
         assert!(acceptable(a.as_bytes()), "{a:?}");
+    }
+
+    /// The access line as the binary writes it, in both formats: the fields a log shipper reads,
+    /// a client's id with a quote and a backslash escaped, the latency to the microsecond.
+    #[test]
+    fn access_lines_read_as_the_other_log_lines() {
+        let access = Access {
+            id: HeaderValue::from_static("q\"uo\\te"),
+            method: Method::POST,
+            uri: Uri::from_static("/v1/forced-response?format=csv"),
+            status: 422,
+            latency: Duration::from_nanos(1_234_567),
+        };
+        let stamp = "2026-12-21T06:13:00.552580Z";
+        let mut json = Vec::new();
+        access_line(&mut json, &access, LineFormat::Json, stamp);
+        assert_eq!(json.last(), Some(&b'\n'));
+        let line: serde_json::Value = serde_json::from_slice(&json).unwrap();
+        assert_eq!(line["timestamp"], stamp);
+        assert_eq!(line["level"], "INFO");
+        assert_eq!(line["target"], ACCESS_TARGET);
+        assert_eq!(line["fields"]["message"], "answered");
+        assert_eq!(line["fields"]["status"], 422);
+        assert_eq!(line["fields"]["latency_ms"], 1.235);
+        assert_eq!(line["span"]["request_id"], "q\"uo\\te");
+        assert_eq!(line["span"]["method"], "POST");
+        assert_eq!(line["span"]["uri"], "/v1/forced-response?format=csv");
+        assert_eq!(line["spans"][0], line["span"]);
+        let mut text = Vec::new();
+        access_line(&mut text, &access, LineFormat::Text, stamp);
+        assert_eq!(
+            String::from_utf8(text).unwrap(),
+            format!(
+                "{stamp}  INFO request{{method=\"POST\" uri=/v1/forced-response?format=csv \
+                 request_id=\"q\\\"uo\\\\te\"}}: vibration_api::access: answered status=422 \
+                 latency_ms=1.235\n"
+            )
+        );
     }
 
     #[tokio::test]
