@@ -124,7 +124,7 @@ pub fn check_finite<T: Serialize + ?Sized>(value: &T) -> Result<(), Error> {
 
 /// `value` as compact JSON, in a buffer first sized for about `floats` numbers.
 ///
-/// An answer expected to fit in 256 KB (`SPARE_BYTES`: every answer but the large series) is
+/// An answer expected to fit in 120 KB (`SPARE_BYTES`: every answer but the large series) is
 /// written into this thread's spare buffer, allocated at that size once and never zeroed
 /// ([`Buf`] writes into its spare capacity): no buffer grown while it is written (a 1,000-point
 /// sweep written into a buffer of the default size was grown seven times, each a copy). A small
@@ -159,8 +159,11 @@ pub fn to_vec<T: Serialize + ?Sized>(value: &T, floats: usize) -> Result<Vec<u8>
 }
 
 /// The capacity of the buffer each thread keeps for writing answers ([`to_vec`]): a
-/// 1,000-point sweep's 90 KB fit.
-const SPARE_BYTES: usize = 256 * 1024;
+/// 1,000-point sweep's 98 KB fit. Below glibc's default threshold for mapping a block of its
+/// own (128 KiB), so that a new spare comes from the heap even where `serve::tune_malloc` has
+/// not raised it (a library user's process): measured in process without it, a 256 KiB spare
+/// was mapped and faulted in for every sweep (235 µs a request against 177 before this writer).
+const SPARE_BYTES: usize = 120 * 1024;
 
 /// Answers up to this size are copied out of the spare buffer, which the thread keeps.
 const COPIED_OUT_BYTES: usize = 16 * 1024;

@@ -431,11 +431,13 @@ static ACCESS_OUT: std::sync::OnceLock<std::sync::Mutex<AccessOut>> = std::sync:
 /// span, as the subscriber in place formats it.
 ///
 /// Why: formatted by `tracing-subscriber` (a span with three fields, an event with two, through
-/// `fmt::Write`), an access line cost about 27,000 instructions on the access thread, more than
-/// the request it reports (callgrind, in process); on the two cores this service is measured
-/// on, logging every answer (the default `RUST_LOG=info`) took a quarter of the single-point
-/// throughput (wrk: 58,000 req/s with `RUST_LOG=warn`, 44,700 with `info`). Written here, a
-/// line is a few hundred instructions, and the lines waiting are written together.
+/// `fmt::Write`), an access line cost about 18,000 instructions on the access thread, more than
+/// the `GET /health` it reports (callgrind, in process, the service's subscriber without
+/// colours: 40,478 instructions a request with access lines, 22,198 without); on the two cores
+/// this service is measured on, logging every answer (the default `RUST_LOG=info`) took a
+/// quarter of the single-point throughput (wrk: 58,000 req/s with `RUST_LOG=warn`, 44,700 with
+/// `info`). Written here, with the lines waiting written together, a line costs about 5,000
+/// (21,946 against 16,822), and `info` answers within a few per cent of `warn`.
 pub fn write_access_lines_to(writer: impl std::io::Write + Send + 'static, format: LineFormat) {
     let _ = ACCESS_OUT.set(std::sync::Mutex::new(AccessOut {
         writer: Box::new(writer),
