@@ -19,6 +19,7 @@ use crate::api::response::csv::Table;
 use crate::api::response::error::ApiError;
 use crate::api::response::format::Format;
 use crate::api::response::plot::{Figure, figure_response, svg_response};
+use crate::api::transport::observe;
 use crate::api::{ctx::Ctx, ctx::Slot};
 use axum::response::Response;
 use serde_json::Value;
@@ -119,7 +120,7 @@ pub async fn answer<A: Analysis>(body: Value, mut ctx: Ctx) -> Result<Response, 
         .and_then(|map| A::Request::read_fields(&mut r, map, "", &ctx));
     r.finish()?;
     let Some(request) = request else {
-        tracing::error!(request_id = %crate::api::transport::observe::request_id(),
+        tracing::error!(request_id = %observe::request_id(),
             analysis = A::NAME,
             "a request was refused without saying why"
         );

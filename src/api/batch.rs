@@ -4,6 +4,7 @@ use crate::api::request::body::JsonBody;
 use crate::api::request::input::{Reader, kind, pointer, schema_fields};
 use crate::api::response::error::{self, ApiError, ErrorResponses};
 use crate::api::response::format::Format;
+use crate::api::transport::observe;
 use crate::api::{ctx::BatchBudget, ctx::CancelOnDrop, ctx::Ctx};
 use crate::solver::cancel;
 use axum::body::to_bytes;
@@ -190,14 +191,14 @@ pub async fn batch(body: JsonBody) -> Result<Response, ApiError> {
     let runtime = tokio::runtime::Handle::current();
     // The items run one after another on one blocking thread, in one cancellation scope; their
     // answers are copied into the batch's answer as they come, never parsed again.
-    let answered = crate::api::transport::observe::spawn_blocking(move || {
+    let answered = observe::spawn_blocking(move || {
         cancel::scope(&token, || {
             answer_items(&runtime, item_ctx, BatchRequest { items }, &token)
         })
     })
     .await
     .map_err(|e| {
-        tracing::error!(request_id = %crate::api::transport::observe::request_id(), error = %e, "a batch failed");
+        tracing::error!(request_id = %observe::request_id(), error = %e, "a batch failed");
         ApiError::internal()
     })??;
     Ok((
@@ -258,7 +259,7 @@ fn answer_items(
                 })
             }))
             .unwrap_or_else(|_| {
-                tracing::error!(request_id = %crate::api::transport::observe::request_id(), analysis, "a batch item panicked");
+                tracing::error!(request_id = %observe::request_id(), analysis, "a batch item panicked");
                 (500, Ok(problem_bytes(&ApiError::internal(), &path)))
             }),
             None => {

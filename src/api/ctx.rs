@@ -4,6 +4,7 @@
 use crate::api::config::Limits;
 use crate::api::response::error::ApiError;
 use crate::api::response::format;
+use crate::api::transport::observe;
 use crate::solver::cancel;
 use axum::response::Response;
 use std::sync::Arc;
@@ -189,13 +190,13 @@ impl Ctx {
         // Set when this future is dropped: by the time-out layer, or by hyper when the client
         // has gone. A finished computation does not look at it any more.
         let _on_drop = CancelOnDrop(token.clone());
-        let result = crate::api::transport::observe::spawn_blocking(move || {
+        let result = observe::spawn_blocking(move || {
             let result = cancel::scope(&token, || work(Slot::new(permit)));
             stopped(&token, points).map_or(result, Err)
         })
         .await;
         result.unwrap_or_else(|e| {
-            tracing::error!(request_id = %crate::api::transport::observe::request_id(), error = %e, "a blocking task failed");
+            tracing::error!(request_id = %observe::request_id(), error = %e, "a blocking task failed");
             Err(ApiError::internal())
         })
     }
@@ -283,7 +284,7 @@ pub const BUDGET_BASE_STEPS: u64 = 1 << 22;
 pub(crate) fn stopped(token: &cancel::Token, points: u64) -> Option<ApiError> {
     match token.stopped()? {
         cancel::Stop::Exhausted => {
-            tracing::error!(request_id = %crate::api::transport::observe::request_id(),
+            tracing::error!(request_id = %observe::request_id(),
                 estimated_points = points,
                 budget = token.budget(),
                 spent = token.spent(),

@@ -14,6 +14,7 @@ use crate::api::pages::{
 use crate::api::request::{input, query};
 use crate::api::response::error::{ApiError, FieldError, Problem};
 use crate::api::transport::edge::{App, not_found};
+use crate::api::transport::observe;
 use crate::api::transport::observe::{Metrics, Routes};
 use crate::api::{batch, spec};
 use axum::response::IntoResponse;
@@ -154,7 +155,7 @@ fn docs() -> axum::Router<AppState> {
                 Ok(None) => ApiError::not_found(&axum::http::Method::GET, &format!("/docs/{rest}"))
                     .into_response(),
                 Err(e) => {
-                    tracing::error!(request_id = %crate::api::transport::observe::request_id(), error = %e, "the docs' files");
+                    tracing::error!(request_id = %observe::request_id(), error = %e, "the docs' files");
                     ApiError::internal().into_response()
                 }
             }

@@ -11,6 +11,7 @@
 use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::ApiError;
 use crate::api::response::format::ARROW_STREAM;
+use crate::api::transport::observe;
 use crate::api::{ctx::Slot, response::body::ChunkSink, response::body::stream_body};
 use arrow_array::{ArrayRef, Float64Array, RecordBatch, StringArray};
 use arrow_schema::{DataType, Field, Schema};
@@ -310,7 +311,7 @@ pub fn response(
     }
     let schema = Arc::new(Schema::new_with_metadata(fields, metadata));
     let batch = RecordBatch::try_new(schema.clone(), arrays).map_err(|e| {
-        tracing::error!(request_id = %crate::api::transport::observe::request_id(), error = %e, "an Arrow batch could not be built");
+        tracing::error!(request_id = %observe::request_id(), error = %e, "an Arrow batch could not be built");
         ApiError::internal()
     })?;
     if batch.num_rows() >= stream_from {
@@ -333,7 +334,7 @@ pub fn response(
         writer.finish()
     })();
     written.map_err(|e| {
-        tracing::error!(request_id = %crate::api::transport::observe::request_id(), error = %e, "an Arrow stream could not be written");
+        tracing::error!(request_id = %observe::request_id(), error = %e, "an Arrow stream could not be written");
         ApiError::internal()
     })?;
     Ok((
@@ -410,7 +411,7 @@ where
         let mut encoder = Encoder::new(&schema)?;
         for from in (0..rows).step_by(STREAMED_BATCH_ROWS) {
             let Some(columns) = sample(from, STREAMED_BATCH_ROWS.min(rows - from)) else {
-                tracing::error!(request_id = %crate::api::transport::observe::request_id(), from, "a series bounded beforehand has a non-finite value");
+                tracing::error!(request_id = %observe::request_id(), from, "a series bounded beforehand has a non-finite value");
                 return Err(std::io::Error::other(
                     "a non-finite value in a sampled series",
                 ));
@@ -431,7 +432,7 @@ fn io_error(e: arrow_schema::ArrowError) -> std::io::Error {
     match e {
         arrow_schema::ArrowError::IoError(_, io) => io,
         other => {
-            tracing::error!(request_id = %crate::api::transport::observe::request_id(), error = %other, "an Arrow stream could not be written");
+            tracing::error!(request_id = %observe::request_id(), error = %other, "an Arrow stream could not be written");
             std::io::Error::other(other.to_string())
         }
     }

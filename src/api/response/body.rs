@@ -4,6 +4,7 @@
 use crate::api::ctx::Slot;
 use crate::api::response::error::ApiError;
 use crate::api::response::json;
+use crate::api::transport::observe;
 use axum::http::{HeaderValue, header};
 use axum::response::{IntoResponse, Response};
 use serde::Serialize;
@@ -51,7 +52,7 @@ pub fn json_error(e: json::Error) -> ApiError {
             ),
         ),
         json::Error::Other(message) => {
-            tracing::error!(request_id = %crate::api::transport::observe::request_id(), error = %message, "serializing a response failed");
+            tracing::error!(request_id = %observe::request_id(), error = %message, "serializing a response failed");
             ApiError::internal()
         }
     }
@@ -78,7 +79,7 @@ where
             tx: None,
         };
         if let Err(e) = write(&mut sink) {
-            tracing::debug!(request_id = %crate::api::transport::observe::request_id(), error = %e, "writing a response stopped");
+            tracing::debug!(request_id = %observe::request_id(), error = %e, "writing a response stopped");
         }
         return (
             [(header::CONTENT_TYPE, HeaderValue::from_static(content_type))],
@@ -87,7 +88,7 @@ where
             .into_response();
     }
     let (tx, rx) = tokio::sync::mpsc::channel::<Result<axum::body::Bytes, std::io::Error>>(8);
-    crate::api::transport::observe::spawn_blocking(move || {
+    observe::spawn_blocking(move || {
         let _slot = slot;
         let mut sink = ChunkSink {
             buf: json::Buf::with_capacity(CHUNK + 64),
@@ -95,7 +96,7 @@ where
         };
         let result = write(&mut sink).and_then(|()| sink.flush_chunk());
         if let Err(e) = result {
-            tracing::debug!(request_id = %crate::api::transport::observe::request_id(), error = %e, "streaming a response stopped");
+            tracing::debug!(request_id = %observe::request_id(), error = %e, "streaming a response stopped");
         }
     });
     // Fused: the compression layer may poll again after the end, which a bare `unfold` panics on.

@@ -6,6 +6,7 @@
 //!   anything with a plain body) into a problem too, keeping its headers (`Allow`).
 //! - [`ErrorResponses`] documents the error responses of an analysis route in the spec.
 
+use crate::api::transport::observe;
 use crate::solver::{Param, SolverError};
 use axum::body::Body;
 use axum::http::{HeaderValue, Method, StatusCode, header};
@@ -538,7 +539,7 @@ pub fn with_instance(body: axum::body::Bytes, path: &str) -> axum::body::Bytes {
 
 /// The answer to a panic inside a handler: a generic 500 (the panic is logged by the layer).
 pub fn panic_response(_panic: Box<dyn std::any::Any + Send + 'static>) -> Response {
-    tracing::error!(request_id = %crate::api::transport::observe::request_id(), "a request handler panicked");
+    tracing::error!(request_id = %observe::request_id(), "a request handler panicked");
     ApiError::internal().into_response()
 }
 

@@ -9,6 +9,7 @@
 //! the SVG (a few hundred kB at most) whatever the number of points.
 
 use crate::api::response::error::ApiError;
+use crate::api::transport::observe;
 use axum::http::{HeaderValue, header};
 use axum::response::{IntoResponse, Response};
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
@@ -392,7 +393,7 @@ pub fn figure_response(figure: &Figure) -> Result<Response, ApiError> {
 /// An SVG answer.
 pub fn svg_response(figure: &Figure) -> Result<Response, ApiError> {
     let body = render(figure).map_err(|e| {
-        tracing::error!(request_id = %crate::api::transport::observe::request_id(), error = %e, "drawing a plot failed");
+        tracing::error!(request_id = %observe::request_id(), error = %e, "drawing a plot failed");
         ApiError::internal()
     })?;
     Ok((
