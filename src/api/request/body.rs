@@ -116,7 +116,18 @@ impl JsonBody {
             ctx.hold(ctx.acquire_heavy()?);
         }
         let timeout = ctx.body_read_timeout;
-        let bytes = match tokio::time::timeout(timeout, read_within(req.into_body(), limit)).await {
+        // Polled once before its timer is made: a small body has nearly always arrived with its
+        // head, and the timer (the runtime's handle cloned, the clock read) is then not needed.
+        let mut read = std::pin::pin!(read_within(req.into_body(), limit));
+        let first = std::future::poll_fn(|cx| {
+            std::task::Poll::Ready(std::future::Future::poll(read.as_mut(), cx))
+        })
+        .await;
+        let read = match first {
+            std::task::Poll::Ready(read) => Ok(read),
+            std::task::Poll::Pending => tokio::time::timeout(timeout, read).await,
+        };
+        let bytes = match read {
             Err(_) => return Err(ApiError::request_timeout(timeout.as_secs_f64())),
             Ok(Ok(bytes)) => bytes,
             Ok(Err(Unread::TooLarge)) => return Err(ApiError::payload_too_large(limit)),

@@ -206,6 +206,16 @@ fn put_group(out: &mut Buf, group: &[f64], first: bool) {
     }
 }
 
+/// `v` as an integer when zmij would write it as one with `.0` (a whole number below 10¹⁵ in
+/// magnitude, not zero: zmij writes `1e15` as `1000000000000000.0` and `1e16` as `1e16`, and
+/// `-0.0` keeps its sign), which `itoa` writes in a fraction of zmij's time: a small answer's
+/// masses, stiffnesses and counts often are (`10.0`, `1000.0`). A test holds the two equal over
+/// every power of two and ten and their neighbours in that range, and a million random ones.
+#[inline]
+fn whole(v: f64) -> Option<i64> {
+    (v != 0.0 && v.abs() < 1e15 && v.fract() == 0.0).then_some(v as i64)
+}
+
 /// The longest number zmij writes (`-2.2250738585072014e-308` is 24 bytes).
 const MAX_NUMBER: usize = 25;
 
@@ -469,13 +479,17 @@ impl Writer {
             // One number before a name or a bracket (most numbers of a small answer): formatted
             // alone, without setting up the group's buffers.
             let (v, comma) = self.queue[0];
-            let mut digits = zmij::Buffer::new();
-            let text = digits.format_finite(v).as_bytes();
             let mut room = self.out.room_for(MAX_NUMBER + 1);
             if comma {
                 room.byte(b',');
             }
-            room.put(text);
+            match whole(v) {
+                Some(i) => {
+                    room.put(itoa::Buffer::new().format(i).as_bytes());
+                    room.put(b".0");
+                }
+                None => room.put(zmij::Buffer::new().format_finite(v).as_bytes()),
+            }
             self.queued = 0;
             return;
         }
@@ -1124,6 +1138,49 @@ mod tests {
     use super::*;
     use serde::Serialize;
     use std::collections::BTreeMap;
+
+    /// A whole number written by `itoa` with `.0` is zmij's text exactly, wherever [`whole`]
+    /// takes it: powers of two and ten and their neighbours, both signs, and a million random
+    /// whole numbers of every magnitude below 10¹⁵ (a fixed seed); what it leaves (zero, ±1e15
+    /// and beyond, fractions) goes to zmij.
+    #[test]
+    fn whole_numbers_are_written_as_zmij_writes_them() {
+        let check = |v: f64| {
+            let expected = zmij::Buffer::new().format_finite(v).to_string();
+            if let Some(i) = whole(v) {
+                let got = format!("{}.0", itoa::Buffer::new().format(i));
+                assert_eq!(got, expected, "{v:e}");
+            }
+        };
+        let mut near = Vec::new();
+        for k in 0..64 {
+            near.push(2f64.powi(k));
+        }
+        for k in 0..=16 {
+            near.push(10f64.powi(k));
+        }
+        for &x in &near {
+            for d in [-2.0, -1.0, 0.0, 1.0, 2.0] {
+                check(x + d);
+                check(-(x + d));
+            }
+        }
+        let mut state = 0x9E37_79B9_7F4A_7C15u64;
+        for _ in 0..1_000_000 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let digits = 1 + (state % 15) as i32;
+            let v = ((state >> 8) % 10u64.pow(digits as u32)) as f64;
+            check(if state & 1 == 0 { v } else { -v });
+        }
+        assert_eq!(whole(0.0), None);
+        assert_eq!(whole(-0.0), None);
+        assert_eq!(whole(1e15), None);
+        assert_eq!(whole(0.5), None);
+        assert_eq!(whole(-7.0), Some(-7));
+        assert_eq!(whole(999_999_999_999_999.0), Some(999_999_999_999_999));
+    }
 
     /// Every length of slice (each class of fixed-size moves and the byte loop) lands whole and
     /// in order, in a buffer that must grow and in room made too small (the spill).

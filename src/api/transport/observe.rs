@@ -1,15 +1,16 @@
 //! Observability: request ids, Prometheus metrics, and the access log.
 //!
 //! - Every request gets an id: the client's `x-request-id` when it is a sane token (1–128
-//!   visible ASCII characters), otherwise a generated one. It is in the request's log span and
-//!   returned in the response's `x-request-id`.
+//!   visible ASCII characters), otherwise a generated one. It is in the request's access line and in every error line made
+//!   while it is answered ([`InRequest`], [`request_id`]), and returned in the response's
+//!   `x-request-id`.
 //! - [`Metrics`] counts requests and their latency per route template, method and status, and
 //!   renders them at `GET /metrics` in the Prometheus text format (version 0.0.4). The route
 //!   template is looked up in [`Routes`] (the router's own templates), so a label is one of a
 //!   fixed set: the templates, `unmatched`, nine methods and `other`.
 //! - [`log_access`] hands a request's access line to a thread of its own, which formats it and
-//!   writes it with the other log lines: the request's thread only copies five fields into a
-//!   queue. A line that finds the queue full is dropped and counted (`log_lines_dropped_total`).
+//!   writes it with the other log lines ([`write_access_lines_to`]): the request's thread only
+//!   copies five fields into a queue. A line that finds the queue full is dropped and counted (`log_lines_dropped_total`).
 //!
 //! Hand-written, and why: tower-http's request-id layers keep whatever id a client sends (no
 //! length cap, no check that it is a visible token fit for a log line) and the feature pulls
@@ -302,7 +303,7 @@ thread_local! {
 /// for every request cost about 4,800 instructions of the 21,500 of a `GET /health` under the
 /// service's own log subscriber (callgrind, in process); its only use was the few error lines
 /// made inside a request, which now name the id themselves. The access line is made on its own
-/// thread, in a span of its own, as before.
+/// thread, with the id in its `span` part, as before.
 pub struct InRequest {
     previous: HeldId,
 }
