@@ -332,6 +332,24 @@ pub fn present(map: &Map<String, Value>, key: &str) -> bool {
     map.get(key).is_some_and(|v| !v.is_null())
 }
 
+/// A given value as a quantity of `dimension` (a number in SI, or `"<number> <unit>"`), or why
+/// not.
+fn quantity_of(value: &Value, dimension: Dimension) -> Result<Quantity, String> {
+    match value {
+        Value::Number(n) => match n.as_f64() {
+            Some(x) => Quantity::from_number(x, dimension).map_err(|e| e.to_string()),
+            None => Err(format!("must be a finite number, got {n}")),
+        },
+        Value::String(s) => Quantity::parse(s, dimension).map_err(|e| e.to_string()),
+        other => Err(format!(
+            "expected {} as a number or a string \"<number> <unit>\" ({}), got {}",
+            dimension_phrase(dimension),
+            dimension.example_units(),
+            kind(other)
+        )),
+    }
+}
+
 /// The kind of a JSON value, for messages.
 pub fn kind(value: &Value) -> &'static str {
     match value {
@@ -518,23 +536,9 @@ impl Reader {
             return None;
         }
         // The pointer is built only for an error (nearly every field read is valid).
-        match value {
-            Value::Number(n) => {
-                if let Some(q) = n
-                    .as_f64()
-                    .and_then(|x| Quantity::from_number(x, dimension).ok())
-                {
-                    return Some(q);
-                }
-            }
-            Value::String(s) => {
-                if let Ok(q) = Quantity::parse(s, dimension) {
-                    return Some(q);
-                }
-            }
-            _ => {}
-        }
-        self.quantity_value(value, &pointer(at, key), dimension)
+        quantity_of(value, dimension)
+            .map_err(|e| self.error(pointer(at, key), e))
+            .ok()
     }
 
     /// A given (non-null) value read as a quantity of `dimension` (see [`Reader::quantity`]).
@@ -544,35 +548,9 @@ impl Reader {
         here: &str,
         dimension: Dimension,
     ) -> Option<Quantity> {
-        let parsed = match value {
-            Value::Number(n) => match n.as_f64() {
-                Some(x) => Quantity::from_number(x, dimension),
-                None => {
-                    self.error(here, format!("must be a finite number, got {n}"));
-                    return None;
-                }
-            },
-            Value::String(s) => Quantity::parse(s, dimension),
-            other => {
-                self.error(
-                    here,
-                    format!(
-                        "expected {} as a number or a string \"<number> <unit>\" ({}), got {}",
-                        dimension_phrase(dimension),
-                        dimension.example_units(),
-                        kind(other)
-                    ),
-                );
-                return None;
-            }
-        };
-        match parsed {
-            Ok(q) => Some(q),
-            Err(e) => {
-                self.error(here, e.to_string());
-                None
-            }
-        }
+        quantity_of(value, dimension)
+            .map_err(|e| self.error(here, e))
+            .ok()
     }
 
     /// An optional angular velocity, rad/s: a number is rad/s (not Hz, unlike a frequency

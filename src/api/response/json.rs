@@ -8,8 +8,9 @@
 //!   `series.velocity.17`), not `null`: serde_json would pass an overflow off as "does not
 //!   exist". The check is made as each number is written, so a clean answer costs no second
 //!   walk over its values; the path is built only on the way out of an error.
-//! - **The bytes go into one buffer**, allocated at about the answer's size and never zeroed,
-//!   which becomes the body without a copy ([`to_vec`]). Numbers are formatted eight at a time
+//! - **The bytes go into one buffer**, never zeroed: this thread's spare one (copied out at
+//!   the answer's size when small, else taken along as the body), or one allocated at a large
+//!   answer's expected size, which becomes the body without a copy ([`to_vec`]). Numbers are formatted eight at a time
 //!   and then copied, each with two overlapping fixed-size moves into the buffer's spare
 //!   capacity, rather than one `memcpy` call per number straight after it is formatted.
 //!
@@ -131,8 +132,7 @@ pub fn check_finite<T: Serialize + ?Sized>(value: &T) -> Result<(), Error> {
 /// answer (up to 16 KB) is copied out at its exact size and the spare kept; a larger one takes
 /// the spare with it as its body, shrunk in place to its size (glibc's `realloc` splits the
 /// block, no copy), and the thread allocates a new spare when it next needs one (from the heap
-/// glibc keeps: its thresholds are fixed at start, `serve::tune_malloc`, so no page is faulted
-/// in again). An answer expected to be larger gets a buffer of its own at that size.
+/// glibc keeps: the spare is below its mapping threshold, see [`SPARE_BYTES`]). An answer expected to be larger gets a buffer of its own at that size.
 pub fn to_vec<T: Serialize + ?Sized>(value: &T, floats: usize) -> Result<Vec<u8>, Error> {
     let capacity = floats.saturating_mul(24).saturating_add(1024);
     if capacity > SPARE_BYTES {

@@ -2,15 +2,15 @@
 //!
 //! ```text
 //! App (this module: one future per request, no boxing on the way of a successful answer)
-//!   request id · Host check · CORS (a preflight answered here) · the request's context
-//!   │   (limits, heavy slots, metrics) · its id for the log lines made inside it · the time
-//!   │   limit · panics → 500
+//!   request id (held by the thread while it polls, for the log lines made inside it) ·
+//!   │   Host check · CORS (a preflight answered here) · the time limit · panics → 500
 //!   │   on the way out: problem+json for every error (with `instance`), CORS headers,
 //!   │   x-request-id, nosniff, the pages' CSP, the metrics, the access line (to its own thread)
 //!   ├ a request with Accept-Encoding: compression (tower-http: successful answers of a
 //!   │   known size ≤ 256 KiB) ─┐
-//!   └──────────────────────────┴ the router (routes only; a body is read within its route's
-//!                                limit by its handler)
+//!   └──────────────────────────┴ the router (routes only; its state gives the handlers the
+//!                                requests' context — limits, heavy slots, metrics —; a body is
+//!                                read within its route's limit by its handler)
 //! ```
 //!
 //! What was five `middleware::from_fn` layers (each boxing its future and the next service per

@@ -311,8 +311,12 @@ pub struct InRequest {
 impl InRequest {
     /// Enters the request of this id (a copy of at most 128 bytes, no allocation).
     pub fn enter(id: &[u8]) -> InRequest {
+        InRequest::hold(HeldId::of(id))
+    }
+
+    fn hold(id: HeldId) -> InRequest {
         InRequest {
-            previous: CURRENT_ID.replace(HeldId::of(id)),
+            previous: CURRENT_ID.replace(id),
         }
     }
 }
@@ -351,9 +355,7 @@ where
 {
     let id = CURRENT_ID.get();
     tokio::task::spawn_blocking(move || {
-        let _in = InRequest {
-            previous: CURRENT_ID.replace(id),
-        };
+        let _in = InRequest::hold(id);
         work()
     })
 }
@@ -420,11 +422,12 @@ pub enum LineFormat {
 
 /// Where the access thread writes its lines, when the binary has said ([`write_access_lines_to`]).
 struct AccessOut {
-    writer: Box<dyn std::io::Write + Send>,
+    /// Written by the access thread only (a lock it never waits for).
+    writer: std::sync::Mutex<Box<dyn std::io::Write + Send>>,
     format: LineFormat,
 }
 
-static ACCESS_OUT: std::sync::OnceLock<std::sync::Mutex<AccessOut>> = std::sync::OnceLock::new();
+static ACCESS_OUT: std::sync::OnceLock<AccessOut> = std::sync::OnceLock::new();
 
 /// Has the access thread write its lines itself, in `format`, to `writer` (the log writer's
 /// queue, which other lines take too) instead of through `tracing`. Once; later calls are
@@ -440,10 +443,10 @@ static ACCESS_OUT: std::sync::OnceLock<std::sync::Mutex<AccessOut>> = std::sync:
 /// `info`). Written here, with the lines waiting written together, a line costs about 5,000
 /// (21,946 against 16,822), and `info` answers within a few per cent of `warn`.
 pub fn write_access_lines_to(writer: impl std::io::Write + Send + 'static, format: LineFormat) {
-    let _ = ACCESS_OUT.set(std::sync::Mutex::new(AccessOut {
-        writer: Box::new(writer),
+    let _ = ACCESS_OUT.set(AccessOut {
+        writer: std::sync::Mutex::new(Box::new(writer)),
         format,
-    }));
+    });
 }
 
 /// Lines gathered before one write, at most (bytes).
@@ -459,10 +462,7 @@ fn write_access_lines(rx: &std::sync::mpsc::Receiver<AccessMessage>) {
         while let Some(message) = next.take() {
             match message {
                 AccessMessage::Line(a) => match ACCESS_OUT.get() {
-                    Some(out) => {
-                        let format = out.lock().map_or(LineFormat::Text, |o| o.format);
-                        access_line(&mut batch, &a, format, &timestamp());
-                    }
+                    Some(out) => access_line(&mut batch, &a, out.format, &timestamp()),
                     None => access_event(&a),
                 },
                 AccessMessage::Flush(done) => {
@@ -483,10 +483,10 @@ fn write_batch(batch: &mut Vec<u8>) {
     if batch.is_empty() {
         return;
     }
-    if let Some(Ok(mut out)) = ACCESS_OUT.get().map(std::sync::Mutex::lock) {
+    if let Some(Ok(mut writer)) = ACCESS_OUT.get().map(|out| out.writer.lock()) {
         // The log writer never blocks: a full queue drops the write and counts it
         // (`log_lines_dropped_total`).
-        let _ = out.writer.write_all(batch);
+        let _ = writer.write_all(batch);
     }
     batch.clear();
 }
