@@ -56,6 +56,7 @@ pub mod grid;
 pub mod harmonic;
 pub mod identify;
 pub mod impact;
+pub mod numeric;
 pub mod precision;
 pub mod random;
 pub mod severity;
