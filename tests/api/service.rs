@@ -581,6 +581,56 @@ fn the_modules_import_one_way_and_analyses_only_through_the_registry() {
     assert!(parts.len() > 12, "found {} parts", parts.len());
 }
 
+/// Code lines of a Rust file as `scripts/code-lines.py` counts them: not blank, not a
+/// comment, before the file's `#[cfg(test)]`.
+fn code_lines(text: &str) -> usize {
+    let mut n = 0;
+    let mut in_block = false;
+    for line in text.lines() {
+        let s = line.trim();
+        if s.starts_with("#[cfg(test)]") {
+            break;
+        }
+        if in_block {
+            in_block = !s.contains("*/");
+            continue;
+        }
+        if s.starts_with("/*") {
+            in_block = !s.contains("*/");
+            continue;
+        }
+        if !s.is_empty() && !s.starts_with("//") {
+            n += 1;
+        }
+    }
+    n
+}
+
+/// A file holds one thing: none of the service's or its crates' sources is over 900 code
+/// lines before its tests (a file that grows past it is split where it holds several).
+#[test]
+fn no_source_file_is_over_nine_hundred_code_lines() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    assert_eq!(code_lines("a\n\n// c\n/* x\ny */\nb\n#[cfg(test)]\nc\n"), 2);
+    let mut dirs = vec![root.join("src")];
+    for entry in std::fs::read_dir(root.join("crates")).unwrap() {
+        dirs.push(entry.unwrap().path().join("src"));
+    }
+    let mut seen = 0;
+    let mut over = Vec::new();
+    for dir in &dirs {
+        for path in rust_files(dir) {
+            seen += 1;
+            let n = code_lines(&std::fs::read_to_string(&path).unwrap());
+            if n > 900 {
+                over.push(format!("{} has {n}", path.display()));
+            }
+        }
+    }
+    assert!(seen > 60, "found {seen} files");
+    assert!(over.is_empty(), "over 900 code lines: {over:?}");
+}
+
 /// The field names of the `#[request]`-declared types of an analysis module, and the lines
 /// their declarations take (the attribute, the type's own attributes and its fields).
 fn declared_fields(lines: &[&str]) -> (std::collections::BTreeSet<String>, Vec<(usize, usize)>) {
