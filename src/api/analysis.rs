@@ -137,7 +137,8 @@ pub async fn answer<A: Analysis>(body: Value, mut ctx: Ctx) -> Result<Response, 
         Reader::for_query()
     } else {
         Reader::new()
-    };
+    }
+    .of_system(crate::api::inputs::system::is_torsional(&body));
     let request = r
         .object(&body, "", A::Request::KNOWN)
         .and_then(|map| A::Request::read_fields(&mut r, map, "", &ctx));

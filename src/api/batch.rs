@@ -2,7 +2,9 @@
 
 use crate::api::observe;
 use crate::api::request::body::JsonBody;
-use crate::api::request::input::{Reader, kind, pointer, schema_fields};
+use crate::api::request::input::{Reader, kind};
+use crate::api::request::pointer::pointer;
+use crate::api::request::schema::schema_fields;
 use crate::api::response::answer;
 use crate::api::response::error::{self, ApiError, ErrorResponses};
 use crate::api::response::format::Format;

@@ -18,7 +18,7 @@
 //! | [`transport`] | connections ([`transport::serve`]) and the edge every request passes ([`transport::edge`]: ids, Host check, CORS, compression, time limit, problems, metrics, access log) |
 //! | [`observe`] | request ids (the thread's current one), metrics, the access log's queue and thread: what every part reports to, importing none of them |
 //! | [`analyses`] | the registry (`analyses![]`: every analysis once, its routes, body limit and batch dispatch, [`ANALYSES`]), the only importer of its modules, one file per analysis: its request and answer types, its `impl Analysis` |
-//! | [`router`] | the router and the spec built from the registry's routes and the service's own |
+//! | [`router`](mod@router) | the router and the spec built from the registry's routes and the service's own |
 //! | [`analysis`] | the `Analysis` trait and the one path that answers it (POST, GET, batch item) |
 //! | [`inputs`] | what several analyses read: the system object, sweeps and frequencies |
 //! | [`request`] | the declarations' runtime ([`request::declare`]: each request type says each field once, with `#[request]`), the reader (every error with its pointer), GET queries, CSV bodies |
@@ -28,7 +28,7 @@
 //! | `spec` | the last pass over the generated OpenAPI document, and the enums it names |
 //!
 //! Routes are registered with their documentation through utoipa-axum's `OpenApiRouter`, so a
-//! route cannot exist undocumented; [`router`] is used by the server and by the tests alike.
+//! route cannot exist undocumented; [`router()`] is used by the server and by the tests alike.
 
 pub mod analyses;
 pub mod analysis;

@@ -13,7 +13,7 @@ use crate::api::pages::{
     answer_worker, embed, figure_script, health, metrics_text, openapi_document, playground,
     uplot_script, uplot_style,
 };
-use crate::api::request::{input, query};
+use crate::api::request::query;
 use crate::api::response::error::{ApiError, FieldError, Problem};
 use crate::api::transport::edge::{App, not_found};
 use crate::api::{batch, spec};
@@ -103,7 +103,7 @@ fn spec() -> &'static serde_json::Value {
         let (_, mut doc): (_, OpenApiDoc) = documented_routes().split_for_parts();
         doc.info.version = env!("CARGO_PKG_VERSION").to_string();
         let mut value = serde_json::to_value(&doc).unwrap_or_default();
-        input::finish_quantity_fields(&mut value);
+        crate::api::request::schema::finish_quantity_fields(&mut value);
         query::document_get(&mut value);
         spec::finish(
             &mut value,

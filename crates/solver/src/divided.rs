@@ -7,7 +7,7 @@
 //! x(t) = E[s₁, s₂, iΩ](t) / m,      ẋ(t) = (s₁·E[s₁, s₂, iΩ](t) + E[s₂, iΩ](t)) / m
 //! ```
 //!
-//! where E[a, b](t) = (e^{bt} − e^{at})/(b − a) and E[a, b, c] = (E[a, b] − E[b, c])/(a − c) are
+//! where E\[a, b\](t) = (e^{bt} − e^{at})/(b − a) and E[a, b, c] = (E[a, b] − E[b, c])/(a − c) are
 //! the divided differences of the exponential over the roots s₁, s₂ and the forcing iΩ (the
 //! velocity by the Leibniz rule for the divided differences of s·e^{st}). Written out, these are
 //! the textbook particular-plus-homogeneous solution; evaluated as they stand they cancel
@@ -129,14 +129,14 @@ pub fn phi1(z: C) -> C {
     sum
 }
 
-/// E[a, b](t) = (e^{bt} − e^{at})/(b − a); t·e^{at} when a = b.
+/// E\[a, b\](t) = (e^{bt} − e^{at})/(b − a); t·e^{at} when a = b.
 pub fn first(a: C, b: C, t: f64) -> C {
     // The node of larger real part as the base: φ₁ of an argument with Re ≤ 0 is bounded.
     let (a, b) = if a.re >= b.re { (a, b) } else { (b, a) };
     (a.scale(t)).exp() * phi1((b - a).scale(t)).scale(t)
 }
 
-/// E[a, b, c](t), symmetric in the nodes.
+/// E\[a, b, c\](t), symmetric in the nodes.
 pub fn second(a: C, b: C, c: C, t: f64) -> C {
     let gaps = [(b - c).abs(), (a - c).abs(), (a - b).abs()];
     let spread = gaps.iter().copied().fold(0.0, f64::max);
@@ -154,7 +154,7 @@ pub fn second(a: C, b: C, c: C, t: f64) -> C {
     (first(x, y, t) - first(y, z, t)) / (x - z)
 }
 
-/// E[a, b, c](t) = e^{at}·t²·Σₖ tᵏ·hₖ(b − a, c − a)/(k + 2)!, for nodes within 1/t of each
+/// E\[a, b, c\](t) = e^{at}·t²·Σₖ tᵏ·hₖ(b − a, c − a)/(k + 2)!, for nodes within 1/t of each
 /// other (each term is then at most (k + 1)/(k + 2)!).
 fn second_series(a: C, b: C, c: C, t: f64) -> C {
     let (d1, d2) = ((b - a).scale(t), (c - a).scale(t));

@@ -305,7 +305,7 @@ fn kronrod<const N: usize>(g: &impl Fn(f64) -> [f64; N], a: f64, b: f64) -> ([f6
     (k, err)
 }
 
-/// ∫ g over [cuts[0], cuts[last]], each piece between cuts a first interval; the interval of
+/// ∫ g over \[cuts\[0\], cuts\[last\]\], each piece between cuts a first interval; the interval of
 /// largest error (relative to each component's total) is bisected until all are within
 /// [`TOLERANCE`], or after [`MAX_INTERVALS`] bisections, or when the work is cancelled.
 pub fn adaptive<const N: usize>(g: impl Fn(f64) -> [f64; N], cuts: &[f64]) -> [f64; N] {

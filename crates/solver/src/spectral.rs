@@ -79,7 +79,7 @@ impl Window {
         }
     }
 
-    /// Its N values, w[j] for j = 0 … N − 1.
+    /// Its N values, w\[j\] for j = 0 … N − 1.
     pub fn values(self, n: usize) -> Vec<f64> {
         let a = self.coefficients();
         (0..n)

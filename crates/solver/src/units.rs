@@ -10,7 +10,7 @@
 //! A unit is a product of symbols, each with an optional integer power: `N*s/m`, `N·s/m`,
 //! `lbf*s^2/in`, `m/s²`, `g*mm`. A `/` divides by the one symbol that follows it
 //! (`m/s/s` is m·s⁻²). Every symbol carries an exact factor to SI and a dimension, so any
-//! combination of the symbols in [`SYMBOLS`] works, not only a fixed list of compound units.
+//! combination of the unit symbols (`SYMBOLS`) works, not only a fixed list of compound units.
 //!
 //! # Why a hand-made table and not `uom`
 //!

@@ -119,7 +119,7 @@ impl BalancingLimitRequest {
 
     /// ωn and the total mass.
     fn validate(self, r: &mut Reader, _: &str, _: &Ctx) -> Option<BalancingLimitInput> {
-        let wn = natural_frequency_of(r, &self.system.sdof);
+        let wn = natural_frequency_of(r, &self.system);
         let Some(total_mass) = self.system.sdof.mass() else {
             r.error(
                 path(&[Self::KEYS.system]),

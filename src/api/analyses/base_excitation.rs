@@ -134,7 +134,7 @@ impl BaseExcitationRequest {
             MassLimit::Displacement(x) => Limit::Absolute(x),
             MassLimit::RelativeDisplacement(z) => Limit::Relative(z),
         });
-        let wn = natural_frequency_of(r, &self.system.sdof)?;
+        let wn = natural_frequency_of(r, &self.system)?;
         Some(BaseExcitationInput {
             request: self,
             wn,

@@ -5,7 +5,8 @@ use crate::api::ctx::Ctx;
 use crate::api::inputs::system::{self, Properties, SystemInput, Undamped};
 use crate::api::request::body::JsonBody;
 use crate::api::request::declare::{path, request};
-use crate::api::request::input::{Reader, pointer};
+use crate::api::request::input::Reader;
+use crate::api::request::pointer::pointer;
 use crate::api::response::answer;
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::solver::damping::{Measure, damping_ratio, measures};
@@ -154,7 +155,7 @@ impl DampingConversionRequest {
                     "required with damping: ζ = c/(2√(km)) needs the mass and the stiffness",
                 ),
                 Some((None, _)) => r.error(
-                    system::MASS_POINTER,
+                    pointer(&path(&[k.system]), "mass"),
                     "required with damping: ζ = c/(2√(km))",
                 ),
                 Some(_) => {}

@@ -5,7 +5,8 @@ use crate::api::ctx::Ctx;
 use crate::api::inputs::system::SystemKind;
 use crate::api::request::body::JsonBody;
 use crate::api::request::declare::{Named, path, request, solver_names};
-use crate::api::request::input::{Reader, pointer};
+use crate::api::request::input::Reader;
+use crate::api::request::pointer::pointer;
 use crate::api::response::answer;
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::solver::equivalent::{

@@ -5,9 +5,11 @@ use crate::api::ctx::Ctx;
 use crate::api::inputs::grades::{IsoGrade, grade_name};
 use crate::api::request::body::JsonBody;
 use crate::api::request::declare::{Degrees, Field, Spec, path, request};
-use crate::api::request::input::{Reader, pointer};
+use crate::api::request::input::Reader;
+use crate::api::request::pointer::pointer;
 use crate::api::response::answer;
 use crate::api::response::error::{ApiError, ErrorResponses};
+use crate::api::response::numbers::article;
 use crate::solver::balancing::field::{self, polar_lag, polar_mass};
 use crate::solver::balancing::iso_permissible_unbalance;
 use crate::solver::divided::C;
@@ -61,14 +63,6 @@ impl BalanceReading {
     /// amplitude·e^{−i·phase}.
     fn phasor(&self) -> C {
         field::reading(self.amplitude.si(), self.phase.0)
-    }
-}
-
-fn article(word: &str) -> &'static str {
-    if word.starts_with(['a', 'e', 'i', 'o', 'u']) {
-        "an"
-    } else {
-        "a"
     }
 }
 

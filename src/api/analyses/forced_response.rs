@@ -109,7 +109,7 @@ impl ForcedResponseRequest {
 
     /// ωn.
     fn validate(self, r: &mut Reader, _: &str, _: &Ctx) -> Option<ForcedResponseInput> {
-        let wn = natural_frequency_of(r, &self.system.sdof)?;
+        let wn = natural_frequency_of(r, &self.system)?;
         Some(ForcedResponseInput { request: self, wn })
     }
 }

@@ -6,7 +6,8 @@ use crate::api::inputs::samples::{InitialInput, PeakOutput, SamplesInput, series
 use crate::api::inputs::system::{self, Properties, SystemInput};
 use crate::api::request::body::JsonBody;
 use crate::api::request::declare::{exactly_one, path, request};
-use crate::api::request::input::{Reader, pointer};
+use crate::api::request::input::Reader;
+use crate::api::request::pointer::pointer;
 use crate::api::response::answer;
 use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::{ApiError, ErrorResponses};

@@ -6,7 +6,9 @@ use crate::api::request::csv_input::{self, CsvTable};
 use crate::api::request::declare::{
     Column, Degrees, Named, Names, check_pairs, path, request, takes_only,
 };
-use crate::api::request::input::{Qty, Reader, pointer};
+use crate::api::request::input::Reader;
+use crate::api::request::pointer::pointer;
+use crate::api::request::schema::Qty;
 use crate::api::response::answer;
 use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::{ApiError, ErrorResponses};

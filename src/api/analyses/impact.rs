@@ -5,11 +5,12 @@ use crate::api::ctx::Ctx;
 use crate::api::inputs::system::{self, Properties, SystemInput};
 use crate::api::request::body::JsonBody;
 use crate::api::request::declare::request;
-use crate::api::request::input::{Reader, pointer};
+use crate::api::request::input::Reader;
+use crate::api::request::pointer::pointer;
 use crate::api::response::answer;
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::solver::harmonic::sweep_points;
-use crate::solver::{Damper, Sdof, Spring};
+use crate::solver::{Damper, Param, Sdof, Spring};
 use crate::units::num;
 use axum::response::Response;
 use serde::Serialize;
@@ -87,7 +88,7 @@ impl ImpactRequest {
     fn buffer(r: &mut Reader, _: &str, system: &SystemInput) {
         if system.sdof.mass().is_none() || system.sdof.stiffness().is_none() {
             r.error(
-                system::MASS_POINTER,
+                system.pointer_of(Param::Mass),
                 "required: the moving mass (and so the buffer's stiffness)",
             );
         }

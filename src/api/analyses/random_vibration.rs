@@ -13,6 +13,7 @@ use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::api::response::numbers::short;
 use crate::api::response::plot::{Figure, Line, Panel, Values, system_caption};
 use crate::api::{ctx::Ctx, response::body::json_response_sized};
+use crate::solver::Param;
 use crate::solver::grid::{self, Spacing};
 use crate::solver::random;
 use crate::units::STANDARD_GRAVITY;
@@ -73,7 +74,7 @@ impl RandomVibrationRequest {
         let stiff = s.natural_frequency().is_some_and(|w| w > 0.0);
         if stiff && s.damping_ratio().unwrap_or(0.0) <= 0.0 {
             r.error(
-                system::DAMPING_RATIO_POINTER,
+                system.pointer_of(Param::DampingRatio),
                 "required, > 0: the rms response of an undamped system to a broadband \
                  PSD is infinite (give damping_ratio, q_factor or damping)",
             );
@@ -126,7 +127,7 @@ impl RandomVibrationRequest {
             );
         }
         let sys = &self.system.sdof;
-        let wn = natural_frequency_of(r, sys)?;
+        let wn = natural_frequency_of(r, &self.system)?;
         let zeta = sys.damping_ratio().unwrap_or(0.0);
         Some(RandomVibrationInput {
             request: self,

@@ -6,7 +6,8 @@ use crate::api::inputs::sweep::{Spacing, Sweep, SweepInput, SweepPlot};
 use crate::api::inputs::system::{self, Properties, SystemInput, natural_frequency_of};
 use crate::api::request::body::JsonBody;
 use crate::api::request::declare::{path, request};
-use crate::api::request::input::{Reader, pointer};
+use crate::api::request::input::Reader;
+use crate::api::request::pointer::pointer;
 use crate::api::response::answer;
 use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::{ApiError, ErrorResponses};
@@ -130,7 +131,7 @@ impl RotatingImbalanceRequest {
     /// ωn and the total mass.
     fn validate(self, r: &mut Reader, _: &str, _: &Ctx) -> Option<RotatingImbalanceInput> {
         let sys = &self.system.sdof;
-        let wn = natural_frequency_of(r, sys);
+        let wn = natural_frequency_of(r, &self.system);
         let Some(m) = sys.mass() else {
             r.error(
                 path(&[Self::KEYS.system]),

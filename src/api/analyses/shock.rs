@@ -6,7 +6,8 @@ use crate::api::inputs::frequencies::{Frequencies, SpectrumFrequencies};
 use crate::api::inputs::record::EVEN_TIMES;
 use crate::api::request::body::JsonBody;
 use crate::api::request::declare::{Column, Named, Names, check_pairs, path, request, takes_only};
-use crate::api::request::input::{Reader, pointer};
+use crate::api::request::input::Reader;
+use crate::api::request::pointer::pointer;
 use crate::api::response::answer;
 use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::{ApiError, ErrorResponses};
@@ -368,7 +369,7 @@ impl ShockSpectrumRequest {
         };
         if let Err((i, off)) = crate::solver::spectral::sample_rate_of(t, EVEN_TIMES) {
             return Err((
-                crate::api::request::input::index(&path(&[k.excitation, e.times]), i).into(),
+                crate::api::request::pointer::index(&path(&[k.excitation, e.times]), i).into(),
                 format!(
                     "band_limited needs evenly sampled times (within {EVEN_TIMES:e} of a step, no \
                      jumps): time {} s is {} steps off the even grid; resample the table, or \

@@ -5,7 +5,8 @@ use crate::api::ctx::Ctx;
 use crate::api::inputs::system::{self, Properties, Root, SystemInput, require_translational};
 use crate::api::request::body::JsonBody;
 use crate::api::request::declare::{path, request};
-use crate::api::request::input::{Reader, pointer};
+use crate::api::request::input::Reader;
+use crate::api::request::pointer::pointer;
 use crate::api::response::answer;
 use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::{ApiError, ErrorResponses};
@@ -300,16 +301,17 @@ pub struct RootLocusInput {
 impl RootLocusRequest {
     /// A system base has its mass and stiffness, and is translational.
     fn physical(r: &mut Reader, _: &str, system: &Option<SystemInput>) {
-        let Some(sys) = system.as_ref().map(|s| &s.sdof) else {
+        let Some(system) = system else {
             return;
         };
+        let sys = &system.sdof;
         if sys.mass().is_none() || sys.stiffness().is_none() {
             r.error(
                 path(&[Self::KEYS.system]),
                 "a root locus needs the mass and the stiffness (not the modal form)",
             );
         }
-        require_translational(r, sys, RootLocus::NAME);
+        require_translational(r, system, RootLocus::NAME);
     }
 
     /// The range in the parameter's dimension with a system (a number is SI), a number with a

@@ -7,7 +7,8 @@ use crate::api::request::body::JsonBody;
 use crate::api::request::declare::{
     Column, Named, Names, check_pairs, exactly_one, path, request, takes_only,
 };
-use crate::api::request::input::{Reader, pointer};
+use crate::api::request::input::Reader;
+use crate::api::request::pointer::pointer;
 use crate::api::response::answer;
 use crate::api::response::body::json_response_sized;
 use crate::api::response::csv::{Cells, Table};
@@ -15,8 +16,8 @@ use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::api::response::numbers::short;
 use crate::api::response::plot::{Figure, system_caption, time_history};
 use crate::api::{ctx::Ctx, ctx::Slot};
-use crate::solver::Sdof;
 use crate::solver::transient::{self, Loading, Named as Excitation, Sample, Transient};
+use crate::solver::{Param, Sdof};
 use crate::units::num;
 use axum::response::Response;
 use serde::Serialize;
@@ -325,7 +326,7 @@ impl TransientRequest {
     fn needs_mass(r: &mut Reader, _: &str, system: &SystemInput) {
         if system.sdof.mass().is_none() || system.sdof.stiffness().is_none() {
             r.error(
-                system::MASS_POINTER,
+                system.pointer_of(Param::Mass),
                 "required: a transient under a force needs the mass (and so the stiffness)",
             );
         }

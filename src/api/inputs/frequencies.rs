@@ -4,7 +4,8 @@
 use crate::api::ctx::Ctx;
 use crate::api::inputs::sweep::Spacing;
 use crate::api::request::declare::request;
-use crate::api::request::input::{Reader, pointer};
+use crate::api::request::input::Reader;
+use crate::api::request::pointer::pointer;
 use crate::solver::grid;
 use crate::units::num;
 use utoipa::ToSchema;

@@ -3,7 +3,8 @@
 
 use crate::api::ctx::Ctx;
 use crate::api::request::declare::{Column, check_pairs, request};
-use crate::api::request::input::{Reader, pointer};
+use crate::api::request::input::Reader;
+use crate::api::request::pointer::pointer;
 use crate::solver::random::Psd;
 use crate::units::num;
 use utoipa::ToSchema;

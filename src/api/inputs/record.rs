@@ -1,7 +1,8 @@
 //! What the analyses of a measured record share: its clock from evenly spaced times, and the
 //! spectral density's default options.
 
-use crate::api::request::input::{Reader, pointer};
+use crate::api::request::input::Reader;
+use crate::api::request::pointer::pointer;
 use crate::api::response::numbers::short;
 use crate::solver::spectral::{self, Detrend, Options, Window};
 use crate::units::num;

@@ -2,7 +2,8 @@
 
 use crate::api::ctx::Ctx;
 use crate::api::request::declare::request;
-use crate::api::request::input::{Reader, pointer};
+use crate::api::request::input::Reader;
+use crate::api::request::pointer::pointer;
 pub use crate::solver::grid::{Spacing, Sweep};
 use crate::units::num;
 use utoipa::ToSchema;

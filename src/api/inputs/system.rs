@@ -1,7 +1,9 @@
 //! The `system` object every analysis takes, and the `properties` block every response has.
 
 use crate::api::request::declare::{Named, Names};
-use crate::api::request::input::{Qty, Reader, pointer, present, schema_fields};
+use crate::api::request::input::{Reader, present};
+use crate::api::request::pointer::pointer;
+use crate::api::request::schema::{Qty, schema_fields};
 use crate::api::response::answer;
 use crate::solver::{Complex, Damper, Param, Sdof, Spring};
 use crate::units::Dimension;
@@ -70,11 +72,14 @@ pub struct SystemInput {
     /// The system these fields make.
     #[schema(ignore)]
     pub sdof: Sdof,
+    /// Where the system was given (`/system`): the pointer its fields' errors name.
+    #[schema(ignore)]
+    pub at: String,
 }
 
 impl SystemInput {
     /// The fields of a system as given (SI; a natural frequency in Hz), and the system.
-    fn of(sdof: Sdof, mass: Option<f64>, spring: Spring, damper: Damper) -> SystemInput {
+    fn of(sdof: Sdof, mass: Option<f64>, spring: Spring, damper: Damper, at: &str) -> SystemInput {
         // A torsional system's inertia, stiffness and damping have their own names.
         let split = |v: Option<f64>| {
             if sdof.is_torsional() {
@@ -118,8 +123,44 @@ impl SystemInput {
             torsional_stiffness,
             torsional_damping,
             sdof,
+            at: at.to_string(),
         }
     }
+
+    /// The pointer of the field that gives `param` in this system, by its kind's names
+    /// (`/system/moment_of_inertia` for a torsional system's mass).
+    pub fn pointer_of(&self, param: Param) -> String {
+        let names = names_of(self.sdof.is_torsional());
+        let key = match param {
+            Param::Mass => names.mass.0,
+            Param::Stiffness => names.stiffness.0,
+            Param::Damping => names.damping.0,
+            Param::NaturalFrequency => "natural_frequency",
+            Param::StaticDeflection => "static_deflection",
+            Param::DampingRatio => "damping_ratio",
+            Param::LossFactor => "loss_factor",
+            _ => return self.at.clone(),
+        };
+        pointer(&self.at, key).into()
+    }
+}
+
+/// The names of a system's fields by its kind.
+fn names_of(torsional: bool) -> &'static Names {
+    if torsional {
+        &TORSIONAL
+    } else {
+        &TRANSLATIONAL
+    }
+}
+
+/// Whether the request's system (`body.system`) is torsional, from its fields' names alone: a
+/// reader takes it before reading any field, so that a load or a displacement declared with a
+/// torsional dimension reads as the system's kind says, wherever the system is in the body.
+pub fn is_torsional(body: &Value) -> bool {
+    body.get("system")
+        .and_then(Value::as_object)
+        .is_some_and(|map| TORSIONAL_ONLY.iter().any(|k| present(map, k)))
 }
 
 /// A system's kind: what its coordinate is.
@@ -221,33 +262,24 @@ pub fn form_model() -> serde_json::Value {
     })
 }
 
-/// Reads `body.system`; every problem is recorded in `r` with its pointer.
-///
-/// A system is translational (mass, stiffness, damping) or torsional (moment_of_inertia,
-/// torsional_stiffness, torsional_damping: the coordinate is then an angle); natural_frequency,
-/// damping_ratio and loss_factor serve both.
-pub fn read_system(r: &mut Reader, body: &Map<String, Value>, accept: Accept) -> Option<Sdof> {
-    read_system_input(r, body, accept).map(|s| s.sdof)
-}
-
 /// A declared request's `system` (`#[field(with = system::stable)]`): k > 0, c ≥ 0.
 pub fn stable(
     r: &mut Reader,
     body: &Map<String, Value>,
-    _: &str,
+    at: &str,
     _: &crate::api::ctx::Ctx,
 ) -> Option<SystemInput> {
-    read_system_input(r, body, Accept::Stable)
+    read_system_input(r, body, at, Accept::Stable)
 }
 
 /// A declared request's `system` of any sign of k and c (free response).
 pub fn any_sign(
     r: &mut Reader,
     body: &Map<String, Value>,
-    _: &str,
+    at: &str,
     _: &crate::api::ctx::Ctx,
 ) -> Option<SystemInput> {
-    read_system_input(r, body, Accept::AnySign)
+    read_system_input(r, body, at, Accept::AnySign)
 }
 
 /// A declared request's `system` for an analysis of translational systems only (k > 0,
@@ -258,12 +290,12 @@ pub fn translational(
     analysis: &'static str,
     needs_mass: bool,
 ) -> impl Fn(&mut Reader, &Map<String, Value>, &str, &crate::api::ctx::Ctx) -> Option<SystemInput> {
-    move |r, body, _, _| {
-        let system = read_system_input(r, body, Accept::Stable)?;
+    move |r, body, at, _| {
+        let system = read_system_input(r, body, at, Accept::Stable)?;
         let before = r.error_count();
-        require_translational(r, &system.sdof, analysis);
+        require_translational(r, &system, analysis);
         if needs_mass {
-            require_mass(r, &system.sdof);
+            require_mass(r, &system);
         }
         (r.error_count() == before).then_some(system)
     }
@@ -278,10 +310,11 @@ pub fn undamped(
     analysis: &'static str,
 ) -> impl Fn(&mut Reader, &Map<String, Value>, &str, &crate::api::ctx::Ctx) -> Option<Option<Undamped>>
 {
-    move |r, body, _, _| {
+    move |r, body, at, _| {
         let Some(value) = body.get("system").filter(|v| !v.is_null()) else {
             return Some(None);
         };
+        let here = pointer(at, "system");
         if let Value::Object(s) = value {
             for key in [
                 "damping",
@@ -291,7 +324,7 @@ pub fn undamped(
             ] {
                 if present(s, key) {
                     r.error(
-                        pointer("/system", key),
+                        pointer(&here, key),
                         "the system of a conversion carries no damping: give the measure at \
                          the top level",
                     );
@@ -299,9 +332,10 @@ pub fn undamped(
                 }
             }
         }
-        let sys = read_system(r, body, Accept::Stable)?;
+        let system = read_system_input(r, body, at, Accept::Stable)?;
         let before = r.error_count();
-        require_translational(r, &sys, analysis);
+        require_translational(r, &system, analysis);
+        let sys = system.sdof;
         let spring = match (sys.stiffness(), sys.mass()) {
             (Some(k), Some(_)) => Spring::Stiffness(k),
             _ => Spring::NaturalFrequency(sys.natural_frequency()?),
@@ -315,17 +349,14 @@ pub fn undamped(
 pub fn optional_any_sign(
     r: &mut Reader,
     body: &Map<String, Value>,
-    _: &str,
+    at: &str,
     _: &crate::api::ctx::Ctx,
 ) -> Option<Option<SystemInput>> {
     if !present(body, "system") {
         return Some(None);
     }
-    read_system_input(r, body, Accept::AnySign).map(Some)
+    read_system_input(r, body, at, Accept::AnySign).map(Some)
 }
-
-/// Where a system's damping ratio is given.
-pub const DAMPING_RATIO_POINTER: &str = "/system/damping_ratio";
 
 /// A declared request's `system` whose damping may be given as `q_factor` (Q = 1/(2ζ))
 /// instead of `damping_ratio`: a translational one, k > 0, c ≥ 0 (random vibration; its
@@ -334,30 +365,36 @@ pub fn with_q_factor(
     analysis: &'static str,
 ) -> impl Fn(&mut Reader, &Map<String, Value>, &str, &crate::api::ctx::Ctx) -> Option<SystemInput> {
     move |r, map, at, ctx| {
-        let body = q_factor_as_ratio(r, map);
+        let body = q_factor_as_ratio(r, map, at);
         translational(analysis, false)(r, body.as_ref().unwrap_or(map), at, ctx)
     }
 }
 
 /// `system` with a `q_factor` read as its `damping_ratio` (1/(2Q)); `None` when there is
 /// none. An invalid one is recorded, and the rest of the system read without it.
-fn q_factor_as_ratio(r: &mut Reader, map: &Map<String, Value>) -> Option<Map<String, Value>> {
+fn q_factor_as_ratio(
+    r: &mut Reader,
+    map: &Map<String, Value>,
+    at: &str,
+) -> Option<Map<String, Value>> {
     let system = map.get("system")?.as_object()?;
+    let here = pointer(at, "system");
+    let q_at = pointer(&here, "q_factor");
     if !present(system, "q_factor") {
         return None;
     }
     let mut copy = system.clone();
     copy.remove("q_factor");
     let q = r
-        .quantity(system, "/system", "q_factor", Dimension::DIMENSIONLESS)
+        .quantity(system, &here, "q_factor", Dimension::DIMENSIONLESS)
         .map(|q| q.si());
     if present(system, "damping_ratio") {
         r.error(
-            "/system/q_factor",
+            q_at,
             "give only one of damping_ratio, q_factor; damping_ratio is given too",
         );
     } else if let Some(q) = q
-        && r.check("/system/q_factor", q > 0.0, "must be greater than 0", q)
+        && r.check(&q_at, q > 0.0, "must be greater than 0", q)
     {
         copy.insert("damping_ratio".into(), Value::from(1.0 / (2.0 * q)));
     }
@@ -391,13 +428,20 @@ pub fn schema_with_q_factor() -> utoipa::openapi::RefOr<utoipa::openapi::schema:
     schema
 }
 
-/// [`read_system`], with the fields as given.
+/// Reads `body.system` (at `parent`'s pointer); every problem is recorded in `r` with its
+/// pointer.
+///
+/// A system is translational (mass, stiffness, damping) or torsional (moment_of_inertia,
+/// torsional_stiffness, torsional_damping: the coordinate is then an angle); natural_frequency,
+/// damping_ratio and loss_factor serve both.
 pub fn read_system_input(
     r: &mut Reader,
     body: &Map<String, Value>,
+    parent: &str,
     accept: Accept,
 ) -> Option<SystemInput> {
-    let at = "/system";
+    let here = pointer(parent, "system");
+    let at: &str = &here;
     let Some(value) = body.get("system").filter(|v| !v.is_null()) else {
         r.error(
             at,
@@ -408,13 +452,7 @@ pub fn read_system_input(
     let map = r.object(value, at, &SYSTEM_FIELDS)?;
     let errors_before = r.has_errors();
     let torsional = TORSIONAL_ONLY.iter().any(|k| present(map, k));
-    // The loads and displacements declared after the system take its kind's dimensions.
-    r.set_torsional(torsional);
-    let names = if torsional {
-        &TORSIONAL
-    } else {
-        &TRANSLATIONAL
-    };
+    let names = names_of(torsional);
     let mut ok = true;
     if torsional {
         for key in TRANSLATIONAL_ONLY.iter().filter(|k| present(map, k)) {
@@ -435,7 +473,7 @@ pub fn read_system_input(
 
     let spring = r
         .one_of(map, at, names.springs)
-        .and_then(|which| read_spring(r, map, which, names, accept, mass.is_some()));
+        .and_then(|which| read_spring(r, map, at, which, names, accept, mass.is_some()));
     ok &= spring.is_some();
 
     let damper = match r.at_most_one(map, at, &[names.damping.0, "damping_ratio", "loss_factor"]) {
@@ -491,7 +529,7 @@ pub fn read_system_input(
     match Sdof::new(mass, spring, damper) {
         Ok(sys) => {
             let sys = if torsional { sys.torsional() } else { sys };
-            Some(SystemInput::of(sys, mass, spring, damper))
+            Some(SystemInput::of(sys, mass, spring, damper, at))
         }
         Err(e) => {
             let here = match e.param() {
@@ -507,12 +545,12 @@ pub fn read_system_input(
 }
 
 /// ωn of a system whose steady state is asked for (k > 0, so it has one), or an error at
-/// `/system`.
-pub fn natural_frequency_of(r: &mut Reader, sys: &Sdof) -> Option<f64> {
-    let wn = sys.natural_frequency().filter(|w| *w > 0.0);
+/// the system.
+pub fn natural_frequency_of(r: &mut Reader, system: &SystemInput) -> Option<f64> {
+    let wn = system.sdof.natural_frequency().filter(|w| *w > 0.0);
     if wn.is_none() {
         r.error(
-            "/system",
+            system.at.as_str(),
             "a steady state needs a positive stiffness (a natural frequency above 0)",
         );
     }
@@ -520,13 +558,13 @@ pub fn natural_frequency_of(r: &mut Reader, sys: &Sdof) -> Option<f64> {
 }
 
 /// Records an error when the system is torsional and the analysis is not made for it.
-pub fn require_translational(r: &mut Reader, sys: &Sdof, analysis: &str) {
-    if sys.is_torsional() {
+pub fn require_translational(r: &mut Reader, system: &SystemInput, analysis: &str) {
+    if system.sdof.is_torsional() {
         let (last, rest) = TORSIONAL_ANALYSES
             .split_last()
             .map_or(("", &[][..]), |(l, r)| (*l, r));
         r.error(
-            "/system/moment_of_inertia",
+            system.pointer_of(Param::Mass),
             format!(
                 "{analysis} is for translational systems (mass, stiffness, damping); torsional \
                  systems are analysed by {} and {last}",
@@ -548,12 +586,12 @@ pub const TORSIONAL_ANALYSES: [&str; 4] = [
 fn read_spring(
     r: &mut Reader,
     map: &Map<String, Value>,
+    at: &str,
     which: &str,
     names: &Names,
     accept: Accept,
     has_mass: bool,
 ) -> Option<Spring> {
-    let at = "/system";
     let here = pointer(at, which);
     let (mass_key, _) = names.mass;
     match which {
@@ -750,12 +788,67 @@ impl From<&Sdof> for Properties {
     }
 }
 
-/// Where a system's mass is given.
-pub const MASS_POINTER: &str = "/system/mass";
-
 /// The total mass is required where the analysis divides by it.
-pub fn require_mass(r: &mut Reader, sys: &Sdof) {
-    if sys.mass().is_none() {
-        r.error(MASS_POINTER, "required: the total mass M (rotor included)");
+pub fn require_mass(r: &mut Reader, system: &SystemInput) {
+    if system.sdof.mass().is_none() {
+        r.error(
+            system.pointer_of(Param::Mass),
+            "required: the total mass M (rotor included)",
+        );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    fn read(body: Value, parent: &str) -> (Option<SystemInput>, Vec<String>) {
+        let mut r = Reader::new().of_system(is_torsional(&body));
+        let system = read_system_input(&mut r, body.as_object().unwrap(), parent, Accept::Stable);
+        let pointers = match r.finish() {
+            Ok(()) => Vec::new(),
+            Err(e) => (e.problem().errors.clone().unwrap_or_default())
+                .into_iter()
+                .map(|e| e.pointer)
+                .collect(),
+        };
+        (system, pointers)
+    }
+
+    #[test]
+    fn the_kind_is_the_bodys_whatever_the_order_of_its_fields() {
+        assert!(is_torsional(
+            &json!({"force": "1 N*m", "system": {"moment_of_inertia": 1}})
+        ));
+        assert!(is_torsional(
+            &json!({"system": {"natural_frequency": 2, "torsional_damping": 0.1}})
+        ));
+        assert!(!is_torsional(
+            &json!({"system": {"mass": 1, "stiffness": 4}})
+        ));
+        assert!(!is_torsional(&json!({"system": {"natural_frequency": 2}})));
+        assert!(!is_torsional(&json!({"system": 3})));
+        assert!(!is_torsional(&json!({})));
+    }
+
+    #[test]
+    fn pointers_follow_where_the_system_is() {
+        let (system, pointers) = read(json!({"system": {"mass": -1, "stiffness": 4}}), "/items/3");
+        assert!(system.is_none());
+        assert_eq!(pointers, ["/items/3/system/mass"]);
+        let (system, _) = read(
+            json!({"system": {"moment_of_inertia": 2, "torsional_stiffness": 8}}),
+            "",
+        );
+        let system = system.unwrap();
+        assert_eq!(system.at, "/system");
+        assert_eq!(system.pointer_of(Param::Mass), "/system/moment_of_inertia");
+        assert_eq!(
+            system.pointer_of(Param::DampingRatio),
+            "/system/damping_ratio"
+        );
+        let (_, pointers) = read(json!({"system": {"mass": 1}}), "/items/0");
+        assert_eq!(pointers, ["/items/0/system"]);
     }
 }

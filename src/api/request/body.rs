@@ -1,7 +1,8 @@
 //! The body of a request: JSON (or a CSV table for an analysis that takes one) with
 //! problem+json rejections, read within its limit and time, and the representation asked for.
 
-use crate::api::request::input::{form_urlencoded_pairs, parse_json};
+use crate::api::request::json::parse_json;
+use crate::api::request::query::form_urlencoded_pairs;
 use crate::api::response::error::ApiError;
 use crate::api::response::format::Format;
 

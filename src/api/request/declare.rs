@@ -19,7 +19,9 @@
 //! ```
 
 use crate::api::ctx::Ctx;
-use crate::api::request::input::{Reader, kind, pointer, show};
+use crate::api::request::input::{Reader, kind, show};
+use crate::api::request::pointer::pointer;
+use crate::api::response::numbers::article;
 use crate::units::{Dimension, Quantity, num};
 use serde_json::{Map, Value};
 use utoipa::openapi::RefOr;
@@ -341,14 +343,6 @@ pub fn value_of(q: &Quantity, dimension: Dimension) -> f64 {
     }
 }
 
-fn article(word: &str) -> &'static str {
-    if word.starts_with(['a', 'e', 'i', 'o', 'u']) {
-        "an"
-    } else {
-        "a"
-    }
-}
-
 /// A whole number within the declared bounds (or up to the declared limit of the service).
 impl Field for u64 {
     fn read(r: &mut Reader, value: &Value, here: &str, spec: &Spec, ctx: &Ctx) -> Option<u64> {
@@ -566,7 +560,7 @@ pub fn quantity_schema(doc: &str, optional: bool, spec: &Spec) -> RefOr<Schema> 
         .schema_type(SchemaType::from_iter(types))
         .description(Some(format!(
             "{text}\n\n{}",
-            crate::api::request::input::QUANTITY_DESCRIPTION
+            crate::api::request::schema::QUANTITY_DESCRIPTION
         )));
     b = match spec.lower {
         Some(Bound {
@@ -610,7 +604,7 @@ pub fn column_schema(
     let mut b = ArrayBuilder::new()
         .schema_type(types)
         .items(if quantities {
-            crate::api::request::input::quantity_schema()
+            crate::api::request::schema::quantity_schema()
         } else {
             ObjectBuilder::new()
                 .schema_type(Type::Number)
@@ -997,7 +991,7 @@ fn items_of<'v>(r: &Reader, value: &'v Value) -> Option<std::borrow::Cow<'v, [Va
         Value::String(text) if r.is_query() => Some(std::borrow::Cow::Owned(
             text.split(',')
                 .filter(|t| !t.trim().is_empty())
-                .map(crate::api::request::input::scalar_or_text)
+                .map(crate::api::request::query::scalar_or_text)
                 .collect(),
         )),
         _ => None,
@@ -1016,7 +1010,7 @@ fn each<T>(
     let mut out = Vec::with_capacity(items.len());
     let mut bad = 0;
     for (i, item) in items.iter().enumerate() {
-        match read(r, item, &crate::api::request::input::index(here, i)) {
+        match read(r, item, &crate::api::request::pointer::index(here, i)) {
             Some(v) => out.push(v),
             None => {
                 bad += 1;

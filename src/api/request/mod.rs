@@ -5,4 +5,7 @@ pub mod body;
 pub mod csv_input;
 pub mod declare;
 pub mod input;
+pub mod json;
+pub mod pointer;
 pub mod query;
+pub mod schema;

@@ -15,14 +15,49 @@
 //! carries an `ETag` and `Cache-Control: public, max-age=86400`, and a matching
 //! `If-None-Match` is answered 304 without computing anything.
 
-use crate::api::request::input::form_urlencoded_pairs;
-use crate::api::request::input::scalar;
+use crate::api::request::json::parse_json;
 use crate::api::response::error::{ApiError, FieldError, PROBLEM_JSON};
 use crate::api::response::format::Format;
 use axum::http::{HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use serde_json::{Map, Value};
 use std::collections::BTreeMap;
+
+/// The `key=value` pairs of a query string, percent- and `+`-decoded (invalid UTF-8 replaced).
+pub fn form_urlencoded_pairs(query: &str) -> impl Iterator<Item = (String, String)> + '_ {
+    query.split('&').filter(|p| !p.is_empty()).map(|pair| {
+        let (k, v) = pair.split_once('=').unwrap_or((pair, ""));
+        (percent_decode(k), percent_decode(v))
+    })
+}
+
+fn percent_decode(text: &str) -> String {
+    if !text.contains(['%', '+']) {
+        return text.to_string();
+    }
+    let hex = |b: u8| (b as char).to_digit(16).map(|d| d as u8);
+    let bytes = text.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        match bytes[i] {
+            b'+' => out.push(b' '),
+            b'%' => match (
+                bytes.get(i + 1).and_then(|&b| hex(b)),
+                bytes.get(i + 2).and_then(|&b| hex(b)),
+            ) {
+                (Some(h), Some(l)) => {
+                    out.push(h * 16 + l);
+                    i += 2;
+                }
+                _ => out.push(b'%'),
+            },
+            b => out.push(b),
+        }
+        i += 1;
+    }
+    String::from_utf8_lossy(&out).into_owned()
+}
 
 pub use crate::api::config::MAX_QUERY_BYTES;
 
@@ -514,10 +549,72 @@ fn resolve<'a>(schemas: &'a Value, schema: &'a Value) -> &'a Value {
     }
 }
 
+/// One item of a comma-separated list, as JSON would have it (text when it is no JSON).
+pub fn scalar_or_text(text: &str) -> Value {
+    scalar(text).unwrap_or_else(|_| Value::String(text.to_string()))
+}
+
+/// A query value as JSON would have it.
+pub(crate) fn scalar(text: &str) -> Result<Value, String> {
+    let trimmed = text.trim();
+    match trimmed {
+        "true" => return Ok(Value::Bool(true)),
+        "false" => return Ok(Value::Bool(false)),
+        // No `null`: a parameter is left out to be absent, and `null` is no number.
+        _ => {}
+    }
+    if trimmed.starts_with('[') || trimmed.starts_with('{') {
+        return parse_json(trimmed.as_bytes())
+            .map_err(|e| format!("is not valid JSON: {}", e.problem().detail));
+    }
+    // Only what JSON would read as a number (so `1e5` is, `0x10`, `.5` and `inf` are not).
+    if is_json_number(trimmed)
+        && let Ok(n @ Value::Number(_)) = serde_json::from_str::<Value>(trimmed)
+    {
+        return Ok(n);
+    }
+    Ok(Value::String(text.to_string()))
+}
+
+/// The JSON number grammar: `-?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][+-]?[0-9]+)?`.
+pub(crate) fn is_json_number(text: &str) -> bool {
+    let b = text.as_bytes();
+    let mut i = usize::from(b.first() == Some(&b'-'));
+    let digits = |i: &mut usize| {
+        let start = *i;
+        while b.get(*i).is_some_and(u8::is_ascii_digit) {
+            *i += 1;
+        }
+        *i > start
+    };
+    match b.get(i) {
+        Some(b'0') => i += 1,
+        Some(b'1'..=b'9') => {
+            digits(&mut i);
+        }
+        _ => return false,
+    }
+    if b.get(i) == Some(&b'.') {
+        i += 1;
+        if !digits(&mut i) {
+            return false;
+        }
+    }
+    if matches!(b.get(i), Some(b'e' | b'E')) {
+        i += 1;
+        if matches!(b.get(i), Some(b'+' | b'-')) {
+            i += 1;
+        }
+        if !digits(&mut i) {
+            return false;
+        }
+    }
+    i == b.len()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::api::request::input::{is_json_number, scalar_or_text};
     use crate::api::response::error::parameter_of;
     use serde_json::json;
 

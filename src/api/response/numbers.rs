@@ -46,6 +46,15 @@ pub fn short(v: f64) -> String {
     }
 }
 
+/// The indefinite article of a word: "an angle", "a force".
+pub fn article(word: &str) -> &'static str {
+    if word.starts_with(['a', 'e', 'i', 'o', 'u']) {
+        "an"
+    } else {
+        "a"
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -12,7 +12,7 @@ pub const IMPULSE_BELOW: f64 = 2.0 * PI * 1e-3;
 const SERIES_TERMS: usize = 24;
 
 /// What [`impulse_peaks`] needs of a shock, for every oscillator far below 1/T: the moments
-/// μ_k = ∫ (t_end − s)^k·ÿ(s) ds (k < [`SERIES_TERMS`]), and the shock as linear pieces (a
+/// μ_k = ∫ (t_end − s)^k·ÿ(s) ds (k < `SERIES_TERMS`, 24), and the shock as linear pieces (a
 /// harmonic piece cut into 1,024) for the primary.
 #[derive(Debug, Clone)]
 pub struct Impulse {

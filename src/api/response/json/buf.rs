@@ -2,7 +2,7 @@
 //! fixed-size moves (the one unsafe code of the writer, its invariant stated where it is
 //! used), and each thread's spare one.
 
-/// The capacity of the buffer each thread keeps for writing answers ([`to_vec`]): a
+/// The capacity of the buffer each thread keeps for writing answers ([`super::to_vec`]): a
 /// 1,000-point sweep's 98 KB fit. Below glibc's default threshold for mapping a block of its
 /// own (128 KiB), so that a new spare comes from the heap even where the server's `tune_malloc` (main.rs) has
 /// not raised it (a library user's process): measured in process without it, a 256 KiB spare
@@ -55,7 +55,7 @@ impl Buf {
         self.bytes
     }
 
-    /// This thread's spare buffer ([`to_vec`]), allocated at [`SPARE_BYTES`] when it has none
+    /// This thread's spare buffer ([`super::to_vec`]), allocated at [`SPARE_BYTES`] when it has none
     /// (a fresh one when it is in use: a serializer that writes an answer inside an answer).
     pub(super) fn spare() -> Buf {
         let mut bytes = SPARE.take();

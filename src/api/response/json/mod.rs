@@ -136,7 +136,7 @@ pub fn check_finite<T: Serialize + ?Sized>(value: &T) -> Result<(), Error> {
 /// answer (up to 16 KB) is copied out at its exact size and the spare kept; a larger one takes
 /// the spare with it as its body, shrunk in place to its size (glibc's `realloc` splits the
 /// block, no copy), and the thread allocates a new spare when it next needs one (from the heap
-/// glibc keeps: the spare is below its mapping threshold, see [`SPARE_BYTES`]). An answer expected to be larger gets a buffer of its own at that size.
+/// glibc keeps: the spare is below its mapping threshold, see `SPARE_BYTES`). An answer expected to be larger gets a buffer of its own at that size.
 pub fn to_vec<T: Serialize + ?Sized>(value: &T, floats: usize) -> Result<Vec<u8>, Error> {
     let capacity = floats.saturating_mul(24).saturating_add(1024);
     if capacity > SPARE_BYTES {
