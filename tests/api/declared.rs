@@ -347,3 +347,74 @@ async fn each_types_fields_in_the_spec_are_those_the_service_takes() {
         }
     }
 }
+
+/// `required_with` and `required_unless` as a user meets them: the field named, why it is
+/// required, and nothing asked for when the condition does not hold.
+#[tokio::test]
+async fn a_field_required_with_or_unless_another_is_asked_for_only_then() {
+    let app = spawn_app().await;
+    let system = json!({"mass": "10 kg", "stiffness": "40 kN/m", "damping_ratio": 0.05});
+    let imbalance = json!({"unbalance": "120 g*mm"});
+    crate::helpers::assert_each_refused(
+        &app,
+        "/v1/rotating-imbalance",
+        vec![(
+            json!({"system": system, "imbalance": imbalance}),
+            "/frequency",
+            "required: a frequency",
+        )],
+    )
+    .await;
+    let swept = app
+        .post(
+            "/v1/rotating-imbalance",
+            json!({"system": system, "imbalance": imbalance,
+                   "sweep": {"from": 1, "to": 100, "points": 20}}),
+        )
+        .await;
+    assert_eq!(swept.status, 200, "{}", swept.text);
+    let spring = json!({"stiffness": "2 kN/m"});
+    crate::helpers::assert_each_refused(
+        &app,
+        "/v1/equivalent-system",
+        vec![
+            (json!({"spring": spring}), "/mass", "required with spring"),
+            // An invalid spring is still given: the mass is asked for beside its error.
+            (json!({"spring": {"stiffness": -1}}), "/mass", "required with spring"),
+        ],
+    )
+    .await;
+    let pendulum = app
+        .post(
+            "/v1/equivalent-system",
+            json!({"pendulum": {"length": "1 m"}}),
+        )
+        .await;
+    assert_eq!(pendulum.status, 200, "{}", pendulum.text);
+}
+
+/// A torsional system makes the loads torques wherever the system stands in the body (its
+/// kind is read from the body before any field), and an error in it names its own field.
+#[tokio::test]
+async fn a_torsional_systems_kind_does_not_depend_on_the_order_of_the_fields() {
+    let app = spawn_app().await;
+    let system = json!({"moment_of_inertia": "0.5 kg*m^2", "torsional_stiffness": "2000 N*m/rad",
+                        "damping_ratio": 0.05});
+    let force = json!({"amplitude": "10 N*m", "frequency": 5});
+    // serde_json keeps the keys sorted: "force" is read before "system" either way; the
+    // answer must not depend on it.
+    let a = app
+        .post("/v1/forced-response", json!({"force": force, "system": system}))
+        .await;
+    assert_eq!(a.status, 200, "{}", a.text);
+    crate::helpers::assert_each_refused(
+        &app,
+        "/v1/forced-response",
+        vec![(
+            json!({"force": {"amplitude": "10 N", "frequency": 5}, "system": system}),
+            "/force/amplitude",
+            "expected a torque",
+        )],
+    )
+    .await;
+}

@@ -328,6 +328,57 @@ mod tests {
     }
 
     #[test]
+    fn a_field_required_with_or_unless_another_is_read_then_held_to_it() {
+        let expanded = request_of(
+            quote!(),
+            quote! {
+                pub struct R {
+                    pub sweep: Option<f64>,
+                    #[field(required_unless = sweep, required = "a frequency")]
+                    pub frequency: Option<f64>,
+                    #[field(required_with = r#type, required = "what moves")]
+                    pub mass: Option<f64>,
+                    pub r#type: Option<f64>,
+                }
+            },
+        )
+        .unwrap();
+        let text = expanded.replace(' ', "");
+        assert!(
+            text.contains(
+                r#"required_when(r,map,at,"frequency",("sweep",false),"afrequency",__frequency)"#
+            ),
+            "{expanded}"
+        );
+        assert!(
+            text.contains(r#"required_when(r,map,at,"mass",("type",true),"whatmoves",__mass)"#),
+            "{expanded}"
+        );
+        let refused = |fields: Tokens| {
+            request_of(
+                quote!(),
+                quote!(pub struct R { pub other: Option<f64>, #fields }),
+            )
+            .unwrap_err()
+        };
+        assert!(
+            refused(quote!(#[field(required_with = other)] pub x: Option<f64>,))
+                .contains("say what the field is")
+        );
+        assert!(
+            refused(quote!(#[field(required_unless = other, required = "x")] pub x: f64,))
+                .contains("is an `Option`")
+        );
+        assert!(
+            refused(quote!(
+                #[field(required_unless = other, required_with = other, required = "x")]
+                pub x: Option<f64>,
+            ))
+            .contains("not both")
+        );
+    }
+
+    #[test]
     fn an_answer_number_without_a_unit_does_not_compile() {
         let err = answer_of(quote! {
             pub struct A {

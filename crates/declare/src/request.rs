@@ -87,6 +87,11 @@ pub(crate) struct Decl {
     note: Option<LitStr>,
     default: Option<Expr>,
     required: Option<LitStr>,
+    /// `required_with = other`: an optional field required when `other` is given (valid or
+    /// not), its `required = "…"` saying what it is.
+    required_with: Option<Ident>,
+    /// `required_unless = other`: an optional field required when `other` is not given.
+    required_unless: Option<Ident>,
     one_of: Option<LitStr>,
     at_most_one: Option<LitStr>,
     min_items: Option<Expr>,
@@ -113,6 +118,8 @@ impl Decl {
             ("note", self.note.is_some()),
             ("default", self.default.is_some()),
             ("required", self.required.is_some()),
+            ("required_with", self.required_with.is_some()),
+            ("required_unless", self.required_unless.is_some()),
             ("min_items", self.min_items.is_some()),
             ("max_items", self.max_items.is_some()),
             ("limit", self.limit.is_some()),
@@ -150,6 +157,8 @@ pub(crate) fn parse_decl(attrs: &mut Vec<Attribute>) -> syn::Result<Decl> {
                 "note" => decl.note = Some(meta.value()?.parse()?),
                 "default" => decl.default = Some(meta.value()?.parse()?),
                 "required" => decl.required = Some(meta.value()?.parse()?),
+                "required_with" => decl.required_with = Some(meta.value()?.parse()?),
+                "required_unless" => decl.required_unless = Some(meta.value()?.parse()?),
                 "one_of" => decl.one_of = Some(meta.value()?.parse()?),
                 "at_most_one" => decl.at_most_one = Some(meta.value()?.parse()?),
                 "min_items" => decl.min_items = Some(meta.value()?.parse()?),
@@ -454,7 +463,36 @@ pub(crate) fn expand(item: &mut ItemStruct, options: &Options) -> syn::Result<To
             #[allow(non_upper_case_globals)]
             const #spec_name: #d::Spec = #spec;
         });
-        if optional {
+        let condition = match (&decl.required_with, &decl.required_unless) {
+            (Some(_), Some(_)) => {
+                return Err(syn::Error::new_spanned(
+                    &ident,
+                    "give `required_with` or `required_unless`, not both",
+                ));
+            }
+            (Some(other), None) => Some((other, true)),
+            (None, Some(other)) => Some((other, false)),
+            (None, None) => None,
+        };
+        if let Some((other, given)) = condition {
+            let Some(why) = &decl.required else {
+                return Err(syn::Error::new_spanned(
+                    other,
+                    "say what the field is when it is required: `required = \"…\"`",
+                ));
+            };
+            if !optional {
+                return Err(syn::Error::new_spanned(
+                    &field.ty,
+                    "a field required only with (or unless) another is an `Option`",
+                ));
+            }
+            let other = syn::ext::IdentExt::unraw(other).to_string();
+            reads.push(quote! {
+                let #var = #d::optional::<#inner>(r, map, at, #key, &#spec_name, ctx);
+                let #var = #d::required_when(r, map, at, #key, (#other, #given), #why, #var);
+            });
+        } else if optional {
             reads.push(
                 quote!(let #var = #d::optional::<#inner>(r, map, at, #key, &#spec_name, ctx);),
             );

@@ -351,7 +351,7 @@ pub struct CompoundPendulumInput {
 
 /// Request of `POST /v1/equivalent-system`: a `spring` with a `mass`, or a `pendulum`, or a
 /// `compound_pendulum`.
-#[request(into = ValidEquivalent, one_of(system = Parts), check(mass_with_spring: ?spring, ?mass))]
+#[request(into = ValidEquivalent, one_of(system = Parts))]
 #[derive(ToSchema)]
 #[schema(example = json!({
     "spring": {"series": [{"stiffness": "2 kN/m"},
@@ -363,6 +363,7 @@ pub struct EquivalentRequest {
     #[field(one_of = "system")]
     pub spring: Option<SpringRate>,
     /// What moves (with `spring`).
+    #[field(required_with = spring, required = "what moves, e.g. {\"mass\": \"10 kg\"}")]
     pub mass: Option<MassTotal>,
     /// Or a simple pendulum.
     #[field(one_of = "system")]
@@ -373,16 +374,6 @@ pub struct EquivalentRequest {
 }
 
 impl EquivalentRequest {
-    /// A spring needs what moves.
-    fn mass_with_spring(r: &mut Reader, _: &str, spring_given: &bool, mass_given: &bool) {
-        if *spring_given && !mass_given {
-            r.error(
-                path(&[Self::KEYS.mass]),
-                "required with spring: what moves, e.g. {\"mass\": \"10 kg\"}",
-            );
-        }
-    }
-
     /// A spring and a mass of one kind; the system they make.
     fn validate(self, r: &mut Reader, _: &str, _: &Ctx) -> Option<ValidEquivalent> {
         let (torsional, k, m, f_hz) = match &self.system {

@@ -71,7 +71,7 @@ impl ImbalanceInput {
 }
 
 /// Request of `POST /v1/rotating-imbalance`.
-#[request(into = RotatingImbalanceInput, check(within_total: system, imbalance), check(speed_unless_swept: frequency, sweep))]
+#[request(into = RotatingImbalanceInput, check(within_total: system, imbalance))]
 #[derive(ToSchema)]
 #[schema(example = json!({
     "system": {"mass": "50 kg", "stiffness": "2e6 N/m", "damping_ratio": 0.05},
@@ -89,7 +89,8 @@ pub struct RotatingImbalanceRequest {
     pub sweep: Option<SweepInput>,
     /// Rotor speed Ω; a number is in Hz (or "3600 rpm"). Optional when a `sweep` is given.
     /// Example: `"3600 rpm"`.
-    #[field(quantity = FREQUENCY, above = 0)]
+    #[field(quantity = FREQUENCY, above = 0, required_unless = sweep,
+            required = "a frequency (a number is in Hz; or \"3600 rpm\")")]
     pub frequency: Option<f64>,
 }
 
@@ -109,21 +110,6 @@ impl RotatingImbalanceRequest {
             r.error(
                 path(&[Self::KEYS.imbalance, ImbalanceInput::KEYS.mass]),
                 "must be less than the total mass system.mass (which includes it)",
-            );
-        }
-    }
-
-    /// A speed unless swept.
-    fn speed_unless_swept(
-        r: &mut Reader,
-        _: &str,
-        frequency: &Option<f64>,
-        sweep: &Option<SweepInput>,
-    ) {
-        if frequency.is_none() && sweep.is_none() {
-            r.error(
-                path(&[Self::KEYS.frequency]),
-                "required: a frequency (a number is in Hz; or \"3600 rpm\")",
             );
         }
     }

@@ -19,7 +19,7 @@
 //! ```
 
 use crate::api::ctx::Ctx;
-use crate::api::request::input::{Reader, kind, show};
+use crate::api::request::input::{Reader, kind, present, show};
 use crate::api::request::pointer::pointer;
 use crate::api::response::numbers::article;
 use crate::units::{Dimension, Quantity, num};
@@ -207,6 +207,32 @@ pub fn optional<T: Field>(
         .map(Some),
         None => Some(None),
     }
+}
+
+/// An optional field read (`read`) that is required when `other` is given (`given`: the
+/// declaration's `required_with = other`) or when it is not (`required_unless = other`):
+/// "required with spring: what moves" or "required: a frequency" at the field, `why` saying
+/// what it is. Whether `other` is given is whether it is present, valid or not (an invalid one
+/// has its own error; this one is not its echo).
+pub fn required_when<T>(
+    r: &mut Reader,
+    map: &Map<String, Value>,
+    at: &str,
+    key: &str,
+    (other, given): (&str, bool),
+    why: &str,
+    read: Option<Option<T>>,
+) -> Option<Option<T>> {
+    if matches!(read, Some(None)) && present(map, other) == given {
+        let detail = if given {
+            format!("required with {other}: {why}")
+        } else {
+            format!("required: {why}")
+        };
+        r.error(pointer(at, key), detail);
+        return None;
+    }
+    read
 }
 
 /// `T::read`, held to its contract: a value it refuses has its error recorded (a reader that
