@@ -380,7 +380,11 @@ async fn a_field_required_with_or_unless_another_is_asked_for_only_then() {
         vec![
             (json!({"spring": spring}), "/mass", "required with spring"),
             // An invalid spring is still given: the mass is asked for beside its error.
-            (json!({"spring": {"stiffness": -1}}), "/mass", "required with spring"),
+            (
+                json!({"spring": {"stiffness": -1}}),
+                "/mass",
+                "required with spring",
+            ),
         ],
     )
     .await;
@@ -404,7 +408,10 @@ async fn a_torsional_systems_kind_does_not_depend_on_the_order_of_the_fields() {
     // serde_json keeps the keys sorted: "force" is read before "system" either way; the
     // answer must not depend on it.
     let a = app
-        .post("/v1/forced-response", json!({"force": force, "system": system}))
+        .post(
+            "/v1/forced-response",
+            json!({"force": force, "system": system}),
+        )
         .await;
     assert_eq!(a.status, 200, "{}", a.text);
     crate::helpers::assert_each_refused(

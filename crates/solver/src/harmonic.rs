@@ -242,6 +242,126 @@ pub fn relative_ratios(ratios: &[f64], zeta: f64) -> Vec<Option<f64>> {
         .collect()
 }
 
+/// A harmonic force F0·cos(Ωt) on a system of natural frequency ωn > 0, answered whole: the
+/// steady state at a frequency, the peak, a sweep and an amplitude limit (Rao §3.4; Childs,
+/// lecture 11). With the stiffness k the amplitudes are X = (F0/k)·H(r); in the modal form
+/// (no k) only the amplifications are known.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HarmonicForce {
+    /// F0, N (a torque, N·m, for a torsional system).
+    pub f0: f64,
+    /// ωn, rad/s, > 0.
+    pub wn: f64,
+    /// ζ, ≥ 0.
+    pub zeta: f64,
+    /// k, N/m (or N·m/rad); `None` in the modal form.
+    pub stiffness: Option<f64>,
+    /// c_c = 2√(km), N·s/m; `None` without the mass.
+    pub critical_damping: Option<f64>,
+}
+
+/// The steady state under a [`HarmonicForce`] at one driving frequency.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ForcedPoint {
+    /// Ω, rad/s.
+    pub omega: f64,
+    /// r = Ω/ωn.
+    pub ratio: f64,
+    /// H, T and ψ at r.
+    pub state: SteadyState,
+    /// X = (F0/k)·H, m; `None` without k.
+    pub amplitude: Option<f64>,
+    /// F_T = F0·T(r), N: the force through spring and damper (T's form, which does not
+    /// overflow where (2ζr)² would).
+    pub transmitted_force: f64,
+}
+
+/// The peak of the amplitude curve ([`force_resonance`]) under a [`HarmonicForce`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ForcedPeak {
+    /// r = √(1 − 2ζ²).
+    pub ratio: f64,
+    /// Ω = r·ωn, rad/s.
+    pub omega: f64,
+    /// H_max = 1/(2ζ√(1 − ζ²)); `None` (unbounded) for ζ = 0.
+    pub amplification: Option<f64>,
+    /// (F0/k)·H_max, m; `None` without k or for ζ = 0.
+    pub amplitude: Option<f64>,
+}
+
+/// An amplitude limit X_lim against a [`HarmonicForce`] with its stiffness: h = X_lim/(F0/k).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LimitCheck {
+    /// Whether the amplitude at the given point exceeds X_lim (`None` without a point).
+    pub exceeded: Option<bool>,
+    /// The band of Ω, rad/s, where X > X_lim ([`band_over`] of h, times ωn); `None` if never.
+    pub band: Option<(f64, f64)>,
+    /// The least ζ that keeps the peak at or under X_lim ([`least_damping_for_peak`] of h);
+    /// `None` when X_lim is below F0/k (reached at Ω → 0 whatever ζ).
+    pub min_damping_ratio: Option<f64>,
+    /// c = ζ_min·c_c, N·s/m; `None` without ζ_min or the mass.
+    pub min_damping: Option<f64>,
+}
+
+impl HarmonicForce {
+    /// F0/k, m; `None` without k.
+    pub fn static_deflection(&self) -> Option<f64> {
+        self.stiffness.map(|k| self.f0 / k)
+    }
+
+    /// The steady state at Ω (rad/s), or [`SolverError::NoSteadyState`] about `param` for an
+    /// undamped system driven exactly at resonance.
+    pub fn at(&self, omega: f64, param: Param) -> Result<ForcedPoint, SolverError> {
+        let ratio = omega / self.wn;
+        let state = steady_state(ratio, self.zeta, param)?;
+        Ok(ForcedPoint {
+            omega,
+            ratio,
+            state,
+            amplitude: self.static_deflection().map(|x| x * state.amplification),
+            transmitted_force: self.f0 * state.transmissibility,
+        })
+    }
+
+    /// The peak of X(Ω); `None` for ζ ≥ 1/√2 (X falls from F0/k).
+    pub fn peak(&self) -> Option<ForcedPeak> {
+        force_resonance(self.zeta).map(|(ratio, h)| ForcedPeak {
+            ratio,
+            omega: ratio * self.wn,
+            amplification: h,
+            amplitude: h.zip(self.static_deflection()).map(|(h, x)| h * x),
+        })
+    }
+
+    /// The sweep at frequencies `hz` (Hz): H and ψ ([`force_curves`]), and X = (F0/k)·H at
+    /// each (`None` where H is unbounded or without k).
+    pub fn sweep(&self, hz: &[f64]) -> (Curves, Vec<Option<f64>>) {
+        let curves = force_curves(hz, self.wn, self.zeta);
+        let x = self.static_deflection();
+        let amplitude = curves
+            .magnitude
+            .iter()
+            .map(|h| h.zip(x).map(|(h, x)| h * x))
+            .collect();
+        (curves, amplitude)
+    }
+
+    /// X_lim (m) checked: at `point` if given, the band over it, the least damping that keeps
+    /// the peak under it. `None` without k (no amplitude to compare).
+    pub fn limit(&self, x_limit: f64, point: Option<&ForcedPoint>) -> Option<LimitCheck> {
+        let h_limit = x_limit / self.static_deflection()?;
+        let min_damping_ratio = least_damping_for_peak(h_limit);
+        Some(LimitCheck {
+            exceeded: point.and_then(|p| p.amplitude).map(|x| x > x_limit),
+            band: band_over(self.zeta, h_limit).map(|(r1, r2)| (r1 * self.wn, r2 * self.wn)),
+            min_damping_ratio,
+            min_damping: min_damping_ratio
+                .zip(self.critical_damping)
+                .map(|(z, cc)| z * cc),
+        })
+    }
+}
+
 /// Frequencies of a sweep: `points` values from `from` to `to`, linear or logarithmic.
 pub fn sweep_points(from: f64, to: f64, points: usize, log: bool) -> Vec<f64> {
     let spacing = if log {
@@ -346,6 +466,85 @@ pub const ACCELERATION_REFERENCE: f64 = 1e-6;
 mod tests {
     use super::super::reference::close;
     use super::*;
+
+    fn force(zeta: f64) -> HarmonicForce {
+        // m = 2 kg, k = 800 N/m: ωn = 20 rad/s, c_c = 80 N·s/m; F0 = 10 N, F0/k = 12.5 mm.
+        HarmonicForce {
+            f0: 10.0,
+            wn: 20.0,
+            zeta,
+            stiffness: Some(800.0),
+            critical_damping: Some(80.0),
+        }
+    }
+
+    /// X by the equation of motion itself: |F0/(k − mΩ² + icΩ)|.
+    fn direct_amplitude(f: &HarmonicForce, omega: f64) -> f64 {
+        let (k, m) = (800.0, 2.0);
+        let c = f.zeta * 80.0;
+        f.f0 / (k - m * omega * omega).hypot(c * omega)
+    }
+
+    #[test]
+    fn a_harmonic_force_answers_as_its_equation_of_motion_does() {
+        let f = force(0.05);
+        for omega in [0.1, 10.0, 19.9, 20.0, 20.0 * (1.0 + 1e-9), 35.0, 1e4] {
+            let p = f.at(omega, Param::DrivingFrequency).unwrap();
+            let want = direct_amplitude(&f, omega);
+            assert!(
+                (p.amplitude.unwrap() - want).abs() <= 1e-12 * want,
+                "{omega}"
+            );
+            // F_T = |k + icΩ|·X.
+            let ft = 800f64.hypot(f.zeta * 80.0 * omega) * want;
+            assert!((p.transmitted_force - ft).abs() <= 1e-12 * ft, "{omega}");
+        }
+        let undamped = force(0.0);
+        assert!(undamped.at(20.0, Param::DrivingFrequency).is_err());
+        let modal = HarmonicForce {
+            stiffness: None,
+            critical_damping: None,
+            ..f
+        };
+        assert_eq!(
+            modal.at(10.0, Param::DrivingFrequency).unwrap().amplitude,
+            None
+        );
+        assert_eq!(modal.limit(0.05, None), None);
+    }
+
+    #[test]
+    fn the_peak_and_the_limit_are_where_the_amplitude_says() {
+        let f = force(0.05);
+        let peak = f.peak().unwrap();
+        // The peak is the curve's maximum: its neighbours at ±1e-4 are lower.
+        let x = |w: f64| direct_amplitude(&f, w);
+        assert!(x(peak.omega) > x(peak.omega * (1.0 + 1e-4)));
+        assert!(x(peak.omega) > x(peak.omega * (1.0 - 1e-4)));
+        let top = peak.amplitude.unwrap();
+        assert!((top - x(peak.omega)).abs() <= 1e-12 * top);
+        // A limit of 0.05 m: the band's edges are where X = X_lim, and ζ_min brings the
+        // peak to X_lim exactly.
+        let point = f.at(20.0, Param::DrivingFrequency).unwrap();
+        let check = f.limit(0.05, Some(&point)).unwrap();
+        assert_eq!(check.exceeded, Some(true));
+        let (lo, hi) = check.band.unwrap();
+        for edge in [lo, hi] {
+            assert!((x(edge) - 0.05).abs() <= 1e-9 * 0.05, "{edge}");
+        }
+        let z = check.min_damping_ratio.unwrap();
+        let damped_peak = force(z).peak().unwrap().amplitude.unwrap();
+        assert!((damped_peak - 0.05).abs() <= 1e-12 * 0.05);
+        assert_eq!(check.min_damping, Some(z * 80.0));
+        // Under the static deflection no damping will do, and the band starts at 0.
+        let low = f.limit(0.01, None).unwrap();
+        assert_eq!((low.min_damping_ratio, low.exceeded), (None, None));
+        assert_eq!(low.band.unwrap().0, 0.0);
+        let (curves, amplitude) = f.sweep(&[1.0, 3.0]);
+        assert_eq!(curves.ratio.len(), 2);
+        let want = x(std::f64::consts::TAU * 3.0);
+        assert!((amplitude[1].unwrap() - want).abs() <= 1e-12 * want);
+    }
 
     #[test]
     fn swept_curves_are_the_point_functions() {

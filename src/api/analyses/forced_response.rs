@@ -15,9 +15,7 @@ use crate::api::response::plot::Figure;
 use crate::api::response::plot::{Curves, Values, system_caption};
 use crate::solver::Param;
 use crate::solver::Sdof;
-use crate::solver::harmonic::{
-    band_over, force_curves, force_resonance, least_damping_for_peak, steady_state,
-};
+use crate::solver::harmonic::HarmonicForce;
 use axum::response::Response;
 use serde::Serialize;
 use std::f64::consts::TAU;
@@ -357,7 +355,6 @@ impl Analysis for ForcedResponse {
 
     fn table(answer: ForcedResponseResponse) -> Option<Table> {
         let torsional = answer.plot.sys.is_torsional();
-        let _ = torsional;
         let sw = answer.sweep?;
         Some(Table {
             header: vec![
@@ -442,6 +439,7 @@ fn curves<'a>(
     }
 }
 
+/// The answer from the solver's [`HarmonicForce`]: SI values named as the answer names them.
 fn solve(
     plot: SweepPlot,
     wn: f64,
@@ -451,13 +449,16 @@ fn solve(
     limit: Option<f64>,
 ) -> Result<ForcedResponseResponse, ApiError> {
     let sys = &plot.sys;
-    let zeta = sys.damping_ratio().unwrap_or(0.0);
-    let x_static = sys.stiffness().map(|k| f0 / k);
-    let response = freq_hz
+    let force = HarmonicForce {
+        f0,
+        wn,
+        zeta: sys.damping_ratio().unwrap_or(0.0),
+        stiffness: sys.stiffness(),
+        critical_damping: sys.critical_damping(),
+    };
+    let point = freq_hz
         .map(|hz| {
-            let w = TAU * hz;
-            let r = w / wn;
-            let state = steady_state(r, zeta, Param::DrivingFrequency).map_err(|e| {
+            force.at(TAU * hz, Param::DrivingFrequency).map_err(|e| {
                 ApiError::from_solver(
                     &e,
                     path(&[
@@ -465,68 +466,53 @@ fn solve(
                         ForceInput::KEYS.frequency,
                     ]),
                 )
-            })?;
-            let (h, psi) = (state.amplification, state.phase_lag);
-            Ok::<_, ApiError>(ForcedOutput {
-                frequency_hz: hz,
-                frequency_rad_s: w,
-                frequency_ratio: r,
-                amplification: h,
-                amplitude: x_static.map(|x| x * h),
-                phase_lag_rad: psi,
-                phase_lag_deg: psi.to_degrees(),
-                // F_T = F0·H·√(1 + (2ζr)²) = F0·T(r): the solver's form, which does not
-                // overflow where (2ζr)² would.
-                transmitted_force: f0 * state.transmissibility,
             })
         })
         .transpose()?;
-    let resonance = force_resonance(zeta).map(|(r, h)| ForcedResonance {
-        frequency_ratio: r,
-        frequency_hz: r * wn / TAU,
-        frequency_rad_s: r * wn,
-        amplification: h,
-        amplitude: h.zip(x_static).map(|(h, x)| h * x),
+    let response = point.zip(freq_hz).map(|(p, hz)| ForcedOutput {
+        frequency_hz: hz,
+        frequency_rad_s: p.omega,
+        frequency_ratio: p.ratio,
+        amplification: p.state.amplification,
+        amplitude: p.amplitude,
+        phase_lag_rad: p.state.phase_lag,
+        phase_lag_deg: p.state.phase_lag.to_degrees(),
+        transmitted_force: p.transmitted_force,
+    });
+    let resonance = force.peak().map(|p| ForcedResonance {
+        frequency_ratio: p.ratio,
+        frequency_hz: p.omega / TAU,
+        frequency_rad_s: p.omega,
+        amplification: p.amplification,
+        amplitude: p.amplitude,
     });
     let sweep = sweep.map(|s| {
-        let c = force_curves(&s.values, wn, zeta);
+        let (c, amplitude) = force.sweep(&s.values);
         ForcedSweep {
-            amplitude: c
-                .magnitude
-                .iter()
-                .map(|h| h.zip(x_static).map(|(h, x)| h * x))
-                .collect(),
+            amplitude,
             amplification: c.magnitude,
             phase_lag_deg: c.phase_lag_deg,
             frequency_ratio: c.ratio,
             frequency_hz: s.values,
         }
     });
-    let limit = match (limit, x_static) {
-        (Some(x_lim), Some(x_st)) => {
-            let h_lim = x_lim / x_st;
-            let min_zeta = least_damping_for_peak(h_lim);
-            Some(ForcedLimit {
-                amplitude: x_lim,
-                exceeded: response
-                    .as_ref()
-                    .and_then(|o| o.amplitude)
-                    .map(|x| x > x_lim),
-                exceeded_band_hz: band_over(zeta, h_lim).map(|(r1, r2)| Band {
-                    from: r1 * wn / TAU,
-                    to: r2 * wn / TAU,
-                }),
-                achievable: min_zeta.is_some(),
-                min_damping_ratio: min_zeta,
-                min_damping: min_zeta.zip(sys.critical_damping()).map(|(z, cc)| z * cc),
-            })
-        }
-        _ => None,
-    };
-    let properties = Properties::from(sys);
+    let limit = limit.and_then(|x_lim| {
+        let check = force.limit(x_lim, point.as_ref())?;
+        Some(ForcedLimit {
+            amplitude: x_lim,
+            exceeded: check.exceeded,
+            exceeded_band_hz: check.band.map(|(lo, hi)| Band {
+                from: lo / TAU,
+                to: hi / TAU,
+            }),
+            achievable: check.min_damping_ratio.is_some(),
+            min_damping_ratio: check.min_damping_ratio,
+            min_damping: check.min_damping,
+        })
+    });
     Ok(ForcedResponseResponse {
-        properties,
-        static_deflection: x_static,
+        properties: Properties::from(sys),
+        static_deflection: force.static_deflection(),
         response,
         resonance,
         sweep,
