@@ -37,6 +37,9 @@ pub mod declared {
     pub use crate::api::ctx::Ctx;
     pub use crate::api::request::declare::*;
     pub use crate::api::request::input::Reader;
+    pub use crate::api::request::schema::{
+        column_schema, dimension_extensions, dimension_json, quantity_schema,
+    };
     pub use crate::units::Dimension;
     pub use serde_json;
     pub use utoipa;

@@ -39,7 +39,7 @@ pub struct PolynomialInput {
     #[field(
         quantity = DIMENSIONLESS,
         required = "a number",
-        dimension = crate::api::request::declare::dimension_json(crate::units::Dimension::MASS)
+        dimension = crate::api::request::schema::dimension_json(crate::units::Dimension::MASS)
     )]
     pub m: f64,
     /// Coefficient of s (a damping).
@@ -47,7 +47,7 @@ pub struct PolynomialInput {
     #[field(
         quantity = DIMENSIONLESS,
         required = "a number",
-        dimension = crate::api::request::declare::dimension_json(crate::units::Dimension::DAMPING)
+        dimension = crate::api::request::schema::dimension_json(crate::units::Dimension::DAMPING)
     )]
     pub c: f64,
     /// Coefficient of s⁰ (a stiffness).
@@ -55,7 +55,7 @@ pub struct PolynomialInput {
     #[field(
         quantity = DIMENSIONLESS,
         required = "a number",
-        dimension = crate::api::request::declare::dimension_json(crate::units::Dimension::STIFFNESS)
+        dimension = crate::api::request::schema::dimension_json(crate::units::Dimension::STIFFNESS)
     )]
     pub k: f64,
 }
@@ -224,7 +224,7 @@ fn vary_dimension() -> serde_json::Value {
         .map(|&p| {
             (
                 p.as_str().to_string(),
-                crate::api::request::declare::dimension_json(dimension_of(p)),
+                crate::api::request::schema::dimension_json(dimension_of(p)),
             )
         })
         .collect();

@@ -5,10 +5,11 @@
 //! dimension (and the unit a bare number means), bounds, default, "exactly one of" group,
 //! list length. The attribute turns that into a [`Spec`] per field, reads each field through
 //! its type's [`Field`] impl against that spec, and writes the same spec into the schema
-//! ([`quantity_schema`], or utoipa's own bounds; a default in the description). What no field
-//! can say alone
-//! (a rule across fields) is the type's `validate(&mut self, r, at, ctx)`, which sees typed
-//! values and names fields by `Type::KEYS`.
+//! ([`crate::api::request::schema::quantity_schema`], or utoipa's own bounds; a default in
+//! the description). A rule across fields is declared where it can be (`required_with`,
+//! `required_unless`, `one_of`, `at_most_one`), or named in `check(rule: fields)`; what is
+//! left is the type's `validate`, which sees typed values, names fields by `Type::KEYS`, and
+//! (with `into = T`) makes the domain type the answer is computed from.
 //!
 //! ```text
 //! #[request] struct … { #[field(quantity = FORCE, above = 0)] amplitude: f64, … }
@@ -25,7 +26,7 @@ use crate::api::response::numbers::article;
 use crate::units::{Dimension, Quantity, num};
 use serde_json::{Map, Value};
 use utoipa::openapi::RefOr;
-use utoipa::openapi::schema::{ObjectBuilder, Schema, SchemaType, Type};
+use utoipa::openapi::schema::{ObjectBuilder, Schema, Type};
 
 pub use vibration_declare::{Names, request};
 
@@ -70,7 +71,7 @@ pub struct Spec {
     pub max_depth: Option<usize>,
     /// The spec's `x-dimension` of a quantity whose dimension is not one fixed [`Dimension`]
     /// (a measured amplitude of any quantity, a value of a varied parameter): see
-    /// [`dimension_extensions`].
+    /// [`crate::api::request::schema::dimension_extensions`].
     pub x_dimension: Option<fn() -> Value>,
     /// The values of a measured record (`#[field(record)]`): a value far below the range is
     /// read as given (a subnormal as 0), the record's largest held to it
@@ -563,145 +564,6 @@ macro_rules! named_field {
     };
 }
 pub use named_field;
-
-/// The schema of a quantity field from its declaration: a number in the field's unit or a
-/// string `"<number> <unit>"`, its description (the doc comment, the example lifted out of
-/// its last line ``Example: `…`.``), and the declared bounds within the range rule's (the
-/// default is in the description: see `crates/declare`, why not as `default`).
-pub fn quantity_schema(doc: &str, optional: bool, spec: &Spec) -> RefOr<Schema> {
-    let (text, example) = match doc.rsplit_once("\nExample: `") {
-        Some((text, rest)) => (
-            text,
-            rest.strip_suffix("`.")
-                .and_then(|e| serde_json::from_str::<Value>(e).ok()),
-        ),
-        None => (doc, None),
-    };
-    let mut types = vec![Type::Number, Type::String];
-    if optional {
-        types.push(Type::Null);
-    }
-    let largest = crate::units::LARGEST;
-    let mut b = ObjectBuilder::new()
-        .schema_type(SchemaType::from_iter(types))
-        .description(Some(format!(
-            "{text}\n\n{}",
-            crate::api::request::schema::QUANTITY_DESCRIPTION
-        )));
-    b = match spec.lower {
-        Some(Bound {
-            value,
-            inclusive: false,
-        }) => b.exclusive_minimum(Some(value)),
-        Some(Bound { value, .. }) => b.minimum(Some(value.max(-largest))),
-        None => b.minimum(Some(-largest)),
-    };
-    b = match spec.upper {
-        Some(Bound {
-            value,
-            inclusive: false,
-        }) => b.exclusive_maximum(Some(value)),
-        Some(Bound { value, .. }) => b.maximum(Some(value.min(largest))),
-        None => b.maximum(Some(largest)),
-    };
-    if let Some(e) = example {
-        b = b.examples([e]);
-    }
-    b.extensions(Some(dimension_extensions(spec))).into()
-}
-
-/// The whole schema of a declared column of quantities (`#[field(quantity = TIME)]` on a
-/// [`Column`]), or of plain numbers (`quantities` false: a record's samples in the request's
-/// unit): an array (of `null` too when `optional`), its description, its example, its declared
-/// length and its dimension.
-pub fn column_schema(
-    doc: &str,
-    optional: bool,
-    spec: &Spec,
-    example: Option<Value>,
-    quantities: bool,
-) -> RefOr<Schema> {
-    use utoipa::openapi::schema::ArrayBuilder;
-    let types = if optional {
-        SchemaType::from_iter([Type::Array, Type::Null])
-    } else {
-        SchemaType::Type(Type::Array)
-    };
-    let mut b = ArrayBuilder::new()
-        .schema_type(types)
-        .items(if quantities {
-            crate::api::request::schema::quantity_schema()
-        } else {
-            ObjectBuilder::new()
-                .schema_type(Type::Number)
-                .format(Some(utoipa::openapi::SchemaFormat::KnownFormat(
-                    utoipa::openapi::KnownFormat::Double,
-                )))
-                .into()
-        })
-        .description(Some(doc.to_string()))
-        .min_items(spec.min_items)
-        .max_items(spec.max_items)
-        .extensions(Some(dimension_extensions(spec)));
-    if let Some(e) = example {
-        // `example`, as utoipa writes a field's own (the playground reads it there).
-        #[allow(deprecated)]
-        {
-            b = b.example(Some(e));
-        }
-    }
-    b.into()
-}
-
-/// How a quantity field's value changes with the base units, for the spec: `x-dimension`, the
-/// exponents of kg, m and s (`{"M": 1, "L": 1, "T": -2}` for a force; `{"T": -1}` for a
-/// frequency, Hz or rad/s alike: the plane angle, a ratio, scales with none; `{}` for a pure
-/// number), and `x-dimension-torsional` where a torsional system reads it as another quantity
-/// (a torque for a force).
-pub fn dimension_extensions(spec: &Spec) -> utoipa::openapi::extensions::Extensions {
-    let rate = Dimension::FREQUENCY;
-    let dimension = if spec.angular_velocity {
-        Some(rate)
-    } else {
-        spec.dimension
-    };
-    let torsional = if spec.torsional_angular_velocity {
-        Some(rate)
-    } else {
-        spec.torsional
-    };
-    let mut out = utoipa::openapi::extensions::ExtensionsBuilder::new();
-    if let Some(x) = spec.x_dimension {
-        out = out.add("x-dimension", x());
-    } else if let Some(d) = dimension {
-        out = out.add("x-dimension", dimension_json(d));
-    }
-    if let Some(t) = torsional.filter(|t| Some(*t) != dimension) {
-        out = out.add("x-dimension-torsional", dimension_json(t));
-    }
-    out.build()
-}
-
-/// A dimension as the spec's `x-dimension` states it: the non-zero exponents of mass (`M`),
-/// length (`L`) and time (`T`).
-///
-/// ```
-/// use vibration_api::api::request::declare::dimension_json;
-/// use vibration_api::units::Dimension;
-/// assert_eq!(dimension_json(Dimension::FORCE), serde_json::json!({"M": 1, "L": 1, "T": -2}));
-/// assert_eq!(dimension_json(Dimension::FREQUENCY), serde_json::json!({"T": -1}));
-/// assert_eq!(dimension_json(Dimension::ANGLE), serde_json::json!({}));
-/// ```
-pub fn dimension_json(d: Dimension) -> Value {
-    let [m, l, t, _] = d.exponents();
-    let mut out = Map::new();
-    for (name, e) in [("M", m), ("L", l), ("T", t)] {
-        if e != 0 {
-            out.insert(name.into(), Value::from(e));
-        }
-    }
-    Value::Object(out)
-}
 
 /// A column of a table (times, forces, frequencies…): 1 to the declared limit of quantities
 /// of the field's dimension, numbers or strings with a unit (a dimensionless column takes

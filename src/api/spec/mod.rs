@@ -112,7 +112,7 @@ fn document_system_form(doc: &mut Value) {
     let dimension = |schema: &mut Value| {
         for (field, d) in &dimensions {
             if let Some(p) = schema.pointer_mut(&format!("/properties/{field}")) {
-                p["x-dimension"] = crate::api::request::declare::dimension_json(*d);
+                p["x-dimension"] = crate::api::request::schema::dimension_json(*d);
             }
         }
     };
