@@ -9,6 +9,7 @@ use crate::solver::{Complex, Damper, Param, Sdof, Spring};
 use crate::units::Dimension;
 use serde::Serialize;
 use serde_json::{Map, Value};
+use std::borrow::Cow;
 use std::f64::consts::TAU;
 use std::sync::LazyLock;
 use utoipa::ToSchema;
@@ -72,14 +73,21 @@ pub struct SystemInput {
     /// The system these fields make.
     #[schema(ignore)]
     pub sdof: Sdof,
-    /// Where the system was given (`/system`): the pointer its fields' errors name.
+    /// Where the system was given (`/system`): the pointer its fields' errors name (no
+    /// allocation for a system at the root, where every analysis has it).
     #[schema(ignore)]
-    pub at: String,
+    pub at: Cow<'static, str>,
 }
 
 impl SystemInput {
     /// The fields of a system as given (SI; a natural frequency in Hz), and the system.
-    fn of(sdof: Sdof, mass: Option<f64>, spring: Spring, damper: Damper, at: &str) -> SystemInput {
+    fn of(
+        sdof: Sdof,
+        mass: Option<f64>,
+        spring: Spring,
+        damper: Damper,
+        at: Cow<'static, str>,
+    ) -> SystemInput {
         // A torsional system's inertia, stiffness and damping have their own names.
         let split = |v: Option<f64>| {
             if sdof.is_torsional() {
@@ -123,7 +131,7 @@ impl SystemInput {
             torsional_stiffness,
             torsional_damping,
             sdof,
-            at: at.to_string(),
+            at,
         }
     }
 
@@ -139,7 +147,7 @@ impl SystemInput {
             Param::StaticDeflection => "static_deflection",
             Param::DampingRatio => "damping_ratio",
             Param::LossFactor => "loss_factor",
-            _ => return self.at.clone(),
+            _ => return self.at.to_string(),
         };
         pointer(&self.at, key).into()
     }
@@ -314,7 +322,6 @@ pub fn undamped(
         let Some(value) = body.get("system").filter(|v| !v.is_null()) else {
             return Some(None);
         };
-        let here = pointer(at, "system");
         if let Value::Object(s) = value {
             for key in [
                 "damping",
@@ -324,7 +331,7 @@ pub fn undamped(
             ] {
                 if present(s, key) {
                     r.error(
-                        pointer(&here, key),
+                        pointer(&system_pointer(at), key),
                         "the system of a conversion carries no damping: give the measure at \
                          the top level",
                     );
@@ -378,11 +385,11 @@ fn q_factor_as_ratio(
     at: &str,
 ) -> Option<Map<String, Value>> {
     let system = map.get("system")?.as_object()?;
-    let here = pointer(at, "system");
-    let q_at = pointer(&here, "q_factor");
     if !present(system, "q_factor") {
         return None;
     }
+    let here = system_pointer(at);
+    let q_at = pointer(&here, "q_factor");
     let mut copy = system.clone();
     copy.remove("q_factor");
     let q = r
@@ -428,6 +435,16 @@ pub fn schema_with_q_factor() -> utoipa::openapi::RefOr<utoipa::openapi::schema:
     schema
 }
 
+/// The pointer of the system in the object at `parent`: `/system` at the root without an
+/// allocation (every analysis's system is there; a request is read once per call).
+fn system_pointer(parent: &str) -> Cow<'static, str> {
+    if parent.is_empty() {
+        Cow::Borrowed("/system")
+    } else {
+        Cow::Owned(pointer(parent, "system").into())
+    }
+}
+
 /// Reads `body.system` (at `parent`'s pointer); every problem is recorded in `r` with its
 /// pointer.
 ///
@@ -440,7 +457,7 @@ pub fn read_system_input(
     parent: &str,
     accept: Accept,
 ) -> Option<SystemInput> {
-    let here = pointer(parent, "system");
+    let here = system_pointer(parent);
     let at: &str = &here;
     let Some(value) = body.get("system").filter(|v| !v.is_null()) else {
         r.error(
@@ -529,7 +546,7 @@ pub fn read_system_input(
     match Sdof::new(mass, spring, damper) {
         Ok(sys) => {
             let sys = if torsional { sys.torsional() } else { sys };
-            Some(SystemInput::of(sys, mass, spring, damper, at))
+            Some(SystemInput::of(sys, mass, spring, damper, here))
         }
         Err(e) => {
             let here = match e.param() {
@@ -550,7 +567,7 @@ pub fn natural_frequency_of(r: &mut Reader, system: &SystemInput) -> Option<f64>
     let wn = system.sdof.natural_frequency().filter(|w| *w > 0.0);
     if wn.is_none() {
         r.error(
-            system.at.as_str(),
+            system.at.as_ref(),
             "a steady state needs a positive stiffness (a natural frequency above 0)",
         );
     }
