@@ -34,4 +34,5 @@ mod shutdown;
 mod spectra;
 mod spectral_density;
 mod stability;
+mod synthesis;
 mod transient;

@@ -63,6 +63,7 @@ pub mod severity;
 pub mod shock;
 pub mod spectral;
 pub mod stability;
+pub mod synthesis;
 pub mod transient;
 pub mod units;
 

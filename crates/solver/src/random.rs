@@ -63,6 +63,11 @@ impl Psd {
         }
     }
 
+    /// Its breakpoints: the frequencies, Hz, and the values at them.
+    pub fn breakpoints(&self) -> (&[f64], &[f64]) {
+        (&self.f, &self.g)
+    }
+
     /// The band: first and last breakpoint, Hz.
     pub fn band(&self) -> (f64, f64) {
         (self.f[0], self.f[self.f.len() - 1])

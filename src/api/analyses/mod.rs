@@ -16,6 +16,7 @@ pub mod forced_response;
 pub mod free_response;
 pub mod identify;
 pub mod impact;
+pub mod random_synthesis;
 pub mod random_vibration;
 pub mod rotating_imbalance;
 pub mod severity;
@@ -130,6 +131,7 @@ analyses![
     fatigue_damage::FatigueDamage => fatigue_damage,
     damage_spectrum::DamageSpectrum => damage_spectrum,
     random_vibration::RandomVibration => random_vibration,
+    random_synthesis::RandomSynthesis => random_synthesis,
     severity::VibrationSeverity => vibration_severity,
     field_balancing::FieldBalancing => field_balancing,
     identify::Identify => identify,
