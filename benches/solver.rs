@@ -229,6 +229,23 @@ fn spectra(c: &mut Criterion) {
     c.bench_function("random_vibration_one_system", |b| {
         b.iter(|| black_box(response(&psd, black_box(200.0), 0.05)))
     });
+    // A shaker drive: 60 s at 10 kHz (600,000 points), Gaussian and of kurtosis 6.
+    for (name, kurtosis) in [
+        ("random_synthesis_60_s_10_khz_gaussian", 3.0),
+        ("random_synthesis_60_s_10_khz_kurtosis_6", 6.0),
+    ] {
+        let spec = vibration_api::solver::synthesis::DriveSpec {
+            psd: &psd,
+            points: 600_000,
+            sample_rate: 10_000.0,
+            seed: 1,
+            kurtosis,
+            tones: &[],
+        };
+        c.bench_function(name, |b| {
+            b.iter(|| black_box(vibration_api::solver::synthesis::drive(black_box(&spec))))
+        });
+    }
     let vrs = octaves(20.0, 2000.0, 150);
     c.bench_function("random_vibration_vrs_1000_frequencies", |b| {
         b.iter(|| {
