@@ -1109,6 +1109,7 @@ fn drive(path: &str, base: &str) {
         "/v1/base-excitation",
         "/v1/transient-response",
         "/v1/damping-conversions",
+        "/v1/random-synthesis",
     ] {
         assert!(options.contains(&route), "{route} missing from {options:?}");
     }
