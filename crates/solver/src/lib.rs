@@ -66,6 +66,7 @@ pub mod stability;
 pub mod synthesis;
 pub mod transient;
 pub mod units;
+pub mod wavelets;
 
 #[cfg(test)]
 pub(crate) mod reference;
