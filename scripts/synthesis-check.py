@@ -153,16 +153,23 @@ def main(binary):
         server.wait()
 
 
-def compare_pyexsi(rms_target):
-    import pyExSi as es
-
-    fs, n = 5120, 20 * 5120
+def line_psd(n, fs):
+    """The target at the lines of n samples at fs (log-log between breakpoints, 0 outside), as
+    pyExSi takes a PSD."""
     f = np.fft.rfftfreq(n, 1 / fs)
     g = np.zeros_like(f)
     inside = (f >= F[0]) & (f <= F[-1])
     idx = np.clip(np.searchsorted(F, f[inside], side="right") - 1, 0, len(F) - 2)
     slope = np.log(V[idx + 1] / V[idx]) / np.log(F[idx + 1] / F[idx])
     g[inside] = V[idx] * (f[inside] / F[idx]) ** slope
+    return g
+
+
+def compare_pyexsi(rms_target):
+    import pyExSi as es
+
+    fs, n = 5120, 20 * 5120
+    g = line_psd(n, fs)
     t0 = time.perf_counter()
     x = es.random_gaussian(n, g, fs, rg=np.random.default_rng(11))
     took = time.perf_counter() - t0
@@ -174,12 +181,7 @@ def compare_pyexsi(rms_target):
     # Its non-Gaussian drive (Winterstein's polynomials, without an amplitude adjustment) at
     # 12 kHz, as ours above.
     fs, n = 12000, 20 * 12000
-    f = np.fft.rfftfreq(n, 1 / fs)
-    g = np.zeros_like(f)
-    inside = (f >= F[0]) & (f <= F[-1])
-    idx = np.clip(np.searchsorted(F, f[inside], side="right") - 1, 0, len(F) - 2)
-    slope = np.log(V[idx + 1] / V[idx]) / np.log(F[idx + 1] / F[idx])
-    g[inside] = V[idx] * (f[inside] / F[idx]) ** slope
+    g = line_psd(n, fs)
     t0 = time.perf_counter()
     x = es.stationary_nongaussian_signal(n, g, fs, k_u=6, rg=np.random.default_rng(11))
     took = time.perf_counter() - t0

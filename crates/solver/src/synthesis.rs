@@ -375,12 +375,13 @@ pub fn check(spec: &DriveSpec, drive: &Drive) -> Check {
     let (mut m2, mut m4, mut peak) = (0.0, 0.0, 0.0f64);
     for v in x {
         let d = v - mean;
-        // Relative to the rms target, so that the fourth powers stay within the doubles.
         m2 += d * d;
         peak = peak.max(v.abs());
     }
     m2 /= n;
     let sigma = m2.sqrt();
+    // The fourth moment of the normalized series: its powers stay within the doubles
+    // whatever the acceleration's scale.
     for v in x {
         let u = (v - mean) / sigma;
         m4 += u * u * u * u;
@@ -590,6 +591,34 @@ mod tests {
         let inverse = Psd::new(&[10.0, 100.0], &[1.0, 0.1]);
         let want = 10.0 * (50.0f64 / 20.0).ln();
         assert!((band_power(&inverse, 20.0, 50.0) / want - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn band_power_is_exact_near_a_slope_of_minus_one() {
+        // G = (f/10)^b on 10–100 Hz, b = −1 ± 10⁻ᵏ: the closed form against composite
+        // Gauss–Legendre in ln f (64 panels of 16 nodes), which has no removable singularity.
+        let rule = crate::numeric::gauss_legendre();
+        for k in 2..=14 {
+            for sign in [-1.0, 1.0] {
+                let b = -1.0 + sign * 10f64.powi(-k);
+                let psd = Psd::new(&[10.0, 100.0], &[1.0, 10f64.powf(b)]);
+                let (lo, hi) = (12.0f64.ln(), 70.0f64.ln());
+                let h = (hi - lo) / 64.0;
+                let mut want = 0.0;
+                for p in 0..64 {
+                    for &(x, w) in &rule {
+                        let u = lo + h * (p as f64 + 0.5 * (x + 1.0));
+                        let f = u.exp();
+                        want += 0.5 * h * w * (f / 10.0).powf(b) * f;
+                    }
+                }
+                let got = band_power(&psd, 12.0, 70.0);
+                assert!(
+                    (got / want - 1.0).abs() < 1e-12,
+                    "b = {b}: {got} against {want}"
+                );
+            }
+        }
     }
 
     #[test]

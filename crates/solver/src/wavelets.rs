@@ -67,7 +67,8 @@ impl Wavelet {
     }
 }
 
-/// What a pulse is asked to meet.
+/// What a pulse is asked to meet (`duration` is stretched to 1.5/f₀, three half-sines at the
+/// lowest frequency checked, when shorter).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PulseSpec<'a> {
     /// The target maximax acceleration SRS by breakpoints (Hz, m/s²), log-log between them.
@@ -186,12 +187,9 @@ pub fn pulse(spec: &PulseSpec) -> Result<Pulse, Stopped> {
         check_hz.push((lo * hi).sqrt());
     }
     let target: Vec<f64> = check_hz.iter().map(|&x| target_at(f, g, x)).collect();
-    // The longest wavelet (3 half-sines at the lowest frequency) sets the centre.
-    let centre = 0.5
-        * spec
-            .duration
-            .min(3.0 / (2.0 * check_hz[0]).max(f64::MIN_POSITIVE));
-    let centre = centre.max(1.5 / (2.0 * check_hz[0]));
+    // Every wavelet centred in the duration; the lowest needs 3 half-sines, 1.5/f₀, so a
+    // duration shorter than that is stretched to it (the caller says so).
+    let centre = 0.5 * spec.duration.max(1.5 / check_hz[0]);
     let mut wavelets: Vec<Wavelet> = check_hz
         .iter()
         .zip(&target)
@@ -243,7 +241,8 @@ pub fn pulse(spec: &PulseSpec) -> Result<Pulse, Stopped> {
             });
         }
         iterations += 1;
-        // Aim at the middle of the tolerance band.
+        // Aim half-way from 0 dB to the middle of the tolerance band (for −1.5/+3 dB,
+        // +0.375 dB): inside it with room on both sides.
         let aim = 10f64.powf((lower + upper) / 4.0 / 20.0);
         for ((w, a), t) in wavelets.iter_mut().zip(&achieved).zip(&target) {
             if *a > 0.0 {

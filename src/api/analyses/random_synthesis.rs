@@ -19,6 +19,9 @@ use axum::response::Response;
 use serde::Serialize;
 use utoipa::ToSchema;
 
+// `kurtosis`'s declared bound is the solver's.
+const _: () = assert!(synthesis::MAX_KURTOSIS == 20.0);
+
 /// The default sample rate over the PSD's highest frequency: an analyser's 2.56.
 pub const DEFAULT_RATE_FACTOR: f64 = 2.56;
 
@@ -93,8 +96,6 @@ impl RandomSynthesisRequest {
     /// The sample rate above twice the band, the points within the service's series limit,
     /// the sines below the Nyquist frequency and on a line of the record.
     fn validate(self, r: &mut Reader, _: &str, ctx: &Ctx) -> Option<RandomSynthesisInput> {
-        // The declared bound is the solver's.
-        const _: () = assert!(synthesis::MAX_KURTOSIS == 20.0);
         let k = Self::KEYS;
         let psd = self.psd.psd();
         let f_max = psd.band().1;
