@@ -246,6 +246,39 @@ fn spectra(c: &mut Criterion) {
             b.iter(|| black_box(vibration_api::solver::synthesis::drive(black_box(&spec))))
         });
     }
+    // Shock pulses: a 20-frequency one (100 Hz to 8 kHz, 40 ms at 80 kHz) and the
+    // ramp-plateau (31 frequencies, 0.2 s at 100 kHz), each iterated until within −1.5/+3 dB.
+    {
+        use vibration_api::solver::wavelets::{Method, PulseSpec, pulse};
+        let g = 9.80665;
+        let twenty = PulseSpec {
+            frequencies: &[100.0, 1000.0, 8000.0],
+            values: &[50.0 * g, 500.0 * g, 500.0 * g],
+            zeta: 0.05,
+            sample_rate: 80_000.0,
+            duration: 0.04,
+            tolerance_db: (-1.5, 3.0),
+            max_iterations: 20,
+            method: Method::Wavelets,
+            seed: None,
+        };
+        let ramp = PulseSpec {
+            frequencies: &[10.0, 2000.0, 10_000.0],
+            values: &[10.0 * g, 1000.0 * g, 1000.0 * g],
+            sample_rate: 100_000.0,
+            duration: 0.2,
+            ..twenty.clone()
+        };
+        for (name, spec) in [
+            ("shock_synthesis_20_frequencies_wavelets", &twenty),
+            (
+                "shock_synthesis_ramp_plateau_31_frequencies_wavelets",
+                &ramp,
+            ),
+        ] {
+            c.bench_function(name, |b| b.iter(|| black_box(pulse(black_box(spec)))));
+        }
+    }
     let vrs = octaves(20.0, 2000.0, 150);
     c.bench_function("random_vibration_vrs_1000_frequencies", |b| {
         b.iter(|| {

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""The service's random drives against scipy, through its socket.
+"""The service's random drives against scipy and its shock pulses against pyyeti, through
+its socket.
 
     synthesis-check.py [SERVICE_BIN]
 
@@ -16,6 +17,15 @@ tools that are not the service's:
 - velocity and displacement by numpy's FFT integration of the acceleration (no mean) equal
   the service's to 1e-9 of their largest value;
 - the same request twice gives the same bytes; a sine is at its peak within 2 %.
+
+Then posts shock pulses (the ramp-plateau 10 g at 10 Hz to 1,000 g at 2 kHz, flat to 10 kHz,
+Q = 10, 0.2 s at 100 kHz, by wavelets and by damped sines; and a 20-frequency one, 100 Hz to
+8 kHz) and checks with pyyeti's `srs` (absolute acceleration, maximax over the pulse and after
+it, zeros appended for ten periods of the lowest oscillator, upsampled linearly to 200 points a
+cycle: the service's series is linear between samples) that the achieved SRS the service
+reports is pyyeti's to 1e-3, that pyyeti's SRS is within the tolerance, and that velocity and
+displacement are numpy's trapezoid integrals of the acceleration (to the rule's own error at
+ten samples a cycle, 5e-3 of their peak) and end at rest.
 
 With pyExSi installed (`pip install pyExSi==0.43`), also times its `random_gaussian` and
 `stationary_nongaussian_signal` (Winterstein's polynomials, no amplitude adjustment) on the same
@@ -42,8 +52,8 @@ F = np.array([20.0, 80.0, 350.0, 2000.0])
 V = np.array([0.01, 0.04, 0.04, 0.007]) * G * G
 
 
-def post(base, body):
-    req = urllib.request.Request(f"{base}/v1/random-synthesis", data=json.dumps(body).encode(),
+def post(base, body, route="random-synthesis"):
+    req = urllib.request.Request(f"{base}/v1/{route}", data=json.dumps(body).encode(),
                                  headers={"Content-Type": "application/json"})
     try:
         with urllib.request.urlopen(req, timeout=120) as r:
@@ -141,6 +151,7 @@ def main(binary):
         peak = float(np.max(np.abs(tone["series"]["acceleration"])))
         if abs(peak / (2 * G) - 1) > 0.02:
             failures.append(f"a 2 g sine peaks at {peak / G} g")
+        check_pulses(base, failures)
         try:
             compare_pyexsi(rms_target)
         except ImportError:
@@ -151,6 +162,53 @@ def main(binary):
     finally:
         server.terminate()
         server.wait()
+
+
+def check_pulses(base, failures):
+    from pyyeti import srs
+
+    ramp = {"frequencies": [10, 2000, 10000], "values": ["10 g", "1000 g", "1000 g"]}
+    twenty = {"frequencies": [100, 1000, 8000], "values": ["50 g", "500 g", "500 g"]}
+    cases = [("ramp-plateau, wavelets", {"srs": ramp, "duration": "0.2 s"}),
+             ("ramp-plateau, damped sines", {"srs": ramp, "duration": "0.2 s",
+                                             "method": "damped_sines"}),
+             ("20 frequencies, wavelets, seed 5", {"srs": twenty, "duration": "40 ms", "seed": 5})]
+    for name, body in cases:
+        t0 = time.perf_counter()
+        answer = json.loads(post(base, body, "shock-synthesis"))
+        took = time.perf_counter() - t0
+        fs = answer["sample_rate_hz"]
+        s = answer["series"]
+        a, v, d = (np.array(s[k]) for k in ("acceleration", "velocity", "displacement"))
+        check = answer["srs_check"]
+        f, achieved = np.array(check["frequency_hz"]), np.array(check["achieved"])
+        target = np.array(check["target"])
+        t1 = time.perf_counter()
+        # Zeros after the pulse for ten periods of the lowest oscillator: its residual peak
+        # (the service's maximax runs to the end of time; pyyeti's "total" adds less).
+        padded = np.concatenate([a, np.zeros(int(10 * fs / f[0]))])
+        theirs = srs.srs(padded, fs, f, 10, time="total", ppc=200, rolloff="linear")
+        their_time = time.perf_counter() - t1
+        worst = float(np.max(np.abs(theirs / achieved - 1)))
+        db = 20 * np.log10(theirs / target)
+        vi = np.concatenate([[0], np.cumsum((a[1:] + a[:-1]) / 2) / fs])
+        di = np.concatenate([[0], np.cumsum((v[1:] + v[:-1]) / 2) / fs])
+        dv = float(np.max(np.abs(vi - v)) / np.max(np.abs(v)))
+        dd = float(np.max(np.abs(di - d)) / np.max(np.abs(d)))
+        rest = max(abs(v[-1]) / np.max(np.abs(v)), abs(d[-1]) / np.max(np.abs(d)))
+        print(f"shock {name}: {len(f)} frequencies, {answer['iterations']} iterations, "
+              f"{took * 1000:.0f} ms through HTTP; pyyeti srs {their_time * 1000:.0f} ms, "
+              f"differs by {worst:.1e}, {db.min():+.2f} to {db.max():+.2f} dB of the target; "
+              f"velocity {dv:.1e}, displacement {dd:.1e} of the trapezoid integrals; at rest "
+              f"to {rest:.1e}")
+        if not answer["within_tolerance"]:
+            failures.append(f"shock {name}: not within tolerance: {answer['warnings']}")
+        if worst > 1e-3:
+            failures.append(f"shock {name}: pyyeti's srs differs by {worst:.2e}")
+        if db.min() < -1.5 - 0.02 or db.max() > 3 + 0.02:
+            failures.append(f"shock {name}: pyyeti's srs {db.min():+.2f} to {db.max():+.2f} dB")
+        if dv > 5e-3 or dd > 5e-3 or rest > 1e-9:
+            failures.append(f"shock {name}: integrals {dv:.1e} {dd:.1e}, at rest to {rest:.1e}")
 
 
 def line_psd(n, fs):

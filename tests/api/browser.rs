@@ -1110,6 +1110,7 @@ fn drive(path: &str, base: &str) {
         "/v1/transient-response",
         "/v1/damping-conversions",
         "/v1/random-synthesis",
+        "/v1/shock-synthesis",
     ] {
         assert!(options.contains(&route), "{route} missing from {options:?}");
     }

@@ -209,22 +209,37 @@ impl Sweep {
             path,
             format.map_or(String::new(), |f| format!(" as {f}"))
         );
-        self.sent += 1;
-        let started = Instant::now();
-        let response = match tokio::time::timeout(self.limit, request.send()).await {
-            Ok(Ok(r)) => r,
-            Ok(Err(e)) => {
-                self.failures
-                    .push(format!("{form} with {}: no answer: {e}", case.what));
-                return None;
+        // A heavy analysis can meet both heavy slots taken by the other clients of the sweep:
+        // its 503 says to retry, and a client does, a few times (each try timed on its own).
+        let mut tries = 0;
+        let (response, started) = loop {
+            self.sent += 1;
+            tries += 1;
+            let started = Instant::now();
+            let attempt = request
+                .try_clone()
+                .expect("a request without a stream body");
+            let response = match tokio::time::timeout(self.limit, attempt.send()).await {
+                Ok(Ok(r)) => r,
+                Ok(Err(e)) => {
+                    self.failures
+                        .push(format!("{form} with {}: no answer: {e}", case.what));
+                    return None;
+                }
+                Err(_) => {
+                    self.failures.push(format!(
+                        "{form} with {}: no answer within {:?}",
+                        case.what, self.limit
+                    ));
+                    return None;
+                }
+            };
+            let busy =
+                response.status().as_u16() == 503 && response.headers().contains_key("retry-after");
+            if !busy || tries >= 40 {
+                break (response, started);
             }
-            Err(_) => {
-                self.failures.push(format!(
-                    "{form} with {}: no answer within {:?}",
-                    case.what, self.limit
-                ));
-                return None;
-            }
+            tokio::time::sleep(Duration::from_millis(50)).await;
         };
         let status = response.status().as_u16();
         let bytes = match tokio::time::timeout(self.limit, response.bytes()).await {

@@ -30,6 +30,7 @@ mod readme;
 mod reliability;
 mod scale;
 mod service;
+mod shock_synthesis;
 mod shutdown;
 mod spectra;
 mod spectral_density;

@@ -179,4 +179,5 @@ async fn the_series_comes_as_csv_and_the_levels_as_a_plot() {
         .await;
     assert_eq!(svg.status, 200);
     assert!(svg.text.contains("drive, third octaves"));
+    assert!(svg.text.contains("target −3 dB") && svg.text.contains("target +3 dB"));
 }

@@ -21,6 +21,7 @@ pub mod random_vibration;
 pub mod rotating_imbalance;
 pub mod severity;
 pub mod shock;
+pub mod shock_synthesis;
 pub mod spectral_density;
 pub mod stability;
 pub mod transient;
@@ -132,6 +133,7 @@ analyses![
     damage_spectrum::DamageSpectrum => damage_spectrum,
     random_vibration::RandomVibration => random_vibration,
     random_synthesis::RandomSynthesis => random_synthesis,
+    shock_synthesis::ShockSynthesis => shock_synthesis,
     severity::VibrationSeverity => vibration_severity,
     field_balancing::FieldBalancing => field_balancing,
     identify::Identify => identify,

@@ -22,6 +22,10 @@ use utoipa::ToSchema;
 // `kurtosis`'s declared bound is the solver's.
 const _: () = assert!(synthesis::MAX_KURTOSIS == 20.0);
 
+/// The band the figure draws about the target's third-octave levels, dB: the usual tolerance
+/// of a random test's PSD (IEC 60068-2-64's ±3 dB).
+pub const TOLERANCE_DB: f64 = 3.0;
+
 /// The default sample rate over the PSD's highest frequency: an analyser's 2.56.
 pub const DEFAULT_RATE_FACTOR: f64 = 2.56;
 
@@ -271,10 +275,10 @@ pub struct RandomSynthesisResponse {
     #[schema(ignore)]
     pub target: (Vec<f64>, Vec<f64>, (f64, Option<String>)),
     /// For the figure: each band's level as the PSD it averages (rms²/width), the target's
-    /// and the drive's, (m/s²)²/Hz.
+    /// and the drive's, and the target's ∓3 dB, (m/s²)²/Hz.
     #[serde(skip)]
     #[schema(ignore)]
-    pub band_density: (Vec<f64>, Vec<f64>),
+    pub band_density: (Vec<f64>, Vec<f64>, [Vec<f64>; 2]),
 }
 
 /// A shaker drive from a PSD.
@@ -292,7 +296,7 @@ pub struct RandomSynthesisResponse {
     tag = "analyses",
     request_body(content = RandomSynthesisRequest, content_type = "application/json"),
     responses(
-        (status = 200, description = "The drive and its check. With `Accept: text/csv` (or `format=csv`): the series (time, acceleration, velocity, displacement) as CSV, one header row with units; with `Accept: image/svg+xml` (or `format=svg`): the drive's third-octave levels over the target PSD on log-log axes.",
+        (status = 200, description = "The drive and its check. With `Accept: text/csv` (or `format=csv`): the series (time, acceleration, velocity, displacement) as CSV, one header row with units; with `Accept: image/svg+xml` (or `format=svg`): the drive's third-octave levels over the target PSD and its ±3 dB band on log-log axes.",
          content((RandomSynthesisResponse = "application/json"), (String = "text/csv"), (String = "image/svg+xml"))),
         ErrorResponses
     )
@@ -399,18 +403,19 @@ impl Analysis for RandomSynthesis {
                 velocity: drive.velocity,
                 displacement: drive.displacement,
             },
-            band_density: (
-                check
+            band_density: {
+                let level =
+                    |rms: f64, b: &synthesis::BandCheck| rms.powi(2) / (b.upper_hz - b.lower_hz);
+                let target: Vec<f64> = check.bands.iter().map(|b| level(b.target_rms, b)).collect();
+                let by = |db: f64| target.iter().map(|g| g * 10f64.powf(db / 10.0)).collect();
+                let band = [by(-TOLERANCE_DB), by(TOLERANCE_DB)];
+                let achieved = check
                     .bands
                     .iter()
-                    .map(|b| b.target_rms.powi(2) / (b.upper_hz - b.lower_hz))
-                    .collect(),
-                check
-                    .bands
-                    .iter()
-                    .map(|b| b.achieved_rms.powi(2) / (b.upper_hz - b.lower_hz))
-                    .collect(),
-            ),
+                    .map(|b| level(b.achieved_rms, b))
+                    .collect();
+                (target, achieved, band)
+            },
             check: DriveCheck {
                 rms: check.rms,
                 rms_target: check.rms_target,
@@ -461,7 +466,7 @@ impl Analysis for RandomSynthesis {
         if b.center_hz.is_empty() {
             return None;
         }
-        let (target, achieved) = &answer.band_density;
+        let (target, achieved, [lower, upper]) = &answer.band_density;
         Some(Figure {
             title: format!(
                 "Random drive: {} m/s² rms ({} target), kurtosis {}",
@@ -495,6 +500,24 @@ impl Analysis for RandomSynthesis {
                             values: target,
                             by: *by,
                             points: true,
+                        },
+                    },
+                    Line {
+                        name: "target −3 dB",
+                        x: &b.center_hz,
+                        y: Values::Divided {
+                            values: lower,
+                            by: *by,
+                            points: false,
+                        },
+                    },
+                    Line {
+                        name: "target +3 dB",
+                        x: &b.center_hz,
+                        y: Values::Divided {
+                            values: upper,
+                            by: *by,
+                            points: false,
                         },
                     },
                     Line {
