@@ -38,8 +38,8 @@ struct Args {
     port: u16,
     /// Largest request body, bytes (the routes that take tables take at least 8 MiB:
     /// transient-response, shock-response-spectrum, vibration-severity, identify,
-    /// damage-spectrum; and 48 MiB for a million-sample record: spectral-density,
-    /// fatigue-damage).
+    /// damage-spectrum; 48 MiB for a million-sample record: spectral-density,
+    /// fatigue-damage; and 96 MiB for two of them: frf).
     #[arg(long, env = "MAX_BODY_BYTES", default_value_t = api::DEFAULT_MAX_BODY_BYTES)]
     max_body_bytes: usize,
     /// Time limit to answer one request, s (then 503).

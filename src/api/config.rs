@@ -12,6 +12,10 @@ pub const TABLE_MAX_BODY_BYTES: usize = 8 * 1024 * 1024;
 /// samples (a million samples of 20 characters, with their times as CSV: some 30 MB).
 pub const RECORD_MAX_BODY_BYTES: usize = 48 * 1024 * 1024;
 
+/// The body limit of an analysis that takes two records of up to `MAX_SERIES_POINTS` samples
+/// on one clock (an FRF's input and output): twice a record's.
+pub const PAIRED_RECORD_MAX_BODY_BYTES: usize = 2 * RECORD_MAX_BODY_BYTES;
+
 /// The most header fields a request may carry (hyper's default, set here so that the 431's
 /// detail states it).
 pub const MAX_HEADERS: usize = 100;

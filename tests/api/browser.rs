@@ -1111,6 +1111,7 @@ fn drive(path: &str, base: &str) {
         "/v1/damping-conversions",
         "/v1/random-synthesis",
         "/v1/shock-synthesis",
+        "/v1/frf",
     ] {
         assert!(options.contains(&route), "{route} missing from {options:?}");
     }

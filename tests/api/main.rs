@@ -16,6 +16,7 @@ mod errors;
 mod extremes;
 mod fatigue;
 mod free_response;
+mod frf;
 mod get;
 mod harmonic;
 mod helpers;

@@ -347,6 +347,8 @@ fn every_route_with_a_larger_body_limit_is_named_in_help_and_readme() {
     for (name, bytes) in routes {
         let stated = if ["spectral-density", "fatigue-damage"].contains(&name) {
             48
+        } else if name == "frf" {
+            96
         } else {
             8
         };

@@ -52,6 +52,7 @@ pub mod divided;
 pub mod equivalent;
 pub mod fatigue;
 pub mod free;
+pub mod frf;
 pub mod grid;
 pub mod harmonic;
 pub mod identify;

@@ -252,27 +252,82 @@ impl From<realfft::FftError> for RecordError {
     }
 }
 
-/// Welch's estimate of the PSD of `x` sampled at `fs` Hz (see the module's formula); `Err`
-/// when the computation is stopped (see [`cancel`]), or when the segment does not fit `x`.
-pub fn welch(x: &[f64], fs: f64, options: &Options) -> Result<Welch, RecordError> {
-    let n_seg = options.segment;
-    let segments = segment_count(x.len(), n_seg, options.overlap);
-    if n_seg < 2 || options.overlap >= n_seg || segments == 0 {
+/// The segments of a record of `n` samples as `options` cut it: S ≥ 1, or why not.
+pub(crate) fn plan(n: usize, options: &Options) -> Result<usize, RecordError> {
+    let segments = segment_count(n, options.segment, options.overlap);
+    if options.segment < 2 || options.overlap >= options.segment || segments == 0 {
         return Err(RecordError::Segment {
-            samples: x.len(),
-            segment: n_seg,
+            samples: n,
+            segment: options.segment,
             overlap: options.overlap,
         });
     }
+    Ok(segments)
+}
+
+/// Each segment detrended, windowed and transformed, one after another (`realfft`'s plan and
+/// buffers made once).
+pub(crate) struct Transformer {
+    fft: std::sync::Arc<dyn realfft::RealToComplex<f64>>,
+    window: Vec<f64>,
+    detrend: Detrend,
+    input: Vec<f64>,
+    output: Vec<Complex<f64>>,
+    scratch: Vec<Complex<f64>>,
+}
+
+impl Transformer {
+    /// For segments of `options.segment` samples.
+    pub(crate) fn new(options: &Options) -> Transformer {
+        let n = options.segment;
+        let fft = RealFftPlanner::<f64>::new().plan_fft_forward(n);
+        Transformer {
+            window: options.window.values(n),
+            detrend: options.detrend,
+            input: fft.make_input_vec(),
+            output: fft.make_output_vec(),
+            scratch: fft.make_scratch_vec(),
+            fft,
+        }
+    }
+
+    /// Σ w[j]², the window's power.
+    pub(crate) fn power(&self) -> f64 {
+        self.window.iter().map(|w| w * w).sum()
+    }
+
+    /// X_k, k = 0 … ⌊N/2⌋, of one segment (N samples).
+    pub(crate) fn transform(&mut self, segment: &[f64]) -> Result<&[Complex<f64>], RecordError> {
+        self.input.copy_from_slice(segment);
+        self.detrend.apply(&mut self.input);
+        self.input
+            .iter_mut()
+            .zip(&self.window)
+            .for_each(|(v, w)| *v *= w);
+        self.fft
+            .process_with_scratch(&mut self.input, &mut self.output, &mut self.scratch)?;
+        Ok(&self.output)
+    }
+}
+
+/// c_k of the one-sided density: 1 at k = 0 and, for even N, at the last bin (N/2); else 2.
+pub(crate) fn one_sided(k: usize, bins: usize, segment: usize) -> f64 {
+    if k == 0 || (segment.is_multiple_of(2) && k == bins - 1) {
+        1.0
+    } else {
+        2.0
+    }
+}
+
+/// Welch's estimate of the PSD of `x` sampled at `fs` Hz (see the module's formula); `Err`
+/// when the computation is stopped (see [`cancel`]), or when the segment does not fit `x`.
+pub fn welch(x: &[f64], fs: f64, options: &Options) -> Result<Welch, RecordError> {
+    let segments = plan(x.len(), options)?;
+    let n_seg = options.segment;
     let step = n_seg - options.overlap;
-    let window = options.window.values(n_seg);
-    let power: f64 = window.iter().map(|w| w * w).sum();
-    let mut planner = RealFftPlanner::<f64>::new();
-    let fft = planner.plan_fft_forward(n_seg);
-    let mut input = fft.make_input_vec();
-    let mut output = fft.make_output_vec();
-    let mut scratch = fft.make_scratch_vec();
-    let bins = output.len();
+    let mut transformer = Transformer::new(options);
+    let power = transformer.power();
+    let bins = n_seg / 2 + 1;
     let mut sum = vec![0.0; bins];
     for s in 0..segments {
         if cancel::charge(n_seg as u64) {
@@ -280,27 +335,16 @@ pub fn welch(x: &[f64], fs: f64, options: &Options) -> Result<Welch, RecordError
         }
         // Segment s starts at s·step and ends within x: S = (n − overlap)/step.
         let start = s * step;
-        input.copy_from_slice(&x[start..start + n_seg]);
-        options.detrend.apply(&mut input);
-        input.iter_mut().zip(&window).for_each(|(v, w)| *v *= w);
-        fft.process_with_scratch(&mut input, &mut output, &mut scratch)?;
+        let output = transformer.transform(&x[start..start + n_seg])?;
         sum.iter_mut()
-            .zip(&output)
+            .zip(output)
             .for_each(|(acc, c): (&mut f64, &Complex<f64>)| *acc += c.norm_sqr());
     }
     let scale = 1.0 / (fs * power * segments as f64);
-    let nyquist = n_seg.is_multiple_of(2).then_some(bins - 1);
     let density = sum
         .iter()
         .enumerate()
-        .map(|(k, p)| {
-            let one_sided = if k == 0 || Some(k) == nyquist {
-                1.0
-            } else {
-                2.0
-            };
-            p * scale * one_sided
-        })
+        .map(|(k, p)| p * scale * one_sided(k, bins, n_seg))
         .collect();
     let frequency_hz = (0..bins).map(|k| k as f64 * fs / n_seg as f64).collect();
     Ok(Welch {

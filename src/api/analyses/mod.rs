@@ -14,6 +14,7 @@ pub mod fatigue_damage;
 pub mod field_balancing;
 pub mod forced_response;
 pub mod free_response;
+pub mod frf;
 pub mod identify;
 pub mod impact;
 pub mod random_synthesis;
@@ -136,6 +137,7 @@ analyses![
     shock_synthesis::ShockSynthesis => shock_synthesis,
     severity::VibrationSeverity => vibration_severity,
     field_balancing::FieldBalancing => field_balancing,
+    frf::FrfAnalysis => frf,
     identify::Identify => identify,
 ];
 

@@ -115,8 +115,8 @@ pub struct ToleranceInput {
 #[request(into = ShockSynthesisInput)]
 #[derive(ToSchema)]
 #[schema(example = json!({
-    "srs": {"frequencies": [100, 1000, 5000], "values": ["20 g", "200 g", "200 g"]},
-    "duration": "50 ms"
+    "srs": {"frequencies": [500, 2000], "values": ["50 g", "200 g"]},
+    "duration": "10 ms"
 }))]
 pub struct ShockSynthesisRequest {
     /// The specification: a maximax absolute-acceleration SRS by breakpoints, log-log between

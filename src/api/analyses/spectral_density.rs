@@ -16,7 +16,7 @@ use crate::api::response::numbers::short;
 use crate::api::response::plot::{Figure, Line, Panel, Values};
 use crate::solver::cancel::Stopped;
 use crate::solver::spectral::{self, Bands, Detrend, Window};
-use crate::units::{Dimension, LARGEST, num};
+use crate::units::Dimension;
 use axum::response::Response;
 use serde::Serialize;
 use serde_json::{Map, Value};
@@ -24,23 +24,6 @@ use utoipa::ToSchema;
 
 /// The fewest samples a record may have.
 pub const MIN_SAMPLES: usize = 16;
-
-/// The most samples all segments together may process, as a multiple of the service's
-/// `MAX_SERIES_POINTS`: a 75 % overlap processes each sample 4 times, 90 % 10 times; 16 is
-/// about 0.2 s of FFTs on one core for a million-sample record.
-pub const MAX_PASSES: u64 = 16;
-
-solver_names!(
-    /// The windows.
-    WindowName for Window,
-    "scipy's periodic windows: `hann` (default), `hamming`, `blackman`, `rectangular` (scipy's `boxcar`), `flattop`."
-);
-
-solver_names!(
-    /// The detrends.
-    DetrendName for Detrend,
-    "What is taken out of each segment before its window: its mean (`constant`, default), its least-squares line (`linear`), or nothing (`none`)."
-);
 
 solver_names!(
     /// The band sets.
@@ -139,12 +122,12 @@ pub struct SpectralDensityRequest {
     /// The window of each segment: `hann`, `hamming`, `blackman`, `rectangular`, `flattop`
     /// (scipy's periodic forms).
     #[field(default = "hann")]
-    #[schema(example = "hann", value_type = Option<WindowName>)]
+    #[schema(example = "hann", value_type = Option<record::WindowName>)]
     pub window: Window,
     /// What each segment loses before its window: `constant` (its mean), `linear` (its
     /// least-squares line), `none`.
     #[field(default = "constant")]
-    #[schema(example = "constant", value_type = Option<DetrendName>)]
+    #[schema(example = "constant", value_type = Option<record::DetrendName>)]
     pub detrend: Detrend,
     /// Band levels: `octave` or `third_octave` (base-10 centres); none when left out.
     #[schema(example = "third_octave", value_type = Option<BandsName>)]
@@ -167,83 +150,27 @@ impl SpectralDensityRequest {
     fn validate(self, r: &mut Reader, _: &str, ctx: &Ctx) -> Option<SpectralDensityInput> {
         let k = Self::KEYS;
         let n = self.record.values.len();
-        if self.unit.dimension.has_angle() {
-            r.error(
-                path(&[k.unit]),
-                format!(
-                    "expected the unit of a measured signal (an acceleration, a velocity, a \
-                     length, a force, a stress…), got {:?}, {}",
-                    self.unit.text,
-                    self.unit.dimension.name()
-                ),
-            );
+        let values_at = path(&[k.record, SampledRecord::KEYS.values]);
+        if !record::measured(
+            r,
+            (&path(&[k.unit]), &self.unit),
+            (&values_at, &self.record.values),
+        ) {
             return None;
         }
-        // The range is held in SI: 1e100 g is 9.8e100 m/s² (a sample is read in the unit).
-        let si = self.unit.si.abs();
-        if let Some(i) = self
-            .record
-            .values
-            .iter()
-            .position(|x| x.abs() * si > LARGEST)
-        {
-            let x = self.record.values[i];
-            r.error(
-                path(&[k.record, SampledRecord::KEYS.values, &i.to_string()]),
-                format!(
-                    "{} {} is {} in SI, beyond the {} every quantity is held to",
-                    num(x),
-                    self.unit.text,
-                    num(x * self.unit.si),
-                    num(LARGEST)
-                ),
-            );
-            return None;
-        }
-        if let Err(e) = crate::units::record_scale(&self.record.values)
-            .and_then(|m| crate::units::computable(m * si))
-        {
-            r.error(
-                path(&[k.record, SampledRecord::KEYS.values]),
-                format!("the record's largest magnitude in SI {e}"),
-            );
-            return None;
-        }
-        let segment = match self.segment_points {
-            Some(s) if s as usize > n => {
-                r.error(
-                    path(&[k.segment_points]),
-                    format!("must be at most the record's {n} samples, got {s}"),
-                );
-                return None;
-            }
-            Some(s) => s as usize,
-            None => spectral::default_segment(n),
-        };
-        let overlap = (self.overlap * segment as f64).floor() as usize;
-        let segments = spectral::segment_count(n, segment, overlap);
-        let most = MAX_PASSES.saturating_mul(ctx.limits.max_series_points);
-        let work = (segments as u64).saturating_mul(segment as u64);
-        if work > most {
-            r.error(
-                path(&[k.overlap]),
-                format!(
-                    "{segments} segments of {segment} samples would process {work} samples, \
-                     more than the {most} one request may ({MAX_PASSES} times the most \
-                     samples of a record); take a smaller overlap"
-                ),
-            );
-            return None;
-        }
+        let (segment_at, overlap_at) = (path(&[k.segment_points]), path(&[k.overlap]));
+        let (options, segments) = record::segments(
+            r,
+            (&segment_at, &overlap_at),
+            n,
+            (self.segment_points, self.overlap),
+            (self.window, self.detrend),
+            ctx,
+        )?;
         Some(SpectralDensityInput {
             record: self.record,
             unit: self.unit,
-            options: spectral::Options {
-                segment,
-                overlap,
-                window: self.window,
-                detrend: self.detrend,
-            },
+            options,
             segments,
             bands: self.bands,
         })
@@ -410,11 +337,6 @@ pub async fn spectral_density(body: JsonBody) -> Result<Response, ApiError> {
 /// `/v1/spectral-density`.
 pub struct SpectralDensity;
 
-/// Whether a CSV column's name says it is the time.
-fn is_time(name: &str) -> bool {
-    matches!(name, "time" | "t" | "time_s" | "seconds" | "sec" | "s")
-}
-
 /// A `text/csv` body as the JSON request: a time column (or none, with `sample_rate` in the
 /// query) and one column of values, whose header's unit becomes `unit`.
 fn from_csv(
@@ -425,7 +347,7 @@ fn from_csv(
     let (k, rk) = (SpectralDensityRequest::KEYS, SampledRecord::KEYS);
     let at = |key: &str| path(&[k.record, key]);
     // The header decides the columns; it is read first, for the cells' pointers.
-    let timed = csv_input::first_column(bytes).is_some_and(|c| is_time(&c));
+    let timed = csv_input::first_column(bytes).is_some_and(|c| record::is_time(&c));
     let names = if timed {
         [rk.times, rk.values]
     } else {
