@@ -25,6 +25,10 @@ Starts the service on a free loopback port, then:
 - damage spectrum of a record: the response of each oscillator by scipy.signal.lsim on the
   record upsampled 40 times (linear between its points: first-order hold is exact there),
   counted by the rainflow package, the damage to 1e-3.
+- mean stress: a random record with a tensile mean, counted by the rainflow package, each
+  cycle corrected here (Goodman, Gerber, Soderberg, SWT, Morrow) and summed by Miner: the
+  service's damage to 1e-9; the rainflow matrix against numpy.histogram2d of the answer's
+  own cycles over its own edges, the counts as weights: equal.
 """
 
 import json
@@ -220,6 +224,7 @@ def main(binary):
             if err > 1e-3:
                 failures.append(f"FDS of a record at {fn} Hz: {got} vs lsim + rainflow {want} ({err:.2e})")
         print(f"ok  damage spectrum of a record: {len(rec['fds']['damage'])} oscillators, {worst_rec:.2e} from lsim + rainflow at most")
+        check_mean_stress(base, rainflow, failures)
         # Past k ≈ 28 Wirsching–Light's a_k = 0.926 − 0.033k is negative, and so is FLife's
         # damage: the service gives null and says why (where they differ, on purpose).
         steep = post(base, "/v1/fatigue-damage", {
@@ -240,6 +245,40 @@ def main(binary):
     finally:
         server.terminate()
         server.wait()
+
+
+def check_mean_stress(base, rainflow, failures):
+    rng = np.random.default_rng(5)
+    x = 120e6 + 80e6 * signal.lfilter([1.0], [1.0, -0.9], rng.standard_normal(4000)) / 2.3
+    su, sy, sf, k = 900e6, 600e6, 1200e6, 5.0
+    corrections = {
+        "goodman": ({"ultimate_strength": su}, lambda a, m: a / (1 - m / su)),
+        "gerber": ({"ultimate_strength": su}, lambda a, m: a / (1 - (max(m, 0) / su) ** 2)),
+        "soderberg": ({"yield_strength": sy}, lambda a, m: a / (1 - m / sy)),
+        "swt": ({}, lambda a, m: math.sqrt((m + a) * a) if m + a > 0 else 0.0),
+        "morrow": ({"fatigue_strength_coefficient": sf}, lambda a, m: a / (1 - m / sf)),
+    }
+    worst_ms = 0.0
+    for name, (strength, eq) in corrections.items():
+        answer = post(base, "/v1/fatigue-damage", {
+            "sn_curve": {"exponent": k, "reference_stress": f"{S_REF} MPa", "reference_cycles": N_REF},
+            "record": {"sample_rate": 1000, "values": x.tolist()},
+            "mean_stress": dict(correction=name, **strength),
+            "matrix": {"range_bins": 12, "mean_bins": 9}})
+        want = sum(c * (eq(r / 2, m) / (S_REF * 1e6)) ** k / N_REF
+                   for r, m, c, _, _ in rainflow.extract_cycles(x))
+        err = abs(answer["damage"] - want) / want
+        worst_ms = max(worst_ms, err)
+        if err > 1e-9:
+            failures.append(f"mean stress {name}: damage {answer['damage']} vs {want} ({err:.2e})")
+        m = answer["rainflow_matrix"]
+        c = answer["cycles"]
+        hist, _, _ = np.histogram2d(c["range"], c["mean"], bins=[m["range_edges"], m["mean_edges"]],
+                                    weights=c["count"])
+        if not np.array_equal(hist, np.array(m["counts"])):
+            failures.append(f"rainflow matrix ({name}): not numpy's histogram2d of its cycles")
+    print(f"ok  mean-stress corrections against rainflow + the closed forms: {worst_ms:.2e} at most; "
+          f"the rainflow matrix is numpy's histogram2d of its own cycles")
 
 
 if __name__ == "__main__":

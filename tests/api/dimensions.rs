@@ -830,10 +830,18 @@ async fn every_analysis_scales_with_the_base_units_or_refuses_at_a_field() {
         failures: Vec::new(),
     };
     let mut report = Vec::new();
-    for analysis in vibration_api::api::ANALYSES {
-        let op = &spec_doc["paths"][format!("/v1/{analysis}")]["post"];
+    let op_of = |analysis: &str| &spec_doc["paths"][format!("/v1/{analysis}")]["post"];
+    let examples: Vec<(&str, Value)> = vibration_api::api::ANALYSES
+        .iter()
+        .map(|analysis| {
+            let schema = &op_of(analysis)["requestBody"]["content"]["application/json"]["schema"];
+            (*analysis, spec.resolve(schema)["example"].clone())
+        })
+        .chain(crate::helpers::further_examples())
+        .collect();
+    for (analysis, example) in examples {
+        let op = op_of(analysis);
         let request_schema = &op["requestBody"]["content"]["application/json"]["schema"];
-        let example = spec.resolve(request_schema)["example"].clone();
         let answer_schema = op["responses"]["200"]["content"]["application/json"]["schema"].clone();
         // The example on the axes it follows; and, where an absolute standard comes in with
         // some fields, the example without them on every axis.

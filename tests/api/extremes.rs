@@ -519,7 +519,8 @@ async fn every_analysis_answers_or_refuses_extreme_values_alike_in_every_form() 
     };
     let client = reqwest::Client::new();
     let spec: Value = crate::helpers::served_spec(&client, &base).await;
-    let examples = examples(&spec);
+    let mut examples = examples(&spec);
+    examples.extend(crate::helpers::further_examples());
     let cases = Arc::new(Mutex::new(cases(&examples, full)));
     let total = cases.lock().unwrap().len();
     let started = Instant::now();

@@ -362,3 +362,186 @@ async fn bad_environments_are_refused_at_their_field() {
     )
     .await;
 }
+
+/// A constant-amplitude record: `cycles` full cycles between mean + amplitude and mean −
+/// amplitude, MPa.
+fn constant_amplitude(mean: f64, amplitude: f64, cycles: usize) -> Vec<String> {
+    let mut v = Vec::with_capacity(2 * cycles + 1);
+    for _ in 0..cycles {
+        v.push(format!("{} MPa", mean + amplitude));
+        v.push(format!("{} MPa", mean - amplitude));
+    }
+    v.push(format!("{} MPa", mean + amplitude));
+    v
+}
+
+#[tokio::test]
+async fn mean_stress_corrections_equal_their_closed_forms_on_a_constant_amplitude_record() {
+    let app = spawn_app().await;
+    let (sm, sa, n) = (150.0e6, 100.0e6, 50usize);
+    let (k, s_ref, n_ref) = (5.0f64, 200.0e6, 1e6);
+    let record = json!({"sample_rate": 100, "values": constant_amplitude(sm / 1e6, sa / 1e6, n)});
+    let (su, sy, sf) = (600.0e6, 400.0e6, 900.0e6);
+    let smax = sm + sa;
+    for (correction, equivalent) in [
+        (
+            json!({"correction": "goodman", "ultimate_strength": "600 MPa"}),
+            sa / (1.0 - sm / su),
+        ),
+        (
+            json!({"correction": "gerber", "ultimate_strength": "600 MPa"}),
+            sa / (1.0 - (sm / su).powi(2)),
+        ),
+        (
+            json!({"correction": "soderberg", "yield_strength": "400 MPa"}),
+            sa / (1.0 - sm / sy),
+        ),
+        (
+            json!({"correction": "morrow", "fatigue_strength_coefficient": "900 MPa"}),
+            sa / (1.0 - sm / sf),
+        ),
+        (json!({"correction": "swt"}), (smax * sa).sqrt()),
+    ] {
+        let a = app
+            .post(
+                "/v1/fatigue-damage",
+                json!({"sn_curve": {"exponent": k, "reference_stress": "200 MPa", "reference_cycles": n_ref},
+                       "record": record, "mean_stress": correction}),
+            )
+            .await;
+        assert_eq!(a.status, 200, "{}", a.text);
+        let b = &a.body;
+        assert_eq!(b["mean_stress_correction"], correction["correction"]);
+        // The rainflow count of this record: n cycles of range 2·Sa (in whole cycles and
+        // half cycles of the residue), each counted at S_eq.
+        let counts: f64 = numbers(&b["cycles"]["count"]).iter().sum();
+        assert!((counts - n as f64).abs() < 1e-12, "{counts}");
+        for e in numbers(&b["cycles"]["equivalent_amplitude"]) {
+            assert!(
+                (e / equivalent - 1.0).abs() < 1e-12,
+                "{e} against {equivalent}"
+            );
+        }
+        let want = n as f64 * (equivalent / s_ref).powf(k) / n_ref;
+        assert_close(&b["damage"], want, 1e-9, &format!("{correction}"));
+    }
+    // Without a correction the same record counts its amplitude as it is.
+    let plain = app
+        .post(
+            "/v1/fatigue-damage",
+            json!({"sn_curve": {"exponent": k, "reference_stress": "200 MPa", "reference_cycles": n_ref},
+                   "record": record}),
+        )
+        .await;
+    assert_close(
+        &plain.body["damage"],
+        n as f64 * (sa / s_ref).powf(k) / n_ref,
+        1e-9,
+        "uncorrected",
+    );
+    assert!(plain.body["cycles"]["equivalent_amplitude"].is_null());
+}
+
+#[tokio::test]
+async fn a_cycle_beyond_the_material_and_corrections_without_their_strength_are_refused() {
+    let app = spawn_app().await;
+    let sn = json!({"exponent": 5, "reference_stress": "200 MPa", "reference_cycles": 1e6});
+    let record = json!({"sample_rate": 100, "values": constant_amplitude(700.0, 100.0, 3)});
+    let psd = json!({"frequencies": [10, 100], "values": ["1 MPa^2/Hz", "1 MPa^2/Hz"]});
+    assert_each_refused(
+        &app,
+        "/v1/fatigue-damage",
+        vec![
+            (
+                json!({"sn_curve": sn, "record": record,
+                       "mean_stress": {"correction": "goodman", "ultimate_strength": "600 MPa"}}),
+                "/mean_stress/ultimate_strength",
+                "counted cycle 0 (mean 7e8 Pa, amplitude 1e8 Pa) has its mean at or beyond 6e8 Pa",
+            ),
+            (
+                json!({"sn_curve": sn, "record": record, "mean_stress": {"correction": "goodman"}}),
+                "/mean_stress/ultimate_strength",
+                "required with goodman",
+            ),
+            (
+                json!({"sn_curve": sn, "record": record,
+                       "mean_stress": {"correction": "swt", "yield_strength": "400 MPa"}}),
+                "/mean_stress/yield_strength",
+                "swt does not take it",
+            ),
+            (
+                json!({"sn_curve": sn, "psd": psd, "duration": "1 h",
+                       "mean_stress": {"correction": "swt"}}),
+                "/mean_stress",
+                "give a stress record",
+            ),
+            (
+                json!({"sn_curve": sn, "psd": psd, "duration": "1 h", "matrix": {}}),
+                "/matrix",
+                "give a stress record",
+            ),
+            (
+                json!({"sn_curve": sn, "record": record, "matrix": {"range_bins": 0}}),
+                "/matrix/range_bins",
+                "must be from 1 to 1000, got 0",
+            ),
+        ],
+    )
+    .await;
+}
+
+#[tokio::test]
+async fn the_rainflow_matrix_is_the_histogram_of_the_answers_own_cycles_over_its_edges() {
+    let app = spawn_app().await;
+    // A random-looking stress history: a sum of incommensurate sines.
+    let values: Vec<f64> = (0..3000)
+        .map(|i| {
+            let t = i as f64 * 0.001;
+            80e6 * (37.0 * t).sin()
+                + 40e6 * (113.0 * t + 1.0).sin()
+                + 25e6 * (311.0 * t).sin()
+                + 20e6
+        })
+        .collect();
+    let a = app
+        .post(
+            "/v1/fatigue-damage",
+            json!({"sn_curve": {"exponent": 5, "reference_stress": "200 MPa", "reference_cycles": 1e6},
+                   "record": {"sample_rate": 1000, "values": values},
+                   "matrix": {"range_bins": 7, "mean_bins": 5}}),
+        )
+        .await;
+    assert_eq!(a.status, 200, "{}", a.text);
+    let b = &a.body;
+    let m = &b["rainflow_matrix"];
+    let (re, me) = (numbers(&m["range_edges"]), numbers(&m["mean_edges"]));
+    assert_eq!((re.len(), me.len()), (8, 6));
+    let (range, mean, count) = (
+        numbers(&b["cycles"]["range"]),
+        numbers(&b["cycles"]["mean"]),
+        numbers(&b["cycles"]["count"]),
+    );
+    assert_eq!(re[0], 0.0);
+    assert_eq!(re[7], range.iter().cloned().fold(0.0, f64::max));
+    assert_eq!(me[0], mean.iter().cloned().fold(f64::INFINITY, f64::min));
+    // The histogram, counted here by comparisons with the edges (numpy's rule).
+    let bin = |edges: &[f64], v: f64| {
+        let last = edges.len() - 2;
+        (0..=last)
+            .find(|&i| v >= edges[i] && (v < edges[i + 1] || i == last))
+            .unwrap()
+    };
+    let mut want = vec![vec![0.0; 5]; 7];
+    for i in 0..range.len() {
+        want[bin(&re, range[i])][bin(&me, mean[i])] += count[i];
+    }
+    let got: Vec<Vec<f64>> = m["counts"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(numbers)
+        .collect();
+    assert_eq!(got, want);
+    let total: f64 = got.iter().flatten().sum();
+    assert!((total - count.iter().sum::<f64>()).abs() < 1e-12);
+}

@@ -178,3 +178,29 @@ pub async fn assert_each_refused(app: &TestApp, path: &str, cases: Vec<(Value, &
         );
     }
 }
+
+/// Requests the extreme-value and dimension sweeps take besides each analysis's spec example:
+/// fields that example leaves out (a record's mean-stress correction and rainflow matrix, the
+/// other method of a shock pulse and its seed).
+pub fn further_examples() -> Vec<(&'static str, Value)> {
+    vec![
+        (
+            "fatigue-damage",
+            serde_json::json!({
+                "sn_curve": {"exponent": 5, "reference_stress": "200 MPa", "reference_cycles": 1e6},
+                "record": {"sample_rate": 100,
+                           "values": ["120 MPa", "-30 MPa", "150 MPa", "10 MPa", "90 MPa", "-60 MPa", "130 MPa"]},
+                "mean_stress": {"correction": "goodman", "ultimate_strength": "600 MPa"},
+                "matrix": {"range_bins": 4, "mean_bins": 3}
+            }),
+        ),
+        (
+            "shock-synthesis",
+            serde_json::json!({
+                "srs": {"frequencies": [500, 2000], "values": ["50 g", "200 g"]},
+                "duration": "10 ms", "method": "damped_sines", "seed": 3,
+                "tolerance_db": {"lower": -2, "upper": 4}, "q_factor": 10
+            }),
+        ),
+    ]
+}

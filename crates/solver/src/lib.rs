@@ -47,6 +47,7 @@
 pub mod balancing;
 pub mod cancel;
 pub mod coulomb;
+pub mod cycles;
 pub mod damping;
 pub mod divided;
 pub mod equivalent;

@@ -527,7 +527,15 @@ pub fn pulse(spec: &PulseSpec) -> Result<Pulse, PulseError> {
                 Some(Compensation::cancelling(v, d, end))
             }
         };
-        let [acc, vel, disp] = sampled(&only, compensation.as_ref(), n, fs)?;
+        let [acc, mut vel, mut disp] = sampled(&only, compensation.as_ref(), n, fs)?;
+        if compensation.is_some() {
+            // From the end on the compensation has brought the pulse to rest: exactly, where
+            // the closed forms' sum leaves a rounding residue (some 1e-16 of the peak) that
+            // would not scale with the pulse.
+            let from = ((end * fs).ceil() as usize).min(n);
+            vel[from..].iter_mut().for_each(|v| *v = 0.0);
+            disp[from..].iter_mut().for_each(|d| *d = 0.0);
+        }
         let achieved = srs(&acc, fs, &check_hz, spec.zeta)?;
         let within = achieved.iter().zip(&target).all(|(a, t)| {
             let e = 20.0 * (a / t).log10();
@@ -749,8 +757,19 @@ mod tests {
         assert!((n - 1) as f64 / spec.sample_rate <= 0.2 + 1e-12, "{n}");
         let peak = |x: &[f64]| x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let (v, d) = (&p.velocity, &p.displacement);
-        assert!(v[n - 1].abs() <= 1e-9 * peak(v), "{} {}", v[n - 1], peak(v));
-        assert!(d[n - 1].abs() <= 1e-9 * peak(d), "{} {}", d[n - 1], peak(d));
+        assert!(v[n - 1] == 0.0 && d[n - 1] == 0.0);
+        // The closed forms themselves at the end: the damped sines' velocity and displacement
+        // and the compensation's cancel to rounding.
+        let k = p.compensation.unwrap();
+        let end = k.length;
+        let [mut v_end, mut d_end] = [k.at(end)[1], k.at(end)[2]];
+        for c in &p.components {
+            let [_, dv, dd] = c.at(end);
+            v_end += dv;
+            d_end += dd;
+        }
+        assert!(v_end.abs() <= 1e-12 * peak(v), "{v_end} {}", peak(v));
+        assert!(d_end.abs() <= 1e-12 * peak(d), "{d_end} {}", peak(d));
         for (i, &fm) in p.check_hz.iter().enumerate().step_by(15) {
             let want = stepped_maximax(&p.acceleration, spec.sample_rate, fm, spec.zeta);
             assert!((p.achieved[i] / want - 1.0).abs() < 1e-3, "{fm} Hz");

@@ -13,6 +13,7 @@ use crate::api::response::csv::{Cells, Table};
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::api::response::numbers::short;
 use crate::solver::cancel::Stopped;
+use crate::solver::cycles::{self, Correction};
 use crate::solver::fatigue::{self, SnCurve, Spectral, SpectralError};
 use crate::solver::{Param, spectral};
 use crate::units::num;
@@ -182,6 +183,117 @@ impl StressRecordInput {
     }
 }
 
+/// The mean-stress corrections.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Names)]
+#[names(
+    schema = "MeanStressCorrection",
+    description = "How a cycle's mean is taken into account: `goodman` S_a/(1 − S_m/S_u), `gerber` S_a/(1 − (S_m/S_u)²), `soderberg` S_a/(1 − S_m/S_y), `swt` √(S_max·S_a), `morrow` S_a/(1 − S_m/σ_f')."
+)]
+pub enum CorrectionKind {
+    Goodman,
+    Gerber,
+    Soderberg,
+    Swt,
+    Morrow,
+}
+
+/// A mean-stress correction of each counted cycle (a record's), and the strength it takes.
+#[request(into = MeanStress)]
+#[derive(ToSchema)]
+pub struct MeanStressInput {
+    /// `goodman` (S_u), `gerber` (S_u), `soderberg` (S_y), `swt` (none) or `morrow` (σ_f').
+    #[field(required = "goodman, gerber, soderberg, swt or morrow")]
+    #[schema(example = "goodman", value_type = CorrectionKind)]
+    pub correction: CorrectionKind,
+    /// S_u, Pa (or "600 MPa"): for `goodman` and `gerber`.
+    /// Example: `"600 MPa"`.
+    #[field(quantity = PRESSURE, above = 0)]
+    pub ultimate_strength: Option<f64>,
+    /// S_y, Pa: for `soderberg`.
+    /// Example: `"400 MPa"`.
+    #[field(quantity = PRESSURE, above = 0)]
+    pub yield_strength: Option<f64>,
+    /// σ_f', the fatigue strength coefficient, Pa: for `morrow`.
+    /// Example: `"900 MPa"`.
+    #[field(quantity = PRESSURE, above = 0)]
+    pub fatigue_strength_coefficient: Option<f64>,
+}
+
+/// A mean-stress correction as the count takes it.
+pub struct MeanStress(Correction);
+
+impl MeanStressInput {
+    /// The strength the correction takes, and none it does not.
+    fn validate(self, r: &mut Reader, at: &str, _: &Ctx) -> Option<MeanStress> {
+        let k = Self::KEYS;
+        let given = [
+            (k.ultimate_strength, self.ultimate_strength),
+            (k.yield_strength, self.yield_strength),
+            (
+                k.fatigue_strength_coefficient,
+                self.fatigue_strength_coefficient,
+            ),
+        ];
+        let (takes, name) = match self.correction {
+            CorrectionKind::Goodman | CorrectionKind::Gerber => (Some(k.ultimate_strength), "S_u"),
+            CorrectionKind::Soderberg => (Some(k.yield_strength), "S_y"),
+            CorrectionKind::Morrow => (Some(k.fatigue_strength_coefficient), "σ_f'"),
+            CorrectionKind::Swt => (None, ""),
+        };
+        let correction = self.correction.name();
+        for (key, value) in given {
+            if value.is_some() && Some(key) != takes {
+                r.error(
+                    pointer(at, key),
+                    format!(
+                        "{correction} does not take it{}",
+                        takes.map_or(String::new(), |t| format!(": it takes {t}"))
+                    ),
+                );
+            }
+        }
+        let strength = match takes {
+            Some(key) => {
+                let value = given.iter().find(|(k, _)| *k == key).and_then(|(_, v)| *v);
+                let Some(v) = value else {
+                    r.error(
+                        pointer(at, key),
+                        format!("required with {correction}: {name}, Pa (or \"600 MPa\")"),
+                    );
+                    return None;
+                };
+                v
+            }
+            None => 0.0,
+        };
+        Some(MeanStress(match self.correction {
+            CorrectionKind::Goodman => Correction::Goodman { ultimate: strength },
+            CorrectionKind::Gerber => Correction::Gerber { ultimate: strength },
+            CorrectionKind::Soderberg => Correction::Soderberg {
+                yield_strength: strength,
+            },
+            CorrectionKind::Morrow => Correction::Morrow {
+                coefficient: strength,
+            },
+            CorrectionKind::Swt => Correction::Swt,
+        }))
+    }
+}
+
+/// The bins of a rainflow matrix.
+#[request]
+#[derive(ToSchema)]
+pub struct MatrixInput {
+    /// Range bins, equal, from 0 to the largest range counted.
+    #[field(min = 1, max = 1000, default = 32)]
+    #[schema(example = 32, value_type = Option<u64>)]
+    pub range_bins: u64,
+    /// Mean bins, equal, from the least mean counted to the largest.
+    #[field(min = 1, max = 1000, default = 32)]
+    #[schema(example = 32, value_type = Option<u64>)]
+    pub mean_bins: u64,
+}
+
 /// Request of `POST /v1/fatigue-damage`.
 #[request(into = FatigueDamageInput, one_of(input = StressInput))]
 #[derive(ToSchema)]
@@ -206,6 +318,11 @@ pub struct FatigueDamageRequest {
     /// Example: `"1 h"`.
     #[field(quantity = TIME, above = 0)]
     pub duration: Option<f64>,
+    /// With a record: each counted cycle's amplitude replaced by the fully reversed one that
+    /// does the same damage, before Miner's sum.
+    pub mean_stress: Option<MeanStress>,
+    /// With a record: its cycles binned by range and mean (`rainflow_matrix`).
+    pub matrix: Option<MatrixInput>,
 }
 
 /// A fatigue-damage request as its answer takes it: the curve, and the stress with its
@@ -213,6 +330,9 @@ pub struct FatigueDamageRequest {
 pub struct FatigueDamageInput {
     sn: SnCurve,
     stress: Stress,
+    mean_stress: Option<Correction>,
+    /// (range bins, mean bins).
+    matrix: Option<(usize, usize)>,
 }
 
 /// The stress, and the exposure its damage is over.
@@ -231,6 +351,19 @@ impl FatigueDamageRequest {
     fn validate(self, r: &mut Reader, _: &str, _: &Ctx) -> Option<FatigueDamageInput> {
         let sn = self.sn_curve.curve(r, &path(&[Self::KEYS.sn_curve]));
         let stress = match self.input {
+            StressInput::Psd(_) if self.mean_stress.is_some() || self.matrix.is_some() => {
+                let key = if self.mean_stress.is_some() {
+                    Self::KEYS.mean_stress
+                } else {
+                    Self::KEYS.matrix
+                };
+                r.error(
+                    path(&[key]),
+                    "takes counted cycles: give a stress record, not a PSD (a PSD has no mean \
+                     and no cycles to count)",
+                );
+                return None;
+            }
             StressInput::Psd(psd) => {
                 let Some(duration) = self.duration else {
                     r.error(
@@ -246,7 +379,14 @@ impl FatigueDamageRequest {
                 duration: self.duration,
             },
         };
-        Some(FatigueDamageInput { sn: sn?, stress })
+        Some(FatigueDamageInput {
+            sn: sn?,
+            stress,
+            mean_stress: self.mean_stress.map(|m| m.0),
+            matrix: self
+                .matrix
+                .map(|m| (m.range_bins as usize, m.mean_bins as usize)),
+        })
     }
 }
 
@@ -327,6 +467,31 @@ pub struct CycleTable {
     #[schema(example = json!([0.5, 0.5, 1.0]))]
     #[unit("1")]
     pub count: Vec<f64>,
+    /// With `mean_stress`: the fully reversed amplitude each cycle is counted as, Pa; else
+    /// `null`.
+    #[schema(example = json!([1.6e7, 2.0e7, 2.1e7]))]
+    #[unit("Pa")]
+    pub equivalent_amplitude: Option<Vec<f64>>,
+}
+
+/// A record's counted cycles by range (rows) and mean (columns).
+#[answer]
+#[derive(Debug, Serialize, ToSchema)]
+pub struct RainflowMatrix {
+    /// The range bins' edges, Pa: equal bins from 0 to the largest range counted; a range on
+    /// an inner edge is in the bin above it, the largest in the last (numpy's `histogram`
+    /// rule).
+    #[schema(example = json!([0.0, 2e7, 4e7]))]
+    #[unit("Pa")]
+    pub range_edges: Vec<f64>,
+    /// The mean bins' edges, Pa: equal bins from the least mean counted to the largest.
+    #[schema(example = json!([-5e6, -2e6, 1e6]))]
+    #[unit("Pa")]
+    pub mean_edges: Vec<f64>,
+    /// counts[i][j]: the cycles with range in bin i and mean in bin j, half cycles as 0.5.
+    #[schema(example = json!([[0.5, 0.0], [0.5, 1.0]]))]
+    #[unit("1")]
+    pub counts: Vec<Vec<f64>>,
 }
 
 /// Response of `POST /v1/fatigue-damage`.
@@ -382,6 +547,12 @@ pub struct FatigueDamageResponse {
     pub recommended: &'static str,
     /// A record's counted cycles; `null` for a PSD.
     pub cycles: Option<CycleTable>,
+    /// The mean-stress correction applied to the count: `goodman`, `gerber`, `soderberg`,
+    /// `swt`, `morrow`; `null` without one.
+    #[schema(example = json!(null))]
+    pub mean_stress_correction: Option<&'static str>,
+    /// With `matrix`, the rainflow matrix of the count; else `null`.
+    pub rainflow_matrix: Option<RainflowMatrix>,
     /// The record's own length n/fs, s; `null` for a PSD.
     #[schema(example = 10.0)]
     #[unit("s")]
@@ -417,6 +588,31 @@ pub async fn fatigue_damage(body: JsonBody) -> Result<Response, ApiError> {
 
 /// `/v1/fatigue-damage`.
 pub struct FatigueDamage;
+
+/// Each cycle's S_eq under `correction`, or a 422 at the strength naming the first cycle
+/// beyond the material.
+fn corrected(correction: Correction, counted: &[fatigue::Cycle]) -> Result<Vec<f64>, ApiError> {
+    cycles::equivalent(correction, counted.iter().map(|c| (c.range, c.mean))).map_err(|b| {
+        let k = MeanStressInput::KEYS;
+        let key = match correction {
+            Correction::Soderberg { .. } => k.yield_strength,
+            Correction::Morrow { .. } => k.fatigue_strength_coefficient,
+            _ => k.ultimate_strength,
+        };
+        ApiError::field(
+            path(&[FatigueDamageRequest::KEYS.mean_stress, key]),
+            format!(
+                "counted cycle {} (mean {} Pa, amplitude {} Pa) has its mean at or beyond {} Pa: \
+                 it fails statically, and {} has no fatigue amplitude for it",
+                b.index,
+                short(b.mean),
+                short(b.amplitude),
+                short(b.strength),
+                correction.name()
+            ),
+        )
+    })
+}
 
 /// The fewest samples of a record whose spectrum is compared (the spectral density's least).
 pub const MIN_SPECTRUM_SAMPLES: usize = 16;
@@ -684,16 +880,25 @@ impl Analysis for FatigueDamage {
         match &request.stress {
             Stress::Psd { psd, .. } => psd.frequencies.0.len() as u64,
             // The count, and the Welch PSD (its segments pass over the record about twice).
-            Stress::Record { record, .. } => 4 * record.values.len() as u64,
+            Stress::Record { record, .. } => {
+                let bins = request.matrix.map_or(0, |(r, m)| r * m) as u64;
+                4 * record.values.len() as u64 + bins
+            }
         }
     }
 
     type Answer = FatigueDamageResponse;
 
     fn solve(request: FatigueDamageInput) -> Result<FatigueDamageResponse, ApiError> {
-        let FatigueDamageInput { sn, stress } = request;
+        let FatigueDamageInput {
+            sn,
+            stress,
+            mean_stress,
+            matrix: bins,
+        } = request;
         let keys = FatigueDamageRequest::KEYS;
         let mut warnings = Vec::new();
+        let mut matrix = None;
         // A record's damage is its count; a PSD's Dirlik's, or the narrow band's where Dirlik
         // gives none.
         let (duration, side, chosen, from, table, record_duration) = match stress {
@@ -728,9 +933,26 @@ impl Analysis for FatigueDamage {
                 let own = x.len() as f64 / record.rate;
                 let duration = exposure.unwrap_or(own);
                 let cycles = fatigue::rainflow(x)?;
+                let equivalent = match mean_stress {
+                    Some(c) => Some(corrected(c, &cycles)?),
+                    None => None,
+                };
                 // The count's damage over the record, then per second and over the exposure:
                 // over the record's own length exactly the count's (the rate cancels).
-                let ln_counted = sn.ln_damage(&cycles);
+                let ln_counted = match &equivalent {
+                    Some(amplitudes) => {
+                        let as_counted: Vec<fatigue::Cycle> = cycles
+                            .iter()
+                            .zip(amplitudes)
+                            .map(|(c, a)| fatigue::Cycle {
+                                range: 2.0 * a,
+                                ..*c
+                            })
+                            .collect();
+                        sn.ln_damage(&as_counted)
+                    }
+                    None => sn.ln_damage(&cycles),
+                };
                 let mut counted =
                     estimated("rainflow", ln_counted - own.ln(), duration, &mut warnings)?;
                 if exposure.is_none() && ln_counted.is_finite() {
@@ -741,10 +963,29 @@ impl Analysis for FatigueDamage {
                     };
                 }
                 let side = record_side(&record, &sn, duration, &mut warnings)?;
+                if let (Some(c), Some(_)) = (mean_stress, &side) {
+                    warnings.push(format!(
+                        "the spectral methods see the record's PSD, which has no mean: their \
+                         estimates are not corrected ({}); compare them with the uncorrected \
+                         count",
+                        c.name()
+                    ));
+                }
+                matrix = bins.map(|(rows, columns)| {
+                    let counted: Vec<(f64, f64, f64)> =
+                        cycles.iter().map(|c| (c.range, c.mean, c.count)).collect();
+                    let m = cycles::matrix(&counted, rows, columns);
+                    RainflowMatrix {
+                        range_edges: m.range_edges,
+                        mean_edges: m.mean_edges,
+                        counts: m.counts,
+                    }
+                });
                 let table = CycleTable {
                     range: cycles.iter().map(|c| c.range).collect(),
                     mean: cycles.iter().map(|c| c.mean).collect(),
                     count: cycles.iter().map(|c| c.count).collect(),
+                    equivalent_amplitude: equivalent,
                 };
                 (duration, side, counted, "rainflow", Some(table), Some(own))
             }
@@ -772,6 +1013,8 @@ impl Analysis for FatigueDamage {
             methods,
             recommended: Method::Dirlik.name(),
             cycles: table,
+            mean_stress_correction: mean_stress.map(Correction::name),
+            rainflow_matrix: matrix,
             record_duration_s: record_duration,
             warnings,
         })
@@ -784,13 +1027,16 @@ impl Analysis for FatigueDamage {
 
     fn table(answer: FatigueDamageResponse) -> Option<Table> {
         let c = answer.cycles?;
-        Some(Table {
-            header: vec!["range_pa", "mean_pa", "count"],
-            columns: vec![
-                Cells::Numbers(c.range),
-                Cells::Numbers(c.mean),
-                Cells::Numbers(c.count),
-            ],
-        })
+        let mut header = vec!["range_pa", "mean_pa", "count"];
+        let mut columns = vec![
+            Cells::Numbers(c.range),
+            Cells::Numbers(c.mean),
+            Cells::Numbers(c.count),
+        ];
+        if let Some(a) = c.equivalent_amplitude {
+            header.push("equivalent_amplitude_pa");
+            columns.push(Cells::Numbers(a));
+        }
+        Some(Table { header, columns })
     }
 }

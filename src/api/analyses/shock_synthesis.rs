@@ -418,7 +418,7 @@ pub struct ShockSynthesisResponse {
     #[schema(example = 0.002)]
     #[unit("m")]
     pub peak_displacement: f64,
-    /// Velocity at the last sample, m/s (0 to rounding: the pulse ends at rest).
+    /// Velocity at the last sample, m/s (0: the pulse ends at rest).
     #[schema(example = 0.0)]
     #[unit("m/s")]
     pub final_velocity: f64,
