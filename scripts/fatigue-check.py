@@ -29,6 +29,9 @@ Starts the service on a free loopback port, then:
   cycle corrected here (Goodman, Gerber, Soderberg, SWT, Morrow) and summed by Miner: the
   service's damage to 1e-9; the rainflow matrix against numpy.histogram2d of the answer's
   own cycles over its own edges, the counts as weights: equal.
+- sine environments of the damage spectrum: a sine's damage f·T·z^b and z against the closed
+  form (1e-12); a logarithmic sweep's damage against scipy.integrate.quad of
+  sweeps·(60/(ln2·R))·z(f)^b over the band, split at each resonance (1e-9).
 """
 
 import json
@@ -225,6 +228,7 @@ def main(binary):
                 failures.append(f"FDS of a record at {fn} Hz: {got} vs lsim + rainflow {want} ({err:.2e})")
         print(f"ok  damage spectrum of a record: {len(rec['fds']['damage'])} oscillators, {worst_rec:.2e} from lsim + rainflow at most")
         check_mean_stress(base, rainflow, failures)
+        check_sine_environments(base, failures)
         # Past k ≈ 28 Wirsching–Light's a_k = 0.926 − 0.033k is negative, and so is FLife's
         # damage: the service gives null and says why (where they differ, on purpose).
         steep = post(base, "/v1/fatigue-damage", {
@@ -279,6 +283,37 @@ def check_mean_stress(base, rainflow, failures):
             failures.append(f"rainflow matrix ({name}): not numpy's histogram2d of its cycles")
     print(f"ok  mean-stress corrections against rainflow + the closed forms: {worst_ms:.2e} at most; "
           f"the rainflow matrix is numpy's histogram2d of its own cycles")
+
+
+def check_sine_environments(base, failures):
+    g, zeta, b = 9.80665, 0.03, 8.0
+    band = {"from": 10, "to": 1000, "points": 15}
+    h = lambda r: 1 / math.sqrt((1 - r * r) ** 2 + (2 * zeta * r) ** 2)
+    sine = post(base, "/v1/damage-spectrum", {
+        "sine": {"frequency": 120, "amplitude": "3 g", "duration": "1 h"},
+        "natural_frequencies": band, "damping_ratio": zeta, "fatigue_exponent": b})
+    sweep = post(base, "/v1/damage-spectrum", {
+        "sine_sweep": {"from": 5, "to": 2000, "rate_octaves_per_min": 2, "amplitude": "1.5 g",
+                       "sweeps": 3},
+        "natural_frequencies": band, "damping_ratio": zeta, "fatigue_exponent": b})
+    worst_sine = worst_sweep = 0.0
+    for i, fn in enumerate(sine["fds"]["frequency_hz"]):
+        wn = 2 * math.pi * fn
+        z = 3 * g / wn**2 * h(120 / fn)
+        worst_sine = max(worst_sine, abs(sine["ers"]["relative_displacement"][i] / z - 1),
+                         abs(sine["fds"]["damage"][i] / (120 * 3600 * z**b) - 1))
+        zf = lambda f: (1.5 * g / wn**2 * h(f / fn)) ** b
+        pieces = [5, fn * (1 - 10 * zeta), fn, fn * (1 + 10 * zeta), 2000]
+        integral = sum(integrate.quad(zf, a, c, epsabs=0, epsrel=1e-13, limit=500)[0]
+                       for a, c in zip(pieces, pieces[1:]))
+        want = 3 * 60 / (math.log(2) * 2) * integral
+        worst_sweep = max(worst_sweep, abs(sweep["fds"]["damage"][i] / want - 1))
+    if worst_sine > 1e-12:
+        failures.append(f"sine environment: {worst_sine:.2e} from the closed form")
+    if worst_sweep > 1e-9:
+        failures.append(f"sine sweep: {worst_sweep:.2e} from scipy's quad")
+    print(f"ok  damage spectrum of a sine: {worst_sine:.2e} from the closed form; of a sweep: "
+          f"{worst_sweep:.2e} from scipy.integrate.quad")
 
 
 if __name__ == "__main__":

@@ -659,9 +659,12 @@ impl Sweep {
                     (v, None) => v,
                     (None, _) => None,
                 };
+                // Beyond the doubles: outside their normal range, infinite, or a value that is
+                // not 0 predicted as 0 (the prediction itself underflowed).
                 let beyond = p.is_some_and(|p| {
                     p != 0.0 && !(REPRESENTABLE.0..=REPRESENTABLE.1).contains(&p.abs())
-                }) || (o.value.is_some() && p.is_some_and(|p| !p.is_finite()));
+                }) || (o.value.is_some() && p.is_some_and(|p| !p.is_finite()))
+                    || (o.value.is_some_and(|v| v != 0.0) && p == Some(0.0));
                 (o.path.clone(), p, beyond)
             })
             .collect();

@@ -545,3 +545,142 @@ async fn the_rainflow_matrix_is_the_histogram_of_the_answers_own_cycles_over_its
     let total: f64 = got.iter().flatten().sum();
     assert!((total - count.iter().sum::<f64>()).abs() < 1e-12);
 }
+
+/// H(r) = 1/√((1 − r²)² + (2ζr)²), written here from the textbook form.
+fn transmissibility(r: f64, zeta: f64) -> f64 {
+    1.0 / ((1.0 - r * r).powi(2) + (2.0 * zeta * r).powi(2)).sqrt()
+}
+
+#[tokio::test]
+async fn a_sine_environment_is_its_closed_form_and_a_sweep_its_integral() {
+    let app = spawn_app().await;
+    let g = 9.80665;
+    let (zeta, b) = (0.05f64, 6.0f64);
+    let band = json!({"from": 20, "to": 1000, "points": 9});
+    // A 2 g sine at 80 Hz for 30 min.
+    let a = app
+        .post(
+            "/v1/damage-spectrum",
+            json!({"sine": {"frequency": 80, "amplitude": "2 g", "duration": "30 min"},
+                   "natural_frequencies": band, "damping_ratio": zeta,
+                   "fatigue_exponent": b}),
+        )
+        .await;
+    assert_eq!(a.status, 200, "{}", a.text);
+    let fns = numbers(&a.body["fds"]["frequency_hz"]);
+    assert_eq!(fns.len(), 9);
+    assert_close(&a.body["duration_s"], 1800.0, 1e-15, "exposure");
+    let damage = numbers(&a.body["fds"]["damage"]);
+    let z = numbers(&a.body["ers"]["relative_displacement"]);
+    for (i, fn_hz) in fns.iter().enumerate() {
+        let wn = std::f64::consts::TAU * fn_hz;
+        let want_z = 2.0 * g / (wn * wn) * transmissibility(80.0 / fn_hz, zeta);
+        assert!(
+            (z[i] / want_z - 1.0).abs() < 1e-12,
+            "{fn_hz} Hz: z {}",
+            z[i]
+        );
+        let want_d = 80.0 * 1800.0 * want_z.powf(b);
+        assert!(
+            (damage[i] / want_d - 1.0).abs() < 1e-12,
+            "{fn_hz} Hz: D {}",
+            damage[i]
+        );
+    }
+    // A 1 g sweep from 5 Hz to 2 kHz at 1 octave a minute, twice: against Simpson's rule on
+    // ∫ z(f)^b df with 2·10⁶ intervals over the band (and 2·10⁵ across each resonance).
+    let s = app
+        .post(
+            "/v1/damage-spectrum",
+            json!({"sine_sweep": {"from": 5, "to": 2000, "rate_octaves_per_min": 1,
+                                  "amplitude": "1 g", "sweeps": 2},
+                   "natural_frequencies": band, "damping_ratio": zeta,
+                   "fatigue_exponent": b}),
+        )
+        .await;
+    assert_eq!(s.status, 200, "{}", s.text);
+    assert_eq!(numbers(&s.body["fds"]["frequency_hz"]), fns);
+    let t = 2.0 * 60.0 * (2000.0f64 / 5.0).log2();
+    assert_close(&s.body["duration_s"], t, 1e-12, "sweep exposure");
+    let damage = numbers(&s.body["fds"]["damage"]);
+    let zmax = numbers(&s.body["ers"]["relative_displacement"]);
+    for (i, fn_hz) in fns.iter().enumerate() {
+        let wn = std::f64::consts::TAU * fn_hz;
+        let zf = |f: f64| g / (wn * wn) * transmissibility(f / fn_hz, zeta);
+        let simpson = |a: f64, c: f64, n: usize| {
+            let h = (c - a) / n as f64;
+            let mut sum = zf(a).powf(b) + zf(c).powf(b);
+            for k in 1..n {
+                sum += zf(a + k as f64 * h).powf(b) * if k % 2 == 1 { 4.0 } else { 2.0 };
+            }
+            sum * h / 3.0
+        };
+        let (lo, hi) = (fn_hz * 0.5, (fn_hz * 1.5).min(2000.0));
+        let integral =
+            simpson(5.0, lo, 200_000) + simpson(lo, hi, 200_000) + simpson(hi, 2000.0, 2_000_000);
+        let want = 2.0 * 60.0 / (std::f64::consts::LN_2 * 1.0) * integral;
+        assert!(
+            (damage[i] / want - 1.0).abs() < 1e-9,
+            "{fn_hz} Hz: {} against {want}",
+            damage[i]
+        );
+        let rp = (1.0 - 2.0 * zeta * zeta).sqrt();
+        let want_z = g / (wn * wn) * transmissibility(rp, zeta);
+        assert!((zmax[i] / want_z - 1.0).abs() < 1e-12, "{fn_hz} Hz");
+    }
+    assert!(
+        s.body["warnings"].as_array().unwrap().is_empty(),
+        "{}",
+        s.body["warnings"]
+    );
+}
+
+#[tokio::test]
+async fn a_sweep_too_fast_for_an_oscillator_says_so_and_sine_environments_refuse_what_they_do_not_take()
+ {
+    let app = spawn_app().await;
+    // At 20 octaves a minute a 20 Hz oscillator, Q = 10, sees its half-power band for
+    // 20·ln(1.05/0.95)·3/ln 2 ≈ 8.7 cycles.
+    let fast = app
+        .post(
+            "/v1/damage-spectrum",
+            json!({"sine_sweep": {"from": 5, "to": 500, "rate_octaves_per_min": 20, "amplitude": "1 g"},
+                   "natural_frequencies": {"from": 20, "to": 200, "points": 2}, "fatigue_exponent": 6}),
+        )
+        .await;
+    assert_eq!(fast.status, 200, "{}", fast.text);
+    let w = fast.body["warnings"].to_string();
+    assert!(
+        w.contains("from 20 to 20 Hz") && w.contains("fewer than Q = 10"),
+        "{w}"
+    );
+    assert_each_refused(
+        &app,
+        "/v1/damage-spectrum",
+        vec![
+            (
+                json!({"sine_sweep": {"from": 500, "to": 50, "rate_octaves_per_min": 1, "amplitude": 1},
+                       "fatigue_exponent": 6}),
+                "/sine_sweep/to",
+                "must be above from (500 Hz)",
+            ),
+            (
+                json!({"sine": {"frequency": 50, "amplitude": 1, "duration": 10},
+                       "duration": 100, "fatigue_exponent": 6}),
+                "/duration",
+                "leave duration out",
+            ),
+            (
+                json!({"sine": {"frequency": 50, "amplitude": 1}, "fatigue_exponent": 6}),
+                "/sine/duration",
+                "required",
+            ),
+            (
+                json!({"sine_sweep": {"from": 5, "to": 50, "amplitude": 1}, "fatigue_exponent": 6}),
+                "/sine_sweep/rate_octaves_per_min",
+                "required",
+            ),
+        ],
+    )
+    .await;
+}

@@ -181,7 +181,7 @@ pub async fn assert_each_refused(app: &TestApp, path: &str, cases: Vec<(Value, &
 
 /// Requests the extreme-value and dimension sweeps take besides each analysis's spec example:
 /// fields that example leaves out (a record's mean-stress correction and rainflow matrix, the
-/// other method of a shock pulse and its seed).
+/// sine environments of the damage spectrum, the other method of a shock pulse and its seed).
 pub fn further_examples() -> Vec<(&'static str, Value)> {
     vec![
         (
@@ -192,6 +192,23 @@ pub fn further_examples() -> Vec<(&'static str, Value)> {
                            "values": ["120 MPa", "-30 MPa", "150 MPa", "10 MPa", "90 MPa", "-60 MPa", "130 MPa"]},
                 "mean_stress": {"correction": "goodman", "ultimate_strength": "600 MPa"},
                 "matrix": {"range_bins": 4, "mean_bins": 3}
+            }),
+        ),
+        (
+            "damage-spectrum",
+            serde_json::json!({
+                "sine_sweep": {"from": 5, "to": 500, "rate_octaves_per_min": 1,
+                               "amplitude": "1 g", "sweeps": 4},
+                "fatigue_exponent": 8, "test_duration": "1 h",
+                "natural_frequencies": {"from": 20, "to": 320, "points_per_octave": 1}
+            }),
+        ),
+        (
+            "damage-spectrum",
+            serde_json::json!({
+                "sine": {"frequency": 80, "amplitude": "2 g", "duration": "30 min"},
+                "fatigue_exponent": 6,
+                "natural_frequencies": {"from": 20, "to": 320, "points_per_octave": 1}
             }),
         ),
         (

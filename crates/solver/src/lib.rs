@@ -63,6 +63,7 @@ pub mod precision;
 pub mod random;
 pub mod severity;
 pub mod shock;
+pub mod sine;
 pub mod spectral;
 pub mod stability;
 pub mod synthesis;

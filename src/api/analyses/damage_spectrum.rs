@@ -18,6 +18,7 @@ use crate::api::response::plot::{Figure, Line, Panel, Values};
 use crate::solver::fatigue;
 use crate::solver::random::{self, Psd};
 use crate::solver::shock::{Record, TableError};
+use crate::solver::sine;
 use crate::units::{STANDARD_GRAVITY, num};
 use axum::response::Response;
 use serde::Serialize;
@@ -84,6 +85,77 @@ impl BaseRecordInput {
     }
 }
 
+/// A base sine, the oscillators in steady state.
+#[request]
+#[derive(ToSchema)]
+pub struct SineEnvironment {
+    /// Its frequency; a number is in Hz.
+    /// Example: `80`.
+    #[field(quantity = FREQUENCY, above = 0, required = "the sine's frequency")]
+    pub frequency: f64,
+    /// Its peak base acceleration, m/s² (or "2 g").
+    /// Example: `"2 g"`.
+    #[field(quantity = ACCELERATION, above = 0, required = "the sine's peak acceleration")]
+    pub amplitude: f64,
+    /// How long it lasts, s (or "30 min"): the exposure.
+    /// Example: `"30 min"`.
+    #[field(quantity = TIME, above = 0, required = "how long the sine lasts")]
+    pub duration: f64,
+}
+
+/// A logarithmic sine sweep of constant peak acceleration, the oscillators in steady state.
+#[request(validate)]
+#[derive(ToSchema)]
+pub struct SweepEnvironment {
+    /// Where it starts; a number is in Hz.
+    /// Example: `5`.
+    #[field(quantity = FREQUENCY, above = 0, required = "the sweep's first frequency")]
+    pub from: f64,
+    /// Where it ends (above `from`); a number is in Hz.
+    /// Example: `2000`.
+    #[field(quantity = FREQUENCY, above = 0, required = "the sweep's last frequency")]
+    pub to: f64,
+    /// R, octaves a minute (1 to 4 in most specifications).
+    /// Example: `1`.
+    #[field(above = 0, max = 1e100, dimension = json!({"T": -1}), required = "the sweep rate, octaves a minute")]
+    pub rate_octaves_per_min: f64,
+    /// Its peak base acceleration, m/s² (or "1 g").
+    /// Example: `"1 g"`.
+    #[field(quantity = ACCELERATION, above = 0, required = "the sweep's peak acceleration")]
+    pub amplitude: f64,
+    /// Passes from `from` to `to` (or back): the exposure is sweeps·60·log₂(to/from)/R s.
+    #[field(above = 0, max = 1e6, default = 1)]
+    #[schema(example = 2, value_type = Option<f64>)]
+    pub sweeps: f64,
+}
+
+impl SweepEnvironment {
+    /// `to` above `from`.
+    fn validate(&mut self, r: &mut Reader, at: &str, _: &Ctx) {
+        if self.to <= self.from {
+            r.error(
+                pointer(at, Self::KEYS.to),
+                format!(
+                    "must be above from ({} Hz), got {} Hz",
+                    num(self.from),
+                    num(self.to)
+                ),
+            );
+        }
+    }
+
+    /// The sweep as the solver takes it.
+    fn sweep(&self) -> sine::Sweep {
+        sine::Sweep {
+            from: self.from,
+            to: self.to,
+            rate: self.rate_octaves_per_min,
+            amplitude: self.amplitude,
+            sweeps: self.sweeps,
+        }
+    }
+}
+
 /// Request of `POST /v1/damage-spectrum`.
 #[request(into = DamageSpectrumInput, one_of(environment = Environment))]
 #[derive(ToSchema)]
@@ -97,15 +169,22 @@ impl BaseRecordInput {
 }))]
 pub struct DamageSpectrumRequest {
     /// The environment as a base-acceleration PSD (breakpoints, log-log between them); give
-    /// it or `record`.
+    /// one of `psd`, `record`, `sine`, `sine_sweep`.
     #[field(one_of = "environment")]
     pub psd: Option<PsdInput>,
     /// The environment as a measured base acceleration (a table, linear between its points);
-    /// give it or `psd`.
+    /// give one of `psd`, `record`, `sine`, `sine_sweep`.
     #[field(one_of = "environment")]
     pub record: Option<BaseRecord>,
+    /// The environment as a base sine (its own duration is the exposure).
+    #[field(one_of = "environment")]
+    pub sine: Option<SineEnvironment>,
+    /// The environment as a logarithmic sine sweep (its sweeps make the exposure).
+    #[field(one_of = "environment")]
+    pub sine_sweep: Option<SweepEnvironment>,
     /// The exposure, s (or "10 h", "3 min"): required with a PSD; a record's own length
-    /// (last time − first) unless given, the damage scaled to it.
+    /// (last time − first) unless given, the damage scaled to it; left out with a sine (its
+    /// own `duration`) or a sweep (its sweeps).
     /// Example: `"1000 h"`.
     #[field(quantity = TIME, above = 0)]
     pub duration: Option<f64>,
@@ -197,6 +276,35 @@ impl DamageSpectrumRequest {
                     .sum();
                 (self.duration.unwrap_or(own), work)
             }
+            Environment::Sine(_) | Environment::SineSweep(_) if self.duration.is_some() => {
+                let own = if matches!(self.environment, Environment::Sine(_)) {
+                    format!("{}.{}", k.sine, SineEnvironment::KEYS.duration)
+                } else {
+                    let sk = SweepEnvironment::KEYS;
+                    format!(
+                        "{}'s {} and {}",
+                        k.sine_sweep, sk.sweeps, sk.rate_octaves_per_min
+                    )
+                };
+                r.error(
+                    path(&[k.duration]),
+                    format!("the exposure of a sine environment is {own}: leave duration out"),
+                );
+                return None;
+            }
+            Environment::Sine(s) => (s.duration, 4.0 * f.len() as f64),
+            Environment::SineSweep(s) => {
+                let t = s.sweep().duration();
+                if !(t.is_finite() && t > 0.0) {
+                    r.error(
+                        path(&[k.sine_sweep, SweepEnvironment::KEYS.sweeps]),
+                        format!("the sweep lasts {} s: no double", num(t)),
+                    );
+                    return None;
+                }
+                // The adaptive quadrature of each: some 16 pieces of 21 points at first.
+                (t, 21.0 * 40.0 * 16.0 * f.len() as f64)
+            }
         };
         if evaluations > MAX_EVALUATIONS {
             r.error(
@@ -253,7 +361,8 @@ pub struct Ers {
     #[unit("Hz")]
     pub frequency_hz: Vec<f64>,
     /// The largest relative displacement, m: σ_z·√(2·ln(ν₀⁺T)) for a PSD (`null` where
-    /// ν₀⁺T ≤ 1), max|z| for a record.
+    /// ν₀⁺T ≤ 1), max|z| for a record, the steady-state amplitude (a/ωn²)·H(f/fn) for a sine,
+    /// its largest over a sweep.
     #[schema(example = json!([0.0012, 0.0009, 0.0007]))]
     #[unit("m")]
     pub relative_displacement: Vec<Option<f64>>,
@@ -311,6 +420,10 @@ pub struct DamageSpectrumResponse {
     pub ers: Ers,
     /// With `test_duration`: the equivalent test PSD; else `null`.
     pub equivalent_psd: Option<EquivalentPsd>,
+    /// What the spectra cannot say (a sweep too fast for an oscillator to follow); empty when
+    /// nothing.
+    #[schema(example = json!([]))]
+    pub warnings: Vec<String>,
     /// For the figure: the environment's PSD breakpoints, if it is one.
     #[serde(skip)]
     #[schema(ignore)]
@@ -369,6 +482,7 @@ impl Analysis for DamageSpectrum {
 
     fn solve(request: DamageSpectrumInput) -> Result<DamageSpectrumResponse, ApiError> {
         let (zeta, exposure) = (request.zeta, request.exposure);
+        let mut warnings = Vec::new();
         let (q, b) = (1.0 / (2.0 * zeta), request.fatigue_exponent);
         let keys = DamageSpectrumRequest::KEYS;
         let f = request.frequencies;
@@ -423,6 +537,47 @@ impl Analysis for DamageSpectrum {
                     None,
                     (1.0, None),
                 )
+            }
+            Environment::Sine(s) => {
+                let (d, z): (Vec<f64>, Vec<Option<f64>>) = f
+                    .iter()
+                    .map(|&hz| {
+                        let (d, z) = sine::sine(hz, zeta, b, s.frequency, s.amplitude, s.duration);
+                        (d, Some(z))
+                    })
+                    .unzip();
+                (d, z, None, (1.0, None))
+            }
+            Environment::SineSweep(s) => {
+                let sweep = s.sweep();
+                let mut d = Vec::with_capacity(f.len());
+                let mut z = Vec::with_capacity(f.len());
+                let mut fast = Vec::new();
+                for (i, &hz) in f.iter().enumerate() {
+                    crate::solver::cancel::check(i)?;
+                    let (ln_d, peak) = sine::sweep(hz, zeta, b, &sweep);
+                    d.push(ln_d);
+                    z.push(Some(peak));
+                    if let Some(n) = sine::sweep_cycles_in_band(hz, zeta, &sweep)
+                        && n < q
+                    {
+                        fast.push((hz, n));
+                    }
+                }
+                if let (Some(first), Some(last)) = (fast.first(), fast.last()) {
+                    warnings.push(format!(
+                        "the sweep crosses the half-power band of the oscillators from {} to {} \
+                         Hz in {} to {} cycles, fewer than Q = {} it takes to respond: their \
+                         damage and extreme response are steady state's, more than the sweep \
+                         gives them (a slower sweep)",
+                        short(first.0),
+                        short(last.0),
+                        short(first.1),
+                        short(last.1),
+                        short(q)
+                    ));
+                }
+                (d, z, None, (1.0, None))
             }
         };
         let ln_max = f64::MAX.ln();
@@ -513,6 +668,7 @@ impl Analysis for DamageSpectrum {
                 pseudo_acceleration: pseudo,
             },
             equivalent_psd,
+            warnings,
             environment,
             shown_in,
         })
