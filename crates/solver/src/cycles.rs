@@ -140,7 +140,7 @@ pub struct Matrix {
     pub range_edges: Vec<f64>,
     /// The mean bins' edges, from the least mean to the largest, Pa.
     pub mean_edges: Vec<f64>,
-    /// counts[i][j]: the cycles (half cycles as 0.5) with range in bin i and mean in bin j.
+    /// `counts[i][j]`: the cycles (half cycles as 0.5) with range in bin i and mean in bin j.
     pub counts: Vec<Vec<f64>>,
 }
 

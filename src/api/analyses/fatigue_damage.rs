@@ -488,7 +488,7 @@ pub struct RainflowMatrix {
     #[schema(example = json!([-5e6, -2e6, 1e6]))]
     #[unit("Pa")]
     pub mean_edges: Vec<f64>,
-    /// counts[i][j]: the cycles with range in bin i and mean in bin j, half cycles as 0.5.
+    /// `counts[i][j]`: the cycles with range in bin i and mean in bin j, half cycles as 0.5.
     #[schema(example = json!([[0.5, 0.0], [0.5, 1.0]]))]
     #[unit("1")]
     pub counts: Vec<Vec<f64>>,
