@@ -8,7 +8,7 @@ use crate::api::request::declare::{path, request};
 use crate::api::request::input::Reader;
 use crate::api::response::answer;
 use crate::api::response::body::json_response_sized;
-use crate::api::response::csv::{Cells, Table};
+use crate::api::response::csv::Table;
 use crate::api::response::error::{ApiError, ErrorResponses};
 use crate::api::response::numbers::short;
 use crate::api::response::plot::{Figure, Line, Panel, Values};
@@ -444,20 +444,12 @@ impl Analysis for RandomSynthesis {
 
     fn table(answer: RandomSynthesisResponse) -> Option<Table> {
         let s = answer.series;
-        Some(Table {
-            header: vec![
-                "time_s",
-                "acceleration_m_s2",
-                "velocity_m_s",
-                "displacement_m",
-            ],
-            columns: vec![
-                Cells::Numbers(s.time_s),
-                Cells::Numbers(s.acceleration),
-                Cells::Numbers(s.velocity),
-                Cells::Numbers(s.displacement),
-            ],
-        })
+        Some(Table::motion(
+            s.time_s,
+            s.acceleration,
+            s.velocity,
+            s.displacement,
+        ))
     }
 
     fn figure(answer: &RandomSynthesisResponse) -> Option<Figure<'_>> {

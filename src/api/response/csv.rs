@@ -90,6 +90,30 @@ pub struct Table {
 }
 
 impl Table {
+    /// A base motion against time, as a shaker controller imports it: `time_s`,
+    /// `acceleration_m_s2`, `velocity_m_s`, `displacement_m`.
+    pub fn motion(
+        time_s: Vec<f64>,
+        acceleration: Vec<f64>,
+        velocity: Vec<f64>,
+        displacement: Vec<f64>,
+    ) -> Table {
+        Table {
+            header: vec![
+                "time_s",
+                "acceleration_m_s2",
+                "velocity_m_s",
+                "displacement_m",
+            ],
+            columns: vec![
+                Cells::Numbers(time_s),
+                Cells::Numbers(acceleration),
+                Cells::Numbers(velocity),
+                Cells::Numbers(displacement),
+            ],
+        }
+    }
+
     /// The CSV answer: built in memory when small, streamed from `stream_from` rows on.
     pub fn response(self, slot: Slot, stream_from: usize) -> Result<Response, ApiError> {
         let rows = self
